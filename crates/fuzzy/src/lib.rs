@@ -1,0 +1,119 @@
+//! A generic Mamdani fuzzy inference engine.
+//!
+//! It knows nothing of faces: linguistic variables with terms, rules
+//! `if x is a and y is not b then z is c [with w]`, min/product
+//! conjunction and implication, max/probabilistic-sum disjunction, max
+//! aggregation, and these defuzzifiers:
+//!
+//! - **exact centroid** (the default) for piecewise-linear sets: the
+//!   integral is summed piece by piece over the upper envelope of the
+//!   activated terms (see [`Integration::Exact`]);
+//! - **sampled centroid** with N midpoint samples, reproducing fuzzylite's
+//!   `Centroid N`;
+//! - bisector and mean / smallest / largest of maximum, sampled as in
+//!   fuzzylite.
+//!
+//! An output that no rule fires takes its declared default. Engines are
+//! imported from and exported to FLL (fuzzylite 7, pyfuzzylite 8), and
+//! exported to FCL (IEC 61131-7).
+//!
+//! # Conventions
+//!
+//! - Evaluation takes `&self` and a caller-owned [`Scratch`]; it does not
+//!   allocate, so one engine serves many threads, one scratch each.
+//! - Degrees are in `[0, 1]`; a rule's activation is its weight times the
+//!   degree of its antecedent; `not` is `1 - μ`.
+//! - With max aggregation, several rules concluding the same term are
+//!   equivalent to one with the largest activation; the engine keeps one
+//!   activation per (output, term).
+//! - Outputs whose definitions and conclusions are identical in every
+//!   rule are computed once per evaluation.
+//!
+//! ```
+//! use fuzzy::{Engine, InputVariable, OutputVariable, Operators, Term};
+//!
+//! let temp = InputVariable::new("temp", 0.0, 40.0, vec![
+//!     Term::ramp("cold", 20.0, 0.0),
+//!     Term::ramp("hot", 20.0, 40.0),
+//! ]);
+//! let fan = OutputVariable::new("fan", 0.0, 1.0, vec![
+//!     Term::triangle("slow", 0.0, 0.25, 0.5),
+//!     Term::triangle("fast", 0.5, 0.75, 1.0),
+//! ]);
+//! let mut engine = Engine::new("fan", vec![temp], vec![fan], Operators::default(), vec![])?;
+//! let engine = fuzzy::from_fll(&fuzzy::to_fll(&engine).replace(
+//!     "activation: General",
+//!     "activation: General\n  rule: if temp is cold then fan is slow\n  rule: if temp is hot then fan is fast",
+//! ))?;
+//! let mut scratch = engine.scratch();
+//! let mut out = [0.0];
+//! engine.evaluate(&[40.0], &mut out, &mut scratch)?;
+//! assert!((out[0] - 0.75).abs() < 1e-12);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+mod defuzz;
+mod engine;
+mod fcl;
+mod fll;
+mod rule;
+mod term;
+mod variable;
+
+pub use defuzz::{
+    Defuzzifier, Integration, DEFAULT_RESOLUTION, EXACT_FALLBACK_RESOLUTION,
+};
+pub use engine::{Engine, Operators, Scratch};
+pub use fcl::to_fcl;
+pub use fll::{defuzzifier_text, from_fll, parse_rule, parse_term, to_fll};
+pub use rule::{Expr, Rule, SNorm, TNorm};
+pub use term::{is_identifier, Shape, Term};
+pub use variable::{InputVariable, OutputVariable};
+
+/// An engine definition that does not hold together.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{0}")]
+pub struct EngineError(pub String);
+
+/// A bad call to [`Engine::evaluate`].
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum EvalError {
+    #[error("expected {expected_inputs} inputs and {expected_outputs} outputs, got {inputs} and {outputs}")]
+    Arity {
+        inputs: usize,
+        outputs: usize,
+        expected_inputs: usize,
+        expected_outputs: usize,
+    },
+    #[error("input `{input}` is NaN")]
+    NotANumber { input: String },
+}
+
+/// A parse error at a 1-based line and column (0 when it concerns the
+/// whole text, such as a rule naming a missing variable).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{}", self.render())]
+pub struct ParseError {
+    pub line: usize,
+    pub column: usize,
+    pub message: String,
+}
+
+impl ParseError {
+    pub fn new(line: usize, column: usize, message: String) -> Self {
+        ParseError {
+            line,
+            column,
+            message,
+        }
+    }
+
+    fn render(&self) -> String {
+        if self.line == 0 {
+            self.message.clone()
+        } else {
+            format!("{}:{}: {}", self.line, self.column, self.message)
+        }
+    }
+}
+

@@ -1,0 +1,371 @@
+//! Integration tests of the fuzzy engine (one test binary for the crate).
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+use fuzzy::{
+    from_fll, to_fcl, to_fll, Defuzzifier, Engine, Expr, InputVariable, Integration, Operators,
+    OutputVariable, Rule, SNorm, Shape, TNorm, Term,
+};
+use proptest::prelude::*;
+
+// ---- allocation counting -------------------------------------------------
+
+struct Counting;
+thread_local! {
+    static ALLOCS: Cell<usize> = const { Cell::new(0) };
+}
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
+        ALLOCS.with(|c| c.set(c.get() + 1));
+        unsafe { System.alloc(l) }
+    }
+    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
+        unsafe { System.dealloc(p, l) }
+    }
+    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
+        ALLOCS.with(|c| c.set(c.get() + 1));
+        unsafe { System.realloc(p, l, n) }
+    }
+}
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations() -> usize {
+    ALLOCS.with(|c| c.get())
+}
+
+// ---- helpers ---------------------------------------------------------------
+
+/// An engine whose rule `k` fires output term `k` with activation `alphas[k]`
+/// (a rule weight on an always-true antecedent), so the aggregated set is
+/// `max_k imp(alpha_k, mu_k)`.
+fn weighted_engine(terms: Vec<Term>, alphas: &[f64], imp: TNorm, d: Defuzzifier, lo: f64, hi: f64) -> Engine {
+    let input = InputVariable::new("x", 0.0, 1.0, vec![Term::rectangle("all", -1.0, 2.0)]);
+    let out = OutputVariable::new("y", lo, hi, terms)
+        .with_defuzzifier(d)
+        .with_default(f64::NAN);
+    let rules = alphas
+        .iter()
+        .enumerate()
+        .map(|(k, &a)| Rule::new(Expr::is(0, 0), vec![(0, k)]).with_weight(a))
+        .collect();
+    let ops = Operators {
+        implication: imp,
+        ..Operators::default()
+    };
+    Engine::new("t", vec![input], vec![out], ops, rules).unwrap()
+}
+
+/// Brute-force midpoint centroid with compensated summation.
+fn brute_centroid(terms: &[Term], alphas: &[f64], imp: TNorm, lo: f64, hi: f64, n: usize) -> f64 {
+    let dx = (hi - lo) / n as f64;
+    let (mut a, mut ca, mut m, mut cm) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+    let add = |s: &mut f64, c: &mut f64, v: f64| {
+        let t = *s + v;
+        if s.abs() >= v.abs() {
+            *c += (*s - t) + v;
+        } else {
+            *c += (v - t) + *s;
+        }
+        *s = t;
+    };
+    for i in 0..n {
+        let x = lo + (i as f64 + 0.5) * dx;
+        let mut y = 0.0f64;
+        for (t, &al) in terms.iter().zip(alphas) {
+            let mu = t.membership(x);
+            y = y.max(match imp {
+                TNorm::Minimum => mu.min(al),
+                TNorm::AlgebraicProduct => mu * al,
+            });
+        }
+        add(&mut a, &mut ca, y);
+        add(&mut m, &mut cm, x * y);
+    }
+    (m + cm) / (a + ca)
+}
+
+/// A continuous piecewise-linear term inside [-0.5, 1.5] with slopes at
+/// least 0.02 wide (no jumps, so the midpoint rule converges as dx^2).
+fn pl_term() -> impl Strategy<Value = Term> {
+    let sorted = |n: usize| {
+        proptest::collection::vec(-0.5f64..1.5, n).prop_map(|mut v| {
+            v.sort_by(f64::total_cmp);
+            for i in 1..v.len() {
+                if v[i] < v[i - 1] + 0.02 {
+                    v[i] = v[i - 1] + 0.02;
+                }
+            }
+            v
+        })
+    };
+    prop_oneof![
+        sorted(3).prop_map(|v| Term::triangle("t", v[0], v[1], v[2])),
+        sorted(4).prop_map(|v| Term::trapezoid("t", v[0], v[1], v[2], v[3])),
+        (sorted(2), any::<bool>()).prop_map(|(v, up)| if up {
+            Term::ramp("t", v[0], v[1])
+        } else {
+            Term::ramp("t", v[1], v[0])
+        }),
+        (sorted(5), proptest::collection::vec(0.0f64..1.0, 5))
+            .prop_map(|(x, y)| Term::new("t", Shape::Discrete { points: x.into_iter().zip(y).collect() })),
+    ]
+    .prop_flat_map(|t| (Just(t), 0.3f64..1.0))
+    .prop_map(|(t, h)| t.with_height(h))
+}
+
+fn named(terms: Vec<Term>) -> Vec<Term> {
+    terms
+        .into_iter()
+        .enumerate()
+        .map(|(i, mut t)| {
+            t.name = format!("t{i}");
+            t
+        })
+        .collect()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 48, .. ProptestConfig::default() })]
+
+    #[test]
+    fn exact_centroid_matches_brute_force_midpoint(
+        terms in proptest::collection::vec(pl_term(), 1..5),
+        alphas in proptest::collection::vec(0.05f64..1.0, 5),
+        product in any::<bool>(),
+    ) {
+        let terms = named(terms);
+        let alphas = &alphas[..terms.len()];
+        let imp = if product { TNorm::AlgebraicProduct } else { TNorm::Minimum };
+        let (lo, hi) = (-0.5, 1.5);
+        let brute = brute_centroid(&terms, alphas, imp, lo, hi, 1_000_000);
+        prop_assume!(brute.is_finite());
+        let e = weighted_engine(terms, alphas, imp, Defuzzifier::Centroid(Integration::Exact), lo, hi);
+        let exact = e.evaluate_vec(&[0.5]).unwrap()[0];
+        prop_assert!((exact - brute).abs() < 1e-9, "exact {exact} brute {brute}");
+    }
+
+    #[test]
+    fn sampled_centroid_is_the_midpoint_rule(
+        terms in proptest::collection::vec(pl_term(), 1..5),
+        alphas in proptest::collection::vec(0.05f64..1.0, 5),
+        n in 10u32..2000,
+    ) {
+        let terms = named(terms);
+        let alphas = &alphas[..terms.len()];
+        let brute = brute_centroid(&terms, alphas, TNorm::Minimum, -0.5, 1.5, n as usize);
+        prop_assume!(brute.is_finite());
+        let e = weighted_engine(terms, alphas, TNorm::Minimum, Defuzzifier::Centroid(Integration::Sampled(n)), -0.5, 1.5);
+        let sampled = e.evaluate_vec(&[0.5]).unwrap()[0];
+        prop_assert!((sampled - brute).abs() < 1e-12, "sampled {sampled} brute {brute}");
+    }
+
+    #[test]
+    fn fll_round_trip_is_stable(
+        terms in proptest::collection::vec(pl_term(), 1..5),
+        alphas in proptest::collection::vec(0.0f64..1.0, 5),
+    ) {
+        let terms = named(terms);
+        let alphas = &alphas[..terms.len()];
+        let e = weighted_engine(terms, alphas, TNorm::Minimum, Defuzzifier::Centroid(Integration::Sampled(500)), -0.5, 1.5);
+        let text = to_fll(&e);
+        let back = from_fll(&text).unwrap();
+        prop_assert_eq!(to_fll(&back), text);
+        prop_assert_eq!(back.evaluate_vec(&[0.5]).unwrap(), e.evaluate_vec(&[0.5]).unwrap());
+    }
+}
+
+#[test]
+fn exact_centroid_of_single_terms_is_known() {
+    // A full triangle's centroid is (a + b + c) / 3.
+    let e = weighted_engine(vec![Term::triangle("t0", 0.0, 0.2, 1.0)], &[1.0], TNorm::Minimum, Defuzzifier::default(), 0.0, 1.0);
+    assert!((e.evaluate_vec(&[0.5]).unwrap()[0] - 0.4).abs() < 1e-15);
+    // A symmetric set clipped at any level keeps its centre.
+    let e = weighted_engine(vec![Term::triangle("t0", -0.2, 0.0, 0.2)], &[0.37], TNorm::Minimum, Defuzzifier::default(), -0.2, 1.2);
+    assert_eq!(e.evaluate_vec(&[0.5]).unwrap()[0], 0.0);
+    // A rectangle (vertical edges) is exact too.
+    let e = weighted_engine(vec![Term::rectangle("t0", 0.2, 0.6)], &[0.5], TNorm::Minimum, Defuzzifier::default(), 0.0, 1.0);
+    assert!((e.evaluate_vec(&[0.5]).unwrap()[0] - 0.4).abs() < 1e-15);
+}
+
+#[test]
+fn two_overlapping_clipped_triangles_match_hand_computation() {
+    // t0 = tri(0,0.25,0.5) clipped at 0.5 and t1 = tri(0.25,0.5,0.75) at 1.
+    let terms = vec![Term::triangle("t0", 0.0, 0.25, 0.5), Term::triangle("t1", 0.25, 0.5, 0.75)];
+    let e = weighted_engine(terms.clone(), &[0.5, 1.0], TNorm::Minimum, Defuzzifier::default(), 0.0, 1.0);
+    let exact = e.evaluate_vec(&[0.5]).unwrap()[0];
+    let brute = brute_centroid(&terms, &[0.5, 1.0], TNorm::Minimum, 0.0, 1.0, 2_000_000);
+    assert!((exact - brute).abs() < 1e-10, "{exact} vs {brute}");
+}
+
+#[test]
+fn no_rule_fired_gives_the_default() {
+    let input = InputVariable::new("x", 0.0, 1.0, vec![Term::triangle("low", 0.0, 0.0, 0.5)]);
+    let out = OutputVariable::new("y", 0.0, 1.0, vec![Term::triangle("a", 0.0, 0.5, 1.0)]).with_default(0.25);
+    let e = Engine::new("t", vec![input], vec![out], Operators::default(), vec![Rule::new(Expr::is(0, 0), vec![(0, 0)])]).unwrap();
+    assert_eq!(e.evaluate_vec(&[0.9]).unwrap(), vec![0.25]);
+    assert!((e.evaluate_vec(&[0.1]).unwrap()[0] - 0.5).abs() < 1e-12);
+}
+
+#[test]
+fn operators_and_not() {
+    let terms = || vec![Term::ramp("lo", 1.0, 0.0), Term::ramp("hi", 0.0, 1.0)];
+    let a = InputVariable::new("a", 0.0, 1.0, terms());
+    let b = InputVariable::new("b", 0.0, 1.0, terms());
+    // Output terms are narrow rectangles so that the centroid reads back
+    // which one fired; MeanOfMaximum isolates the strongest.
+    let out = OutputVariable::new("y", 0.0, 1.0, vec![Term::triangle("t", 0.0, 0.5, 1.0)])
+        .with_defuzzifier(Defuzzifier::MeanOfMaximum(1000));
+    let check = |ops: Operators, expr: Expr, a: f64, b: f64, want: f64| {
+        // The activation degree is the height of the clipped triangle:
+        // measure it with a rule weight of 1 and compare to `want` through
+        // the bisector-free route: the clipped top's width.
+        let e = Engine::new("t", vec![InputVariable::new("a", 0.0, 1.0, terms()), InputVariable::new("b", 0.0, 1.0, terms())], vec![out.clone().with_defuzzifier(Defuzzifier::SmallestOfMaximum(100_000))], ops, vec![Rule::new(expr, vec![(0, 0)])]).unwrap();
+        let som = e.evaluate_vec(&[a, b]).unwrap()[0];
+        // For tri(0,0.5,1) clipped at h, the top starts at h/2.
+        let degree = 2.0 * som;
+        assert!((degree - want).abs() < 2e-4, "{ops:?}: degree {degree}, want {want}");
+    };
+    let _ = (a, b);
+    let and = Expr::is(0, 1).and(Expr::is(1, 1));
+    let or = Expr::is(0, 1).or(Expr::is(1, 1));
+    check(Operators::default(), and.clone(), 0.6, 0.3, 0.3);
+    check(Operators { conjunction: TNorm::AlgebraicProduct, ..Default::default() }, and, 0.6, 0.5, 0.3);
+    check(Operators::default(), or.clone(), 0.6, 0.3, 0.6);
+    check(Operators { disjunction: SNorm::AlgebraicSum, ..Default::default() }, or, 0.5, 0.5, 0.75);
+    check(Operators::default(), Expr::is_not(0, 1), 0.2, 0.0, 0.8);
+}
+
+#[test]
+fn evaluation_does_not_allocate() {
+    let terms: Vec<Term> = (0..5).map(|i| Term::triangle(format!("t{i}"), i as f64 * 0.25 - 0.25, i as f64 * 0.25, i as f64 * 0.25 + 0.25)).collect();
+    let a = InputVariable::new("a", 0.0, 1.0, terms.clone());
+    let b = InputVariable::new("b", 0.0, 1.0, terms.clone());
+    let outs: Vec<OutputVariable> = (0..6)
+        .map(|o| OutputVariable::new(format!("o{o}"), -0.25, 1.25, terms.clone()))
+        .collect();
+    let mut rules = Vec::new();
+    for i in 0..5 {
+        for j in 0..5 {
+            rules.push(Rule::new(Expr::is(0, i).and(Expr::is(1, j)), (0..6).map(|o| (o, (i + j + o) % 5)).collect()));
+        }
+    }
+    for d in [Defuzzifier::Centroid(Integration::Exact), Defuzzifier::Centroid(Integration::Sampled(100)), Defuzzifier::Bisector(100), Defuzzifier::MeanOfMaximum(100)] {
+        let e = Engine::new("t", vec![a.clone(), b.clone()], outs.clone(), Operators::default(), rules.clone()).unwrap().with_defuzzifier(d);
+        let mut scratch = e.scratch();
+        let mut out = [0.0; 6];
+        let before = allocations();
+        for k in 0..200 {
+            let x = k as f64 / 199.0;
+            e.evaluate(&[x, 1.0 - x * 0.7], &mut out, &mut scratch).unwrap();
+        }
+        assert_eq!(allocations(), before, "{d:?} allocated during evaluation");
+    }
+}
+
+#[test]
+fn evaluate_rejects_bad_calls() {
+    let e = weighted_engine(vec![Term::triangle("t0", 0.0, 0.5, 1.0)], &[1.0], TNorm::Minimum, Defuzzifier::default(), 0.0, 1.0);
+    assert!(e.evaluate_vec(&[f64::NAN]).unwrap_err().to_string().contains("`x` is NaN"));
+    assert!(e.evaluate_vec(&[0.1, 0.2]).is_err());
+}
+
+#[test]
+fn engine_validation_names_the_problem() {
+    let bad = Engine::new(
+        "t",
+        vec![InputVariable::new("x", 1.0, 0.0, vec![])],
+        vec![],
+        Operators::default(),
+        vec![],
+    )
+    .unwrap_err();
+    assert!(bad.to_string().contains("input `x`: range"), "{bad}");
+    let bad = Engine::new(
+        "t",
+        vec![InputVariable::new("x", 0.0, 1.0, vec![Term::triangle("a", 0.5, 0.2, 1.0)])],
+        vec![],
+        Operators::default(),
+        vec![],
+    )
+    .unwrap_err();
+    assert!(bad.to_string().contains("a <= b <= c"), "{bad}");
+}
+
+const SAMPLE_FLL: &str = "\
+Engine: sample
+InputVariable: a
+  enabled: true
+  range: 0 1
+  lock-range: false
+  term: lo Ramp 1 0
+  term: hi Ramp 0 1
+OutputVariable: y
+  enabled: true
+  range: 0 1
+  lock-range: true
+  aggregation: Maximum
+  defuzzifier: Centroid 200
+  default: nan
+  lock-previous: false
+  term: small Triangle 0 0.25 0.5
+  term: big Trapezoid 0.4 0.6 0.8 1.0 0.9
+RuleBlock: rules
+  enabled: true
+  conjunction: Minimum
+  disjunction: Maximum
+  implication: Minimum
+  activation: General
+  rule: if a is lo then y is small
+  rule: if a is not lo then y is big with 0.5
+";
+
+#[test]
+fn fll_import_reads_fuzzylite_text() {
+    let e = from_fll(SAMPLE_FLL).unwrap();
+    assert_eq!(e.inputs()[0].terms.len(), 2);
+    assert_eq!(e.outputs()[0].defuzzifier, Defuzzifier::Centroid(Integration::Sampled(200)));
+    assert!(e.outputs()[0].default.is_nan());
+    assert_eq!(e.outputs()[0].terms[1].height, 0.9);
+    assert_eq!(e.rules()[1].weight, 0.5);
+    assert_eq!(e.rules()[1].antecedent, Expr::is_not(0, 0));
+    assert_eq!(from_fll(&to_fll(&e)).unwrap().evaluate_vec(&[0.3]).unwrap(), e.evaluate_vec(&[0.3]).unwrap());
+}
+
+#[test]
+fn fll_import_errors_name_line_and_column() {
+    let cases = [
+        ("  term: small Triangle 0 0.25 0.5", "  term: small Triangle 0 x 0.5", "16:26", "expected a number"),
+        ("  term: small Triangle 0 0.25 0.5", "  term: small Blob 0 0.25 0.5", "16:15", "unsupported term type `Blob`"),
+        ("if a is lo then y is small", "if a is lo then y is huge", "23:30", "`huge` is not a term of `y`"),
+        ("if a is lo then y is small", "if b is lo then y is small", "", "unknown input variable `b`"),
+        ("if a is lo then y is small", "if a is very lo then y is small", "", "hedge `very` is not supported"),
+        ("if a is lo then y is small", "if a is lo and a is hi or a is lo then y is small", "", "needs parentheses"),
+        ("aggregation: Maximum", "aggregation: AlgebraicSum", "", "only `aggregation: Maximum`"),
+        ("defuzzifier: Centroid 200", "defuzzifier: Centroid -3", "", "positive integer"),
+    ];
+    for (from, to, at, msg) in cases {
+        let text = SAMPLE_FLL.replace(from, to);
+        assert_ne!(text, SAMPLE_FLL, "case {to}");
+        let err = from_fll(&text).unwrap_err();
+        let s = err.to_string();
+        assert!(s.contains(msg), "{to}: {s}");
+        assert!(err.line > 0, "{to}: no line in {s}");
+        if !at.is_empty() {
+            assert!(s.contains(at), "{to}: expected position {at} in {s}");
+        }
+    }
+}
+
+#[test]
+fn fcl_export_uses_cog_for_the_centroid() {
+    let e = from_fll(SAMPLE_FLL).unwrap();
+    let fcl = to_fcl(&e);
+    assert!(fcl.contains("METHOD : COG;"), "{fcl}");
+    assert!(fcl.contains("FUNCTION_BLOCK sample"));
+    assert!(fcl.contains("TERM small := (0.0, 0.0) (0.25, 1.0) (0.5, 0.0) (1.0, 0.0);"), "{fcl}");
+    assert!(fcl.contains("RULE 2 : IF a IS NOT lo THEN y IS big WITH 0.5;"), "{fcl}");
+    assert!(fcl.contains("DEFAULT := NC;"));
+    assert!(fcl.trim_end().ends_with("END_FUNCTION_BLOCK"));
+}
