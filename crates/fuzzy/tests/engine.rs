@@ -338,7 +338,7 @@ fn fll_import_errors_name_line_and_column() {
     let cases = [
         ("  term: small Triangle 0 0.25 0.5", "  term: small Triangle 0 x 0.5", "16:26", "expected a number"),
         ("  term: small Triangle 0 0.25 0.5", "  term: small Blob 0 0.25 0.5", "16:15", "unsupported term type `Blob`"),
-        ("if a is lo then y is small", "if a is lo then y is huge", "23:30", "`huge` is not a term of `y`"),
+        ("if a is lo then y is small", "if a is lo then y is huge", "24:30", "`huge` is not a term of `y`"),
         ("if a is lo then y is small", "if b is lo then y is small", "", "unknown input variable `b`"),
         ("if a is lo then y is small", "if a is very lo then y is small", "", "hedge `very` is not supported"),
         ("if a is lo then y is small", "if a is lo and a is hi or a is lo then y is small", "", "needs parentheses"),
