@@ -1,1 +1,26 @@
+//! The paper's system (Bui, Heylen, Poel & Nijholt, 2001, sections 3-4):
+//! an Emotion State Vector goes through Expression Mode Selection to the
+//! single- or blend-expression fuzzy rule system, which gives a Facial
+//! Muscle Contraction Vector.
+//!
+//! # Conventions
+//!
+//! - Emotions are in the paper's order: sadness, happiness, anger, fear,
+//!   disgust, surprise. Muscles are numbered as in the paper's Table 1
+//!   (`m1` zygomatic major .. `m17` orbicularis oculi orbitalis), then the
+//!   jaw.
+//! - Every ESV and FMCV value is finite and in `[0, 1]`; constructors check.
+//! - The rule base is data ([`RuleBase`]): the default is embedded, a
+//!   directory can replace it. The tables' `-` is an explicit zero
+//!   contraction set, symmetric about 0 on a universe wider than `[0, 1]`,
+//!   so it defuzzifies to exactly 0; outputs are clamped to `[0, 1]`.
+//! - All functions are pure: no global state; the tie-breaking "random"
+//!   choice is a function of the ESV and the seed.
 
+mod model;
+mod system;
+mod tables;
+
+pub use model::{Emotion, Esv, Fmcv, Muscle, OutOfRange, Region, UnknownEmotion, UnknownMuscle};
+pub use system::{engine_for, select_mode, Config, Expression, Mode, System, SystemScratch, DEFAULT_SEED, DEFAULT_THRESHOLD};
+pub use tables::{RuleBase, RuleError, RuleErrors, Row, Sets, Table, TableKind, Universe, EMBEDDED, NONE_TERM};

@@ -1,1 +1,7 @@
-fn main(){}
+//! `fuzzyface`: the command-line front end.
+
+mod cli;
+
+fn main() -> std::process::ExitCode {
+    cli::run()
+}

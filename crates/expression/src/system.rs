@@ -1,0 +1,257 @@
+//! Expression Mode Selection and the two fuzzy rule systems.
+
+use fuzzy::{Defuzzifier, Engine, Expr, InputVariable, Integration, Operators, OutputVariable, Rule, Scratch};
+
+use crate::model::{Emotion, Esv, Fmcv, Muscle};
+use crate::tables::{RuleBase, Table, TableKind};
+
+/// The paper's threshold (footnote 1).
+pub const DEFAULT_THRESHOLD: f64 = 0.1;
+
+/// The seed of the tie-breaking generator unless one is given.
+pub const DEFAULT_SEED: u64 = 2001;
+
+/// Which rule collection an ESV goes to, and with which emotions.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Mode {
+    /// No emotion above the threshold: every muscle at rest.
+    Neutral,
+    /// Exactly one emotion above the threshold.
+    Single(Emotion),
+    /// The two strongest emotions, in the paper's order.
+    Blend(Emotion, Emotion),
+}
+
+impl Mode {
+    pub fn name(self) -> &'static str {
+        match self {
+            Mode::Neutral => "neutral",
+            Mode::Single(_) => "single",
+            Mode::Blend(..) => "blend",
+        }
+    }
+
+    /// The emotions fed to the rules, in the paper's order.
+    pub fn emotions(self) -> Vec<Emotion> {
+        match self {
+            Mode::Neutral => vec![],
+            Mode::Single(e) => vec![e],
+            Mode::Blend(a, b) => vec![a, b],
+        }
+    }
+
+    pub fn table(self) -> Option<TableKind> {
+        match self {
+            Mode::Neutral => None,
+            Mode::Single(e) => Some(TableKind::Single(e)),
+            Mode::Blend(a, b) => Some(TableKind::Blend(a, b)),
+        }
+    }
+}
+
+/// SplitMix64's finaliser: a well-mixed 64-bit hash.
+fn mix(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// Expression Mode Selection (paper, footnote 1).
+///
+/// - **neutral** when no emotion is above `threshold`;
+/// - **single** when exactly one is: its input is that emotion;
+/// - **blend** otherwise, of the two strongest.
+///
+/// "Above" is strictly greater. Where emotions tie for a place that
+/// decides the pair, the choice among them is random: each emotion draws
+/// a key from a generator seeded with `seed` and the ESV's bits, and the
+/// lower key wins. The choice is therefore a pure function of
+/// `(esv, seed)`: the same ESV with the same seed always gives the same
+/// pair, and another seed may pick another one.
+pub fn select_mode(esv: &Esv, threshold: f64, seed: u64) -> Mode {
+    let v = esv.values();
+    let above = v.iter().filter(|&&x| x > threshold).count();
+    match above {
+        0 => Mode::Neutral,
+        1 => {
+            let i = v.iter().position(|&x| x > threshold).expect("one above");
+            Mode::Single(Emotion::ALL[i])
+        }
+        _ => {
+            let mut h = mix(seed);
+            for x in v {
+                h = mix(h ^ x.to_bits());
+            }
+            let key = |i: usize| mix(h ^ (i as u64 + 1));
+            let mut order: [usize; 6] = [0, 1, 2, 3, 4, 5];
+            order.sort_by(|&a, &b| v[b].total_cmp(&v[a]).then_with(|| key(a).cmp(&key(b))));
+            let (a, b) = (order[0].min(order[1]), order[0].max(order[1]));
+            Mode::Blend(Emotion::ALL[a], Emotion::ALL[b])
+        }
+    }
+}
+
+/// How ESVs become FMCVs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Config {
+    pub defuzzifier: Defuzzifier,
+    pub threshold: f64,
+    pub seed: u64,
+}
+
+impl Default for Config {
+    fn default() -> Self {
+        Config {
+            defuzzifier: Defuzzifier::Centroid(Integration::Exact),
+            threshold: DEFAULT_THRESHOLD,
+            seed: DEFAULT_SEED,
+        }
+    }
+}
+
+/// The result of one evaluation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Expression {
+    pub mode: Mode,
+    pub fmcv: Fmcv,
+}
+
+/// The paper's system: mode selection, the single-expression FRBS and the
+/// blend-expression FRBS, over one rule base.
+///
+/// ```
+/// use expression::{Emotion, Esv, Muscle, System, Mode};
+///
+/// let system = System::default();
+/// let esv = Esv::single(Emotion::Happiness, 0.8)?;
+/// let out = system.evaluate(&esv);
+/// assert_eq!(out.mode, Mode::Single(Emotion::Happiness));
+/// assert!(out.fmcv.get(Muscle::ZygomaticMajor) > 0.6);
+/// assert_eq!(out.fmcv.get(Muscle::CorrugatorSupercilii), 0.0);
+/// # Ok::<(), expression::OutOfRange>(())
+/// ```
+#[derive(Debug, Clone)]
+pub struct System {
+    config: Config,
+    /// In [`TableKind::all`] order: 6 singles then 15 blends.
+    engines: Vec<Engine>,
+}
+
+impl Default for System {
+    fn default() -> Self {
+        System::new(&RuleBase::embedded(), Config::default())
+    }
+}
+
+/// Reusable buffers for [`System::evaluate_with`].
+#[derive(Debug, Clone)]
+pub struct SystemScratch(Scratch);
+
+impl System {
+    pub fn new(rules: &RuleBase, config: Config) -> System {
+        let engines = TableKind::all()
+            .into_iter()
+            .map(|k| engine_for(rules, rules.table(k), config.defuzzifier))
+            .collect();
+        System { config, engines }
+    }
+
+    pub fn config(&self) -> Config {
+        self.config
+    }
+
+    /// The fuzzy engine of one rule collection.
+    pub fn engine(&self, kind: TableKind) -> &Engine {
+        let i = match kind {
+            TableKind::Single(e) => e.index(),
+            TableKind::Blend(a, b) => 6 + Emotion::pair_index(a, b),
+        };
+        &self.engines[i]
+    }
+
+    pub fn engines(&self) -> &[Engine] {
+        &self.engines
+    }
+
+    pub fn scratch(&self) -> SystemScratch {
+        SystemScratch(self.engines[0].scratch())
+    }
+
+    pub fn select_mode(&self, esv: &Esv) -> Mode {
+        select_mode(esv, self.config.threshold, self.config.seed)
+    }
+
+    /// ESV -> FMCV, allocation-free with a reused scratch.
+    pub fn evaluate_with(&self, esv: &Esv, scratch: &mut SystemScratch) -> Expression {
+        let mode = self.select_mode(esv);
+        let Some(kind) = mode.table() else {
+            return Expression {
+                mode,
+                fmcv: Fmcv::NEUTRAL,
+            };
+        };
+        let mut out = [0.0; 18];
+        let engine = self.engine(kind);
+        let result = match mode {
+            Mode::Single(e) => engine.evaluate(&[esv.get(e)], &mut out, &mut scratch.0),
+            Mode::Blend(a, b) => engine.evaluate(&[esv.get(a), esv.get(b)], &mut out, &mut scratch.0),
+            Mode::Neutral => Ok(()),
+        };
+        // Inputs come from a validated ESV and the engines are ours.
+        debug_assert!(result.is_ok());
+        Expression {
+            mode,
+            fmcv: Fmcv::from_clamped(out),
+        }
+    }
+
+    /// ESV -> FMCV.
+    pub fn evaluate(&self, esv: &Esv) -> Expression {
+        self.evaluate_with(esv, &mut self.scratch())
+    }
+}
+
+/// The fuzzy engine of one table: inputs named by emotion, all 18 muscle
+/// outputs (default 0: a muscle no rule concludes stays at rest).
+pub fn engine_for(rules: &RuleBase, table: &Table, defuzzifier: Defuzzifier) -> Engine {
+    let sets = &rules.sets;
+    let inputs: Vec<InputVariable> = table
+        .kind
+        .emotions()
+        .iter()
+        .map(|e| InputVariable::new(e.id(), 0.0, 1.0, sets.intensity.terms.clone()))
+        .collect();
+    let outputs: Vec<OutputVariable> = Muscle::ALL
+        .iter()
+        .map(|m| {
+            OutputVariable::new(m.id(), sets.contraction.min, sets.contraction.max, sets.contraction.terms.clone())
+                .with_defuzzifier(defuzzifier)
+                .with_default(0.0)
+                .with_lock_range(true)
+        })
+        .collect();
+    let rules_: Vec<Rule> = table
+        .rows
+        .iter()
+        .map(|row| {
+            let mut antecedent = Expr::is(0, row.intensity[0]);
+            for (i, &t) in row.intensity.iter().enumerate().skip(1) {
+                antecedent = antecedent.and(Expr::is(i, t));
+            }
+            let consequents = table.columns.iter().zip(&row.cells).map(|(m, &t)| (m.index(), t)).collect();
+            Rule::new(antecedent, consequents)
+        })
+        .collect();
+    let description = format!(
+        "fuzzyface rule table {}: {}",
+        table.kind.stem(),
+        match table.kind {
+            TableKind::Single(e) => format!("{e} alone"),
+            TableKind::Blend(a, b) => format!("blend of {a} and {b}"),
+        }
+    );
+    Engine::new(table.kind.stem().replace('-', "_"), inputs, outputs, Operators::default(), rules_)
+        .expect("tables were validated against the sets")
+        .with_description(description)
+}

@@ -1,0 +1,392 @@
+use std::fmt::Write as _;
+use std::io::{BufRead, Write};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use anyhow::{bail, Context, Result};
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use expression::{Config, Emotion, Esv, Expression, Muscle, RuleBase, System, DEFAULT_SEED, DEFAULT_THRESHOLD};
+use fuzzy::{Defuzzifier, Integration};
+
+#[derive(Parser)]
+#[command(name = "fuzzyface", version, about = "Emotion State Vector -> fuzzy rules -> Facial Muscle Contraction Vector (Bui et al., 2001)")]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Compute the FMCV of one ESV, or of a stream of ESVs with --jsonl.
+    Fmcv(FmcvArgs),
+    /// Export, check or copy rule tables.
+    #[command(subcommand)]
+    Rules(RulesCommand),
+    /// Print the FMCVs of the paper's figures (the default when no command is given).
+    Demo(SystemArgs),
+}
+
+#[derive(Args, Clone)]
+struct SystemArgs {
+    /// Rule directory replacing the embedded tables (see `rules init`).
+    #[arg(long, value_name = "DIR")]
+    rules: Option<PathBuf>,
+    /// Defuzzifier: `exact` centroid or `sampled:N` (fuzzylite's Centroid N).
+    #[arg(long, default_value = "exact", value_parser = parse_defuzz)]
+    defuzz: Defuzzifier,
+    /// Mode-selection threshold: an emotion counts when strictly above it.
+    #[arg(long, default_value_t = DEFAULT_THRESHOLD, value_parser = parse_threshold)]
+    threshold: f64,
+    /// Seed of the tie-breaking choice between equally strong emotions.
+    #[arg(long, default_value_t = DEFAULT_SEED)]
+    seed: u64,
+}
+
+#[derive(Args)]
+struct FmcvArgs {
+    #[command(flatten)]
+    emotions: EmotionFlags,
+    #[command(flatten)]
+    system: SystemArgs,
+    /// Print one JSON object instead of a table.
+    #[arg(long, conflicts_with = "jsonl")]
+    json: bool,
+    /// Read one ESV JSON object per line from stdin, write one JSON result per line.
+    #[arg(long)]
+    jsonl: bool,
+}
+
+#[derive(Args, Default, Clone)]
+struct EmotionFlags {
+    #[arg(long, value_name = "X", allow_negative_numbers = true)]
+    sadness: Option<f64>,
+    #[arg(long, value_name = "X", allow_negative_numbers = true)]
+    happiness: Option<f64>,
+    #[arg(long, value_name = "X", allow_negative_numbers = true)]
+    anger: Option<f64>,
+    #[arg(long, value_name = "X", allow_negative_numbers = true)]
+    fear: Option<f64>,
+    #[arg(long, value_name = "X", allow_negative_numbers = true)]
+    disgust: Option<f64>,
+    #[arg(long, value_name = "X", allow_negative_numbers = true)]
+    surprise: Option<f64>,
+}
+
+impl EmotionFlags {
+    fn any(&self) -> bool {
+        self.values().iter().any(|v| v.is_some())
+    }
+    fn values(&self) -> [Option<f64>; 6] {
+        [self.sadness, self.happiness, self.anger, self.fear, self.disgust, self.surprise]
+    }
+    fn esv(&self) -> Result<Esv> {
+        let mut esv = Esv::NEUTRAL;
+        for (e, v) in Emotion::ALL.into_iter().zip(self.values()) {
+            if let Some(v) = v {
+                esv = esv
+                    .with(e, v)
+                    .map_err(|_| anyhow::anyhow!("invalid value {v} for --{e}: an intensity is a finite number in [0, 1]"))?;
+            }
+        }
+        Ok(esv)
+    }
+}
+
+#[derive(Subcommand)]
+enum RulesCommand {
+    /// Write every rule collection as fuzzylite FLL or IEC 61131-7 FCL.
+    Export {
+        #[arg(long, value_enum)]
+        format: ExportFormat,
+        /// Output directory (created if missing).
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+        #[arg(long, value_name = "DIR")]
+        rules: Option<PathBuf>,
+        #[arg(long, default_value = "exact", value_parser = parse_defuzz)]
+        defuzz: Defuzzifier,
+    },
+    /// Validate a rule directory; report every problem as file:line:column.
+    Check {
+        #[arg(value_name = "DIR")]
+        dir: PathBuf,
+    },
+    /// Copy the embedded rule tables into DIR, to edit and use with --rules.
+    Init {
+        #[arg(value_name = "DIR")]
+        dir: PathBuf,
+        /// Overwrite files that exist.
+        #[arg(long)]
+        force: bool,
+    },
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum ExportFormat {
+    Fll,
+    Fcl,
+}
+
+fn parse_defuzz(s: &str) -> Result<Defuzzifier, String> {
+    if s == "exact" {
+        return Ok(Defuzzifier::Centroid(Integration::Exact));
+    }
+    if let Some(n) = s.strip_prefix("sampled:") {
+        return match n.parse::<u32>() {
+            Ok(n) if n > 0 => Ok(Defuzzifier::Centroid(Integration::Sampled(n))),
+            _ => Err(format!("`{n}` is not a positive sample count; expected e.g. sampled:1000")),
+        };
+    }
+    Err(format!("expected `exact` or `sampled:N` (e.g. sampled:1000), found `{s}`"))
+}
+
+fn parse_threshold(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(t) if t.is_finite() && (0.0..1.0).contains(&t) => Ok(t),
+        _ => Err(format!("expected a number in [0, 1), found `{s}`")),
+    }
+}
+
+pub fn run() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        None => demo(&SystemArgs {
+            rules: None,
+            defuzz: Defuzzifier::Centroid(Integration::Exact),
+            threshold: DEFAULT_THRESHOLD,
+            seed: DEFAULT_SEED,
+        }),
+        Some(Command::Demo(args)) => demo(&args),
+        Some(Command::Fmcv(args)) => fmcv(&args),
+        Some(Command::Rules(cmd)) => rules(cmd),
+    };
+    match result {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn load_rules(dir: Option<&Path>) -> Result<RuleBase> {
+    match dir {
+        None => Ok(RuleBase::embedded()),
+        Some(d) => RuleBase::from_dir(d).map_err(|e| anyhow::anyhow!("the rule directory has problems:\n{e}")),
+    }
+}
+
+fn system(args: &SystemArgs) -> Result<System> {
+    let rules = load_rules(args.rules.as_deref())?;
+    Ok(System::new(
+        &rules,
+        Config {
+            defuzzifier: args.defuzz,
+            threshold: args.threshold,
+            seed: args.seed,
+        },
+    ))
+}
+
+/// `{"mode":...,"emotions":[...],"fmcv":{...}}` on one line.
+pub fn json_line(out: &mut String, x: &Expression) {
+    let _ = write!(out, "{{\"mode\":\"{}\",\"emotions\":[", x.mode.name());
+    for (i, e) in x.mode.emotions().iter().enumerate() {
+        if i > 0 {
+            out.push(',');
+        }
+        let _ = write!(out, "\"{e}\"");
+    }
+    out.push_str("],\"fmcv\":{");
+    for (i, (m, v)) in x.fmcv.iter().enumerate() {
+        if i > 0 {
+            out.push(',');
+        }
+        let _ = write!(out, "\"{}\":{:?}", m.id(), v);
+    }
+    out.push_str("}}");
+}
+
+fn table(esv: &Esv, x: &Expression) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "mode      {}", x.mode.name());
+    let emotions: Vec<String> = x.mode.emotions().iter().map(|e| format!("{e} {:.3}", esv.get(*e))).collect();
+    let _ = writeln!(s, "emotions  {}", if emotions.is_empty() { "(none above the threshold)".into() } else { emotions.join(", ") });
+    let _ = writeln!(s, "\n{:<4} {:<30} {:<8} value", "no.", "muscle", "FACS");
+    for (m, v) in x.fmcv.iter() {
+        let bar = "#".repeat((v * 20.0).round() as usize);
+        let _ = writeln!(s, "{:<4} {:<30} {:<8} {v:.4}  {bar}", m.column(), m.id(), m.action_units());
+    }
+    s
+}
+
+fn fmcv(args: &FmcvArgs) -> Result<ExitCode> {
+    let system = system(&args.system)?;
+    if args.jsonl {
+        if args.emotions.any() {
+            bail!("--jsonl reads the ESVs from stdin; drop the emotion flags");
+        }
+        return stream(&system);
+    }
+    let esv = args.emotions.esv()?;
+    let x = system.evaluate(&esv);
+    if args.json {
+        let mut s = String::new();
+        json_line(&mut s, &x);
+        println!("{s}");
+    } else {
+        print!("{}", table(&esv, &x));
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+#[derive(serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct EsvLine {
+    sadness: Option<f64>,
+    happiness: Option<f64>,
+    anger: Option<f64>,
+    fear: Option<f64>,
+    disgust: Option<f64>,
+    surprise: Option<f64>,
+}
+
+fn parse_line(line: &str) -> Result<Esv, String> {
+    let v: EsvLine = serde_json::from_str(line).map_err(|e| e.to_string())?;
+    let values = [v.sadness, v.happiness, v.anger, v.fear, v.disgust, v.surprise].map(|x| x.unwrap_or(0.0));
+    Esv::new(values).map_err(|e| format!("field `{}`: {} is not a finite number in [0, 1]", e.name, e.value))
+}
+
+fn stream(system: &System) -> Result<ExitCode> {
+    let stdin = std::io::stdin();
+    let mut input = stdin.lock();
+    let stdout = std::io::stdout();
+    let mut out = std::io::BufWriter::with_capacity(1 << 16, stdout.lock());
+    let mut scratch = system.scratch();
+    let mut line = String::new();
+    let mut buf = String::new();
+    let mut failed = 0usize;
+    let mut n = 0usize;
+    loop {
+        line.clear();
+        if input.read_line(&mut line).context("reading stdin")? == 0 {
+            break;
+        }
+        n += 1;
+        let text = line.trim();
+        if text.is_empty() {
+            continue;
+        }
+        buf.clear();
+        match parse_line(text) {
+            Ok(esv) => json_line(&mut buf, &system.evaluate_with(&esv, &mut scratch)),
+            Err(e) => {
+                failed += 1;
+                let _ = write!(buf, "{{\"line\":{n},\"error\":{}}}", serde_json::to_string(&e).expect("a string"));
+            }
+        }
+        buf.push('\n');
+        if let Err(e) = out.write_all(buf.as_bytes()) {
+            if e.kind() == std::io::ErrorKind::BrokenPipe {
+                return Ok(ExitCode::SUCCESS);
+            }
+            return Err(e).context("writing stdout");
+        }
+    }
+    out.flush().ok();
+    if failed > 0 {
+        eprintln!("error: {failed} of {n} line(s) failed; see the {{\"line\":N,\"error\":...}} objects");
+        return Ok(ExitCode::FAILURE);
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn rules(cmd: RulesCommand) -> Result<ExitCode> {
+    match cmd {
+        RulesCommand::Export { format, out, rules, defuzz } => {
+            let rb = load_rules(rules.as_deref())?;
+            let system = System::new(&rb, Config { defuzzifier: defuzz, ..Config::default() });
+            std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
+            for kind in expression::TableKind::all() {
+                let engine = system.engine(kind);
+                let (ext, text) = match format {
+                    ExportFormat::Fll => ("fll", fuzzy::to_fll(engine)),
+                    ExportFormat::Fcl => ("fcl", fuzzy::to_fcl(engine)),
+                };
+                let path = out.join(format!("{}.{ext}", kind.stem()));
+                std::fs::write(&path, text).with_context(|| format!("writing {}", path.display()))?;
+                println!("{}", path.display());
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        RulesCommand::Check { dir } => match RuleBase::from_dir(&dir) {
+            Ok(rb) => {
+                println!("{}: ok (sets.txt and {} tables)", dir.display(), rb.tables.len());
+                Ok(ExitCode::SUCCESS)
+            }
+            Err(errors) => {
+                for e in &errors.0 {
+                    println!("{e}");
+                }
+                eprintln!("error: {} problem(s) in {}", errors.0.len(), dir.display());
+                Ok(ExitCode::FAILURE)
+            }
+        },
+        RulesCommand::Init { dir, force } => {
+            std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+            for (name, text) in expression::EMBEDDED {
+                let path = dir.join(name);
+                if path.exists() && !force {
+                    bail!("{} exists; pass --force to overwrite", path.display());
+                }
+                std::fs::write(&path, text).with_context(|| format!("writing {}", path.display()))?;
+            }
+            println!("wrote sets.txt and {} tables to {}", expression::EMBEDDED.len() - 1, dir.display());
+            Ok(ExitCode::SUCCESS)
+        }
+    }
+}
+
+/// The ESVs of the paper's Figures 5-7.
+pub fn paper_examples() -> Vec<(String, Esv)> {
+    let one = |e: Emotion, v: f64| Esv::single(e, v).expect("valid");
+    let mut v = vec![("fig5 neutral".to_string(), Esv::NEUTRAL)];
+    for e in Emotion::ALL {
+        v.push((format!("fig5 {e}"), one(e, 0.9)));
+    }
+    for x in [0.2, 0.4, 0.6, 0.8, 1.0] {
+        v.push((format!("fig6 surprise {x:.1}"), one(Emotion::Surprise, x)));
+    }
+    let two = |a: Emotion, b: Emotion| Esv::NEUTRAL.with(a, 0.8).and_then(|e| e.with(b, 0.8)).expect("valid");
+    v.push(("fig7 anger+disgust".into(), two(Emotion::Anger, Emotion::Disgust)));
+    v.push(("fig7 happiness+surprise".into(), two(Emotion::Happiness, Emotion::Surprise)));
+    v
+}
+
+fn demo(args: &SystemArgs) -> Result<ExitCode> {
+    let system = system(args)?;
+    let muscles: Vec<Muscle> = Muscle::ALL.to_vec();
+    let mut s = String::new();
+    let _ = write!(s, "{:<24} {:<7}", "ESV (paper figure)", "mode");
+    for m in &muscles {
+        let _ = write!(s, " {:>4}", m.column());
+    }
+    s.push('\n');
+    for (label, esv) in paper_examples() {
+        let x = system.evaluate(&esv);
+        let _ = write!(s, "{label:<24} {:<7}", x.mode.name());
+        for m in &muscles {
+            let v = x.fmcv.get(*m);
+            if v == 0.0 {
+                let _ = write!(s, " {:>4}", ".");
+            } else {
+                let _ = write!(s, " {:>4.2}", v);
+            }
+        }
+        s.push('\n');
+    }
+    print!("{s}");
+    println!("\nColumns are the paper's Table 1 muscles (m1 zygomatic major .. m17 orbicularis oculi orbitalis) and the jaw; `.` is 0.");
+    println!("Try: fuzzyface fmcv --sadness 0.7 --fear 0.3    (fuzzyface --help for all commands)");
+    Ok(ExitCode::SUCCESS)
+}
