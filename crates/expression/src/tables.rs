@@ -431,16 +431,26 @@ fn parse_table(
             }
             continue;
         }
+        // An unknown or repeated column still takes its place, so the
+        // rows below are checked cell by cell rather than by count.
         match Muscle::parse(w) {
-            None => err(header_line, col, format!("unknown muscle `{w}`; expected m1..m17, jaw, or a muscle id such as zygomatic_major")),
-            Some(m) if columns.contains(&m) => err(header_line, col, format!("muscle `{w}` ({}) has two columns", m.id())),
-            Some(m) => columns.push(m),
+            None => {
+                err(header_line, col, format!("unknown muscle `{w}`; expected m1..m17, jaw, or a muscle id such as zygomatic_major"));
+                columns.push(None);
+            }
+            Some(m) if columns.contains(&Some(m)) => {
+                err(header_line, col, format!("muscle `{w}` ({}) has two columns", m.id()));
+                columns.push(None);
+            }
+            Some(m) => columns.push(Some(m)),
         }
     }
     if header.len() <= k {
         err(header_line, 1, "the header names no muscle column".into());
     }
     let mut rows: Vec<Row> = Vec::new();
+    // Intensity combinations seen, with their line, even on rows with bad cells.
+    let mut seen: Vec<(Vec<usize>, usize)> = Vec::new();
     for (line, w) in lines {
         let want = k + columns.len();
         if w.len() != want {
@@ -457,6 +467,14 @@ fn parse_table(
                     ok = false;
                 }
             }
+        }
+        if ok {
+            if let Some((_, first)) = seen.iter().find(|(c, _)| *c == intensity) {
+                let names: Vec<&str> = intensity.iter().map(|&t| sets.intensity.terms[t].name.as_str()).collect();
+                err(line, w[0].0, format!("duplicate row for ({}); the first is at line {first}", names.join(", ")));
+                continue;
+            }
+            seen.push((intensity.clone(), line));
         }
         let mut cells = Vec::new();
         for &(col, s) in &w[k..] {
@@ -476,11 +494,6 @@ fn parse_table(
         if !ok {
             continue;
         }
-        if let Some(first) = rows.iter().find(|r| r.intensity == intensity) {
-            let names: Vec<&str> = intensity.iter().map(|&t| sets.intensity.terms[t].name.as_str()).collect();
-            err(line, w[0].0, format!("duplicate row for ({}); the first is at line {}", names.join(", "), first.line));
-            continue;
-        }
         rows.push(Row { line, intensity, cells });
     }
     // Every combination of intensity terms needs its row.
@@ -491,7 +504,7 @@ fn parse_table(
         (0..n).flat_map(|i| (0..n).map(move |j| vec![i, j])).collect()
     };
     for c in combos {
-        if !rows.iter().any(|r| r.intensity == c) {
+        if !seen.iter().any(|(r, _)| *r == c) {
             let names: Vec<&str> = c.iter().map(|&t| sets.intensity.terms[t].name.as_str()).collect();
             err(header_line, 1, format!("missing the row for ({})", names.join(", ")));
         }
@@ -499,5 +512,6 @@ fn parse_table(
     if errors.len() > start {
         return None;
     }
+    let columns = columns.into_iter().map(|c| c.expect("no error, so every column is known")).collect();
     Some(Table { kind, columns, rows })
 }

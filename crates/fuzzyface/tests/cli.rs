@@ -1,0 +1,420 @@
+//! End-to-end tests of the `fuzzyface` binary (one test binary for the crate).
+
+use std::collections::BTreeMap;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+use serde_json::Value;
+
+const EMOTIONS: [&str; 6] = ["sadness", "happiness", "anger", "fear", "disgust", "surprise"];
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_fuzzyface"))
+}
+
+fn run(args: &[&str]) -> Output {
+    bin().args(args).output().expect("run fuzzyface")
+}
+
+fn run_stdin(args: &[&str], stdin: &str) -> Output {
+    let mut child = bin()
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("spawn fuzzyface");
+    let mut pipe = child.stdin.take().unwrap();
+    let text = stdin.to_string();
+    let writer = std::thread::spawn(move || {
+        pipe.write_all(text.as_bytes()).unwrap();
+    });
+    let out = child.wait_with_output().unwrap();
+    writer.join().unwrap();
+    out
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn no_panic(o: &Output) {
+    let e = stderr(o);
+    assert!(!e.contains("panicked"), "panic: {e}");
+    assert_ne!(o.status.code(), Some(101), "panic exit: {e}");
+}
+
+fn workspace() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..").canonicalize().unwrap()
+}
+
+// ---- the oracle -------------------------------------------------------------
+
+/// SplitMix64, enough for reproducible test data.
+struct Rng(u64);
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+    /// In (lo, hi], with the upper edge itself now and then.
+    fn above(&mut self, lo: f64, hi: f64) -> f64 {
+        if self.next() < 0.05 {
+            return hi;
+        }
+        let v = lo + (hi - lo) * self.next();
+        if v <= lo { hi } else { v }
+    }
+}
+
+/// ESVs spread over every collection: per single emotion and per pair, with
+/// the other emotions at or below the threshold, or (blends) strong third
+/// emotions that stay below the pair.
+fn oracle_esvs(per_collection: usize) -> Vec<[f64; 6]> {
+    let mut rng = Rng(20011);
+    let mut out = Vec::new();
+    for e in 0..6 {
+        for _ in 0..per_collection {
+            let mut v = [0.0; 6];
+            for (i, x) in v.iter_mut().enumerate() {
+                *x = if i == e { rng.above(0.1, 1.0) } else if rng.next() < 0.3 { 0.0 } else { 0.1 * rng.next() };
+            }
+            out.push(v);
+        }
+    }
+    for a in 0..6 {
+        for b in a + 1..6 {
+            for _ in 0..per_collection {
+                let mut v = [0.0; 6];
+                v[a] = rng.above(0.1, 1.0);
+                v[b] = rng.above(0.1, 1.0);
+                let floor = v[a].min(v[b]);
+                for (i, x) in v.iter_mut().enumerate() {
+                    if i != a && i != b {
+                        *x = if rng.next() < 0.5 { 0.0 } else { floor * 0.99 * rng.next() };
+                    }
+                }
+                out.push(v);
+            }
+        }
+    }
+    out
+}
+
+fn esv_line(v: &[f64; 6]) -> String {
+    let fields: Vec<String> = EMOTIONS.iter().zip(v).filter(|(_, x)| **x != 0.0).map(|(e, x)| format!("\"{e}\":{x:?}")).collect();
+    format!("{{{}}}\n", fields.join(","))
+}
+
+fn python() -> PathBuf {
+    let p = std::env::var_os("FUZZYFACE_PYTHON")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| workspace().join(".venv/bin/python"));
+    assert!(
+        p.exists(),
+        "the pyfuzzylite oracle needs a Python with pyfuzzylite==8.0.6 at {} (scripts/test creates .venv; or set FUZZYFACE_PYTHON)",
+        p.display()
+    );
+    p
+}
+
+#[test]
+fn pyfuzzylite_oracle_agrees_on_every_collection() {
+    let dir = tempfile::tempdir().unwrap();
+    let fll = dir.path().join("fll");
+    let o = run(&["rules", "export", "--format", "fll", "--defuzz", "sampled:1000", "--out", fll.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(std::fs::read_dir(&fll).unwrap().count(), 21);
+
+    let esvs = oracle_esvs(500);
+    assert!(esvs.len() >= 10_000);
+    let input: String = esvs.iter().map(esv_line).collect();
+    let parse = |o: Output| -> Vec<Value> {
+        assert!(o.status.success(), "{}", stderr(&o));
+        stdout(&o).lines().map(|l| serde_json::from_str(l).unwrap()).collect()
+    };
+    let sampled = parse(run_stdin(&["fmcv", "--jsonl", "--defuzz", "sampled:1000"], &input));
+    let exact = parse(run_stdin(&["fmcv", "--jsonl"], &input));
+    assert_eq!(sampled.len(), esvs.len());
+
+    // Group the rule inputs by the collection the mode selection chose.
+    let mut job: BTreeMap<String, Vec<Vec<f64>>> = BTreeMap::new();
+    let mut index: Vec<(String, usize)> = Vec::new();
+    for (v, r) in esvs.iter().zip(&sampled) {
+        let emotions: Vec<&str> = r["emotions"].as_array().unwrap().iter().map(|e| e.as_str().unwrap()).collect();
+        let stem = match r["mode"].as_str().unwrap() {
+            "single" => format!("single-{}", emotions[0]),
+            "blend" => format!("blend-{}-{}", emotions[0], emotions[1]),
+            m => panic!("unexpected mode {m} for {v:?}"),
+        };
+        let inputs: Vec<f64> = emotions.iter().map(|e| v[EMOTIONS.iter().position(|x| x == e).unwrap()]).collect();
+        let rows = job.entry(stem.clone()).or_default();
+        index.push((stem, rows.len()));
+        rows.push(inputs);
+    }
+    assert_eq!(job.len(), 21, "every collection is exercised: {:?}", job.keys().collect::<Vec<_>>());
+
+    let job_path = dir.path().join("job.json");
+    let out_path = dir.path().join("out.json");
+    std::fs::write(&job_path, serde_json::to_string(&job).unwrap()).unwrap();
+    let script = workspace().join("scripts/oracle/pyfuzzylite_eval.py");
+    let o = Command::new(python()).arg(&script).arg(&fll).arg(&job_path).arg(&out_path).output().unwrap();
+    assert!(o.status.success(), "pyfuzzylite failed: {}", stderr(&o));
+    let reference: BTreeMap<String, Vec<Vec<f64>>> = serde_json::from_str(&std::fs::read_to_string(&out_path).unwrap()).unwrap();
+
+    let muscles: Vec<String> = sampled[0]["fmcv"].as_object().unwrap().keys().cloned().collect();
+    assert_eq!(muscles.len(), 18);
+    let (mut worst_sampled, mut worst_exact) = (0.0f64, 0.0f64);
+    for (i, (stem, row)) in index.iter().enumerate() {
+        let want = &reference[stem][*row];
+        for (m, muscle) in muscles.iter().enumerate() {
+            // fuzzyface clamps the defuzzified value to [0, 1] (the
+            // engine's universe is wider); apply the same to the oracle.
+            let w = want[m].clamp(0.0, 1.0);
+            let s = sampled[i]["fmcv"][muscle].as_f64().unwrap();
+            let x = exact[i]["fmcv"][muscle].as_f64().unwrap();
+            assert!((s - w).abs() <= 1e-9, "{stem} {:?} {muscle}: sampled {s} vs pyfuzzylite {w}", esvs[i]);
+            assert!((x - w).abs() <= 2e-5, "{stem} {:?} {muscle}: exact {x} vs pyfuzzylite {w}", esvs[i]);
+            worst_sampled = worst_sampled.max((s - w).abs());
+            worst_exact = worst_exact.max((x - w).abs());
+        }
+    }
+    eprintln!("{} ESVs: max |sampled - pyfuzzylite| = {worst_sampled:e}, max |exact - pyfuzzylite| = {worst_exact:e}", esvs.len());
+}
+
+// ---- fmcv -----------------------------------------------------------------
+
+fn json(args: &[&str]) -> Value {
+    let o = run(args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    serde_json::from_str(&stdout(&o)).unwrap()
+}
+
+#[test]
+fn fmcv_json_has_mode_emotions_and_all_18_muscles() {
+    let v = json(&["fmcv", "--sadness", "0.7", "--fear", "0.3", "--json"]);
+    assert_eq!(v["mode"], "blend");
+    assert_eq!(v["emotions"], serde_json::json!(["sadness", "fear"]));
+    let f = v["fmcv"].as_object().unwrap();
+    assert_eq!(f.len(), 18);
+    assert_eq!(f.keys().next().unwrap(), "zygomatic_major");
+    assert!(f.contains_key("jaw"));
+    assert!(f["frontalis_medialis"].as_f64().unwrap() > 0.5);
+    assert_eq!(f["zygomatic_major"].as_f64().unwrap(), 0.0);
+
+    let n = json(&["fmcv", "--json"]);
+    assert_eq!(n["mode"], "neutral");
+    assert!(n["fmcv"].as_object().unwrap().values().all(|x| x.as_f64() == Some(0.0)));
+}
+
+#[test]
+fn fmcv_table_is_readable() {
+    let o = run(&["fmcv", "--happiness", "0.8"]);
+    assert!(o.status.success());
+    let s = stdout(&o);
+    assert!(s.contains("mode      single"), "{s}");
+    assert!(s.contains("emotions  happiness 0.800"), "{s}");
+    assert!(s.lines().any(|l| l.starts_with("m1   zygomatic_major")), "{s}");
+    assert_eq!(s.lines().filter(|l| l.contains(" AU")).count(), 18, "{s}");
+}
+
+#[test]
+fn threshold_and_seed_flags() {
+    // 0.15 is above the default threshold 0.1 but not above 0.2.
+    assert_eq!(json(&["fmcv", "--anger", "0.15", "--json"])["mode"], "single");
+    assert_eq!(json(&["fmcv", "--anger", "0.15", "--threshold", "0.2", "--json"])["mode"], "neutral");
+    // A three-way tie: the seed decides, reproducibly.
+    let pick = |seed: &str| json(&["fmcv", "--sadness", "0.5", "--anger", "0.5", "--fear", "0.5", "--seed", seed, "--json"])["emotions"].clone();
+    let picks: std::collections::BTreeSet<String> = (0..20).map(|s| pick(&s.to_string()).to_string()).collect();
+    assert!(picks.len() > 1, "different seeds pick different pairs: {picks:?}");
+    assert_eq!(pick("7"), pick("7"));
+}
+
+#[test]
+fn bad_flag_values_are_clear_errors() {
+    for (args, want) in [
+        (vec!["fmcv", "--sadness", "NaN"], "--sadness"),
+        (vec!["fmcv", "--fear", "-0.2"], "--fear"),
+        (vec!["fmcv", "--anger", "1.5"], "[0, 1]"),
+        (vec!["fmcv", "--joy", "0.5"], "--joy"),
+        (vec!["fmcv", "--defuzz", "sampled:0"], "positive"),
+        (vec!["fmcv", "--defuzz", "cog"], "exact"),
+        (vec!["fmcv", "--threshold", "2"], "[0, 1)"),
+    ] {
+        let o = run(&args);
+        no_panic(&o);
+        assert!(!o.status.success(), "{args:?} should fail");
+        assert!(stderr(&o).contains(want), "{args:?}: {}", stderr(&o));
+    }
+}
+
+#[test]
+fn jsonl_stream_reports_bad_lines_and_goes_on() {
+    let input = "{\"sadness\":0.7,\"fear\":0.3}\n\
+                 not json\n\
+                 {\"joy\":0.5}\n\
+                 {\"anger\":1.5}\n\
+                 {\"anger\":-0.1}\n\
+                 {\"anger\":\"high\"}\n\
+                 \n\
+                 {\"happiness\":0.9}\n";
+    let o = run_stdin(&["fmcv", "--jsonl"], input);
+    no_panic(&o);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("5 of 8 line(s) failed"), "{}", stderr(&o));
+    let lines: Vec<Value> = stdout(&o).lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    assert_eq!(lines.len(), 7, "blank lines are skipped, every other line answered");
+    assert_eq!(lines[0]["mode"], "blend");
+    assert_eq!(lines[1]["line"], 2);
+    assert_eq!(lines[2]["line"], 3);
+    assert!(lines[2]["error"].as_str().unwrap().contains("unknown field `joy`"), "{}", lines[2]);
+    assert!(lines[3]["error"].as_str().unwrap().contains("field `anger`: 1.5"), "{}", lines[3]);
+    assert!(lines[4]["error"].as_str().unwrap().contains("field `anger`: -0.1"));
+    assert!(lines[5]["error"].as_str().unwrap().contains("invalid type"), "{}", lines[5]);
+    assert_eq!(lines[6]["mode"], "single");
+    assert_eq!(lines[6]["emotions"][0], "happiness");
+
+    let ok = run_stdin(&["fmcv", "--jsonl"], "{\"surprise\":0.6}\n{}\n");
+    assert!(ok.status.success());
+    assert_eq!(stdout(&ok).lines().count(), 2);
+}
+
+// ---- rules ----------------------------------------------------------------
+
+#[test]
+fn rules_export_writes_every_collection() {
+    let dir = tempfile::tempdir().unwrap();
+    for fmt in ["fll", "fcl"] {
+        let out = dir.path().join(fmt);
+        let o = run(&["rules", "export", "--format", fmt, "--out", out.to_str().unwrap()]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let mut names: Vec<String> = std::fs::read_dir(&out).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+        names.sort();
+        assert_eq!(names.len(), 21);
+        assert!(names.contains(&format!("single-sadness.{fmt}")));
+        assert!(names.contains(&format!("blend-sadness-fear.{fmt}")));
+        assert!(names.contains(&format!("blend-disgust-surprise.{fmt}")));
+        let text = std::fs::read_to_string(out.join(format!("blend-sadness-fear.{fmt}"))).unwrap();
+        if fmt == "fll" {
+            assert_eq!(text.matches("OutputVariable:").count(), 18);
+            assert!(text.contains("InputVariable: sadness") && text.contains("InputVariable: fear"));
+            assert!(text.contains("rule: if sadness is m and fear is l then frontalis_medialis is m"), "{text}");
+            // It parses back with our importer too.
+            fuzzy::from_fll(&text).unwrap();
+        } else {
+            assert!(text.contains("METHOD : COG;"));
+            assert_eq!(text.matches("DEFUZZIFY ").count(), 18);
+        }
+    }
+}
+
+#[test]
+fn rules_init_check_and_use_an_edited_copy() {
+    let dir = tempfile::tempdir().unwrap();
+    let rules = dir.path().join("rules");
+    let r = rules.to_str().unwrap();
+    assert!(run(&["rules", "init", r]).status.success());
+    let o = run(&["rules", "check", r]);
+    assert!(o.status.success(), "{}", stdout(&o));
+    assert!(stdout(&o).contains("ok (sets.txt and 21 tables)"));
+    // init refuses to overwrite.
+    let again = run(&["rules", "init", r]);
+    assert!(!again.status.success() && stderr(&again).contains("--force"));
+
+    // Edit: happiness at vh now also fully drops the jaw.
+    let path = rules.join("single-happiness.table");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let edited: String = text
+        .lines()
+        .map(|l| if l.starts_with("vh ") { format!("{} vb", l.trim_end().rsplit_once(' ').unwrap().0) } else { l.to_string() })
+        .collect::<Vec<_>>()
+        .join("\n");
+    std::fs::write(&path, edited).unwrap();
+    let before = json(&["fmcv", "--happiness", "1", "--json"])["fmcv"]["jaw"].as_f64().unwrap();
+    let after = json(&["fmcv", "--happiness", "1", "--rules", r, "--json"])["fmcv"]["jaw"].as_f64().unwrap();
+    assert!(before < 0.5 && after > 0.99, "jaw {before} -> {after}");
+}
+
+#[test]
+fn rules_check_reports_every_problem_with_position() {
+    let dir = tempfile::tempdir().unwrap();
+    let rules = dir.path().join("rules");
+    let r = rules.to_str().unwrap();
+    assert!(run(&["rules", "init", r]).status.success());
+    let edit = |name: &str, from: &str, to: &str| {
+        let p = rules.join(name);
+        let t = std::fs::read_to_string(&p).unwrap();
+        assert!(t.contains(from), "{name} lacks {from:?}");
+        std::fs::write(&p, t.replacen(from, to, 1)).unwrap();
+    };
+    edit("single-sadness.table", "vl       vs  vs", "vl       vs  xx");
+    edit("single-anger.table", "anger  m12", "anger  m99");
+    edit("single-fear.table", "\nvh ", "\nh ");
+    edit("blend-sadness-fear.table", "vl       vl    vs", "vl       vl    vs  vs");
+    edit("sets.txt", "vs    Triangle -0.10 0.10 0.30", "vs    Triangle -0.10 abc 0.30");
+    std::fs::remove_file(rules.join("blend-fear-surprise.table")).unwrap();
+    std::fs::write(rules.join("blend-joy-fear.table"), "joy fear m1\n").unwrap();
+
+    let o = run(&["rules", "check", r]);
+    no_panic(&o);
+    assert!(!o.status.success());
+    let out = stdout(&o);
+    let has = |file: &str, msg: &str| {
+        assert!(
+            out.lines().any(|l| l.starts_with(&format!("{r}/{file}")) && l.contains(msg)),
+            "no `{file}` line with `{msg}` in:\n{out}"
+        );
+    };
+    // With a broken sets.txt the tables cannot be checked against it, so
+    // check sets.txt first, then the tables with sets.txt repaired.
+    has("sets.txt:", "expected a number, found `abc`");
+    assert!(out.contains(&format!("{r}/sets.txt:")) && out.lines().next().unwrap().contains(':'));
+    has("blend-fear-surprise.table", "missing");
+    has("blend-joy-fear.table", "unexpected table");
+    edit("sets.txt", "abc", "0.10");
+    let o = run(&["rules", "check", r]);
+    let out = stdout(&o);
+    let has = |file: &str, pos: &str, msg: &str| {
+        let prefix = format!("{r}/{file}:{pos}");
+        assert!(out.lines().any(|l| l.starts_with(&prefix) && l.contains(msg)), "no `{prefix}` `{msg}` in:\n{out}");
+    };
+    has("single-sadness.table", "", "unknown contraction term `xx`");
+    has("single-anger.table", "", "unknown muscle `m99`");
+    has("single-fear.table", "", "duplicate row for (h)");
+    has("single-fear.table", "", "missing the row for (vh)");
+    has("blend-sadness-fear.table", "", "expected 12 cells");
+    // Positions are line:column.
+    let line = out.lines().find(|l| l.contains("`xx`")).unwrap();
+    let pos: Vec<&str> = line.split(':').collect();
+    assert!(pos[1].parse::<usize>().unwrap() > 10 && pos[2].parse::<usize>().unwrap() > 1, "{line}");
+    assert!(out.lines().count() >= 7, "{out}");
+
+    // Using the broken directory is an error, not a panic.
+    let o = run(&["fmcv", "--sadness", "0.5", "--rules", r]);
+    no_panic(&o);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("unknown contraction term `xx`"));
+}
+
+#[test]
+fn missing_rule_directory_is_an_error() {
+    let o = run(&["fmcv", "--rules", "/nonexistent/rules"]);
+    no_panic(&o);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("/nonexistent/rules"), "{}", stderr(&o));
+}
+
+#[test]
+fn demo_prints_the_paper_examples() {
+    let o = run(&[]);
+    assert!(o.status.success());
+    let s = stdout(&o);
+    assert!(s.contains("fig5 neutral") && s.contains("fig7 happiness+surprise"), "{s}");
+}
