@@ -83,9 +83,9 @@ pub fn select_mode(esv: &Esv, threshold: f64, seed: u64) -> Mode {
             for x in v {
                 h = mix(h ^ x.to_bits());
             }
-            let key = |i: usize| mix(h ^ (i as u64 + 1));
+            let key: [u64; 6] = std::array::from_fn(|i| mix(h ^ (i as u64 + 1)));
             let mut order: [usize; 6] = [0, 1, 2, 3, 4, 5];
-            order.sort_by(|&a, &b| v[b].total_cmp(&v[a]).then_with(|| key(a).cmp(&key(b))));
+            order.sort_unstable_by(|&a, &b| v[b].total_cmp(&v[a]).then_with(|| key[a].cmp(&key[b])));
             let (a, b) = (order[0].min(order[1]), order[0].max(order[1]));
             Mode::Blend(Emotion::ALL[a], Emotion::ALL[b])
         }

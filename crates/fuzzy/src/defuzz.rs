@@ -95,7 +95,8 @@ pub(crate) struct DefuzzScratch {
 /// The activated terms of one output.
 pub(crate) struct Fuzzy<'a> {
     pub terms: &'a [Term],
-    /// Per term, the polyline on `[min, max]` (when piecewise linear).
+    /// Per term, the polyline on `[min, max]` (when piecewise linear),
+    /// trimmed to its support: 0 outside its first and last knots.
     pub polylines: &'a [Vec<(f64, f64)>],
     pub piecewise_linear: bool,
     pub alpha: &'a [f64],
@@ -290,7 +291,11 @@ fn envelope(s: &mut DefuzzScratch) -> (f64, f64) {
         let (xa, xb) = (s.xs[i], s.xs[i + 1]);
         s.lines.clear();
         let mut any = false;
-        for (k, &(_, end)) in s.ranges.iter().enumerate() {
+        for (k, &(start, end)) in s.ranges.iter().enumerate() {
+            // Outside its knots a polyline is 0 and cannot raise the max.
+            if xb <= s.points[start].0 || xa >= s.points[end - 1].0 {
+                continue;
+            }
             let mut c = s.cursors[k];
             while c + 1 < end && s.points[c + 1].0 <= xa {
                 c += 1;
@@ -309,7 +314,7 @@ fn envelope(s: &mut DefuzzScratch) -> (f64, f64) {
             any |= ya > 0.0 || yb > 0.0;
             s.lines.push((ya, yb));
         }
-        if any {
+        if any && !s.lines.is_empty() {
             envelope_interval(&s.lines, xa, xb, &mut area, &mut moment);
         }
     }

@@ -35,6 +35,9 @@ pub struct Operators {
 struct Compiled {
     /// Offset of each output's terms in the activation buffer.
     term_offset: Vec<usize>,
+    /// Offset of each input's terms in the membership buffer.
+    input_offset: Vec<usize>,
+    input_terms: usize,
     total_terms: usize,
     /// Per output, per term: polyline on the output range.
     polylines: Vec<Vec<Vec<(f64, f64)>>>,
@@ -53,6 +56,8 @@ struct Compiled {
 #[derive(Debug, Clone)]
 pub struct Scratch {
     alpha: Vec<f64>,
+    /// Membership of each input in each of its terms, computed once.
+    mu: Vec<f64>,
     defuzz: DefuzzScratch,
 }
 
@@ -233,11 +238,19 @@ impl Engine {
     fn compile(&mut self) {
         let n_out = self.outputs.len();
         let mut c = Compiled::default();
+        for v in &self.inputs {
+            c.input_offset.push(c.input_terms);
+            c.input_terms += v.terms.len();
+        }
         let mut offset = 0;
         for o in &self.outputs {
             c.term_offset.push(offset);
             offset += o.terms.len();
-            let polys: Option<Vec<_>> = o.terms.iter().map(|t| t.polyline(o.min, o.max)).collect();
+            let polys: Option<Vec<_>> = o
+                .terms
+                .iter()
+                .map(|t| t.polyline(o.min, o.max).map(trim_zeros))
+                .collect();
             c.piecewise_linear.push(polys.is_some());
             let polys = polys.unwrap_or_default();
             let points: usize = polys.iter().map(|p| 2 * p.len()).sum();
@@ -297,6 +310,7 @@ impl Engine {
         d.samples.reserve(c.max_samples);
         Scratch {
             alpha: vec![0.0; c.total_terms],
+            mu: vec![0.0; c.input_terms],
             defuzz: d,
         }
     }
@@ -325,12 +339,17 @@ impl Engine {
             });
         }
         let c = &self.compiled;
-        if scratch.alpha.len() != c.total_terms {
+        if scratch.alpha.len() != c.total_terms || scratch.mu.len() != c.input_terms {
             *scratch = self.scratch();
         }
         scratch.alpha.fill(0.0);
+        for ((v, &x), &off) in self.inputs.iter().zip(inputs).zip(&c.input_offset) {
+            for (t, mu) in v.terms.iter().zip(&mut scratch.mu[off..]) {
+                *mu = t.membership(x);
+            }
+        }
         for (rule, slots) in self.rules.iter().zip(&c.slots) {
-            let degree = rule.weight * self.degree(&rule.antecedent, inputs);
+            let degree = rule.weight * self.degree(&rule.antecedent, &scratch.mu);
             if degree > 0.0 {
                 for &s in slots {
                     let a = &mut scratch.alpha[s];
@@ -377,14 +396,15 @@ impl Engine {
         Ok(out)
     }
 
-    fn degree(&self, e: &Expr, inputs: &[f64]) -> f64 {
+    /// The degree of an antecedent, from the memberships `mu`.
+    fn degree(&self, e: &Expr, mu_all: &[f64]) -> f64 {
         match *e {
             Expr::Is {
                 input,
                 term,
                 negated,
             } => {
-                let mu = self.inputs[input].terms[term].membership(inputs[input]);
+                let mu = mu_all[self.compiled.input_offset[input] + term];
                 if negated {
                     1.0 - mu
                 } else {
@@ -393,12 +413,25 @@ impl Engine {
             }
             Expr::And(ref a, ref b) => self
                 .conjunction
-                .apply(self.degree(a, inputs), self.degree(b, inputs)),
+                .apply(self.degree(a, mu_all), self.degree(b, mu_all)),
             Expr::Or(ref a, ref b) => self
                 .disjunction
-                .apply(self.degree(a, inputs), self.degree(b, inputs)),
+                .apply(self.degree(a, mu_all), self.degree(b, mu_all)),
         }
     }
+}
+
+/// Drops the zero stretches at both ends of a polyline (keeping the knot
+/// where it leaves zero): outside its knots a trimmed polyline counts as 0.
+fn trim_zeros(mut p: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
+    while p.len() > 2 && p[p.len() - 1].1 == 0.0 && p[p.len() - 2].1 == 0.0 {
+        p.pop();
+    }
+    let lead = p.iter().take_while(|k| k.1 == 0.0).count();
+    if lead > 1 && lead < p.len() {
+        p.drain(..lead - 1);
+    }
+    p
 }
 
 fn same_definition(a: &OutputVariable, b: &OutputVariable) -> bool {
