@@ -19,8 +19,13 @@ fn inputs(blend: bool) -> Vec<Esv> {
             let esv = Esv::single(e, x).unwrap();
             if blend {
                 let f = Emotion::ALL[(i / 6 + 1 + i % 6) % 6];
-                let f = if f == e { Emotion::ALL[(e.index() + 1) % 6] } else { f };
-                esv.with(f, 0.15 + 0.8 * ((i * 104729) % 997) as f64 / 997.0).unwrap()
+                let f = if f == e {
+                    Emotion::ALL[(e.index() + 1) % 6]
+                } else {
+                    f
+                };
+                esv.with(f, 0.15 + 0.8 * ((i * 104729) % 997) as f64 / 997.0)
+                    .unwrap()
             } else {
                 esv
             }

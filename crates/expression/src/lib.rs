@@ -22,5 +22,10 @@ mod system;
 mod tables;
 
 pub use model::{Emotion, Esv, Fmcv, Muscle, OutOfRange, Region, UnknownEmotion, UnknownMuscle};
-pub use system::{engine_for, select_mode, Config, Expression, Mode, System, SystemScratch, DEFAULT_SEED, DEFAULT_THRESHOLD};
-pub use tables::{RuleBase, RuleError, RuleErrors, Row, Sets, Table, TableKind, Universe, EMBEDDED, NONE_TERM};
+pub use system::{
+    engine_for, select_mode, Config, Expression, Mode, System, SystemScratch, DEFAULT_SEED,
+    DEFAULT_THRESHOLD,
+};
+pub use tables::{
+    Row, RuleBase, RuleError, RuleErrors, Sets, Table, TableKind, Universe, EMBEDDED, NONE_TERM,
+};

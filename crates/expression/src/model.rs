@@ -66,7 +66,9 @@ impl fmt::Display for Emotion {
 
 /// An emotion name that is not one of the six.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("unknown emotion `{0}`; expected one of: sadness, happiness, anger, fear, disgust, surprise")]
+#[error(
+    "unknown emotion `{0}`; expected one of: sadness, happiness, anger, fear, disgust, surprise"
+)]
 pub struct UnknownEmotion(pub String);
 
 impl FromStr for Emotion {
@@ -172,7 +174,9 @@ impl fmt::Display for Muscle {
 
 /// A muscle name that is not one of the 18.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("unknown muscle `{0}`; expected an id such as zygomatic_major, a table column m1..m17, or jaw")]
+#[error(
+    "unknown muscle `{0}`; expected an id such as zygomatic_major, a table column m1..m17, or jaw"
+)]
 pub struct UnknownMuscle(pub String);
 
 impl FromStr for Muscle {

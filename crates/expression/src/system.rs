@@ -1,6 +1,8 @@
 //! Expression Mode Selection and the two fuzzy rule systems.
 
-use fuzzy::{Defuzzifier, Engine, Expr, InputVariable, Integration, Operators, OutputVariable, Rule, Scratch};
+use fuzzy::{
+    Defuzzifier, Engine, Expr, InputVariable, Integration, Operators, OutputVariable, Rule, Scratch,
+};
 
 use crate::model::{Emotion, Esv, Fmcv, Muscle};
 use crate::tables::{RuleBase, Table, TableKind};
@@ -85,7 +87,8 @@ pub fn select_mode(esv: &Esv, threshold: f64, seed: u64) -> Mode {
             }
             let key: [u64; 6] = std::array::from_fn(|i| mix(h ^ (i as u64 + 1)));
             let mut order: [usize; 6] = [0, 1, 2, 3, 4, 5];
-            order.sort_unstable_by(|&a, &b| v[b].total_cmp(&v[a]).then_with(|| key[a].cmp(&key[b])));
+            order
+                .sort_unstable_by(|&a, &b| v[b].total_cmp(&v[a]).then_with(|| key[a].cmp(&key[b])));
             let (a, b) = (order[0].min(order[1]), order[0].max(order[1]));
             Mode::Blend(Emotion::ALL[a], Emotion::ALL[b])
         }
@@ -195,7 +198,9 @@ impl System {
         let engine = self.engine(kind);
         let result = match mode {
             Mode::Single(e) => engine.evaluate(&[esv.get(e)], &mut out, &mut scratch.0),
-            Mode::Blend(a, b) => engine.evaluate(&[esv.get(a), esv.get(b)], &mut out, &mut scratch.0),
+            Mode::Blend(a, b) => {
+                engine.evaluate(&[esv.get(a), esv.get(b)], &mut out, &mut scratch.0)
+            }
             Mode::Neutral => Ok(()),
         };
         // Inputs come from a validated ESV and the engines are ours.
@@ -225,10 +230,15 @@ pub fn engine_for(rules: &RuleBase, table: &Table, defuzzifier: Defuzzifier) -> 
     let outputs: Vec<OutputVariable> = Muscle::ALL
         .iter()
         .map(|m| {
-            OutputVariable::new(m.id(), sets.contraction.min, sets.contraction.max, sets.contraction.terms.clone())
-                .with_defuzzifier(defuzzifier)
-                .with_default(0.0)
-                .with_lock_range(true)
+            OutputVariable::new(
+                m.id(),
+                sets.contraction.min,
+                sets.contraction.max,
+                sets.contraction.terms.clone(),
+            )
+            .with_defuzzifier(defuzzifier)
+            .with_default(0.0)
+            .with_lock_range(true)
         })
         .collect();
     let rules_: Vec<Rule> = table
@@ -239,7 +249,12 @@ pub fn engine_for(rules: &RuleBase, table: &Table, defuzzifier: Defuzzifier) -> 
             for (i, &t) in row.intensity.iter().enumerate().skip(1) {
                 antecedent = antecedent.and(Expr::is(i, t));
             }
-            let consequents = table.columns.iter().zip(&row.cells).map(|(m, &t)| (m.index(), t)).collect();
+            let consequents = table
+                .columns
+                .iter()
+                .zip(&row.cells)
+                .map(|(m, &t)| (m.index(), t))
+                .collect();
             Rule::new(antecedent, consequents)
         })
         .collect();
@@ -251,7 +266,13 @@ pub fn engine_for(rules: &RuleBase, table: &Table, defuzzifier: Defuzzifier) -> 
             TableKind::Blend(a, b) => format!("blend of {a} and {b}"),
         }
     );
-    Engine::new(table.kind.stem().replace('-', "_"), inputs, outputs, Operators::default(), rules_)
-        .expect("tables were validated against the sets")
-        .with_description(description)
+    Engine::new(
+        table.kind.stem().replace('-', "_"),
+        inputs,
+        outputs,
+        Operators::default(),
+        rules_,
+    )
+    .expect("tables were validated against the sets")
+    .with_description(description)
 }

@@ -29,7 +29,11 @@ impl fmt::Display for RuleError {
         if self.line == 0 {
             write!(f, "{}: {}", self.file, self.message)
         } else {
-            write!(f, "{}:{}:{}: {}", self.file, self.line, self.column, self.message)
+            write!(
+                f,
+                "{}:{}:{}: {}",
+                self.file, self.line, self.column, self.message
+            )
         }
     }
 }
@@ -320,16 +324,31 @@ fn parse_sets(file: &str, text: &str, errors: &mut Vec<RuleError>) -> Option<Set
         let indented = raw.starts_with([' ', '\t']);
         if !indented {
             if w.len() != 3 {
-                err(errors, line, w[0].0, "expected a universe line `name min max`".into());
+                err(
+                    errors,
+                    line,
+                    w[0].0,
+                    "expected a universe line `name min max`".into(),
+                );
                 continue;
             }
             let name = w[0].1;
             if name != "intensity" && name != "contraction" {
-                err(errors, line, w[0].0, format!("unknown universe `{name}`; expected `intensity` or `contraction`"));
+                err(
+                    errors,
+                    line,
+                    w[0].0,
+                    format!("unknown universe `{name}`; expected `intensity` or `contraction`"),
+                );
                 continue;
             }
             if universes.iter().any(|u| u.0 == name) {
-                err(errors, line, w[0].0, format!("universe `{name}` is defined twice"));
+                err(
+                    errors,
+                    line,
+                    w[0].0,
+                    format!("universe `{name}` is defined twice"),
+                );
                 continue;
             }
             let mut nums = [0.0; 2];
@@ -344,7 +363,12 @@ fn parse_sets(file: &str, text: &str, errors: &mut Vec<RuleError>) -> Option<Set
                 }
             }
             if ok && nums[0] >= nums[1] {
-                err(errors, line, w[1].0, format!("range {} {} must have min < max", nums[0], nums[1]));
+                err(
+                    errors,
+                    line,
+                    w[1].0,
+                    format!("range {} {} must have min < max", nums[0], nums[1]),
+                );
             }
             universes.push((
                 name.to_string(),
@@ -357,7 +381,12 @@ fn parse_sets(file: &str, text: &str, errors: &mut Vec<RuleError>) -> Option<Set
             ));
         } else {
             let Some(u) = universes.last_mut() else {
-                err(errors, line, w[0].0, "a term line needs a universe line (`intensity 0 1`) above it".into());
+                err(
+                    errors,
+                    line,
+                    w[0].0,
+                    "a term line needs a universe line (`intensity 0 1`) above it".into(),
+                );
                 continue;
             };
             let content = raw.split('#').next().unwrap_or("");
@@ -365,7 +394,12 @@ fn parse_sets(file: &str, text: &str, errors: &mut Vec<RuleError>) -> Option<Set
             match fuzzy::parse_term(content.trim(), col0, line) {
                 Ok(t) => {
                     if u.1.term_index(&t.name).is_some() {
-                        err(errors, line, col0, format!("term `{}` is defined twice", t.name));
+                        err(
+                            errors,
+                            line,
+                            col0,
+                            format!("term `{}` is defined twice", t.name),
+                        );
                     } else {
                         u.1.terms.push(t);
                     }
@@ -418,9 +452,24 @@ fn parse_table(
     };
     let emotions = kind.emotions();
     let k = emotions.len();
-    let mut lines = text.lines().enumerate().map(|(i, l)| (i + 1, words(l))).filter(|(_, w)| !w.is_empty());
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .map(|(i, l)| (i + 1, words(l)))
+        .filter(|(_, w)| !w.is_empty());
     let Some((header_line, header)) = lines.next() else {
-        err(0, 0, format!("empty table; expected a header row `{} m1 m2 ...`", kind.emotions().iter().map(|e| e.id()).collect::<Vec<_>>().join(" ")));
+        err(
+            0,
+            0,
+            format!(
+                "empty table; expected a header row `{} m1 m2 ...`",
+                kind.emotions()
+                    .iter()
+                    .map(|e| e.id())
+                    .collect::<Vec<_>>()
+                    .join(" ")
+            ),
+        );
         return None;
     };
     let mut columns = Vec::new();
@@ -439,7 +488,11 @@ fn parse_table(
                 columns.push(None);
             }
             Some(m) if columns.contains(&Some(m)) => {
-                err(header_line, col, format!("muscle `{w}` ({}) has two columns", m.id()));
+                err(
+                    header_line,
+                    col,
+                    format!("muscle `{w}` ({}) has two columns", m.id()),
+                );
                 columns.push(None);
             }
             Some(m) => columns.push(Some(m)),
@@ -463,15 +516,32 @@ fn parse_table(
             match sets.intensity.term_index(s) {
                 Some(t) => intensity.push(t),
                 None => {
-                    err(line, col, format!("unknown intensity term `{s}`; expected one of: {}", sets.intensity.names()));
+                    err(
+                        line,
+                        col,
+                        format!(
+                            "unknown intensity term `{s}`; expected one of: {}",
+                            sets.intensity.names()
+                        ),
+                    );
                     ok = false;
                 }
             }
         }
         if ok {
             if let Some((_, first)) = seen.iter().find(|(c, _)| *c == intensity) {
-                let names: Vec<&str> = intensity.iter().map(|&t| sets.intensity.terms[t].name.as_str()).collect();
-                err(line, w[0].0, format!("duplicate row for ({}); the first is at line {first}", names.join(", ")));
+                let names: Vec<&str> = intensity
+                    .iter()
+                    .map(|&t| sets.intensity.terms[t].name.as_str())
+                    .collect();
+                err(
+                    line,
+                    w[0].0,
+                    format!(
+                        "duplicate row for ({}); the first is at line {first}",
+                        names.join(", ")
+                    ),
+                );
                 continue;
             }
             seen.push((intensity.clone(), line));
@@ -486,7 +556,14 @@ fn parse_table(
                     ok = false;
                 }
                 None => {
-                    err(line, col, format!("unknown contraction term `{s}`; expected `-` or one of: {}", sets.contraction.names()));
+                    err(
+                        line,
+                        col,
+                        format!(
+                            "unknown contraction term `{s}`; expected `-` or one of: {}",
+                            sets.contraction.names()
+                        ),
+                    );
                     ok = false;
                 }
             }
@@ -494,24 +571,44 @@ fn parse_table(
         if !ok {
             continue;
         }
-        rows.push(Row { line, intensity, cells });
+        rows.push(Row {
+            line,
+            intensity,
+            cells,
+        });
     }
     // Every combination of intensity terms needs its row.
     let n = sets.intensity.terms.len();
     let combos: Vec<Vec<usize>> = if k == 1 {
         (0..n).map(|i| vec![i]).collect()
     } else {
-        (0..n).flat_map(|i| (0..n).map(move |j| vec![i, j])).collect()
+        (0..n)
+            .flat_map(|i| (0..n).map(move |j| vec![i, j]))
+            .collect()
     };
     for c in combos {
         if !seen.iter().any(|(r, _)| *r == c) {
-            let names: Vec<&str> = c.iter().map(|&t| sets.intensity.terms[t].name.as_str()).collect();
-            err(header_line, 1, format!("missing the row for ({})", names.join(", ")));
+            let names: Vec<&str> = c
+                .iter()
+                .map(|&t| sets.intensity.terms[t].name.as_str())
+                .collect();
+            err(
+                header_line,
+                1,
+                format!("missing the row for ({})", names.join(", ")),
+            );
         }
     }
     if errors.len() > start {
         return None;
     }
-    let columns = columns.into_iter().map(|c| c.expect("no error, so every column is known")).collect();
-    Some(Table { kind, columns, rows })
+    let columns = columns
+        .into_iter()
+        .map(|c| c.expect("no error, so every column is known"))
+        .collect();
+    Some(Table {
+        kind,
+        columns,
+        rows,
+    })
 }

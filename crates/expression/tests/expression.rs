@@ -11,7 +11,9 @@ fn system() -> System {
 }
 
 fn esv(pairs: &[(Emotion, f64)]) -> Esv {
-    pairs.iter().fold(Esv::NEUTRAL, |e, &(k, v)| e.with(k, v).unwrap())
+    pairs
+        .iter()
+        .fold(Esv::NEUTRAL, |e, &(k, v)| e.with(k, v).unwrap())
 }
 
 use Emotion::*;
@@ -68,7 +70,11 @@ fn cells(rb: &RuleBase, kind: TableKind) -> (Vec<String>, Vec<Vec<String>>) {
                 .map(|&i| rb.sets.intensity.terms[i].name.clone())
                 .chain(r.cells.iter().map(|&c| {
                     let n = &rb.sets.contraction.terms[c].name;
-                    if n == "none" { "-".to_string() } else { n.clone() }
+                    if n == "none" {
+                        "-".to_string()
+                    } else {
+                        n.clone()
+                    }
                 }))
                 .collect()
         })
@@ -109,9 +115,16 @@ fn table_3_printed_rows_stand_verbatim() {
     let rb = RuleBase::embedded();
     let (header, rows) = cells(&rb, TableKind::Blend(Sadness, Fear));
     let paper_cols = split("m8 m12 m13 m14 m17 m16 m3 m4 m5");
-    assert_eq!(header[..9], paper_cols[..], "the paper's columns come first, in its order");
+    assert_eq!(
+        header[..9],
+        paper_cols[..],
+        "the paper's columns come first, in its order"
+    );
     for want in TABLE_3.lines().map(split) {
-        let row = rows.iter().find(|r| r[..2] == want[..2]).expect("row present");
+        let row = rows
+            .iter()
+            .find(|r| r[..2] == want[..2])
+            .expect("row present");
         assert_eq!(row[..11], want[..], "row {:?}", &want[..2]);
     }
 }
@@ -143,15 +156,29 @@ fn check_row_fires_alone(kind: TableKind, want: &str) {
         let inputs: Vec<f64> = row[..k].iter().map(|t| peak(&rb, t)).collect();
         // Only this row fires at these inputs.
         for (i, &x) in inputs.iter().enumerate() {
-            let fired = rb.sets.intensity.terms.iter().filter(|t| t.membership(x) > 0.0).count();
+            let fired = rb
+                .sets
+                .intensity
+                .terms
+                .iter()
+                .filter(|t| t.membership(x) > 0.0)
+                .count();
             assert_eq!(fired, 1, "input {i} = {x} fires one term");
         }
         let out = engine.evaluate_vec(&inputs).unwrap();
         for (col, cell) in header.iter().zip(&row[k..]) {
             let m = Muscle::parse(col).unwrap();
-            let want = if cell == "-" { 0.0 } else { term_centroid(&rb, cell) };
+            let want = if cell == "-" {
+                0.0
+            } else {
+                term_centroid(&rb, cell)
+            };
             let got = out[m.index()].clamp(0.0, 1.0);
-            assert!((got - want).abs() < 1e-12, "{kind:?} row {:?} {col}: {got} != centroid of {cell} = {want}", &row[..k]);
+            assert!(
+                (got - want).abs() < 1e-12,
+                "{kind:?} row {:?} {col}: {got} != centroid of {cell} = {want}",
+                &row[..k]
+            );
         }
     }
 }
@@ -170,12 +197,58 @@ fn each_emotion_uses_the_muscles_facs_gives_it() {
     let rb = RuleBase::embedded();
     // knowledge.md section 3, main muscles (the paper's choice for sadness).
     let main: [(Emotion, &[Muscle]); 6] = [
-        (Sadness, &[FrontalisMedialis, DepressorSupercilii, CorrugatorSupercilii, DepressorGlabellae, Triangularis]),
+        (
+            Sadness,
+            &[
+                FrontalisMedialis,
+                DepressorSupercilii,
+                CorrugatorSupercilii,
+                DepressorGlabellae,
+                Triangularis,
+            ],
+        ),
         (Happiness, &[ZygomaticMajor, OrbicularisOculiOrbitalis]),
-        (Anger, &[DepressorSupercilii, CorrugatorSupercilii, DepressorGlabellae, LevatorPalpebraeSuperioris, OrbicularisOculiPalpebralis, OrbicularisOris]),
-        (Fear, &[FrontalisMedialis, FrontalisLateralis, CorrugatorSupercilii, LevatorPalpebraeSuperioris, Risorius, Jaw]),
-        (Disgust, &[LevatorLabiiNasi, LevatorLabiiSuperioris, Triangularis, DepressorLabii, Mentalis]),
-        (Surprise, &[FrontalisMedialis, FrontalisLateralis, LevatorPalpebraeSuperioris, Jaw]),
+        (
+            Anger,
+            &[
+                DepressorSupercilii,
+                CorrugatorSupercilii,
+                DepressorGlabellae,
+                LevatorPalpebraeSuperioris,
+                OrbicularisOculiPalpebralis,
+                OrbicularisOris,
+            ],
+        ),
+        (
+            Fear,
+            &[
+                FrontalisMedialis,
+                FrontalisLateralis,
+                CorrugatorSupercilii,
+                LevatorPalpebraeSuperioris,
+                Risorius,
+                Jaw,
+            ],
+        ),
+        (
+            Disgust,
+            &[
+                LevatorLabiiNasi,
+                LevatorLabiiSuperioris,
+                Triangularis,
+                DepressorLabii,
+                Mentalis,
+            ],
+        ),
+        (
+            Surprise,
+            &[
+                FrontalisMedialis,
+                FrontalisLateralis,
+                LevatorPalpebraeSuperioris,
+                Jaw,
+            ],
+        ),
     ];
     let s = system();
     for (e, muscles) in main {
@@ -183,7 +256,11 @@ fn each_emotion_uses_the_muscles_facs_gives_it() {
         let x = s.evaluate(&Esv::single(e, 0.9).unwrap());
         for m in muscles {
             assert!(cols.contains(m), "{e} lacks {m}");
-            assert!(x.fmcv.get(*m) > 0.2, "{e} at 0.9 barely moves {m}: {}", x.fmcv.get(*m));
+            assert!(
+                x.fmcv.get(*m) > 0.2,
+                "{e} at 0.9 barely moves {m}: {}",
+                x.fmcv.get(*m)
+            );
         }
     }
 }
@@ -197,30 +274,56 @@ fn each_blend_splits_the_face_by_region() {
         // Each column's term depends on exactly one of the two emotions.
         let mut owner = Vec::new();
         for (c, m) in t.columns.iter().enumerate() {
-            let cell = |i: usize, j: usize| t.rows.iter().find(|r| r.intensity == [i, j]).unwrap().cells[c];
+            let cell = |i: usize, j: usize| {
+                t.rows.iter().find(|r| r.intensity == [i, j]).unwrap().cells[c]
+            };
             let on_a = (0..5).all(|i| (0..5).all(|j| cell(i, j) == cell(i, 0)));
             let on_b = (0..5).all(|i| (0..5).all(|j| cell(i, j) == cell(0, j)));
-            assert!(on_a ^ on_b, "blend {a}+{b}: column {m} must follow exactly one emotion");
+            assert!(
+                on_a ^ on_b,
+                "blend {a}+{b}: column {m} must follow exactly one emotion"
+            );
             owner.push((*m, if on_a { a } else { b }));
         }
         // The brows go to one emotion and the mouth to the other.
         let of = |r: Region| -> Vec<Emotion> {
-            let mut v: Vec<Emotion> = owner.iter().filter(|(m, _)| m.region() == r).map(|&(_, e)| e).collect();
+            let mut v: Vec<Emotion> = owner
+                .iter()
+                .filter(|(m, _)| m.region() == r)
+                .map(|&(_, e)| e)
+                .collect();
             v.dedup();
             v
         };
         let mouth = of(Region::Mouth);
-        let upper: Vec<Emotion> = of(Region::Brows).into_iter().chain(of(Region::Eyes)).collect();
-        assert!(!upper.is_empty() && !mouth.is_empty(), "blend {a}+{b} uses both regions");
-        assert!(upper.iter().all(|e| *e == upper[0]), "blend {a}+{b}: brows and eyes follow one emotion");
+        let upper: Vec<Emotion> = of(Region::Brows)
+            .into_iter()
+            .chain(of(Region::Eyes))
+            .collect();
+        assert!(
+            !upper.is_empty() && !mouth.is_empty(),
+            "blend {a}+{b} uses both regions"
+        );
+        assert!(
+            upper.iter().all(|e| *e == upper[0]),
+            "blend {a}+{b}: brows and eyes follow one emotion"
+        );
         let lower_owner = mouth.iter().find(|e| **e != upper[0]);
-        assert!(lower_owner.is_some(), "blend {a}+{b}: the mouth shows the other emotion");
+        assert!(
+            lower_owner.is_some(),
+            "blend {a}+{b}: the mouth shows the other emotion"
+        );
     }
     // The three blends the paper describes.
     let upper_of = |a: Emotion, b: Emotion| {
         let s = system();
         let x = s.evaluate(&esv(&[(a, 0.8), (b, 0.8)]));
-        (x.fmcv.get(Muscle::CorrugatorSupercilii), x.fmcv.get(Muscle::FrontalisLateralis), x.fmcv.get(Muscle::ZygomaticMajor), x.fmcv.get(Muscle::LevatorLabiiNasi))
+        (
+            x.fmcv.get(Muscle::CorrugatorSupercilii),
+            x.fmcv.get(Muscle::FrontalisLateralis),
+            x.fmcv.get(Muscle::ZygomaticMajor),
+            x.fmcv.get(Muscle::LevatorLabiiNasi),
+        )
     };
     let (corr, _, _, nose) = upper_of(Anger, Disgust);
     assert!(corr > 0.5 && nose > 0.5, "anger brows, disgust nose");
@@ -253,14 +356,35 @@ fn max_step(s: &System, make: impl Fn(f64) -> Esv, from: f64, to: f64, mode: Mod
 fn outputs_are_continuous_within_a_mode() {
     let s = system();
     for e in Emotion::ALL {
-        let w = max_step(&s, |x| Esv::single(e, x).unwrap(), 0.1 + 1e-4, 1.0, Mode::Single(e));
+        let w = max_step(
+            &s,
+            |x| Esv::single(e, x).unwrap(),
+            0.1 + 1e-4,
+            1.0,
+            Mode::Single(e),
+        );
         assert!(w <= 0.01, "{e}: step {w}");
     }
     for (a, b) in Emotion::pairs() {
         for other in [0.15, 0.3, 0.5, 0.75, 1.0] {
-            let wa = max_step(&s, |x| esv(&[(a, x), (b, other)]), 0.1 + 1e-4, 1.0, Mode::Blend(a, b));
-            let wb = max_step(&s, |x| esv(&[(a, other), (b, x)]), 0.1 + 1e-4, 1.0, Mode::Blend(a, b));
-            assert!(wa <= 0.01 && wb <= 0.01, "{a}+{b} at {other}: steps {wa} {wb}");
+            let wa = max_step(
+                &s,
+                |x| esv(&[(a, x), (b, other)]),
+                0.1 + 1e-4,
+                1.0,
+                Mode::Blend(a, b),
+            );
+            let wb = max_step(
+                &s,
+                |x| esv(&[(a, other), (b, x)]),
+                0.1 + 1e-4,
+                1.0,
+                Mode::Blend(a, b),
+            );
+            assert!(
+                wa <= 0.01 && wb <= 0.01,
+                "{a}+{b} at {other}: steps {wa} {wb}"
+            );
         }
     }
 }
@@ -272,21 +396,51 @@ fn mode_selection_follows_the_footnote() {
     let t = 0.1;
     let m = |p: &[(Emotion, f64)]| select_mode(&esv(p), t, 1);
     assert_eq!(m(&[]), Mode::Neutral);
-    assert_eq!(m(&[(Anger, 0.1), (Fear, 0.05)]), Mode::Neutral, "0.1 is not above 0.1");
+    assert_eq!(
+        m(&[(Anger, 0.1), (Fear, 0.05)]),
+        Mode::Neutral,
+        "0.1 is not above 0.1"
+    );
     assert_eq!(m(&[(Anger, 0.6)]), Mode::Single(Anger));
-    assert_eq!(m(&[(Anger, 0.6), (Fear, 0.09), (Sadness, 0.1)]), Mode::Single(Anger), "others close to zero");
-    assert_eq!(m(&[(Fear, 0.3), (Sadness, 0.7)]), Mode::Blend(Sadness, Fear), "paper order");
-    assert_eq!(m(&[(Fear, 0.3), (Sadness, 0.7), (Surprise, 0.5), (Happiness, 0.2)]), Mode::Blend(Sadness, Surprise), "the two strongest");
-    assert_eq!(m(&[(Fear, 0.11), (Disgust, 0.11)]), Mode::Blend(Fear, Disgust));
+    assert_eq!(
+        m(&[(Anger, 0.6), (Fear, 0.09), (Sadness, 0.1)]),
+        Mode::Single(Anger),
+        "others close to zero"
+    );
+    assert_eq!(
+        m(&[(Fear, 0.3), (Sadness, 0.7)]),
+        Mode::Blend(Sadness, Fear),
+        "paper order"
+    );
+    assert_eq!(
+        m(&[
+            (Fear, 0.3),
+            (Sadness, 0.7),
+            (Surprise, 0.5),
+            (Happiness, 0.2)
+        ]),
+        Mode::Blend(Sadness, Surprise),
+        "the two strongest"
+    );
+    assert_eq!(
+        m(&[(Fear, 0.11), (Disgust, 0.11)]),
+        Mode::Blend(Fear, Disgust)
+    );
 }
 
 #[test]
 fn ties_are_random_but_deterministic_for_a_seed() {
     let tie = esv(&[(Sadness, 0.5), (Anger, 0.5), (Fear, 0.5), (Happiness, 0.2)]);
-    let picks: std::collections::HashSet<Mode> = (0..64).map(|seed| select_mode(&tie, 0.1, seed)).collect();
-    assert!(picks.len() >= 2, "different seeds choose different pairs: {picks:?}");
+    let picks: std::collections::HashSet<Mode> =
+        (0..64).map(|seed| select_mode(&tie, 0.1, seed)).collect();
+    assert!(
+        picks.len() >= 2,
+        "different seeds choose different pairs: {picks:?}"
+    );
     for p in &picks {
-        let Mode::Blend(a, b) = *p else { panic!("{p:?}") };
+        let Mode::Blend(a, b) = *p else {
+            panic!("{p:?}")
+        };
         assert!([Sadness, Anger, Fear].contains(&a) && [Sadness, Anger, Fear].contains(&b));
     }
     for seed in 0..64 {
@@ -295,21 +449,35 @@ fn ties_are_random_but_deterministic_for_a_seed() {
     // A tie for second place only: the first is always kept.
     let second = esv(&[(Happiness, 0.9), (Anger, 0.4), (Disgust, 0.4)]);
     for seed in 0..32 {
-        let Mode::Blend(a, b) = select_mode(&second, 0.1, seed) else { panic!() };
+        let Mode::Blend(a, b) = select_mode(&second, 0.1, seed) else {
+            panic!()
+        };
         assert!(a == Happiness || b == Happiness);
     }
     // The default seed is fixed.
     let s = System::default();
     assert_eq!(s.config().seed, expression::DEFAULT_SEED);
-    assert_eq!(s.select_mode(&tie), select_mode(&tie, 0.1, expression::DEFAULT_SEED));
+    assert_eq!(
+        s.select_mode(&tie),
+        select_mode(&tie, 0.1, expression::DEFAULT_SEED)
+    );
 }
 
 #[test]
 fn threshold_is_configurable() {
     let rb = RuleBase::embedded();
-    let s = System::new(&rb, Config { threshold: 0.3, ..Config::default() });
+    let s = System::new(
+        &rb,
+        Config {
+            threshold: 0.3,
+            ..Config::default()
+        },
+    );
     assert_eq!(s.select_mode(&esv(&[(Anger, 0.25)])), Mode::Neutral);
-    assert_eq!(s.select_mode(&esv(&[(Anger, 0.35), (Fear, 0.25)])), Mode::Single(Anger));
+    assert_eq!(
+        s.select_mode(&esv(&[(Anger, 0.35), (Fear, 0.25)])),
+        Mode::Single(Anger)
+    );
 }
 
 // ---- bad input ------------------------------------------------------------------
@@ -319,28 +487,61 @@ fn esv_and_fmcv_reject_bad_values() {
     for v in [f64::NAN, -0.01, 1.01, f64::INFINITY] {
         let e = Esv::single(Fear, v).unwrap_err();
         assert!(e.to_string().starts_with("fear = "), "{e}");
-        assert!(Fmcv::NEUTRAL.with(Muscle::Jaw, v).unwrap_err().to_string().contains("jaw"));
+        assert!(Fmcv::NEUTRAL
+            .with(Muscle::Jaw, v)
+            .unwrap_err()
+            .to_string()
+            .contains("jaw"));
     }
-    assert_eq!("joy".parse::<Emotion>().unwrap_err().to_string().contains("expected one of"), true);
+    assert!("joy"
+        .parse::<Emotion>()
+        .unwrap_err()
+        .to_string()
+        .contains("expected one of"));
     assert!("m99".parse::<Muscle>().is_err());
-    assert_eq!("m13".parse::<Muscle>().unwrap(), Muscle::CorrugatorSupercilii);
+    assert_eq!(
+        "m13".parse::<Muscle>().unwrap(),
+        Muscle::CorrugatorSupercilii
+    );
     assert_eq!("jaw".parse::<Muscle>().unwrap(), Muscle::Jaw);
 }
 
 #[test]
 fn malformed_rule_files_are_reported_not_panicked() {
-    let mut files: Vec<(String, String)> = expression::EMBEDDED.iter().map(|(n, t)| (n.to_string(), t.to_string())).collect();
+    let mut files: Vec<(String, String)> = expression::EMBEDDED
+        .iter()
+        .map(|(n, t)| (n.to_string(), t.to_string()))
+        .collect();
     let set = |files: &mut Vec<(String, String)>, name: &str, text: &str| {
         files.iter_mut().find(|f| f.0 == name).unwrap().1 = text.to_string();
     };
-    set(&mut files, "single-anger.table", "anger m12\nvl vs\nl s\nm m\nh b\nvh vb\nvh vb\n");
+    set(
+        &mut files,
+        "single-anger.table",
+        "anger m12\nvl vs\nl s\nm m\nh b\nvh vb\nvh vb\n",
+    );
     set(&mut files, "single-fear.table", "");
-    set(&mut files, "single-disgust.table", "disgust m10\nvl vs\nl s\nm q\nh b\nvh vb\n");
+    set(
+        &mut files,
+        "single-disgust.table",
+        "disgust m10\nvl vs\nl s\nm q\nh b\nvh vb\n",
+    );
     let err = RuleBase::from_files("rules", &files).unwrap_err();
     let text = err.to_string();
-    assert!(text.contains("rules/single-anger.table:7:1: duplicate row for (vh); the first is at line 6"), "{text}");
-    assert!(text.contains("rules/single-fear.table: empty table"), "{text}");
-    assert!(text.contains("rules/single-disgust.table:4:3: unknown contraction term `q`"), "{text}");
+    assert!(
+        text.contains(
+            "rules/single-anger.table:7:1: duplicate row for (vh); the first is at line 6"
+        ),
+        "{text}"
+    );
+    assert!(
+        text.contains("rules/single-fear.table: empty table"),
+        "{text}"
+    );
+    assert!(
+        text.contains("rules/single-disgust.table:4:3: unknown contraction term `q`"),
+        "{text}"
+    );
     assert_eq!(err.0.len(), 3, "{text}");
 }
 
@@ -351,8 +552,14 @@ fn rising_surprise_raises_brows_and_opens_the_jaw() {
     let mut prev = (0.0, 0.0);
     for i in 2..=10 {
         let x = s.evaluate(&Esv::single(Surprise, i as f64 / 10.0).unwrap());
-        let now = (x.fmcv.get(Muscle::FrontalisLateralis), x.fmcv.get(Muscle::Jaw));
-        assert!(now.0 > prev.0 && now.1 > prev.1, "at {i}: {now:?} after {prev:?}");
+        let now = (
+            x.fmcv.get(Muscle::FrontalisLateralis),
+            x.fmcv.get(Muscle::Jaw),
+        );
+        assert!(
+            now.0 > prev.0 && now.1 > prev.1,
+            "at {i}: {now:?} after {prev:?}"
+        );
         prev = now;
     }
 }

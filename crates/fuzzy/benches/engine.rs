@@ -1,7 +1,9 @@
 //! Defuzzifier cost on a 2-input, 25-rule, 6-output engine.
 
 use divan::{black_box, Bencher};
-use fuzzy::{Defuzzifier, Engine, Expr, InputVariable, Integration, Operators, OutputVariable, Rule, Term};
+use fuzzy::{
+    Defuzzifier, Engine, Expr, InputVariable, Integration, Operators, OutputVariable, Rule, Term,
+};
 
 fn main() {
     divan::main();
@@ -16,15 +18,27 @@ fn engine(d: Defuzzifier) -> Engine {
         .collect();
     let input = |n: &str| InputVariable::new(n, 0.0, 1.0, terms.clone());
     let outs = (0..6)
-        .map(|o| OutputVariable::new(format!("o{o}"), -0.25, 1.25, terms.clone()).with_defuzzifier(d))
+        .map(|o| {
+            OutputVariable::new(format!("o{o}"), -0.25, 1.25, terms.clone()).with_defuzzifier(d)
+        })
         .collect();
     let mut rules = Vec::new();
     for i in 0..5 {
         for j in 0..5 {
-            rules.push(Rule::new(Expr::is(0, i).and(Expr::is(1, j)), (0..6).map(|o| (o, (i * o + j) % 5)).collect()));
+            rules.push(Rule::new(
+                Expr::is(0, i).and(Expr::is(1, j)),
+                (0..6).map(|o| (o, (i * o + j) % 5)).collect(),
+            ));
         }
     }
-    Engine::new("bench", vec![input("a"), input("b")], outs, Operators::default(), rules).unwrap()
+    Engine::new(
+        "bench",
+        vec![input("a"), input("b")],
+        outs,
+        Operators::default(),
+        rules,
+    )
+    .unwrap()
 }
 
 #[divan::bench(args = ["exact", "sampled:100", "sampled:1000"])]
@@ -37,7 +51,9 @@ fn evaluate(bencher: Bencher, d: &str) {
     let e = engine(d);
     let mut s = e.scratch();
     let mut out = [0.0; 6];
-    let xs: Vec<[f64; 2]> = (0..256).map(|k| [(k % 16) as f64 / 15.0, (k / 16) as f64 / 15.0]).collect();
+    let xs: Vec<[f64; 2]> = (0..256)
+        .map(|k| [(k % 16) as f64 / 15.0, (k / 16) as f64 / 15.0])
+        .collect();
     bencher
         .counter(divan::counter::ItemsCount::new(xs.len()))
         .bench_local(|| {

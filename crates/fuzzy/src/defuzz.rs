@@ -122,9 +122,7 @@ impl Fuzzy<'_> {
 pub(crate) fn defuzzify(d: Defuzzifier, f: &Fuzzy, s: &mut DefuzzScratch) -> f64 {
     match d {
         Defuzzifier::Centroid(Integration::Exact) if f.piecewise_linear => exact_centroid(f, s),
-        Defuzzifier::Centroid(Integration::Exact) => {
-            sampled_centroid(f, EXACT_FALLBACK_RESOLUTION)
-        }
+        Defuzzifier::Centroid(Integration::Exact) => sampled_centroid(f, EXACT_FALLBACK_RESOLUTION),
         Defuzzifier::Centroid(Integration::Sampled(n)) => sampled_centroid(f, n),
         Defuzzifier::Bisector(n) => bisector(f, n, s),
         Defuzzifier::MeanOfMaximum(n) => of_maximum(f, n, s, Maxima::Mean),

@@ -172,7 +172,9 @@ impl Engine {
             )
         {
             if !crate::term::is_identifier(name) {
-                return err(format!("{kind} variable name `{name}` is not an identifier"));
+                return err(format!(
+                    "{kind} variable name `{name}` is not an identifier"
+                ));
             }
             if !names.insert(name.as_str()) {
                 return err(format!("variable `{name}` is defined twice"));
@@ -187,7 +189,10 @@ impl Engine {
                 t.validate()
                     .or_else(|m| err(format!("{kind} `{name}`: {m}")))?;
                 if !tn.insert(t.name.as_str()) {
-                    return err(format!("{kind} `{name}`: term `{}` is defined twice", t.name));
+                    return err(format!(
+                        "{kind} `{name}`: term `{}` is defined twice",
+                        t.name
+                    ));
                 }
             }
         }
@@ -201,17 +206,26 @@ impl Engine {
             if o.defuzzifier.resolution() == 0
                 && !matches!(o.defuzzifier, crate::Defuzzifier::Centroid(_))
             {
-                return err(format!("output `{}`: resolution must be at least 1", o.name));
+                return err(format!(
+                    "output `{}`: resolution must be at least 1",
+                    o.name
+                ));
             }
             if let crate::Defuzzifier::Centroid(crate::Integration::Sampled(0)) = o.defuzzifier {
-                return err(format!("output `{}`: resolution must be at least 1", o.name));
+                return err(format!(
+                    "output `{}`: resolution must be at least 1",
+                    o.name
+                ));
             }
         }
         for (i, r) in self.rules.iter().enumerate() {
             let mut bad = None;
             r.antecedent.visit(&mut |v, t| {
                 if v >= self.inputs.len() || t >= self.inputs[v].terms.len() {
-                    bad = Some(format!("rule {}: antecedent refers to input {v} term {t}, which does not exist", i + 1));
+                    bad = Some(format!(
+                        "rule {}: antecedent refers to input {v} term {t}, which does not exist",
+                        i + 1
+                    ));
                 }
             });
             if let Some(m) = bad {
@@ -229,7 +243,11 @@ impl Engine {
                 return err(format!("rule {}: no consequent", i + 1));
             }
             if !(0.0..=1.0).contains(&r.weight) {
-                return err(format!("rule {}: weight {} must be in [0, 1]", i + 1, r.weight));
+                return err(format!(
+                    "rule {}: weight {} must be in [0, 1]",
+                    i + 1,
+                    r.weight
+                ));
             }
         }
         Ok(())
@@ -303,7 +321,12 @@ impl Engine {
         let mut d = DefuzzScratch::default();
         d.points.reserve(c.max_points);
         d.xs.reserve(c.max_points);
-        let max_terms = self.outputs.iter().map(|o| o.terms.len()).max().unwrap_or(0);
+        let max_terms = self
+            .outputs
+            .iter()
+            .map(|o| o.terms.len())
+            .max()
+            .unwrap_or(0);
         d.ranges.reserve(max_terms);
         d.cursors.reserve(max_terms);
         d.lines.reserve(max_terms);

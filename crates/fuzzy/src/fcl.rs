@@ -83,7 +83,11 @@ pub fn to_fcl(engine: &Engine) -> String {
         }
     );
     for (i, r) in engine.rules().iter().enumerate() {
-        let mut line = format!("    RULE {} : IF {} THEN ", i + 1, condition(engine, &r.antecedent, true));
+        let mut line = format!(
+            "    RULE {} : IF {} THEN ",
+            i + 1,
+            condition(engine, &r.antecedent, true)
+        );
         let cons: Vec<String> = r
             .consequents
             .iter()
@@ -114,7 +118,11 @@ fn condition(engine: &Engine, e: &Expr, top: bool) -> String {
             format!("{} IS {not}{}", v.name, v.terms[*term].name)
         }
         Expr::And(a, b) | Expr::Or(a, b) => {
-            let op = if matches!(e, Expr::And(..)) { "AND" } else { "OR" };
+            let op = if matches!(e, Expr::And(..)) {
+                "AND"
+            } else {
+                "OR"
+            };
             let inner = format!(
                 "{} {op} {}",
                 condition(engine, a, false),

@@ -124,7 +124,8 @@ pub fn from_fll(text: &str) -> Result<Engine, ParseError> {
             ));
         };
         let key = content[..colon].trim();
-        let value_start = colon + 1 + (content[colon + 1..].len() - content[colon + 1..].trim_start().len());
+        let value_start =
+            colon + 1 + (content[colon + 1..].len() - content[colon + 1..].trim_start().len());
         let value = content[colon + 1..].trim();
         let vcol = value_start + 1;
         let at = |msg: String| ParseError::new(line_no, vcol, msg);
@@ -139,9 +140,11 @@ pub fn from_fll(text: &str) -> Result<Engine, ParseError> {
             }
             "OutputVariable" => {
                 section = Section::Output;
-                outputs.push(OutputVariable::new(value, 0.0, 1.0, Vec::new()).with_defuzzifier(
-                    Defuzzifier::Centroid(Integration::Sampled(crate::DEFAULT_RESOLUTION)),
-                ));
+                outputs.push(
+                    OutputVariable::new(value, 0.0, 1.0, Vec::new()).with_defuzzifier(
+                        Defuzzifier::Centroid(Integration::Sampled(crate::DEFAULT_RESOLUTION)),
+                    ),
+                );
             }
             "RuleBlock" => {
                 blocks += 1;
@@ -281,8 +284,8 @@ pub fn from_fll(text: &str) -> Result<Engine, ParseError> {
             .map_err(|(c, m)| ParseError::new(line_no, col + c, m))?;
         rules.push(r);
     }
-    let engine = Engine::new(name, inputs, outputs, ops, rules)
-        .map_err(|e| ParseError::new(0, 0, e.0))?;
+    let engine =
+        Engine::new(name, inputs, outputs, ops, rules).map_err(|e| ParseError::new(0, 0, e.0))?;
     Ok(engine.with_description(description))
 }
 
@@ -306,14 +309,13 @@ pub(crate) fn words(s: &str) -> impl Iterator<Item = (usize, &str)> {
 fn parse_defuzzifier(value: &str) -> Result<Defuzzifier, String> {
     let mut it = value.split_whitespace();
     let kind = it.next().unwrap_or("");
-    let n = match it.next() {
-        None => crate::DEFAULT_RESOLUTION,
-        Some(w) => w
-            .parse::<u32>()
-            .ok()
-            .filter(|&n| n > 0)
-            .ok_or_else(|| format!("expected a resolution (a positive integer), found `{w}`"))?,
-    };
+    let n =
+        match it.next() {
+            None => crate::DEFAULT_RESOLUTION,
+            Some(w) => w.parse::<u32>().ok().filter(|&n| n > 0).ok_or_else(|| {
+                format!("expected a resolution (a positive integer), found `{w}`")
+            })?,
+        };
     Ok(match kind {
         "Centroid" => Defuzzifier::Centroid(Integration::Sampled(n)),
         "Bisector" => Defuzzifier::Bisector(n),
@@ -515,15 +517,19 @@ impl<'a> RuleParser<'a, '_> {
             return Ok(e);
         }
         let (vc, var) = self.word("an input variable")?;
-        let input = self.inputs.iter().position(|v| v.name == var).ok_or_else(|| {
-            (
-                vc,
-                format!(
-                    "unknown input variable `{var}`; expected one of: {}",
-                    names(self.inputs.iter().map(|v| v.name.as_str()))
-                ),
-            )
-        })?;
+        let input = self
+            .inputs
+            .iter()
+            .position(|v| v.name == var)
+            .ok_or_else(|| {
+                (
+                    vc,
+                    format!(
+                        "unknown input variable `{var}`; expected one of: {}",
+                        names(self.inputs.iter().map(|v| v.name.as_str()))
+                    ),
+                )
+            })?;
         self.keyword("is")?;
         let (mut tc, mut term) = self.word("a term")?;
         let mut negated = false;
@@ -532,7 +538,10 @@ impl<'a> RuleParser<'a, '_> {
             (tc, term) = self.word("a term")?;
         }
         if ["very", "somewhat", "seldom", "extremely", "any"].contains(&term) {
-            return Err((tc, format!("hedge `{term}` is not supported; only `not` is")));
+            return Err((
+                tc,
+                format!("hedge `{term}` is not supported; only `not` is"),
+            ));
         }
         let v = &self.inputs[input];
         let t = v.term_index(term).ok_or_else(|| {

@@ -220,7 +220,9 @@ impl Shape {
             Shape::Triangle { a, b, c } => {
                 if x < a || x > c {
                     0.0
-                } else if x == b || (a == f64::NEG_INFINITY && x < b) || (c == f64::INFINITY && x > b)
+                } else if x == b
+                    || (a == f64::NEG_INFINITY && x < b)
+                    || (c == f64::INFINITY && x > b)
                 {
                     1.0
                 } else if x < b {

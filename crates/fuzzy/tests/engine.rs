@@ -40,7 +40,14 @@ fn allocations() -> usize {
 /// An engine whose rule `k` fires output term `k` with activation `alphas[k]`
 /// (a rule weight on an always-true antecedent), so the aggregated set is
 /// `max_k imp(alpha_k, mu_k)`.
-fn weighted_engine(terms: Vec<Term>, alphas: &[f64], imp: TNorm, d: Defuzzifier, lo: f64, hi: f64) -> Engine {
+fn weighted_engine(
+    terms: Vec<Term>,
+    alphas: &[f64],
+    imp: TNorm,
+    d: Defuzzifier,
+    lo: f64,
+    hi: f64,
+) -> Engine {
     let input = InputVariable::new("x", 0.0, 1.0, vec![Term::rectangle("all", -1.0, 2.0)]);
     let out = OutputVariable::new("y", lo, hi, terms)
         .with_defuzzifier(d)
@@ -108,8 +115,12 @@ fn pl_term() -> impl Strategy<Value = Term> {
         } else {
             Term::ramp("t", v[1], v[0])
         }),
-        (sorted(5), proptest::collection::vec(0.0f64..1.0, 5))
-            .prop_map(|(x, y)| Term::new("t", Shape::Discrete { points: x.into_iter().zip(y).collect() })),
+        (sorted(5), proptest::collection::vec(0.0f64..1.0, 5)).prop_map(|(x, y)| Term::new(
+            "t",
+            Shape::Discrete {
+                points: x.into_iter().zip(y).collect()
+            }
+        )),
     ]
     .prop_flat_map(|t| (Just(t), 0.3f64..1.0))
     .prop_map(|(t, h)| t.with_height(h))
@@ -179,21 +190,52 @@ proptest! {
 #[test]
 fn exact_centroid_of_single_terms_is_known() {
     // A full triangle's centroid is (a + b + c) / 3.
-    let e = weighted_engine(vec![Term::triangle("t0", 0.0, 0.2, 1.0)], &[1.0], TNorm::Minimum, Defuzzifier::default(), 0.0, 1.0);
+    let e = weighted_engine(
+        vec![Term::triangle("t0", 0.0, 0.2, 1.0)],
+        &[1.0],
+        TNorm::Minimum,
+        Defuzzifier::default(),
+        0.0,
+        1.0,
+    );
     assert!((e.evaluate_vec(&[0.5]).unwrap()[0] - 0.4).abs() < 1e-15);
     // A symmetric set clipped at any level keeps its centre.
-    let e = weighted_engine(vec![Term::triangle("t0", -0.2, 0.0, 0.2)], &[0.37], TNorm::Minimum, Defuzzifier::default(), -0.2, 1.2);
+    let e = weighted_engine(
+        vec![Term::triangle("t0", -0.2, 0.0, 0.2)],
+        &[0.37],
+        TNorm::Minimum,
+        Defuzzifier::default(),
+        -0.2,
+        1.2,
+    );
     assert_eq!(e.evaluate_vec(&[0.5]).unwrap()[0], 0.0);
     // A rectangle (vertical edges) is exact too.
-    let e = weighted_engine(vec![Term::rectangle("t0", 0.2, 0.6)], &[0.5], TNorm::Minimum, Defuzzifier::default(), 0.0, 1.0);
+    let e = weighted_engine(
+        vec![Term::rectangle("t0", 0.2, 0.6)],
+        &[0.5],
+        TNorm::Minimum,
+        Defuzzifier::default(),
+        0.0,
+        1.0,
+    );
     assert!((e.evaluate_vec(&[0.5]).unwrap()[0] - 0.4).abs() < 1e-15);
 }
 
 #[test]
 fn two_overlapping_clipped_triangles_match_hand_computation() {
     // t0 = tri(0,0.25,0.5) clipped at 0.5 and t1 = tri(0.25,0.5,0.75) at 1.
-    let terms = vec![Term::triangle("t0", 0.0, 0.25, 0.5), Term::triangle("t1", 0.25, 0.5, 0.75)];
-    let e = weighted_engine(terms.clone(), &[0.5, 1.0], TNorm::Minimum, Defuzzifier::default(), 0.0, 1.0);
+    let terms = vec![
+        Term::triangle("t0", 0.0, 0.25, 0.5),
+        Term::triangle("t1", 0.25, 0.5, 0.75),
+    ];
+    let e = weighted_engine(
+        terms.clone(),
+        &[0.5, 1.0],
+        TNorm::Minimum,
+        Defuzzifier::default(),
+        0.0,
+        1.0,
+    );
     let exact = e.evaluate_vec(&[0.5]).unwrap()[0];
     let brute = brute_centroid(&terms, &[0.5, 1.0], TNorm::Minimum, 0.0, 1.0, 2_000_000);
     assert!((exact - brute).abs() < 1e-10, "{exact} vs {brute}");
@@ -202,8 +244,16 @@ fn two_overlapping_clipped_triangles_match_hand_computation() {
 #[test]
 fn no_rule_fired_gives_the_default() {
     let input = InputVariable::new("x", 0.0, 1.0, vec![Term::triangle("low", 0.0, 0.0, 0.5)]);
-    let out = OutputVariable::new("y", 0.0, 1.0, vec![Term::triangle("a", 0.0, 0.5, 1.0)]).with_default(0.25);
-    let e = Engine::new("t", vec![input], vec![out], Operators::default(), vec![Rule::new(Expr::is(0, 0), vec![(0, 0)])]).unwrap();
+    let out = OutputVariable::new("y", 0.0, 1.0, vec![Term::triangle("a", 0.0, 0.5, 1.0)])
+        .with_default(0.25);
+    let e = Engine::new(
+        "t",
+        vec![input],
+        vec![out],
+        Operators::default(),
+        vec![Rule::new(Expr::is(0, 0), vec![(0, 0)])],
+    )
+    .unwrap();
     assert_eq!(e.evaluate_vec(&[0.9]).unwrap(), vec![0.25]);
     assert!((e.evaluate_vec(&[0.1]).unwrap()[0] - 0.5).abs() < 1e-12);
 }
@@ -221,25 +271,67 @@ fn operators_and_not() {
         // The activation degree is the height of the clipped triangle:
         // measure it with a rule weight of 1 and compare to `want` through
         // the bisector-free route: the clipped top's width.
-        let e = Engine::new("t", vec![InputVariable::new("a", 0.0, 1.0, terms()), InputVariable::new("b", 0.0, 1.0, terms())], vec![out.clone().with_defuzzifier(Defuzzifier::SmallestOfMaximum(100_000))], ops, vec![Rule::new(expr, vec![(0, 0)])]).unwrap();
+        let e = Engine::new(
+            "t",
+            vec![
+                InputVariable::new("a", 0.0, 1.0, terms()),
+                InputVariable::new("b", 0.0, 1.0, terms()),
+            ],
+            vec![out
+                .clone()
+                .with_defuzzifier(Defuzzifier::SmallestOfMaximum(100_000))],
+            ops,
+            vec![Rule::new(expr, vec![(0, 0)])],
+        )
+        .unwrap();
         let som = e.evaluate_vec(&[a, b]).unwrap()[0];
         // For tri(0,0.5,1) clipped at h, the top starts at h/2.
         let degree = 2.0 * som;
-        assert!((degree - want).abs() < 2e-4, "{ops:?}: degree {degree}, want {want}");
+        assert!(
+            (degree - want).abs() < 2e-4,
+            "{ops:?}: degree {degree}, want {want}"
+        );
     };
     let _ = (a, b);
     let and = Expr::is(0, 1).and(Expr::is(1, 1));
     let or = Expr::is(0, 1).or(Expr::is(1, 1));
     check(Operators::default(), and.clone(), 0.6, 0.3, 0.3);
-    check(Operators { conjunction: TNorm::AlgebraicProduct, ..Default::default() }, and, 0.6, 0.5, 0.3);
+    check(
+        Operators {
+            conjunction: TNorm::AlgebraicProduct,
+            ..Default::default()
+        },
+        and,
+        0.6,
+        0.5,
+        0.3,
+    );
     check(Operators::default(), or.clone(), 0.6, 0.3, 0.6);
-    check(Operators { disjunction: SNorm::AlgebraicSum, ..Default::default() }, or, 0.5, 0.5, 0.75);
+    check(
+        Operators {
+            disjunction: SNorm::AlgebraicSum,
+            ..Default::default()
+        },
+        or,
+        0.5,
+        0.5,
+        0.75,
+    );
     check(Operators::default(), Expr::is_not(0, 1), 0.2, 0.0, 0.8);
 }
 
 #[test]
 fn evaluation_does_not_allocate() {
-    let terms: Vec<Term> = (0..5).map(|i| Term::triangle(format!("t{i}"), i as f64 * 0.25 - 0.25, i as f64 * 0.25, i as f64 * 0.25 + 0.25)).collect();
+    let terms: Vec<Term> = (0..5)
+        .map(|i| {
+            Term::triangle(
+                format!("t{i}"),
+                i as f64 * 0.25 - 0.25,
+                i as f64 * 0.25,
+                i as f64 * 0.25 + 0.25,
+            )
+        })
+        .collect();
     let a = InputVariable::new("a", 0.0, 1.0, terms.clone());
     let b = InputVariable::new("b", 0.0, 1.0, terms.clone());
     let outs: Vec<OutputVariable> = (0..6)
@@ -248,17 +340,34 @@ fn evaluation_does_not_allocate() {
     let mut rules = Vec::new();
     for i in 0..5 {
         for j in 0..5 {
-            rules.push(Rule::new(Expr::is(0, i).and(Expr::is(1, j)), (0..6).map(|o| (o, (i + j + o) % 5)).collect()));
+            rules.push(Rule::new(
+                Expr::is(0, i).and(Expr::is(1, j)),
+                (0..6).map(|o| (o, (i + j + o) % 5)).collect(),
+            ));
         }
     }
-    for d in [Defuzzifier::Centroid(Integration::Exact), Defuzzifier::Centroid(Integration::Sampled(100)), Defuzzifier::Bisector(100), Defuzzifier::MeanOfMaximum(100)] {
-        let e = Engine::new("t", vec![a.clone(), b.clone()], outs.clone(), Operators::default(), rules.clone()).unwrap().with_defuzzifier(d);
+    for d in [
+        Defuzzifier::Centroid(Integration::Exact),
+        Defuzzifier::Centroid(Integration::Sampled(100)),
+        Defuzzifier::Bisector(100),
+        Defuzzifier::MeanOfMaximum(100),
+    ] {
+        let e = Engine::new(
+            "t",
+            vec![a.clone(), b.clone()],
+            outs.clone(),
+            Operators::default(),
+            rules.clone(),
+        )
+        .unwrap()
+        .with_defuzzifier(d);
         let mut scratch = e.scratch();
         let mut out = [0.0; 6];
         let before = allocations();
         for k in 0..200 {
             let x = k as f64 / 199.0;
-            e.evaluate(&[x, 1.0 - x * 0.7], &mut out, &mut scratch).unwrap();
+            e.evaluate(&[x, 1.0 - x * 0.7], &mut out, &mut scratch)
+                .unwrap();
         }
         assert_eq!(allocations(), before, "{d:?} allocated during evaluation");
     }
@@ -266,8 +375,19 @@ fn evaluation_does_not_allocate() {
 
 #[test]
 fn evaluate_rejects_bad_calls() {
-    let e = weighted_engine(vec![Term::triangle("t0", 0.0, 0.5, 1.0)], &[1.0], TNorm::Minimum, Defuzzifier::default(), 0.0, 1.0);
-    assert!(e.evaluate_vec(&[f64::NAN]).unwrap_err().to_string().contains("`x` is NaN"));
+    let e = weighted_engine(
+        vec![Term::triangle("t0", 0.0, 0.5, 1.0)],
+        &[1.0],
+        TNorm::Minimum,
+        Defuzzifier::default(),
+        0.0,
+        1.0,
+    );
+    assert!(e
+        .evaluate_vec(&[f64::NAN])
+        .unwrap_err()
+        .to_string()
+        .contains("`x` is NaN"));
     assert!(e.evaluate_vec(&[0.1, 0.2]).is_err());
 }
 
@@ -284,7 +404,12 @@ fn engine_validation_names_the_problem() {
     assert!(bad.to_string().contains("input `x`: range"), "{bad}");
     let bad = Engine::new(
         "t",
-        vec![InputVariable::new("x", 0.0, 1.0, vec![Term::triangle("a", 0.5, 0.2, 1.0)])],
+        vec![InputVariable::new(
+            "x",
+            0.0,
+            1.0,
+            vec![Term::triangle("a", 0.5, 0.2, 1.0)],
+        )],
         vec![],
         Operators::default(),
         vec![],
@@ -325,25 +450,71 @@ RuleBlock: rules
 fn fll_import_reads_fuzzylite_text() {
     let e = from_fll(SAMPLE_FLL).unwrap();
     assert_eq!(e.inputs()[0].terms.len(), 2);
-    assert_eq!(e.outputs()[0].defuzzifier, Defuzzifier::Centroid(Integration::Sampled(200)));
+    assert_eq!(
+        e.outputs()[0].defuzzifier,
+        Defuzzifier::Centroid(Integration::Sampled(200))
+    );
     assert!(e.outputs()[0].default.is_nan());
     assert_eq!(e.outputs()[0].terms[1].height, 0.9);
     assert_eq!(e.rules()[1].weight, 0.5);
     assert_eq!(e.rules()[1].antecedent, Expr::is_not(0, 0));
-    assert_eq!(from_fll(&to_fll(&e)).unwrap().evaluate_vec(&[0.3]).unwrap(), e.evaluate_vec(&[0.3]).unwrap());
+    assert_eq!(
+        from_fll(&to_fll(&e)).unwrap().evaluate_vec(&[0.3]).unwrap(),
+        e.evaluate_vec(&[0.3]).unwrap()
+    );
 }
 
 #[test]
 fn fll_import_errors_name_line_and_column() {
     let cases = [
-        ("  term: small Triangle 0 0.25 0.5", "  term: small Triangle 0 x 0.5", "16:26", "expected a number"),
-        ("  term: small Triangle 0 0.25 0.5", "  term: small Blob 0 0.25 0.5", "16:15", "unsupported term type `Blob`"),
-        ("if a is lo then y is small", "if a is lo then y is huge", "24:30", "`huge` is not a term of `y`"),
-        ("if a is lo then y is small", "if b is lo then y is small", "", "unknown input variable `b`"),
-        ("if a is lo then y is small", "if a is very lo then y is small", "", "hedge `very` is not supported"),
-        ("if a is lo then y is small", "if a is lo and a is hi or a is lo then y is small", "", "needs parentheses"),
-        ("aggregation: Maximum", "aggregation: AlgebraicSum", "", "only `aggregation: Maximum`"),
-        ("defuzzifier: Centroid 200", "defuzzifier: Centroid -3", "", "positive integer"),
+        (
+            "  term: small Triangle 0 0.25 0.5",
+            "  term: small Triangle 0 x 0.5",
+            "16:26",
+            "expected a number",
+        ),
+        (
+            "  term: small Triangle 0 0.25 0.5",
+            "  term: small Blob 0 0.25 0.5",
+            "16:15",
+            "unsupported term type `Blob`",
+        ),
+        (
+            "if a is lo then y is small",
+            "if a is lo then y is huge",
+            "24:30",
+            "`huge` is not a term of `y`",
+        ),
+        (
+            "if a is lo then y is small",
+            "if b is lo then y is small",
+            "",
+            "unknown input variable `b`",
+        ),
+        (
+            "if a is lo then y is small",
+            "if a is very lo then y is small",
+            "",
+            "hedge `very` is not supported",
+        ),
+        (
+            "if a is lo then y is small",
+            "if a is lo and a is hi or a is lo then y is small",
+            "",
+            "needs parentheses",
+        ),
+        (
+            "aggregation: Maximum",
+            "aggregation: AlgebraicSum",
+            "",
+            "only `aggregation: Maximum`",
+        ),
+        (
+            "defuzzifier: Centroid 200",
+            "defuzzifier: Centroid -3",
+            "",
+            "positive integer",
+        ),
     ];
     for (from, to, at, msg) in cases {
         let text = SAMPLE_FLL.replace(from, to);
@@ -364,8 +535,14 @@ fn fcl_export_uses_cog_for_the_centroid() {
     let fcl = to_fcl(&e);
     assert!(fcl.contains("METHOD : COG;"), "{fcl}");
     assert!(fcl.contains("FUNCTION_BLOCK sample"));
-    assert!(fcl.contains("TERM small := (0.0, 0.0) (0.25, 1.0) (0.5, 0.0) (1.0, 0.0);"), "{fcl}");
-    assert!(fcl.contains("RULE 2 : IF a IS NOT lo THEN y IS big WITH 0.5;"), "{fcl}");
+    assert!(
+        fcl.contains("TERM small := (0.0, 0.0) (0.25, 1.0) (0.5, 0.0) (1.0, 0.0);"),
+        "{fcl}"
+    );
+    assert!(
+        fcl.contains("RULE 2 : IF a IS NOT lo THEN y IS big WITH 0.5;"),
+        "{fcl}"
+    );
     assert!(fcl.contains("DEFAULT := NC;"));
     assert!(fcl.trim_end().ends_with("END_FUNCTION_BLOCK"));
 }

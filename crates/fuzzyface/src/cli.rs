@@ -5,11 +5,17 @@ use std::process::ExitCode;
 
 use anyhow::{bail, Context, Result};
 use clap::{Args, Parser, Subcommand, ValueEnum};
-use expression::{Config, Emotion, Esv, Expression, Muscle, RuleBase, System, DEFAULT_SEED, DEFAULT_THRESHOLD};
+use expression::{
+    Config, Emotion, Esv, Expression, Muscle, RuleBase, System, DEFAULT_SEED, DEFAULT_THRESHOLD,
+};
 use fuzzy::{Defuzzifier, Integration};
 
 #[derive(Parser)]
-#[command(name = "fuzzyface", version, about = "Emotion State Vector -> fuzzy rules -> Facial Muscle Contraction Vector (Bui et al., 2001)")]
+#[command(
+    name = "fuzzyface",
+    version,
+    about = "Emotion State Vector -> fuzzy rules -> Facial Muscle Contraction Vector (Bui et al., 2001)"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
@@ -77,15 +83,24 @@ impl EmotionFlags {
         self.values().iter().any(|v| v.is_some())
     }
     fn values(&self) -> [Option<f64>; 6] {
-        [self.sadness, self.happiness, self.anger, self.fear, self.disgust, self.surprise]
+        [
+            self.sadness,
+            self.happiness,
+            self.anger,
+            self.fear,
+            self.disgust,
+            self.surprise,
+        ]
     }
     fn esv(&self) -> Result<Esv> {
         let mut esv = Esv::NEUTRAL;
         for (e, v) in Emotion::ALL.into_iter().zip(self.values()) {
             if let Some(v) = v {
-                esv = esv
-                    .with(e, v)
-                    .map_err(|_| anyhow::anyhow!("invalid value {v} for --{e}: an intensity is a finite number in [0, 1]"))?;
+                esv = esv.with(e, v).map_err(|_| {
+                    anyhow::anyhow!(
+                        "invalid value {v} for --{e}: an intensity is a finite number in [0, 1]"
+                    )
+                })?;
             }
         }
         Ok(esv)
@@ -134,10 +149,14 @@ fn parse_defuzz(s: &str) -> Result<Defuzzifier, String> {
     if let Some(n) = s.strip_prefix("sampled:") {
         return match n.parse::<u32>() {
             Ok(n) if n > 0 => Ok(Defuzzifier::Centroid(Integration::Sampled(n))),
-            _ => Err(format!("`{n}` is not a positive sample count; expected e.g. sampled:1000")),
+            _ => Err(format!(
+                "`{n}` is not a positive sample count; expected e.g. sampled:1000"
+            )),
         };
     }
-    Err(format!("expected `exact` or `sampled:N` (e.g. sampled:1000), found `{s}`"))
+    Err(format!(
+        "expected `exact` or `sampled:N` (e.g. sampled:1000), found `{s}`"
+    ))
 }
 
 fn parse_threshold(s: &str) -> Result<f64, String> {
@@ -172,7 +191,8 @@ pub fn run() -> ExitCode {
 fn load_rules(dir: Option<&Path>) -> Result<RuleBase> {
     match dir {
         None => Ok(RuleBase::embedded()),
-        Some(d) => RuleBase::from_dir(d).map_err(|e| anyhow::anyhow!("the rule directory has problems:\n{e}")),
+        Some(d) => RuleBase::from_dir(d)
+            .map_err(|e| anyhow::anyhow!("the rule directory has problems:\n{e}")),
     }
 }
 
@@ -210,12 +230,31 @@ pub fn json_line(out: &mut String, x: &Expression) {
 fn table(esv: &Esv, x: &Expression) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "mode      {}", x.mode.name());
-    let emotions: Vec<String> = x.mode.emotions().iter().map(|e| format!("{e} {:.3}", esv.get(*e))).collect();
-    let _ = writeln!(s, "emotions  {}", if emotions.is_empty() { "(none above the threshold)".into() } else { emotions.join(", ") });
+    let emotions: Vec<String> = x
+        .mode
+        .emotions()
+        .iter()
+        .map(|e| format!("{e} {:.3}", esv.get(*e)))
+        .collect();
+    let _ = writeln!(
+        s,
+        "emotions  {}",
+        if emotions.is_empty() {
+            "(none above the threshold)".into()
+        } else {
+            emotions.join(", ")
+        }
+    );
     let _ = writeln!(s, "\n{:<4} {:<30} {:<8} value", "no.", "muscle", "FACS");
     for (m, v) in x.fmcv.iter() {
         let bar = "#".repeat((v * 20.0).round() as usize);
-        let _ = writeln!(s, "{:<4} {:<30} {:<8} {v:.4}  {bar}", m.column(), m.id(), m.action_units());
+        let _ = writeln!(
+            s,
+            "{:<4} {:<30} {:<8} {v:.4}  {bar}",
+            m.column(),
+            m.id(),
+            m.action_units()
+        );
     }
     s
 }
@@ -253,8 +292,21 @@ struct EsvLine {
 
 fn parse_line(line: &str) -> Result<Esv, String> {
     let v: EsvLine = serde_json::from_str(line).map_err(|e| e.to_string())?;
-    let values = [v.sadness, v.happiness, v.anger, v.fear, v.disgust, v.surprise].map(|x| x.unwrap_or(0.0));
-    Esv::new(values).map_err(|e| format!("field `{}`: {} is not a finite number in [0, 1]", e.name, e.value))
+    let values = [
+        v.sadness,
+        v.happiness,
+        v.anger,
+        v.fear,
+        v.disgust,
+        v.surprise,
+    ]
+    .map(|x| x.unwrap_or(0.0));
+    Esv::new(values).map_err(|e| {
+        format!(
+            "field `{}`: {} is not a finite number in [0, 1]",
+            e.name, e.value
+        )
+    })
 }
 
 fn stream(system: &System) -> Result<ExitCode> {
@@ -282,7 +334,11 @@ fn stream(system: &System) -> Result<ExitCode> {
             Ok(esv) => json_line(&mut buf, &system.evaluate_with(&esv, &mut scratch)),
             Err(e) => {
                 failed += 1;
-                let _ = write!(buf, "{{\"line\":{n},\"error\":{}}}", serde_json::to_string(&e).expect("a string"));
+                let _ = write!(
+                    buf,
+                    "{{\"line\":{n},\"error\":{}}}",
+                    serde_json::to_string(&e).expect("a string")
+                );
             }
         }
         buf.push('\n');
@@ -295,7 +351,9 @@ fn stream(system: &System) -> Result<ExitCode> {
     }
     out.flush().ok();
     if failed > 0 {
-        eprintln!("error: {failed} of {n} line(s) failed; see the {{\"line\":N,\"error\":...}} objects");
+        eprintln!(
+            "error: {failed} of {n} line(s) failed; see the {{\"line\":N,\"error\":...}} objects"
+        );
         return Ok(ExitCode::FAILURE);
     }
     Ok(ExitCode::SUCCESS)
@@ -303,9 +361,20 @@ fn stream(system: &System) -> Result<ExitCode> {
 
 fn rules(cmd: RulesCommand) -> Result<ExitCode> {
     match cmd {
-        RulesCommand::Export { format, out, rules, defuzz } => {
+        RulesCommand::Export {
+            format,
+            out,
+            rules,
+            defuzz,
+        } => {
             let rb = load_rules(rules.as_deref())?;
-            let system = System::new(&rb, Config { defuzzifier: defuzz, ..Config::default() });
+            let system = System::new(
+                &rb,
+                Config {
+                    defuzzifier: defuzz,
+                    ..Config::default()
+                },
+            );
             std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
             for kind in expression::TableKind::all() {
                 let engine = system.engine(kind);
@@ -314,14 +383,19 @@ fn rules(cmd: RulesCommand) -> Result<ExitCode> {
                     ExportFormat::Fcl => ("fcl", fuzzy::to_fcl(engine)),
                 };
                 let path = out.join(format!("{}.{ext}", kind.stem()));
-                std::fs::write(&path, text).with_context(|| format!("writing {}", path.display()))?;
+                std::fs::write(&path, text)
+                    .with_context(|| format!("writing {}", path.display()))?;
                 println!("{}", path.display());
             }
             Ok(ExitCode::SUCCESS)
         }
         RulesCommand::Check { dir } => match RuleBase::from_dir(&dir) {
             Ok(rb) => {
-                println!("{}: ok (sets.txt and {} tables)", dir.display(), rb.tables.len());
+                println!(
+                    "{}: ok (sets.txt and {} tables)",
+                    dir.display(),
+                    rb.tables.len()
+                );
                 Ok(ExitCode::SUCCESS)
             }
             Err(errors) => {
@@ -339,9 +413,14 @@ fn rules(cmd: RulesCommand) -> Result<ExitCode> {
                 if path.exists() && !force {
                     bail!("{} exists; pass --force to overwrite", path.display());
                 }
-                std::fs::write(&path, text).with_context(|| format!("writing {}", path.display()))?;
+                std::fs::write(&path, text)
+                    .with_context(|| format!("writing {}", path.display()))?;
             }
-            println!("wrote sets.txt and {} tables to {}", expression::EMBEDDED.len() - 1, dir.display());
+            println!(
+                "wrote sets.txt and {} tables to {}",
+                expression::EMBEDDED.len() - 1,
+                dir.display()
+            );
             Ok(ExitCode::SUCCESS)
         }
     }
@@ -357,9 +436,20 @@ pub fn paper_examples() -> Vec<(String, Esv)> {
     for x in [0.2, 0.4, 0.6, 0.8, 1.0] {
         v.push((format!("fig6 surprise {x:.1}"), one(Emotion::Surprise, x)));
     }
-    let two = |a: Emotion, b: Emotion| Esv::NEUTRAL.with(a, 0.8).and_then(|e| e.with(b, 0.8)).expect("valid");
-    v.push(("fig7 anger+disgust".into(), two(Emotion::Anger, Emotion::Disgust)));
-    v.push(("fig7 happiness+surprise".into(), two(Emotion::Happiness, Emotion::Surprise)));
+    let two = |a: Emotion, b: Emotion| {
+        Esv::NEUTRAL
+            .with(a, 0.8)
+            .and_then(|e| e.with(b, 0.8))
+            .expect("valid")
+    };
+    v.push((
+        "fig7 anger+disgust".into(),
+        two(Emotion::Anger, Emotion::Disgust),
+    ));
+    v.push((
+        "fig7 happiness+surprise".into(),
+        two(Emotion::Happiness, Emotion::Surprise),
+    ));
     v
 }
 

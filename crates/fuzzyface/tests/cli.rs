@@ -7,7 +7,14 @@ use std::process::{Command, Output, Stdio};
 
 use serde_json::Value;
 
-const EMOTIONS: [&str; 6] = ["sadness", "happiness", "anger", "fear", "disgust", "surprise"];
+const EMOTIONS: [&str; 6] = [
+    "sadness",
+    "happiness",
+    "anger",
+    "fear",
+    "disgust",
+    "surprise",
+];
 
 fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_fuzzyface"))
@@ -49,7 +56,10 @@ fn no_panic(o: &Output) {
 }
 
 fn workspace() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..").canonicalize().unwrap()
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .canonicalize()
+        .unwrap()
 }
 
 // ---- the oracle -------------------------------------------------------------
@@ -70,7 +80,11 @@ impl Rng {
             return hi;
         }
         let v = lo + (hi - lo) * self.next();
-        if v <= lo { hi } else { v }
+        if v <= lo {
+            hi
+        } else {
+            v
+        }
     }
 }
 
@@ -84,7 +98,13 @@ fn oracle_esvs(per_collection: usize) -> Vec<[f64; 6]> {
         for _ in 0..per_collection {
             let mut v = [0.0; 6];
             for (i, x) in v.iter_mut().enumerate() {
-                *x = if i == e { rng.above(0.1, 1.0) } else if rng.next() < 0.3 { 0.0 } else { 0.1 * rng.next() };
+                *x = if i == e {
+                    rng.above(0.1, 1.0)
+                } else if rng.next() < 0.3 {
+                    0.0
+                } else {
+                    0.1 * rng.next()
+                };
             }
             out.push(v);
         }
@@ -98,7 +118,11 @@ fn oracle_esvs(per_collection: usize) -> Vec<[f64; 6]> {
                 let floor = v[a].min(v[b]);
                 for (i, x) in v.iter_mut().enumerate() {
                     if i != a && i != b {
-                        *x = if rng.next() < 0.5 { 0.0 } else { floor * 0.99 * rng.next() };
+                        *x = if rng.next() < 0.5 {
+                            0.0
+                        } else {
+                            floor * 0.99 * rng.next()
+                        };
                     }
                 }
                 out.push(v);
@@ -109,7 +133,12 @@ fn oracle_esvs(per_collection: usize) -> Vec<[f64; 6]> {
 }
 
 fn esv_line(v: &[f64; 6]) -> String {
-    let fields: Vec<String> = EMOTIONS.iter().zip(v).filter(|(_, x)| **x != 0.0).map(|(e, x)| format!("\"{e}\":{x:?}")).collect();
+    let fields: Vec<String> = EMOTIONS
+        .iter()
+        .zip(v)
+        .filter(|(_, x)| **x != 0.0)
+        .map(|(e, x)| format!("\"{e}\":{x:?}"))
+        .collect();
     format!("{{{}}}\n", fields.join(","))
 }
 
@@ -129,7 +158,16 @@ fn python() -> PathBuf {
 fn pyfuzzylite_oracle_agrees_on_every_collection() {
     let dir = tempfile::tempdir().unwrap();
     let fll = dir.path().join("fll");
-    let o = run(&["rules", "export", "--format", "fll", "--defuzz", "sampled:1000", "--out", fll.to_str().unwrap()]);
+    let o = run(&[
+        "rules",
+        "export",
+        "--format",
+        "fll",
+        "--defuzz",
+        "sampled:1000",
+        "--out",
+        fll.to_str().unwrap(),
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert_eq!(std::fs::read_dir(&fll).unwrap().count(), 21);
 
@@ -138,9 +176,15 @@ fn pyfuzzylite_oracle_agrees_on_every_collection() {
     let input: String = esvs.iter().map(esv_line).collect();
     let parse = |o: Output| -> Vec<Value> {
         assert!(o.status.success(), "{}", stderr(&o));
-        stdout(&o).lines().map(|l| serde_json::from_str(l).unwrap()).collect()
+        stdout(&o)
+            .lines()
+            .map(|l| serde_json::from_str(l).unwrap())
+            .collect()
     };
-    let sampled = parse(run_stdin(&["fmcv", "--jsonl", "--defuzz", "sampled:1000"], &input));
+    let sampled = parse(run_stdin(
+        &["fmcv", "--jsonl", "--defuzz", "sampled:1000"],
+        &input,
+    ));
     let exact = parse(run_stdin(&["fmcv", "--jsonl"], &input));
     assert_eq!(sampled.len(), esvs.len());
 
@@ -148,28 +192,53 @@ fn pyfuzzylite_oracle_agrees_on_every_collection() {
     let mut job: BTreeMap<String, Vec<Vec<f64>>> = BTreeMap::new();
     let mut index: Vec<(String, usize)> = Vec::new();
     for (v, r) in esvs.iter().zip(&sampled) {
-        let emotions: Vec<&str> = r["emotions"].as_array().unwrap().iter().map(|e| e.as_str().unwrap()).collect();
+        let emotions: Vec<&str> = r["emotions"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|e| e.as_str().unwrap())
+            .collect();
         let stem = match r["mode"].as_str().unwrap() {
             "single" => format!("single-{}", emotions[0]),
             "blend" => format!("blend-{}-{}", emotions[0], emotions[1]),
             m => panic!("unexpected mode {m} for {v:?}"),
         };
-        let inputs: Vec<f64> = emotions.iter().map(|e| v[EMOTIONS.iter().position(|x| x == e).unwrap()]).collect();
+        let inputs: Vec<f64> = emotions
+            .iter()
+            .map(|e| v[EMOTIONS.iter().position(|x| x == e).unwrap()])
+            .collect();
         let rows = job.entry(stem.clone()).or_default();
         index.push((stem, rows.len()));
         rows.push(inputs);
     }
-    assert_eq!(job.len(), 21, "every collection is exercised: {:?}", job.keys().collect::<Vec<_>>());
+    assert_eq!(
+        job.len(),
+        21,
+        "every collection is exercised: {:?}",
+        job.keys().collect::<Vec<_>>()
+    );
 
     let job_path = dir.path().join("job.json");
     let out_path = dir.path().join("out.json");
     std::fs::write(&job_path, serde_json::to_string(&job).unwrap()).unwrap();
     let script = workspace().join("scripts/oracle/pyfuzzylite_eval.py");
-    let o = Command::new(python()).arg(&script).arg(&fll).arg(&job_path).arg(&out_path).output().unwrap();
+    let o = Command::new(python())
+        .arg(&script)
+        .arg(&fll)
+        .arg(&job_path)
+        .arg(&out_path)
+        .output()
+        .unwrap();
     assert!(o.status.success(), "pyfuzzylite failed: {}", stderr(&o));
-    let reference: BTreeMap<String, Vec<Vec<f64>>> = serde_json::from_str(&std::fs::read_to_string(&out_path).unwrap()).unwrap();
+    let reference: BTreeMap<String, Vec<Vec<f64>>> =
+        serde_json::from_str(&std::fs::read_to_string(&out_path).unwrap()).unwrap();
 
-    let muscles: Vec<String> = sampled[0]["fmcv"].as_object().unwrap().keys().cloned().collect();
+    let muscles: Vec<String> = sampled[0]["fmcv"]
+        .as_object()
+        .unwrap()
+        .keys()
+        .cloned()
+        .collect();
     assert_eq!(muscles.len(), 18);
     let (mut worst_sampled, mut worst_exact) = (0.0f64, 0.0f64);
     for (i, (stem, row)) in index.iter().enumerate() {
@@ -180,8 +249,16 @@ fn pyfuzzylite_oracle_agrees_on_every_collection() {
             let w = want[m].clamp(0.0, 1.0);
             let s = sampled[i]["fmcv"][muscle].as_f64().unwrap();
             let x = exact[i]["fmcv"][muscle].as_f64().unwrap();
-            assert!((s - w).abs() <= 1e-9, "{stem} {:?} {muscle}: sampled {s} vs pyfuzzylite {w}", esvs[i]);
-            assert!((x - w).abs() <= 2e-5, "{stem} {:?} {muscle}: exact {x} vs pyfuzzylite {w}", esvs[i]);
+            assert!(
+                (s - w).abs() <= 1e-9,
+                "{stem} {:?} {muscle}: sampled {s} vs pyfuzzylite {w}",
+                esvs[i]
+            );
+            assert!(
+                (x - w).abs() <= 2e-5,
+                "{stem} {:?} {muscle}: exact {x} vs pyfuzzylite {w}",
+                esvs[i]
+            );
             worst_sampled = worst_sampled.max((s - w).abs());
             worst_exact = worst_exact.max((x - w).abs());
         }
@@ -211,7 +288,11 @@ fn fmcv_json_has_mode_emotions_and_all_18_muscles() {
 
     let n = json(&["fmcv", "--json"]);
     assert_eq!(n["mode"], "neutral");
-    assert!(n["fmcv"].as_object().unwrap().values().all(|x| x.as_f64() == Some(0.0)));
+    assert!(n["fmcv"]
+        .as_object()
+        .unwrap()
+        .values()
+        .all(|x| x.as_f64() == Some(0.0)));
 }
 
 #[test]
@@ -221,19 +302,46 @@ fn fmcv_table_is_readable() {
     let s = stdout(&o);
     assert!(s.contains("mode      single"), "{s}");
     assert!(s.contains("emotions  happiness 0.800"), "{s}");
-    assert!(s.lines().any(|l| l.starts_with("m1   zygomatic_major")), "{s}");
+    assert!(
+        s.lines().any(|l| l.starts_with("m1   zygomatic_major")),
+        "{s}"
+    );
     assert_eq!(s.lines().filter(|l| l.contains(" AU")).count(), 18, "{s}");
 }
 
 #[test]
 fn threshold_and_seed_flags() {
     // 0.15 is above the default threshold 0.1 but not above 0.2.
-    assert_eq!(json(&["fmcv", "--anger", "0.15", "--json"])["mode"], "single");
-    assert_eq!(json(&["fmcv", "--anger", "0.15", "--threshold", "0.2", "--json"])["mode"], "neutral");
+    assert_eq!(
+        json(&["fmcv", "--anger", "0.15", "--json"])["mode"],
+        "single"
+    );
+    assert_eq!(
+        json(&["fmcv", "--anger", "0.15", "--threshold", "0.2", "--json"])["mode"],
+        "neutral"
+    );
     // A three-way tie: the seed decides, reproducibly.
-    let pick = |seed: &str| json(&["fmcv", "--sadness", "0.5", "--anger", "0.5", "--fear", "0.5", "--seed", seed, "--json"])["emotions"].clone();
-    let picks: std::collections::BTreeSet<String> = (0..20).map(|s| pick(&s.to_string()).to_string()).collect();
-    assert!(picks.len() > 1, "different seeds pick different pairs: {picks:?}");
+    let pick = |seed: &str| {
+        json(&[
+            "fmcv",
+            "--sadness",
+            "0.5",
+            "--anger",
+            "0.5",
+            "--fear",
+            "0.5",
+            "--seed",
+            seed,
+            "--json",
+        ])["emotions"]
+            .clone()
+    };
+    let picks: std::collections::BTreeSet<String> =
+        (0..20).map(|s| pick(&s.to_string()).to_string()).collect();
+    assert!(
+        picks.len() > 1,
+        "different seeds pick different pairs: {picks:?}"
+    );
     assert_eq!(pick("7"), pick("7"));
 }
 
@@ -268,16 +376,48 @@ fn jsonl_stream_reports_bad_lines_and_goes_on() {
     let o = run_stdin(&["fmcv", "--jsonl"], input);
     no_panic(&o);
     assert!(!o.status.success());
-    assert!(stderr(&o).contains("5 of 8 line(s) failed"), "{}", stderr(&o));
-    let lines: Vec<Value> = stdout(&o).lines().map(|l| serde_json::from_str(l).unwrap()).collect();
-    assert_eq!(lines.len(), 7, "blank lines are skipped, every other line answered");
+    assert!(
+        stderr(&o).contains("5 of 8 line(s) failed"),
+        "{}",
+        stderr(&o)
+    );
+    let lines: Vec<Value> = stdout(&o)
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(
+        lines.len(),
+        7,
+        "blank lines are skipped, every other line answered"
+    );
     assert_eq!(lines[0]["mode"], "blend");
     assert_eq!(lines[1]["line"], 2);
     assert_eq!(lines[2]["line"], 3);
-    assert!(lines[2]["error"].as_str().unwrap().contains("unknown field `joy`"), "{}", lines[2]);
-    assert!(lines[3]["error"].as_str().unwrap().contains("field `anger`: 1.5"), "{}", lines[3]);
-    assert!(lines[4]["error"].as_str().unwrap().contains("field `anger`: -0.1"));
-    assert!(lines[5]["error"].as_str().unwrap().contains("invalid type"), "{}", lines[5]);
+    assert!(
+        lines[2]["error"]
+            .as_str()
+            .unwrap()
+            .contains("unknown field `joy`"),
+        "{}",
+        lines[2]
+    );
+    assert!(
+        lines[3]["error"]
+            .as_str()
+            .unwrap()
+            .contains("field `anger`: 1.5"),
+        "{}",
+        lines[3]
+    );
+    assert!(lines[4]["error"]
+        .as_str()
+        .unwrap()
+        .contains("field `anger`: -0.1"));
+    assert!(
+        lines[5]["error"].as_str().unwrap().contains("invalid type"),
+        "{}",
+        lines[5]
+    );
     assert_eq!(lines[6]["mode"], "single");
     assert_eq!(lines[6]["emotions"][0], "happiness");
 
@@ -293,9 +433,19 @@ fn rules_export_writes_every_collection() {
     let dir = tempfile::tempdir().unwrap();
     for fmt in ["fll", "fcl"] {
         let out = dir.path().join(fmt);
-        let o = run(&["rules", "export", "--format", fmt, "--out", out.to_str().unwrap()]);
+        let o = run(&[
+            "rules",
+            "export",
+            "--format",
+            fmt,
+            "--out",
+            out.to_str().unwrap(),
+        ]);
         assert!(o.status.success(), "{}", stderr(&o));
-        let mut names: Vec<String> = std::fs::read_dir(&out).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+        let mut names: Vec<String> = std::fs::read_dir(&out)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
         names.sort();
         assert_eq!(names.len(), 21);
         assert!(names.contains(&format!("single-sadness.{fmt}")));
@@ -304,8 +454,13 @@ fn rules_export_writes_every_collection() {
         let text = std::fs::read_to_string(out.join(format!("blend-sadness-fear.{fmt}"))).unwrap();
         if fmt == "fll" {
             assert_eq!(text.matches("OutputVariable:").count(), 18);
-            assert!(text.contains("InputVariable: sadness") && text.contains("InputVariable: fear"));
-            assert!(text.contains("rule: if sadness is m and fear is l then frontalis_medialis is m"), "{text}");
+            assert!(
+                text.contains("InputVariable: sadness") && text.contains("InputVariable: fear")
+            );
+            assert!(
+                text.contains("rule: if sadness is m and fear is l then frontalis_medialis is m"),
+                "{text}"
+            );
             // It parses back with our importer too.
             fuzzy::from_fll(&text).unwrap();
         } else {
@@ -333,12 +488,22 @@ fn rules_init_check_and_use_an_edited_copy() {
     let text = std::fs::read_to_string(&path).unwrap();
     let edited: String = text
         .lines()
-        .map(|l| if l.starts_with("vh ") { format!("{} vb", l.trim_end().rsplit_once(' ').unwrap().0) } else { l.to_string() })
+        .map(|l| {
+            if l.starts_with("vh ") {
+                format!("{} vb", l.trim_end().rsplit_once(' ').unwrap().0)
+            } else {
+                l.to_string()
+            }
+        })
         .collect::<Vec<_>>()
         .join("\n");
     std::fs::write(&path, edited).unwrap();
-    let before = json(&["fmcv", "--happiness", "1", "--json"])["fmcv"]["jaw"].as_f64().unwrap();
-    let after = json(&["fmcv", "--happiness", "1", "--rules", r, "--json"])["fmcv"]["jaw"].as_f64().unwrap();
+    let before = json(&["fmcv", "--happiness", "1", "--json"])["fmcv"]["jaw"]
+        .as_f64()
+        .unwrap();
+    let after = json(&["fmcv", "--happiness", "1", "--rules", r, "--json"])["fmcv"]["jaw"]
+        .as_f64()
+        .unwrap();
     assert!(before < 0.5 && after > 0.99, "jaw {before} -> {after}");
 }
 
@@ -357,8 +522,16 @@ fn rules_check_reports_every_problem_with_position() {
     edit("single-sadness.table", "vl       vs  vs", "vl       vs  xx");
     edit("single-anger.table", "anger  m12", "anger  m99");
     edit("single-fear.table", "\nvh ", "\nh ");
-    edit("blend-sadness-fear.table", "vl       vl    vs", "vl       vl    vs  vs");
-    edit("sets.txt", "vs    Triangle -0.10 0.10 0.30", "vs    Triangle -0.10 abc 0.30");
+    edit(
+        "blend-sadness-fear.table",
+        "vl       vl    vs",
+        "vl       vl    vs  vs",
+    );
+    edit(
+        "sets.txt",
+        "vs    Triangle -0.10 0.10 0.30",
+        "vs    Triangle -0.10 abc 0.30",
+    );
     std::fs::remove_file(rules.join("blend-fear-surprise.table")).unwrap();
     std::fs::write(rules.join("blend-joy-fear.table"), "joy fear m1\n").unwrap();
 
@@ -368,7 +541,8 @@ fn rules_check_reports_every_problem_with_position() {
     let out = stdout(&o);
     let has = |file: &str, msg: &str| {
         assert!(
-            out.lines().any(|l| l.starts_with(&format!("{r}/{file}")) && l.contains(msg)),
+            out.lines()
+                .any(|l| l.starts_with(&format!("{r}/{file}")) && l.contains(msg)),
             "no `{file}` line with `{msg}` in:\n{out}"
         );
     };
@@ -383,7 +557,11 @@ fn rules_check_reports_every_problem_with_position() {
     let out = stdout(&o);
     let has = |file: &str, pos: &str, msg: &str| {
         let prefix = format!("{r}/{file}:{pos}");
-        assert!(out.lines().any(|l| l.starts_with(&prefix) && l.contains(msg)), "no `{prefix}` `{msg}` in:\n{out}");
+        assert!(
+            out.lines()
+                .any(|l| l.starts_with(&prefix) && l.contains(msg)),
+            "no `{prefix}` `{msg}` in:\n{out}"
+        );
     };
     has("single-sadness.table", "", "unknown contraction term `xx`");
     has("single-anger.table", "", "unknown muscle `m99`");
@@ -393,7 +571,10 @@ fn rules_check_reports_every_problem_with_position() {
     // Positions are line:column.
     let line = out.lines().find(|l| l.contains("`xx`")).unwrap();
     let pos: Vec<&str> = line.split(':').collect();
-    assert!(pos[1].parse::<usize>().unwrap() > 10 && pos[2].parse::<usize>().unwrap() > 1, "{line}");
+    assert!(
+        pos[1].parse::<usize>().unwrap() > 10 && pos[2].parse::<usize>().unwrap() > 1,
+        "{line}"
+    );
     assert!(out.lines().count() >= 7, "{out}");
 
     // Using the broken directory is an error, not a panic.
@@ -416,5 +597,8 @@ fn demo_prints_the_paper_examples() {
     let o = run(&[]);
     assert!(o.status.success());
     let s = stdout(&o);
-    assert!(s.contains("fig5 neutral") && s.contains("fig7 happiness+surprise"), "{s}");
+    assert!(
+        s.contains("fig5 neutral") && s.contains("fig7 happiness+surprise"),
+        "{s}"
+    );
 }
