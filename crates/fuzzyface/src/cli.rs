@@ -291,7 +291,13 @@ struct EsvLine {
 }
 
 fn parse_line(line: &str) -> Result<Esv, String> {
-    let v: EsvLine = serde_json::from_str(line).map_err(|e| e.to_string())?;
+    let v: EsvLine = serde_json::from_str(line).map_err(|e| {
+        // serde_json ends its message with "at line 1 column C"; within a
+        // one-line object the column is what locates the problem.
+        let msg = e.to_string();
+        let msg = msg.rsplit_once(" at line ").map_or(msg.as_str(), |(m, _)| m).to_string();
+        format!("column {}: {msg}", e.column())
+    })?;
     let values = [
         v.sadness,
         v.happiness,
