@@ -295,7 +295,10 @@ fn parse_line(line: &str) -> Result<Esv, String> {
         // serde_json ends its message with "at line 1 column C"; within a
         // one-line object the column is what locates the problem.
         let msg = e.to_string();
-        let msg = msg.rsplit_once(" at line ").map_or(msg.as_str(), |(m, _)| m).to_string();
+        let msg = msg
+            .rsplit_once(" at line ")
+            .map_or(msg.as_str(), |(m, _)| m)
+            .to_string();
         format!("column {}: {msg}", e.column())
     })?;
     let values = [
