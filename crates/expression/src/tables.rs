@@ -434,6 +434,15 @@ fn parse_sets(file: &str, text: &str, errors: &mut Vec<RuleError>) -> Option<Set
     })
 }
 
+/// `vl, l`: the intensity term names of a row.
+fn row_names(sets: &Sets, terms: &[usize]) -> String {
+    let names: Vec<&str> = terms
+        .iter()
+        .map(|&t| sets.intensity.terms[t].name.as_str())
+        .collect();
+    names.join(", ")
+}
+
 fn parse_table(
     file: &str,
     kind: TableKind,
@@ -530,16 +539,12 @@ fn parse_table(
         }
         if ok {
             if let Some((_, first)) = seen.iter().find(|(c, _)| *c == intensity) {
-                let names: Vec<&str> = intensity
-                    .iter()
-                    .map(|&t| sets.intensity.terms[t].name.as_str())
-                    .collect();
                 err(
                     line,
                     w[0].0,
                     format!(
                         "duplicate row for ({}); the first is at line {first}",
-                        names.join(", ")
+                        row_names(sets, &intensity)
                     ),
                 );
                 continue;
@@ -588,14 +593,10 @@ fn parse_table(
     };
     for c in combos {
         if !seen.iter().any(|(r, _)| *r == c) {
-            let names: Vec<&str> = c
-                .iter()
-                .map(|&t| sets.intensity.terms[t].name.as_str())
-                .collect();
             err(
                 header_line,
                 1,
-                format!("missing the row for ({})", names.join(", ")),
+                format!("missing the row for ({})", row_names(sets, &c)),
             );
         }
     }

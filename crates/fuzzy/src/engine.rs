@@ -203,15 +203,10 @@ impl Engine {
                     o.name
                 ));
             }
+            // Only the exact centroid has no resolution.
             if o.defuzzifier.resolution() == 0
-                && !matches!(o.defuzzifier, crate::Defuzzifier::Centroid(_))
+                && o.defuzzifier != crate::Defuzzifier::Centroid(crate::Integration::Exact)
             {
-                return err(format!(
-                    "output `{}`: resolution must be at least 1",
-                    o.name
-                ));
-            }
-            if let crate::Defuzzifier::Centroid(crate::Integration::Sampled(0)) = o.defuzzifier {
                 return err(format!(
                     "output `{}`: resolution must be at least 1",
                     o.name

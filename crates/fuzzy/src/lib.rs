@@ -30,7 +30,7 @@
 //!   rule are computed once per evaluation.
 //!
 //! ```
-//! use fuzzy::{Engine, InputVariable, OutputVariable, Operators, Term};
+//! use fuzzy::{Engine, Expr, InputVariable, OutputVariable, Operators, Rule, Term};
 //!
 //! let temp = InputVariable::new("temp", 0.0, 40.0, vec![
 //!     Term::ramp("cold", 20.0, 0.0),
@@ -40,11 +40,13 @@
 //!     Term::triangle("slow", 0.0, 0.25, 0.5),
 //!     Term::triangle("fast", 0.5, 0.75, 1.0),
 //! ]);
-//! let mut engine = Engine::new("fan", vec![temp], vec![fan], Operators::default(), vec![])?;
-//! let engine = fuzzy::from_fll(&fuzzy::to_fll(&engine).replace(
-//!     "activation: General",
-//!     "activation: General\n  rule: if temp is cold then fan is slow\n  rule: if temp is hot then fan is fast",
-//! ))?;
+//! // if temp is cold then fan is slow; if temp is hot then fan is fast
+//! let rules = vec![
+//!     Rule::new(Expr::is(0, 0), vec![(0, 0)]),
+//!     Rule::new(Expr::is(0, 1), vec![(0, 1)]),
+//! ];
+//! let engine = Engine::new("fan", vec![temp], vec![fan], Operators::default(), rules)?;
+//! assert_eq!(engine.rule_text(&engine.rules()[1]), "if temp is hot then fan is fast");
 //! let mut scratch = engine.scratch();
 //! let mut out = [0.0];
 //! engine.evaluate(&[40.0], &mut out, &mut scratch)?;

@@ -261,38 +261,28 @@ fn no_rule_fired_gives_the_default() {
 #[test]
 fn operators_and_not() {
     let terms = || vec![Term::ramp("lo", 1.0, 0.0), Term::ramp("hi", 0.0, 1.0)];
-    let a = InputVariable::new("a", 0.0, 1.0, terms());
-    let b = InputVariable::new("b", 0.0, 1.0, terms());
-    // Output terms are narrow rectangles so that the centroid reads back
-    // which one fired; MeanOfMaximum isolates the strongest.
+    // One rule concludes tri(0, 0.5, 1); clipped at the rule's degree h, its
+    // flat top starts at h/2, which the smallest of maximum reads back.
     let out = OutputVariable::new("y", 0.0, 1.0, vec![Term::triangle("t", 0.0, 0.5, 1.0)])
-        .with_defuzzifier(Defuzzifier::MeanOfMaximum(1000));
+        .with_defuzzifier(Defuzzifier::SmallestOfMaximum(100_000));
     let check = |ops: Operators, expr: Expr, a: f64, b: f64, want: f64| {
-        // The activation degree is the height of the clipped triangle:
-        // measure it with a rule weight of 1 and compare to `want` through
-        // the bisector-free route: the clipped top's width.
         let e = Engine::new(
             "t",
             vec![
                 InputVariable::new("a", 0.0, 1.0, terms()),
                 InputVariable::new("b", 0.0, 1.0, terms()),
             ],
-            vec![out
-                .clone()
-                .with_defuzzifier(Defuzzifier::SmallestOfMaximum(100_000))],
+            vec![out.clone()],
             ops,
             vec![Rule::new(expr, vec![(0, 0)])],
         )
         .unwrap();
-        let som = e.evaluate_vec(&[a, b]).unwrap()[0];
-        // For tri(0,0.5,1) clipped at h, the top starts at h/2.
-        let degree = 2.0 * som;
+        let degree = 2.0 * e.evaluate_vec(&[a, b]).unwrap()[0];
         assert!(
             (degree - want).abs() < 2e-4,
             "{ops:?}: degree {degree}, want {want}"
         );
     };
-    let _ = (a, b);
     let and = Expr::is(0, 1).and(Expr::is(1, 1));
     let or = Expr::is(0, 1).or(Expr::is(1, 1));
     check(Operators::default(), and.clone(), 0.6, 0.3, 0.3);
