@@ -28,8 +28,55 @@ enum Command {
     /// Export, check or copy rule tables.
     #[command(subcommand)]
     Rules(RulesCommand),
-    /// Print the FMCVs of the paper's figures (the default when no command is given).
+    /// Print the FMCVs of the paper's figures as a table.
     Demo(SystemArgs),
+    /// Render one face to a PNG file, from emotions (through the rules) or
+    /// from muscle values.
+    Render(RenderArgs),
+    /// Reproduce the paper's Figures 5, 6 and 7 as PNG files, contact
+    /// sheets and figures.json (the default when no command is given).
+    Figures(FiguresArgs),
+}
+
+#[derive(Args)]
+struct RenderArgs {
+    #[command(flatten)]
+    emotions: EmotionFlags,
+    /// Set muscles directly instead: NAME[:left|:right]=VALUE,... with NAME
+    /// an id (zygomatic_major), a table column (m1) or jaw.
+    #[arg(long, value_name = "LIST", value_parser = crate::figures::parse_fmcv, conflicts_with_all = ["sadness", "happiness", "anger", "fear", "disgust", "surprise"])]
+    fmcv: Option<crate::figures::MuscleSettings>,
+    /// Image width and height in pixels.
+    #[arg(long, default_value_t = 512, value_parser = crate::figures::parse_size)]
+    size: u32,
+    #[arg(long, value_enum, default_value = "front")]
+    view: crate::draw::View,
+    /// Anti-aliasing: samples per pixel along each axis (1-4).
+    #[arg(long, default_value_t = 3, value_parser = crate::figures::parse_supersample)]
+    supersample: u32,
+    /// Transparent background instead of light grey.
+    #[arg(long)]
+    transparent: bool,
+    #[command(flatten)]
+    system: SystemArgs,
+    /// Output PNG file.
+    #[arg(short = 'o', long = "out", value_name = "FILE")]
+    out: PathBuf,
+}
+
+#[derive(Args)]
+struct FiguresArgs {
+    /// Output directory (created if missing).
+    #[arg(long, value_name = "DIR", default_value = "fuzzyface-out")]
+    out: PathBuf,
+    /// Size of each face in pixels.
+    #[arg(long, default_value_t = 320, value_parser = crate::figures::parse_size)]
+    size: u32,
+    /// Anti-aliasing: samples per pixel along each axis (1-4).
+    #[arg(long, default_value_t = 3, value_parser = crate::figures::parse_supersample)]
+    supersample: u32,
+    #[command(flatten)]
+    system: SystemArgs,
 }
 
 #[derive(Args, Clone)]
@@ -169,13 +216,20 @@ fn parse_threshold(s: &str) -> Result<f64, String> {
 pub fn run() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        None => demo(&SystemArgs {
-            rules: None,
-            defuzz: Defuzzifier::Centroid(Integration::Exact),
-            threshold: DEFAULT_THRESHOLD,
-            seed: DEFAULT_SEED,
+        None => figures(&FiguresArgs {
+            out: PathBuf::from("fuzzyface-out"),
+            size: 320,
+            supersample: 3,
+            system: SystemArgs {
+                rules: None,
+                defuzz: Defuzzifier::Centroid(Integration::Exact),
+                threshold: DEFAULT_THRESHOLD,
+                seed: DEFAULT_SEED,
+            },
         }),
         Some(Command::Demo(args)) => demo(&args),
+        Some(Command::Render(args)) => render(&args),
+        Some(Command::Figures(args)) => figures(&args),
         Some(Command::Fmcv(args)) => fmcv(&args),
         Some(Command::Rules(cmd)) => rules(cmd),
     };
@@ -487,5 +541,32 @@ fn demo(args: &SystemArgs) -> Result<ExitCode> {
     print!("{s}");
     println!("\nColumns are the paper's Table 1 muscles (m1 zygomatic major .. m17 orbicularis oculi orbitalis) and the jaw; `.` is 0.");
     println!("Try: fuzzyface fmcv --sadness 0.7 --fear 0.3    (fuzzyface --help for all commands)");
+    Ok(ExitCode::SUCCESS)
+}
+
+fn render(args: &RenderArgs) -> Result<ExitCode> {
+    crate::figures::ensure_png_path(&args.out)?;
+    let activation = match &args.fmcv {
+        Some(settings) => crate::figures::activation_of(settings),
+        None => {
+            let system = system(&args.system)?;
+            let x = system.evaluate(&args.emotions.esv()?);
+            face::Activation::from_fmcv(&x.fmcv)
+        }
+    };
+    let mut r = crate::draw::FaceRenderer::default();
+    let opts = crate::figures::options(args.size, args.supersample, args.transparent);
+    let img = r.render(&activation, args.view, &opts);
+    img.save_png(&args.out)?;
+    println!("{}", args.out.display());
+    Ok(ExitCode::SUCCESS)
+}
+
+fn figures(args: &FiguresArgs) -> Result<ExitCode> {
+    let system = system(&args.system)?;
+    let paths = crate::figures::write_figures(&system, &args.out, args.size, args.supersample)?;
+    for p in paths {
+        println!("{}", p.display());
+    }
     Ok(ExitCode::SUCCESS)
 }

@@ -1,6 +1,8 @@
 //! `fuzzyface`: the command-line front end.
 
 mod cli;
+mod draw;
+mod figures;
 
 fn main() -> std::process::ExitCode {
     cli::run()

@@ -1,0 +1,663 @@
+//! Procedural construction of the face mesh.
+//!
+//! The skin is one grid over azimuth and elevation of the analytic head
+//! ([`crate::shape`]), wrapped around the skull and closed at the poles. Three
+//! grid rows are cut into slits: the two eyes and the mouth. A slit is a run
+//! of vertices whose triangles below use a second copy, so the upper and
+//! lower lid (or lip) are separate rows of vertices that coincide at rest
+//! (the lips) or are pushed apart into an almond (the eyes). Eyeballs,
+//! teeth, the mouth cavity, ears and neck are separate parts.
+
+use glam::Vec3;
+
+use crate::shape::*;
+
+/// Which half of the face, from the subject's point of view: the subject's
+/// left is `+x`, on the viewer's right in the front view.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Side {
+    Left,
+    Right,
+}
+
+impl Side {
+    pub const BOTH: [Side; 2] = [Side::Left, Side::Right];
+
+    /// `+1` for the left (`+x`), `-1` for the right.
+    pub fn sign(self) -> f32 {
+        match self {
+            Side::Left => 1.0,
+            Side::Right => -1.0,
+        }
+    }
+
+    pub fn id(self) -> &'static str {
+        match self {
+            Side::Left => "left",
+            Side::Right => "right",
+        }
+    }
+}
+
+/// What a vertex belongs to. Muscles and the jaw read tags to know which
+/// vertices they may move.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Tag {
+    /// Face and head skin not covered by a more specific tag.
+    Skin,
+    /// Skin under the hair.
+    Scalp,
+    UpperLid,
+    LowerLid,
+    /// Upper lip and the skin between it and the nose.
+    UpperLip,
+    /// Lower lip down to the fold above the chin.
+    LowerLip,
+    Chin,
+    Eyeball,
+    UpperTeeth,
+    LowerTeeth,
+    /// Mouth cavity and tongue.
+    Mouth,
+    Ear,
+    Neck,
+}
+
+/// The rest mesh: positions, colours (linear RGB in `[0, 1]`), tags and
+/// counter-clockwise triangles (seen from outside).
+#[derive(Debug, Clone)]
+pub struct Mesh {
+    pub positions: Vec<Vec3>,
+    pub colors: Vec<Vec3>,
+    pub tags: Vec<Tag>,
+    pub triangles: Vec<[u32; 3]>,
+}
+
+/// Construction facts the rig needs beyond the plain mesh.
+#[derive(Debug, Clone)]
+pub(crate) struct Layout {
+    /// Per vertex: on the lower side of the mouth slit (hard side inside the
+    /// mouth's width).
+    pub lower_lip_side: Vec<bool>,
+    /// Per vertex: on the lower side of an eye slit.
+    pub lower_lid_side: Vec<bool>,
+    /// Per vertex: grid column of skin vertices (`u32::MAX` elsewhere).
+    pub column: Vec<u32>,
+    /// Per eye (left, right): (upper copy, lower copy) pairs along the slit,
+    /// medial to lateral, and the two canthi.
+    pub eye_rims: [Vec<(u32, u32)>; 2],
+    /// Mouth slit pairs (upper, lower) from right to left, and the corners
+    /// (right, left).
+    pub mouth_rim: Vec<(u32, u32)>,
+    pub mouth_corners: [u32; 2],
+    /// Number of skin vertices (they come first).
+    pub skin_count: usize,
+}
+
+const COLUMNS: usize = 184;
+const ROWS: usize = 150;
+
+pub(crate) const SKIN: Vec3 = Vec3::new(0.86, 0.64, 0.53);
+const LIP: Vec3 = Vec3::new(0.72, 0.36, 0.36);
+const BROW: Vec3 = Vec3::new(0.25, 0.17, 0.11);
+const HAIR: Vec3 = Vec3::new(0.23, 0.15, 0.09);
+const LASH: Vec3 = Vec3::new(0.13, 0.09, 0.07);
+const SCLERA: Vec3 = Vec3::new(0.94, 0.92, 0.88);
+const IRIS: Vec3 = Vec3::new(0.33, 0.22, 0.12);
+const IRIS_RIM: Vec3 = Vec3::new(0.16, 0.11, 0.07);
+const PUPIL: Vec3 = Vec3::new(0.03, 0.03, 0.03);
+const TOOTH: Vec3 = Vec3::new(0.93, 0.91, 0.84);
+const GUM: Vec3 = Vec3::new(0.70, 0.32, 0.33);
+const CAVITY: Vec3 = Vec3::new(0.25, 0.06, 0.07);
+const TONGUE: Vec3 = Vec3::new(0.68, 0.30, 0.31);
+
+/// Distribute `n` samples over `[-1, 1]` with density `1 + gain * bump(t)`
+/// (a Gaussian of width `width` at `centre`); odd symmetry when `centre` is 0.
+fn warped(n: usize, centre: f32, width: f32, gain: f32, closed: bool) -> Vec<f32> {
+    let steps = 4000;
+    let density = |t: f32| 1.0 + gain * (-((t - centre) / width).powi(2)).exp();
+    let mut cum = vec![0.0f32; steps + 1];
+    for k in 0..steps {
+        let t = -1.0 + 2.0 * (k as f32 + 0.5) / steps as f32;
+        cum[k + 1] = cum[k] + density(t);
+    }
+    let total = cum[steps];
+    let count = if closed { n } else { n - 1 };
+    (0..n)
+        .map(|i| {
+            let target = total * i as f32 / count as f32;
+            let k = cum.partition_point(|&c| c < target).clamp(1, steps);
+            let (c0, c1) = (cum[k - 1], cum[k]);
+            let f = if c1 > c0 {
+                (target - c0) / (c1 - c0)
+            } else {
+                0.0
+            };
+            -1.0 + 2.0 * ((k - 1) as f32 + f) / steps as f32
+        })
+        .collect()
+}
+
+struct Builder {
+    mesh: Mesh,
+    lower_lip_side: Vec<bool>,
+    lower_lid_side: Vec<bool>,
+    column: Vec<u32>,
+}
+
+impl Builder {
+    fn push(&mut self, p: Vec3, c: Vec3, tag: Tag) -> u32 {
+        let i = self.mesh.positions.len() as u32;
+        self.mesh.positions.push(p);
+        self.mesh.colors.push(c);
+        self.mesh.tags.push(tag);
+        self.lower_lip_side.push(false);
+        self.lower_lid_side.push(false);
+        self.column.push(u32::MAX);
+        i
+    }
+
+    fn tri(&mut self, a: u32, b: u32, c: u32) {
+        if a != b && b != c && a != c {
+            self.mesh.triangles.push([a, b, c]);
+        }
+    }
+
+    /// A grid patch `rows x cols` of given vertex indices; `wrap` joins the
+    /// last column to the first.
+    fn grid(&mut self, idx: &[Vec<u32>], wrap: bool) {
+        let rows = idx.len();
+        let cols = idx[0].len();
+        let span = if wrap { cols } else { cols - 1 };
+        for j in 0..rows - 1 {
+            for i in 0..span {
+                let i1 = (i + 1) % cols;
+                let (a, b, c, d) = (idx[j][i], idx[j][i1], idx[j + 1][i], idx[j + 1][i1]);
+                self.tri(a, b, d);
+                self.tri(a, d, c);
+            }
+        }
+    }
+}
+
+/// Builds the rest mesh. Deterministic: same output on every call.
+pub(crate) fn build() -> (Mesh, Layout) {
+    let mut b = Builder {
+        mesh: Mesh {
+            positions: Vec::new(),
+            colors: Vec::new(),
+            tags: Vec::new(),
+            triangles: Vec::new(),
+        },
+        lower_lip_side: Vec::new(),
+        lower_lid_side: Vec::new(),
+        column: Vec::new(),
+    };
+
+    // Columns: azimuth, dense at the front. Column 0 is the back (-pi).
+    let mut ts = warped(COLUMNS, 0.0, 0.33, 5.0, true);
+    // Exact mirror symmetry: column COLUMNS - i is column i mirrored.
+    ts[0] = -1.0;
+    ts[COLUMNS / 2] = 0.0;
+    for i in 1..COLUMNS / 2 {
+        ts[COLUMNS - i] = -ts[i];
+    }
+    let thetas: Vec<f32> = ts.into_iter().map(|t| t * std::f32::consts::PI).collect();
+    // Rows: elevation, bottom pole to top pole, dense over the face, with a
+    // row exactly on the eye line and on the mouth line.
+    let mut phis: Vec<f32> = warped(ROWS, -0.22, 0.38, 3.2, false)
+        .into_iter()
+        .map(|t| t * std::f32::consts::FRAC_PI_2)
+        .collect();
+    let eye_row = snap(&mut phis, elevation_of(EYE_Y));
+    let mouth_row = snap(&mut phis, elevation_of(MOUTH_Y));
+
+    // Skin grid.
+    let mut idx = vec![vec![0u32; COLUMNS]; ROWS];
+    for (j, &phi) in phis.iter().enumerate() {
+        for (i, &theta) in thetas.iter().enumerate() {
+            let p = skull(theta, phi);
+            let v = b.push(p, SKIN, Tag::Skin);
+            b.column[v as usize] = i as u32;
+            idx[j][i] = v;
+        }
+    }
+
+    // Slits: duplicate the run of vertices strictly inside each slit; the
+    // copies serve the triangles below the row.
+    let x_at = |b: &Builder, j: usize, i: usize| b.mesh.positions[idx[j][i] as usize].x;
+    let front_cols: Vec<usize> = (0..COLUMNS).filter(|&i| thetas[i].cos() > 0.3).collect();
+    let run = |b: &Builder, j: usize, lo: f32, hi: f32| -> Vec<usize> {
+        front_cols
+            .iter()
+            .copied()
+            .filter(|&i| {
+                let x = x_at(b, j, i);
+                x > lo && x < hi
+            })
+            .collect()
+    };
+    let mut lower_idx = idx.clone();
+    let mut dup = |b: &mut Builder, j: usize, cols: &[usize]| -> Vec<(u32, u32)> {
+        cols.iter()
+            .map(|&i| {
+                let u = idx[j][i];
+                let p = b.mesh.positions[u as usize];
+                let l = b.push(p, SKIN, Tag::Skin);
+                b.column[l as usize] = i as u32;
+                lower_idx[j][i] = l;
+                (u, l)
+            })
+            .collect()
+    };
+    let mut eye_rims: [Vec<(u32, u32)>; 2] = [Vec::new(), Vec::new()];
+    let mut eye_ends = [[0f32; 2]; 2];
+    for (k, side) in Side::BOTH.iter().enumerate() {
+        let s = side.sign();
+        let (lo, hi) = if s > 0.0 {
+            (EYE_X - EYE_HALF_WIDTH, EYE_X + EYE_HALF_WIDTH)
+        } else {
+            (-EYE_X - EYE_HALF_WIDTH, -EYE_X + EYE_HALF_WIDTH)
+        };
+        let mut cols = run(&b, eye_row, lo, hi);
+        // Medial to lateral.
+        if s < 0.0 {
+            cols.reverse();
+        }
+        let first = cols[0];
+        let last = *cols.last().expect("eye slit has columns");
+        let step = |i: usize, d: isize| (i as isize + d).rem_euclid(COLUMNS as isize) as usize;
+        let dir: isize = if s > 0.0 { 1 } else { -1 };
+        let medial = step(first, -dir);
+        let lateral = step(last, dir);
+
+        eye_ends[k] = [x_at(&b, eye_row, medial), x_at(&b, eye_row, lateral)];
+        eye_rims[k] = dup(&mut b, eye_row, &cols);
+    }
+    let mouth_cols = run(&b, mouth_row, -MOUTH_HALF_WIDTH, MOUTH_HALF_WIDTH);
+    let m_first = mouth_cols[0];
+    let m_last = *mouth_cols.last().expect("mouth slit has columns");
+    let mouth_corners = [idx[mouth_row][m_first - 1], idx[mouth_row][m_last + 1]];
+    let mouth_ends = [
+        x_at(&b, mouth_row, m_first - 1),
+        x_at(&b, mouth_row, m_last + 1),
+    ];
+    let mouth_rim = dup(&mut b, mouth_row, &mouth_cols);
+
+    // Triangles: the strip just below a slit row takes the slit row's
+    // lower copies as its upper edge.
+    for j in 0..ROWS - 1 {
+        let top = if j + 1 == eye_row || j + 1 == mouth_row {
+            &lower_idx[j + 1]
+        } else {
+            &idx[j + 1]
+        };
+        for i in 0..COLUMNS {
+            let i1 = (i + 1) % COLUMNS;
+            let (a, c) = (idx[j][i], idx[j][i1]);
+            let (d, e) = (top[i], top[i1]);
+            b.tri(a, c, e);
+            b.tri(a, e, d);
+        }
+    }
+    let skin_count = b.mesh.positions.len();
+
+    // Sides of the slits, then the eye opening warp, then the surface.
+    for &(_, l) in &mouth_rim {
+        b.lower_lip_side[l as usize] = true;
+    }
+    for rim in &eye_rims {
+        for &(_, l) in rim {
+            b.lower_lid_side[l as usize] = true;
+        }
+    }
+    for v in 0..skin_count {
+        let p = b.mesh.positions[v];
+        if p.y < MOUTH_Y {
+            b.lower_lip_side[v] = true;
+        }
+        if p.y < EYE_Y {
+            b.lower_lid_side[v] = true;
+        }
+    }
+    for v in 0..skin_count {
+        let p = b.mesh.positions[v];
+        if p.z < 0.0 {
+            continue;
+        }
+        let mut y = p.y;
+        for (k, side) in Side::BOTH.iter().enumerate() {
+            let [a, e] = eye_ends[k];
+            let (lo, hi) = (a.min(e), a.max(e));
+            let skew = 0.12 * side.sign();
+            if b.lower_lid_side[v] {
+                let d = EYE_Y - p.y;
+                let f = (1.0 - d / 1.0).max(0.0).powi(2);
+                y -= LOWER_OPENING * almond(p.x, lo, hi, 0.7, -skew) * f;
+            } else {
+                let d = p.y - EYE_Y;
+                let f = (1.0 - d / 1.3).max(0.0).powi(2);
+                y += UPPER_OPENING * almond(p.x, lo, hi, 0.6, skew) * f;
+            }
+        }
+        if let Some(z) = front_surface(p.x, y) {
+            b.mesh.positions[v] = Vec3::new(p.x, y, z);
+        }
+    }
+    let _ = mouth_ends;
+
+    // Tags and colours of the skin.
+    for v in 0..skin_count {
+        let p = b.mesh.positions[v];
+        let (tag, color) = skin_tag_color(&b, v, p);
+        b.mesh.tags[v] = tag;
+        b.mesh.colors[v] = color;
+    }
+    for rim in &eye_rims {
+        for &(u, l) in rim {
+            b.mesh.colors[u as usize] = LASH;
+            b.mesh.colors[l as usize] = SKIN * 0.8 + LIP * 0.2;
+        }
+    }
+
+    let layout_partial = (eye_rims, mouth_rim, mouth_corners, skin_count);
+    eyes(&mut b);
+    mouth_parts(&mut b);
+    ears_and_neck(&mut b);
+
+    let (eye_rims, mouth_rim, mouth_corners, skin_count) = layout_partial;
+    let layout = Layout {
+        lower_lip_side: b.lower_lip_side,
+        lower_lid_side: b.lower_lid_side,
+        column: b.column,
+        eye_rims,
+        mouth_rim,
+        mouth_corners,
+        skin_count,
+    };
+    (b.mesh, layout)
+}
+
+/// Moves the sample nearest `phi` onto it; returns its index.
+fn snap(phis: &mut [f32], phi: f32) -> usize {
+    let (j, _) = phis
+        .iter()
+        .enumerate()
+        .map(|(j, p)| (j, (p - phi).abs()))
+        .fold((0, f32::MAX), |m, x| if x.1 < m.1 { x } else { m });
+    phis[j] = phi;
+    j
+}
+
+fn mix(a: Vec3, b: Vec3, t: f32) -> Vec3 {
+    a + (b - a) * t.clamp(0.0, 1.0)
+}
+
+fn skin_tag_color(b: &Builder, v: usize, p: Vec3) -> (Tag, Vec3) {
+    let ax = p.x.abs();
+    let front = p.z > 0.0;
+    let lower_lip = b.lower_lip_side[v];
+    let lower_lid = b.lower_lid_side[v];
+    // Hair: above a hairline that dips at the temples; the back of the head.
+    let hairline = 7.2 - 0.05 * ax * ax + 0.9 * smoothstep(4.5, 6.5, ax);
+    let back_hair = p.z < -1.0 && p.y > -4.0;
+    let mut color = SKIN;
+    // Warm cheeks and nose, a little paler forehead.
+    color = mix(
+        color,
+        Vec3::new(0.88, 0.58, 0.50),
+        0.35 * g(ax - 3.7, p.y + 2.6, 1.6),
+    );
+    color = mix(
+        color,
+        Vec3::new(0.87, 0.60, 0.52),
+        0.3 * g(ax, p.y + 3.2, 0.9),
+    );
+    if (p.z > -1.0 && p.y > hairline) || back_hair {
+        let edge = smoothstep(hairline, hairline + 0.9, p.y).max(if back_hair { 1.0 } else { 0.0 });
+        return (Tag::Scalp, mix(color, HAIR, edge));
+    }
+    let mut tag = Tag::Skin;
+    for side in [1.0f32, -1.0] {
+        if front && p.x * side > 0.0 && eye_rho(side, p.x, p.y) < 1.0 {
+            tag = if lower_lid {
+                Tag::LowerLid
+            } else {
+                Tag::UpperLid
+            };
+        }
+    }
+    if front && tag == Tag::Skin && ax < 3.1 && p.y < -4.0 && p.y > MOUTH_Y - 1.45 {
+        tag = if lower_lip {
+            Tag::LowerLip
+        } else {
+            Tag::UpperLip
+        };
+    } else if front && tag == Tag::Skin && ax < 4.2 && p.y <= MOUTH_Y - 1.45 && p.y > -12.0 {
+        tag = Tag::Chin;
+    }
+    if front {
+        // Eyebrows: an arch above each eye, thick at the head, thin at the tail.
+        let bx = ax - 3.0;
+        if (-1.8..=2.3).contains(&bx) {
+            let centre = 1.78 + 0.32 * (1.0 - (bx / 2.2).powi(2)) - 0.08 * bx;
+            let half = 0.28 - 0.07 * bx;
+            let ends = smoothstep(-1.85, -1.55, bx) * (1.0 - smoothstep(2.0, 2.3, bx));
+            let d = (p.y - centre).abs();
+            let t = (1.0 - smoothstep(half * 0.5, half * 1.25, d)) * ends;
+            color = mix(color, BROW, t);
+        }
+        // Lips: vermilion between the slit and the lip outline.
+        let m = (1.0 - (p.x / MOUTH_HALF_WIDTH).powi(2)).max(0.0);
+        if m > 0.0 || ax < MOUTH_HALF_WIDTH + 0.2 {
+            let bow = 0.5 * m.powf(0.45) + 0.09 * (-((ax - 0.42) / 0.3).powi(2)).exp()
+                - 0.07 * (-(p.x / 0.18).powi(2)).exp();
+            let low = 0.62 * m.powf(0.5);
+            let rel = p.y - MOUTH_Y;
+            let (inside, edge) = if lower_lip && tag != Tag::Chin || rel < 0.0 {
+                (-rel, low)
+            } else {
+                (rel, bow)
+            };
+            if edge > 0.02 {
+                let t = 1.0 - smoothstep(edge - 0.06, edge + 0.04, inside);
+                color = mix(color, LIP, t);
+            }
+        }
+        // Nostrils: dark openings under the tip.
+        let n = g((ax - 0.55) / 0.33, (p.y + 3.95) / 0.16, 1.0);
+        color = mix(color, Vec3::new(0.25, 0.12, 0.10), n * 0.9);
+    }
+    (tag, color)
+}
+
+fn g(u: f32, v: f32, s: f32) -> f32 {
+    (-(u * u + v * v) / (s * s)).exp()
+}
+
+/// A UV sphere around `c` with radii `r`, poles along `+z`; `color(n)`
+/// colours by the unit direction.
+#[allow(clippy::too_many_arguments)]
+fn ellipsoid(
+    b: &mut Builder,
+    c: Vec3,
+    r: Vec3,
+    rings: usize,
+    segs: usize,
+    tag: Tag,
+    inside_out: bool,
+    color: impl Fn(Vec3) -> Vec3,
+) -> Vec<Vec<u32>> {
+    let mut idx = Vec::with_capacity(rings + 1);
+    for j in 0..=rings {
+        let beta = std::f32::consts::PI * j as f32 / rings as f32;
+        let mut row = Vec::with_capacity(segs);
+        for i in 0..segs {
+            let alpha = std::f32::consts::TAU * i as f32 / segs as f32;
+            let n = Vec3::new(
+                beta.sin() * alpha.cos(),
+                beta.sin() * alpha.sin(),
+                beta.cos(),
+            );
+            row.push(b.push(c + n * r, color(n), tag));
+        }
+        idx.push(row);
+    }
+    // Rows go from the +z pole backward; with alpha counter-clockwise seen
+    // from +z this winding faces outward.
+    let rows = idx.len();
+    for j in 0..rows - 1 {
+        for i in 0..segs {
+            let i1 = (i + 1) % segs;
+            let (a, bb, cc, d) = (idx[j][i], idx[j][i1], idx[j + 1][i], idx[j + 1][i1]);
+            if inside_out {
+                b.tri(a, bb, d);
+                b.tri(a, d, cc);
+            } else {
+                b.tri(a, d, bb);
+                b.tri(a, cc, d);
+            }
+        }
+    }
+    idx
+}
+
+fn eyes(b: &mut Builder) {
+    for side in [1.0f32, -1.0] {
+        let c = eye_centre(side);
+        ellipsoid(
+            b,
+            c,
+            Vec3::splat(EYE_RADIUS),
+            18,
+            32,
+            Tag::Eyeball,
+            false,
+            |n| {
+                let angle = n.z.clamp(-1.0, 1.0).acos();
+                if angle < 0.2 {
+                    PUPIL
+                } else if angle < 0.42 {
+                    mix(IRIS, IRIS_RIM, smoothstep(0.3, 0.42, angle))
+                } else {
+                    // The sclera darkens a little toward the corners.
+                    mix(SCLERA, SCLERA * 0.85, smoothstep(0.8, 1.4, angle))
+                }
+            },
+        );
+    }
+}
+
+fn mouth_parts(b: &mut Builder) {
+    let rim_z = front_surface(0.0, MOUTH_Y).expect("mouth is on the front");
+    // Cavity: an inside-out ellipsoid behind the lips, tongue on its floor.
+    let cy = MOUTH_Y - 0.4;
+    let cz = rim_z - 3.1;
+    let start = b.mesh.positions.len();
+    ellipsoid(
+        b,
+        Vec3::new(0.0, cy, cz),
+        Vec3::new(2.5, 1.9, 2.6),
+        14,
+        28,
+        Tag::Mouth,
+        true,
+        |n| if n.y < -0.35 { TONGUE } else { CAVITY },
+    );
+    let _ = start;
+    // Teeth: ribbons along the dental arch, front face and biting edge.
+    let arch = |x: f32, front: f32| front - 0.2 * x * x;
+    let teeth = |b: &mut Builder, top: f32, bottom: f32, front: f32, tag: Tag, gum_at_top: bool| {
+        let n = 25;
+        let rows = [top, (top + bottom) * 0.5, bottom];
+        let mut idx = Vec::new();
+        for (r, &y) in rows.iter().enumerate() {
+            let mut row = Vec::new();
+            for i in 0..n {
+                let x = -2.1 + 4.2 * i as f32 / (n - 1) as f32;
+                let gum = (gum_at_top && r == 0) || (!gum_at_top && r == 2);
+                let c = if gum { GUM } else { TOOTH };
+                row.push(b.push(Vec3::new(x, y, arch(x, front)), c, tag));
+            }
+            idx.push(row);
+        }
+        // The biting edge folds back 0.5 cm.
+        let edge_y = if gum_at_top { bottom } else { top };
+        let mut back = Vec::new();
+        for i in 0..n {
+            let x = -2.1 + 4.2 * i as f32 / (n - 1) as f32;
+            back.push(b.push(Vec3::new(x, edge_y, arch(x, front) - 0.5), TOOTH * 0.9, tag));
+        }
+        if gum_at_top {
+            idx.push(back);
+        } else {
+            idx.insert(0, back);
+        }
+        // Rows go downward; reverse so the grid winds toward +z.
+        idx.reverse();
+        b.grid(&idx, false);
+    };
+    teeth(
+        b,
+        MOUTH_Y + 0.7,
+        MOUTH_Y - 0.08,
+        rim_z - 0.75,
+        Tag::UpperTeeth,
+        true,
+    );
+    teeth(
+        b,
+        MOUTH_Y - 0.12,
+        MOUTH_Y - 0.75,
+        rim_z - 1.05,
+        Tag::LowerTeeth,
+        false,
+    );
+}
+
+fn ears_and_neck(b: &mut Builder) {
+    for side in [1.0f32, -1.0] {
+        let c = Vec3::new(side * 6.9, -0.6, -2.2);
+        ellipsoid(
+            b,
+            c,
+            Vec3::new(1.8, 2.9, 0.75),
+            10,
+            20,
+            Tag::Ear,
+            false,
+            |n| mix(SKIN, Vec3::new(0.85, 0.55, 0.48), 0.5 * (1.0 - n.z.abs())),
+        );
+    }
+    // The ears were built facing +z; turn them to face sideways.
+    let count = b.mesh.positions.len();
+    let ear_start = count - 2 * 11 * 20;
+    for v in ear_start..count {
+        let p = b.mesh.positions[v];
+        let side = p.x.signum();
+        let c = Vec3::new(side * 6.9, -0.6, -2.2);
+        let q = p - c;
+        // Rotate about y so the disc's normal points out to the side, with a
+        // backward tilt.
+        let a = side * 1.2;
+        let r = Vec3::new(
+            q.x * a.cos() + q.z * a.sin(),
+            q.y,
+            -q.x * a.sin() + q.z * a.cos(),
+        );
+        b.mesh.positions[v] = c + r;
+    }
+    // Neck: an open cylinder up into the head.
+    let mut idx = Vec::new();
+    for j in 0..=8 {
+        let y = -17.0 + 10.0 * j as f32 / 8.0;
+        let mut row = Vec::new();
+        for i in 0..32 {
+            let a = std::f32::consts::TAU * i as f32 / 32.0;
+            let p = Vec3::new(5.0 * a.sin(), y, -3.0 + 5.0 * a.cos());
+            row.push(b.push(p, SKIN * 0.93, Tag::Neck));
+        }
+        idx.push(row);
+    }
+    b.grid(&idx, true);
+}

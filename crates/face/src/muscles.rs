@@ -1,0 +1,368 @@
+//! The muscles of the paper's Table 1 as Waters vector muscles.
+//!
+//! A linear muscle pulls skin toward its bony attachment `A` inside a cone
+//! around `A -> I` (zone angle `Ω`), with the angular factor
+//! `cos(μ/Ω · π/2)` and the radial factor that rises to 1 at `Rs` and falls
+//! to 0 at `Rf` (Waters, SIGGRAPH 1987; knowledge.md section 6). The
+//! displacement is linear in the contraction, so each muscle is computed
+//! once on the rest mesh as a field and a pose is the rest mesh plus the
+//! contraction-weighted sum of fields.
+//!
+//! Orbicularis oris and both parts of orbicularis oculi are rings of linear
+//! muscles pulling toward the centre of the mouth or eye, as in the paper.
+//! On the lids every displacement is turned into a slide over the sphere
+//! around the eyeball, so a lid cannot enter the eye.
+
+use expression::Muscle;
+use glam::Vec3;
+
+use crate::mesh::{Layout, Mesh, Side, Tag};
+use crate::shape::*;
+
+/// Where a muscle may act: a weight in `[0, 1]` per vertex.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum Mask {
+    /// Forehead and brows, never the lids.
+    Brow,
+    /// Upper lip side of the mouth slit (and the cheeks beside it).
+    UpperLip,
+    /// Lower lip side.
+    LowerLip,
+    /// Both lips (muscles at the mouth corners).
+    Lips,
+    /// The upper lid of one eye.
+    UpperLid,
+    /// Both lids of one eye.
+    Lids,
+    /// Around the eye: cheek, lower lid, brow tail; not the upper lid.
+    Orbit,
+}
+
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Linear {
+    pub attach: Vec3,
+    pub insert: Vec3,
+    pub zone: f32,
+    pub rs: f32,
+    pub rf: f32,
+    pub k: f32,
+    pub mask: Mask,
+}
+
+impl Linear {
+    /// Waters' displacement of rest point `p` at full contraction.
+    pub fn displacement(&self, p: Vec3) -> Vec3 {
+        let ai = self.insert - self.attach;
+        let ap = p - self.attach;
+        let d = ap.length();
+        if d >= self.rf || d < 1e-6 {
+            return Vec3::ZERO;
+        }
+        let cos_mu = (ai.dot(ap) / (ai.length() * d)).clamp(-1.0, 1.0);
+        let mu = cos_mu.acos();
+        if mu >= self.zone {
+            return Vec3::ZERO;
+        }
+        let half_pi = std::f32::consts::FRAC_PI_2;
+        let angular = (mu / self.zone * half_pi).cos();
+        let radial = if d < self.rs {
+            ((1.0 - d / self.rs) * half_pi).cos()
+        } else {
+            ((d - self.rs) / (self.rf - self.rs) * half_pi).cos()
+        };
+        (self.attach - p) / d * (self.k * angular * radial)
+    }
+}
+
+/// A point on the rest surface at `(x, y)`, `depth` cm under the skin.
+fn at(x: f32, y: f32, depth: f32) -> Vec3 {
+    let z = front_surface(x, y).expect("muscle points are on the front of the face");
+    Vec3::new(x, y, z - depth)
+}
+
+/// A linear muscle from attachment `(ax, ay)` at `depth` to insertion
+/// `(ix, iy)` on the skin; `Rs` is the muscle's length, `Rf` reaches `reach`
+/// beyond the insertion.
+#[allow(clippy::too_many_arguments)]
+fn line(
+    a: (f32, f32),
+    depth: f32,
+    i: (f32, f32),
+    zone_deg: f32,
+    reach: f32,
+    k: f32,
+    mask: Mask,
+) -> Linear {
+    let attach = at(a.0, a.1, depth);
+    let insert = at(i.0, i.1, 0.1);
+    let len = (insert - attach).length();
+    Linear {
+        attach,
+        insert,
+        zone: zone_deg.to_radians(),
+        rs: len,
+        rf: len + reach,
+        k,
+        mask,
+    }
+}
+
+/// A ring of `n` linear muscles around `(cx, cy)`: insertions on an ellipse
+/// with radii `(rx, ry)`, all pulling toward the centre.
+/// `k(angle)` gives each muscle's strength, `mask(angle)` its mask. With
+/// `side`, only that half is returned (the paper's one sphincter of the
+/// mouth becomes a left and a right half so the sides can be driven apart).
+#[allow(clippy::too_many_arguments)]
+fn ring(
+    side: Option<f32>,
+    centre: (f32, f32),
+    depth: f32,
+    radii: (f32, f32),
+    n: usize,
+    reach: f32,
+    k: impl Fn(f32) -> f32,
+    mask: impl Fn(f32) -> Mask,
+) -> Vec<Linear> {
+    let mut out = Vec::new();
+    for j in 0..n {
+        let angle = std::f32::consts::TAU * (j as f32 + 0.5) / n as f32;
+        let (s, c) = angle.sin_cos();
+        let ix = centre.0 + radii.0 * c;
+        if side.is_some_and(|side| (ix - centre.0) * side < 0.0) {
+            continue;
+        }
+        let iy = centre.1 + radii.1 * s;
+        let (ax, ay) = centre;
+        // Neighbouring zones overlap by half, so the ring pulls evenly.
+        let zone = 360.0 / n as f32;
+        out.push(line(
+            (ax, ay),
+            depth,
+            (ix, iy),
+            zone,
+            reach,
+            k(angle),
+            mask(angle),
+        ));
+    }
+    out
+}
+
+/// The linear muscles making up `muscle` on `side` (none for the jaw).
+pub(crate) fn parts(muscle: Muscle, side: Side) -> Vec<Linear> {
+    let s = side.sign();
+    let p = |x: f32, y: f32| (s * x, y);
+    use Mask::*;
+    use Muscle::*;
+    let mw = MOUTH_HALF_WIDTH;
+    let my = MOUTH_Y;
+    match muscle {
+        ZygomaticMajor => vec![line(
+            p(5.5, -1.3),
+            0.6,
+            p(mw + 0.05, my + 0.05),
+            22.0,
+            1.4,
+            1.0,
+            Lips,
+        )],
+        ZygomaticMinor => vec![line(
+            p(3.9, -1.7),
+            0.6,
+            p(1.5, my + 0.35),
+            24.0,
+            0.9,
+            0.55,
+            UpperLip,
+        )],
+        Triangularis => vec![line(
+            p(3.9, -10.2),
+            0.8,
+            p(mw, my - 0.1),
+            18.0,
+            0.45,
+            1.0,
+            Lips,
+        )],
+        Risorius => vec![line(p(6.4, -6.9), 1.0, p(mw, my), 16.0, 1.0, 0.75, Lips)],
+        DepressorLabii => vec![line(
+            p(2.2, -10.0),
+            0.8,
+            p(0.9, my - 0.35),
+            25.0,
+            0.7,
+            0.55,
+            LowerLip,
+        )],
+        Mentalis => vec![
+            line(p(0.55, -7.9), 1.2, p(0.55, -9.7), 30.0, 0.8, 0.45, LowerLip),
+            // The bulge pushes the lower lip up and out: a negative pull
+            // away from the chin.
+            line(
+                p(0.55, -9.6),
+                0.8,
+                p(0.55, my - 0.3),
+                28.0,
+                0.3,
+                -0.3,
+                LowerLip,
+            ),
+        ],
+        OrbicularisOris => ring(
+            Some(s),
+            (0.0, my),
+            -0.2,
+            (mw + 0.5, 1.25),
+            12,
+            0.9,
+            |_| 0.4,
+            |a| {
+                let sa = a.sin();
+                if sa > 0.3 {
+                    UpperLip
+                } else if sa < -0.3 {
+                    LowerLip
+                } else {
+                    Lips
+                }
+            },
+        ),
+        FrontalisMedialis => vec![line(p(1.4, 7.2), 0.8, p(1.6, 2.0), 22.0, 1.0, 0.95, Brow)],
+        FrontalisLateralis => vec![line(p(4.3, 7.2), 0.8, p(4.6, 1.8), 22.0, 1.0, 0.95, Brow)],
+        LevatorLabiiNasi => vec![line(
+            p(0.75, 0.6),
+            0.8,
+            p(1.25, -3.9),
+            16.0,
+            1.6,
+            0.55,
+            UpperLip,
+        )],
+        LevatorLabiiSuperioris => vec![line(
+            p(2.1, -1.5),
+            1.0,
+            p(0.7, my + 0.45),
+            24.0,
+            0.8,
+            0.6,
+            UpperLip,
+        )],
+        DepressorSupercilii => vec![line(p(1.5, 0.0), 0.8, p(1.9, 2.0), 25.0, 0.8, 0.3, Brow)],
+        CorrugatorSupercilii => vec![line(p(0.4, 1.5), 1.0, p(2.9, 2.2), 36.0, 0.8, 0.8, Brow)],
+        DepressorGlabellae => vec![line(p(0.3, -0.8), 0.6, p(0.5, 2.3), 34.0, 0.8, 0.3, Brow)],
+        LevatorPalpebraeSuperioris => {
+            let e = eye_centre(s);
+            let rim = at(e.x, EYE_Y + UPPER_OPENING, 0.0);
+            let attach = e + Vec3::new(0.0, 1.6, -1.2);
+            let len = (rim - attach).length();
+            vec![Linear {
+                attach,
+                insert: rim,
+                zone: 40f32.to_radians(),
+                rs: len,
+                rf: len + 0.4,
+                k: 0.42,
+                mask: UpperLid,
+            }]
+        }
+        OrbicularisOculiPalpebralis => {
+            let e = eye_centre(s);
+            ring(
+                None,
+                (e.x, EYE_Y),
+                0.0,
+                (1.45, 0.95),
+                6,
+                0.9,
+                |a| {
+                    let sa = a.sin();
+                    if sa > 0.9 {
+                        0.9
+                    } else if sa < -0.9 {
+                        0.55
+                    } else {
+                        0.3
+                    }
+                },
+                |_| Lids,
+            )
+        }
+        OrbicularisOculiOrbitalis => {
+            let e = eye_centre(s);
+            ring(
+                None,
+                (e.x, EYE_Y - 0.1),
+                0.2,
+                (2.3, 1.9),
+                10,
+                1.3,
+                |a| {
+                    let sa = a.sin();
+                    if sa < -0.3 {
+                        0.8
+                    } else if sa > 0.3 {
+                        0.15
+                    } else {
+                        0.35
+                    }
+                },
+                |_| Orbit,
+            )
+        }
+        Jaw => Vec::new(),
+    }
+}
+
+/// Per-vertex weight of `mask` for the muscle on `side`.
+pub(crate) fn mask_weight(mask: Mask, side: f32, mesh: &Mesh, layout: &Layout, v: usize) -> f32 {
+    match mesh.tags[v] {
+        Tag::Skin
+        | Tag::Scalp
+        | Tag::UpperLid
+        | Tag::LowerLid
+        | Tag::UpperLip
+        | Tag::LowerLip
+        | Tag::Chin => {}
+        _ => return 0.0,
+    }
+    let p = mesh.positions[v];
+    if p.z < 0.0 {
+        return 0.0;
+    }
+    let rho = eye_rho(side, p.x, p.y).min(eye_rho(-side, p.x, p.y));
+    let own_rho = eye_rho(side, p.x, p.y);
+    let not_lids = smoothstep(0.85, 1.2, rho);
+    let lower = lower_lip_weight(p, layout.lower_lip_side[v]);
+    let lower_lid = layout.lower_lid_side[v];
+    match mask {
+        Mask::Brow => not_lids,
+        Mask::UpperLip => not_lids * (1.0 - lower),
+        Mask::LowerLip => not_lids * lower,
+        Mask::Lips => not_lids,
+        Mask::UpperLid => {
+            if lower_lid {
+                0.0
+            } else {
+                1.0 - smoothstep(0.8, 1.0, own_rho)
+            }
+        }
+        Mask::Lids => 1.0 - smoothstep(0.9, 1.25, own_rho),
+        Mask::Orbit => {
+            if lower_lid {
+                1.0
+            } else {
+                smoothstep(0.85, 1.2, own_rho)
+            }
+        }
+    }
+}
+
+/// How much a vertex belongs to the lower lip side: hard inside the mouth's
+/// width (the slit separates the lips), a smooth transition beside the
+/// corners where the skin is continuous.
+fn lower_lip_weight(p: Vec3, hard_lower: bool) -> f32 {
+    let hard = if hard_lower { 1.0 } else { 0.0 };
+    let soft = smoothstep(MOUTH_Y + 0.7, MOUTH_Y - 0.7, p.y);
+    let t = smoothstep(MOUTH_HALF_WIDTH, MOUTH_HALF_WIDTH + 1.0, p.x.abs());
+    hard + (soft - hard) * t
+}

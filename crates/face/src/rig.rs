@@ -1,0 +1,428 @@
+use expression::{Fmcv, Muscle};
+use glam::Vec3;
+
+use crate::landmarks::{find_landmarks, Landmark};
+use crate::mesh::{build, Layout, Mesh, Side, Tag};
+use crate::muscles::{mask_weight, parts};
+use crate::shape::*;
+
+/// The 17 muscles of Table 1 (the jaw is separate).
+pub const MUSCLES: usize = 17;
+
+/// Largest distance any vertex moves from rest, in cm, over every
+/// activation in `[0, 1]` (checked by the tests over random FMCVs).
+pub const MAX_DISPLACEMENT: f32 = 4.0;
+
+/// Largest jaw rotation (jaw value 1), in degrees.
+pub const MAX_JAW_DEGREES: f32 = 14.0;
+
+/// Contractions driving the face: one value per muscle and side, and the
+/// jaw. Values are clamped to `[0, 1]` when applied.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Activation {
+    pub left: [f32; MUSCLES],
+    pub right: [f32; MUSCLES],
+    pub jaw: f32,
+}
+
+impl Activation {
+    pub const NEUTRAL: Activation = Activation {
+        left: [0.0; MUSCLES],
+        right: [0.0; MUSCLES],
+        jaw: 0.0,
+    };
+
+    /// Both sides from one FMCV, as in the paper.
+    pub fn from_fmcv(fmcv: &Fmcv) -> Activation {
+        let mut a = Activation::NEUTRAL;
+        for (m, v) in fmcv.iter() {
+            a.set(m, None, v as f32);
+        }
+        a
+    }
+
+    /// Sets `muscle` on one side, or on both with `None`. The jaw ignores
+    /// the side.
+    pub fn set(&mut self, muscle: Muscle, side: Option<Side>, value: f32) {
+        if muscle == Muscle::Jaw {
+            self.jaw = value;
+            return;
+        }
+        let i = muscle.index();
+        match side {
+            Some(Side::Left) => self.left[i] = value,
+            Some(Side::Right) => self.right[i] = value,
+            None => {
+                self.left[i] = value;
+                self.right[i] = value;
+            }
+        }
+    }
+
+    pub fn get(&self, muscle: Muscle, side: Side) -> f32 {
+        if muscle == Muscle::Jaw {
+            return self.jaw;
+        }
+        match side {
+            Side::Left => self.left[muscle.index()],
+            Side::Right => self.right[muscle.index()],
+        }
+    }
+}
+
+/// A precomputed displacement field: sparse vertex indices and their
+/// displacement at contraction 1.
+#[derive(Debug, Clone, Default)]
+pub struct Field {
+    pub vertices: Vec<u32>,
+    pub displacements: Vec<Vec3>,
+}
+
+/// The muscle-driven face: the rest mesh, one field per muscle and side,
+/// the jaw weights and the landmarks. Immutable after construction; posing
+/// is a pure function of the activation.
+#[derive(Debug, Clone)]
+pub struct Face {
+    mesh: Mesh,
+    layout: Layout,
+    /// Index `muscle * 2 + side` (side 0 left, 1 right).
+    fields: Vec<Field>,
+    jaw_vertices: Vec<u32>,
+    jaw_weights: Vec<f32>,
+    jaw_pivot: Vec3,
+    landmarks: Vec<(Landmark, u32)>,
+    /// Lid vertices: index, eye centre, rest distance from it.
+    lids: Vec<(u32, Vec3, f32)>,
+}
+
+impl Default for Face {
+    fn default() -> Self {
+        Face::new()
+    }
+}
+
+impl Face {
+    /// Builds the procedural face and its muscles (deterministic).
+    pub fn new() -> Face {
+        let (mesh, layout) = build();
+        let mut dense: Vec<Vec<Vec3>> = Vec::new();
+        for m in Muscle::ALL.iter().take(MUSCLES) {
+            for side in Side::BOTH {
+                dense.push(muscle_field(*m, side, &mesh, &layout));
+            }
+        }
+        seal_lips(&mut dense, &layout);
+        carry_upper_lip(&mut dense, &layout);
+        limit_lid_closure(&mut dense, &mesh, &layout);
+        let fields = dense
+            .into_iter()
+            .map(|d| {
+                let mut f = Field::default();
+                for (v, x) in d.into_iter().enumerate() {
+                    if x != Vec3::ZERO {
+                        f.vertices.push(v as u32);
+                        f.displacements.push(x);
+                    }
+                }
+                f
+            })
+            .collect();
+        let (jaw_vertices, jaw_weights) = jaw_weights(&mesh, &layout);
+        let landmarks = find_landmarks(&mesh, &layout);
+        let lids = mesh
+            .tags
+            .iter()
+            .enumerate()
+            .filter(|(_, t)| matches!(t, Tag::UpperLid | Tag::LowerLid))
+            .map(|(v, _)| {
+                let p = mesh.positions[v];
+                let e = eye_centre(p.x.signum());
+                (v as u32, e, (p - e).length())
+            })
+            .collect();
+        Face {
+            lids,
+            mesh,
+            layout,
+            fields,
+            jaw_vertices,
+            jaw_weights,
+            jaw_pivot: Vec3::new(0.0, -1.0, -3.8),
+            landmarks,
+        }
+    }
+
+    /// The rest mesh.
+    pub fn mesh(&self) -> &Mesh {
+        &self.mesh
+    }
+
+    /// Displacement field of `muscle` on `side` at full contraction (empty
+    /// for the jaw, which rotates).
+    pub fn field(&self, muscle: Muscle, side: Side) -> &Field {
+        static EMPTY: Field = Field {
+            vertices: Vec::new(),
+            displacements: Vec::new(),
+        };
+        if muscle == Muscle::Jaw {
+            return &EMPTY;
+        }
+        &self.fields[muscle.index() * 2 + side_index(side)]
+    }
+
+    /// Jaw weights: vertices the jaw moves and how much of its rotation
+    /// each follows.
+    pub fn jaw_weights(&self) -> (&[u32], &[f32]) {
+        (&self.jaw_vertices, &self.jaw_weights)
+    }
+
+    /// The temporomandibular axis: a line along `x` through this point.
+    pub fn jaw_pivot(&self) -> Vec3 {
+        self.jaw_pivot
+    }
+
+    /// Vertex index of a landmark.
+    pub fn landmark(&self, landmark: Landmark) -> u32 {
+        self.landmarks
+            .iter()
+            .find(|(l, _)| *l == landmark)
+            .map(|(_, v)| *v)
+            .expect("every landmark is placed at construction")
+    }
+
+    /// All landmarks and their vertices.
+    pub fn landmarks(&self) -> &[(Landmark, u32)] {
+        &self.landmarks
+    }
+
+    /// Upper and lower copy of each vertex along the mouth slit, right
+    /// corner to left.
+    pub fn mouth_rim(&self) -> &[(u32, u32)] {
+        &self.layout.mouth_rim
+    }
+
+    /// Upper and lower lid margin pairs of the eye on `side`, medial to
+    /// lateral.
+    pub fn eye_rim(&self, side: Side) -> &[(u32, u32)] {
+        &self.layout.eye_rims[side_index(side)]
+    }
+
+    /// Poses the face: rest + sum of contraction x field, then the jaw
+    /// rotation. The lid fields are slides over the sphere around the
+    /// eyeball; where several add up, their sum can cut a chord below that
+    /// sphere, so lid vertices are finally kept at no less than their rest
+    /// distance from the eye centre. Writes every vertex position into
+    /// `out`.
+    pub fn deform_into(&self, a: &Activation, out: &mut Vec<Vec3>) {
+        out.clear();
+        out.extend_from_slice(&self.mesh.positions);
+        for m in 0..MUSCLES {
+            for (s, c) in [(0, a.left[m]), (1, a.right[m])] {
+                let c = sanitize(c);
+                if c == 0.0 {
+                    continue;
+                }
+                let f = &self.fields[m * 2 + s];
+                for (&v, &d) in f.vertices.iter().zip(&f.displacements) {
+                    out[v as usize] += d * c;
+                }
+            }
+        }
+        let jaw = sanitize(a.jaw);
+        if jaw > 0.0 {
+            let angle = jaw * MAX_JAW_DEGREES.to_radians();
+            let pivot = self.jaw_pivot;
+            for (&v, &w) in self.jaw_vertices.iter().zip(&self.jaw_weights) {
+                let (s, c) = (angle * w).sin_cos();
+                let q = out[v as usize] - pivot;
+                out[v as usize] = pivot + Vec3::new(q.x, q.y * c - q.z * s, q.y * s + q.z * c);
+            }
+        }
+        for &(v, e, r) in &self.lids {
+            let q = out[v as usize] - e;
+            let d = q.length();
+            if d < r && d > 0.0 {
+                out[v as usize] = e + q * (r / d);
+            }
+        }
+    }
+
+    /// Convenience: a new vector with the posed positions.
+    pub fn deform(&self, a: &Activation) -> Vec<Vec3> {
+        let mut out = Vec::with_capacity(self.mesh.positions.len());
+        self.deform_into(a, &mut out);
+        out
+    }
+
+    /// Posed positions for an FMCV (both sides alike).
+    pub fn pose(&self, fmcv: &Fmcv) -> Vec<Vec3> {
+        self.deform(&Activation::from_fmcv(fmcv))
+    }
+}
+
+fn sanitize(c: f32) -> f32 {
+    if c.is_nan() {
+        0.0
+    } else {
+        c.clamp(0.0, 1.0)
+    }
+}
+
+fn side_index(side: Side) -> usize {
+    match side {
+        Side::Left => 0,
+        Side::Right => 1,
+    }
+}
+
+/// Dense field of one muscle: the sum of its linear parts, masked, with
+/// displacements on the lids turned into slides over the lid sphere.
+fn muscle_field(muscle: Muscle, side: Side, mesh: &Mesh, layout: &Layout) -> Vec<Vec3> {
+    let n = mesh.positions.len();
+    let mut out = vec![Vec3::ZERO; n];
+    let s = side.sign();
+    for part in parts(muscle, side) {
+        for (v, slot) in out.iter_mut().enumerate().take(layout.skin_count) {
+            let p = mesh.positions[v];
+            let d = part.displacement(p);
+            if d == Vec3::ZERO {
+                continue;
+            }
+            let w = mask_weight(part.mask, s, mesh, layout, v);
+            *slot += d * w;
+        }
+    }
+    for (v, slot) in out.iter_mut().enumerate().take(layout.skin_count) {
+        if *slot == Vec3::ZERO {
+            continue;
+        }
+        let p = mesh.positions[v];
+        for eye in [1.0f32, -1.0] {
+            if eye_rho(eye, p.x, p.y) < 1.05 && p.z > 0.0 {
+                let e = eye_centre(eye);
+                let r = (p - e).length();
+                let q = p + *slot;
+                *slot = e + (q - e).normalize() * r - p;
+            }
+        }
+    }
+    out
+}
+
+/// Muscles at the mouth corners (zygomatic major, triangularis, risorius,
+/// the corner parts of orbicularis oris) move the two lip margins alike,
+/// so they keep the lips sealed; only the jaw and the muscles of one lip
+/// part them.
+fn seal_lips(fields: &mut [Vec<Vec3>], layout: &Layout) {
+    let corner_muscles = [
+        Muscle::ZygomaticMajor,
+        Muscle::Triangularis,
+        Muscle::Risorius,
+        Muscle::OrbicularisOris,
+    ];
+    for m in corner_muscles {
+        for s in 0..2 {
+            let f = &mut fields[m.index() * 2 + s];
+            for &(u, l) in &layout.mouth_rim {
+                let (u, l) = (u as usize, l as usize);
+                let mean = (f[u] + f[l]) * 0.5;
+                f[u] = mean;
+                f[l] = mean;
+            }
+        }
+    }
+}
+
+/// The lips touch at rest: a muscle that moves the lower lip's margin up
+/// carries the upper margin with it, so no contraction makes the lower lip
+/// pass above the upper.
+fn carry_upper_lip(fields: &mut [Vec<Vec3>], layout: &Layout) {
+    for f in fields.iter_mut() {
+        for &(u, l) in &layout.mouth_rim {
+            let (u, l) = (u as usize, l as usize);
+            if f[l].y > f[u].y {
+                f[u].y = f[l].y;
+            }
+        }
+    }
+}
+
+/// The eyelid margins may close the eye to at most 80 % of its opening
+/// when every closing muscle is fully contracted, so the lids never cross.
+/// A closing field is scaled down column by column where needed.
+fn limit_lid_closure(fields: &mut [Vec<Vec3>], mesh: &Mesh, layout: &Layout) {
+    for rim in &layout.eye_rims {
+        for &(u, l) in rim {
+            let (u, l) = (u as usize, l as usize);
+            let gap = mesh.positions[u].y - mesh.positions[l].y;
+            let closure: f32 = fields
+                .iter()
+                .map(|f| (-f[u].y).max(0.0) + f[l].y.max(0.0))
+                .sum();
+            if closure <= 0.8 * gap {
+                continue;
+            }
+            let scale = 0.8 * gap / closure;
+            let col = layout.column[u];
+            for f in fields.iter_mut() {
+                if (-f[u].y).max(0.0) + f[l].y.max(0.0) <= 0.0 {
+                    continue;
+                }
+                for (v, d) in f.iter_mut().enumerate().take(layout.skin_count) {
+                    let lid = matches!(mesh.tags[v], Tag::UpperLid | Tag::LowerLid);
+                    if lid && layout.column[v] == col {
+                        *d *= scale;
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// Jaw weights: 1 on the chin, lower lip and lower teeth; falling smoothly
+/// to 0 toward the cheeks and nothing above the lip line.
+fn jaw_weights(mesh: &Mesh, layout: &Layout) -> (Vec<u32>, Vec<f32>) {
+    let mut vs = Vec::new();
+    let mut ws = Vec::new();
+    for (v, (&p, &tag)) in mesh.positions.iter().zip(&mesh.tags).enumerate() {
+        let w = match tag {
+            Tag::LowerTeeth => 1.0,
+            Tag::Mouth => smoothstep(MOUTH_Y - 0.1, MOUTH_Y - 1.2, p.y),
+            Tag::Skin | Tag::LowerLip | Tag::Chin | Tag::Scalp => {
+                if !layout.lower_lip_side[v] || tag == Tag::Scalp {
+                    0.0
+                } else {
+                    let d = MOUTH_Y - p.y;
+                    let k = 1.0
+                        - smoothstep(0.55 * MOUTH_HALF_WIDTH, 1.1 * MOUTH_HALF_WIDTH, p.x.abs());
+                    let vertical = smoothstep(0.0, 2.8, d + 2.8 * k);
+                    let lateral = 1.0 - smoothstep(4.5, 7.0, p.x.abs());
+                    let back = smoothstep(-6.0, -2.0, p.z);
+                    vertical * lateral * back
+                }
+            }
+            _ => 0.0,
+        };
+        if w > 0.0 {
+            vs.push(v as u32);
+            ws.push(w);
+        }
+    }
+    (vs, ws)
+}
+
+/// Per-vertex normals of `positions` over `triangles`, area-weighted.
+pub fn vertex_normals(positions: &[Vec3], triangles: &[[u32; 3]], out: &mut Vec<Vec3>) {
+    out.clear();
+    out.resize(positions.len(), Vec3::ZERO);
+    for t in triangles {
+        let [a, b, c] = t.map(|i| i as usize);
+        let n = (positions[b] - positions[a]).cross(positions[c] - positions[a]);
+        out[a] += n;
+        out[b] += n;
+        out[c] += n;
+    }
+    for n in out.iter_mut() {
+        *n = n.normalize_or_zero();
+    }
+}

@@ -1,0 +1,488 @@
+//! The face: rest mesh, each muscle's effect on the landmarks, the basic
+//! emotions through the rules, and invariants over random activations.
+
+use expression::{Emotion, Esv, Fmcv, Muscle, System};
+use face::{Activation, Face, Landmark, Side, Tag, MAX_DISPLACEMENT};
+use glam::Vec3;
+use proptest::prelude::*;
+use std::sync::OnceLock;
+
+fn face() -> &'static Face {
+    static FACE: OnceLock<Face> = OnceLock::new();
+    FACE.get_or_init(Face::new)
+}
+
+/// Landmark positions at rest and after `a`.
+struct Moved {
+    rest: Vec<Vec3>,
+    posed: Vec<Vec3>,
+}
+
+impl Moved {
+    fn of(a: &Activation) -> Moved {
+        Moved {
+            rest: face().mesh().positions.clone(),
+            posed: face().deform(a),
+        }
+    }
+    fn muscle(m: Muscle) -> Moved {
+        let mut a = Activation::NEUTRAL;
+        a.set(m, None, 1.0);
+        Moved::of(&a)
+    }
+    fn d(&self, l: Landmark) -> Vec3 {
+        let v = face().landmark(l) as usize;
+        self.posed[v] - self.rest[v]
+    }
+    fn at(&self, l: Landmark) -> Vec3 {
+        self.posed[face().landmark(l) as usize]
+    }
+    fn rest_at(&self, l: Landmark) -> Vec3 {
+        self.rest[face().landmark(l) as usize]
+    }
+    /// Vertical opening of the eye on `side` at its centre.
+    fn opening(&self, side: Side) -> (f32, f32) {
+        let (u, l) = (Landmark::UpperLid(side), Landmark::LowerLid(side));
+        (
+            self.rest_at(u).y - self.rest_at(l).y,
+            self.at(u).y - self.at(l).y,
+        )
+    }
+    /// Mouth width corner to corner.
+    fn width(&self) -> (f32, f32) {
+        let (l, r) = (
+            Landmark::LipCorner(Side::Left),
+            Landmark::LipCorner(Side::Right),
+        );
+        (
+            self.rest_at(l).x - self.rest_at(r).x,
+            self.at(l).x - self.at(r).x,
+        )
+    }
+}
+
+const MM: f32 = 0.1;
+
+// ---- the rest mesh --------------------------------------------------------
+
+#[test]
+fn mesh_is_big_enough_symmetric_and_deterministic() {
+    let m = face().mesh();
+    assert!(m.positions.len() >= 4000, "{} vertices", m.positions.len());
+    assert_eq!(m.positions.len(), m.colors.len());
+    assert_eq!(m.positions.len(), m.tags.len());
+    for t in &m.triangles {
+        for &i in t {
+            assert!((i as usize) < m.positions.len());
+        }
+    }
+    // Every vertex has a mirror image with the same tag and colour.
+    let mut keys: Vec<(i64, i64, i64)> = m
+        .positions
+        .iter()
+        .map(|p| {
+            (
+                (p.x * 1e3).round() as i64,
+                (p.y * 1e3).round() as i64,
+                (p.z * 1e3).round() as i64,
+            )
+        })
+        .collect();
+    let set: std::collections::HashSet<_> = keys.iter().copied().collect();
+    let missing = keys
+        .iter()
+        .filter(|k| !set.contains(&(-k.0, k.1, k.2)))
+        .count();
+    assert!(
+        missing * 1000 <= keys.len(),
+        "{missing} vertices without a mirror"
+    );
+    keys.clear();
+    let again = Face::new();
+    assert_eq!(again.mesh().positions, m.positions);
+    assert_eq!(again.mesh().triangles, m.triangles);
+}
+
+#[test]
+fn every_part_is_present_with_its_colour() {
+    let m = face().mesh();
+    for tag in [
+        Tag::Skin,
+        Tag::Scalp,
+        Tag::UpperLid,
+        Tag::LowerLid,
+        Tag::UpperLip,
+        Tag::LowerLip,
+        Tag::Chin,
+        Tag::Eyeball,
+        Tag::UpperTeeth,
+        Tag::LowerTeeth,
+        Tag::Mouth,
+        Tag::Ear,
+        Tag::Neck,
+    ] {
+        assert!(m.tags.contains(&tag), "no {tag:?} vertices");
+    }
+    // The eyeballs hold dark pupils, coloured irises and a light sclera.
+    let eye: Vec<Vec3> = m
+        .colors
+        .iter()
+        .zip(&m.tags)
+        .filter(|(_, t)| **t == Tag::Eyeball)
+        .map(|(c, _)| *c)
+        .collect();
+    assert!(eye.iter().any(|c| c.max_element() < 0.1));
+    assert!(eye.iter().any(|c| c.min_element() > 0.85));
+}
+
+#[test]
+fn neutral_leaves_the_rest_mesh_exactly_unchanged() {
+    let rest = &face().mesh().positions;
+    assert_eq!(&face().deform(&Activation::NEUTRAL), rest);
+    assert_eq!(&face().pose(&Fmcv::NEUTRAL), rest);
+}
+
+#[test]
+fn lips_touch_and_eyes_are_open_at_rest() {
+    let m = Moved::of(&Activation::NEUTRAL);
+    assert_eq!(m.at(Landmark::UpperLip), m.at(Landmark::LowerLip));
+    for side in Side::BOTH {
+        let (open, _) = m.opening(side);
+        assert!((0.7..1.2).contains(&open), "eye opening {open} cm");
+    }
+}
+
+// ---- one muscle at a time ------------------------------------------------
+
+fn both_sides(check: impl Fn(Side, f32)) {
+    for side in Side::BOTH {
+        check(side, side.sign());
+    }
+}
+
+#[test]
+fn zygomatic_major_lifts_the_lip_corner_up_and_out() {
+    let m = Moved::muscle(Muscle::ZygomaticMajor);
+    both_sides(|s, sign| {
+        let d = m.d(Landmark::LipCorner(s));
+        assert!(d.y > 3.0 * MM && d.x * sign > 1.0 * MM, "{s:?} {d}");
+    });
+}
+
+#[test]
+fn zygomatic_minor_lifts_the_upper_lip_beside_the_centre() {
+    let m = Moved::muscle(Muscle::ZygomaticMinor);
+    let rim = face().mouth_rim();
+    let rest = &m.rest;
+    let lift: Vec<f32> = rim
+        .iter()
+        .filter(|(u, _)| (1.0..2.0).contains(&rest[*u as usize].x.abs()))
+        .map(|(u, _)| m.posed[*u as usize].y - rest[*u as usize].y)
+        .collect();
+    assert!(!lift.is_empty());
+    assert!(lift.iter().all(|&d| d > 0.5 * MM), "{lift:?}");
+    assert!(m.d(Landmark::LowerLip).y.abs() < 0.5 * MM);
+}
+
+#[test]
+fn triangularis_pulls_the_lip_corner_down() {
+    let m = Moved::muscle(Muscle::Triangularis);
+    both_sides(|s, _| {
+        let d = m.d(Landmark::LipCorner(s));
+        assert!(d.y < -3.0 * MM, "{s:?} {d}");
+    });
+}
+
+#[test]
+fn risorius_moves_the_lip_corner_outward() {
+    let m = Moved::muscle(Muscle::Risorius);
+    both_sides(|s, sign| {
+        let d = m.d(Landmark::LipCorner(s));
+        assert!(d.x * sign > 2.0 * MM && d.x.abs() > d.y.abs(), "{s:?} {d}");
+    });
+    let (rest, posed) = m.width();
+    assert!(posed > rest + 4.0 * MM);
+}
+
+#[test]
+fn depressor_labii_pulls_the_lower_lip_down() {
+    let m = Moved::muscle(Muscle::DepressorLabii);
+    assert!(m.d(Landmark::LowerLip).y < -2.0 * MM);
+    assert!(m.d(Landmark::UpperLip).y.abs() < 0.5 * MM);
+}
+
+#[test]
+fn mentalis_raises_the_chin_and_pushes_the_lower_lip_up() {
+    let m = Moved::muscle(Muscle::Mentalis);
+    assert!(m.d(Landmark::Chin).y > 1.0 * MM, "{}", m.d(Landmark::Chin));
+    assert!(m.d(Landmark::LowerLip).y > 0.5 * MM);
+    assert!(m.at(Landmark::UpperLip).y >= m.at(Landmark::LowerLip).y);
+}
+
+#[test]
+fn orbicularis_oris_narrows_the_mouth() {
+    let m = Moved::muscle(Muscle::OrbicularisOris);
+    let (rest, posed) = m.width();
+    assert!(posed < rest - 3.0 * MM, "{rest} -> {posed}");
+}
+
+#[test]
+fn frontalis_medialis_lifts_the_inner_brow() {
+    let m = Moved::muscle(Muscle::FrontalisMedialis);
+    both_sides(|s, _| {
+        let inner = m.d(Landmark::InnerBrow(s)).y;
+        let outer = m.d(Landmark::OuterBrow(s)).y;
+        assert!(inner > 4.0 * MM && inner > 2.0 * outer, "{inner} {outer}");
+    });
+}
+
+#[test]
+fn frontalis_lateralis_lifts_the_outer_brow() {
+    let m = Moved::muscle(Muscle::FrontalisLateralis);
+    both_sides(|s, _| {
+        let inner = m.d(Landmark::InnerBrow(s)).y;
+        let outer = m.d(Landmark::OuterBrow(s)).y;
+        assert!(outer > 4.0 * MM && outer > 2.0 * inner, "{inner} {outer}");
+    });
+}
+
+#[test]
+fn levator_labii_nasi_lifts_the_nostril_wing() {
+    let m = Moved::muscle(Muscle::LevatorLabiiNasi);
+    both_sides(|s, _| {
+        let d = m.d(Landmark::NostrilWing(s));
+        assert!(d.y > 1.5 * MM, "{s:?} {d}");
+    });
+}
+
+#[test]
+fn levator_labii_superioris_lifts_the_upper_lip() {
+    let m = Moved::muscle(Muscle::LevatorLabiiSuperioris);
+    assert!(
+        m.d(Landmark::UpperLip).y > 1.5 * MM,
+        "{}",
+        m.d(Landmark::UpperLip)
+    );
+    assert!(m.d(Landmark::LowerLip).y.abs() < 0.5 * MM);
+}
+
+#[test]
+fn depressor_supercilii_lowers_the_brow() {
+    let m = Moved::muscle(Muscle::DepressorSupercilii);
+    both_sides(|s, _| assert!(m.d(Landmark::InnerBrow(s)).y < -1.5 * MM));
+}
+
+#[test]
+fn corrugator_draws_the_inner_brows_together_and_down() {
+    let m = Moved::muscle(Muscle::CorrugatorSupercilii);
+    both_sides(|s, sign| {
+        let d = m.d(Landmark::InnerBrow(s));
+        assert!(d.x * sign < -1.0 * MM && d.y < -0.5 * MM, "{s:?} {d}");
+    });
+}
+
+#[test]
+fn depressor_glabellae_lowers_the_brow_centre() {
+    let m = Moved::muscle(Muscle::DepressorGlabellae);
+    both_sides(|s, _| {
+        let d = m.d(Landmark::InnerBrow(s));
+        assert!(d.y < -0.5 * MM, "{s:?} {d}");
+        assert!(m.d(Landmark::OuterBrow(s)).y.abs() < 0.5 * MM);
+    });
+}
+
+#[test]
+fn levator_palpebrae_lifts_the_upper_lid() {
+    let m = Moved::muscle(Muscle::LevatorPalpebraeSuperioris);
+    both_sides(|s, _| {
+        assert!(m.d(Landmark::UpperLid(s)).y > 1.5 * MM);
+        let (rest, posed) = m.opening(s);
+        assert!(posed > rest * 1.15, "{rest} -> {posed}");
+    });
+}
+
+#[test]
+fn orbicularis_oculi_palpebralis_narrows_the_eye() {
+    let m = Moved::muscle(Muscle::OrbicularisOculiPalpebralis);
+    both_sides(|s, _| {
+        let (rest, posed) = m.opening(s);
+        assert!(posed < rest * 0.75 && posed > 0.0, "{rest} -> {posed}");
+    });
+}
+
+#[test]
+fn orbicularis_oculi_orbitalis_lifts_the_cheek_and_lower_lid() {
+    let m = Moved::muscle(Muscle::OrbicularisOculiOrbitalis);
+    both_sides(|s, _| {
+        assert!(
+            m.d(Landmark::Cheek(s)).y > 1.0 * MM,
+            "{}",
+            m.d(Landmark::Cheek(s))
+        );
+        assert!(m.d(Landmark::LowerLid(s)).y > 0.5 * MM);
+    });
+}
+
+#[test]
+fn jaw_drops_the_chin_and_lower_lip_only() {
+    let m = Moved::muscle(Muscle::Jaw);
+    assert!(m.d(Landmark::Chin).y < -1.5, "{}", m.d(Landmark::Chin));
+    assert!(m.d(Landmark::LowerLip).y < -1.0);
+    assert_eq!(m.d(Landmark::UpperLip), Vec3::ZERO);
+    assert_eq!(m.d(Landmark::NoseTip), Vec3::ZERO);
+    // The lower teeth come down with it.
+    let mesh = face().mesh();
+    let v = mesh
+        .tags
+        .iter()
+        .position(|t| *t == Tag::LowerTeeth)
+        .unwrap();
+    assert!(m.posed[v].y < m.rest[v].y - 1.0);
+}
+
+#[test]
+fn one_side_moves_only_its_own_half() {
+    let mut a = Activation::NEUTRAL;
+    a.set(Muscle::ZygomaticMajor, Some(Side::Left), 1.0);
+    let m = Moved::of(&a);
+    assert!(m.d(Landmark::LipCorner(Side::Left)).y > 3.0 * MM);
+    assert!(m.d(Landmark::LipCorner(Side::Right)).length() < 0.3 * MM);
+}
+
+// ---- basic emotions through the rules -------------------------------------
+
+fn emotion(e: Emotion) -> Moved {
+    let system = System::default();
+    let x = system.evaluate(&Esv::single(e, 0.9).unwrap());
+    Moved::of(&Activation::from_fmcv(&x.fmcv))
+}
+
+#[test]
+fn happiness_lifts_the_lip_corners_and_cheeks() {
+    let m = emotion(Emotion::Happiness);
+    both_sides(|s, _| {
+        assert!(m.d(Landmark::LipCorner(s)).y > 2.0 * MM);
+        assert!(m.d(Landmark::Cheek(s)).y > 1.0 * MM);
+    });
+}
+
+#[test]
+fn sadness_lifts_the_inner_brows_and_lowers_the_lip_corners() {
+    let m = emotion(Emotion::Sadness);
+    both_sides(|s, _| {
+        assert!(
+            m.d(Landmark::InnerBrow(s)).y > 1.0 * MM,
+            "{}",
+            m.d(Landmark::InnerBrow(s))
+        );
+        assert!(m.d(Landmark::LipCorner(s)).y < -1.0 * MM);
+    });
+}
+
+#[test]
+fn surprise_lifts_the_brows_opens_the_eyes_and_drops_the_jaw() {
+    let m = emotion(Emotion::Surprise);
+    both_sides(|s, _| {
+        assert!(m.d(Landmark::InnerBrow(s)).y > 3.0 * MM);
+        assert!(m.d(Landmark::OuterBrow(s)).y > 3.0 * MM);
+        assert!(m.d(Landmark::UpperLid(s)).y > 1.0 * MM);
+    });
+    assert!(m.d(Landmark::Chin).y < -1.0);
+}
+
+#[test]
+fn fear_lifts_and_draws_the_brows_widens_the_eyes_and_stretches_the_lips() {
+    let m = emotion(Emotion::Fear);
+    both_sides(|s, sign| {
+        let d = m.d(Landmark::InnerBrow(s));
+        assert!(d.y > 1.0 * MM, "{d}");
+        assert!(d.x * sign < 0.0, "inner brows drawn together: {d}");
+        let (rest, posed) = m.opening(s);
+        assert!(posed > rest, "{rest} -> {posed}");
+    });
+    let (rest, posed) = m.width();
+    assert!(posed > rest + 2.0 * MM, "{rest} -> {posed}");
+}
+
+#[test]
+fn anger_lowers_and_draws_the_brows_and_narrows_the_eyes() {
+    let m = emotion(Emotion::Anger);
+    both_sides(|s, sign| {
+        let d = m.d(Landmark::InnerBrow(s));
+        assert!(d.y < -1.0 * MM && d.x * sign < -1.0 * MM, "{d}");
+        let (rest, posed) = m.opening(s);
+        assert!(posed < rest, "{rest} -> {posed}");
+    });
+}
+
+#[test]
+fn disgust_lifts_the_upper_lip_and_wrinkles_the_nose() {
+    let m = emotion(Emotion::Disgust);
+    assert!(m.d(Landmark::UpperLip).y > 1.0 * MM);
+    both_sides(|s, _| assert!(m.d(Landmark::NostrilWing(s)).y > 1.0 * MM));
+}
+
+// ---- invariants -----------------------------------------------------------
+
+fn activation() -> impl Strategy<Value = Activation> {
+    (
+        prop::array::uniform17(0.0f32..=1.0),
+        prop::array::uniform17(0.0f32..=1.0),
+        0.0f32..=1.0,
+    )
+        .prop_map(|(left, right, jaw)| Activation { left, right, jaw })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    #[test]
+    fn random_activations_keep_the_face_sound(mut a in activation(), closed in any::<bool>()) {
+        if closed {
+            a.jaw = 0.0;
+        }
+        let posed = face().deform(&a);
+        let rest = &face().mesh().positions;
+        for (p, r) in posed.iter().zip(rest) {
+            prop_assert!(p.is_finite());
+            prop_assert!((*p - *r).length() <= MAX_DISPLACEMENT, "moved {}", (*p - *r).length());
+        }
+        if closed {
+            for &(u, l) in face().mouth_rim() {
+                prop_assert!(posed[u as usize].y >= posed[l as usize].y - 1e-5);
+            }
+        }
+        for side in Side::BOTH {
+            for &(u, l) in face().eye_rim(side) {
+                prop_assert!(posed[u as usize].y > posed[l as usize].y);
+            }
+            // No vertex of the lids gets inside the eyeball.
+            let c = face::shape::eye_centre(side.sign());
+            for (v, t) in face().mesh().tags.iter().enumerate() {
+                if matches!(t, Tag::UpperLid | Tag::LowerLid) {
+                    prop_assert!((posed[v] - c).length() > face::shape::EYE_RADIUS);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn fmcv_and_activation_agree(values in prop::array::uniform18(0.0f64..=1.0)) {
+        let fmcv = Fmcv::new(values).unwrap();
+        let a = Activation::from_fmcv(&fmcv);
+        prop_assert_eq!(face().pose(&fmcv), face().deform(&a));
+    }
+}
+
+#[test]
+fn out_of_range_and_nan_contractions_are_clamped() {
+    let mut a = Activation::NEUTRAL;
+    a.set(Muscle::ZygomaticMajor, None, f32::NAN);
+    a.set(Muscle::Jaw, None, -3.0);
+    assert_eq!(&face().deform(&a), &face().mesh().positions);
+    let mut big = Activation::NEUTRAL;
+    big.set(Muscle::Risorius, None, 7.0);
+    let mut one = Activation::NEUTRAL;
+    one.set(Muscle::Risorius, None, 1.0);
+    assert_eq!(face().deform(&big), face().deform(&one));
+}

@@ -1,0 +1,71 @@
+//! Rendering a posed face: camera presets and a reusable frame renderer.
+
+use clap::ValueEnum;
+use face::{vertex_normals, Activation, Face};
+use glam::Vec3;
+use render::{Camera, Image, Options, Renderer, Scene};
+
+/// Camera presets.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum View {
+    /// Straight on, at eye height.
+    Front,
+    /// Turned 35 degrees toward the subject's left, slightly from above.
+    ThreeQuarter,
+}
+
+impl View {
+    pub fn id(self) -> &'static str {
+        match self {
+            View::Front => "front",
+            View::ThreeQuarter => "three-quarter",
+        }
+    }
+
+    pub fn camera(self) -> Camera {
+        let target = Vec3::new(0.0, -1.6, 2.0);
+        match self {
+            View::Front => Camera::orbit(target, 80.0, 0.0, 2.0, 19.0),
+            View::ThreeQuarter => Camera::orbit(target, 80.0, 35.0, 6.0, 19.0),
+        }
+    }
+}
+
+/// Poses and renders the face; keeps its buffers between frames.
+pub struct FaceRenderer {
+    face: Face,
+    renderer: Renderer,
+    positions: Vec<Vec3>,
+    normals: Vec<Vec3>,
+}
+
+impl Default for FaceRenderer {
+    fn default() -> Self {
+        FaceRenderer::new(Face::new())
+    }
+}
+
+impl FaceRenderer {
+    pub fn new(face: Face) -> FaceRenderer {
+        FaceRenderer {
+            face,
+            renderer: Renderer::new(),
+            positions: Vec::new(),
+            normals: Vec::new(),
+        }
+    }
+
+    /// Renders the face posed by `activation`.
+    pub fn render(&mut self, activation: &Activation, view: View, options: &Options) -> Image {
+        self.face.deform_into(activation, &mut self.positions);
+        let mesh = self.face.mesh();
+        vertex_normals(&self.positions, &mesh.triangles, &mut self.normals);
+        let scene = Scene {
+            positions: &self.positions,
+            normals: &self.normals,
+            colors: &mesh.colors,
+            triangles: &mesh.triangles,
+        };
+        self.renderer.render(&scene, &view.camera(), options)
+    }
+}

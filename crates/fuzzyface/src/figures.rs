@@ -1,0 +1,328 @@
+//! `fuzzyface render` and `fuzzyface figures`: faces as PNG files and the
+//! paper's Figures 5, 6 and 7.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{bail, Context, Result};
+use expression::{Emotion, Esv, Expression, Fmcv, Mode, Muscle, System};
+use face::{Activation, Side};
+use render::{draw_text, text_width, Background, Image, Options};
+use serde::Serialize;
+
+use crate::draw::{FaceRenderer, View};
+
+/// One `--fmcv` entry: `NAME[:left|:right]=VALUE`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MuscleSetting {
+    pub muscle: Muscle,
+    pub side: Option<Side>,
+    pub value: f32,
+}
+
+/// The parsed `--fmcv` list.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MuscleSettings(pub Vec<MuscleSetting>);
+
+/// Parses `--fmcv` text: comma-separated `muscle=value` pairs, a muscle
+/// named by id (`zygomatic_major`), table column (`m1`) or `jaw`, with an
+/// optional `:left` or `:right`.
+pub fn parse_fmcv(text: &str) -> Result<MuscleSettings, String> {
+    let mut out = Vec::new();
+    for (k, item) in text.split(',').enumerate() {
+        let item = item.trim();
+        if item.is_empty() {
+            continue;
+        }
+        let at = format!("entry {} (`{item}`)", k + 1);
+        let (name, value) = item
+            .split_once('=')
+            .ok_or_else(|| format!("{at}: expected muscle=value, e.g. m1=0.8 or jaw=0.3"))?;
+        let (name, side) = match name.trim().split_once(':') {
+            Some((n, "left")) => (n, Some(Side::Left)),
+            Some((n, "right")) => (n, Some(Side::Right)),
+            Some((_, s)) => {
+                return Err(format!(
+                    "{at}: unknown side `{s}`; expected `left` or `right`"
+                ))
+            }
+            None => (name.trim(), None),
+        };
+        let muscle = Muscle::parse(name).ok_or_else(|| {
+            let valid: Vec<String> = Muscle::ALL.iter().map(|m| m.id().to_string()).collect();
+            format!(
+                "{at}: unknown muscle `{name}`; expected m1..m17, jaw, or one of {}",
+                valid.join(", ")
+            )
+        })?;
+        let value: f32 = value
+            .trim()
+            .parse()
+            .ok()
+            .filter(|v: &f32| v.is_finite() && (0.0..=1.0).contains(v))
+            .ok_or_else(|| {
+                format!(
+                    "{at}: invalid value `{}`; a contraction is a number in [0, 1]",
+                    value.trim()
+                )
+            })?;
+        if muscle == Muscle::Jaw && side.is_some() {
+            return Err(format!("{at}: the jaw has no sides; write jaw=VALUE"));
+        }
+        out.push(MuscleSetting {
+            muscle,
+            side,
+            value,
+        });
+    }
+    if out.is_empty() {
+        return Err("no muscles given; expected e.g. --fmcv m1=0.8,m17=0.5,jaw=0.2".into());
+    }
+    Ok(MuscleSettings(out))
+}
+
+pub fn activation_of(settings: &MuscleSettings) -> Activation {
+    let mut a = Activation::NEUTRAL;
+    for s in &settings.0 {
+        a.set(s.muscle, s.side, s.value);
+    }
+    a
+}
+
+/// Render options of a face image.
+pub fn options(size: u32, supersample: u32, transparent: bool) -> Options {
+    let mut o = Options::square(size);
+    o.supersample = supersample;
+    if transparent {
+        o.background = Background::Transparent;
+    }
+    o
+}
+
+/// One face of a figure.
+struct Panel {
+    file: String,
+    label: String,
+    esv: Esv,
+}
+
+#[derive(Serialize)]
+struct FigureEntry {
+    file: String,
+    figure: String,
+    label: String,
+    view: &'static str,
+    esv: serde_json::Map<String, serde_json::Value>,
+    mode: String,
+    fmcv: serde_json::Map<String, serde_json::Value>,
+}
+
+#[derive(Serialize)]
+struct Manifest {
+    description: &'static str,
+    size: u32,
+    images: Vec<FigureEntry>,
+    sheets: Vec<String>,
+}
+
+fn one(e: Emotion, v: f64) -> Esv {
+    Esv::single(e, v).expect("figure intensities are in [0, 1]")
+}
+
+fn title(s: &str) -> String {
+    let mut c = s.chars();
+    match c.next() {
+        Some(f) => f.to_uppercase().collect::<String>() + c.as_str(),
+        None => String::new(),
+    }
+}
+
+/// The paper's figures: (name, caption, panels).
+fn figures() -> Vec<(&'static str, &'static str, Vec<Panel>)> {
+    let mut fig5 = vec![Panel {
+        file: "fig5-neutral.png".into(),
+        label: "Neutral".into(),
+        esv: Esv::NEUTRAL,
+    }];
+    for e in Emotion::ALL {
+        fig5.push(Panel {
+            file: format!("fig5-{e}.png"),
+            label: format!("{} 0.9", title(e.id())),
+            esv: one(e, 0.9),
+        });
+    }
+    let fig6 = [0.2, 0.4, 0.6, 0.8, 1.0]
+        .iter()
+        .map(|&x| Panel {
+            file: format!("fig6-surprise-{x:.1}.png"),
+            label: format!("Surprise {x:.1}"),
+            esv: one(Emotion::Surprise, x),
+        })
+        .collect();
+    let two = |a: Emotion, b: Emotion| {
+        Esv::NEUTRAL
+            .with(a, 0.8)
+            .and_then(|e| e.with(b, 0.8))
+            .expect("valid")
+    };
+    let fig7 = vec![
+        Panel {
+            file: "fig7-anger+disgust.png".into(),
+            label: "Anger + Disgust 0.8".into(),
+            esv: two(Emotion::Anger, Emotion::Disgust),
+        },
+        Panel {
+            file: "fig7-happiness+surprise.png".into(),
+            label: "Happiness + Surprise 0.8".into(),
+            esv: two(Emotion::Happiness, Emotion::Surprise),
+        },
+    ];
+    vec![
+        (
+            "fig5",
+            "Fig. 5  Basic emotions at 0.9: neutral, sadness, happiness, anger, fear, disgust, surprise",
+            fig5,
+        ),
+        ("fig6", "Fig. 6  Increasing surprise", fig6),
+        (
+            "fig7",
+            "Fig. 7  Blends: anger + disgust (left), happiness + surprise (right)",
+            fig7,
+        ),
+    ]
+}
+
+fn esv_json(esv: &Esv) -> serde_json::Map<String, serde_json::Value> {
+    Emotion::ALL
+        .iter()
+        .map(|e| (e.id().to_string(), serde_json::json!(esv.get(*e))))
+        .collect()
+}
+
+fn fmcv_json(fmcv: &Fmcv) -> serde_json::Map<String, serde_json::Value> {
+    fmcv.iter()
+        .map(|(m, v)| (m.id().to_string(), serde_json::json!(v)))
+        .collect()
+}
+
+fn mode_name(mode: &Mode) -> String {
+    let es: Vec<&str> = mode.emotions().iter().map(|e| e.id()).collect();
+    if es.is_empty() {
+        mode.name().to_string()
+    } else {
+        format!("{} ({})", mode.name(), es.join("+"))
+    }
+}
+
+/// A contact sheet: the images in a row with labels under them and a
+/// caption above.
+fn sheet(images: &[(Image, String)], caption: &str) -> Image {
+    let pad = 16u32;
+    let scale = 2u32;
+    let cell = images.first().map(|(i, _)| i.width).unwrap_or(256);
+    let label_h = 7 * scale + 14;
+    let caption_h = 7 * scale + 20;
+    let w = pad + images.len() as u32 * (cell + pad);
+    let w = w.max(text_width(caption, scale) + 2 * pad);
+    let h = caption_h + cell + label_h + pad;
+    let mut out = Image::filled(w, h, [255, 255, 255]);
+    draw_text(&mut out, pad, 12, scale, caption, [30, 30, 30]);
+    for (k, (img, label)) in images.iter().enumerate() {
+        let x = pad + k as u32 * (cell + pad);
+        out.draw(img, x as i64, caption_h as i64);
+        let tw = text_width(label, scale);
+        let lx = x + cell.saturating_sub(tw) / 2;
+        draw_text(
+            &mut out,
+            lx,
+            caption_h + cell + 8,
+            scale,
+            label,
+            [40, 40, 40],
+        );
+    }
+    out
+}
+
+/// Writes every figure image, the contact sheets and `figures.json` into
+/// `out`; returns the paths written.
+pub fn write_figures(
+    system: &System,
+    out: &Path,
+    size: u32,
+    supersample: u32,
+) -> Result<Vec<PathBuf>> {
+    std::fs::create_dir_all(out)
+        .with_context(|| format!("cannot create the output directory {}", out.display()))?;
+    let mut renderer = FaceRenderer::default();
+    let opts = options(size, supersample, false);
+    let mut written = Vec::new();
+    let mut entries = Vec::new();
+    let mut sheets = Vec::new();
+    for (name, caption, panels) in figures() {
+        let mut row = Vec::new();
+        for p in panels {
+            let Expression { mode, fmcv } = system.evaluate(&p.esv);
+            let img = renderer.render(&Activation::from_fmcv(&fmcv), View::Front, &opts);
+            let path = out.join(&p.file);
+            img.save_png(&path)?;
+            written.push(path);
+            entries.push(FigureEntry {
+                file: p.file.clone(),
+                figure: name.to_string(),
+                label: p.label.clone(),
+                view: View::Front.id(),
+                esv: esv_json(&p.esv),
+                mode: mode_name(&mode),
+                fmcv: fmcv_json(&fmcv),
+            });
+            row.push((img, p.label));
+        }
+        let file = format!("{name}.png");
+        let path = out.join(&file);
+        sheet(&row, caption).save_png(&path)?;
+        written.push(path);
+        sheets.push(file);
+    }
+    let manifest = Manifest {
+        description: "Faces of the paper's Figures 5-7 (Bui et al., 2001): each image with the ESV, the expression mode and the FMCV that made it. Files are relative to this file.",
+        size,
+        images: entries,
+        sheets,
+    };
+    let path = out.join("figures.json");
+    let text = serde_json::to_string_pretty(&manifest).expect("manifest serializes");
+    std::fs::write(&path, text + "\n")
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    written.push(path);
+    Ok(written)
+}
+
+/// Checks `--size`.
+pub fn parse_size(s: &str) -> Result<u32, String> {
+    match s.parse::<u32>() {
+        Ok(n) if (16..=4096).contains(&n) => Ok(n),
+        _ => Err(format!(
+            "expected a pixel size from 16 to 4096, found `{s}`"
+        )),
+    }
+}
+
+/// Checks `--supersample`.
+pub fn parse_supersample(s: &str) -> Result<u32, String> {
+    match s.parse::<u32>() {
+        Ok(n) if (1..=4).contains(&n) => Ok(n),
+        _ => Err(format!(
+            "expected 1 (no anti-aliasing) to 4 samples per axis, found `{s}`"
+        )),
+    }
+}
+
+pub fn ensure_png_path(path: &Path) -> Result<()> {
+    match path.extension().and_then(|e| e.to_str()) {
+        Some(e) if e.eq_ignore_ascii_case("png") => Ok(()),
+        _ => bail!(
+            "-o {}: the output must be a .png file, e.g. -o face.png",
+            path.display()
+        ),
+    }
+}

@@ -1,0 +1,24 @@
+//! A small software renderer: a z-buffer rasterizer with perspective
+//! camera, per-pixel shading from a key and a fill light, vertex colours,
+//! supersampled anti-aliasing and PNG output. Deterministic: the same
+//! scene gives the same bytes.
+//!
+//! # Conventions
+//!
+//! - World space is right-handed, `+y` up. Screen space has its origin at
+//!   the top-left, `y` down; a pixel's centre is at `(x + 0.5, y + 0.5)`.
+//! - Colours are sRGB in `[0, 1]`; lighting is done in linear light and
+//!   encoded back to sRGB.
+//! - Both faces of every triangle are drawn and lit (normals are turned
+//!   toward the viewer), so meshes need no consistent winding.
+//! - Rendering is two passes: visibility (nearest triangle and
+//!   perspective-correct barycentrics per sample), then shading once per
+//!   pixel when all its samples see one triangle, per sample otherwise.
+
+mod font;
+mod image;
+mod raster;
+
+pub use font::{draw_text, text_width, GLYPH_HEIGHT};
+pub use image::{Image, PngError};
+pub use raster::{Background, Camera, Light, Lighting, Options, Renderer, Scene};

@@ -1,0 +1,390 @@
+use glam::{Mat4, Vec3, Vec4};
+
+use crate::image::Image;
+
+/// A perspective camera looking from `eye` at `target`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Camera {
+    pub eye: Vec3,
+    pub target: Vec3,
+    pub up: Vec3,
+    /// Vertical field of view in degrees.
+    pub fov_y: f32,
+}
+
+impl Camera {
+    /// A camera at `distance` from `target`, turned `yaw` degrees about the
+    /// vertical axis (positive: toward `+x`) and `pitch` degrees up.
+    pub fn orbit(target: Vec3, distance: f32, yaw: f32, pitch: f32, fov_y: f32) -> Camera {
+        let (yaw, pitch) = (yaw.to_radians(), pitch.to_radians());
+        let dir = Vec3::new(
+            yaw.sin() * pitch.cos(),
+            pitch.sin(),
+            yaw.cos() * pitch.cos(),
+        );
+        Camera {
+            eye: target + dir * distance,
+            target,
+            up: Vec3::Y,
+            fov_y,
+        }
+    }
+
+    fn matrix(&self, aspect: f32) -> Mat4 {
+        let view = Mat4::look_at_rh(self.eye, self.target, self.up);
+        let dist = (self.eye - self.target).length();
+        let proj = Mat4::perspective_rh(self.fov_y.to_radians(), aspect, dist * 0.5, dist * 2.0);
+        proj * view
+    }
+}
+
+/// A directional light: `direction` points from the surface toward the
+/// light.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Light {
+    pub direction: Vec3,
+    pub color: Vec3,
+}
+
+/// Lighting of a scene: a key and a fill light, ambient and a soft
+/// specular highlight.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Lighting {
+    pub key: Light,
+    pub fill: Light,
+    pub ambient: Vec3,
+    pub specular: f32,
+    pub shininess: f32,
+}
+
+impl Default for Lighting {
+    fn default() -> Self {
+        Lighting {
+            key: Light {
+                direction: Vec3::new(-0.45, 0.55, 0.75).normalize(),
+                color: Vec3::splat(0.85),
+            },
+            fill: Light {
+                direction: Vec3::new(0.7, 0.05, 0.6).normalize(),
+                color: Vec3::new(0.30, 0.31, 0.34),
+            },
+            ambient: Vec3::splat(0.17),
+            specular: 0.12,
+            shininess: 24.0,
+        }
+    }
+}
+
+/// What to draw: positions, per-vertex normals and colours (sRGB in
+/// `[0, 1]`), triangles.
+#[derive(Debug, Clone, Copy)]
+pub struct Scene<'a> {
+    pub positions: &'a [Vec3],
+    pub normals: &'a [Vec3],
+    pub colors: &'a [Vec3],
+    pub triangles: &'a [[u32; 3]],
+}
+
+/// Background of the image.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Background {
+    Transparent,
+    Solid([u8; 3]),
+}
+
+/// Output size, anti-aliasing and background.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Options {
+    pub width: u32,
+    pub height: u32,
+    /// Samples per pixel along each axis (1 = no anti-aliasing, 2 = 4
+    /// samples per pixel, ...).
+    pub supersample: u32,
+    pub background: Background,
+    pub lighting: Lighting,
+}
+
+impl Options {
+    pub fn square(size: u32) -> Options {
+        Options {
+            width: size,
+            height: size,
+            supersample: 2,
+            background: Background::Solid([236, 238, 241]),
+            lighting: Lighting::default(),
+        }
+    }
+}
+
+const NONE: u32 = u32::MAX;
+
+fn px0(x: usize) -> f32 {
+    x as f32 + 0.5
+}
+
+fn py0(y: usize) -> f32 {
+    y as f32 + 0.5
+}
+
+/// A reusable rasterizer: keeps its sample buffers between frames so a
+/// frame allocates nothing once the size is stable.
+#[derive(Debug, Default)]
+pub struct Renderer {
+    depth: Vec<f32>,
+    tri: Vec<u32>,
+    bary: Vec<[f32; 2]>,
+    screen: Vec<Vec4>,
+    linear: Vec<Vec3>,
+}
+
+fn srgb_to_linear(c: f32) -> f32 {
+    c.max(0.0).powf(2.2)
+}
+
+struct EncodeLut([u8; 4096]);
+
+impl EncodeLut {
+    fn new() -> EncodeLut {
+        let mut t = [0u8; 4096];
+        for (i, v) in t.iter_mut().enumerate() {
+            *v = ((i as f32 / 4095.0).powf(1.0 / 2.2) * 255.0 + 0.5) as u8;
+        }
+        EncodeLut(t)
+    }
+
+    fn get(&self, x: f32) -> u8 {
+        self.0[(x.clamp(0.0, 1.0) * 4095.0 + 0.5) as usize]
+    }
+}
+
+impl Renderer {
+    pub fn new() -> Renderer {
+        Renderer::default()
+    }
+
+    /// Rasterizes `scene` into a new image.
+    pub fn render(&mut self, scene: &Scene, camera: &Camera, options: &Options) -> Image {
+        let mut image = Image::new(options.width, options.height);
+        self.render_into(scene, camera, options, &mut image);
+        image
+    }
+
+    /// Rasterizes `scene` into `image` (resized to the options).
+    pub fn render_into(
+        &mut self,
+        scene: &Scene,
+        camera: &Camera,
+        options: &Options,
+        image: &mut Image,
+    ) {
+        let ss = options.supersample.clamp(1, 8) as usize;
+        let (w, h) = (options.width as usize * ss, options.height as usize * ss);
+        self.rasterize(scene, camera, w, h);
+        self.resolve(scene, camera, options, ss, image);
+    }
+
+    /// Visibility pass: for each sample the nearest triangle and its
+    /// perspective-correct barycentrics.
+    fn rasterize(&mut self, scene: &Scene, camera: &Camera, w: usize, h: usize) {
+        let n = w * h;
+        self.depth.clear();
+        self.depth.resize(n, f32::INFINITY);
+        self.tri.clear();
+        self.tri.resize(n, NONE);
+        self.bary.resize(n, [0.0; 2]);
+        let m = camera.matrix(w as f32 / h as f32);
+        self.screen.clear();
+        self.screen.extend(scene.positions.iter().map(|p| {
+            let c = m * p.extend(1.0);
+            let iw = 1.0 / c.w;
+            Vec4::new(
+                (c.x * iw + 1.0) * 0.5 * w as f32,
+                (1.0 - c.y * iw) * 0.5 * h as f32,
+                c.z * iw,
+                iw,
+            )
+        }));
+        for (t, tri) in scene.triangles.iter().enumerate() {
+            let [a, b, c] = tri.map(|i| self.screen[i as usize]);
+            if a.w <= 0.0 || b.w <= 0.0 || c.w <= 0.0 {
+                continue;
+            }
+            let area = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+            if area.abs() < 1e-12 {
+                continue;
+            }
+            // Orient counter-clockwise in screen space (both faces drawn).
+            let (b, c) = if area < 0.0 { (c, b) } else { (b, c) };
+            let flip = area < 0.0;
+            let min_x = a.x.min(b.x).min(c.x).floor().max(0.0) as usize;
+            let min_y = a.y.min(b.y).min(c.y).floor().max(0.0) as usize;
+            let max_x = (a.x.max(b.x).max(c.x).ceil() as isize).min(w as isize - 1);
+            let max_y = (a.y.max(b.y).max(c.y).ceil() as isize).min(h as isize - 1);
+            if max_x < min_x as isize || max_y < min_y as isize {
+                continue;
+            }
+            let (max_x, max_y) = (max_x as usize, max_y as usize);
+            // Edge function of the edge opposite vertex i, positive inside:
+            // e0 + e1 + e2 = area. Samples on an edge count for both
+            // triangles (no gaps; the depth test keeps one).
+            let area = area.abs();
+            let edge = |p: Vec4, q: Vec4| {
+                let e = (q.x - p.x) * (py0(min_y) - p.y) - (q.y - p.y) * (px0(min_x) - p.x);
+                (e, -(q.y - p.y), q.x - p.x)
+            };
+            let e = [edge(b, c), edge(c, a), edge(a, b)];
+            let mut row = [e[0].0, e[1].0, e[2].0];
+            let sx = [e[0].1, e[1].1, e[2].1];
+            let sy = [e[0].2, e[1].2, e[2].2];
+            let inv_area = 1.0 / area;
+            for y in min_y..=max_y {
+                let mut f = row;
+                let base = y * w;
+                for x in min_x..=max_x {
+                    if f[0] >= 0.0 && f[1] >= 0.0 && f[2] >= 0.0 {
+                        let l0 = f[0] * inv_area;
+                        let l1 = f[1] * inv_area;
+                        let l2 = f[2] * inv_area;
+                        let z = l0 * a.z + l1 * b.z + l2 * c.z;
+                        let i = base + x;
+                        if z < self.depth[i] && z > -1.0 {
+                            self.depth[i] = z;
+                            self.tri[i] = t as u32;
+                            // Perspective-correct weights of the original
+                            // vertices 1 and 2.
+                            let q0 = l0 * a.w;
+                            let q1 = l1 * b.w;
+                            let q2 = l2 * c.w;
+                            let s = 1.0 / (q0 + q1 + q2);
+                            let (wb, wc) = (q1 * s, q2 * s);
+                            self.bary[i] = if flip { [wc, wb] } else { [wb, wc] };
+                        }
+                    }
+                    for k in 0..3 {
+                        f[k] += sx[k];
+                    }
+                }
+                for k in 0..3 {
+                    row[k] += sy[k];
+                }
+            }
+        }
+    }
+
+    fn resolve(
+        &mut self,
+        scene: &Scene,
+        camera: &Camera,
+        options: &Options,
+        ss: usize,
+        image: &mut Image,
+    ) {
+        self.linear.clear();
+        self.linear.extend(scene.colors.iter().map(|c| {
+            Vec3::new(
+                srgb_to_linear(c.x),
+                srgb_to_linear(c.y),
+                srgb_to_linear(c.z),
+            )
+        }));
+        let lut = EncodeLut::new();
+        let lighting = &options.lighting;
+        let (ow, oh) = (options.width as usize, options.height as usize);
+        image.resize(options.width, options.height);
+        let sw = ow * ss;
+        let bg = match options.background {
+            Background::Transparent => (Vec3::ZERO, 0.0),
+            Background::Solid(c) => (
+                Vec3::new(
+                    srgb_to_linear(c[0] as f32 / 255.0),
+                    srgb_to_linear(c[1] as f32 / 255.0),
+                    srgb_to_linear(c[2] as f32 / 255.0),
+                ),
+                1.0,
+            ),
+        };
+        let n_samples = (ss * ss) as f32;
+        let eye = camera.eye;
+        let shade = |t: u32, b: [f32; 2]| -> Vec3 {
+            let [i0, i1, i2] = scene.triangles[t as usize].map(|i| i as usize);
+            let w0 = 1.0 - b[0] - b[1];
+            let n = (scene.normals[i0] * w0 + scene.normals[i1] * b[0] + scene.normals[i2] * b[1])
+                .normalize_or_zero();
+            let p =
+                scene.positions[i0] * w0 + scene.positions[i1] * b[0] + scene.positions[i2] * b[1];
+            let albedo = self.linear[i0] * w0 + self.linear[i1] * b[0] + self.linear[i2] * b[1];
+            let v = (eye - p).normalize_or_zero();
+            let n = if n.dot(v) < 0.0 { -n } else { n };
+            let mut diffuse = lighting.ambient;
+            let mut spec = 0.0;
+            for l in [&lighting.key, &lighting.fill] {
+                let d = n.dot(l.direction);
+                if d > 0.0 {
+                    diffuse += l.color * d;
+                    let hv = (l.direction + v).normalize_or_zero();
+                    spec += l.color.x * n.dot(hv).max(0.0).powf(lighting.shininess);
+                }
+            }
+            albedo * diffuse + Vec3::splat(spec * lighting.specular)
+        };
+        for oy in 0..oh {
+            for ox in 0..ow {
+                let first = (oy * ss) * sw + ox * ss;
+                let t0 = self.tri[first];
+                let mut same = true;
+                'check: for sy in 0..ss {
+                    for sx in 0..ss {
+                        if self.tri[first + sy * sw + sx] != t0 {
+                            same = false;
+                            break 'check;
+                        }
+                    }
+                }
+                let (color, alpha) = if same {
+                    if t0 == NONE {
+                        bg
+                    } else {
+                        let mut b = [0.0f32; 2];
+                        for sy in 0..ss {
+                            for sx in 0..ss {
+                                let q = self.bary[first + sy * sw + sx];
+                                b[0] += q[0];
+                                b[1] += q[1];
+                            }
+                        }
+                        (shade(t0, [b[0] / n_samples, b[1] / n_samples]), 1.0)
+                    }
+                } else {
+                    let mut sum = Vec3::ZERO;
+                    let mut a = 0.0;
+                    for sy in 0..ss {
+                        for sx in 0..ss {
+                            let i = first + sy * sw + sx;
+                            let t = self.tri[i];
+                            if t == NONE {
+                                sum += bg.0 * bg.1;
+                                a += bg.1;
+                            } else {
+                                sum += shade(t, self.bary[i]);
+                                a += 1.0;
+                            }
+                        }
+                    }
+                    let a = a / n_samples;
+                    let c = if a > 0.0 {
+                        sum / (n_samples * a)
+                    } else {
+                        Vec3::ZERO
+                    };
+                    (c, a)
+                };
+                let o = (oy * ow + ox) * 4;
+                let px = &mut image.rgba[o..o + 4];
+                px[0] = lut.get(color.x);
+                px[1] = lut.get(color.y);
+                px[2] = lut.get(color.z);
+                px[3] = (alpha * 255.0 + 0.5) as u8;
+            }
+        }
+    }
+}
