@@ -71,6 +71,10 @@ pub struct Mesh {
     pub colors: Vec<Vec3>,
     pub tags: Vec<Tag>,
     pub triangles: Vec<[u32; 3]>,
+    /// The first `one_sided` triangles are the skin, wound
+    /// counter-clockwise seen from outside; a renderer may cull them when
+    /// they face away. The other parts need both sides.
+    pub one_sided: usize,
 }
 
 /// Construction facts the rig needs beyond the plain mesh.
@@ -188,6 +192,7 @@ pub(crate) fn build() -> (Mesh, Layout) {
             colors: Vec::new(),
             tags: Vec::new(),
             triangles: Vec::new(),
+            one_sided: 0,
         },
         lower_lip_side: Vec::new(),
         lower_lid_side: Vec::new(),
@@ -301,6 +306,7 @@ pub(crate) fn build() -> (Mesh, Layout) {
         }
     }
     let skin_count = b.mesh.positions.len();
+    b.mesh.one_sided = b.mesh.triangles.len();
 
     // Sides of the slits, then the eye opening warp, then the surface.
     for &(_, l) in &mouth_rim {
@@ -551,13 +557,13 @@ fn eyes(b: &mut Builder) {
 fn mouth_parts(b: &mut Builder) {
     let rim_z = front_surface(0.0, MOUTH_Y).expect("mouth is on the front");
     // Cavity: an inside-out ellipsoid behind the lips, tongue on its floor.
-    let cy = MOUTH_Y - 0.4;
-    let cz = rim_z - 3.1;
+    let cy = MOUTH_Y - 0.25;
+    let cz = rim_z - 3.6;
     let start = b.mesh.positions.len();
     ellipsoid(
         b,
         Vec3::new(0.0, cy, cz),
-        Vec3::new(2.5, 1.9, 2.6),
+        Vec3::new(3.3, 1.6, 2.3),
         14,
         28,
         Tag::Mouth,
@@ -574,7 +580,7 @@ fn mouth_parts(b: &mut Builder) {
         for (r, &y) in rows.iter().enumerate() {
             let mut row = Vec::new();
             for i in 0..n {
-                let x = -2.1 + 4.2 * i as f32 / (n - 1) as f32;
+                let x = -1.75 + 3.5 * i as f32 / (n - 1) as f32;
                 let gum = (gum_at_top && r == 0) || (!gum_at_top && r == 2);
                 let c = if gum { GUM } else { TOOTH };
                 row.push(b.push(Vec3::new(x, y, arch(x, front)), c, tag));
@@ -585,7 +591,7 @@ fn mouth_parts(b: &mut Builder) {
         let edge_y = if gum_at_top { bottom } else { top };
         let mut back = Vec::new();
         for i in 0..n {
-            let x = -2.1 + 4.2 * i as f32 / (n - 1) as f32;
+            let x = -1.75 + 3.5 * i as f32 / (n - 1) as f32;
             back.push(b.push(Vec3::new(x, edge_y, arch(x, front) - 0.5), TOOTH * 0.9, tag));
         }
         if gum_at_top {
@@ -608,8 +614,8 @@ fn mouth_parts(b: &mut Builder) {
     teeth(
         b,
         MOUTH_Y - 0.12,
-        MOUTH_Y - 0.75,
-        rim_z - 1.05,
+        MOUTH_Y - 0.7,
+        rim_z - 1.25,
         Tag::LowerTeeth,
         false,
     );

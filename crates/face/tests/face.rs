@@ -277,7 +277,7 @@ fn corrugator_draws_the_inner_brows_together_and_down() {
     let m = Moved::muscle(Muscle::CorrugatorSupercilii);
     both_sides(|s, sign| {
         let d = m.d(Landmark::InnerBrow(s));
-        assert!(d.x * sign < -1.0 * MM && d.y < -0.5 * MM, "{s:?} {d}");
+        assert!(d.x * sign < -MM && d.y < -0.5 * MM, "{s:?} {d}");
     });
 }
 
@@ -375,7 +375,7 @@ fn sadness_lifts_the_inner_brows_and_lowers_the_lip_corners() {
             "{}",
             m.d(Landmark::InnerBrow(s))
         );
-        assert!(m.d(Landmark::LipCorner(s)).y < -1.0 * MM);
+        assert!(m.d(Landmark::LipCorner(s)).y < -MM);
     });
 }
 
@@ -409,7 +409,7 @@ fn anger_lowers_and_draws_the_brows_and_narrows_the_eyes() {
     let m = emotion(Emotion::Anger);
     both_sides(|s, sign| {
         let d = m.d(Landmark::InnerBrow(s));
-        assert!(d.y < -1.0 * MM && d.x * sign < -1.0 * MM, "{d}");
+        assert!(d.y < -MM && d.x * sign < -MM, "{d}");
         let (rest, posed) = m.opening(s);
         assert!(posed < rest, "{rest} -> {posed}");
     });

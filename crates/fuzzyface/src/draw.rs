@@ -65,6 +65,7 @@ impl FaceRenderer {
             normals: &self.normals,
             colors: &mesh.colors,
             triangles: &mesh.triangles,
+            one_sided: mesh.one_sided,
         };
         self.renderer.render(&scene, &view.camera(), options)
     }

@@ -9,8 +9,10 @@
 //!   the top-left, `y` down; a pixel's centre is at `(x + 0.5, y + 0.5)`.
 //! - Colours are sRGB in `[0, 1]`; lighting is done in linear light and
 //!   encoded back to sRGB.
-//! - Both faces of every triangle are drawn and lit (normals are turned
-//!   toward the viewer), so meshes need no consistent winding.
+//! - The first `Scene::one_sided` triangles (closed surfaces, wound
+//!   counter-clockwise seen from outside) are culled when they face away;
+//!   the rest are drawn from both sides and lit with the normal turned
+//!   toward the viewer.
 //! - Rendering is two passes: visibility (nearest triangle and
 //!   perspective-correct barycentrics per sample), then shading once per
 //!   pixel when all its samples see one triangle, per sample otherwise.

@@ -54,7 +54,8 @@ pub struct Lighting {
     pub fill: Light,
     pub ambient: Vec3,
     pub specular: f32,
-    pub shininess: f32,
+    /// Exponent of the Blinn-Phong highlight.
+    pub shininess: i32,
 }
 
 impl Default for Lighting {
@@ -70,7 +71,7 @@ impl Default for Lighting {
             },
             ambient: Vec3::splat(0.17),
             specular: 0.12,
-            shininess: 24.0,
+            shininess: 24,
         }
     }
 }
@@ -83,6 +84,10 @@ pub struct Scene<'a> {
     pub normals: &'a [Vec3],
     pub colors: &'a [Vec3],
     pub triangles: &'a [[u32; 3]],
+    /// The first `one_sided` triangles belong to closed surfaces wound
+    /// counter-clockwise seen from outside: they are skipped when they
+    /// face away from the camera. The rest are drawn from both sides.
+    pub one_sided: usize,
 }
 
 /// Background of the image.
@@ -210,7 +215,9 @@ impl Renderer {
                 continue;
             }
             let area = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
-            if area.abs() < 1e-12 {
+            // Screen y points down, so a triangle counter-clockwise in the
+            // world as seen by the camera has negative area here.
+            if area.abs() < 1e-12 || (t < scene.one_sided && area > 0.0) {
                 continue;
             }
             // Orient counter-clockwise in screen space (both faces drawn).
@@ -287,7 +294,8 @@ impl Renderer {
                 srgb_to_linear(c.z),
             )
         }));
-        let lut = EncodeLut::new();
+        static LUT: std::sync::OnceLock<EncodeLut> = std::sync::OnceLock::new();
+        let lut = LUT.get_or_init(EncodeLut::new);
         let lighting = &options.lighting;
         let (ow, oh) = (options.width as usize, options.height as usize);
         image.resize(options.width, options.height);
@@ -322,7 +330,7 @@ impl Renderer {
                 if d > 0.0 {
                     diffuse += l.color * d;
                     let hv = (l.direction + v).normalize_or_zero();
-                    spec += l.color.x * n.dot(hv).max(0.0).powf(lighting.shininess);
+                    spec += l.color.x * n.dot(hv).max(0.0).powi(lighting.shininess);
                 }
             }
             albedo * diffuse + Vec3::splat(spec * lighting.specular)
