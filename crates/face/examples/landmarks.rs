@@ -9,6 +9,7 @@ fn main() {
     let face = Face::new();
     if std::env::args().any(|a| a == "--fields") {
         debug_fields(&face);
+        println!("displacement bound {:.3} cm", face.displacement_bound());
         return;
     }
     let rest = &face.mesh().positions;

@@ -9,9 +9,11 @@ use crate::shape::*;
 /// The 17 muscles of Table 1 (the jaw is separate).
 pub const MUSCLES: usize = 17;
 
-/// Largest distance any vertex moves from rest, in cm, over every
-/// activation in `[0, 1]` (checked by the tests over random FMCVs).
-pub const MAX_DISPLACEMENT: f32 = 4.0;
+/// No vertex moves farther than this from rest, in cm, for any activation
+/// in `[0, 1]`. [`Face::displacement_bound`] computes the bound from the
+/// fields and the jaw (about 6.6 cm, mostly the chin at full jaw opening);
+/// the tests check it and sample random FMCVs against it.
+pub const MAX_DISPLACEMENT: f32 = 7.0;
 
 /// Largest jaw rotation (jaw value 1), in degrees.
 pub const MAX_JAW_DEGREES: f32 = 14.0;
@@ -245,6 +247,25 @@ impl Face {
                 out[v as usize] = e + q * (r / d);
             }
         }
+    }
+
+    /// An upper bound on how far any vertex can move over all activations
+    /// in `[0, 1]`: per vertex, the sum of its field lengths plus the
+    /// chord of the full jaw rotation (rotating a displaced point moves it
+    /// at most that much more).
+    pub fn displacement_bound(&self) -> f32 {
+        let mut sum = vec![0.0f32; self.mesh.positions.len()];
+        for f in &self.fields {
+            for (&v, d) in f.vertices.iter().zip(&f.displacements) {
+                sum[v as usize] += d.length();
+            }
+        }
+        for (&v, &w) in self.jaw_vertices.iter().zip(&self.jaw_weights) {
+            let chord = 2.0 * (w.min(1.0) * MAX_JAW_DEGREES.to_radians() / 2.0).sin();
+            let r = (self.mesh.positions[v as usize] - self.jaw_pivot).length() + sum[v as usize];
+            sum[v as usize] += r * chord;
+        }
+        sum.into_iter().fold(0.0, f32::max)
     }
 
     /// Convenience: a new vector with the posed positions.

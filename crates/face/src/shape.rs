@@ -29,6 +29,7 @@ const B_DOWN: f32 = 11.0;
 const CZ: f32 = -2.5;
 const DEPTH: f32 = 9.5;
 const EPS_LOW: f32 = 0.35;
+const EPS_UP: f32 = 0.7;
 const EPS_H: f32 = 0.85;
 
 pub fn smoothstep(e0: f32, e1: f32, x: f32) -> f32 {
@@ -57,13 +58,13 @@ fn semi_y(phi: f32) -> f32 {
     }
 }
 
-/// Horizontal scale of the cross-section at elevation `phi`: an ellipse
-/// above the eyes, a box-like superellipse below so the jaw and chin stand
+/// Horizontal scale of the cross-section at elevation `phi`: a rounded
+/// superellipse above the eyes (a broad cranium), a box-like one below so the jaw and chin stand
 /// forward and the underside of the chin turns back sharply.
 fn section(phi: f32) -> f32 {
     let c = phi.cos().max(0.0);
     if phi >= 0.0 {
-        c
+        c.powf(EPS_UP)
     } else {
         c.powf(EPS_LOW)
     }

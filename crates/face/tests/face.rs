@@ -475,6 +475,16 @@ proptest! {
 }
 
 #[test]
+fn the_stated_displacement_bound_holds() {
+    let bound = face().displacement_bound();
+    assert!(bound <= MAX_DISPLACEMENT, "computed bound {bound} cm");
+    assert!(
+        bound > 0.5 * MAX_DISPLACEMENT,
+        "the stated bound is loose: {bound} cm"
+    );
+}
+
+#[test]
 fn out_of_range_and_nan_contractions_are_clamped() {
     let mut a = Activation::NEUTRAL;
     a.set(Muscle::ZygomaticMajor, None, f32::NAN);
