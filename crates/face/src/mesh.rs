@@ -99,7 +99,7 @@ pub(crate) struct Layout {
 }
 
 const COLUMNS: usize = 184;
-const ROWS: usize = 150;
+const ROWS: usize = 172;
 
 pub(crate) const SKIN: Vec3 = Vec3::new(0.86, 0.64, 0.53);
 const LIP: Vec3 = Vec3::new(0.72, 0.36, 0.36);
@@ -210,7 +210,7 @@ pub(crate) fn build() -> (Mesh, Layout) {
     let thetas: Vec<f32> = ts.into_iter().map(|t| t * std::f32::consts::PI).collect();
     // Rows: elevation, bottom pole to top pole, dense over the face, with a
     // row exactly on the eye line and on the mouth line.
-    let mut phis: Vec<f32> = warped(ROWS, -0.22, 0.38, 3.2, false)
+    let mut phis: Vec<f32> = warped(ROWS, -0.12, 0.45, 3.2, false)
         .into_iter()
         .map(|t| t * std::f32::consts::FRAC_PI_2)
         .collect();
@@ -541,10 +541,10 @@ fn eyes(b: &mut Builder) {
             false,
             |n| {
                 let angle = n.z.clamp(-1.0, 1.0).acos();
-                if angle < 0.2 {
+                if angle < 0.21 {
                     PUPIL
-                } else if angle < 0.42 {
-                    mix(IRIS, IRIS_RIM, smoothstep(0.3, 0.42, angle))
+                } else if angle < 0.47 {
+                    mix(IRIS, IRIS_RIM, smoothstep(0.34, 0.47, angle))
                 } else {
                     // The sclera darkens a little toward the corners.
                     mix(SCLERA, SCLERA * 0.85, smoothstep(0.8, 1.4, angle))

@@ -10,6 +10,9 @@
 //!
 //! Orbicularis oris and both parts of orbicularis oculi are rings of linear
 //! muscles pulling toward the centre of the mouth or eye, as in the paper.
+//! Their angular factor is squared, with each zone reaching the next
+//! muscle's axis: `cos²` lobes spaced by their zone sum to one, so the ring
+//! pulls evenly all round.
 //! On the lids every displacement is turned into a slide over the sphere
 //! around the eyeball, so a lid cannot enter the eye.
 
@@ -47,6 +50,9 @@ pub(crate) struct Linear {
     pub rf: f32,
     pub k: f32,
     pub mask: Mask,
+    /// Power of the angular factor: 1 is Waters' cosine; the rings use 2,
+    /// so neighbouring muscles' lobes add up to an even pull.
+    pub angular_power: i32,
 }
 
 impl Linear {
@@ -64,7 +70,7 @@ impl Linear {
             return Vec3::ZERO;
         }
         let half_pi = std::f32::consts::FRAC_PI_2;
-        let angular = (mu / self.zone * half_pi).cos();
+        let angular = (mu / self.zone * half_pi).cos().powi(self.angular_power);
         let radial = if d < self.rs {
             ((1.0 - d / self.rs) * half_pi).cos()
         } else {
@@ -104,6 +110,7 @@ fn line(
         rf: len + reach,
         k,
         mask,
+        angular_power: 1,
     }
 }
 
@@ -263,6 +270,7 @@ pub(crate) fn parts(muscle: Muscle, side: Side) -> Vec<Linear> {
                 rf: len + 0.4,
                 k: 0.42,
                 mask: UpperLid,
+                angular_power: 1,
             }]
         }
         OrbicularisOculiPalpebralis => {

@@ -474,6 +474,50 @@ proptest! {
     }
 }
 
+/// Pairs each vertex with its mirror image through the plane x = 0.
+fn mirror_pairs() -> Vec<(usize, usize)> {
+    let m = face().mesh();
+    let key = |p: Vec3| {
+        (
+            (p.x * 1e3).round() as i64,
+            (p.y * 1e3).round() as i64,
+            (p.z * 1e3).round() as i64,
+        )
+    };
+    let mut map = std::collections::HashMap::new();
+    for (i, p) in m.positions.iter().enumerate() {
+        map.entry(key(*p)).or_insert_with(Vec::new).push(i);
+    }
+    let mut out = Vec::new();
+    for (i, p) in m.positions.iter().enumerate() {
+        if let Some(js) = map.get(&key(Vec3::new(-p.x, p.y, p.z))) {
+            // Slit copies share a position: pair copies with equal tags.
+            if let Some(&j) = js.iter().find(|&&j| m.tags[j] == m.tags[i]) {
+                out.push((i, j));
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn a_symmetric_activation_gives_a_symmetric_face() {
+    let system = System::default();
+    let pairs = mirror_pairs();
+    for e in Emotion::ALL {
+        let x = system.evaluate(&Esv::single(e, 0.9).unwrap());
+        let posed = face().pose(&x.fmcv);
+        let worst = pairs
+            .iter()
+            .map(|&(i, j)| {
+                let (a, b) = (posed[i], posed[j]);
+                (a - Vec3::new(-b.x, b.y, b.z)).length()
+            })
+            .fold(0.0f32, f32::max);
+        assert!(worst < 1e-3, "{e}: mirror images differ by {worst} cm");
+    }
+}
+
 #[test]
 fn the_stated_displacement_bound_holds() {
     let bound = face().displacement_bound();

@@ -123,6 +123,21 @@ impl Options {
 
 const NONE: u32 = u32::MAX;
 
+/// `x^n` by repeated squaring (`powi` is a library call that loops).
+#[inline]
+fn pow_int(mut x: f32, n: i32) -> f32 {
+    let mut n = n.max(0) as u32;
+    let mut r = 1.0;
+    while n > 0 {
+        if n & 1 == 1 {
+            r *= x;
+        }
+        x *= x;
+        n >>= 1;
+    }
+    r
+}
+
 fn px0(x: usize) -> f32 {
     x as f32 + 0.5
 }
@@ -188,6 +203,27 @@ impl Renderer {
         self.resolve(scene, camera, options, ss, image);
     }
 
+    /// Like [`Renderer::render_into`], returning the seconds spent in the
+    /// visibility pass and in the shading pass (`now` is the clock, e.g.
+    /// `std::time::Instant::now`).
+    pub fn render_timed(
+        &mut self,
+        scene: &Scene,
+        camera: &Camera,
+        options: &Options,
+        image: &mut Image,
+        now: impl Fn() -> std::time::Instant,
+    ) -> (f64, f64) {
+        let ss = options.supersample.clamp(1, 8) as usize;
+        let (w, h) = (options.width as usize * ss, options.height as usize * ss);
+        let t0 = now();
+        self.rasterize(scene, camera, w, h);
+        let t1 = now();
+        self.resolve(scene, camera, options, ss, image);
+        let t2 = now();
+        ((t1 - t0).as_secs_f64(), (t2 - t1).as_secs_f64())
+    }
+
     /// Visibility pass: for each sample the nearest triangle and its
     /// perspective-correct barycentrics.
     fn rasterize(&mut self, scene: &Scene, camera: &Camera, w: usize, h: usize) {
@@ -223,10 +259,12 @@ impl Renderer {
             // Orient counter-clockwise in screen space (both faces drawn).
             let (b, c) = if area < 0.0 { (c, b) } else { (b, c) };
             let flip = area < 0.0;
-            let min_x = a.x.min(b.x).min(c.x).floor().max(0.0) as usize;
-            let min_y = a.y.min(b.y).min(c.y).floor().max(0.0) as usize;
-            let max_x = (a.x.max(b.x).max(c.x).ceil() as isize).min(w as isize - 1);
-            let max_y = (a.y.max(b.y).max(c.y).ceil() as isize).min(h as isize - 1);
+            // Samples whose centre (x + 0.5, y + 0.5) lies in the bounding
+            // box.
+            let min_x = (a.x.min(b.x).min(c.x) - 0.5).ceil().max(0.0) as usize;
+            let min_y = (a.y.min(b.y).min(c.y) - 0.5).ceil().max(0.0) as usize;
+            let max_x = ((a.x.max(b.x).max(c.x) - 0.5).floor() as isize).min(w as isize - 1);
+            let max_y = ((a.y.max(b.y).max(c.y) - 0.5).floor() as isize).min(h as isize - 1);
             if max_x < min_x as isize || max_y < min_y as isize {
                 continue;
             }
@@ -286,16 +324,22 @@ impl Renderer {
         ss: usize,
         image: &mut Image,
     ) {
-        self.linear.clear();
-        self.linear.extend(scene.colors.iter().map(|c| {
-            Vec3::new(
-                srgb_to_linear(c.x),
-                srgb_to_linear(c.y),
-                srgb_to_linear(c.z),
-            )
-        }));
         static LUT: std::sync::OnceLock<EncodeLut> = std::sync::OnceLock::new();
         let lut = LUT.get_or_init(EncodeLut::new);
+        static DECODE: std::sync::OnceLock<Vec<f32>> = std::sync::OnceLock::new();
+        let decode = DECODE.get_or_init(|| {
+            (0..=4096)
+                .map(|i| srgb_to_linear(i as f32 / 4096.0))
+                .collect()
+        });
+        let to_linear = |x: f32| decode[(x.clamp(0.0, 1.0) * 4096.0 + 0.5) as usize];
+        self.linear.clear();
+        self.linear.extend(
+            scene
+                .colors
+                .iter()
+                .map(|c| Vec3::new(to_linear(c.x), to_linear(c.y), to_linear(c.z))),
+        );
         let lighting = &options.lighting;
         let (ow, oh) = (options.width as usize, options.height as usize);
         image.resize(options.width, options.height);
@@ -312,81 +356,78 @@ impl Renderer {
             ),
         };
         let n_samples = (ss * ss) as f32;
-        let eye = camera.eye;
+        // The viewer is far compared with the head: one view direction for
+        // the whole frame (the "infinite viewer" of Blinn-Phong), so the
+        // half vectors are constant too.
+        let v = (camera.eye - camera.target).normalize_or_zero();
+        let lights = [&lighting.key, &lighting.fill]
+            .map(|l| (l.direction, l.color, (l.direction + v).normalize_or_zero()));
         let shade = |t: u32, b: [f32; 2]| -> Vec3 {
             let [i0, i1, i2] = scene.triangles[t as usize].map(|i| i as usize);
             let w0 = 1.0 - b[0] - b[1];
             let n = (scene.normals[i0] * w0 + scene.normals[i1] * b[0] + scene.normals[i2] * b[1])
                 .normalize_or_zero();
-            let p =
-                scene.positions[i0] * w0 + scene.positions[i1] * b[0] + scene.positions[i2] * b[1];
             let albedo = self.linear[i0] * w0 + self.linear[i1] * b[0] + self.linear[i2] * b[1];
-            let v = (eye - p).normalize_or_zero();
             let n = if n.dot(v) < 0.0 { -n } else { n };
             let mut diffuse = lighting.ambient;
             let mut spec = 0.0;
-            for l in [&lighting.key, &lighting.fill] {
-                let d = n.dot(l.direction);
+            for (dir, color, half) in lights {
+                let d = n.dot(dir);
                 if d > 0.0 {
-                    diffuse += l.color * d;
-                    let hv = (l.direction + v).normalize_or_zero();
-                    spec += l.color.x * n.dot(hv).max(0.0).powi(lighting.shininess);
+                    diffuse += color * d;
+                    spec += color.x * pow_int(n.dot(half).max(0.0), lighting.shininess);
                 }
             }
             albedo * diffuse + Vec3::splat(spec * lighting.specular)
         };
+        // Per pixel, each distinct triangle among its samples is shaded
+        // once, at the mean of its samples' barycentrics, and weighted by
+        // how many samples it covers (like multisampling): inside a smooth
+        // surface that is one or two shadings per pixel, not one per sample.
+        let per_pixel = ss * ss;
+        let mut groups: Vec<(u32, f32, f32, u32)> = Vec::with_capacity(per_pixel);
         for oy in 0..oh {
             for ox in 0..ow {
                 let first = (oy * ss) * sw + ox * ss;
-                let t0 = self.tri[first];
-                let mut same = true;
-                'check: for sy in 0..ss {
+                let o = (oy * ow + ox) * 4;
+                if ss == 1 && self.tri[first] == NONE {
+                    let px = &mut image.rgba[o..o + 4];
+                    px[0] = lut.get(bg.0.x);
+                    px[1] = lut.get(bg.0.y);
+                    px[2] = lut.get(bg.0.z);
+                    px[3] = (bg.1 * 255.0 + 0.5) as u8;
+                    continue;
+                }
+                groups.clear();
+                for sy in 0..ss {
                     for sx in 0..ss {
-                        if self.tri[first + sy * sw + sx] != t0 {
-                            same = false;
-                            break 'check;
+                        let i = first + sy * sw + sx;
+                        let t = self.tri[i];
+                        let b = self.bary[i];
+                        match groups.iter_mut().find(|g| g.0 == t) {
+                            Some(g) => {
+                                g.1 += b[0];
+                                g.2 += b[1];
+                                g.3 += 1;
+                            }
+                            None => groups.push((t, b[0], b[1], 1)),
                         }
                     }
                 }
-                let (color, alpha) = if same {
-                    if t0 == NONE {
-                        bg
+                let mut sum = Vec3::ZERO;
+                let mut a = 0.0;
+                for &(t, b0, b1, count) in &groups {
+                    let k = count as f32;
+                    if t == NONE {
+                        sum += bg.0 * (bg.1 * k);
+                        a += bg.1 * k;
                     } else {
-                        let mut b = [0.0f32; 2];
-                        for sy in 0..ss {
-                            for sx in 0..ss {
-                                let q = self.bary[first + sy * sw + sx];
-                                b[0] += q[0];
-                                b[1] += q[1];
-                            }
-                        }
-                        (shade(t0, [b[0] / n_samples, b[1] / n_samples]), 1.0)
+                        sum += shade(t, [b0 / k, b1 / k]) * k;
+                        a += k;
                     }
-                } else {
-                    let mut sum = Vec3::ZERO;
-                    let mut a = 0.0;
-                    for sy in 0..ss {
-                        for sx in 0..ss {
-                            let i = first + sy * sw + sx;
-                            let t = self.tri[i];
-                            if t == NONE {
-                                sum += bg.0 * bg.1;
-                                a += bg.1;
-                            } else {
-                                sum += shade(t, self.bary[i]);
-                                a += 1.0;
-                            }
-                        }
-                    }
-                    let a = a / n_samples;
-                    let c = if a > 0.0 {
-                        sum / (n_samples * a)
-                    } else {
-                        Vec3::ZERO
-                    };
-                    (c, a)
-                };
-                let o = (oy * ow + ox) * 4;
+                }
+                let alpha = a / n_samples;
+                let color = if a > 0.0 { sum / a } else { Vec3::ZERO };
                 let px = &mut image.rgba[o..o + 4];
                 px[0] = lut.get(color.x);
                 px[1] = lut.get(color.y);

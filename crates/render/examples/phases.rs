@@ -1,0 +1,45 @@
+//! Times the visibility pass and the shading pass of a 512 x 512 face frame.
+//!
+//! `cargo run --release -p render --example phases`
+
+use expression::{Emotion, Esv, System};
+use face::{vertex_normals, Face};
+use glam::Vec3;
+use render::{Camera, Image, Options, Renderer, Scene};
+use std::time::Instant;
+
+fn main() {
+    let face = Face::new();
+    let fmcv = System::default()
+        .evaluate(&Esv::single(Emotion::Happiness, 0.8).unwrap())
+        .fmcv;
+    let positions = face.pose(&fmcv);
+    let mut normals = Vec::new();
+    vertex_normals(&positions, &face.mesh().triangles, &mut normals);
+    let scene = Scene {
+        positions: &positions,
+        normals: &normals,
+        colors: &face.mesh().colors,
+        triangles: &face.mesh().triangles,
+        one_sided: face.mesh().one_sided,
+    };
+    let camera = Camera::orbit(Vec3::new(0.0, -1.6, 2.0), 80.0, 0.0, 2.0, 19.0);
+    let mut r = Renderer::new();
+    let mut image = Image::new(512, 512);
+    for ss in [1, 2] {
+        let mut o = Options::square(512);
+        o.supersample = ss;
+        let n = 30;
+        let (mut vis, mut shade) = (0.0, 0.0);
+        for _ in 0..n {
+            let (a, b) = r.render_timed(&scene, &camera, &o, &mut image, Instant::now);
+            vis += a;
+            shade += b;
+        }
+        println!(
+            "supersample {ss}: visibility {:.2} ms, shading {:.2} ms",
+            vis / n as f64 * 1e3,
+            shade / n as f64 * 1e3
+        );
+    }
+}
