@@ -111,16 +111,22 @@ struct FmcvArgs {
 
 #[derive(Args, Default, Clone)]
 struct EmotionFlags {
+    /// Intensity of sadness, in [0, 1] (default 0).
     #[arg(long, value_name = "X", allow_negative_numbers = true)]
     sadness: Option<f64>,
+    /// Intensity of happiness, in [0, 1] (default 0).
     #[arg(long, value_name = "X", allow_negative_numbers = true)]
     happiness: Option<f64>,
+    /// Intensity of anger, in [0, 1] (default 0).
     #[arg(long, value_name = "X", allow_negative_numbers = true)]
     anger: Option<f64>,
+    /// Intensity of fear, in [0, 1] (default 0).
     #[arg(long, value_name = "X", allow_negative_numbers = true)]
     fear: Option<f64>,
+    /// Intensity of disgust, in [0, 1] (default 0).
     #[arg(long, value_name = "X", allow_negative_numbers = true)]
     disgust: Option<f64>,
+    /// Intensity of surprise, in [0, 1] (default 0).
     #[arg(long, value_name = "X", allow_negative_numbers = true)]
     surprise: Option<f64>,
 }
