@@ -23,8 +23,8 @@ mod tables;
 
 pub use model::{Emotion, Esv, Fmcv, Muscle, OutOfRange, Region, UnknownEmotion, UnknownMuscle};
 pub use system::{
-    engine_for, select_mode, Config, Expression, Mode, System, SystemScratch, DEFAULT_SEED,
-    DEFAULT_THRESHOLD,
+    engine_for, select_mode, Config, Expression, Mode, Selection, System, SystemScratch,
+    DEFAULT_GAP, DEFAULT_RAMP, DEFAULT_SEED, DEFAULT_THRESHOLD,
 };
 pub use tables::{
     Row, RuleBase, RuleError, RuleErrors, Sets, Table, TableKind, Universe, EMBEDDED, NONE_TERM,

@@ -95,12 +95,42 @@ pub fn select_mode(esv: &Esv, threshold: f64, seed: u64) -> Mode {
     }
 }
 
+/// Width of the intensity band above the threshold over which a mode
+/// fades in (smooth selection).
+pub const DEFAULT_RAMP: f64 = 0.2;
+
+/// Intensity gap over which two candidates for a place in the ranking
+/// share it (smooth selection).
+pub const DEFAULT_GAP: f64 = 0.25;
+
+/// How the mode is chosen.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Selection {
+    /// The paper's hard switch ([`select_mode`]): one rule collection per
+    /// ESV; a muscle can jump when an emotion crosses the threshold or the
+    /// ranking changes.
+    StrictPaper,
+    /// A continuous mixture of the collections the paper would choose
+    /// near this ESV ([`System::evaluate_with`] explains the weights).
+    Smooth { ramp: f64, gap: f64 },
+}
+
+impl Selection {
+    pub const SMOOTH: Selection = Selection::Smooth {
+        ramp: DEFAULT_RAMP,
+        gap: DEFAULT_GAP,
+    };
+}
+
 /// How ESVs become FMCVs.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Config {
     pub defuzzifier: Defuzzifier,
     pub threshold: f64,
+    /// Tie-breaking seed of the strict selection (smooth selection has no
+    /// ties to break: tied emotions share).
     pub seed: u64,
+    pub selection: Selection,
 }
 
 impl Default for Config {
@@ -109,8 +139,30 @@ impl Default for Config {
             defuzzifier: Defuzzifier::Centroid(Integration::Exact),
             threshold: DEFAULT_THRESHOLD,
             seed: DEFAULT_SEED,
+            selection: Selection::SMOOTH,
         }
     }
+}
+
+impl Config {
+    /// The paper's system exactly: hard mode switch.
+    pub fn strict_paper() -> Config {
+        Config {
+            selection: Selection::StrictPaper,
+            ..Config::default()
+        }
+    }
+}
+
+/// `clamp(x, 0, 1)`.
+fn unit(x: f64) -> f64 {
+    x.clamp(0.0, 1.0)
+}
+
+/// Soft "`a` ranks above `b`": 1 when `a` leads by `gap` or more, 0 when it
+/// trails by as much, linear between (0.5 for a tie).
+fn ahead(a: f64, b: f64, gap: f64) -> f64 {
+    unit(0.5 + 0.5 * (a - b) / gap)
 }
 
 /// The result of one evaluation.
@@ -186,7 +238,136 @@ impl System {
     }
 
     /// ESV -> FMCV, allocation-free with a reused scratch.
+    ///
+    /// With [`Selection::StrictPaper`] this is the paper: [`select_mode`],
+    /// then that one collection's rules.
+    ///
+    /// With [`Selection::Smooth`] (the default) the FMCV is a weighted mix
+    /// of collections, continuous in the ESV, that equals the paper's
+    /// output wherever the paper's choice is clear:
+    ///
+    /// - `v1 >= v2` are the largest and second largest intensities and
+    ///   `a_k = clamp((v_k - threshold) / ramp, 0, 1)` how far each is into
+    ///   the band above the threshold (with the defaults 0.1 to 0.3: as in
+    ///   the paper nothing at or below the threshold shows, and from 0.3 up
+    ///   an emotion shows fully).
+    /// - Single part, weight `a1 - a2`: `Σ_i ρ_i Single_i(v_i)`, where
+    ///   `ρ_i ∝ a(v_i) Π_{k≠i} ahead(v_i, v_k)` is a soft "emotion i is the
+    ///   strongest" among those above the threshold (`a` as above; `ahead`
+    ///   is 1 when leading by `gap`, 0 when trailing by `gap`, linear
+    ///   between), normalised to sum 1.
+    /// - Blend part, weight `a2`: `Σ_{i<j} π_ij Blend_ij(v_i, v_j)` with
+    ///   `π_ij ∝ a(v_i) a(v_j) Π_{k≠i,j} ahead(min(v_i, v_j), v_k)`, a soft
+    ///   "i and j are the top two", normalised.
+    /// - Neutral takes the rest (`1 - a1`), contributing zeros.
+    ///
+    /// Far from the threshold and from ties every weight is 0 or 1 and the
+    /// result is the paper's. Tied emotions share equally, so a tie cannot
+    /// flicker. The reported mode is the single or blend part and
+    /// candidate with the largest weight (ties to the first in the paper's
+    /// order), neutral only when nothing shows.
     pub fn evaluate_with(&self, esv: &Esv, scratch: &mut SystemScratch) -> Expression {
+        match self.config.selection {
+            Selection::StrictPaper => self.evaluate_strict(esv, scratch),
+            Selection::Smooth { ramp, gap } => self.evaluate_smooth(esv, ramp, gap, scratch),
+        }
+    }
+
+    fn run(&self, kind: TableKind, inputs: &[f64], scratch: &mut SystemScratch) -> [f64; 18] {
+        let mut out = [0.0; 18];
+        let result = self.engine(kind).evaluate(inputs, &mut out, &mut scratch.0);
+        // Inputs come from a validated ESV and the engines are ours.
+        debug_assert!(result.is_ok());
+        out
+    }
+
+    fn evaluate_smooth(
+        &self,
+        esv: &Esv,
+        ramp: f64,
+        gap: f64,
+        scratch: &mut SystemScratch,
+    ) -> Expression {
+        let v = esv.values();
+        let t = self.config.threshold;
+        let mut sorted = *v;
+        sorted.sort_unstable_by(|a, b| b.total_cmp(a));
+        let own = |x: f64| unit((x - t) / ramp);
+        let a1 = own(sorted[0]);
+        let a2 = own(sorted[1]);
+        if a1 == 0.0 {
+            return Expression {
+                mode: Mode::Neutral,
+                fmcv: Fmcv::NEUTRAL,
+            };
+        }
+        let mut acc = [0.0f64; 18];
+        // The reported mode: the heaviest part other than neutral.
+        let mut best: (f64, Mode) = (0.0, Mode::Neutral);
+        let single_weight = a1 - a2;
+        if single_weight > 0.0 {
+            let mut rho = [0.0f64; 6];
+            for i in 0..6 {
+                rho[i] = own(v[i])
+                    * (0..6)
+                        .filter(|&k| k != i)
+                        .map(|k| ahead(v[i], v[k], gap))
+                        .product::<f64>();
+            }
+            let total: f64 = rho.iter().sum();
+            for (i, &r) in rho.iter().enumerate() {
+                if r <= 0.0 {
+                    continue;
+                }
+                let w = single_weight * r / total;
+                let e = Emotion::ALL[i];
+                let out = self.run(TableKind::Single(e), &[v[i]], scratch);
+                for (a, o) in acc.iter_mut().zip(out) {
+                    *a += w * o;
+                }
+                if w > best.0 {
+                    best = (w, Mode::Single(e));
+                }
+            }
+        }
+        if a2 > 0.0 {
+            let mut pi = [0.0f64; 15];
+            for (p, (a, b)) in Emotion::pairs().enumerate() {
+                let (i, j) = (a.index(), b.index());
+                let low = v[i].min(v[j]);
+                pi[p] = own(v[i])
+                    * own(v[j])
+                    * (0..6)
+                        .filter(|&k| k != i && k != j)
+                        .map(|k| ahead(low, v[k], gap))
+                        .product::<f64>();
+            }
+            let total: f64 = pi.iter().sum();
+            for (p, (a, b)) in Emotion::pairs().enumerate() {
+                if pi[p] <= 0.0 {
+                    continue;
+                }
+                let w = a2 * pi[p] / total;
+                let out = self.run(
+                    TableKind::Blend(a, b),
+                    &[v[a.index()], v[b.index()]],
+                    scratch,
+                );
+                for (acc, o) in acc.iter_mut().zip(out) {
+                    *acc += w * o;
+                }
+                if w > best.0 {
+                    best = (w, Mode::Blend(a, b));
+                }
+            }
+        }
+        Expression {
+            mode: best.1,
+            fmcv: Fmcv::from_clamped(acc),
+        }
+    }
+
+    fn evaluate_strict(&self, esv: &Esv, scratch: &mut SystemScratch) -> Expression {
         let mode = self.select_mode(esv);
         let Some(kind) = mode.table() else {
             return Expression {
@@ -194,17 +375,11 @@ impl System {
                 fmcv: Fmcv::NEUTRAL,
             };
         };
-        let mut out = [0.0; 18];
-        let engine = self.engine(kind);
-        let result = match mode {
-            Mode::Single(e) => engine.evaluate(&[esv.get(e)], &mut out, &mut scratch.0),
-            Mode::Blend(a, b) => {
-                engine.evaluate(&[esv.get(a), esv.get(b)], &mut out, &mut scratch.0)
-            }
-            Mode::Neutral => Ok(()),
+        let out = match mode {
+            Mode::Single(e) => self.run(kind, &[esv.get(e)], scratch),
+            Mode::Blend(a, b) => self.run(kind, &[esv.get(a), esv.get(b)], scratch),
+            Mode::Neutral => [0.0; 18],
         };
-        // Inputs come from a validated ESV and the engines are ours.
-        debug_assert!(result.is_ok());
         Expression {
             mode,
             fmcv: Fmcv::from_clamped(out),

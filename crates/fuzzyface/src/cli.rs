@@ -6,7 +6,8 @@ use std::process::ExitCode;
 use anyhow::{bail, Context, Result};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use expression::{
-    Config, Emotion, Esv, Expression, Muscle, RuleBase, System, DEFAULT_SEED, DEFAULT_THRESHOLD,
+    Config, Emotion, Esv, Expression, Muscle, RuleBase, Selection, System, DEFAULT_SEED,
+    DEFAULT_THRESHOLD,
 };
 use fuzzy::{Defuzzifier, Integration};
 
@@ -90,9 +91,14 @@ struct SystemArgs {
     /// Mode-selection threshold: an emotion counts when strictly above it.
     #[arg(long, default_value_t = DEFAULT_THRESHOLD, value_parser = parse_threshold)]
     threshold: f64,
-    /// Seed of the tie-breaking choice between equally strong emotions.
+    /// Seed of the tie-breaking choice between equally strong emotions
+    /// (with --strict-paper; the smooth default shares ties).
     #[arg(long, default_value_t = DEFAULT_SEED)]
     seed: u64,
+    /// The paper's hard mode switch instead of the smooth cross-fade
+    /// between modes near the threshold and near ties.
+    #[arg(long)]
+    strict_paper: bool,
 }
 
 #[derive(Args)]
@@ -231,6 +237,7 @@ pub fn run() -> ExitCode {
                 defuzz: Defuzzifier::Centroid(Integration::Exact),
                 threshold: DEFAULT_THRESHOLD,
                 seed: DEFAULT_SEED,
+                strict_paper: false,
             },
         }),
         Some(Command::Demo(args)) => demo(&args),
@@ -264,6 +271,11 @@ fn system(args: &SystemArgs) -> Result<System> {
             defuzzifier: args.defuzz,
             threshold: args.threshold,
             seed: args.seed,
+            selection: if args.strict_paper {
+                Selection::StrictPaper
+            } else {
+                Selection::SMOOTH
+            },
         },
     ))
 }

@@ -181,11 +181,19 @@ fn pyfuzzylite_oracle_agrees_on_every_collection() {
             .map(|l| serde_json::from_str(l).unwrap())
             .collect()
     };
+    // The oracle checks the rule collections, so each ESV goes to exactly
+    // one: the paper's hard mode switch.
     let sampled = parse(run_stdin(
-        &["fmcv", "--jsonl", "--defuzz", "sampled:1000"],
+        &[
+            "fmcv",
+            "--jsonl",
+            "--strict-paper",
+            "--defuzz",
+            "sampled:1000",
+        ],
         &input,
     ));
-    let exact = parse(run_stdin(&["fmcv", "--jsonl"], &input));
+    let exact = parse(run_stdin(&["fmcv", "--jsonl", "--strict-paper"], &input));
     assert_eq!(sampled.len(), esvs.len());
 
     // Group the rule inputs by the collection the mode selection chose.
@@ -312,14 +320,31 @@ fn fmcv_table_is_readable() {
 #[test]
 fn threshold_and_seed_flags() {
     // 0.15 is above the default threshold 0.1 but not above 0.2.
+    let strict = |args: &[&str]| {
+        let mut a = vec!["fmcv", "--strict-paper", "--json"];
+        a.extend(args);
+        json(&a)
+    };
+    assert_eq!(strict(&["--anger", "0.15"])["mode"], "single");
     assert_eq!(
-        json(&["fmcv", "--anger", "0.15", "--json"])["mode"],
-        "single"
+        strict(&["--anger", "0.15", "--threshold", "0.2"])["mode"],
+        "neutral"
     );
+    // Smooth (default): with the threshold at 0.1, 0.15 is a quarter into
+    // the band 0.1..0.3, so anger shows at a quarter of its single-mode
+    // strength; with the threshold at 0.2 it does not show.
+    let full = strict(&["--anger", "0.15"]);
+    let faded = json(&["fmcv", "--anger", "0.15", "--json"]);
+    assert_eq!(faded["mode"], "single");
     assert_eq!(
         json(&["fmcv", "--anger", "0.15", "--threshold", "0.2", "--json"])["mode"],
         "neutral"
     );
+    let (f, s) = (
+        full["fmcv"]["corrugator_supercilii"].as_f64().unwrap(),
+        faded["fmcv"]["corrugator_supercilii"].as_f64().unwrap(),
+    );
+    assert!(f > 0.0 && (s - 0.25 * f).abs() < 1e-9, "{f} {s}");
     // A three-way tie: the seed decides, reproducibly.
     let pick = |seed: &str| {
         json(&[
@@ -332,6 +357,7 @@ fn threshold_and_seed_flags() {
             "0.5",
             "--seed",
             seed,
+            "--strict-paper",
             "--json",
         ])["emotions"]
             .clone()
