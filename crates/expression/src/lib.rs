@@ -17,11 +17,19 @@
 //! - All functions are pure: no global state; the tie-breaking "random"
 //!   choice is a function of the ESV and the seed.
 
+mod display;
 mod model;
+mod speech;
 mod system;
 mod tables;
+mod timeline;
 
+pub use display::{DisplayKind, DisplayRule, DisplayRuleError, DisplayRules, GATE_HALF_WIDTH};
 pub use model::{Emotion, Esv, Fmcv, Muscle, OutOfRange, Region, UnknownEmotion, UnknownMuscle};
+pub use speech::{
+    combination, combine, Combination, Viseme, VisemeError, VisemeTrack, LAST_VISEME_SECONDS,
+    SPEECH_FADE_SECONDS,
+};
 pub use system::{
     engine_for, select_mode, Config, Expression, Mode, Selection, System, SystemScratch,
     DEFAULT_GAP, DEFAULT_RAMP, DEFAULT_SEED, DEFAULT_THRESHOLD,
@@ -29,3 +37,4 @@ pub use system::{
 pub use tables::{
     Row, RuleBase, RuleError, RuleErrors, Sets, Table, TableKind, Universe, EMBEDDED, NONE_TERM,
 };
+pub use timeline::{Episode, Interp, Keyframe, Timeline, TimelineError};

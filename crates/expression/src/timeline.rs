@@ -1,0 +1,388 @@
+//! Emotions over time: ESV keyframes with an interpolation per segment,
+//! and emotion episodes in the attack / sustain / decay form.
+//!
+//! A timeline is a TOML file:
+//!
+//! ```toml
+//! duration = 6.0              # optional; default: the last key or episode end
+//!
+//! [[key]]
+//! time = 0.0
+//! happiness = 0.0
+//! interp = "ease-in-out"      # to the next key of each emotion: linear (default), ease-in-out, hold
+//!
+//! [[key]]
+//! time = 2.0
+//! happiness = 0.8
+//!
+//! [[episode]]
+//! emotion = "surprise"
+//! onset = 3.0                 # starts rising
+//! apex = 3.3                  # reaches `peak`
+//! offset = 4.0                # starts decaying
+//! end = 5.0                   # back to 0 (optional; default offset + (apex - onset))
+//! peak = 0.9
+//! ```
+//!
+//! Each emotion's keyframe curve uses only the keys that name it: before
+//! the first it holds the first value, after the last the last; an emotion
+//! no key names is 0. An `interp` on a key shapes the segment from it to
+//! the next key naming that emotion. An episode rises with ease-in-out from
+//! 0 at `onset` to `peak` at `apex`, stays until `offset` and falls back to
+//! 0 at `end`; where an episode and the keyframes both give a value, the
+//! larger counts.
+
+use std::ops::Range;
+use std::path::Path;
+
+use serde::Deserialize;
+use toml::Spanned;
+
+use crate::model::{Emotion, Esv};
+
+/// How a segment between two keys is shaped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum Interp {
+    #[default]
+    Linear,
+    /// Smoothstep: slow out of the first key, slow into the second.
+    EaseInOut,
+    /// The first key's value until the next key.
+    Hold,
+}
+
+impl Interp {
+    fn shape(self, u: f64) -> f64 {
+        match self {
+            Interp::Linear => u,
+            Interp::EaseInOut => u * u * (3.0 - 2.0 * u),
+            Interp::Hold => 0.0,
+        }
+    }
+}
+
+/// One keyframe: a time and the emotions it sets.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Keyframe {
+    pub time: f64,
+    pub values: [Option<f64>; 6],
+    pub interp: Interp,
+}
+
+/// An emotion episode: attack from `onset` to `apex`, sustain to
+/// `offset`, decay to `end`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Episode {
+    pub emotion: Emotion,
+    pub onset: f64,
+    pub apex: f64,
+    pub offset: f64,
+    pub end: f64,
+    pub peak: f64,
+}
+
+impl Episode {
+    pub fn value(&self, t: f64) -> f64 {
+        let ease = |u: f64| {
+            let u = u.clamp(0.0, 1.0);
+            u * u * (3.0 - 2.0 * u)
+        };
+        if t <= self.onset || t >= self.end {
+            0.0
+        } else if t < self.apex {
+            self.peak * ease((t - self.onset) / (self.apex - self.onset))
+        } else if t <= self.offset {
+            self.peak
+        } else {
+            self.peak * (1.0 - ease((t - self.offset) / (self.end - self.offset)))
+        }
+    }
+}
+
+/// A parsed timeline.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Timeline {
+    pub keys: Vec<Keyframe>,
+    pub episodes: Vec<Episode>,
+    pub duration: f64,
+}
+
+/// A problem in a timeline file, with its place.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{file}:{line}:{column}: {field}{sep}{message}", sep = if field.is_empty() { "" } else { ": " })]
+pub struct TimelineError {
+    pub file: String,
+    pub line: usize,
+    pub column: usize,
+    /// The field, e.g. `key[2].time` (empty when the TOML itself is bad).
+    pub field: String,
+    pub message: String,
+}
+
+/// 1-based line and column of byte `offset` in `text`.
+pub(crate) fn line_col(text: &str, offset: usize) -> (usize, usize) {
+    let offset = offset.min(text.len());
+    let before = &text[..offset];
+    let line = before.matches('\n').count() + 1;
+    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, column)
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawTimeline {
+    duration: Option<Spanned<f64>>,
+    #[serde(default)]
+    key: Vec<Spanned<RawKey>>,
+    #[serde(default)]
+    episode: Vec<Spanned<RawEpisode>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawKey {
+    time: Spanned<f64>,
+    #[serde(default)]
+    interp: Interp,
+    sadness: Option<Spanned<f64>>,
+    happiness: Option<Spanned<f64>>,
+    anger: Option<Spanned<f64>>,
+    fear: Option<Spanned<f64>>,
+    disgust: Option<Spanned<f64>>,
+    surprise: Option<Spanned<f64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawEpisode {
+    emotion: Spanned<String>,
+    onset: Spanned<f64>,
+    apex: Spanned<f64>,
+    offset: Spanned<f64>,
+    end: Option<Spanned<f64>>,
+    peak: Spanned<f64>,
+}
+
+struct Ctx<'a> {
+    file: &'a str,
+    text: &'a str,
+}
+
+impl Ctx<'_> {
+    fn err(&self, span: Range<usize>, field: String, message: impl Into<String>) -> TimelineError {
+        let (line, column) = line_col(self.text, span.start);
+        TimelineError {
+            file: self.file.to_string(),
+            line,
+            column,
+            field,
+            message: message.into(),
+        }
+    }
+
+    fn intensity(&self, v: &Spanned<f64>, field: String) -> Result<f64, TimelineError> {
+        let x = *v.get_ref();
+        if x.is_finite() && (0.0..=1.0).contains(&x) {
+            Ok(x)
+        } else {
+            Err(self.err(
+                v.span(),
+                field,
+                format!("{x} is out of range; an intensity is in [0, 1]"),
+            ))
+        }
+    }
+
+    fn time(&self, v: &Spanned<f64>, field: String) -> Result<f64, TimelineError> {
+        let x = *v.get_ref();
+        if x.is_finite() && x >= 0.0 {
+            Ok(x)
+        } else {
+            Err(self.err(
+                v.span(),
+                field,
+                format!("{x} is not a time; expected seconds >= 0"),
+            ))
+        }
+    }
+}
+
+impl Timeline {
+    /// Reads a timeline file.
+    pub fn load(path: &Path) -> Result<Timeline, TimelineError> {
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| TimelineError {
+            file: file.clone(),
+            line: 0,
+            column: 0,
+            field: String::new(),
+            message: format!("cannot read: {e}"),
+        })?;
+        Timeline::parse(&text, &file)
+    }
+
+    /// Parses timeline text; `file` names it in errors.
+    pub fn parse(text: &str, file: &str) -> Result<Timeline, TimelineError> {
+        let cx = Ctx { file, text };
+        let raw: RawTimeline = toml::from_str(text).map_err(|e| {
+            let span = e.span().unwrap_or(0..0);
+            cx.err(span, String::new(), e.message().trim().to_string())
+        })?;
+        let mut keys = Vec::new();
+        let mut last: Option<f64> = None;
+        for (k, key) in raw.key.iter().enumerate() {
+            let key = key.get_ref();
+            let time = cx.time(&key.time, format!("key[{k}].time"))?;
+            if let Some(prev) = last {
+                if time <= prev {
+                    return Err(cx.err(
+                        key.time.span(),
+                        format!("key[{k}].time"),
+                        format!("time goes backwards: {time} after {prev}; keys must be in increasing time"),
+                    ));
+                }
+            }
+            last = Some(time);
+            let fields = [
+                &key.sadness,
+                &key.happiness,
+                &key.anger,
+                &key.fear,
+                &key.disgust,
+                &key.surprise,
+            ];
+            let mut values = [None; 6];
+            for (i, f) in fields.iter().enumerate() {
+                if let Some(v) = f {
+                    values[i] = Some(cx.intensity(v, format!("key[{k}].{}", Emotion::ALL[i]))?);
+                }
+            }
+            keys.push(Keyframe {
+                time,
+                values,
+                interp: key.interp,
+            });
+        }
+        let mut episodes = Vec::new();
+        for (k, ep) in raw.episode.iter().enumerate() {
+            let ep = ep.get_ref();
+            let name = ep.emotion.get_ref();
+            let emotion: Emotion = name.parse().map_err(|_| {
+                cx.err(
+                    ep.emotion.span(),
+                    format!("episode[{k}].emotion"),
+                    format!(
+                        "unknown emotion `{name}`; expected one of sadness, happiness, anger, fear, disgust, surprise"
+                    ),
+                )
+            })?;
+            let onset = cx.time(&ep.onset, format!("episode[{k}].onset"))?;
+            let apex = cx.time(&ep.apex, format!("episode[{k}].apex"))?;
+            let offset = cx.time(&ep.offset, format!("episode[{k}].offset"))?;
+            let end = match &ep.end {
+                Some(e) => cx.time(e, format!("episode[{k}].end"))?,
+                None => offset + (apex - onset),
+            };
+            let order = |v: &Spanned<f64>, name: &str, x: f64, before: &str, y: f64| {
+                if x < y {
+                    Err(cx.err(
+                        v.span(),
+                        format!("episode[{k}].{name}"),
+                        format!("time goes backwards: {name} {x} is before {before} {y}; expected onset <= apex <= offset <= end"),
+                    ))
+                } else {
+                    Ok(())
+                }
+            };
+            order(&ep.apex, "apex", apex, "onset", onset)?;
+            order(&ep.offset, "offset", offset, "apex", apex)?;
+            if let Some(e) = &ep.end {
+                order(e, "end", end, "offset", offset)?;
+            }
+            let peak = cx.intensity(&ep.peak, format!("episode[{k}].peak"))?;
+            episodes.push(Episode {
+                emotion,
+                onset,
+                apex,
+                offset,
+                end,
+                peak,
+            });
+        }
+        let natural = keys
+            .last()
+            .map(|k| k.time)
+            .into_iter()
+            .chain(episodes.iter().map(|e| e.end))
+            .fold(0.0, f64::max);
+        let duration = match &raw.duration {
+            Some(d) => {
+                let x = *d.get_ref();
+                if !(x.is_finite() && x > 0.0) {
+                    return Err(cx.err(
+                        d.span(),
+                        "duration".into(),
+                        format!("{x} is not a duration; expected seconds > 0"),
+                    ));
+                }
+                x
+            }
+            None => natural,
+        };
+        if duration <= 0.0 {
+            return Err(cx.err(
+                0..0,
+                String::new(),
+                "the timeline is empty: add [[key]] or [[episode]] tables, or a duration",
+            ));
+        }
+        Ok(Timeline {
+            keys,
+            episodes,
+            duration,
+        })
+    }
+
+    /// The keyframe value of emotion `i` at `t`.
+    fn key_value(&self, i: usize, t: f64) -> f64 {
+        let mut prev: Option<&Keyframe> = None;
+        for k in &self.keys {
+            let Some(v) = k.values[i] else { continue };
+            if k.time >= t {
+                return match prev {
+                    None => v,
+                    Some(_) if k.time == t => v,
+                    Some(p) => {
+                        let a = p.values[i].expect("prev names the emotion");
+                        let u = (t - p.time) / (k.time - p.time);
+                        a + (v - a) * p.interp.shape(u)
+                    }
+                };
+            }
+            prev = Some(k);
+        }
+        prev.and_then(|p| p.values[i]).unwrap_or(0.0)
+    }
+
+    /// The ESV at time `t` seconds.
+    pub fn sample(&self, t: f64) -> Esv {
+        let mut v = [0.0; 6];
+        for (i, slot) in v.iter_mut().enumerate() {
+            let mut x = self.key_value(i, t);
+            for ep in &self.episodes {
+                if ep.emotion.index() == i {
+                    x = x.max(ep.value(t));
+                }
+            }
+            *slot = x.clamp(0.0, 1.0);
+        }
+        Esv::new(v).expect("timeline values are validated intensities")
+    }
+
+    /// Frame times at `fps` from 0 up to and including the duration.
+    pub fn frame_times(&self, fps: f64) -> Vec<f64> {
+        let n = (self.duration * fps).round() as usize;
+        (0..=n).map(|k| k as f64 / fps).collect()
+    }
+}
