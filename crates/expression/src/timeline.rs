@@ -380,9 +380,10 @@ impl Timeline {
         Esv::new(v).expect("timeline values are validated intensities")
     }
 
-    /// Frame times at `fps` from 0 up to and including the duration.
+    /// Frame times `k / fps` from 0 up to the duration (included when it
+    /// falls on a frame).
     pub fn frame_times(&self, fps: f64) -> Vec<f64> {
-        let n = (self.duration * fps).round() as usize;
+        let n = (self.duration * fps + 1e-9).floor() as usize;
         (0..=n).map(|k| k as f64 / fps).collect()
     }
 }

@@ -540,3 +540,81 @@ fn out_of_range_and_nan_contractions_are_clamped() {
     one.set(Muscle::Risorius, None, 1.0);
     assert_eq!(face().deform(&big), face().deform(&one));
 }
+
+// ---- smooth over time -----------------------------------------------------
+
+/// No vertex may move more than this fraction of the face width from one
+/// frame to the next when every emotion changes by at most 0.01 per frame
+/// (smooth mode selection).
+const MAX_FRAME_MOVE: f32 = 0.005;
+
+#[test]
+fn slow_emotion_changes_move_the_face_a_little_per_frame() {
+    let mesh = face().mesh();
+    let width = mesh
+        .positions
+        .iter()
+        .zip(&mesh.tags)
+        .filter(|(_, t)| **t == Tag::Skin)
+        .map(|(p, _)| p.x.abs())
+        .fold(0.0f32, f32::max)
+        * 2.0;
+    let smooth = System::default();
+    let strict = System::new(
+        &expression::RuleBase::embedded(),
+        expression::Config::strict_paper(),
+    );
+    let e = |pairs: &[(Emotion, f64)]| {
+        let mut v = Esv::NEUTRAL;
+        for &(k, x) in pairs {
+            v = v.with(k, x).unwrap();
+        }
+        v
+    };
+    use Emotion::*;
+    let steps = |n: usize| (0..=n).map(move |k| k as f64 / n as f64);
+    let tracks: Vec<Vec<Esv>> = vec![
+        steps(100).map(|x| e(&[(Surprise, x)])).collect(),
+        steps(100).map(|x| e(&[(Happiness, x)])).collect(),
+        steps(100)
+            .map(|x| e(&[(Anger, 0.8), (Disgust, x)]))
+            .collect(),
+        steps(50)
+            .map(|x| e(&[(Sadness, 0.4 + 0.5 * x), (Fear, 0.9 - 0.5 * x)]))
+            .collect(),
+        steps(50)
+            .map(|x| {
+                e(&[
+                    (Happiness, 0.9),
+                    (Surprise, 0.6 - 0.25 * x),
+                    (Fear, 0.35 + 0.5 * x),
+                ])
+            })
+            .collect(),
+    ];
+    let worst = |s: &System| {
+        let mut worst = 0.0f32;
+        for t in &tracks {
+            let mut prev = face().pose(&s.evaluate(&t[0]).fmcv);
+            for esv in &t[1..] {
+                let p = face().pose(&s.evaluate(esv).fmcv);
+                for (a, b) in p.iter().zip(&prev) {
+                    worst = worst.max((*a - *b).length());
+                }
+                prev = p;
+            }
+        }
+        worst
+    };
+    let smooth_worst = worst(&smooth);
+    assert!(
+        smooth_worst <= MAX_FRAME_MOVE * width,
+        "a vertex moved {smooth_worst} cm in one frame (face width {width} cm)"
+    );
+    // The paper's hard switch moves much more on the same tracks.
+    let strict_worst = worst(&strict);
+    assert!(
+        strict_worst > 2.0 * smooth_worst,
+        "{strict_worst} vs {smooth_worst}"
+    );
+}

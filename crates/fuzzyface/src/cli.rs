@@ -6,8 +6,8 @@ use std::process::ExitCode;
 use anyhow::{bail, Context, Result};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use expression::{
-    Config, Emotion, Esv, Expression, Muscle, RuleBase, Selection, System, DEFAULT_SEED,
-    DEFAULT_THRESHOLD,
+    Config, DisplayRules, Emotion, Esv, Expression, Muscle, RuleBase, Selection, System, Timeline,
+    VisemeTrack, DEFAULT_SEED, DEFAULT_THRESHOLD,
 };
 use fuzzy::{Defuzzifier, Integration};
 
@@ -37,6 +37,60 @@ enum Command {
     /// Reproduce the paper's Figures 5, 6 and 7 as PNG files, contact
     /// sheets and figures.json (the default when no command is given).
     Figures(FiguresArgs),
+    /// Animate a timeline of emotions (with display rules and speech) into
+    /// an animated GIF, an APNG, or a numbered PNG sequence.
+    Animate(AnimateArgs),
+}
+
+#[derive(Args, Clone, Default)]
+struct DisplayArgs {
+    /// Display rules (TOML) turning the felt ESV into the displayed one;
+    /// see examples/display-rules.toml.
+    #[arg(long, value_name = "FILE")]
+    display_rules: Option<PathBuf>,
+}
+
+impl DisplayArgs {
+    fn load(&self) -> Result<Option<DisplayRules>> {
+        match &self.display_rules {
+            None => Ok(None),
+            Some(p) => Ok(Some(
+                DisplayRules::load(p).map_err(|e| anyhow::anyhow!("--display-rules: {e}"))?,
+            )),
+        }
+    }
+}
+
+#[derive(Args)]
+struct AnimateArgs {
+    /// Timeline file (TOML); see examples/timeline.toml.
+    #[arg(value_name = "TIMELINE")]
+    timeline: PathBuf,
+    /// Frames per second.
+    #[arg(long, default_value_t = 25, value_parser = clap::value_parser!(u32).range(1..=100))]
+    fps: u32,
+    /// Frame width and height in pixels.
+    #[arg(long, default_value_t = 256, value_parser = crate::figures::parse_size)]
+    size: u32,
+    #[arg(long, value_enum, default_value = "front")]
+    view: crate::draw::View,
+    /// Anti-aliasing: samples per pixel along each axis (1-4).
+    #[arg(long, default_value_t = 2, value_parser = crate::figures::parse_supersample)]
+    supersample: u32,
+    #[command(flatten)]
+    display: DisplayArgs,
+    /// Viseme track (`TIME VISEME` lines); see examples/visemes.txt.
+    #[arg(long, value_name = "TRACK")]
+    visemes: Option<PathBuf>,
+    /// Also write one JSON line per frame: time, felt and displayed ESV,
+    /// mode, speech weight and FMCV.
+    #[arg(long, value_name = "FILE")]
+    fmcv_out: Option<PathBuf>,
+    #[command(flatten)]
+    system: SystemArgs,
+    /// Output: out.gif, out.png (APNG), or DIR/ for frame-00000.png, ...
+    #[arg(short = 'o', long = "out", value_name = "PATH")]
+    out: PathBuf,
 }
 
 #[derive(Args)]
@@ -60,6 +114,8 @@ struct RenderArgs {
     transparent: bool,
     #[command(flatten)]
     system: SystemArgs,
+    #[command(flatten)]
+    display: DisplayArgs,
     /// Output PNG file.
     #[arg(short = 'o', long = "out", value_name = "FILE")]
     out: PathBuf,
@@ -107,6 +163,8 @@ struct FmcvArgs {
     emotions: EmotionFlags,
     #[command(flatten)]
     system: SystemArgs,
+    #[command(flatten)]
+    display: DisplayArgs,
     /// Print one JSON object instead of a table.
     #[arg(long, conflicts_with = "jsonl")]
     json: bool,
@@ -243,6 +301,7 @@ pub fn run() -> ExitCode {
         Some(Command::Demo(args)) => demo(&args),
         Some(Command::Render(args)) => render(&args),
         Some(Command::Figures(args)) => figures(&args),
+        Some(Command::Animate(args)) => animate(&args),
         Some(Command::Fmcv(args)) => fmcv(&args),
         Some(Command::Rules(cmd)) => rules(cmd),
     };
@@ -281,7 +340,7 @@ fn system(args: &SystemArgs) -> Result<System> {
 }
 
 /// `{"mode":...,"emotions":[...],"fmcv":{...}}` on one line.
-pub fn json_line(out: &mut String, x: &Expression) {
+pub fn json_line(out: &mut String, x: &Expression, shown: Option<(&Esv, &Esv)>) {
     let _ = write!(out, "{{\"mode\":\"{}\",\"emotions\":[", x.mode.name());
     for (i, e) in x.mode.emotions().iter().enumerate() {
         if i > 0 {
@@ -289,7 +348,20 @@ pub fn json_line(out: &mut String, x: &Expression) {
         }
         let _ = write!(out, "\"{e}\"");
     }
-    out.push_str("],\"fmcv\":{");
+    out.push(']');
+    if let Some((felt, displayed)) = shown {
+        for (name, esv) in [("felt", felt), ("displayed", displayed)] {
+            let _ = write!(out, ",\"{name}\":{{");
+            for (i, e) in Emotion::ALL.iter().enumerate() {
+                if i > 0 {
+                    out.push(',');
+                }
+                let _ = write!(out, "\"{e}\":{:?}", esv.get(*e));
+            }
+            out.push('}');
+        }
+    }
+    out.push_str(",\"fmcv\":{");
     for (i, (m, v)) in x.fmcv.iter().enumerate() {
         if i > 0 {
             out.push(',');
@@ -333,19 +405,34 @@ fn table(esv: &Esv, x: &Expression) -> String {
 
 fn fmcv(args: &FmcvArgs) -> Result<ExitCode> {
     let system = system(&args.system)?;
+    let rules = args.display.load()?;
     if args.jsonl {
         if args.emotions.any() {
             bail!("--jsonl reads the ESVs from stdin; drop the emotion flags");
         }
-        return stream(&system);
+        return stream(&system, rules.as_ref());
     }
-    let esv = args.emotions.esv()?;
+    let felt = args.emotions.esv()?;
+    let esv = rules.as_ref().map_or(felt, |r| r.apply(&felt));
     let x = system.evaluate(&esv);
+    let shown = rules.as_ref().map(|_| (&felt, &esv));
     if args.json {
         let mut s = String::new();
-        json_line(&mut s, &x);
+        json_line(&mut s, &x, shown);
         println!("{s}");
     } else {
+        if rules.is_some() {
+            let fmt = |e: &Esv| {
+                Emotion::ALL
+                    .iter()
+                    .filter(|m| e.get(**m) > 0.0)
+                    .map(|m| format!("{m} {:.3}", e.get(*m)))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            };
+            println!("felt      {}", fmt(&felt));
+            println!("displayed {}", fmt(&esv));
+        }
         print!("{}", table(&esv, &x));
     }
     Ok(ExitCode::SUCCESS)
@@ -390,7 +477,7 @@ fn parse_line(line: &str) -> Result<Esv, String> {
     })
 }
 
-fn stream(system: &System) -> Result<ExitCode> {
+fn stream(system: &System, rules: Option<&DisplayRules>) -> Result<ExitCode> {
     let stdin = std::io::stdin();
     let mut input = stdin.lock();
     let stdout = std::io::stdout();
@@ -412,7 +499,11 @@ fn stream(system: &System) -> Result<ExitCode> {
         }
         buf.clear();
         match parse_line(text) {
-            Ok(esv) => json_line(&mut buf, &system.evaluate_with(&esv, &mut scratch)),
+            Ok(felt) => {
+                let esv = rules.map_or(felt, |r| r.apply(&felt));
+                let x = system.evaluate_with(&esv, &mut scratch);
+                json_line(&mut buf, &x, rules.map(|_| (&felt, &esv)));
+            }
             Err(e) => {
                 failed += 1;
                 let _ = write!(
@@ -568,7 +659,12 @@ fn render(args: &RenderArgs) -> Result<ExitCode> {
         Some(settings) => crate::figures::activation_of(settings),
         None => {
             let system = system(&args.system)?;
-            let x = system.evaluate(&args.emotions.esv()?);
+            let felt = args.emotions.esv()?;
+            let esv = match args.display.load()? {
+                Some(r) => r.apply(&felt),
+                None => felt,
+            };
+            let x = system.evaluate(&esv);
             face::Activation::from_fmcv(&x.fmcv)
         }
     };
@@ -584,6 +680,39 @@ fn figures(args: &FiguresArgs) -> Result<ExitCode> {
     let system = system(&args.system)?;
     let paths = crate::figures::write_figures(&system, &args.out, args.size, args.supersample)?;
     for p in paths {
+        println!("{}", p.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn animate(args: &AnimateArgs) -> Result<ExitCode> {
+    use crate::animate::*;
+    let output = Output::from_path(&args.out)?;
+    let timeline = Timeline::load(&args.timeline).map_err(|e| anyhow::anyhow!("{e}"))?;
+    let display = args.display.load()?;
+    let visemes = match &args.visemes {
+        Some(p) => Some(VisemeTrack::load(p).map_err(|e| anyhow::anyhow!("--visemes: {e}"))?),
+        None => None,
+    };
+    let system = system(&args.system)?;
+    let script = Script {
+        system: &system,
+        timeline: &timeline,
+        display: display.as_ref(),
+        visemes: visemes.as_ref(),
+    };
+    let states = script.states(args.fps);
+    if let Some(p) = &args.fmcv_out {
+        write_track(p, &states)?;
+    }
+    let opts = crate::figures::options(args.size, args.supersample, false);
+    let bar = progress(states.len(), "rendering");
+    let frames = render_frames(&states, args.view, &opts, &bar);
+    bar.set_message("encoding");
+    let written = write(&output, &frames, args.fps)?;
+    bar.finish_and_clear();
+    println!("{written}");
+    if let Some(p) = &args.fmcv_out {
         println!("{}", p.display());
     }
     Ok(ExitCode::SUCCESS)

@@ -117,11 +117,41 @@ struct FigureEntry {
 }
 
 #[derive(Serialize)]
+struct Animation {
+    file: String,
+    figure: String,
+    description: String,
+    fps: u32,
+    frames: usize,
+}
+
+#[derive(Serialize)]
 struct Manifest {
     description: &'static str,
     size: u32,
     images: Vec<FigureEntry>,
     sheets: Vec<String>,
+    animations: Vec<Animation>,
+}
+
+/// Figure 6 as an animation: surprise rising linearly from 0 to 1 over two
+/// seconds, held for half a second.
+fn rising_surprise() -> expression::Timeline {
+    use expression::{Interp, Keyframe, Timeline};
+    let key = |time: f64, x: f64| {
+        let mut values = [None; 6];
+        values[Emotion::Surprise.index()] = Some(x);
+        Keyframe {
+            time,
+            values,
+            interp: Interp::Linear,
+        }
+    };
+    Timeline {
+        keys: vec![key(0.0, 0.0), key(2.0, 1.0)],
+        episodes: vec![],
+        duration: 2.5,
+    }
 }
 
 fn one(e: Emotion, v: f64) -> Esv {
@@ -283,11 +313,37 @@ pub fn write_figures(
         written.push(path);
         sheets.push(file);
     }
+    // Figure 6 in motion.
+    let fps = 25;
+    let timeline = rising_surprise();
+    let script = crate::animate::Script {
+        system,
+        timeline: &timeline,
+        display: None,
+        visemes: None,
+    };
+    let states = script.states(fps);
+    let bar = crate::animate::progress(states.len(), "fig6.gif");
+    let mut anim_opts = opts;
+    anim_opts.supersample = supersample.min(2);
+    let frames = crate::animate::render_frames(&states, View::Front, &anim_opts, &bar);
+    bar.finish_and_clear();
+    let gif = out.join("fig6.gif");
+    crate::animate::write_gif(&gif, &frames, fps)?;
+    written.push(gif);
+    let animations = vec![Animation {
+        file: "fig6.gif".into(),
+        figure: "fig6".into(),
+        description: "surprise rising linearly from 0 to 1 over 2 s, then held for 0.5 s".into(),
+        fps,
+        frames: frames.len(),
+    }];
     let manifest = Manifest {
         description: "Faces of the paper's Figures 5-7 (Bui et al., 2001): each image with the ESV, the expression mode and the FMCV that made it. Files are relative to this file.",
         size,
         images: entries,
         sheets,
+        animations,
     };
     let path = out.join("figures.json");
     let text = serde_json::to_string_pretty(&manifest).expect("manifest serializes");

@@ -1,5 +1,6 @@
 //! `fuzzyface`: the command-line front end.
 
+mod animate;
 mod cli;
 mod draw;
 mod figures;

@@ -1,0 +1,291 @@
+//! `fuzzyface animate`: a timeline (plus display rules and speech) to an
+//! animated GIF, an APNG or a numbered PNG sequence.
+
+use std::fmt::Write as _;
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+use anyhow::{bail, Context, Result};
+use expression::{DisplayRules, Esv, Expression, Fmcv, System, Timeline, VisemeTrack};
+use face::Activation;
+use render::{Image, Options};
+
+use crate::draw::{FaceRenderer, View};
+
+/// Where the frames go, chosen by the `-o` path.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Output {
+    Gif(PathBuf),
+    Apng(PathBuf),
+    /// A directory of `frame-00000.png`, ...
+    Frames(PathBuf),
+}
+
+impl Output {
+    pub fn from_path(path: &Path) -> Result<Output> {
+        let text = path.to_string_lossy();
+        if text.ends_with('/') || path.is_dir() {
+            return Ok(Output::Frames(path.to_path_buf()));
+        }
+        match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase) {
+            Some(e) if e == "gif" => Ok(Output::Gif(path.to_path_buf())),
+            Some(e) if e == "png" => Ok(Output::Apng(path.to_path_buf())),
+            _ => bail!(
+                "-o {}: expected an animated .gif, an animated .png (APNG), or a directory ending in / for a PNG sequence",
+                path.display()
+            ),
+        }
+    }
+}
+
+/// One frame's expression: the felt and displayed ESV, the emotion's
+/// expression and the FMCV after speech.
+#[derive(Debug, Clone)]
+pub struct FrameState {
+    pub time: f64,
+    pub felt: Esv,
+    pub displayed: Esv,
+    pub expression: Expression,
+    pub speech: f64,
+    pub fmcv: Fmcv,
+}
+
+/// Everything that turns a time into an FMCV.
+pub struct Script<'a> {
+    pub system: &'a System,
+    pub timeline: &'a Timeline,
+    pub display: Option<&'a DisplayRules>,
+    pub visemes: Option<&'a VisemeTrack>,
+}
+
+impl Script<'_> {
+    pub fn states(&self, fps: u32) -> Vec<FrameState> {
+        let mut scratch = self.system.scratch();
+        self.timeline
+            .frame_times(fps as f64)
+            .into_iter()
+            .map(|t| {
+                let felt = self.timeline.sample(t);
+                let displayed = self.display.map_or(felt, |d| d.apply(&felt));
+                let expression = self.system.evaluate_with(&displayed, &mut scratch);
+                let (speech, fmcv) = match self.visemes {
+                    Some(v) => (v.weight(t), v.apply(&expression.fmcv, t)),
+                    None => (0.0, expression.fmcv),
+                };
+                FrameState {
+                    time: t,
+                    felt,
+                    displayed,
+                    expression,
+                    speech,
+                    fmcv,
+                }
+            })
+            .collect()
+    }
+}
+
+fn esv_object(out: &mut String, esv: &Esv) {
+    out.push('{');
+    for (i, e) in expression::Emotion::ALL.iter().enumerate() {
+        if i > 0 {
+            out.push(',');
+        }
+        let _ = write!(out, "\"{e}\":{:?}", esv.get(*e));
+    }
+    out.push('}');
+}
+
+/// One JSON line of `--fmcv-out`.
+pub fn state_line(k: usize, s: &FrameState) -> String {
+    let mut out = String::new();
+    let _ = write!(out, "{{\"frame\":{k},\"time\":{:?},\"felt\":", s.time);
+    esv_object(&mut out, &s.felt);
+    out.push_str(",\"displayed\":");
+    esv_object(&mut out, &s.displayed);
+    let _ = write!(
+        out,
+        ",\"mode\":\"{}\",\"emotions\":[",
+        s.expression.mode.name()
+    );
+    for (i, e) in s.expression.mode.emotions().iter().enumerate() {
+        if i > 0 {
+            out.push(',');
+        }
+        let _ = write!(out, "\"{e}\"");
+    }
+    let _ = write!(out, "],\"speech\":{:?},\"fmcv\":{{", s.speech);
+    for (i, (m, v)) in s.fmcv.iter().enumerate() {
+        if i > 0 {
+            out.push(',');
+        }
+        let _ = write!(out, "\"{}\":{:?}", m.id(), v);
+    }
+    out.push_str("}}");
+    out
+}
+
+/// A progress bar on stderr that stays hidden when stderr is not a
+/// terminal.
+pub fn progress(len: usize, what: &str) -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::with_draw_target(
+        Some(len as u64),
+        indicatif::ProgressDrawTarget::stderr(),
+    );
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} frames, {eta} left")
+            .expect("a valid template")
+            .progress_chars("=> "),
+    );
+    bar.set_message(what.to_string());
+    bar
+}
+
+/// Renders every frame.
+pub fn render_frames(
+    states: &[FrameState],
+    view: View,
+    options: &Options,
+    bar: &indicatif::ProgressBar,
+) -> Vec<Image> {
+    let mut r = FaceRenderer::default();
+    states
+        .iter()
+        .map(|s| {
+            let img = r.render(&Activation::from_fmcv(&s.fmcv), view, options);
+            bar.inc(1);
+            img
+        })
+        .collect()
+}
+
+/// One palette for the whole animation, from pixels of frames spread over
+/// it, so colours do not flicker between frames; a 32 x 32 x 32 lookup
+/// table maps pixels to it.
+struct Palette {
+    rgb: Vec<u8>,
+    lut: Vec<u8>,
+}
+
+impl Palette {
+    fn new(frames: &[Image]) -> Palette {
+        let mut sample = Vec::new();
+        let step = (frames.len() / 8).max(1);
+        for img in frames.iter().step_by(step) {
+            for px in img.rgba.chunks_exact(4).step_by(3) {
+                sample.extend_from_slice(&[px[0], px[1], px[2], 255]);
+            }
+        }
+        let nq = color_quant::NeuQuant::new(10, 256, &sample);
+        let rgb = nq.color_map_rgb();
+        let mut lut = vec![0u8; 32 * 32 * 32];
+        for (i, slot) in lut.iter_mut().enumerate() {
+            let (r, g, b) = ((i >> 10) & 31, (i >> 5) & 31, i & 31);
+            let c = |x: usize| (x * 8 + 4) as u8;
+            *slot = nq.index_of(&[c(r), c(g), c(b), 255]) as u8;
+        }
+        Palette { rgb, lut }
+    }
+
+    fn index(&self, px: &[u8]) -> u8 {
+        let i =
+            ((px[0] as usize >> 3) << 10) | ((px[1] as usize >> 3) << 5) | (px[2] as usize >> 3);
+        self.lut[i]
+    }
+}
+
+/// GIF delays are in hundredths of a second.
+pub fn gif_delay(fps: u32) -> u16 {
+    ((100.0 / fps as f64).round() as u16).max(1)
+}
+
+pub fn write_gif(path: &Path, frames: &[Image], fps: u32) -> Result<()> {
+    let first = frames.first().context("no frames to write")?;
+    let (w, h) = (first.width as u16, first.height as u16);
+    let palette = Palette::new(frames);
+    let file = File::create(path).with_context(|| format!("cannot write {}", path.display()))?;
+    let mut enc = gif::Encoder::new(BufWriter::new(file), w, h, &palette.rgb)
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    enc.set_repeat(gif::Repeat::Infinite)?;
+    let delay = gif_delay(fps);
+    let mut indices = vec![0u8; w as usize * h as usize];
+    for img in frames {
+        for (d, px) in indices.iter_mut().zip(img.rgba.chunks_exact(4)) {
+            *d = palette.index(px);
+        }
+        let frame = gif::Frame {
+            width: w,
+            height: h,
+            delay,
+            buffer: std::borrow::Cow::Borrowed(&indices),
+            ..gif::Frame::default()
+        };
+        enc.write_frame(&frame)
+            .with_context(|| format!("cannot write {}", path.display()))?;
+    }
+    Ok(())
+}
+
+pub fn write_apng(path: &Path, frames: &[Image], fps: u32) -> Result<()> {
+    let first = frames.first().context("no frames to write")?;
+    let file = File::create(path).with_context(|| format!("cannot write {}", path.display()))?;
+    let mut enc = png::Encoder::new(BufWriter::new(file), first.width, first.height);
+    enc.set_color(png::ColorType::Rgba);
+    enc.set_depth(png::BitDepth::Eight);
+    enc.set_animated(frames.len() as u32, 0)?;
+    enc.set_frame_delay(1, fps as u16)?;
+    let mut w = enc.write_header()?;
+    for img in frames {
+        w.write_image_data(&img.rgba)?;
+    }
+    w.finish()?;
+    Ok(())
+}
+
+pub fn write_sequence(dir: &Path, frames: &[Image]) -> Result<Vec<PathBuf>> {
+    std::fs::create_dir_all(dir)
+        .with_context(|| format!("cannot create the output directory {}", dir.display()))?;
+    let mut out = Vec::new();
+    for (k, img) in frames.iter().enumerate() {
+        let p = dir.join(format!("frame-{k:05}.png"));
+        img.save_png(&p)?;
+        out.push(p);
+    }
+    Ok(out)
+}
+
+/// Writes the frames where `output` says; returns what to print.
+pub fn write(output: &Output, frames: &[Image], fps: u32) -> Result<String> {
+    match output {
+        Output::Gif(p) => {
+            write_gif(p, frames, fps)?;
+            Ok(p.display().to_string())
+        }
+        Output::Apng(p) => {
+            write_apng(p, frames, fps)?;
+            Ok(p.display().to_string())
+        }
+        Output::Frames(d) => {
+            let files = write_sequence(d, frames)?;
+            Ok(format!(
+                "{} ({} frames, frame-00000.png .. frame-{:05}.png)",
+                d.display(),
+                files.len(),
+                files.len().saturating_sub(1)
+            ))
+        }
+    }
+}
+
+/// Writes `--fmcv-out`.
+pub fn write_track(path: &Path, states: &[FrameState]) -> Result<()> {
+    let file = File::create(path).with_context(|| format!("cannot write {}", path.display()))?;
+    let mut w = BufWriter::new(file);
+    for (k, s) in states.iter().enumerate() {
+        writeln!(w, "{}", state_line(k, s))
+            .with_context(|| format!("cannot write {}", path.display()))?;
+    }
+    w.flush()
+        .with_context(|| format!("cannot write {}", path.display()))
+}
