@@ -11,6 +11,7 @@ use expression::{DisplayRules, Esv, Expression, Fmcv, System, Timeline, VisemeTr
 use face::Activation;
 use render::{Image, Options};
 
+use crate::cli::esv_object;
 use crate::draw::{FaceRenderer, View};
 
 /// Where the frames go, chosen by the `-o` path.
@@ -84,17 +85,6 @@ impl Script<'_> {
             })
             .collect()
     }
-}
-
-fn esv_object(out: &mut String, esv: &Esv) {
-    out.push('{');
-    for (i, e) in expression::Emotion::ALL.iter().enumerate() {
-        if i > 0 {
-            out.push(',');
-        }
-        let _ = write!(out, "\"{e}\":{:?}", esv.get(*e));
-    }
-    out.push('}');
 }
 
 /// One JSON line of `--fmcv-out`.

@@ -40,6 +40,22 @@ enum Command {
     /// Animate a timeline of emotions (with display rules and speech) into
     /// an animated GIF, an APNG, or a numbered PNG sequence.
     Animate(AnimateArgs),
+    /// Serve the live viewer page and the HTTP + WebSocket API.
+    Serve(ServeArgs),
+}
+
+#[derive(Args)]
+struct ServeArgs {
+    /// Address to bind; the default lets only this machine connect.
+    #[arg(long, default_value = "127.0.0.1")]
+    host: String,
+    /// Port (0 picks a free one; the address is printed on start).
+    #[arg(long, default_value_t = 8080)]
+    port: u16,
+    #[command(flatten)]
+    system: SystemArgs,
+    #[command(flatten)]
+    display: DisplayArgs,
 }
 
 #[derive(Args, Clone, Default)]
@@ -302,6 +318,7 @@ pub fn run() -> ExitCode {
         Some(Command::Render(args)) => render(&args),
         Some(Command::Figures(args)) => figures(&args),
         Some(Command::Animate(args)) => animate(&args),
+        Some(Command::Serve(args)) => serve(&args),
         Some(Command::Fmcv(args)) => fmcv(&args),
         Some(Command::Rules(cmd)) => rules(cmd),
     };
@@ -339,6 +356,18 @@ fn system(args: &SystemArgs) -> Result<System> {
     ))
 }
 
+/// `{"sadness":...,"surprise":...}`: all six emotions in the paper's order.
+pub fn esv_object(out: &mut String, esv: &Esv) {
+    out.push('{');
+    for (i, e) in Emotion::ALL.iter().enumerate() {
+        if i > 0 {
+            out.push(',');
+        }
+        let _ = write!(out, "\"{e}\":{:?}", esv.get(*e));
+    }
+    out.push('}');
+}
+
 /// `{"mode":...,"emotions":[...],"fmcv":{...}}` on one line.
 pub fn json_line(out: &mut String, x: &Expression, shown: Option<(&Esv, &Esv)>) {
     let _ = write!(out, "{{\"mode\":\"{}\",\"emotions\":[", x.mode.name());
@@ -351,14 +380,8 @@ pub fn json_line(out: &mut String, x: &Expression, shown: Option<(&Esv, &Esv)>) 
     out.push(']');
     if let Some((felt, displayed)) = shown {
         for (name, esv) in [("felt", felt), ("displayed", displayed)] {
-            let _ = write!(out, ",\"{name}\":{{");
-            for (i, e) in Emotion::ALL.iter().enumerate() {
-                if i > 0 {
-                    out.push(',');
-                }
-                let _ = write!(out, "\"{e}\":{:?}", esv.get(*e));
-            }
-            out.push('}');
+            let _ = write!(out, ",\"{name}\":");
+            esv_object(out, esv);
         }
     }
     out.push_str(",\"fmcv\":{");
@@ -715,5 +738,16 @@ fn animate(args: &AnimateArgs) -> Result<ExitCode> {
     if let Some(p) = &args.fmcv_out {
         println!("{}", p.display());
     }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn serve(args: &ServeArgs) -> Result<ExitCode> {
+    let system = system(&args.system)?;
+    let display = args.display.load()?;
+    crate::serve::serve(
+        &args.host,
+        args.port,
+        crate::serve::AppState::new(system, display),
+    )?;
     Ok(ExitCode::SUCCESS)
 }

@@ -1,5 +1,7 @@
 //! Rendering a posed face: camera presets and a reusable frame renderer.
 
+use std::sync::Arc;
+
 use clap::ValueEnum;
 use face::{vertex_normals, Activation, Face};
 use glam::Vec3;
@@ -33,7 +35,7 @@ impl View {
 
 /// Poses and renders the face; keeps its buffers between frames.
 pub struct FaceRenderer {
-    face: Face,
+    face: Arc<Face>,
     renderer: Renderer,
     positions: Vec<Vec3>,
     normals: Vec<Vec3>,
@@ -41,12 +43,12 @@ pub struct FaceRenderer {
 
 impl Default for FaceRenderer {
     fn default() -> Self {
-        FaceRenderer::new(Face::new())
+        FaceRenderer::new(Arc::new(Face::new()))
     }
 }
 
 impl FaceRenderer {
-    pub fn new(face: Face) -> FaceRenderer {
+    pub fn new(face: Arc<Face>) -> FaceRenderer {
         FaceRenderer {
             face,
             renderer: Renderer::new(),

@@ -4,6 +4,7 @@ mod animate;
 mod cli;
 mod draw;
 mod figures;
+mod serve;
 
 fn main() -> std::process::ExitCode {
     cli::run()

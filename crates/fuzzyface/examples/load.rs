@@ -1,0 +1,149 @@
+//! Load test of a running `fuzzyface serve` on loopback:
+//!
+//! ```text
+//! cargo run --release -p fuzzyface --example load -- http://127.0.0.1:PORT [SECONDS] [CONNECTIONS]
+//! ```
+//!
+//! `POST /api/fmcv` from CONNECTIONS keep-alive connections (one thread
+//! each) for SECONDS, then WebSocket round trips (ESV -> deformed
+//! vertices) from 1 and from 4 clients. Prints throughput, latency
+//! percentiles and errors. `scripts/bench-serve` starts the server and runs
+//! this.
+
+use std::io::{BufRead, BufReader, Read, Write};
+use std::net::TcpStream;
+use std::time::{Duration, Instant};
+
+fn http_worker(addr: String, until: Instant, seed: u64) -> (Vec<Duration>, usize) {
+    let mut lat = Vec::new();
+    let mut errors = 0;
+    let stream = TcpStream::connect(&addr).expect("connect");
+    stream.set_nodelay(true).ok();
+    let mut reader = BufReader::new(stream.try_clone().expect("clone"));
+    let mut writer = stream;
+    let mut k = seed;
+    let mut line = String::new();
+    while Instant::now() < until {
+        k = k
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        let a = (k >> 33) % 1000;
+        let b = (k >> 13) % 1000;
+        let body = format!("{{\"happiness\":0.{a:03},\"surprise\":0.{b:03}}}");
+        let req = format!(
+            "POST /api/fmcv HTTP/1.1\r\nHost: {addr}\r\nContent-Type: application/json\r\nContent-Length: {}\r\n\r\n{body}",
+            body.len()
+        );
+        let t0 = Instant::now();
+        if writer.write_all(req.as_bytes()).is_err() {
+            errors += 1;
+            break;
+        }
+        line.clear();
+        if reader.read_line(&mut line).is_err() || !line.starts_with("HTTP/1.1 200") {
+            errors += 1;
+        }
+        let mut len = 0usize;
+        loop {
+            line.clear();
+            if reader.read_line(&mut line).unwrap_or(0) == 0 {
+                break;
+            }
+            let l = line.trim_end();
+            if l.is_empty() {
+                break;
+            }
+            if let Some(v) = l.to_ascii_lowercase().strip_prefix("content-length:") {
+                len = v.trim().parse().unwrap_or(0);
+            }
+        }
+        let mut buf = vec![0; len];
+        if reader.read_exact(&mut buf).is_err() || !buf.starts_with(b"{\"mode\"") {
+            errors += 1;
+        }
+        lat.push(t0.elapsed());
+    }
+    (lat, errors)
+}
+
+fn percentile(sorted: &[Duration], p: f64) -> Duration {
+    sorted[((sorted.len() as f64 - 1.0) * p).round() as usize]
+}
+
+fn ws_clients(url: &str, clients: usize, seconds: f64) -> (f64, usize) {
+    let ws_url = url.replace("http://", "ws://") + "/ws";
+    let until = Instant::now() + Duration::from_secs_f64(seconds);
+    let handles: Vec<_> = (0..clients)
+        .map(|c| {
+            let ws_url = ws_url.clone();
+            std::thread::spawn(move || {
+                let (mut ws, _) = tungstenite::connect(ws_url).expect("connect");
+                let mut n = 0usize;
+                let mut errors = 0usize;
+                while Instant::now() < until {
+                    let x = (n % 100) as f64 / 100.0;
+                    let msg = format!("{{\"anger\":{x},\"disgust\":{}}}", 0.5 + 0.001 * c as f64);
+                    ws.send(tungstenite::Message::Text(msg.into()))
+                        .expect("send");
+                    match ws.read() {
+                        Ok(tungstenite::Message::Binary(b)) if b.len() > 1000 => n += 1,
+                        _ => errors += 1,
+                    }
+                }
+                ws.close(None).ok();
+                (n, errors)
+            })
+        })
+        .collect();
+    let mut total = 0;
+    let mut errors = 0;
+    for h in handles {
+        let (n, e) = h.join().expect("client");
+        total += n;
+        errors += e;
+    }
+    (total as f64 / seconds / clients as f64, errors)
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let url = args
+        .get(1)
+        .cloned()
+        .unwrap_or_else(|| "http://127.0.0.1:8080".into())
+        .trim_end_matches('/')
+        .to_string();
+    let seconds: f64 = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(5.0);
+    let connections: usize = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(16);
+    let addr = url.trim_start_matches("http://").to_string();
+
+    let until = Instant::now() + Duration::from_secs_f64(seconds);
+    let handles: Vec<_> = (0..connections)
+        .map(|c| {
+            let addr = addr.clone();
+            std::thread::spawn(move || http_worker(addr, until, c as u64 + 1))
+        })
+        .collect();
+    let mut lat = Vec::new();
+    let mut errors = 0;
+    for h in handles {
+        let (l, e) = h.join().expect("worker");
+        lat.extend(l);
+        errors += e;
+    }
+    lat.sort();
+    println!(
+        "POST /api/fmcv: {} requests in {seconds:.0} s over {connections} connections = {:.0} requests/s, {errors} errors; latency p50 {:.2} ms, p99 {:.2} ms, max {:.2} ms",
+        lat.len(),
+        lat.len() as f64 / seconds,
+        percentile(&lat, 0.5).as_secs_f64() * 1e3,
+        percentile(&lat, 0.99).as_secs_f64() * 1e3,
+        lat.last().copied().unwrap_or_default().as_secs_f64() * 1e3,
+    );
+    for clients in [1, 4] {
+        let (rate, errors) = ws_clients(&url, clients, seconds.min(3.0));
+        println!(
+            "WebSocket ESV -> deformed vertices: {clients} client(s), {rate:.0} round trips/s per client, {errors} errors"
+        );
+    }
+}

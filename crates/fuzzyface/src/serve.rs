@@ -1,0 +1,577 @@
+//! `fuzzyface serve`: the live viewer page and the HTTP + WebSocket API.
+
+use std::fmt::Write as _;
+use std::net::SocketAddr;
+use std::sync::Arc;
+
+use anyhow::{Context, Result};
+use axum::body::Bytes;
+use axum::extract::rejection::BytesRejection;
+use axum::extract::ws::{Message, WebSocket, WebSocketUpgrade};
+use axum::extract::{DefaultBodyLimit, Query, State};
+use axum::http::{header, HeaderValue, StatusCode};
+use axum::response::{IntoResponse, Response};
+use axum::routing::{get, post};
+use axum::Router;
+use expression::{DisplayRules, Emotion, Esv, Expression, Fmcv, Muscle, System, Timeline};
+use face::{vertex_normals, Activation, Face, Landmark};
+use glam::Vec3;
+use serde::Deserialize;
+use serde_json::{Map, Value};
+
+use crate::draw::{FaceRenderer, View};
+
+/// Largest JSON body accepted.
+pub const JSON_LIMIT: usize = 64 * 1024;
+/// Largest timeline accepted.
+pub const TIMELINE_LIMIT: usize = 1024 * 1024;
+
+const PAGE: &str = include_str!("viewer.html");
+const EXAMPLE_TIMELINE: &str = include_str!("../../../examples/timeline.toml");
+
+pub struct AppState {
+    pub system: System,
+    pub face: Arc<Face>,
+    pub display: Option<DisplayRules>,
+    mesh_json: String,
+    muscles_json: String,
+}
+
+impl AppState {
+    pub fn new(system: System, display: Option<DisplayRules>) -> AppState {
+        let face = Arc::new(Face::new());
+        let mesh_json = mesh_json(&face);
+        let muscles_json = muscles_json();
+        AppState {
+            system,
+            face,
+            display,
+            mesh_json,
+            muscles_json,
+        }
+    }
+}
+
+/// An API error: status and a JSON body naming the field.
+#[derive(Debug)]
+pub struct ApiError {
+    status: StatusCode,
+    message: String,
+    field: Option<String>,
+}
+
+impl ApiError {
+    fn bad(message: impl Into<String>, field: Option<&str>) -> ApiError {
+        ApiError {
+            status: StatusCode::BAD_REQUEST,
+            message: message.into(),
+            field: field.map(str::to_string),
+        }
+    }
+
+    fn json(&self) -> String {
+        let mut m = Map::new();
+        m.insert("error".into(), Value::String(self.message.clone()));
+        if let Some(f) = &self.field {
+            m.insert("field".into(), Value::String(f.clone()));
+        }
+        Value::Object(m).to_string()
+    }
+}
+
+impl IntoResponse for ApiError {
+    fn into_response(self) -> Response {
+        let body = self.json();
+        (
+            self.status,
+            [(header::CONTENT_TYPE, "application/json")],
+            body,
+        )
+            .into_response()
+    }
+}
+
+fn body(b: Result<Bytes, BytesRejection>, limit: usize) -> Result<Bytes, ApiError> {
+    match b {
+        Ok(b) => Ok(b),
+        Err(e) if e.status() == StatusCode::PAYLOAD_TOO_LARGE => Err(ApiError {
+            status: StatusCode::PAYLOAD_TOO_LARGE,
+            message: format!("the body is larger than the limit of {limit} bytes"),
+            field: None,
+        }),
+        Err(e) => Err(ApiError::bad(format!("cannot read the body: {e}"), None)),
+    }
+}
+
+/// What a request asks for: emotions through the rules, or muscles set
+/// directly.
+#[derive(Debug, Clone)]
+pub enum Input {
+    Esv(Esv),
+    Muscles(Fmcv),
+}
+
+fn number(v: &Value, field: &str, what: &str) -> Result<f64, ApiError> {
+    let x = v.as_f64().ok_or_else(|| {
+        ApiError::bad(
+            format!("field `{field}`: expected a number in [0, 1], found {v}"),
+            Some(field),
+        )
+    })?;
+    if x.is_finite() && (0.0..=1.0).contains(&x) {
+        Ok(x)
+    } else {
+        Err(ApiError::bad(
+            format!("field `{field}`: {x} is out of range; {what} is a number in [0, 1]"),
+            Some(field),
+        ))
+    }
+}
+
+/// Parses an ESV object (`{"happiness": 0.8}`, missing emotions 0) or a
+/// muscle object (`{"fmcv": {"m1": 0.8, "jaw": 0.2}}`).
+pub fn parse_input(text: &[u8]) -> Result<Input, ApiError> {
+    let v: Value = serde_json::from_slice(text).map_err(|e| {
+        let msg = e.to_string();
+        let msg = msg
+            .rsplit_once(" at line ")
+            .map_or(msg.as_str(), |(m, _)| m);
+        ApiError::bad(
+            format!(
+                "malformed JSON at line {} column {}: {msg}",
+                e.line(),
+                e.column()
+            ),
+            None,
+        )
+    })?;
+    let Value::Object(map) = v else {
+        return Err(ApiError::bad(
+            format!("expected a JSON object such as {{\"happiness\": 0.8}}, found {v}"),
+            None,
+        ));
+    };
+    if let Some(m) = map.get("fmcv") {
+        if map.len() > 1 {
+            let other = map.keys().find(|k| *k != "fmcv").expect("another key");
+            return Err(ApiError::bad(
+                format!("field `{other}`: give either emotions or `fmcv`, not both"),
+                Some(other),
+            ));
+        }
+        let Value::Object(muscles) = m else {
+            return Err(ApiError::bad(
+                format!("field `fmcv`: expected an object of muscle values, found {m}"),
+                Some("fmcv"),
+            ));
+        };
+        let mut fmcv = Fmcv::NEUTRAL;
+        for (k, x) in muscles {
+            let field = format!("fmcv.{k}");
+            let muscle = Muscle::parse(k).ok_or_else(|| {
+                ApiError::bad(
+                    format!("field `{field}`: unknown muscle; expected m1..m17, jaw, or an id such as zygomatic_major"),
+                    Some(&field),
+                )
+            })?;
+            let x = number(x, &field, "a contraction")?;
+            fmcv = fmcv.with(muscle, x).expect("checked range");
+        }
+        return Ok(Input::Muscles(fmcv));
+    }
+    let mut esv = Esv::NEUTRAL;
+    for (k, x) in &map {
+        let e: Emotion = k.parse().map_err(|_| {
+            ApiError::bad(
+                format!("field `{k}`: unknown field; expected sadness, happiness, anger, fear, disgust, surprise or fmcv"),
+                Some(k),
+            )
+        })?;
+        let x = number(x, k, "an intensity")?;
+        esv = esv.with(e, x).expect("checked range");
+    }
+    Ok(Input::Esv(esv))
+}
+
+/// The CLI's JSON for an evaluation.
+fn evaluate(state: &AppState, felt: &Esv) -> (Esv, Expression) {
+    let shown = state.display.as_ref().map_or(*felt, |d| d.apply(felt));
+    let x = state.system.evaluate(&shown);
+    (shown, x)
+}
+
+fn expression_json(state: &AppState, felt: &Esv, shown: &Esv, x: &Expression) -> String {
+    let mut s = String::new();
+    crate::cli::json_line(&mut s, x, state.display.as_ref().map(|_| (felt, shown)));
+    s
+}
+
+fn muscles_only_json(fmcv: &Fmcv) -> String {
+    let mut s = String::from("{\"mode\":\"muscles\",\"emotions\":[],\"fmcv\":{");
+    for (i, (m, v)) in fmcv.iter().enumerate() {
+        if i > 0 {
+            s.push(',');
+        }
+        let _ = write!(s, "\"{}\":{:?}", m.id(), v);
+    }
+    s.push_str("}}");
+    s
+}
+
+fn json_response(text: String) -> Response {
+    ([(header::CONTENT_TYPE, "application/json")], text).into_response()
+}
+
+async fn api_fmcv(
+    State(state): State<Arc<AppState>>,
+    b: Result<Bytes, BytesRejection>,
+) -> Result<Response, ApiError> {
+    let b = body(b, JSON_LIMIT)?;
+    match parse_input(&b)? {
+        Input::Esv(felt) => {
+            let (shown, x) = evaluate(&state, &felt);
+            Ok(json_response(expression_json(&state, &felt, &shown, &x)))
+        }
+        Input::Muscles(..) => Err(ApiError::bad(
+            "field `fmcv`: /api/fmcv computes the FMCV from emotions; send an ESV such as {\"happiness\": 0.8}",
+            Some("fmcv"),
+        )),
+    }
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RenderQuery {
+    size: Option<String>,
+    view: Option<String>,
+    supersample: Option<String>,
+}
+
+fn activation(state: &AppState, input: &Input) -> Activation {
+    match input {
+        Input::Esv(felt) => Activation::from_fmcv(&evaluate(state, felt).1.fmcv),
+        Input::Muscles(f) => Activation::from_fmcv(f),
+    }
+}
+
+async fn api_render(
+    State(state): State<Arc<AppState>>,
+    q: Result<Query<RenderQuery>, axum::extract::rejection::QueryRejection>,
+    b: Result<Bytes, BytesRejection>,
+) -> Result<Response, ApiError> {
+    let Query(q) = q.map_err(|e| ApiError::bad(format!("bad query: {}", e.body_text()), None))?;
+    let b = body(b, JSON_LIMIT)?;
+    let input = if b.iter().all(u8::is_ascii_whitespace) {
+        Input::Esv(Esv::NEUTRAL)
+    } else {
+        parse_input(&b)?
+    };
+    let size = match &q.size {
+        None => 512,
+        Some(s) => crate::figures::parse_size(s)
+            .map_err(|e| ApiError::bad(format!("query `size`: {e}"), Some("size")))?,
+    };
+    let supersample = match &q.supersample {
+        None => 2,
+        Some(s) => crate::figures::parse_supersample(s)
+            .map_err(|e| ApiError::bad(format!("query `supersample`: {e}"), Some("supersample")))?,
+    };
+    let view = match q.view.as_deref() {
+        None | Some("front") => View::Front,
+        Some("three-quarter") => View::ThreeQuarter,
+        Some(v) => {
+            return Err(ApiError::bad(
+                format!("query `view`: unknown view `{v}`; expected front or three-quarter"),
+                Some("view"),
+            ))
+        }
+    };
+    let a = activation(&state, &input);
+    let face = state.face.clone();
+    let png = tokio::task::spawn_blocking(move || {
+        let mut r = FaceRenderer::new(face);
+        let img = r.render(&a, view, &crate::figures::options(size, supersample, false));
+        img.encode_png()
+    })
+    .await
+    .map_err(|e| ApiError {
+        status: StatusCode::INTERNAL_SERVER_ERROR,
+        message: format!("render failed: {e}"),
+        field: None,
+    })?
+    .map_err(|e| ApiError {
+        status: StatusCode::INTERNAL_SERVER_ERROR,
+        message: e.to_string(),
+        field: None,
+    })?;
+    Ok(([(header::CONTENT_TYPE, "image/png")], png).into_response())
+}
+
+fn mesh_json(face: &Face) -> String {
+    let mesh = face.mesh();
+    let mut normals = Vec::new();
+    vertex_normals(&mesh.positions, &mesh.triangles, &mut normals);
+    let flat = |v: &[Vec3], out: &mut String| {
+        out.push('[');
+        for (i, p) in v.iter().enumerate() {
+            if i > 0 {
+                out.push(',');
+            }
+            let _ = write!(out, "{},{},{}", p.x, p.y, p.z);
+        }
+        out.push(']');
+    };
+    let mut s = String::from("{\"units\":\"cm\",\"axes\":\"+x subject's left, +y up, +z toward the viewer\",\"vertices\":");
+    let _ = write!(s, "{},\"positions\":", mesh.positions.len());
+    flat(&mesh.positions, &mut s);
+    s.push_str(",\"normals\":");
+    flat(&normals, &mut s);
+    s.push_str(",\"colors\":");
+    flat(&mesh.colors, &mut s);
+    s.push_str(",\"indices\":[");
+    for (i, t) in mesh.triangles.iter().enumerate() {
+        if i > 0 {
+            s.push(',');
+        }
+        let _ = write!(s, "{},{},{}", t[0], t[1], t[2]);
+    }
+    let _ = write!(s, "],\"one_sided\":{},\"landmarks\":{{", mesh.one_sided);
+    for (i, l) in Landmark::all().iter().enumerate() {
+        if i > 0 {
+            s.push(',');
+        }
+        let _ = write!(s, "\"{}\":{}", l.id(), face.landmark(*l));
+    }
+    s.push_str("}}");
+    s
+}
+
+fn muscles_json() -> String {
+    let list: Vec<Value> = Muscle::ALL
+        .iter()
+        .map(|m| {
+            serde_json::json!({
+                "id": m.id(),
+                "column": m.column(),
+                "number": m.paper_number(),
+                "region": format!("{:?}", m.region()).to_lowercase(),
+                "action_units": m.action_units(),
+                "paired": !matches!(m, Muscle::OrbicularisOris | Muscle::Jaw),
+            })
+        })
+        .collect();
+    Value::Array(list).to_string()
+}
+
+async fn api_mesh(State(state): State<Arc<AppState>>) -> Response {
+    json_response(state.mesh_json.clone())
+}
+
+async fn api_muscles(State(state): State<Arc<AppState>>) -> Response {
+    json_response(state.muscles_json.clone())
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TimelineQuery {
+    fps: Option<String>,
+}
+
+/// Samples an uploaded timeline: `{"duration","fps","frames":[{"time","esv"}]}`.
+async fn api_timeline(
+    q: Result<Query<TimelineQuery>, axum::extract::rejection::QueryRejection>,
+    b: Result<Bytes, BytesRejection>,
+) -> Result<Response, ApiError> {
+    let Query(q) = q.map_err(|e| ApiError::bad(format!("bad query: {}", e.body_text()), None))?;
+    let b = body(b, TIMELINE_LIMIT)?;
+    let fps: u32 = match q.fps.as_deref() {
+        None => 25,
+        Some(s) => s
+            .parse()
+            .ok()
+            .filter(|f| (1..=100).contains(f))
+            .ok_or_else(|| {
+                ApiError::bad(
+                    format!("query `fps`: expected a whole number from 1 to 100, found `{s}`"),
+                    Some("fps"),
+                )
+            })?,
+    };
+    let text = std::str::from_utf8(&b)
+        .map_err(|_| ApiError::bad("the timeline is not UTF-8 text", None))?;
+    let t = Timeline::parse(text, "timeline.toml").map_err(|e| ApiError {
+        status: StatusCode::BAD_REQUEST,
+        field: (!e.field.is_empty()).then(|| e.field.clone()),
+        message: e.to_string(),
+    })?;
+    let mut s = String::new();
+    let _ = write!(
+        s,
+        "{{\"duration\":{:?},\"fps\":{fps},\"frames\":[",
+        t.duration
+    );
+    for (i, time) in t.frame_times(fps as f64).into_iter().enumerate() {
+        if i > 0 {
+            s.push(',');
+        }
+        let _ = write!(s, "{{\"time\":{time:?},\"esv\":");
+        crate::cli::esv_object(&mut s, &t.sample(time));
+        s.push('}');
+    }
+    s.push_str("]}");
+    Ok(json_response(s))
+}
+
+async fn example_timeline() -> Response {
+    (
+        [(header::CONTENT_TYPE, "text/plain; charset=utf-8")],
+        EXAMPLE_TIMELINE,
+    )
+        .into_response()
+}
+
+async fn presets() -> Response {
+    let list: Vec<Value> = crate::cli::paper_examples()
+        .into_iter()
+        .map(|(label, esv)| {
+            let m: Map<String, Value> = Emotion::ALL
+                .iter()
+                .map(|e| (e.id().to_string(), serde_json::json!(esv.get(*e))))
+                .collect();
+            serde_json::json!({"label": label, "esv": m})
+        })
+        .collect();
+    json_response(Value::Array(list).to_string())
+}
+
+async fn page() -> Response {
+    let mut r = ([(header::CONTENT_TYPE, "text/html; charset=utf-8")], PAGE).into_response();
+    r.headers_mut()
+        .insert(header::CACHE_CONTROL, HeaderValue::from_static("no-store"));
+    r
+}
+
+async fn ws(State(state): State<Arc<AppState>>, upgrade: WebSocketUpgrade) -> Response {
+    upgrade
+        .max_message_size(JSON_LIMIT)
+        .on_upgrade(move |socket| session(state, socket))
+}
+
+/// One WebSocket client: each text message (an ESV or `{"fmcv": ...}`) is
+/// answered by a binary frame; a bad message by a text error message.
+///
+/// Binary frame: `u32` little-endian length `L` of a JSON header, the
+/// header (`mode`, `emotions`, `fmcv`, and with display rules `felt` and
+/// `displayed`; plus `vertices`), zero padding to a multiple of 4 bytes,
+/// then `vertices x 3` `f32` positions and as many `f32` normals, little
+/// endian.
+async fn session(state: Arc<AppState>, mut socket: WebSocket) {
+    let mut positions = Vec::new();
+    let mut normals = Vec::new();
+    while let Some(Ok(msg)) = socket.recv().await {
+        let text = match msg {
+            Message::Text(t) => t,
+            Message::Binary(_) => {
+                let e = ApiError::bad("send ESVs as JSON text messages, not binary", None);
+                if socket.send(Message::Text(e.json().into())).await.is_err() {
+                    return;
+                }
+                continue;
+            }
+            Message::Close(_) => return,
+            _ => continue,
+        };
+        let reply = match parse_input(text.as_bytes()) {
+            Err(e) => Message::Text(e.json().into()),
+            Ok(input) => {
+                let (header, a) = match &input {
+                    Input::Esv(felt) => {
+                        let (shown, x) = evaluate(&state, felt);
+                        (
+                            expression_json(&state, felt, &shown, &x),
+                            Activation::from_fmcv(&x.fmcv),
+                        )
+                    }
+                    Input::Muscles(f) => (muscles_only_json(f), Activation::from_fmcv(f)),
+                };
+                state.face.deform_into(&a, &mut positions);
+                vertex_normals(&positions, &state.face.mesh().triangles, &mut normals);
+                Message::Binary(frame(&header, &positions, &normals).into())
+            }
+        };
+        if socket.send(reply).await.is_err() {
+            return;
+        }
+    }
+}
+
+fn frame(header: &str, positions: &[Vec3], normals: &[Vec3]) -> Vec<u8> {
+    let mut h = header
+        .strip_suffix('}')
+        .expect("the header is a JSON object")
+        .to_string();
+    let _ = write!(h, ",\"vertices\":{}}}", positions.len());
+    let mut out = Vec::with_capacity(8 + h.len() + positions.len() * 24);
+    out.extend_from_slice(&(h.len() as u32).to_le_bytes());
+    out.extend_from_slice(h.as_bytes());
+    while out.len() % 4 != 0 {
+        out.push(0);
+    }
+    for v in positions.iter().chain(normals) {
+        for c in v.to_array() {
+            out.extend_from_slice(&c.to_le_bytes());
+        }
+    }
+    out
+}
+
+pub fn router(state: Arc<AppState>) -> Router {
+    Router::new()
+        .route("/", get(page))
+        .route("/favicon.ico", get(|| async { StatusCode::NO_CONTENT }))
+        .route("/api/fmcv", post(api_fmcv))
+        .route("/api/render", post(api_render))
+        .route("/api/mesh", get(api_mesh))
+        .route("/api/muscles", get(api_muscles))
+        .route("/api/presets", get(presets))
+        .route("/api/examples/timeline", get(example_timeline))
+        .route(
+            "/api/timeline",
+            post(api_timeline).layer(DefaultBodyLimit::max(TIMELINE_LIMIT)),
+        )
+        .route("/ws", get(ws))
+        .layer(DefaultBodyLimit::max(JSON_LIMIT))
+        .with_state(state)
+}
+
+/// Runs the server until Ctrl-C.
+pub fn serve(host: &str, port: u16, state: AppState) -> Result<()> {
+    let rt = tokio::runtime::Builder::new_multi_thread()
+        .enable_all()
+        .build()
+        .context("cannot start the async runtime")?;
+    rt.block_on(async move {
+        let listener = tokio::net::TcpListener::bind((host, port))
+            .await
+            .with_context(|| format!("cannot listen on {host}:{port}"))?;
+        let addr: SocketAddr = listener.local_addr()?;
+        let note = if addr.ip().is_loopback() {
+            "only this machine can connect"
+        } else {
+            "other machines can connect"
+        };
+        println!(
+            "fuzzyface viewer at http://{addr}/ (bound to {}, {note}; Ctrl-C stops)",
+            addr.ip()
+        );
+        use std::io::Write as _;
+        std::io::stdout().flush().ok();
+        axum::serve(listener, router(Arc::new(state)))
+            .with_graceful_shutdown(async {
+                tokio::signal::ctrl_c().await.ok();
+                println!("shutting down");
+            })
+            .await
+            .context("server error")
+    })
+}
