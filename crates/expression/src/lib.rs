@@ -19,6 +19,7 @@
 
 mod display;
 mod model;
+mod rigs;
 mod speech;
 mod system;
 mod tables;
@@ -26,6 +27,7 @@ mod timeline;
 
 pub use display::{DisplayKind, DisplayRule, DisplayRuleError, DisplayRules, GATE_HALF_WIDTH};
 pub use model::{Emotion, Esv, Fmcv, Muscle, OutOfRange, Region, UnknownEmotion, UnknownMuscle};
+pub use rigs::{action_unit, action_units, arkit, ACTION_UNITS, ARKIT};
 pub use speech::{
     combination, combine, Combination, Viseme, VisemeError, VisemeTrack, LAST_VISEME_SECONDS,
     SPEECH_FADE_SECONDS,

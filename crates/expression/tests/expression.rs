@@ -992,3 +992,65 @@ fn bad_viseme_tracks_name_file_line_and_column() {
         assert!(e.contains(want), "{text:?}: {e}");
     }
 }
+
+// ---- other rigs -------------------------------------------------------------
+
+use expression::{action_unit, action_units, arkit, ARKIT};
+
+#[test]
+fn each_basic_emotion_shows_its_emfacs_action_units_strongest() {
+    // EMFACS prototypes (knowledge.md section 3). Sadness also has AU6: the
+    // paper's Table 2 drives orbicularis oculi orbitalis as strongly as the
+    // brows. Fear leaves out AU7, as some sources do. AU23 and AU24 come
+    // from one muscle and count as one.
+    let cases: [(Emotion, &[&str]); 6] = [
+        (Happiness, &["AU6", "AU12"]),
+        (Sadness, &["AU1", "AU4", "AU6", "AU15"]),
+        (Surprise, &["AU1", "AU2", "AU5", "AU26"]),
+        (Fear, &["AU1", "AU2", "AU4", "AU5", "AU20", "AU26"]),
+        (Anger, &["AU4", "AU5", "AU7", "AU23", "AU24"]),
+        (Disgust, &["AU9", "AU10", "AU15", "AU16", "AU17"]),
+    ];
+    let s = system();
+    for (e, proto) in cases {
+        let f = s.evaluate(&esv(&[(e, 0.9)])).fmcv;
+        let mut aus = action_units(&f).to_vec();
+        aus.sort_by(|a, b| b.1.total_cmp(&a.1));
+        let k = proto.len().min(4);
+        for (name, v) in &aus[..k] {
+            assert!(
+                proto.contains(name),
+                "{e}: {name} = {v} ranks in the top {k}: {aus:?}"
+            );
+        }
+        for name in proto {
+            assert!(
+                action_unit(&f, name).unwrap() > 0.2,
+                "{e}: {name} is weak: {aus:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn arkit_weights_follow_the_action_units() {
+    let s = system();
+    let w = |e: Emotion, name: &str| {
+        let f = s.evaluate(&esv(&[(e, 0.9)])).fmcv;
+        arkit(&f).into_iter().find(|(n, _)| *n == name).unwrap().1
+    };
+    assert_eq!(ARKIT.len(), 52);
+    let unique: std::collections::HashSet<_> = ARKIT.iter().collect();
+    assert_eq!(unique.len(), 52);
+    assert!(w(Happiness, "mouthSmileLeft") > 0.8 && w(Happiness, "mouthSmileRight") > 0.8);
+    assert!(w(Sadness, "browInnerUp") > 0.8);
+    assert!(w(Sadness, "mouthFrownLeft") > 0.5);
+    assert!(w(Surprise, "jawOpen") > 0.5 && w(Surprise, "eyeWideLeft") > 0.8);
+    assert!(w(Anger, "browDownLeft") > 0.8 && w(Anger, "browDownRight") > 0.8);
+    assert!(w(Disgust, "noseSneerLeft") > 0.8);
+    // Unused shapes stay 0, and neutral is all 0.
+    assert_eq!(w(Happiness, "eyeBlinkLeft"), 0.0);
+    assert_eq!(w(Happiness, "browDownLeft"), 0.0);
+    assert!(arkit(&Fmcv::NEUTRAL).iter().all(|(_, v)| *v == 0.0));
+    assert!(action_units(&Fmcv::NEUTRAL).iter().all(|(_, v)| *v == 0.0));
+}

@@ -88,7 +88,7 @@ impl Script<'_> {
 }
 
 /// One JSON line of `--fmcv-out`.
-pub fn state_line(k: usize, s: &FrameState) -> String {
+pub fn state_line(k: usize, s: &FrameState, sel: crate::cli::Outputs) -> String {
     let mut out = String::new();
     let _ = write!(out, "{{\"frame\":{k},\"time\":{:?},\"felt\":", s.time);
     esv_object(&mut out, &s.felt);
@@ -105,14 +105,9 @@ pub fn state_line(k: usize, s: &FrameState) -> String {
         }
         let _ = write!(out, "\"{e}\"");
     }
-    let _ = write!(out, "],\"speech\":{:?},\"fmcv\":{{", s.speech);
-    for (i, (m, v)) in s.fmcv.iter().enumerate() {
-        if i > 0 {
-            out.push(',');
-        }
-        let _ = write!(out, "\"{}\":{:?}", m.id(), v);
-    }
-    out.push_str("}}");
+    let _ = write!(out, "],\"speech\":{:?}", s.speech);
+    crate::cli::rig_objects(&mut out, &s.fmcv, sel);
+    out.push('}');
     out
 }
 
@@ -269,11 +264,11 @@ pub fn write(output: &Output, frames: &[Image], fps: u32) -> Result<String> {
 }
 
 /// Writes `--fmcv-out`.
-pub fn write_track(path: &Path, states: &[FrameState]) -> Result<()> {
+pub fn write_track(path: &Path, states: &[FrameState], sel: crate::cli::Outputs) -> Result<()> {
     let file = File::create(path).with_context(|| format!("cannot write {}", path.display()))?;
     let mut w = BufWriter::new(file);
     for (k, s) in states.iter().enumerate() {
-        writeln!(w, "{}", state_line(k, s))
+        writeln!(w, "{}", state_line(k, s, sel))
             .with_context(|| format!("cannot write {}", path.display()))?;
     }
     w.flush()

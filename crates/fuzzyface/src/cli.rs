@@ -102,6 +102,10 @@ struct AnimateArgs {
     /// mode, speech weight and FMCV.
     #[arg(long, value_name = "FILE")]
     fmcv_out: Option<PathBuf>,
+    /// What --fmcv-out reports: the FMCV, FACS action units, ARKit
+    /// blendshapes, or all.
+    #[arg(long, value_enum, default_value = "fmcv")]
+    output: Outputs,
     #[command(flatten)]
     system: SystemArgs,
     /// Output: out.gif, out.png (APNG), or DIR/ for frame-00000.png, ...
@@ -181,6 +185,9 @@ struct FmcvArgs {
     system: SystemArgs,
     #[command(flatten)]
     display: DisplayArgs,
+    /// What to report: the FMCV, FACS action units, ARKit blendshapes, or all.
+    #[arg(long, value_enum, default_value = "fmcv")]
+    output: Outputs,
     /// Print one JSON object instead of a table.
     #[arg(long, conflicts_with = "jsonl")]
     json: bool,
@@ -369,7 +376,56 @@ pub fn esv_object(out: &mut String, esv: &Esv) {
 }
 
 /// `{"mode":...,"emotions":[...],"fmcv":{...}}` on one line.
-pub fn json_line(out: &mut String, x: &Expression, shown: Option<(&Esv, &Esv)>) {
+/// Which values `--output` asks for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Default)]
+pub enum Outputs {
+    /// The 17 muscles and the jaw.
+    #[default]
+    Fmcv,
+    /// FACS action units.
+    Au,
+    /// ARKit's 52 blendshapes.
+    Arkit,
+    /// All three.
+    All,
+}
+
+impl Outputs {
+    fn fmcv(self) -> bool {
+        matches!(self, Outputs::Fmcv | Outputs::All)
+    }
+    fn au(self) -> bool {
+        matches!(self, Outputs::Au | Outputs::All)
+    }
+    fn arkit(self) -> bool {
+        matches!(self, Outputs::Arkit | Outputs::All)
+    }
+}
+
+/// `,"fmcv":{...}`, `,"au":{...}`, `,"arkit":{...}` as `sel` asks.
+pub fn rig_objects(out: &mut String, fmcv: &expression::Fmcv, sel: Outputs) {
+    let object = |out: &mut String, name: &str, pairs: &mut dyn Iterator<Item = (&str, f64)>| {
+        let _ = write!(out, ",\"{name}\":{{");
+        for (i, (k, v)) in pairs.enumerate() {
+            if i > 0 {
+                out.push(',');
+            }
+            let _ = write!(out, "\"{k}\":{v:?}");
+        }
+        out.push('}');
+    };
+    if sel.fmcv() {
+        object(out, "fmcv", &mut fmcv.iter().map(|(m, v)| (m.id(), v)));
+    }
+    if sel.au() {
+        object(out, "au", &mut expression::action_units(fmcv).into_iter());
+    }
+    if sel.arkit() {
+        object(out, "arkit", &mut expression::arkit(fmcv).into_iter());
+    }
+}
+
+pub fn json_line(out: &mut String, x: &Expression, shown: Option<(&Esv, &Esv)>, sel: Outputs) {
     let _ = write!(out, "{{\"mode\":\"{}\",\"emotions\":[", x.mode.name());
     for (i, e) in x.mode.emotions().iter().enumerate() {
         if i > 0 {
@@ -384,17 +440,11 @@ pub fn json_line(out: &mut String, x: &Expression, shown: Option<(&Esv, &Esv)>) 
             esv_object(out, esv);
         }
     }
-    out.push_str(",\"fmcv\":{");
-    for (i, (m, v)) in x.fmcv.iter().enumerate() {
-        if i > 0 {
-            out.push(',');
-        }
-        let _ = write!(out, "\"{}\":{:?}", m.id(), v);
-    }
-    out.push_str("}}");
+    rig_objects(out, &x.fmcv, sel);
+    out.push('}');
 }
 
-fn table(esv: &Esv, x: &Expression) -> String {
+fn table(esv: &Esv, x: &Expression, sel: Outputs) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "mode      {}", x.mode.name());
     let emotions: Vec<String> = x
@@ -412,16 +462,37 @@ fn table(esv: &Esv, x: &Expression) -> String {
             emotions.join(", ")
         }
     );
-    let _ = writeln!(s, "\n{:<4} {:<30} {:<8} value", "no.", "muscle", "FACS");
-    for (m, v) in x.fmcv.iter() {
-        let bar = "#".repeat((v * 20.0).round() as usize);
+    let bar = |v: f64| "#".repeat((v * 20.0).round() as usize);
+    if sel.fmcv() {
+        let _ = writeln!(s, "\n{:<4} {:<30} {:<8} value", "no.", "muscle", "FACS");
+        for (m, v) in x.fmcv.iter() {
+            let _ = writeln!(
+                s,
+                "{:<4} {:<30} {:<8} {v:.4}  {}",
+                m.column(),
+                m.id(),
+                m.action_units(),
+                bar(v)
+            );
+        }
+    }
+    if sel.au() {
+        let _ = writeln!(s, "\n{:<6} value", "AU");
+        for (a, v) in expression::action_units(&x.fmcv) {
+            let _ = writeln!(s, "{a:<6} {v:.4}  {}", bar(v));
+        }
+    }
+    if sel.arkit() {
         let _ = writeln!(
             s,
-            "{:<4} {:<30} {:<8} {v:.4}  {bar}",
-            m.column(),
-            m.id(),
-            m.action_units()
+            "\n{:<20} value   (the other ARKit shapes are 0)",
+            "ARKit"
         );
+        for (a, v) in expression::arkit(&x.fmcv) {
+            if v > 0.0 {
+                let _ = writeln!(s, "{a:<20} {v:.4}  {}", bar(v));
+            }
+        }
     }
     s
 }
@@ -433,7 +504,7 @@ fn fmcv(args: &FmcvArgs) -> Result<ExitCode> {
         if args.emotions.any() {
             bail!("--jsonl reads the ESVs from stdin; drop the emotion flags");
         }
-        return stream(&system, rules.as_ref());
+        return stream(&system, rules.as_ref(), args.output);
     }
     let felt = args.emotions.esv()?;
     let esv = rules.as_ref().map_or(felt, |r| r.apply(&felt));
@@ -441,7 +512,7 @@ fn fmcv(args: &FmcvArgs) -> Result<ExitCode> {
     let shown = rules.as_ref().map(|_| (&felt, &esv));
     if args.json {
         let mut s = String::new();
-        json_line(&mut s, &x, shown);
+        json_line(&mut s, &x, shown, args.output);
         println!("{s}");
     } else {
         if rules.is_some() {
@@ -456,7 +527,7 @@ fn fmcv(args: &FmcvArgs) -> Result<ExitCode> {
             println!("felt      {}", fmt(&felt));
             println!("displayed {}", fmt(&esv));
         }
-        print!("{}", table(&esv, &x));
+        print!("{}", table(&esv, &x, args.output));
     }
     Ok(ExitCode::SUCCESS)
 }
@@ -500,7 +571,7 @@ fn parse_line(line: &str) -> Result<Esv, String> {
     })
 }
 
-fn stream(system: &System, rules: Option<&DisplayRules>) -> Result<ExitCode> {
+fn stream(system: &System, rules: Option<&DisplayRules>, output: Outputs) -> Result<ExitCode> {
     let stdin = std::io::stdin();
     let mut input = stdin.lock();
     let stdout = std::io::stdout();
@@ -525,7 +596,7 @@ fn stream(system: &System, rules: Option<&DisplayRules>) -> Result<ExitCode> {
             Ok(felt) => {
                 let esv = rules.map_or(felt, |r| r.apply(&felt));
                 let x = system.evaluate_with(&esv, &mut scratch);
-                json_line(&mut buf, &x, rules.map(|_| (&felt, &esv)));
+                json_line(&mut buf, &x, rules.map(|_| (&felt, &esv)), output);
             }
             Err(e) => {
                 failed += 1;
@@ -726,7 +797,7 @@ fn animate(args: &AnimateArgs) -> Result<ExitCode> {
     };
     let states = script.states(args.fps);
     if let Some(p) = &args.fmcv_out {
-        write_track(p, &states)?;
+        write_track(p, &states, args.output)?;
     }
     let opts = crate::figures::options(args.size, args.supersample, false);
     let bar = progress(states.len(), "rendering");

@@ -202,7 +202,12 @@ fn evaluate(state: &AppState, felt: &Esv) -> (Esv, Expression) {
 
 fn expression_json(state: &AppState, felt: &Esv, shown: &Esv, x: &Expression) -> String {
     let mut s = String::new();
-    crate::cli::json_line(&mut s, x, state.display.as_ref().map(|_| (felt, shown)));
+    crate::cli::json_line(
+        &mut s,
+        x,
+        state.display.as_ref().map(|_| (felt, shown)),
+        crate::cli::Outputs::Fmcv,
+    );
     s
 }
 
