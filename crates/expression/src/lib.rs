@@ -18,6 +18,7 @@
 //!   choice is a function of the ESV and the seed.
 
 mod display;
+mod fll_dir;
 mod model;
 mod rigs;
 mod speech;
@@ -26,6 +27,7 @@ mod tables;
 mod timeline;
 
 pub use display::{DisplayKind, DisplayRule, DisplayRuleError, DisplayRules, GATE_HALF_WIDTH};
+pub use fll_dir::{is_fll_dir, load_fll_dir};
 pub use model::{Emotion, Esv, Fmcv, Muscle, OutOfRange, Region, UnknownEmotion, UnknownMuscle};
 pub use rigs::{action_unit, action_units, arkit, ACTION_UNITS, ARKIT};
 pub use speech::{

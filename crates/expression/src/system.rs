@@ -212,6 +212,15 @@ impl System {
         System { config, engines }
     }
 
+    /// A system over engines read elsewhere (e.g. [`crate::load_fll_dir`]),
+    /// one per collection in [`TableKind::all`] order, with the inputs and
+    /// outputs `load_fll_dir` checks. Their defuzzifiers are kept;
+    /// `config.defuzzifier` is not applied.
+    pub fn from_engines(engines: Vec<Engine>, config: Config) -> System {
+        assert_eq!(engines.len(), 21, "one engine per rule collection");
+        System { config, engines }
+    }
+
     pub fn config(&self) -> Config {
         self.config
     }

@@ -13,9 +13,22 @@ use crate::term::{Shape, Term};
 use crate::variable::{InputVariable, OutputVariable};
 use crate::{Defuzzifier, Engine, Integration, Operators, ParseError};
 
+/// A comment line that marks `Centroid 1000` as standing for the exact
+/// centroid. fuzzylite ignores it (it reads `Centroid 1000`); [`from_fll`]
+/// reads every output whose defuzzifier is still `Centroid 1000` as exact,
+/// so an exported engine imports as itself.
+pub const EXACT_MARKER: &str = "# fuzzyface: `Centroid 1000` below stands for the exact centroid";
+
 /// Writes `engine` as FLL.
 pub fn to_fll(engine: &Engine) -> String {
     let mut s = String::new();
+    if engine
+        .outputs()
+        .iter()
+        .any(|o| o.defuzzifier == Defuzzifier::Centroid(Integration::Exact))
+    {
+        let _ = writeln!(s, "{EXACT_MARKER}");
+    }
     let _ = writeln!(s, "Engine: {}", engine.name());
     if !engine.description().is_empty() {
         let _ = writeln!(s, "description: {}", one_line(engine.description()));
@@ -76,7 +89,8 @@ fn term_text(t: &Term) -> String {
 }
 
 /// The FLL name of a defuzzifier. The exact centroid has no fuzzylite
-/// counterpart and is written as fuzzylite's default `Centroid 1000`.
+/// counterpart and is written as fuzzylite's default `Centroid 1000`
+/// (with [`EXACT_MARKER`] at the top of the file).
 pub fn defuzzifier_text(d: Defuzzifier) -> String {
     match d {
         Defuzzifier::Centroid(Integration::Exact) => {
@@ -275,6 +289,14 @@ pub fn from_fll(text: &str) -> Result<Engine, ParseError> {
                     indent + 1,
                     format!("unknown key `{other}`"),
                 ))
+            }
+        }
+    }
+    if text.lines().any(|l| l.trim() == EXACT_MARKER) {
+        let sampled = Defuzzifier::Centroid(Integration::Sampled(crate::DEFAULT_RESOLUTION));
+        for o in &mut outputs {
+            if o.defuzzifier == sampled {
+                o.defuzzifier = Defuzzifier::Centroid(Integration::Exact);
             }
         }
     }

@@ -65,7 +65,7 @@ mod variable;
 pub use defuzz::{Defuzzifier, Integration, DEFAULT_RESOLUTION, EXACT_FALLBACK_RESOLUTION};
 pub use engine::{Engine, Operators, Scratch};
 pub use fcl::to_fcl;
-pub use fll::{defuzzifier_text, from_fll, parse_rule, parse_term, to_fll};
+pub use fll::{defuzzifier_text, from_fll, parse_rule, parse_term, to_fll, EXACT_MARKER};
 pub use rule::{Expr, Rule, SNorm, TNorm};
 pub use term::{is_identifier, Shape, Term};
 pub use variable::{InputVariable, OutputVariable};

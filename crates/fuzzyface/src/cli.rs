@@ -158,12 +158,14 @@ struct FiguresArgs {
 
 #[derive(Args, Clone)]
 struct SystemArgs {
-    /// Rule directory replacing the embedded tables (see `rules init`).
+    /// Rule directory replacing the embedded tables: `.table` files (see
+    /// `rules init`) or the `.fll` files `rules export --format fll` writes.
     #[arg(long, value_name = "DIR")]
     rules: Option<PathBuf>,
     /// Defuzzifier: `exact` centroid or `sampled:N` (fuzzylite's Centroid N).
-    #[arg(long, default_value = "exact", value_parser = parse_defuzz)]
-    defuzz: Defuzzifier,
+    /// Default: exact, or what the FLL files say.
+    #[arg(long, value_parser = parse_defuzz)]
+    defuzz: Option<Defuzzifier>,
     /// Mode-selection threshold: an emotion counts when strictly above it.
     #[arg(long, default_value_t = DEFAULT_THRESHOLD, value_parser = parse_threshold)]
     threshold: f64,
@@ -256,10 +258,12 @@ enum RulesCommand {
         /// Output directory (created if missing).
         #[arg(long, value_name = "DIR")]
         out: PathBuf,
+        /// Rule directory (`.table` or `.fll` files) instead of the embedded one.
         #[arg(long, value_name = "DIR")]
         rules: Option<PathBuf>,
-        #[arg(long, default_value = "exact", value_parser = parse_defuzz)]
-        defuzz: Defuzzifier,
+        /// Default: exact, or what the FLL files say.
+        #[arg(long, value_parser = parse_defuzz)]
+        defuzz: Option<Defuzzifier>,
     },
     /// Validate a rule directory; report every problem as file:line:column.
     Check {
@@ -315,7 +319,7 @@ pub fn run() -> ExitCode {
             supersample: 3,
             system: SystemArgs {
                 rules: None,
-                defuzz: Defuzzifier::Centroid(Integration::Exact),
+                defuzz: None,
                 threshold: DEFAULT_THRESHOLD,
                 seed: DEFAULT_SEED,
                 strict_paper: false,
@@ -347,20 +351,36 @@ fn load_rules(dir: Option<&Path>) -> Result<RuleBase> {
 }
 
 fn system(args: &SystemArgs) -> Result<System> {
-    let rules = load_rules(args.rules.as_deref())?;
-    Ok(System::new(
-        &rules,
-        Config {
-            defuzzifier: args.defuzz,
-            threshold: args.threshold,
-            seed: args.seed,
-            selection: if args.strict_paper {
-                Selection::StrictPaper
-            } else {
-                Selection::SMOOTH
-            },
+    let config = Config {
+        defuzzifier: args.defuzz.unwrap_or(EXACT),
+        threshold: args.threshold,
+        seed: args.seed,
+        selection: if args.strict_paper {
+            Selection::StrictPaper
+        } else {
+            Selection::SMOOTH
         },
-    ))
+    };
+    system_from(args.rules.as_deref(), args.defuzz, config)
+}
+
+const EXACT: Defuzzifier = Defuzzifier::Centroid(Integration::Exact);
+
+/// The system over the embedded tables, a table directory, or an FLL
+/// directory (whose defuzzifiers stand unless `defuzz` is given).
+fn system_from(dir: Option<&Path>, defuzz: Option<Defuzzifier>, config: Config) -> Result<System> {
+    match dir {
+        Some(d) if expression::is_fll_dir(d) => {
+            let engines = expression::load_fll_dir(d)
+                .map_err(|e| anyhow::anyhow!("the FLL rule directory has problems:\n{e}"))?;
+            let engines = match defuzz {
+                Some(x) => engines.iter().map(|e| e.with_defuzzifier(x)).collect(),
+                None => engines,
+            };
+            Ok(System::from_engines(engines, config))
+        }
+        _ => Ok(System::new(&load_rules(dir)?, config)),
+    }
 }
 
 /// `{"sadness":...,"surprise":...}`: all six emotions in the paper's order.
@@ -633,14 +653,14 @@ fn rules(cmd: RulesCommand) -> Result<ExitCode> {
             rules,
             defuzz,
         } => {
-            let rb = load_rules(rules.as_deref())?;
-            let system = System::new(
-                &rb,
+            let system = system_from(
+                rules.as_deref(),
+                defuzz,
                 Config {
-                    defuzzifier: defuzz,
+                    defuzzifier: defuzz.unwrap_or(EXACT),
                     ..Config::default()
                 },
-            );
+            )?;
             std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
             for kind in expression::TableKind::all() {
                 let engine = system.engine(kind);
@@ -654,6 +674,21 @@ fn rules(cmd: RulesCommand) -> Result<ExitCode> {
                 println!("{}", path.display());
             }
             Ok(ExitCode::SUCCESS)
+        }
+        RulesCommand::Check { dir } if expression::is_fll_dir(&dir) => {
+            match expression::load_fll_dir(&dir) {
+                Ok(engines) => {
+                    println!("{}: ok ({} FLL collections)", dir.display(), engines.len());
+                    Ok(ExitCode::SUCCESS)
+                }
+                Err(errors) => {
+                    for e in &errors.0 {
+                        println!("{e}");
+                    }
+                    eprintln!("error: {} problem(s) in {}", errors.0.len(), dir.display());
+                    Ok(ExitCode::FAILURE)
+                }
+            }
         }
         RulesCommand::Check { dir } => match RuleBase::from_dir(&dir) {
             Ok(rb) => {

@@ -1,0 +1,101 @@
+//! Rule bases as fuzzylite FLL files: the directory `rules export --format
+//! fll` writes (one `single-<emotion>.fll` or `blend-<a>-<b>.fll` per rule
+//! collection), possibly edited in fuzzylite's tools, read back as the
+//! engines of a [`crate::System`].
+
+use std::path::Path;
+
+use fuzzy::Engine;
+
+use crate::model::Muscle;
+use crate::tables::{RuleError, RuleErrors, TableKind};
+
+/// Whether `dir` holds FLL files (and so is read by [`load_fll_dir`]).
+pub fn is_fll_dir(dir: &Path) -> bool {
+    std::fs::read_dir(dir).is_ok_and(|entries| {
+        entries
+            .flatten()
+            .any(|e| e.file_name().to_string_lossy().ends_with(".fll"))
+    })
+}
+
+/// Reads the 21 FLL files of `dir`, in [`TableKind::all`] order, and checks
+/// that each has the inputs and outputs the system feeds and reads: the
+/// collection's emotions on [0, 1], then the 18 muscles in Table 1 order.
+/// Every problem is reported with its file, line and column.
+pub fn load_fll_dir(dir: &Path) -> Result<Vec<Engine>, RuleErrors> {
+    let shown = dir.display().to_string();
+    let mut engines = Vec::new();
+    let mut errors = Vec::new();
+    let err = |file: &str, line: usize, column: usize, message: String| RuleError {
+        file: file.to_string(),
+        line,
+        column,
+        message,
+    };
+    for kind in TableKind::all() {
+        let name = format!("{}.fll", kind.stem());
+        let file = format!("{shown}/{name}");
+        let text = match std::fs::read_to_string(dir.join(&name)) {
+            Ok(t) => t,
+            Err(e) => {
+                errors.push(err(&file, 0, 0, format!("cannot read: {e}; an FLL rule directory needs all 21 collections (`fuzzyface rules export --format fll` writes them)")));
+                continue;
+            }
+        };
+        let engine = match fuzzy::from_fll(&text) {
+            Ok(e) => e,
+            Err(e) => {
+                errors.push(err(&file, e.line, e.column, e.message));
+                continue;
+            }
+        };
+        let want: Vec<&str> = kind.emotions().iter().map(|e| e.id()).collect();
+        let got: Vec<&str> = engine.inputs().iter().map(|v| v.name.as_str()).collect();
+        if got != want {
+            errors.push(err(
+                &file,
+                0,
+                0,
+                format!(
+                    "input variables are [{}]; expected [{}]",
+                    got.join(", "),
+                    want.join(", ")
+                ),
+            ));
+        }
+        for v in engine.inputs() {
+            if v.min != 0.0 || v.max != 1.0 {
+                errors.push(err(
+                    &file,
+                    0,
+                    0,
+                    format!(
+                        "input `{}` has range {} {}; expected 0 1",
+                        v.name, v.min, v.max
+                    ),
+                ));
+            }
+        }
+        let want: Vec<&str> = Muscle::ALL.iter().map(|m| m.id()).collect();
+        let got: Vec<&str> = engine.outputs().iter().map(|v| v.name.as_str()).collect();
+        if got != want {
+            errors.push(err(
+                &file,
+                0,
+                0,
+                format!(
+                    "output variables are [{}]; expected the 18 muscles in order: [{}]",
+                    got.join(", "),
+                    want.join(", ")
+                ),
+            ));
+        }
+        engines.push(engine);
+    }
+    if errors.is_empty() {
+        Ok(engines)
+    } else {
+        Err(RuleErrors(errors))
+    }
+}
