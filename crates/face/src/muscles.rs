@@ -13,8 +13,10 @@
 //! Their angular factor is squared, with each zone reaching the next
 //! muscle's axis: `cos²` lobes spaced by their zone sum to one, so the ring
 //! pulls evenly all round.
-//! On the lids every displacement is turned into a slide over the sphere
-//! around the eyeball, so a lid cannot enter the eye.
+//! On the lids only the part of each displacement tangent to the sphere
+//! round the eyeball is kept: tangent moves, however many add up, never
+//! bring a vertex closer to the eye centre, so a lid cannot enter the eye
+//! and the pose stays a plain sum of fields.
 
 use expression::Muscle;
 use glam::Vec3;

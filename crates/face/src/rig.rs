@@ -93,8 +93,6 @@ pub struct Face {
     jaw_weights: Vec<f32>,
     jaw_pivot: Vec3,
     landmarks: Vec<(Landmark, u32)>,
-    /// Lid vertices: index, eye centre, rest distance from it.
-    lids: Vec<(u32, Vec3, f32)>,
 }
 
 impl Default for Face {
@@ -131,19 +129,7 @@ impl Face {
             .collect();
         let (jaw_vertices, jaw_weights) = jaw_weights(&mesh, &layout);
         let landmarks = find_landmarks(&mesh, &layout);
-        let lids = mesh
-            .tags
-            .iter()
-            .enumerate()
-            .filter(|(_, t)| matches!(t, Tag::UpperLid | Tag::LowerLid))
-            .map(|(v, _)| {
-                let p = mesh.positions[v];
-                let e = eye_centre(p.x.signum());
-                (v as u32, e, (p - e).length())
-            })
-            .collect();
         Face {
-            lids,
             mesh,
             layout,
             fields,
@@ -210,11 +196,7 @@ impl Face {
     }
 
     /// Poses the face: rest + sum of contraction x field, then the jaw
-    /// rotation. The lid fields are slides over the sphere around the
-    /// eyeball; where several add up, their sum can cut a chord below that
-    /// sphere, so lid vertices are finally kept at no less than their rest
-    /// distance from the eye centre. Writes every vertex position into
-    /// `out`.
+    /// rotation. Writes every vertex position into `out`.
     pub fn deform_into(&self, a: &Activation, out: &mut Vec<Vec3>) {
         out.clear();
         out.extend_from_slice(&self.mesh.positions);
@@ -238,13 +220,6 @@ impl Face {
                 let (s, c) = (angle * w).sin_cos();
                 let q = out[v as usize] - pivot;
                 out[v as usize] = pivot + Vec3::new(q.x, q.y * c - q.z * s, q.y * s + q.z * c);
-            }
-        }
-        for &(v, e, r) in &self.lids {
-            let q = out[v as usize] - e;
-            let d = q.length();
-            if d < r && d > 0.0 {
-                out[v as usize] = e + q * (r / d);
             }
         }
     }
@@ -297,7 +272,8 @@ fn side_index(side: Side) -> usize {
 }
 
 /// Dense field of one muscle: the sum of its linear parts, masked, with
-/// displacements on the lids turned into slides over the lid sphere.
+/// displacements on the lids reduced to their part tangent to the sphere
+/// round the eyeball.
 fn muscle_field(muscle: Muscle, side: Side, mesh: &Mesh, layout: &Layout) -> Vec<Vec3> {
     let n = mesh.positions.len();
     let mut out = vec![Vec3::ZERO; n];
@@ -320,10 +296,11 @@ fn muscle_field(muscle: Muscle, side: Side, mesh: &Mesh, layout: &Layout) -> Vec
         let p = mesh.positions[v];
         for eye in [1.0f32, -1.0] {
             if eye_rho(eye, p.x, p.y) < 1.05 && p.z > 0.0 {
-                let e = eye_centre(eye);
-                let r = (p - e).length();
-                let q = p + *slot;
-                *slot = e + (q - e).normalize() * r - p;
+                // Keep only the part tangent to the sphere round the eye:
+                // any sum of tangent moves leaves the vertex at least as
+                // far from the eye centre as at rest.
+                let n = (p - eye_centre(eye)).normalize();
+                *slot -= n * slot.dot(n);
             }
         }
     }
