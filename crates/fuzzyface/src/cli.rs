@@ -42,6 +42,44 @@ enum Command {
     Animate(AnimateArgs),
     /// Serve the live viewer page and the HTTP + WebSocket API.
     Serve(ServeArgs),
+    /// Export the face: glTF 2.0 (.glb) with a morph target per muscle, a
+    /// jaw joint and optionally a timeline animation; or a posed OBJ.
+    Export(ExportArgs),
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum ExportKind {
+    /// Binary glTF 2.0.
+    Glb,
+    /// Wavefront OBJ with vertex colours.
+    Obj,
+}
+
+#[derive(Args)]
+struct ExportArgs {
+    #[arg(long, value_enum)]
+    format: ExportKind,
+    #[command(flatten)]
+    emotions: EmotionFlags,
+    /// Set muscles directly: NAME[:left|:right]=VALUE,...
+    #[arg(long, value_name = "LIST", value_parser = crate::figures::parse_fmcv, conflicts_with_all = ["sadness", "happiness", "anger", "fear", "disgust", "surprise", "timeline"])]
+    fmcv: Option<crate::figures::MuscleSettings>,
+    /// Add the timeline as a glTF animation (glb only).
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["sadness", "happiness", "anger", "fear", "disgust", "surprise"])]
+    timeline: Option<PathBuf>,
+    /// Animation frames per second (with --timeline).
+    #[arg(long, default_value_t = 25, value_parser = clap::value_parser!(u32).range(1..=100))]
+    fps: u32,
+    /// Viseme track for the animation (with --timeline).
+    #[arg(long, value_name = "TRACK", requires = "timeline")]
+    visemes: Option<PathBuf>,
+    #[command(flatten)]
+    display: DisplayArgs,
+    #[command(flatten)]
+    system: SystemArgs,
+    /// Output file (.glb or .obj).
+    #[arg(short = 'o', long = "out", value_name = "FILE")]
+    out: PathBuf,
 }
 
 #[derive(Args)]
@@ -330,6 +368,7 @@ pub fn run() -> ExitCode {
         Some(Command::Figures(args)) => figures(&args),
         Some(Command::Animate(args)) => animate(&args),
         Some(Command::Serve(args)) => serve(&args),
+        Some(Command::Export(args)) => export(&args),
         Some(Command::Fmcv(args)) => fmcv(&args),
         Some(Command::Rules(cmd)) => rules(cmd),
     };
@@ -855,5 +894,68 @@ fn serve(args: &ServeArgs) -> Result<ExitCode> {
         args.port,
         crate::serve::AppState::new(system, display),
     )?;
+    Ok(ExitCode::SUCCESS)
+}
+
+fn export(args: &ExportArgs) -> Result<ExitCode> {
+    let want = match args.format {
+        ExportKind::Glb => "glb",
+        ExportKind::Obj => "obj",
+    };
+    match args.out.extension().and_then(|e| e.to_str()) {
+        Some(e) if e.eq_ignore_ascii_case(want) => {}
+        _ => bail!(
+            "-o {}: --format {want} writes a .{want} file, e.g. -o face.{want}",
+            args.out.display()
+        ),
+    }
+    if args.format == ExportKind::Obj && args.timeline.is_some() {
+        bail!("--timeline: OBJ holds one posed face; use --format glb for an animation");
+    }
+    let system = system(&args.system)?;
+    let display = args.display.load()?;
+    let face = face::Face::new();
+    let mut clip_data = None;
+    let pose = if let Some(settings) = &args.fmcv {
+        crate::figures::activation_of(settings)
+    } else if let Some(tl) = &args.timeline {
+        let timeline = Timeline::load(tl).map_err(|e| anyhow::anyhow!("{e}"))?;
+        let visemes = match &args.visemes {
+            Some(p) => Some(VisemeTrack::load(p).map_err(|e| anyhow::anyhow!("--visemes: {e}"))?),
+            None => None,
+        };
+        let script = crate::animate::Script {
+            system: &system,
+            timeline: &timeline,
+            display: display.as_ref(),
+            visemes: visemes.as_ref(),
+        };
+        let states = script.states(args.fps);
+        let times: Vec<f32> = states.iter().map(|s| s.time as f32).collect();
+        let poses: Vec<face::Activation> = states
+            .iter()
+            .map(|s| face::Activation::from_fmcv(&s.fmcv))
+            .collect();
+        let first = poses[0];
+        clip_data = Some((times, poses));
+        first
+    } else {
+        let felt = args.emotions.esv()?;
+        let esv = display.as_ref().map_or(felt, |r| r.apply(&felt));
+        face::Activation::from_fmcv(&system.evaluate(&esv).fmcv)
+    };
+    let bytes = match args.format {
+        ExportKind::Glb => crate::export::glb(
+            &face,
+            &pose,
+            clip_data
+                .as_ref()
+                .map(|(t, p)| crate::export::Clip { times: t, poses: p }),
+        ),
+        ExportKind::Obj => crate::export::obj(&face, &pose).into_bytes(),
+    };
+    std::fs::write(&args.out, bytes)
+        .with_context(|| format!("cannot write {}", args.out.display()))?;
+    println!("{}", args.out.display());
     Ok(ExitCode::SUCCESS)
 }

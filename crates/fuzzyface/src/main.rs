@@ -3,6 +3,7 @@
 mod animate;
 mod cli;
 mod draw;
+mod export;
 mod figures;
 mod serve;
 

@@ -1,0 +1,350 @@
+//! `fuzzyface export`: the face as glTF 2.0 (binary .glb) with one morph
+//! target per muscle and side, the jaw as a skinned joint, the pose as
+//! default weights and optionally a timeline as an animation; or a posed
+//! face as OBJ.
+//!
+//! glTF layout: node 0 `face` (the mesh, skinned), node 1 `head` (root
+//! joint), its child node 2 `jaw` at the temporomandibular pivot, rotated
+//! about `+x`. Vertex weights are `(1 - w, w)` on (`head`, `jaw`) with `w`
+//! the face's jaw weight. Morph targets are applied before skinning, as our
+//! deformation applies the muscles before the jaw, so the muscles are
+//! exact; the jaw differs from our rotation by angle `w · θ` only where
+//! `0 < w < 1` (linear blend skinning mixes the end points instead), by at
+//! most [`JAW_TOLERANCE_CM`].
+
+use std::fmt::Write as _;
+
+use face::{vertex_normals, Activation, Face, Side, MAX_JAW_DEGREES, MUSCLES};
+use glam::{Mat4, Quat, Vec3};
+use serde_json::{json, Value};
+
+/// Largest distance between the skinned jaw of the glTF and our own jaw
+/// rotation, in cm, over the whole jaw range (tested).
+pub const JAW_TOLERANCE_CM: f32 = 0.1;
+
+/// Names of the morph targets, in order: each of the 17 muscles, left then
+/// right.
+pub fn target_names() -> Vec<String> {
+    let mut v = Vec::new();
+    for m in expression::Muscle::ALL.iter().take(MUSCLES) {
+        for s in Side::BOTH {
+            v.push(format!("{}_{}", m.id(), s.id()));
+        }
+    }
+    v
+}
+
+/// Morph weights of an activation, in [`target_names`] order.
+pub fn weights(a: &Activation) -> Vec<f32> {
+    let mut v = Vec::with_capacity(2 * MUSCLES);
+    for i in 0..MUSCLES {
+        v.push(a.left[i].clamp(0.0, 1.0));
+        v.push(a.right[i].clamp(0.0, 1.0));
+    }
+    v
+}
+
+/// The jaw joint's rotation for a jaw value.
+pub fn jaw_rotation(jaw: f32) -> Quat {
+    Quat::from_rotation_x(jaw.clamp(0.0, 1.0) * MAX_JAW_DEGREES.to_radians())
+}
+
+struct Bin {
+    data: Vec<u8>,
+    views: Vec<Value>,
+    accessors: Vec<Value>,
+}
+
+impl Bin {
+    fn view(&mut self, bytes: &[u8], target: Option<u32>) -> usize {
+        while self.data.len() % 4 != 0 {
+            self.data.push(0);
+        }
+        let mut v = json!({"buffer": 0, "byteOffset": self.data.len(), "byteLength": bytes.len()});
+        if let Some(t) = target {
+            v["target"] = json!(t);
+        }
+        self.data.extend_from_slice(bytes);
+        self.views.push(v);
+        self.views.len() - 1
+    }
+
+    fn accessor(&mut self, a: Value) -> usize {
+        self.accessors.push(a);
+        self.accessors.len() - 1
+    }
+
+    fn vec3(&mut self, v: &[Vec3], target: Option<u32>, bounds: bool) -> usize {
+        let bytes: Vec<u8> = v
+            .iter()
+            .flat_map(|p| p.to_array())
+            .flat_map(f32::to_le_bytes)
+            .collect();
+        let view = self.view(&bytes, target);
+        let mut a =
+            json!({"bufferView": view, "componentType": 5126, "count": v.len(), "type": "VEC3"});
+        if bounds {
+            let (lo, hi) = min_max(v);
+            a["min"] = json!(lo);
+            a["max"] = json!(hi);
+        }
+        self.accessor(a)
+    }
+
+    fn floats(&mut self, v: &[f32], kind: &str, bounds: bool) -> usize {
+        let bytes: Vec<u8> = v.iter().flat_map(|x| x.to_le_bytes()).collect();
+        let view = self.view(&bytes, None);
+        let width = match kind {
+            "SCALAR" => 1,
+            "VEC4" => 4,
+            "MAT4" => 16,
+            _ => 3,
+        };
+        let mut a = json!({"bufferView": view, "componentType": 5126, "count": v.len() / width, "type": kind});
+        if bounds {
+            let lo = v.iter().copied().fold(f32::INFINITY, f32::min);
+            let hi = v.iter().copied().fold(f32::NEG_INFINITY, f32::max);
+            a["min"] = json!([lo]);
+            a["max"] = json!([hi]);
+        }
+        self.accessor(a)
+    }
+}
+
+fn min_max(v: &[Vec3]) -> ([f32; 3], [f32; 3]) {
+    let mut lo = Vec3::splat(f32::INFINITY);
+    let mut hi = Vec3::splat(f32::NEG_INFINITY);
+    for p in v {
+        lo = lo.min(*p);
+        hi = hi.max(*p);
+    }
+    if v.is_empty() {
+        (lo, hi) = (Vec3::ZERO, Vec3::ZERO);
+    }
+    (lo.to_array(), hi.to_array())
+}
+
+fn srgb_to_linear(c: f32) -> f32 {
+    c.clamp(0.0, 1.0).powf(2.2)
+}
+
+/// An animation: frame times in seconds and the activation at each.
+pub struct Clip<'a> {
+    pub times: &'a [f32],
+    pub poses: &'a [Activation],
+}
+
+/// The face as a binary glTF 2.0 file.
+pub fn glb(face: &Face, pose: &Activation, clip: Option<Clip>) -> Vec<u8> {
+    let mesh = face.mesh();
+    let n = mesh.positions.len();
+    let mut bin = Bin {
+        data: Vec::new(),
+        views: Vec::new(),
+        accessors: Vec::new(),
+    };
+    let mut normals = Vec::new();
+    vertex_normals(&mesh.positions, &mesh.triangles, &mut normals);
+    for nrm in &mut normals {
+        if *nrm == Vec3::ZERO {
+            *nrm = Vec3::Z;
+        }
+    }
+    let colors: Vec<Vec3> = mesh
+        .colors
+        .iter()
+        .map(|c| {
+            Vec3::new(
+                srgb_to_linear(c.x),
+                srgb_to_linear(c.y),
+                srgb_to_linear(c.z),
+            )
+        })
+        .collect();
+    let position = bin.vec3(&mesh.positions, Some(34962), true);
+    let normal = bin.vec3(&normals, Some(34962), false);
+    let color = bin.vec3(&colors, Some(34962), false);
+    // Skinning: joint 0 the head, joint 1 the jaw.
+    let mut jaw_w = vec![0.0f32; n];
+    let (jv, jw) = face.jaw_weights();
+    for (&v, &w) in jv.iter().zip(jw) {
+        jaw_w[v as usize] = w.clamp(0.0, 1.0);
+    }
+    // A joint that carries no weight is listed as joint 0, as glTF asks.
+    let joints: Vec<u8> = jaw_w
+        .iter()
+        .flat_map(|&w| match w {
+            0.0 => [0u8, 0, 0, 0],
+            1.0 => [1, 0, 0, 0],
+            _ => [0, 1, 0, 0],
+        })
+        .collect();
+    let view = bin.view(&joints, Some(34962));
+    let joints = bin
+        .accessor(json!({"bufferView": view, "componentType": 5121, "count": n, "type": "VEC4"}));
+    let wts: Vec<f32> = jaw_w
+        .iter()
+        .flat_map(|&w| match w {
+            0.0 | 1.0 => [1.0, 0.0, 0.0, 0.0],
+            _ => [1.0 - w, w, 0.0, 0.0],
+        })
+        .collect();
+    let weights_acc = bin.floats(&wts, "VEC4", false);
+    let last = bin.views.len() - 1;
+    bin.views[last]["target"] = json!(34962);
+    let idx: Vec<u8> = mesh
+        .triangles
+        .iter()
+        .flat_map(|t| t.iter().flat_map(|i| i.to_le_bytes()))
+        .collect();
+    let view = bin.view(&idx, Some(34963));
+    let indices = bin.accessor(json!({"bufferView": view, "componentType": 5125, "count": mesh.triangles.len() * 3, "type": "SCALAR"}));
+    // One sparse morph target per muscle and side.
+    let mut targets = Vec::new();
+    for m in expression::Muscle::ALL.iter().take(MUSCLES) {
+        for s in Side::BOTH {
+            let f = face.field(*m, s);
+            let acc = if f.vertices.is_empty() {
+                bin.accessor(json!({"componentType": 5126, "count": n, "type": "VEC3", "min": [0.0, 0.0, 0.0], "max": [0.0, 0.0, 0.0]}))
+            } else {
+                let ib: Vec<u8> = f.vertices.iter().flat_map(|i| i.to_le_bytes()).collect();
+                let iv = bin.view(&ib, None);
+                let vb: Vec<u8> = f
+                    .displacements
+                    .iter()
+                    .flat_map(|d| d.to_array())
+                    .flat_map(f32::to_le_bytes)
+                    .collect();
+                let vv = bin.view(&vb, None);
+                let (mut lo, mut hi) = min_max(&f.displacements);
+                // The zeros of the vertices the target leaves alone count too.
+                if f.vertices.len() < n {
+                    for k in 0..3 {
+                        lo[k] = lo[k].min(0.0);
+                        hi[k] = hi[k].max(0.0);
+                    }
+                }
+                bin.accessor(json!({
+                    "componentType": 5126, "count": n, "type": "VEC3", "min": lo, "max": hi,
+                    "sparse": {"count": f.vertices.len(),
+                               "indices": {"bufferView": iv, "componentType": 5125},
+                               "values": {"bufferView": vv}}
+                }))
+            };
+            targets.push(json!({"POSITION": acc}));
+        }
+    }
+    let pivot = face.jaw_pivot();
+    let ibm: Vec<f32> = Mat4::IDENTITY
+        .to_cols_array()
+        .into_iter()
+        .chain(Mat4::from_translation(-pivot).to_cols_array())
+        .collect();
+    let ibm = bin.floats(&ibm, "MAT4", false);
+    let q = jaw_rotation(pose.jaw);
+    let mut root = json!({
+        "asset": {"version": "2.0", "generator": concat!("fuzzyface ", env!("CARGO_PKG_VERSION"))},
+        "scene": 0,
+        "scenes": [{"name": "fuzzyface", "nodes": [0, 1]}],
+        "nodes": [
+            {"name": "face", "mesh": 0, "skin": 0},
+            {"name": "head", "children": [2]},
+            {"name": "jaw", "translation": pivot.to_array(), "rotation": q.to_array()},
+        ],
+        "skins": [{"name": "jaw", "joints": [1, 2], "skeleton": 1, "inverseBindMatrices": ibm}],
+        "materials": [{
+            "name": "vertex colours",
+            "pbrMetallicRoughness": {"baseColorFactor": [1.0, 1.0, 1.0, 1.0], "metallicFactor": 0.0, "roughnessFactor": 0.65},
+            "doubleSided": true
+        }],
+        "meshes": [{
+            "name": "face",
+            "primitives": [{
+                "attributes": {"POSITION": position, "NORMAL": normal, "COLOR_0": color, "JOINTS_0": joints, "WEIGHTS_0": weights_acc},
+                "indices": indices,
+                "material": 0,
+                "targets": targets
+            }],
+            "weights": weights(pose),
+            "extras": {"targetNames": target_names()}
+        }],
+        "extras": {
+            "units": "centimetres",
+            "axes": "+x subject's left, +y up, +z out of the face",
+            "jaw": format!("node `jaw` rotates about +x by jaw x {MAX_JAW_DEGREES} degrees; skinning matches fuzzyface's jaw to {JAW_TOLERANCE_CM} cm")
+        }
+    });
+    if let Some(clip) = clip {
+        let input = bin.floats(clip.times, "SCALAR", true);
+        let w: Vec<f32> = clip.poses.iter().flat_map(weights).collect();
+        let output = bin.floats(&w, "SCALAR", false);
+        let r: Vec<f32> = clip
+            .poses
+            .iter()
+            .flat_map(|p| jaw_rotation(p.jaw).to_array())
+            .collect();
+        let rot = bin.floats(&r, "VEC4", false);
+        root["animations"] = json!([{
+            "name": "timeline",
+            "samplers": [
+                {"input": input, "output": output, "interpolation": "LINEAR"},
+                {"input": input, "output": rot, "interpolation": "LINEAR"}
+            ],
+            "channels": [
+                {"sampler": 0, "target": {"node": 0, "path": "weights"}},
+                {"sampler": 1, "target": {"node": 2, "path": "rotation"}}
+            ]
+        }]);
+    }
+    while bin.data.len() % 4 != 0 {
+        bin.data.push(0);
+    }
+    root["buffers"] = json!([{"byteLength": bin.data.len()}]);
+    root["bufferViews"] = Value::Array(bin.views);
+    root["accessors"] = Value::Array(bin.accessors);
+    let mut text = root.to_string().into_bytes();
+    while text.len() % 4 != 0 {
+        text.push(b' ');
+    }
+    let total = 12 + 8 + text.len() + 8 + bin.data.len();
+    let mut out = Vec::with_capacity(total);
+    out.extend_from_slice(b"glTF");
+    out.extend_from_slice(&2u32.to_le_bytes());
+    out.extend_from_slice(&(total as u32).to_le_bytes());
+    out.extend_from_slice(&(text.len() as u32).to_le_bytes());
+    out.extend_from_slice(b"JSON");
+    out.extend_from_slice(&text);
+    out.extend_from_slice(&(bin.data.len() as u32).to_le_bytes());
+    out.extend_from_slice(b"BIN\0");
+    out.extend_from_slice(&bin.data);
+    out
+}
+
+/// A posed face as Wavefront OBJ, vertex colours as `v x y z r g b`
+/// (sRGB in [0, 1]), with normals.
+pub fn obj(face: &Face, pose: &Activation) -> String {
+    let positions = face.deform(pose);
+    let mut normals = Vec::new();
+    vertex_normals(&positions, &face.mesh().triangles, &mut normals);
+    let mut s = String::with_capacity(positions.len() * 80);
+    let _ = writeln!(
+        s,
+        "# fuzzyface {}: a posed face, {} vertices, {} triangles; centimetres, +y up, +z out of the face",
+        env!("CARGO_PKG_VERSION"),
+        positions.len(),
+        face.mesh().triangles.len()
+    );
+    let _ = writeln!(s, "o fuzzyface");
+    for (p, c) in positions.iter().zip(&face.mesh().colors) {
+        let _ = writeln!(s, "v {} {} {} {} {} {}", p.x, p.y, p.z, c.x, c.y, c.z);
+    }
+    for n in &normals {
+        let n = if *n == Vec3::ZERO { Vec3::Z } else { *n };
+        let _ = writeln!(s, "vn {} {} {}", n.x, n.y, n.z);
+    }
+    for t in &face.mesh().triangles {
+        let [a, b, c] = t.map(|i| i + 1);
+        let _ = writeln!(s, "f {a}//{a} {b}//{b} {c}//{c}");
+    }
+    s
+}
