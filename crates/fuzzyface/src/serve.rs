@@ -252,6 +252,29 @@ struct RenderQuery {
     supersample: Option<String>,
 }
 
+fn query<T>(q: Result<Query<T>, axum::extract::rejection::QueryRejection>) -> Result<T, ApiError> {
+    q.map(|Query(q)| q)
+        .map_err(|e| ApiError::bad(format!("bad query: {}", e.body_text()), None))
+}
+
+/// An ESV or FMCV body; an empty body is the neutral face.
+fn body_input(b: Result<Bytes, BytesRejection>) -> Result<Input, ApiError> {
+    let b = body(b, JSON_LIMIT)?;
+    if b.iter().all(u8::is_ascii_whitespace) {
+        Ok(Input::Esv(Esv::NEUTRAL))
+    } else {
+        parse_input(&b)
+    }
+}
+
+fn internal(what: &str, e: impl std::fmt::Display) -> ApiError {
+    ApiError {
+        status: StatusCode::INTERNAL_SERVER_ERROR,
+        message: format!("{what} failed: {e}"),
+        field: None,
+    }
+}
+
 fn activation(state: &AppState, input: &Input) -> Activation {
     match input {
         Input::Esv(felt) => Activation::from_fmcv(&evaluate(state, felt).1.fmcv),
@@ -264,13 +287,8 @@ async fn api_render(
     q: Result<Query<RenderQuery>, axum::extract::rejection::QueryRejection>,
     b: Result<Bytes, BytesRejection>,
 ) -> Result<Response, ApiError> {
-    let Query(q) = q.map_err(|e| ApiError::bad(format!("bad query: {}", e.body_text()), None))?;
-    let b = body(b, JSON_LIMIT)?;
-    let input = if b.iter().all(u8::is_ascii_whitespace) {
-        Input::Esv(Esv::NEUTRAL)
-    } else {
-        parse_input(&b)?
-    };
+    let q = query(q)?;
+    let input = body_input(b)?;
     let size = match &q.size {
         None => 512,
         Some(s) => crate::figures::parse_size(s)
@@ -299,17 +317,63 @@ async fn api_render(
         img.encode_png()
     })
     .await
-    .map_err(|e| ApiError {
-        status: StatusCode::INTERNAL_SERVER_ERROR,
-        message: format!("render failed: {e}"),
-        field: None,
-    })?
-    .map_err(|e| ApiError {
-        status: StatusCode::INTERNAL_SERVER_ERROR,
-        message: e.to_string(),
-        field: None,
-    })?;
+    .map_err(|e| internal("render", e))?
+    .map_err(|e| internal("PNG encoding", e))?;
     Ok(([(header::CONTENT_TYPE, "image/png")], png).into_response())
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ExportQuery {
+    format: Option<String>,
+}
+
+/// The posed face as a file: `.glb` (morph targets, jaw joint, this pose
+/// as the default weights) or `.obj`.
+async fn api_export(
+    State(state): State<Arc<AppState>>,
+    q: Result<Query<ExportQuery>, axum::extract::rejection::QueryRejection>,
+    b: Result<Bytes, BytesRejection>,
+) -> Result<Response, ApiError> {
+    let q = query(q)?;
+    let input = body_input(b)?;
+    let glb = match q.format.as_deref() {
+        None | Some("glb") => true,
+        Some("obj") => false,
+        Some(f) => {
+            return Err(ApiError::bad(
+                format!("query `format`: unknown format `{f}`; expected glb or obj"),
+                Some("format"),
+            ))
+        }
+    };
+    let a = activation(&state, &input);
+    let face = state.face.clone();
+    let bytes = tokio::task::spawn_blocking(move || {
+        if glb {
+            crate::export::glb(&face, &a, None)
+        } else {
+            crate::export::obj(&face, &a).into_bytes()
+        }
+    })
+    .await
+    .map_err(|e| internal("export", e))?;
+    let (ctype, name) = if glb {
+        (
+            "model/gltf-binary",
+            "attachment; filename=\"fuzzyface.glb\"",
+        )
+    } else {
+        ("model/obj", "attachment; filename=\"fuzzyface.obj\"")
+    };
+    Ok((
+        [
+            (header::CONTENT_TYPE, ctype),
+            (header::CONTENT_DISPOSITION, name),
+        ],
+        bytes,
+    )
+        .into_response())
 }
 
 fn mesh_json(face: &Face) -> String {
@@ -387,7 +451,7 @@ async fn api_timeline(
     q: Result<Query<TimelineQuery>, axum::extract::rejection::QueryRejection>,
     b: Result<Bytes, BytesRejection>,
 ) -> Result<Response, ApiError> {
-    let Query(q) = q.map_err(|e| ApiError::bad(format!("bad query: {}", e.body_text()), None))?;
+    let q = query(q)?;
     let b = body(b, TIMELINE_LIMIT)?;
     let fps: u32 = match q.fps.as_deref() {
         None => 25,
@@ -536,6 +600,7 @@ pub fn router(state: Arc<AppState>) -> Router {
         .route("/favicon.ico", get(|| async { StatusCode::NO_CONTENT }))
         .route("/api/fmcv", post(api_fmcv))
         .route("/api/render", post(api_render))
+        .route("/api/export", post(api_export))
         .route("/api/mesh", get(api_mesh))
         .route("/api/muscles", get(api_muscles))
         .route("/api/presets", get(presets))

@@ -1330,6 +1330,15 @@ fn api_endpoints_answer_like_the_cli() {
     let frames = json_of(&frames);
     assert_eq!(frames["frames"].as_array().unwrap().len(), 51);
 
+    let (status, ctype, glb) = s.post("/api/export?format=glb", r#"{"happiness": 0.8}"#);
+    assert_eq!((status, ctype.as_str()), (200, "model/gltf-binary"));
+    assert_eq!(&glb[..4], b"glTF");
+    let (status, ctype, obj) = s.post("/api/export?format=obj", r#"{"fmcv": {"jaw": 0.5}}"#);
+    assert_eq!((status, ctype.as_str()), (200, "model/obj"));
+    assert!(obj.starts_with(b"# fuzzyface"));
+    let (status, _, _) = s.post("/api/export?format=fbx", "{}");
+    assert_eq!(status, 400);
+
     let out = s.interrupt();
     assert!(out.status.success(), "{:?}", out.status);
     assert!(String::from_utf8_lossy(&out.stdout).contains("shutting down"));
