@@ -606,7 +606,7 @@ fn mouth_parts(b: &mut Builder) {
     teeth(
         b,
         MOUTH_Y + 0.7,
-        MOUTH_Y - 0.08,
+        MOUTH_Y - 0.3,
         rim_z - 0.75,
         Tag::UpperTeeth,
         true,
