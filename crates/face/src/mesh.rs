@@ -283,10 +283,6 @@ pub(crate) fn build() -> (Mesh, Layout) {
     let m_first = mouth_cols[0];
     let m_last = *mouth_cols.last().expect("mouth slit has columns");
     let mouth_corners = [idx[mouth_row][m_first - 1], idx[mouth_row][m_last + 1]];
-    let mouth_ends = [
-        x_at(&b, mouth_row, m_first - 1),
-        x_at(&b, mouth_row, m_last + 1),
-    ];
     let mouth_rim = dup(&mut b, mouth_row, &mouth_cols);
 
     // Triangles: the strip just below a slit row takes the slit row's
@@ -350,7 +346,6 @@ pub(crate) fn build() -> (Mesh, Layout) {
             b.mesh.positions[v] = Vec3::new(p.x, y, z);
         }
     }
-    let _ = mouth_ends;
 
     // Tags and colours of the skin.
     for v in 0..skin_count {
@@ -559,7 +554,6 @@ fn mouth_parts(b: &mut Builder) {
     // Cavity: an inside-out ellipsoid behind the lips, tongue on its floor.
     let cy = MOUTH_Y - 0.25;
     let cz = rim_z - 3.6;
-    let start = b.mesh.positions.len();
     ellipsoid(
         b,
         Vec3::new(0.0, cy, cz),
@@ -570,7 +564,6 @@ fn mouth_parts(b: &mut Builder) {
         true,
         |n| if n.y < -0.35 { TONGUE } else { CAVITY },
     );
-    let _ = start;
     // Teeth: ribbons along the dental arch, front face and biting edge.
     let arch = |x: f32, front: f32| front - 0.2 * x * x;
     let teeth = |b: &mut Builder, top: f32, bottom: f32, front: f32, tag: Tag, gum_at_top: bool| {

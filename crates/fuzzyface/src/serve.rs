@@ -212,14 +212,9 @@ fn expression_json(state: &AppState, felt: &Esv, shown: &Esv, x: &Expression) ->
 }
 
 fn muscles_only_json(fmcv: &Fmcv) -> String {
-    let mut s = String::from("{\"mode\":\"muscles\",\"emotions\":[],\"fmcv\":{");
-    for (i, (m, v)) in fmcv.iter().enumerate() {
-        if i > 0 {
-            s.push(',');
-        }
-        let _ = write!(s, "\"{}\":{:?}", m.id(), v);
-    }
-    s.push_str("}}");
+    let mut s = String::from("{\"mode\":\"muscles\",\"emotions\":[]");
+    crate::cli::rig_objects(&mut s, fmcv, crate::cli::Outputs::Fmcv);
+    s.push('}');
     s
 }
 
