@@ -558,11 +558,12 @@ fn mouth_parts(b: &mut Builder) {
         b,
         Vec3::new(0.0, cy, cz),
         Vec3::new(3.3, 1.6, 2.3),
-        14,
-        28,
+        18,
+        36,
         Tag::Mouth,
         true,
-        |n| if n.y < -0.35 { TONGUE } else { CAVITY },
+        // The tongue on the floor, shading into the dark roof and walls.
+        |n| mix(CAVITY, TONGUE, smoothstep(-0.15, -0.6, n.y) * smoothstep(-0.9, -0.2, n.z)),
     );
     // Teeth: ribbons along the dental arch, front face and biting edge.
     let arch = |x: f32, front: f32| front - 0.2 * x * x;
