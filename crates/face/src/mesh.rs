@@ -563,7 +563,13 @@ fn mouth_parts(b: &mut Builder) {
         Tag::Mouth,
         true,
         // The tongue on the floor, shading into the dark roof and walls.
-        |n| mix(CAVITY, TONGUE, smoothstep(-0.15, -0.6, n.y) * smoothstep(-0.9, -0.2, n.z)),
+        |n| {
+            mix(
+                CAVITY,
+                TONGUE,
+                smoothstep(-0.15, -0.6, n.y) * smoothstep(-0.9, -0.2, n.z),
+            )
+        },
     );
     // Teeth: ribbons along the dental arch, front face and biting edge.
     let arch = |x: f32, front: f32| front - 0.2 * x * x;

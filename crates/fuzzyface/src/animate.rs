@@ -127,22 +127,33 @@ pub fn progress(len: usize, what: &str) -> indicatif::ProgressBar {
     bar
 }
 
-/// Renders every frame.
-pub fn render_frames(
-    states: &[FrameState],
+/// Renders the frames of `states` one at a time, so an animation of any
+/// length needs memory for one frame only.
+pub struct Frames<'a> {
+    states: &'a [FrameState],
     view: View,
-    options: &Options,
-    bar: &indicatif::ProgressBar,
-) -> Vec<Image> {
-    let mut r = FaceRenderer::default();
-    states
-        .iter()
-        .map(|s| {
-            let img = r.render(&Activation::from_fmcv(&s.fmcv), view, options);
-            bar.inc(1);
-            img
-        })
-        .collect()
+    options: Options,
+    renderer: FaceRenderer,
+}
+
+impl<'a> Frames<'a> {
+    pub fn new(states: &'a [FrameState], view: View, options: &Options) -> Frames<'a> {
+        Frames {
+            states,
+            view,
+            options: *options,
+            renderer: FaceRenderer::default(),
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        self.states.len()
+    }
+
+    pub fn render(&mut self, k: usize) -> Image {
+        let a = Activation::from_fmcv(&self.states[k].fmcv);
+        self.renderer.render(&a, self.view, &self.options)
+    }
 }
 
 /// One palette for the whole animation, from pixels of frames spread over
@@ -154,10 +165,17 @@ struct Palette {
 }
 
 impl Palette {
-    fn new(frames: &[Image]) -> Palette {
+    /// From up to 9 frames spread evenly over the animation.
+    fn new(frames: &mut Frames) -> Palette {
+        let n = frames.len();
+        let picks: Vec<usize> = if n <= 9 {
+            (0..n).collect()
+        } else {
+            (0..9).map(|i| i * (n - 1) / 8).collect()
+        };
         let mut sample = Vec::new();
-        let step = (frames.len() / 8).max(1);
-        for img in frames.iter().step_by(step) {
+        for k in picks {
+            let img = frames.render(k);
             for px in img.rgba.chunks_exact(4).step_by(3) {
                 sample.extend_from_slice(&[px[0], px[1], px[2], 255]);
             }
@@ -185,79 +203,107 @@ pub fn gif_delay(fps: u32) -> u16 {
     ((100.0 / fps as f64).round() as u16).max(1)
 }
 
-pub fn write_gif(path: &Path, frames: &[Image], fps: u32) -> Result<()> {
-    let first = frames.first().context("no frames to write")?;
-    let (w, h) = (first.width as u16, first.height as u16);
+fn cannot_write(path: &Path) -> impl Fn() -> String + '_ {
+    move || format!("cannot write {}", path.display())
+}
+
+pub fn write_gif(
+    path: &Path,
+    frames: &mut Frames,
+    fps: u32,
+    bar: &indicatif::ProgressBar,
+) -> Result<()> {
+    if frames.len() == 0 {
+        bail!("no frames to write");
+    }
+    let size = frames.options.width;
     let palette = Palette::new(frames);
-    let file = File::create(path).with_context(|| format!("cannot write {}", path.display()))?;
-    let mut enc = gif::Encoder::new(BufWriter::new(file), w, h, &palette.rgb)
-        .with_context(|| format!("cannot write {}", path.display()))?;
+    let file = File::create(path).with_context(cannot_write(path))?;
+    let mut enc = gif::Encoder::new(BufWriter::new(file), size as u16, size as u16, &palette.rgb)
+        .with_context(cannot_write(path))?;
     enc.set_repeat(gif::Repeat::Infinite)?;
     let delay = gif_delay(fps);
-    let mut indices = vec![0u8; w as usize * h as usize];
-    for img in frames {
+    let mut indices = vec![0u8; size as usize * size as usize];
+    for k in 0..frames.len() {
+        let img = frames.render(k);
         for (d, px) in indices.iter_mut().zip(img.rgba.chunks_exact(4)) {
             *d = palette.index(px);
         }
         let frame = gif::Frame {
-            width: w,
-            height: h,
+            width: size as u16,
+            height: size as u16,
             delay,
             buffer: std::borrow::Cow::Borrowed(&indices),
             ..gif::Frame::default()
         };
-        enc.write_frame(&frame)
-            .with_context(|| format!("cannot write {}", path.display()))?;
+        enc.write_frame(&frame).with_context(cannot_write(path))?;
+        bar.inc(1);
     }
     Ok(())
 }
 
-pub fn write_apng(path: &Path, frames: &[Image], fps: u32) -> Result<()> {
-    let first = frames.first().context("no frames to write")?;
-    let file = File::create(path).with_context(|| format!("cannot write {}", path.display()))?;
-    let mut enc = png::Encoder::new(BufWriter::new(file), first.width, first.height);
+pub fn write_apng(
+    path: &Path,
+    frames: &mut Frames,
+    fps: u32,
+    bar: &indicatif::ProgressBar,
+) -> Result<()> {
+    let size = frames.options.width;
+    let file = File::create(path).with_context(cannot_write(path))?;
+    let mut enc = png::Encoder::new(BufWriter::new(file), size, size);
     enc.set_color(png::ColorType::Rgba);
     enc.set_depth(png::BitDepth::Eight);
     enc.set_animated(frames.len() as u32, 0)?;
     enc.set_frame_delay(1, fps as u16)?;
-    let mut w = enc.write_header()?;
-    for img in frames {
-        w.write_image_data(&img.rgba)?;
+    let mut w = enc.write_header().with_context(cannot_write(path))?;
+    for k in 0..frames.len() {
+        w.write_image_data(&frames.render(k).rgba)
+            .with_context(cannot_write(path))?;
+        bar.inc(1);
     }
-    w.finish()?;
+    w.finish().with_context(cannot_write(path))?;
     Ok(())
 }
 
-pub fn write_sequence(dir: &Path, frames: &[Image]) -> Result<Vec<PathBuf>> {
+pub fn write_sequence(
+    dir: &Path,
+    frames: &mut Frames,
+    bar: &indicatif::ProgressBar,
+) -> Result<usize> {
     std::fs::create_dir_all(dir)
         .with_context(|| format!("cannot create the output directory {}", dir.display()))?;
-    let mut out = Vec::new();
-    for (k, img) in frames.iter().enumerate() {
-        let p = dir.join(format!("frame-{k:05}.png"));
-        img.save_png(&p)?;
-        out.push(p);
+    for k in 0..frames.len() {
+        frames
+            .render(k)
+            .save_png(&dir.join(format!("frame-{k:05}.png")))?;
+        bar.inc(1);
     }
-    Ok(out)
+    Ok(frames.len())
 }
 
-/// Writes the frames where `output` says; returns what to print.
-pub fn write(output: &Output, frames: &[Image], fps: u32) -> Result<String> {
+/// Renders and writes the frames where `output` says; returns what to
+/// print.
+pub fn write(
+    output: &Output,
+    frames: &mut Frames,
+    fps: u32,
+    bar: &indicatif::ProgressBar,
+) -> Result<String> {
     match output {
         Output::Gif(p) => {
-            write_gif(p, frames, fps)?;
+            write_gif(p, frames, fps, bar)?;
             Ok(p.display().to_string())
         }
         Output::Apng(p) => {
-            write_apng(p, frames, fps)?;
+            write_apng(p, frames, fps, bar)?;
             Ok(p.display().to_string())
         }
         Output::Frames(d) => {
-            let files = write_sequence(d, frames)?;
+            let n = write_sequence(d, frames, bar)?;
             Ok(format!(
-                "{} ({} frames, frame-00000.png .. frame-{:05}.png)",
+                "{} ({n} frames, frame-00000.png .. frame-{:05}.png)",
                 d.display(),
-                files.len(),
-                files.len().saturating_sub(1)
+                n.saturating_sub(1)
             ))
         }
     }

@@ -875,9 +875,8 @@ fn animate(args: &AnimateArgs) -> Result<ExitCode> {
     }
     let opts = crate::figures::options(args.size, args.supersample, false);
     let bar = progress(states.len(), "rendering");
-    let frames = render_frames(&states, args.view, &opts, &bar);
-    bar.set_message("encoding");
-    let written = write(&output, &frames, args.fps)?;
+    let mut frames = Frames::new(&states, args.view, &opts);
+    let written = write(&output, &mut frames, args.fps, &bar)?;
     bar.finish_and_clear();
     println!("{written}");
     if let Some(p) = &args.fmcv_out {

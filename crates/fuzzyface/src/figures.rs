@@ -326,17 +326,17 @@ pub fn write_figures(
     let bar = crate::animate::progress(states.len(), "fig6.gif");
     let mut anim_opts = opts;
     anim_opts.supersample = supersample.min(2);
-    let frames = crate::animate::render_frames(&states, View::Front, &anim_opts, &bar);
-    bar.finish_and_clear();
+    let mut frames = crate::animate::Frames::new(&states, View::Front, &anim_opts);
     let gif = out.join("fig6.gif");
-    crate::animate::write_gif(&gif, &frames, fps)?;
+    crate::animate::write_gif(&gif, &mut frames, fps, &bar)?;
+    bar.finish_and_clear();
     written.push(gif);
     let animations = vec![Animation {
         file: "fig6.gif".into(),
         figure: "fig6".into(),
         description: "surprise rising linearly from 0 to 1 over 2 s, then held for 0.5 s".into(),
         fps,
-        frames: frames.len(),
+        frames: states.len(),
     }];
     let manifest = Manifest {
         description: "Faces of the paper's Figures 5-7 (Bui et al., 2001): each image with the ESV, the expression mode and the FMCV that made it. Files are relative to this file.",
