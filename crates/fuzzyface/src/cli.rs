@@ -837,7 +837,8 @@ fn render(args: &RenderArgs) -> Result<ExitCode> {
         }
     };
     let mut r = crate::draw::FaceRenderer::default();
-    let opts = crate::figures::options(args.size, args.supersample, args.transparent);
+    let opts = crate::figures::options(args.size, args.supersample, args.transparent)
+        .map_err(|e| anyhow::anyhow!("--size/--supersample: {e}"))?;
     let img = r.render(&activation, args.view, &opts);
     img.save_png(&args.out)?;
     println!("{}", args.out.display());
@@ -873,7 +874,8 @@ fn animate(args: &AnimateArgs) -> Result<ExitCode> {
     if let Some(p) = &args.fmcv_out {
         write_track(p, &states, args.output)?;
     }
-    let opts = crate::figures::options(args.size, args.supersample, false);
+    let opts = crate::figures::options(args.size, args.supersample, false)
+        .map_err(|e| anyhow::anyhow!("--size/--supersample: {e}"))?;
     let bar = progress(states.len(), "rendering");
     let mut frames = Frames::new(&states, args.view, &opts);
     let written = write(&output, &mut frames, args.fps, &bar)?;

@@ -88,14 +88,25 @@ pub fn activation_of(settings: &MuscleSettings) -> Activation {
     a
 }
 
-/// Render options of a face image.
-pub fn options(size: u32, supersample: u32, transparent: bool) -> Options {
+/// Largest `size x supersample`: the renderer keeps 16 bytes per sample,
+/// so this caps its buffers at 256 MiB.
+pub const MAX_SAMPLES_PER_SIDE: u32 = 4096;
+
+/// Render options of a face image; an error when `size x supersample` is
+/// more than [`MAX_SAMPLES_PER_SIDE`].
+pub fn options(size: u32, supersample: u32, transparent: bool) -> Result<Options, String> {
+    if size * supersample > MAX_SAMPLES_PER_SIDE {
+        return Err(format!(
+            "size {size} x supersample {supersample} = {} samples per side is more than {MAX_SAMPLES_PER_SIDE}; lower the size or the supersampling",
+            size * supersample
+        ));
+    }
     let mut o = Options::square(size);
     o.supersample = supersample;
     if transparent {
         o.background = Background::Transparent;
     }
-    o
+    Ok(o)
 }
 
 /// One face of a figure.
@@ -284,7 +295,8 @@ pub fn write_figures(
     std::fs::create_dir_all(out)
         .with_context(|| format!("cannot create the output directory {}", out.display()))?;
     let mut renderer = FaceRenderer::default();
-    let opts = options(size, supersample, false);
+    let opts = options(size, supersample, false)
+        .map_err(|e| anyhow::anyhow!("--size/--supersample: {e}"))?;
     let mut written = Vec::new();
     let mut entries = Vec::new();
     let mut sheets = Vec::new();

@@ -304,12 +304,13 @@ async fn api_render(
             ))
         }
     };
+    let options = crate::figures::options(size, supersample, false)
+        .map_err(|e| ApiError::bad(format!("query `supersample`: {e}"), Some("supersample")))?;
     let a = activation(&state, &input);
     let face = state.face.clone();
     let png = tokio::task::spawn_blocking(move || {
         let mut r = FaceRenderer::new(face);
-        let img = r.render(&a, view, &crate::figures::options(size, supersample, false));
-        img.encode_png()
+        r.render(&a, view, &options).encode_png()
     })
     .await
     .map_err(|e| internal("render", e))?

@@ -714,6 +714,7 @@ fn render_errors_name_the_flag_and_what_is_valid() {
         ),
         (vec!["--size", "5"], "from 16 to 4096"),
         (vec!["--supersample", "9"], "1 (no anti-aliasing) to 4"),
+        (vec!["--size", "4096", "--supersample", "2"], "--size/--supersample: size 4096 x supersample 2 = 8192 samples per side is more than 4096"),
         (vec!["--anger", "1.5"], "--anger"),
         (vec!["--view", "side"], "front, three-quarter"),
     ] {
