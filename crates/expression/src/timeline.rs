@@ -380,6 +380,11 @@ impl Timeline {
         Esv::new(v).expect("timeline values are validated intensities")
     }
 
+    /// How many frames [`Timeline::frame_times`] gives at `fps`.
+    pub fn frame_count(&self, fps: f64) -> usize {
+        (self.duration * fps + 1e-9).floor() as usize + 1
+    }
+
     /// Frame times `k / fps` from 0 up to the duration (included when it
     /// falls on a frame).
     pub fn frame_times(&self, fps: f64) -> Vec<f64> {

@@ -60,6 +60,22 @@ pub struct Script<'a> {
     pub visemes: Option<&'a VisemeTrack>,
 }
 
+/// Most frames one animation may have (an hour at 25 fps).
+pub const MAX_FRAMES: usize = 90_000;
+
+/// An error when the timeline at `fps` has more than [`MAX_FRAMES`] frames.
+pub fn check_length(timeline: &Timeline, fps: u32) -> Result<(), String> {
+    let n = timeline.frame_count(fps as f64);
+    if n > MAX_FRAMES {
+        Err(format!(
+            "{} s at {fps} fps is {n} frames, more than {MAX_FRAMES}; shorten the timeline or lower --fps",
+            timeline.duration
+        ))
+    } else {
+        Ok(())
+    }
+}
+
 impl Script<'_> {
     pub fn states(&self, fps: u32) -> Vec<FrameState> {
         let mut scratch = self.system.scratch();

@@ -858,6 +858,8 @@ fn animate(args: &AnimateArgs) -> Result<ExitCode> {
     use crate::animate::*;
     let output = Output::from_path(&args.out)?;
     let timeline = Timeline::load(&args.timeline).map_err(|e| anyhow::anyhow!("{e}"))?;
+    crate::animate::check_length(&timeline, args.fps)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", args.timeline.display()))?;
     let display = args.display.load()?;
     let visemes = match &args.visemes {
         Some(p) => Some(VisemeTrack::load(p).map_err(|e| anyhow::anyhow!("--visemes: {e}"))?),
@@ -921,6 +923,8 @@ fn export(args: &ExportArgs) -> Result<ExitCode> {
         crate::figures::activation_of(settings)
     } else if let Some(tl) = &args.timeline {
         let timeline = Timeline::load(tl).map_err(|e| anyhow::anyhow!("{e}"))?;
+        crate::animate::check_length(&timeline, args.fps)
+            .map_err(|e| anyhow::anyhow!("{}: {e}", tl.display()))?;
         let visemes = match &args.visemes {
             Some(p) => Some(VisemeTrack::load(p).map_err(|e| anyhow::anyhow!("--visemes: {e}"))?),
             None => None,

@@ -469,6 +469,7 @@ async fn api_timeline(
         field: (!e.field.is_empty()).then(|| e.field.clone()),
         message: e.to_string(),
     })?;
+    crate::animate::check_length(&t, fps).map_err(|e| ApiError::bad(e, Some("duration")))?;
     let mut s = String::new();
     let _ = write!(
         s,

@@ -1066,6 +1066,15 @@ fn animate_errors_name_the_file_line_and_flag() {
         "{}",
         stderr(&o)
     );
+    let long = dir.path().join("long.toml");
+    std::fs::write(&long, "duration = 100000.0\n[[key]]\ntime = 0.0\n").unwrap();
+    let o = run(&["animate", long.to_str().unwrap(), "-o", out]);
+    no_panic(&o);
+    assert!(
+        stderr(&o).contains("2500001 frames, more than 90000"),
+        "{}",
+        stderr(&o)
+    );
     let tl = example("timeline.toml");
     let badv = dir.path().join("v.txt");
     std::fs::write(&badv, "0.0 sil\n0.1 zz\n").unwrap();
