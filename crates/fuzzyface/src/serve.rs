@@ -33,15 +33,16 @@ pub struct AppState {
     pub system: System,
     pub face: Arc<Face>,
     pub display: Option<DisplayRules>,
-    mesh_json: String,
-    muscles_json: String,
+    /// Built once; cloning `Bytes` shares the buffer.
+    mesh_json: Bytes,
+    muscles_json: Bytes,
 }
 
 impl AppState {
     pub fn new(system: System, display: Option<DisplayRules>) -> AppState {
         let face = Arc::new(Face::new());
-        let mesh_json = mesh_json(&face);
-        let muscles_json = muscles_json();
+        let mesh_json = Bytes::from(mesh_json(&face));
+        let muscles_json = Bytes::from(muscles_json());
         AppState {
             system,
             face,
@@ -429,11 +430,15 @@ fn muscles_json() -> String {
 }
 
 async fn api_mesh(State(state): State<Arc<AppState>>) -> Response {
-    json_response(state.mesh_json.clone())
+    json_bytes(state.mesh_json.clone())
 }
 
 async fn api_muscles(State(state): State<Arc<AppState>>) -> Response {
-    json_response(state.muscles_json.clone())
+    json_bytes(state.muscles_json.clone())
+}
+
+fn json_bytes(b: Bytes) -> Response {
+    ([(header::CONTENT_TYPE, "application/json")], b).into_response()
 }
 
 #[derive(Deserialize)]
