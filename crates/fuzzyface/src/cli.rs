@@ -15,7 +15,7 @@ use fuzzy::{Defuzzifier, Integration};
 #[command(
     name = "fuzzyface",
     version,
-    about = "Emotion State Vector -> fuzzy rules -> Facial Muscle Contraction Vector (Bui et al., 2001)"
+    about = "Emotions -> fuzzy rules (Bui et al., 2001) -> facial muscles -> a 3D face: figures, renders, animations, a live viewer, exports"
 )]
 struct Cli {
     #[command(subcommand)]
@@ -24,19 +24,12 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Compute the FMCV of one ESV, or of a stream of ESVs with --jsonl.
-    Fmcv(FmcvArgs),
-    /// Export, check or copy rule tables.
-    #[command(subcommand)]
-    Rules(RulesCommand),
-    /// Print the FMCVs of the paper's figures as a table.
-    Demo(SystemArgs),
-    /// Render one face to a PNG file, from emotions (through the rules) or
-    /// from muscle values.
-    Render(RenderArgs),
     /// Reproduce the paper's Figures 5, 6 and 7 as PNG files, contact
     /// sheets and figures.json (the default when no command is given).
     Figures(FiguresArgs),
+    /// Render one face to a PNG file, from emotions (through the rules) or
+    /// from muscle values.
+    Render(RenderArgs),
     /// Animate a timeline of emotions (with display rules and speech) into
     /// an animated GIF, an APNG, or a numbered PNG sequence.
     Animate(AnimateArgs),
@@ -45,6 +38,13 @@ enum Command {
     /// Export the face: glTF 2.0 (.glb) with a morph target per muscle, a
     /// jaw joint and optionally a timeline animation; or a posed OBJ.
     Export(ExportArgs),
+    /// Compute the FMCV of one ESV, or of a stream of ESVs with --jsonl.
+    Fmcv(FmcvArgs),
+    /// Print the FMCVs of the paper's figures as a table.
+    Demo(SystemArgs),
+    /// Export, check or copy rule tables.
+    #[command(subcommand)]
+    Rules(RulesCommand),
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
