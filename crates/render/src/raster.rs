@@ -123,6 +123,23 @@ impl Options {
 
 const NONE: u32 = u32::MAX;
 
+/// `floor` without a library call (SSE2 has no rounding instruction);
+/// screen coordinates are far inside the `i32` range once culled.
+#[inline]
+fn floor(x: f32) -> isize {
+    let i = x as isize;
+    if (i as f32) > x {
+        i - 1
+    } else {
+        i
+    }
+}
+
+#[inline]
+fn ceil(x: f32) -> isize {
+    -floor(-x)
+}
+
 /// `x^n` by repeated squaring (`powi` is a library call that loops).
 #[inline]
 fn pow_int(mut x: f32, n: i32) -> f32 {
@@ -261,10 +278,10 @@ impl Renderer {
             let flip = area < 0.0;
             // Samples whose centre (x + 0.5, y + 0.5) lies in the bounding
             // box.
-            let min_x = (a.x.min(b.x).min(c.x) - 0.5).ceil().max(0.0) as usize;
-            let min_y = (a.y.min(b.y).min(c.y) - 0.5).ceil().max(0.0) as usize;
-            let max_x = ((a.x.max(b.x).max(c.x) - 0.5).floor() as isize).min(w as isize - 1);
-            let max_y = ((a.y.max(b.y).max(c.y) - 0.5).floor() as isize).min(h as isize - 1);
+            let min_x = ceil(a.x.min(b.x).min(c.x) - 0.5).max(0) as usize;
+            let min_y = ceil(a.y.min(b.y).min(c.y) - 0.5).max(0) as usize;
+            let max_x = floor(a.x.max(b.x).max(c.x) - 0.5).min(w as isize - 1);
+            let max_y = floor(a.y.max(b.y).max(c.y) - 0.5).min(h as isize - 1);
             if max_x < min_x as isize || max_y < min_y as isize {
                 continue;
             }
