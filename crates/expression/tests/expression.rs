@@ -1054,3 +1054,31 @@ fn arkit_weights_follow_the_action_units() {
     assert!(arkit(&Fmcv::NEUTRAL).iter().all(|(_, v)| *v == 0.0));
     assert!(action_units(&Fmcv::NEUTRAL).iter().all(|(_, v)| *v == 0.0));
 }
+
+// ---- no panics on any input -------------------------------------------------
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(300))]
+
+    #[test]
+    fn parsers_never_panic_on_arbitrary_text(text in "(\\PC|\\n){0,200}") {
+        let _ = Timeline::parse(&text, "t.toml");
+        let _ = DisplayRules::parse(&text, "r.toml");
+        let _ = VisemeTrack::parse(&text, "v.txt");
+    }
+
+    #[test]
+    fn parsers_never_panic_on_near_valid_files(
+        time in prop::num::f64::ANY,
+        value in prop::num::f64::ANY,
+        name in "[a-z]{0,9}",
+        kind in "(linear|ease-in-out|hold|cubic)",
+    ) {
+        let t = format!("[[key]]\ntime = {time:?}\n{name} = {value:?}\ninterp = \"{kind}\"\n[[episode]]\nemotion = \"{name}\"\nonset = {time:?}\napex = {value:?}\noffset = 1.0\npeak = {value:?}\n");
+        let _ = Timeline::parse(&t, "t.toml");
+        let r = format!("[[rule]]\nemotion = \"{name}\"\nkind = \"mask\"\nwith = \"fear\"\nintensity = {value:?}\nabove = {time:?}\n");
+        let _ = DisplayRules::parse(&r, "r.toml");
+        let v = format!("{time:?} {name}\n{value:?} aa\n");
+        let _ = VisemeTrack::parse(&v, "v.txt");
+    }
+}

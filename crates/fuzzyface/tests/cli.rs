@@ -2051,3 +2051,82 @@ fn obj_export_is_the_posed_face_with_colours() {
         assert!(stderr(&o).contains(want), "{args:?}: {}", stderr(&o));
     }
 }
+
+#[test]
+fn random_bodies_get_200_or_400_never_500_and_the_websocket_stays_up() {
+    let s = Server::start(&[]);
+    let mut ws = ws_connect(&s.url);
+    let mut seed = 11u64;
+    let mut next = move |n: u64| {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (seed >> 33) % n
+    };
+    let keys = [
+        "sadness",
+        "happiness",
+        "anger",
+        "fear",
+        "disgust",
+        "surprise",
+        "fmcv",
+        "joy",
+        "",
+        "m1",
+    ];
+    let values = [
+        "0.5",
+        "1",
+        "0",
+        "-1",
+        "2",
+        "1e308",
+        "-0.0",
+        "\"x\"",
+        "null",
+        "true",
+        "[]",
+        "{}",
+        "{\"m1\":0.5}",
+        "{\"jaw\":2}",
+        "{\"zz\":0}",
+        "0.99999",
+    ];
+    for _ in 0..300 {
+        let body = match next(4) {
+            0 => {
+                let n = next(4);
+                let fields: Vec<String> = (0..n)
+                    .map(|_| {
+                        format!(
+                            "\"{}\":{}",
+                            keys[next(keys.len() as u64) as usize],
+                            values[next(values.len() as u64) as usize]
+                        )
+                    })
+                    .collect();
+                format!("{{{}}}", fields.join(","))
+            }
+            1 => values[next(values.len() as u64) as usize].to_string(),
+            2 => {
+                let junk = ["{", "}", "\"", ":", ",", "0.", "NaN", "[", "happiness"];
+                (0..next(8))
+                    .map(|_| junk[next(junk.len() as u64) as usize])
+                    .collect()
+            }
+            _ => String::new(),
+        };
+        for path in ["/api/fmcv", "/api/render?size=16&supersample=1"] {
+            let (status, _, _) = s.post(path, &body);
+            assert!(matches!(status, 200 | 400), "{path} {body:?}: {status}");
+        }
+        ws.send(tungstenite::Message::Text(body.clone().into()))
+            .unwrap();
+        match ws.read().unwrap() {
+            tungstenite::Message::Text(t) => assert!(t.contains("\"error\""), "{body:?}: {t}"),
+            tungstenite::Message::Binary(b) => assert!(b.len() > 1000),
+            m => panic!("{body:?}: unexpected {m:?}"),
+        }
+    }
+}
