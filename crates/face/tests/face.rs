@@ -77,7 +77,7 @@ fn mesh_is_big_enough_symmetric_and_deterministic() {
         }
     }
     // Every vertex has a mirror image with the same tag and colour.
-    let mut keys: Vec<(i64, i64, i64)> = m
+    let keys: Vec<(i64, i64, i64)> = m
         .positions
         .iter()
         .map(|p| {
@@ -93,11 +93,7 @@ fn mesh_is_big_enough_symmetric_and_deterministic() {
         .iter()
         .filter(|k| !set.contains(&(-k.0, k.1, k.2)))
         .count();
-    assert!(
-        missing * 1000 <= keys.len(),
-        "{missing} vertices without a mirror"
-    );
-    keys.clear();
+    assert_eq!(missing, 0, "{missing} vertices without a mirror");
     let again = Face::new();
     assert_eq!(again.mesh().positions, m.positions);
     assert_eq!(again.mesh().triangles, m.triangles);
