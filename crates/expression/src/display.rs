@@ -35,7 +35,7 @@ use serde::Deserialize;
 use toml::Spanned;
 
 use crate::model::{Emotion, Esv};
-use crate::timeline::line_col;
+use crate::source::FileError;
 
 /// Half the width of the soft gate around `above`.
 pub const GATE_HALF_WIDTH: f64 = 0.05;
@@ -65,15 +65,7 @@ pub struct DisplayRules {
 }
 
 /// A problem in a display-rule file, with its place.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{file}:{line}:{column}: {field}{sep}{message}", sep = if field.is_empty() { "" } else { ": " })]
-pub struct DisplayRuleError {
-    pub file: String,
-    pub line: usize,
-    pub column: usize,
-    pub field: String,
-    pub message: String,
-}
+pub type DisplayRuleError = FileError;
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -104,27 +96,13 @@ struct RawRule {
 
 impl DisplayRules {
     pub fn load(path: &Path) -> Result<DisplayRules, DisplayRuleError> {
-        let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| DisplayRuleError {
-            file: file.clone(),
-            line: 0,
-            column: 0,
-            field: String::new(),
-            message: format!("cannot read: {e}"),
-        })?;
+        let (file, text) = FileError::read(path)?;
         DisplayRules::parse(&text, &file)
     }
 
     pub fn parse(text: &str, file: &str) -> Result<DisplayRules, DisplayRuleError> {
         let err = |span: std::ops::Range<usize>, field: String, message: String| {
-            let (line, column) = line_col(text, span.start);
-            DisplayRuleError {
-                file: file.to_string(),
-                line,
-                column,
-                field,
-                message,
-            }
+            FileError::at(file, text, span.start, field, message)
         };
         let raw: RawRules = toml::from_str(text).map_err(|e| {
             err(

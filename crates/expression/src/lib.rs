@@ -21,6 +21,7 @@ mod display;
 mod fll_dir;
 mod model;
 mod rigs;
+mod source;
 mod speech;
 mod system;
 mod tables;
@@ -30,6 +31,7 @@ pub use display::{DisplayKind, DisplayRule, DisplayRuleError, DisplayRules, GATE
 pub use fll_dir::{is_fll_dir, load_fll_dir};
 pub use model::{Emotion, Esv, Fmcv, Muscle, OutOfRange, Region, UnknownEmotion, UnknownMuscle};
 pub use rigs::{action_unit, action_units, arkit, ACTION_UNITS, ARKIT};
+pub use source::FileError;
 pub use speech::{
     combination, combine, Combination, Viseme, VisemeError, VisemeTrack, LAST_VISEME_SECONDS,
     SPEECH_FADE_SECONDS,

@@ -32,6 +32,7 @@
 use std::path::Path;
 
 use crate::model::{Fmcv, Muscle};
+use crate::source::FileError;
 
 /// How long the last viseme of a track lasts.
 pub const LAST_VISEME_SECONDS: f64 = 0.15;
@@ -130,15 +131,8 @@ pub fn combine(emotion: &Fmcv, speech: &Fmcv, weight: f64) -> Fmcv {
     Fmcv::new(v).expect("a mix of values in [0, 1] is in [0, 1]")
 }
 
-/// A problem in a viseme track file.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{file}:{line}:{column}: {message}")]
-pub struct VisemeError {
-    pub file: String,
-    pub line: usize,
-    pub column: usize,
-    pub message: String,
-}
+/// A problem in a viseme track file (its `field` is always empty).
+pub type VisemeError = FileError;
 
 /// Visemes over time.
 #[derive(Debug, Clone, PartialEq)]
@@ -149,13 +143,7 @@ pub struct VisemeTrack {
 
 impl VisemeTrack {
     pub fn load(path: &Path) -> Result<VisemeTrack, VisemeError> {
-        let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| VisemeError {
-            file: file.clone(),
-            line: 0,
-            column: 0,
-            message: format!("cannot read: {e}"),
-        })?;
+        let (file, text) = FileError::read(path)?;
         VisemeTrack::parse(&text, &file)
     }
 
@@ -167,6 +155,7 @@ impl VisemeTrack {
                 file: file.to_string(),
                 line: n + 1,
                 column: col + 1,
+                field: String::new(),
                 message,
             };
             let mut words = Vec::new();
@@ -220,6 +209,7 @@ impl VisemeTrack {
                 file: file.to_string(),
                 line: 1,
                 column: 1,
+                field: String::new(),
                 message: "the track has no visemes; expected lines like `0.25 aa`".into(),
             });
         }

@@ -39,6 +39,7 @@ use serde::Deserialize;
 use toml::Spanned;
 
 use crate::model::{Emotion, Esv};
+use crate::source::FileError;
 
 /// How a segment between two keys is shaped.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
@@ -109,25 +110,7 @@ pub struct Timeline {
 }
 
 /// A problem in a timeline file, with its place.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{file}:{line}:{column}: {field}{sep}{message}", sep = if field.is_empty() { "" } else { ": " })]
-pub struct TimelineError {
-    pub file: String,
-    pub line: usize,
-    pub column: usize,
-    /// The field, e.g. `key[2].time` (empty when the TOML itself is bad).
-    pub field: String,
-    pub message: String,
-}
-
-/// 1-based line and column of byte `offset` in `text`.
-pub(crate) fn line_col(text: &str, offset: usize) -> (usize, usize) {
-    let offset = offset.min(text.len());
-    let before = &text[..offset];
-    let line = before.matches('\n').count() + 1;
-    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-    (line, column)
-}
+pub type TimelineError = FileError;
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -171,14 +154,7 @@ struct Ctx<'a> {
 
 impl Ctx<'_> {
     fn err(&self, span: Range<usize>, field: String, message: impl Into<String>) -> TimelineError {
-        let (line, column) = line_col(self.text, span.start);
-        TimelineError {
-            file: self.file.to_string(),
-            line,
-            column,
-            field,
-            message: message.into(),
-        }
+        FileError::at(self.file, self.text, span.start, field, message)
     }
 
     fn intensity(&self, v: &Spanned<f64>, field: String) -> Result<f64, TimelineError> {
@@ -211,14 +187,7 @@ impl Ctx<'_> {
 impl Timeline {
     /// Reads a timeline file.
     pub fn load(path: &Path) -> Result<Timeline, TimelineError> {
-        let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| TimelineError {
-            file: file.clone(),
-            line: 0,
-            column: 0,
-            field: String::new(),
-            message: format!("cannot read: {e}"),
-        })?;
+        let (file, text) = FileError::read(path)?;
         Timeline::parse(&text, &file)
     }
 
