@@ -137,7 +137,13 @@ pub fn action_unit(f: &Fmcv, name: &str) -> Option<f64> {
 
 /// ARKit blendshape weights in [0, 1], in [`ARKIT`] order.
 pub fn arkit(f: &Fmcv) -> [(&'static str, f64); 52] {
-    let au = |name: &str| action_unit(f, name).expect("a reported AU");
+    let aus = action_units(f);
+    let au = |name: &str| {
+        aus.iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, v)| *v)
+            .expect("a reported AU")
+    };
     let jaw = f.get(Muscle::Jaw);
     std::array::from_fn(|i| {
         let name = ARKIT[i];
