@@ -714,10 +714,16 @@ fn rules(cmd: RulesCommand) -> Result<ExitCode> {
             }
             Ok(ExitCode::SUCCESS)
         }
-        RulesCommand::Check { dir } if expression::is_fll_dir(&dir) => {
-            match expression::load_fll_dir(&dir) {
-                Ok(engines) => {
-                    println!("{}: ok ({} FLL collections)", dir.display(), engines.len());
+        RulesCommand::Check { dir } => {
+            let checked = if expression::is_fll_dir(&dir) {
+                expression::load_fll_dir(&dir).map(|e| format!("{} FLL collections", e.len()))
+            } else {
+                RuleBase::from_dir(&dir)
+                    .map(|rb| format!("sets.txt and {} tables", rb.tables.len()))
+            };
+            match checked {
+                Ok(what) => {
+                    println!("{}: ok ({what})", dir.display());
                     Ok(ExitCode::SUCCESS)
                 }
                 Err(errors) => {
@@ -729,23 +735,6 @@ fn rules(cmd: RulesCommand) -> Result<ExitCode> {
                 }
             }
         }
-        RulesCommand::Check { dir } => match RuleBase::from_dir(&dir) {
-            Ok(rb) => {
-                println!(
-                    "{}: ok (sets.txt and {} tables)",
-                    dir.display(),
-                    rb.tables.len()
-                );
-                Ok(ExitCode::SUCCESS)
-            }
-            Err(errors) => {
-                for e in &errors.0 {
-                    println!("{e}");
-                }
-                eprintln!("error: {} problem(s) in {}", errors.0.len(), dir.display());
-                Ok(ExitCode::FAILURE)
-            }
-        },
         RulesCommand::Init { dir, force } => {
             std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
             for (name, text) in expression::EMBEDDED {
