@@ -462,11 +462,22 @@ proptest! {
         }
     }
 
+    /// Apart from the jaw the pose is a plain sum of fields (what glTF
+    /// morph targets reproduce): the two sides moved together move each
+    /// vertex by the sum of each side moved alone.
     #[test]
-    fn fmcv_and_activation_agree(values in prop::array::uniform18(0.0f64..=1.0)) {
-        let fmcv = Fmcv::new(values).unwrap();
-        let a = Activation::from_fmcv(&fmcv);
-        prop_assert_eq!(face().pose(&fmcv), face().deform(&a));
+    fn without_the_jaw_the_pose_is_a_sum_of_the_sides(values in prop::array::uniform17(0.0f32..=1.0)) {
+        let both = Activation { left: values, right: values, jaw: 0.0 };
+        let left = Activation { right: [0.0; 17], ..both };
+        let right = Activation { left: [0.0; 17], ..both };
+        let rest = &face().mesh().positions;
+        let (b, l, r) = (face().deform(&both), face().deform(&left), face().deform(&right));
+        for (v, p) in rest.iter().enumerate() {
+            let sum = l[v] + r[v] - *p;
+            prop_assert!((b[v] - sum).length() < 1e-4, "vertex {} off by {}", v, (b[v] - sum).length());
+        }
+        let fmcv = Fmcv::new(std::array::from_fn(|i| if i < 17 { values[i] as f64 } else { 0.0 })).unwrap();
+        prop_assert_eq!(Activation::from_fmcv(&fmcv).left, values);
     }
 }
 
