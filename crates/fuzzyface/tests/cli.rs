@@ -902,6 +902,15 @@ fn example(name: &str) -> String {
         .to_string()
 }
 
+/// One JSON value per line of a file.
+fn read_jsonl(path: &Path) -> Vec<Value> {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect()
+}
+
 fn short_timeline(dir: &Path) -> PathBuf {
     let p = dir.join("short.toml");
     std::fs::write(
@@ -945,11 +954,7 @@ fn animate_writes_a_gif_with_the_right_frames_and_delays() {
     }
     assert_eq!(frames.len(), 21, "0 to 1 s at 20 fps, both ends");
     assert_ne!(frames[0], frames[20], "the face changes");
-    let lines: Vec<Value> = std::fs::read_to_string(&track)
-        .unwrap()
-        .lines()
-        .map(|l| serde_json::from_str(l).unwrap())
-        .collect();
+    let lines = read_jsonl(&track);
     assert_eq!(lines.len(), 21);
     assert_eq!(lines[10]["time"], 0.5);
     assert_eq!(lines[10]["felt"]["surprise"], 0.5);
@@ -1029,11 +1034,7 @@ fn animate_with_display_rules_and_speech() {
     ]);
     no_panic(&o);
     assert!(o.status.success(), "{}", stderr(&o));
-    let lines: Vec<Value> = std::fs::read_to_string(&track)
-        .unwrap()
-        .lines()
-        .map(|l| serde_json::from_str(l).unwrap())
-        .collect();
+    let lines = read_jsonl(&track);
     assert_eq!(lines.len(), 101);
     // At 8 s the agent feels sadness above 0.5 and shows a smile instead.
     let l = &lines[80];
@@ -1790,14 +1791,7 @@ fn fmcv_output_au_arkit_all() {
         dir.path().join("a.gif").to_str().unwrap(),
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
-    let last: Value = serde_json::from_str(
-        std::fs::read_to_string(&track)
-            .unwrap()
-            .lines()
-            .last()
-            .unwrap(),
-    )
-    .unwrap();
+    let last = read_jsonl(&track).pop().unwrap();
     assert!(last["arkit"]["jawOpen"].as_f64().unwrap() > 0.3 && last.get("fmcv").is_none());
 }
 
