@@ -94,7 +94,7 @@ pub(crate) fn find_landmarks(mesh: &Mesh, layout: &Layout) -> Vec<(Landmark, u32
                 Landmark::InnerBrow(s) => nearest(mesh, layout, s.sign() * 1.6, 2.05, skin),
                 Landmark::OuterBrow(s) => nearest(mesh, layout, s.sign() * 4.7, 1.78, skin),
                 Landmark::UpperLid(s) | Landmark::LowerLid(s) => {
-                    let rim = &layout.eye_rims[if s == Side::Left { 0 } else { 1 }];
+                    let rim = &layout.eye_rims[s.index()];
                     let target = s.sign() * EYE_X;
                     let &(u, lo) = rim
                         .iter()

@@ -31,6 +31,14 @@ impl Side {
         }
     }
 
+    /// 0 for the left, 1 for the right: the order of per-side arrays.
+    pub(crate) fn index(self) -> usize {
+        match self {
+            Side::Left => 0,
+            Side::Right => 1,
+        }
+    }
+
     pub fn id(self) -> &'static str {
         match self {
             Side::Left => "left",

@@ -155,7 +155,7 @@ impl Face {
         if muscle == Muscle::Jaw {
             return &EMPTY;
         }
-        &self.fields[muscle.index() * 2 + side_index(side)]
+        &self.fields[muscle.index() * 2 + side.index()]
     }
 
     /// Jaw weights: vertices the jaw moves and how much of its rotation
@@ -192,7 +192,7 @@ impl Face {
     /// Upper and lower lid margin pairs of the eye on `side`, medial to
     /// lateral.
     pub fn eye_rim(&self, side: Side) -> &[(u32, u32)] {
-        &self.layout.eye_rims[side_index(side)]
+        &self.layout.eye_rims[side.index()]
     }
 
     /// Poses the face: rest + sum of contraction x field, then the jaw
@@ -261,13 +261,6 @@ fn sanitize(c: f32) -> f32 {
         0.0
     } else {
         c.clamp(0.0, 1.0)
-    }
-}
-
-fn side_index(side: Side) -> usize {
-    match side {
-        Side::Left => 0,
-        Side::Right => 1,
     }
 }
 
