@@ -124,6 +124,19 @@ fn min_max(v: &[Vec3]) -> ([f32; 3], [f32; 3]) {
     (lo.to_array(), hi.to_array())
 }
 
+/// Vertex normals, with +z for a vertex no triangle gives a direction
+/// (file formats want unit normals everywhere).
+fn unit_normals(positions: &[Vec3], triangles: &[[u32; 3]]) -> Vec<Vec3> {
+    let mut normals = Vec::new();
+    vertex_normals(positions, triangles, &mut normals);
+    for n in &mut normals {
+        if *n == Vec3::ZERO {
+            *n = Vec3::Z;
+        }
+    }
+    normals
+}
+
 fn srgb_to_linear(c: f32) -> f32 {
     c.clamp(0.0, 1.0).powf(2.2)
 }
@@ -143,13 +156,7 @@ pub fn glb(face: &Face, pose: &Activation, clip: Option<Clip>) -> Vec<u8> {
         views: Vec::new(),
         accessors: Vec::new(),
     };
-    let mut normals = Vec::new();
-    vertex_normals(&mesh.positions, &mesh.triangles, &mut normals);
-    for nrm in &mut normals {
-        if *nrm == Vec3::ZERO {
-            *nrm = Vec3::Z;
-        }
-    }
+    let normals = unit_normals(&mesh.positions, &mesh.triangles);
     let colors: Vec<Vec3> = mesh
         .colors
         .iter()
@@ -324,8 +331,7 @@ pub fn glb(face: &Face, pose: &Activation, clip: Option<Clip>) -> Vec<u8> {
 /// (sRGB in [0, 1]), with normals.
 pub fn obj(face: &Face, pose: &Activation) -> String {
     let positions = face.deform(pose);
-    let mut normals = Vec::new();
-    vertex_normals(&positions, &face.mesh().triangles, &mut normals);
+    let normals = unit_normals(&positions, &face.mesh().triangles);
     let mut s = String::with_capacity(positions.len() * 80);
     let _ = writeln!(
         s,
@@ -339,7 +345,6 @@ pub fn obj(face: &Face, pose: &Activation) -> String {
         let _ = writeln!(s, "v {} {} {} {} {} {}", p.x, p.y, p.z, c.x, c.y, c.z);
     }
     for n in &normals {
-        let n = if *n == Vec3::ZERO { Vec3::Z } else { *n };
         let _ = writeln!(s, "vn {} {} {}", n.x, n.y, n.z);
     }
     for t in &face.mesh().triangles {
