@@ -165,10 +165,6 @@ fn rising_surprise() -> expression::Timeline {
     }
 }
 
-fn one(e: Emotion, v: f64) -> Esv {
-    Esv::single(e, v).expect("figure intensities are in [0, 1]")
-}
-
 fn title(s: &str) -> String {
     let mut c = s.chars();
     match c.next() {
@@ -177,62 +173,54 @@ fn title(s: &str) -> String {
     }
 }
 
-/// The paper's figures: (name, caption, panels).
-fn figures() -> Vec<(&'static str, &'static str, Vec<Panel>)> {
-    let mut fig5 = vec![Panel {
-        file: "fig5-neutral.png".into(),
-        label: "Neutral".into(),
-        esv: Esv::NEUTRAL,
-    }];
-    for e in Emotion::ALL {
-        fig5.push(Panel {
-            file: format!("fig5-{e}.png"),
-            label: format!("{} 0.9", title(e.id())),
-            esv: one(e, 0.9),
-        });
-    }
-    let fig6 = [0.2, 0.4, 0.6, 0.8, 1.0]
-        .iter()
-        .map(|&x| Panel {
-            file: format!("fig6-surprise-{x:.1}.png"),
-            label: format!("Surprise {x:.1}"),
-            esv: one(Emotion::Surprise, x),
-        })
+/// A panel's caption from its ESV: `Neutral`, `Sadness 0.9`,
+/// `Anger + Disgust 0.8`.
+fn caption_of(esv: &Esv) -> String {
+    let shown: Vec<Emotion> = Emotion::ALL
+        .into_iter()
+        .filter(|e| esv.get(*e) > 0.0)
         .collect();
-    let two = |a: Emotion, b: Emotion| {
-        Esv::NEUTRAL
-            .with(a, 0.8)
-            .and_then(|e| e.with(b, 0.8))
-            .expect("valid")
-    };
-    let fig7 = vec![
-        Panel {
-            file: "fig7-anger+disgust.png".into(),
-            label: "Anger + Disgust 0.8".into(),
-            esv: two(Emotion::Anger, Emotion::Disgust),
-        },
-        Panel {
-            file: "fig7-happiness+surprise.png".into(),
-            label: "Happiness + Surprise 0.8".into(),
-            esv: two(Emotion::Happiness, Emotion::Surprise),
-        },
-    ];
-    vec![
+    match shown.iter().map(|e| esv.get(*e)).reduce(f64::max) {
+        None => "Neutral".into(),
+        Some(v) => {
+            let names: Vec<String> = shown.iter().map(|e| title(e.id())).collect();
+            format!("{} {v:.1}", names.join(" + "))
+        }
+    }
+}
+
+/// The paper's figures: (name, caption, panels), from
+/// [`crate::cli::paper_examples`] (labelled `fig5 sadness`, ...; a panel's
+/// file is its label with `-` for spaces).
+fn figures() -> Vec<(&'static str, &'static str, Vec<Panel>)> {
+    let mut figs = vec![
         (
             "fig5",
             "Fig. 5  Basic emotions at 0.9: neutral, sadness, happiness, anger, fear, disgust, surprise",
-            fig5,
+            Vec::new(),
         ),
-        ("fig6", "Fig. 6  Increasing surprise", fig6),
+        ("fig6", "Fig. 6  Increasing surprise", Vec::new()),
         (
             "fig7",
             "Fig. 7  Blends: anger + disgust (left), happiness + surprise (right)",
-            fig7,
+            Vec::new(),
         ),
-    ]
+    ];
+    for (label, esv) in crate::cli::paper_examples() {
+        let fig = figs
+            .iter_mut()
+            .find(|f| label.starts_with(f.0))
+            .expect("every example belongs to a figure");
+        fig.2.push(Panel {
+            file: format!("{}.png", label.replace(' ', "-")),
+            label: caption_of(&esv),
+            esv,
+        });
+    }
+    figs
 }
 
-fn esv_json(esv: &Esv) -> serde_json::Map<String, serde_json::Value> {
+pub fn esv_json(esv: &Esv) -> serde_json::Map<String, serde_json::Value> {
     Emotion::ALL
         .iter()
         .map(|e| (e.id().to_string(), serde_json::json!(esv.get(*e))))

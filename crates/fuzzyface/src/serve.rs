@@ -505,11 +505,7 @@ async fn presets() -> Response {
     let list: Vec<Value> = crate::cli::paper_examples()
         .into_iter()
         .map(|(label, esv)| {
-            let m: Map<String, Value> = Emotion::ALL
-                .iter()
-                .map(|e| (e.id().to_string(), serde_json::json!(esv.get(*e))))
-                .collect();
-            serde_json::json!({"label": label, "esv": m})
+            serde_json::json!({"label": label, "esv": crate::figures::esv_json(&esv)})
         })
         .collect();
     json_response(Value::Array(list).to_string())
