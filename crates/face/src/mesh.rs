@@ -446,14 +446,16 @@ fn skin_tag_color(b: &Builder, v: usize, p: Vec3) -> (Tag, Vec3) {
         tag = Tag::Chin;
     }
     if front {
-        // Eyebrows: an arch above each eye, thick at the head, thin at the tail.
+        // Eyebrows: an arch above each eye, the head low and thick, the
+        // peak over the outer third, the tail thin and drooping.
         let bx = ax - 3.0;
-        if (-1.8..=2.3).contains(&bx) {
-            let centre = 1.78 + 0.32 * (1.0 - (bx / 2.2).powi(2)) - 0.08 * bx;
-            let half = 0.28 - 0.07 * bx;
-            let ends = smoothstep(-1.85, -1.55, bx) * (1.0 - smoothstep(2.0, 2.3, bx));
+        if (-1.9..=2.4).contains(&bx) {
+            let centre = 1.5 + 0.3 * (1.0 - ((bx - 0.5) / 2.3).powi(2))
+                - 0.14 * smoothstep(1.0, 2.3, bx);
+            let half = 0.27 - 0.06 * bx;
+            let ends = smoothstep(-1.9, -1.5, bx) * (1.0 - smoothstep(1.9, 2.35, bx));
             let d = (p.y - centre).abs();
-            let t = (1.0 - smoothstep(half * 0.5, half * 1.25, d)) * ends;
+            let t = (1.0 - smoothstep(half * 0.35, half * 1.35, d)) * ends;
             color = mix(color, BROW, t);
         }
         // Lips: vermilion between the slit and the lip outline.
@@ -538,16 +540,24 @@ fn eyes(b: &mut Builder) {
             b,
             c,
             Vec3::splat(EYE_RADIUS),
-            18,
-            32,
+            60,
+            72,
             Tag::Eyeball,
             false,
             |n| {
                 let angle = n.z.clamp(-1.0, 1.0).acos();
-                if angle < 0.21 {
+                // A catchlight of the key light, up and to the viewer's left.
+                let glint = (n - Vec3::new(-0.28, 0.32, 0.905).normalize()).length();
+                if glint < 0.1 {
+                    return mix(Vec3::splat(1.0), IRIS, smoothstep(0.05, 0.1, glint));
+                }
+                if angle < 0.2 {
                     PUPIL
-                } else if angle < 0.47 {
-                    mix(IRIS, IRIS_RIM, smoothstep(0.34, 0.47, angle))
+                } else if angle < 0.54 {
+                    // Radial streaks of the iris, darker at its rim.
+                    let streak = 0.5 + 0.5 * (n.y.atan2(n.x) * 23.0).sin();
+                    let base = mix(IRIS * 1.25, IRIS * 0.8, streak * smoothstep(0.2, 0.5, angle));
+                    mix(base, IRIS_RIM, smoothstep(0.44, 0.54, angle))
                 } else {
                     // The sclera darkens a little toward the corners.
                     mix(SCLERA, SCLERA * 0.85, smoothstep(0.8, 1.4, angle))

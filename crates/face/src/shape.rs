@@ -32,6 +32,19 @@ const EPS_LOW: f32 = 0.35;
 const EPS_UP: f32 = 0.7;
 const EPS_H: f32 = 0.85;
 
+/// Extra depth of the eye socket at the eye centre, and its radius.
+const SOCKET_DEPTH: f32 = 2.0;
+const SOCKET_RADIUS: f32 = 0.95;
+/// Width of the fillet where the lids meet the socket.
+const LID_FILLET: f32 = 0.35;
+
+/// A smooth maximum: `max(a, b)` where they differ by more than `k`, a
+/// quadratic blend within (C1 continuous).
+fn smooth_max(a: f32, b: f32, k: f32) -> f32 {
+    let h = (k - (a - b).abs()).max(0.0) / k;
+    a.max(b) + h * h * k * 0.25
+}
+
 pub fn smoothstep(e0: f32, e1: f32, x: f32) -> f32 {
     let t = ((x - e0) / (e1 - e0)).clamp(0.0, 1.0);
     t * t * (3.0 - 2.0 * t)
@@ -160,12 +173,15 @@ pub fn front_surface(x: f32, y: f32) -> Option<f32> {
         let e = eye_centre(side);
         let r = EYE_RADIUS + LID_GAP;
         let d2 = (x - e.x).powi(2) + (y - e.y).powi(2);
-        let rho = d2.sqrt() / r;
-        let w = 1.0 - smoothstep(0.78, 1.05, rho);
-        if w > 0.0 {
-            let zl = e.z + (r * r - d2).max(0.0).sqrt();
-            z += (zl - z) * w;
-        }
+        // The socket deepens toward the eye so that the lids, which lie on
+        // a sphere just outside the eyeball, meet the brow and cheek in a
+        // smooth fillet (a smooth maximum) instead of a trench.
+        let socket = z - SOCKET_DEPTH * (-d2 / (SOCKET_RADIUS * SOCKET_RADIUS)).exp();
+        z = if d2 < r * r {
+            smooth_max(socket, e.z + (r * r - d2).sqrt(), LID_FILLET)
+        } else {
+            socket
+        };
     }
     Some(z)
 }
