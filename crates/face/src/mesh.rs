@@ -362,10 +362,26 @@ pub(crate) fn build() -> (Mesh, Layout) {
         b.mesh.tags[v] = tag;
         b.mesh.colors[v] = color;
     }
+    // Lash lines: a dark band along the upper lid margin, thickest in
+    // the middle of the lid and toward the outer corner, a faint one
+    // along the lower lid.
+    let mut margin = vec![f32::NAN; COLUMNS];
     for rim in &eye_rims {
         for &(u, l) in rim {
             b.mesh.colors[u as usize] = LASH;
             b.mesh.colors[l as usize] = SKIN * 0.8 + LIP * 0.2;
+            margin[b.column[u as usize] as usize] = b.mesh.positions[u as usize].y;
+        }
+    }
+    for v in 0..skin_count {
+        let col = b.column[v] as usize;
+        if col >= COLUMNS || margin[col].is_nan() || b.mesh.positions[v].z < 0.0 {
+            continue;
+        }
+        let h = b.mesh.positions[v].y - margin[col];
+        if b.mesh.tags[v] == Tag::UpperLid && h > 0.0 {
+            let t = 1.0 - smoothstep(0.05, 0.16, h);
+            b.mesh.colors[v] = mix(b.mesh.colors[v], LASH, t);
         }
     }
 

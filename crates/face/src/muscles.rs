@@ -185,26 +185,26 @@ pub(crate) fn parts(muscle: Muscle, side: Side) -> Vec<Linear> {
             UpperLip,
         )],
         Triangularis => vec![line(
-            p(3.9, -10.2),
+            p(3.6, -10.2),
             0.8,
-            p(mw, my - 0.1),
-            18.0,
-            0.45,
+            p(mw - 0.15, my - 0.05),
+            24.0,
+            1.4,
             1.0,
             Lips,
         )],
-        Risorius => vec![line(p(6.4, -6.9), 1.0, p(mw, my), 16.0, 1.0, 0.75, Lips)],
+        Risorius => vec![line(p(6.6, -6.8), 1.0, p(mw - 0.1, my), 20.0, 1.6, 1.1, Lips)],
         DepressorLabii => vec![line(
-            p(2.2, -10.0),
+            p(2.0, -10.0),
             0.8,
-            p(0.9, my - 0.35),
-            25.0,
-            0.7,
-            0.55,
+            p(0.8, my - 0.3),
+            30.0,
+            1.3,
+            0.9,
             LowerLip,
         )],
         Mentalis => vec![
-            line(p(0.55, -7.9), 1.2, p(0.55, -9.7), 30.0, 0.8, 0.45, LowerLip),
+            line(p(0.55, -7.9), 1.2, p(0.55, -9.7), 30.0, 1.0, 0.7, LowerLip),
             // The bulge pushes the lower lip up and out: a negative pull
             // away from the chin.
             line(
@@ -213,38 +213,21 @@ pub(crate) fn parts(muscle: Muscle, side: Side) -> Vec<Linear> {
                 p(0.55, my - 0.3),
                 28.0,
                 0.3,
-                -0.3,
+                -0.55,
                 LowerLip,
             ),
         ],
-        OrbicularisOris => ring(
-            Some(s),
-            (0.0, my),
-            -0.2,
-            (mw + 0.5, 1.25),
-            12,
-            0.9,
-            |_| 0.4,
-            |a| {
-                let sa = a.sin();
-                if sa > 0.3 {
-                    UpperLip
-                } else if sa < -0.3 {
-                    LowerLip
-                } else {
-                    Lips
-                }
-            },
-        ),
+        // The lip presser is a sheet field (see `lip_press_sheet`).
+        OrbicularisOris => Vec::new(),
         FrontalisMedialis => vec![line(p(1.4, 7.2), 0.8, p(1.6, 2.0), 22.0, 1.0, 0.95, Brow)],
         FrontalisLateralis => vec![line(p(4.3, 7.2), 0.8, p(4.6, 1.8), 22.0, 1.0, 0.95, Brow)],
         LevatorLabiiNasi => vec![line(
             p(0.75, 0.6),
             0.8,
-            p(1.25, -3.9),
-            16.0,
-            1.6,
-            0.55,
+            p(1.2, -3.7),
+            20.0,
+            1.8,
+            0.95,
             UpperLip,
         )],
         LevatorLabiiSuperioris => vec![line(
@@ -256,9 +239,11 @@ pub(crate) fn parts(muscle: Muscle, side: Side) -> Vec<Linear> {
             0.6,
             UpperLip,
         )],
-        DepressorSupercilii => vec![line(p(1.5, 0.0), 0.8, p(1.9, 2.0), 25.0, 0.8, 0.3, Brow)],
-        CorrugatorSupercilii => vec![line(p(0.4, 1.5), 1.0, p(2.9, 2.2), 36.0, 0.8, 0.8, Brow)],
-        DepressorGlabellae => vec![line(p(0.3, -0.8), 0.6, p(0.5, 2.3), 34.0, 0.8, 0.3, Brow)],
+        // The brow lowerers insert above the brow, so the whole medial
+        // half of the brow lies inside their length and moves as one.
+        DepressorSupercilii => vec![line(p(1.2, 0.0), 0.8, p(1.9, 2.9), 34.0, 1.5, 0.75, Brow)],
+        CorrugatorSupercilii => vec![line(p(0.4, 1.1), 1.0, p(3.2, 2.3), 30.0, 1.5, 0.75, Brow)],
+        DepressorGlabellae => vec![line(p(0.0, -1.2), 0.6, p(0.9, 2.7), 40.0, 1.5, 0.7, Brow)],
         LevatorPalpebraeSuperioris => {
             let e = eye_centre(s);
             let rim = at(e.x, EYE_Y + UPPER_OPENING, 0.0);
@@ -270,7 +255,7 @@ pub(crate) fn parts(muscle: Muscle, side: Side) -> Vec<Linear> {
                 zone: 40f32.to_radians(),
                 rs: len,
                 rf: len + 0.4,
-                k: 0.42,
+                k: 0.75,
                 mask: UpperLid,
                 angular_power: 1,
             }]
@@ -297,30 +282,66 @@ pub(crate) fn parts(muscle: Muscle, side: Side) -> Vec<Linear> {
                 |_| Lids,
             )
         }
-        OrbicularisOculiOrbitalis => {
-            let e = eye_centre(s);
-            ring(
-                None,
-                (e.x, EYE_Y - 0.1),
-                0.2,
-                (2.3, 1.9),
-                10,
-                1.3,
-                |a| {
-                    let sa = a.sin();
-                    if sa < -0.3 {
-                        0.8
-                    } else if sa > 0.3 {
-                        0.15
-                    } else {
-                        0.35
-                    }
-                },
-                |_| Orbit,
-            )
-        }
-        Jaw => Vec::new(),
+        // The orbital part is a sheet field (see `orbit_sheet`).
+        OrbicularisOculiOrbitalis | Jaw => Vec::new(),
     }
+}
+
+/// The orbital part of orbicularis oculi (AU6), at full contraction, at
+/// rest point `p` on the eye on `side`: the cheek below the eye rises and
+/// bulges forward, carrying the lower lid up, the skin beside the outer
+/// corner gathers toward the eye and the brow tail comes down a little.
+///
+/// A ring of linear muscles pulling toward the eye centre (as for the
+/// other sphincters) folds the skin here: the cheek, pulled hardest at the
+/// ring, overtakes the lower lid, which cannot move into the eye. So the
+/// displacement is written as a smooth sheet instead, rising from a third
+/// of its peak at the lid margin to the peak over the cheekbone and fading
+/// beyond the orbit; its slope stays far below one, so it cannot fold.
+pub(crate) fn orbit_sheet(side: f32, p: Vec3) -> Vec3 {
+    let e = eye_centre(side);
+    let (dx, dy) = (p.x - e.x, p.y - e.y);
+    let r = ((dx / 2.5).powi(2) + (dy / 2.1).powi(2)).sqrt();
+    if r >= 1.7 {
+        return Vec3::ZERO;
+    }
+    let outer = 1.0 - smoothstep(0.95, 1.7, r);
+    let below = smoothstep(0.25, -0.9, dy);
+    let above = smoothstep(0.2, 1.0, dy);
+    let lateral = smoothstep(0.6, 1.8, dx * side);
+    let rise = (0.3 + 0.7 * smoothstep(0.1, 0.8, r)) * outer;
+    Vec3::new(
+        -side * 0.2 * lateral * rise,
+        0.62 * below * rise - 0.18 * above * rise,
+        0.3 * below * rise * smoothstep(0.3, 0.9, r),
+    )
+}
+
+/// Orbicularis oris as the lip presser (AU24, with AU23's tightening) on
+/// `side`, at full contraction, at rest point `p`: each red lip is
+/// compressed toward the lip line and rolled in, so the lips press thin
+/// without the mouth narrowing. (A ring of linear muscles pulling toward
+/// the mouth centre narrows the mouth instead: a pucker, AU18.) The two
+/// halves blend across the midline and sum to the whole.
+pub(crate) fn lip_press_sheet(side: f32, p: Vec3) -> Vec3 {
+    let ax = p.x.abs();
+    let reach = MOUTH_HALF_WIDTH + 0.6;
+    if ax >= reach || p.z < 0.0 {
+        return Vec3::ZERO;
+    }
+    let h = p.y - MOUTH_Y;
+    if !(-1.6..1.4).contains(&h) {
+        return Vec3::ZERO;
+    }
+    let half = smoothstep(-0.3, 0.3, p.x * side);
+    let across = 1.0 - smoothstep(0.55 * MOUTH_HALF_WIDTH, reach, ax);
+    let squeeze = if h >= 0.0 {
+        -0.5 * h * (1.0 - smoothstep(0.45, 1.3, h))
+    } else {
+        -0.5 * h * (1.0 - smoothstep(0.55, 1.5, -h))
+    };
+    let back = -0.22 * (1.0 - smoothstep(0.0, 0.9, h.abs()));
+    Vec3::new(0.0, squeeze, back) * (half * across)
 }
 
 /// Per-vertex weight of `mask` for the muscle on `side`.

@@ -3,7 +3,7 @@ use glam::Vec3;
 
 use crate::landmarks::{find_landmarks, Landmark};
 use crate::mesh::{build, Layout, Mesh, Side, Tag};
-use crate::muscles::{mask_weight, parts};
+use crate::muscles::{lip_press_sheet, mask_weight, orbit_sheet, parts, Mask};
 use crate::shape::*;
 
 /// The 17 muscles of Table 1 (the jaw is separate).
@@ -106,13 +106,17 @@ impl Face {
     pub fn new() -> Face {
         let (mesh, layout) = build();
         let mut dense: Vec<Vec<Vec3>> = Vec::new();
+        let neighbours = skin_neighbours(&mesh, layout.skin_count);
         for m in Muscle::ALL.iter().take(MUSCLES) {
             for side in Side::BOTH {
-                dense.push(muscle_field(*m, side, &mesh, &layout));
+                let mut f = muscle_field(*m, side, &mesh, &layout);
+                smooth_field(&mut f, &neighbours, SMOOTHING_PASSES);
+                tangent_on_lids(&mut f, &mesh, &layout);
+                dense.push(f);
             }
         }
         seal_lips(&mut dense, &layout);
-        carry_upper_lip(&mut dense, &layout);
+        carry_upper_lip(&mut dense, &mesh, &layout);
         limit_lid_closure(&mut dense, &mesh, &layout);
         let fields = dense
             .into_iter()
@@ -243,6 +247,24 @@ impl Face {
         sum.into_iter().fold(0.0, f32::max)
     }
 
+    /// Skin triangles that `posed` folds over: their normal turns by more
+    /// than 90 degrees from the rest normal, so the surface has inverted
+    /// there. Returns triangle indices (into the mesh's triangles).
+    pub fn folded_triangles(&self, posed: &[Vec3]) -> Vec<u32> {
+        let rest = &self.mesh.positions;
+        self.mesh.triangles[..self.mesh.one_sided]
+            .iter()
+            .enumerate()
+            .filter(|(_, t)| {
+                let [a, b, c] = t.map(|i| i as usize);
+                let n0 = (rest[b] - rest[a]).cross(rest[c] - rest[a]);
+                let n1 = (posed[b] - posed[a]).cross(posed[c] - posed[a]);
+                n0.dot(n1) <= 0.0 && n0.length_squared() > 0.0
+            })
+            .map(|(i, _)| i as u32)
+            .collect()
+    }
+
     /// Convenience: a new vector with the posed positions.
     pub fn deform(&self, a: &Activation) -> Vec<Vec3> {
         let mut out = Vec::with_capacity(self.mesh.positions.len());
@@ -271,6 +293,21 @@ fn muscle_field(muscle: Muscle, side: Side, mesh: &Mesh, layout: &Layout) -> Vec
     let n = mesh.positions.len();
     let mut out = vec![Vec3::ZERO; n];
     let s = side.sign();
+    if muscle == Muscle::OrbicularisOris {
+        for (v, slot) in out.iter_mut().enumerate().take(layout.skin_count) {
+            if matches!(mesh.tags[v], Tag::UpperLip | Tag::LowerLip | Tag::Skin | Tag::Chin) {
+                *slot = lip_press_sheet(s, mesh.positions[v]);
+            }
+        }
+    }
+    if muscle == Muscle::OrbicularisOculiOrbitalis {
+        for (v, slot) in out.iter_mut().enumerate().take(layout.skin_count) {
+            let d = orbit_sheet(s, mesh.positions[v]);
+            if d != Vec3::ZERO {
+                *slot = d * mask_weight(Mask::Orbit, s, mesh, layout, v);
+            }
+        }
+    }
     for part in parts(muscle, side) {
         for (v, slot) in out.iter_mut().enumerate().take(layout.skin_count) {
             let p = mesh.positions[v];
@@ -282,22 +319,72 @@ fn muscle_field(muscle: Muscle, side: Side, mesh: &Mesh, layout: &Layout) -> Vec
             *slot += d * w;
         }
     }
+    out
+}
+
+/// Passes of neighbour averaging applied to every muscle field. Waters'
+/// zones end in creases (the angular and radial factors and the masks
+/// have corners); averaging over the mesh smooths those out, so the skin
+/// stretches gently and no pose folds it (the fold test checks).
+const SMOOTHING_PASSES: usize = 24;
+
+/// Skin vertex neighbours over the one-sided (skin) triangles. The slits
+/// are not bridged: their two rows share no triangle.
+fn skin_neighbours(mesh: &Mesh, skin_count: usize) -> Vec<Vec<u32>> {
+    let mut n: Vec<Vec<u32>> = vec![Vec::new(); skin_count];
+    for t in &mesh.triangles[..mesh.one_sided] {
+        for k in 0..3 {
+            let (a, b) = (t[k] as usize, t[(k + 1) % 3]);
+            if a < skin_count && (b as usize) < skin_count {
+                if !n[a].contains(&b) {
+                    n[a].push(b);
+                }
+                if !n[b as usize].contains(&(a as u32)) {
+                    n[b as usize].push(a as u32);
+                }
+            }
+        }
+    }
+    n
+}
+
+/// Jacobi passes of `d <- (d + mean of neighbours) / 2`.
+fn smooth_field(field: &mut [Vec3], neighbours: &[Vec<u32>], passes: usize) {
+    let mut next = field.to_vec();
+    for _ in 0..passes {
+        for (v, nb) in neighbours.iter().enumerate() {
+            if nb.is_empty() {
+                continue;
+            }
+            let mean = nb.iter().map(|&u| field[u as usize]).sum::<Vec3>() / nb.len() as f32;
+            next[v] = (field[v] + mean) * 0.5;
+        }
+        field[..neighbours.len()].copy_from_slice(&next[..neighbours.len()]);
+    }
+}
+
+/// On and around the lids, keeps only the part of each displacement
+/// tangent to the sphere round the eyeball.
+fn tangent_on_lids(out: &mut [Vec3], mesh: &Mesh, layout: &Layout) {
     for (v, slot) in out.iter_mut().enumerate().take(layout.skin_count) {
         if *slot == Vec3::ZERO {
             continue;
         }
         let p = mesh.positions[v];
         for eye in [1.0f32, -1.0] {
-            if eye_rho(eye, p.x, p.y) < 1.05 && p.z > 0.0 {
+            let rho = eye_rho(eye, p.x, p.y);
+            if rho < 1.6 && p.z > 0.0 {
                 // Keep only the part tangent to the sphere round the eye:
                 // any sum of tangent moves leaves the vertex at least as
-                // far from the eye centre as at rest.
+                // far from the eye centre as at rest. Fully on the lids,
+                // fading out over the skin around them so the field has
+                // no seam.
+                let keep = 1.0 - smoothstep(0.95, 1.6, rho);
                 let n = (p - eye_centre(eye)).normalize();
-                *slot -= n * slot.dot(n);
+                *slot -= n * (slot.dot(n) * keep);
             }
         }
     }
-    out
 }
 
 /// Muscles at the mouth corners (zygomatic major, triangularis, risorius,
@@ -327,16 +414,39 @@ fn seal_lips(fields: &mut [Vec<Vec3>], layout: &Layout) {
 /// The lips touch at rest: a muscle that moves the lower lip's margin up
 /// carries the upper margin with it, so no contraction makes the lower lip
 /// pass above the upper.
-fn carry_upper_lip(fields: &mut [Vec<Vec3>], layout: &Layout) {
+/// The lift spreads up the upper lip's column, fading over
+/// `CARRY_REACH` cm, so the lip is pushed up rather than creased.
+fn carry_upper_lip(fields: &mut [Vec<Vec3>], mesh: &Mesh, layout: &Layout) {
+    const CARRY_REACH: f32 = 1.2;
+    let mut lift = vec![0.0f32; COLUMN_LIMIT];
     for f in fields.iter_mut() {
+        lift.iter_mut().for_each(|x| *x = 0.0);
+        let mut any = false;
         for &(u, l) in &layout.mouth_rim {
             let (u, l) = (u as usize, l as usize);
             if f[l].y > f[u].y {
-                f[u].y = f[l].y;
+                lift[layout.column[u] as usize] = f[l].y - f[u].y;
+                any = true;
+            }
+        }
+        if !any {
+            continue;
+        }
+        for v in 0..layout.skin_count {
+            let col = layout.column[v] as usize;
+            if col >= lift.len() || lift[col] == 0.0 || layout.lower_lip_side[v] {
+                continue;
+            }
+            let h = mesh.positions[v].y - MOUTH_Y;
+            if (-0.05..CARRY_REACH).contains(&h) {
+                f[v].y += lift[col] * (1.0 - smoothstep(0.0, CARRY_REACH, h));
             }
         }
     }
 }
+
+/// More than the skin grid's column count.
+const COLUMN_LIMIT: usize = 1024;
 
 /// The eyelid margins may close the eye to at most 80 % of its opening
 /// when every closing muscle is fully contracted, so the lids never cross.
@@ -379,17 +489,29 @@ fn jaw_weights(mesh: &Mesh, layout: &Layout) -> (Vec<u32>, Vec<f32>) {
         let w = match tag {
             Tag::LowerTeeth => 1.0,
             Tag::Mouth => smoothstep(MOUTH_Y - 0.1, MOUTH_Y - 1.2, p.y),
-            Tag::Skin | Tag::LowerLip | Tag::Chin | Tag::Scalp => {
-                if !layout.lower_lip_side[v] || tag == Tag::Scalp {
+            Tag::Skin | Tag::LowerLip | Tag::UpperLip | Tag::Chin | Tag::Scalp => {
+                let ax = p.x.abs();
+                let lateral = 1.0 - smoothstep(4.5, 7.0, ax);
+                let back = smoothstep(-6.0, -2.0, p.z);
+                if tag == Tag::Scalp {
                     0.0
+                } else if !layout.lower_lip_side[v] {
+                    // The upper lip near the corners follows a little, so
+                    // the opening is an oval rather than a grin.
+                    let corner = smoothstep(0.45 * MOUTH_HALF_WIDTH, MOUTH_HALF_WIDTH, ax)
+                        * (1.0 - smoothstep(MOUTH_HALF_WIDTH, 1.6 * MOUTH_HALF_WIDTH, ax));
+                    let near = 1.0 - smoothstep(0.0, 0.9, p.y - MOUTH_Y);
+                    0.4 * corner * near * back
                 } else {
                     let d = MOUTH_Y - p.y;
-                    let k = 1.0
-                        - smoothstep(0.55 * MOUTH_HALF_WIDTH, 1.1 * MOUTH_HALF_WIDTH, p.x.abs());
-                    let vertical = smoothstep(0.0, 2.8, d + 2.8 * k);
-                    let lateral = 1.0 - smoothstep(4.5, 7.0, p.x.abs());
-                    let back = smoothstep(-6.0, -2.0, p.z);
-                    vertical * lateral * back
+                    // Along the lower lip the weight falls from 1 at the
+                    // middle to about a half at the corners: the corners
+                    // come down with the jaw, less than the middle.
+                    let k = 1.0 - smoothstep(0.0, 1.5 * MOUTH_HALF_WIDTH, ax);
+                    let rim = 0.45 + 0.55 * k;
+                    let vertical = rim + (1.0 - rim) * smoothstep(0.0, 2.8, d);
+                    let fade = 1.0 - smoothstep(1.0 * MOUTH_HALF_WIDTH, 2.2 * MOUTH_HALF_WIDTH, ax);
+                    vertical * fade.max(smoothstep(0.5, 3.5, d)) * lateral * back
                 }
             }
             _ => 0.0,
