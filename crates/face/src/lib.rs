@@ -30,9 +30,11 @@ mod mesh;
 mod muscles;
 mod rig;
 pub mod shape;
+mod wrinkles;
 
 pub use landmarks::Landmark;
 pub use mesh::{Mesh, Side, Tag};
 pub use rig::{
     vertex_normals, Activation, Face, Field, MAX_DISPLACEMENT, MAX_JAW_DEGREES, MUSCLES,
 };
+pub use wrinkles::MAX_DARKENING;

@@ -241,9 +241,9 @@ pub(crate) fn parts(muscle: Muscle, side: Side) -> Vec<Linear> {
         )],
         // The brow lowerers insert above the brow, so the whole medial
         // half of the brow lies inside their length and moves as one.
-        DepressorSupercilii => vec![line(p(1.2, 0.0), 0.8, p(1.9, 2.9), 34.0, 1.5, 0.75, Brow)],
-        CorrugatorSupercilii => vec![line(p(0.4, 1.1), 1.0, p(3.2, 2.3), 30.0, 1.5, 0.75, Brow)],
-        DepressorGlabellae => vec![line(p(0.0, -1.2), 0.6, p(0.9, 2.7), 40.0, 1.5, 0.7, Brow)],
+        DepressorSupercilii => vec![line(p(1.2, 0.0), 0.8, p(1.9, 2.9), 34.0, 1.5, 1.5, Brow)],
+        CorrugatorSupercilii => vec![line(p(0.2, 1.2), 1.2, p(2.7, 2.0), 40.0, 1.5, 1.0, Brow)],
+        DepressorGlabellae => vec![line(p(0.0, -1.2), 0.6, p(0.9, 2.7), 40.0, 1.5, 1.0, Brow)],
         LevatorPalpebraeSuperioris => {
             let e = eye_centre(s);
             let rim = at(e.x, EYE_Y + UPPER_OPENING, 0.0);
@@ -255,7 +255,7 @@ pub(crate) fn parts(muscle: Muscle, side: Side) -> Vec<Linear> {
                 zone: 40f32.to_radians(),
                 rs: len,
                 rf: len + 0.4,
-                k: 0.75,
+                k: 1.3,
                 mask: UpperLid,
                 angular_power: 1,
             }]
@@ -309,10 +309,10 @@ pub(crate) fn orbit_sheet(side: f32, p: Vec3) -> Vec3 {
     let below = smoothstep(0.25, -0.9, dy);
     let above = smoothstep(0.2, 1.0, dy);
     let lateral = smoothstep(0.6, 1.8, dx * side);
-    let rise = (0.3 + 0.7 * smoothstep(0.1, 0.8, r)) * outer;
+    let rise = (0.65 + 0.35 * smoothstep(0.1, 0.8, r)) * outer;
     Vec3::new(
         -side * 0.2 * lateral * rise,
-        0.62 * below * rise - 0.18 * above * rise,
+        0.72 * below * rise - 0.1 * above * rise,
         0.3 * below * rise * smoothstep(0.3, 0.9, r),
     )
 }
@@ -366,7 +366,8 @@ pub(crate) fn mask_weight(mask: Mask, side: f32, mesh: &Mesh, layout: &Layout, v
     let lower = lower_lip_weight(p, layout.lower_lip_side[v]);
     let lower_lid = layout.lower_lid_side[v];
     match mask {
-        Mask::Brow => not_lids,
+        // The brows carry the skin above the upper lid's margin with them.
+        Mask::Brow => smoothstep(0.6, 1.25, rho),
         Mask::UpperLip => not_lids * (1.0 - lower),
         Mask::LowerLip => not_lids * lower,
         Mask::Lips => not_lids,

@@ -5,6 +5,7 @@ use crate::landmarks::{find_landmarks, Landmark};
 use crate::mesh::{build, Layout, Mesh, Side, Tag};
 use crate::muscles::{lip_press_sheet, mask_weight, orbit_sheet, parts, Mask};
 use crate::shape::*;
+use crate::wrinkles::{darkening, MAX_DARKENING};
 
 /// The 17 muscles of Table 1 (the jaw is separate).
 pub const MUSCLES: usize = 17;
@@ -93,6 +94,8 @@ pub struct Face {
     jaw_weights: Vec<f32>,
     jaw_pivot: Vec3,
     landmarks: Vec<(Landmark, u32)>,
+    /// Index `muscle * 2 + side`: wrinkle darkening at contraction 1.
+    wrinkles: Vec<(Vec<u32>, Vec<f32>)>,
 }
 
 impl Default for Face {
@@ -133,7 +136,22 @@ impl Face {
             .collect();
         let (jaw_vertices, jaw_weights) = jaw_weights(&mesh, &layout);
         let landmarks = find_landmarks(&mesh, &layout);
+        let mut wrinkles = Vec::new();
+        for m in Muscle::ALL.iter().take(MUSCLES) {
+            for side in Side::BOTH {
+                let (mut vs, mut ds) = (Vec::new(), Vec::new());
+                for v in 0..layout.skin_count {
+                    let d = darkening(*m, side.sign(), mesh.positions[v]);
+                    if d > 1e-3 {
+                        vs.push(v as u32);
+                        ds.push(d);
+                    }
+                }
+                wrinkles.push((vs, ds));
+            }
+        }
         Face {
+            wrinkles,
             mesh,
             layout,
             fields,
@@ -226,6 +244,45 @@ impl Face {
                 out[v as usize] = pivot + Vec3::new(q.x, q.y * c - q.z * s, q.y * s + q.z * c);
             }
         }
+    }
+
+    /// Vertex colours of the pose: the rest colours darkened along the
+    /// wrinkles and folds of the contracted muscles (see
+    /// [`crate::wrinkles`]).
+    pub fn shade_into(&self, a: &Activation, out: &mut Vec<Vec3>) {
+        out.clear();
+        out.extend_from_slice(&self.mesh.colors);
+        let mut dark: Vec<(u32, f32)> = Vec::new();
+        let mut sum = std::mem::take(&mut dark);
+        for m in 0..MUSCLES {
+            for (s, c) in [(0, a.left[m]), (1, a.right[m])] {
+                let c = sanitize(c);
+                if c == 0.0 {
+                    continue;
+                }
+                let (vs, ds) = &self.wrinkles[m * 2 + s];
+                sum.extend(vs.iter().zip(ds).map(|(&v, &d)| (v, d * c)));
+            }
+        }
+        if sum.is_empty() {
+            return;
+        }
+        let mut total = vec![0.0f32; self.mesh.positions.len()];
+        for (v, d) in sum {
+            total[v as usize] += d;
+        }
+        for (c, t) in out.iter_mut().zip(total) {
+            if t > 0.0 {
+                *c *= 1.0 - t.min(MAX_DARKENING);
+            }
+        }
+    }
+
+    /// Posed colours, as a new vector.
+    pub fn shade(&self, a: &Activation) -> Vec<Vec3> {
+        let mut out = Vec::new();
+        self.shade_into(a, &mut out);
+        out
     }
 
     /// An upper bound on how far any vertex can move over all activations

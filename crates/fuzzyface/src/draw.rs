@@ -39,6 +39,7 @@ pub struct FaceRenderer {
     renderer: Renderer,
     positions: Vec<Vec3>,
     normals: Vec<Vec3>,
+    colors: Vec<Vec3>,
 }
 
 impl Default for FaceRenderer {
@@ -54,6 +55,7 @@ impl FaceRenderer {
             renderer: Renderer::new(),
             positions: Vec::new(),
             normals: Vec::new(),
+            colors: Vec::new(),
         }
     }
 
@@ -62,10 +64,11 @@ impl FaceRenderer {
         self.face.deform_into(activation, &mut self.positions);
         let mesh = self.face.mesh();
         vertex_normals(&self.positions, &mesh.triangles, &mut self.normals);
+        self.face.shade_into(activation, &mut self.colors);
         let scene = Scene {
             positions: &self.positions,
             normals: &self.normals,
-            colors: &mesh.colors,
+            colors: &self.colors,
             triangles: &mesh.triangles,
             one_sided: mesh.one_sided,
         };

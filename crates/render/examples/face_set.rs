@@ -114,15 +114,17 @@ fn main() {
     };
     let mut renderer = Renderer::new();
     let mut image = Image::new(512, 512);
-    let (mut positions, mut normals) = (Vec::new(), Vec::new());
+    let (mut positions, mut normals, mut colors) = (Vec::new(), Vec::new(), Vec::new());
     let mut json = String::from("[\n");
     for (k, item) in items.iter().enumerate() {
         face.deform_into(&Activation::from_fmcv(&item.fmcv), &mut positions);
+        let activation = Activation::from_fmcv(&item.fmcv);
         vertex_normals(&positions, &mesh.triangles, &mut normals);
+        face.shade_into(&activation, &mut colors);
         let scene = Scene {
             positions: &positions,
             normals: &normals,
-            colors: &mesh.colors,
+            colors: &colors,
             triangles: &mesh.triangles,
             one_sided: mesh.one_sided,
         };
