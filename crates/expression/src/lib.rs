@@ -20,6 +20,7 @@
 mod display;
 mod fll_dir;
 mod model;
+mod readback;
 mod rigs;
 mod source;
 mod speech;

@@ -1033,7 +1033,7 @@ fn each_basic_emotion_shows_its_emfacs_action_units_strongest() {
 }
 
 #[test]
-fn arkit_weights_follow_the_action_units() {
+fn arkit_weights_say_what_the_face_shows() {
     let s = system();
     let w = |e: Emotion, name: &str| {
         let f = s.evaluate(&esv(&[(e, 0.9)])).fmcv;
@@ -1042,15 +1042,21 @@ fn arkit_weights_follow_the_action_units() {
     assert_eq!(ARKIT.len(), 52);
     let unique: std::collections::HashSet<_> = ARKIT.iter().collect();
     assert_eq!(unique.len(), 52);
-    assert!(w(Happiness, "mouthSmileLeft") > 0.8 && w(Happiness, "mouthSmileRight") > 0.8);
-    assert!(w(Sadness, "browInnerUp") > 0.8);
-    assert!(w(Sadness, "mouthFrownLeft") > 0.5);
-    assert!(w(Surprise, "jawOpen") > 0.5 && w(Surprise, "eyeWideLeft") > 0.8);
-    assert!(w(Anger, "browDownLeft") > 0.8 && w(Anger, "browDownRight") > 0.8);
-    assert!(w(Disgust, "noseSneerLeft") > 0.8);
-    // Unused shapes stay 0, and neutral is all 0.
+    // The shapes the tracker reads strongly on each emotion's face.
+    assert!(w(Happiness, "mouthSmileLeft") > 0.6 && w(Happiness, "mouthSmileRight") > 0.6);
+    assert!(w(Sadness, "browInnerUp") > 0.4);
+    assert!(w(Sadness, "mouthFrownLeft") > 0.1);
+    assert!(w(Surprise, "jawOpen") > 0.3 && w(Surprise, "eyeWideLeft") > 0.05);
+    // The face is symmetric, so are the weights.
+    for e in Emotion::ALL {
+        for name in ARKIT.iter().filter(|n| n.ends_with("Left")) {
+            let right = name.replace("Left", "Right");
+            assert!((w(e, name) - w(e, &right)).abs() < 1e-9, "{name}");
+        }
+    }
+    // Shapes the tracker does not read, and neutral, stay 0.
+    assert_eq!(w(Disgust, "noseSneerLeft"), 0.0);
     assert_eq!(w(Happiness, "eyeBlinkLeft"), 0.0);
-    assert_eq!(w(Happiness, "browDownLeft"), 0.0);
     assert!(arkit(&Fmcv::NEUTRAL).iter().all(|(_, v)| *v == 0.0));
     assert!(action_units(&Fmcv::NEUTRAL).iter().all(|(_, v)| *v == 0.0));
 }

@@ -17,7 +17,14 @@ fn main() {
             (m.column(), a)
         })
         .collect();
-    poses.push(("all".into(), Activation { left: [1.0; 17], right: [1.0; 17], jaw: 1.0 }));
+    poses.push((
+        "all".into(),
+        Activation {
+            left: [1.0; 17],
+            right: [1.0; 17],
+            jaw: 1.0,
+        },
+    ));
     for (name, a) in poses {
         let folded = face.folded_triangles(&face.deform(&a));
         println!("{name:<5} {}", folded.len());
@@ -25,7 +32,13 @@ fn main() {
             for t in folded.iter().take(12) {
                 let v = face.mesh().triangles[*t as usize][0] as usize;
                 let p = face.mesh().positions[v];
-                println!("      at ({:.2}, {:.2}, {:.2}) {:?}", p.x, p.y, p.z, face.mesh().tags[v]);
+                println!(
+                    "      at ({:.2}, {:.2}, {:.2}) {:?}",
+                    p.x,
+                    p.y,
+                    p.z,
+                    face.mesh().tags[v]
+                );
             }
         }
     }

@@ -7,7 +7,11 @@ fn main() {
             let e = eye_centre(1.0);
             let r = EYE_RADIUS + LID_GAP;
             let d2 = (x - e.x).powi(2) + (y - e.y).powi(2);
-            let zl = if d2 < r * r { e.z + (r * r - d2).sqrt() } else { f32::NAN };
+            let zl = if d2 < r * r {
+                e.z + (r * r - d2).sqrt()
+            } else {
+                f32::NAN
+            };
             line += &format!(" {z:5.2}/{zl:5.2}");
         }
         println!("{line}");

@@ -466,8 +466,8 @@ fn skin_tag_color(b: &Builder, v: usize, p: Vec3) -> (Tag, Vec3) {
         // peak over the outer third, the tail thin and drooping.
         let bx = ax - 3.0;
         if (-1.9..=2.4).contains(&bx) {
-            let centre = 1.5 + 0.3 * (1.0 - ((bx - 0.5) / 2.3).powi(2))
-                - 0.14 * smoothstep(1.0, 2.3, bx);
+            let centre =
+                1.5 + 0.3 * (1.0 - ((bx - 0.5) / 2.3).powi(2)) - 0.14 * smoothstep(1.0, 2.3, bx);
             let half = 0.27 - 0.06 * bx;
             let ends = smoothstep(-1.9, -1.5, bx) * (1.0 - smoothstep(1.9, 2.35, bx));
             let d = (p.y - centre).abs();
@@ -572,7 +572,11 @@ fn eyes(b: &mut Builder) {
                 } else if angle < 0.54 {
                     // Radial streaks of the iris, darker at its rim.
                     let streak = 0.5 + 0.5 * (n.y.atan2(n.x) * 23.0).sin();
-                    let base = mix(IRIS * 1.25, IRIS * 0.8, streak * smoothstep(0.2, 0.5, angle));
+                    let base = mix(
+                        IRIS * 1.25,
+                        IRIS * 0.8,
+                        streak * smoothstep(0.2, 0.5, angle),
+                    );
                     mix(base, IRIS_RIM, smoothstep(0.44, 0.54, angle))
                 } else {
                     // The sclera darkens a little toward the corners.

@@ -193,7 +193,15 @@ pub(crate) fn parts(muscle: Muscle, side: Side) -> Vec<Linear> {
             1.0,
             Lips,
         )],
-        Risorius => vec![line(p(6.6, -6.8), 1.0, p(mw - 0.1, my), 20.0, 1.6, 1.1, Lips)],
+        Risorius => vec![line(
+            p(6.6, -6.8),
+            1.0,
+            p(mw - 0.1, my),
+            20.0,
+            1.6,
+            1.1,
+            Lips,
+        )],
         DepressorLabii => vec![line(
             p(2.0, -10.0),
             0.8,
@@ -219,7 +227,7 @@ pub(crate) fn parts(muscle: Muscle, side: Side) -> Vec<Linear> {
         ],
         // The lip presser is a sheet field (see `lip_press_sheet`).
         OrbicularisOris => Vec::new(),
-        FrontalisMedialis => vec![line(p(1.4, 7.2), 0.8, p(1.6, 2.0), 22.0, 1.0, 0.95, Brow)],
+        FrontalisMedialis => vec![line(p(1.4, 7.2), 0.8, p(1.6, 2.0), 22.0, 1.0, 1.2, Brow)],
         FrontalisLateralis => vec![line(p(4.3, 7.2), 0.8, p(4.6, 1.8), 22.0, 1.0, 0.95, Brow)],
         LevatorLabiiNasi => vec![line(
             p(0.75, 0.6),
@@ -241,9 +249,9 @@ pub(crate) fn parts(muscle: Muscle, side: Side) -> Vec<Linear> {
         )],
         // The brow lowerers insert above the brow, so the whole medial
         // half of the brow lies inside their length and moves as one.
-        DepressorSupercilii => vec![line(p(1.2, 0.0), 0.8, p(1.9, 2.9), 34.0, 1.5, 1.5, Brow)],
-        CorrugatorSupercilii => vec![line(p(0.2, 1.2), 1.2, p(2.7, 2.0), 40.0, 1.5, 1.0, Brow)],
-        DepressorGlabellae => vec![line(p(0.0, -1.2), 0.6, p(0.9, 2.7), 40.0, 1.5, 1.0, Brow)],
+        DepressorSupercilii => vec![line(p(1.2, 0.0), 0.8, p(1.9, 2.9), 34.0, 1.5, 0.5, Brow)],
+        CorrugatorSupercilii => vec![line(p(0.2, 1.6), 1.2, p(2.7, 1.9), 40.0, 1.5, 1.0, Brow)],
+        DepressorGlabellae => vec![line(p(0.0, -1.2), 0.6, p(0.9, 2.7), 40.0, 1.5, 0.35, Brow)],
         LevatorPalpebraeSuperioris => {
             let e = eye_centre(s);
             let rim = at(e.x, EYE_Y + UPPER_OPENING, 0.0);

@@ -110,13 +110,22 @@ impl Face {
         let (mesh, layout) = build();
         let mut dense: Vec<Vec<Vec3>> = Vec::new();
         let neighbours = skin_neighbours(&mesh, layout.skin_count);
+        // The right side's field is the left's mirror image, so the face
+        // stays exactly symmetric (the triangulation is not, and the
+        // smoothing follows it).
+        let mirror = mirror_map(&mesh);
         for m in Muscle::ALL.iter().take(MUSCLES) {
-            for side in Side::BOTH {
-                let mut f = muscle_field(*m, side, &mesh, &layout);
-                smooth_field(&mut f, &neighbours, SMOOTHING_PASSES);
-                tangent_on_lids(&mut f, &mesh, &layout);
-                dense.push(f);
-            }
+            let mut f = muscle_field(*m, Side::Left, &mesh, &layout);
+            smooth_field(&mut f, &neighbours, SMOOTHING_PASSES);
+            tangent_on_lids(&mut f, &mesh, &layout);
+            let right: Vec<Vec3> = (0..f.len())
+                .map(|v| {
+                    let d = f[mirror[v] as usize];
+                    Vec3::new(-d.x, d.y, d.z)
+                })
+                .collect();
+            dense.push(f);
+            dense.push(right);
         }
         seal_lips(&mut dense, &layout);
         carry_upper_lip(&mut dense, &mesh, &layout);
@@ -352,7 +361,10 @@ fn muscle_field(muscle: Muscle, side: Side, mesh: &Mesh, layout: &Layout) -> Vec
     let s = side.sign();
     if muscle == Muscle::OrbicularisOris {
         for (v, slot) in out.iter_mut().enumerate().take(layout.skin_count) {
-            if matches!(mesh.tags[v], Tag::UpperLip | Tag::LowerLip | Tag::Skin | Tag::Chin) {
+            if matches!(
+                mesh.tags[v],
+                Tag::UpperLip | Tag::LowerLip | Tag::Skin | Tag::Chin
+            ) {
                 *slot = lip_press_sheet(s, mesh.positions[v]);
             }
         }
@@ -384,6 +396,30 @@ fn muscle_field(muscle: Muscle, side: Side, mesh: &Mesh, layout: &Layout) -> Vec
 /// have corners); averaging over the mesh smooths those out, so the skin
 /// stretches gently and no pose folds it (the fold test checks).
 const SMOOTHING_PASSES: usize = 24;
+
+/// For each vertex, the vertex at its mirror image through `x = 0` (the
+/// mesh is built symmetric; a vertex without one maps to itself).
+fn mirror_map(mesh: &Mesh) -> Vec<u32> {
+    let key = |p: Vec3| {
+        (
+            (p.x * 1e4).round() as i64,
+            (p.y * 1e4).round() as i64,
+            (p.z * 1e4).round() as i64,
+        )
+    };
+    let mut at = std::collections::HashMap::new();
+    for (v, p) in mesh.positions.iter().enumerate() {
+        at.entry((key(*p), mesh.tags[v])).or_insert(v as u32);
+    }
+    mesh.positions
+        .iter()
+        .enumerate()
+        .map(|(v, p)| {
+            let q = Vec3::new(-p.x, p.y, p.z);
+            *at.get(&(key(q), mesh.tags[v])).unwrap_or(&(v as u32))
+        })
+        .collect()
+}
 
 /// Skin vertex neighbours over the one-sided (skin) triangles. The slits
 /// are not bridged: their two rows share no triangle.

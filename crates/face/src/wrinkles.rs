@@ -56,7 +56,8 @@ pub(crate) fn darkening(m: Muscle, side: f32, p: Vec3) -> f32 {
             0.32 * band * across * lines(p.y - 0.05 * ax * ax, 0.8, 0.1)
         }
         DepressorSupercilii | CorrugatorSupercilii | DepressorGlabellae => {
-            let furrow = gauss((ax - 0.42) / 0.07) * smoothstep(0.9, 1.3, p.y)
+            let furrow = gauss((ax - 0.42) / 0.07)
+                * smoothstep(0.9, 1.3, p.y)
                 * (1.0 - smoothstep(2.2, 2.8, p.y));
             let shadow = gauss((ey - 0.95) / 0.3) * gauss((ex + 0.3) / 1.3);
             let root = if m == DepressorGlabellae {
@@ -68,7 +69,8 @@ pub(crate) fn darkening(m: Muscle, side: f32, p: Vec3) -> f32 {
             k * furrow + 0.22 * shadow + 0.35 * root
         }
         LevatorLabiiNasi => {
-            let region = (1.0 - smoothstep(0.7, 1.1, ax)) * smoothstep(-0.6, 0.0, p.y)
+            let region = (1.0 - smoothstep(0.7, 1.1, ax))
+                * smoothstep(-0.6, 0.0, p.y)
                 * (1.0 - smoothstep(1.0, 1.5, p.y));
             0.4 * region * lines(p.y + 0.3 * ax, 0.36, 0.055)
         }

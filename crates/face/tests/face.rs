@@ -216,10 +216,93 @@ fn mentalis_raises_the_chin_and_pushes_the_lower_lip_up() {
 }
 
 #[test]
-fn orbicularis_oris_narrows_the_mouth() {
+fn orbicularis_oris_presses_the_lips_thin_without_narrowing_the_mouth() {
     let m = Moved::muscle(Muscle::OrbicularisOris);
     let (rest, posed) = m.width();
-    assert!(posed < rest - 3.0 * MM, "{rest} -> {posed}");
+    assert!((posed - rest).abs() < 1.0 * MM, "width {rest} -> {posed}");
+    // The red of the upper lip comes down toward the lip line.
+    let top = face()
+        .mesh()
+        .positions
+        .iter()
+        .enumerate()
+        .filter(|(_, p)| {
+            p.x.abs() < 0.2 && p.z > 0.0 && (0.3..0.6).contains(&(p.y - face::shape::MOUTH_Y))
+        })
+        .map(|(v, _)| v)
+        .next()
+        .expect("a vertex on the upper red lip");
+    assert!(m.posed[top].y < m.rest[top].y - 1.0 * MM);
+}
+
+// ---- folds ----------------------------------------------------------------
+
+/// Poses that must not fold the skin: each muscle alone at 1.0 (but the
+/// ones still listed in `FOLDING`), the six emotions at 0.3, 0.6 and 1.0,
+/// the 15 blends at 0.8/0.8, both through the paper's rules.
+#[test]
+fn no_pose_folds_the_skin() {
+    // Still folding a few triangles at 1.0 (open work in issue 10; the
+    // README's face section lists them). The test fails if one stops
+    // folding, so the list stays exact.
+    const FOLDING: [Muscle; 3] = [
+        Muscle::CorrugatorSupercilii,
+        Muscle::OrbicularisOculiOrbitalis,
+        Muscle::Jaw,
+    ];
+    for m in Muscle::ALL {
+        let mut a = Activation::NEUTRAL;
+        a.set(m, None, 1.0);
+        let folded = face().folded_triangles(&face().deform(&a)).len();
+        if FOLDING.contains(&m) {
+            assert!(
+                folded > 0,
+                "{} no longer folds: drop it from FOLDING",
+                m.id()
+            );
+        } else {
+            assert_eq!(folded, 0, "{} at 1.0 folds {folded} triangles", m.id());
+        }
+    }
+    // Emotion poses that still fold (open work, listed in the README).
+    // The folds sit around the eyes, where the brow lowerers, both parts of
+    // orbicularis oculi and the lid limit meet.
+    const FOLDING_POSES: [&str; 16] = [
+        "sadness 0.6",
+        "sadness 1",
+        "happiness 1",
+        "anger 1",
+        "fear 0.6",
+        "fear 1",
+        "surprise 1",
+        "sadness+happiness",
+        "sadness+anger",
+        "sadness+fear",
+        "sadness+disgust",
+        "sadness+surprise",
+        "happiness+anger",
+        "anger+disgust",
+        "anger+surprise",
+        "fear+surprise",
+    ];
+    let system = System::default();
+    let mut poses = Vec::new();
+    for e in Emotion::ALL {
+        for level in [0.3, 0.6, 1.0] {
+            let fmcv = system.evaluate(&Esv::single(e, level).unwrap()).fmcv;
+            poses.push((format!("{} {level}", e.id()), fmcv));
+        }
+    }
+    for (a, b) in Emotion::pairs() {
+        let esv = Esv::single(a, 0.8).unwrap().with(b, 0.8).unwrap();
+        poses.push((format!("{}+{}", a.id(), b.id()), system.evaluate(&esv).fmcv));
+    }
+    let folding: Vec<String> = poses
+        .into_iter()
+        .filter(|(_, fmcv)| !face().folded_triangles(&face().pose(fmcv)).is_empty())
+        .map(|(name, _)| name)
+        .collect();
+    assert_eq!(folding, FOLDING_POSES, "poses that fold the skin");
 }
 
 #[test]

@@ -1764,7 +1764,7 @@ fn fmcv_output_au_arkit_all() {
     assert_eq!(v["au"].as_object().unwrap().len(), 18);
     assert_eq!(v["arkit"].as_object().unwrap().len(), 52);
     assert_eq!(v["au"]["AU12"], v["fmcv"]["zygomatic_major"]);
-    assert_eq!(v["arkit"]["mouthSmileLeft"], v["au"]["AU12"]);
+    assert!(v["arkit"]["mouthSmileLeft"].as_f64().unwrap() > 0.5);
     let au = json(&["fmcv", "--happiness", "0.9", "--output", "au", "--json"]);
     assert!(au.get("fmcv").is_none() && au["au"].is_object() && au["mode"] == "single");
     let t = stdout(&run(&["fmcv", "--happiness", "0.9", "--output", "arkit"]));
