@@ -362,9 +362,8 @@ pub(crate) fn build() -> (Mesh, Layout) {
         b.mesh.tags[v] = tag;
         b.mesh.colors[v] = color;
     }
-    // Lash lines: a dark band along the upper lid margin, thickest in
-    // the middle of the lid and toward the outer corner, a faint one
-    // along the lower lid.
+    // Lash lines: the upper lid margin and a dark band just above it; the
+    // lower margin a little pinker than the skin.
     let mut margin = vec![f32::NAN; COLUMNS];
     for rim in &eye_rims {
         for &(u, l) in rim {

@@ -261,24 +261,21 @@ impl Face {
     pub fn shade_into(&self, a: &Activation, out: &mut Vec<Vec3>) {
         out.clear();
         out.extend_from_slice(&self.mesh.colors);
-        let mut dark: Vec<(u32, f32)> = Vec::new();
-        let mut sum = std::mem::take(&mut dark);
+        let mut total: Vec<f32> = Vec::new();
         for m in 0..MUSCLES {
             for (s, c) in [(0, a.left[m]), (1, a.right[m])] {
                 let c = sanitize(c);
                 if c == 0.0 {
                     continue;
                 }
+                if total.is_empty() {
+                    total.resize(out.len(), 0.0);
+                }
                 let (vs, ds) = &self.wrinkles[m * 2 + s];
-                sum.extend(vs.iter().zip(ds).map(|(&v, &d)| (v, d * c)));
+                for (&v, &d) in vs.iter().zip(ds) {
+                    total[v as usize] += d * c;
+                }
             }
-        }
-        if sum.is_empty() {
-            return;
-        }
-        let mut total = vec![0.0f32; self.mesh.positions.len()];
-        for (v, d) in sum {
-            total[v as usize] += d;
         }
         for (c, t) in out.iter_mut().zip(total) {
             if t > 0.0 {
@@ -525,14 +522,14 @@ fn carry_upper_lip(fields: &mut [Vec<Vec3>], mesh: &Mesh, layout: &Layout) {
         if !any {
             continue;
         }
-        for v in 0..layout.skin_count {
+        for (v, d) in f.iter_mut().enumerate().take(layout.skin_count) {
             let col = layout.column[v] as usize;
             if col >= lift.len() || lift[col] == 0.0 || layout.lower_lip_side[v] {
                 continue;
             }
             let h = mesh.positions[v].y - MOUTH_Y;
             if (-0.05..CARRY_REACH).contains(&h) {
-                f[v].y += lift[col] * (1.0 - smoothstep(0.0, CARRY_REACH, h));
+                d.y += lift[col] * (1.0 - smoothstep(0.0, CARRY_REACH, h));
             }
         }
     }

@@ -17,7 +17,7 @@
 use expression::Muscle;
 use glam::Vec3;
 
-use crate::shape::{eye_centre, smoothstep, MOUTH_HALF_WIDTH, MOUTH_Y};
+use crate::shape::{eye_centre, smoothstep, MOUTH_Y};
 
 /// Darkening never exceeds this, however many muscles add up.
 pub const MAX_DARKENING: f32 = 0.55;
@@ -103,6 +103,5 @@ pub(crate) fn darkening(m: Muscle, side: f32, p: Vec3) -> f32 {
         }
         _ => 0.0,
     };
-    let _ = MOUTH_HALF_WIDTH;
     d * half
 }

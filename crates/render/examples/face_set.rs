@@ -142,9 +142,9 @@ fn main() {
             .iter()
             .map(|(n, v)| format!("\"{n}\": {v:.4}"))
             .collect();
-        let _ = write!(
+        let _ = writeln!(
             json,
-            "  {{\"name\": \"{}\", \"kind\": \"{}\", \"file\": \"{file}\", \"fmcv\": {{{}}}, \"arkit\": {{{}}}}}{}\n",
+            "  {{\"name\": \"{}\", \"kind\": \"{}\", \"file\": \"{file}\", \"fmcv\": {{{}}}, \"arkit\": {{{}}}}}{}",
             item.name,
             item.kind,
             fmcv.join(", "),
