@@ -30,7 +30,10 @@ mod timeline;
 
 pub use display::{DisplayKind, DisplayRule, DisplayRuleError, DisplayRules, GATE_HALF_WIDTH};
 pub use fll_dir::{is_fll_dir, load_fll_dir};
-pub use model::{Emotion, Esv, Fmcv, Muscle, OutOfRange, Region, UnknownEmotion, UnknownMuscle};
+pub use model::{
+    brow_lowerer_gain, Emotion, Esv, Fmcv, Muscle, OutOfRange, Region, UnknownEmotion,
+    UnknownMuscle, BROW_ANTAGONISM, BROW_SHARING,
+};
 pub use rigs::{action_unit, action_units, arkit, ACTION_UNITS, ARKIT};
 pub use source::FileError;
 pub use speech::{

@@ -158,12 +158,48 @@ impl Muscle {
         }
     }
 
+    /// The brow lowerers of AU4: m12, m13 and m14.
+    pub fn is_brow_lowerer(self) -> bool {
+        matches!(
+            self,
+            Muscle::DepressorSupercilii | Muscle::CorrugatorSupercilii | Muscle::DepressorGlabellae
+        )
+    }
+
     /// Accepts the id (`zygomatic_major`) or the table column (`m1`, `jaw`).
     pub fn parse(s: &str) -> Option<Muscle> {
         Muscle::ALL
             .into_iter()
             .find(|m| m.id() == s || m.column() == s)
     }
+}
+
+/// How far frontalis medialis (m8, AU1) overrides the brow lowerers
+/// (m12-m14, AU4). In AU1+4, the oblique brows of sadness and fear, the
+/// inner brow rises (Ekman & Friesen's FACS; `docs/face.md`): the
+/// lowerers give way to the frontalis.
+pub const BROW_ANTAGONISM: f64 = 0.7;
+
+/// How much a second and third brow lowerer add: the three pull one brow,
+/// which comes down no further than about one and a half of them can pull
+/// it. Beyond a summed contraction of 1, each further unit counts this
+/// much.
+pub const BROW_SHARING: f64 = 0.25;
+
+/// The gain on each brow lowerer's contraction on one side of the face,
+/// given that side's frontalis medialis `m8` and the sum of its three
+/// lowerers' contractions: `(1 - BROW_ANTAGONISM * m8)` times the share
+/// `min(1, (1 + BROW_SHARING * (sum - 1)) / sum)`. The face scales the
+/// lowerers' fields by it, the ARKit map their contributions, and the
+/// glTF export their morph weights, so all three agree.
+pub fn brow_lowerer_gain(m8: f64, lowerers: f64) -> f64 {
+    let antagonism = 1.0 - BROW_ANTAGONISM * m8.clamp(0.0, 1.0);
+    let share = if lowerers > 1.0 {
+        (1.0 + BROW_SHARING * (lowerers - 1.0)) / lowerers
+    } else {
+        1.0
+    };
+    antagonism * share
 }
 
 impl fmt::Display for Muscle {

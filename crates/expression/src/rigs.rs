@@ -35,9 +35,11 @@
 //! tracker reads weakly on this face (`browDown`, `mouthPress`) is claimed
 //! weakly. `cheekSquint` and `noseSneer` stay 0: the tracker does not read
 //! them even on photographs. Gaze, blinks, jaw sideways, cheek puff and
-//! tongue are 0.
+//! tongue are 0. The brow lowerers' contributions carry the gain by which
+//! the face scales them ([`brow_lowerer_gain`](crate::brow_lowerer_gain):
+//! frontalis medialis overrides them, and together they share one brow).
 
-use crate::model::{Fmcv, Muscle};
+use crate::model::{brow_lowerer_gain, Fmcv, Muscle};
 use crate::readback::READ_BACK;
 
 /// The action units reported, in order.
@@ -144,9 +146,20 @@ pub fn action_unit(f: &Fmcv, name: &str) -> Option<f64> {
 pub fn arkit(f: &Fmcv) -> [(&'static str, f64); 52] {
     let mut values = [0.0f64; 52];
     let contractions = f.values();
+    let lowerers: f64 = Muscle::ALL
+        .iter()
+        .filter(|m| m.is_brow_lowerer())
+        .map(|m| f.get(*m))
+        .sum();
+    let gain = brow_lowerer_gain(f.get(Muscle::FrontalisMedialis), lowerers);
     for &(muscle, name, weight) in READ_BACK {
         if let Some(i) = ARKIT.iter().position(|n| *n == name) {
-            values[i] += weight * contractions[muscle];
+            let scale = if Muscle::ALL[muscle].is_brow_lowerer() {
+                gain
+            } else {
+                1.0
+            };
+            values[i] += weight * contractions[muscle] * scale;
         }
     }
     std::array::from_fn(|i| (ARKIT[i], values[i].clamp(0.0, 1.0)))

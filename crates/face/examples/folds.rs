@@ -1,7 +1,7 @@
 //! Counts folded (inverted) skin triangles for each muscle alone at 1.0 and
 //! for every muscle at once; `--where` prints the rest position of each.
 //!
-//! `cargo run --release -p face --example folds`
+//! `cargo run --release -p face --example folds [--where] [m12+m16 ...]`
 
 use expression::Muscle;
 use face::{Activation, Face};
@@ -17,6 +17,21 @@ fn main() {
             (m.column(), a)
         })
         .collect();
+    // Each further argument is a pose: muscle columns joined by `+`, each
+    // at 1.0 (e.g. `m12+m13+m16`).
+    for arg in std::env::args().skip(1).filter(|a| !a.starts_with("--")) {
+        let mut a = Activation::NEUTRAL;
+        for m in arg.split('+') {
+            match Muscle::parse(m) {
+                Some(m) => a.set(m, None, 1.0),
+                None => {
+                    eprintln!("folds: unknown muscle {m} (expected m1..m17 or jaw)");
+                    std::process::exit(2);
+                }
+            }
+        }
+        poses.push((arg, a));
+    }
     poses.push((
         "all".into(),
         Activation {
@@ -28,17 +43,27 @@ fn main() {
     for (name, a) in poses {
         let folded = face.folded_triangles(&face.deform(&a));
         println!("{name:<5} {}", folded.len());
+        if folded.is_empty() {
+            continue;
+        }
         if show {
             for t in folded.iter().take(12) {
-                let v = face.mesh().triangles[*t as usize][0] as usize;
-                let p = face.mesh().positions[v];
-                println!(
-                    "      at ({:.2}, {:.2}, {:.2}) {:?}",
-                    p.x,
-                    p.y,
-                    p.z,
-                    face.mesh().tags[v]
-                );
+                let posed = face.deform(&a);
+                let mut line = String::from("     ");
+                for v in face.mesh().triangles[*t as usize] {
+                    let (p, q) = (face.mesh().positions[v as usize], posed[v as usize]);
+                    line += &format!(
+                        " ({:.2}, {:.2}, {:.2})->({:.2}, {:.2}, {:.2}) {:?}",
+                        p.x,
+                        p.y,
+                        p.z,
+                        q.x,
+                        q.y,
+                        q.z,
+                        face.mesh().tags[v as usize]
+                    );
+                }
+                println!("{line}");
             }
         }
     }

@@ -1,18 +1,39 @@
-use face::shape::*;
+//! Prints how far each muscle alone at 1.0 moves the face's landmarks
+//! (centimetres; left side and the midline).
+//!
+//! `cargo run --release -p face --example probe [MUSCLE_ID ...]`
+
+use expression::Muscle;
+use face::{Activation, Face, Landmark, Side};
+
 fn main() {
-    for y in [-1.6f32, -1.2, -0.8, -0.4, 0.0, 0.4, 0.8, 1.2, 1.6, 2.0] {
-        let mut line = format!("y {y:5.1}:");
-        for x in [1.2f32, 1.6, 2.0, 2.4, 3.1, 3.8, 4.2, 4.6, 5.0] {
-            let z = front_surface(x, y).unwrap();
-            let e = eye_centre(1.0);
-            let r = EYE_RADIUS + LID_GAP;
-            let d2 = (x - e.x).powi(2) + (y - e.y).powi(2);
-            let zl = if d2 < r * r {
-                e.z + (r * r - d2).sqrt()
-            } else {
-                f32::NAN
-            };
-            line += &format!(" {z:5.2}/{zl:5.2}");
+    let face = Face::new();
+    let only: Vec<String> = std::env::args().skip(1).collect();
+    let marks = [
+        ("in_brow", Landmark::InnerBrow(Side::Left)),
+        ("out_brow", Landmark::OuterBrow(Side::Left)),
+        ("up_lid", Landmark::UpperLid(Side::Left)),
+        ("low_lid", Landmark::LowerLid(Side::Left)),
+        ("cheek", Landmark::Cheek(Side::Left)),
+        ("corner", Landmark::LipCorner(Side::Left)),
+        ("up_lip", Landmark::UpperLip),
+        ("low_lip", Landmark::LowerLip),
+    ];
+    for m in Muscle::ALL {
+        if !only.is_empty() && !only.iter().any(|o| o == m.id() || *o == m.column()) {
+            continue;
+        }
+        let mut a = Activation::NEUTRAL;
+        a.set(m, None, 1.0);
+        let posed = face.deform(&a);
+        let rest = &face.mesh().positions;
+        let mut line = format!("{:<5}", m.column());
+        for (name, l) in marks {
+            let v = face.landmark(l) as usize;
+            let d = posed[v] - rest[v];
+            if d.length() > 0.02 {
+                line += &format!(" {name} ({:+.2},{:+.2},{:+.2})", d.x, d.y, d.z);
+            }
         }
         println!("{line}");
     }

@@ -12,6 +12,10 @@
 //! - A pose is a pure function of the [`Activation`] (or an FMCV): the rest
 //!   mesh plus the sum of contraction x precomputed muscle field, then the
 //!   jaw rotation about the temporomandibular axis. No state, no order.
+//!   One interaction: the brow lowerers' contractions on each side carry
+//!   `expression::brow_lowerer_gain` (frontalis medialis overrides them,
+//!   as AU1+4 raises the inner brow; together they share one brow), see
+//!   [`Activation::effective`].
 //! - Contractions are clamped to `[0, 1]`; NaN counts as 0.
 //!
 //! ```

@@ -29,10 +29,17 @@ use crate::shape::*;
 pub(crate) enum Mask {
     /// Forehead and brows, never the lids.
     Brow,
+    /// Forehead and brows, and a third of the pull on the upper lids (the
+    /// brow lowerers push the lid down a little as the brow comes down, so
+    /// the skin between them is not crushed).
+    BrowAndLid,
     /// Upper lip side of the mouth slit (and the cheeks beside it).
     UpperLip,
     /// Lower lip side.
     LowerLip,
+    /// Lower lip side, fading out before the corners (which the slit
+    /// holds together).
+    LowerLipMiddle,
     /// Both lips (muscles at the mouth corners).
     Lips,
     /// The upper lid of one eye.
@@ -209,7 +216,7 @@ pub(crate) fn parts(muscle: Muscle, side: Side) -> Vec<Linear> {
             30.0,
             1.3,
             0.9,
-            LowerLip,
+            LowerLipMiddle,
         )],
         Mentalis => vec![
             line(p(0.55, -7.9), 1.2, p(0.55, -9.7), 30.0, 1.0, 0.7, LowerLip),
@@ -247,11 +254,8 @@ pub(crate) fn parts(muscle: Muscle, side: Side) -> Vec<Linear> {
             0.6,
             UpperLip,
         )],
-        // The brow lowerers insert above the brow, so the whole medial
-        // half of the brow lies inside their length and moves as one.
-        DepressorSupercilii => vec![line(p(1.2, 0.0), 0.8, p(1.9, 2.9), 34.0, 1.5, 0.5, Brow)],
-        CorrugatorSupercilii => vec![line(p(0.2, 1.6), 1.2, p(2.7, 1.9), 40.0, 1.5, 1.0, Brow)],
-        DepressorGlabellae => vec![line(p(0.0, -1.2), 0.6, p(0.9, 2.7), 40.0, 1.5, 0.35, Brow)],
+        // The brow lowerers are sheet fields (see `brow_sheet`).
+        DepressorSupercilii | CorrugatorSupercilii | DepressorGlabellae => Vec::new(),
         LevatorPalpebraeSuperioris => {
             let e = eye_centre(s);
             let rim = at(e.x, EYE_Y + UPPER_OPENING, 0.0);
@@ -317,12 +321,67 @@ pub(crate) fn orbit_sheet(side: f32, p: Vec3) -> Vec3 {
     let below = smoothstep(0.25, -0.9, dy);
     let above = smoothstep(0.2, 1.0, dy);
     let lateral = smoothstep(0.6, 1.8, dx * side);
-    let rise = (0.65 + 0.35 * smoothstep(0.1, 0.8, r)) * outer;
+    // The inner corner stays put: the cheek rises under the middle and
+    // outer part of the eye.
+    let medial = smoothstep(-1.7, -0.5, dx * side);
+    let rise = (0.65 + 0.35 * smoothstep(0.1, 0.8, r)) * outer * medial;
     Vec3::new(
         -side * 0.2 * lateral * rise,
         0.72 * below * rise - 0.1 * above * rise,
         0.3 * below * rise * smoothstep(0.3, 0.9, r),
     )
+}
+
+/// A smooth bump: 1 at `(cx, cy)`, falling to 0 at the ellipse with
+/// radii `(rx, ry)` above the centre and `(rx, below)` under it.
+fn bump(x: f32, y: f32, (cx, cy): (f32, f32), (rx, ry): (f32, f32), below: f32) -> f32 {
+    let ry = if y < cy { below } else { ry };
+    let r = (((x - cx) / rx).powi(2) + ((y - cy) / ry).powi(2)).sqrt();
+    1.0 - smoothstep(0.15, 1.0, r)
+}
+
+/// The brow lowerers (AU4) on `side`, at full contraction, at rest point
+/// `p`, as smooth sheets over the brow (a Waters muscle inserting in the
+/// brow moves only the skin within its zone and creases at the zone's
+/// edge; FACS describes the brow as moving as a whole):
+///
+/// - depressor supercilii (m12) pulls the head of the brow down;
+/// - corrugator supercilii (m13) draws the inner half of the brow toward
+///   the midline and down, bunching the skin between the brows;
+/// - depressor glabellae (procerus, m14) pulls the skin between the brows
+///   and the brow heads down.
+///
+/// The amplitudes are FACS's: the brow head comes down about 5 mm under
+/// each. The medial pull grows from zero at the midline with a slope far
+/// below one, so the bunched glabella cannot fold. The halves blend across
+/// the midline and sum to the whole.
+pub(crate) fn brow_sheet(muscle: Muscle, side: f32, p: Vec3) -> Vec3 {
+    let x = p.x * side;
+    let half = smoothstep(-0.3, 0.3, x);
+    if half == 0.0 || p.z < 0.0 {
+        return Vec3::ZERO;
+    }
+    let (shape, d) = match muscle {
+        Muscle::DepressorSupercilii => (
+            bump(x, p.y, (1.5, 1.5), (2.3, 2.0), 4.0),
+            Vec3::new(-0.05, -0.85, 0.0),
+        ),
+        Muscle::CorrugatorSupercilii => {
+            // The medial pull grows from the midline and spares the lids.
+            let rho = eye_rho(side, p.x, p.y);
+            let medial = smoothstep(0.0, 1.4, x) * smoothstep(0.9, 1.5, rho);
+            (
+                bump(x, p.y, (2.1, 1.6), (2.6, 1.9), 2.4),
+                Vec3::new(-0.8 * medial, -0.55, 0.08),
+            )
+        }
+        Muscle::DepressorGlabellae => (
+            bump(x, p.y, (0.9, 1.5), (2.2, 2.0), 4.5),
+            Vec3::new(0.0, -0.75, 0.0),
+        ),
+        _ => return Vec3::ZERO,
+    };
+    Vec3::new(d.x * side, d.y, d.z) * (shape * half)
 }
 
 /// Orbicularis oris as the lip presser (AU24, with AU23's tightening) on
@@ -343,10 +402,12 @@ pub(crate) fn lip_press_sheet(side: f32, p: Vec3) -> Vec3 {
     }
     let half = smoothstep(-0.3, 0.3, p.x * side);
     let across = 1.0 - smoothstep(0.55 * MOUTH_HALF_WIDTH, reach, ax);
+    // Zero at the lip line, where the two lips meet, and a squeeze of up
+    // to 40 % of the height over the red lip.
     let squeeze = if h >= 0.0 {
-        -0.5 * h * (1.0 - smoothstep(0.45, 1.3, h))
+        -0.4 * h * (1.0 - smoothstep(0.45, 1.3, h))
     } else {
-        -0.5 * h * (1.0 - smoothstep(0.55, 1.5, -h))
+        -0.4 * h * (1.0 - smoothstep(0.55, 1.5, -h))
     };
     let back = -0.22 * (1.0 - smoothstep(0.0, 0.9, h.abs()));
     Vec3::new(0.0, squeeze, back) * (half * across)
@@ -376,8 +437,27 @@ pub(crate) fn mask_weight(mask: Mask, side: f32, mesh: &Mesh, layout: &Layout, v
     match mask {
         // The brows carry the skin above the upper lid's margin with them.
         Mask::Brow => smoothstep(0.6, 1.25, rho),
+        Mask::BrowAndLid => {
+            // Near the eye: a third of the pull at the upper lid's margin,
+            // none on the lower lid; away from it, all of it.
+            // The pull on the lid fades toward the corners of the eye,
+            // where the lids meet and cannot close further.
+            let e = eye_centre(side);
+            let elevation = (p.y - e.y) / (p - e).truncate().length().max(1e-3);
+            let lid = if lower_lid {
+                0.0
+            } else {
+                smoothstep(0.15, 0.9, elevation) * (0.3 + 0.7 * smoothstep(0.45, 1.3, own_rho))
+            };
+            let near_eye = 1.0 - smoothstep(1.1, 1.7, own_rho);
+            1.0 + (lid - 1.0) * near_eye
+        }
         Mask::UpperLip => not_lids * (1.0 - lower),
         Mask::LowerLip => not_lids * lower,
+        Mask::LowerLipMiddle => {
+            let corner = smoothstep(0.4 * MOUTH_HALF_WIDTH, 1.1 * MOUTH_HALF_WIDTH, p.x.abs());
+            not_lids * lower * (1.0 - corner)
+        }
         Mask::Lips => not_lids,
         Mask::UpperLid => {
             if lower_lid {
@@ -391,7 +471,9 @@ pub(crate) fn mask_weight(mask: Mask, side: f32, mesh: &Mesh, layout: &Layout, v
             if lower_lid {
                 1.0
             } else {
-                smoothstep(0.85, 1.2, own_rho)
+                // Skin below the eye line moves with the lower lid.
+                let below = smoothstep(0.1, -0.3, p.y - EYE_Y);
+                smoothstep(0.85, 1.2, own_rho).max(below)
             }
         }
     }

@@ -1,9 +1,9 @@
-use expression::{Fmcv, Muscle};
+use expression::{brow_lowerer_gain, Fmcv, Muscle};
 use glam::Vec3;
 
 use crate::landmarks::{find_landmarks, Landmark};
 use crate::mesh::{build, Layout, Mesh, Side, Tag};
-use crate::muscles::{lip_press_sheet, mask_weight, orbit_sheet, parts, Mask};
+use crate::muscles::{brow_sheet, lip_press_sheet, mask_weight, orbit_sheet, parts, Mask};
 use crate::shape::*;
 use crate::wrinkles::{darkening, MAX_DARKENING};
 
@@ -62,6 +62,33 @@ impl Activation {
         }
     }
 
+    /// The contractions the fields are scaled by: the brow lowerers carry
+    /// [`expression::brow_lowerer_gain`] of their side (frontalis medialis
+    /// overrides them; together they share one brow); every other value
+    /// is as given, clamped to `[0, 1]` (NaN as 0). A glTF rig reproduces
+    /// the pose with these as its morph weights.
+    pub fn effective(&self) -> Activation {
+        let mut out = Activation {
+            left: self.left.map(sanitize),
+            right: self.right.map(sanitize),
+            jaw: sanitize(self.jaw),
+        };
+        let lowerers: Vec<usize> = Muscle::ALL
+            .iter()
+            .filter(|m| m.is_brow_lowerer())
+            .map(|m| m.index())
+            .collect();
+        let m8 = Muscle::FrontalisMedialis.index();
+        for side in [&mut out.left, &mut out.right] {
+            let sum: f32 = lowerers.iter().map(|&i| side[i]).sum();
+            let gain = brow_lowerer_gain(side[m8] as f64, sum as f64) as f32;
+            for &i in &lowerers {
+                side[i] *= gain;
+            }
+        }
+        out
+    }
+
     pub fn get(&self, muscle: Muscle, side: Side) -> f32 {
         if muscle == Muscle::Jaw {
             return self.jaw;
@@ -116,7 +143,12 @@ impl Face {
         let mirror = mirror_map(&mesh);
         for m in Muscle::ALL.iter().take(MUSCLES) {
             let mut f = muscle_field(*m, Side::Left, &mesh, &layout);
-            smooth_field(&mut f, &neighbours, SMOOTHING_PASSES);
+            // The lip presser's sheet is smooth by construction and is
+            // zero on the lip line; averaging would carry each lip's
+            // squeeze onto the line, where the lips meet.
+            if *m != Muscle::OrbicularisOris {
+                smooth_field(&mut f, &neighbours, SMOOTHING_PASSES);
+            }
             tangent_on_lids(&mut f, &mesh, &layout);
             let right: Vec<Vec3> = (0..f.len())
                 .map(|v| {
@@ -127,7 +159,7 @@ impl Face {
             dense.push(f);
             dense.push(right);
         }
-        seal_lips(&mut dense, &layout);
+        seal_lips(&mut dense, &layout, &neighbours, &mirror);
         carry_upper_lip(&mut dense, &mesh, &layout);
         limit_lid_closure(&mut dense, &mesh, &layout);
         let fields = dense
@@ -231,6 +263,7 @@ impl Face {
     pub fn deform_into(&self, a: &Activation, out: &mut Vec<Vec3>) {
         out.clear();
         out.extend_from_slice(&self.mesh.positions);
+        let a = a.effective();
         for m in 0..MUSCLES {
             for (s, c) in [(0, a.left[m]), (1, a.right[m])] {
                 let c = sanitize(c);
@@ -366,6 +399,17 @@ fn muscle_field(muscle: Muscle, side: Side, mesh: &Mesh, layout: &Layout) -> Vec
             }
         }
     }
+    if matches!(
+        muscle,
+        Muscle::DepressorSupercilii | Muscle::CorrugatorSupercilii | Muscle::DepressorGlabellae
+    ) {
+        for (v, slot) in out.iter_mut().enumerate().take(layout.skin_count) {
+            let d = brow_sheet(muscle, s, mesh.positions[v]);
+            if d != Vec3::ZERO {
+                *slot = d * mask_weight(Mask::BrowAndLid, s, mesh, layout, v);
+            }
+        }
+    }
     if muscle == Muscle::OrbicularisOculiOrbitalis {
         for (v, slot) in out.iter_mut().enumerate().take(layout.skin_count) {
             let d = orbit_sheet(s, mesh.positions[v]);
@@ -481,7 +525,18 @@ fn tangent_on_lids(out: &mut [Vec3], mesh: &Mesh, layout: &Layout) {
 /// the corner parts of orbicularis oris) move the two lip margins alike,
 /// so they keep the lips sealed; only the jaw and the muscles of one lip
 /// part them.
-fn seal_lips(fields: &mut [Vec<Vec3>], layout: &Layout) {
+fn seal_lips(fields: &mut [Vec<Vec3>], layout: &Layout, neighbours: &[Vec<u32>], mirror: &[u32]) {
+    // Across the sealed slit the two copies of a rim vertex are one point
+    // of the skin: joined, a few passes of averaging spread the corner
+    // muscles' pull on the rim into both lips, so the rows next to the
+    // rim do not lag behind it (they would fold with the jaw).
+    let mut joined = neighbours.to_vec();
+    for &(u, l) in &layout.mouth_rim {
+        let (u, l) = (u as usize, l as usize);
+        let (nu, nl) = (neighbours[u].clone(), neighbours[l].clone());
+        joined[u].extend(nl);
+        joined[l].extend(nu);
+    }
     let corner_muscles = [
         Muscle::ZygomaticMajor,
         Muscle::Triangularis,
@@ -493,13 +548,40 @@ fn seal_lips(fields: &mut [Vec<Vec3>], layout: &Layout) {
             let f = &mut fields[m.index() * 2 + s];
             for &(u, l) in &layout.mouth_rim {
                 let (u, l) = (u as usize, l as usize);
-                let mean = (f[u] + f[l]) * 0.5;
+                let mut mean = (f[u] + f[l]) * 0.5;
+                if m == Muscle::OrbicularisOris {
+                    // The press closes both lips onto the lip line,
+                    // which stays where it is.
+                    mean.y = 0.0;
+                }
                 f[u] = mean;
                 f[l] = mean;
             }
         }
+        if m != Muscle::OrbicularisOris {
+            // Smoothed on the left, mirrored to the right, so the face
+            // stays symmetric.
+            let f = &mut fields[m.index() * 2];
+            smooth_field(f, &joined, SEAL_PASSES);
+            for &(u, l) in &layout.mouth_rim {
+                let (u, l) = (u as usize, l as usize);
+                let mean = (f[u] + f[l]) * 0.5;
+                f[u] = mean;
+                f[l] = mean;
+            }
+            let right: Vec<Vec3> = (0..f.len())
+                .map(|v| {
+                    let d = f[mirror[v] as usize];
+                    Vec3::new(-d.x, d.y, d.z)
+                })
+                .collect();
+            fields[m.index() * 2 + 1] = right;
+        }
     }
 }
+
+/// Passes of averaging across the sealed mouth slit (see `seal_lips`).
+const SEAL_PASSES: usize = 6;
 
 /// The lips touch at rest: a muscle that moves the lower lip's margin up
 /// carries the upper margin with it, so no contraction makes the lower lip
@@ -583,25 +665,39 @@ fn jaw_weights(mesh: &Mesh, layout: &Layout) -> (Vec<u32>, Vec<f32>) {
                 let ax = p.x.abs();
                 let lateral = 1.0 - smoothstep(4.5, 7.0, ax);
                 let back = smoothstep(-6.0, -2.0, p.z);
+                // The upper lip near the corners follows a little, so
+                // the opening is an oval rather than a grin.
+                let corner = smoothstep(0.45 * MOUTH_HALF_WIDTH, MOUTH_HALF_WIDTH, ax)
+                    * (1.0 - smoothstep(MOUTH_HALF_WIDTH, 1.6 * MOUTH_HALF_WIDTH, ax));
+                let near = 1.0 - smoothstep(0.0, 0.9, p.y - MOUTH_Y);
+                let upper = 0.4 * corner * near * back;
+                let d = MOUTH_Y - p.y;
+                // Along the lower lip the weight falls from 1 at the
+                // middle to about a half at the corners: the corners
+                // come down with the jaw, less than the middle.
+                let k = 1.0 - smoothstep(0.0, 1.5 * MOUTH_HALF_WIDTH, ax);
+                let rim = 0.45 + 0.55 * k;
+                let vertical = rim + (1.0 - rim) * smoothstep(0.0, 2.8, d);
+                let fade = 1.0 - smoothstep(1.0 * MOUTH_HALF_WIDTH, 2.2 * MOUTH_HALF_WIDTH, ax);
+                let lower = vertical * fade.max(smoothstep(0.5, 3.5, d)) * lateral * back;
+                // The slit separates the lips; beyond the corners the skin
+                // is whole, so the two sides blend across the lip line over
+                // a band that widens away from the corner.
+                // At the corner itself both sides meet halfway.
+                let hard = if layout.lower_lip_side[v] { 1.0 } else { 0.0 };
+                let beyond = ax - MOUTH_HALF_WIDTH;
+                let meet = 1.0 - smoothstep(0.0, 0.6, (p.y - MOUTH_Y).abs());
+                let t = if beyond <= 0.0 {
+                    hard + (0.5 - hard) * meet * smoothstep(-0.5, 0.0, beyond)
+                } else {
+                    let band = 0.15 + 0.6 * beyond;
+                    let soft = smoothstep(band, -band, p.y - MOUTH_Y);
+                    soft + (0.5 - soft) * meet * (1.0 - smoothstep(0.0, 0.4, beyond))
+                };
                 if tag == Tag::Scalp {
                     0.0
-                } else if !layout.lower_lip_side[v] {
-                    // The upper lip near the corners follows a little, so
-                    // the opening is an oval rather than a grin.
-                    let corner = smoothstep(0.45 * MOUTH_HALF_WIDTH, MOUTH_HALF_WIDTH, ax)
-                        * (1.0 - smoothstep(MOUTH_HALF_WIDTH, 1.6 * MOUTH_HALF_WIDTH, ax));
-                    let near = 1.0 - smoothstep(0.0, 0.9, p.y - MOUTH_Y);
-                    0.4 * corner * near * back
                 } else {
-                    let d = MOUTH_Y - p.y;
-                    // Along the lower lip the weight falls from 1 at the
-                    // middle to about a half at the corners: the corners
-                    // come down with the jaw, less than the middle.
-                    let k = 1.0 - smoothstep(0.0, 1.5 * MOUTH_HALF_WIDTH, ax);
-                    let rim = 0.45 + 0.55 * k;
-                    let vertical = rim + (1.0 - rim) * smoothstep(0.0, 2.8, d);
-                    let fade = 1.0 - smoothstep(1.0 * MOUTH_HALF_WIDTH, 2.2 * MOUTH_HALF_WIDTH, ax);
-                    vertical * fade.max(smoothstep(0.5, 3.5, d)) * lateral * back
+                    upper + (lower - upper) * t
                 }
             }
             _ => 0.0,

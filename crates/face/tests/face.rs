@@ -237,72 +237,68 @@ fn orbicularis_oris_presses_the_lips_thin_without_narrowing_the_mouth() {
 
 // ---- folds ----------------------------------------------------------------
 
-/// Poses that must not fold the skin: each muscle alone at 1.0 (but the
-/// ones still listed in `FOLDING`), the six emotions at 0.3, 0.6 and 1.0,
-/// the 15 blends at 0.8/0.8, both through the paper's rules.
+/// No pose folds the skin: each muscle alone at 1.0, every muscle at once
+/// (with and without the jaw), the six emotions at 0.3, 0.6 and 1.0 and
+/// the 15 blends at 0.8/0.8 through the paper's rules, 300 seeded random
+/// FMCVs and 300 random activations with each side drawn on its own.
 #[test]
 fn no_pose_folds_the_skin() {
-    // Still folding a few triangles at 1.0 (open work in issue 10; the
-    // README's face section lists them). The test fails if one stops
-    // folding, so the list stays exact.
-    const FOLDING: [Muscle; 3] = [
-        Muscle::CorrugatorSupercilii,
-        Muscle::OrbicularisOculiOrbitalis,
-        Muscle::Jaw,
-    ];
+    let mut poses: Vec<(String, Activation)> = Vec::new();
     for m in Muscle::ALL {
         let mut a = Activation::NEUTRAL;
         a.set(m, None, 1.0);
-        let folded = face().folded_triangles(&face().deform(&a)).len();
-        if FOLDING.contains(&m) {
-            assert!(
-                folded > 0,
-                "{} no longer folds: drop it from FOLDING",
-                m.id()
-            );
-        } else {
-            assert_eq!(folded, 0, "{} at 1.0 folds {folded} triangles", m.id());
-        }
+        poses.push((format!("{} at 1.0", m.id()), a));
     }
-    // Emotion poses that still fold (open work, listed in the README).
-    // The folds sit around the eyes, where the brow lowerers, both parts of
-    // orbicularis oculi and the lid limit meet.
-    const FOLDING_POSES: [&str; 16] = [
-        "sadness 0.6",
-        "sadness 1",
-        "happiness 1",
-        "anger 1",
-        "fear 0.6",
-        "fear 1",
-        "surprise 1",
-        "sadness+happiness",
-        "sadness+anger",
-        "sadness+fear",
-        "sadness+disgust",
-        "sadness+surprise",
-        "happiness+anger",
-        "anger+disgust",
-        "anger+surprise",
-        "fear+surprise",
-    ];
+    for jaw in [0.0, 1.0] {
+        let all = Activation {
+            left: [1.0; 17],
+            right: [1.0; 17],
+            jaw,
+        };
+        poses.push((format!("every muscle at 1.0, jaw {jaw}"), all));
+    }
     let system = System::default();
-    let mut poses = Vec::new();
     for e in Emotion::ALL {
         for level in [0.3, 0.6, 1.0] {
             let fmcv = system.evaluate(&Esv::single(e, level).unwrap()).fmcv;
-            poses.push((format!("{} {level}", e.id()), fmcv));
+            poses.push((format!("{} {level}", e.id()), Activation::from_fmcv(&fmcv)));
         }
     }
     for (a, b) in Emotion::pairs() {
         let esv = Esv::single(a, 0.8).unwrap().with(b, 0.8).unwrap();
-        poses.push((format!("{}+{}", a.id(), b.id()), system.evaluate(&esv).fmcv));
+        let fmcv = system.evaluate(&esv).fmcv;
+        poses.push((
+            format!("{}+{}", a.id(), b.id()),
+            Activation::from_fmcv(&fmcv),
+        ));
+    }
+    let mut seed = 0x5eed_f00d_u64;
+    let mut next = || {
+        // SplitMix64.
+        seed = seed.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = seed;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        ((z ^ (z >> 31)) >> 40) as f32 / (1u64 << 24) as f32
+    };
+    for i in 0..300 {
+        let fmcv = Fmcv::new(std::array::from_fn(|_| next() as f64)).unwrap();
+        poses.push((format!("random FMCV {i}"), Activation::from_fmcv(&fmcv)));
+    }
+    for i in 0..300 {
+        let left = std::array::from_fn(|_| next());
+        let right = std::array::from_fn(|_| next());
+        let jaw = next();
+        poses.push((format!("random sides {i}"), Activation { left, right, jaw }));
     }
     let folding: Vec<String> = poses
-        .into_iter()
-        .filter(|(_, fmcv)| !face().folded_triangles(&face().pose(fmcv)).is_empty())
-        .map(|(name, _)| name)
+        .iter()
+        .filter_map(|(name, a)| {
+            let n = face().folded_triangles(&face().deform(a)).len();
+            (n > 0).then(|| format!("{name}: {n} triangles"))
+        })
         .collect();
-    assert_eq!(folding, FOLDING_POSES, "poses that fold the skin");
+    assert!(folding.is_empty(), "poses that fold the skin: {folding:#?}");
 }
 
 #[test]

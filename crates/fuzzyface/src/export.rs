@@ -34,12 +34,15 @@ pub fn target_names() -> Vec<String> {
     v
 }
 
-/// Morph weights of an activation, in [`target_names`] order.
+/// Morph weights of an activation, in [`target_names`] order: its
+/// effective contractions ([`Activation::effective`]: the brow lowerers
+/// carry their gain), so the rig shows what fuzzyface's face shows.
 pub fn weights(a: &Activation) -> Vec<f32> {
+    let a = a.effective();
     let mut v = Vec::with_capacity(2 * MUSCLES);
     for i in 0..MUSCLES {
-        v.push(a.left[i].clamp(0.0, 1.0));
-        v.push(a.right[i].clamp(0.0, 1.0));
+        v.push(a.left[i]);
+        v.push(a.right[i]);
     }
     v
 }
