@@ -79,9 +79,10 @@ pub struct Mesh {
     pub colors: Vec<Vec3>,
     pub tags: Vec<Tag>,
     pub triangles: Vec<[u32; 3]>,
-    /// The first `one_sided` triangles are the skin, wound
-    /// counter-clockwise seen from outside; a renderer may cull them when
-    /// they face away. The other parts need both sides.
+    /// The first `one_sided` triangles are the skin and then the two
+    /// eyeballs, closed surfaces wound counter-clockwise seen from
+    /// outside; a renderer may cull them when they face away. The other
+    /// parts need both sides.
     pub one_sided: usize,
 }
 
@@ -385,7 +386,11 @@ pub(crate) fn build() -> (Mesh, Layout) {
     }
 
     let layout_partial = (eye_rims, mouth_rim, mouth_corners, skin_count);
+    // The eyeballs are closed and wound outward too: they follow the skin
+    // inside the one-sided range, so their far halves are culled.
+    debug_assert_eq!(b.mesh.triangles.len(), b.mesh.one_sided);
     eyes(&mut b);
+    b.mesh.one_sided = b.mesh.triangles.len();
     mouth_parts(&mut b);
     ears_and_neck(&mut b);
 

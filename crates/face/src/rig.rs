@@ -73,11 +73,12 @@ impl Activation {
             right: self.right.map(sanitize),
             jaw: sanitize(self.jaw),
         };
-        let lowerers: Vec<usize> = Muscle::ALL
-            .iter()
-            .filter(|m| m.is_brow_lowerer())
-            .map(|m| m.index())
-            .collect();
+        let lowerers = [
+            Muscle::DepressorSupercilii.index(),
+            Muscle::CorrugatorSupercilii.index(),
+            Muscle::DepressorGlabellae.index(),
+        ];
+        debug_assert!(lowerers.iter().all(|&i| Muscle::ALL[i].is_brow_lowerer()));
         let m8 = Muscle::FrontalisMedialis.index();
         for side in [&mut out.left, &mut out.right] {
             let sum: f32 = lowerers.iter().map(|&i| side[i]).sum();
@@ -343,7 +344,8 @@ impl Face {
         sum.into_iter().fold(0.0, f32::max)
     }
 
-    /// Skin triangles that `posed` folds over: their normal turns by more
+    /// One-sided triangles (the skin; the eyeballs never move) that `posed`
+    /// folds over: their normal turns by more
     /// than 90 degrees from the rest normal, so the surface has inverted
     /// there. Returns triangle indices (into the mesh's triangles).
     pub fn folded_triangles(&self, posed: &[Vec3]) -> Vec<u32> {

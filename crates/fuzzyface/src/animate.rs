@@ -8,7 +8,10 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
 use expression::{DisplayRules, Esv, Expression, Fmcv, System, Timeline, VisemeTrack};
-use face::Activation;
+use std::sync::Arc;
+
+use face::{Activation, Face};
+use rayon::prelude::*;
 use render::{Image, Options};
 
 use crate::cli::esv_object;
@@ -143,13 +146,17 @@ pub fn progress(len: usize, what: &str) -> indicatif::ProgressBar {
     bar
 }
 
-/// Renders the frames of `states` one at a time, so an animation of any
-/// length needs memory for one frame only.
+/// Renders the frames of `states` in batches of a few per core, in
+/// parallel, so an animation of any length needs memory for a few frames
+/// only and both cores are busy. Frames come out in order.
 pub struct Frames<'a> {
     states: &'a [FrameState],
     view: View,
     options: Options,
-    renderer: FaceRenderer,
+    face: Arc<Face>,
+    /// Rendered frames `first..first + batch.len()`.
+    batch: Vec<Image>,
+    first: usize,
 }
 
 impl<'a> Frames<'a> {
@@ -158,7 +165,9 @@ impl<'a> Frames<'a> {
             states,
             view,
             options: *options,
-            renderer: FaceRenderer::default(),
+            face: Arc::new(Face::new()),
+            batch: Vec::new(),
+            first: 0,
         }
     }
 
@@ -166,9 +175,27 @@ impl<'a> Frames<'a> {
         self.states.len()
     }
 
+    /// Frame `k`. Sequential calls render ahead in parallel batches; a
+    /// call out of order renders a new batch from `k`.
     pub fn render(&mut self, k: usize) -> Image {
-        let a = Activation::from_fmcv(&self.states[k].fmcv);
-        self.renderer.render(&a, self.view, &self.options)
+        if k < self.first || k >= self.first + self.batch.len() {
+            let n = (2 * rayon::current_num_threads()).max(1);
+            let end = (k + n).min(self.states.len());
+            self.batch = self.render_set(&(k..end).collect::<Vec<_>>());
+            self.first = k;
+        }
+        self.batch[k - self.first].clone()
+    }
+
+    /// Frames `ks`, rendered in parallel, in that order.
+    pub fn render_set(&self, ks: &[usize]) -> Vec<Image> {
+        let (face, view, options) = (&self.face, self.view, &self.options);
+        ks.par_iter()
+            .map_init(
+                || FaceRenderer::new(face.clone()),
+                |r, &k| r.render(&Activation::from_fmcv(&self.states[k].fmcv), view, options),
+            )
+            .collect()
     }
 }
 
@@ -182,7 +209,7 @@ struct Palette {
 
 impl Palette {
     /// From up to 9 frames spread evenly over the animation.
-    fn new(frames: &mut Frames) -> Palette {
+    fn new(frames: &Frames) -> Palette {
         let n = frames.len();
         let picks: Vec<usize> = if n <= 9 {
             (0..n).collect()
@@ -190,8 +217,7 @@ impl Palette {
             (0..9).map(|i| i * (n - 1) / 8).collect()
         };
         let mut sample = Vec::new();
-        for k in picks {
-            let img = frames.render(k);
+        for img in frames.render_set(&picks) {
             for px in img.rgba.chunks_exact(4).step_by(3) {
                 sample.extend_from_slice(&[px[0], px[1], px[2], 255]);
             }

@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{bail, Context, Result};
 use expression::{Emotion, Esv, Expression, Fmcv, Mode, Muscle, System};
 use face::{Activation, Side};
+use rayon::prelude::*;
 use render::{draw_text, text_width, Background, Image, Options};
 use serde::Serialize;
 
@@ -282,34 +283,48 @@ pub fn write_figures(
 ) -> Result<Vec<PathBuf>> {
     std::fs::create_dir_all(out)
         .with_context(|| format!("cannot create the output directory {}", out.display()))?;
-    let mut renderer = FaceRenderer::default();
     let opts = options(size, supersample, false)
         .map_err(|e| anyhow::anyhow!("--size/--supersample: {e}"))?;
     let mut written = Vec::new();
     let mut entries = Vec::new();
     let mut sheets = Vec::new();
-    for (name, caption, panels) in figures() {
-        let mut row = Vec::new();
-        for p in panels {
-            let Expression { mode, fmcv } = system.evaluate(&p.esv);
-            let img = renderer.render(&Activation::from_fmcv(&fmcv), View::Front, &opts);
-            let path = out.join(&p.file);
-            img.save_png(&path)?;
-            written.push(path);
-            entries.push(FigureEntry {
-                file: p.file.clone(),
-                figure: name.to_string(),
-                label: p.label.clone(),
-                view: View::Front.id(),
-                esv: esv_json(&p.esv),
-                mode: mode_name(&mode),
-                fmcv: fmcv_json(&fmcv),
-            });
-            row.push((img, p.label));
-        }
+    // Every panel is rendered in parallel (one renderer per worker), then
+    // the files are written in order.
+    let face = std::sync::Arc::new(face::Face::new());
+    let figures = figures();
+    let panels: Vec<(usize, &Panel, Expression)> = figures
+        .iter()
+        .enumerate()
+        .flat_map(|(f, (_, _, panels))| panels.iter().map(move |p| (f, p)))
+        .map(|(f, p)| (f, p, system.evaluate(&p.esv)))
+        .collect();
+    let images: Vec<Image> = panels
+        .par_iter()
+        .map_init(
+            || FaceRenderer::new(face.clone()),
+            |r, (_, _, x)| r.render(&Activation::from_fmcv(&x.fmcv), View::Front, &opts),
+        )
+        .collect();
+    let mut rows: Vec<Vec<(Image, String)>> = vec![Vec::new(); figures.len()];
+    for ((f, p, Expression { mode, fmcv }), img) in panels.iter().zip(images) {
+        let path = out.join(&p.file);
+        img.save_png(&path)?;
+        written.push(path);
+        entries.push(FigureEntry {
+            file: p.file.clone(),
+            figure: figures[*f].0.to_string(),
+            label: p.label.clone(),
+            view: View::Front.id(),
+            esv: esv_json(&p.esv),
+            mode: mode_name(mode),
+            fmcv: fmcv_json(fmcv),
+        });
+        rows[*f].push((img, p.label.clone()));
+    }
+    for ((name, caption, _), row) in figures.iter().zip(&rows) {
         let file = format!("{name}.png");
         let path = out.join(&file);
-        sheet(&row, caption).save_png(&path)?;
+        sheet(row, caption).save_png(&path)?;
         written.push(path);
         sheets.push(file);
     }

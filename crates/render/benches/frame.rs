@@ -1,5 +1,7 @@
-//! ESV -> FMCV -> deformed mesh -> shaded 512 x 512 frame, on one thread,
-//! and the deformation and the raster timed alone.
+//! ESV -> FMCV -> deformed mesh and wrinkle colours -> shaded 512 x 512
+//! frame, on one thread, and the deformation and the raster timed alone.
+//! Supersample 3 is the default quality of `fuzzyface render` and
+//! `figures`; 1 is one sample per pixel.
 //!
 //! `scripts/bench-frame` runs this and prints frames per second.
 
@@ -25,8 +27,9 @@ fn esvs() -> Vec<Esv> {
     v
 }
 
-/// The whole frame: rules, deformation, normals, raster and shading.
-#[divan::bench(args = [1, 2])]
+/// The whole frame: rules, deformation, wrinkle colours, normals, raster
+/// and shading.
+#[divan::bench(args = [1, 2, 3])]
 fn frame(bencher: Bencher, supersample: u32) {
     let system = System::default();
     let face = Face::new();
@@ -34,6 +37,7 @@ fn frame(bencher: Bencher, supersample: u32) {
     let mut scratch = system.scratch();
     let mut positions = Vec::new();
     let mut normals = Vec::new();
+    let mut colors = Vec::new();
     let mut image = Image::new(512, 512);
     let mut options = Options::square(512);
     options.supersample = supersample;
@@ -42,12 +46,14 @@ fn frame(bencher: Bencher, supersample: u32) {
     bencher.bench_local(|| {
         let x = system.evaluate_with(&esvs[k % esvs.len()], &mut scratch);
         k += 1;
-        face.deform_into(&Activation::from_fmcv(&x.fmcv), &mut positions);
+        let a = Activation::from_fmcv(&x.fmcv);
+        face.deform_into(&a, &mut positions);
+        face.shade_into(&a, &mut colors);
         vertex_normals(&positions, &face.mesh().triangles, &mut normals);
         let scene = Scene {
             positions: &positions,
             normals: &normals,
-            colors: &face.mesh().colors,
+            colors: &colors,
             triangles: &face.mesh().triangles,
             one_sided: face.mesh().one_sided,
         };
@@ -77,7 +83,7 @@ fn deformation(bencher: Bencher) {
 }
 
 /// Raster and shading alone, of a posed face.
-#[divan::bench(args = [1, 2])]
+#[divan::bench(args = [1, 2, 3])]
 fn raster(bencher: Bencher, supersample: u32) {
     let system = System::default();
     let face = Face::new();

@@ -1,7 +1,9 @@
 //! A small software renderer: a z-buffer rasterizer with perspective
-//! camera, per-pixel shading from a key and a fill light, vertex colours,
-//! supersampled anti-aliasing and PNG output. Deterministic: the same
-//! scene gives the same bytes.
+//! camera, Blinn-Phong lighting from a key and a fill light evaluated at
+//! the vertices and interpolated (Gouraud; the meshes it is made for are
+//! dense, a triangle covers a few pixels), vertex colours, supersampled
+//! anti-aliasing and PNG output. Deterministic: the same scene gives the
+//! same bytes.
 //!
 //! # Conventions
 //!
@@ -13,9 +15,11 @@
 //!   counter-clockwise seen from outside) are culled when they face away;
 //!   the rest are drawn from both sides and lit with the normal turned
 //!   toward the viewer.
-//! - Rendering is two passes: visibility (nearest triangle and
-//!   perspective-correct barycentrics per sample), then shading once per
-//!   pixel when all its samples see one triangle, per sample otherwise.
+//! - Rendering is two passes: visibility (the nearest triangle per
+//!   sample, rasterized span by span), then resolve: a pixel whose
+//!   samples all see one triangle is shaded once at its centre; otherwise
+//!   each triangle among its samples is shaded once at the mean position
+//!   of its samples (perspective-correct) and weighted by their count.
 
 mod font;
 mod image;

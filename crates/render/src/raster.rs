@@ -123,6 +123,10 @@ impl Options {
 
 const NONE: u32 = u32::MAX;
 
+/// Bounding boxes up to this many samples wide are rasterized sample by
+/// sample, wider ones by spans.
+const SMALL: usize = 6;
+
 /// `floor` without a library call (SSE2 has no rounding instruction);
 /// screen coordinates are far inside the `i32` range once culled.
 #[inline]
@@ -169,9 +173,9 @@ fn py0(y: usize) -> f32 {
 pub struct Renderer {
     depth: Vec<f32>,
     tri: Vec<u32>,
-    bary: Vec<[f32; 2]>,
     screen: Vec<Vec4>,
     linear: Vec<Vec3>,
+    lit: Vec<Vec3>,
 }
 
 fn srgb_to_linear(c: f32) -> f32 {
@@ -241,15 +245,16 @@ impl Renderer {
         ((t1 - t0).as_secs_f64(), (t2 - t1).as_secs_f64())
     }
 
-    /// Visibility pass: for each sample the nearest triangle and its
-    /// perspective-correct barycentrics.
+    /// Visibility pass: for each sample the nearest triangle. Each row of
+    /// a triangle's bounding box is cut to the span its three edges
+    /// allow, so only covered samples are visited; depth (`z / w`) is
+    /// affine in screen space and steps by a constant along the span.
     fn rasterize(&mut self, scene: &Scene, camera: &Camera, w: usize, h: usize) {
         let n = w * h;
         self.depth.clear();
         self.depth.resize(n, f32::INFINITY);
         self.tri.clear();
         self.tri.resize(n, NONE);
-        self.bary.resize(n, [0.0; 2]);
         let m = camera.matrix(w as f32 / h as f32);
         self.screen.clear();
         self.screen.extend(scene.positions.iter().map(|p| {
@@ -275,7 +280,6 @@ impl Renderer {
             }
             // Orient counter-clockwise in screen space (both faces drawn).
             let (b, c) = if area < 0.0 { (c, b) } else { (b, c) };
-            let flip = area < 0.0;
             // Samples whose centre (x + 0.5, y + 0.5) lies in the bounding
             // box.
             let min_x = ceil(a.x.min(b.x).min(c.x) - 0.5).max(0) as usize;
@@ -286,51 +290,104 @@ impl Renderer {
                 continue;
             }
             let (max_x, max_y) = (max_x as usize, max_y as usize);
-            // Edge function of the edge opposite vertex i, positive inside:
+            // Edge function of the edge opposite vertex i at the box's
+            // first sample, and its steps along x and y; positive inside,
             // e0 + e1 + e2 = area. Samples on an edge count for both
-            // triangles (no gaps; the depth test keeps one).
+            // triangles (no gaps; the depth test keeps one), and a sliver
+            // of tolerance keeps rounding from opening cracks.
             let area = area.abs();
+            let (x0, y0) = (px0(min_x), py0(min_y));
             let edge = |p: Vec4, q: Vec4| {
-                let e = (q.x - p.x) * (py0(min_y) - p.y) - (q.y - p.y) * (px0(min_x) - p.x);
-                (e, -(q.y - p.y), q.x - p.x)
+                let e = (q.x - p.x) * (y0 - p.y) - (q.y - p.y) * (x0 - p.x);
+                (e + 1e-5 * area, -(q.y - p.y), q.x - p.x)
             };
             let e = [edge(b, c), edge(c, a), edge(a, b)];
-            let mut row = [e[0].0, e[1].0, e[2].0];
-            let sx = [e[0].1, e[1].1, e[2].1];
-            let sy = [e[0].2, e[1].2, e[2].2];
             let inv_area = 1.0 / area;
-            for y in min_y..=max_y {
-                let mut f = row;
-                let base = y * w;
-                for x in min_x..=max_x {
-                    if f[0] >= 0.0 && f[1] >= 0.0 && f[2] >= 0.0 {
-                        let l0 = f[0] * inv_area;
-                        let l1 = f[1] * inv_area;
-                        let l2 = f[2] * inv_area;
-                        let z = l0 * a.z + l1 * b.z + l2 * c.z;
-                        let i = base + x;
-                        if z < self.depth[i] && z > -1.0 {
-                            self.depth[i] = z;
-                            self.tri[i] = t as u32;
-                            // Perspective-correct weights of the original
-                            // vertices 1 and 2.
-                            let q0 = l0 * a.w;
-                            let q1 = l1 * b.w;
-                            let q2 = l2 * c.w;
-                            let s = 1.0 / (q0 + q1 + q2);
-                            let (wb, wc) = (q1 * s, q2 * s);
-                            self.bary[i] = if flip { [wc, wb] } else { [wb, wc] };
+            // Depth at the first sample and its steps.
+            let dzdx = (e[0].1 * a.z + e[1].1 * b.z + e[2].1 * c.z) * inv_area;
+            let dzdy = (e[0].2 * a.z + e[1].2 * b.z + e[2].2 * c.z) * inv_area;
+            let z0 = ((e[0].0 - 1e-5 * area) * a.z
+                + (e[1].0 - 1e-5 * area) * b.z
+                + (e[2].0 - 1e-5 * area) * c.z)
+                * inv_area;
+            let t = t as u32;
+            let bw = max_x - min_x + 1;
+            if bw <= SMALL {
+                // A small box: test each sample (cheaper than the spans'
+                // divisions).
+                for y in min_y..=max_y {
+                    let dy = (y - min_y) as f32;
+                    let mut f = e.map(|(f0, _, sy)| f0 + sy * dy);
+                    let mut z = z0 + dzdy * dy;
+                    let base = y * w + min_x;
+                    let depth = &mut self.depth[base..base + bw];
+                    let tris = &mut self.tri[base..base + bw];
+                    for (d, id) in depth.iter_mut().zip(tris.iter_mut()) {
+                        // Branch-free: inside or not is unpredictable.
+                        let hit =
+                            (f[0] >= 0.0) & (f[1] >= 0.0) & (f[2] >= 0.0) & (z < *d) & (z > -1.0);
+                        *d = if hit { z } else { *d };
+                        *id = if hit { t } else { *id };
+                        for k in 0..3 {
+                            f[k] += e[k].1;
                         }
-                    }
-                    for k in 0..3 {
-                        f[k] += sx[k];
+                        z += dzdx;
                     }
                 }
+                continue;
+            }
+            let inv_sx = e.map(|(_, sx, _)| if sx != 0.0 { 1.0 / sx } else { 0.0 });
+            let last = (max_x - min_x) as f32;
+            for y in min_y..=max_y {
+                let dy = (y - min_y) as f32;
+                // The span [lo, hi] (offsets from min_x) where every edge
+                // function f0 + sy * dy + sx * x is at least zero.
+                let (mut lo, mut hi) = (0.0f32, last);
                 for k in 0..3 {
-                    row[k] += sy[k];
+                    let (f0, sx, sy) = e[k];
+                    let f = f0 + sy * dy;
+                    if sx > 0.0 {
+                        lo = lo.max(-f * inv_sx[k]);
+                    } else if sx < 0.0 {
+                        hi = hi.min(-f * inv_sx[k]);
+                    } else if f < 0.0 {
+                        hi = -1.0;
+                    }
+                }
+                if hi < lo {
+                    continue;
+                }
+                let (lo, hi) = (ceil(lo).max(0) as usize, floor(hi));
+                if hi < lo as isize {
+                    continue;
+                }
+                let hi = hi as usize;
+                let base = y * w + min_x;
+                let depth = &mut self.depth[base + lo..=base + hi];
+                let tris = &mut self.tri[base + lo..=base + hi];
+                let mut z = z0 + dzdy * dy + dzdx * lo as f32;
+                for (d, id) in depth.iter_mut().zip(tris.iter_mut()) {
+                    let hit = (z < *d) & (z > -1.0);
+                    *d = if hit { z } else { *d };
+                    *id = if hit { t } else { *id };
+                    z += dzdx;
                 }
             }
         }
+    }
+
+    /// Perspective-correct barycentric weights of vertices 1 and 2 of
+    /// triangle `t` at sample-space point `(x, y)`.
+    fn barycentrics(&self, scene: &Scene, t: u32, x: f32, y: f32) -> [f32; 2] {
+        let [a, b, c] = scene.triangles[t as usize].map(|i| self.screen[i as usize]);
+        // Screen-space weights times the triangle's doubled area `d`;
+        // `d` cancels in the perspective correction, so one division.
+        let d = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+        let l1 = (x - a.x) * (c.y - a.y) - (y - a.y) * (c.x - a.x);
+        let l2 = (b.x - a.x) * (y - a.y) - (b.y - a.y) * (x - a.x);
+        let (q0, q1, q2) = ((d - l1 - l2) * a.w, l1 * b.w, l2 * c.w);
+        let s = 1.0 / (q0 + q1 + q2);
+        [(q1 * s).clamp(0.0, 1.0), (q2 * s).clamp(0.0, 1.0)]
     }
 
     fn resolve(
@@ -375,71 +432,112 @@ impl Renderer {
         let n_samples = (ss * ss) as f32;
         // The viewer is far compared with the head: one view direction for
         // the whole frame (the "infinite viewer" of Blinn-Phong), so the
-        // half vectors are constant too.
+        // half vectors are constant too. The mesh is dense (a triangle
+        // covers a few pixels), so each vertex is lit once and pixels
+        // interpolate the lit colours (Gouraud): the same image as
+        // lighting each pixel, at a fraction of the cost.
         let v = (camera.eye - camera.target).normalize_or_zero();
         let lights = [&lighting.key, &lighting.fill]
             .map(|l| (l.direction, l.color, (l.direction + v).normalize_or_zero()));
+        self.lit.clear();
+        self.lit
+            .extend(scene.normals.iter().zip(&self.linear).map(|(n, albedo)| {
+                let n = n.normalize_or_zero();
+                // Normals turned toward the viewer (two-sided surfaces).
+                let n = if n.dot(v) < 0.0 { -n } else { n };
+                let mut diffuse = lighting.ambient;
+                let mut spec = 0.0;
+                for (dir, color, half) in lights {
+                    let d = n.dot(dir);
+                    if d > 0.0 {
+                        diffuse += color * d;
+                        spec += color.x * pow_int(n.dot(half).max(0.0), lighting.shininess);
+                    }
+                }
+                *albedo * diffuse + Vec3::splat(spec * lighting.specular)
+            }));
+        let lit = &self.lit;
         let shade = |t: u32, b: [f32; 2]| -> Vec3 {
             let [i0, i1, i2] = scene.triangles[t as usize].map(|i| i as usize);
-            let w0 = 1.0 - b[0] - b[1];
-            let n = (scene.normals[i0] * w0 + scene.normals[i1] * b[0] + scene.normals[i2] * b[1])
-                .normalize_or_zero();
-            let albedo = self.linear[i0] * w0 + self.linear[i1] * b[0] + self.linear[i2] * b[1];
-            let n = if n.dot(v) < 0.0 { -n } else { n };
-            let mut diffuse = lighting.ambient;
-            let mut spec = 0.0;
-            for (dir, color, half) in lights {
-                let d = n.dot(dir);
-                if d > 0.0 {
-                    diffuse += color * d;
-                    spec += color.x * pow_int(n.dot(half).max(0.0), lighting.shininess);
+            lit[i0] * (1.0 - b[0] - b[1]) + lit[i1] * b[0] + lit[i2] * b[1]
+        };
+        let background = [
+            lut.get(bg.0.x),
+            lut.get(bg.0.y),
+            lut.get(bg.0.z),
+            (bg.1 * 255.0 + 0.5) as u8,
+        ];
+        if ss == 1 {
+            for (o, &t) in self.tri.iter().enumerate().take(ow * oh) {
+                let px = &mut image.rgba[o * 4..o * 4 + 4];
+                if t == NONE {
+                    px.copy_from_slice(&background);
+                } else {
+                    let (x, y) = ((o % ow) as f32 + 0.5, (o / ow) as f32 + 0.5);
+                    let c = shade(t, self.barycentrics(scene, t, x, y));
+                    px.copy_from_slice(&[lut.get(c.x), lut.get(c.y), lut.get(c.z), 255]);
                 }
             }
-            albedo * diffuse + Vec3::splat(spec * lighting.specular)
-        };
+            return;
+        }
         // Per pixel, each distinct triangle among its samples is shaded
-        // once, at the mean of its samples' barycentrics, and weighted by
-        // how many samples it covers (like multisampling): inside a smooth
-        // surface that is one or two shadings per pixel, not one per sample.
+        // once, at the mean position of its samples, and weighted by how
+        // many samples it covers (like multisampling).
         let per_pixel = ss * ss;
-        let mut groups: Vec<(u32, f32, f32, u32)> = Vec::with_capacity(per_pixel);
+        // (triangle, sum of sample x, sum of sample y, count)
+        let mut groups: Vec<(u32, u32, u32, u32)> = Vec::with_capacity(per_pixel);
         for oy in 0..oh {
             for ox in 0..ow {
                 let first = (oy * ss) * sw + ox * ss;
                 let o = (oy * ow + ox) * 4;
-                if ss == 1 && self.tri[first] == NONE {
+                // Most pixels see one triangle (or none) in every sample:
+                // one shading at the pixel centre.
+                let t0 = self.tri[first];
+                if (0..ss).all(|sy| {
+                    self.tri[first + sy * sw..first + sy * sw + ss]
+                        .iter()
+                        .all(|&t| t == t0)
+                }) {
                     let px = &mut image.rgba[o..o + 4];
-                    px[0] = lut.get(bg.0.x);
-                    px[1] = lut.get(bg.0.y);
-                    px[2] = lut.get(bg.0.z);
-                    px[3] = (bg.1 * 255.0 + 0.5) as u8;
+                    if t0 == NONE {
+                        px.copy_from_slice(&background);
+                    } else {
+                        let x = (ox * ss) as f32 + ss as f32 * 0.5;
+                        let y = (oy * ss) as f32 + ss as f32 * 0.5;
+                        let c = shade(t0, self.barycentrics(scene, t0, x, y));
+                        px.copy_from_slice(&[lut.get(c.x), lut.get(c.y), lut.get(c.z), 255]);
+                    }
                     continue;
                 }
                 groups.clear();
                 for sy in 0..ss {
-                    for sx in 0..ss {
-                        let i = first + sy * sw + sx;
-                        let t = self.tri[i];
-                        let b = self.bary[i];
+                    let row = &self.tri[first + sy * sw..first + sy * sw + ss];
+                    for (sx, &t) in row.iter().enumerate() {
                         match groups.iter_mut().find(|g| g.0 == t) {
                             Some(g) => {
-                                g.1 += b[0];
-                                g.2 += b[1];
+                                g.1 += sx as u32;
+                                g.2 += sy as u32;
                                 g.3 += 1;
                             }
-                            None => groups.push((t, b[0], b[1], 1)),
+                            None => groups.push((t, sx as u32, sy as u32, 1)),
                         }
                     }
                 }
+                if groups.len() == 1 && groups[0].0 == NONE {
+                    image.rgba[o..o + 4].copy_from_slice(&background);
+                    continue;
+                }
                 let mut sum = Vec3::ZERO;
                 let mut a = 0.0;
-                for &(t, b0, b1, count) in &groups {
+                for &(t, gx, gy, count) in &groups {
                     let k = count as f32;
                     if t == NONE {
                         sum += bg.0 * (bg.1 * k);
                         a += bg.1 * k;
                     } else {
-                        sum += shade(t, [b0 / k, b1 / k]) * k;
+                        let x = (ox * ss) as f32 + gx as f32 / k + 0.5;
+                        let y = (oy * ss) as f32 + gy as f32 / k + 0.5;
+                        sum += shade(t, self.barycentrics(scene, t, x, y)) * k;
                         a += k;
                     }
                 }
