@@ -14,7 +14,9 @@ what the tracker sees with what fuzzyface says the face does:
 Usage: face_tracker.py SET_DIR [--check]
 SET_DIR holds the PNG files and manifest.json written by the face_set
 example (scripts/face-report makes both). Writes SET_DIR/report.md,
-SET_DIR/results.json and SET_DIR/sheet.png; prints the report. With
+SET_DIR/results.json, SET_DIR/sheet.png (every muscle, emotion and blend
+with the landmarks the tracker found) and SET_DIR/known-failing.png (the
+upper face of neutral and of each known failure); prints the report. With
 --check, exits 1 when a criterion fails.
 """
 
@@ -202,7 +204,7 @@ def pearson(xs, ys):
 
 
 def sheet(set_dir, items, reads, path):
-    thumb, label = 160, 34
+    thumb, label = 160, 40
     cols = 8
     shown = [it for it in items if it["kind"] != "random"]
     rows = (len(shown) + cols - 1) // cols
@@ -223,12 +225,40 @@ def sheet(set_dir, items, reads, path):
         if r is None:
             text += "\nno face found"
         else:
+            # Gaze left out, as in the checks.
             deltas = {b: base_value(r["shapes"], b) - (0 if it["kind"] == "neutral" else base_value(neutral, b))
-                      for b in base_names(r["shapes"])}
+                      for b in base_names(r["shapes"]) if not b.startswith("eyeLook")}
             top = sorted(deltas.items(), key=lambda kv: -kv[1])[:2]
-            text += "\n" + " ".join(f"{b} {v:+.2f}" for b, v in top)
+            # One shape per line, so labels never run into the next cell.
+            text += "".join(f"\n{b} {v:+.2f}" for b, v in top)
         draw.multiline_text((x + 3, y + thumb + 1), text, fill=(0, 0, 0), spacing=1)
         del scale
+    out.save(path)
+
+
+def known_sheet(set_dir, reads, path):
+    """The upper face of the neutral render and of each muscle in
+    KNOWN_FAILING, full size, with the tracker's landmarks drawn on: what
+    the tracker does not see."""
+    names = ["neutral"] + sorted(KNOWN_FAILING, key=lambda n: int(n[1:]) if n[1:].isdigit() else 99)
+    box = (96, 96, 416, 336)
+    crops = []
+    for name in names:
+        img = Image.open(os.path.join(set_dir, f"{name}.png")).convert("RGB")
+        r = reads.get(name)
+        if r is not None:
+            d = ImageDraw.Draw(img)
+            for px, py in r["points"]:
+                d.rectangle((px - 0.5, py - 0.5, px + 0.5, py + 0.5), fill=(0, 200, 90))
+        crop = img.crop(box)
+        d = ImageDraw.Draw(crop)
+        d.rectangle((0, 0, 70, 14), fill=(255, 255, 255))
+        d.text((3, 2), name, fill=(0, 0, 0))
+        crops.append(crop)
+    w, h = box[2] - box[0], box[3] - box[1]
+    out = Image.new("RGB", (w * len(crops), h), (255, 255, 255))
+    for k, c in enumerate(crops):
+        out.paste(c, (k * w, 0))
     out.save(path)
 
 
@@ -373,6 +403,7 @@ def main(argv):
     with open(os.path.join(set_dir, "results.json"), "w") as f:
         json.dump({n: {"shapes": r["shapes"], "points": r["points"]} for n, r in reads.items()}, f)
     sheet(set_dir, items, reads, os.path.join(set_dir, "sheet.png"))
+    known_sheet(set_dir, reads, os.path.join(set_dir, "known-failing.png"))
     print(report, end="")
     if fit:
         write_fit(items, reads, fit)

@@ -1,7 +1,7 @@
 //! FMCV to other rigs: FACS action units and ARKit's 52 blendshapes.
 //!
-//! Action units follow the muscles that produce them (knowledge.md
-//! section 2), one AU per muscle except where several muscles share one:
+//! Action units follow the muscles that produce them (`docs/face.md`,
+//! section 1), one AU per muscle except where several muscles share one:
 //!
 //! | AU | name | from |
 //! |---|---|---|

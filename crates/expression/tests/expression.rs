@@ -197,7 +197,7 @@ fn a_row_firing_alone_gives_the_centroids_of_its_terms() {
 fn each_emotion_uses_the_muscles_facs_gives_it() {
     use Muscle::*;
     let rb = RuleBase::embedded();
-    // knowledge.md section 3, main muscles (the paper's choice for sadness).
+    // docs/emotions.md, main muscles (the paper's choice for sadness).
     let main: [(Emotion, &[Muscle]); 6] = [
         (
             Sadness,
@@ -999,7 +999,7 @@ use expression::{action_unit, action_units, arkit, ARKIT};
 
 #[test]
 fn each_basic_emotion_shows_its_emfacs_action_units_strongest() {
-    // EMFACS prototypes (knowledge.md section 3). Sadness also has AU6: the
+    // EMFACS prototypes (docs/emotions.md). Sadness also has AU6: the
     // paper's Table 2 drives orbicularis oculi orbitalis as strongly as the
     // brows. Fear leaves out AU7, as some sources do. AU23 and AU24 come
     // from one muscle and count as one.

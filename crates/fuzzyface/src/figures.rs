@@ -110,11 +110,13 @@ pub fn options(size: u32, supersample: u32, transparent: bool) -> Result<Options
     Ok(o)
 }
 
-/// One face of a figure.
+/// One face of a figure: from an ESV through the rules, or (the muscle
+/// sheet) from an FMCV set directly.
 struct Panel {
     file: String,
     label: String,
     esv: Esv,
+    fmcv: Option<Fmcv>,
 }
 
 #[derive(Serialize)]
@@ -216,9 +218,35 @@ fn figures() -> Vec<(&'static str, &'static str, Vec<Panel>)> {
             file: format!("{}.png", label.replace(' ', "-")),
             label: caption_of(&esv),
             esv,
+            fmcv: None,
         });
     }
+    // Each muscle alone at full contraction (both sides), labelled with
+    // its action unit.
+    let muscles = Muscle::ALL
+        .into_iter()
+        .map(|m| Panel {
+            file: format!("muscle-{}.png", m.column()),
+            label: format!("{} AU{}", m.column(), &m.action_units()[2..]),
+            esv: Esv::NEUTRAL,
+            fmcv: Some(Fmcv::NEUTRAL.with(m, 1.0).expect("1.0 is a contraction")),
+        })
+        .collect();
+    figs.push((
+        "muscles",
+        "Each muscle alone at 1.0 (both sides), with its FACS action unit",
+        muscles,
+    ));
     figs
+}
+
+/// Panels per row of a figure's contact sheet.
+fn columns(name: &str) -> usize {
+    if name == "muscles" {
+        6
+    } else {
+        usize::MAX
+    }
 }
 
 pub fn esv_json(esv: &Esv) -> serde_json::Map<String, serde_json::Value> {
@@ -243,32 +271,30 @@ fn mode_name(mode: &Mode) -> String {
     }
 }
 
-/// A contact sheet: the images in a row with labels under them and a
-/// caption above.
-fn sheet(images: &[(Image, String)], caption: &str) -> Image {
+/// A contact sheet: the images in rows of up to `columns`, labels under
+/// them and a caption above.
+fn sheet(images: &[(Image, String)], caption: &str, columns: usize) -> Image {
     let pad = 16u32;
     let scale = 2u32;
     let cell = images.first().map(|(i, _)| i.width).unwrap_or(256);
     let label_h = 7 * scale + 14;
     let caption_h = 7 * scale + 20;
-    let w = pad + images.len() as u32 * (cell + pad);
+    let cols = images.len().clamp(1, columns.max(1)) as u32;
+    let rows = (images.len() as u32).div_ceil(cols).max(1);
+    let row_h = cell + label_h + pad;
+    let w = pad + cols * (cell + pad);
     let w = w.max(text_width(caption, scale) + 2 * pad);
-    let h = caption_h + cell + label_h + pad;
+    let h = caption_h + rows * row_h;
     let mut out = Image::filled(w, h, [255, 255, 255]);
     draw_text(&mut out, pad, 12, scale, caption, [30, 30, 30]);
     for (k, (img, label)) in images.iter().enumerate() {
-        let x = pad + k as u32 * (cell + pad);
-        out.draw(img, x as i64, caption_h as i64);
+        let (col, row) = (k as u32 % cols, k as u32 / cols);
+        let x = pad + col * (cell + pad);
+        let y = caption_h + row * row_h;
+        out.draw(img, x as i64, y as i64);
         let tw = text_width(label, scale);
         let lx = x + cell.saturating_sub(tw) / 2;
-        draw_text(
-            &mut out,
-            lx,
-            caption_h + cell + 8,
-            scale,
-            label,
-            [40, 40, 40],
-        );
+        draw_text(&mut out, lx, y + cell + 8, scale, label, [40, 40, 40]);
     }
     out
 }
@@ -296,7 +322,16 @@ pub fn write_figures(
         .iter()
         .enumerate()
         .flat_map(|(f, (_, _, panels))| panels.iter().map(move |p| (f, p)))
-        .map(|(f, p)| (f, p, system.evaluate(&p.esv)))
+        .map(|(f, p)| {
+            let x = match &p.fmcv {
+                Some(fmcv) => Expression {
+                    mode: Mode::Neutral,
+                    fmcv: *fmcv,
+                },
+                None => system.evaluate(&p.esv),
+            };
+            (f, p, x)
+        })
         .collect();
     let images: Vec<Image> = panels
         .par_iter()
@@ -316,7 +351,11 @@ pub fn write_figures(
             label: p.label.clone(),
             view: View::Front.id(),
             esv: esv_json(&p.esv),
-            mode: mode_name(mode),
+            mode: if p.fmcv.is_some() {
+                "muscles set directly".into()
+            } else {
+                mode_name(mode)
+            },
             fmcv: fmcv_json(fmcv),
         });
         rows[*f].push((img, p.label.clone()));
@@ -324,7 +363,7 @@ pub fn write_figures(
     for ((name, caption, _), row) in figures.iter().zip(&rows) {
         let file = format!("{name}.png");
         let path = out.join(&file);
-        sheet(row, caption).save_png(&path)?;
+        sheet(row, caption, columns(name)).save_png(&path)?;
         written.push(path);
         sheets.push(file);
     }
@@ -354,7 +393,7 @@ pub fn write_figures(
         frames: states.len(),
     }];
     let manifest = Manifest {
-        description: "Faces of the paper's Figures 5-7 (Bui et al., 2001): each image with the ESV, the expression mode and the FMCV that made it. Files are relative to this file.",
+        description: "Faces of the paper's Figures 5-7 (Bui et al., 2001) and each muscle alone at 1.0 (muscles.png): each image with the ESV, the expression mode and the FMCV that made it. Files are relative to this file.",
         size,
         images: entries,
         sheets,

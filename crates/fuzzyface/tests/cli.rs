@@ -769,10 +769,14 @@ fn figures_writes_every_image_sheet_and_manifest() {
     }
     expected.push("fig7-anger+disgust.png".into());
     expected.push("fig7-happiness+surprise.png".into());
+    for m in expression::Muscle::ALL {
+        expected.push(format!("muscle-{}.png", m.column()));
+    }
     for f in expected.iter().chain(&[
         "fig5.png".to_string(),
         "fig6.png".into(),
         "fig7.png".into(),
+        "muscles.png".into(),
         "figures.json".into(),
     ]) {
         assert!(out.join(f).is_file(), "missing {f}");
@@ -788,7 +792,18 @@ fn figures_writes_every_image_sheet_and_manifest() {
         assert_eq!(img["esv"].as_object().unwrap().len(), 6);
         assert_eq!(img["fmcv"].as_object().unwrap().len(), 18);
         let mode = img["mode"].as_str().unwrap();
-        if file.starts_with("fig7") {
+        if let Some(column) = file
+            .strip_prefix("muscle-")
+            .and_then(|f| f.strip_suffix(".png"))
+        {
+            // The muscle sheet: that muscle alone at 1.0.
+            assert_eq!(mode, "muscles set directly");
+            for (id, v) in img["fmcv"].as_object().unwrap() {
+                let m = expression::Muscle::parse(id).unwrap();
+                let want = if m.column() == column { 1.0 } else { 0.0 };
+                assert_eq!(v.as_f64().unwrap(), want, "{file}: {id}");
+            }
+        } else if file.starts_with("fig7") {
             assert!(mode.starts_with("blend"), "{file}: {mode}");
         } else if file == "fig5-neutral.png" {
             assert_eq!(mode, "neutral");

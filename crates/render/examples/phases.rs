@@ -26,7 +26,7 @@ fn main() {
     let camera = Camera::orbit(Vec3::new(0.0, -1.6, 2.0), 80.0, 0.0, 2.0, 19.0);
     let mut r = Renderer::new();
     let mut image = Image::new(512, 512);
-    for ss in [1, 2] {
+    for ss in [1, 2, 3] {
         let mut o = Options::square(512);
         o.supersample = ss;
         let n = 30;
