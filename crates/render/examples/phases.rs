@@ -1,4 +1,5 @@
-//! Times the visibility pass and the shading pass of a 512 x 512 face frame.
+//! Times the visibility pass and the shading pass of a 512 x 512 face frame
+//! (fastest and median of 60 runs).
 //!
 //! `cargo run --release -p render --example phases`
 
@@ -29,17 +30,22 @@ fn main() {
     for ss in [1, 2, 3] {
         let mut o = Options::square(512);
         o.supersample = ss;
-        let n = 30;
-        let (mut vis, mut shade) = (0.0, 0.0);
+        let n = 60;
+        let mut vis = Vec::with_capacity(n);
+        let mut shade = Vec::with_capacity(n);
         for _ in 0..n {
             let (a, b) = r.render_timed(&scene, &camera, &o, &mut image, Instant::now);
-            vis += a;
-            shade += b;
+            vis.push(a * 1e3);
+            shade.push(b * 1e3);
         }
+        // The fastest run is the least disturbed by the machine.
+        let best = |v: &mut Vec<f64>| {
+            v.sort_by(f64::total_cmp);
+            (v[0], v[v.len() / 2])
+        };
+        let ((vb, vm), (sb, sm)) = (best(&mut vis), best(&mut shade));
         println!(
-            "supersample {ss}: visibility {:.2} ms, shading {:.2} ms",
-            vis / n as f64 * 1e3,
-            shade / n as f64 * 1e3
+            "supersample {ss}: visibility {vb:.2} ms (median {vm:.2}), shading {sb:.2} ms (median {sm:.2})"
         );
     }
 }

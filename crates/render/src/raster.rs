@@ -174,8 +174,12 @@ pub struct Renderer {
     depth: Vec<f32>,
     tri: Vec<u32>,
     screen: Vec<Vec4>,
-    linear: Vec<Vec3>,
     lit: Vec<Vec3>,
+    /// Triangles that won at least one sample's depth test this frame.
+    drawn: Vec<u32>,
+    /// Per vertex: the frame (`frame`) its `lit` colour was computed for.
+    lit_frame: Vec<u32>,
+    frame: u32,
 }
 
 fn srgb_to_linear(c: f32) -> f32 {
@@ -255,6 +259,7 @@ impl Renderer {
         self.depth.resize(n, f32::INFINITY);
         self.tri.clear();
         self.tri.resize(n, NONE);
+        self.drawn.clear();
         let m = camera.matrix(w as f32 / h as f32);
         self.screen.clear();
         self.screen.extend(scene.positions.iter().map(|p| {
@@ -312,6 +317,7 @@ impl Renderer {
                 * inv_area;
             let t = t as u32;
             let bw = max_x - min_x + 1;
+            let mut any = false;
             if bw <= SMALL {
                 // A small box: test each sample (cheaper than the spans'
                 // divisions).
@@ -328,11 +334,15 @@ impl Renderer {
                             (f[0] >= 0.0) & (f[1] >= 0.0) & (f[2] >= 0.0) & (z < *d) & (z > -1.0);
                         *d = if hit { z } else { *d };
                         *id = if hit { t } else { *id };
+                        any |= hit;
                         for k in 0..3 {
                             f[k] += e[k].1;
                         }
                         z += dzdx;
                     }
+                }
+                if any {
+                    self.drawn.push(t);
                 }
                 continue;
             }
@@ -370,8 +380,12 @@ impl Renderer {
                     let hit = (z < *d) & (z > -1.0);
                     *d = if hit { z } else { *d };
                     *id = if hit { t } else { *id };
+                    any |= hit;
                     z += dzdx;
                 }
+            }
+            if any {
+                self.drawn.push(t);
             }
         }
     }
@@ -407,13 +421,6 @@ impl Renderer {
                 .collect()
         });
         let to_linear = |x: f32| decode[(x.clamp(0.0, 1.0) * 4096.0 + 0.5) as usize];
-        self.linear.clear();
-        self.linear.extend(
-            scene
-                .colors
-                .iter()
-                .map(|c| Vec3::new(to_linear(c.x), to_linear(c.y), to_linear(c.z))),
-        );
         let lighting = &options.lighting;
         let (ow, oh) = (options.width as usize, options.height as usize);
         image.resize(options.width, options.height);
@@ -439,10 +446,21 @@ impl Renderer {
         let v = (camera.eye - camera.target).normalize_or_zero();
         let lights = [&lighting.key, &lighting.fill]
             .map(|l| (l.direction, l.color, (l.direction + v).normalize_or_zero()));
-        self.lit.clear();
-        self.lit
-            .extend(scene.normals.iter().zip(&self.linear).map(|(n, albedo)| {
-                let n = n.normalize_or_zero();
+        // Only the vertices of triangles that won a sample are lit.
+        let nv = scene.positions.len();
+        self.lit.resize(nv, Vec3::ZERO);
+        self.lit_frame.resize(nv, 0);
+        self.frame = self.frame.wrapping_add(1).max(1);
+        for &t in &self.drawn {
+            for i in scene.triangles[t as usize] {
+                let i = i as usize;
+                if self.lit_frame[i] == self.frame {
+                    continue;
+                }
+                self.lit_frame[i] = self.frame;
+                let c = scene.colors[i];
+                let albedo = Vec3::new(to_linear(c.x), to_linear(c.y), to_linear(c.z));
+                let n = scene.normals[i].normalize_or_zero();
                 // Normals turned toward the viewer (two-sided surfaces).
                 let n = if n.dot(v) < 0.0 { -n } else { n };
                 let mut diffuse = lighting.ambient;
@@ -454,8 +472,9 @@ impl Renderer {
                         spec += color.x * pow_int(n.dot(half).max(0.0), lighting.shininess);
                     }
                 }
-                *albedo * diffuse + Vec3::splat(spec * lighting.specular)
-            }));
+                self.lit[i] = albedo * diffuse + Vec3::splat(spec * lighting.specular);
+            }
+        }
         let lit = &self.lit;
         let shade = |t: u32, b: [f32; 2]| -> Vec3 {
             let [i0, i1, i2] = scene.triangles[t as usize].map(|i| i as usize);
