@@ -27,7 +27,11 @@ fn main() {
     let camera = Camera::orbit(Vec3::new(0.0, -1.6, 2.0), 80.0, 0.0, 2.0, 19.0);
     let mut r = Renderer::new();
     let mut image = Image::new(512, 512);
-    for ss in [1, 2, 3] {
+    let only: Option<u32> = std::env::var("SS").ok().and_then(|v| v.parse().ok());
+    for ss in [1, 2, 3]
+        .into_iter()
+        .filter(|s| only.is_none_or(|o| o == *s))
+    {
         let mut o = Options::square(512);
         o.supersample = ss;
         let n = 60;

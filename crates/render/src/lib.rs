@@ -15,11 +15,16 @@
 //!   counter-clockwise seen from outside) are culled when they face away;
 //!   the rest are drawn from both sides and lit with the normal turned
 //!   toward the viewer.
-//! - Rendering is two passes: visibility (the nearest triangle per
-//!   sample, rasterized span by span), then resolve: a pixel whose
-//!   samples all see one triangle is shaded once at its centre; otherwise
-//!   each triangle among its samples is shaded once at the mean position
-//!   of its samples (perspective-correct) and weighted by their count.
+//! - Rendering is two passes. Visibility: the nearest triangle at each
+//!   pixel centre (rasterized span by span); with supersampling, the
+//!   pixels where an edge between surfaces passes (a centre seeing the
+//!   background, or a triangle sharing no vertex with its neighbour's and
+//!   at another depth) get all `S x S` samples (adaptive supersampling:
+//!   inside a surface the interpolated normals and colours are continuous,
+//!   so one shading at the centre is what full supersampling gives). Then
+//!   resolve: one shading per pixel off the edges; on an edge, each
+//!   triangle among the samples is shaded once at the mean position of its
+//!   samples (perspective-correct) and weighted by their count.
 
 mod font;
 mod image;

@@ -180,6 +180,17 @@ pub struct Renderer {
     /// Per vertex: the frame (`frame`) its `lit` colour was computed for.
     lit_frame: Vec<u32>,
     frame: u32,
+    /// Supersampling: per pixel, its slot among the edge pixels (or
+    /// `NONE`), and each slot's samples (depth, triangle).
+    slot: Vec<u32>,
+    edge: Vec<bool>,
+    edges: usize,
+    sample_depth: Vec<f32>,
+    sample_tri: Vec<u32>,
+    /// Every triangle the visibility pass did not cull, with the pixels
+    /// under its bounding box (`t, x0, y0, x1, y1`), for the edge pass.
+    boxes: Vec<[u32; 5]>,
+    keep_boxes: bool,
 }
 
 fn srgb_to_linear(c: f32) -> f32 {
@@ -223,9 +234,21 @@ impl Renderer {
         image: &mut Image,
     ) {
         let ss = options.supersample.clamp(1, 8) as usize;
-        let (w, h) = (options.width as usize * ss, options.height as usize * ss);
-        self.rasterize(scene, camera, w, h);
+        self.visibility(scene, camera, options, ss);
         self.resolve(scene, camera, options, ss, image);
+    }
+
+    /// Visibility: one sample at each pixel centre, then, with `ss > 1`,
+    /// `ss x ss` samples in each pixel where an edge between surfaces
+    /// passes (adaptive supersampling; see [`Renderer::find_edges`]).
+    fn visibility(&mut self, scene: &Scene, camera: &Camera, options: &Options, ss: usize) {
+        let (w, h) = (options.width as usize, options.height as usize);
+        self.keep_boxes = ss > 1;
+        self.rasterize(scene, camera, w, h);
+        if ss > 1 {
+            self.find_edges(scene, camera, w, h);
+            self.rasterize_edges(scene, w, ss);
+        }
     }
 
     /// Like [`Renderer::render_into`], returning the seconds spent in the
@@ -240,9 +263,8 @@ impl Renderer {
         now: impl Fn() -> std::time::Instant,
     ) -> (f64, f64) {
         let ss = options.supersample.clamp(1, 8) as usize;
-        let (w, h) = (options.width as usize * ss, options.height as usize * ss);
         let t0 = now();
-        self.rasterize(scene, camera, w, h);
+        self.visibility(scene, camera, options, ss);
         let t1 = now();
         self.resolve(scene, camera, options, ss, image);
         let t2 = now();
@@ -260,6 +282,7 @@ impl Renderer {
         self.tri.clear();
         self.tri.resize(n, NONE);
         self.drawn.clear();
+        self.boxes.clear();
         let m = camera.matrix(w as f32 / h as f32);
         self.screen.clear();
         self.screen.extend(scene.positions.iter().map(|p| {
@@ -282,6 +305,20 @@ impl Renderer {
             // world as seen by the camera has negative area here.
             if area.abs() < 1e-12 || (t < scene.one_sided && area > 0.0) {
                 continue;
+            }
+            if self.keep_boxes {
+                // The pixels under the box, for the edge pass.
+                let lo = a.min(b).min(c);
+                let hi = a.max(b).max(c);
+                if hi.x >= 0.0 && hi.y >= 0.0 && lo.x < w as f32 && lo.y < h as f32 {
+                    self.boxes.push([
+                        t as u32,
+                        lo.x.max(0.0) as u32,
+                        lo.y.max(0.0) as u32,
+                        (hi.x as u32).min(w as u32 - 1),
+                        (hi.y as u32).min(h as u32 - 1),
+                    ]);
+                }
             }
             // Orient counter-clockwise in screen space (both faces drawn).
             let (b, c) = if area < 0.0 { (c, b) } else { (b, c) };
@@ -390,6 +427,130 @@ impl Renderer {
         }
     }
 
+    /// Marks the pixels that need more than their centre sample: a pixel
+    /// whose centre sees another surface than its right or lower
+    /// neighbour's centre does (the background, or a triangle that shares
+    /// no vertex with its own and lies at a depth more than about one and a
+    /// half pixel widths away). Within one surface the vertex normals and
+    /// colours are continuous, so one shading at the centre is what
+    /// supersampling would give; across an edge (silhouette, lid over
+    /// eyeball, lips over teeth, the nose over the cheek) it is not. Gives
+    /// each marked pixel a slot.
+    fn find_edges(&mut self, scene: &Scene, camera: &Camera, w: usize, h: usize) {
+        let n = w * h;
+        self.edge.clear();
+        self.edge.resize(n, false);
+        // Depth (z / w) changes by about 1 / (1.5 d) per unit of distance
+        // at distance d from the camera (near d / 2, far 2 d), and a pixel
+        // is 2 d tan(fov / 2) / h wide: 1.5 pixel widths in depth.
+        let gap = 2.0 * (camera.fov_y.to_radians() * 0.5).tan() / h as f32;
+        let (tri, depth) = (&self.tri, &self.depth);
+        let apart = |p: usize, q: usize| -> bool {
+            let (t, u) = (tri[p], tri[q]);
+            if t == u {
+                return false;
+            }
+            if t == NONE || u == NONE {
+                return true;
+            }
+            if (depth[p] - depth[q]).abs() < gap {
+                return false;
+            }
+            let (a, b) = (scene.triangles[t as usize], scene.triangles[u as usize]);
+            !a.iter().any(|v| b.contains(v))
+        };
+        for y in 0..h {
+            let row = y * w;
+            for p in row..row + w - 1 {
+                if apart(p, p + 1) {
+                    self.edge[p] = true;
+                    self.edge[p + 1] = true;
+                }
+            }
+            if y + 1 < h {
+                for p in row..row + w {
+                    if apart(p, p + w) {
+                        self.edge[p] = true;
+                        self.edge[p + w] = true;
+                    }
+                }
+            }
+        }
+        self.slot.clear();
+        self.slot.resize(n, NONE);
+        let mut k = 0u32;
+        for (slot, &e) in self.slot.iter_mut().zip(&self.edge) {
+            if e {
+                *slot = k;
+                k += 1;
+            }
+        }
+        self.edges = k as usize;
+    }
+
+    /// The `ss x ss` samples of the edge pixels: every triangle the
+    /// visibility pass kept whose bounding box touches an edge pixel is
+    /// rasterized again at sample resolution, into the edge pixels' slots
+    /// only.
+    fn rasterize_edges(&mut self, scene: &Scene, w: usize, ss: usize) {
+        let per = ss * ss;
+        let n = self.edges * per;
+        self.sample_depth.clear();
+        self.sample_depth.resize(n, f32::INFINITY);
+        self.sample_tri.clear();
+        self.sample_tri.resize(n, NONE);
+        let inv = 1.0 / ss as f32;
+        // Each sample's offset from its pixel's corner, in pixels.
+        let offsets: Vec<(f32, f32)> = (0..per)
+            .map(|k| (((k % ss) as f32 + 0.5) * inv, ((k / ss) as f32 + 0.5) * inv))
+            .collect();
+        let boxes = std::mem::take(&mut self.boxes);
+        for &[t, x0, y0, x1, y1] in &boxes {
+            let (px0, py0, px1, py1) = (x0 as usize, y0 as usize, x1 as usize, y1 as usize);
+            if !(py0..=py1).any(|py| self.edge[py * w + px0..=py * w + px1].contains(&true)) {
+                continue;
+            }
+            let [a, b, c] = scene.triangles[t as usize].map(|i| self.screen[i as usize]);
+            let area = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+            // Edge functions and depth in pixel units, evaluated at each
+            // sample of each edge pixel under the box.
+            let (b, c) = if area < 0.0 { (c, b) } else { (b, c) };
+            let area = area.abs();
+            let edge = |p: Vec4, q: Vec4| (p, q.y - p.y, q.x - p.x);
+            let e = [edge(b, c), edge(c, a), edge(a, b)];
+            let inv_area = 1.0 / area;
+            let tol = 1e-5 * area;
+            let mut any = false;
+            for py in py0..=py1 {
+                for px in px0..=px1 {
+                    let slot = self.slot[py * w + px];
+                    if slot == NONE {
+                        continue;
+                    }
+                    let base = slot as usize * per;
+                    let depth = &mut self.sample_depth[base..base + per];
+                    let tris = &mut self.sample_tri[base..base + per];
+                    for ((d, id), &(ox, oy)) in depth.iter_mut().zip(tris.iter_mut()).zip(&offsets)
+                    {
+                        let (x, y) = (px as f32 + ox, py as f32 + oy);
+                        let f = e.map(|(p, dy, dx)| dx * (y - p.y) - dy * (x - p.x) + tol);
+                        let z = (f[0] * a.z + f[1] * b.z + f[2] * c.z) * inv_area;
+                        // Branch-free, as in the visibility pass.
+                        let hit =
+                            (f[0] >= 0.0) & (f[1] >= 0.0) & (f[2] >= 0.0) & (z < *d) & (z > -1.0);
+                        *d = if hit { z } else { *d };
+                        *id = if hit { t } else { *id };
+                        any |= hit;
+                    }
+                }
+            }
+            if any {
+                self.drawn.push(t);
+            }
+        }
+        self.boxes = boxes;
+    }
+
     /// Perspective-correct barycentric weights of vertices 1 and 2 of
     /// triangle `t` at sample-space point `(x, y)`.
     fn barycentrics(&self, scene: &Scene, t: u32, x: f32, y: f32) -> [f32; 2] {
@@ -424,7 +585,6 @@ impl Renderer {
         let lighting = &options.lighting;
         let (ow, oh) = (options.width as usize, options.height as usize);
         image.resize(options.width, options.height);
-        let sw = ow * ss;
         let bg = match options.background {
             Background::Transparent => (Vec3::ZERO, 0.0),
             Background::Solid(c) => (
@@ -499,52 +659,43 @@ impl Renderer {
             }
             return;
         }
-        // Per pixel, each distinct triangle among its samples is shaded
-        // once, at the mean position of its samples, and weighted by how
-        // many samples it covers (like multisampling).
+        // A pixel off every edge is shaded once at its centre; an edge
+        // pixel shades each distinct triangle among its samples once, at
+        // the mean position of its samples, weighted by how many samples it
+        // covers (like multisampling).
         let per_pixel = ss * ss;
+        let inv_ss = 1.0 / ss as f32;
         // (triangle, sum of sample x, sum of sample y, count)
         let mut groups: Vec<(u32, u32, u32, u32)> = Vec::with_capacity(per_pixel);
         for oy in 0..oh {
             for ox in 0..ow {
-                let first = (oy * ss) * sw + ox * ss;
-                let o = (oy * ow + ox) * 4;
-                // Most pixels see one triangle (or none) in every sample:
-                // one shading at the pixel centre.
-                let t0 = self.tri[first];
-                if (0..ss).all(|sy| {
-                    self.tri[first + sy * sw..first + sy * sw + ss]
-                        .iter()
-                        .all(|&t| t == t0)
-                }) {
+                let p = oy * ow + ox;
+                let o = p * 4;
+                let slot = self.slot[p];
+                if slot == NONE {
+                    let t = self.tri[p];
                     let px = &mut image.rgba[o..o + 4];
-                    if t0 == NONE {
+                    if t == NONE {
                         px.copy_from_slice(&background);
                     } else {
-                        let x = (ox * ss) as f32 + ss as f32 * 0.5;
-                        let y = (oy * ss) as f32 + ss as f32 * 0.5;
-                        let c = shade(t0, self.barycentrics(scene, t0, x, y));
+                        let (x, y) = (ox as f32 + 0.5, oy as f32 + 0.5);
+                        let c = shade(t, self.barycentrics(scene, t, x, y));
                         px.copy_from_slice(&[lut.get(c.x), lut.get(c.y), lut.get(c.z), 255]);
                     }
                     continue;
                 }
                 groups.clear();
-                for sy in 0..ss {
-                    let row = &self.tri[first + sy * sw..first + sy * sw + ss];
-                    for (sx, &t) in row.iter().enumerate() {
-                        match groups.iter_mut().find(|g| g.0 == t) {
-                            Some(g) => {
-                                g.1 += sx as u32;
-                                g.2 += sy as u32;
-                                g.3 += 1;
-                            }
-                            None => groups.push((t, sx as u32, sy as u32, 1)),
+                let samples = &self.sample_tri[slot as usize * per_pixel..][..per_pixel];
+                for (k, &t) in samples.iter().enumerate() {
+                    let (sx, sy) = ((k % ss) as u32, (k / ss) as u32);
+                    match groups.iter_mut().find(|g| g.0 == t) {
+                        Some(g) => {
+                            g.1 += sx;
+                            g.2 += sy;
+                            g.3 += 1;
                         }
+                        None => groups.push((t, sx, sy, 1)),
                     }
-                }
-                if groups.len() == 1 && groups[0].0 == NONE {
-                    image.rgba[o..o + 4].copy_from_slice(&background);
-                    continue;
                 }
                 let mut sum = Vec3::ZERO;
                 let mut a = 0.0;
@@ -554,8 +705,9 @@ impl Renderer {
                         sum += bg.0 * (bg.1 * k);
                         a += bg.1 * k;
                     } else {
-                        let x = (ox * ss) as f32 + gx as f32 / k + 0.5;
-                        let y = (oy * ss) as f32 + gy as f32 / k + 0.5;
+                        // Mean sample position, in pixels.
+                        let x = ox as f32 + (gx as f32 / k + 0.5) * inv_ss;
+                        let y = oy as f32 + (gy as f32 / k + 0.5) * inv_ss;
                         sum += shade(t, self.barycentrics(scene, t, x, y)) * k;
                         a += k;
                     }

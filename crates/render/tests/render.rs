@@ -125,6 +125,57 @@ fn supersampling_blends_edges_and_output_is_deterministic() {
     assert_eq!(soft, r.render(&rotated.scene(0), &cam, &opts(48, 4)));
 }
 
+/// Supersampling is adaptive (all samples only where the pixel
+/// neighbourhood shows an edge between surfaces), so an edge between two
+/// surfaces, not only a silhouette, must blend them, and with one sample
+/// per pixel it must not.
+#[test]
+fn edges_between_surfaces_blend_by_coverage() {
+    let red = Vec3::new(1.0, 0.0, 0.0);
+    let green = Vec3::new(0.0, 1.0, 0.0);
+    // A big red square behind, a green one in front whose left edge falls
+    // through the middle of a pixel column: 64 pixels span 7.28 units,
+    // so x = -0.5 + k / 2 * 7.28 / 64 puts the edge on pixel boundaries
+    // (k even) or centres (k odd).
+    let px = 7.279_404 / 64.0;
+    let edge_x = -4.0 * px + 0.5 * px; // through the middle of pixel 28
+    let mut s = Owned::new().square(0.0, 3.0, red);
+    let base = s.positions.len() as u32;
+    for (x, y) in [(edge_x, -2.0), (2.0, -2.0), (2.0, 2.0), (edge_x, 2.0)] {
+        s.positions.push(Vec3::new(x, y, 0.5));
+        s.normals.push(Vec3::Z);
+        s.colors.push(green);
+    }
+    s.triangles.push([base, base + 1, base + 2]);
+    s.triangles.push([base, base + 2, base + 3]);
+    // Orthographic enough: the camera is far and the field narrow.
+    let cam = Camera::orbit(Vec3::ZERO, 10.0, 0.0, 0.0, 40.0);
+    let img = Renderer::new().render(&s.scene(0), &cam, &opts(64, 4));
+    let row = 20;
+    let (left, mid, right) = (img.pixel(26, row), img.pixel(28, row), img.pixel(30, row));
+    assert!(
+        left[0] > 150 && left[1] == 0,
+        "left of the edge is red: {left:?}"
+    );
+    assert!(
+        right[1] > 150 && right[0] == 0,
+        "right of the edge is green: {right:?}"
+    );
+    // The green square is nearer the camera, so its edge sits a little
+    // off the computed column; the pixel there is a mix.
+    let mixed = (26..=30)
+        .map(|x| img.pixel(x, row))
+        .filter(|p| p[0] > 40 && p[1] > 40)
+        .count();
+    assert!(mixed >= 1, "no blended pixel along the edge: {mid:?}");
+    let hard = Renderer::new().render(&s.scene(0), &cam, &opts(64, 1));
+    let mixed_hard = (26..=30)
+        .map(|x| hard.pixel(x, row))
+        .filter(|p| p[0] > 40 && p[1] > 40)
+        .count();
+    assert_eq!(mixed_hard, 0);
+}
+
 #[test]
 fn transparent_background_and_png_round_trip() {
     let s = Owned::new().square(0.0, 1.0, Vec3::ONE);
