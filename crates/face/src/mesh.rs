@@ -491,7 +491,7 @@ fn skin_tag_color(b: &Builder, v: usize, p: Vec3) -> (Tag, Vec3) {
                 (rel, bow)
             };
             if edge > 0.02 {
-                let t = 1.0 - smoothstep(edge - 0.06, edge + 0.04, inside);
+                let t = 1.0 - smoothstep(edge - 0.12, edge + 0.1, inside);
                 color = mix(color, LIP, t);
             }
         }
@@ -613,28 +613,69 @@ fn mouth_parts(b: &mut Builder) {
             )
         },
     );
-    // Teeth: ribbons along the dental arch, front face and biting edge.
+    // Teeth: ribbons along the dental arch, front face and biting edge,
+    // shaped tooth by tooth: each crown bulges forward, its biting corners
+    // are rounded, the gum dips between crowns and a dark line separates
+    // them, so the rows read as teeth, not a band.
     let arch = |x: f32, front: f32| front - 0.2 * x * x;
+    // Where each crown starts and its width, from the midline out:
+    // incisors, laterals, canines (upper wider than lower).
+    let crown = |x: f32, upper: bool| -> f32 {
+        let edges: &[f32] = if upper {
+            &[0.0, 0.85, 1.5, 2.2]
+        } else {
+            &[0.0, 0.55, 1.1, 1.7]
+        };
+        let ax = x.abs();
+        for w in edges.windows(2) {
+            if ax < w[1] {
+                return (ax - w[0]) / (w[1] - w[0]);
+            }
+        }
+        1.0
+    };
     let teeth = |b: &mut Builder, top: f32, bottom: f32, front: f32, tag: Tag, gum_at_top: bool| {
-        let n = 25;
-        let rows = [top, (top + bottom) * 0.5, bottom];
+        let n = 71;
+        let rows = 5;
         let mut idx = Vec::new();
-        for (r, &y) in rows.iter().enumerate() {
+        for r in 0..rows {
+            let v = r as f32 / (rows - 1) as f32;
             let mut row = Vec::new();
             for i in 0..n {
                 let x = -1.75 + 3.5 * i as f32 / (n - 1) as f32;
-                let gum = (gum_at_top && r == 0) || (!gum_at_top && r == 2);
-                let c = if gum { GUM } else { TOOTH };
-                row.push(b.push(Vec3::new(x, y, arch(x, front)), c, tag));
+                let u = crown(x, gum_at_top);
+                let mid = (std::f32::consts::PI * u).sin();
+                // 0 at the gum, 1 at the biting edge.
+                let toward_edge = if gum_at_top { v } else { 1.0 - v };
+                let mut y = top + (bottom - top) * v;
+                // Rounded biting corners.
+                if toward_edge > 0.99 {
+                    let lift = 0.1 * (1.0 - mid).powi(2);
+                    y += if gum_at_top { lift } else { -lift };
+                }
+                let gap = 1.0 - smoothstep(0.0, 0.1, u.min(1.0 - u));
+                let c = if toward_edge < 0.01 {
+                    GUM
+                } else if toward_edge < 0.3 {
+                    // The gum reaches down between the crowns.
+                    mix(TOOTH, GUM, gap)
+                } else {
+                    mix(TOOTH, TOOTH * 0.45, gap * 0.8)
+                };
+                // The teeth further back sit in the mouth's shadow.
+                let c = c * (1.0 - 0.6 * smoothstep(1.25, 1.75, x.abs()));
+                let z = arch(x, front) + 0.06 * mid;
+                row.push(b.push(Vec3::new(x, y, z), c, tag));
             }
             idx.push(row);
         }
         // The biting edge folds back 0.5 cm.
-        let edge_y = if gum_at_top { bottom } else { top };
         let mut back = Vec::new();
-        for i in 0..n {
+        let edge_row = if gum_at_top { rows - 1 } else { 0 };
+        for (i, &v) in idx[edge_row].iter().enumerate() {
             let x = -1.75 + 3.5 * i as f32 / (n - 1) as f32;
-            back.push(b.push(Vec3::new(x, edge_y, arch(x, front) - 0.5), TOOTH * 0.9, tag));
+            let edge = b.mesh.positions[v as usize];
+            back.push(b.push(Vec3::new(x, edge.y, arch(x, front) - 0.5), TOOTH * 0.9, tag));
         }
         if gum_at_top {
             idx.push(back);

@@ -234,8 +234,8 @@ pub(crate) fn parts(muscle: Muscle, side: Side) -> Vec<Linear> {
         ],
         // The lip presser is a sheet field (see `lip_press_sheet`).
         OrbicularisOris => Vec::new(),
-        FrontalisMedialis => vec![line(p(1.4, 7.2), 0.8, p(1.6, 2.0), 22.0, 1.0, 1.2, Brow)],
-        FrontalisLateralis => vec![line(p(4.3, 7.2), 0.8, p(4.6, 1.8), 22.0, 1.0, 0.95, Brow)],
+        FrontalisMedialis => vec![line(p(1.4, 7.2), 0.8, p(1.6, 2.0), 28.0, 1.0, 1.2, Brow)],
+        FrontalisLateralis => vec![line(p(4.3, 7.2), 0.8, p(4.6, 1.8), 28.0, 1.0, 0.95, Brow)],
         LevatorLabiiNasi => vec![line(
             p(0.75, 0.6),
             0.8,

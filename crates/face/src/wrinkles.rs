@@ -53,7 +53,7 @@ pub(crate) fn darkening(m: Muscle, side: f32, p: Vec3) -> f32 {
                 smoothstep(1.4, 2.6, ax) * (1.0 - smoothstep(4.6, 5.6, ax))
             };
             // The lines bow up a little toward the temples.
-            0.32 * band * across * lines(p.y - 0.05 * ax * ax, 0.8, 0.1)
+            0.3 * band * across * lines(p.y - 0.05 * ax * ax, 0.8, 0.14)
         }
         DepressorSupercilii | CorrugatorSupercilii | DepressorGlabellae => {
             let furrow = gauss((ax - 0.42) / 0.07)
@@ -89,12 +89,13 @@ pub(crate) fn darkening(m: Muscle, side: f32, p: Vec3) -> f32 {
             let t = ((-3.6 - p.y) / 3.0).clamp(0.0, 1.0);
             let x_fold = 1.35 + 1.3 * t + 0.25 * t * t;
             let along = smoothstep(-3.2, -3.7, p.y) * (1.0 - smoothstep(-6.6, -7.2, p.y));
+            // A soft shadow in the fold, not a drawn line.
             let k = match m {
-                ZygomaticMajor => 0.35,
-                ZygomaticMinor => 0.25,
-                _ => 0.3,
+                ZygomaticMajor => 0.2,
+                ZygomaticMinor => 0.15,
+                _ => 0.18,
             };
-            k * along * gauss((ax - x_fold) / 0.13)
+            k * along * gauss((ax - x_fold) / 0.3)
         }
         Mentalis => {
             let chin = gauss(p.x / 1.1) * gauss((p.y - (MOUTH_Y - 2.6)) / 0.7);
