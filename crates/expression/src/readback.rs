@@ -8,8 +8,8 @@ pub(crate) const READ_BACK: &[(usize, &str, f64)] = &[
     (1, "browInnerUp", 0.08),        // m2
     (1, "mouthSmileLeft", 0.22),     // m2
     (1, "mouthSmileRight", 0.22),    // m2
-    (1, "mouthStretchLeft", 0.19),   // m2
-    (1, "mouthStretchRight", 0.19),  // m2
+    (1, "mouthStretchLeft", 0.18),   // m2
+    (1, "mouthStretchRight", 0.18),  // m2
     (2, "mouthFrownLeft", 0.21),     // m3
     (2, "mouthFrownRight", 0.21),    // m3
     (2, "mouthPucker", 0.13),        // m3
@@ -25,7 +25,7 @@ pub(crate) const READ_BACK: &[(usize, &str, f64)] = &[
     (5, "mouthFrownLeft", 0.09),     // m6
     (5, "mouthFrownRight", 0.09),    // m6
     (5, "mouthRollLower", 0.11),     // m6
-    (5, "mouthShrugLower", 0.49),    // m6
+    (5, "mouthShrugLower", 0.50),    // m6
     (5, "mouthShrugUpper", 0.12),    // m6
     (6, "mouthPressLeft", 0.15),     // m7
     (6, "mouthPressRight", 0.15),    // m7
@@ -58,8 +58,8 @@ pub(crate) const READ_BACK: &[(usize, &str, f64)] = &[
     (15, "eyeBlinkRight", 0.10),     // m16
     (15, "eyeSquintLeft", 0.35),     // m16
     (15, "eyeSquintRight", 0.35),    // m16
-    (16, "browDownLeft", 0.12),      // m17
-    (16, "browDownRight", 0.12),     // m17
+    (16, "browDownLeft", 0.13),      // m17
+    (16, "browDownRight", 0.13),     // m17
     (16, "eyeSquintLeft", 0.20),     // m17
     (16, "eyeSquintRight", 0.20),    // m17
     (17, "browInnerUp", 0.12),       // jaw

@@ -121,6 +121,7 @@ const IRIS_RIM: Vec3 = Vec3::new(0.16, 0.11, 0.07);
 const PUPIL: Vec3 = Vec3::new(0.03, 0.03, 0.03);
 const TOOTH: Vec3 = Vec3::new(0.93, 0.91, 0.84);
 const GUM: Vec3 = Vec3::new(0.70, 0.32, 0.33);
+const SHIRT: Vec3 = Vec3::new(0.2, 0.29, 0.36);
 const CAVITY: Vec3 = Vec3::new(0.25, 0.06, 0.07);
 const TONGUE: Vec3 = Vec3::new(0.68, 0.30, 0.31);
 
@@ -748,5 +749,46 @@ fn ears_and_neck(b: &mut Builder) {
         }
         idx.push(row);
     }
+    b.grid(&idx, true);
+    // Bust: from the base of the neck out over the shoulders and down the
+    // chest, in a shirt with a round collar, so the figure ends in a body
+    // and not a stump wherever a camera looks.
+    let mut idx = Vec::new();
+    let rows = 16;
+    for j in 0..=rows {
+        let y = -15.5 - 15.0 * j as f32 / rows as f32;
+        // Neck to shoulders over 6 cm of height, then the chest.
+        let spread = smoothstep(-15.5, -21.5, y);
+        let (rx, rz) = (5.0 + 13.0 * spread, 5.0 + 4.0 * spread);
+        let cz = -3.0 - 0.5 * spread;
+        let mut row = Vec::new();
+        for i in 0..48 {
+            // Column 48 - i is column i mirrored, computed from the same
+            // angle so the two sides are exact mirror images.
+            let (m, mirrored) = if i > 24 { (48 - i, true) } else { (i, false) };
+            let a = std::f32::consts::TAU * m as f32 / 48.0;
+            // A squarer section across the shoulders.
+            let (sa, ca) = a.sin_cos();
+            let sa = if mirrored { -sa } else { sa };
+            let k = 0.35 * spread;
+            let (sx, cz2) = (
+                sa.signum() * sa.abs().powf(1.0 - k),
+                ca.signum() * ca.abs().powf(1.0 - k),
+            );
+            let p = Vec3::new(rx * sx, y, cz + rz * cz2);
+            let collar = -17.6 - 1.2 * ca.max(0.0) + 0.8 * sa.abs();
+            let c = if y < collar - 0.15 {
+                SHIRT
+            } else if y < collar + 0.15 {
+                mix(SKIN * 0.93, SHIRT, 0.5)
+            } else {
+                SKIN * 0.93
+            };
+            row.push(b.push(p, c, Tag::Neck));
+        }
+        idx.push(row);
+    }
+    // Upward, as the neck's rows, so both wind the same way.
+    idx.reverse();
     b.grid(&idx, true);
 }
