@@ -856,7 +856,26 @@ fn golden_images() {
     let golden = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden");
     let bless = std::env::var_os("FUZZYFACE_BLESS").is_some();
     let dir = tempfile::tempdir().unwrap();
-    let cases: [(&str, &[&str]); 4] = [
+    // Both mode selections, where they differ: a tie for second place,
+    // which the smooth default shares and the paper's strict selection
+    // breaks by the seed.
+    let cases: [(&str, &[&str]); 6] = [
+        (
+            "sadness-tie-front.png",
+            &["--sadness", "0.8", "--fear", "0.7", "--anger", "0.7"],
+        ),
+        (
+            "sadness-tie-strict-paper-front.png",
+            &[
+                "--sadness",
+                "0.8",
+                "--fear",
+                "0.7",
+                "--anger",
+                "0.7",
+                "--strict-paper",
+            ],
+        ),
         ("neutral-front.png", &["--fmcv", "jaw=0"]),
         (
             "surprise-three-quarter.png",

@@ -1,6 +1,8 @@
 //! Renders the tracker set of `scripts/face-report`: the neutral face, each
-//! muscle alone at 1.0 (both sides), the six emotions at 0.6 and 1.0, the
-//! 15 blends at 0.8/0.8 and seeded random FMCVs, as 512 x 512 front views
+//! muscle alone at 1.0 (both sides), the six emotions at 0.6 and 1.0 and
+//! the 15 blends at 0.8/0.8 through the paper's strict mode selection
+//! (`--strict-paper`), the same blends through the smooth default
+//! (`smooth-*`), and seeded random FMCVs, as 512 x 512 front views
 //! at the default quality, with `manifest.json` giving each image's FMCV
 //! and the ARKit weights fuzzyface claims for it.
 //!
@@ -93,6 +95,19 @@ fn main() {
             name: format!("{}+{}", a.id(), b.id()),
             kind: "blend",
             fmcv: system.evaluate(&esv).fmcv,
+        });
+    }
+    // The same blends through the smooth default (the CLI's default): ties
+    // share the face instead of one emotion taking it.
+    let smooth = System::default();
+    for (a, b) in Emotion::pairs() {
+        let esv = Esv::single(a, 0.8)
+            .and_then(|x| x.with(b, 0.8))
+            .expect("valid levels");
+        items.push(Item {
+            name: format!("smooth-{}+{}", a.id(), b.id()),
+            kind: "blend",
+            fmcv: smooth.evaluate(&esv).fmcv,
         });
     }
     let mut state = 0x5EED_F00Du64;
