@@ -530,11 +530,13 @@ async fn ws(State(state): State<Arc<AppState>>, upgrade: WebSocketUpgrade) -> Re
 /// Binary frame: `u32` little-endian length `L` of a JSON header, the
 /// header (`mode`, `emotions`, `fmcv`, and with display rules `felt` and
 /// `displayed`; plus `vertices`), zero padding to a multiple of 4 bytes,
-/// then `vertices x 3` `f32` positions and as many `f32` normals, little
-/// endian.
+/// then `vertices x 3` `f32` positions, as many `f32` normals and as many
+/// `f32` sRGB colours (the rest colours shaded with the pose's wrinkles),
+/// little endian.
 async fn session(state: Arc<AppState>, mut socket: WebSocket) {
     let mut positions = Vec::new();
     let mut normals = Vec::new();
+    let mut colors = Vec::new();
     while let Some(Ok(msg)) = socket.recv().await {
         let text = match msg {
             Message::Text(t) => t,
@@ -563,7 +565,8 @@ async fn session(state: Arc<AppState>, mut socket: WebSocket) {
                 };
                 state.face.deform_into(&a, &mut positions);
                 vertex_normals(&positions, &state.face.mesh().triangles, &mut normals);
-                Message::Binary(frame(&header, &positions, &normals).into())
+                state.face.shade_into(&a, &mut colors);
+                Message::Binary(frame(&header, &positions, &normals, &colors).into())
             }
         };
         if socket.send(reply).await.is_err() {
@@ -572,19 +575,19 @@ async fn session(state: Arc<AppState>, mut socket: WebSocket) {
     }
 }
 
-fn frame(header: &str, positions: &[Vec3], normals: &[Vec3]) -> Vec<u8> {
+fn frame(header: &str, positions: &[Vec3], normals: &[Vec3], colors: &[Vec3]) -> Vec<u8> {
     let mut h = header
         .strip_suffix('}')
         .expect("the header is a JSON object")
         .to_string();
     let _ = write!(h, ",\"vertices\":{}}}", positions.len());
-    let mut out = Vec::with_capacity(8 + h.len() + positions.len() * 24);
+    let mut out = Vec::with_capacity(8 + h.len() + positions.len() * 36);
     out.extend_from_slice(&(h.len() as u32).to_le_bytes());
     out.extend_from_slice(h.as_bytes());
     while out.len() % 4 != 0 {
         out.push(0);
     }
-    for v in positions.iter().chain(normals) {
+    for v in positions.iter().chain(normals).chain(colors) {
         for c in v.to_array() {
             out.extend_from_slice(&c.to_le_bytes());
         }

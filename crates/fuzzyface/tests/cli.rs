@@ -1538,7 +1538,7 @@ fn websocket_answers_with_mode_fmcv_and_vertices_and_survives_bad_messages() {
     assert_eq!(h["mode"], "single");
     assert_eq!(h["emotions"], serde_json::json!(["happiness"]));
     let n = h["vertices"].as_u64().unwrap() as usize;
-    assert_eq!(floats.len(), 6 * n, "positions then normals");
+    assert_eq!(floats.len(), 9 * n, "positions, normals, colours");
     assert!(floats.iter().all(|x| x.is_finite()));
     let cli = json(&["fmcv", "--happiness", "0.8", "--json"]);
     assert_eq!(h["fmcv"], cli["fmcv"]);
@@ -1571,6 +1571,25 @@ fn websocket_answers_with_mode_fmcv_and_vertices_and_survives_bad_messages() {
         assert!((*a as f64 - b.as_f64().unwrap()).abs() < 1e-4);
     }
     assert_ne!(open[..3 * n], rest[..3 * n], "the jaw moved vertices");
+    // Colours: at rest the mesh's own; with the brows drawn down, the
+    // glabella lines darken the skin and nothing gets lighter.
+    let colors = mesh["colors"].as_array().unwrap();
+    for (a, b) in rest[6 * n..].iter().zip(colors) {
+        assert!((*a as f64 - b.as_f64().unwrap()).abs() < 1e-4);
+    }
+    ws.send(Message::Text(r#"{"fmcv": {"m13": 1}}"#.into()))
+        .unwrap();
+    let (_, frown) = ws_frame(ws.read().unwrap());
+    let darker = frown[6 * n..]
+        .iter()
+        .zip(&rest[6 * n..])
+        .filter(|(f, r)| **f < **r - 0.01)
+        .count();
+    assert!(darker > 20, "{darker} colour channels darkened");
+    assert!(frown[6 * n..]
+        .iter()
+        .zip(&rest[6 * n..])
+        .all(|(f, r)| *f <= *r + 1e-6));
     ws.close(None).ok();
 }
 
