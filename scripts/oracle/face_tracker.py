@@ -43,7 +43,7 @@ FIT_MIN = 0.05
 # (open work, listed in the README's tracker section). They are reported
 # in full; --check fails if one of them starts to pass, so this list is
 # kept exact.
-KNOWN_FAILING = {"m13", "m15", "m17"}
+KNOWN_FAILING = {"m13", "m15"}
 # Shapes the tracker does not read even on photographs (its noseSneer and
 # cheekSquint stay at 0.00 on the disgust and smile photos that ship in
 # the py-feat and scikit-image wheels), and shapes no muscle makes.

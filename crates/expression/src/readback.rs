@@ -32,13 +32,13 @@ pub(crate) const READ_BACK: &[(usize, &str, f64)] = &[
     (6, "mouthRollLower", 0.43),     // m7
     (6, "mouthRollUpper", 0.16),     // m7
     (7, "browInnerUp", 0.86),        // m8
-    (7, "browOuterUpLeft", 0.17),    // m8
-    (7, "browOuterUpRight", 0.17),   // m8
-    (7, "eyeWideLeft", 0.09),        // m8
-    (7, "eyeWideRight", 0.09),       // m8
-    (8, "browOuterUpLeft", 0.57),    // m9
-    (8, "browOuterUpRight", 0.57),   // m9
-    (8, "mouthShrugLower", 0.16),    // m9
+    (7, "browOuterUpLeft", 0.16),    // m8
+    (7, "browOuterUpRight", 0.16),   // m8
+    (7, "eyeWideLeft", 0.08),        // m8
+    (7, "eyeWideRight", 0.08),       // m8
+    (8, "browOuterUpLeft", 0.58),    // m9
+    (8, "browOuterUpRight", 0.58),   // m9
+    (8, "mouthShrugLower", 0.15),    // m9
     (10, "browInnerUp", 0.08),       // m11
     (10, "jawOpen", 0.07),           // m11
     (10, "mouthFrownLeft", 0.20),    // m11
@@ -48,20 +48,23 @@ pub(crate) const READ_BACK: &[(usize, &str, f64)] = &[
     (10, "mouthUpperUpRight", 0.14), // m11
     (11, "browOuterUpLeft", 0.09),   // m12
     (11, "browOuterUpRight", 0.09),  // m12
-    (12, "browDownLeft", 0.07),      // m13
-    (12, "browDownRight", 0.07),     // m13
-    (14, "browDownLeft", 0.11),      // m15
-    (14, "browDownRight", 0.11),     // m15
-    (14, "eyeWideLeft", 0.16),       // m15
-    (14, "eyeWideRight", 0.16),      // m15
+    (12, "browDownLeft", 0.08),      // m13
+    (12, "browDownRight", 0.08),     // m13
+    (12, "mouthShrugLower", 0.05),   // m13
+    (14, "browDownLeft", 0.10),      // m15
+    (14, "browDownRight", 0.10),     // m15
+    (14, "eyeWideLeft", 0.17),       // m15
+    (14, "eyeWideRight", 0.17),      // m15
     (15, "eyeBlinkLeft", 0.10),      // m16
     (15, "eyeBlinkRight", 0.10),     // m16
-    (15, "eyeSquintLeft", 0.35),     // m16
-    (15, "eyeSquintRight", 0.35),    // m16
-    (16, "browDownLeft", 0.13),      // m17
-    (16, "browDownRight", 0.13),     // m17
-    (16, "eyeSquintLeft", 0.20),     // m17
-    (16, "eyeSquintRight", 0.20),    // m17
+    (15, "eyeSquintLeft", 0.36),     // m16
+    (15, "eyeSquintRight", 0.36),    // m16
+    (16, "browDownLeft", 0.14),      // m17
+    (16, "browDownRight", 0.14),     // m17
+    (16, "eyeBlinkLeft", 0.06),      // m17
+    (16, "eyeBlinkRight", 0.06),     // m17
+    (16, "eyeSquintLeft", 0.39),     // m17
+    (16, "eyeSquintRight", 0.39),    // m17
     (17, "browInnerUp", 0.12),       // jaw
     (17, "jawOpen", 0.77),           // jaw
     (17, "mouthShrugUpper", 0.07),   // jaw

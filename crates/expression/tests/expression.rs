@@ -1054,9 +1054,14 @@ fn arkit_weights_say_what_the_face_shows() {
             assert!((w(e, name) - w(e, &right)).abs() < 1e-9, "{name}");
         }
     }
-    // Shapes the tracker does not read, and neutral, stay 0.
+    // Happiness's cheek raise narrows the eyes (AU6, the Duchenne smile).
+    assert!(w(Happiness, "eyeSquintLeft") > 0.2);
+    // Shapes the tracker does not read or no muscle makes, and neutral,
+    // stay 0.
     assert_eq!(w(Disgust, "noseSneerLeft"), 0.0);
-    assert_eq!(w(Happiness, "eyeBlinkLeft"), 0.0);
+    assert_eq!(w(Happiness, "cheekSquintLeft"), 0.0);
+    assert_eq!(w(Surprise, "tongueOut"), 0.0);
+    assert_eq!(w(Happiness, "jawLeft"), 0.0);
     assert!(arkit(&Fmcv::NEUTRAL).iter().all(|(_, v)| *v == 0.0));
     assert!(action_units(&Fmcv::NEUTRAL).iter().all(|(_, v)| *v == 0.0));
 }

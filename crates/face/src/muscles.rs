@@ -307,9 +307,10 @@ pub(crate) fn parts(muscle: Muscle, side: Side) -> Vec<Linear> {
 /// A ring of linear muscles pulling toward the eye centre (as for the
 /// other sphincters) folds the skin here: the cheek, pulled hardest at the
 /// ring, overtakes the lower lid, which cannot move into the eye. So the
-/// displacement is written as a smooth sheet instead, rising from a third
-/// of its peak at the lid margin to the peak over the cheekbone and fading
-/// beyond the orbit; its slope stays far below one, so it cannot fold.
+/// displacement is written as a smooth sheet instead, lifting the lid
+/// margin by nine tenths of its peak and the cheek by all of it, fading
+/// beyond the orbit and toward both corners of the eye, where the lids
+/// meet; its slope stays below one, so it cannot fold.
 pub(crate) fn orbit_sheet(side: f32, p: Vec3) -> Vec3 {
     let e = eye_centre(side);
     let (dx, dy) = (p.x - e.x, p.y - e.y);
@@ -324,10 +325,14 @@ pub(crate) fn orbit_sheet(side: f32, p: Vec3) -> Vec3 {
     // The inner corner stays put: the cheek rises under the middle and
     // outer part of the eye.
     let medial = smoothstep(-1.7, -0.5, dx * side);
-    let rise = (0.65 + 0.35 * smoothstep(0.1, 0.8, r)) * outer * medial;
+    // Nor does the outer corner, where the lids meet: the lift there
+    // halves, back to full a centimetre below the eye line.
+    let corner = 1.0 - 0.5 * smoothstep(0.8, 1.4, dx * side) * smoothstep(-1.0, -0.2, dy);
+    let medial = medial * corner;
+    let rise = (0.95 + 0.05 * smoothstep(0.1, 0.8, r)) * outer * medial;
     Vec3::new(
         -side * 0.2 * lateral * rise,
-        0.72 * below * rise - 0.1 * above * rise,
+        0.88 * below * rise - 0.1 * above * rise,
         0.3 * below * rise * smoothstep(0.3, 0.9, r),
     )
 }

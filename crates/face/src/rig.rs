@@ -622,9 +622,11 @@ fn carry_upper_lip(fields: &mut [Vec<Vec3>], mesh: &Mesh, layout: &Layout) {
 /// More than the skin grid's column count.
 const COLUMN_LIMIT: usize = 1024;
 
-/// The eyelid margins may close the eye to at most 80 % of its opening
+/// The eyelid margins may close the eye to at most 90 % of its opening
 /// when every closing muscle is fully contracted, so the lids never cross.
-/// A closing field is scaled down column by column where needed.
+/// A closing field is scaled down column by column where needed: fully on
+/// the rims and lids, fading out over the skin beyond them, so the lids and
+/// the skin round them move without a step (which would fold the skin).
 fn limit_lid_closure(fields: &mut [Vec<Vec3>], mesh: &Mesh, layout: &Layout) {
     for rim in &layout.eye_rims {
         for &(u, l) in rim {
@@ -634,20 +636,30 @@ fn limit_lid_closure(fields: &mut [Vec<Vec3>], mesh: &Mesh, layout: &Layout) {
                 .iter()
                 .map(|f| (-f[u].y).max(0.0) + f[l].y.max(0.0))
                 .sum();
-            if closure <= 0.8 * gap {
+            if closure <= 0.9 * gap {
                 continue;
             }
-            let scale = 0.8 * gap / closure;
+            let scale = 0.9 * gap / closure;
             let col = layout.column[u];
+            let (upper_y, lower_y) = (mesh.positions[u].y, mesh.positions[l].y);
             for f in fields.iter_mut() {
                 if (-f[u].y).max(0.0) + f[l].y.max(0.0) <= 0.0 {
                     continue;
                 }
                 for (v, d) in f.iter_mut().enumerate().take(layout.skin_count) {
-                    let lid = matches!(mesh.tags[v], Tag::UpperLid | Tag::LowerLid);
-                    if lid && layout.column[v] == col {
-                        *d *= scale;
+                    if layout.column[v] != col || mesh.positions[v].z < 0.0 {
+                        continue;
                     }
+                    // Fully on the rims and the lids, fading out over the
+                    // skin beyond, so lid and skin move without a step.
+                    let y = mesh.positions[v].y;
+                    let from_rim = if layout.lower_lid_side[v] {
+                        lower_y - y
+                    } else {
+                        y - upper_y
+                    };
+                    let far = smoothstep(0.45, 1.2, from_rim);
+                    *d *= scale + (1.0 - scale) * far;
                 }
             }
         }
