@@ -5,67 +5,66 @@
 pub(crate) const READ_BACK: &[(usize, &str, f64)] = &[
     (0, "mouthSmileLeft", 0.80),     // m1
     (0, "mouthSmileRight", 0.80),    // m1
-    (1, "browInnerUp", 0.08),        // m2
+    (1, "browInnerUp", 0.09),        // m2
     (1, "mouthSmileLeft", 0.22),     // m2
     (1, "mouthSmileRight", 0.22),    // m2
     (1, "mouthStretchLeft", 0.18),   // m2
     (1, "mouthStretchRight", 0.18),  // m2
     (2, "mouthFrownLeft", 0.21),     // m3
     (2, "mouthFrownRight", 0.21),    // m3
-    (2, "mouthPucker", 0.13),        // m3
+    (2, "mouthPucker", 0.16),        // m3
     (2, "mouthRollLower", 0.09),     // m3
-    (2, "mouthShrugLower", 0.19),    // m3
+    (2, "mouthShrugLower", 0.18),    // m3
     (2, "mouthShrugUpper", 0.08),    // m3
-    (3, "mouthFrownLeft", 0.08),     // m4
-    (3, "mouthFrownRight", 0.08),    // m4
+    (3, "mouthFrownLeft", 0.09),     // m4
+    (3, "mouthFrownRight", 0.09),    // m4
     (3, "mouthStretchLeft", 0.28),   // m4
     (3, "mouthStretchRight", 0.28),  // m4
-    (4, "browInnerUp", 0.06),        // m5
     (4, "jawOpen", 0.19),            // m5
-    (5, "mouthFrownLeft", 0.09),     // m6
-    (5, "mouthFrownRight", 0.09),    // m6
-    (5, "mouthRollLower", 0.11),     // m6
+    (5, "mouthFrownLeft", 0.08),     // m6
+    (5, "mouthFrownRight", 0.08),    // m6
+    (5, "mouthRollLower", 0.13),     // m6
     (5, "mouthShrugLower", 0.50),    // m6
-    (5, "mouthShrugUpper", 0.12),    // m6
+    (5, "mouthShrugUpper", 0.11),    // m6
     (6, "mouthPressLeft", 0.15),     // m7
     (6, "mouthPressRight", 0.15),    // m7
-    (6, "mouthRollLower", 0.43),     // m7
-    (6, "mouthRollUpper", 0.16),     // m7
+    (6, "mouthRollLower", 0.45),     // m7
+    (6, "mouthRollUpper", 0.17),     // m7
     (7, "browInnerUp", 0.86),        // m8
-    (7, "browOuterUpLeft", 0.16),    // m8
-    (7, "browOuterUpRight", 0.16),   // m8
-    (7, "eyeWideLeft", 0.08),        // m8
-    (7, "eyeWideRight", 0.08),       // m8
-    (8, "browOuterUpLeft", 0.58),    // m9
-    (8, "browOuterUpRight", 0.58),   // m9
+    (7, "browOuterUpLeft", 0.17),    // m8
+    (7, "browOuterUpRight", 0.17),   // m8
+    (7, "eyeWideLeft", 0.09),        // m8
+    (7, "eyeWideRight", 0.09),       // m8
+    (8, "browOuterUpLeft", 0.59),    // m9
+    (8, "browOuterUpRight", 0.59),   // m9
     (8, "mouthShrugLower", 0.15),    // m9
     (10, "browInnerUp", 0.08),       // m11
-    (10, "jawOpen", 0.07),           // m11
-    (10, "mouthFrownLeft", 0.20),    // m11
-    (10, "mouthFrownRight", 0.20),   // m11
-    (10, "mouthShrugUpper", 0.26),   // m11
-    (10, "mouthUpperUpLeft", 0.14),  // m11
-    (10, "mouthUpperUpRight", 0.14), // m11
+    (10, "jawOpen", 0.06),           // m11
+    (10, "mouthFrownLeft", 0.19),    // m11
+    (10, "mouthFrownRight", 0.19),   // m11
+    (10, "mouthShrugUpper", 0.27),   // m11
+    (10, "mouthUpperUpLeft", 0.15),  // m11
+    (10, "mouthUpperUpRight", 0.15), // m11
     (11, "browOuterUpLeft", 0.09),   // m12
     (11, "browOuterUpRight", 0.09),  // m12
-    (12, "browDownLeft", 0.08),      // m13
-    (12, "browDownRight", 0.08),     // m13
+    (12, "browDownLeft", 0.06),      // m13
+    (12, "browDownRight", 0.06),     // m13
     (12, "mouthShrugLower", 0.05),   // m13
     (14, "browDownLeft", 0.10),      // m15
     (14, "browDownRight", 0.10),     // m15
-    (14, "eyeWideLeft", 0.17),       // m15
-    (14, "eyeWideRight", 0.17),      // m15
-    (15, "eyeBlinkLeft", 0.10),      // m16
-    (15, "eyeBlinkRight", 0.10),     // m16
+    (14, "eyeWideLeft", 0.19),       // m15
+    (14, "eyeWideRight", 0.19),      // m15
+    (15, "eyeBlinkLeft", 0.11),      // m16
+    (15, "eyeBlinkRight", 0.11),     // m16
     (15, "eyeSquintLeft", 0.36),     // m16
     (15, "eyeSquintRight", 0.36),    // m16
-    (16, "browDownLeft", 0.14),      // m17
-    (16, "browDownRight", 0.14),     // m17
-    (16, "eyeBlinkLeft", 0.06),      // m17
-    (16, "eyeBlinkRight", 0.06),     // m17
-    (16, "eyeSquintLeft", 0.39),     // m17
-    (16, "eyeSquintRight", 0.39),    // m17
-    (17, "browInnerUp", 0.12),       // jaw
+    (16, "browDownLeft", 0.16),      // m17
+    (16, "browDownRight", 0.16),     // m17
+    (16, "eyeBlinkLeft", 0.05),      // m17
+    (16, "eyeBlinkRight", 0.05),     // m17
+    (16, "eyeSquintLeft", 0.35),     // m17
+    (16, "eyeSquintRight", 0.35),    // m17
+    (17, "browInnerUp", 0.11),       // jaw
     (17, "jawOpen", 0.77),           // jaw
     (17, "mouthShrugUpper", 0.07),   // jaw
 ];

@@ -428,9 +428,13 @@ fn skin_tag_color(b: &Builder, v: usize, p: Vec3) -> (Tag, Vec3) {
     let front = p.z > 0.0;
     let lower_lip = b.lower_lip_side[v];
     let lower_lid = b.lower_lid_side[v];
-    // Hair: above a hairline that dips at the temples; the back of the head.
-    let hairline = 7.2 - 0.05 * ax * ax + 0.9 * smoothstep(4.5, 6.5, ax);
-    let back_hair = p.z < -1.0 && p.y > -4.0;
+    // Hair: above a hairline that dips at the temples, runs above the ears
+    // and down to the nape, with a soft edge all round.
+    let around = ax.atan2(p.z);
+    let forehead = 7.2 - 0.05 * ax * ax + 0.9 * smoothstep(4.5, 6.5, ax);
+    let hairline = forehead
+        + (2.8 - forehead) * smoothstep(0.9, 1.6, around)
+        + (-4.5 - 2.8) * smoothstep(1.8, 2.6, around);
     let mut color = SKIN;
     // Warm cheeks and nose, a little paler forehead.
     color = mix(
@@ -443,8 +447,10 @@ fn skin_tag_color(b: &Builder, v: usize, p: Vec3) -> (Tag, Vec3) {
         Vec3::new(0.87, 0.60, 0.52),
         0.3 * g(ax, p.y + 3.2, 0.9),
     );
-    if (p.z > -1.0 && p.y > hairline) || back_hair {
-        let edge = smoothstep(hairline, hairline + 0.9, p.y).max(if back_hair { 1.0 } else { 0.0 });
+    if p.y > hairline {
+        // Wider where the grid is coarser, round the back.
+        let soft = 0.9 + 1.6 * smoothstep(0.9, 2.0, around);
+        let edge = smoothstep(hairline, hairline + soft, p.y);
         return (Tag::Scalp, mix(color, HAIR, edge));
     }
     let mut tag = Tag::Skin;
@@ -737,10 +743,10 @@ fn ears_and_neck(b: &mut Builder) {
         );
         b.mesh.positions[v] = c + r;
     }
-    // Neck: an open cylinder up into the head.
+    // Neck: an open cylinder up into the head, from the top of the bust.
     let mut idx = Vec::new();
     for j in 0..=8 {
-        let y = -17.0 + 10.0 * j as f32 / 8.0;
+        let y = -15.5 + 8.5 * j as f32 / 8.0;
         let mut row = Vec::new();
         for i in 0..32 {
             let a = std::f32::consts::TAU * i as f32 / 32.0;
@@ -754,7 +760,7 @@ fn ears_and_neck(b: &mut Builder) {
     // chest, in a shirt with a round collar, so the figure ends in a body
     // and not a stump wherever a camera looks.
     let mut idx = Vec::new();
-    let rows = 16;
+    let rows = 40;
     for j in 0..=rows {
         let y = -15.5 - 15.0 * j as f32 / rows as f32;
         // Neck to shoulders over 6 cm of height, then the chest.
@@ -762,11 +768,11 @@ fn ears_and_neck(b: &mut Builder) {
         let (rx, rz) = (5.0 + 13.0 * spread, 5.0 + 4.0 * spread);
         let cz = -3.0 - 0.5 * spread;
         let mut row = Vec::new();
-        for i in 0..48 {
-            // Column 48 - i is column i mirrored, computed from the same
+        for i in 0..64 {
+            // Column 64 - i is column i mirrored, computed from the same
             // angle so the two sides are exact mirror images.
-            let (m, mirrored) = if i > 24 { (48 - i, true) } else { (i, false) };
-            let a = std::f32::consts::TAU * m as f32 / 48.0;
+            let (m, mirrored) = if i > 32 { (64 - i, true) } else { (i, false) };
+            let a = std::f32::consts::TAU * m as f32 / 64.0;
             // A squarer section across the shoulders.
             let (sa, ca) = a.sin_cos();
             let sa = if mirrored { -sa } else { sa };
@@ -777,13 +783,11 @@ fn ears_and_neck(b: &mut Builder) {
             );
             let p = Vec3::new(rx * sx, y, cz + rz * cz2);
             let collar = -17.6 - 1.2 * ca.max(0.0) + 0.8 * sa.abs();
-            let c = if y < collar - 0.15 {
-                SHIRT
-            } else if y < collar + 0.15 {
-                mix(SKIN * 0.93, SHIRT, 0.5)
-            } else {
-                SKIN * 0.93
-            };
+            let c = mix(
+                SKIN * 0.93,
+                SHIRT,
+                smoothstep(collar + 0.8, collar - 0.8, y),
+            );
             row.push(b.push(p, c, Tag::Neck));
         }
         idx.push(row);
