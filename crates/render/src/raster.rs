@@ -208,8 +208,13 @@ impl EncodeLut {
         EncodeLut(t)
     }
 
+    /// The entry nearest `x` (clamped to `[0, 1]`). The index comes from
+    /// the float's bits: adding 2^23 leaves the rounded integer in the low
+    /// mantissa bits, cheaper than a float-to-int conversion per channel.
+    #[inline]
     fn get(&self, x: f32) -> u8 {
-        self.0[(x.clamp(0.0, 1.0) * 4095.0 + 0.5) as usize]
+        let i = (x.clamp(0.0, 1.0) * 4095.0 + 8_388_608.0).to_bits() & 0xfff;
+        self.0[i as usize]
     }
 }
 
@@ -551,20 +556,6 @@ impl Renderer {
         self.boxes = boxes;
     }
 
-    /// Perspective-correct barycentric weights of vertices 1 and 2 of
-    /// triangle `t` at sample-space point `(x, y)`.
-    fn barycentrics(&self, scene: &Scene, t: u32, x: f32, y: f32) -> [f32; 2] {
-        let [a, b, c] = scene.triangles[t as usize].map(|i| self.screen[i as usize]);
-        // Screen-space weights times the triangle's doubled area `d`;
-        // `d` cancels in the perspective correction, so one division.
-        let d = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
-        let l1 = (x - a.x) * (c.y - a.y) - (y - a.y) * (c.x - a.x);
-        let l2 = (b.x - a.x) * (y - a.y) - (b.y - a.y) * (x - a.x);
-        let (q0, q1, q2) = ((d - l1 - l2) * a.w, l1 * b.w, l2 * c.w);
-        let s = 1.0 / (q0 + q1 + q2);
-        [(q1 * s).clamp(0.0, 1.0), (q2 * s).clamp(0.0, 1.0)]
-    }
-
     fn resolve(
         &mut self,
         scene: &Scene,
@@ -581,7 +572,10 @@ impl Renderer {
                 .map(|i| srgb_to_linear(i as f32 / 4096.0))
                 .collect()
         });
-        let to_linear = |x: f32| decode[(x.clamp(0.0, 1.0) * 4096.0 + 0.5) as usize];
+        // The index from the float's bits, as in `EncodeLut::get`.
+        let to_linear = |x: f32| {
+            decode[((x.clamp(0.0, 1.0) * 4096.0 + 8_388_608.0).to_bits() & 0x1fff) as usize]
+        };
         let lighting = &options.lighting;
         let (ow, oh) = (options.width as usize, options.height as usize);
         image.resize(options.width, options.height);
@@ -635,10 +629,20 @@ impl Renderer {
                 self.lit[i] = albedo * diffuse + Vec3::splat(spec * lighting.specular);
             }
         }
-        let lit = &self.lit;
-        let shade = |t: u32, b: [f32; 2]| -> Vec3 {
+        let (lit, screen) = (&self.lit, &self.screen);
+        // The lit colour of triangle `t` at pixel-space point `(x, y)`:
+        // perspective-correct barycentrics (the triangle's doubled screen
+        // area cancels, so one division) weighting its vertices' colours.
+        let shade = |t: u32, x: f32, y: f32| -> Vec3 {
             let [i0, i1, i2] = scene.triangles[t as usize].map(|i| i as usize);
-            lit[i0] * (1.0 - b[0] - b[1]) + lit[i1] * b[0] + lit[i2] * b[1]
+            let (a, b, c) = (screen[i0], screen[i1], screen[i2]);
+            let d = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+            let l1 = (x - a.x) * (c.y - a.y) - (y - a.y) * (c.x - a.x);
+            let l2 = (b.x - a.x) * (y - a.y) - (b.y - a.y) * (x - a.x);
+            let (q0, q1, q2) = ((d - l1 - l2) * a.w, l1 * b.w, l2 * c.w);
+            let s = 1.0 / (q0 + q1 + q2);
+            let (w1, w2) = ((q1 * s).clamp(0.0, 1.0), (q2 * s).clamp(0.0, 1.0));
+            lit[i0] * (1.0 - w1 - w2) + lit[i1] * w1 + lit[i2] * w2
         };
         let background = [
             lut.get(bg.0.x),
@@ -647,14 +651,19 @@ impl Renderer {
             (bg.1 * 255.0 + 0.5) as u8,
         ];
         if ss == 1 {
-            for (o, &t) in self.tri.iter().enumerate().take(ow * oh) {
-                let px = &mut image.rgba[o * 4..o * 4 + 4];
-                if t == NONE {
-                    px.copy_from_slice(&background);
-                } else {
-                    let (x, y) = ((o % ow) as f32 + 0.5, (o / ow) as f32 + 0.5);
-                    let c = shade(t, self.barycentrics(scene, t, x, y));
-                    px.copy_from_slice(&[lut.get(c.x), lut.get(c.y), lut.get(c.z), 255]);
+            let rows = image
+                .rgba
+                .chunks_exact_mut(4 * ow)
+                .zip(self.tri.chunks_exact(ow));
+            for (oy, (row, tris)) in rows.enumerate() {
+                let y = oy as f32 + 0.5;
+                for (ox, (px, &t)) in row.chunks_exact_mut(4).zip(tris).enumerate() {
+                    if t == NONE {
+                        px.copy_from_slice(&background);
+                    } else {
+                        let c = shade(t, ox as f32 + 0.5, y);
+                        px.copy_from_slice(&[lut.get(c.x), lut.get(c.y), lut.get(c.z), 255]);
+                    }
                 }
             }
             return;
@@ -679,7 +688,7 @@ impl Renderer {
                         px.copy_from_slice(&background);
                     } else {
                         let (x, y) = (ox as f32 + 0.5, oy as f32 + 0.5);
-                        let c = shade(t, self.barycentrics(scene, t, x, y));
+                        let c = shade(t, x, y);
                         px.copy_from_slice(&[lut.get(c.x), lut.get(c.y), lut.get(c.z), 255]);
                     }
                     continue;
@@ -708,7 +717,7 @@ impl Renderer {
                         // Mean sample position, in pixels.
                         let x = ox as f32 + (gx as f32 / k + 0.5) * inv_ss;
                         let y = oy as f32 + (gy as f32 / k + 0.5) * inv_ss;
-                        sum += shade(t, self.barycentrics(scene, t, x, y)) * k;
+                        sum += shade(t, x, y) * k;
                         a += k;
                     }
                 }
