@@ -449,12 +449,11 @@ impl Renderer {
         // at distance d from the camera (near d / 2, far 2 d), and a pixel
         // is 2 d tan(fov / 2) / h wide: 1.5 pixel widths in depth.
         let gap = 2.0 * (camera.fov_y.to_radians() * 0.5).tan() / h as f32;
-        let (tri, depth) = (&self.tri, &self.depth);
+        let (tri, depth, edge) = (&self.tri, &self.depth, &mut self.edge);
+        // Two different triangles (or one and the background) at p and q:
+        // another surface, or the same one?
         let apart = |p: usize, q: usize| -> bool {
             let (t, u) = (tri[p], tri[q]);
-            if t == u {
-                return false;
-            }
             if t == NONE || u == NONE {
                 return true;
             }
@@ -466,17 +465,19 @@ impl Renderer {
         };
         for y in 0..h {
             let row = y * w;
-            for p in row..row + w - 1 {
-                if apart(p, p + 1) {
-                    self.edge[p] = true;
-                    self.edge[p + 1] = true;
+            let here = &tri[row..row + w];
+            for x in 0..w - 1 {
+                if here[x] != here[x + 1] && apart(row + x, row + x + 1) {
+                    edge[row + x] = true;
+                    edge[row + x + 1] = true;
                 }
             }
             if y + 1 < h {
-                for p in row..row + w {
-                    if apart(p, p + w) {
-                        self.edge[p] = true;
-                        self.edge[p + w] = true;
+                let below = &tri[row + w..row + 2 * w];
+                for x in 0..w {
+                    if here[x] != below[x] && apart(row + x, row + w + x) {
+                        edge[row + x] = true;
+                        edge[row + w + x] = true;
                     }
                 }
             }
