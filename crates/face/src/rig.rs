@@ -209,6 +209,17 @@ impl Face {
         &self.mesh
     }
 
+    /// Wrinkle darkening of `muscle` on `side` at full contraction: skin
+    /// vertices and the fraction each darkens by (see [`Face::shade_into`];
+    /// empty for the jaw).
+    pub fn wrinkle(&self, muscle: Muscle, side: Side) -> (&[u32], &[f32]) {
+        if muscle == Muscle::Jaw {
+            return (&[], &[]);
+        }
+        let (vs, ds) = &self.wrinkles[muscle.index() * 2 + side.index()];
+        (vs, ds)
+    }
+
     /// Displacement field of `muscle` on `side` at full contraction (empty
     /// for the jaw, which rotates).
     pub fn field(&self, muscle: Muscle, side: Side) -> &Field {

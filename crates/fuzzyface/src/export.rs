@@ -14,7 +14,7 @@
 
 use std::fmt::Write as _;
 
-use face::{vertex_normals, Activation, Face, Side, MAX_JAW_DEGREES, MUSCLES};
+use face::{vertex_normals, Activation, Face, Side, MAX_DARKENING, MAX_JAW_DEGREES, MUSCLES};
 use glam::{Mat4, Quat, Vec3};
 use serde_json::{json, Value};
 
@@ -241,7 +241,45 @@ pub fn glb(face: &Face, pose: &Activation, clip: Option<Clip>) -> Vec<u8> {
                                "values": {"bufferView": vv}}
                 }))
             };
-            targets.push(json!({"POSITION": acc}));
+            // The wrinkles as a colour target: each darkened vertex's
+            // linear colour at full contraction minus its rest colour.
+            let (wv, wd) = face.wrinkle(*m, s);
+            let mut target = json!({"POSITION": acc});
+            if !wv.is_empty() {
+                let deltas: Vec<Vec3> = wv
+                    .iter()
+                    .zip(wd)
+                    .map(|(&v, &d)| {
+                        let c = mesh.colors[v as usize] * (1.0 - d.min(MAX_DARKENING));
+                        let lin = Vec3::new(
+                            srgb_to_linear(c.x),
+                            srgb_to_linear(c.y),
+                            srgb_to_linear(c.z),
+                        );
+                        lin - colors[v as usize]
+                    })
+                    .collect();
+                let ib: Vec<u8> = wv.iter().flat_map(|i| i.to_le_bytes()).collect();
+                let iv = bin.view(&ib, None);
+                let vb: Vec<u8> = deltas
+                    .iter()
+                    .flat_map(|d| d.to_array())
+                    .flat_map(f32::to_le_bytes)
+                    .collect();
+                let vv = bin.view(&vb, None);
+                let (mut lo, mut hi) = min_max(&deltas);
+                for k in 0..3 {
+                    lo[k] = lo[k].min(0.0);
+                    hi[k] = hi[k].max(0.0);
+                }
+                target["COLOR_0"] = json!(bin.accessor(json!({
+                    "componentType": 5126, "count": n, "type": "VEC3", "min": lo, "max": hi,
+                    "sparse": {"count": wv.len(),
+                               "indices": {"bufferView": iv, "componentType": 5125},
+                               "values": {"bufferView": vv}}
+                })));
+            }
+            targets.push(target);
         }
     }
     let pivot = face.jaw_pivot();

@@ -1929,6 +1929,100 @@ fn gltf_pose(path: &Path) -> Vec<[f32; 3]> {
         .collect()
 }
 
+/// A float accessor of a GLB as dense VEC3 values (sparse ones expanded
+/// over zeros), read straight from the JSON and the binary chunk.
+fn glb_vec3(json: &Value, bin: &[u8], accessor: usize) -> Vec<[f32; 3]> {
+    let acc = &json["accessors"][accessor];
+    let count = acc["count"].as_u64().unwrap() as usize;
+    let view = |v: &Value| {
+        let bv = &json["bufferViews"][v["bufferView"].as_u64().unwrap() as usize];
+        let start = bv["byteOffset"].as_u64().unwrap_or(0) as usize
+            + v["byteOffset"].as_u64().unwrap_or(0) as usize;
+        &bin[start..start + bv["byteLength"].as_u64().unwrap() as usize]
+    };
+    let f = |b: &[u8], i: usize| f32::from_le_bytes(b[4 * i..4 * i + 4].try_into().unwrap());
+    let mut out = vec![[0.0f32; 3]; count];
+    if acc.get("bufferView").is_some() {
+        let b = view(acc);
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = [f(b, 3 * i), f(b, 3 * i + 1), f(b, 3 * i + 2)];
+        }
+    }
+    if let Some(sp) = acc.get("sparse") {
+        let (idx, val) = (view(&sp["indices"]), view(&sp["values"]));
+        for k in 0..sp["count"].as_u64().unwrap() as usize {
+            let i = u32::from_le_bytes(idx[4 * k..4 * k + 4].try_into().unwrap()) as usize;
+            out[i] = [f(val, 3 * k), f(val, 3 * k + 1), f(val, 3 * k + 2)];
+        }
+    }
+    out
+}
+
+/// The wrinkles travel as COLOR_0 morph targets: the rest colour plus one
+/// muscle's target at weight 1 is what fuzzyface's own shading gives for
+/// that muscle alone (in linear light, as glTF stores colours).
+#[test]
+fn glb_colour_targets_carry_the_wrinkles() {
+    use face::{Activation, Face, Side};
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("rest.glb");
+    let o = run(&["export", "--format", "glb", "-o", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let bytes = std::fs::read(&out).unwrap();
+    let json_len = u32::from_le_bytes(bytes[12..16].try_into().unwrap()) as usize;
+    let json: Value = serde_json::from_slice(&bytes[20..20 + json_len]).unwrap();
+    let bin = &bytes[20 + json_len + 8..];
+    let prim = &json["meshes"][0]["primitives"][0];
+    let base = glb_vec3(
+        &json,
+        bin,
+        prim["attributes"]["COLOR_0"].as_u64().unwrap() as usize,
+    );
+    let names = json["meshes"][0]["extras"]["targetNames"]
+        .as_array()
+        .unwrap();
+    let face = Face::new();
+    let linear = |c: f32| c.clamp(0.0, 1.0).powf(2.2);
+    let mut with_colour = 0;
+    for (t, name) in names.iter().enumerate() {
+        let target = &prim["targets"][t];
+        let Some(acc) = target.get("COLOR_0") else {
+            continue;
+        };
+        with_colour += 1;
+        let delta = glb_vec3(&json, bin, acc.as_u64().unwrap() as usize);
+        let name = name.as_str().unwrap();
+        let (id, side) = name.rsplit_once('_').unwrap();
+        let m = expression::Muscle::parse(id).unwrap();
+        let side = if side == "left" {
+            Side::Left
+        } else {
+            Side::Right
+        };
+        let mut a = Activation::NEUTRAL;
+        a.set(m, Some(side), 1.0);
+        let ours = face.shade(&a);
+        let mut darker = 0;
+        for (v, c) in ours.iter().enumerate() {
+            for k in 0..3 {
+                let theirs = base[v][k] + delta[v][k];
+                assert!(
+                    (theirs - linear(c[k])).abs() < 1e-4,
+                    "{name}: vertex {v} channel {k}: {theirs} vs {}",
+                    linear(c[k])
+                );
+                assert!(delta[v][k] <= 1e-7, "{name} lightens vertex {v}");
+            }
+            darker += (delta[v][0] < -1e-4) as usize;
+        }
+        assert!(darker > 10, "{name} darkens only {darker} vertices");
+    }
+    // Every muscle with a wrinkle pattern, both sides: forehead, brows,
+    // nose, eyes, nasolabial fold, chin.
+    assert!(with_colour >= 20, "{with_colour} colour targets");
+    validate_gltf(&[&out]);
+}
+
 #[test]
 fn glb_morph_targets_and_jaw_reproduce_our_pose_and_validate() {
     use face::{Activation, Face, Side};
