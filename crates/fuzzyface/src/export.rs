@@ -77,6 +77,36 @@ impl Bin {
         self.accessors.len() - 1
     }
 
+    /// A sparse VEC3 float accessor of `count` elements: `values` at
+    /// `indices`, zero elsewhere (an all-zero accessor without data when
+    /// there are none). Its bounds count the zeros too.
+    fn sparse_vec3(&mut self, count: usize, indices: &[u32], values: &[Vec3]) -> usize {
+        if indices.is_empty() {
+            return self.accessor(json!({"componentType": 5126, "count": count, "type": "VEC3", "min": [0.0, 0.0, 0.0], "max": [0.0, 0.0, 0.0]}));
+        }
+        let ib: Vec<u8> = indices.iter().flat_map(|i| i.to_le_bytes()).collect();
+        let iv = self.view(&ib, None);
+        let vb: Vec<u8> = values
+            .iter()
+            .flat_map(|d| d.to_array())
+            .flat_map(f32::to_le_bytes)
+            .collect();
+        let vv = self.view(&vb, None);
+        let (mut lo, mut hi) = min_max(values);
+        if indices.len() < count {
+            for k in 0..3 {
+                lo[k] = lo[k].min(0.0);
+                hi[k] = hi[k].max(0.0);
+            }
+        }
+        self.accessor(json!({
+            "componentType": 5126, "count": count, "type": "VEC3", "min": lo, "max": hi,
+            "sparse": {"count": indices.len(),
+                       "indices": {"bufferView": iv, "componentType": 5125},
+                       "values": {"bufferView": vv}}
+        }))
+    }
+
     fn vec3(&mut self, v: &[Vec3], target: Option<u32>, bounds: bool) -> usize {
         let bytes: Vec<u8> = v
             .iter()
@@ -144,6 +174,15 @@ fn srgb_to_linear(c: f32) -> f32 {
     c.clamp(0.0, 1.0).powf(2.2)
 }
 
+/// An sRGB colour in linear light (glTF's `COLOR_0`).
+fn linear(c: Vec3) -> Vec3 {
+    Vec3::new(
+        srgb_to_linear(c.x),
+        srgb_to_linear(c.y),
+        srgb_to_linear(c.z),
+    )
+}
+
 /// An animation: frame times in seconds and the activation at each.
 pub struct Clip<'a> {
     pub times: &'a [f32],
@@ -160,17 +199,7 @@ pub fn glb(face: &Face, pose: &Activation, clip: Option<Clip>) -> Vec<u8> {
         accessors: Vec::new(),
     };
     let normals = unit_normals(&mesh.positions, &mesh.triangles);
-    let colors: Vec<Vec3> = mesh
-        .colors
-        .iter()
-        .map(|c| {
-            Vec3::new(
-                srgb_to_linear(c.x),
-                srgb_to_linear(c.y),
-                srgb_to_linear(c.z),
-            )
-        })
-        .collect();
+    let colors: Vec<Vec3> = mesh.colors.iter().map(|c| linear(*c)).collect();
     let position = bin.vec3(&mesh.positions, Some(34962), true);
     let normal = bin.vec3(&normals, Some(34962), false);
     let color = bin.vec3(&colors, Some(34962), false);
@@ -214,70 +243,20 @@ pub fn glb(face: &Face, pose: &Activation, clip: Option<Clip>) -> Vec<u8> {
     for m in expression::Muscle::ALL.iter().take(MUSCLES) {
         for s in Side::BOTH {
             let f = face.field(*m, s);
-            let acc = if f.vertices.is_empty() {
-                bin.accessor(json!({"componentType": 5126, "count": n, "type": "VEC3", "min": [0.0, 0.0, 0.0], "max": [0.0, 0.0, 0.0]}))
-            } else {
-                let ib: Vec<u8> = f.vertices.iter().flat_map(|i| i.to_le_bytes()).collect();
-                let iv = bin.view(&ib, None);
-                let vb: Vec<u8> = f
-                    .displacements
-                    .iter()
-                    .flat_map(|d| d.to_array())
-                    .flat_map(f32::to_le_bytes)
-                    .collect();
-                let vv = bin.view(&vb, None);
-                let (mut lo, mut hi) = min_max(&f.displacements);
-                // The zeros of the vertices the target leaves alone count too.
-                if f.vertices.len() < n {
-                    for k in 0..3 {
-                        lo[k] = lo[k].min(0.0);
-                        hi[k] = hi[k].max(0.0);
-                    }
-                }
-                bin.accessor(json!({
-                    "componentType": 5126, "count": n, "type": "VEC3", "min": lo, "max": hi,
-                    "sparse": {"count": f.vertices.len(),
-                               "indices": {"bufferView": iv, "componentType": 5125},
-                               "values": {"bufferView": vv}}
-                }))
-            };
+            let mut target = json!({"POSITION": bin.sparse_vec3(n, &f.vertices, &f.displacements)});
             // The wrinkles as a colour target: each darkened vertex's
             // linear colour at full contraction minus its rest colour.
             let (wv, wd) = face.wrinkle(*m, s);
-            let mut target = json!({"POSITION": acc});
             if !wv.is_empty() {
                 let deltas: Vec<Vec3> = wv
                     .iter()
                     .zip(wd)
                     .map(|(&v, &d)| {
                         let c = mesh.colors[v as usize] * (1.0 - d.min(MAX_DARKENING));
-                        let lin = Vec3::new(
-                            srgb_to_linear(c.x),
-                            srgb_to_linear(c.y),
-                            srgb_to_linear(c.z),
-                        );
-                        lin - colors[v as usize]
+                        linear(c) - colors[v as usize]
                     })
                     .collect();
-                let ib: Vec<u8> = wv.iter().flat_map(|i| i.to_le_bytes()).collect();
-                let iv = bin.view(&ib, None);
-                let vb: Vec<u8> = deltas
-                    .iter()
-                    .flat_map(|d| d.to_array())
-                    .flat_map(f32::to_le_bytes)
-                    .collect();
-                let vv = bin.view(&vb, None);
-                let (mut lo, mut hi) = min_max(&deltas);
-                for k in 0..3 {
-                    lo[k] = lo[k].min(0.0);
-                    hi[k] = hi[k].max(0.0);
-                }
-                target["COLOR_0"] = json!(bin.accessor(json!({
-                    "componentType": 5126, "count": n, "type": "VEC3", "min": lo, "max": hi,
-                    "sparse": {"count": wv.len(),
-                               "indices": {"bufferView": iv, "componentType": 5125},
-                               "values": {"bufferView": vv}}
-                })));
+                target["COLOR_0"] = json!(bin.sparse_vec3(n, wv, &deltas));
             }
             targets.push(target);
         }
