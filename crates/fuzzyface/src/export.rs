@@ -86,12 +86,7 @@ impl Bin {
         }
         let ib: Vec<u8> = indices.iter().flat_map(|i| i.to_le_bytes()).collect();
         let iv = self.view(&ib, None);
-        let vb: Vec<u8> = values
-            .iter()
-            .flat_map(|d| d.to_array())
-            .flat_map(f32::to_le_bytes)
-            .collect();
-        let vv = self.view(&vb, None);
+        let vv = self.view(&vec3_bytes(values), None);
         let (mut lo, mut hi) = min_max(values);
         if indices.len() < count {
             for k in 0..3 {
@@ -108,12 +103,7 @@ impl Bin {
     }
 
     fn vec3(&mut self, v: &[Vec3], target: Option<u32>, bounds: bool) -> usize {
-        let bytes: Vec<u8> = v
-            .iter()
-            .flat_map(|p| p.to_array())
-            .flat_map(f32::to_le_bytes)
-            .collect();
-        let view = self.view(&bytes, target);
+        let view = self.view(&vec3_bytes(v), target);
         let mut a =
             json!({"bufferView": view, "componentType": 5126, "count": v.len(), "type": "VEC3"});
         if bounds {
@@ -172,6 +162,14 @@ fn unit_normals(positions: &[Vec3], triangles: &[[u32; 3]]) -> Vec<Vec3> {
 
 fn srgb_to_linear(c: f32) -> f32 {
     c.clamp(0.0, 1.0).powf(2.2)
+}
+
+/// Little-endian `f32` triples.
+fn vec3_bytes(v: &[Vec3]) -> Vec<u8> {
+    v.iter()
+        .flat_map(|p| p.to_array())
+        .flat_map(f32::to_le_bytes)
+        .collect()
 }
 
 /// An sRGB colour in linear light (glTF's `COLOR_0`).

@@ -87,28 +87,21 @@ fn main() {
             });
         }
     }
-    for (a, b) in Emotion::pairs() {
-        let esv = Esv::single(a, 0.8)
-            .and_then(|x| x.with(b, 0.8))
-            .expect("valid levels");
-        items.push(Item {
-            name: format!("{}+{}", a.id(), b.id()),
-            kind: "blend",
-            fmcv: system.evaluate(&esv).fmcv,
-        });
-    }
-    // The same blends through the smooth default (the CLI's default): ties
-    // share the face instead of one emotion taking it.
+    // The blends through the paper's strict selection, then through the
+    // smooth default (the CLI's default), where ties share the face
+    // instead of one emotion taking it.
     let smooth = System::default();
-    for (a, b) in Emotion::pairs() {
-        let esv = Esv::single(a, 0.8)
-            .and_then(|x| x.with(b, 0.8))
-            .expect("valid levels");
-        items.push(Item {
-            name: format!("smooth-{}+{}", a.id(), b.id()),
-            kind: "blend",
-            fmcv: smooth.evaluate(&esv).fmcv,
-        });
+    for (prefix, system) in [("", &system), ("smooth-", &smooth)] {
+        for (a, b) in Emotion::pairs() {
+            let esv = Esv::single(a, 0.8)
+                .and_then(|x| x.with(b, 0.8))
+                .expect("valid levels");
+            items.push(Item {
+                name: format!("{prefix}{}+{}", a.id(), b.id()),
+                kind: "blend",
+                fmcv: system.evaluate(&esv).fmcv,
+            });
+        }
     }
     let mut state = 0x5EED_F00Du64;
     for k in 0..random {
