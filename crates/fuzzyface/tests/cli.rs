@@ -635,6 +635,52 @@ fn load(path: &Path) -> render::Image {
     render::Image::load_png(path).unwrap_or_else(|e| panic!("{e}"))
 }
 
+/// Adaptive supersampling (all 3 x 3 samples only on edges between
+/// surfaces) against the real thing: the face rendered at three times the
+/// size with one sample per pixel, box-filtered down in linear light.
+#[test]
+fn adaptive_supersampling_matches_full_supersampling() {
+    let dir = tempfile::tempdir().unwrap();
+    let (big, small) = (dir.path().join("big.png"), dir.path().join("small.png"));
+    for (path, size, ss) in [(&big, "1536", "1"), (&small, "512", "3")] {
+        let o = run(&[
+            "render",
+            "--happiness",
+            "0.9",
+            "--size",
+            size,
+            "--supersample",
+            ss,
+            "-o",
+            path.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+    let (big, small) = (load(&big), load(&small));
+    let lin = |c: u8| (c as f64 / 255.0).powf(2.2);
+    let (mut sum, mut far) = (0.0, 0);
+    for y in 0..512usize {
+        for x in 0..512usize {
+            for k in 0..3 {
+                let mut acc = 0.0;
+                for dy in 0..3 {
+                    for dx in 0..3 {
+                        acc += lin(big.pixel((3 * x + dx) as u32, (3 * y + dy) as u32)[k]);
+                    }
+                }
+                let want = (acc / 9.0).powf(1.0 / 2.2) * 255.0;
+                let d = (want - small.pixel(x as u32, y as u32)[k] as f64).abs();
+                sum += d;
+                far += (d > 16.0) as usize;
+            }
+        }
+    }
+    let mean = sum / (512.0 * 512.0 * 3.0);
+    // Measured: mean 0.08 of 255, 22 channel values off by more than 16.
+    assert!(mean < 0.3, "mean difference {mean}");
+    assert!(far < 200, "{far} channel values off by more than 16");
+}
+
 #[test]
 fn render_writes_a_png_of_the_requested_size() {
     let dir = tempfile::tempdir().unwrap();
