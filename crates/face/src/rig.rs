@@ -151,12 +151,7 @@ impl Face {
                 smooth_field(&mut f, &neighbours, SMOOTHING_PASSES);
             }
             tangent_on_lids(&mut f, &mesh, &layout);
-            let right: Vec<Vec3> = (0..f.len())
-                .map(|v| {
-                    let d = f[mirror[v] as usize];
-                    Vec3::new(-d.x, d.y, d.z)
-                })
-                .collect();
+            let right = mirrored(&f, &mirror);
             dense.push(f);
             dense.push(right);
         }
@@ -275,10 +270,10 @@ impl Face {
     pub fn deform_into(&self, a: &Activation, out: &mut Vec<Vec3>) {
         out.clear();
         out.extend_from_slice(&self.mesh.positions);
+        // Clamped, with the brow lowerers' gain.
         let a = a.effective();
         for m in 0..MUSCLES {
             for (s, c) in [(0, a.left[m]), (1, a.right[m])] {
-                let c = sanitize(c);
                 if c == 0.0 {
                     continue;
                 }
@@ -288,7 +283,7 @@ impl Face {
                 }
             }
         }
-        let jaw = sanitize(a.jaw);
+        let jaw = a.jaw;
         if jaw > 0.0 {
             let angle = jaw * MAX_JAW_DEGREES.to_radians();
             let pivot = self.jaw_pivot;
@@ -556,41 +551,46 @@ fn seal_lips(fields: &mut [Vec<Vec3>], layout: &Layout, neighbours: &[Vec<u32>],
         Muscle::Risorius,
         Muscle::OrbicularisOris,
     ];
+    // Both copies of each rim vertex take their mean: the lips move alike.
+    let seal = |f: &mut [Vec3], press: bool| {
+        for &(u, l) in &layout.mouth_rim {
+            let (u, l) = (u as usize, l as usize);
+            let mut mean = (f[u] + f[l]) * 0.5;
+            if press {
+                // The press closes both lips onto the lip line, which
+                // stays where it is.
+                mean.y = 0.0;
+            }
+            f[u] = mean;
+            f[l] = mean;
+        }
+    };
     for m in corner_muscles {
-        for s in 0..2 {
-            let f = &mut fields[m.index() * 2 + s];
-            for &(u, l) in &layout.mouth_rim {
-                let (u, l) = (u as usize, l as usize);
-                let mut mean = (f[u] + f[l]) * 0.5;
-                if m == Muscle::OrbicularisOris {
-                    // The press closes both lips onto the lip line,
-                    // which stays where it is.
-                    mean.y = 0.0;
-                }
-                f[u] = mean;
-                f[l] = mean;
+        if m == Muscle::OrbicularisOris {
+            for s in 0..2 {
+                seal(&mut fields[m.index() * 2 + s], true);
             }
+            continue;
         }
-        if m != Muscle::OrbicularisOris {
-            // Smoothed on the left, mirrored to the right, so the face
-            // stays symmetric.
-            let f = &mut fields[m.index() * 2];
-            smooth_field(f, &joined, SEAL_PASSES);
-            for &(u, l) in &layout.mouth_rim {
-                let (u, l) = (u as usize, l as usize);
-                let mean = (f[u] + f[l]) * 0.5;
-                f[u] = mean;
-                f[l] = mean;
-            }
-            let right: Vec<Vec3> = (0..f.len())
-                .map(|v| {
-                    let d = f[mirror[v] as usize];
-                    Vec3::new(-d.x, d.y, d.z)
-                })
-                .collect();
-            fields[m.index() * 2 + 1] = right;
-        }
+        // Sealed, smoothed across the slit and sealed again on the left,
+        // then mirrored to the right, so the face stays symmetric.
+        let f = &mut fields[m.index() * 2];
+        seal(f, false);
+        smooth_field(f, &joined, SEAL_PASSES);
+        seal(f, false);
+        fields[m.index() * 2 + 1] = mirrored(&fields[m.index() * 2], mirror);
     }
+}
+
+/// The right side's field from the left's: vertex `v` takes the
+/// displacement of its mirror image, mirrored through `x = 0`.
+fn mirrored(field: &[Vec3], mirror: &[u32]) -> Vec<Vec3> {
+    (0..field.len())
+        .map(|v| {
+            let d = field[mirror[v] as usize];
+            Vec3::new(-d.x, d.y, d.z)
+        })
+        .collect()
 }
 
 /// Passes of averaging across the sealed mouth slit (see `seal_lips`).
