@@ -154,8 +154,8 @@ pub struct Frames<'a> {
     view: View,
     options: Options,
     face: Arc<Face>,
-    /// Rendered frames `first..first + batch.len()`.
-    batch: Vec<Image>,
+    /// Rendered frames `first..first + batch.len()`, each handed out once.
+    batch: Vec<Option<Image>>,
     first: usize,
 }
 
@@ -176,15 +176,25 @@ impl<'a> Frames<'a> {
     }
 
     /// Frame `k`. Sequential calls render ahead in parallel batches; a
-    /// call out of order renders a new batch from `k`.
+    /// call out of order, or for a frame already handed out, renders a new
+    /// batch from `k`.
     pub fn render(&mut self, k: usize) -> Image {
-        if k < self.first || k >= self.first + self.batch.len() {
+        let ready = k >= self.first
+            && k < self.first + self.batch.len()
+            && self.batch[k - self.first].is_some();
+        if !ready {
             let n = (2 * rayon::current_num_threads()).max(1);
             let end = (k + n).min(self.states.len());
-            self.batch = self.render_set(&(k..end).collect::<Vec<_>>());
+            self.batch = self
+                .render_set(&(k..end).collect::<Vec<_>>())
+                .into_iter()
+                .map(Some)
+                .collect();
             self.first = k;
         }
-        self.batch[k - self.first].clone()
+        self.batch[k - self.first]
+            .take()
+            .expect("the batch holds frame k")
     }
 
     /// Frames `ks`, rendered in parallel, in that order.
