@@ -161,11 +161,21 @@ pub struct Frames<'a> {
 
 impl<'a> Frames<'a> {
     pub fn new(states: &'a [FrameState], view: View, options: &Options) -> Frames<'a> {
+        Frames::with_face(states, view, options, Arc::new(Face::new()))
+    }
+
+    /// As [`Frames::new`], on a face already built.
+    pub fn with_face(
+        states: &'a [FrameState],
+        view: View,
+        options: &Options,
+        face: Arc<Face>,
+    ) -> Frames<'a> {
         Frames {
             states,
             view,
             options: *options,
-            face: Arc::new(Face::new()),
+            face,
             batch: Vec::new(),
             first: 0,
         }

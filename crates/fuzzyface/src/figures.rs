@@ -380,7 +380,7 @@ pub fn write_figures(
     let bar = crate::animate::progress(states.len(), "fig6.gif");
     let mut anim_opts = opts;
     anim_opts.supersample = supersample.min(2);
-    let mut frames = crate::animate::Frames::new(&states, View::Front, &anim_opts);
+    let mut frames = crate::animate::Frames::with_face(&states, View::Front, &anim_opts, face);
     let gif = out.join("fig6.gif");
     crate::animate::write_gif(&gif, &mut frames, fps, &bar)?;
     bar.finish_and_clear();
