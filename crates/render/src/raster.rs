@@ -123,9 +123,12 @@ impl Options {
 
 const NONE: u32 = u32::MAX;
 
-/// Bounding boxes up to this many samples wide are rasterized sample by
-/// sample, wider ones by spans.
-const SMALL: usize = 6;
+/// Bounding boxes up to this many samples wide are rasterized a row at a
+/// time, wider ones by spans.
+const SMALL: usize = 8;
+
+/// Sample offsets along a row, in the lanes of the small-box path.
+const LANES: [Vec4; 2] = [Vec4::new(0.0, 1.0, 2.0, 3.0), Vec4::new(4.0, 5.0, 6.0, 7.0)];
 
 /// `floor` without a library call (SSE2 has no rounding instruction);
 /// screen coordinates are far inside the `i32` range once culled.
@@ -175,6 +178,8 @@ pub struct Renderer {
     tri: Vec<u32>,
     screen: Vec<Vec4>,
     lit: Vec<Vec3>,
+    /// Per drawn triangle: its lit colour as a plane over the pixels.
+    planes: Vec<[Vec3; 3]>,
     /// Triangles that won at least one sample's depth test this frame.
     drawn: Vec<u32>,
     /// Per vertex: the frame (`frame`) its `lit` colour was computed for.
@@ -283,9 +288,9 @@ impl Renderer {
     fn rasterize(&mut self, scene: &Scene, camera: &Camera, w: usize, h: usize) {
         let n = w * h;
         self.depth.clear();
-        self.depth.resize(n, f32::INFINITY);
+        self.depth.resize(n + SMALL, f32::INFINITY);
         self.tri.clear();
-        self.tri.resize(n, NONE);
+        self.tri.resize(n + SMALL, NONE);
         self.drawn.clear();
         self.boxes.clear();
         let m = camera.matrix(w as f32 / h as f32);
@@ -361,26 +366,44 @@ impl Renderer {
             let bw = max_x - min_x + 1;
             let mut any = false;
             if bw <= SMALL {
-                // A small box: test each sample (cheaper than the spans'
-                // divisions).
+                // A small box: every sample of a row at once, four lanes
+                // at a time and without branches (inside or not is
+                // unpredictable, and so is a short loop's length). Lanes
+                // past the box write back what they read; the buffers
+                // carry `SMALL` samples of padding for the last row.
+                let sxl =
+                    e.map(|(_, sx, _)| (Vec4::splat(sx) * LANES[0], Vec4::splat(sx) * LANES[1]));
+                let dzl = (Vec4::splat(dzdx) * LANES[0], Vec4::splat(dzdx) * LANES[1]);
+                let width = Vec4::splat(bw as f32);
+                let mask = (LANES[0].cmplt(width), LANES[1].cmplt(width));
+                let tv = Vec4::splat(f32::from_bits(t));
                 for y in min_y..=max_y {
                     let dy = (y - min_y) as f32;
-                    let mut f = e.map(|(f0, _, sy)| f0 + sy * dy);
-                    let mut z = z0 + dzdy * dy;
+                    let f = e.map(|(f0, _, sy)| Vec4::splat(f0 + sy * dy));
+                    let z = Vec4::splat(z0 + dzdy * dy);
                     let base = y * w + min_x;
-                    let depth = &mut self.depth[base..base + bw];
-                    let tris = &mut self.tri[base..base + bw];
-                    for (d, id) in depth.iter_mut().zip(tris.iter_mut()) {
-                        // Branch-free: inside or not is unpredictable.
-                        let hit =
-                            (f[0] >= 0.0) & (f[1] >= 0.0) & (f[2] >= 0.0) & (z < *d) & (z > -1.0);
-                        *d = if hit { z } else { *d };
-                        *id = if hit { t } else { *id };
-                        any |= hit;
-                        for k in 0..3 {
-                            f[k] += e[k].1;
+                    let halves = if bw > 4 { 2 } else { 1 };
+                    for h in 0..halves {
+                        let pick = |p: (Vec4, Vec4)| if h == 0 { p.0 } else { p.1 };
+                        let z = z + pick(dzl);
+                        let zero = Vec4::ZERO;
+                        let inside = (f[0] + pick(sxl[0])).cmpge(zero)
+                            & (f[1] + pick(sxl[1])).cmpge(zero)
+                            & (f[2] + pick(sxl[2])).cmpge(zero)
+                            & z.cmpgt(Vec4::splat(-1.0))
+                            & if h == 0 { mask.0 } else { mask.1 };
+                        let at = base + 4 * h;
+                        let depth = &mut self.depth[at..at + 4];
+                        let d = Vec4::from_slice(depth);
+                        let hit = inside & z.cmplt(d);
+                        Vec4::select(hit, z, d).write_to_slice(depth);
+                        let tris = &mut self.tri[at..at + 4];
+                        let old = Vec4::from_array([0, 1, 2, 3].map(|k| f32::from_bits(tris[k])));
+                        let new = Vec4::select(hit, tv, old).to_array();
+                        for k in 0..4 {
+                            tris[k] = new[k].to_bits();
                         }
-                        z += dzdx;
+                        any |= hit.any();
                     }
                 }
                 if any {
@@ -630,20 +653,28 @@ impl Renderer {
                 self.lit[i] = albedo * diffuse + Vec3::splat(spec * lighting.specular);
             }
         }
-        let (lit, screen) = (&self.lit, &self.screen);
-        // The lit colour of triangle `t` at pixel-space point `(x, y)`:
-        // perspective-correct barycentrics (the triangle's doubled screen
-        // area cancels, so one division) weighting its vertices' colours.
-        let shade = |t: u32, x: f32, y: f32| -> Vec3 {
+        // Each drawn triangle's lit colour as an affine function of the
+        // pixel position, c0 + cx x + cy y. A triangle covers a few pixels,
+        // over which 1 / w changes by a fraction of a percent, so this is
+        // what perspective-correct interpolation gives, for a fraction of
+        // its cost per pixel.
+        self.planes.resize(scene.triangles.len(), [Vec3::ZERO; 3]);
+        for &t in &self.drawn {
             let [i0, i1, i2] = scene.triangles[t as usize].map(|i| i as usize);
-            let (a, b, c) = (screen[i0], screen[i1], screen[i2]);
-            let d = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
-            let l1 = (x - a.x) * (c.y - a.y) - (y - a.y) * (c.x - a.x);
-            let l2 = (b.x - a.x) * (y - a.y) - (b.y - a.y) * (x - a.x);
-            let (q0, q1, q2) = ((d - l1 - l2) * a.w, l1 * b.w, l2 * c.w);
-            let s = 1.0 / (q0 + q1 + q2);
-            let (w1, w2) = ((q1 * s).clamp(0.0, 1.0), (q2 * s).clamp(0.0, 1.0));
-            lit[i0] * (1.0 - w1 - w2) + lit[i1] * w1 + lit[i2] * w2
+            let (a, b, c) = (self.screen[i0], self.screen[i1], self.screen[i2]);
+            let (ca, cb, cc) = (self.lit[i0], self.lit[i1], self.lit[i2]);
+            let (abx, aby, acx, acy) = (b.x - a.x, b.y - a.y, c.x - a.x, c.y - a.y);
+            let d = abx * acy - aby * acx;
+            let inv = if d != 0.0 { 1.0 / d } else { 0.0 };
+            let (db, dc) = (cb - ca, cc - ca);
+            let cx = (db * acy - dc * aby) * inv;
+            let cy = (dc * abx - db * acx) * inv;
+            self.planes[t as usize] = [ca - cx * a.x - cy * a.y, cx, cy];
+        }
+        let planes = &self.planes;
+        let shade = |t: u32, x: f32, y: f32| -> Vec3 {
+            let [c0, cx, cy] = planes[t as usize];
+            c0 + cx * x + cy * y
         };
         let background = [
             lut.get(bg.0.x),
