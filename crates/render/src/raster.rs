@@ -147,11 +147,12 @@ fn ceil(x: f32) -> isize {
     -floor(-x)
 }
 
-/// `x^n` by repeated squaring (`powi` is a library call that loops).
+/// `x^n` in four lanes, by repeated squaring (`powi` is a library call
+/// that loops).
 #[inline]
-fn pow_int(mut x: f32, n: i32) -> f32 {
+fn pow_int4(mut x: Vec4, n: i32) -> Vec4 {
     let mut n = n.max(0) as u32;
-    let mut r = 1.0;
+    let mut r = Vec4::ONE;
     while n > 0 {
         if n & 1 == 1 {
             r *= x;
@@ -184,6 +185,8 @@ pub struct Renderer {
     drawn: Vec<u32>,
     /// Per vertex: the frame (`frame`) its `lit` colour was computed for.
     lit_frame: Vec<u32>,
+    /// The vertices to light this frame.
+    to_light: Vec<u32>,
     frame: u32,
     /// Supersampling: per pixel, its slot among the edge pixels (or
     /// `NONE`), and each slot's samples (depth, triangle).
@@ -629,28 +632,56 @@ impl Renderer {
         self.lit.resize(nv, Vec3::ZERO);
         self.lit_frame.resize(nv, 0);
         self.frame = self.frame.wrapping_add(1).max(1);
+        self.to_light.clear();
         for &t in &self.drawn {
             for i in scene.triangles[t as usize] {
-                let i = i as usize;
-                if self.lit_frame[i] == self.frame {
-                    continue;
+                if self.lit_frame[i as usize] != self.frame {
+                    self.lit_frame[i as usize] = self.frame;
+                    self.to_light.push(i);
                 }
-                self.lit_frame[i] = self.frame;
+            }
+        }
+        // Four vertices at a time, one per lane, and branch-free (which way
+        // a normal faces and which lights reach it vary from vertex to
+        // vertex); the same operations in the same order as lighting one
+        // vertex, so the same colours.
+        let ambient = lighting.ambient;
+        for chunk in self.to_light.chunks(4) {
+            let idx: [usize; 4] = std::array::from_fn(|k| chunk[k.min(chunk.len() - 1)] as usize);
+            let lane = |f: &dyn Fn(usize) -> f32| Vec4::from_array(idx.map(f));
+            let (nx, ny, nz) = (
+                lane(&|i| scene.normals[i].x),
+                lane(&|i| scene.normals[i].y),
+                lane(&|i| scene.normals[i].z),
+            );
+            let len = Vec4::from_array((nx * nx + ny * ny + nz * nz).to_array().map(f32::sqrt));
+            let inv = Vec4::ONE / len;
+            let inv = Vec4::select(inv.cmplt(Vec4::INFINITY), inv, Vec4::ZERO);
+            let (nx, ny, nz) = (nx * inv, ny * inv, nz * inv);
+            // Normals turned toward the viewer (two-sided surfaces).
+            let flip = (nx * v.x + ny * v.y + nz * v.z).cmplt(Vec4::ZERO);
+            let sign = Vec4::select(flip, Vec4::NEG_ONE, Vec4::ONE);
+            let (nx, ny, nz) = (nx * sign, ny * sign, nz * sign);
+            let mut diffuse = [ambient.x, ambient.y, ambient.z].map(Vec4::splat);
+            let mut spec = Vec4::ZERO;
+            for (dir, color, half) in lights {
+                let d = nx * dir.x + ny * dir.y + nz * dir.z;
+                let on = d.cmpgt(Vec4::ZERO);
+                for (k, c) in diffuse.iter_mut().enumerate() {
+                    *c += Vec4::select(on, d * color[k], Vec4::ZERO);
+                }
+                let h = (nx * half.x + ny * half.y + nz * half.z).max(Vec4::ZERO);
+                let p = pow_int4(h, lighting.shininess) * color.x;
+                spec += Vec4::select(on, p, Vec4::ZERO);
+            }
+            let spec = (spec * lighting.specular).to_array();
+            let diffuse = diffuse.map(|d| d.to_array());
+            for (k, &i) in chunk.iter().enumerate() {
+                let i = i as usize;
                 let c = scene.colors[i];
                 let albedo = Vec3::new(to_linear(c.x), to_linear(c.y), to_linear(c.z));
-                let n = scene.normals[i].normalize_or_zero();
-                // Normals turned toward the viewer (two-sided surfaces).
-                let n = if n.dot(v) < 0.0 { -n } else { n };
-                let mut diffuse = lighting.ambient;
-                let mut spec = 0.0;
-                for (dir, color, half) in lights {
-                    let d = n.dot(dir);
-                    if d > 0.0 {
-                        diffuse += color * d;
-                        spec += color.x * pow_int(n.dot(half).max(0.0), lighting.shininess);
-                    }
-                }
-                self.lit[i] = albedo * diffuse + Vec3::splat(spec * lighting.specular);
+                let d = Vec3::new(diffuse[0][k], diffuse[1][k], diffuse[2][k]);
+                self.lit[i] = albedo * d + Vec3::splat(spec[k]);
             }
         }
         // Each drawn triangle's lit colour as an affine function of the
