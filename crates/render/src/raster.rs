@@ -1,4 +1,4 @@
-use glam::{Mat4, Vec3, Vec4};
+use glam::{BVec4A, Mat4, Vec3, Vec4};
 
 use crate::image::Image;
 
@@ -163,12 +163,33 @@ fn pow_int4(mut x: Vec4, n: i32) -> Vec4 {
     r
 }
 
-fn px0(x: usize) -> f32 {
-    x as f32 + 0.5
+/// Corner `j` of four triangles, one per lane: its x, y, z and w.
+#[inline(always)]
+fn corner(screen: &[Vec4], tris: &[[u32; 3]], ids: [usize; 4], j: usize) -> [Vec4; 4] {
+    let p0 = screen[tris[ids[0]][j] as usize];
+    let p1 = screen[tris[ids[1]][j] as usize];
+    let p2 = screen[tris[ids[2]][j] as usize];
+    let p3 = screen[tris[ids[3]][j] as usize];
+    [
+        Vec4::new(p0.x, p1.x, p2.x, p3.x),
+        Vec4::new(p0.y, p1.y, p2.y, p3.y),
+        Vec4::new(p0.z, p1.z, p2.z, p3.z),
+        Vec4::new(p0.w, p1.w, p2.w, p3.w),
+    ]
 }
 
-fn py0(y: usize) -> f32 {
-    y as f32 + 0.5
+/// [`floor`] in four lanes, for values far inside the `i32` range once
+/// clamped (the box bounds are clamped to the image afterwards).
+#[inline]
+fn floor4(x: Vec4) -> Vec4 {
+    let x = x.clamp(Vec4::splat(-1e9), Vec4::splat(1e9));
+    let t = x.as_ivec4().as_vec4();
+    t - Vec4::select(t.cmpgt(x), Vec4::ONE, Vec4::ZERO)
+}
+
+#[inline]
+fn ceil4(x: Vec4) -> Vec4 {
+    -floor4(-x)
 }
 
 /// A reusable rasterizer: keeps its sample buffers between frames so a
@@ -308,154 +329,213 @@ impl Renderer {
                 iw,
             )
         }));
-        for (t, tri) in scene.triangles.iter().enumerate() {
-            let [a, b, c] = tri.map(|i| self.screen[i as usize]);
-            if a.w <= 0.0 || b.w <= 0.0 || c.w <= 0.0 {
-                continue;
-            }
-            let area = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+        // Triangles are set up four at a time, one per lane: culling, the
+        // box of samples and the edge and depth equations (the same
+        // operations in the same order as for one triangle).
+        let tris = scene.triangles;
+        for first in (0..tris.len()).step_by(4) {
+            let count = (tris.len() - first).min(4);
+            let ids: [usize; 4] = std::array::from_fn(|k| first + k.min(count - 1));
+            let [ax, ay, az, aw] = corner(&self.screen, tris, ids, 0);
+            let [bx, by, bz, bw] = corner(&self.screen, tris, ids, 1);
+            let [cx, cy, cz, cw] = corner(&self.screen, tris, ids, 2);
+            let zero = Vec4::ZERO;
+            let area = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax);
             // Screen y points down, so a triangle counter-clockwise in the
             // world as seen by the camera has negative area here.
-            if area.abs() < 1e-12 || (t < scene.one_sided && area > 0.0) {
+            let one_sided = BVec4A::from_array(ids.map(|t| t < scene.one_sided));
+            let real = BVec4A::from_array([0, 1, 2, 3].map(|k| k < count));
+            let keep = real
+                & aw.cmpgt(zero)
+                & bw.cmpgt(zero)
+                & cw.cmpgt(zero)
+                & !(area.abs().cmplt(Vec4::splat(1e-12)) | (one_sided & area.cmpgt(zero)));
+            if !keep.any() {
                 continue;
             }
+            let (lo_x, lo_y) = (ax.min(bx).min(cx), ay.min(by).min(cy));
+            let (hi_x, hi_y) = (ax.max(bx).max(cx), ay.max(by).max(cy));
             if self.keep_boxes {
-                // The pixels under the box, for the edge pass.
-                let lo = a.min(b).min(c);
-                let hi = a.max(b).max(c);
-                if hi.x >= 0.0 && hi.y >= 0.0 && lo.x < w as f32 && lo.y < h as f32 {
-                    self.boxes.push([
-                        t as u32,
-                        lo.x.max(0.0) as u32,
-                        lo.y.max(0.0) as u32,
-                        (hi.x as u32).min(w as u32 - 1),
-                        (hi.y as u32).min(h as u32 - 1),
-                    ]);
+                // The pixels under each box, for the edge pass.
+                let (wf, hf) = (Vec4::splat(w as f32), Vec4::splat(h as f32));
+                let on =
+                    keep & hi_x.cmpge(zero) & hi_y.cmpge(zero) & lo_x.cmplt(wf) & lo_y.cmplt(hf);
+                let (lx, ly) = (lo_x.max(zero).to_array(), lo_y.max(zero).to_array());
+                let (hx, hy) = (hi_x.to_array(), hi_y.to_array());
+                for k in 0..4 {
+                    if on.test(k) {
+                        self.boxes.push([
+                            ids[k] as u32,
+                            lx[k] as u32,
+                            ly[k] as u32,
+                            (hx[k] as u32).min(w as u32 - 1),
+                            (hy[k] as u32).min(h as u32 - 1),
+                        ]);
+                    }
                 }
             }
             // Orient counter-clockwise in screen space (both faces drawn).
-            let (b, c) = if area < 0.0 { (c, b) } else { (b, c) };
-            // Samples whose centre (x + 0.5, y + 0.5) lies in the bounding
-            // box.
-            let min_x = ceil(a.x.min(b.x).min(c.x) - 0.5).max(0) as usize;
-            let min_y = ceil(a.y.min(b.y).min(c.y) - 0.5).max(0) as usize;
-            let max_x = floor(a.x.max(b.x).max(c.x) - 0.5).min(w as isize - 1);
-            let max_y = floor(a.y.max(b.y).max(c.y) - 0.5).min(h as isize - 1);
-            if max_x < min_x as isize || max_y < min_y as isize {
+            let flip = area.cmplt(zero);
+            let (bx, cx) = (Vec4::select(flip, cx, bx), Vec4::select(flip, bx, cx));
+            let (by, cy) = (Vec4::select(flip, cy, by), Vec4::select(flip, by, cy));
+            let (bz, cz) = (Vec4::select(flip, cz, bz), Vec4::select(flip, bz, cz));
+            // Samples whose centre (x + 0.5, y + 0.5) lies in the box.
+            let half = Vec4::splat(0.5);
+            let min_x = ceil4(lo_x - half).max(zero);
+            let min_y = ceil4(lo_y - half).max(zero);
+            let max_x = floor4(hi_x - half).min(Vec4::splat(w as f32 - 1.0));
+            let max_y = floor4(hi_y - half).min(Vec4::splat(h as f32 - 1.0));
+            let live = keep & max_x.cmpge(min_x) & max_y.cmpge(min_y);
+            if !live.any() {
                 continue;
             }
-            let (max_x, max_y) = (max_x as usize, max_y as usize);
             // Edge function of the edge opposite vertex i at the box's
             // first sample, and its steps along x and y; positive inside,
             // e0 + e1 + e2 = area. Samples on an edge count for both
             // triangles (no gaps; the depth test keeps one), and a sliver
             // of tolerance keeps rounding from opening cracks.
             let area = area.abs();
-            let (x0, y0) = (px0(min_x), py0(min_y));
-            let edge = |p: Vec4, q: Vec4| {
-                let e = (q.x - p.x) * (y0 - p.y) - (q.y - p.y) * (x0 - p.x);
-                (e + 1e-5 * area, -(q.y - p.y), q.x - p.x)
+            let tol = area * 1e-5;
+            let (x0, y0) = (min_x + half, min_y + half);
+            let edge = |px: Vec4, py: Vec4, qx: Vec4, qy: Vec4| {
+                let e = (qx - px) * (y0 - py) - (qy - py) * (x0 - px);
+                (e + tol, -(qy - py), qx - px)
             };
-            let e = [edge(b, c), edge(c, a), edge(a, b)];
-            let inv_area = 1.0 / area;
+            let e = [
+                edge(bx, by, cx, cy),
+                edge(cx, cy, ax, ay),
+                edge(ax, ay, bx, by),
+            ];
+            let inv_area = Vec4::ONE / area;
             // Depth at the first sample and its steps.
-            let dzdx = (e[0].1 * a.z + e[1].1 * b.z + e[2].1 * c.z) * inv_area;
-            let dzdy = (e[0].2 * a.z + e[1].2 * b.z + e[2].2 * c.z) * inv_area;
-            let z0 = ((e[0].0 - 1e-5 * area) * a.z
-                + (e[1].0 - 1e-5 * area) * b.z
-                + (e[2].0 - 1e-5 * area) * c.z)
-                * inv_area;
-            let t = t as u32;
-            let bw = max_x - min_x + 1;
-            let mut any = false;
-            if bw <= SMALL {
-                // A small box: every sample of a row at once, four lanes
-                // at a time and without branches (inside or not is
-                // unpredictable, and so is a short loop's length). Lanes
-                // past the box write back what they read; the buffers
-                // carry `SMALL` samples of padding for the last row.
-                let sxl =
-                    e.map(|(_, sx, _)| (Vec4::splat(sx) * LANES[0], Vec4::splat(sx) * LANES[1]));
-                let dzl = (Vec4::splat(dzdx) * LANES[0], Vec4::splat(dzdx) * LANES[1]);
-                let width = Vec4::splat(bw as f32);
-                let mask = (LANES[0].cmplt(width), LANES[1].cmplt(width));
-                let tv = Vec4::splat(f32::from_bits(t));
-                for y in min_y..=max_y {
-                    let dy = (y - min_y) as f32;
-                    let f = e.map(|(f0, _, sy)| Vec4::splat(f0 + sy * dy));
-                    let z = Vec4::splat(z0 + dzdy * dy);
-                    let base = y * w + min_x;
-                    let halves = if bw > 4 { 2 } else { 1 };
-                    for h in 0..halves {
-                        let pick = |p: (Vec4, Vec4)| if h == 0 { p.0 } else { p.1 };
-                        let z = z + pick(dzl);
-                        let zero = Vec4::ZERO;
-                        let inside = (f[0] + pick(sxl[0])).cmpge(zero)
-                            & (f[1] + pick(sxl[1])).cmpge(zero)
-                            & (f[2] + pick(sxl[2])).cmpge(zero)
-                            & z.cmpgt(Vec4::splat(-1.0))
-                            & if h == 0 { mask.0 } else { mask.1 };
-                        let at = base + 4 * h;
-                        let depth = &mut self.depth[at..at + 4];
-                        let d = Vec4::from_slice(depth);
-                        let hit = inside & z.cmplt(d);
-                        Vec4::select(hit, z, d).write_to_slice(depth);
-                        let tris = &mut self.tri[at..at + 4];
-                        let old = Vec4::from_array([0, 1, 2, 3].map(|k| f32::from_bits(tris[k])));
-                        let new = Vec4::select(hit, tv, old).to_array();
-                        for k in 0..4 {
-                            tris[k] = new[k].to_bits();
-                        }
-                        any |= hit.any();
-                    }
+            let dzdx = (e[0].1 * az + e[1].1 * bz + e[2].1 * cz) * inv_area;
+            let dzdy = (e[0].2 * az + e[1].2 * bz + e[2].2 * cz) * inv_area;
+            let z0 = ((e[0].0 - tol) * az + (e[1].0 - tol) * bz + (e[2].0 - tol) * cz) * inv_area;
+            let lanes = |v: Vec4| v.to_array();
+            let (f0, f1, f2) = (lanes(e[0].0), lanes(e[1].0), lanes(e[2].0));
+            let (sx0, sx1, sx2) = (lanes(e[0].1), lanes(e[1].1), lanes(e[2].1));
+            let (sy0, sy1, sy2) = (lanes(e[0].2), lanes(e[1].2), lanes(e[2].2));
+            let (z0, dzdx, dzdy) = (lanes(z0), lanes(dzdx), lanes(dzdy));
+            let (x0, y0, x1, y1) = (lanes(min_x), lanes(min_y), lanes(max_x), lanes(max_y));
+            for k in 0..4 {
+                if !live.test(k) {
+                    continue;
                 }
-                if any {
+                let t = ids[k] as u32;
+                let edges = [
+                    (f0[k], sx0[k], sy0[k]),
+                    (f1[k], sx1[k], sy1[k]),
+                    (f2[k], sx2[k], sy2[k]),
+                ];
+                let b = [
+                    x0[k] as usize,
+                    y0[k] as usize,
+                    x1[k] as usize,
+                    y1[k] as usize,
+                ];
+                if self.fill(t, b, edges, (z0[k], dzdx[k], dzdy[k]), w) {
                     self.drawn.push(t);
                 }
-                continue;
-            }
-            let inv_sx = e.map(|(_, sx, _)| if sx != 0.0 { 1.0 / sx } else { 0.0 });
-            let last = (max_x - min_x) as f32;
-            for y in min_y..=max_y {
-                let dy = (y - min_y) as f32;
-                // The span [lo, hi] (offsets from min_x) where every edge
-                // function f0 + sy * dy + sx * x is at least zero.
-                let (mut lo, mut hi) = (0.0f32, last);
-                for k in 0..3 {
-                    let (f0, sx, sy) = e[k];
-                    let f = f0 + sy * dy;
-                    if sx > 0.0 {
-                        lo = lo.max(-f * inv_sx[k]);
-                    } else if sx < 0.0 {
-                        hi = hi.min(-f * inv_sx[k]);
-                    } else if f < 0.0 {
-                        hi = -1.0;
-                    }
-                }
-                if hi < lo {
-                    continue;
-                }
-                let (lo, hi) = (ceil(lo).max(0) as usize, floor(hi));
-                if hi < lo as isize {
-                    continue;
-                }
-                let hi = hi as usize;
-                let base = y * w + min_x;
-                let depth = &mut self.depth[base + lo..=base + hi];
-                let tris = &mut self.tri[base + lo..=base + hi];
-                let mut z = z0 + dzdy * dy + dzdx * lo as f32;
-                for (d, id) in depth.iter_mut().zip(tris.iter_mut()) {
-                    let hit = (z < *d) & (z > -1.0);
-                    *d = if hit { z } else { *d };
-                    *id = if hit { t } else { *id };
-                    any |= hit;
-                    z += dzdx;
-                }
-            }
-            if any {
-                self.drawn.push(t);
             }
         }
+    }
+
+    /// Writes triangle `t` into the samples it covers and wins in the box
+    /// `[min_x, min_y, max_x, max_y]`, given its edge functions at the
+    /// box's first sample with their steps along x and y, and its depth
+    /// there with its steps. Whether it won any sample.
+    #[inline(always)]
+    fn fill(
+        &mut self,
+        t: u32,
+        [min_x, min_y, max_x, max_y]: [usize; 4],
+        e: [(f32, f32, f32); 3],
+        (z0, dzdx, dzdy): (f32, f32, f32),
+        w: usize,
+    ) -> bool {
+        let bw = max_x - min_x + 1;
+        let mut any = false;
+        if bw <= SMALL {
+            // A small box: every sample of a row at once, four lanes
+            // at a time and without branches (inside or not is
+            // unpredictable, and so is a short loop's length). Lanes
+            // past the box write back what they read; the buffers
+            // carry `SMALL` samples of padding for the last row.
+            let sxl = e.map(|(_, sx, _)| (Vec4::splat(sx) * LANES[0], Vec4::splat(sx) * LANES[1]));
+            let dzl = (Vec4::splat(dzdx) * LANES[0], Vec4::splat(dzdx) * LANES[1]);
+            let width = Vec4::splat(bw as f32);
+            let mask = (LANES[0].cmplt(width), LANES[1].cmplt(width));
+            let tv = Vec4::splat(f32::from_bits(t));
+            for y in min_y..=max_y {
+                let dy = (y - min_y) as f32;
+                let f = e.map(|(f0, _, sy)| Vec4::splat(f0 + sy * dy));
+                let z = Vec4::splat(z0 + dzdy * dy);
+                let base = y * w + min_x;
+                let halves = if bw > 4 { 2 } else { 1 };
+                for h in 0..halves {
+                    let pick = |p: (Vec4, Vec4)| if h == 0 { p.0 } else { p.1 };
+                    let z = z + pick(dzl);
+                    let zero = Vec4::ZERO;
+                    let inside = (f[0] + pick(sxl[0])).cmpge(zero)
+                        & (f[1] + pick(sxl[1])).cmpge(zero)
+                        & (f[2] + pick(sxl[2])).cmpge(zero)
+                        & z.cmpgt(Vec4::splat(-1.0))
+                        & if h == 0 { mask.0 } else { mask.1 };
+                    let at = base + 4 * h;
+                    let depth = &mut self.depth[at..at + 4];
+                    let d = Vec4::from_slice(depth);
+                    let hit = inside & z.cmplt(d);
+                    Vec4::select(hit, z, d).write_to_slice(depth);
+                    let tris = &mut self.tri[at..at + 4];
+                    let old = Vec4::from_array([0, 1, 2, 3].map(|k| f32::from_bits(tris[k])));
+                    let new = Vec4::select(hit, tv, old).to_array();
+                    for k in 0..4 {
+                        tris[k] = new[k].to_bits();
+                    }
+                    any |= hit.any();
+                }
+            }
+            return any;
+        }
+        let inv_sx = e.map(|(_, sx, _)| if sx != 0.0 { 1.0 / sx } else { 0.0 });
+        let last = (max_x - min_x) as f32;
+        for y in min_y..=max_y {
+            let dy = (y - min_y) as f32;
+            // The span [lo, hi] (offsets from min_x) where every edge
+            // function f0 + sy * dy + sx * x is at least zero.
+            let (mut lo, mut hi) = (0.0f32, last);
+            for k in 0..3 {
+                let (f0, sx, sy) = e[k];
+                let f = f0 + sy * dy;
+                if sx > 0.0 {
+                    lo = lo.max(-f * inv_sx[k]);
+                } else if sx < 0.0 {
+                    hi = hi.min(-f * inv_sx[k]);
+                } else if f < 0.0 {
+                    hi = -1.0;
+                }
+            }
+            if hi < lo {
+                continue;
+            }
+            let (lo, hi) = (ceil(lo).max(0) as usize, floor(hi));
+            if hi < lo as isize {
+                continue;
+            }
+            let hi = hi as usize;
+            let base = y * w + min_x;
+            let depth = &mut self.depth[base + lo..=base + hi];
+            let tris = &mut self.tri[base + lo..=base + hi];
+            let mut z = z0 + dzdy * dy + dzdx * lo as f32;
+            for (d, id) in depth.iter_mut().zip(tris.iter_mut()) {
+                let hit = (z < *d) & (z > -1.0);
+                *d = if hit { z } else { *d };
+                *id = if hit { t } else { *id };
+                any |= hit;
+                z += dzdx;
+            }
+        }
+        any
     }
 
     /// Marks the pixels that need more than their centre sample: a pixel
