@@ -178,6 +178,21 @@ fn corner(screen: &[Vec4], tris: &[[u32; 3]], ids: [usize; 4], j: usize) -> [Vec
     ]
 }
 
+/// The colours at corner `j` of four triangles, one per lane: red, green
+/// and blue.
+#[inline(always)]
+fn corner3(colors: &[Vec3], tris: &[[u32; 3]], ids: [usize; 4], j: usize) -> [Vec4; 3] {
+    let p0 = colors[tris[ids[0]][j] as usize];
+    let p1 = colors[tris[ids[1]][j] as usize];
+    let p2 = colors[tris[ids[2]][j] as usize];
+    let p3 = colors[tris[ids[3]][j] as usize];
+    [
+        Vec4::new(p0.x, p1.x, p2.x, p3.x),
+        Vec4::new(p0.y, p1.y, p2.y, p3.y),
+        Vec4::new(p0.z, p1.z, p2.z, p3.z),
+    ]
+}
+
 /// [`floor`] in four lanes, for values far inside the `i32` range once
 /// clamped (the box bounds are clamped to the image afterwards).
 #[inline]
@@ -318,17 +333,33 @@ impl Renderer {
         self.drawn.clear();
         self.boxes.clear();
         let m = camera.matrix(w as f32 / h as f32);
+        // Screen position, depth and 1 / w of every vertex, four at a time
+        // (one per lane, in the same operations as `m * p` for one).
         self.screen.clear();
-        self.screen.extend(scene.positions.iter().map(|p| {
-            let c = m * p.extend(1.0);
-            let iw = 1.0 / c.w;
-            Vec4::new(
-                (c.x * iw + 1.0) * 0.5 * w as f32,
-                (1.0 - c.y * iw) * 0.5 * h as f32,
-                c.z * iw,
-                iw,
-            )
-        }));
+        let (wf, hf) = (Vec4::splat(w as f32), Vec4::splat(h as f32));
+        let (one, half) = (Vec4::ONE, Vec4::splat(0.5));
+        let row = |k: usize| Vec4::new(m.x_axis[k], m.y_axis[k], m.z_axis[k], m.w_axis[k]);
+        let rows = [row(0), row(1), row(2), row(3)];
+        for chunk in scene.positions.chunks(4) {
+            let p: [Vec3; 4] = std::array::from_fn(|k| chunk[k.min(chunk.len() - 1)]);
+            let px = Vec4::new(p[0].x, p[1].x, p[2].x, p[3].x);
+            let py = Vec4::new(p[0].y, p[1].y, p[2].y, p[3].y);
+            let pz = Vec4::new(p[0].z, p[1].z, p[2].z, p[3].z);
+            let clip = rows.map(|r| {
+                Vec4::splat(r.x) * px
+                    + Vec4::splat(r.y) * py
+                    + Vec4::splat(r.z) * pz
+                    + Vec4::splat(r.w)
+            });
+            let iw = one / clip[3];
+            let x = ((clip[0] * iw + one) * half * wf).to_array();
+            let y = ((one - clip[1] * iw) * half * hf).to_array();
+            let z = (clip[2] * iw).to_array();
+            let iw = iw.to_array();
+            for k in 0..chunk.len() {
+                self.screen.push(Vec4::new(x[k], y[k], z[k], iw[k]));
+            }
+        }
         // Triangles are set up four at a time, one per lane: culling, the
         // box of samples and the edge and depth equations (the same
         // operations in the same order as for one triangle).
@@ -770,17 +801,30 @@ impl Renderer {
         // what perspective-correct interpolation gives, for a fraction of
         // its cost per pixel.
         self.planes.resize(scene.triangles.len(), [Vec3::ZERO; 3]);
-        for &t in &self.drawn {
-            let [i0, i1, i2] = scene.triangles[t as usize].map(|i| i as usize);
-            let (a, b, c) = (self.screen[i0], self.screen[i1], self.screen[i2]);
-            let (ca, cb, cc) = (self.lit[i0], self.lit[i1], self.lit[i2]);
-            let (abx, aby, acx, acy) = (b.x - a.x, b.y - a.y, c.x - a.x, c.y - a.y);
+        // Four triangles at a time, one per lane, in the same operations
+        // as one at a time.
+        for chunk in self.drawn.chunks(4) {
+            let ids: [usize; 4] = std::array::from_fn(|k| chunk[k.min(chunk.len() - 1)] as usize);
+            let [ax, ay, ..] = corner(&self.screen, scene.triangles, ids, 0);
+            let [bx, by, ..] = corner(&self.screen, scene.triangles, ids, 1);
+            let [cx, cy, ..] = corner(&self.screen, scene.triangles, ids, 2);
+            let lit = |j: usize| corner3(&self.lit, scene.triangles, ids, j);
+            let (la, lb, lc) = (lit(0), lit(1), lit(2));
+            let (abx, aby, acx, acy) = (bx - ax, by - ay, cx - ax, cy - ay);
             let d = abx * acy - aby * acx;
-            let inv = if d != 0.0 { 1.0 / d } else { 0.0 };
-            let (db, dc) = (cb - ca, cc - ca);
-            let cx = (db * acy - dc * aby) * inv;
-            let cy = (dc * abx - db * acx) * inv;
-            self.planes[t as usize] = [ca - cx * a.x - cy * a.y, cx, cy];
+            let inv = Vec4::select(d.cmpne(Vec4::ZERO), Vec4::ONE / d, Vec4::ZERO);
+            let mut plane = [[[0.0f32; 4]; 3]; 3];
+            for ch in 0..3 {
+                let (db, dc) = (lb[ch] - la[ch], lc[ch] - la[ch]);
+                let gx = (db * acy - dc * aby) * inv;
+                let gy = (dc * abx - db * acx) * inv;
+                plane[0][ch] = (la[ch] - gx * ax - gy * ay).to_array();
+                plane[1][ch] = gx.to_array();
+                plane[2][ch] = gy.to_array();
+            }
+            for (k, &t) in chunk.iter().enumerate() {
+                self.planes[t as usize] = plane.map(|p| Vec3::new(p[0][k], p[1][k], p[2][k]));
+            }
         }
         let planes = &self.planes;
         let shade = |t: u32, x: f32, y: f32| -> Vec3 {
