@@ -166,31 +166,18 @@ fn pow_int4(mut x: Vec4, n: i32) -> Vec4 {
 /// Corner `j` of four triangles, one per lane: its x, y, z and w.
 #[inline(always)]
 fn corner(screen: &[Vec4], tris: &[[u32; 3]], ids: [usize; 4], j: usize) -> [Vec4; 4] {
-    let p0 = screen[tris[ids[0]][j] as usize];
-    let p1 = screen[tris[ids[1]][j] as usize];
-    let p2 = screen[tris[ids[2]][j] as usize];
-    let p3 = screen[tris[ids[3]][j] as usize];
-    [
-        Vec4::new(p0.x, p1.x, p2.x, p3.x),
-        Vec4::new(p0.y, p1.y, p2.y, p3.y),
-        Vec4::new(p0.z, p1.z, p2.z, p3.z),
-        Vec4::new(p0.w, p1.w, p2.w, p3.w),
-    ]
+    let at = |k: usize| screen[tris[ids[k]][j] as usize];
+    let p = [at(0), at(1), at(2), at(3)];
+    std::array::from_fn(|c| Vec4::new(p[0][c], p[1][c], p[2][c], p[3][c]))
 }
 
 /// The colours at corner `j` of four triangles, one per lane: red, green
 /// and blue.
 #[inline(always)]
-fn corner3(colors: &[Vec3], tris: &[[u32; 3]], ids: [usize; 4], j: usize) -> [Vec4; 3] {
-    let p0 = colors[tris[ids[0]][j] as usize];
-    let p1 = colors[tris[ids[1]][j] as usize];
-    let p2 = colors[tris[ids[2]][j] as usize];
-    let p3 = colors[tris[ids[3]][j] as usize];
-    [
-        Vec4::new(p0.x, p1.x, p2.x, p3.x),
-        Vec4::new(p0.y, p1.y, p2.y, p3.y),
-        Vec4::new(p0.z, p1.z, p2.z, p3.z),
-    ]
+fn corner_color(colors: &[Vec3], tris: &[[u32; 3]], ids: [usize; 4], j: usize) -> [Vec4; 3] {
+    let at = |k: usize| colors[tris[ids[k]][j] as usize];
+    let p = [at(0), at(1), at(2), at(3)];
+    std::array::from_fn(|c| Vec4::new(p[0][c], p[1][c], p[2][c], p[3][c]))
 }
 
 /// [`floor`] in four lanes, for values far inside the `i32` range once
@@ -808,7 +795,7 @@ impl Renderer {
             let [ax, ay, ..] = corner(&self.screen, scene.triangles, ids, 0);
             let [bx, by, ..] = corner(&self.screen, scene.triangles, ids, 1);
             let [cx, cy, ..] = corner(&self.screen, scene.triangles, ids, 2);
-            let lit = |j: usize| corner3(&self.lit, scene.triangles, ids, j);
+            let lit = |j: usize| corner_color(&self.lit, scene.triangles, ids, j);
             let (la, lb, lc) = (lit(0), lit(1), lit(2));
             let (abx, aby, acx, acy) = (bx - ax, by - ay, cx - ax, cy - ay);
             let d = abx * acy - aby * acx;
