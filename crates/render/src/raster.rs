@@ -314,9 +314,9 @@ impl Renderer {
     fn rasterize(&mut self, scene: &Scene, camera: &Camera, w: usize, h: usize) {
         let n = w * h;
         self.depth.clear();
-        self.depth.resize(n + SMALL, f32::INFINITY);
+        self.depth.resize(n + w + SMALL, f32::INFINITY);
         self.tri.clear();
-        self.tri.resize(n + SMALL, NONE);
+        self.tri.resize(n + w + SMALL, NONE);
         self.drawn.clear();
         self.boxes.clear();
         let m = camera.matrix(w as f32 / h as f32);
@@ -381,7 +381,7 @@ impl Renderer {
                 let (lx, ly) = (lo_x.max(zero).to_array(), lo_y.max(zero).to_array());
                 let (hx, hy) = (hi_x.to_array(), hi_y.to_array());
                 for k in 0..4 {
-                    if on.test(k) {
+                    if on.bitmask() & (1 << k) != 0 {
                         self.boxes.push([
                             ids[k] as u32,
                             lx[k] as u32,
@@ -436,7 +436,7 @@ impl Renderer {
             let (z0, dzdx, dzdy) = (lanes(z0), lanes(dzdx), lanes(dzdy));
             let (x0, y0, x1, y1) = (lanes(min_x), lanes(min_y), lanes(max_x), lanes(max_y));
             for k in 0..4 {
-                if !live.test(k) {
+                if live.bitmask() & (1 << k) == 0 {
                     continue;
                 }
                 let t = ids[k] as u32;
@@ -473,6 +473,50 @@ impl Renderer {
     ) -> bool {
         let bw = max_x - min_x + 1;
         let mut any = false;
+        if bw <= 2 {
+            // Most boxes are one or two samples wide: two rows of two
+            // samples per step, one per lane, computed as in the rows
+            // below. Lanes off the box write back what they read; the
+            // buffers carry a row of padding below the image.
+            let (lx, ly) = (Vec4::new(0.0, 1.0, 0.0, 1.0), Vec4::new(0.0, 0.0, 1.0, 1.0));
+            let sxl = e.map(|(_, sx, _)| Vec4::splat(sx) * lx);
+            let dzl = Vec4::splat(dzdx) * lx;
+            let cols = lx.cmplt(Vec4::splat(bw as f32));
+            let last = Vec4::splat((max_y - min_y) as f32);
+            let tv = Vec4::splat(f32::from_bits(t));
+            let zero = Vec4::ZERO;
+            for y in (min_y..=max_y).step_by(2) {
+                let dy = Vec4::splat((y - min_y) as f32) + ly;
+                let f = e.map(|(f0, _, sy)| Vec4::splat(f0) + Vec4::splat(sy) * dy);
+                let z = Vec4::splat(z0) + Vec4::splat(dzdy) * dy + dzl;
+                let inside = (f[0] + sxl[0]).cmpge(zero)
+                    & (f[1] + sxl[1]).cmpge(zero)
+                    & (f[2] + sxl[2]).cmpge(zero)
+                    & z.cmpgt(Vec4::splat(-1.0))
+                    & cols
+                    & dy.cmple(last);
+                let at = y * w + min_x;
+                let (r0, r1) = (at..at + 2, at + w..at + w + 2);
+                let (d0, d1) = (&self.depth[r0.clone()], &self.depth[r1.clone()]);
+                let d = Vec4::new(d0[0], d0[1], d1[0], d1[1]);
+                let hit = inside & z.cmplt(d);
+                let nd = Vec4::select(hit, z, d).to_array();
+                self.depth[r0.clone()].copy_from_slice(&nd[..2]);
+                self.depth[r1.clone()].copy_from_slice(&nd[2..]);
+                let (t0, t1) = (&self.tri[r0.clone()], &self.tri[r1.clone()]);
+                let old = Vec4::new(
+                    f32::from_bits(t0[0]),
+                    f32::from_bits(t0[1]),
+                    f32::from_bits(t1[0]),
+                    f32::from_bits(t1[1]),
+                );
+                let nt = Vec4::select(hit, tv, old).to_array().map(f32::to_bits);
+                self.tri[r0].copy_from_slice(&nt[..2]);
+                self.tri[r1].copy_from_slice(&nt[2..]);
+                any |= hit.any();
+            }
+            return any;
+        }
         if bw <= SMALL {
             // A small box: every sample of a row at once, four lanes
             // at a time and without branches (inside or not is
