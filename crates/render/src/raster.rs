@@ -180,13 +180,28 @@ fn corner_color(colors: &[Vec3], tris: &[[u32; 3]], ids: [usize; 4], j: usize) -
     std::array::from_fn(|c| Vec4::new(p[0][c], p[1][c], p[2][c], p[3][c]))
 }
 
-/// [`floor`] in four lanes, for values far inside the `i32` range once
-/// clamped (the box bounds are clamped to the image afterwards).
+/// 1.5 x 2^23: adding it to an `f32` of magnitude below 2^22 leaves that
+/// number rounded to an integer in the low mantissa bits.
+const ROUND: f32 = 12_582_912.0;
+
+/// [`floor`] in four lanes, exact for magnitudes below 2^22 (4 million);
+/// larger ones are clamped to that, as the box bounds are clamped to the
+/// image afterwards. Float operations only: a float-to-integer conversion
+/// of a lane is a saturating scalar sequence each.
 #[inline]
 fn floor4(x: Vec4) -> Vec4 {
-    let x = x.clamp(Vec4::splat(-1e9), Vec4::splat(1e9));
-    let t = x.as_ivec4().as_vec4();
-    t - Vec4::select(t.cmpgt(x), Vec4::ONE, Vec4::ZERO)
+    let x = x.clamp(Vec4::splat(-4e6), Vec4::splat(4e6));
+    let r = (x + Vec4::splat(ROUND)) - Vec4::splat(ROUND);
+    r - Vec4::select(r.cmpgt(x), Vec4::ONE, Vec4::ZERO)
+}
+
+/// The lanes of `v`, whole numbers in `[0, 2^22)`, as integers (read from
+/// the bits, as in [`floor4`]).
+#[inline]
+fn whole4(v: Vec4) -> [usize; 4] {
+    (v + Vec4::splat(ROUND))
+        .to_array()
+        .map(|x| (x.to_bits() & 0x3f_ffff) as usize)
 }
 
 #[inline]
@@ -434,7 +449,9 @@ impl Renderer {
             let (sx0, sx1, sx2) = (lanes(e[0].1), lanes(e[1].1), lanes(e[2].1));
             let (sy0, sy1, sy2) = (lanes(e[0].2), lanes(e[1].2), lanes(e[2].2));
             let (z0, dzdx, dzdy) = (lanes(z0), lanes(dzdx), lanes(dzdy));
-            let (x0, y0, x1, y1) = (lanes(min_x), lanes(min_y), lanes(max_x), lanes(max_y));
+            // Negative `max_x` or `max_y` only in lanes that are not live.
+            let (x0, y0) = (whole4(min_x), whole4(min_y));
+            let (x1, y1) = (whole4(max_x.max(zero)), whole4(max_y.max(zero)));
             for k in 0..4 {
                 if live.bitmask() & (1 << k) == 0 {
                     continue;
@@ -445,12 +462,7 @@ impl Renderer {
                     (f1[k], sx1[k], sy1[k]),
                     (f2[k], sx2[k], sy2[k]),
                 ];
-                let b = [
-                    x0[k] as usize,
-                    y0[k] as usize,
-                    x1[k] as usize,
-                    y1[k] as usize,
-                ];
+                let b = [x0[k], y0[k], x1[k], y1[k]];
                 if self.fill(t, b, edges, (z0[k], dzdx[k], dzdy[k]), w) {
                     self.drawn.push(t);
                 }
