@@ -218,7 +218,7 @@ pub struct Renderer {
     screen: Vec<Vec4>,
     lit: Vec<Vec3>,
     /// Per drawn triangle: its lit colour as a plane over the pixels.
-    planes: Vec<[Vec3; 3]>,
+    planes: Vec<[Vec4; 3]>,
     /// Triangles that won at least one sample's depth test this frame.
     drawn: Vec<u32>,
     /// Per vertex: the frame (`frame`) its `lit` colour was computed for.
@@ -261,6 +261,15 @@ impl EncodeLut {
     fn get(&self, x: f32) -> u8 {
         let i = (x.clamp(0.0, 1.0) * 4095.0 + 8_388_608.0).to_bits() & 0xfff;
         self.0[i as usize]
+    }
+
+    /// An opaque pixel of the colour in the first three lanes, the three
+    /// indices computed at once.
+    #[inline]
+    fn get4(&self, c: Vec4) -> [u8; 4] {
+        let i = (c.clamp(Vec4::ZERO, Vec4::ONE) * 4095.0 + Vec4::splat(8_388_608.0)).to_array();
+        let at = |x: f32| self.0[(x.to_bits() & 0xfff) as usize];
+        [at(i[0]), at(i[1]), at(i[2]), 255]
     }
 }
 
@@ -843,7 +852,7 @@ impl Renderer {
         // over which 1 / w changes by a fraction of a percent, so this is
         // what perspective-correct interpolation gives, for a fraction of
         // its cost per pixel.
-        self.planes.resize(scene.triangles.len(), [Vec3::ZERO; 3]);
+        self.planes.resize(scene.triangles.len(), [Vec4::ZERO; 3]);
         // Four triangles at a time, one per lane, in the same operations
         // as one at a time.
         for chunk in self.drawn.chunks(4) {
@@ -866,11 +875,12 @@ impl Renderer {
                 plane[2][ch] = gy.to_array();
             }
             for (k, &t) in chunk.iter().enumerate() {
-                self.planes[t as usize] = plane.map(|p| Vec3::new(p[0][k], p[1][k], p[2][k]));
+                self.planes[t as usize] = plane.map(|p| Vec4::new(p[0][k], p[1][k], p[2][k], 0.0));
             }
         }
         let planes = &self.planes;
-        let shade = |t: u32, x: f32, y: f32| -> Vec3 {
+        // In lanes: red, green, blue and a spare.
+        let shade = |t: u32, x: f32, y: f32| -> Vec4 {
             let [c0, cx, cy] = planes[t as usize];
             c0 + cx * x + cy * y
         };
@@ -892,7 +902,7 @@ impl Renderer {
                         px.copy_from_slice(&background);
                     } else {
                         let c = shade(t, ox as f32 + 0.5, y);
-                        px.copy_from_slice(&[lut.get(c.x), lut.get(c.y), lut.get(c.z), 255]);
+                        px.copy_from_slice(&lut.get4(c));
                     }
                 }
             }
@@ -919,7 +929,7 @@ impl Renderer {
                     } else {
                         let (x, y) = (ox as f32 + 0.5, oy as f32 + 0.5);
                         let c = shade(t, x, y);
-                        px.copy_from_slice(&[lut.get(c.x), lut.get(c.y), lut.get(c.z), 255]);
+                        px.copy_from_slice(&lut.get4(c));
                     }
                     continue;
                 }
@@ -947,7 +957,7 @@ impl Renderer {
                         // Mean sample position, in pixels.
                         let x = ox as f32 + (gx as f32 / k + 0.5) * inv_ss;
                         let y = oy as f32 + (gy as f32 / k + 0.5) * inv_ss;
-                        sum += shade(t, x, y) * k;
+                        sum += shade(t, x, y).truncate() * k;
                         a += k;
                     }
                 }
