@@ -1,5 +1,5 @@
 use expression::{brow_lowerer_gain, Fmcv, Muscle};
-use glam::Vec3;
+use glam::{Vec3, Vec3A};
 
 use crate::landmarks::{find_landmarks, Landmark};
 use crate::mesh::{build, Layout, Mesh, Side, Tag};
@@ -736,17 +736,26 @@ fn jaw_weights(mesh: &Mesh, layout: &Layout) -> (Vec<u32>, Vec<f32>) {
 }
 
 /// Per-vertex normals of `positions` over `triangles`, area-weighted.
+///
+/// The sums are kept in SIMD vectors (`Vec3A`, one reused buffer per
+/// thread): adding a face normal to a vertex is then one load, add and
+/// store instead of three of each.
 pub fn vertex_normals(positions: &[Vec3], triangles: &[[u32; 3]], out: &mut Vec<Vec3>) {
-    out.clear();
-    out.resize(positions.len(), Vec3::ZERO);
-    for t in triangles {
-        let [a, b, c] = t.map(|i| i as usize);
-        let n = (positions[b] - positions[a]).cross(positions[c] - positions[a]);
-        out[a] += n;
-        out[b] += n;
-        out[c] += n;
+    thread_local! {
+        static SUMS: std::cell::RefCell<Vec<Vec3A>> = const { std::cell::RefCell::new(Vec::new()) };
     }
-    for n in out.iter_mut() {
-        *n = n.normalize_or_zero();
-    }
+    SUMS.with_borrow_mut(|sums| {
+        sums.clear();
+        sums.resize(positions.len(), Vec3A::ZERO);
+        for t in triangles {
+            let [a, b, c] = t.map(|i| i as usize);
+            let pa = Vec3A::from(positions[a]);
+            let n = (Vec3A::from(positions[b]) - pa).cross(Vec3A::from(positions[c]) - pa);
+            sums[a] += n;
+            sums[b] += n;
+            sums[c] += n;
+        }
+        out.clear();
+        out.extend(sums.iter().map(|n| Vec3::from(n.normalize_or_zero())));
+    });
 }
