@@ -517,23 +517,18 @@ impl Renderer {
                     & cols
                     & dy.cmple(last);
                 let at = y * w + min_x;
-                let (r0, r1) = (at..at + 2, at + w..at + w + 2);
-                let (d0, d1) = (&self.depth[r0.clone()], &self.depth[r1.clone()]);
-                let d = Vec4::new(d0[0], d0[1], d1[0], d1[1]);
+                // Both rows in one slice: indices 0, 1, w and w + 1.
+                let depth = &mut self.depth[at..at + w + 2];
+                let d = Vec4::new(depth[0], depth[1], depth[w], depth[w + 1]);
                 let hit = inside & z.cmplt(d);
                 let nd = Vec4::select(hit, z, d).to_array();
-                self.depth[r0.clone()].copy_from_slice(&nd[..2]);
-                self.depth[r1.clone()].copy_from_slice(&nd[2..]);
-                let (t0, t1) = (&self.tri[r0.clone()], &self.tri[r1.clone()]);
-                let old = Vec4::new(
-                    f32::from_bits(t0[0]),
-                    f32::from_bits(t0[1]),
-                    f32::from_bits(t1[0]),
-                    f32::from_bits(t1[1]),
-                );
-                let nt = Vec4::select(hit, tv, old).to_array().map(f32::to_bits);
-                self.tri[r0].copy_from_slice(&nt[..2]);
-                self.tri[r1].copy_from_slice(&nt[2..]);
+                (depth[0], depth[1], depth[w], depth[w + 1]) = (nd[0], nd[1], nd[2], nd[3]);
+                let tris = &mut self.tri[at..at + w + 2];
+                let old = [tris[0], tris[1], tris[w], tris[w + 1]].map(f32::from_bits);
+                let nt = Vec4::select(hit, tv, Vec4::from_array(old))
+                    .to_array()
+                    .map(f32::to_bits);
+                (tris[0], tris[1], tris[w], tris[w + 1]) = (nt[0], nt[1], nt[2], nt[3]);
                 any |= hit.any();
             }
             return any;
