@@ -233,6 +233,9 @@ pub struct Renderer {
     edges: usize,
     sample_depth: Vec<f32>,
     sample_tri: Vec<u32>,
+    /// Per row, the number of edge pixels before each pixel (`w + 1`
+    /// entries a row).
+    edge_prefix: Vec<u32>,
     /// Every triangle the visibility pass did not cull, with the pixels
     /// under its bounding box (`t, x0, y0, x1, y1`), for the edge pass.
     boxes: Vec<[u32; 5]>,
@@ -635,33 +638,36 @@ impl Renderer {
         let gap = 2.0 * (camera.fov_y.to_radians() * 0.5).tan() / h as f32;
         let (tri, depth, edge) = (&self.tri, &self.depth, &mut self.edge);
         // Two different triangles (or one and the background) at p and q:
-        // another surface, or the same one?
+        // another surface, or the same one? First without branches (which
+        // neighbours differ is unpredictable): different triangles, and
+        // depths at least the gap apart (the background's is infinite).
+        // Only those few pairs are looked at further.
+        let maybe = |p: usize, q: usize| -> bool {
+            (tri[p] != tri[q]) & !((depth[p] - depth[q]).abs() < gap)
+        };
         let apart = |p: usize, q: usize| -> bool {
             let (t, u) = (tri[p], tri[q]);
             if t == NONE || u == NONE {
                 return true;
-            }
-            if (depth[p] - depth[q]).abs() < gap {
-                return false;
             }
             let (a, b) = (scene.triangles[t as usize], scene.triangles[u as usize]);
             !a.iter().any(|v| b.contains(v))
         };
         for y in 0..h {
             let row = y * w;
-            let here = &tri[row..row + w];
             for x in 0..w - 1 {
-                if here[x] != here[x + 1] && apart(row + x, row + x + 1) {
-                    edge[row + x] = true;
-                    edge[row + x + 1] = true;
+                let (p, q) = (row + x, row + x + 1);
+                if maybe(p, q) && apart(p, q) {
+                    edge[p] = true;
+                    edge[q] = true;
                 }
             }
             if y + 1 < h {
-                let below = &tri[row + w..row + 2 * w];
                 for x in 0..w {
-                    if here[x] != below[x] && apart(row + x, row + w + x) {
-                        edge[row + x] = true;
-                        edge[row + w + x] = true;
+                    let (p, q) = (row + x, row + w + x);
+                    if maybe(p, q) && apart(p, q) {
+                        edge[p] = true;
+                        edge[q] = true;
                     }
                 }
             }
@@ -685,19 +691,47 @@ impl Renderer {
     fn rasterize_edges(&mut self, scene: &Scene, w: usize, ss: usize) {
         let per = ss * ss;
         let n = self.edges * per;
+        // Four samples of a pixel per step, one per lane, as in the
+        // visibility pass; a pixel's last step reads and writes back the
+        // first samples of the next slot (or the padding after the last).
         self.sample_depth.clear();
-        self.sample_depth.resize(n, f32::INFINITY);
+        self.sample_depth.resize(n + 4, f32::INFINITY);
         self.sample_tri.clear();
-        self.sample_tri.resize(n, NONE);
+        self.sample_tri.resize(n + 4, NONE);
         let inv = 1.0 / ss as f32;
-        // Each sample's offset from its pixel's corner, in pixels.
-        let offsets: Vec<(f32, f32)> = (0..per)
-            .map(|k| (((k % ss) as f32 + 0.5) * inv, ((k / ss) as f32 + 0.5) * inv))
+        // Each sample's offset from its pixel's corner, in pixels, four per
+        // step, with the lanes that are samples of the pixel.
+        let offset = |k: usize| (((k % ss) as f32 + 0.5) * inv, ((k / ss) as f32 + 0.5) * inv);
+        let steps: Vec<(Vec4, Vec4, BVec4A)> = (0..per.div_ceil(4))
+            .map(|c| {
+                let k: [usize; 4] = std::array::from_fn(|j| 4 * c + j);
+                let o = k.map(|k| offset(k.min(per - 1)));
+                (
+                    Vec4::from_array(o.map(|o| o.0)),
+                    Vec4::from_array(o.map(|o| o.1)),
+                    BVec4A::from_array(k.map(|k| k < per)),
+                )
+            })
             .collect();
+        // Edge pixels before each pixel of a row, to skip boxes off every
+        // edge with two reads per row.
+        let stride = w + 1;
+        self.edge_prefix.clear();
+        self.edge_prefix.reserve(self.edge.len() / w * stride);
+        for row in self.edge.chunks_exact(w) {
+            let mut count = 0u32;
+            self.edge_prefix.push(0);
+            for &e in row {
+                count += e as u32;
+                self.edge_prefix.push(count);
+            }
+        }
         let boxes = std::mem::take(&mut self.boxes);
+        let zero = Vec4::ZERO;
         for &[t, x0, y0, x1, y1] in &boxes {
             let (px0, py0, px1, py1) = (x0 as usize, y0 as usize, x1 as usize, y1 as usize);
-            if !(py0..=py1).any(|py| self.edge[py * w + px0..=py * w + px1].contains(&true)) {
+            let pre = &self.edge_prefix;
+            if !(py0..=py1).any(|py| pre[py * stride + px1 + 1] != pre[py * stride + px0]) {
                 continue;
             }
             let [a, b, c] = scene.triangles[t as usize].map(|i| self.screen[i as usize]);
@@ -706,10 +740,19 @@ impl Renderer {
             // sample of each edge pixel under the box.
             let (b, c) = if area < 0.0 { (c, b) } else { (b, c) };
             let area = area.abs();
-            let edge = |p: Vec4, q: Vec4| (p, q.y - p.y, q.x - p.x);
+            let edge = |p: Vec4, q: Vec4| {
+                (
+                    Vec4::splat(p.x),
+                    Vec4::splat(p.y),
+                    Vec4::splat(q.y - p.y),
+                    Vec4::splat(q.x - p.x),
+                )
+            };
             let e = [edge(b, c), edge(c, a), edge(a, b)];
-            let inv_area = 1.0 / area;
-            let tol = 1e-5 * area;
+            let inv_area = Vec4::splat(1.0 / area);
+            let tol = Vec4::splat(1e-5 * area);
+            let (az, bz, cz) = (Vec4::splat(a.z), Vec4::splat(b.z), Vec4::splat(c.z));
+            let tv = Vec4::splat(f32::from_bits(t));
             let mut any = false;
             for py in py0..=py1 {
                 for px in px0..=px1 {
@@ -717,20 +760,30 @@ impl Renderer {
                     if slot == NONE {
                         continue;
                     }
-                    let base = slot as usize * per;
-                    let depth = &mut self.sample_depth[base..base + per];
-                    let tris = &mut self.sample_tri[base..base + per];
-                    for ((d, id), &(ox, oy)) in depth.iter_mut().zip(tris.iter_mut()).zip(&offsets)
-                    {
-                        let (x, y) = (px as f32 + ox, py as f32 + oy);
-                        let f = e.map(|(p, dy, dx)| dx * (y - p.y) - dy * (x - p.x) + tol);
-                        let z = (f[0] * a.z + f[1] * b.z + f[2] * c.z) * inv_area;
-                        // Branch-free, as in the visibility pass.
-                        let hit =
-                            (f[0] >= 0.0) & (f[1] >= 0.0) & (f[2] >= 0.0) & (z < *d) & (z > -1.0);
-                        *d = if hit { z } else { *d };
-                        *id = if hit { t } else { *id };
-                        any |= hit;
+                    let (xf, yf) = (Vec4::splat(px as f32), Vec4::splat(py as f32));
+                    for (step, &(ox, oy, valid)) in steps.iter().enumerate() {
+                        let (x, y) = (xf + ox, yf + oy);
+                        let f = e.map(|(p_x, p_y, dy, dx)| dx * (y - p_y) - dy * (x - p_x) + tol);
+                        let z = (f[0] * az + f[1] * bz + f[2] * cz) * inv_area;
+                        let at = slot as usize * per + 4 * step;
+                        let depth = &mut self.sample_depth[at..at + 4];
+                        let d = Vec4::from_slice(depth);
+                        let hit = f[0].cmpge(zero)
+                            & f[1].cmpge(zero)
+                            & f[2].cmpge(zero)
+                            & z.cmplt(d)
+                            & z.cmpgt(Vec4::splat(-1.0))
+                            & valid;
+                        Vec4::select(hit, z, d).write_to_slice(depth);
+                        let tris = &mut self.sample_tri[at..at + 4];
+                        let old = Vec4::from_array(
+                            [tris[0], tris[1], tris[2], tris[3]].map(f32::from_bits),
+                        );
+                        let new = Vec4::select(hit, tv, old).to_array();
+                        for (id, v) in tris.iter_mut().zip(new) {
+                            *id = v.to_bits();
+                        }
+                        any |= hit.any();
                     }
                 }
             }
