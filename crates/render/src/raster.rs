@@ -643,7 +643,7 @@ impl Renderer {
         // depths at least the gap apart (the background's is infinite).
         // Only those few pairs are looked at further.
         let maybe = |p: usize, q: usize| -> bool {
-            (tri[p] != tri[q]) & !((depth[p] - depth[q]).abs() < gap)
+            (tri[p] != tri[q]) & ((depth[p] - depth[q]).abs() >= gap)
         };
         let apart = |p: usize, q: usize| -> bool {
             let (t, u) = (tri[p], tri[q]);
