@@ -124,6 +124,90 @@ pub struct Face {
     landmarks: Vec<(Landmark, u32)>,
     /// Index `muscle * 2 + side`: wrinkle darkening at contraction 1.
     wrinkles: Vec<(Vec<u32>, Vec<f32>)>,
+    normals: PoseNormals,
+}
+
+/// What [`Face::normals_into`] recomputes, with the jaw open and closed,
+/// and the rest normals for everything else.
+#[derive(Debug, Clone)]
+struct PoseNormals {
+    with_jaw: Region,
+    without_jaw: Region,
+    rest: Vec<Vec3>,
+}
+
+/// The vertices on a triangle that can move, and the triangles around
+/// them in index order (so each sum adds in the same order as
+/// [`vertex_normals`]).
+#[derive(Debug, Clone)]
+struct Region {
+    vertices: Vec<u32>,
+    triangles: Vec<u32>,
+}
+
+impl Region {
+    fn new(mesh: &Mesh, movable: &[bool]) -> Region {
+        // Vertices of moving triangles change normal, and every triangle
+        // around them contributes.
+        let mut dirty = vec![false; movable.len()];
+        for t in &mesh.triangles {
+            if t.iter().any(|&v| movable[v as usize]) {
+                for &v in t {
+                    dirty[v as usize] = true;
+                }
+            }
+        }
+        Region {
+            vertices: (0..movable.len() as u32)
+                .filter(|&v| dirty[v as usize])
+                .collect(),
+            triangles: (0..mesh.triangles.len() as u32)
+                .filter(|&t| {
+                    mesh.triangles[t as usize]
+                        .iter()
+                        .any(|&v| dirty[v as usize])
+                })
+                .collect(),
+        }
+    }
+}
+
+impl PoseNormals {
+    fn new(mesh: &Mesh, fields: &[Field], jaw: &[u32]) -> PoseNormals {
+        let mut movable = vec![false; mesh.positions.len()];
+        for f in fields {
+            for (&v, d) in f.vertices.iter().zip(&f.displacements) {
+                movable[v as usize] |= *d != Vec3::ZERO;
+            }
+        }
+        let without_jaw = Region::new(mesh, &movable);
+        for &v in jaw {
+            movable[v as usize] = true;
+        }
+        let mut rest = Vec::new();
+        vertex_normals(&mesh.positions, &mesh.triangles, &mut rest);
+        PoseNormals {
+            with_jaw: Region::new(mesh, &movable),
+            without_jaw,
+            rest,
+        }
+    }
+}
+
+thread_local! {
+    /// Normal sums, reused between calls on one thread.
+    static NORMAL_SUMS: std::cell::RefCell<Vec<Vec3A>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// Adds triangle `t`'s area-weighted normal to its three vertices' sums.
+#[inline]
+fn add_face_normal(positions: &[Vec3], t: [u32; 3], sums: &mut [Vec3A]) {
+    let [a, b, c] = t.map(|i| i as usize);
+    let pa = Vec3A::from(positions[a]);
+    let n = (Vec3A::from(positions[b]) - pa).cross(Vec3A::from(positions[c]) - pa);
+    sums[a] += n;
+    sums[b] += n;
+    sums[c] += n;
 }
 
 impl Default for Face {
@@ -158,7 +242,7 @@ impl Face {
         seal_lips(&mut dense, &layout, &neighbours, &mirror);
         carry_upper_lip(&mut dense, &mesh, &layout);
         limit_lid_closure(&mut dense, &mesh, &layout);
-        let fields = dense
+        let fields: Vec<Field> = dense
             .into_iter()
             .map(|d| {
                 let mut f = Field::default();
@@ -187,6 +271,7 @@ impl Face {
                 wrinkles.push((vs, ds));
             }
         }
+        let normals = PoseNormals::new(&mesh, &fields, &jaw_vertices);
         Face {
             wrinkles,
             mesh,
@@ -196,7 +281,40 @@ impl Face {
             jaw_weights,
             jaw_pivot: Vec3::new(0.0, -1.0, -3.8),
             landmarks,
+            normals,
         }
+    }
+
+    /// Per-vertex normals of the pose of this face at `a` (`posed` from
+    /// [`Face::deform_into`] with the same activation): the same values as
+    /// [`vertex_normals`], recomputed only where the muscles or, when it
+    /// is open, the jaw can move the skin, and copied from the rest pose
+    /// elsewhere (the back of the head, the hair, the bust).
+    pub fn normals_into(&self, a: &Activation, posed: &[Vec3], out: &mut Vec<Vec3>) {
+        let n = &self.normals;
+        if posed.len() != n.rest.len() {
+            // Not a pose of this face: every normal from scratch.
+            return vertex_normals(posed, &self.mesh.triangles, out);
+        }
+        out.clear();
+        out.extend_from_slice(&n.rest);
+        NORMAL_SUMS.with_borrow_mut(|sums| {
+            sums.resize(posed.len(), Vec3A::ZERO);
+            let region = if a.effective().jaw > 0.0 {
+                &n.with_jaw
+            } else {
+                &n.without_jaw
+            };
+            for &v in &region.vertices {
+                sums[v as usize] = Vec3A::ZERO;
+            }
+            for &t in &region.triangles {
+                add_face_normal(posed, self.mesh.triangles[t as usize], sums);
+            }
+            for &v in &region.vertices {
+                out[v as usize] = Vec3::from(sums[v as usize].normalize_or_zero());
+            }
+        });
     }
 
     /// The rest mesh.
@@ -741,19 +859,11 @@ fn jaw_weights(mesh: &Mesh, layout: &Layout) -> (Vec<u32>, Vec<f32>) {
 /// thread): adding a face normal to a vertex is then one load, add and
 /// store instead of three of each.
 pub fn vertex_normals(positions: &[Vec3], triangles: &[[u32; 3]], out: &mut Vec<Vec3>) {
-    thread_local! {
-        static SUMS: std::cell::RefCell<Vec<Vec3A>> = const { std::cell::RefCell::new(Vec::new()) };
-    }
-    SUMS.with_borrow_mut(|sums| {
+    NORMAL_SUMS.with_borrow_mut(|sums| {
         sums.clear();
         sums.resize(positions.len(), Vec3A::ZERO);
-        for t in triangles {
-            let [a, b, c] = t.map(|i| i as usize);
-            let pa = Vec3A::from(positions[a]);
-            let n = (Vec3A::from(positions[b]) - pa).cross(Vec3A::from(positions[c]) - pa);
-            sums[a] += n;
-            sums[b] += n;
-            sums[c] += n;
+        for &t in triangles {
+            add_face_normal(positions, t, sums);
         }
         out.clear();
         out.extend(sums.iter().map(|n| Vec3::from(n.normalize_or_zero())));

@@ -541,6 +541,20 @@ proptest! {
         }
     }
 
+    /// The pose normals recomputed only where the skin can move are the
+    /// normals computed everywhere, bit for bit.
+    #[test]
+    fn pose_normals_equal_normals_from_scratch(mut a in activation(), closed in any::<bool>()) {
+        if closed {
+            a.jaw = 0.0;
+        }
+        let posed = face().deform(&a);
+        let (mut fast, mut full) = (Vec::new(), Vec::new());
+        face().normals_into(&a, &posed, &mut fast);
+        face::vertex_normals(&posed, &face().mesh().triangles, &mut full);
+        prop_assert!(fast == full, "{} normals differ", fast.iter().zip(&full).filter(|(a, b)| a != b).count());
+    }
+
     /// Apart from the jaw the pose is a plain sum of fields (what glTF
     /// morph targets reproduce): the two sides moved together move each
     /// vertex by the sum of each side moved alone.

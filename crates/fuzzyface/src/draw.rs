@@ -3,7 +3,7 @@
 use std::sync::Arc;
 
 use clap::ValueEnum;
-use face::{vertex_normals, Activation, Face};
+use face::{Activation, Face};
 use glam::Vec3;
 use render::{Camera, Image, Options, Renderer, Scene};
 
@@ -63,7 +63,8 @@ impl FaceRenderer {
     pub fn render(&mut self, activation: &Activation, view: View, options: &Options) -> Image {
         self.face.deform_into(activation, &mut self.positions);
         let mesh = self.face.mesh();
-        vertex_normals(&self.positions, &mesh.triangles, &mut self.normals);
+        self.face
+            .normals_into(activation, &self.positions, &mut self.normals);
         self.face.shade_into(activation, &mut self.colors);
         let scene = Scene {
             positions: &self.positions,

@@ -564,7 +564,7 @@ async fn session(state: Arc<AppState>, mut socket: WebSocket) {
                     Input::Muscles(f) => (muscles_only_json(f), Activation::from_fmcv(f)),
                 };
                 state.face.deform_into(&a, &mut positions);
-                vertex_normals(&positions, &state.face.mesh().triangles, &mut normals);
+                state.face.normals_into(&a, &positions, &mut normals);
                 state.face.shade_into(&a, &mut colors);
                 Message::Binary(frame(&header, &positions, &normals, &colors).into())
             }

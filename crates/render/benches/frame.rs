@@ -49,7 +49,7 @@ fn frame(bencher: Bencher, supersample: u32) {
         let a = Activation::from_fmcv(&x.fmcv);
         face.deform_into(&a, &mut positions);
         face.shade_into(&a, &mut colors);
-        vertex_normals(&positions, &face.mesh().triangles, &mut normals);
+        face.normals_into(&a, &positions, &mut normals);
         let scene = Scene {
             positions: &positions,
             normals: &normals,
@@ -72,12 +72,10 @@ fn deformation(bencher: Bencher) {
     let mut normals = Vec::new();
     let mut k = 0;
     bencher.bench_local(|| {
-        face.deform_into(
-            &Activation::from_fmcv(&fmcvs[k % fmcvs.len()]),
-            &mut positions,
-        );
+        let a = Activation::from_fmcv(&fmcvs[k % fmcvs.len()]);
+        face.deform_into(&a, &mut positions);
         k += 1;
-        vertex_normals(&positions, &face.mesh().triangles, &mut normals);
+        face.normals_into(&a, &positions, &mut normals);
         black_box(&normals);
     });
 }
