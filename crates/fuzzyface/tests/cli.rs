@@ -676,7 +676,7 @@ fn adaptive_supersampling_matches_full_supersampling() {
         }
     }
     let mean = sum / (512.0 * 512.0 * 3.0);
-    // Measured: mean 0.08 of 255, 22 channel values off by more than 16.
+    // Measured: mean 0.08 of 255, 54 channel values off by more than 16.
     assert!(mean < 0.3, "mean difference {mean}");
     assert!(far < 200, "{far} channel values off by more than 16");
 }
