@@ -34,8 +34,8 @@ use std::path::Path;
 use serde::Deserialize;
 use toml::Spanned;
 
-use crate::model::{Emotion, Esv};
 use crate::source::FileError;
+use model::{Emotion, Esv};
 
 /// Half the width of the soft gate around `above`.
 pub const GATE_HALF_WIDTH: f64 = 0.05;

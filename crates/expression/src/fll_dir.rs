@@ -7,8 +7,8 @@ use std::path::Path;
 
 use fuzzy::Engine;
 
-use crate::model::Muscle;
 use crate::tables::{RuleError, RuleErrors, TableKind};
+use model::Muscle;
 
 /// Whether `dir` holds FLL files (and so is read by [`load_fll_dir`]).
 pub fn is_fll_dir(dir: &Path) -> bool {

@@ -19,7 +19,6 @@
 
 mod display;
 mod fll_dir;
-mod model;
 mod readback;
 mod rigs;
 mod source;
@@ -32,7 +31,7 @@ pub use display::{DisplayKind, DisplayRule, DisplayRuleError, DisplayRules, GATE
 pub use fll_dir::{is_fll_dir, load_fll_dir};
 pub use model::{
     brow_lowerer_gain, Emotion, Esv, Fmcv, Muscle, OutOfRange, Region, UnknownEmotion,
-    UnknownMuscle, BROW_ANTAGONISM, BROW_SHARING,
+    UnknownMuscle, BROW_ANTAGONISM, BROW_SHARING, FACIAL_MUSCLES,
 };
 pub use rigs::{action_unit, action_units, arkit, ACTION_UNITS, ARKIT};
 pub use source::FileError;

@@ -39,8 +39,8 @@
 //! the face scales them ([`brow_lowerer_gain`](crate::brow_lowerer_gain):
 //! frontalis medialis overrides them, and together they share one brow).
 
-use crate::model::{brow_lowerer_gain, Fmcv, Muscle};
 use crate::readback::READ_BACK;
+use model::{brow_lowerer_gain, Fmcv, Muscle};
 
 /// The action units reported, in order.
 pub const ACTION_UNITS: [&str; 18] = [

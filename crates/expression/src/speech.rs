@@ -31,8 +31,8 @@
 
 use std::path::Path;
 
-use crate::model::{Fmcv, Muscle};
 use crate::source::FileError;
+use model::{Fmcv, Muscle};
 
 /// How long the last viseme of a track lasts.
 pub const LAST_VISEME_SECONDS: f64 = 0.15;

@@ -4,8 +4,8 @@ use fuzzy::{
     Defuzzifier, Engine, Expr, InputVariable, Integration, Operators, OutputVariable, Rule, Scratch,
 };
 
-use crate::model::{Emotion, Esv, Fmcv, Muscle};
 use crate::tables::{RuleBase, Table, TableKind};
+use model::{Emotion, Esv, Fmcv, Muscle};
 
 /// The paper's threshold (footnote 1).
 pub const DEFAULT_THRESHOLD: f64 = 0.1;
@@ -372,7 +372,7 @@ impl System {
         }
         Expression {
             mode: best.1,
-            fmcv: Fmcv::from_clamped(acc),
+            fmcv: Fmcv::clamped(acc),
         }
     }
 
@@ -391,7 +391,7 @@ impl System {
         };
         Expression {
             mode,
-            fmcv: Fmcv::from_clamped(out),
+            fmcv: Fmcv::clamped(out),
         }
     }
 

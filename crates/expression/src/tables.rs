@@ -13,7 +13,7 @@ use std::path::Path;
 
 use fuzzy::Term;
 
-use crate::model::{Emotion, Muscle};
+use model::{Emotion, Muscle};
 
 /// One problem in a rule file.
 #[derive(Debug, Clone, PartialEq)]

@@ -38,8 +38,8 @@ use std::path::Path;
 use serde::Deserialize;
 use toml::Spanned;
 
-use crate::model::{Emotion, Esv};
 use crate::source::FileError;
+use model::{Emotion, Esv};
 
 /// How a segment between two keys is shaped.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]

@@ -3,7 +3,7 @@
 //!
 //! `cargo run --release -p face --example folds [--where] [m12+m16 ...]`
 
-use expression::Muscle;
+use face::Muscle;
 use face::{Activation, Face};
 
 fn main() {

@@ -2,7 +2,7 @@
 //!
 //! `cargo run --release -p face --example landmarks`
 
-use expression::Muscle;
+use face::Muscle;
 use face::{Activation, Face, Landmark};
 
 fn main() {

@@ -3,7 +3,7 @@
 //!
 //! `cargo run --release -p face --example probe [MUSCLE_ID ...]`
 
-use expression::Muscle;
+use face::Muscle;
 use face::{Activation, Face, Landmark, Side};
 
 fn main() {

@@ -13,14 +13,13 @@
 //!   mesh plus the sum of contraction x precomputed muscle field, then the
 //!   jaw rotation about the temporomandibular axis. No state, no order.
 //!   One interaction: the brow lowerers' contractions on each side carry
-//!   `expression::brow_lowerer_gain` (frontalis medialis overrides them,
+//!   `model::brow_lowerer_gain` (frontalis medialis overrides them,
 //!   as AU1+4 raises the inner brow; together they share one brow), see
 //!   [`Activation::effective`].
 //! - Contractions are clamped to `[0, 1]`; NaN counts as 0.
 //!
 //! ```
-//! use expression::{Fmcv, Muscle};
-//! use face::{Face, Landmark, Side};
+//! use face::{Face, Fmcv, Landmark, Muscle, Side};
 //!
 //! let face = Face::new();
 //! let smile = Fmcv::NEUTRAL.with(Muscle::ZygomaticMajor, 1.0).unwrap();
@@ -42,3 +41,6 @@ pub use rig::{
     vertex_normals, Activation, Face, Field, MAX_DISPLACEMENT, MAX_JAW_DEGREES, MUSCLES,
 };
 pub use wrinkles::MAX_DARKENING;
+
+/// The vocabulary the face is driven by, from the `model` crate.
+pub use model::{Fmcv, Muscle};

@@ -18,8 +18,8 @@
 //! bring a vertex closer to the eye centre, so a lid cannot enter the eye
 //! and the pose stays a plain sum of fields.
 
-use expression::Muscle;
 use glam::Vec3;
+use model::Muscle;
 
 use crate::mesh::{Layout, Mesh, Side, Tag};
 use crate::shape::*;

@@ -1,5 +1,5 @@
-use expression::{brow_lowerer_gain, Fmcv, Muscle};
 use glam::{Vec3, Vec3A};
+use model::{brow_lowerer_gain, Fmcv, Muscle};
 
 use crate::landmarks::{find_landmarks, Landmark};
 use crate::mesh::{build, Layout, Mesh, Side, Tag};
@@ -8,7 +8,7 @@ use crate::shape::*;
 use crate::wrinkles::{darkening, MAX_DARKENING};
 
 /// The 17 muscles of Table 1 (the jaw is separate).
-pub const MUSCLES: usize = 17;
+pub const MUSCLES: usize = model::FACIAL_MUSCLES;
 
 /// No vertex moves farther than this from rest, in cm, for any activation
 /// in `[0, 1]`. [`Face::displacement_bound`] computes the bound from the
@@ -47,7 +47,7 @@ impl Activation {
     /// Sets `muscle` on one side, or on both with `None`. The jaw ignores
     /// the side.
     pub fn set(&mut self, muscle: Muscle, side: Option<Side>, value: f32) {
-        if muscle == Muscle::Jaw {
+        if muscle.is_jaw() {
             self.jaw = value;
             return;
         }
@@ -63,7 +63,7 @@ impl Activation {
     }
 
     /// The contractions the fields are scaled by: the brow lowerers carry
-    /// [`expression::brow_lowerer_gain`] of their side (frontalis medialis
+    /// [`model::brow_lowerer_gain`] of their side (frontalis medialis
     /// overrides them; together they share one brow); every other value
     /// is as given, clamped to `[0, 1]` (NaN as 0). A glTF rig reproduces
     /// the pose with these as its morph weights.
@@ -91,7 +91,7 @@ impl Activation {
     }
 
     pub fn get(&self, muscle: Muscle, side: Side) -> f32 {
-        if muscle == Muscle::Jaw {
+        if muscle.is_jaw() {
             return self.jaw;
         }
         match side {
@@ -226,7 +226,7 @@ impl Face {
         // stays exactly symmetric (the triangulation is not, and the
         // smoothing follows it).
         let mirror = mirror_map(&mesh);
-        for m in Muscle::ALL.iter().take(MUSCLES) {
+        for m in Muscle::FACIAL.iter() {
             let mut f = muscle_field(*m, Side::Left, &mesh, &layout);
             // The lip presser's sheet is smooth by construction and is
             // zero on the lip line; averaging would carry each lip's
@@ -258,7 +258,7 @@ impl Face {
         let (jaw_vertices, jaw_weights) = jaw_weights(&mesh, &layout);
         let landmarks = find_landmarks(&mesh, &layout);
         let mut wrinkles = Vec::new();
-        for m in Muscle::ALL.iter().take(MUSCLES) {
+        for m in Muscle::FACIAL.iter() {
             for side in Side::BOTH {
                 let (mut vs, mut ds) = (Vec::new(), Vec::new());
                 for v in 0..layout.skin_count {
@@ -326,7 +326,7 @@ impl Face {
     /// vertices and the fraction each darkens by (see [`Face::shade_into`];
     /// empty for the jaw).
     pub fn wrinkle(&self, muscle: Muscle, side: Side) -> (&[u32], &[f32]) {
-        if muscle == Muscle::Jaw {
+        if muscle.is_jaw() {
             return (&[], &[]);
         }
         let (vs, ds) = &self.wrinkles[muscle.index() * 2 + side.index()];
@@ -340,7 +340,7 @@ impl Face {
             vertices: Vec::new(),
             displacements: Vec::new(),
         };
-        if muscle == Muscle::Jaw {
+        if muscle.is_jaw() {
             return &EMPTY;
         }
         &self.fields[muscle.index() * 2 + side.index()]

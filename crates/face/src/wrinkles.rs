@@ -14,8 +14,8 @@
 //! | m1, m2, m11 | a deeper nasolabial fold |
 //! | m6 mentalis | dimpling of the chin |
 
-use expression::Muscle;
 use glam::Vec3;
+use model::Muscle;
 
 use crate::shape::{eye_centre, smoothstep, MOUTH_Y};
 

@@ -1,8 +1,9 @@
-//! The face: rest mesh, each muscle's effect on the landmarks, the basic
-//! emotions through the rules, and invariants over random activations.
+//! The face: rest mesh, each muscle's effect on the landmarks, and
+//! invariants over random activations. (The paper's emotions through the
+//! rules are tested with the app, in `crates/fuzzyface/tests/cli/expressions.rs`.)
 
-use expression::{Emotion, Esv, Fmcv, Muscle, System};
 use face::{Activation, Face, Landmark, Side, Tag, MAX_DISPLACEMENT};
+use face::{Fmcv, Muscle};
 use glam::Vec3;
 use proptest::prelude::*;
 use std::sync::OnceLock;
@@ -238,9 +239,9 @@ fn orbicularis_oris_presses_the_lips_thin_without_narrowing_the_mouth() {
 // ---- folds ----------------------------------------------------------------
 
 /// No pose folds the skin: each muscle alone at 1.0, every muscle at once
-/// (with and without the jaw), the six emotions at 0.3, 0.6 and 1.0 and
-/// the 15 blends at 0.8/0.8 through the paper's rules, 300 seeded random
-/// FMCVs and 300 random activations with each side drawn on its own.
+/// (with and without the jaw), 300 seeded random FMCVs and 300 random
+/// activations with each side drawn on its own. (The emotions and blends
+/// through the paper's rules: `crates/fuzzyface/tests/cli/expressions.rs`.)
 #[test]
 fn no_pose_folds_the_skin() {
     let mut poses: Vec<(String, Activation)> = Vec::new();
@@ -256,21 +257,6 @@ fn no_pose_folds_the_skin() {
             jaw,
         };
         poses.push((format!("every muscle at 1.0, jaw {jaw}"), all));
-    }
-    let system = System::default();
-    for e in Emotion::ALL {
-        for level in [0.3, 0.6, 1.0] {
-            let fmcv = system.evaluate(&Esv::single(e, level).unwrap()).fmcv;
-            poses.push((format!("{} {level}", e.id()), Activation::from_fmcv(&fmcv)));
-        }
-    }
-    for (a, b) in Emotion::pairs() {
-        let esv = Esv::single(a, 0.8).unwrap().with(b, 0.8).unwrap();
-        let fmcv = system.evaluate(&esv).fmcv;
-        poses.push((
-            format!("{}+{}", a.id(), b.id()),
-            Activation::from_fmcv(&fmcv),
-        ));
     }
     let mut seed = 0x5eed_f00d_u64;
     let mut next = || {
@@ -424,79 +410,6 @@ fn one_side_moves_only_its_own_half() {
     assert!(m.d(Landmark::LipCorner(Side::Right)).length() < 0.3 * MM);
 }
 
-// ---- basic emotions through the rules -------------------------------------
-
-fn emotion(e: Emotion) -> Moved {
-    let system = System::default();
-    let x = system.evaluate(&Esv::single(e, 0.9).unwrap());
-    Moved::of(&Activation::from_fmcv(&x.fmcv))
-}
-
-#[test]
-fn happiness_lifts_the_lip_corners_and_cheeks() {
-    let m = emotion(Emotion::Happiness);
-    both_sides(|s, _| {
-        assert!(m.d(Landmark::LipCorner(s)).y > 2.0 * MM);
-        assert!(m.d(Landmark::Cheek(s)).y > 1.0 * MM);
-    });
-}
-
-#[test]
-fn sadness_lifts_the_inner_brows_and_lowers_the_lip_corners() {
-    let m = emotion(Emotion::Sadness);
-    both_sides(|s, _| {
-        assert!(
-            m.d(Landmark::InnerBrow(s)).y > 1.0 * MM,
-            "{}",
-            m.d(Landmark::InnerBrow(s))
-        );
-        assert!(m.d(Landmark::LipCorner(s)).y < -MM);
-    });
-}
-
-#[test]
-fn surprise_lifts_the_brows_opens_the_eyes_and_drops_the_jaw() {
-    let m = emotion(Emotion::Surprise);
-    both_sides(|s, _| {
-        assert!(m.d(Landmark::InnerBrow(s)).y > 3.0 * MM);
-        assert!(m.d(Landmark::OuterBrow(s)).y > 3.0 * MM);
-        assert!(m.d(Landmark::UpperLid(s)).y > 1.0 * MM);
-    });
-    assert!(m.d(Landmark::Chin).y < -1.0);
-}
-
-#[test]
-fn fear_lifts_and_draws_the_brows_widens_the_eyes_and_stretches_the_lips() {
-    let m = emotion(Emotion::Fear);
-    both_sides(|s, sign| {
-        let d = m.d(Landmark::InnerBrow(s));
-        assert!(d.y > 1.0 * MM, "{d}");
-        assert!(d.x * sign < 0.0, "inner brows drawn together: {d}");
-        let (rest, posed) = m.opening(s);
-        assert!(posed > rest, "{rest} -> {posed}");
-    });
-    let (rest, posed) = m.width();
-    assert!(posed > rest + 2.0 * MM, "{rest} -> {posed}");
-}
-
-#[test]
-fn anger_lowers_and_draws_the_brows_and_narrows_the_eyes() {
-    let m = emotion(Emotion::Anger);
-    both_sides(|s, sign| {
-        let d = m.d(Landmark::InnerBrow(s));
-        assert!(d.y < -MM && d.x * sign < -MM, "{d}");
-        let (rest, posed) = m.opening(s);
-        assert!(posed < rest, "{rest} -> {posed}");
-    });
-}
-
-#[test]
-fn disgust_lifts_the_upper_lip_and_wrinkles_the_nose() {
-    let m = emotion(Emotion::Disgust);
-    assert!(m.d(Landmark::UpperLip).y > 1.0 * MM);
-    both_sides(|s, _| assert!(m.d(Landmark::NostrilWing(s)).y > 1.0 * MM));
-}
-
 // ---- invariants -----------------------------------------------------------
 
 fn activation() -> impl Strategy<Value = Activation> {
@@ -602,11 +515,15 @@ fn mirror_pairs() -> Vec<(usize, usize)> {
 
 #[test]
 fn a_symmetric_activation_gives_a_symmetric_face() {
-    let system = System::default();
     let pairs = mirror_pairs();
-    for e in Emotion::ALL {
-        let x = system.evaluate(&Esv::single(e, 0.9).unwrap());
-        let posed = face().pose(&x.fmcv);
+    let mut seed = 0x5eed_u64;
+    for i in 0..20 {
+        let fmcv = Fmcv::new(std::array::from_fn(|_| {
+            seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        }))
+        .unwrap();
+        let posed = face().pose(&fmcv);
         let worst = pairs
             .iter()
             .map(|&(i, j)| {
@@ -614,7 +531,7 @@ fn a_symmetric_activation_gives_a_symmetric_face() {
                 (a - Vec3::new(-b.x, b.y, b.z)).length()
             })
             .fold(0.0f32, f32::max);
-        assert!(worst < 1e-3, "{e}: mirror images differ by {worst} cm");
+        assert!(worst < 1e-3, "FMCV {i}: mirror images differ by {worst} cm");
     }
 }
 
@@ -639,82 +556,4 @@ fn out_of_range_and_nan_contractions_are_clamped() {
     let mut one = Activation::NEUTRAL;
     one.set(Muscle::Risorius, None, 1.0);
     assert_eq!(face().deform(&big), face().deform(&one));
-}
-
-// ---- smooth over time -----------------------------------------------------
-
-/// No vertex may move more than this fraction of the face width from one
-/// frame to the next when every emotion changes by at most 0.01 per frame
-/// (smooth mode selection).
-const MAX_FRAME_MOVE: f32 = 0.005;
-
-#[test]
-fn slow_emotion_changes_move_the_face_a_little_per_frame() {
-    let mesh = face().mesh();
-    let width = mesh
-        .positions
-        .iter()
-        .zip(&mesh.tags)
-        .filter(|(_, t)| **t == Tag::Skin)
-        .map(|(p, _)| p.x.abs())
-        .fold(0.0f32, f32::max)
-        * 2.0;
-    let smooth = System::default();
-    let strict = System::new(
-        &expression::RuleBase::embedded(),
-        expression::Config::strict_paper(),
-    );
-    let e = |pairs: &[(Emotion, f64)]| {
-        let mut v = Esv::NEUTRAL;
-        for &(k, x) in pairs {
-            v = v.with(k, x).unwrap();
-        }
-        v
-    };
-    use Emotion::*;
-    let steps = |n: usize| (0..=n).map(move |k| k as f64 / n as f64);
-    let tracks: Vec<Vec<Esv>> = vec![
-        steps(100).map(|x| e(&[(Surprise, x)])).collect(),
-        steps(100).map(|x| e(&[(Happiness, x)])).collect(),
-        steps(100)
-            .map(|x| e(&[(Anger, 0.8), (Disgust, x)]))
-            .collect(),
-        steps(50)
-            .map(|x| e(&[(Sadness, 0.4 + 0.5 * x), (Fear, 0.9 - 0.5 * x)]))
-            .collect(),
-        steps(50)
-            .map(|x| {
-                e(&[
-                    (Happiness, 0.9),
-                    (Surprise, 0.6 - 0.25 * x),
-                    (Fear, 0.35 + 0.5 * x),
-                ])
-            })
-            .collect(),
-    ];
-    let worst = |s: &System| {
-        let mut worst = 0.0f32;
-        for t in &tracks {
-            let mut prev = face().pose(&s.evaluate(&t[0]).fmcv);
-            for esv in &t[1..] {
-                let p = face().pose(&s.evaluate(esv).fmcv);
-                for (a, b) in p.iter().zip(&prev) {
-                    worst = worst.max((*a - *b).length());
-                }
-                prev = p;
-            }
-        }
-        worst
-    };
-    let smooth_worst = worst(&smooth);
-    assert!(
-        smooth_worst <= MAX_FRAME_MOVE * width,
-        "a vertex moved {smooth_worst} cm in one frame (face width {width} cm)"
-    );
-    // The paper's hard switch moves much more on the same tracks.
-    let strict_worst = worst(&strict);
-    assert!(
-        strict_worst > 2.0 * smooth_worst,
-        "{strict_worst} vs {smooth_worst}"
-    );
 }

@@ -185,6 +185,10 @@ impl<'a> Frames<'a> {
         self.states.len()
     }
 
+    pub fn is_empty(&self) -> bool {
+        self.states.is_empty()
+    }
+
     /// Frame `k`. Sequential calls render ahead in parallel batches; a
     /// call out of order, or for a frame already handed out, renders a new
     /// batch from `k`.
@@ -275,7 +279,7 @@ pub fn write_gif(
     fps: u32,
     bar: &indicatif::ProgressBar,
 ) -> Result<()> {
-    if frames.len() == 0 {
+    if frames.is_empty() {
         bail!("no frames to write");
     }
     let size = frames.options.width;

@@ -61,11 +61,39 @@ impl FaceRenderer {
 
     /// Renders the face posed by `activation`.
     pub fn render(&mut self, activation: &Activation, view: View, options: &Options) -> Image {
+        self.pose(activation);
+        let mut image = Image::new(options.width, options.height);
+        self.draw_into(&view.camera(), options, &mut image);
+        image
+    }
+
+    /// Poses the face: positions, normals and wrinkle colours, kept for
+    /// [`FaceRenderer::draw_into`].
+    pub fn pose(&mut self, activation: &Activation) {
         self.face.deform_into(activation, &mut self.positions);
-        let mesh = self.face.mesh();
         self.face
             .normals_into(activation, &self.positions, &mut self.normals);
         self.face.shade_into(activation, &mut self.colors);
+    }
+
+    /// Renders the last pose (the rest face before any) into `image`.
+    pub fn draw_into(&mut self, camera: &Camera, options: &Options, image: &mut Image) {
+        self.draw_timed(camera, options, image, std::time::Instant::now);
+    }
+
+    /// [`FaceRenderer::draw_into`], returning the seconds spent in the
+    /// renderer's visibility and shading passes.
+    pub fn draw_timed(
+        &mut self,
+        camera: &Camera,
+        options: &Options,
+        image: &mut Image,
+        now: impl Fn() -> std::time::Instant,
+    ) -> (f64, f64) {
+        if self.positions.is_empty() {
+            self.pose(&Activation::NEUTRAL);
+        }
+        let mesh = self.face.mesh();
         let scene = Scene {
             positions: &self.positions,
             normals: &self.normals,
@@ -73,6 +101,7 @@ impl FaceRenderer {
             triangles: &mesh.triangles,
             one_sided: mesh.one_sided,
         };
-        self.renderer.render(&scene, &view.camera(), options)
+        self.renderer
+            .render_timed(&scene, camera, options, image, now)
     }
 }

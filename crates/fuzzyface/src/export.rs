@@ -26,7 +26,7 @@ pub const JAW_TOLERANCE_CM: f32 = 0.1;
 /// right.
 pub fn target_names() -> Vec<String> {
     let mut v = Vec::new();
-    for m in expression::Muscle::ALL.iter().take(MUSCLES) {
+    for m in expression::Muscle::FACIAL.iter() {
         for s in Side::BOTH {
             v.push(format!("{}_{}", m.id(), s.id()));
         }
@@ -238,7 +238,7 @@ pub fn glb(face: &Face, pose: &Activation, clip: Option<Clip>) -> Vec<u8> {
     let indices = bin.accessor(json!({"bufferView": view, "componentType": 5125, "count": mesh.triangles.len() * 3, "type": "SCALAR"}));
     // One sparse morph target per muscle and side.
     let mut targets = Vec::new();
-    for m in expression::Muscle::ALL.iter().take(MUSCLES) {
+    for m in expression::Muscle::FACIAL.iter() {
         for s in Side::BOTH {
             let f = face.field(*m, s);
             let mut target = json!({"POSITION": bin.sparse_vec3(n, &f.vertices, &f.displacements)});

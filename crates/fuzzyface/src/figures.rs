@@ -66,7 +66,7 @@ pub fn parse_fmcv(text: &str) -> Result<MuscleSettings, String> {
                     value.trim()
                 )
             })?;
-        if muscle == Muscle::Jaw && side.is_some() {
+        if muscle.is_jaw() && side.is_some() {
             return Err(format!("{at}: the jaw has no sides; write jaw=VALUE"));
         }
         out.push(MuscleSetting {

@@ -422,7 +422,7 @@ fn muscles_json() -> String {
                 "number": m.paper_number(),
                 "region": format!("{:?}", m.region()).to_lowercase(),
                 "action_units": m.action_units(),
-                "paired": !matches!(m, Muscle::OrbicularisOris | Muscle::Jaw),
+                "paired": m.is_paired(),
             })
         })
         .collect();

@@ -208,3 +208,80 @@ fn labels_are_drawn_with_the_bitmap_font() {
     draw_text(&mut b, 0, 0, 1, "A", [0; 3]);
     assert_eq!(a, b);
 }
+
+/// A UV sphere of `radius` at `centre`, wound counter-clockwise seen from
+/// outside, with smooth normals and a colour that runs from `a` at the
+/// bottom to `b` at the top.
+fn sphere(mut o: Owned, centre: Vec3, radius: f32, a: Vec3, b: Vec3) -> Owned {
+    let (rings, segments) = (24u32, 48u32);
+    let base = o.positions.len() as u32;
+    for i in 0..=rings {
+        let theta = std::f32::consts::PI * i as f32 / rings as f32;
+        for j in 0..=segments {
+            let phi = std::f32::consts::TAU * j as f32 / segments as f32;
+            let n = Vec3::new(
+                theta.sin() * phi.sin(),
+                theta.cos(),
+                theta.sin() * phi.cos(),
+            );
+            o.positions.push(centre + n * radius);
+            o.normals.push(n);
+            o.colors.push(a.lerp(b, 0.5 + 0.5 * n.y));
+        }
+    }
+    let row = segments + 1;
+    for i in 0..rings {
+        for j in 0..segments {
+            let (p, q) = (base + i * row + j, base + (i + 1) * row + j);
+            o.triangles.push([p, q, q + 1]);
+            o.triangles.push([p, q + 1, p + 1]);
+        }
+    }
+    o
+}
+
+/// Golden images of the renderer alone: a lit sphere partly behind a square,
+/// at one sample and at 3 x 3 (adaptive) samples per pixel, compared byte
+/// for byte with `crates/render/tests/golden`. `RENDER_BLESS=1` rewrites
+/// them (look at them before committing).
+#[test]
+fn golden_images() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden");
+    let bless = std::env::var_os("RENDER_BLESS").is_some();
+    let o = sphere(
+        Owned::new(),
+        Vec3::new(-1.1, 0.2, -0.8),
+        1.4,
+        Vec3::new(0.75, 0.45, 0.35),
+        Vec3::new(0.95, 0.8, 0.65),
+    );
+    let one_sided = o.triangles.len();
+    let o = o.square(1.0, 0.9, Vec3::new(0.2, 0.45, 0.8));
+    let camera = Camera::orbit(Vec3::ZERO, 10.0, 20.0, 10.0, 40.0);
+    let mut failures = Vec::new();
+    for ss in [1, 3] {
+        let mut options = Options::square(96);
+        options.supersample = ss;
+        let image = Renderer::new().render(&o.scene(one_sided), &camera, &options);
+        let path = dir.join(format!("sphere-square-ss{ss}.png"));
+        if bless {
+            std::fs::create_dir_all(&dir).unwrap();
+            image.save_png(&path).unwrap();
+            continue;
+        }
+        let want = Image::load_png(&path).unwrap();
+        if want != image {
+            let out = std::env::temp_dir().join(format!("render-sphere-square-ss{ss}.png"));
+            image.save_png(&out).unwrap();
+            failures.push(format!(
+                "{} differs (new render at {})",
+                path.display(),
+                out.display()
+            ));
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "{failures:#?}\nIf intended: RENDER_BLESS=1 cargo test -p render golden"
+    );
+}

@@ -6,15 +6,15 @@
 //! at the default quality, with `manifest.json` giving each image's FMCV
 //! and the ARKit weights fuzzyface claims for it.
 //!
-//! `cargo run --release -p render --example face_set -- OUT_DIR [--random N]`
+//! `cargo run --release -p fuzzyface --example face_set -- OUT_DIR [--random N]`
 
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use expression::{arkit, Config, Emotion, Esv, Fmcv, Muscle, System};
-use face::{vertex_normals, Activation, Face};
-use glam::Vec3;
-use render::{Camera, Image, Options, Renderer, Scene};
+use face::Activation;
+use fuzzyface::draw::{FaceRenderer, View};
+use render::{Image, Options};
 
 struct Item {
     name: String,
@@ -112,31 +112,18 @@ fn main() {
         });
     }
 
-    let face = Face::new();
-    let mesh = face.mesh();
-    let camera = Camera::orbit(Vec3::new(0.0, -1.6, 2.0), 80.0, 0.0, 2.0, 19.0);
+    let camera = View::Front.camera();
     let options = {
         let mut o = Options::square(512);
         o.supersample = 3;
         o
     };
-    let mut renderer = Renderer::new();
+    let mut r = FaceRenderer::default();
     let mut image = Image::new(512, 512);
-    let (mut positions, mut normals, mut colors) = (Vec::new(), Vec::new(), Vec::new());
     let mut json = String::from("[\n");
     for (k, item) in items.iter().enumerate() {
-        face.deform_into(&Activation::from_fmcv(&item.fmcv), &mut positions);
-        let activation = Activation::from_fmcv(&item.fmcv);
-        vertex_normals(&positions, &mesh.triangles, &mut normals);
-        face.shade_into(&activation, &mut colors);
-        let scene = Scene {
-            positions: &positions,
-            normals: &normals,
-            colors: &colors,
-            triangles: &mesh.triangles,
-            one_sided: mesh.one_sided,
-        };
-        renderer.render_into(&scene, &camera, &options, &mut image);
+        r.pose(&Activation::from_fmcv(&item.fmcv));
+        r.draw_into(&camera, &options, &mut image);
         let file = format!("{}.png", item.name);
         image
             .save_png(&out.join(&file))

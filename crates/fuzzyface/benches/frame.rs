@@ -7,16 +7,12 @@
 
 use divan::{black_box, Bencher};
 use expression::{Emotion, Esv, System};
-use face::{vertex_normals, Activation, Face};
-use glam::Vec3;
-use render::{Camera, Image, Options, Renderer, Scene};
+use face::{Activation, Face};
+use fuzzyface::draw::{FaceRenderer, View};
+use render::{Image, Options};
 
 fn main() {
     divan::main();
-}
-
-fn camera() -> Camera {
-    Camera::orbit(Vec3::new(0.0, -1.6, 2.0), 80.0, 0.0, 2.0, 19.0)
 }
 
 fn esvs() -> Vec<Esv> {
@@ -32,32 +28,19 @@ fn esvs() -> Vec<Esv> {
 #[divan::bench(args = [1, 2, 3])]
 fn frame(bencher: Bencher, supersample: u32) {
     let system = System::default();
-    let face = Face::new();
-    let mut renderer = Renderer::new();
+    let mut r = FaceRenderer::default();
     let mut scratch = system.scratch();
-    let mut positions = Vec::new();
-    let mut normals = Vec::new();
-    let mut colors = Vec::new();
     let mut image = Image::new(512, 512);
     let mut options = Options::square(512);
     options.supersample = supersample;
+    let camera = View::Front.camera();
     let esvs = esvs();
     let mut k = 0;
     bencher.bench_local(|| {
         let x = system.evaluate_with(&esvs[k % esvs.len()], &mut scratch);
         k += 1;
-        let a = Activation::from_fmcv(&x.fmcv);
-        face.deform_into(&a, &mut positions);
-        face.shade_into(&a, &mut colors);
-        face.normals_into(&a, &positions, &mut normals);
-        let scene = Scene {
-            positions: &positions,
-            normals: &normals,
-            colors: &colors,
-            triangles: &face.mesh().triangles,
-            one_sided: face.mesh().one_sided,
-        };
-        renderer.render_into(&scene, &camera(), &options, &mut image);
+        r.pose(&Activation::from_fmcv(&x.fmcv));
+        r.draw_into(&camera, &options, &mut image);
         black_box(&image);
     });
 }
@@ -83,27 +66,17 @@ fn deformation(bencher: Bencher) {
 /// Raster and shading alone, of a posed face.
 #[divan::bench(args = [1, 2, 3])]
 fn raster(bencher: Bencher, supersample: u32) {
-    let system = System::default();
-    let face = Face::new();
-    let fmcv = system
+    let fmcv = System::default()
         .evaluate(&Esv::single(Emotion::Happiness, 0.8).unwrap())
         .fmcv;
-    let positions = face.pose(&fmcv);
-    let mut normals = Vec::new();
-    vertex_normals(&positions, &face.mesh().triangles, &mut normals);
-    let mut renderer = Renderer::new();
+    let mut r = FaceRenderer::default();
+    r.pose(&Activation::from_fmcv(&fmcv));
     let mut image = Image::new(512, 512);
     let mut options = Options::square(512);
     options.supersample = supersample;
+    let camera = View::Front.camera();
     bencher.bench_local(|| {
-        let scene = Scene {
-            positions: &positions,
-            normals: &normals,
-            colors: &face.mesh().colors,
-            triangles: &face.mesh().triangles,
-            one_sided: face.mesh().one_sided,
-        };
-        renderer.render_into(&scene, &camera(), &options, &mut image);
+        r.draw_into(&camera, &options, &mut image);
         black_box(&image);
     });
 }

@@ -1,85 +1,7 @@
-//! Emotions, muscles, and the two vectors of the paper.
+//! The paper's Table 1: the 17 facial muscles, and the jaw.
 
 use std::fmt;
 use std::str::FromStr;
-
-/// The six basic emotions, in the paper's order.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum Emotion {
-    Sadness,
-    Happiness,
-    Anger,
-    Fear,
-    Disgust,
-    Surprise,
-}
-
-impl Emotion {
-    pub const ALL: [Emotion; 6] = [
-        Emotion::Sadness,
-        Emotion::Happiness,
-        Emotion::Anger,
-        Emotion::Fear,
-        Emotion::Disgust,
-        Emotion::Surprise,
-    ];
-
-    /// Position in the paper's order (the ESV index).
-    pub fn index(self) -> usize {
-        self as usize
-    }
-
-    pub fn id(self) -> &'static str {
-        match self {
-            Emotion::Sadness => "sadness",
-            Emotion::Happiness => "happiness",
-            Emotion::Anger => "anger",
-            Emotion::Fear => "fear",
-            Emotion::Disgust => "disgust",
-            Emotion::Surprise => "surprise",
-        }
-    }
-
-    /// The 15 unordered pairs, each `(a, b)` with `a` before `b` in the
-    /// paper's order.
-    pub fn pairs() -> impl Iterator<Item = (Emotion, Emotion)> {
-        (0..6).flat_map(|i| (i + 1..6).map(move |j| (Emotion::ALL[i], Emotion::ALL[j])))
-    }
-
-    /// Index of a pair (in either order) in [`Emotion::pairs`].
-    pub fn pair_index(a: Emotion, b: Emotion) -> usize {
-        let (i, j) = if a < b {
-            (a.index(), b.index())
-        } else {
-            (b.index(), a.index())
-        };
-        // Pairs before row i: sum_{k<i} (5 - k).
-        i * (11 - i) / 2 + (j - i - 1)
-    }
-}
-
-impl fmt::Display for Emotion {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.id())
-    }
-}
-
-/// An emotion name that is not one of the six.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error(
-    "unknown emotion `{0}`; expected one of: sadness, happiness, anger, fear, disgust, surprise"
-)]
-pub struct UnknownEmotion(pub String);
-
-impl FromStr for Emotion {
-    type Err = UnknownEmotion;
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        Emotion::ALL
-            .into_iter()
-            .find(|e| e.id() == s)
-            .ok_or_else(|| UnknownEmotion(s.to_string()))
-    }
-}
 
 /// Facial region of a muscle: where a blend shows which emotion.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -145,9 +67,36 @@ muscles! {
     Jaw = "jaw", None, Mouth, "AU26/27";
 }
 
+/// How many of the [`Muscle`]s are facial muscles (all but the jaw).
+pub const FACIAL_MUSCLES: usize = 17;
+
 impl Muscle {
+    /// The 17 facial muscles of Table 1, without the jaw.
+    pub const FACIAL: [Muscle; FACIAL_MUSCLES] = {
+        let mut out = [Muscle::ZygomaticMajor; FACIAL_MUSCLES];
+        let mut i = 0;
+        while i < FACIAL_MUSCLES {
+            out[i] = Muscle::ALL[i];
+            i += 1;
+        }
+        out
+    };
+
+    /// The position in [`Muscle::ALL`] and in an FMCV.
     pub fn index(self) -> usize {
         self as usize
+    }
+
+    /// The jaw angle, the 18th value of an FMCV: one for the whole face.
+    pub fn is_jaw(self) -> bool {
+        self == Muscle::Jaw
+    }
+
+    /// Whether the muscle comes as a left and a right one that can
+    /// contract apart: every facial muscle but orbicularis oris, which
+    /// rings the mouth (and not the jaw).
+    pub fn is_paired(self) -> bool {
+        !matches!(self, Muscle::OrbicularisOris | Muscle::Jaw)
     }
 
     /// The short column name of the rule tables: `m1`..`m17`, `jaw`.
@@ -209,104 +158,24 @@ impl fmt::Display for Muscle {
 }
 
 /// A muscle name that is not one of the 18.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error(
-    "unknown muscle `{0}`; expected an id such as zygomatic_major, a table column m1..m17, or jaw"
-)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct UnknownMuscle(pub String);
+
+impl fmt::Display for UnknownMuscle {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "unknown muscle `{}`; expected an id such as zygomatic_major, a table column m1..m17, or jaw",
+            self.0
+        )
+    }
+}
+
+impl std::error::Error for UnknownMuscle {}
 
 impl FromStr for Muscle {
     type Err = UnknownMuscle;
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         Muscle::parse(s).ok_or_else(|| UnknownMuscle(s.to_string()))
-    }
-}
-
-/// A value outside `[0, 1]` or not finite.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{name} = {value}: must be a finite number in [0, 1]")]
-pub struct OutOfRange {
-    pub name: &'static str,
-    pub value: f64,
-}
-
-fn check(name: &'static str, value: f64) -> Result<f64, OutOfRange> {
-    if value.is_finite() && (0.0..=1.0).contains(&value) {
-        Ok(value)
-    } else {
-        Err(OutOfRange { name, value })
-    }
-}
-
-/// Emotion State Vector: six intensities in `[0, 1]`, in the paper's order.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Esv([f64; 6]);
-
-impl Esv {
-    /// All zero: no emotion.
-    pub const NEUTRAL: Esv = Esv([0.0; 6]);
-
-    pub fn new(values: [f64; 6]) -> Result<Esv, OutOfRange> {
-        for (e, v) in Emotion::ALL.iter().zip(values) {
-            check(e.id(), v)?;
-        }
-        Ok(Esv(values))
-    }
-
-    /// One emotion at `value`, the others 0.
-    pub fn single(e: Emotion, value: f64) -> Result<Esv, OutOfRange> {
-        Esv::NEUTRAL.with(e, value)
-    }
-
-    /// A copy with `e` set to `value`.
-    pub fn with(mut self, e: Emotion, value: f64) -> Result<Esv, OutOfRange> {
-        self.0[e.index()] = check(e.id(), value)?;
-        Ok(self)
-    }
-
-    pub fn get(&self, e: Emotion) -> f64 {
-        self.0[e.index()]
-    }
-
-    pub fn values(&self) -> &[f64; 6] {
-        &self.0
-    }
-}
-
-/// Facial Muscle Contraction Vector: 17 muscles and the jaw, in `[0, 1]`.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Fmcv([f64; 18]);
-
-impl Fmcv {
-    /// No contraction: the neutral face.
-    pub const NEUTRAL: Fmcv = Fmcv([0.0; 18]);
-
-    pub fn new(values: [f64; 18]) -> Result<Fmcv, OutOfRange> {
-        for (m, v) in Muscle::ALL.iter().zip(values) {
-            check(m.id(), v)?;
-        }
-        Ok(Fmcv(values))
-    }
-
-    pub fn with(mut self, m: Muscle, value: f64) -> Result<Fmcv, OutOfRange> {
-        self.0[m.index()] = check(m.id(), value)?;
-        Ok(self)
-    }
-
-    pub fn get(&self, m: Muscle) -> f64 {
-        self.0[m.index()]
-    }
-
-    pub fn values(&self) -> &[f64; 18] {
-        &self.0
-    }
-
-    pub fn iter(&self) -> impl Iterator<Item = (Muscle, f64)> + '_ {
-        Muscle::ALL.into_iter().zip(self.0)
-    }
-
-    /// Values straight from the engine, clamped into `[0, 1]`.
-    pub(crate) fn from_clamped(values: [f64; 18]) -> Fmcv {
-        Fmcv(values.map(|v| v.clamp(0.0, 1.0)))
     }
 }

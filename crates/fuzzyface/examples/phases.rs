@@ -1,31 +1,21 @@
 //! Times the visibility pass and the shading pass of a 512 x 512 face frame
 //! (fastest and median of 60 runs).
 //!
-//! `cargo run --release -p render --example phases`
+//! `cargo run --release -p fuzzyface --example phases`
 
 use expression::{Emotion, Esv, System};
-use face::{vertex_normals, Face};
-use glam::Vec3;
-use render::{Camera, Image, Options, Renderer, Scene};
+use face::Activation;
+use fuzzyface::draw::{FaceRenderer, View};
+use render::{Image, Options};
 use std::time::Instant;
 
 fn main() {
-    let face = Face::new();
     let fmcv = System::default()
         .evaluate(&Esv::single(Emotion::Happiness, 0.8).unwrap())
         .fmcv;
-    let positions = face.pose(&fmcv);
-    let mut normals = Vec::new();
-    vertex_normals(&positions, &face.mesh().triangles, &mut normals);
-    let scene = Scene {
-        positions: &positions,
-        normals: &normals,
-        colors: &face.mesh().colors,
-        triangles: &face.mesh().triangles,
-        one_sided: face.mesh().one_sided,
-    };
-    let camera = Camera::orbit(Vec3::new(0.0, -1.6, 2.0), 80.0, 0.0, 2.0, 19.0);
-    let mut r = Renderer::new();
+    let mut r = FaceRenderer::default();
+    r.pose(&Activation::from_fmcv(&fmcv));
+    let camera = View::Front.camera();
     let mut image = Image::new(512, 512);
     let only: Option<u32> = std::env::var("SS").ok().and_then(|v| v.parse().ok());
     for ss in [1, 2, 3]
@@ -38,7 +28,7 @@ fn main() {
         let mut vis = Vec::with_capacity(n);
         let mut shade = Vec::with_capacity(n);
         for _ in 0..n {
-            let (a, b) = r.render_timed(&scene, &camera, &o, &mut image, Instant::now);
+            let (a, b) = r.draw_timed(&camera, &o, &mut image, Instant::now);
             vis.push(a * 1e3);
             shade.push(b * 1e3);
         }

@@ -1,5 +1,7 @@
 //! End-to-end tests of the `fuzzyface` binary (one test binary for the crate).
 
+mod expressions;
+
 use std::collections::BTreeMap;
 use std::io::Write;
 use std::path::{Path, PathBuf};

@@ -1,0 +1,10 @@
+//! The fuzzyface application: the command line, the HTTP/WebSocket server,
+//! figures, animation and the exports, on top of the library crates
+//! (`model`, `fuzzy`, `expression`, `face`, `render`).
+
+pub mod animate;
+pub mod cli;
+pub mod draw;
+pub mod export;
+pub mod figures;
+pub mod serve;
