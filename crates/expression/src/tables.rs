@@ -146,7 +146,7 @@ pub struct RuleBase {
 
 macro_rules! embedded {
     ($($name:literal),* $(,)?) => {
-        &[$(($name, include_str!(concat!("../../../rules/", $name)))),*]
+        &[$(($name, include_str!(concat!("../rules/", $name)))),*]
     };
 }
 

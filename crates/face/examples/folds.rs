@@ -1,7 +1,7 @@
 //! Counts folded (inverted) skin triangles for each muscle alone at 1.0 and
 //! for every muscle at once; `--where` prints the rest position of each.
 //!
-//! `cargo run --release -p face --example folds [--where] [m12+m16 ...]`
+//! `cargo run --release -p fuzzyface-face --example folds [--where] [m12+m16 ...]`
 
 use face::Muscle;
 use face::{Activation, Face};

@@ -1,6 +1,6 @@
 //! Prints how far each muscle at full contraction moves each landmark.
 //!
-//! `cargo run --release -p face --example landmarks`
+//! `cargo run --release -p fuzzyface-face --example landmarks`
 
 use face::Muscle;
 use face::{Activation, Face, Landmark};

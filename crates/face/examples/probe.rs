@@ -1,7 +1,7 @@
 //! Prints how far each muscle alone at 1.0 moves the face's landmarks
 //! (centimetres; left side and the midline).
 //!
-//! `cargo run --release -p face --example probe [MUSCLE_ID ...]`
+//! `cargo run --release -p fuzzyface-face --example probe [MUSCLE_ID ...]`
 
 use face::Muscle;
 use face::{Activation, Face, Landmark, Side};

@@ -27,7 +27,7 @@ pub const JSON_LIMIT: usize = 64 * 1024;
 pub const TIMELINE_LIMIT: usize = 1024 * 1024;
 
 const PAGE: &str = include_str!("viewer.html");
-const EXAMPLE_TIMELINE: &str = include_str!("../../../examples/timeline.toml");
+const EXAMPLE_TIMELINE: &str = include_str!("../data/timeline.toml");
 
 pub struct AppState {
     pub system: System,

@@ -282,6 +282,6 @@ fn golden_images() {
     }
     assert!(
         failures.is_empty(),
-        "{failures:#?}\nIf intended: RENDER_BLESS=1 cargo test -p render golden"
+        "{failures:#?}\nIf intended: RENDER_BLESS=1 cargo test -p fuzzyface-render golden"
     );
 }
