@@ -24,12 +24,20 @@
 //!   so one shading at the centre is what full supersampling gives). Then
 //!   resolve: one shading per pixel off the edges; on an edge, each
 //!   triangle among the samples is shaded once at the mean position of its
-//!   samples (perspective-correct) and weighted by their count.
+//!   samples and weighted by their count. A shading is the triangle's lit
+//!   vertex colours as a plane over the pixels (over a triangle of a few
+//!   pixels this is what perspective-correct interpolation gives).
+//! - The hot loops run in four SIMD lanes (glam's `Vec4`) with the same
+//!   operations in the same order as one at a time, so the bytes do not
+//!   depend on the lane width.
 
 mod font;
 mod image;
+mod lanes;
 mod raster;
+mod scene;
 
 pub use font::{draw_text, text_width, GLYPH_HEIGHT};
 pub use image::{Image, PngError};
-pub use raster::{Background, Camera, Light, Lighting, Options, Renderer, Scene};
+pub use raster::Renderer;
+pub use scene::{Background, Camera, Light, Lighting, Options, Scene};
