@@ -28,6 +28,7 @@
 //! assert!(posed[corner].y > face.mesh().positions[corner].y);
 //! ```
 
+mod activation;
 mod landmarks;
 mod mesh;
 mod muscles;
@@ -35,11 +36,10 @@ mod rig;
 pub mod shape;
 mod wrinkles;
 
+pub use activation::Activation;
 pub use landmarks::Landmark;
 pub use mesh::{Mesh, Side, Tag};
-pub use rig::{
-    vertex_normals, Activation, Face, Field, MAX_DISPLACEMENT, MAX_JAW_DEGREES, MUSCLES,
-};
+pub use rig::{vertex_normals, Face, Field, MAX_DISPLACEMENT, MAX_JAW_DEGREES, MUSCLES};
 pub use wrinkles::MAX_DARKENING;
 
 /// The vocabulary the face is driven by, from the `model` crate.

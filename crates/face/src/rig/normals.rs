@@ -1,0 +1,142 @@
+//! Vertex normals of a pose: from scratch ([`vertex_normals`]) or only
+//! where the skin can move ([`Face::normals_into`]).
+
+use glam::{Vec3, Vec3A};
+
+use super::{Face, Field};
+use crate::activation::Activation;
+use crate::mesh::Mesh;
+
+impl Face {
+    /// Per-vertex normals of the pose of this face at `a` (`posed` from
+    /// [`Face::deform_into`] with the same activation): the same values as
+    /// [`vertex_normals`], recomputed only where the muscles or, when it
+    /// is open, the jaw can move the skin, and copied from the rest pose
+    /// elsewhere (the back of the head, the hair, the bust).
+    pub fn normals_into(&self, a: &Activation, posed: &[Vec3], out: &mut Vec<Vec3>) {
+        let n = &self.normals;
+        if posed.len() != n.rest.len() {
+            // Not a pose of this face: every normal from scratch.
+            return vertex_normals(posed, &self.mesh.triangles, out);
+        }
+        out.clear();
+        out.extend_from_slice(&n.rest);
+        NORMAL_SUMS.with_borrow_mut(|sums| {
+            sums.resize(posed.len(), Vec3A::ZERO);
+            let region = if a.effective().jaw > 0.0 {
+                &n.with_jaw
+            } else {
+                &n.without_jaw
+            };
+            for &v in &region.vertices {
+                sums[v as usize] = Vec3A::ZERO;
+            }
+            for &t in &region.triangles {
+                add_face_normal(posed, self.mesh.triangles[t as usize], sums);
+            }
+            for &v in &region.vertices {
+                out[v as usize] = Vec3::from(sums[v as usize].normalize_or_zero());
+            }
+        });
+    }
+}
+
+/// What [`Face::normals_into`] recomputes, with the jaw open and closed,
+/// and the rest normals for everything else.
+#[derive(Debug, Clone)]
+pub(super) struct PoseNormals {
+    with_jaw: Region,
+    without_jaw: Region,
+    rest: Vec<Vec3>,
+}
+
+/// The vertices on a triangle that can move, and the triangles around
+/// them in index order (so each sum adds in the same order as
+/// [`vertex_normals`]).
+#[derive(Debug, Clone)]
+struct Region {
+    vertices: Vec<u32>,
+    triangles: Vec<u32>,
+}
+
+impl Region {
+    fn new(mesh: &Mesh, movable: &[bool]) -> Region {
+        // Vertices of moving triangles change normal, and every triangle
+        // around them contributes.
+        let mut dirty = vec![false; movable.len()];
+        for t in &mesh.triangles {
+            if t.iter().any(|&v| movable[v as usize]) {
+                for &v in t {
+                    dirty[v as usize] = true;
+                }
+            }
+        }
+        Region {
+            vertices: (0..movable.len() as u32)
+                .filter(|&v| dirty[v as usize])
+                .collect(),
+            triangles: (0..mesh.triangles.len() as u32)
+                .filter(|&t| {
+                    mesh.triangles[t as usize]
+                        .iter()
+                        .any(|&v| dirty[v as usize])
+                })
+                .collect(),
+        }
+    }
+}
+
+impl PoseNormals {
+    pub(super) fn new(mesh: &Mesh, fields: &[Field], jaw: &[u32]) -> PoseNormals {
+        let mut movable = vec![false; mesh.positions.len()];
+        for f in fields {
+            for (&v, d) in f.vertices.iter().zip(&f.displacements) {
+                movable[v as usize] |= *d != Vec3::ZERO;
+            }
+        }
+        let without_jaw = Region::new(mesh, &movable);
+        for &v in jaw {
+            movable[v as usize] = true;
+        }
+        let mut rest = Vec::new();
+        vertex_normals(&mesh.positions, &mesh.triangles, &mut rest);
+        PoseNormals {
+            with_jaw: Region::new(mesh, &movable),
+            without_jaw,
+            rest,
+        }
+    }
+}
+
+thread_local! {
+    /// Normal sums, reused between calls on one thread.
+    static NORMAL_SUMS: std::cell::RefCell<Vec<Vec3A>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// Adds triangle `t`'s area-weighted normal to its three vertices' sums.
+#[inline]
+fn add_face_normal(positions: &[Vec3], t: [u32; 3], sums: &mut [Vec3A]) {
+    let [a, b, c] = t.map(|i| i as usize);
+    let pa = Vec3A::from(positions[a]);
+    let n = (Vec3A::from(positions[b]) - pa).cross(Vec3A::from(positions[c]) - pa);
+    sums[a] += n;
+    sums[b] += n;
+    sums[c] += n;
+}
+
+/// Per-vertex normals of `positions` over `triangles`, area-weighted.
+///
+/// The sums are kept in SIMD vectors (`Vec3A`, one reused buffer per
+/// thread): adding a face normal to a vertex is then one load, add and
+/// store instead of three of each.
+pub fn vertex_normals(positions: &[Vec3], triangles: &[[u32; 3]], out: &mut Vec<Vec3>) {
+    NORMAL_SUMS.with_borrow_mut(|sums| {
+        sums.clear();
+        sums.resize(positions.len(), Vec3A::ZERO);
+        for &t in triangles {
+            add_face_normal(positions, t, sums);
+        }
+        out.clear();
+        out.extend(sums.iter().map(|n| Vec3::from(n.normalize_or_zero())));
+    });
+}
