@@ -14,8 +14,8 @@ use face::{Activation, Face};
 use rayon::prelude::*;
 use render::{Image, Options};
 
-use crate::cli::esv_object;
 use crate::draw::{FaceRenderer, View};
+use crate::wire::esv_object;
 
 /// Where the frames go, chosen by the `-o` path.
 #[derive(Debug, Clone, PartialEq)]
@@ -107,7 +107,7 @@ impl Script<'_> {
 }
 
 /// One JSON line of `--fmcv-out`.
-pub fn state_line(k: usize, s: &FrameState, sel: crate::cli::Outputs) -> String {
+pub fn state_line(k: usize, s: &FrameState, sel: crate::wire::Outputs) -> String {
     let mut out = String::new();
     let _ = write!(out, "{{\"frame\":{k},\"time\":{:?},\"felt\":", s.time);
     esv_object(&mut out, &s.felt);
@@ -125,7 +125,7 @@ pub fn state_line(k: usize, s: &FrameState, sel: crate::cli::Outputs) -> String 
         let _ = write!(out, "\"{e}\"");
     }
     let _ = write!(out, "],\"speech\":{:?}", s.speech);
-    crate::cli::rig_objects(&mut out, &s.fmcv, sel);
+    crate::wire::rig_objects(&mut out, &s.fmcv, sel);
     out.push('}');
     out
 }
@@ -376,7 +376,7 @@ pub fn write(
 }
 
 /// Writes `--fmcv-out`.
-pub fn write_track(path: &Path, states: &[FrameState], sel: crate::cli::Outputs) -> Result<()> {
+pub fn write_track(path: &Path, states: &[FrameState], sel: crate::wire::Outputs) -> Result<()> {
     let file = File::create(path).with_context(|| format!("cannot write {}", path.display()))?;
     let mut w = BufWriter::new(file);
     for (k, s) in states.iter().enumerate() {

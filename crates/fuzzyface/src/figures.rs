@@ -193,7 +193,7 @@ fn caption_of(esv: &Esv) -> String {
 }
 
 /// The paper's figures: (name, caption, panels), from
-/// [`crate::cli::paper_examples`] (labelled `fig5 sadness`, ...; a panel's
+/// [`crate::paper::paper_examples`] (labelled `fig5 sadness`, ...; a panel's
 /// file is its label with `-` for spaces).
 fn figures() -> Vec<(&'static str, &'static str, Vec<Panel>)> {
     let mut figs = vec![
@@ -209,7 +209,7 @@ fn figures() -> Vec<(&'static str, &'static str, Vec<Panel>)> {
             Vec::new(),
         ),
     ];
-    for (label, esv) in crate::cli::paper_examples() {
+    for (label, esv) in crate::paper::paper_examples() {
         let fig = figs
             .iter_mut()
             .find(|f| label.starts_with(f.0))

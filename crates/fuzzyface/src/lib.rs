@@ -4,7 +4,10 @@
 
 pub mod animate;
 pub mod cli;
+pub mod commands;
 pub mod draw;
 pub mod export;
 pub mod figures;
+pub mod paper;
 pub mod serve;
+pub mod wire;

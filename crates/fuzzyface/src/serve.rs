@@ -203,18 +203,18 @@ fn evaluate(state: &AppState, felt: &Esv) -> (Esv, Expression) {
 
 fn expression_json(state: &AppState, felt: &Esv, shown: &Esv, x: &Expression) -> String {
     let mut s = String::new();
-    crate::cli::json_line(
+    crate::wire::json_line(
         &mut s,
         x,
         state.display.as_ref().map(|_| (felt, shown)),
-        crate::cli::Outputs::Fmcv,
+        crate::wire::Outputs::Fmcv,
     );
     s
 }
 
 fn muscles_only_json(fmcv: &Fmcv) -> String {
     let mut s = String::from("{\"mode\":\"muscles\",\"emotions\":[]");
-    crate::cli::rig_objects(&mut s, fmcv, crate::cli::Outputs::Fmcv);
+    crate::wire::rig_objects(&mut s, fmcv, crate::wire::Outputs::Fmcv);
     s.push('}');
     s
 }
@@ -486,7 +486,7 @@ async fn api_timeline(
             s.push(',');
         }
         let _ = write!(s, "{{\"time\":{time:?},\"esv\":");
-        crate::cli::esv_object(&mut s, &t.sample(time));
+        crate::wire::esv_object(&mut s, &t.sample(time));
         s.push('}');
     }
     s.push_str("]}");
@@ -502,7 +502,7 @@ async fn example_timeline() -> Response {
 }
 
 async fn presets() -> Response {
-    let list: Vec<Value> = crate::cli::paper_examples()
+    let list: Vec<Value> = crate::paper::paper_examples()
         .into_iter()
         .map(|(label, esv)| {
             serde_json::json!({"label": label, "esv": crate::figures::esv_json(&esv)})

@@ -1,0 +1,110 @@
+//! `fuzzyface export`: glTF 2.0 (.glb) or a posed OBJ.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::{bail, Context, Result};
+use clap::{Args, ValueEnum};
+use expression::{Timeline, VisemeTrack};
+
+use crate::commands::*;
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ExportKind {
+    /// Binary glTF 2.0.
+    Glb,
+    /// Wavefront OBJ with vertex colours.
+    Obj,
+}
+
+#[derive(Args)]
+pub struct ExportArgs {
+    #[arg(long, value_enum)]
+    pub format: ExportKind,
+    #[command(flatten)]
+    pub emotions: EmotionFlags,
+    /// Set muscles directly: NAME[:left|:right]=VALUE,...
+    #[arg(long, value_name = "LIST", value_parser = crate::figures::parse_fmcv, conflicts_with_all = ["sadness", "happiness", "anger", "fear", "disgust", "surprise", "timeline"])]
+    pub fmcv: Option<crate::figures::MuscleSettings>,
+    /// Add the timeline as a glTF animation (glb only).
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["sadness", "happiness", "anger", "fear", "disgust", "surprise"])]
+    pub timeline: Option<PathBuf>,
+    /// Animation frames per second (with --timeline).
+    #[arg(long, default_value_t = 25, value_parser = clap::value_parser!(u32).range(1..=100))]
+    pub fps: u32,
+    /// Viseme track for the animation (with --timeline).
+    #[arg(long, value_name = "TRACK", requires = "timeline")]
+    pub visemes: Option<PathBuf>,
+    #[command(flatten)]
+    pub display: DisplayArgs,
+    #[command(flatten)]
+    pub system: SystemArgs,
+    /// Output file (.glb or .obj).
+    #[arg(short = 'o', long = "out", value_name = "FILE")]
+    pub out: PathBuf,
+}
+
+pub fn export(args: &ExportArgs) -> Result<ExitCode> {
+    let want = match args.format {
+        ExportKind::Glb => "glb",
+        ExportKind::Obj => "obj",
+    };
+    match args.out.extension().and_then(|e| e.to_str()) {
+        Some(e) if e.eq_ignore_ascii_case(want) => {}
+        _ => bail!(
+            "-o {}: --format {want} writes a .{want} file, e.g. -o face.{want}",
+            args.out.display()
+        ),
+    }
+    if args.format == ExportKind::Obj && args.timeline.is_some() {
+        bail!("--timeline: OBJ holds one posed face; use --format glb for an animation");
+    }
+    let system = system(&args.system)?;
+    let display = args.display.load()?;
+    let face = face::Face::new();
+    let mut clip_data = None;
+    let pose = if let Some(settings) = &args.fmcv {
+        crate::figures::activation_of(settings)
+    } else if let Some(tl) = &args.timeline {
+        let timeline = Timeline::load(tl).map_err(|e| anyhow::anyhow!("{e}"))?;
+        crate::animate::check_length(&timeline, args.fps)
+            .map_err(|e| anyhow::anyhow!("{}: {e}", tl.display()))?;
+        let visemes = match &args.visemes {
+            Some(p) => Some(VisemeTrack::load(p).map_err(|e| anyhow::anyhow!("--visemes: {e}"))?),
+            None => None,
+        };
+        let script = crate::animate::Script {
+            system: &system,
+            timeline: &timeline,
+            display: display.as_ref(),
+            visemes: visemes.as_ref(),
+        };
+        let states = script.states(args.fps);
+        let times: Vec<f32> = states.iter().map(|s| s.time as f32).collect();
+        let poses: Vec<face::Activation> = states
+            .iter()
+            .map(|s| face::Activation::from_fmcv(&s.fmcv))
+            .collect();
+        let first = poses[0];
+        clip_data = Some((times, poses));
+        first
+    } else {
+        let felt = args.emotions.esv()?;
+        let esv = display.as_ref().map_or(felt, |r| r.apply(&felt));
+        face::Activation::from_fmcv(&system.evaluate(&esv).fmcv)
+    };
+    let bytes = match args.format {
+        ExportKind::Glb => crate::export::glb(
+            &face,
+            &pose,
+            clip_data
+                .as_ref()
+                .map(|(t, p)| crate::export::Clip { times: t, poses: p }),
+        ),
+        ExportKind::Obj => crate::export::obj(&face, &pose).into_bytes(),
+    };
+    std::fs::write(&args.out, bytes)
+        .with_context(|| format!("cannot write {}", args.out.display()))?;
+    println!("{}", args.out.display());
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,212 @@
+//! `fuzzyface fmcv`: the FMCV of one ESV (a table or JSON), or of a
+//! stream of ESVs, one JSON object per line (`--jsonl`).
+
+use std::fmt::Write as _;
+use std::io::{BufRead, Write};
+use std::process::ExitCode;
+
+use anyhow::{bail, Context, Result};
+use clap::Args;
+use expression::{DisplayRules, Emotion, Esv, Expression, System};
+
+use crate::commands::*;
+
+#[derive(Args)]
+pub struct FmcvArgs {
+    #[command(flatten)]
+    pub emotions: EmotionFlags,
+    #[command(flatten)]
+    pub system: SystemArgs,
+    #[command(flatten)]
+    pub display: DisplayArgs,
+    /// What to report: the FMCV, FACS action units, ARKit blendshapes, or all.
+    #[arg(long, value_enum, default_value = "fmcv")]
+    pub output: Outputs,
+    /// Print one JSON object instead of a table.
+    #[arg(long, conflicts_with = "jsonl")]
+    pub json: bool,
+    /// Read one ESV JSON object per line from stdin, write one JSON result per line.
+    #[arg(long)]
+    pub jsonl: bool,
+}
+
+pub fn table(esv: &Esv, x: &Expression, sel: Outputs) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "mode      {}", x.mode.name());
+    let emotions: Vec<String> = x
+        .mode
+        .emotions()
+        .iter()
+        .map(|e| format!("{e} {:.3}", esv.get(*e)))
+        .collect();
+    let _ = writeln!(
+        s,
+        "emotions  {}",
+        if emotions.is_empty() {
+            "(none above the threshold)".into()
+        } else {
+            emotions.join(", ")
+        }
+    );
+    let bar = |v: f64| "#".repeat((v * 20.0).round() as usize);
+    if sel.fmcv() {
+        let _ = writeln!(s, "\n{:<4} {:<30} {:<8} value", "no.", "muscle", "FACS");
+        for (m, v) in x.fmcv.iter() {
+            let _ = writeln!(
+                s,
+                "{:<4} {:<30} {:<8} {v:.4}  {}",
+                m.column(),
+                m.id(),
+                m.action_units(),
+                bar(v)
+            );
+        }
+    }
+    if sel.au() {
+        let _ = writeln!(s, "\n{:<6} value", "AU");
+        for (a, v) in expression::action_units(&x.fmcv) {
+            let _ = writeln!(s, "{a:<6} {v:.4}  {}", bar(v));
+        }
+    }
+    if sel.arkit() {
+        let _ = writeln!(
+            s,
+            "\n{:<20} value   (the other ARKit shapes are 0)",
+            "ARKit"
+        );
+        for (a, v) in expression::arkit(&x.fmcv) {
+            if v > 0.0 {
+                let _ = writeln!(s, "{a:<20} {v:.4}  {}", bar(v));
+            }
+        }
+    }
+    s
+}
+
+pub fn fmcv(args: &FmcvArgs) -> Result<ExitCode> {
+    let system = system(&args.system)?;
+    let rules = args.display.load()?;
+    if args.jsonl {
+        if args.emotions.any() {
+            bail!("--jsonl reads the ESVs from stdin; drop the emotion flags");
+        }
+        return stream(&system, rules.as_ref(), args.output);
+    }
+    let felt = args.emotions.esv()?;
+    let esv = rules.as_ref().map_or(felt, |r| r.apply(&felt));
+    let x = system.evaluate(&esv);
+    let shown = rules.as_ref().map(|_| (&felt, &esv));
+    if args.json {
+        let mut s = String::new();
+        json_line(&mut s, &x, shown, args.output);
+        println!("{s}");
+    } else {
+        if rules.is_some() {
+            let fmt = |e: &Esv| {
+                Emotion::ALL
+                    .iter()
+                    .filter(|m| e.get(**m) > 0.0)
+                    .map(|m| format!("{m} {:.3}", e.get(*m)))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            };
+            println!("felt      {}", fmt(&felt));
+            println!("displayed {}", fmt(&esv));
+        }
+        print!("{}", table(&esv, &x, args.output));
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+#[derive(serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EsvLine {
+    pub sadness: Option<f64>,
+    pub happiness: Option<f64>,
+    pub anger: Option<f64>,
+    pub fear: Option<f64>,
+    pub disgust: Option<f64>,
+    pub surprise: Option<f64>,
+}
+
+pub fn parse_line(line: &str) -> Result<Esv, String> {
+    let v: EsvLine = serde_json::from_str(line).map_err(|e| {
+        // serde_json ends its message with "at line 1 column C"; within a
+        // one-line object the column is what locates the problem.
+        let msg = e.to_string();
+        let msg = msg
+            .rsplit_once(" at line ")
+            .map_or(msg.as_str(), |(m, _)| m)
+            .to_string();
+        format!("column {}: {msg}", e.column())
+    })?;
+    let values = [
+        v.sadness,
+        v.happiness,
+        v.anger,
+        v.fear,
+        v.disgust,
+        v.surprise,
+    ]
+    .map(|x| x.unwrap_or(0.0));
+    Esv::new(values).map_err(|e| {
+        format!(
+            "field `{}`: {} is not a finite number in [0, 1]",
+            e.name, e.value
+        )
+    })
+}
+
+pub fn stream(system: &System, rules: Option<&DisplayRules>, output: Outputs) -> Result<ExitCode> {
+    let stdin = std::io::stdin();
+    let mut input = stdin.lock();
+    let stdout = std::io::stdout();
+    let mut out = std::io::BufWriter::with_capacity(1 << 16, stdout.lock());
+    let mut scratch = system.scratch();
+    let mut line = String::new();
+    let mut buf = String::new();
+    let mut failed = 0usize;
+    let mut n = 0usize;
+    loop {
+        line.clear();
+        if input.read_line(&mut line).context("reading stdin")? == 0 {
+            break;
+        }
+        n += 1;
+        let text = line.trim();
+        if text.is_empty() {
+            continue;
+        }
+        buf.clear();
+        match parse_line(text) {
+            Ok(felt) => {
+                let esv = rules.map_or(felt, |r| r.apply(&felt));
+                let x = system.evaluate_with(&esv, &mut scratch);
+                json_line(&mut buf, &x, rules.map(|_| (&felt, &esv)), output);
+            }
+            Err(e) => {
+                failed += 1;
+                let _ = write!(
+                    buf,
+                    "{{\"line\":{n},\"error\":{}}}",
+                    serde_json::to_string(&e).expect("a string")
+                );
+            }
+        }
+        buf.push('\n');
+        if let Err(e) = out.write_all(buf.as_bytes()) {
+            if e.kind() == std::io::ErrorKind::BrokenPipe {
+                return Ok(ExitCode::SUCCESS);
+            }
+            return Err(e).context("writing stdout");
+        }
+    }
+    out.flush().ok();
+    if failed > 0 {
+        eprintln!(
+            "error: {failed} of {n} line(s) failed; see the {{\"line\":N,\"error\":...}} objects"
+        );
+        return Ok(ExitCode::FAILURE);
+    }
+    Ok(ExitCode::SUCCESS)
+}

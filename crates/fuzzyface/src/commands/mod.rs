@@ -1,0 +1,194 @@
+//! One module per command: its arguments (clap) and its handler. This
+//! module holds what several commands share: the rule-system flags and
+//! the system they build, the emotion flags and the display rules.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::Result;
+use clap::Args;
+use expression::{
+    Config, DisplayRules, Emotion, Esv, RuleBase, Selection, System, DEFAULT_SEED,
+    DEFAULT_THRESHOLD,
+};
+use fuzzy::{Defuzzifier, Integration};
+
+use crate::paper::*;
+use crate::wire::*;
+
+pub mod animate;
+pub mod demo;
+pub mod export;
+pub mod fmcv;
+pub mod render;
+pub mod rules;
+pub mod serve;
+
+pub use animate::*;
+pub use demo::*;
+pub use export::*;
+pub use fmcv::*;
+pub use render::*;
+pub use rules::*;
+pub use serve::*;
+
+#[derive(Args, Clone)]
+pub struct SystemArgs {
+    /// Rule directory replacing the embedded tables: `.table` files (see
+    /// `rules init`) or the `.fll` files `rules export --format fll` writes.
+    #[arg(long, value_name = "DIR")]
+    pub rules: Option<PathBuf>,
+    /// Defuzzifier: `exact` centroid or `sampled:N` (fuzzylite's Centroid N).
+    /// Default: exact, or what the FLL files say.
+    #[arg(long, value_parser = parse_defuzz)]
+    pub defuzz: Option<Defuzzifier>,
+    /// Mode-selection threshold: an emotion counts when strictly above it.
+    #[arg(long, default_value_t = DEFAULT_THRESHOLD, value_parser = parse_threshold)]
+    pub threshold: f64,
+    /// Seed of the tie-breaking choice between equally strong emotions
+    /// (with --strict-paper; the smooth default shares ties).
+    #[arg(long, default_value_t = DEFAULT_SEED)]
+    pub seed: u64,
+    /// The paper's hard mode switch instead of the smooth cross-fade
+    /// between modes near the threshold and near ties.
+    #[arg(long)]
+    pub strict_paper: bool,
+}
+
+#[derive(Args, Default, Clone)]
+pub struct EmotionFlags {
+    /// Intensity of sadness, in [0, 1] (default 0).
+    #[arg(long, value_name = "X", allow_negative_numbers = true)]
+    pub sadness: Option<f64>,
+    /// Intensity of happiness, in [0, 1] (default 0).
+    #[arg(long, value_name = "X", allow_negative_numbers = true)]
+    pub happiness: Option<f64>,
+    /// Intensity of anger, in [0, 1] (default 0).
+    #[arg(long, value_name = "X", allow_negative_numbers = true)]
+    pub anger: Option<f64>,
+    /// Intensity of fear, in [0, 1] (default 0).
+    #[arg(long, value_name = "X", allow_negative_numbers = true)]
+    pub fear: Option<f64>,
+    /// Intensity of disgust, in [0, 1] (default 0).
+    #[arg(long, value_name = "X", allow_negative_numbers = true)]
+    pub disgust: Option<f64>,
+    /// Intensity of surprise, in [0, 1] (default 0).
+    #[arg(long, value_name = "X", allow_negative_numbers = true)]
+    pub surprise: Option<f64>,
+}
+
+impl EmotionFlags {
+    fn any(&self) -> bool {
+        self.values().iter().any(|v| v.is_some())
+    }
+    fn values(&self) -> [Option<f64>; 6] {
+        [
+            self.sadness,
+            self.happiness,
+            self.anger,
+            self.fear,
+            self.disgust,
+            self.surprise,
+        ]
+    }
+    fn esv(&self) -> Result<Esv> {
+        let mut esv = Esv::NEUTRAL;
+        for (e, v) in Emotion::ALL.into_iter().zip(self.values()) {
+            if let Some(v) = v {
+                esv = esv.with(e, v).map_err(|_| {
+                    anyhow::anyhow!(
+                        "invalid value {v} for --{e}: an intensity is a finite number in [0, 1]"
+                    )
+                })?;
+            }
+        }
+        Ok(esv)
+    }
+}
+
+#[derive(Args, Clone, Default)]
+pub struct DisplayArgs {
+    /// Display rules (TOML) turning the felt ESV into the displayed one;
+    /// see examples/display-rules.toml.
+    #[arg(long, value_name = "FILE")]
+    pub display_rules: Option<PathBuf>,
+}
+
+impl DisplayArgs {
+    fn load(&self) -> Result<Option<DisplayRules>> {
+        match &self.display_rules {
+            None => Ok(None),
+            Some(p) => Ok(Some(
+                DisplayRules::load(p).map_err(|e| anyhow::anyhow!("--display-rules: {e}"))?,
+            )),
+        }
+    }
+}
+
+pub fn parse_defuzz(s: &str) -> Result<Defuzzifier, String> {
+    if s == "exact" {
+        return Ok(Defuzzifier::Centroid(Integration::Exact));
+    }
+    if let Some(n) = s.strip_prefix("sampled:") {
+        return match n.parse::<u32>() {
+            Ok(n) if n > 0 => Ok(Defuzzifier::Centroid(Integration::Sampled(n))),
+            _ => Err(format!(
+                "`{n}` is not a positive sample count; expected e.g. sampled:1000"
+            )),
+        };
+    }
+    Err(format!(
+        "expected `exact` or `sampled:N` (e.g. sampled:1000), found `{s}`"
+    ))
+}
+
+pub fn parse_threshold(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(t) if t.is_finite() && (0.0..1.0).contains(&t) => Ok(t),
+        _ => Err(format!("expected a number in [0, 1), found `{s}`")),
+    }
+}
+
+pub fn load_rules(dir: Option<&Path>) -> Result<RuleBase> {
+    match dir {
+        None => Ok(RuleBase::embedded()),
+        Some(d) => RuleBase::from_dir(d)
+            .map_err(|e| anyhow::anyhow!("the rule directory has problems:\n{e}")),
+    }
+}
+
+pub fn system(args: &SystemArgs) -> Result<System> {
+    let config = Config {
+        defuzzifier: args.defuzz.unwrap_or(EXACT),
+        threshold: args.threshold,
+        seed: args.seed,
+        selection: if args.strict_paper {
+            Selection::StrictPaper
+        } else {
+            Selection::SMOOTH
+        },
+    };
+    system_from(args.rules.as_deref(), args.defuzz, config)
+}
+
+pub const EXACT: Defuzzifier = Defuzzifier::Centroid(Integration::Exact);
+
+/// The system over the embedded tables, a table directory, or an FLL
+/// directory (whose defuzzifiers stand unless `defuzz` is given).
+pub fn system_from(
+    dir: Option<&Path>,
+    defuzz: Option<Defuzzifier>,
+    config: Config,
+) -> Result<System> {
+    match dir {
+        Some(d) if expression::is_fll_dir(d) => {
+            let engines = expression::load_fll_dir(d)
+                .map_err(|e| anyhow::anyhow!("the FLL rule directory has problems:\n{e}"))?;
+            let engines = match defuzz {
+                Some(x) => engines.iter().map(|e| e.with_defuzzifier(x)).collect(),
+                None => engines,
+            };
+            Ok(System::from_engines(engines, config))
+        }
+        _ => Ok(System::new(&load_rules(dir)?, config)),
+    }
+}

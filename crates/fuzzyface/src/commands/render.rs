@@ -1,0 +1,86 @@
+//! `fuzzyface render` (one face to a PNG) and `fuzzyface figures` (the
+//! paper's Figures 5-7).
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::Result;
+use clap::Args;
+
+use crate::commands::*;
+
+#[derive(Args)]
+pub struct RenderArgs {
+    #[command(flatten)]
+    pub emotions: EmotionFlags,
+    /// Set muscles directly instead: NAME[:left|:right]=VALUE,... with NAME
+    /// an id (zygomatic_major), a table column (m1) or jaw.
+    #[arg(long, value_name = "LIST", value_parser = crate::figures::parse_fmcv, conflicts_with_all = ["sadness", "happiness", "anger", "fear", "disgust", "surprise"])]
+    pub fmcv: Option<crate::figures::MuscleSettings>,
+    /// Image width and height in pixels.
+    #[arg(long, default_value_t = 512, value_parser = crate::figures::parse_size)]
+    pub size: u32,
+    #[arg(long, value_enum, default_value = "front")]
+    pub view: crate::draw::View,
+    /// Anti-aliasing: samples per pixel along each axis (1-4).
+    #[arg(long, default_value_t = 3, value_parser = crate::figures::parse_supersample)]
+    pub supersample: u32,
+    /// Transparent background instead of light grey.
+    #[arg(long)]
+    pub transparent: bool,
+    #[command(flatten)]
+    pub system: SystemArgs,
+    #[command(flatten)]
+    pub display: DisplayArgs,
+    /// Output PNG file.
+    #[arg(short = 'o', long = "out", value_name = "FILE")]
+    pub out: PathBuf,
+}
+
+pub fn render(args: &RenderArgs) -> Result<ExitCode> {
+    crate::figures::ensure_png_path(&args.out)?;
+    let activation = match &args.fmcv {
+        Some(settings) => crate::figures::activation_of(settings),
+        None => {
+            let system = system(&args.system)?;
+            let felt = args.emotions.esv()?;
+            let esv = match args.display.load()? {
+                Some(r) => r.apply(&felt),
+                None => felt,
+            };
+            let x = system.evaluate(&esv);
+            face::Activation::from_fmcv(&x.fmcv)
+        }
+    };
+    let mut r = crate::draw::FaceRenderer::default();
+    let opts = crate::figures::options(args.size, args.supersample, args.transparent)
+        .map_err(|e| anyhow::anyhow!("--size/--supersample: {e}"))?;
+    let img = r.render(&activation, args.view, &opts);
+    img.save_png(&args.out)?;
+    println!("{}", args.out.display());
+    Ok(ExitCode::SUCCESS)
+}
+
+#[derive(Args)]
+pub struct FiguresArgs {
+    /// Output directory (created if missing).
+    #[arg(long, value_name = "DIR", default_value = "fuzzyface-out")]
+    pub out: PathBuf,
+    /// Size of each face in pixels.
+    #[arg(long, default_value_t = 320, value_parser = crate::figures::parse_size)]
+    pub size: u32,
+    /// Anti-aliasing: samples per pixel along each axis (1-4).
+    #[arg(long, default_value_t = 3, value_parser = crate::figures::parse_supersample)]
+    pub supersample: u32,
+    #[command(flatten)]
+    pub system: SystemArgs,
+}
+
+pub fn figures(args: &FiguresArgs) -> Result<ExitCode> {
+    let system = system(&args.system)?;
+    let paths = crate::figures::write_figures(&system, &args.out, args.size, args.supersample)?;
+    for p in paths {
+        println!("{}", p.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}

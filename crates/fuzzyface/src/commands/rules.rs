@@ -1,0 +1,120 @@
+//! `fuzzyface rules`: export the rule base (FLL, FCL, tables), check a
+//! rule directory, or copy the embedded one.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::{bail, Context, Result};
+use clap::{Subcommand, ValueEnum};
+use expression::{Config, RuleBase};
+use fuzzy::Defuzzifier;
+
+use crate::commands::*;
+
+#[derive(Subcommand)]
+pub enum RulesCommand {
+    /// Write every rule collection as fuzzylite FLL or IEC 61131-7 FCL.
+    Export {
+        #[arg(long, value_enum)]
+        format: ExportFormat,
+        /// Output directory (created if missing).
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+        /// Rule directory (`.table` or `.fll` files) instead of the embedded one.
+        #[arg(long, value_name = "DIR")]
+        rules: Option<PathBuf>,
+        /// Default: exact, or what the FLL files say.
+        #[arg(long, value_parser = parse_defuzz)]
+        defuzz: Option<Defuzzifier>,
+    },
+    /// Validate a rule directory; report every problem as file:line:column.
+    Check {
+        #[arg(value_name = "DIR")]
+        dir: PathBuf,
+    },
+    /// Copy the embedded rule tables into DIR, to edit and use with --rules.
+    Init {
+        #[arg(value_name = "DIR")]
+        dir: PathBuf,
+        /// Overwrite files that exist.
+        #[arg(long)]
+        force: bool,
+    },
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+pub enum ExportFormat {
+    Fll,
+    Fcl,
+}
+
+pub fn rules(cmd: RulesCommand) -> Result<ExitCode> {
+    match cmd {
+        RulesCommand::Export {
+            format,
+            out,
+            rules,
+            defuzz,
+        } => {
+            let system = system_from(
+                rules.as_deref(),
+                defuzz,
+                Config {
+                    defuzzifier: defuzz.unwrap_or(EXACT),
+                    ..Config::default()
+                },
+            )?;
+            std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
+            for kind in expression::TableKind::all() {
+                let engine = system.engine(kind);
+                let (ext, text) = match format {
+                    ExportFormat::Fll => ("fll", fuzzy::to_fll(engine)),
+                    ExportFormat::Fcl => ("fcl", fuzzy::to_fcl(engine)),
+                };
+                let path = out.join(format!("{}.{ext}", kind.stem()));
+                std::fs::write(&path, text)
+                    .with_context(|| format!("writing {}", path.display()))?;
+                println!("{}", path.display());
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        RulesCommand::Check { dir } => {
+            let checked = if expression::is_fll_dir(&dir) {
+                expression::load_fll_dir(&dir).map(|e| format!("{} FLL collections", e.len()))
+            } else {
+                RuleBase::from_dir(&dir)
+                    .map(|rb| format!("sets.txt and {} tables", rb.tables.len()))
+            };
+            match checked {
+                Ok(what) => {
+                    println!("{}: ok ({what})", dir.display());
+                    Ok(ExitCode::SUCCESS)
+                }
+                Err(errors) => {
+                    for e in &errors.0 {
+                        println!("{e}");
+                    }
+                    eprintln!("error: {} problem(s) in {}", errors.0.len(), dir.display());
+                    Ok(ExitCode::FAILURE)
+                }
+            }
+        }
+        RulesCommand::Init { dir, force } => {
+            std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+            for (name, text) in expression::EMBEDDED {
+                let path = dir.join(name);
+                if path.exists() && !force {
+                    bail!("{} exists; pass --force to overwrite", path.display());
+                }
+                std::fs::write(&path, text)
+                    .with_context(|| format!("writing {}", path.display()))?;
+            }
+            println!(
+                "wrote sets.txt and {} tables to {}",
+                expression::EMBEDDED.len() - 1,
+                dir.display()
+            );
+            Ok(ExitCode::SUCCESS)
+        }
+    }
+}
