@@ -5,83 +5,15 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
 use expression::{Emotion, Esv, Expression, Fmcv, Mode, Muscle, System};
-use face::{Activation, Side};
+use face::Activation;
 use rayon::prelude::*;
 use render::{draw_text, text_width, Background, Image, Options};
 use serde::Serialize;
 
 use crate::draw::{FaceRenderer, View};
 
-/// One `--fmcv` entry: `NAME[:left|:right]=VALUE`.
-#[derive(Debug, Clone, PartialEq)]
-pub struct MuscleSetting {
-    pub muscle: Muscle,
-    pub side: Option<Side>,
-    pub value: f32,
-}
-
-/// The parsed `--fmcv` list.
-#[derive(Debug, Clone, PartialEq)]
-pub struct MuscleSettings(pub Vec<MuscleSetting>);
-
-/// Parses `--fmcv` text: comma-separated `muscle=value` pairs, a muscle
-/// named by id (`zygomatic_major`), table column (`m1`) or `jaw`, with an
-/// optional `:left` or `:right`.
-pub fn parse_fmcv(text: &str) -> Result<MuscleSettings, String> {
-    let mut out = Vec::new();
-    for (k, item) in text.split(',').enumerate() {
-        let item = item.trim();
-        if item.is_empty() {
-            continue;
-        }
-        let at = format!("entry {} (`{item}`)", k + 1);
-        let (name, value) = item
-            .split_once('=')
-            .ok_or_else(|| format!("{at}: expected muscle=value, e.g. m1=0.8 or jaw=0.3"))?;
-        let (name, side) = match name.trim().split_once(':') {
-            Some((n, "left")) => (n, Some(Side::Left)),
-            Some((n, "right")) => (n, Some(Side::Right)),
-            Some((_, s)) => {
-                return Err(format!(
-                    "{at}: unknown side `{s}`; expected `left` or `right`"
-                ))
-            }
-            None => (name.trim(), None),
-        };
-        let muscle = Muscle::parse(name).ok_or_else(|| {
-            let valid: Vec<String> = Muscle::ALL.iter().map(|m| m.id().to_string()).collect();
-            format!(
-                "{at}: unknown muscle `{name}`; expected m1..m17, jaw, or one of {}",
-                valid.join(", ")
-            )
-        })?;
-        let value: f32 = value
-            .trim()
-            .parse()
-            .ok()
-            .filter(|v: &f32| v.is_finite() && (0.0..=1.0).contains(v))
-            .ok_or_else(|| {
-                format!(
-                    "{at}: invalid value `{}`; a contraction is a number in [0, 1]",
-                    value.trim()
-                )
-            })?;
-        if muscle.is_jaw() && side.is_some() {
-            return Err(format!("{at}: the jaw has no sides; write jaw=VALUE"));
-        }
-        out.push(MuscleSetting {
-            muscle,
-            side,
-            value,
-        });
-    }
-    if out.is_empty() {
-        return Err("no muscles given; expected e.g. --fmcv m1=0.8,m17=0.5,jaw=0.2".into());
-    }
-    Ok(MuscleSettings(out))
-}
-
-pub fn activation_of(settings: &MuscleSettings) -> Activation {
+/// The activation a `--fmcv` list sets (the rest at 0).
+pub fn activation_of(settings: &crate::params::MuscleSettings) -> Activation {
     let mut a = Activation::NEUTRAL;
     for s in &settings.0 {
         a.set(s.muscle, s.side, s.value);
@@ -405,26 +337,6 @@ pub fn write_figures(
         .with_context(|| format!("cannot write {}", path.display()))?;
     written.push(path);
     Ok(written)
-}
-
-/// Checks `--size`.
-pub fn parse_size(s: &str) -> Result<u32, String> {
-    match s.parse::<u32>() {
-        Ok(n) if (16..=4096).contains(&n) => Ok(n),
-        _ => Err(format!(
-            "expected a pixel size from 16 to 4096, found `{s}`"
-        )),
-    }
-}
-
-/// Checks `--supersample`.
-pub fn parse_supersample(s: &str) -> Result<u32, String> {
-    match s.parse::<u32>() {
-        Ok(n) if (1..=4).contains(&n) => Ok(n),
-        _ => Err(format!(
-            "expected 1 (no anti-aliasing) to 4 samples per axis, found `{s}`"
-        )),
-    }
 }
 
 pub fn ensure_png_path(path: &Path) -> Result<()> {

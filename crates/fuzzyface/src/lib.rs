@@ -9,5 +9,6 @@ pub mod draw;
 pub mod export;
 pub mod figures;
 pub mod paper;
+pub mod params;
 pub mod serve;
 pub mod wire;

@@ -1,5 +1,6 @@
 //! `fuzzyface serve`: the live viewer page and the HTTP + WebSocket API.
 
+use crate::params::{self, FieldError, Input};
 use std::fmt::Write as _;
 use std::net::SocketAddr;
 use std::sync::Arc;
@@ -13,7 +14,7 @@ use axum::http::{header, HeaderValue, StatusCode};
 use axum::response::{IntoResponse, Response};
 use axum::routing::{get, post};
 use axum::Router;
-use expression::{DisplayRules, Emotion, Esv, Expression, Fmcv, Muscle, System, Timeline};
+use expression::{DisplayRules, Esv, Expression, Fmcv, Muscle, System, Timeline};
 use face::{vertex_normals, Activation, Face, Landmark};
 use glam::Vec3;
 use serde::Deserialize;
@@ -80,6 +81,24 @@ impl ApiError {
     }
 }
 
+impl From<FieldError> for ApiError {
+    fn from(e: FieldError) -> ApiError {
+        ApiError::bad(e.to_string(), e.field.as_deref())
+    }
+}
+
+/// An optional query parameter through its [`crate::params`] parser; a bad
+/// value is ``query `name`: `` and the parser's message.
+fn query_param<T>(
+    value: Option<&str>,
+    name: &str,
+    parse: impl Fn(&str) -> Result<T, params::ParamError>,
+) -> Result<Option<T>, ApiError> {
+    value
+        .map(|v| parse(v).map_err(|e| ApiError::bad(format!("query `{name}`: {e}"), Some(name))))
+        .transpose()
+}
+
 impl IntoResponse for ApiError {
     fn into_response(self) -> Response {
         let body = self.json();
@@ -104,94 +123,12 @@ fn body(b: Result<Bytes, BytesRejection>, limit: usize) -> Result<Bytes, ApiErro
     }
 }
 
-/// What a request asks for: emotions through the rules, or muscles set
-/// directly.
-#[derive(Debug, Clone)]
-pub enum Input {
-    Esv(Esv),
-    Muscles(Fmcv),
-}
-
-fn number(v: &Value, field: &str, what: &str) -> Result<f64, ApiError> {
-    let x = v.as_f64().ok_or_else(|| {
-        ApiError::bad(
-            format!("field `{field}`: expected a number in [0, 1], found {v}"),
-            Some(field),
-        )
-    })?;
-    if x.is_finite() && (0.0..=1.0).contains(&x) {
-        Ok(x)
-    } else {
-        Err(ApiError::bad(
-            format!("field `{field}`: {x} is out of range; {what} is a number in [0, 1]"),
-            Some(field),
-        ))
-    }
-}
-
-/// Parses an ESV object (`{"happiness": 0.8}`, missing emotions 0) or a
-/// muscle object (`{"fmcv": {"m1": 0.8, "jaw": 0.2}}`).
+/// Parses a request body: an ESV object or a muscle object (see
+/// [`crate::params::input`]).
 pub fn parse_input(text: &[u8]) -> Result<Input, ApiError> {
-    let v: Value = serde_json::from_slice(text).map_err(|e| {
-        let msg = e.to_string();
-        let msg = msg
-            .rsplit_once(" at line ")
-            .map_or(msg.as_str(), |(m, _)| m);
-        ApiError::bad(
-            format!(
-                "malformed JSON at line {} column {}: {msg}",
-                e.line(),
-                e.column()
-            ),
-            None,
-        )
-    })?;
-    let Value::Object(map) = v else {
-        return Err(ApiError::bad(
-            format!("expected a JSON object such as {{\"happiness\": 0.8}}, found {v}"),
-            None,
-        ));
-    };
-    if let Some(m) = map.get("fmcv") {
-        if map.len() > 1 {
-            let other = map.keys().find(|k| *k != "fmcv").expect("another key");
-            return Err(ApiError::bad(
-                format!("field `{other}`: give either emotions or `fmcv`, not both"),
-                Some(other),
-            ));
-        }
-        let Value::Object(muscles) = m else {
-            return Err(ApiError::bad(
-                format!("field `fmcv`: expected an object of muscle values, found {m}"),
-                Some("fmcv"),
-            ));
-        };
-        let mut fmcv = Fmcv::NEUTRAL;
-        for (k, x) in muscles {
-            let field = format!("fmcv.{k}");
-            let muscle = Muscle::parse(k).ok_or_else(|| {
-                ApiError::bad(
-                    format!("field `{field}`: unknown muscle; expected m1..m17, jaw, or an id such as zygomatic_major"),
-                    Some(&field),
-                )
-            })?;
-            let x = number(x, &field, "a contraction")?;
-            fmcv = fmcv.with(muscle, x).expect("checked range");
-        }
-        return Ok(Input::Muscles(fmcv));
-    }
-    let mut esv = Esv::NEUTRAL;
-    for (k, x) in &map {
-        let e: Emotion = k.parse().map_err(|_| {
-            ApiError::bad(
-                format!("field `{k}`: unknown field; expected sadness, happiness, anger, fear, disgust, surprise or fmcv"),
-                Some(k),
-            )
-        })?;
-        let x = number(x, k, "an intensity")?;
-        esv = esv.with(e, x).expect("checked range");
-    }
-    Ok(Input::Esv(esv))
+    params::json(text)
+        .and_then(|v| params::input(&v))
+        .map_err(ApiError::from)
 }
 
 /// The CLI's JSON for an evaluation.
@@ -285,26 +222,10 @@ async fn api_render(
 ) -> Result<Response, ApiError> {
     let q = query(q)?;
     let input = body_input(b)?;
-    let size = match &q.size {
-        None => 512,
-        Some(s) => crate::figures::parse_size(s)
-            .map_err(|e| ApiError::bad(format!("query `size`: {e}"), Some("size")))?,
-    };
-    let supersample = match &q.supersample {
-        None => 2,
-        Some(s) => crate::figures::parse_supersample(s)
-            .map_err(|e| ApiError::bad(format!("query `supersample`: {e}"), Some("supersample")))?,
-    };
-    let view = match q.view.as_deref() {
-        None | Some("front") => View::Front,
-        Some("three-quarter") => View::ThreeQuarter,
-        Some(v) => {
-            return Err(ApiError::bad(
-                format!("query `view`: unknown view `{v}`; expected front or three-quarter"),
-                Some("view"),
-            ))
-        }
-    };
+    let size = query_param(q.size.as_deref(), "size", params::size)?.unwrap_or(512);
+    let supersample = query_param(q.supersample.as_deref(), "supersample", params::supersample)?
+        .unwrap_or(params::RENDER_SUPERSAMPLE);
+    let view = query_param(q.view.as_deref(), "view", params::view)?.unwrap_or(View::Front);
     let options = crate::figures::options(size, supersample, false)
         .map_err(|e| ApiError::bad(format!("query `supersample`: {e}"), Some("supersample")))?;
     let a = activation(&state, &input);
@@ -334,16 +255,9 @@ async fn api_export(
 ) -> Result<Response, ApiError> {
     let q = query(q)?;
     let input = body_input(b)?;
-    let glb = match q.format.as_deref() {
-        None | Some("glb") => true,
-        Some("obj") => false,
-        Some(f) => {
-            return Err(ApiError::bad(
-                format!("query `format`: unknown format `{f}`; expected glb or obj"),
-                Some("format"),
-            ))
-        }
-    };
+    let glb = query_param(q.format.as_deref(), "format", params::export_format)?
+        .unwrap_or(params::ExportFormat::Glb)
+        == params::ExportFormat::Glb;
     let a = activation(&state, &input);
     let face = state.face.clone();
     let bytes = tokio::task::spawn_blocking(move || {
@@ -454,19 +368,7 @@ async fn api_timeline(
 ) -> Result<Response, ApiError> {
     let q = query(q)?;
     let b = body(b, TIMELINE_LIMIT)?;
-    let fps: u32 = match q.fps.as_deref() {
-        None => 25,
-        Some(s) => s
-            .parse()
-            .ok()
-            .filter(|f| (1..=100).contains(f))
-            .ok_or_else(|| {
-                ApiError::bad(
-                    format!("query `fps`: expected a whole number from 1 to 100, found `{s}`"),
-                    Some("fps"),
-                )
-            })?,
-    };
+    let fps = query_param(q.fps.as_deref(), "fps", params::fps)?.unwrap_or(25);
     let text = std::str::from_utf8(&b)
         .map_err(|_| ApiError::bad("the timeline is not UTF-8 text", None))?;
     let t = Timeline::parse(text, "timeline.toml").map_err(|e| ApiError {

@@ -15,15 +15,16 @@ pub struct AnimateArgs {
     #[arg(value_name = "TIMELINE")]
     pub timeline: PathBuf,
     /// Frames per second.
-    #[arg(long, default_value_t = 25, value_parser = clap::value_parser!(u32).range(1..=100))]
+    #[arg(long, default_value_t = 25, value_parser = crate::params::fps)]
     pub fps: u32,
     /// Frame width and height in pixels.
-    #[arg(long, default_value_t = 256, value_parser = crate::figures::parse_size)]
+    #[arg(long, default_value_t = 256, value_parser = crate::params::size)]
     pub size: u32,
-    #[arg(long, value_enum, default_value = "front")]
+    /// Camera: front or three-quarter.
+    #[arg(long, default_value = "front", value_parser = crate::params::view)]
     pub view: crate::draw::View,
     /// Anti-aliasing: samples per pixel along each axis (1-4).
-    #[arg(long, default_value_t = 2, value_parser = crate::figures::parse_supersample)]
+    #[arg(long, default_value_t = 2, value_parser = crate::params::supersample)]
     pub supersample: u32,
     #[command(flatten)]
     pub display: DisplayArgs,

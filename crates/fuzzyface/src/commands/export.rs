@@ -4,33 +4,27 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::{bail, Context, Result};
-use clap::{Args, ValueEnum};
+use clap::Args;
 use expression::{Timeline, VisemeTrack};
 
 use crate::commands::*;
-
-#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum ExportKind {
-    /// Binary glTF 2.0.
-    Glb,
-    /// Wavefront OBJ with vertex colours.
-    Obj,
-}
+use crate::params::ExportFormat;
 
 #[derive(Args)]
 pub struct ExportArgs {
-    #[arg(long, value_enum)]
-    pub format: ExportKind,
+    /// glb (binary glTF 2.0) or obj (Wavefront OBJ with vertex colours).
+    #[arg(long, value_parser = crate::params::export_format)]
+    pub format: ExportFormat,
     #[command(flatten)]
     pub emotions: EmotionFlags,
     /// Set muscles directly: NAME[:left|:right]=VALUE,...
-    #[arg(long, value_name = "LIST", value_parser = crate::figures::parse_fmcv, conflicts_with_all = ["sadness", "happiness", "anger", "fear", "disgust", "surprise", "timeline"])]
-    pub fmcv: Option<crate::figures::MuscleSettings>,
+    #[arg(long, value_name = "LIST", value_parser = crate::params::muscle_list, conflicts_with_all = ["sadness", "happiness", "anger", "fear", "disgust", "surprise", "timeline"])]
+    pub fmcv: Option<crate::params::MuscleSettings>,
     /// Add the timeline as a glTF animation (glb only).
     #[arg(long, value_name = "FILE", conflicts_with_all = ["sadness", "happiness", "anger", "fear", "disgust", "surprise"])]
     pub timeline: Option<PathBuf>,
     /// Animation frames per second (with --timeline).
-    #[arg(long, default_value_t = 25, value_parser = clap::value_parser!(u32).range(1..=100))]
+    #[arg(long, default_value_t = 25, value_parser = crate::params::fps)]
     pub fps: u32,
     /// Viseme track for the animation (with --timeline).
     #[arg(long, value_name = "TRACK", requires = "timeline")]
@@ -46,8 +40,8 @@ pub struct ExportArgs {
 
 pub fn export(args: &ExportArgs) -> Result<ExitCode> {
     let want = match args.format {
-        ExportKind::Glb => "glb",
-        ExportKind::Obj => "obj",
+        ExportFormat::Glb => "glb",
+        ExportFormat::Obj => "obj",
     };
     match args.out.extension().and_then(|e| e.to_str()) {
         Some(e) if e.eq_ignore_ascii_case(want) => {}
@@ -56,7 +50,7 @@ pub fn export(args: &ExportArgs) -> Result<ExitCode> {
             args.out.display()
         ),
     }
-    if args.format == ExportKind::Obj && args.timeline.is_some() {
+    if args.format == ExportFormat::Obj && args.timeline.is_some() {
         bail!("--timeline: OBJ holds one posed face; use --format glb for an animation");
     }
     let system = system(&args.system)?;
@@ -94,14 +88,14 @@ pub fn export(args: &ExportArgs) -> Result<ExitCode> {
         face::Activation::from_fmcv(&system.evaluate(&esv).fmcv)
     };
     let bytes = match args.format {
-        ExportKind::Glb => crate::export::glb(
+        ExportFormat::Glb => crate::export::glb(
             &face,
             &pose,
             clip_data
                 .as_ref()
                 .map(|(t, p)| crate::export::Clip { times: t, poses: p }),
         ),
-        ExportKind::Obj => crate::export::obj(&face, &pose).into_bytes(),
+        ExportFormat::Obj => crate::export::obj(&face, &pose).into_bytes(),
     };
     std::fs::write(&args.out, bytes)
         .with_context(|| format!("cannot write {}", args.out.display()))?;

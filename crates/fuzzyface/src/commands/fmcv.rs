@@ -118,43 +118,11 @@ pub fn fmcv(args: &FmcvArgs) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-#[derive(serde::Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct EsvLine {
-    pub sadness: Option<f64>,
-    pub happiness: Option<f64>,
-    pub anger: Option<f64>,
-    pub fear: Option<f64>,
-    pub disgust: Option<f64>,
-    pub surprise: Option<f64>,
-}
-
+/// One line of `--jsonl`: an ESV object, checked as the HTTP API checks
+/// a request body ([`crate::params::input`]).
 pub fn parse_line(line: &str) -> Result<Esv, String> {
-    let v: EsvLine = serde_json::from_str(line).map_err(|e| {
-        // serde_json ends its message with "at line 1 column C"; within a
-        // one-line object the column is what locates the problem.
-        let msg = e.to_string();
-        let msg = msg
-            .rsplit_once(" at line ")
-            .map_or(msg.as_str(), |(m, _)| m)
-            .to_string();
-        format!("column {}: {msg}", e.column())
-    })?;
-    let values = [
-        v.sadness,
-        v.happiness,
-        v.anger,
-        v.fear,
-        v.disgust,
-        v.surprise,
-    ]
-    .map(|x| x.unwrap_or(0.0));
-    Esv::new(values).map_err(|e| {
-        format!(
-            "field `{}`: {} is not a finite number in [0, 1]",
-            e.name, e.value
-        )
-    })
+    let v = crate::params::json(line.as_bytes()).map_err(|e| e.to_string())?;
+    crate::params::esv(&v).map_err(|e| e.to_string())
 }
 
 pub fn stream(system: &System, rules: Option<&DisplayRules>, output: Outputs) -> Result<ExitCode> {

@@ -7,8 +7,7 @@ use std::path::{Path, PathBuf};
 use anyhow::Result;
 use clap::Args;
 use expression::{
-    Config, DisplayRules, Emotion, Esv, RuleBase, Selection, System, DEFAULT_SEED,
-    DEFAULT_THRESHOLD,
+    Config, DisplayRules, Esv, RuleBase, Selection, System, DEFAULT_SEED, DEFAULT_THRESHOLD,
 };
 use fuzzy::{Defuzzifier, Integration};
 
@@ -57,22 +56,22 @@ pub struct SystemArgs {
 #[derive(Args, Default, Clone)]
 pub struct EmotionFlags {
     /// Intensity of sadness, in [0, 1] (default 0).
-    #[arg(long, value_name = "X", allow_negative_numbers = true)]
+    #[arg(long, value_name = "X", allow_negative_numbers = true, value_parser = crate::params::intensity)]
     pub sadness: Option<f64>,
     /// Intensity of happiness, in [0, 1] (default 0).
-    #[arg(long, value_name = "X", allow_negative_numbers = true)]
+    #[arg(long, value_name = "X", allow_negative_numbers = true, value_parser = crate::params::intensity)]
     pub happiness: Option<f64>,
     /// Intensity of anger, in [0, 1] (default 0).
-    #[arg(long, value_name = "X", allow_negative_numbers = true)]
+    #[arg(long, value_name = "X", allow_negative_numbers = true, value_parser = crate::params::intensity)]
     pub anger: Option<f64>,
     /// Intensity of fear, in [0, 1] (default 0).
-    #[arg(long, value_name = "X", allow_negative_numbers = true)]
+    #[arg(long, value_name = "X", allow_negative_numbers = true, value_parser = crate::params::intensity)]
     pub fear: Option<f64>,
     /// Intensity of disgust, in [0, 1] (default 0).
-    #[arg(long, value_name = "X", allow_negative_numbers = true)]
+    #[arg(long, value_name = "X", allow_negative_numbers = true, value_parser = crate::params::intensity)]
     pub disgust: Option<f64>,
     /// Intensity of surprise, in [0, 1] (default 0).
-    #[arg(long, value_name = "X", allow_negative_numbers = true)]
+    #[arg(long, value_name = "X", allow_negative_numbers = true, value_parser = crate::params::intensity)]
     pub surprise: Option<f64>,
 }
 
@@ -90,18 +89,10 @@ impl EmotionFlags {
             self.surprise,
         ]
     }
+    /// The ESV of the flags (each checked by [`crate::params::intensity`]).
     fn esv(&self) -> Result<Esv> {
-        let mut esv = Esv::NEUTRAL;
-        for (e, v) in Emotion::ALL.into_iter().zip(self.values()) {
-            if let Some(v) = v {
-                esv = esv.with(e, v).map_err(|_| {
-                    anyhow::anyhow!(
-                        "invalid value {v} for --{e}: an intensity is a finite number in [0, 1]"
-                    )
-                })?;
-            }
-        }
-        Ok(esv)
+        let values = self.values().map(|v| v.unwrap_or(0.0));
+        Esv::new(values).map_err(|e| anyhow::anyhow!("--{}: {e}", e.name))
     }
 }
 

@@ -15,15 +15,16 @@ pub struct RenderArgs {
     pub emotions: EmotionFlags,
     /// Set muscles directly instead: NAME[:left|:right]=VALUE,... with NAME
     /// an id (zygomatic_major), a table column (m1) or jaw.
-    #[arg(long, value_name = "LIST", value_parser = crate::figures::parse_fmcv, conflicts_with_all = ["sadness", "happiness", "anger", "fear", "disgust", "surprise"])]
-    pub fmcv: Option<crate::figures::MuscleSettings>,
+    #[arg(long, value_name = "LIST", value_parser = crate::params::muscle_list, conflicts_with_all = ["sadness", "happiness", "anger", "fear", "disgust", "surprise"])]
+    pub fmcv: Option<crate::params::MuscleSettings>,
     /// Image width and height in pixels.
-    #[arg(long, default_value_t = 512, value_parser = crate::figures::parse_size)]
+    #[arg(long, default_value_t = 512, value_parser = crate::params::size)]
     pub size: u32,
-    #[arg(long, value_enum, default_value = "front")]
+    /// Camera: front or three-quarter.
+    #[arg(long, default_value = "front", value_parser = crate::params::view)]
     pub view: crate::draw::View,
     /// Anti-aliasing: samples per pixel along each axis (1-4).
-    #[arg(long, default_value_t = 3, value_parser = crate::figures::parse_supersample)]
+    #[arg(long, default_value_t = crate::params::RENDER_SUPERSAMPLE, value_parser = crate::params::supersample)]
     pub supersample: u32,
     /// Transparent background instead of light grey.
     #[arg(long)]
@@ -67,10 +68,10 @@ pub struct FiguresArgs {
     #[arg(long, value_name = "DIR", default_value = "fuzzyface-out")]
     pub out: PathBuf,
     /// Size of each face in pixels.
-    #[arg(long, default_value_t = 320, value_parser = crate::figures::parse_size)]
+    #[arg(long, default_value_t = 320, value_parser = crate::params::size)]
     pub size: u32,
     /// Anti-aliasing: samples per pixel along each axis (1-4).
-    #[arg(long, default_value_t = 3, value_parser = crate::figures::parse_supersample)]
+    #[arg(long, default_value_t = 3, value_parser = crate::params::supersample)]
     pub supersample: u32,
     #[command(flatten)]
     pub system: SystemArgs,

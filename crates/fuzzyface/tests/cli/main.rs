@@ -1,6 +1,7 @@
 //! End-to-end tests of the `fuzzyface` binary (one test binary for the crate).
 
 mod expressions;
+mod parity;
 
 use std::collections::BTreeMap;
 use std::io::Write;
@@ -425,7 +426,7 @@ fn jsonl_stream_reports_bad_lines_and_goes_on() {
         lines[2]["error"]
             .as_str()
             .unwrap()
-            .contains("unknown field `joy`"),
+            .contains("field `joy`: unknown field"),
         "{}",
         lines[2]
     );
@@ -442,7 +443,10 @@ fn jsonl_stream_reports_bad_lines_and_goes_on() {
         .unwrap()
         .contains("field `anger`: -0.1"));
     assert!(
-        lines[5]["error"].as_str().unwrap().contains("invalid type"),
+        lines[5]["error"]
+            .as_str()
+            .unwrap()
+            .contains("expected a number in [0, 1], found `high`"),
         "{}",
         lines[5]
     );
@@ -751,7 +755,7 @@ fn render_errors_name_the_flag_and_what_is_valid() {
         (vec!["--fmcv", "m99=0.5"], "unknown muscle `m99`"),
         (
             vec!["--fmcv", "m1=0.5,m2=2"],
-            "entry 2 (`m2=2`): invalid value `2`",
+            "entry 2 (`m2=2`): 2 is out of range",
         ),
         (vec!["--fmcv", "m1"], "expected muscle=value"),
         (vec!["--fmcv", "m1:middle=1"], "unknown side `middle`"),
@@ -764,7 +768,7 @@ fn render_errors_name_the_flag_and_what_is_valid() {
         (vec!["--supersample", "9"], "1 (no anti-aliasing) to 4"),
         (vec!["--size", "4096", "--supersample", "2"], "--size/--supersample: size 4096 x supersample 2 = 8192 samples per side is more than 4096"),
         (vec!["--anger", "1.5"], "--anger"),
-        (vec!["--view", "side"], "front, three-quarter"),
+        (vec!["--view", "side"], "expected front or three-quarter"),
     ] {
         let mut a = vec!["render"];
         a.extend(args.iter());
@@ -2232,7 +2236,10 @@ fn obj_export_is_the_posed_face_with_colours() {
             ],
             "OBJ holds one posed face",
         ),
-        (vec!["export", "--format", "stl", "-o", "x.stl"], "glb, obj"),
+        (
+            vec!["export", "--format", "stl", "-o", "x.stl"],
+            "unknown format `stl`; expected glb or obj",
+        ),
     ] {
         let o = run(&args);
         no_panic(&o);

@@ -1,0 +1,334 @@
+//! Values that the command line and the HTTP API both accept, parsed and
+//! checked in one place, so that a bad value gets the same message from
+//! both front ends. A message carries the offending input and says what
+//! would be valid; the CLI wraps it in clap's `invalid value 'X' for
+//! '--flag'`, the server in ``query `name`: `` or ``field `name`: ``.
+//!
+//! Numbers in messages are printed from the parsed value (`1.5`,
+//! `1000000000`), so `--anger 1.5` and `{"anger": 1.5}` read the same.
+
+use std::fmt;
+use std::ops::RangeInclusive;
+
+use expression::{Emotion, Esv, Fmcv, Muscle};
+use face::Side;
+use serde_json::Value;
+
+use crate::draw::View;
+
+/// A value that is not valid, with the message saying why.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ParamError(pub String);
+
+impl fmt::Display for ParamError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for ParamError {}
+
+fn bad(message: String) -> ParamError {
+    ParamError(message)
+}
+
+/// Image width and height in pixels.
+pub const SIZE: RangeInclusive<u32> = 16..=4096;
+/// Samples per pixel along each axis.
+pub const SUPERSAMPLE: RangeInclusive<u32> = 1..=4;
+/// Frames per second of an animation or a sampled timeline.
+pub const FPS: RangeInclusive<u32> = 1..=100;
+/// Anti-aliasing of a single rendered face, on the CLI and over HTTP.
+pub const RENDER_SUPERSAMPLE: u32 = 3;
+
+/// `--size`, `?size=`.
+pub fn size(s: &str) -> Result<u32, ParamError> {
+    match s.trim().parse::<u32>() {
+        Ok(n) if SIZE.contains(&n) => Ok(n),
+        _ => Err(bad(format!(
+            "expected a pixel size from {} to {}, found `{s}`",
+            SIZE.start(),
+            SIZE.end()
+        ))),
+    }
+}
+
+/// `--supersample`, `?supersample=`.
+pub fn supersample(s: &str) -> Result<u32, ParamError> {
+    match s.trim().parse::<u32>() {
+        Ok(n) if SUPERSAMPLE.contains(&n) => Ok(n),
+        _ => Err(bad(format!(
+            "expected {} (no anti-aliasing) to {} samples per axis, found `{s}`",
+            SUPERSAMPLE.start(),
+            SUPERSAMPLE.end()
+        ))),
+    }
+}
+
+/// `--fps`, `?fps=`.
+pub fn fps(s: &str) -> Result<u32, ParamError> {
+    match s.trim().parse::<u32>() {
+        Ok(n) if FPS.contains(&n) => Ok(n),
+        _ => Err(bad(format!(
+            "expected a whole number of frames per second from {} to {}, found `{s}`",
+            FPS.start(),
+            FPS.end()
+        ))),
+    }
+}
+
+/// `--view`, `?view=`.
+pub fn view(s: &str) -> Result<View, ParamError> {
+    match s.trim() {
+        "front" => Ok(View::Front),
+        "three-quarter" => Ok(View::ThreeQuarter),
+        _ => Err(bad(format!(
+            "unknown view `{s}`; expected front or three-quarter"
+        ))),
+    }
+}
+
+/// A file format of `export`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ExportFormat {
+    /// Binary glTF 2.0.
+    Glb,
+    /// Wavefront OBJ with vertex colours.
+    Obj,
+}
+
+/// `--format`, `?format=`.
+pub fn export_format(s: &str) -> Result<ExportFormat, ParamError> {
+    match s.trim() {
+        "glb" => Ok(ExportFormat::Glb),
+        "obj" => Ok(ExportFormat::Obj),
+        _ => Err(bad(format!("unknown format `{s}`; expected glb or obj"))),
+    }
+}
+
+/// What a number in `[0, 1]` stands for, in messages.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Unit {
+    Intensity,
+    Contraction,
+}
+
+impl Unit {
+    fn what(self) -> &'static str {
+        match self {
+            Unit::Intensity => "an intensity",
+            Unit::Contraction => "a contraction",
+        }
+    }
+}
+
+fn in_unit(x: f64, unit: Unit) -> Result<f64, ParamError> {
+    if x.is_finite() && (0.0..=1.0).contains(&x) {
+        Ok(x)
+    } else {
+        Err(bad(format!(
+            "{x} is out of range; {} is a number in [0, 1]",
+            unit.what()
+        )))
+    }
+}
+
+fn not_a_number(found: &str) -> ParamError {
+    bad(format!("expected a number in [0, 1], found `{found}`"))
+}
+
+/// A number in `[0, 1]` from text (`--anger 0.8`, `m1=0.8`).
+pub fn unit_text(s: &str, unit: Unit) -> Result<f64, ParamError> {
+    let x: f64 = s.trim().parse().map_err(|_| not_a_number(s.trim()))?;
+    in_unit(x, unit)
+}
+
+/// A number in `[0, 1]` from JSON (`{"anger": 0.8}`).
+pub fn unit_json(v: &Value, unit: Unit) -> Result<f64, ParamError> {
+    match v {
+        Value::Number(n) => in_unit(n.as_f64().unwrap_or(f64::NAN), unit),
+        Value::String(s) => Err(not_a_number(s)),
+        other => Err(not_a_number(&other.to_string())),
+    }
+}
+
+/// An emotion intensity flag (`--anger 0.8`).
+pub fn intensity(s: &str) -> Result<f64, ParamError> {
+    unit_text(s, Unit::Intensity)
+}
+
+/// A muscle by id (`zygomatic_major`), table column (`m1`) or `jaw`.
+pub fn muscle(s: &str) -> Result<Muscle, ParamError> {
+    s.trim().parse::<Muscle>().map_err(|e| bad(e.to_string()))
+}
+
+/// One `muscle[:side]=value` of a muscle list.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MuscleSetting {
+    pub muscle: Muscle,
+    /// `None`: both sides.
+    pub side: Option<Side>,
+    pub value: f32,
+}
+
+/// A parsed muscle list (`--fmcv`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct MuscleSettings(pub Vec<MuscleSetting>);
+
+/// `--fmcv` text: comma-separated `muscle=value` pairs, a muscle named by
+/// id (`zygomatic_major`), table column (`m1`) or `jaw`, with an optional
+/// `:left` or `:right`.
+pub fn muscle_list(text: &str) -> Result<MuscleSettings, ParamError> {
+    let mut out = Vec::new();
+    for (k, item) in text.split(',').enumerate() {
+        let item = item.trim();
+        if item.is_empty() {
+            continue;
+        }
+        let at = format!("entry {} (`{item}`)", k + 1);
+        let (name, value) = item.split_once('=').ok_or_else(|| {
+            bad(format!(
+                "{at}: expected muscle=value, e.g. m1=0.8 or jaw=0.3"
+            ))
+        })?;
+        let (name, side) = match name.trim().split_once(':') {
+            Some((n, "left")) => (n, Some(Side::Left)),
+            Some((n, "right")) => (n, Some(Side::Right)),
+            Some((_, s)) => {
+                return Err(bad(format!(
+                    "{at}: unknown side `{s}`; expected `left` or `right`"
+                )))
+            }
+            None => (name.trim(), None),
+        };
+        let muscle = muscle(name).map_err(|e| bad(format!("{at}: {e}")))?;
+        let value = unit_text(value, Unit::Contraction).map_err(|e| bad(format!("{at}: {e}")))?;
+        if muscle.is_jaw() && side.is_some() {
+            return Err(bad(format!("{at}: the jaw has no sides; write jaw=VALUE")));
+        }
+        out.push(MuscleSetting {
+            muscle,
+            side,
+            value: value as f32,
+        });
+    }
+    if out.is_empty() {
+        return Err(bad(
+            "no muscles given; expected e.g. --fmcv m1=0.8,m17=0.5,jaw=0.2".into(),
+        ));
+    }
+    Ok(MuscleSettings(out))
+}
+
+/// A bad field of a JSON request: which one (`anger`, `fmcv.m1`; none for
+/// the whole body) and why.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FieldError {
+    pub field: Option<String>,
+    pub message: String,
+}
+
+impl fmt::Display for FieldError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match &self.field {
+            Some(field) => write!(f, "field `{field}`: {}", self.message),
+            None => f.write_str(&self.message),
+        }
+    }
+}
+
+fn field_error(field: &str, e: ParamError) -> FieldError {
+    FieldError {
+        field: Some(field.to_string()),
+        message: e.0,
+    }
+}
+
+fn whole(message: String) -> FieldError {
+    FieldError {
+        field: None,
+        message,
+    }
+}
+
+/// What a request asks for: emotions through the rules, or muscles set
+/// directly.
+#[derive(Debug, Clone)]
+pub enum Input {
+    Esv(Esv),
+    Muscles(Fmcv),
+}
+
+/// Parses JSON text, locating a syntax error by line and column.
+pub fn json(text: &[u8]) -> Result<Value, FieldError> {
+    serde_json::from_slice(text).map_err(|e| {
+        let msg = e.to_string();
+        let msg = msg
+            .rsplit_once(" at line ")
+            .map_or(msg.as_str(), |(m, _)| m);
+        whole(format!(
+            "malformed JSON at line {} column {}: {msg}",
+            e.line(),
+            e.column()
+        ))
+    })
+}
+
+/// An ESV object (`{"happiness": 0.8}`, missing emotions 0).
+pub fn esv(v: &Value) -> Result<Esv, FieldError> {
+    esv_fields(object(v)?, "")
+}
+
+/// An ESV object, or a muscle object (`{"fmcv": {"m1": 0.8, "jaw": 0.2}}`).
+pub fn input(v: &Value) -> Result<Input, FieldError> {
+    let map = object(v)?;
+    let Some(m) = map.get("fmcv") else {
+        return esv_fields(map, " or fmcv").map(Input::Esv);
+    };
+    if let Some(other) = map.keys().find(|k| *k != "fmcv") {
+        return Err(field_error(
+            other,
+            bad("give either emotions or `fmcv`, not both".into()),
+        ));
+    }
+    let Value::Object(values) = m else {
+        return Err(field_error(
+            "fmcv",
+            bad(format!("expected an object of muscle values, found {m}")),
+        ));
+    };
+    let mut fmcv = Fmcv::NEUTRAL;
+    for (k, x) in values {
+        let field = format!("fmcv.{k}");
+        let m = muscle(k).map_err(|e| field_error(&field, e))?;
+        let x = unit_json(x, Unit::Contraction).map_err(|e| field_error(&field, e))?;
+        fmcv = fmcv.with(m, x).expect("checked range");
+    }
+    Ok(Input::Muscles(fmcv))
+}
+
+fn object(v: &Value) -> Result<&serde_json::Map<String, Value>, FieldError> {
+    match v {
+        Value::Object(map) => Ok(map),
+        _ => Err(whole(format!(
+            "expected a JSON object such as {{\"happiness\": 0.8}}, found {v}"
+        ))),
+    }
+}
+
+fn esv_fields(map: &serde_json::Map<String, Value>, also: &str) -> Result<Esv, FieldError> {
+    let mut esv = Esv::NEUTRAL;
+    for (k, x) in map {
+        let e: Emotion = k.parse().map_err(|_| {
+            field_error(
+                k,
+                bad(format!(
+                    "unknown field; expected sadness, happiness, anger, fear, disgust, surprise{also}"
+                )),
+            )
+        })?;
+        let x = unit_json(x, Unit::Intensity).map_err(|e| field_error(k, e))?;
+        esv = esv.with(e, x).expect("checked range");
+    }
+    Ok(esv)
+}
