@@ -41,40 +41,41 @@ pub const FPS: RangeInclusive<u32> = 1..=100;
 /// Anti-aliasing of a single rendered face, on the CLI and over HTTP.
 pub const RENDER_SUPERSAMPLE: u32 = 3;
 
+/// A whole number in `range`, or the message `expected <what>, found `s``
+/// (`what` names the range's ends with `{lo}` and `{hi}`).
+fn whole_in(s: &str, range: &RangeInclusive<u32>, what: &str) -> Result<u32, ParamError> {
+    match s.trim().parse::<u32>() {
+        Ok(n) if range.contains(&n) => Ok(n),
+        _ => {
+            let what = what
+                .replace("{lo}", &range.start().to_string())
+                .replace("{hi}", &range.end().to_string());
+            Err(bad(format!("expected {what}, found `{s}`")))
+        }
+    }
+}
+
 /// `--size`, `?size=`.
 pub fn size(s: &str) -> Result<u32, ParamError> {
-    match s.trim().parse::<u32>() {
-        Ok(n) if SIZE.contains(&n) => Ok(n),
-        _ => Err(bad(format!(
-            "expected a pixel size from {} to {}, found `{s}`",
-            SIZE.start(),
-            SIZE.end()
-        ))),
-    }
+    whole_in(s, &SIZE, "a pixel size from {lo} to {hi}")
 }
 
 /// `--supersample`, `?supersample=`.
 pub fn supersample(s: &str) -> Result<u32, ParamError> {
-    match s.trim().parse::<u32>() {
-        Ok(n) if SUPERSAMPLE.contains(&n) => Ok(n),
-        _ => Err(bad(format!(
-            "expected {} (no anti-aliasing) to {} samples per axis, found `{s}`",
-            SUPERSAMPLE.start(),
-            SUPERSAMPLE.end()
-        ))),
-    }
+    whole_in(
+        s,
+        &SUPERSAMPLE,
+        "{lo} (no anti-aliasing) to {hi} samples per axis",
+    )
 }
 
 /// `--fps`, `?fps=`.
 pub fn fps(s: &str) -> Result<u32, ParamError> {
-    match s.trim().parse::<u32>() {
-        Ok(n) if FPS.contains(&n) => Ok(n),
-        _ => Err(bad(format!(
-            "expected a whole number of frames per second from {} to {}, found `{s}`",
-            FPS.start(),
-            FPS.end()
-        ))),
-    }
+    whole_in(
+        s,
+        &FPS,
+        "a whole number of frames per second from {lo} to {hi}",
+    )
 }
 
 /// `--view`, `?view=`.
