@@ -19,6 +19,7 @@
 
 mod display;
 mod fll_dir;
+mod performance;
 mod readback;
 mod rigs;
 mod source;
@@ -33,6 +34,7 @@ pub use model::{
     brow_lowerer_gain, Emotion, Esv, Fmcv, Muscle, OutOfRange, Region, UnknownEmotion,
     UnknownMuscle, BROW_ANTAGONISM, BROW_SHARING, FACIAL_MUSCLES,
 };
+pub use performance::{Performed, Performer};
 pub use rigs::{action_unit, action_units, arkit, ACTION_UNITS, ARKIT};
 pub use source::FileError;
 pub use speech::{

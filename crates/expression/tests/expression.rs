@@ -1093,3 +1093,36 @@ proptest! {
         let _ = VisemeTrack::parse(&v, "v.txt");
     }
 }
+
+/// The performance chain is felt -> display rules -> rules -> speech, the
+/// same values as running the steps by hand, frame by frame.
+#[test]
+fn a_performance_is_display_rules_then_the_rules_then_speech() {
+    use expression::{DisplayRules, Performer, Timeline, VisemeTrack};
+    let system = System::default();
+    let display = DisplayRules::load(&examples().join("display-rules.toml")).unwrap();
+    let track = VisemeTrack::load(&examples().join("visemes.txt")).unwrap();
+    let timeline = Timeline::load(&examples().join("timeline.toml")).unwrap();
+    let performer = Performer::new(&system)
+        .with_display(Some(&display))
+        .with_visemes(Some(&track));
+    let frames = performer.timeline(&timeline, 10.0);
+    assert_eq!(frames.len(), timeline.frame_times(10.0).len());
+    let mut spoke = false;
+    for p in &frames {
+        let felt = timeline.sample(p.time);
+        let displayed = display.apply(&felt);
+        let x = system.evaluate(&displayed);
+        assert_eq!(p.felt, felt);
+        assert_eq!(p.displayed, displayed);
+        assert_eq!(p.expression.fmcv, x.fmcv);
+        assert_eq!(p.fmcv, track.apply(&x.fmcv, p.time));
+        assert_eq!(p.speech, track.weight(p.time));
+        spoke |= p.speech > 0.0 && p.fmcv != x.fmcv;
+    }
+    assert!(spoke, "the viseme track changes some frame's mouth");
+    // Without display rules or speech, a performance is the rule system.
+    let plain = Performer::new(&system).show(&timeline.sample(2.0));
+    assert_eq!(plain.fmcv, system.evaluate(&timeline.sample(2.0)).fmcv);
+    assert_eq!(plain.speech, 0.0);
+}

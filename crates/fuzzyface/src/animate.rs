@@ -7,7 +7,7 @@ use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
-use expression::{DisplayRules, Esv, Expression, Fmcv, System, Timeline, VisemeTrack};
+use expression::{DisplayRules, System, Timeline, VisemeTrack};
 use std::sync::Arc;
 
 use face::{Activation, Face};
@@ -45,15 +45,7 @@ impl Output {
 
 /// One frame's expression: the felt and displayed ESV, the emotion's
 /// expression and the FMCV after speech.
-#[derive(Debug, Clone)]
-pub struct FrameState {
-    pub time: f64,
-    pub felt: Esv,
-    pub displayed: Esv,
-    pub expression: Expression,
-    pub speech: f64,
-    pub fmcv: Fmcv,
-}
+pub type FrameState = expression::Performed;
 
 /// Everything that turns a time into an FMCV.
 pub struct Script<'a> {
@@ -80,29 +72,12 @@ pub fn check_length(timeline: &Timeline, fps: u32) -> Result<(), String> {
 }
 
 impl Script<'_> {
+    /// Every frame at `fps` (see [`expression::Performer`]).
     pub fn states(&self, fps: u32) -> Vec<FrameState> {
-        let mut scratch = self.system.scratch();
-        self.timeline
-            .frame_times(fps as f64)
-            .into_iter()
-            .map(|t| {
-                let felt = self.timeline.sample(t);
-                let displayed = self.display.map_or(felt, |d| d.apply(&felt));
-                let expression = self.system.evaluate_with(&displayed, &mut scratch);
-                let (speech, fmcv) = match self.visemes {
-                    Some(v) => (v.weight(t), v.apply(&expression.fmcv, t)),
-                    None => (0.0, expression.fmcv),
-                };
-                FrameState {
-                    time: t,
-                    felt,
-                    displayed,
-                    expression,
-                    speech,
-                    fmcv,
-                }
-            })
-            .collect()
+        expression::Performer::new(self.system)
+            .with_display(self.display)
+            .with_visemes(self.visemes)
+            .timeline(self.timeline, fps as f64)
     }
 }
 

@@ -131,13 +131,16 @@ pub fn parse_input(text: &[u8]) -> Result<Input, ApiError> {
         .map_err(ApiError::from)
 }
 
-/// The CLI's JSON for an evaluation.
+/// The displayed ESV and the expression for `felt` (see
+/// [`expression::Performer`]).
 fn evaluate(state: &AppState, felt: &Esv) -> (Esv, Expression) {
-    let shown = state.display.as_ref().map_or(*felt, |d| d.apply(felt));
-    let x = state.system.evaluate(&shown);
-    (shown, x)
+    let p = expression::Performer::new(&state.system)
+        .with_display(state.display.as_ref())
+        .show(felt);
+    (p.displayed, p.expression)
 }
 
+/// The CLI's JSON for an evaluation.
 fn expression_json(state: &AppState, felt: &Esv, shown: &Esv, x: &Expression) -> String {
     let mut s = String::new();
     crate::wire::json_line(

@@ -19,7 +19,6 @@ pub fn esv_object(out: &mut String, esv: &Esv) {
     out.push('}');
 }
 
-/// `{"mode":...,"emotions":[...],"fmcv":{...}}` on one line.
 /// Which values `--output` asks for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Default)]
 pub enum Outputs {
@@ -69,6 +68,8 @@ pub fn rig_objects(out: &mut String, fmcv: &expression::Fmcv, sel: Outputs) {
     }
 }
 
+/// `{"mode":...,"emotions":[...],"fmcv":{...}}` on one line (with
+/// `shown`, the felt and displayed ESVs as well).
 pub fn json_line(out: &mut String, x: &Expression, shown: Option<(&Esv, &Esv)>, sel: Outputs) {
     let _ = write!(out, "{{\"mode\":\"{}\",\"emotions\":[", x.mode.name());
     for (i, e) in x.mode.emotions().iter().enumerate() {

@@ -84,8 +84,10 @@ pub fn export(args: &ExportArgs) -> Result<ExitCode> {
         first
     } else {
         let felt = args.emotions.esv()?;
-        let esv = display.as_ref().map_or(felt, |r| r.apply(&felt));
-        face::Activation::from_fmcv(&system.evaluate(&esv).fmcv)
+        let p = expression::Performer::new(&system)
+            .with_display(display.as_ref())
+            .show(&felt);
+        face::Activation::from_fmcv(&p.fmcv)
     };
     let bytes = match args.format {
         ExportFormat::Glb => crate::export::glb(

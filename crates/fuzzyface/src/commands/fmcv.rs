@@ -93,8 +93,10 @@ pub fn fmcv(args: &FmcvArgs) -> Result<ExitCode> {
         return stream(&system, rules.as_ref(), args.output);
     }
     let felt = args.emotions.esv()?;
-    let esv = rules.as_ref().map_or(felt, |r| r.apply(&felt));
-    let x = system.evaluate(&esv);
+    let p = expression::Performer::new(&system)
+        .with_display(rules.as_ref())
+        .show(&felt);
+    let (esv, x) = (p.displayed, p.expression);
     let shown = rules.as_ref().map(|_| (&felt, &esv));
     if args.json {
         let mut s = String::new();
@@ -131,6 +133,7 @@ pub fn stream(system: &System, rules: Option<&DisplayRules>, output: Outputs) ->
     let stdout = std::io::stdout();
     let mut out = std::io::BufWriter::with_capacity(1 << 16, stdout.lock());
     let mut scratch = system.scratch();
+    let performer = expression::Performer::new(system).with_display(rules);
     let mut line = String::new();
     let mut buf = String::new();
     let mut failed = 0usize;
@@ -148,9 +151,9 @@ pub fn stream(system: &System, rules: Option<&DisplayRules>, output: Outputs) ->
         buf.clear();
         match parse_line(text) {
             Ok(felt) => {
-                let esv = rules.map_or(felt, |r| r.apply(&felt));
-                let x = system.evaluate_with(&esv, &mut scratch);
-                json_line(&mut buf, &x, rules.map(|_| (&felt, &esv)), output);
+                let p = performer.perform(&felt, 0.0, &mut scratch);
+                let shown = rules.map(|_| (&felt, &p.displayed));
+                json_line(&mut buf, &p.expression, shown, output);
             }
             Err(e) => {
                 failed += 1;

@@ -45,12 +45,11 @@ pub fn render(args: &RenderArgs) -> Result<ExitCode> {
         None => {
             let system = system(&args.system)?;
             let felt = args.emotions.esv()?;
-            let esv = match args.display.load()? {
-                Some(r) => r.apply(&felt),
-                None => felt,
-            };
-            let x = system.evaluate(&esv);
-            face::Activation::from_fmcv(&x.fmcv)
+            let display = args.display.load()?;
+            let p = expression::Performer::new(&system)
+                .with_display(display.as_ref())
+                .show(&felt);
+            face::Activation::from_fmcv(&p.fmcv)
         }
     };
     let mut r = crate::draw::FaceRenderer::default();
