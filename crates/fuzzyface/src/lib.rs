@@ -10,5 +10,5 @@ pub mod export;
 pub mod figures;
 pub mod paper;
 pub mod params;
-pub mod serve;
+pub mod server;
 pub mod wire;

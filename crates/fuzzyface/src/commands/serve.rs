@@ -24,10 +24,10 @@ pub struct ServeArgs {
 pub fn serve(args: &ServeArgs) -> Result<ExitCode> {
     let system = system(&args.system)?;
     let display = args.display.load()?;
-    crate::serve::serve(
+    crate::server::serve(
         &args.host,
         args.port,
-        crate::serve::AppState::new(system, display),
+        crate::server::AppState::new(system, display),
     )?;
     Ok(ExitCode::SUCCESS)
 }

@@ -1,0 +1,289 @@
+//! The HTTP endpoints: evaluation, render, export, mesh, muscles, timeline,
+//! presets and the page.
+
+use std::fmt::Write as _;
+use std::sync::Arc;
+
+use axum::body::Bytes;
+use axum::extract::rejection::BytesRejection;
+use axum::extract::{Query, State};
+use axum::http::{header, HeaderValue, StatusCode};
+use axum::response::{IntoResponse, Response};
+use expression::{Esv, Expression, Fmcv, Muscle, Timeline};
+use face::{vertex_normals, Activation, Face, Landmark};
+use glam::Vec3;
+use serde::Deserialize;
+use serde_json::Value;
+
+use super::*;
+use crate::draw::{FaceRenderer, View};
+use crate::params::{self, Input};
+
+/// The displayed ESV and the expression for `felt` (see
+/// [`expression::Performer`]).
+pub(super) fn evaluate(state: &AppState, felt: &Esv) -> (Esv, Expression) {
+    let p = expression::Performer::new(&state.system)
+        .with_display(state.display.as_ref())
+        .show(felt);
+    (p.displayed, p.expression)
+}
+
+/// The CLI's JSON for an evaluation.
+pub(super) fn expression_json(state: &AppState, felt: &Esv, shown: &Esv, x: &Expression) -> String {
+    let mut s = String::new();
+    crate::wire::json_line(
+        &mut s,
+        x,
+        state.display.as_ref().map(|_| (felt, shown)),
+        crate::wire::Outputs::Fmcv,
+    );
+    s
+}
+
+pub(super) fn muscles_only_json(fmcv: &Fmcv) -> String {
+    let mut s = String::from("{\"mode\":\"muscles\",\"emotions\":[]");
+    crate::wire::rig_objects(&mut s, fmcv, crate::wire::Outputs::Fmcv);
+    s.push('}');
+    s
+}
+
+pub(super) fn json_response(text: String) -> Response {
+    ([(header::CONTENT_TYPE, "application/json")], text).into_response()
+}
+
+pub(super) async fn api_fmcv(
+    State(state): State<Arc<AppState>>,
+    b: Result<Bytes, BytesRejection>,
+) -> Result<Response, ApiError> {
+    let b = body(b, JSON_LIMIT)?;
+    match parse_input(&b)? {
+        Input::Esv(felt) => {
+            let (shown, x) = evaluate(&state, &felt);
+            Ok(json_response(expression_json(&state, &felt, &shown, &x)))
+        }
+        Input::Muscles(..) => Err(ApiError::bad(
+            "field `fmcv`: /api/fmcv computes the FMCV from emotions; send an ESV such as {\"happiness\": 0.8}",
+            Some("fmcv"),
+        )),
+    }
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RenderQuery {
+    size: Option<String>,
+    view: Option<String>,
+    supersample: Option<String>,
+}
+
+pub(super) fn activation(state: &AppState, input: &Input) -> Activation {
+    match input {
+        Input::Esv(felt) => Activation::from_fmcv(&evaluate(state, felt).1.fmcv),
+        Input::Muscles(f) => Activation::from_fmcv(f),
+    }
+}
+
+pub(super) async fn api_render(
+    State(state): State<Arc<AppState>>,
+    q: Result<Query<RenderQuery>, axum::extract::rejection::QueryRejection>,
+    b: Result<Bytes, BytesRejection>,
+) -> Result<Response, ApiError> {
+    let q = query(q)?;
+    let input = body_input(b)?;
+    let size = query_param(q.size.as_deref(), "size", params::size)?.unwrap_or(512);
+    let supersample = query_param(q.supersample.as_deref(), "supersample", params::supersample)?
+        .unwrap_or(params::RENDER_SUPERSAMPLE);
+    let view = query_param(q.view.as_deref(), "view", params::view)?.unwrap_or(View::Front);
+    let options = crate::figures::options(size, supersample, false)
+        .map_err(|e| ApiError::bad(format!("query `supersample`: {e}"), Some("supersample")))?;
+    let a = activation(&state, &input);
+    let face = state.face.clone();
+    let png = tokio::task::spawn_blocking(move || {
+        let mut r = FaceRenderer::new(face);
+        r.render(&a, view, &options).encode_png()
+    })
+    .await
+    .map_err(|e| internal("render", e))?
+    .map_err(|e| internal("PNG encoding", e))?;
+    Ok(([(header::CONTENT_TYPE, "image/png")], png).into_response())
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct ExportQuery {
+    format: Option<String>,
+}
+
+/// The posed face as a file: `.glb` (morph targets, jaw joint, this pose
+/// as the default weights) or `.obj`.
+pub(super) async fn api_export(
+    State(state): State<Arc<AppState>>,
+    q: Result<Query<ExportQuery>, axum::extract::rejection::QueryRejection>,
+    b: Result<Bytes, BytesRejection>,
+) -> Result<Response, ApiError> {
+    let q = query(q)?;
+    let input = body_input(b)?;
+    let glb = query_param(q.format.as_deref(), "format", params::export_format)?
+        .unwrap_or(params::ExportFormat::Glb)
+        == params::ExportFormat::Glb;
+    let a = activation(&state, &input);
+    let face = state.face.clone();
+    let bytes = tokio::task::spawn_blocking(move || {
+        if glb {
+            crate::export::glb(&face, &a, None)
+        } else {
+            crate::export::obj(&face, &a).into_bytes()
+        }
+    })
+    .await
+    .map_err(|e| internal("export", e))?;
+    let (ctype, name) = if glb {
+        (
+            "model/gltf-binary",
+            "attachment; filename=\"fuzzyface.glb\"",
+        )
+    } else {
+        ("model/obj", "attachment; filename=\"fuzzyface.obj\"")
+    };
+    Ok((
+        [
+            (header::CONTENT_TYPE, ctype),
+            (header::CONTENT_DISPOSITION, name),
+        ],
+        bytes,
+    )
+        .into_response())
+}
+
+pub(super) fn mesh_json(face: &Face) -> String {
+    let mesh = face.mesh();
+    let mut normals = Vec::new();
+    vertex_normals(&mesh.positions, &mesh.triangles, &mut normals);
+    let flat = |v: &[Vec3], out: &mut String| {
+        out.push('[');
+        for (i, p) in v.iter().enumerate() {
+            if i > 0 {
+                out.push(',');
+            }
+            let _ = write!(out, "{},{},{}", p.x, p.y, p.z);
+        }
+        out.push(']');
+    };
+    let mut s = String::from("{\"units\":\"cm\",\"axes\":\"+x subject's left, +y up, +z toward the viewer\",\"vertices\":");
+    let _ = write!(s, "{},\"positions\":", mesh.positions.len());
+    flat(&mesh.positions, &mut s);
+    s.push_str(",\"normals\":");
+    flat(&normals, &mut s);
+    s.push_str(",\"colors\":");
+    flat(&mesh.colors, &mut s);
+    s.push_str(",\"indices\":[");
+    for (i, t) in mesh.triangles.iter().enumerate() {
+        if i > 0 {
+            s.push(',');
+        }
+        let _ = write!(s, "{},{},{}", t[0], t[1], t[2]);
+    }
+    let _ = write!(s, "],\"one_sided\":{},\"landmarks\":{{", mesh.one_sided);
+    for (i, l) in Landmark::all().iter().enumerate() {
+        if i > 0 {
+            s.push(',');
+        }
+        let _ = write!(s, "\"{}\":{}", l.id(), face.landmark(*l));
+    }
+    s.push_str("}}");
+    s
+}
+
+pub(super) fn muscles_json() -> String {
+    let list: Vec<Value> = Muscle::ALL
+        .iter()
+        .map(|m| {
+            serde_json::json!({
+                "id": m.id(),
+                "column": m.column(),
+                "number": m.paper_number(),
+                "region": format!("{:?}", m.region()).to_lowercase(),
+                "action_units": m.action_units(),
+                "paired": m.is_paired(),
+            })
+        })
+        .collect();
+    Value::Array(list).to_string()
+}
+
+pub(super) async fn api_mesh(State(state): State<Arc<AppState>>) -> Response {
+    json_bytes(state.mesh_json.clone())
+}
+
+pub(super) async fn api_muscles(State(state): State<Arc<AppState>>) -> Response {
+    json_bytes(state.muscles_json.clone())
+}
+
+pub(super) fn json_bytes(b: Bytes) -> Response {
+    ([(header::CONTENT_TYPE, "application/json")], b).into_response()
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct TimelineQuery {
+    fps: Option<String>,
+}
+
+/// Samples an uploaded timeline: `{"duration","fps","frames":[{"time","esv"}]}`.
+pub(super) async fn api_timeline(
+    q: Result<Query<TimelineQuery>, axum::extract::rejection::QueryRejection>,
+    b: Result<Bytes, BytesRejection>,
+) -> Result<Response, ApiError> {
+    let q = query(q)?;
+    let b = body(b, TIMELINE_LIMIT)?;
+    let fps = query_param(q.fps.as_deref(), "fps", params::fps)?.unwrap_or(25);
+    let text = std::str::from_utf8(&b)
+        .map_err(|_| ApiError::bad("the timeline is not UTF-8 text", None))?;
+    let t = Timeline::parse(text, "timeline.toml").map_err(|e| ApiError {
+        status: StatusCode::BAD_REQUEST,
+        field: (!e.field.is_empty()).then(|| e.field.clone()),
+        message: e.to_string(),
+    })?;
+    crate::animate::check_length(&t, fps).map_err(|e| ApiError::bad(e, Some("duration")))?;
+    let mut s = String::new();
+    let _ = write!(
+        s,
+        "{{\"duration\":{:?},\"fps\":{fps},\"frames\":[",
+        t.duration
+    );
+    for (i, time) in t.frame_times(fps as f64).into_iter().enumerate() {
+        if i > 0 {
+            s.push(',');
+        }
+        let _ = write!(s, "{{\"time\":{time:?},\"esv\":");
+        crate::wire::esv_object(&mut s, &t.sample(time));
+        s.push('}');
+    }
+    s.push_str("]}");
+    Ok(json_response(s))
+}
+
+pub(super) async fn example_timeline() -> Response {
+    (
+        [(header::CONTENT_TYPE, "text/plain; charset=utf-8")],
+        EXAMPLE_TIMELINE,
+    )
+        .into_response()
+}
+
+pub(super) async fn presets() -> Response {
+    let list: Vec<Value> = crate::paper::paper_examples()
+        .into_iter()
+        .map(|(label, esv)| {
+            serde_json::json!({"label": label, "esv": crate::figures::esv_json(&esv)})
+        })
+        .collect();
+    json_response(Value::Array(list).to_string())
+}
+
+pub(super) async fn page() -> Response {
+    let mut r = ([(header::CONTENT_TYPE, "text/html; charset=utf-8")], PAGE).into_response();
+    r.headers_mut()
+        .insert(header::CACHE_CONTROL, HeaderValue::from_static("no-store"));
+    r
+}

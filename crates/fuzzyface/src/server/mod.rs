@@ -1,0 +1,210 @@
+//! `fuzzyface serve`: the live viewer page and the HTTP + WebSocket API.
+//! This module holds the state, the router, the errors and the request
+//! helpers; [`api`] the endpoints, [`ws`] the WebSocket.
+
+use std::net::SocketAddr;
+use std::sync::Arc;
+
+use anyhow::{Context, Result};
+use axum::body::Bytes;
+use axum::extract::rejection::BytesRejection;
+use axum::extract::{DefaultBodyLimit, Query};
+use axum::http::{header, StatusCode};
+use axum::response::{IntoResponse, Response};
+use axum::routing::{get, post};
+use axum::Router;
+use expression::{DisplayRules, Esv, System};
+use face::Face;
+use serde_json::{Map, Value};
+
+use crate::params::{self, FieldError, Input};
+
+/// Largest JSON body accepted.
+pub const JSON_LIMIT: usize = 64 * 1024;
+/// Largest timeline accepted.
+pub const TIMELINE_LIMIT: usize = 1024 * 1024;
+
+mod api;
+mod ws;
+
+use api::*;
+use ws::ws;
+
+const PAGE: &str = include_str!("viewer.html");
+const EXAMPLE_TIMELINE: &str = include_str!("../../data/timeline.toml");
+
+pub struct AppState {
+    pub system: System,
+    pub face: Arc<Face>,
+    pub display: Option<DisplayRules>,
+    /// Built once; cloning `Bytes` shares the buffer.
+    mesh_json: Bytes,
+    muscles_json: Bytes,
+}
+
+impl AppState {
+    pub fn new(system: System, display: Option<DisplayRules>) -> AppState {
+        let face = Arc::new(Face::new());
+        let mesh_json = Bytes::from(mesh_json(&face));
+        let muscles_json = Bytes::from(muscles_json());
+        AppState {
+            system,
+            face,
+            display,
+            mesh_json,
+            muscles_json,
+        }
+    }
+}
+
+/// An API error: status and a JSON body naming the field.
+#[derive(Debug)]
+pub struct ApiError {
+    status: StatusCode,
+    message: String,
+    field: Option<String>,
+}
+
+impl ApiError {
+    fn bad(message: impl Into<String>, field: Option<&str>) -> ApiError {
+        ApiError {
+            status: StatusCode::BAD_REQUEST,
+            message: message.into(),
+            field: field.map(str::to_string),
+        }
+    }
+
+    fn json(&self) -> String {
+        let mut m = Map::new();
+        m.insert("error".into(), Value::String(self.message.clone()));
+        if let Some(f) = &self.field {
+            m.insert("field".into(), Value::String(f.clone()));
+        }
+        Value::Object(m).to_string()
+    }
+}
+
+impl From<FieldError> for ApiError {
+    fn from(e: FieldError) -> ApiError {
+        ApiError::bad(e.to_string(), e.field.as_deref())
+    }
+}
+
+/// An optional query parameter through its [`crate::params`] parser; a bad
+/// value is ``query `name`: `` and the parser's message.
+fn query_param<T>(
+    value: Option<&str>,
+    name: &str,
+    parse: impl Fn(&str) -> Result<T, params::ParamError>,
+) -> Result<Option<T>, ApiError> {
+    value
+        .map(|v| parse(v).map_err(|e| ApiError::bad(format!("query `{name}`: {e}"), Some(name))))
+        .transpose()
+}
+
+impl IntoResponse for ApiError {
+    fn into_response(self) -> Response {
+        let body = self.json();
+        (
+            self.status,
+            [(header::CONTENT_TYPE, "application/json")],
+            body,
+        )
+            .into_response()
+    }
+}
+
+fn body(b: Result<Bytes, BytesRejection>, limit: usize) -> Result<Bytes, ApiError> {
+    match b {
+        Ok(b) => Ok(b),
+        Err(e) if e.status() == StatusCode::PAYLOAD_TOO_LARGE => Err(ApiError {
+            status: StatusCode::PAYLOAD_TOO_LARGE,
+            message: format!("the body is larger than the limit of {limit} bytes"),
+            field: None,
+        }),
+        Err(e) => Err(ApiError::bad(format!("cannot read the body: {e}"), None)),
+    }
+}
+
+/// Parses a request body: an ESV object or a muscle object (see
+/// [`crate::params::input`]).
+pub fn parse_input(text: &[u8]) -> Result<Input, ApiError> {
+    params::json(text)
+        .and_then(|v| params::input(&v))
+        .map_err(ApiError::from)
+}
+
+fn query<T>(q: Result<Query<T>, axum::extract::rejection::QueryRejection>) -> Result<T, ApiError> {
+    q.map(|Query(q)| q)
+        .map_err(|e| ApiError::bad(format!("bad query: {}", e.body_text()), None))
+}
+
+/// An ESV or FMCV body; an empty body is the neutral face.
+fn body_input(b: Result<Bytes, BytesRejection>) -> Result<Input, ApiError> {
+    let b = body(b, JSON_LIMIT)?;
+    if b.iter().all(u8::is_ascii_whitespace) {
+        Ok(Input::Esv(Esv::NEUTRAL))
+    } else {
+        parse_input(&b)
+    }
+}
+
+fn internal(what: &str, e: impl std::fmt::Display) -> ApiError {
+    ApiError {
+        status: StatusCode::INTERNAL_SERVER_ERROR,
+        message: format!("{what} failed: {e}"),
+        field: None,
+    }
+}
+
+pub fn router(state: Arc<AppState>) -> Router {
+    Router::new()
+        .route("/", get(page))
+        .route("/favicon.ico", get(|| async { StatusCode::NO_CONTENT }))
+        .route("/api/fmcv", post(api_fmcv))
+        .route("/api/render", post(api_render))
+        .route("/api/export", post(api_export))
+        .route("/api/mesh", get(api_mesh))
+        .route("/api/muscles", get(api_muscles))
+        .route("/api/presets", get(presets))
+        .route("/api/examples/timeline", get(example_timeline))
+        .route(
+            "/api/timeline",
+            post(api_timeline).layer(DefaultBodyLimit::max(TIMELINE_LIMIT)),
+        )
+        .route("/ws", get(ws))
+        .layer(DefaultBodyLimit::max(JSON_LIMIT))
+        .with_state(state)
+}
+
+/// Runs the server until Ctrl-C.
+pub fn serve(host: &str, port: u16, state: AppState) -> Result<()> {
+    let rt = tokio::runtime::Builder::new_multi_thread()
+        .enable_all()
+        .build()
+        .context("cannot start the async runtime")?;
+    rt.block_on(async move {
+        let listener = tokio::net::TcpListener::bind((host, port))
+            .await
+            .with_context(|| format!("cannot listen on {host}:{port}"))?;
+        let addr: SocketAddr = listener.local_addr()?;
+        let note = if addr.ip().is_loopback() {
+            "only this machine can connect"
+        } else {
+            "other machines can connect"
+        };
+        println!(
+            "fuzzyface viewer at http://{addr}/ (bound to {}, {note}; Ctrl-C stops)",
+            addr.ip()
+        );
+        use std::io::Write as _;
+        std::io::stdout().flush().ok();
+        axum::serve(listener, router(Arc::new(state)))
+            .with_graceful_shutdown(async {
+                tokio::signal::ctrl_c().await.ok();
+                println!("shutting down");
+            })
+            .await
+            .context("server error")
+    })
+}
