@@ -24,13 +24,62 @@ impl View {
         }
     }
 
-    pub fn camera(self) -> Camera {
-        let target = Vec3::new(0.0, -1.6, 2.0);
-        match self {
-            View::Front => Camera::orbit(target, 80.0, 0.0, 2.0, 19.0),
-            View::ThreeQuarter => Camera::orbit(target, 80.0, 35.0, 6.0, 19.0),
+    /// Where the camera orbits: the one place the framing of renders,
+    /// benchmarks and the browser viewer is defined.
+    pub fn orbit(self) -> Orbit {
+        let (yaw, pitch) = match self {
+            View::Front => (0.0, 2.0),
+            View::ThreeQuarter => (35.0, 6.0),
+        };
+        Orbit {
+            target: Vec3::new(0.0, -1.6, 2.0),
+            distance: 80.0,
+            yaw,
+            pitch,
+            fov_y: 19.0,
         }
     }
+
+    pub fn camera(self) -> Camera {
+        let o = self.orbit();
+        Camera::orbit(o.target, o.distance, o.yaw, o.pitch, o.fov_y)
+    }
+}
+
+/// A camera orbiting `target` at `distance` (cm), turned `yaw` degrees
+/// toward the subject's left and `pitch` degrees up, with a vertical field
+/// of view of `fov_y` degrees (see [`render::Camera::orbit`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Orbit {
+    pub target: Vec3,
+    pub distance: f32,
+    pub yaw: f32,
+    pub pitch: f32,
+    pub fov_y: f32,
+}
+
+/// The front view's orbit and the renderer's default lighting, as JSON for
+/// the browser viewer, which draws with them.
+pub fn viewer_settings() -> serde_json::Value {
+    let o = View::Front.orbit();
+    let l = render::Lighting::default();
+    let v = |v: Vec3| [v.x, v.y, v.z];
+    serde_json::json!({
+        "camera": {
+            "target": v(o.target),
+            "distance": o.distance,
+            "yaw": o.yaw,
+            "pitch": o.pitch,
+            "fov_y": o.fov_y,
+        },
+        "lighting": {
+            "key": {"direction": v(l.key.direction), "color": v(l.key.color)},
+            "fill": {"direction": v(l.fill.direction), "color": v(l.fill.color)},
+            "ambient": v(l.ambient),
+            "specular": l.specular,
+            "shininess": l.shininess,
+        },
+    })
 }
 
 /// Poses and renders the face; keeps its buffers between frames.

@@ -190,7 +190,14 @@ pub(super) fn mesh_json(face: &Face) -> String {
         }
         let _ = write!(s, "\"{}\":{}", l.id(), face.landmark(*l));
     }
-    s.push_str("}}");
+    s.push('}');
+    // The camera and the lights the renders use, for the viewer.
+    if let Value::Object(settings) = crate::draw::viewer_settings() {
+        for (k, v) in settings {
+            let _ = write!(s, ",\"{k}\":{v}");
+        }
+    }
+    s.push('}');
     s
 }
 
