@@ -1,0 +1,182 @@
+//! Fmcv.
+
+use super::*;
+
+pub(crate) fn json(args: &[&str]) -> Value {
+    let o = run(args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    serde_json::from_str(&stdout(&o)).unwrap()
+}
+
+#[test]
+pub(crate) fn fmcv_json_has_mode_emotions_and_all_18_muscles() {
+    let v = json(&["fmcv", "--sadness", "0.7", "--fear", "0.3", "--json"]);
+    assert_eq!(v["mode"], "blend");
+    assert_eq!(v["emotions"], serde_json::json!(["sadness", "fear"]));
+    let f = v["fmcv"].as_object().unwrap();
+    assert_eq!(f.len(), 18);
+    assert_eq!(f.keys().next().unwrap(), "zygomatic_major");
+    assert!(f.contains_key("jaw"));
+    assert!(f["frontalis_medialis"].as_f64().unwrap() > 0.5);
+    assert_eq!(f["zygomatic_major"].as_f64().unwrap(), 0.0);
+
+    let n = json(&["fmcv", "--json"]);
+    assert_eq!(n["mode"], "neutral");
+    assert!(n["fmcv"]
+        .as_object()
+        .unwrap()
+        .values()
+        .all(|x| x.as_f64() == Some(0.0)));
+}
+
+#[test]
+pub(crate) fn fmcv_table_is_readable() {
+    let o = run(&["fmcv", "--happiness", "0.8"]);
+    assert!(o.status.success());
+    let s = stdout(&o);
+    assert!(s.contains("mode      single"), "{s}");
+    assert!(s.contains("emotions  happiness 0.800"), "{s}");
+    assert!(
+        s.lines().any(|l| l.starts_with("m1   zygomatic_major")),
+        "{s}"
+    );
+    assert_eq!(s.lines().filter(|l| l.contains(" AU")).count(), 18, "{s}");
+}
+
+#[test]
+pub(crate) fn threshold_and_seed_flags() {
+    // 0.15 is above the default threshold 0.1 but not above 0.2.
+    let strict = |args: &[&str]| {
+        let mut a = vec!["fmcv", "--strict-paper", "--json"];
+        a.extend(args);
+        json(&a)
+    };
+    assert_eq!(strict(&["--anger", "0.15"])["mode"], "single");
+    assert_eq!(
+        strict(&["--anger", "0.15", "--threshold", "0.2"])["mode"],
+        "neutral"
+    );
+    // Smooth (default): with the threshold at 0.1, 0.15 is a quarter into
+    // the band 0.1..0.3, so anger shows at a quarter of its single-mode
+    // strength; with the threshold at 0.2 it does not show.
+    let full = strict(&["--anger", "0.15"]);
+    let faded = json(&["fmcv", "--anger", "0.15", "--json"]);
+    assert_eq!(faded["mode"], "single");
+    assert_eq!(
+        json(&["fmcv", "--anger", "0.15", "--threshold", "0.2", "--json"])["mode"],
+        "neutral"
+    );
+    let (f, s) = (
+        full["fmcv"]["corrugator_supercilii"].as_f64().unwrap(),
+        faded["fmcv"]["corrugator_supercilii"].as_f64().unwrap(),
+    );
+    assert!(f > 0.0 && (s - 0.25 * f).abs() < 1e-9, "{f} {s}");
+    // A three-way tie: the seed decides, reproducibly.
+    let pick = |seed: &str| {
+        json(&[
+            "fmcv",
+            "--sadness",
+            "0.5",
+            "--anger",
+            "0.5",
+            "--fear",
+            "0.5",
+            "--seed",
+            seed,
+            "--strict-paper",
+            "--json",
+        ])["emotions"]
+            .clone()
+    };
+    let picks: std::collections::BTreeSet<String> =
+        (0..20).map(|s| pick(&s.to_string()).to_string()).collect();
+    assert!(
+        picks.len() > 1,
+        "different seeds pick different pairs: {picks:?}"
+    );
+    assert_eq!(pick("7"), pick("7"));
+}
+
+#[test]
+pub(crate) fn bad_flag_values_are_clear_errors() {
+    for (args, want) in [
+        (vec!["fmcv", "--sadness", "NaN"], "--sadness"),
+        (vec!["fmcv", "--fear", "-0.2"], "--fear"),
+        (vec!["fmcv", "--anger", "1.5"], "[0, 1]"),
+        (vec!["fmcv", "--joy", "0.5"], "--joy"),
+        (vec!["fmcv", "--defuzz", "sampled:0"], "positive"),
+        (vec!["fmcv", "--defuzz", "cog"], "exact"),
+        (vec!["fmcv", "--threshold", "2"], "[0, 1)"),
+    ] {
+        let o = run(&args);
+        no_panic(&o);
+        assert!(!o.status.success(), "{args:?} should fail");
+        assert!(stderr(&o).contains(want), "{args:?}: {}", stderr(&o));
+    }
+}
+
+#[test]
+pub(crate) fn jsonl_stream_reports_bad_lines_and_goes_on() {
+    let input = "{\"sadness\":0.7,\"fear\":0.3}\n\
+                 not json\n\
+                 {\"joy\":0.5}\n\
+                 {\"anger\":1.5}\n\
+                 {\"anger\":-0.1}\n\
+                 {\"anger\":\"high\"}\n\
+                 \n\
+                 {\"happiness\":0.9}\n";
+    let o = run_stdin(&["fmcv", "--jsonl"], input);
+    no_panic(&o);
+    assert!(!o.status.success());
+    assert!(
+        stderr(&o).contains("5 of 8 line(s) failed"),
+        "{}",
+        stderr(&o)
+    );
+    let lines: Vec<Value> = stdout(&o)
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(
+        lines.len(),
+        7,
+        "blank lines are skipped, every other line answered"
+    );
+    assert_eq!(lines[0]["mode"], "blend");
+    assert_eq!(lines[1]["line"], 2);
+    assert_eq!(lines[2]["line"], 3);
+    assert!(
+        lines[2]["error"]
+            .as_str()
+            .unwrap()
+            .contains("field `joy`: unknown field"),
+        "{}",
+        lines[2]
+    );
+    assert!(
+        lines[3]["error"]
+            .as_str()
+            .unwrap()
+            .contains("field `anger`: 1.5"),
+        "{}",
+        lines[3]
+    );
+    assert!(lines[4]["error"]
+        .as_str()
+        .unwrap()
+        .contains("field `anger`: -0.1"));
+    assert!(
+        lines[5]["error"]
+            .as_str()
+            .unwrap()
+            .contains("expected a number in [0, 1], found `high`"),
+        "{}",
+        lines[5]
+    );
+    assert_eq!(lines[6]["mode"], "single");
+    assert_eq!(lines[6]["emotions"][0], "happiness");
+
+    let ok = run_stdin(&["fmcv", "--jsonl"], "{\"surprise\":0.6}\n{}\n");
+    assert!(ok.status.success());
+    assert_eq!(stdout(&ok).lines().count(), 2);
+}
