@@ -18,6 +18,14 @@ use face::{vertex_normals, Activation, Face, Side, MAX_DARKENING, MAX_JAW_DEGREE
 use glam::{Mat4, Quat, Vec3};
 use serde_json::{json, Value};
 
+/// glTF 2.0 accessor component types (the OpenGL enums the spec uses).
+const UNSIGNED_BYTE: u32 = 5121;
+const UNSIGNED_INT: u32 = 5125;
+const FLOAT: u32 = 5126;
+/// glTF 2.0 buffer view targets.
+const ARRAY_BUFFER: u32 = 34962;
+const ELEMENT_ARRAY_BUFFER: u32 = 34963;
+
 /// Largest distance between the skinned jaw of the glTF and our own jaw
 /// rotation, in cm, over the whole jaw range (tested).
 pub const JAW_TOLERANCE_CM: f32 = 0.1;
@@ -82,7 +90,7 @@ impl Bin {
     /// there are none). Its bounds count the zeros too.
     fn sparse_vec3(&mut self, count: usize, indices: &[u32], values: &[Vec3]) -> usize {
         if indices.is_empty() {
-            return self.accessor(json!({"componentType": 5126, "count": count, "type": "VEC3", "min": [0.0, 0.0, 0.0], "max": [0.0, 0.0, 0.0]}));
+            return self.accessor(json!({"componentType": FLOAT, "count": count, "type": "VEC3", "min": [0.0, 0.0, 0.0], "max": [0.0, 0.0, 0.0]}));
         }
         let ib: Vec<u8> = indices.iter().flat_map(|i| i.to_le_bytes()).collect();
         let iv = self.view(&ib, None);
@@ -95,9 +103,9 @@ impl Bin {
             }
         }
         self.accessor(json!({
-            "componentType": 5126, "count": count, "type": "VEC3", "min": lo, "max": hi,
+            "componentType": FLOAT, "count": count, "type": "VEC3", "min": lo, "max": hi,
             "sparse": {"count": indices.len(),
-                       "indices": {"bufferView": iv, "componentType": 5125},
+                       "indices": {"bufferView": iv, "componentType": UNSIGNED_INT},
                        "values": {"bufferView": vv}}
         }))
     }
@@ -105,7 +113,7 @@ impl Bin {
     fn vec3(&mut self, v: &[Vec3], target: Option<u32>, bounds: bool) -> usize {
         let view = self.view(&vec3_bytes(v), target);
         let mut a =
-            json!({"bufferView": view, "componentType": 5126, "count": v.len(), "type": "VEC3"});
+            json!({"bufferView": view, "componentType": FLOAT, "count": v.len(), "type": "VEC3"});
         if bounds {
             let (lo, hi) = min_max(v);
             a["min"] = json!(lo);
@@ -123,7 +131,7 @@ impl Bin {
             "MAT4" => 16,
             _ => 3,
         };
-        let mut a = json!({"bufferView": view, "componentType": 5126, "count": v.len() / width, "type": kind});
+        let mut a = json!({"bufferView": view, "componentType": FLOAT, "count": v.len() / width, "type": kind});
         if bounds {
             let lo = v.iter().copied().fold(f32::INFINITY, f32::min);
             let hi = v.iter().copied().fold(f32::NEG_INFINITY, f32::max);
@@ -198,9 +206,9 @@ pub fn glb(face: &Face, pose: &Activation, clip: Option<Clip>) -> Vec<u8> {
     };
     let normals = unit_normals(&mesh.positions, &mesh.triangles);
     let colors: Vec<Vec3> = mesh.colors.iter().map(|c| linear(*c)).collect();
-    let position = bin.vec3(&mesh.positions, Some(34962), true);
-    let normal = bin.vec3(&normals, Some(34962), false);
-    let color = bin.vec3(&colors, Some(34962), false);
+    let position = bin.vec3(&mesh.positions, Some(ARRAY_BUFFER), true);
+    let normal = bin.vec3(&normals, Some(ARRAY_BUFFER), false);
+    let color = bin.vec3(&colors, Some(ARRAY_BUFFER), false);
     // Skinning: joint 0 the head, joint 1 the jaw.
     let mut jaw_w = vec![0.0f32; n];
     let (jv, jw) = face.jaw_weights();
@@ -216,9 +224,10 @@ pub fn glb(face: &Face, pose: &Activation, clip: Option<Clip>) -> Vec<u8> {
             _ => [0, 1, 0, 0],
         })
         .collect();
-    let view = bin.view(&joints, Some(34962));
-    let joints = bin
-        .accessor(json!({"bufferView": view, "componentType": 5121, "count": n, "type": "VEC4"}));
+    let view = bin.view(&joints, Some(ARRAY_BUFFER));
+    let joints = bin.accessor(
+        json!({"bufferView": view, "componentType": UNSIGNED_BYTE, "count": n, "type": "VEC4"}),
+    );
     let wts: Vec<f32> = jaw_w
         .iter()
         .flat_map(|&w| match w {
@@ -228,14 +237,14 @@ pub fn glb(face: &Face, pose: &Activation, clip: Option<Clip>) -> Vec<u8> {
         .collect();
     let weights_acc = bin.floats(&wts, "VEC4", false);
     let last = bin.views.len() - 1;
-    bin.views[last]["target"] = json!(34962);
+    bin.views[last]["target"] = json!(ARRAY_BUFFER);
     let idx: Vec<u8> = mesh
         .triangles
         .iter()
         .flat_map(|t| t.iter().flat_map(|i| i.to_le_bytes()))
         .collect();
-    let view = bin.view(&idx, Some(34963));
-    let indices = bin.accessor(json!({"bufferView": view, "componentType": 5125, "count": mesh.triangles.len() * 3, "type": "SCALAR"}));
+    let view = bin.view(&idx, Some(ELEMENT_ARRAY_BUFFER));
+    let indices = bin.accessor(json!({"bufferView": view, "componentType": UNSIGNED_INT, "count": mesh.triangles.len() * 3, "type": "SCALAR"}));
     // One sparse morph target per muscle and side.
     let mut targets = Vec::new();
     for m in expression::Muscle::FACIAL.iter() {
