@@ -71,7 +71,15 @@ pub fn rig_objects(out: &mut String, fmcv: &expression::Fmcv, sel: Outputs) {
 /// `{"mode":...,"emotions":[...],"fmcv":{...}}` on one line (with
 /// `shown`, the felt and displayed ESVs as well).
 pub fn json_line(out: &mut String, x: &Expression, shown: Option<(&Esv, &Esv)>, sel: Outputs) {
-    let _ = write!(out, "{{\"mode\":\"{}\",\"emotions\":[", x.mode.name());
+    out.push('{');
+    json_fields(out, x, shown, sel);
+    out.push('}');
+}
+
+/// The members of [`json_line`]'s object without its braces, for a
+/// writer that adds members of its own (the WebSocket frame header).
+pub fn json_fields(out: &mut String, x: &Expression, shown: Option<(&Esv, &Esv)>, sel: Outputs) {
+    let _ = write!(out, "\"mode\":\"{}\",\"emotions\":[", x.mode.name());
     for (i, e) in x.mode.emotions().iter().enumerate() {
         if i > 0 {
             out.push(',');
@@ -86,5 +94,4 @@ pub fn json_line(out: &mut String, x: &Expression, shown: Option<(&Esv, &Esv)>, 
         }
     }
     rig_objects(out, &x.fmcv, sel);
-    out.push('}');
 }

@@ -30,8 +30,18 @@ pub(super) fn evaluate(state: &AppState, felt: &Esv) -> (Esv, Expression) {
 
 /// The CLI's JSON for an evaluation.
 pub(super) fn expression_json(state: &AppState, felt: &Esv, shown: &Esv, x: &Expression) -> String {
+    format!("{{{}}}", expression_fields(state, felt, shown, x))
+}
+
+/// The members of [`expression_json`], without the braces.
+pub(super) fn expression_fields(
+    state: &AppState,
+    felt: &Esv,
+    shown: &Esv,
+    x: &Expression,
+) -> String {
     let mut s = String::new();
-    crate::wire::json_line(
+    crate::wire::json_fields(
         &mut s,
         x,
         state.display.as_ref().map(|_| (felt, shown)),
@@ -40,10 +50,11 @@ pub(super) fn expression_json(state: &AppState, felt: &Esv, shown: &Esv, x: &Exp
     s
 }
 
-pub(super) fn muscles_only_json(fmcv: &Fmcv) -> String {
-    let mut s = String::from("{\"mode\":\"muscles\",\"emotions\":[]");
+/// The header members of a face posed from muscle values (no mode, no
+/// emotions), without the braces.
+pub(super) fn muscles_only_fields(fmcv: &Fmcv) -> String {
+    let mut s = String::from("\"mode\":\"muscles\",\"emotions\":[]");
     crate::wire::rig_objects(&mut s, fmcv, crate::wire::Outputs::Fmcv);
-    s.push('}');
     s
 }
 

@@ -1,7 +1,6 @@
 //! The WebSocket: each text message (an ESV or muscle object) is answered
 //! by a binary frame of the posed, shaded face.
 
-use std::fmt::Write as _;
 use std::sync::Arc;
 
 use axum::extract::ws::{Message, WebSocket, WebSocketUpgrade};
@@ -50,20 +49,20 @@ pub(super) async fn session(state: Arc<AppState>, mut socket: WebSocket) {
         let reply = match parse_input(text.as_bytes()) {
             Err(e) => Message::Text(e.json().into()),
             Ok(input) => {
-                let (header, a) = match &input {
+                let (fields, a) = match &input {
                     Input::Esv(felt) => {
                         let (shown, x) = evaluate(&state, felt);
                         (
-                            expression_json(&state, felt, &shown, &x),
+                            expression_fields(&state, felt, &shown, &x),
                             Activation::from_fmcv(&x.fmcv),
                         )
                     }
-                    Input::Muscles(f) => (muscles_only_json(f), Activation::from_fmcv(f)),
+                    Input::Muscles(f) => (muscles_only_fields(f), Activation::from_fmcv(f)),
                 };
                 state.face.deform_into(&a, &mut positions);
                 state.face.normals_into(&a, &positions, &mut normals);
                 state.face.shade_into(&a, &mut colors);
-                Message::Binary(frame(&header, &positions, &normals, &colors).into())
+                Message::Binary(frame(&fields, &positions, &normals, &colors).into())
             }
         };
         if socket.send(reply).await.is_err() {
@@ -73,16 +72,13 @@ pub(super) async fn session(state: Arc<AppState>, mut socket: WebSocket) {
 }
 
 pub(super) fn frame(
-    header: &str,
+    fields: &str,
     positions: &[Vec3],
     normals: &[Vec3],
     colors: &[Vec3],
 ) -> Vec<u8> {
-    let mut h = header
-        .strip_suffix('}')
-        .expect("the header is a JSON object")
-        .to_string();
-    let _ = write!(h, ",\"vertices\":{}}}", positions.len());
+    // The header: the expression's members and the vertex count.
+    let h = format!("{{{fields},\"vertices\":{}}}", positions.len());
     let mut out = Vec::with_capacity(8 + h.len() + positions.len() * 36);
     out.extend_from_slice(&(h.len() as u32).to_le_bytes());
     out.extend_from_slice(h.as_bytes());
