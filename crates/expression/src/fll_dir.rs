@@ -31,6 +31,7 @@ pub fn load_fll_dir(dir: &Path) -> Result<Vec<Engine>, RuleErrors> {
         file: file.to_string(),
         line,
         column,
+        field: String::new(),
         message,
     };
     for kind in TableKind::all() {

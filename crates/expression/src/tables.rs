@@ -18,28 +18,9 @@ use model::{Emotion, Muscle};
 mod parse;
 use parse::{parse_sets, parse_table};
 
-/// One problem in a rule file.
-#[derive(Debug, Clone, PartialEq)]
-pub struct RuleError {
-    pub file: String,
-    pub line: usize,
-    pub column: usize,
-    pub message: String,
-}
-
-impl fmt::Display for RuleError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        if self.line == 0 {
-            write!(f, "{}: {}", self.file, self.message)
-        } else {
-            write!(
-                f,
-                "{}:{}:{}: {}",
-                self.file, self.line, self.column, self.message
-            )
-        }
-    }
-}
+/// One problem in a rule file: the same as every other file error
+/// (`file:line:column: message`).
+pub type RuleError = crate::FileError;
 
 /// Every problem found in a rule directory.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -198,6 +179,7 @@ impl RuleBase {
                 file: shown.clone(),
                 line: 0,
                 column: 0,
+                field: String::new(),
                 message: format!("cannot read the rule directory: {e}"),
             }])
         })?;
@@ -212,6 +194,7 @@ impl RuleBase {
                         file: format!("{shown}/{name}"),
                         line: 0,
                         column: 0,
+                        field: String::new(),
                         message: format!("cannot read: {e}"),
                     }),
                 }
@@ -239,6 +222,7 @@ impl RuleBase {
                     file: path("sets.txt"),
                     line: 0,
                     column: 0,
+                    field: String::new(),
                     message: "missing: the membership functions of the intensity and contraction universes".into(),
                 });
                 None
@@ -251,6 +235,7 @@ impl RuleBase {
                     file: path(n),
                     line: 0,
                     column: 0,
+                    field: String::new(),
                     message: "unexpected table; tables are named single-<emotion>.table or blend-<a>-<b>.table with a before b in the order sadness, happiness, anger, fear, disgust, surprise".into(),
                 });
             }
@@ -263,6 +248,7 @@ impl RuleBase {
                     file: path(&name),
                     line: 0,
                     column: 0,
+                    field: String::new(),
                     message: format!(
                         "missing: the rule table for {}",
                         match kind {

@@ -21,6 +21,7 @@ pub(super) fn parse_sets(file: &str, text: &str, errors: &mut Vec<RuleError>) ->
             file: file.to_string(),
             line,
             column,
+            field: String::new(),
             message,
         })
     };
@@ -166,6 +167,7 @@ pub(super) fn parse_table(
             file: file.to_string(),
             line,
             column,
+            field: String::new(),
             message,
         })
     };
