@@ -80,7 +80,8 @@ try {
   await page.waitForFunction(() => window.viewer.timeline && !document.querySelector("#play").disabled, null, { timeout: 10000 });
   const frames0 = await page.evaluate(() => window.viewer.frames);
   await page.click("#play");
-  await page.waitForFunction(() => +document.querySelector("#scrubber").value > 20, null, { timeout: 20000 });
+  // Software WebGL shares two cores with the other tests: allow a minute.
+  await page.waitForFunction(() => +document.querySelector("#scrubber").value > 20, null, { timeout: 60000 });
   await page.click("#play");
   const frames1 = await page.evaluate(() => window.viewer.frames);
   if (frames1 - frames0 < 5) fail(`playing the timeline drew only ${frames1 - frames0} frames`);

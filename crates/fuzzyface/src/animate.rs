@@ -1,7 +1,6 @@
 //! `fuzzyface animate`: a timeline (plus display rules and speech) to an
 //! animated GIF, an APNG or a numbered PNG sequence.
 
-use std::fmt::Write as _;
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
@@ -15,7 +14,6 @@ use rayon::prelude::*;
 use render::{Image, Options};
 
 use crate::draw::{FaceRenderer, View};
-use crate::wire::esv_object;
 
 /// Where the frames go, chosen by the `-o` path.
 #[derive(Debug, Clone, PartialEq)]
@@ -83,26 +81,15 @@ impl Script<'_> {
 
 /// One JSON line of `--fmcv-out`.
 pub fn state_line(k: usize, s: &FrameState, sel: crate::wire::Outputs) -> String {
-    let mut out = String::new();
-    let _ = write!(out, "{{\"frame\":{k},\"time\":{:?},\"felt\":", s.time);
-    esv_object(&mut out, &s.felt);
-    out.push_str(",\"displayed\":");
-    esv_object(&mut out, &s.displayed);
-    let _ = write!(
-        out,
-        ",\"mode\":\"{}\",\"emotions\":[",
-        s.expression.mode.name()
-    );
-    for (i, e) in s.expression.mode.emotions().iter().enumerate() {
-        if i > 0 {
-            out.push(',');
-        }
-        let _ = write!(out, "\"{e}\"");
+    crate::wire::Line {
+        frame: Some((k, s.time)),
+        expression: Some(&s.expression),
+        shown: Some((&s.felt, &s.displayed)),
+        speech: Some(s.speech),
+        rigs: crate::wire::Rigs { fmcv: &s.fmcv, sel },
+        vertices: None,
     }
-    let _ = write!(out, "],\"speech\":{:?}", s.speech);
-    crate::wire::rig_objects(&mut out, &s.fmcv, sel);
-    out.push('}');
-    out
+    .text()
 }
 
 /// A progress bar on stderr that stays hidden when stderr is not a

@@ -1,23 +1,13 @@
-//! The JSON written by the CLI (one object per line with `--jsonl`) and
-//! reused by the server: the ESV, the mode, and the FMCV with its FACS AUs
-//! and ARKit weights as `--output` selects.
-
-use std::fmt::Write as _;
+//! The one JSON format of the CLI (`fmcv --json`, `--jsonl`, `animate
+//! --fmcv-out`) and the server (`/api/fmcv`, `/api/timeline`, the
+//! WebSocket frame header): serde types, written with `serde_json` in the
+//! order the fields are declared. Numbers are `serde_json`'s shortest
+//! round-trip decimals.
 
 use clap::ValueEnum;
-use expression::{Emotion, Esv, Expression};
-
-/// `{"sadness":...,"surprise":...}`: all six emotions in the paper's order.
-pub fn esv_object(out: &mut String, esv: &Esv) {
-    out.push('{');
-    for (i, e) in Emotion::ALL.iter().enumerate() {
-        if i > 0 {
-            out.push(',');
-        }
-        let _ = write!(out, "\"{e}\":{:?}", esv.get(*e));
-    }
-    out.push('}');
-}
+use expression::{Emotion, Esv, Expression, Fmcv};
+use serde::ser::{SerializeMap, Serializer};
+use serde::Serialize;
 
 /// Which values `--output` asks for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Default)]
@@ -45,53 +35,183 @@ impl Outputs {
     }
 }
 
-/// `,"fmcv":{...}`, `,"au":{...}`, `,"arkit":{...}` as `sel` asks.
-pub fn rig_objects(out: &mut String, fmcv: &expression::Fmcv, sel: Outputs) {
-    let object = |out: &mut String, name: &str, pairs: &mut dyn Iterator<Item = (&str, f64)>| {
-        let _ = write!(out, ",\"{name}\":{{");
-        for (i, (k, v)) in pairs.enumerate() {
-            if i > 0 {
-                out.push(',');
-            }
-            let _ = write!(out, "\"{k}\":{v:?}");
+/// `{"sadness":...,"surprise":...}`: all six emotions in the paper's order.
+#[derive(Debug, Clone, Copy)]
+pub struct EsvJson(pub Esv);
+
+impl Serialize for EsvJson {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut map = s.serialize_map(Some(6))?;
+        for e in Emotion::ALL {
+            map.serialize_entry(e.id(), &self.0.get(e))?;
         }
-        out.push('}');
-    };
-    if sel.fmcv() {
-        object(out, "fmcv", &mut fmcv.iter().map(|(m, v)| (m.id(), v)));
-    }
-    if sel.au() {
-        object(out, "au", &mut expression::action_units(fmcv).into_iter());
-    }
-    if sel.arkit() {
-        object(out, "arkit", &mut expression::arkit(fmcv).into_iter());
+        map.end()
     }
 }
 
-/// `{"mode":...,"emotions":[...],"fmcv":{...}}` on one line (with
+/// An object of `name: value` pairs in the order given.
+struct Pairs<I>(std::cell::Cell<Option<I>>);
+
+impl<'a, I: Iterator<Item = (&'a str, f64)>> Serialize for Pairs<I> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut map = s.serialize_map(None)?;
+        if let Some(pairs) = self.0.take() {
+            for (k, v) in pairs {
+                map.serialize_entry(k, &v)?;
+            }
+        }
+        map.end()
+    }
+}
+
+/// The FMCV with its FACS action units and ARKit weights, as `--output`
+/// selects: the `fmcv`, `au` and `arkit` members of a line.
+#[derive(Debug, Clone, Copy)]
+pub struct Rigs<'a> {
+    pub fmcv: &'a Fmcv,
+    pub sel: Outputs,
+}
+
+impl Rigs<'_> {
+    fn entries<M: SerializeMap>(&self, map: &mut M) -> Result<(), M::Error> {
+        if self.sel.fmcv() {
+            let pairs = self.fmcv.iter().map(|(m, v)| (m.id(), v));
+            map.serialize_entry("fmcv", &Pairs(Some(pairs).into()))?;
+        }
+        if self.sel.au() {
+            let pairs = expression::action_units(self.fmcv).into_iter();
+            map.serialize_entry("au", &Pairs(Some(pairs).into()))?;
+        }
+        if self.sel.arkit() {
+            let pairs = expression::arkit(self.fmcv).into_iter();
+            map.serialize_entry("arkit", &Pairs(Some(pairs).into()))?;
+        }
+        Ok(())
+    }
+}
+
+/// One evaluation: `{"mode":...,"emotions":[...],("felt","displayed",)
+/// "fmcv":{...}}` and as many further members as `extra` adds (the
+/// frame and time of `--fmcv-out`, the vertex count of a WebSocket frame).
+pub struct Line<'a> {
+    /// `frame` and `time`, first, for a frame of an animation.
+    pub frame: Option<(usize, f64)>,
+    /// `mode` and `emotions`; `None`: a face set from muscle values.
+    pub expression: Option<&'a Expression>,
+    /// The felt and the displayed ESV (with display rules).
+    pub shown: Option<(&'a Esv, &'a Esv)>,
+    /// `speech`, for a frame of an animation.
+    pub speech: Option<f64>,
+    pub rigs: Rigs<'a>,
+    /// `vertices`, last, for a WebSocket frame header.
+    pub vertices: Option<usize>,
+}
+
+impl Serialize for Line<'_> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut map = s.serialize_map(None)?;
+        if let Some((frame, time)) = self.frame {
+            map.serialize_entry("frame", &frame)?;
+            map.serialize_entry("time", &time)?;
+        }
+        let emotions_and_mode = |map: &mut S::SerializeMap| -> Result<(), S::Error> {
+            match self.expression {
+                Some(x) => {
+                    map.serialize_entry("mode", x.mode.name())?;
+                    let ids: Vec<&str> = x.mode.emotions().iter().map(|e| e.id()).collect();
+                    map.serialize_entry("emotions", &ids)
+                }
+                None => {
+                    map.serialize_entry("mode", "muscles")?;
+                    map.serialize_entry("emotions", &[] as &[&str])
+                }
+            }
+        };
+        // An animation frame lists what was felt and shown first; an
+        // evaluation its mode first.
+        if self.frame.is_some() {
+            if let Some((felt, displayed)) = self.shown {
+                map.serialize_entry("felt", &EsvJson(*felt))?;
+                map.serialize_entry("displayed", &EsvJson(*displayed))?;
+            }
+            emotions_and_mode(&mut map)?;
+        } else {
+            emotions_and_mode(&mut map)?;
+            if let Some((felt, displayed)) = self.shown {
+                map.serialize_entry("felt", &EsvJson(*felt))?;
+                map.serialize_entry("displayed", &EsvJson(*displayed))?;
+            }
+        }
+        if let Some(speech) = self.speech {
+            map.serialize_entry("speech", &speech)?;
+        }
+        self.rigs.entries(&mut map)?;
+        if let Some(n) = self.vertices {
+            map.serialize_entry("vertices", &n)?;
+        }
+        map.end()
+    }
+}
+
+impl<'a> Line<'a> {
+    /// The line of an evaluation (with `shown`, the felt and displayed
+    /// ESVs as well).
+    pub fn of(x: &'a Expression, shown: Option<(&'a Esv, &'a Esv)>, sel: Outputs) -> Line<'a> {
+        Line {
+            frame: None,
+            expression: Some(x),
+            shown,
+            speech: None,
+            rigs: Rigs { fmcv: &x.fmcv, sel },
+            vertices: None,
+        }
+    }
+
+    /// A face set from muscle values: mode `muscles`, no emotions.
+    pub fn muscles(fmcv: &'a Fmcv) -> Line<'a> {
+        Line {
+            frame: None,
+            expression: None,
+            shown: None,
+            speech: None,
+            rigs: Rigs {
+                fmcv,
+                sel: Outputs::Fmcv,
+            },
+            vertices: None,
+        }
+    }
+
+    /// The JSON text on one line.
+    pub fn text(&self) -> String {
+        serde_json::to_string(self).expect("the line serializes")
+    }
+}
+
+/// `{"mode":...,"emotions":[...],"fmcv":{...}}` appended to `out` (with
 /// `shown`, the felt and displayed ESVs as well).
 pub fn json_line(out: &mut String, x: &Expression, shown: Option<(&Esv, &Esv)>, sel: Outputs) {
-    out.push('{');
-    json_fields(out, x, shown, sel);
-    out.push('}');
+    out.push_str(&Line::of(x, shown, sel).text());
 }
 
-/// The members of [`json_line`]'s object without its braces, for a
-/// writer that adds members of its own (the WebSocket frame header).
-pub fn json_fields(out: &mut String, x: &Expression, shown: Option<(&Esv, &Esv)>, sel: Outputs) {
-    let _ = write!(out, "\"mode\":\"{}\",\"emotions\":[", x.mode.name());
-    for (i, e) in x.mode.emotions().iter().enumerate() {
-        if i > 0 {
-            out.push(',');
-        }
-        let _ = write!(out, "\"{e}\"");
-    }
-    out.push(']');
-    if let Some((felt, displayed)) = shown {
-        for (name, esv) in [("felt", felt), ("displayed", displayed)] {
-            let _ = write!(out, ",\"{name}\":");
-            esv_object(out, esv);
-        }
-    }
-    rig_objects(out, &x.fmcv, sel);
+/// `{"line":N,"error":"..."}`: a bad line of `--jsonl`, answered in place.
+#[derive(Serialize)]
+pub struct BadLine<'a> {
+    pub line: usize,
+    pub error: &'a str,
+}
+
+/// `{"duration":...,"fps":...,"frames":[{"time":...,"esv":{...}},...]}`:
+/// a timeline sampled for `/api/timeline`.
+#[derive(Serialize)]
+pub struct Sampled {
+    pub duration: f64,
+    pub fps: u32,
+    pub frames: Vec<SampledFrame>,
+}
+
+#[derive(Serialize)]
+pub struct SampledFrame {
+    pub time: f64,
+    pub esv: EsvJson,
 }

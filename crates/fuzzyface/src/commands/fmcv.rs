@@ -157,11 +157,8 @@ pub fn stream(system: &System, rules: Option<&DisplayRules>, output: Outputs) ->
             }
             Err(e) => {
                 failed += 1;
-                let _ = write!(
-                    buf,
-                    "{{\"line\":{n},\"error\":{}}}",
-                    serde_json::to_string(&e).expect("a string")
-                );
+                let bad = crate::wire::BadLine { line: n, error: &e };
+                buf.push_str(&serde_json::to_string(&bad).expect("the line serializes"));
             }
         }
         buf.push('\n');

@@ -1,7 +1,6 @@
 //! The HTTP endpoints: evaluation, render, export, mesh, muscles, timeline,
 //! presets and the page.
 
-use std::fmt::Write as _;
 use std::sync::Arc;
 
 use axum::body::Bytes;
@@ -9,15 +8,16 @@ use axum::extract::rejection::BytesRejection;
 use axum::extract::{Query, State};
 use axum::http::{header, HeaderValue, StatusCode};
 use axum::response::{IntoResponse, Response};
-use expression::{Esv, Expression, Fmcv, Muscle, Timeline};
+use expression::{Esv, Expression, Muscle, Timeline};
 use face::{vertex_normals, Activation, Face, Landmark};
 use glam::Vec3;
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
 use super::*;
 use crate::draw::{FaceRenderer, View};
 use crate::params::{self, Input};
+use crate::wire::{EsvJson, Line, Sampled, SampledFrame};
 
 /// The displayed ESV and the expression for `felt` (see
 /// [`expression::Performer`]).
@@ -30,32 +30,22 @@ pub(super) fn evaluate(state: &AppState, felt: &Esv) -> (Esv, Expression) {
 
 /// The CLI's JSON for an evaluation.
 pub(super) fn expression_json(state: &AppState, felt: &Esv, shown: &Esv, x: &Expression) -> String {
-    format!("{{{}}}", expression_fields(state, felt, shown, x))
+    expression_line(state, felt, shown, x).text()
 }
 
-/// The members of [`expression_json`], without the braces.
-pub(super) fn expression_fields(
+/// The line of an evaluation, with the felt and displayed ESVs when the
+/// server has display rules.
+pub(super) fn expression_line<'a>(
     state: &AppState,
-    felt: &Esv,
-    shown: &Esv,
-    x: &Expression,
-) -> String {
-    let mut s = String::new();
-    crate::wire::json_fields(
-        &mut s,
+    felt: &'a Esv,
+    shown: &'a Esv,
+    x: &'a Expression,
+) -> Line<'a> {
+    Line::of(
         x,
         state.display.as_ref().map(|_| (felt, shown)),
         crate::wire::Outputs::Fmcv,
-    );
-    s
-}
-
-/// The header members of a face posed from muscle values (no mode, no
-/// emotions), without the braces.
-pub(super) fn muscles_only_fields(fmcv: &Fmcv) -> String {
-    let mut s = String::from("\"mode\":\"muscles\",\"emotions\":[]");
-    crate::wire::rig_objects(&mut s, fmcv, crate::wire::Outputs::Fmcv);
-    s
+    )
 }
 
 pub(super) fn json_response(text: String) -> Response {
@@ -166,50 +156,46 @@ pub(super) async fn api_export(
         .into_response())
 }
 
+/// `GET /api/mesh`: the rest mesh, flat arrays, and the camera and lights
+/// the renders use, for the viewer.
+#[derive(Serialize)]
+struct MeshJson<'a> {
+    units: &'static str,
+    axes: &'static str,
+    vertices: usize,
+    positions: Vec<f32>,
+    normals: Vec<f32>,
+    colors: Vec<f32>,
+    indices: Vec<u32>,
+    one_sided: usize,
+    landmarks: Map<String, Value>,
+    camera: &'a Value,
+    lighting: &'a Value,
+}
+
 pub(super) fn mesh_json(face: &Face) -> String {
     let mesh = face.mesh();
     let mut normals = Vec::new();
     vertex_normals(&mesh.positions, &mesh.triangles, &mut normals);
-    let flat = |v: &[Vec3], out: &mut String| {
-        out.push('[');
-        for (i, p) in v.iter().enumerate() {
-            if i > 0 {
-                out.push(',');
-            }
-            let _ = write!(out, "{},{},{}", p.x, p.y, p.z);
-        }
-        out.push(']');
+    let flat = |v: &[Vec3]| -> Vec<f32> { v.iter().flat_map(|p| p.to_array()).collect() };
+    let settings = crate::draw::viewer_settings();
+    let json = MeshJson {
+        units: "cm",
+        axes: "+x subject's left, +y up, +z toward the viewer",
+        vertices: mesh.positions.len(),
+        positions: flat(&mesh.positions),
+        normals: flat(&normals),
+        colors: flat(&mesh.colors),
+        indices: mesh.triangles.iter().flatten().copied().collect(),
+        one_sided: mesh.one_sided,
+        landmarks: Landmark::all()
+            .iter()
+            .map(|l| (l.id().to_string(), Value::from(face.landmark(*l))))
+            .collect(),
+        camera: &settings["camera"],
+        lighting: &settings["lighting"],
     };
-    let mut s = String::from("{\"units\":\"cm\",\"axes\":\"+x subject's left, +y up, +z toward the viewer\",\"vertices\":");
-    let _ = write!(s, "{},\"positions\":", mesh.positions.len());
-    flat(&mesh.positions, &mut s);
-    s.push_str(",\"normals\":");
-    flat(&normals, &mut s);
-    s.push_str(",\"colors\":");
-    flat(&mesh.colors, &mut s);
-    s.push_str(",\"indices\":[");
-    for (i, t) in mesh.triangles.iter().enumerate() {
-        if i > 0 {
-            s.push(',');
-        }
-        let _ = write!(s, "{},{},{}", t[0], t[1], t[2]);
-    }
-    let _ = write!(s, "],\"one_sided\":{},\"landmarks\":{{", mesh.one_sided);
-    for (i, l) in Landmark::all().iter().enumerate() {
-        if i > 0 {
-            s.push(',');
-        }
-        let _ = write!(s, "\"{}\":{}", l.id(), face.landmark(*l));
-    }
-    s.push('}');
-    // The camera and the lights the renders use, for the viewer.
-    if let Value::Object(settings) = crate::draw::viewer_settings() {
-        for (k, v) in settings {
-            let _ = write!(s, ",\"{k}\":{v}");
-        }
-    }
-    s.push('}');
-    s
+    serde_json::to_string(&json).expect("the mesh serializes")
 }
 
 pub(super) fn muscles_json() -> String {
@@ -263,21 +249,19 @@ pub(super) async fn api_timeline(
         message: e.to_string(),
     })?;
     crate::animate::check_length(&t, fps).map_err(|e| ApiError::bad(e, Some("duration")))?;
-    let mut s = String::new();
-    let _ = write!(
-        s,
-        "{{\"duration\":{:?},\"fps\":{fps},\"frames\":[",
-        t.duration
-    );
-    for (i, time) in t.frame_times(fps as f64).into_iter().enumerate() {
-        if i > 0 {
-            s.push(',');
-        }
-        let _ = write!(s, "{{\"time\":{time:?},\"esv\":");
-        crate::wire::esv_object(&mut s, &t.sample(time));
-        s.push('}');
-    }
-    s.push_str("]}");
+    let sampled = Sampled {
+        duration: t.duration,
+        fps,
+        frames: t
+            .frame_times(fps as f64)
+            .into_iter()
+            .map(|time| SampledFrame {
+                time,
+                esv: EsvJson(t.sample(time)),
+            })
+            .collect(),
+    };
+    let s = serde_json::to_string(&sampled).map_err(|e| internal("timeline JSON", e))?;
     Ok(json_response(s))
 }
 

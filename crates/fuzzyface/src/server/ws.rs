@@ -13,6 +13,7 @@ use super::*;
 use crate::params::Input;
 
 use super::api::*;
+use crate::wire::Line;
 
 pub(super) async fn ws(State(state): State<Arc<AppState>>, upgrade: WebSocketUpgrade) -> Response {
     upgrade
@@ -49,20 +50,28 @@ pub(super) async fn session(state: Arc<AppState>, mut socket: WebSocket) {
         let reply = match parse_input(text.as_bytes()) {
             Err(e) => Message::Text(e.json().into()),
             Ok(input) => {
-                let (fields, a) = match &input {
+                let vertices = Some(state.face.mesh().positions.len());
+                let (header, a) = match &input {
                     Input::Esv(felt) => {
                         let (shown, x) = evaluate(&state, felt);
-                        (
-                            expression_fields(&state, felt, &shown, &x),
-                            Activation::from_fmcv(&x.fmcv),
-                        )
+                        let line = Line {
+                            vertices,
+                            ..expression_line(&state, felt, &shown, &x)
+                        };
+                        (line.text(), Activation::from_fmcv(&x.fmcv))
                     }
-                    Input::Muscles(f) => (muscles_only_fields(f), Activation::from_fmcv(f)),
+                    Input::Muscles(f) => {
+                        let line = Line {
+                            vertices,
+                            ..Line::muscles(f)
+                        };
+                        (line.text(), Activation::from_fmcv(f))
+                    }
                 };
                 state.face.deform_into(&a, &mut positions);
                 state.face.normals_into(&a, &positions, &mut normals);
                 state.face.shade_into(&a, &mut colors);
-                Message::Binary(frame(&fields, &positions, &normals, &colors).into())
+                Message::Binary(frame(&header, &positions, &normals, &colors).into())
             }
         };
         if socket.send(reply).await.is_err() {
@@ -72,13 +81,12 @@ pub(super) async fn session(state: Arc<AppState>, mut socket: WebSocket) {
 }
 
 pub(super) fn frame(
-    fields: &str,
+    header: &str,
     positions: &[Vec3],
     normals: &[Vec3],
     colors: &[Vec3],
 ) -> Vec<u8> {
-    // The header: the expression's members and the vertex count.
-    let h = format!("{{{fields},\"vertices\":{}}}", positions.len());
+    let h = header;
     let mut out = Vec::with_capacity(8 + h.len() + positions.len() * 36);
     out.extend_from_slice(&(h.len() as u32).to_le_bytes());
     out.extend_from_slice(h.as_bytes());
