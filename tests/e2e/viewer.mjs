@@ -80,8 +80,10 @@ try {
   await page.waitForFunction(() => window.viewer.timeline && !document.querySelector("#play").disabled, null, { timeout: 10000 });
   const frames0 = await page.evaluate(() => window.viewer.frames);
   await page.click("#play");
-  // Software WebGL shares two cores with the other tests: allow a minute.
-  await page.waitForFunction(() => +document.querySelector("#scrubber").value > 20, null, { timeout: 60000 });
+  // Software WebGL is slow and shares two cores with the other tests: wait
+  // (up to a minute) until playback has drawn 5 frames and moved the
+  // scrubber, however long that takes.
+  await page.waitForFunction((f0) => window.viewer.frames - f0 >= 5 && +document.querySelector("#scrubber").value > 5, frames0, { timeout: 60000 });
   await page.click("#play");
   const frames1 = await page.evaluate(() => window.viewer.frames);
   if (frames1 - frames0 < 5) fail(`playing the timeline drew only ${frames1 - frames0} frames`);

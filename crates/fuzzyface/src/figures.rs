@@ -7,7 +7,7 @@ use anyhow::{bail, Context, Result};
 use expression::{Emotion, Esv, Expression, Fmcv, Mode, Muscle, System};
 use face::Activation;
 use rayon::prelude::*;
-use render::{draw_text, text_width, Background, Image, Options};
+use render::{Background, Image, Options};
 use serde::Serialize;
 
 use crate::draw::{FaceRenderer, View};
@@ -203,34 +203,6 @@ fn mode_name(mode: &Mode) -> String {
     }
 }
 
-/// A contact sheet: the images in rows of up to `columns`, labels under
-/// them and a caption above.
-fn sheet(images: &[(Image, String)], caption: &str, columns: usize) -> Image {
-    let pad = 16u32;
-    let scale = 2u32;
-    let cell = images.first().map(|(i, _)| i.width).unwrap_or(256);
-    let label_h = 7 * scale + 14;
-    let caption_h = 7 * scale + 20;
-    let cols = images.len().clamp(1, columns.max(1)) as u32;
-    let rows = (images.len() as u32).div_ceil(cols).max(1);
-    let row_h = cell + label_h + pad;
-    let w = pad + cols * (cell + pad);
-    let w = w.max(text_width(caption, scale) + 2 * pad);
-    let h = caption_h + rows * row_h;
-    let mut out = Image::filled(w, h, [255, 255, 255]);
-    draw_text(&mut out, pad, 12, scale, caption, [30, 30, 30]);
-    for (k, (img, label)) in images.iter().enumerate() {
-        let (col, row) = (k as u32 % cols, k as u32 / cols);
-        let x = pad + col * (cell + pad);
-        let y = caption_h + row * row_h;
-        out.draw(img, x as i64, y as i64);
-        let tw = text_width(label, scale);
-        let lx = x + cell.saturating_sub(tw) / 2;
-        draw_text(&mut out, lx, y + cell + 8, scale, label, [40, 40, 40]);
-    }
-    out
-}
-
 /// Writes every figure image, the contact sheets and `figures.json` into
 /// `out`; returns the paths written.
 pub fn write_figures(
@@ -295,7 +267,7 @@ pub fn write_figures(
     for ((name, caption, _), row) in figures.iter().zip(&rows) {
         let file = format!("{name}.png");
         let path = out.join(&file);
-        sheet(row, caption, columns(name)).save_png(&path)?;
+        crate::output::sheet::sheet(row, caption, columns(name)).save_png(&path)?;
         written.push(path);
         sheets.push(file);
     }
@@ -314,7 +286,7 @@ pub fn write_figures(
     anim_opts.supersample = supersample.min(2);
     let mut frames = crate::animate::Frames::with_face(&states, View::Front, &anim_opts, face);
     let gif = out.join("fig6.gif");
-    crate::animate::write_gif(&gif, &mut frames, fps, &bar)?;
+    crate::output::write_gif(&gif, &mut frames, fps, &bar)?;
     bar.finish_and_clear();
     written.push(gif);
     let animations = vec![Animation {

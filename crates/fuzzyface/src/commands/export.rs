@@ -90,14 +90,14 @@ pub fn export(args: &ExportArgs) -> Result<ExitCode> {
         face::Activation::from_fmcv(&p.fmcv)
     };
     let bytes = match args.format {
-        ExportFormat::Glb => crate::export::glb(
+        ExportFormat::Glb => crate::output::gltf::glb(
             &face,
             &pose,
             clip_data
                 .as_ref()
-                .map(|(t, p)| crate::export::Clip { times: t, poses: p }),
+                .map(|(t, p)| crate::output::gltf::Clip { times: t, poses: p }),
         ),
-        ExportFormat::Obj => crate::export::obj(&face, &pose).into_bytes(),
+        ExportFormat::Obj => crate::output::obj::obj(&face, &pose).into_bytes(),
     };
     std::fs::write(&args.out, bytes)
         .with_context(|| format!("cannot write {}", args.out.display()))?;

@@ -131,9 +131,9 @@ pub(super) async fn api_export(
     let face = state.face.clone();
     let bytes = tokio::task::spawn_blocking(move || {
         if glb {
-            crate::export::glb(&face, &a, None)
+            crate::output::gltf::glb(&face, &a, None)
         } else {
-            crate::export::obj(&face, &a).into_bytes()
+            crate::output::obj::obj(&face, &a).into_bytes()
         }
     })
     .await

@@ -12,7 +12,6 @@
 //! `0 < w < 1` (linear blend skinning mixes the end points instead), by at
 //! most [`JAW_TOLERANCE_CM`].
 
-use std::fmt::Write as _;
 
 use face::{vertex_normals, Activation, Face, Side, MAX_DARKENING, MAX_JAW_DEGREES, MUSCLES};
 use glam::{Mat4, Quat, Vec3};
@@ -157,7 +156,7 @@ fn min_max(v: &[Vec3]) -> ([f32; 3], [f32; 3]) {
 
 /// Vertex normals, with +z for a vertex no triangle gives a direction
 /// (file formats want unit normals everywhere).
-fn unit_normals(positions: &[Vec3], triangles: &[[u32; 3]]) -> Vec<Vec3> {
+pub(super) fn unit_normals(positions: &[Vec3], triangles: &[[u32; 3]]) -> Vec<Vec3> {
     let mut normals = Vec::new();
     vertex_normals(positions, triangles, &mut normals);
     for n in &mut normals {
@@ -181,7 +180,7 @@ fn vec3_bytes(v: &[Vec3]) -> Vec<u8> {
 }
 
 /// An sRGB colour in linear light (glTF's `COLOR_0`).
-fn linear(c: Vec3) -> Vec3 {
+pub(super) fn linear(c: Vec3) -> Vec3 {
     Vec3::new(
         srgb_to_linear(c.x),
         srgb_to_linear(c.y),
@@ -352,31 +351,4 @@ pub fn glb(face: &Face, pose: &Activation, clip: Option<Clip>) -> Vec<u8> {
     out.extend_from_slice(b"BIN\0");
     out.extend_from_slice(&bin.data);
     out
-}
-
-/// A posed face as Wavefront OBJ, vertex colours as `v x y z r g b`
-/// (sRGB in [0, 1]), with normals.
-pub fn obj(face: &Face, pose: &Activation) -> String {
-    let positions = face.deform(pose);
-    let normals = unit_normals(&positions, &face.mesh().triangles);
-    let mut s = String::with_capacity(positions.len() * 80);
-    let _ = writeln!(
-        s,
-        "# fuzzyface {}: a posed face, {} vertices, {} triangles; centimetres, +y up, +z out of the face",
-        env!("CARGO_PKG_VERSION"),
-        positions.len(),
-        face.mesh().triangles.len()
-    );
-    let _ = writeln!(s, "o fuzzyface");
-    for (p, c) in positions.iter().zip(&face.mesh().colors) {
-        let _ = writeln!(s, "v {} {} {} {} {} {}", p.x, p.y, p.z, c.x, c.y, c.z);
-    }
-    for n in &normals {
-        let _ = writeln!(s, "vn {} {} {}", n.x, n.y, n.z);
-    }
-    for t in &face.mesh().triangles {
-        let [a, b, c] = t.map(|i| i + 1);
-        let _ = writeln!(s, "f {a}//{a} {b}//{b} {c}//{c}");
-    }
-    s
 }
