@@ -1,7 +1,7 @@
-//! `fuzzyface export`: the face as glTF 2.0 (binary .glb) with one morph
-//! target per muscle and side, the jaw as a skinned joint, the pose as
-//! default weights and optionally a timeline as an animation; or a posed
-//! face as OBJ.
+//! The face as glTF 2.0 (binary .glb, for `fuzzyface export` and
+//! `/api/export`): one morph target per muscle and side, the jaw as a
+//! skinned joint, the pose as default weights and optionally a timeline as
+//! an animation.
 //!
 //! glTF layout: node 0 `face` (the mesh, skinned), node 1 `head` (root
 //! joint), its child node 2 `jaw` at the temporomandibular pivot, rotated
@@ -11,7 +11,6 @@
 //! exact; the jaw differs from our rotation by angle `w · θ` only where
 //! `0 < w < 1` (linear blend skinning mixes the end points instead), by at
 //! most [`JAW_TOLERANCE_CM`].
-
 
 use face::{vertex_normals, Activation, Face, Side, MAX_DARKENING, MAX_JAW_DEGREES, MUSCLES};
 use glam::{Mat4, Quat, Vec3};
