@@ -82,8 +82,18 @@ try {
   await page.click("#play");
   // Software WebGL is slow and shares two cores with the other tests: wait
   // (up to a minute) until playback has drawn 5 frames and moved the
-  // scrubber, however long that takes.
-  await page.waitForFunction((f0) => window.viewer.frames - f0 >= 5 && +document.querySelector("#scrubber").value > 5, frames0, { timeout: 60000 });
+  // scrubber, however long that takes, playing the timeline again whenever
+  // it reaches its end first.
+  const deadline = Date.now() + 60000;
+  for (;;) {
+    const [drawn, at, stopped] = await page.evaluate(() => [
+      window.viewer.frames, +document.querySelector("#scrubber").value,
+      document.querySelector("#play").textContent === "Play"]);
+    if (drawn - frames0 >= 5 && at > 5) break;
+    if (Date.now() > deadline) fail(`playing the timeline for a minute drew only ${drawn - frames0} frames`);
+    if (stopped) await page.click("#play");
+    await page.waitForTimeout(250);
+  }
   await page.click("#play");
   const frames1 = await page.evaluate(() => window.viewer.frames);
   if (frames1 - frames0 < 5) fail(`playing the timeline drew only ${frames1 - frames0} frames`);
