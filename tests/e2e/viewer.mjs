@@ -90,7 +90,10 @@ try {
       window.viewer.frames, +document.querySelector("#scrubber").value,
       document.querySelector("#play").textContent === "Play"]);
     if (drawn - frames0 >= 5 && at > 5) break;
-    if (Date.now() > deadline) fail(`playing the timeline for a minute drew only ${drawn - frames0} frames`);
+    if (Date.now() > deadline) {
+      const status = await page.textContent("#status"), error = await page.textContent("#error");
+      fail(`playing the timeline for a minute drew only ${drawn - frames0} frames (status: ${status}; error: ${error}; page errors: ${errors.join(" | ")})`);
+    }
     if (stopped) await page.click("#play");
     await page.waitForTimeout(250);
   }
