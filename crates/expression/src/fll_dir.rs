@@ -27,12 +27,8 @@ pub fn load_fll_dir(dir: &Path) -> Result<Vec<Engine>, RuleErrors> {
     let shown = dir.display().to_string();
     let mut engines = Vec::new();
     let mut errors = Vec::new();
-    let err = |file: &str, line: usize, column: usize, message: String| RuleError {
-        file: file.to_string(),
-        line,
-        column,
-        field: String::new(),
-        message,
+    let err = |file: &str, line: usize, column: usize, message: String| {
+        RuleError::new(file, line, column, message)
     };
     for kind in TableKind::all() {
         let name = format!("{}.fll", kind.stem());

@@ -32,6 +32,23 @@ impl fmt::Display for FileError {
 impl std::error::Error for FileError {}
 
 impl FileError {
+    /// A problem at `line:column` of `file` (line 0: the whole file), with
+    /// no field.
+    pub(crate) fn new(
+        file: impl Into<String>,
+        line: usize,
+        column: usize,
+        message: impl Into<String>,
+    ) -> FileError {
+        FileError {
+            file: file.into(),
+            line,
+            column,
+            field: String::new(),
+            message: message.into(),
+        }
+    }
+
     /// An error at byte `offset` of `text`.
     pub(crate) fn at(
         file: &str,

@@ -175,13 +175,12 @@ impl RuleBase {
     pub fn from_dir(dir: &Path) -> Result<RuleBase, RuleErrors> {
         let shown = dir.display().to_string();
         let entries = std::fs::read_dir(dir).map_err(|e| {
-            RuleErrors(vec![RuleError {
-                file: shown.clone(),
-                line: 0,
-                column: 0,
-                field: String::new(),
-                message: format!("cannot read the rule directory: {e}"),
-            }])
+            RuleErrors(vec![RuleError::new(
+                shown.clone(),
+                0,
+                0,
+                format!("cannot read the rule directory: {e}"),
+            )])
         })?;
         let mut files = Vec::new();
         let mut errors = Vec::new();
@@ -190,13 +189,12 @@ impl RuleBase {
             if name == "sets.txt" || name.ends_with(".table") {
                 match std::fs::read_to_string(entry.path()) {
                     Ok(t) => files.push((name, t)),
-                    Err(e) => errors.push(RuleError {
-                        file: format!("{shown}/{name}"),
-                        line: 0,
-                        column: 0,
-                        field: String::new(),
-                        message: format!("cannot read: {e}"),
-                    }),
+                    Err(e) => errors.push(RuleError::new(
+                        format!("{shown}/{name}"),
+                        0,
+                        0,
+                        format!("cannot read: {e}"),
+                    )),
                 }
             }
         }
@@ -218,45 +216,42 @@ impl RuleBase {
         let sets = match files.iter().find(|(n, _)| n == "sets.txt") {
             Some((n, text)) => parse_sets(&path(n), text, &mut errors),
             None => {
-                errors.push(RuleError {
-                    file: path("sets.txt"),
-                    line: 0,
-                    column: 0,
-                    field: String::new(),
-                    message: "missing: the membership functions of the intensity and contraction universes".into(),
-                });
+                errors.push(RuleError::new(
+                    path("sets.txt"),
+                    0,
+                    0,
+                    "missing: the membership functions of the intensity and contraction universes",
+                ));
                 None
             }
         };
         let kinds = TableKind::all();
         for (n, _) in files {
             if n != "sets.txt" && !kinds.iter().any(|k| format!("{}.table", k.stem()) == *n) {
-                errors.push(RuleError {
-                    file: path(n),
-                    line: 0,
-                    column: 0,
-                    field: String::new(),
-                    message: "unexpected table; tables are named single-<emotion>.table or blend-<a>-<b>.table with a before b in the order sadness, happiness, anger, fear, disgust, surprise".into(),
-                });
+                errors.push(RuleError::new(
+                    path(n),
+                    0,
+                    0,
+                    "unexpected table; tables are named single-<emotion>.table or blend-<a>-<b>.table with a before b in the order sadness, happiness, anger, fear, disgust, surprise",
+                ));
             }
         }
         let mut tables = Vec::new();
         for kind in kinds {
             let name = format!("{}.table", kind.stem());
             match files.iter().find(|(n, _)| *n == name) {
-                None => errors.push(RuleError {
-                    file: path(&name),
-                    line: 0,
-                    column: 0,
-                    field: String::new(),
-                    message: format!(
+                None => errors.push(RuleError::new(
+                    path(&name),
+                    0,
+                    0,
+                    format!(
                         "missing: the rule table for {}",
                         match kind {
                             TableKind::Single(e) => format!("{e} alone"),
                             TableKind::Blend(a, b) => format!("the blend of {a} and {b}"),
                         }
                     ),
-                }),
+                )),
                 Some((_, text)) => {
                     if let Some(sets) = &sets {
                         if let Some(t) = parse_table(&path(&name), kind, text, sets, &mut errors) {

@@ -10,6 +10,8 @@ use rayon::prelude::*;
 use render::{Background, Image, Options};
 use serde::Serialize;
 
+use crate::wire::{EsvJson, FmcvJson};
+
 use crate::draw::{FaceRenderer, View};
 
 /// The activation a `--fmcv` list sets (the rest at 0).
@@ -57,9 +59,9 @@ struct FigureEntry {
     figure: String,
     label: String,
     view: &'static str,
-    esv: serde_json::Map<String, serde_json::Value>,
+    esv: EsvJson,
     mode: String,
-    fmcv: serde_json::Map<String, serde_json::Value>,
+    fmcv: FmcvJson,
 }
 
 #[derive(Serialize)]
@@ -181,19 +183,6 @@ fn columns(name: &str) -> usize {
     }
 }
 
-pub fn esv_json(esv: &Esv) -> serde_json::Map<String, serde_json::Value> {
-    Emotion::ALL
-        .iter()
-        .map(|e| (e.id().to_string(), serde_json::json!(esv.get(*e))))
-        .collect()
-}
-
-fn fmcv_json(fmcv: &Fmcv) -> serde_json::Map<String, serde_json::Value> {
-    fmcv.iter()
-        .map(|(m, v)| (m.id().to_string(), serde_json::json!(v)))
-        .collect()
-}
-
 fn mode_name(mode: &Mode) -> String {
     let es: Vec<&str> = mode.emotions().iter().map(|e| e.id()).collect();
     if es.is_empty() {
@@ -254,13 +243,13 @@ pub fn write_figures(
             figure: figures[*f].0.to_string(),
             label: p.label.clone(),
             view: View::Front.id(),
-            esv: esv_json(&p.esv),
+            esv: EsvJson(p.esv),
             mode: if p.fmcv.is_some() {
                 "muscles set directly".into()
             } else {
                 mode_name(mode)
             },
-            fmcv: fmcv_json(fmcv),
+            fmcv: FmcvJson(*fmcv),
         });
         rows[*f].push((img, p.label.clone()));
     }

@@ -49,6 +49,20 @@ impl Serialize for EsvJson {
     }
 }
 
+/// `{"zygomatic_major":...,"jaw":...}`: all 18 values by muscle id.
+#[derive(Debug, Clone, Copy)]
+pub struct FmcvJson(pub Fmcv);
+
+impl Serialize for FmcvJson {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut map = s.serialize_map(Some(self.0.values().len()))?;
+        for (m, v) in self.0.iter() {
+            map.serialize_entry(m.id(), &v)?;
+        }
+        map.end()
+    }
+}
+
 /// An object of `name: value` pairs in the order given.
 struct Pairs<I>(std::cell::Cell<Option<I>>);
 
@@ -75,8 +89,7 @@ pub struct Rigs<'a> {
 impl Rigs<'_> {
     fn entries<M: SerializeMap>(&self, map: &mut M) -> Result<(), M::Error> {
         if self.sel.fmcv() {
-            let pairs = self.fmcv.iter().map(|(m, v)| (m.id(), v));
-            map.serialize_entry("fmcv", &Pairs(Some(pairs).into()))?;
+            map.serialize_entry("fmcv", &FmcvJson(*self.fmcv))?;
         }
         if self.sel.au() {
             let pairs = expression::action_units(self.fmcv).into_iter();

@@ -170,7 +170,6 @@ impl Renderer {
             let (hi_x, hi_y) = (ax.max(bx).max(cx), ay.max(by).max(cy));
             if self.keep_boxes {
                 // The pixels under each box, for the edge pass.
-                let (wf, hf) = (Vec4::splat(w as f32), Vec4::splat(h as f32));
                 let on =
                     keep & hi_x.cmpge(zero) & hi_y.cmpge(zero) & lo_x.cmplt(wf) & lo_y.cmplt(hf);
                 let (lx, ly) = (lo_x.max(zero).to_array(), lo_y.max(zero).to_array());
@@ -193,7 +192,6 @@ impl Renderer {
             let (by, cy) = (Vec4::select(flip, cy, by), Vec4::select(flip, by, cy));
             let (bz, cz) = (Vec4::select(flip, cz, bz), Vec4::select(flip, bz, cz));
             // Samples whose centre (x + 0.5, y + 0.5) lies in the box.
-            let half = Vec4::splat(0.5);
             let min_x = ceil4(lo_x - half).max(zero);
             let min_y = ceil4(lo_y - half).max(zero);
             let max_x = floor4(hi_x - half).min(Vec4::splat(w as f32 - 1.0));

@@ -17,13 +17,7 @@ fn words(line: &str) -> Vec<(usize, &str)> {
 pub(super) fn parse_sets(file: &str, text: &str, errors: &mut Vec<RuleError>) -> Option<Sets> {
     let start = errors.len();
     let err = |errors: &mut Vec<RuleError>, line, column, message: String| {
-        errors.push(RuleError {
-            file: file.to_string(),
-            line,
-            column,
-            field: String::new(),
-            message,
-        })
+        errors.push(RuleError::new(file, line, column, message))
     };
     let mut universes: Vec<(String, Universe, usize)> = Vec::new();
     for (i, raw) in text.lines().enumerate() {
@@ -162,15 +156,8 @@ pub(super) fn parse_table(
     errors: &mut Vec<RuleError>,
 ) -> Option<Table> {
     let start = errors.len();
-    let mut err = |line, column, message: String| {
-        errors.push(RuleError {
-            file: file.to_string(),
-            line,
-            column,
-            field: String::new(),
-            message,
-        })
-    };
+    let mut err =
+        |line, column, message: String| errors.push(RuleError::new(file, line, column, message));
     let emotions = kind.emotions();
     let k = emotions.len();
     let mut lines = text

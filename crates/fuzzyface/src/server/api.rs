@@ -276,9 +276,7 @@ pub(super) async fn example_timeline() -> Response {
 pub(super) async fn presets() -> Response {
     let list: Vec<Value> = crate::paper::paper_examples()
         .into_iter()
-        .map(|(label, esv)| {
-            serde_json::json!({"label": label, "esv": crate::figures::esv_json(&esv)})
-        })
+        .map(|(label, esv)| serde_json::json!({"label": label, "esv": EsvJson(esv)}))
         .collect();
     json_response(Value::Array(list).to_string())
 }
