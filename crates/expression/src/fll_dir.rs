@@ -47,46 +47,8 @@ pub fn load_fll_dir(dir: &Path) -> Result<Vec<Engine>, RuleErrors> {
                 continue;
             }
         };
-        let want: Vec<&str> = kind.emotions().iter().map(|e| e.id()).collect();
-        let got: Vec<&str> = engine.inputs().iter().map(|v| v.name.as_str()).collect();
-        if got != want {
-            errors.push(err(
-                &file,
-                0,
-                0,
-                format!(
-                    "input variables are [{}]; expected [{}]",
-                    got.join(", "),
-                    want.join(", ")
-                ),
-            ));
-        }
-        for v in engine.inputs() {
-            if v.min != 0.0 || v.max != 1.0 {
-                errors.push(err(
-                    &file,
-                    0,
-                    0,
-                    format!(
-                        "input `{}` has range {} {}; expected 0 1",
-                        v.name, v.min, v.max
-                    ),
-                ));
-            }
-        }
-        let want: Vec<&str> = Muscle::ALL.iter().map(|m| m.id()).collect();
-        let got: Vec<&str> = engine.outputs().iter().map(|v| v.name.as_str()).collect();
-        if got != want {
-            errors.push(err(
-                &file,
-                0,
-                0,
-                format!(
-                    "output variables are [{}]; expected the 18 muscles in order: [{}]",
-                    got.join(", "),
-                    want.join(", ")
-                ),
-            ));
+        for message in engine_problems(kind, &engine) {
+            errors.push(err(&file, 0, 0, message));
         }
         engines.push(engine);
     }
@@ -95,4 +57,38 @@ pub fn load_fll_dir(dir: &Path) -> Result<Vec<Engine>, RuleErrors> {
     } else {
         Err(RuleErrors(errors))
     }
+}
+
+/// What keeps `engine` from serving as the collection `kind`: the system
+/// feeds it the collection's emotions on [0, 1] and reads the 18 muscles in
+/// Table 1 order. Empty when it fits.
+pub(crate) fn engine_problems(kind: TableKind, engine: &Engine) -> Vec<String> {
+    let mut problems = Vec::new();
+    let want: Vec<&str> = kind.emotions().iter().map(|e| e.id()).collect();
+    let got: Vec<&str> = engine.inputs().iter().map(|v| v.name.as_str()).collect();
+    if got != want {
+        problems.push(format!(
+            "input variables are [{}]; expected [{}]",
+            got.join(", "),
+            want.join(", ")
+        ));
+    }
+    for v in engine.inputs() {
+        if v.min != 0.0 || v.max != 1.0 {
+            problems.push(format!(
+                "input `{}` has range {} {}; expected 0 1",
+                v.name, v.min, v.max
+            ));
+        }
+    }
+    let want: Vec<&str> = Muscle::ALL.iter().map(|m| m.id()).collect();
+    let got: Vec<&str> = engine.outputs().iter().map(|v| v.name.as_str()).collect();
+    if got != want {
+        problems.push(format!(
+            "output variables are [{}]; expected the 18 muscles in order: [{}]",
+            got.join(", "),
+            want.join(", ")
+        ));
+    }
+    problems
 }

@@ -42,8 +42,8 @@ pub use speech::{
     SPEECH_FADE_SECONDS,
 };
 pub use system::{
-    engine_for, select_mode, Config, Expression, Mode, Selection, System, SystemScratch,
-    DEFAULT_GAP, DEFAULT_RAMP, DEFAULT_SEED, DEFAULT_THRESHOLD,
+    engine_for, select_mode, Config, EngineMismatch, Expression, Mode, Selection, System,
+    SystemScratch, DEFAULT_GAP, DEFAULT_RAMP, DEFAULT_SEED, DEFAULT_THRESHOLD,
 };
 pub use tables::{
     Row, RuleBase, RuleError, RuleErrors, Sets, Table, TableKind, Universe, EMBEDDED, NONE_TERM,

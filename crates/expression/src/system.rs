@@ -199,6 +199,11 @@ impl Default for System {
     }
 }
 
+/// Why engines cannot form a [`System`]: one line per problem.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{}", .0.join("\n"))]
+pub struct EngineMismatch(pub Vec<String>);
+
 /// Reusable buffers for [`System::evaluate_with`].
 #[derive(Debug, Clone)]
 pub struct SystemScratch(Scratch);
@@ -213,12 +218,30 @@ impl System {
     }
 
     /// A system over engines read elsewhere (e.g. [`crate::load_fll_dir`]),
-    /// one per collection in [`TableKind::all`] order, with the inputs and
-    /// outputs `load_fll_dir` checks. Their defuzzifiers are kept;
-    /// `config.defuzzifier` is not applied.
-    pub fn from_engines(engines: Vec<Engine>, config: Config) -> System {
-        assert_eq!(engines.len(), 21, "one engine per rule collection");
-        System { config, engines }
+    /// one per collection in [`TableKind::all`] order. Their defuzzifiers
+    /// are kept; `config.defuzzifier` is not applied. Each engine must take
+    /// its collection's emotions on [0, 1] and give the 18 muscles in
+    /// Table 1 order; every mismatch is reported, named by collection.
+    pub fn from_engines(engines: Vec<Engine>, config: Config) -> Result<System, EngineMismatch> {
+        let kinds = TableKind::all();
+        let mut problems = Vec::new();
+        if engines.len() != kinds.len() {
+            problems.push(format!(
+                "{} engines given; expected {}, one per rule collection",
+                engines.len(),
+                kinds.len()
+            ));
+        }
+        for (kind, engine) in kinds.into_iter().zip(&engines) {
+            for p in crate::fll_dir::engine_problems(kind, engine) {
+                problems.push(format!("{}: {p}", kind.stem()));
+            }
+        }
+        if problems.is_empty() {
+            Ok(System { config, engines })
+        } else {
+            Err(EngineMismatch(problems))
+        }
     }
 
     pub fn config(&self) -> Config {
@@ -404,21 +427,21 @@ impl System {
 /// The fuzzy engine of one table: inputs named by emotion, all 18 muscle
 /// outputs (default 0: a muscle no rule concludes stays at rest).
 pub fn engine_for(rules: &RuleBase, table: &Table, defuzzifier: Defuzzifier) -> Engine {
-    let sets = &rules.sets;
+    let sets = rules.sets();
     let inputs: Vec<InputVariable> = table
-        .kind
+        .kind()
         .emotions()
         .iter()
-        .map(|e| InputVariable::new(e.id(), 0.0, 1.0, sets.intensity.terms.clone()))
+        .map(|e| InputVariable::new(e.id(), 0.0, 1.0, sets.intensity().terms().to_vec()))
         .collect();
     let outputs: Vec<OutputVariable> = Muscle::ALL
         .iter()
         .map(|m| {
             OutputVariable::new(
                 m.id(),
-                sets.contraction.min,
-                sets.contraction.max,
-                sets.contraction.terms.clone(),
+                sets.contraction().min(),
+                sets.contraction().max(),
+                sets.contraction().terms().to_vec(),
             )
             .with_defuzzifier(defuzzifier)
             .with_default(0.0)
@@ -426,17 +449,17 @@ pub fn engine_for(rules: &RuleBase, table: &Table, defuzzifier: Defuzzifier) -> 
         })
         .collect();
     let rules_: Vec<Rule> = table
-        .rows
+        .rows()
         .iter()
         .map(|row| {
-            let mut antecedent = Expr::is(0, row.intensity[0]);
-            for (i, &t) in row.intensity.iter().enumerate().skip(1) {
+            let mut antecedent = Expr::is(0, row.intensity()[0]);
+            for (i, &t) in row.intensity().iter().enumerate().skip(1) {
                 antecedent = antecedent.and(Expr::is(i, t));
             }
             let consequents = table
-                .columns
+                .columns()
                 .iter()
-                .zip(&row.cells)
+                .zip(row.cells())
                 .map(|(m, &t)| (m.index(), t))
                 .collect();
             Rule::new(antecedent, consequents)
@@ -444,14 +467,14 @@ pub fn engine_for(rules: &RuleBase, table: &Table, defuzzifier: Defuzzifier) -> 
         .collect();
     let description = format!(
         "fuzzyface rule table {}: {}",
-        table.kind.stem(),
-        match table.kind {
+        table.kind().stem(),
+        match table.kind() {
             TableKind::Single(e) => format!("{e} alone"),
             TableKind::Blend(a, b) => format!("blend of {a} and {b}"),
         }
     );
     Engine::new(
-        table.kind.stem().replace('-', "_"),
+        table.kind().stem().replace('-', "_"),
         inputs,
         outputs,
         Operators::default(),

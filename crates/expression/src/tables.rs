@@ -41,12 +41,25 @@ impl fmt::Display for RuleErrors {
 /// A universe: range and terms.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Universe {
-    pub min: f64,
-    pub max: f64,
-    pub terms: Vec<Term>,
+    min: f64,
+    max: f64,
+    terms: Vec<Term>,
 }
 
 impl Universe {
+    /// The lower end of the universe.
+    pub fn min(&self) -> f64 {
+        self.min
+    }
+    /// The upper end of the universe.
+    pub fn max(&self) -> f64 {
+        self.max
+    }
+    /// The terms, in file order.
+    pub fn terms(&self) -> &[Term] {
+        &self.terms
+    }
+
     pub fn term_index(&self, name: &str) -> Option<usize> {
         self.terms.iter().position(|t| t.name == name)
     }
@@ -62,8 +75,19 @@ impl Universe {
 /// The membership functions of both universes.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Sets {
-    pub intensity: Universe,
-    pub contraction: Universe,
+    intensity: Universe,
+    contraction: Universe,
+}
+
+impl Sets {
+    /// The intensity universe [0, 1] of every emotion input.
+    pub fn intensity(&self) -> &Universe {
+        &self.intensity
+    }
+    /// The contraction universe of every muscle output.
+    pub fn contraction(&self) -> &Universe {
+        &self.contraction
+    }
 }
 
 /// The name of the contraction term that `-` stands for.
@@ -107,25 +131,60 @@ impl TableKind {
 /// One row: intensity term per emotion, contraction term per column.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Row {
-    pub line: usize,
-    pub intensity: Vec<usize>,
-    pub cells: Vec<usize>,
+    line: usize,
+    intensity: Vec<usize>,
+    cells: Vec<usize>,
+}
+
+impl Row {
+    /// The 1-based line of the row in its file.
+    pub fn line(&self) -> usize {
+        self.line
+    }
+    /// One intensity term index per emotion of the table.
+    pub fn intensity(&self) -> &[usize] {
+        &self.intensity
+    }
+    /// One contraction term index per column.
+    pub fn cells(&self) -> &[usize] {
+        &self.cells
+    }
 }
 
 /// A parsed rule table.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Table {
-    pub kind: TableKind,
-    pub columns: Vec<Muscle>,
+    kind: TableKind,
+    columns: Vec<Muscle>,
     /// In file order.
-    pub rows: Vec<Row>,
+    rows: Vec<Row>,
+}
+
+impl Table {
+    /// Which rule collection this is.
+    pub fn kind(&self) -> TableKind {
+        self.kind
+    }
+    /// The muscle columns, in file order.
+    pub fn columns(&self) -> &[Muscle] {
+        &self.columns
+    }
+    /// The rows, in file order.
+    pub fn rows(&self) -> &[Row] {
+        &self.rows
+    }
 }
 
 /// The whole rule base: sets and the 21 tables (in [`TableKind::all`] order).
+///
+/// It is only made by parsing ([`RuleBase::embedded`], [`RuleBase::from_dir`],
+/// [`RuleBase::from_files`]), which checks every table against the sets, and
+/// is read-only afterwards, so [`crate::System::new`] can build its engines
+/// without checking again.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RuleBase {
-    pub sets: Sets,
-    pub tables: Vec<Table>,
+    sets: Sets,
+    tables: Vec<Table>,
 }
 
 macro_rules! embedded {
@@ -161,6 +220,15 @@ pub const EMBEDDED: &[(&str, &str)] = embedded![
 ];
 
 impl RuleBase {
+    /// The membership functions of both universes.
+    pub fn sets(&self) -> &Sets {
+        &self.sets
+    }
+    /// The 21 tables, in [`TableKind::all`] order.
+    pub fn tables(&self) -> &[Table] {
+        &self.tables
+    }
+
     /// The rule base shipped in the binary.
     pub fn embedded() -> RuleBase {
         let files: Vec<(String, String)> = EMBEDDED

@@ -48,7 +48,7 @@ proptest! {
         let x = s.evaluate(&Esv::new(v).unwrap());
         if let Some(kind) = x.mode.table() {
             let rb = RuleBase::embedded();
-            let cols = &rb.table(kind).columns;
+            let cols = &rb.table(kind).columns();
             for (m, y) in x.fmcv.iter() {
                 if !cols.contains(&m) {
                     prop_assert_eq!(y, 0.0, "{} moved in {:?}", m, kind);
@@ -62,16 +62,16 @@ proptest! {
 
 fn cells(rb: &RuleBase, kind: TableKind) -> (Vec<String>, Vec<Vec<String>>) {
     let t = rb.table(kind);
-    let header = t.columns.iter().map(|m| m.column()).collect();
+    let header = t.columns().iter().map(|m| m.column()).collect();
     let rows = t
-        .rows
+        .rows()
         .iter()
         .map(|r| {
-            r.intensity
+            r.intensity()
                 .iter()
-                .map(|&i| rb.sets.intensity.terms[i].name.clone())
-                .chain(r.cells.iter().map(|&c| {
-                    let n = &rb.sets.contraction.terms[c].name;
+                .map(|&i| rb.sets().intensity().terms()[i].name.clone())
+                .chain(r.cells().iter().map(|&c| {
+                    let n = &rb.sets().contraction().terms()[c].name;
                     if n == "none" {
                         "-".to_string()
                     } else {
@@ -133,7 +133,7 @@ fn table_3_printed_rows_stand_verbatim() {
 
 /// The centroid of a whole symmetric or asymmetric triangle is (a+b+c)/3.
 fn term_centroid(rb: &RuleBase, name: &str) -> f64 {
-    let t = &rb.sets.contraction.terms[rb.sets.contraction.term_index(name).unwrap()];
+    let t = &rb.sets().contraction().terms()[rb.sets().contraction().term_index(name).unwrap()];
     match t.shape {
         Shape::Triangle { a, b, c } => (a + b + c) / 3.0,
         ref s => panic!("test expects triangles, found {s:?}"),
@@ -142,7 +142,7 @@ fn term_centroid(rb: &RuleBase, name: &str) -> f64 {
 
 /// The peak of an intensity term: where only its row fires.
 fn peak(rb: &RuleBase, name: &str) -> f64 {
-    match rb.sets.intensity.terms[rb.sets.intensity.term_index(name).unwrap()].shape {
+    match rb.sets().intensity().terms()[rb.sets().intensity().term_index(name).unwrap()].shape {
         Shape::Triangle { b, .. } => b,
         ref s => panic!("test expects triangles, found {s:?}"),
     }
@@ -159,9 +159,9 @@ fn check_row_fires_alone(kind: TableKind, want: &str) {
         // Only this row fires at these inputs.
         for (i, &x) in inputs.iter().enumerate() {
             let fired = rb
-                .sets
-                .intensity
-                .terms
+                .sets()
+                .intensity()
+                .terms()
                 .iter()
                 .filter(|t| t.membership(x) > 0.0)
                 .count();
@@ -254,7 +254,7 @@ fn each_emotion_uses_the_muscles_facs_gives_it() {
     ];
     let s = system();
     for (e, muscles) in main {
-        let cols = &rb.table(TableKind::Single(e)).columns;
+        let cols = &rb.table(TableKind::Single(e)).columns();
         let x = s.evaluate(&Esv::single(e, 0.9).unwrap());
         for m in muscles {
             assert!(cols.contains(m), "{e} lacks {m}");
@@ -272,12 +272,16 @@ fn each_blend_splits_the_face_by_region() {
     let rb = RuleBase::embedded();
     for (a, b) in Emotion::pairs() {
         let t = rb.table(TableKind::Blend(a, b));
-        assert_eq!(t.rows.len(), 25);
+        assert_eq!(t.rows().len(), 25);
         // Each column's term depends on exactly one of the two emotions.
         let mut owner = Vec::new();
-        for (c, m) in t.columns.iter().enumerate() {
+        for (c, m) in t.columns().iter().enumerate() {
             let cell = |i: usize, j: usize| {
-                t.rows.iter().find(|r| r.intensity == [i, j]).unwrap().cells[c]
+                t.rows()
+                    .iter()
+                    .find(|r| r.intensity() == [i, j])
+                    .unwrap()
+                    .cells()[c]
             };
             let on_a = (0..5).all(|i| (0..5).all(|j| cell(i, j) == cell(i, 0)));
             let on_b = (0..5).all(|i| (0..5).all(|j| cell(i, j) == cell(0, j)));
@@ -545,6 +549,26 @@ fn malformed_rule_files_are_reported_not_panicked() {
         "{text}"
     );
     assert_eq!(err.0.len(), 3, "{text}");
+}
+
+#[test]
+fn engines_that_do_not_fit_the_collections_are_refused() {
+    let s = system();
+    let mut engines = s.engines().to_vec();
+    // Swap two singles: each now has the other emotion as its input.
+    engines.swap(0, 1);
+    let err = System::from_engines(engines.clone(), Config::default()).unwrap_err();
+    let text = err.to_string();
+    assert!(
+        text.contains("single-sadness: input variables are [happiness]; expected [sadness]"),
+        "{text}"
+    );
+    assert_eq!(err.0.len(), 2, "{text}");
+    engines.truncate(20);
+    let err = System::from_engines(engines, Config::default()).unwrap_err();
+    assert!(err.to_string().contains("20 engines given; expected 21"), "{err}");
+    // The system's own engines fit.
+    assert!(System::from_engines(s.engines().to_vec(), Config::default()).is_ok());
 }
 
 #[test]

@@ -178,7 +178,8 @@ pub fn system_from(
                 Some(x) => engines.iter().map(|e| e.with_defuzzifier(x)).collect(),
                 None => engines,
             };
-            Ok(System::from_engines(engines, config))
+            System::from_engines(engines, config)
+                .map_err(|e| anyhow::anyhow!("the FLL rule directory has problems:\n{e}"))
         }
         _ => Ok(System::new(&load_rules(dir)?, config)),
     }

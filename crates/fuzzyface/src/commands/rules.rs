@@ -83,7 +83,7 @@ pub fn rules(cmd: RulesCommand) -> Result<ExitCode> {
                 expression::load_fll_dir(&dir).map(|e| format!("{} FLL collections", e.len()))
             } else {
                 RuleBase::from_dir(&dir)
-                    .map(|rb| format!("sets.txt and {} tables", rb.tables.len()))
+                    .map(|rb| format!("sets.txt and {} tables", rb.tables().len()))
             };
             match checked {
                 Ok(what) => {
