@@ -21,7 +21,7 @@ mod display;
 mod fll_dir;
 mod performance;
 mod readback;
-mod rigs;
+mod retarget;
 mod source;
 mod speech;
 mod system;
@@ -35,7 +35,7 @@ pub use model::{
     UnknownMuscle, BROW_ANTAGONISM, BROW_SHARING, FACIAL_MUSCLES,
 };
 pub use performance::{Performed, Performer};
-pub use rigs::{action_unit, action_units, arkit, ACTION_UNITS, ARKIT};
+pub use retarget::{action_unit, action_units, arkit, ACTION_UNITS, ARKIT};
 pub use source::FileError;
 pub use speech::{
     combination, combine, Combination, Viseme, VisemeError, VisemeTrack, LAST_VISEME_SECONDS,

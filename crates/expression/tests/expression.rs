@@ -566,7 +566,10 @@ fn engines_that_do_not_fit_the_collections_are_refused() {
     assert_eq!(err.0.len(), 2, "{text}");
     engines.truncate(20);
     let err = System::from_engines(engines, Config::default()).unwrap_err();
-    assert!(err.to_string().contains("20 engines given; expected 21"), "{err}");
+    assert!(
+        err.to_string().contains("20 engines given; expected 21"),
+        "{err}"
+    );
     // The system's own engines fit.
     assert!(System::from_engines(s.engines().to_vec(), Config::default()).is_ok());
 }
@@ -1017,7 +1020,7 @@ fn bad_viseme_tracks_name_file_line_and_column() {
     }
 }
 
-// ---- other rigs -------------------------------------------------------------
+// ---- retargeting to action units and ARKit ---------------------------------
 
 use expression::{action_unit, action_units, arkit, ARKIT};
 

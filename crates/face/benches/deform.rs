@@ -1,24 +1,24 @@
-//! The pose of the face without the rules: an activation -> posed
+//! The pose of the face without the rules: an pose -> posed
 //! positions, wrinkle colours and normals (one thread). The whole frame,
 //! rules to pixels, is `cargo bench -p fuzzyface --bench frame`.
 
 use divan::{black_box, Bencher};
-use face::{Activation, Face, Muscle};
+use face::{Face, Muscle, Pose};
 
 fn main() {
     divan::main();
 }
 
 /// A smile and a surprised face with the jaw open.
-fn activations() -> [Activation; 2] {
-    let mut smile = Activation::NEUTRAL;
+fn poses() -> [Pose; 2] {
+    let mut smile = Pose::NEUTRAL;
     for (m, v) in [
         (Muscle::ZygomaticMajor, 0.8),
         (Muscle::OrbicularisOculiOrbitalis, 0.5),
     ] {
         smile.set(m, None, v);
     }
-    let mut surprise = Activation::NEUTRAL;
+    let mut surprise = Pose::NEUTRAL;
     for (m, v) in [
         (Muscle::FrontalisMedialis, 0.9),
         (Muscle::FrontalisLateralis, 0.9),
@@ -33,7 +33,7 @@ fn activations() -> [Activation; 2] {
 #[divan::bench(args = [0, 1])]
 fn deform(bencher: Bencher, which: usize) {
     let face = Face::new();
-    let a = activations()[which];
+    let a = poses()[which];
     let mut positions = Vec::new();
     bencher.bench_local(|| {
         face.deform_into(&a, &mut positions);
@@ -44,7 +44,7 @@ fn deform(bencher: Bencher, which: usize) {
 #[divan::bench(args = [0, 1])]
 fn normals(bencher: Bencher, which: usize) {
     let face = Face::new();
-    let a = activations()[which];
+    let a = poses()[which];
     let positions = face.deform(&a);
     let mut normals = Vec::new();
     bencher.bench_local(|| {
@@ -56,7 +56,7 @@ fn normals(bencher: Bencher, which: usize) {
 #[divan::bench]
 fn wrinkle_colours(bencher: Bencher) {
     let face = Face::new();
-    let a = activations()[0];
+    let a = poses()[0];
     let mut colors = Vec::new();
     bencher.bench_local(|| {
         face.shade_into(&a, &mut colors);

@@ -4,15 +4,15 @@
 //! `cargo run --release -p fuzzyface-face --example folds [--where] [m12+m16 ...]`
 
 use face::Muscle;
-use face::{Activation, Face};
+use face::{Face, Pose};
 
 fn main() {
     let face = Face::new();
     let show = std::env::args().any(|a| a == "--where");
-    let mut poses: Vec<(String, Activation)> = Muscle::ALL
+    let mut poses: Vec<(String, Pose)> = Muscle::ALL
         .iter()
         .map(|m| {
-            let mut a = Activation::NEUTRAL;
+            let mut a = Pose::NEUTRAL;
             a.set(*m, None, 1.0);
             (m.column(), a)
         })
@@ -20,7 +20,7 @@ fn main() {
     // Each further argument is a pose: muscle columns joined by `+`, each
     // at 1.0 (e.g. `m12+m13+m16`).
     for arg in std::env::args().skip(1).filter(|a| !a.starts_with("--")) {
-        let mut a = Activation::NEUTRAL;
+        let mut a = Pose::NEUTRAL;
         for m in arg.split('+') {
             match Muscle::parse(m) {
                 Some(m) => a.set(m, None, 1.0),
@@ -34,7 +34,7 @@ fn main() {
     }
     poses.push((
         "all".into(),
-        Activation {
+        Pose {
             left: [1.0; 17],
             right: [1.0; 17],
             jaw: 1.0,

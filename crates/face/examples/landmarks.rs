@@ -3,7 +3,7 @@
 //! `cargo run --release -p fuzzyface-face --example landmarks`
 
 use face::Muscle;
-use face::{Activation, Face, Landmark};
+use face::{Face, Landmark, Pose};
 
 fn main() {
     let face = Face::new();
@@ -23,7 +23,7 @@ fn main() {
         .filter(|l| !l.id().ends_with("_right"))
         .collect();
     for m in Muscle::ALL {
-        let mut a = Activation::NEUTRAL;
+        let mut a = Pose::NEUTRAL;
         a.set(m, None, 1.0);
         let posed = face.deform(&a);
         let mut line = format!("{:<30}", m.id());

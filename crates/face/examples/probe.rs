@@ -4,7 +4,7 @@
 //! `cargo run --release -p fuzzyface-face --example probe [MUSCLE_ID ...]`
 
 use face::Muscle;
-use face::{Activation, Face, Landmark, Side};
+use face::{Face, Landmark, Pose, Side};
 
 fn main() {
     let face = Face::new();
@@ -23,7 +23,7 @@ fn main() {
         if !only.is_empty() && !only.iter().any(|o| o == m.id() || *o == m.column()) {
             continue;
         }
-        let mut a = Activation::NEUTRAL;
+        let mut a = Pose::NEUTRAL;
         a.set(m, None, 1.0);
         let posed = face.deform(&a);
         let rest = &face.mesh().positions;

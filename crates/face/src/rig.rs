@@ -8,7 +8,7 @@ use fields::*;
 pub use normals::vertex_normals;
 use normals::PoseNormals;
 
-use crate::activation::{sanitize, Activation};
+use crate::pose::{sanitize, Pose};
 
 use crate::landmarks::{find_landmarks, Landmark};
 use crate::mesh::{build, Layout, Mesh, Side};
@@ -17,7 +17,7 @@ use crate::wrinkles::{darkening, MAX_DARKENING};
 /// The 17 muscles of Table 1 (the jaw is separate).
 pub const MUSCLES: usize = model::FACIAL_MUSCLES;
 
-/// No vertex moves farther than this from rest, in cm, for any activation
+/// No vertex moves farther than this from rest, in cm, for any pose
 /// in `[0, 1]`. [`Face::displacement_bound`] computes the bound from the
 /// fields and the jaw (about 6.6 cm, mostly the chin at full jaw opening);
 /// the tests check it and sample random FMCVs against it.
@@ -36,7 +36,7 @@ pub struct Field {
 
 /// The muscle-driven face: the rest mesh, one field per muscle and side,
 /// the jaw weights and the landmarks. Immutable after construction; posing
-/// is a pure function of the activation.
+/// is a pure function of the pose.
 #[derive(Debug, Clone)]
 pub struct Face {
     mesh: Mesh,
@@ -195,7 +195,7 @@ impl Face {
 
     /// Poses the face: rest + sum of contraction x field, then the jaw
     /// rotation. Writes every vertex position into `out`.
-    pub fn deform_into(&self, a: &Activation, out: &mut Vec<Vec3>) {
+    pub fn deform_into(&self, a: &Pose, out: &mut Vec<Vec3>) {
         out.clear();
         out.extend_from_slice(&self.mesh.positions);
         // Clamped, with the brow lowerers' gain.
@@ -226,7 +226,7 @@ impl Face {
     /// Vertex colours of the pose: the rest colours darkened along the
     /// wrinkles and folds of the contracted muscles (see
     /// [`crate::wrinkles`]).
-    pub fn shade_into(&self, a: &Activation, out: &mut Vec<Vec3>) {
+    pub fn shade_into(&self, a: &Pose, out: &mut Vec<Vec3>) {
         out.clear();
         out.extend_from_slice(&self.mesh.colors);
         let mut total: Vec<f32> = Vec::new();
@@ -253,13 +253,13 @@ impl Face {
     }
 
     /// Posed colours, as a new vector.
-    pub fn shade(&self, a: &Activation) -> Vec<Vec3> {
+    pub fn shade(&self, a: &Pose) -> Vec<Vec3> {
         let mut out = Vec::new();
         self.shade_into(a, &mut out);
         out
     }
 
-    /// An upper bound on how far any vertex can move over all activations
+    /// An upper bound on how far any vertex can move over all poses
     /// in `[0, 1]`: per vertex, the sum of its field lengths plus the
     /// chord of the full jaw rotation (rotating a displaced point moves it
     /// at most that much more).
@@ -298,7 +298,7 @@ impl Face {
     }
 
     /// Convenience: a new vector with the posed positions.
-    pub fn deform(&self, a: &Activation) -> Vec<Vec3> {
+    pub fn deform(&self, a: &Pose) -> Vec<Vec3> {
         let mut out = Vec::with_capacity(self.mesh.positions.len());
         self.deform_into(a, &mut out);
         out
@@ -306,6 +306,6 @@ impl Face {
 
     /// Posed positions for an FMCV (both sides alike).
     pub fn pose(&self, fmcv: &Fmcv) -> Vec<Vec3> {
-        self.deform(&Activation::from_fmcv(fmcv))
+        self.deform(&Pose::from_fmcv(fmcv))
     }
 }

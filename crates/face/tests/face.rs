@@ -1,8 +1,8 @@
 //! The face: rest mesh, each muscle's effect on the landmarks, and
-//! invariants over random activations. (The paper's emotions through the
+//! invariants over random poses. (The paper's emotions through the
 //! rules are tested with the app, in `crates/fuzzyface/tests/cli/expressions.rs`.)
 
-use face::{Activation, Face, Landmark, Side, Tag, MAX_DISPLACEMENT};
+use face::{Face, Landmark, Pose, Side, Tag, MAX_DISPLACEMENT};
 use face::{Fmcv, Muscle};
 use glam::Vec3;
 use proptest::prelude::*;
@@ -20,14 +20,14 @@ struct Moved {
 }
 
 impl Moved {
-    fn of(a: &Activation) -> Moved {
+    fn of(a: &Pose) -> Moved {
         Moved {
             rest: face().mesh().positions.clone(),
             posed: face().deform(a),
         }
     }
     fn muscle(m: Muscle) -> Moved {
-        let mut a = Activation::NEUTRAL;
+        let mut a = Pose::NEUTRAL;
         a.set(m, None, 1.0);
         Moved::of(&a)
     }
@@ -135,13 +135,13 @@ fn every_part_is_present_with_its_colour() {
 #[test]
 fn neutral_leaves_the_rest_mesh_exactly_unchanged() {
     let rest = &face().mesh().positions;
-    assert_eq!(&face().deform(&Activation::NEUTRAL), rest);
+    assert_eq!(&face().deform(&Pose::NEUTRAL), rest);
     assert_eq!(&face().pose(&Fmcv::NEUTRAL), rest);
 }
 
 #[test]
 fn lips_touch_and_eyes_are_open_at_rest() {
-    let m = Moved::of(&Activation::NEUTRAL);
+    let m = Moved::of(&Pose::NEUTRAL);
     assert_eq!(m.at(Landmark::UpperLip), m.at(Landmark::LowerLip));
     for side in Side::BOTH {
         let (open, _) = m.opening(side);
@@ -240,18 +240,18 @@ fn orbicularis_oris_presses_the_lips_thin_without_narrowing_the_mouth() {
 
 /// No pose folds the skin: each muscle alone at 1.0, every muscle at once
 /// (with and without the jaw), 300 seeded random FMCVs and 300 random
-/// activations with each side drawn on its own. (The emotions and blends
+/// poses with each side drawn on its own. (The emotions and blends
 /// through the paper's rules: `crates/fuzzyface/tests/cli/expressions.rs`.)
 #[test]
 fn no_pose_folds_the_skin() {
-    let mut poses: Vec<(String, Activation)> = Vec::new();
+    let mut poses: Vec<(String, Pose)> = Vec::new();
     for m in Muscle::ALL {
-        let mut a = Activation::NEUTRAL;
+        let mut a = Pose::NEUTRAL;
         a.set(m, None, 1.0);
         poses.push((format!("{} at 1.0", m.id()), a));
     }
     for jaw in [0.0, 1.0] {
-        let all = Activation {
+        let all = Pose {
             left: [1.0; 17],
             right: [1.0; 17],
             jaw,
@@ -269,13 +269,13 @@ fn no_pose_folds_the_skin() {
     };
     for i in 0..300 {
         let fmcv = Fmcv::new(std::array::from_fn(|_| next() as f64)).unwrap();
-        poses.push((format!("random FMCV {i}"), Activation::from_fmcv(&fmcv)));
+        poses.push((format!("random FMCV {i}"), Pose::from_fmcv(&fmcv)));
     }
     for i in 0..300 {
         let left = std::array::from_fn(|_| next());
         let right = std::array::from_fn(|_| next());
         let jaw = next();
-        poses.push((format!("random sides {i}"), Activation { left, right, jaw }));
+        poses.push((format!("random sides {i}"), Pose { left, right, jaw }));
     }
     let folding: Vec<String> = poses
         .iter()
@@ -403,7 +403,7 @@ fn jaw_drops_the_chin_and_lower_lip_only() {
 
 #[test]
 fn one_side_moves_only_its_own_half() {
-    let mut a = Activation::NEUTRAL;
+    let mut a = Pose::NEUTRAL;
     a.set(Muscle::ZygomaticMajor, Some(Side::Left), 1.0);
     let m = Moved::of(&a);
     assert!(m.d(Landmark::LipCorner(Side::Left)).y > 3.0 * MM);
@@ -412,20 +412,20 @@ fn one_side_moves_only_its_own_half() {
 
 // ---- invariants -----------------------------------------------------------
 
-fn activation() -> impl Strategy<Value = Activation> {
+fn pose() -> impl Strategy<Value = Pose> {
     (
         prop::array::uniform17(0.0f32..=1.0),
         prop::array::uniform17(0.0f32..=1.0),
         0.0f32..=1.0,
     )
-        .prop_map(|(left, right, jaw)| Activation { left, right, jaw })
+        .prop_map(|(left, right, jaw)| Pose { left, right, jaw })
 }
 
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(200))]
 
     #[test]
-    fn random_activations_keep_the_face_sound(mut a in activation(), closed in any::<bool>()) {
+    fn random_activations_keep_the_face_sound(mut a in pose(), closed in any::<bool>()) {
         if closed {
             a.jaw = 0.0;
         }
@@ -457,7 +457,7 @@ proptest! {
     /// The pose normals recomputed only where the skin can move are the
     /// normals computed everywhere, bit for bit.
     #[test]
-    fn pose_normals_equal_normals_from_scratch(mut a in activation(), closed in any::<bool>()) {
+    fn pose_normals_equal_normals_from_scratch(mut a in pose(), closed in any::<bool>()) {
         if closed {
             a.jaw = 0.0;
         }
@@ -473,9 +473,9 @@ proptest! {
     /// vertex by the sum of each side moved alone.
     #[test]
     fn without_the_jaw_the_pose_is_a_sum_of_the_sides(values in prop::array::uniform17(0.0f32..=1.0)) {
-        let both = Activation { left: values, right: values, jaw: 0.0 };
-        let left = Activation { right: [0.0; 17], ..both };
-        let right = Activation { left: [0.0; 17], ..both };
+        let both = Pose { left: values, right: values, jaw: 0.0 };
+        let left = Pose { right: [0.0; 17], ..both };
+        let right = Pose { left: [0.0; 17], ..both };
         let rest = &face().mesh().positions;
         let (b, l, r) = (face().deform(&both), face().deform(&left), face().deform(&right));
         for (v, p) in rest.iter().enumerate() {
@@ -483,7 +483,7 @@ proptest! {
             prop_assert!((b[v] - sum).length() < 1e-4, "vertex {} off by {}", v, (b[v] - sum).length());
         }
         let fmcv = Fmcv::new(std::array::from_fn(|i| if i < 17 { values[i] as f64 } else { 0.0 })).unwrap();
-        prop_assert_eq!(Activation::from_fmcv(&fmcv).left, values);
+        prop_assert_eq!(Pose::from_fmcv(&fmcv).left, values);
     }
 }
 
@@ -514,7 +514,7 @@ fn mirror_pairs() -> Vec<(usize, usize)> {
 }
 
 #[test]
-fn a_symmetric_activation_gives_a_symmetric_face() {
+fn a_symmetric_pose_gives_a_symmetric_face() {
     let pairs = mirror_pairs();
     let mut seed = 0x5eed_u64;
     for i in 0..20 {
@@ -547,13 +547,13 @@ fn the_stated_displacement_bound_holds() {
 
 #[test]
 fn out_of_range_and_nan_contractions_are_clamped() {
-    let mut a = Activation::NEUTRAL;
+    let mut a = Pose::NEUTRAL;
     a.set(Muscle::ZygomaticMajor, None, f32::NAN);
     a.set(Muscle::Jaw, None, -3.0);
     assert_eq!(&face().deform(&a), &face().mesh().positions);
-    let mut big = Activation::NEUTRAL;
+    let mut big = Pose::NEUTRAL;
     big.set(Muscle::Risorius, None, 7.0);
-    let mut one = Activation::NEUTRAL;
+    let mut one = Pose::NEUTRAL;
     one.set(Muscle::Risorius, None, 1.0);
     assert_eq!(face().deform(&big), face().deform(&one));
 }

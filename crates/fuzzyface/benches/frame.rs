@@ -7,7 +7,7 @@
 
 use divan::{black_box, Bencher};
 use expression::{Emotion, Esv, System};
-use face::{Activation, Face};
+use face::{Face, Pose};
 use fuzzyface::draw::{FaceRenderer, View};
 use render::{Image, Options};
 
@@ -39,7 +39,7 @@ fn frame(bencher: Bencher, supersample: u32) {
     bencher.bench_local(|| {
         let x = system.evaluate_with(&esvs[k % esvs.len()], &mut scratch);
         k += 1;
-        r.pose(&Activation::from_fmcv(&x.fmcv));
+        r.pose(&Pose::from_fmcv(&x.fmcv));
         r.draw_into(&camera, &options, &mut image);
         black_box(&image);
     });
@@ -55,7 +55,7 @@ fn deformation(bencher: Bencher) {
     let mut normals = Vec::new();
     let mut k = 0;
     bencher.bench_local(|| {
-        let a = Activation::from_fmcv(&fmcvs[k % fmcvs.len()]);
+        let a = Pose::from_fmcv(&fmcvs[k % fmcvs.len()]);
         face.deform_into(&a, &mut positions);
         k += 1;
         face.normals_into(&a, &positions, &mut normals);
@@ -70,7 +70,7 @@ fn raster(bencher: Bencher, supersample: u32) {
         .evaluate(&Esv::single(Emotion::Happiness, 0.8).unwrap())
         .fmcv;
     let mut r = FaceRenderer::default();
-    r.pose(&Activation::from_fmcv(&fmcv));
+    r.pose(&Pose::from_fmcv(&fmcv));
     let mut image = Image::new(512, 512);
     let mut options = Options::square(512);
     options.supersample = supersample;

@@ -12,7 +12,7 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use expression::{arkit, Config, Emotion, Esv, Fmcv, Muscle, System};
-use face::Activation;
+use face::Pose;
 use fuzzyface::draw::{FaceRenderer, View};
 use render::{Image, Options};
 
@@ -122,7 +122,7 @@ fn main() {
     let mut image = Image::new(512, 512);
     let mut json = String::from("[\n");
     for (k, item) in items.iter().enumerate() {
-        r.pose(&Activation::from_fmcv(&item.fmcv));
+        r.pose(&Pose::from_fmcv(&item.fmcv));
         r.draw_into(&camera, &options, &mut image);
         let file = format!("{}.png", item.name);
         image

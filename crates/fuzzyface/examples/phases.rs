@@ -4,7 +4,7 @@
 //! `cargo run --release -p fuzzyface --example phases`
 
 use expression::{Emotion, Esv, System};
-use face::Activation;
+use face::Pose;
 use fuzzyface::draw::{FaceRenderer, View};
 use render::{Image, Options};
 use std::time::Instant;
@@ -14,7 +14,7 @@ fn main() {
         .evaluate(&Esv::single(Emotion::Happiness, 0.8).unwrap())
         .fmcv;
     let mut r = FaceRenderer::default();
-    r.pose(&Activation::from_fmcv(&fmcv));
+    r.pose(&Pose::from_fmcv(&fmcv));
     let camera = View::Front.camera();
     let mut image = Image::new(512, 512);
     let only: Option<u32> = std::env::var("SS").ok().and_then(|v| v.parse().ok());

@@ -1,6 +1,6 @@
 //! Renders the neutral face from several directions into one sheet, to look
 //! at the whole head: `cargo run --release -p fuzzyface --example turn -- OUT.png`
-use face::Activation;
+use face::Pose;
 use fuzzyface::draw::FaceRenderer;
 use glam::Vec3;
 use render::{Camera, Image, Options};
@@ -8,7 +8,7 @@ use render::{Camera, Image, Options};
 fn main() {
     let out = std::env::args().nth(1).unwrap_or_else(|| "turn.png".into());
     let mut r = FaceRenderer::default();
-    r.pose(&Activation::NEUTRAL);
+    r.pose(&Pose::NEUTRAL);
     let yaws = [0.0, 45.0, 90.0, 135.0, 180.0];
     let size = 320;
     let mut sheet = Image::filled(size * yaws.len() as u32, size, [255, 255, 255]);

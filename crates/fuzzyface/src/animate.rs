@@ -9,7 +9,7 @@ use anyhow::{Context, Result};
 use expression::{DisplayRules, System, Timeline, VisemeTrack};
 use std::sync::Arc;
 
-use face::{Activation, Face};
+use face::{Face, Pose};
 use rayon::prelude::*;
 use render::{Image, Options};
 
@@ -60,7 +60,7 @@ pub fn state_line(k: usize, s: &FrameState, sel: crate::wire::Outputs) -> String
         expression: Some(&s.expression),
         shown: Some((&s.felt, &s.displayed)),
         speech: Some(s.speech),
-        rigs: crate::wire::Rigs { fmcv: &s.fmcv, sel },
+        retargeted: crate::wire::Retargeted { fmcv: &s.fmcv, sel },
         vertices: None,
     }
     .text()
@@ -153,7 +153,7 @@ impl<'a> Frames<'a> {
         ks.par_iter()
             .map_init(
                 || FaceRenderer::new(face.clone()),
-                |r, &k| r.render(&Activation::from_fmcv(&self.states[k].fmcv), view, options),
+                |r, &k| r.render(&Pose::from_fmcv(&self.states[k].fmcv), view, options),
             )
             .collect()
     }

@@ -3,7 +3,7 @@
 use std::sync::Arc;
 
 use clap::ValueEnum;
-use face::{Activation, Face};
+use face::{Face, Pose};
 use glam::Vec3;
 use render::{Camera, Image, Options, Renderer, Scene};
 
@@ -108,9 +108,9 @@ impl FaceRenderer {
         }
     }
 
-    /// Renders the face posed by `activation`.
-    pub fn render(&mut self, activation: &Activation, view: View, options: &Options) -> Image {
-        self.pose(activation);
+    /// Renders the face posed by `pose`.
+    pub fn render(&mut self, pose: &Pose, view: View, options: &Options) -> Image {
+        self.pose(pose);
         let mut image = Image::new(options.width, options.height);
         self.draw_into(&view.camera(), options, &mut image);
         image
@@ -118,11 +118,11 @@ impl FaceRenderer {
 
     /// Poses the face: positions, normals and wrinkle colours, kept for
     /// [`FaceRenderer::draw_into`].
-    pub fn pose(&mut self, activation: &Activation) {
-        self.face.deform_into(activation, &mut self.positions);
+    pub fn pose(&mut self, pose: &Pose) {
+        self.face.deform_into(pose, &mut self.positions);
         self.face
-            .normals_into(activation, &self.positions, &mut self.normals);
-        self.face.shade_into(activation, &mut self.colors);
+            .normals_into(pose, &self.positions, &mut self.normals);
+        self.face.shade_into(pose, &mut self.colors);
     }
 
     /// Renders the last pose (the rest face before any) into `image`.
@@ -140,7 +140,7 @@ impl FaceRenderer {
         now: impl Fn() -> std::time::Instant,
     ) -> (f64, f64) {
         if self.positions.is_empty() {
-            self.pose(&Activation::NEUTRAL);
+            self.pose(&Pose::NEUTRAL);
         }
         let mesh = self.face.mesh();
         let scene = Scene {

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
 use expression::{Emotion, Esv, Expression, Fmcv, Mode, Muscle, System};
-use face::Activation;
+use face::Pose;
 use rayon::prelude::*;
 use render::{Background, Image, Options};
 use serde::Serialize;
@@ -14,9 +14,9 @@ use crate::wire::{EsvJson, FmcvJson};
 
 use crate::draw::{FaceRenderer, View};
 
-/// The activation a `--fmcv` list sets (the rest at 0).
-pub fn activation_of(settings: &crate::params::MuscleSettings) -> Activation {
-    let mut a = Activation::NEUTRAL;
+/// The pose a `--fmcv` list sets (the rest at 0).
+pub fn pose_of(settings: &crate::params::MuscleSettings) -> Pose {
+    let mut a = Pose::NEUTRAL;
     for s in &settings.0 {
         a.set(s.muscle, s.side, s.value);
     }
@@ -230,7 +230,7 @@ pub fn write_figures(
         .par_iter()
         .map_init(
             || FaceRenderer::new(face.clone()),
-            |r, (_, _, x)| r.render(&Activation::from_fmcv(&x.fmcv), View::Front, &opts),
+            |r, (_, _, x)| r.render(&Pose::from_fmcv(&x.fmcv), View::Front, &opts),
         )
         .collect();
     let mut rows: Vec<Vec<(Image, String)>> = vec![Vec::new(); figures.len()];

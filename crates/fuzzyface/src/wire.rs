@@ -81,12 +81,12 @@ impl<'a, I: Iterator<Item = (&'a str, f64)>> Serialize for Pairs<I> {
 /// The FMCV with its FACS action units and ARKit weights, as `--output`
 /// selects: the `fmcv`, `au` and `arkit` members of a line.
 #[derive(Debug, Clone, Copy)]
-pub struct Rigs<'a> {
+pub struct Retargeted<'a> {
     pub fmcv: &'a Fmcv,
     pub sel: Outputs,
 }
 
-impl Rigs<'_> {
+impl Retargeted<'_> {
     fn entries<M: SerializeMap>(&self, map: &mut M) -> Result<(), M::Error> {
         if self.sel.fmcv() {
             map.serialize_entry("fmcv", &FmcvJson(*self.fmcv))?;
@@ -115,7 +115,7 @@ pub struct Line<'a> {
     pub shown: Option<(&'a Esv, &'a Esv)>,
     /// `speech`, for a frame of an animation.
     pub speech: Option<f64>,
-    pub rigs: Rigs<'a>,
+    pub retargeted: Retargeted<'a>,
     /// `vertices`, last, for a WebSocket frame header.
     pub vertices: Option<usize>,
 }
@@ -158,7 +158,7 @@ impl Serialize for Line<'_> {
         if let Some(speech) = self.speech {
             map.serialize_entry("speech", &speech)?;
         }
-        self.rigs.entries(&mut map)?;
+        self.retargeted.entries(&mut map)?;
         if let Some(n) = self.vertices {
             map.serialize_entry("vertices", &n)?;
         }
@@ -175,7 +175,7 @@ impl<'a> Line<'a> {
             expression: Some(x),
             shown,
             speech: None,
-            rigs: Rigs { fmcv: &x.fmcv, sel },
+            retargeted: Retargeted { fmcv: &x.fmcv, sel },
             vertices: None,
         }
     }
@@ -187,7 +187,7 @@ impl<'a> Line<'a> {
             expression: None,
             shown: None,
             speech: None,
-            rigs: Rigs {
+            retargeted: Retargeted {
                 fmcv,
                 sel: Outputs::Fmcv,
             },

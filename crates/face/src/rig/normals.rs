@@ -4,16 +4,16 @@
 use glam::{Vec3, Vec3A};
 
 use super::{Face, Field};
-use crate::activation::Activation;
 use crate::mesh::Mesh;
+use crate::pose::Pose;
 
 impl Face {
     /// Per-vertex normals of the pose of this face at `a` (`posed` from
-    /// [`Face::deform_into`] with the same activation): the same values as
+    /// [`Face::deform_into`] with the same pose): the same values as
     /// [`vertex_normals`], recomputed only where the muscles or, when it
     /// is open, the jaw can move the skin, and copied from the rest pose
     /// elsewhere (the back of the head, the hair, the bust).
-    pub fn normals_into(&self, a: &Activation, posed: &[Vec3], out: &mut Vec<Vec3>) {
+    pub fn normals_into(&self, a: &Pose, posed: &[Vec3], out: &mut Vec<Vec3>) {
         let n = &self.normals;
         if posed.len() != n.rest.len() {
             // Not a pose of this face: every normal from scratch.

@@ -58,7 +58,7 @@ pub fn export(args: &ExportArgs) -> Result<ExitCode> {
     let face = face::Face::new();
     let mut clip_data = None;
     let pose = if let Some(settings) = &args.fmcv {
-        crate::figures::activation_of(settings)
+        crate::figures::pose_of(settings)
     } else if let Some(tl) = &args.timeline {
         let timeline = Timeline::load(tl).map_err(|e| anyhow::anyhow!("{e}"))?;
         crate::animate::check_length(&timeline, args.fps)
@@ -75,9 +75,9 @@ pub fn export(args: &ExportArgs) -> Result<ExitCode> {
         };
         let states = script.states(args.fps);
         let times: Vec<f32> = states.iter().map(|s| s.time as f32).collect();
-        let poses: Vec<face::Activation> = states
+        let poses: Vec<face::Pose> = states
             .iter()
-            .map(|s| face::Activation::from_fmcv(&s.fmcv))
+            .map(|s| face::Pose::from_fmcv(&s.fmcv))
             .collect();
         let first = poses[0];
         clip_data = Some((times, poses));
@@ -87,7 +87,7 @@ pub fn export(args: &ExportArgs) -> Result<ExitCode> {
         let p = expression::Performer::new(&system)
             .with_display(display.as_ref())
             .show(&felt);
-        face::Activation::from_fmcv(&p.fmcv)
+        face::Pose::from_fmcv(&p.fmcv)
     };
     let bytes = match args.format {
         ExportFormat::Glb => crate::output::gltf::glb(

@@ -40,8 +40,8 @@ pub struct RenderArgs {
 
 pub fn render(args: &RenderArgs) -> Result<ExitCode> {
     crate::figures::ensure_png_path(&args.out)?;
-    let activation = match &args.fmcv {
-        Some(settings) => crate::figures::activation_of(settings),
+    let pose = match &args.fmcv {
+        Some(settings) => crate::figures::pose_of(settings),
         None => {
             let system = system(&args.system)?;
             let felt = args.emotions.esv()?;
@@ -49,13 +49,13 @@ pub fn render(args: &RenderArgs) -> Result<ExitCode> {
             let p = expression::Performer::new(&system)
                 .with_display(display.as_ref())
                 .show(&felt);
-            face::Activation::from_fmcv(&p.fmcv)
+            face::Pose::from_fmcv(&p.fmcv)
         }
     };
     let mut r = crate::draw::FaceRenderer::default();
     let opts = crate::figures::options(args.size, args.supersample, args.transparent)
         .map_err(|e| anyhow::anyhow!("--size/--supersample: {e}"))?;
-    let img = r.render(&activation, args.view, &opts);
+    let img = r.render(&pose, args.view, &opts);
     img.save_png(&args.out)?;
     println!("{}", args.out.display());
     Ok(ExitCode::SUCCESS)

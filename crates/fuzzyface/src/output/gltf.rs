@@ -12,7 +12,7 @@
 //! `0 < w < 1` (linear blend skinning mixes the end points instead), by at
 //! most [`JAW_TOLERANCE_CM`].
 
-use face::{vertex_normals, Activation, Face, Side, MAX_DARKENING, MAX_JAW_DEGREES, MUSCLES};
+use face::{vertex_normals, Face, Pose, Side, MAX_DARKENING, MAX_JAW_DEGREES, MUSCLES};
 use glam::{Mat4, Quat, Vec3};
 use serde_json::{json, Value};
 
@@ -40,10 +40,10 @@ pub fn target_names() -> Vec<String> {
     v
 }
 
-/// Morph weights of an activation, in [`target_names`] order: its
-/// effective contractions ([`Activation::effective`]: the brow lowerers
+/// Morph weights of an pose, in [`target_names`] order: its
+/// effective contractions ([`Pose::effective`]: the brow lowerers
 /// carry their gain), so the rig shows what fuzzyface's face shows.
-pub fn weights(a: &Activation) -> Vec<f32> {
+pub fn weights(a: &Pose) -> Vec<f32> {
     let a = a.effective();
     let mut v = Vec::with_capacity(2 * MUSCLES);
     for i in 0..MUSCLES {
@@ -187,14 +187,14 @@ pub(super) fn linear(c: Vec3) -> Vec3 {
     )
 }
 
-/// An animation: frame times in seconds and the activation at each.
+/// An animation: frame times in seconds and the pose at each.
 pub struct Clip<'a> {
     pub times: &'a [f32],
-    pub poses: &'a [Activation],
+    pub poses: &'a [Pose],
 }
 
 /// The face as a binary glTF 2.0 file.
-pub fn glb(face: &Face, pose: &Activation, clip: Option<Clip>) -> Vec<u8> {
+pub fn glb(face: &Face, pose: &Pose, clip: Option<Clip>) -> Vec<u8> {
     let mesh = face.mesh();
     let n = mesh.positions.len();
     let mut bin = Bin {

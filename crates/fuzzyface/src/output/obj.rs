@@ -2,13 +2,13 @@
 
 use std::fmt::Write as _;
 
-use face::{Activation, Face};
+use face::{Face, Pose};
 
 use super::gltf::unit_normals;
 
 /// A posed face as Wavefront OBJ, vertex colours as `v x y z r g b`
 /// (sRGB in [0, 1]), with normals.
-pub fn obj(face: &Face, pose: &Activation) -> String {
+pub fn obj(face: &Face, pose: &Pose) -> String {
     let positions = face.deform(pose);
     let normals = unit_normals(&positions, &face.mesh().triangles);
     let mut s = String::with_capacity(positions.len() * 80);

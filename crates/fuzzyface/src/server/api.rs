@@ -9,7 +9,7 @@ use axum::extract::{Query, State};
 use axum::http::{header, HeaderValue, StatusCode};
 use axum::response::{IntoResponse, Response};
 use expression::{Esv, Expression, Muscle, Timeline};
-use face::{vertex_normals, Activation, Face, Landmark};
+use face::{vertex_normals, Face, Landmark, Pose};
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
@@ -77,10 +77,10 @@ pub(super) struct RenderQuery {
     supersample: Option<String>,
 }
 
-pub(super) fn activation(state: &AppState, input: &Input) -> Activation {
+pub(super) fn pose(state: &AppState, input: &Input) -> Pose {
     match input {
-        Input::Esv(felt) => Activation::from_fmcv(&evaluate(state, felt).1.fmcv),
-        Input::Muscles(f) => Activation::from_fmcv(f),
+        Input::Esv(felt) => Pose::from_fmcv(&evaluate(state, felt).1.fmcv),
+        Input::Muscles(f) => Pose::from_fmcv(f),
     }
 }
 
@@ -97,7 +97,7 @@ pub(super) async fn api_render(
     let view = query_param(q.view.as_deref(), "view", params::view)?.unwrap_or(View::Front);
     let options = crate::figures::options(size, supersample, false)
         .map_err(|e| ApiError::bad(format!("query `supersample`: {e}"), Some("supersample")))?;
-    let a = activation(&state, &input);
+    let a = pose(&state, &input);
     let face = state.face.clone();
     let png = tokio::task::spawn_blocking(move || {
         let mut r = FaceRenderer::new(face);
@@ -127,7 +127,7 @@ pub(super) async fn api_export(
     let glb = query_param(q.format.as_deref(), "format", params::export_format)?
         .unwrap_or(params::ExportFormat::Glb)
         == params::ExportFormat::Glb;
-    let a = activation(&state, &input);
+    let a = pose(&state, &input);
     let face = state.face.clone();
     let bytes = tokio::task::spawn_blocking(move || {
         if glb {

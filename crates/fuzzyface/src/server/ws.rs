@@ -6,7 +6,7 @@ use std::sync::Arc;
 use axum::extract::ws::{Message, WebSocket, WebSocketUpgrade};
 use axum::extract::State;
 use axum::response::Response;
-use face::Activation;
+use face::Pose;
 use glam::Vec3;
 
 use super::*;
@@ -58,14 +58,14 @@ pub(super) async fn session(state: Arc<AppState>, mut socket: WebSocket) {
                             vertices,
                             ..expression_line(&state, felt, &shown, &x)
                         };
-                        (line.text(), Activation::from_fmcv(&x.fmcv))
+                        (line.text(), Pose::from_fmcv(&x.fmcv))
                     }
                     Input::Muscles(f) => {
                         let line = Line {
                             vertices,
                             ..Line::muscles(f)
                         };
-                        (line.text(), Activation::from_fmcv(f))
+                        (line.text(), Pose::from_fmcv(f))
                     }
                 };
                 state.face.deform_into(&a, &mut positions);

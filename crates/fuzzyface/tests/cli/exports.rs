@@ -115,7 +115,7 @@ pub(crate) fn glb_vec3(json: &Value, bin: &[u8], accessor: usize) -> Vec<[f32; 3
 /// that muscle alone (in linear light, as glTF stores colours).
 #[test]
 pub(crate) fn glb_colour_targets_carry_the_wrinkles() {
-    use face::{Activation, Face, Side};
+    use face::{Face, Pose, Side};
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("rest.glb");
     let o = run(&["export", "--format", "glb", "-o", out.to_str().unwrap()]);
@@ -151,7 +151,7 @@ pub(crate) fn glb_colour_targets_carry_the_wrinkles() {
         } else {
             Side::Right
         };
-        let mut a = Activation::NEUTRAL;
+        let mut a = Pose::NEUTRAL;
         a.set(m, Some(side), 1.0);
         let ours = face.shade(&a);
         let mut darker = 0;
@@ -177,7 +177,7 @@ pub(crate) fn glb_colour_targets_carry_the_wrinkles() {
 
 #[test]
 pub(crate) fn glb_morph_targets_and_jaw_reproduce_our_pose_and_validate() {
-    use face::{Activation, Face, Side};
+    use face::{Face, Pose, Side};
     let face = Face::new();
     let (jv, jw) = face.jaw_weights();
     let mut jaw_w = vec![0.0f32; face.mesh().positions.len()];
@@ -195,7 +195,7 @@ pub(crate) fn glb_morph_targets_and_jaw_reproduce_our_pose_and_validate() {
     let mut files = Vec::new();
     let (mut worst_linear, mut worst_jaw) = (0.0f32, 0.0f32);
     for case in 0..4 {
-        let mut a = Activation::NEUTRAL;
+        let mut a = Pose::NEUTRAL;
         let mut list = Vec::new();
         for m in expression::Muscle::ALL {
             if m == expression::Muscle::Jaw {

@@ -2,7 +2,7 @@
 //! crate tests each muscle alone; these test what the rules make of it.
 
 use expression::{Config, Emotion, Esv, RuleBase, System};
-use face::{Activation, Face, Landmark, Side, Tag};
+use face::{Face, Landmark, Pose, Side, Tag};
 use glam::Vec3;
 use std::sync::OnceLock;
 
@@ -109,7 +109,7 @@ fn disgust_lifts_the_upper_lip_and_wrinkles_the_nose() {
 
 /// No emotion folds the skin: the six at 0.3, 0.6 and 1.0 and the 15
 /// blends at 0.8/0.8, through the paper's rules. (Each muscle, every
-/// muscle at once and random FMCVs and activations: the face crate's
+/// muscle at once and random FMCVs and poses: the face crate's
 /// `no_pose_folds_the_skin`.)
 #[test]
 fn no_emotion_or_blend_folds_the_skin() {
@@ -127,7 +127,7 @@ fn no_emotion_or_blend_folds_the_skin() {
     let folding: Vec<String> = esvs
         .iter()
         .filter_map(|(name, esv)| {
-            let a = Activation::from_fmcv(&system.evaluate(esv).fmcv);
+            let a = Pose::from_fmcv(&system.evaluate(esv).fmcv);
             let n = face().folded_triangles(&face().deform(&a)).len();
             (n > 0).then(|| format!("{name}: {n} triangles"))
         })

@@ -5,25 +5,27 @@ use model::{brow_lowerer_gain, Fmcv, Muscle};
 use crate::mesh::Side;
 use crate::rig::MUSCLES;
 
-/// Contractions driving the face: one value per muscle and side, and the
-/// jaw. Values are clamped to `[0, 1]` when applied.
+/// A pose of the face: the contraction of each muscle on each side, and
+/// the jaw. Values are clamped to `[0, 1]` when applied. (A pose, not an
+/// "activation": in this workspace that word is the fuzzy engine's, the
+/// degree to which a rule fires.)
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Activation {
+pub struct Pose {
     pub left: [f32; MUSCLES],
     pub right: [f32; MUSCLES],
     pub jaw: f32,
 }
 
-impl Activation {
-    pub const NEUTRAL: Activation = Activation {
+impl Pose {
+    pub const NEUTRAL: Pose = Pose {
         left: [0.0; MUSCLES],
         right: [0.0; MUSCLES],
         jaw: 0.0,
     };
 
     /// Both sides from one FMCV, as in the paper.
-    pub fn from_fmcv(fmcv: &Fmcv) -> Activation {
-        let mut a = Activation::NEUTRAL;
+    pub fn from_fmcv(fmcv: &Fmcv) -> Pose {
+        let mut a = Pose::NEUTRAL;
         for (m, v) in fmcv.iter() {
             a.set(m, None, v as f32);
         }
@@ -53,8 +55,8 @@ impl Activation {
     /// overrides them; together they share one brow); every other value
     /// is as given, clamped to `[0, 1]` (NaN as 0). A glTF rig reproduces
     /// the pose with these as its morph weights.
-    pub fn effective(&self) -> Activation {
-        let mut out = Activation {
+    pub fn effective(&self) -> Pose {
+        let mut out = Pose {
             left: self.left.map(sanitize),
             right: self.right.map(sanitize),
             jaw: sanitize(self.jaw),
