@@ -61,6 +61,7 @@ pub fn state_line(k: usize, s: &FrameState, sel: crate::wire::Outputs) -> String
         shown: Some((&s.felt, &s.displayed)),
         speech: Some(s.speech),
         retargeted: crate::wire::Retargeted { fmcv: &s.fmcv, sel },
+        sides: None,
         vertices: None,
     }
     .text()

@@ -14,15 +14,6 @@ use crate::wire::{EsvJson, FmcvJson};
 
 use crate::draw::{FaceRenderer, View};
 
-/// The pose a `--fmcv` list sets (the rest at 0).
-pub fn pose_of(settings: &crate::params::MuscleSettings) -> Pose {
-    let mut a = Pose::NEUTRAL;
-    for s in &settings.0 {
-        a.set(s.muscle, s.side, s.value);
-    }
-    a
-}
-
 /// Largest `size x supersample`: the renderer keeps 16 bytes per sample,
 /// so this caps its buffers at 256 MiB.
 pub const MAX_SAMPLES_PER_SIDE: u32 = 4096;

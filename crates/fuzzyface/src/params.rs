@@ -11,7 +11,7 @@ use std::fmt;
 use std::ops::RangeInclusive;
 
 use expression::{Emotion, Esv, Fmcv, Muscle};
-use face::Side;
+use face::{Pose, Side};
 use serde_json::Value;
 
 use crate::draw::View;
@@ -169,12 +169,74 @@ pub struct MuscleSetting {
     pub muscle: Muscle,
     /// `None`: both sides.
     pub side: Option<Side>,
-    pub value: f32,
+    pub value: f64,
 }
 
 /// A parsed muscle list (`--fmcv`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct MuscleSettings(pub Vec<MuscleSetting>);
+
+impl MuscleSettings {
+    /// The pose these settings give, in order (a later setting of the same
+    /// muscle and side wins); unset muscles are 0.
+    pub fn pose(&self) -> Pose {
+        let mut pose = Pose::NEUTRAL;
+        for s in &self.0 {
+            pose.set(s.muscle, s.side, s.value as f32);
+        }
+        pose
+    }
+
+    /// Each muscle's `(left, right)` contraction (the jaw's twice), in
+    /// Table 1 order.
+    pub fn sides(&self) -> [(f64, f64); 18] {
+        let mut out = [(0.0, 0.0); 18];
+        for s in &self.0 {
+            let v = &mut out[s.muscle.index()];
+            match s.side {
+                Some(Side::Left) => v.0 = s.value,
+                Some(Side::Right) => v.1 = s.value,
+                None => *v = (s.value, s.value),
+            }
+        }
+        out
+    }
+
+    /// The FMCV these settings stand for: each muscle the mean of its two
+    /// sides (its value, when both sides are set alike).
+    pub fn fmcv(&self) -> Fmcv {
+        let sides = self.sides();
+        Fmcv::new(std::array::from_fn(|i| {
+            let (l, r) = sides[i];
+            if l == r {
+                l
+            } else {
+                (l + r) / 2.0
+            }
+        }))
+        .expect("contractions in [0, 1]")
+    }
+}
+
+/// A muscle with an optional side: `m1`, `zygomatic_major:left`,
+/// `m3:right`, `jaw` (which has no sides).
+pub fn muscle_side(name: &str) -> Result<(Muscle, Option<Side>), ParamError> {
+    let (name, side) = match name.trim().split_once(':') {
+        Some((n, "left")) => (n, Some(Side::Left)),
+        Some((n, "right")) => (n, Some(Side::Right)),
+        Some((_, s)) => {
+            return Err(bad(format!(
+                "unknown side `{s}`; expected `left` or `right`"
+            )))
+        }
+        None => (name.trim(), None),
+    };
+    let muscle = muscle(name)?;
+    if muscle.is_jaw() && side.is_some() {
+        return Err(bad("the jaw has no sides; write jaw=VALUE".into()));
+    }
+    Ok((muscle, side))
+}
 
 /// `--fmcv` text: comma-separated `muscle=value` pairs, a muscle named by
 /// id (`zygomatic_major`), table column (`m1`) or `jaw`, with an optional
@@ -192,25 +254,12 @@ pub fn muscle_list(text: &str) -> Result<MuscleSettings, ParamError> {
                 "{at}: expected muscle=value, e.g. m1=0.8 or jaw=0.3"
             ))
         })?;
-        let (name, side) = match name.trim().split_once(':') {
-            Some((n, "left")) => (n, Some(Side::Left)),
-            Some((n, "right")) => (n, Some(Side::Right)),
-            Some((_, s)) => {
-                return Err(bad(format!(
-                    "{at}: unknown side `{s}`; expected `left` or `right`"
-                )))
-            }
-            None => (name.trim(), None),
-        };
-        let muscle = muscle(name).map_err(|e| bad(format!("{at}: {e}")))?;
+        let (muscle, side) = muscle_side(name).map_err(|e| bad(format!("{at}: {e}")))?;
         let value = unit_text(value, Unit::Contraction).map_err(|e| bad(format!("{at}: {e}")))?;
-        if muscle.is_jaw() && side.is_some() {
-            return Err(bad(format!("{at}: the jaw has no sides; write jaw=VALUE")));
-        }
         out.push(MuscleSetting {
             muscle,
             side,
-            value: value as f32,
+            value,
         });
     }
     if out.is_empty() {
@@ -253,11 +302,11 @@ fn whole(message: String) -> FieldError {
 }
 
 /// What a request asks for: emotions through the rules, or muscles set
-/// directly.
+/// directly (each on both sides or on one).
 #[derive(Debug, Clone)]
 pub enum Input {
     Esv(Esv),
-    Muscles(Fmcv),
+    Muscles(MuscleSettings),
 }
 
 /// Parses JSON text, locating a syntax error by line and column.
@@ -280,7 +329,8 @@ pub fn esv(v: &Value) -> Result<Esv, FieldError> {
     esv_fields(object(v)?, "")
 }
 
-/// An ESV object, or a muscle object (`{"fmcv": {"m1": 0.8, "jaw": 0.2}}`).
+/// An ESV object, or a muscle object (`{"fmcv": {"m1": 0.8, "m3:left": 0.5,
+/// "jaw": 0.2}}`: the names of a `--fmcv` list, in the same order rules).
 pub fn input(v: &Value) -> Result<Input, FieldError> {
     let map = object(v)?;
     let Some(m) = map.get("fmcv") else {
@@ -298,14 +348,18 @@ pub fn input(v: &Value) -> Result<Input, FieldError> {
             bad(format!("expected an object of muscle values, found {m}")),
         ));
     };
-    let mut fmcv = Fmcv::NEUTRAL;
+    let mut settings = Vec::new();
     for (k, x) in values {
         let field = format!("fmcv.{k}");
-        let m = muscle(k).map_err(|e| field_error(&field, e))?;
-        let x = unit_json(x, Unit::Contraction).map_err(|e| field_error(&field, e))?;
-        fmcv = fmcv.with(m, x).expect("checked range");
+        let (muscle, side) = muscle_side(k).map_err(|e| field_error(&field, e))?;
+        let value = unit_json(x, Unit::Contraction).map_err(|e| field_error(&field, e))?;
+        settings.push(MuscleSetting {
+            muscle,
+            side,
+            value,
+        });
     }
-    Ok(Input::Muscles(fmcv))
+    Ok(Input::Muscles(MuscleSettings(settings)))
 }
 
 fn object(v: &Value) -> Result<&serde_json::Map<String, Value>, FieldError> {

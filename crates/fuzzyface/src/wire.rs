@@ -5,7 +5,7 @@
 //! round-trip decimals.
 
 use clap::ValueEnum;
-use expression::{Emotion, Esv, Expression, Fmcv};
+use expression::{Emotion, Esv, Expression, Fmcv, Muscle};
 use serde::ser::{SerializeMap, Serializer};
 use serde::Serialize;
 
@@ -103,6 +103,27 @@ impl Retargeted<'_> {
     }
 }
 
+/// The muscles whose two sides differ, as `{"id": {"left": l, "right": r}}`.
+struct Sides<'a>(&'a [(f64, f64); 18]);
+
+impl Serialize for Sides<'_> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut map = s.serialize_map(None)?;
+        for (m, &(left, right)) in Muscle::ALL.iter().zip(self.0) {
+            if left != right {
+                map.serialize_entry(m.id(), &LeftRight { left, right })?;
+            }
+        }
+        map.end()
+    }
+}
+
+#[derive(Serialize)]
+struct LeftRight {
+    left: f64,
+    right: f64,
+}
+
 /// One evaluation: `{"mode":...,"emotions":[...],("felt","displayed",)
 /// "fmcv":{...}}` and as many further members as `extra` adds (the
 /// frame and time of `--fmcv-out`, the vertex count of a WebSocket frame).
@@ -116,6 +137,9 @@ pub struct Line<'a> {
     /// `speech`, for a frame of an animation.
     pub speech: Option<f64>,
     pub retargeted: Retargeted<'a>,
+    /// `sides`, after the FMCV: `{"m": {"left": l, "right": r}}` for each
+    /// muscle set differently on its two sides (the FMCV holds their mean).
+    pub sides: Option<&'a [(f64, f64); 18]>,
     /// `vertices`, last, for a WebSocket frame header.
     pub vertices: Option<usize>,
 }
@@ -159,6 +183,9 @@ impl Serialize for Line<'_> {
             map.serialize_entry("speech", &speech)?;
         }
         self.retargeted.entries(&mut map)?;
+        if let Some(sides) = self.sides {
+            map.serialize_entry("sides", &Sides(sides))?;
+        }
         if let Some(n) = self.vertices {
             map.serialize_entry("vertices", &n)?;
         }
@@ -176,12 +203,14 @@ impl<'a> Line<'a> {
             shown,
             speech: None,
             retargeted: Retargeted { fmcv: &x.fmcv, sel },
+            sides: None,
             vertices: None,
         }
     }
 
-    /// A face set from muscle values: mode `muscles`, no emotions.
-    pub fn muscles(fmcv: &'a Fmcv) -> Line<'a> {
+    /// A face set from muscle values: mode `muscles`, no emotions; with
+    /// `sides`, each muscle's left and right value.
+    pub fn muscles(fmcv: &'a Fmcv, sides: Option<&'a [(f64, f64); 18]>) -> Line<'a> {
         Line {
             frame: None,
             expression: None,
@@ -191,6 +220,7 @@ impl<'a> Line<'a> {
                 fmcv,
                 sel: Outputs::Fmcv,
             },
+            sides,
             vertices: None,
         }
     }

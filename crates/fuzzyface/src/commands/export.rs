@@ -58,7 +58,7 @@ pub fn export(args: &ExportArgs) -> Result<ExitCode> {
     let face = face::Face::new();
     let mut clip_data = None;
     let pose = if let Some(settings) = &args.fmcv {
-        crate::figures::pose_of(settings)
+        settings.pose()
     } else if let Some(tl) = &args.timeline {
         let timeline = Timeline::load(tl).map_err(|e| anyhow::anyhow!("{e}"))?;
         crate::animate::check_length(&timeline, args.fps)

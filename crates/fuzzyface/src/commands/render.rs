@@ -41,7 +41,7 @@ pub struct RenderArgs {
 pub fn render(args: &RenderArgs) -> Result<ExitCode> {
     crate::figures::ensure_png_path(&args.out)?;
     let pose = match &args.fmcv {
-        Some(settings) => crate::figures::pose_of(settings),
+        Some(settings) => settings.pose(),
         None => {
             let system = system(&args.system)?;
             let felt = args.emotions.esv()?;

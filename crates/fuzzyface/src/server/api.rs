@@ -80,7 +80,7 @@ pub(super) struct RenderQuery {
 pub(super) fn pose(state: &AppState, input: &Input) -> Pose {
     match input {
         Input::Esv(felt) => Pose::from_fmcv(&evaluate(state, felt).1.fmcv),
-        Input::Muscles(f) => Pose::from_fmcv(f),
+        Input::Muscles(settings) => settings.pose(),
     }
 }
 

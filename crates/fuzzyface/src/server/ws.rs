@@ -60,12 +60,13 @@ pub(super) async fn session(state: Arc<AppState>, mut socket: WebSocket) {
                         };
                         (line.text(), Pose::from_fmcv(&x.fmcv))
                     }
-                    Input::Muscles(f) => {
+                    Input::Muscles(settings) => {
+                        let (fmcv, sides) = (settings.fmcv(), settings.sides());
                         let line = Line {
                             vertices,
-                            ..Line::muscles(f)
+                            ..Line::muscles(&fmcv, Some(&sides))
                         };
-                        (line.text(), Pose::from_fmcv(f))
+                        (line.text(), settings.pose())
                     }
                 };
                 state.face.deform_into(&a, &mut positions);

@@ -76,7 +76,7 @@ pub(crate) fn animate_writes_an_apng_and_a_png_sequence() {
     let dir = tempfile::tempdir().unwrap();
     let tl = short_timeline(dir.path());
     let apng = dir.path().join("a.png");
-    let o = run(&[
+    run_ok(&[
         "animate",
         tl.to_str().unwrap(),
         "--fps",
@@ -86,7 +86,6 @@ pub(crate) fn animate_writes_an_apng_and_a_png_sequence() {
         "-o",
         apng.to_str().unwrap(),
     ]);
-    assert!(o.status.success(), "{}", stderr(&o));
     let dec = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(&apng).unwrap()));
     let mut reader = dec.read_info().unwrap();
     let actl = reader.info().animation_control.expect("an APNG");
@@ -100,7 +99,7 @@ pub(crate) fn animate_writes_an_apng_and_a_png_sequence() {
     }
     assert_eq!(n, 11);
     let seq = dir.path().join("seq");
-    let o = run(&[
+    run_ok(&[
         "animate",
         tl.to_str().unwrap(),
         "--fps",
@@ -110,7 +109,6 @@ pub(crate) fn animate_writes_an_apng_and_a_png_sequence() {
         "-o",
         &format!("{}/", seq.display()),
     ]);
-    assert!(o.status.success(), "{}", stderr(&o));
     for k in 0..5 {
         assert!(seq.join(format!("frame-{k:05}.png")).is_file());
     }
@@ -277,11 +275,9 @@ pub(crate) fn fmcv_json_shows_felt_and_displayed_with_display_rules() {
         let r = example("display-rules.toml");
         if rules {
             args.extend(["--display-rules", &r]);
-            let o = run(&args);
-            assert!(o.status.success(), "{}", stderr(&o));
+            run_ok(&args);
         } else {
-            let o = run(&args);
-            assert!(o.status.success(), "{}", stderr(&o));
+            run_ok(&args);
         }
     }
     assert_ne!(load(&a).rgba, load(&b).rgba);

@@ -118,8 +118,7 @@ pub(crate) fn glb_colour_targets_carry_the_wrinkles() {
     use face::{Face, Pose, Side};
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("rest.glb");
-    let o = run(&["export", "--format", "glb", "-o", out.to_str().unwrap()]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    run_ok(&["export", "--format", "glb", "-o", out.to_str().unwrap()]);
     let bytes = std::fs::read(&out).unwrap();
     let json_len = u32::from_le_bytes(bytes[12..16].try_into().unwrap()) as usize;
     let json: Value = serde_json::from_slice(&bytes[20..20 + json_len]).unwrap();
@@ -211,7 +210,7 @@ pub(crate) fn glb_morph_targets_and_jaw_reproduce_our_pose_and_validate() {
             }
         }
         let out = dir.path().join(format!("pose{case}.glb"));
-        let o = run(&[
+        run_ok(&[
             "export",
             "--format",
             "glb",
@@ -220,7 +219,6 @@ pub(crate) fn glb_morph_targets_and_jaw_reproduce_our_pose_and_validate() {
             "-o",
             out.to_str().unwrap(),
         ]);
-        assert!(o.status.success(), "{}", stderr(&o));
         let ours = face.deform(&a);
         let theirs = gltf_pose(&out);
         assert_eq!(ours.len(), theirs.len());
@@ -244,7 +242,7 @@ pub(crate) fn glb_morph_targets_and_jaw_reproduce_our_pose_and_validate() {
     );
     // An animation from the example timeline.
     let anim = dir.path().join("anim.glb");
-    let o = run(&[
+    run_ok(&[
         "export",
         "--format",
         "glb",
@@ -255,7 +253,6 @@ pub(crate) fn glb_morph_targets_and_jaw_reproduce_our_pose_and_validate() {
         "-o",
         anim.to_str().unwrap(),
     ]);
-    assert!(o.status.success(), "{}", stderr(&o));
     let g = gltf::Gltf::from_slice(&std::fs::read(&anim).unwrap()).unwrap();
     let a = g.animations().next().expect("an animation");
     let ch: Vec<_> = a.channels().collect();
@@ -283,7 +280,7 @@ pub(crate) fn glb_morph_targets_and_jaw_reproduce_our_pose_and_validate() {
 pub(crate) fn obj_export_is_the_posed_face_with_colours() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("f.obj");
-    let o = run(&[
+    run_ok(&[
         "export",
         "--format",
         "obj",
@@ -292,7 +289,6 @@ pub(crate) fn obj_export_is_the_posed_face_with_colours() {
         "-o",
         out.to_str().unwrap(),
     ]);
-    assert!(o.status.success(), "{}", stderr(&o));
     let text = std::fs::read_to_string(&out).unwrap();
     let face = face::Face::new();
     let system = expression::System::default();

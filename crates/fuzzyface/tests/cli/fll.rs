@@ -18,8 +18,7 @@ pub(crate) fn export_fll(dir: &Path, rules: Option<&Path>) {
     if let Some(r) = rules {
         a.extend(["--rules", r.to_str().unwrap()]);
     }
-    let o = run(&a);
-    assert!(o.status.success(), "{}", stderr(&o));
+    run_ok(&a);
 }
 
 pub(crate) fn read_dir_texts(dir: &Path) -> BTreeMap<String, String> {
@@ -180,7 +179,7 @@ pub(crate) fn fmcv_output_au_arkit_all() {
     let dir = tempfile::tempdir().unwrap();
     let tl = short_timeline(dir.path());
     let track = dir.path().join("t.jsonl");
-    let o = run(&[
+    run_ok(&[
         "animate",
         tl.to_str().unwrap(),
         "--fps",
@@ -194,7 +193,6 @@ pub(crate) fn fmcv_output_au_arkit_all() {
         "-o",
         dir.path().join("a.gif").to_str().unwrap(),
     ]);
-    assert!(o.status.success(), "{}", stderr(&o));
     let last = read_jsonl(&track).pop().unwrap();
     assert!(last["arkit"]["jawOpen"].as_f64().unwrap() > 0.3 && last.get("fmcv").is_none());
 }

@@ -38,6 +38,13 @@ fn run(args: &[&str]) -> Output {
     bin().args(args).output().expect("run fuzzyface")
 }
 
+/// Runs fuzzyface and fails the test, with its stderr, unless it succeeds.
+fn run_ok(args: &[&str]) -> Output {
+    let o = run(args);
+    assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+    o
+}
+
 fn run_stdin(args: &[&str], stdin: &str) -> Output {
     let mut child = bin()
         .args(args)

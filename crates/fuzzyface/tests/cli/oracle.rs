@@ -96,7 +96,7 @@ pub(crate) fn python() -> PathBuf {
 pub(crate) fn pyfuzzylite_oracle_agrees_on_every_collection() {
     let dir = tempfile::tempdir().unwrap();
     let fll = dir.path().join("fll");
-    let o = run(&[
+    run_ok(&[
         "rules",
         "export",
         "--format",
@@ -106,7 +106,6 @@ pub(crate) fn pyfuzzylite_oracle_agrees_on_every_collection() {
         "--out",
         fll.to_str().unwrap(),
     ]);
-    assert!(o.status.success(), "{}", stderr(&o));
     assert_eq!(std::fs::read_dir(&fll).unwrap().count(), 21);
 
     let esvs = oracle_esvs(500);

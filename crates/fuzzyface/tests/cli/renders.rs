@@ -14,7 +14,7 @@ pub(crate) fn adaptive_supersampling_matches_full_supersampling() {
     let dir = tempfile::tempdir().unwrap();
     let (big, small) = (dir.path().join("big.png"), dir.path().join("small.png"));
     for (path, size, ss) in [(&big, "1536", "1"), (&small, "512", "3")] {
-        let o = run(&[
+        run_ok(&[
             "render",
             "--happiness",
             "0.9",
@@ -25,7 +25,6 @@ pub(crate) fn adaptive_supersampling_matches_full_supersampling() {
             "-o",
             path.to_str().unwrap(),
         ]);
-        assert!(o.status.success(), "{}", stderr(&o));
     }
     let (big, small) = (load(&big), load(&small));
     let lin = |c: u8| (c as f64 / 255.0).powf(2.2);
@@ -74,7 +73,7 @@ pub(crate) fn render_writes_a_png_of_the_requested_size() {
     assert_ne!(img.pixel(48, 40), img.pixel(1, 1));
     // The three-quarter view and a transparent background differ.
     let side = dir.path().join("side.png");
-    let o = run(&[
+    run_ok(&[
         "render",
         "--size",
         "96",
@@ -84,7 +83,6 @@ pub(crate) fn render_writes_a_png_of_the_requested_size() {
         "-o",
         side.to_str().unwrap(),
     ]);
-    assert!(o.status.success(), "{}", stderr(&o));
     let img = load(&side);
     assert_eq!(img.pixel(1, 1)[3], 0);
     assert_eq!(img.pixel(48, 40)[3], 255);

@@ -7,7 +7,7 @@ pub(crate) fn rules_export_writes_every_collection() {
     let dir = tempfile::tempdir().unwrap();
     for fmt in ["fll", "fcl"] {
         let out = dir.path().join(fmt);
-        let o = run(&[
+        run_ok(&[
             "rules",
             "export",
             "--format",
@@ -15,7 +15,6 @@ pub(crate) fn rules_export_writes_every_collection() {
             "--out",
             out.to_str().unwrap(),
         ]);
-        assert!(o.status.success(), "{}", stderr(&o));
         let mut names: Vec<String> = std::fs::read_dir(&out)
             .unwrap()
             .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())

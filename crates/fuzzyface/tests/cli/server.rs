@@ -109,6 +109,26 @@ pub(crate) fn api_endpoints_answer_like_the_cli() {
     let (status, _, png2) = s.post("/api/render?size=96", r#"{"fmcv": {"m1": 1, "jaw": 0.3}}"#);
     assert_eq!(status, 200);
     assert_ne!(png, png2);
+    // One side of a muscle: the same picture as the CLI's `m1:left=1`.
+    let (status, _, left) = s.post("/api/render?size=96", r#"{"fmcv": {"m1:left": 1}}"#);
+    assert_eq!(status, 200);
+    let cli = dir.path().join("left.png");
+    run_ok(&[
+        "render",
+        "--fmcv",
+        "m1:left=1",
+        "--size",
+        "96",
+        "-o",
+        cli.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        left,
+        std::fs::read(&cli).unwrap(),
+        "API and CLI one-sided smile"
+    );
+    let (_, _, both) = s.post("/api/render?size=96", r#"{"fmcv": {"m1": 1}}"#);
+    assert_ne!(left, both);
 
     let mesh: Value = ureq::get(&format!("{}/api/mesh", s.url))
         .call()
@@ -345,6 +365,26 @@ pub(crate) fn websocket_answers_with_mode_fmcv_and_vertices_and_survives_bad_mes
         .unwrap();
     let (h, open) = ws_frame(ws.read().unwrap());
     assert_eq!(h["mode"], "muscles");
+    assert!(
+        h.get("sides").is_some_and(|x| x == &serde_json::json!({})),
+        "{h}"
+    );
+    // One side: the header gives both sides and their mean; the face moves
+    // on the subject's left (+x) only.
+    ws.send(Message::Text(
+        r#"{"fmcv": {"m1:left": 1, "m3": 0.4, "m3:right": 0.2}}"#.into(),
+    ))
+    .unwrap();
+    let (h, one) = ws_frame(ws.read().unwrap());
+    assert_eq!(
+        h["sides"],
+        serde_json::json!({
+            "zygomatic_major": {"left": 1.0, "right": 0.0},
+            "triangularis": {"left": 0.4, "right": 0.2}
+        })
+    );
+    assert_eq!(h["fmcv"]["zygomatic_major"], 0.5);
+    assert!((h["fmcv"]["triangularis"].as_f64().unwrap() - 0.3).abs() < 1e-12);
     ws.send(Message::Text("{}".into())).unwrap();
     let (h, rest) = ws_frame(ws.read().unwrap());
     assert_eq!(h["mode"], "neutral");
@@ -358,6 +398,23 @@ pub(crate) fn websocket_answers_with_mode_fmcv_and_vertices_and_survives_bad_mes
         assert!((*a as f64 - b.as_f64().unwrap()).abs() < 1e-4);
     }
     assert_ne!(open[..3 * n], rest[..3 * n], "the jaw moved vertices");
+    // The one-sided frame moved skin on both sides (m3 is on both), but
+    // the lip corner that moves most is on the left (+x): m1 at 1 there.
+    let far = (0..n)
+        .max_by(|&i, &j| {
+            let d = |k: usize| {
+                (0..3)
+                    .map(|c| (one[3 * k + c] - rest[3 * k + c]).powi(2))
+                    .sum::<f32>()
+            };
+            d(i).total_cmp(&d(j))
+        })
+        .unwrap();
+    assert!(
+        one[3 * far] > 1.0,
+        "the largest move is at x = {}",
+        one[3 * far]
+    );
     // Colours: at rest the mesh's own; with the brows drawn down, the
     // glabella lines darken the skin and nothing gets lighter.
     let colors = mesh["colors"].as_array().unwrap();
