@@ -72,7 +72,7 @@ try {
   console.log(`happiness 0.9: zygomatic major ${(await bar()).toFixed(3)}, ${changed} colour values changed around the mouth`);
 
   // A paper preset.
-  await page.click('button[data-preset="fig7 anger+disgust"]');
+  await page.click('button[data-preset="fig7-anger+disgust"]');
   await page.waitForFunction(() => document.querySelector("#mode").textContent === "blend", null, { timeout: 10000 });
 
   // Play the example timeline for a moment, then pause.
@@ -103,7 +103,7 @@ try {
   console.log(`timeline: scrubber at ${await page.inputValue("#scrubber")}, ${frames1 - frames0} frames received`);
 
   // Back to a readable face for the screenshot.
-  await page.click('button[data-preset="fig5 happiness"]');
+  await page.click('button[data-preset="fig5-happiness"]');
   await page.waitForFunction(() => document.querySelector("#mode").textContent === "single", null, { timeout: 10000 });
   await page.evaluate(() => document.querySelector("#side").scrollTo(0, 0));
   await page.waitForTimeout(200);

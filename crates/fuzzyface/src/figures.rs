@@ -118,31 +118,22 @@ fn caption_of(esv: &Esv) -> String {
 }
 
 /// The paper's figures: (name, caption, panels), from
-/// [`crate::paper::paper_examples`] (labelled `fig5 sadness`, ...; a panel's
-/// file is its label with `-` for spaces).
-fn figures() -> Vec<(&'static str, &'static str, Vec<Panel>)> {
-    let mut figs = vec![
-        (
-            "fig5",
-            "Fig. 5  Basic emotions at 0.9: neutral, sadness, happiness, anger, fear, disgust, surprise",
-            Vec::new(),
-        ),
-        ("fig6", "Fig. 6  Increasing surprise", Vec::new()),
-        (
-            "fig7",
-            "Fig. 7  Blends: anger + disgust (left), happiness + surprise (right)",
-            Vec::new(),
-        ),
-    ];
-    for (label, esv) in crate::paper::paper_examples() {
+/// [`crate::paper::paper_examples`] (a panel's file is the example's id,
+/// `fig5-sadness.png`).
+fn figures() -> Vec<(String, &'static str, Vec<Panel>)> {
+    let mut figs: Vec<(String, &'static str, Vec<Panel>)> = crate::paper::FIGURES
+        .iter()
+        .map(|&(n, caption)| (format!("fig{n}"), caption, Vec::new()))
+        .collect();
+    for example in crate::paper::paper_examples() {
         let fig = figs
             .iter_mut()
-            .find(|f| label.starts_with(f.0))
+            .find(|f| f.0 == format!("fig{}", example.figure))
             .expect("every example belongs to a figure");
         fig.2.push(Panel {
-            file: format!("{}.png", label.replace(' ', "-")),
-            label: caption_of(&esv),
-            esv,
+            file: format!("{}.png", example.id()),
+            label: caption_of(&example.esv),
+            esv: example.esv,
             fmcv: None,
         });
     }
@@ -158,7 +149,7 @@ fn figures() -> Vec<(&'static str, &'static str, Vec<Panel>)> {
         })
         .collect();
     figs.push((
-        "muscles",
+        "muscles".into(),
         "Each muscle alone at 1.0 (both sides), with its FACS action unit",
         muscles,
     ));

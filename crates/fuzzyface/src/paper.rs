@@ -2,29 +2,74 @@
 
 use expression::{Emotion, Esv};
 
-/// The ESVs of the paper's Figures 5-7.
-pub fn paper_examples() -> Vec<(String, Esv)> {
+/// The paper's figures of faces: number and caption.
+pub const FIGURES: [(u8, &str); 3] = [
+    (
+        5,
+        "Fig. 5  Basic emotions at 0.9: neutral, sadness, happiness, anger, fear, disgust, surprise",
+    ),
+    (6, "Fig. 6  Increasing surprise"),
+    (
+        7,
+        "Fig. 7  Blends: anger + disgust (left), happiness + surprise (right)",
+    ),
+];
+
+/// One face of the paper's figures.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Example {
+    /// 5, 6 or 7.
+    pub figure: u8,
+    /// What the face shows: `neutral`, `happiness`, `surprise 0.4`,
+    /// `anger+disgust`.
+    pub name: String,
+    pub esv: Esv,
+}
+
+impl Example {
+    /// `fig5 happiness`: the figure and the name.
+    pub fn label(&self) -> String {
+        format!("fig{} {}", self.figure, self.name)
+    }
+
+    /// `fig5-happiness`: the label without spaces, also the stem of the
+    /// panel's file written by `fuzzyface figures`.
+    pub fn id(&self) -> String {
+        self.label().replace(' ', "-")
+    }
+
+    /// The caption of the example's figure.
+    pub fn caption(&self) -> &'static str {
+        FIGURES
+            .iter()
+            .find(|f| f.0 == self.figure)
+            .map_or("", |f| f.1)
+    }
+}
+
+/// The ESVs of the paper's Figures 5-7, in figure order.
+pub fn paper_examples() -> Vec<Example> {
     let one = |e: Emotion, v: f64| Esv::single(e, v).expect("valid");
-    let mut v = vec![("fig5 neutral".to_string(), Esv::NEUTRAL)];
+    let example = |figure: u8, name: String, esv: Esv| Example { figure, name, esv };
+    let mut v = vec![example(5, "neutral".into(), Esv::NEUTRAL)];
     for e in Emotion::ALL {
-        v.push((format!("fig5 {e}"), one(e, 0.9)));
+        v.push(example(5, e.to_string(), one(e, 0.9)));
     }
     for x in [0.2, 0.4, 0.6, 0.8, 1.0] {
-        v.push((format!("fig6 surprise {x:.1}"), one(Emotion::Surprise, x)));
+        v.push(example(
+            6,
+            format!("surprise {x:.1}"),
+            one(Emotion::Surprise, x),
+        ));
     }
     let two = |a: Emotion, b: Emotion| {
-        Esv::NEUTRAL
+        let esv = Esv::NEUTRAL
             .with(a, 0.8)
             .and_then(|e| e.with(b, 0.8))
-            .expect("valid")
+            .expect("valid");
+        example(7, format!("{a}+{b}"), esv)
     };
-    v.push((
-        "fig7 anger+disgust".into(),
-        two(Emotion::Anger, Emotion::Disgust),
-    ));
-    v.push((
-        "fig7 happiness+surprise".into(),
-        two(Emotion::Happiness, Emotion::Surprise),
-    ));
+    v.push(two(Emotion::Anger, Emotion::Disgust));
+    v.push(two(Emotion::Happiness, Emotion::Surprise));
     v
 }

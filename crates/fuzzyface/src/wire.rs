@@ -258,3 +258,29 @@ pub struct SampledFrame {
     pub time: f64,
     pub esv: EsvJson,
 }
+
+/// One of the paper's example faces, as `GET /api/presets` lists them:
+/// `{"id":"fig5-happiness","figure":5,"name":"happiness","label":"fig5
+/// happiness","caption":"Fig. 5 ...","esv":{...}}`.
+#[derive(Serialize)]
+pub struct PresetJson<'a> {
+    pub id: String,
+    pub figure: u8,
+    pub name: &'a str,
+    pub label: String,
+    pub caption: &'static str,
+    pub esv: EsvJson,
+}
+
+impl<'a> From<&'a crate::paper::Example> for PresetJson<'a> {
+    fn from(x: &'a crate::paper::Example) -> Self {
+        PresetJson {
+            id: x.id(),
+            figure: x.figure,
+            name: &x.name,
+            label: x.label(),
+            caption: x.caption(),
+            esv: EsvJson(x.esv),
+        }
+    }
+}

@@ -17,9 +17,9 @@ pub fn demo(args: &SystemArgs) -> Result<ExitCode> {
         let _ = write!(s, " {:>4}", m.column());
     }
     s.push('\n');
-    for (label, esv) in paper_examples() {
-        let x = system.evaluate(&esv);
-        let _ = write!(s, "{label:<24} {:<7}", x.mode.name());
+    for example in paper_examples() {
+        let x = system.evaluate(&example.esv);
+        let _ = write!(s, "{:<24} {:<7}", example.label(), x.mode.name());
         for m in &muscles {
             let v = x.fmcv.get(*m);
             if v == 0.0 {

@@ -17,7 +17,7 @@ use serde_json::Value;
 use super::*;
 use crate::draw::{FaceRenderer, View};
 use crate::params::{self, Input};
-use crate::wire::{EsvJson, Line, Sampled, SampledFrame};
+use crate::wire::{EsvJson, Line, PresetJson, Sampled, SampledFrame};
 
 /// The displayed ESV and the expression for `felt` (see
 /// [`expression::Performer`]).
@@ -274,11 +274,9 @@ pub(super) async fn example_timeline() -> Response {
 }
 
 pub(super) async fn presets() -> Response {
-    let list: Vec<Value> = crate::paper::paper_examples()
-        .into_iter()
-        .map(|(label, esv)| serde_json::json!({"label": label, "esv": EsvJson(esv)}))
-        .collect();
-    json_response(Value::Array(list).to_string())
+    let examples = crate::paper::paper_examples();
+    let list: Vec<PresetJson> = examples.iter().map(PresetJson::from).collect();
+    json_response(serde_json::to_string(&list).expect("presets serialize"))
 }
 
 pub(super) async fn page() -> Response {

@@ -172,6 +172,17 @@ pub(crate) fn api_endpoints_answer_like_the_cli() {
         14,
         "neutral, 6 emotions, 5 surprises, 2 blends"
     );
+    // Typed, not a label to take apart: the blend of Figure 7.
+    let blend = &presets[12];
+    assert_eq!(blend["id"], "fig7-anger+disgust");
+    assert_eq!(
+        (blend["figure"].as_u64(), blend["name"].as_str()),
+        (Some(7), Some("anger+disgust"))
+    );
+    assert!(blend["caption"].as_str().unwrap().starts_with("Fig. 7"));
+    assert_eq!(blend["esv"]["anger"], 0.8);
+    assert_eq!(blend["esv"]["disgust"], 0.8);
+    assert_eq!(blend["esv"]["fear"], 0.0);
     let example = ureq::get(&format!("{}/api/examples/timeline", s.url))
         .call()
         .unwrap()
