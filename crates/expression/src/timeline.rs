@@ -253,6 +253,13 @@ impl Timeline {
                 Some(e) => cx.time(e, format!("episode[{k}].end"))?,
                 None => offset + (apex - onset),
             };
+            if !end.is_finite() {
+                return Err(cx.err(
+                    ep.offset.span(),
+                    format!("episode[{k}].end"),
+                    format!("the episode's end, offset + (apex - onset) = {offset} + ({apex} - {onset}), is too large to represent; give smaller times or an explicit end"),
+                ));
+            }
             let order = |v: &Spanned<f64>, name: &str, x: f64, before: &str, y: f64| {
                 if x < y {
                     Err(cx.err(
@@ -349,15 +356,25 @@ impl Timeline {
         Esv::new(v).expect("timeline values are validated intensities")
     }
 
-    /// How many frames [`Timeline::frame_times`] gives at `fps`.
-    pub fn frame_count(&self, fps: f64) -> usize {
-        (self.duration * fps + 1e-9).floor() as usize + 1
+    /// How many frames [`Timeline::frame_times`] gives at `fps`, as a
+    /// float so that no duration can overflow it (check it against a
+    /// limit before sampling).
+    pub fn frame_count(&self, fps: f64) -> f64 {
+        (self.duration * fps + 1e-9).floor() + 1.0
     }
 
     /// Frame times `k / fps` from 0 up to the duration (included when it
-    /// falls on a frame).
+    /// falls on a frame). At most `limit` of them: a caller checks
+    /// [`Timeline::frame_count`] first; this only keeps an unchecked call
+    /// from allocating without bound.
+    pub fn frame_times_up_to(&self, fps: f64, limit: usize) -> Vec<f64> {
+        let n = self.frame_count(fps).min(limit as f64) as usize;
+        (0..n).map(|k| k as f64 / fps).collect()
+    }
+
+    /// [`Timeline::frame_times_up_to`] with no limit beyond memory: for
+    /// timelines whose length is known to be small.
     pub fn frame_times(&self, fps: f64) -> Vec<f64> {
-        let n = (self.duration * fps + 1e-9).floor() as usize;
-        (0..=n).map(|k| k as f64 / fps).collect()
+        self.frame_times_up_to(fps, usize::MAX)
     }
 }

@@ -1,11 +1,10 @@
 //! `fuzzyface animate`: a timeline (plus display rules and speech) to an
 //! animated GIF, an APNG or a numbered PNG sequence.
 
-use std::fs::File;
-use std::io::{BufWriter, Write};
+use std::io::Write;
 use std::path::Path;
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use expression::{DisplayRules, System, Timeline, VisemeTrack};
 use std::sync::Arc;
 
@@ -33,7 +32,7 @@ pub const MAX_FRAMES: usize = 90_000;
 /// An error when the timeline at `fps` has more than [`MAX_FRAMES`] frames.
 pub fn check_length(timeline: &Timeline, fps: u32) -> Result<(), String> {
     let n = timeline.frame_count(fps as f64);
-    if n > MAX_FRAMES {
+    if n > MAX_FRAMES as f64 {
         Err(format!(
             "{} s at {fps} fps is {n} frames, more than {MAX_FRAMES}; shorten the timeline or lower --fps",
             timeline.duration
@@ -162,12 +161,10 @@ impl<'a> Frames<'a> {
 
 /// Writes `--fmcv-out`.
 pub fn write_track(path: &Path, states: &[FrameState], sel: crate::wire::Outputs) -> Result<()> {
-    let file = File::create(path).with_context(|| format!("cannot write {}", path.display()))?;
-    let mut w = BufWriter::new(file);
-    for (k, s) in states.iter().enumerate() {
-        writeln!(w, "{}", state_line(k, s, sel))
-            .with_context(|| format!("cannot write {}", path.display()))?;
-    }
-    w.flush()
-        .with_context(|| format!("cannot write {}", path.display()))
+    crate::output::write_atomic(path, |w| {
+        for (k, s) in states.iter().enumerate() {
+            writeln!(w, "{}", state_line(k, s, sel))?;
+        }
+        Ok(())
+    })
 }

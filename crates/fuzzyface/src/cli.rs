@@ -44,6 +44,12 @@ pub enum Command {
     Rules(RulesCommand),
 }
 
+/// The exit status of a command that stopped on an error: 2, as clap
+/// gives for a bad flag, whatever the error. 1 is kept for a command that
+/// ran to the end and reports problems in its input (`rules check`, bad
+/// lines of `fmcv --jsonl`); 0 is success.
+pub const EXIT_ERROR: u8 = 2;
+
 pub fn run() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
@@ -70,9 +76,11 @@ pub fn run() -> ExitCode {
     };
     match result {
         Ok(code) => code,
+        // `| head`: the reader has what it wanted.
+        Err(e) if e.downcast_ref::<crate::stdout::Closed>().is_some() => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e:#}");
-            ExitCode::FAILURE
+            ExitCode::from(EXIT_ERROR)
         }
     }
 }

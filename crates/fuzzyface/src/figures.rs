@@ -218,7 +218,7 @@ pub fn write_figures(
     let mut rows: Vec<Vec<(Image, String)>> = vec![Vec::new(); figures.len()];
     for ((f, p, Expression { mode, fmcv }), img) in panels.iter().zip(images) {
         let path = out.join(&p.file);
-        img.save_png(&path)?;
+        crate::output::save_png(&img, &path)?;
         written.push(path);
         entries.push(FigureEntry {
             file: p.file.clone(),
@@ -238,7 +238,10 @@ pub fn write_figures(
     for ((name, caption, _), row) in figures.iter().zip(&rows) {
         let file = format!("{name}.png");
         let path = out.join(&file);
-        crate::output::sheet::sheet(row, caption, columns(name)).save_png(&path)?;
+        crate::output::save_png(
+            &crate::output::sheet::sheet(row, caption, columns(name)),
+            &path,
+        )?;
         written.push(path);
         sheets.push(file);
     }
@@ -276,8 +279,7 @@ pub fn write_figures(
     };
     let path = out.join("figures.json");
     let text = serde_json::to_string_pretty(&manifest).expect("manifest serializes");
-    std::fs::write(&path, text + "\n")
-        .with_context(|| format!("cannot write {}", path.display()))?;
+    crate::output::write_bytes(&path, (text + "\n").as_bytes())?;
     written.push(path);
     Ok(written)
 }

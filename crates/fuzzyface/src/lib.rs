@@ -11,4 +11,5 @@ pub mod output;
 pub mod paper;
 pub mod params;
 pub mod server;
+pub mod stdout;
 pub mod wire;

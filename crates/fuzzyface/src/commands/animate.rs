@@ -53,6 +53,8 @@ pub fn animate(args: &AnimateArgs) -> Result<ExitCode> {
     let timeline = Timeline::load(&args.timeline).map_err(|e| anyhow::anyhow!("{e}"))?;
     crate::animate::check_length(&timeline, args.fps)
         .map_err(|e| anyhow::anyhow!("{}: {e}", args.timeline.display()))?;
+    let opts = crate::figures::options(args.size, args.supersample, false)
+        .map_err(|e| anyhow::anyhow!("--size/--supersample: {e}"))?;
     let display = args.display.load()?;
     let visemes = match &args.visemes {
         Some(p) => Some(VisemeTrack::load(p).map_err(|e| anyhow::anyhow!("--visemes: {e}"))?),
@@ -69,15 +71,13 @@ pub fn animate(args: &AnimateArgs) -> Result<ExitCode> {
     if let Some(p) = &args.fmcv_out {
         write_track(p, &states, args.output)?;
     }
-    let opts = crate::figures::options(args.size, args.supersample, false)
-        .map_err(|e| anyhow::anyhow!("--size/--supersample: {e}"))?;
     let bar = progress(states.len(), "rendering");
     let mut frames = Frames::new(&states, args.view, &opts);
     let written = write(&output, &mut frames, args.fps, &bar)?;
     bar.finish_and_clear();
-    println!("{written}");
+    crate::outln!("{written}")?;
     if let Some(p) = &args.fmcv_out {
-        println!("{}", p.display());
+        crate::outln!("{}", p.display())?;
     }
     Ok(ExitCode::SUCCESS)
 }

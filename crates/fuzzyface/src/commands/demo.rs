@@ -30,8 +30,10 @@ pub fn demo(args: &SystemArgs) -> Result<ExitCode> {
         }
         s.push('\n');
     }
-    print!("{s}");
-    println!("\nColumns are the paper's Table 1 muscles (m1 zygomatic major .. m17 orbicularis oculi orbitalis) and the jaw; `.` is 0.");
-    println!("Try: fuzzyface fmcv --sadness 0.7 --fear 0.3    (fuzzyface --help for all commands)");
+    crate::stdout::print(&format!("{s}"))?;
+    crate::outln!("\nColumns are the paper's Table 1 muscles (m1 zygomatic major .. m17 orbicularis oculi orbitalis) and the jaw; `.` is 0.")?;
+    crate::outln!(
+        "Try: fuzzyface fmcv --sadness 0.7 --fear 0.3    (fuzzyface --help for all commands)"
+    )?;
     Ok(ExitCode::SUCCESS)
 }

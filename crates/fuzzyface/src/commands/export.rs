@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use anyhow::{bail, Context, Result};
+use anyhow::{bail, Result};
 use clap::Args;
 use expression::{Timeline, VisemeTrack};
 
@@ -99,8 +99,7 @@ pub fn export(args: &ExportArgs) -> Result<ExitCode> {
         ),
         ExportFormat::Obj => crate::output::obj::obj(&face, &pose).into_bytes(),
     };
-    std::fs::write(&args.out, bytes)
-        .with_context(|| format!("cannot write {}", args.out.display()))?;
-    println!("{}", args.out.display());
+    crate::output::write_bytes(&args.out, &bytes)?;
+    crate::outln!("{}", args.out.display())?;
     Ok(ExitCode::SUCCESS)
 }

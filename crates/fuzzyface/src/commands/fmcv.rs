@@ -101,7 +101,7 @@ pub fn fmcv(args: &FmcvArgs) -> Result<ExitCode> {
     if args.json {
         let mut s = String::new();
         json_line(&mut s, &x, shown, args.output);
-        println!("{s}");
+        crate::outln!("{s}")?;
     } else {
         if rules.is_some() {
             let fmt = |e: &Esv| {
@@ -112,10 +112,10 @@ pub fn fmcv(args: &FmcvArgs) -> Result<ExitCode> {
                     .collect::<Vec<_>>()
                     .join(", ")
             };
-            println!("felt      {}", fmt(&felt));
-            println!("displayed {}", fmt(&esv));
+            crate::outln!("felt      {}", fmt(&felt))?;
+            crate::outln!("displayed {}", fmt(&esv))?;
         }
-        print!("{}", table(&esv, &x, args.output));
+        crate::stdout::print(&format!("{}", table(&esv, &x, args.output)))?;
     }
     Ok(ExitCode::SUCCESS)
 }
@@ -162,14 +162,10 @@ pub fn stream(system: &System, rules: Option<&DisplayRules>, output: Outputs) ->
             }
         }
         buf.push('\n');
-        if let Err(e) = out.write_all(buf.as_bytes()) {
-            if e.kind() == std::io::ErrorKind::BrokenPipe {
-                return Ok(ExitCode::SUCCESS);
-            }
-            return Err(e).context("writing stdout");
-        }
+        out.write_all(buf.as_bytes())
+            .map_err(crate::stdout::error)?;
     }
-    out.flush().ok();
+    out.flush().map_err(crate::stdout::error)?;
     if failed > 0 {
         eprintln!(
             "error: {failed} of {n} line(s) failed; see the {{\"line\":N,\"error\":...}} objects"

@@ -56,8 +56,8 @@ pub fn render(args: &RenderArgs) -> Result<ExitCode> {
     let opts = crate::figures::options(args.size, args.supersample, args.transparent)
         .map_err(|e| anyhow::anyhow!("--size/--supersample: {e}"))?;
     let img = r.render(&pose, args.view, &opts);
-    img.save_png(&args.out)?;
-    println!("{}", args.out.display());
+    crate::output::save_png(&img, &args.out)?;
+    crate::outln!("{}", args.out.display())?;
     Ok(ExitCode::SUCCESS)
 }
 
@@ -80,7 +80,7 @@ pub fn figures(args: &FiguresArgs) -> Result<ExitCode> {
     let system = system(&args.system)?;
     let paths = crate::figures::write_figures(&system, &args.out, args.size, args.supersample)?;
     for p in paths {
-        println!("{}", p.display());
+        crate::outln!("{}", p.display())?;
     }
     Ok(ExitCode::SUCCESS)
 }

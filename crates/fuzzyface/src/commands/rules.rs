@@ -64,7 +64,11 @@ pub fn rules(cmd: RulesCommand) -> Result<ExitCode> {
                     ..Config::default()
                 },
             )?;
-            std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
+            std::fs::create_dir_all(&out)
+                .with_context(|| format!("cannot create the directory {}", out.display()))?;
+            // Every file first, then the list: a closed stdout cannot cut
+            // the export short.
+            let mut written = String::new();
             for kind in expression::TableKind::all() {
                 let engine = system.engine(kind);
                 let (ext, text) = match format {
@@ -72,10 +76,10 @@ pub fn rules(cmd: RulesCommand) -> Result<ExitCode> {
                     ExportFormat::Fcl => ("fcl", fuzzy::to_fcl(engine)),
                 };
                 let path = out.join(format!("{}.{ext}", kind.stem()));
-                std::fs::write(&path, text)
-                    .with_context(|| format!("writing {}", path.display()))?;
-                println!("{}", path.display());
+                crate::output::write_bytes(&path, text.as_bytes())?;
+                written.push_str(&format!("{}\n", path.display()));
             }
+            crate::stdout::print(&written)?;
             Ok(ExitCode::SUCCESS)
         }
         RulesCommand::Check { dir } => {
@@ -87,12 +91,12 @@ pub fn rules(cmd: RulesCommand) -> Result<ExitCode> {
             };
             match checked {
                 Ok(what) => {
-                    println!("{}: ok ({what})", dir.display());
+                    crate::outln!("{}: ok ({what})", dir.display())?;
                     Ok(ExitCode::SUCCESS)
                 }
                 Err(errors) => {
                     for e in &errors.0 {
-                        println!("{e}");
+                        crate::outln!("{e}")?;
                     }
                     eprintln!("error: {} problem(s) in {}", errors.0.len(), dir.display());
                     Ok(ExitCode::FAILURE)
@@ -100,20 +104,32 @@ pub fn rules(cmd: RulesCommand) -> Result<ExitCode> {
             }
         }
         RulesCommand::Init { dir, force } => {
-            std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
-            for (name, text) in expression::EMBEDDED {
-                let path = dir.join(name);
-                if path.exists() && !force {
-                    bail!("{} exists; pass --force to overwrite", path.display());
+            if !force {
+                // Refuse before writing anything.
+                let existing: Vec<String> = expression::EMBEDDED
+                    .iter()
+                    .map(|(name, _)| dir.join(name))
+                    .filter(|p| p.exists())
+                    .map(|p| p.display().to_string())
+                    .collect();
+                if !existing.is_empty() {
+                    bail!(
+                        "{} already exist(s): {}; pass --force to overwrite",
+                        existing.len(),
+                        existing.join(", ")
+                    );
                 }
-                std::fs::write(&path, text)
-                    .with_context(|| format!("writing {}", path.display()))?;
             }
-            println!(
+            std::fs::create_dir_all(&dir)
+                .with_context(|| format!("cannot create the directory {}", dir.display()))?;
+            for (name, text) in expression::EMBEDDED {
+                crate::output::write_bytes(&dir.join(name), text.as_bytes())?;
+            }
+            crate::outln!(
                 "wrote sets.txt and {} tables to {}",
                 expression::EMBEDDED.len() - 1,
                 dir.display()
-            );
+            )?;
             Ok(ExitCode::SUCCESS)
         }
     }

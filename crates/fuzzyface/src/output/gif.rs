@@ -1,12 +1,10 @@
 //! Animated GIF: one palette for the whole animation.
 
-use std::fs::File;
-use std::io::BufWriter;
 use std::path::Path;
 
-use anyhow::{bail, Context, Result};
+use anyhow::{bail, Result};
 
-use super::cannot_write;
+use super::write_atomic;
 use crate::animate::Frames;
 
 /// One palette for the whole animation, from pixels of frames spread over
@@ -66,26 +64,29 @@ pub fn write_gif(
     }
     let size = frames.options.width;
     let palette = Palette::new(frames);
-    let file = File::create(path).with_context(cannot_write(path))?;
-    let mut enc = gif::Encoder::new(BufWriter::new(file), size as u16, size as u16, &palette.rgb)
-        .with_context(cannot_write(path))?;
-    enc.set_repeat(gif::Repeat::Infinite)?;
-    let delay = gif_delay(fps);
-    let mut indices = vec![0u8; size as usize * size as usize];
-    for k in 0..frames.len() {
-        let img = frames.render(k);
-        for (d, px) in indices.iter_mut().zip(img.rgba.chunks_exact(4)) {
-            *d = palette.index(px);
+    write_atomic(path, |file| {
+        let mut enc = gif::Encoder::new(file, size as u16, size as u16, &palette.rgb)?;
+        enc.set_repeat(gif::Repeat::Infinite)?;
+        let delay = gif_delay(fps);
+        let mut indices = vec![0u8; size as usize * size as usize];
+        for k in 0..frames.len() {
+            let img = frames.render(k);
+            for (d, px) in indices.iter_mut().zip(img.rgba.chunks_exact(4)) {
+                *d = palette.index(px);
+            }
+            let frame = gif::Frame {
+                width: size as u16,
+                height: size as u16,
+                delay,
+                buffer: std::borrow::Cow::Borrowed(&indices),
+                ..gif::Frame::default()
+            };
+            enc.write_frame(&frame)?;
+            bar.inc(1);
         }
-        let frame = gif::Frame {
-            width: size as u16,
-            height: size as u16,
-            delay,
-            buffer: std::borrow::Cow::Borrowed(&indices),
-            ..gif::Frame::default()
-        };
-        enc.write_frame(&frame).with_context(cannot_write(path))?;
-        bar.inc(1);
-    }
-    Ok(())
+        // Writes the trailer, which dropping the encoder would do without
+        // reporting an error.
+        enc.into_inner()?;
+        Ok(())
+    })
 }

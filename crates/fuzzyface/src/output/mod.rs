@@ -3,6 +3,7 @@
 //! ([`sheet`]).
 
 pub mod apng;
+mod atomic;
 pub mod gif;
 pub mod gltf;
 pub mod obj;
@@ -15,6 +16,7 @@ use anyhow::{bail, Context, Result};
 use crate::animate::Frames;
 
 pub use apng::write_apng;
+pub use atomic::{write_atomic, write_bytes};
 pub use gif::{gif_delay, write_gif};
 
 /// Where the frames go, chosen by the `-o` path.
@@ -43,8 +45,12 @@ impl Output {
     }
 }
 
-pub(crate) fn cannot_write(path: &Path) -> impl Fn() -> String + '_ {
-    move || format!("cannot write {}", path.display())
+/// Writes an image as a PNG file, atomically.
+pub fn save_png(image: &render::Image, path: &Path) -> Result<()> {
+    let bytes = image
+        .encode_png()
+        .with_context(|| format!("cannot encode {}", path.display()))?;
+    write_bytes(path, &bytes)
 }
 
 pub fn write_sequence(
@@ -55,9 +61,7 @@ pub fn write_sequence(
     std::fs::create_dir_all(dir)
         .with_context(|| format!("cannot create the output directory {}", dir.display()))?;
     for k in 0..frames.len() {
-        frames
-            .render(k)
-            .save_png(&dir.join(format!("frame-{k:05}.png")))?;
+        save_png(&frames.render(k), &dir.join(format!("frame-{k:05}.png")))?;
         bar.inc(1);
     }
     Ok(frames.len())

@@ -193,16 +193,16 @@ pub fn serve(host: &str, port: u16, state: AppState) -> Result<()> {
         } else {
             "other machines can connect"
         };
-        println!(
+        crate::outln!(
             "fuzzyface viewer at http://{addr}/ (bound to {}, {note}; Ctrl-C stops)",
             addr.ip()
-        );
+        )?;
         use std::io::Write as _;
         std::io::stdout().flush().ok();
         axum::serve(listener, router(Arc::new(state)))
             .with_graceful_shutdown(async {
                 tokio::signal::ctrl_c().await.ok();
-                println!("shutting down");
+                crate::outln!("shutting down").ok();
             })
             .await
             .context("server error")

@@ -5,6 +5,7 @@ mod exports;
 mod expressions;
 mod fll;
 mod fmcv;
+mod hardening;
 mod oracle;
 mod parity;
 mod renders;

@@ -1,0 +1,77 @@
+//! Every output file is written whole or not at all.
+//!
+//! [`write_atomic`] writes into a temporary file in the target's directory,
+//! flushes it and syncs it to disk (so a full disk is an error here, not a
+//! short file later), then renames it over the target. A failure at any
+//! step, or a kill before the rename, leaves the old file as it was; the
+//! error names the target. A target that exists and is not a regular file
+//! (`/dev/null`, a pipe) is written directly, since it cannot be replaced.
+
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::Path;
+
+use anyhow::{Context, Result};
+
+/// Writes `path` through `write`, atomically (see the module docs).
+pub fn write_atomic<T>(
+    path: &Path,
+    write: impl FnOnce(&mut BufWriter<File>) -> Result<T>,
+) -> Result<T> {
+    let context = || format!("cannot write {}", path.display());
+    if std::fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir()) {
+        let mut w = BufWriter::new(File::create(path).with_context(context)?);
+        let value = write(&mut w).with_context(context)?;
+        w.flush().with_context(context)?;
+        return Ok(value);
+    }
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let name = path
+        .file_name()
+        .map_or_else(|| "output".into(), |n| n.to_string_lossy().into_owned());
+    let prefix = format!(".{name}.");
+    let mut builder = tempfile::Builder::new();
+    builder.prefix(&prefix).suffix(".tmp");
+    if let Some(p) = permissions(path) {
+        builder.permissions(p);
+    }
+    let tmp = builder.tempfile_in(dir).with_context(context)?;
+    let (file, tmp_path) = tmp.into_parts();
+    let mut w = BufWriter::new(file);
+    let value = write(&mut w).with_context(context)?;
+    let file = w
+        .into_inner()
+        .map_err(|e| e.into_error())
+        .with_context(context)?;
+    file.sync_all().with_context(context)?;
+    drop(file);
+    tmp_path
+        .persist(path)
+        .map_err(|e| e.error)
+        .with_context(context)?;
+    Ok(value)
+}
+
+/// The permissions of the file being replaced, or those of a new file
+/// (read and write for all, less the umask, as `File::create` gives;
+/// tempfile's own default is owner-only).
+fn permissions(path: &Path) -> Option<std::fs::Permissions> {
+    if let Ok(m) = std::fs::metadata(path) {
+        return Some(m.permissions());
+    }
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        Some(std::fs::Permissions::from_mode(0o666))
+    }
+    #[cfg(not(unix))]
+    None
+}
+
+/// Writes `bytes` to `path`, atomically.
+pub fn write_bytes(path: &Path, bytes: &[u8]) -> Result<()> {
+    write_atomic(path, |w| Ok(w.write_all(bytes)?))
+}

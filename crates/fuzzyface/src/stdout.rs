@@ -1,0 +1,38 @@
+//! Standard output for the commands: a closed pipe (`fuzzyface demo | head
+//! -1`) ends the command quietly with status 0 and the work already done
+//! kept, as grep and ripgrep do; any other write error (a full disk) is an
+//! error with a message. Commands print through [`outln!`](crate::outln)
+//! and [`print`] instead of `println!`, which panics on a closed pipe.
+
+use std::io::Write;
+
+/// The reader of stdout went away: not a failure of the command.
+#[derive(Debug, thiserror::Error)]
+#[error("stdout was closed by its reader")]
+pub struct Closed;
+
+/// An error writing stdout: [`Closed`] for a broken pipe.
+pub fn error(e: std::io::Error) -> anyhow::Error {
+    if e.kind() == std::io::ErrorKind::BrokenPipe {
+        Closed.into()
+    } else {
+        anyhow::Error::new(e).context("cannot write to stdout")
+    }
+}
+
+/// Writes `text` to stdout and flushes it.
+pub fn print(text: &str) -> anyhow::Result<()> {
+    let mut out = std::io::stdout().lock();
+    out.write_all(text.as_bytes())
+        .and_then(|()| out.flush())
+        .map_err(error)
+}
+
+/// `println!` that returns an error instead of panicking (see
+/// [`crate::stdout`]).
+#[macro_export]
+macro_rules! outln {
+    ($($arg:tt)*) => {
+        $crate::stdout::print(&format!("{}\n", format_args!($($arg)*)))
+    };
+}

@@ -1,0 +1,223 @@
+//! Regression tests of the hardening pass (issue 12): each input here once
+//! crashed, froze or corrupted something. The README's robustness section
+//! lists them.
+
+use super::*;
+
+/// M1: a duration or an episode end too large for a frame count is refused
+/// with the limit named, by `animate`, `export --timeline` and the API.
+#[test]
+fn huge_durations_are_refused_not_overflowed() {
+    let dir = tempfile::tempdir().unwrap();
+    let huge = dir.path().join("huge.toml");
+    std::fs::write(&huge, "duration = 1e20\n").unwrap();
+    let huge = huge.to_str().unwrap();
+    let gif = dir.path().join("x.gif");
+    let glb = dir.path().join("x.glb");
+    for args in [
+        vec!["animate", huge, "-o", gif.to_str().unwrap()],
+        vec![
+            "export",
+            "--format",
+            "glb",
+            "--timeline",
+            huge,
+            "-o",
+            glb.to_str().unwrap(),
+        ],
+    ] {
+        let o = run(&args);
+        no_panic(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(
+            stderr(&o).contains("frames, more than 90000"),
+            "{args:?}: {}",
+            stderr(&o)
+        );
+    }
+    assert!(!gif.exists() && !glb.exists());
+    // An episode whose end overflows to infinity.
+    let ep = dir.path().join("ep.toml");
+    std::fs::write(
+        &ep,
+        "[[episode]]\nemotion = \"anger\"\nonset = 0.0\napex = 1.7e308\noffset = 1.7e308\npeak = 0.5\n",
+    )
+    .unwrap();
+    let o = run(&["animate", ep.to_str().unwrap(), "-o", gif.to_str().unwrap()]);
+    no_panic(&o);
+    assert!(
+        stderr(&o).contains("ep.toml:5:10: episode[0].end: the episode's end"),
+        "{}",
+        stderr(&o)
+    );
+    let server = Server::start(&[]);
+    let (status, _, body) = server.post("/api/timeline?fps=100", "duration = 1e20\n");
+    assert_eq!(status, 400, "{}", String::from_utf8_lossy(&body));
+    let v: Value = serde_json::from_slice(&body).unwrap();
+    assert_eq!(v["field"], "duration");
+    assert!(
+        v["error"].as_str().unwrap().contains("more than 90000"),
+        "{v}"
+    );
+}
+
+/// Runs fuzzyface under a file-size limit of `kib` KiB (writes past it fail
+/// with EFBIG, as on a full disk; SIGXFSZ is ignored so the write returns
+/// the error instead of killing the process).
+fn run_limited(kib: u32, args: &[&str]) -> Output {
+    Command::new("bash")
+        .arg("-c")
+        .arg(format!("trap '' XFSZ; ulimit -f {kib}; exec \"$0\" \"$@\""))
+        .arg(env!("CARGO_BIN_EXE_fuzzyface"))
+        .args(args)
+        .output()
+        .expect("run bash")
+}
+
+/// H3/M6: when writing fails part way, the old file stays as it was, no
+/// temporary file is left, and the error names the path.
+#[test]
+fn a_failed_write_leaves_the_old_file_whole() {
+    let dir = tempfile::tempdir().unwrap();
+    let tl = example("timeline.toml");
+    let at = |name: &str| dir.path().join(name).to_str().unwrap().to_string();
+    let (png, gif, apng, glb, jsonl) = (
+        at("face.png"),
+        at("clip.gif"),
+        at("clip.png"),
+        at("face.glb"),
+        at("track.jsonl"),
+    );
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["render", "--size", "512", "-o", &png], &png),
+        (
+            vec!["animate", &tl, "--size", "96", "--fps", "5", "-o", &gif],
+            &gif,
+        ),
+        (
+            vec!["animate", &tl, "--size", "96", "--fps", "5", "-o", &apng],
+            &apng,
+        ),
+        (
+            vec!["export", "--format", "glb", "--anger", "0.7", "-o", &glb],
+            &glb,
+        ),
+        (
+            vec![
+                "animate",
+                &tl,
+                "--fps",
+                "5",
+                "--fmcv-out",
+                &jsonl,
+                "-o",
+                &gif,
+            ],
+            &jsonl,
+        ),
+    ];
+    for (args, target) in cases {
+        std::fs::write(target, "the old file\n").unwrap();
+        let o = run_limited(8, &args);
+        no_panic(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(
+            stderr(&o).contains(&format!("cannot write {target}")),
+            "{args:?}: {}",
+            stderr(&o)
+        );
+        for entry in std::fs::read_dir(dir.path()).unwrap() {
+            let name = entry.unwrap().file_name().to_string_lossy().into_owned();
+            assert!(!name.ends_with(".tmp"), "{args:?} left {name}");
+            let text = std::fs::read(dir.path().join(&name)).unwrap();
+            assert_eq!(text, b"the old file\n", "{args:?} changed {name}");
+        }
+    }
+    // Without the limit each writes a whole file (a PNG that decodes).
+    run_ok(&["render", "--size", "64", "-o", &png]);
+    assert_eq!(load(Path::new(&png)).width, 64);
+}
+
+/// M8: a closed stdout (`| head`) ends the command quietly with status 0,
+/// and files it writes are all written; a full stdout is an error.
+#[test]
+fn a_closed_stdout_is_quiet_and_a_full_one_an_error() {
+    let closed = |args: &[&str], stdin: &str| {
+        let (reader, writer) = std::io::pipe().unwrap();
+        drop(reader);
+        let mut child = bin()
+            .args(args)
+            .stdin(Stdio::piped())
+            .stdout(writer)
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        child
+            .stdin
+            .take()
+            .unwrap()
+            .write_all(stdin.as_bytes())
+            .unwrap();
+        child.wait_with_output().unwrap()
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("fll");
+    let out = out.to_str().unwrap();
+    let tables = dir.path().join("tables");
+    let tables = tables.to_str().unwrap();
+    run_ok(&["rules", "init", tables]);
+    for args in [
+        vec!["demo"],
+        vec!["fmcv", "--anger", "0.5"],
+        vec!["fmcv", "--anger", "0.5", "--json"],
+        vec!["fmcv", "--jsonl"],
+        vec!["rules", "export", "--format", "fcl", "--out", out],
+        vec!["rules", "export", "--format", "fll", "--out", out],
+        vec!["rules", "check", tables],
+    ] {
+        let o = closed(&args, "{\"anger\": 0.5}\n");
+        no_panic(&o);
+        assert_eq!(o.status.code(), Some(0), "{args:?}: {}", stderr(&o));
+        assert_eq!(stderr(&o), "", "{args:?}");
+    }
+    let fll = std::fs::read_dir(out)
+        .unwrap()
+        .filter(|e| e.as_ref().unwrap().path().extension().unwrap() == "fll")
+        .count();
+    assert_eq!(fll, 21);
+    for args in [vec!["fmcv", "--anger", "0.5"], vec!["fmcv", "--jsonl"]] {
+        let o = bin()
+            .args(&args)
+            .stdin(Stdio::piped())
+            .stdout(std::fs::File::create("/dev/full").unwrap())
+            .stderr(Stdio::piped())
+            .spawn()
+            .and_then(|mut c| {
+                c.stdin.take().unwrap().write_all(b"{\"anger\": 0.5}\n")?;
+                c.wait_with_output()
+            })
+            .unwrap();
+        no_panic(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        assert!(
+            stderr(&o).contains("cannot write to stdout: No space left on device"),
+            "{args:?}: {}",
+            stderr(&o)
+        );
+    }
+}
+
+/// `rules init` refuses before writing anything when a file exists.
+#[test]
+fn rules_init_writes_nothing_when_a_file_exists() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("single-fear.table"), "mine\n").unwrap();
+    let o = run(&["rules", "init", dir.path().to_str().unwrap()]);
+    no_panic(&o);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("single-fear.table"), "{}", stderr(&o));
+    assert!(stderr(&o).contains("--force"), "{}", stderr(&o));
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+    run_ok(&["rules", "init", dir.path().to_str().unwrap(), "--force"]);
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 22);
+}
