@@ -127,6 +127,57 @@ pub fn parse_line(line: &str) -> Result<Esv, String> {
     crate::params::esv(&v).map_err(|e| e.to_string())
 }
 
+/// The longest `--jsonl` line read (1 MiB); a longer one is reported as a
+/// bad line and skipped.
+pub const MAX_LINE: usize = 1 << 20;
+
+/// How [`read_line_capped`] found a line.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Line {
+    /// In `buf`, without its newline.
+    Whole,
+    /// Longer than the cap, with this many bytes: skipped to its end, `buf`
+    /// holds only the start.
+    TooLong(usize),
+}
+
+/// Reads one line of bytes into `buf` (cleared first), keeping at most
+/// `cap` bytes; `None` at the end of the input.
+pub fn read_line_capped(
+    input: &mut impl BufRead,
+    buf: &mut Vec<u8>,
+    cap: usize,
+) -> std::io::Result<Option<Line>> {
+    buf.clear();
+    let mut len = 0usize;
+    loop {
+        let chunk = input.fill_buf()?;
+        if chunk.is_empty() {
+            return Ok((len > 0).then_some(if len > cap {
+                Line::TooLong(len)
+            } else {
+                Line::Whole
+            }));
+        }
+        let (part, end) = match chunk.iter().position(|&b| b == b'\n') {
+            Some(i) => (&chunk[..i], Some(i + 1)),
+            None => (chunk, None),
+        };
+        len += part.len();
+        let room = cap.saturating_sub(buf.len());
+        buf.extend_from_slice(&part[..part.len().min(room)]);
+        let used = end.unwrap_or(chunk.len());
+        input.consume(used);
+        if end.is_some() {
+            return Ok(Some(if len > cap {
+                Line::TooLong(len)
+            } else {
+                Line::Whole
+            }));
+        }
+    }
+}
+
 pub fn stream(system: &System, rules: Option<&DisplayRules>, output: Outputs) -> Result<ExitCode> {
     let stdin = std::io::stdin();
     let mut input = stdin.lock();
@@ -134,22 +185,34 @@ pub fn stream(system: &System, rules: Option<&DisplayRules>, output: Outputs) ->
     let mut out = std::io::BufWriter::with_capacity(1 << 16, stdout.lock());
     let mut scratch = system.scratch();
     let performer = expression::Performer::new(system).with_display(rules);
-    let mut line = String::new();
+    let mut line = Vec::new();
     let mut buf = String::new();
     let mut failed = 0usize;
     let mut n = 0usize;
     loop {
-        line.clear();
-        if input.read_line(&mut line).context("reading stdin")? == 0 {
+        let Some(read) =
+            read_line_capped(&mut input, &mut line, MAX_LINE).context("reading stdin")?
+        else {
             break;
-        }
+        };
         n += 1;
-        let text = line.trim();
-        if text.is_empty() {
-            continue;
+        let mut bytes = line.as_slice();
+        if n == 1 {
+            bytes = bytes.strip_prefix(b"\xef\xbb\xbf").unwrap_or(bytes);
         }
+        let parsed = match (read, std::str::from_utf8(bytes)) {
+            (Line::TooLong(len), _) => Err(format!(
+                "the line is {len} bytes, longer than {MAX_LINE}; an ESV line is a small JSON object"
+            )),
+            (Line::Whole, Err(e)) => Err(format!(
+                "not UTF-8 (byte {} of the line); lines are UTF-8 JSON",
+                e.valid_up_to() + 1
+            )),
+            (Line::Whole, Ok(text)) if text.trim().is_empty() => continue,
+            (Line::Whole, Ok(text)) => parse_line(text.trim()),
+        };
         buf.clear();
-        match parse_line(text) {
+        match parsed {
             Ok(felt) => {
                 let p = performer.perform(&felt, 0.0, &mut scratch);
                 let shown = rules.map(|_| (&felt, &p.displayed));

@@ -221,3 +221,46 @@ fn rules_init_writes_nothing_when_a_file_exists() {
     run_ok(&["rules", "init", dir.path().to_str().unwrap(), "--force"]);
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 22);
 }
+
+/// M7, L1 and a BOM: a line that is not UTF-8 or longer than 1 MiB is a
+/// bad line like any other, and the stream goes on; a BOM before line 1
+/// is skipped.
+#[test]
+fn jsonl_reports_bad_bytes_and_huge_lines_and_goes_on() {
+    let mut input = b"\xef\xbb\xbf{\"anger\": 0.5}\n{\"fear\": 0.\xff}\n{\"anger\": 0.5".to_vec();
+    input.extend(std::iter::repeat_n(b' ', 2 << 20));
+    input.extend(b"}\n{\"fear\": 0.5}\n[1]\n{\"anger\": null}");
+    let o = run_bytes(&["fmcv", "--jsonl"], input);
+    no_panic(&o);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let lines: Vec<Value> = stdout(&o)
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines.len(), 6);
+    assert_eq!(lines[0]["mode"], "single");
+    assert_eq!(lines[1]["line"], 2);
+    assert!(lines[1]["error"]
+        .as_str()
+        .unwrap()
+        .contains("not UTF-8 (byte 12"));
+    assert_eq!(lines[2]["line"], 3);
+    assert!(lines[2]["error"]
+        .as_str()
+        .unwrap()
+        .contains("longer than 1048576"));
+    assert_eq!(lines[3]["emotions"], serde_json::json!(["fear"]));
+    assert!(lines[4]["error"]
+        .as_str()
+        .unwrap()
+        .contains("expected a JSON object"));
+    assert_eq!(
+        lines[5]["error"],
+        "field `anger`: expected a number in [0, 1], found `null`"
+    );
+    assert!(
+        stderr(&o).contains("4 of 6 line(s) failed"),
+        "{}",
+        stderr(&o)
+    );
+}

@@ -47,6 +47,11 @@ fn run_ok(args: &[&str]) -> Output {
 }
 
 fn run_stdin(args: &[&str], stdin: &str) -> Output {
+    run_bytes(args, stdin.as_bytes().to_vec())
+}
+
+/// Runs fuzzyface with raw bytes on stdin.
+fn run_bytes(args: &[&str], stdin: Vec<u8>) -> Output {
     let mut child = bin()
         .args(args)
         .stdin(Stdio::piped())
@@ -55,9 +60,8 @@ fn run_stdin(args: &[&str], stdin: &str) -> Output {
         .spawn()
         .expect("spawn fuzzyface");
     let mut pipe = child.stdin.take().unwrap();
-    let text = stdin.to_string();
     let writer = std::thread::spawn(move || {
-        pipe.write_all(text.as_bytes()).unwrap();
+        pipe.write_all(&stdin).unwrap();
     });
     let out = child.wait_with_output().unwrap();
     writer.join().unwrap();
