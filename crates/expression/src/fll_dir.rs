@@ -92,3 +92,33 @@ pub(crate) fn engine_problems(kind: TableKind, engine: &Engine) -> Vec<String> {
     }
     problems
 }
+
+/// One line per collection of an FLL directory whose outputs have the
+/// default `nan` (fuzzylite's usual default): this system treats a muscle
+/// no rule concludes as at rest, 0, so NaN never reaches an FMCV
+/// ([`crate::Fmcv::clamped`]). Front ends show these as warnings.
+pub fn nan_defaults(engines: &[Engine]) -> Vec<String> {
+    TableKind::all()
+        .into_iter()
+        .zip(engines)
+        .filter_map(|(kind, engine)| {
+            let nan: Vec<&str> = engine
+                .outputs()
+                .iter()
+                .filter(|v| v.default.is_nan())
+                .map(|v| v.name.as_str())
+                .collect();
+            let which = if nan.len() == engine.outputs().len() {
+                format!("all {} outputs have", nan.len())
+            } else {
+                format!("{} {}", nan.join(", "), if nan.len() == 1 { "has" } else { "have" })
+            };
+            (!nan.is_empty()).then(|| {
+                format!(
+                    "{}.fll: {which} `default: nan`; where no rule fires they are 0, the muscle at rest",
+                    kind.stem(),
+                )
+            })
+        })
+        .collect()
+}

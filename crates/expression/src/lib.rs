@@ -29,7 +29,7 @@ mod tables;
 mod timeline;
 
 pub use display::{DisplayKind, DisplayRule, DisplayRuleError, DisplayRules, GATE_HALF_WIDTH};
-pub use fll_dir::{is_fll_dir, load_fll_dir};
+pub use fll_dir::{is_fll_dir, load_fll_dir, nan_defaults};
 pub use model::{
     brow_lowerer_gain, Emotion, Esv, Fmcv, Muscle, OutOfRange, Region, UnknownEmotion,
     UnknownMuscle, BROW_ANTAGONISM, BROW_SHARING, FACIAL_MUSCLES,

@@ -308,8 +308,17 @@ impl System {
     fn run(&self, kind: TableKind, inputs: &[f64], scratch: &mut SystemScratch) -> [f64; 18] {
         let mut out = [0.0; 18];
         let result = self.engine(kind).evaluate(inputs, &mut out, &mut scratch.0);
-        // Inputs come from a validated ESV and the engines are ours.
+        // Inputs come from a validated ESV and the engines are checked.
         debug_assert!(result.is_ok());
+        // A muscle no rule concludes is at rest, whatever the engine's
+        // default (fuzzylite's usual `default: nan` included), before the
+        // smooth selection weighs collections together: 0 x NaN would
+        // poison the sum.
+        for v in &mut out {
+            if v.is_nan() {
+                *v = 0.0;
+            }
+        }
         out
     }
 

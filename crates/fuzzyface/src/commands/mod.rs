@@ -174,6 +174,9 @@ pub fn system_from(
         Some(d) if expression::is_fll_dir(d) => {
             let engines = expression::load_fll_dir(d)
                 .map_err(|e| anyhow::anyhow!("the FLL rule directory has problems:\n{e}"))?;
+            for w in expression::nan_defaults(&engines) {
+                eprintln!("warning: {}/{w}", d.display());
+            }
             let engines = match defuzz {
                 Some(x) => engines.iter().map(|e| e.with_defuzzifier(x)).collect(),
                 None => engines,

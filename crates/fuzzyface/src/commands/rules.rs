@@ -84,7 +84,12 @@ pub fn rules(cmd: RulesCommand) -> Result<ExitCode> {
         }
         RulesCommand::Check { dir } => {
             let checked = if expression::is_fll_dir(&dir) {
-                expression::load_fll_dir(&dir).map(|e| format!("{} FLL collections", e.len()))
+                expression::load_fll_dir(&dir).map(|e| {
+                    for w in expression::nan_defaults(&e) {
+                        eprintln!("warning: {}/{w}", dir.display());
+                    }
+                    format!("{} FLL collections", e.len())
+                })
             } else {
                 RuleBase::from_dir(&dir)
                     .map(|rb| format!("sets.txt and {} tables", rb.tables().len()))

@@ -264,3 +264,58 @@ fn jsonl_reports_bad_bytes_and_huge_lines_and_goes_on() {
         stderr(&o)
     );
 }
+
+/// M4: fuzzylite's usual `default: nan` loads with a warning and is 0
+/// where no rule fires: no NaN in the JSON, the same glb as `default: 0`.
+#[test]
+fn a_nan_default_is_a_warning_and_zero_never_nan() {
+    let dir = tempfile::tempdir().unwrap();
+    let (zero, nan) = (dir.path().join("zero"), dir.path().join("nan"));
+    for d in [&zero, &nan] {
+        run_ok(&[
+            "rules",
+            "export",
+            "--format",
+            "fll",
+            "--out",
+            d.to_str().unwrap(),
+        ]);
+    }
+    for entry in std::fs::read_dir(&nan).unwrap() {
+        let p = entry.unwrap().path();
+        let text = std::fs::read_to_string(&p).unwrap();
+        assert!(text.contains("default: 0.0\n"));
+        std::fs::write(&p, text.replace("default: 0.0\n", "default: nan\n")).unwrap();
+    }
+    let (zero, nan) = (zero.to_str().unwrap(), nan.to_str().unwrap());
+    let o = run_ok(&["rules", "check", nan]);
+    assert!(
+        stderr(&o).contains(
+            "single-anger.fll: all 18 outputs have `default: nan`; where no rule fires they are 0"
+        ),
+        "{}",
+        stderr(&o)
+    );
+    let tl = example("timeline.toml");
+    let out = |rules: &str, name: &str| {
+        let json = run_ok(&["fmcv", "--rules", rules, "--anger", "0.5", "--json"]);
+        let v: Value = serde_json::from_slice(&json.stdout).unwrap();
+        let glb = dir.path().join(name);
+        run_ok(&[
+            "export",
+            "--format",
+            "glb",
+            "--rules",
+            rules,
+            "--timeline",
+            &tl,
+            "-o",
+            glb.to_str().unwrap(),
+        ]);
+        (v, std::fs::read(glb).unwrap())
+    };
+    let (a, glb_a) = out(zero, "zero.glb");
+    let (b, glb_b) = out(nan, "nan.glb");
+    assert_eq!(a, b);
+    assert!(glb_a == glb_b, "the glb differs with default: nan");
+}
