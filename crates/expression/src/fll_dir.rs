@@ -33,10 +33,10 @@ pub fn load_fll_dir(dir: &Path) -> Result<Vec<Engine>, RuleErrors> {
     for kind in TableKind::all() {
         let name = format!("{}.fll", kind.stem());
         let file = format!("{shown}/{name}");
-        let text = match std::fs::read_to_string(dir.join(&name)) {
+        let text = match crate::source::read_text(&dir.join(&name)) {
             Ok(t) => t,
             Err(e) => {
-                errors.push(err(&file, 0, 0, format!("cannot read: {e}; an FLL rule directory needs all 21 collections (`fuzzyface rules export --format fll` writes them)")));
+                errors.push(err(&file, 0, 0, format!("{e}; an FLL rule directory needs all 21 collections (`fuzzyface rules export --format fll` writes them)")));
                 continue;
             }
         };

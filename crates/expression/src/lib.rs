@@ -36,7 +36,7 @@ pub use model::{
 };
 pub use performance::{Performed, Performer};
 pub use retarget::{action_unit, action_units, arkit, ACTION_UNITS, ARKIT};
-pub use source::FileError;
+pub use source::{FileError, MAX_FILE_BYTES};
 pub use speech::{
     combination, combine, Combination, Viseme, VisemeError, VisemeTrack, LAST_VISEME_SECONDS,
     SPEECH_FADE_SECONDS,

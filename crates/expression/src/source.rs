@@ -70,17 +70,39 @@ impl FileError {
     /// Reads `path`; returns its name for messages and its text.
     pub(crate) fn read(path: &Path) -> Result<(String, String), FileError> {
         let file = path.display().to_string();
-        match std::fs::read_to_string(path) {
+        match read_text(path) {
             Ok(text) => Ok((file, text)),
-            Err(e) => Err(FileError {
-                file,
-                line: 0,
-                column: 0,
-                field: String::new(),
-                message: format!("cannot read: {e}"),
-            }),
+            Err(message) => Err(FileError::new(file, 0, 0, message)),
         }
     }
+}
+
+/// The largest text file read (16 MiB): rule tables, FLL files,
+/// timelines, display rules and viseme tracks are far smaller, and a file
+/// that never ends (a device) must not hang the loader.
+pub const MAX_FILE_BYTES: u64 = 16 << 20;
+
+/// Reads a UTF-8 text file of at most [`MAX_FILE_BYTES`]; the error says
+/// why not, without the path.
+pub(crate) fn read_text(path: &Path) -> Result<String, String> {
+    use std::io::Read;
+    let file = std::fs::File::open(path).map_err(|e| format!("cannot read: {e}"))?;
+    let mut bytes = Vec::new();
+    file.take(MAX_FILE_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| format!("cannot read: {e}"))?;
+    if bytes.len() as u64 > MAX_FILE_BYTES {
+        return Err(format!(
+            "larger than {} MiB; these files are small text files",
+            MAX_FILE_BYTES >> 20
+        ));
+    }
+    String::from_utf8(bytes).map_err(|e| {
+        format!(
+            "not UTF-8 text (byte {} is not valid UTF-8)",
+            e.utf8_error().valid_up_to() + 1
+        )
+    })
 }
 
 /// 1-based line and column of byte `offset` in `text`.

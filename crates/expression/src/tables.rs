@@ -255,14 +255,9 @@ impl RuleBase {
         for entry in entries.flatten() {
             let name = entry.file_name().to_string_lossy().to_string();
             if name == "sets.txt" || name.ends_with(".table") {
-                match std::fs::read_to_string(entry.path()) {
+                match crate::source::read_text(&entry.path()) {
                     Ok(t) => files.push((name, t)),
-                    Err(e) => errors.push(RuleError::new(
-                        format!("{shown}/{name}"),
-                        0,
-                        0,
-                        format!("cannot read: {e}"),
-                    )),
+                    Err(e) => errors.push(RuleError::new(format!("{shown}/{name}"), 0, 0, e)),
                 }
             }
         }

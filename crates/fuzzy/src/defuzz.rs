@@ -51,6 +51,11 @@ pub const EXACT_FALLBACK_RESOLUTION: u32 = 10_000;
 /// fuzzylite's default resolution.
 pub const DEFAULT_RESOLUTION: u32 = 1000;
 
+/// The largest resolution accepted (10^6 samples): finer sampling changes
+/// no printed digit, and more only costs time (`Centroid 4294967295`
+/// would take minutes per evaluation).
+pub const MAX_RESOLUTION: u32 = 1_000_000;
+
 /// A defuzzifier. The sampled ones carry their resolution.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Defuzzifier {

@@ -334,13 +334,19 @@ pub(crate) fn words(s: &str) -> impl Iterator<Item = (usize, &str)> {
 fn parse_defuzzifier(value: &str) -> Result<Defuzzifier, String> {
     let mut it = value.split_whitespace();
     let kind = it.next().unwrap_or("");
-    let n =
-        match it.next() {
-            None => crate::DEFAULT_RESOLUTION,
-            Some(w) => w.parse::<u32>().ok().filter(|&n| n > 0).ok_or_else(|| {
-                format!("expected a resolution (a positive integer), found `{w}`")
+    let n = match it.next() {
+        None => crate::DEFAULT_RESOLUTION,
+        Some(w) => w
+            .parse::<u32>()
+            .ok()
+            .filter(|&n| (1..=crate::MAX_RESOLUTION).contains(&n))
+            .ok_or_else(|| {
+                format!(
+                    "expected a resolution, an integer from 1 to {}, found `{w}`",
+                    crate::MAX_RESOLUTION
+                )
             })?,
-        };
+    };
     Ok(match kind {
         "Centroid" => Defuzzifier::Centroid(Integration::Sampled(n)),
         "Bisector" => Defuzzifier::Bisector(n),

@@ -62,7 +62,9 @@ mod rule;
 mod term;
 mod variable;
 
-pub use defuzz::{Defuzzifier, Integration, DEFAULT_RESOLUTION, EXACT_FALLBACK_RESOLUTION};
+pub use defuzz::{
+    Defuzzifier, Integration, DEFAULT_RESOLUTION, EXACT_FALLBACK_RESOLUTION, MAX_RESOLUTION,
+};
 pub use engine::{Engine, Operators, Scratch};
 pub use fcl::to_fcl;
 pub use fll::{defuzzifier_text, from_fll, parse_rule, parse_term, to_fll, EXACT_MARKER};

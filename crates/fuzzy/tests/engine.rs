@@ -503,9 +503,54 @@ fn fll_import_errors_name_line_and_column() {
             "defuzzifier: Centroid 200",
             "defuzzifier: Centroid -3",
             "",
-            "positive integer",
+            "an integer from 1 to 1000000",
+        ),
+        (
+            "defuzzifier: Centroid 200",
+            "defuzzifier: Centroid 1000001",
+            "",
+            "an integer from 1 to 1000000, found `1000001`",
         ),
     ];
+    // Bounded depth: neither the parser nor the evaluation can overflow
+    // the stack.
+    let nested = |levels: usize| {
+        format!(
+            "rule: if {}a is lo{} then y is small",
+            "(".repeat(levels),
+            ")".repeat(levels)
+        )
+    };
+    let chain = |terms: usize| {
+        format!(
+            "rule: if {} then y is small",
+            vec!["a is lo"; terms].join(" and ")
+        )
+    };
+    let (ok_nested, ok_chain, nested, chain) = (nested(64), chain(1024), nested(65), chain(1025));
+    for ok in [&ok_nested, &ok_chain] {
+        let text = SAMPLE_FLL.replace("rule: if a is lo then y is small", ok);
+        let engine = from_fll(&text).unwrap_or_else(|e| panic!("{}: {e}", &ok[..40]));
+        let inputs = vec![0.1; engine.inputs().len()];
+        assert!(engine.evaluate_vec(&inputs).is_ok());
+    }
+    let cases: Vec<(&str, &str, &str, &str)> = cases
+        .into_iter()
+        .chain([
+            (
+                "rule: if a is lo then y is small",
+                nested.as_str(),
+                "",
+                "more than 64 levels of parentheses in one rule",
+            ),
+            (
+                "rule: if a is lo then y is small",
+                chain.as_str(),
+                "",
+                "more than 1024 propositions in one rule",
+            ),
+        ])
+        .collect();
     for (from, to, at, msg) in cases {
         let text = SAMPLE_FLL.replace(from, to);
         assert_ne!(text, SAMPLE_FLL, "case {to}");

@@ -14,10 +14,50 @@ fn words(line: &str) -> Vec<(usize, &str)> {
         .collect()
 }
 
+/// Problems reported per file; past this many they are counted, not kept.
+pub const MAX_ERRORS_PER_FILE: usize = 50;
+
+/// Most terms in one universe of `sets.txt` (a blend table has a row per
+/// pair of intensity terms).
+pub const MAX_TERMS_PER_UNIVERSE: usize = 64;
+
+/// Pushes a problem of `file` unless it already has
+/// [`MAX_ERRORS_PER_FILE`] (counted in `dropped` then).
+fn push_capped(
+    errors: &mut Vec<RuleError>,
+    start: usize,
+    dropped: &std::cell::Cell<usize>,
+    error: RuleError,
+) {
+    if errors.len() - start < MAX_ERRORS_PER_FILE {
+        errors.push(error);
+    } else {
+        dropped.set(dropped.get() + 1);
+    }
+}
+
+/// The line that stands for the problems not kept.
+fn report_dropped(errors: &mut Vec<RuleError>, file: &str, dropped: usize) {
+    if dropped > 0 {
+        errors.push(RuleError::new(
+            file,
+            0,
+            0,
+            format!("... and {dropped} more problem(s) in this file; only the first {MAX_ERRORS_PER_FILE} are shown"),
+        ));
+    }
+}
+
 pub(super) fn parse_sets(file: &str, text: &str, errors: &mut Vec<RuleError>) -> Option<Sets> {
     let start = errors.len();
+    let dropped = std::cell::Cell::new(0);
     let err = |errors: &mut Vec<RuleError>, line, column, message: String| {
-        errors.push(RuleError::new(file, line, column, message))
+        push_capped(
+            errors,
+            start,
+            &dropped,
+            RuleError::new(file, line, column, message),
+        )
     };
     let mut universes: Vec<(String, Universe, usize)> = Vec::new();
     for (i, raw) in text.lines().enumerate() {
@@ -97,6 +137,15 @@ pub(super) fn parse_sets(file: &str, text: &str, errors: &mut Vec<RuleError>) ->
             let content = raw.split('#').next().unwrap_or("");
             let col0 = w[0].0;
             match fuzzy::parse_term(content.trim(), col0, line) {
+                Ok(_) if u.1.terms.len() == MAX_TERMS_PER_UNIVERSE => err(
+                    errors,
+                    line,
+                    col0,
+                    format!(
+                        "more than {MAX_TERMS_PER_UNIVERSE} terms in universe `{}`",
+                        u.0
+                    ),
+                ),
                 Ok(t) => {
                     if u.1.term_index(&t.name).is_some() {
                         err(
@@ -130,6 +179,7 @@ pub(super) fn parse_sets(file: &str, text: &str, errors: &mut Vec<RuleError>) ->
     };
     let intensity = take("intensity", errors);
     let contraction = take("contraction", errors);
+    report_dropped(errors, file, dropped.get());
     if errors.len() > start {
         return None;
     }
@@ -156,8 +206,15 @@ pub(super) fn parse_table(
     errors: &mut Vec<RuleError>,
 ) -> Option<Table> {
     let start = errors.len();
-    let mut err =
-        |line, column, message: String| errors.push(RuleError::new(file, line, column, message));
+    let dropped = std::cell::Cell::new(0);
+    let mut err = |line, column, message: String| {
+        push_capped(
+            errors,
+            start,
+            &dropped,
+            RuleError::new(file, line, column, message),
+        )
+    };
     let emotions = kind.emotions();
     let k = emotions.len();
     let mut lines = text
@@ -299,6 +356,7 @@ pub(super) fn parse_table(
             );
         }
     }
+    report_dropped(errors, file, dropped.get());
     if errors.len() > start {
         return None;
     }

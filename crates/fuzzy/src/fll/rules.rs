@@ -1,6 +1,17 @@
 //! FLL rule lines: `if <antecedent> then <consequents> [with <weight>]`,
 //! tokenized and parsed by recursive descent. Mixing `and` and `or`
 //! without parentheses is refused rather than given a precedence.
+//!
+//! An antecedent has at most [`MAX_NESTING`] levels of parentheses and
+//! [`MAX_TERMS`] propositions, so that neither the parser nor the
+//! evaluation of the rule's expression tree (both recursive) can run out
+//! of stack, whatever the file says.
+
+/// Most levels of parentheses in one antecedent.
+pub const MAX_NESTING: usize = 64;
+
+/// Most `variable is term` propositions in one antecedent.
+pub const MAX_TERMS: usize = 1024;
 
 use super::*;
 
@@ -45,6 +56,10 @@ struct RuleParser<'a, 'b> {
     pos: usize,
     end: usize,
     inputs: &'b [InputVariable],
+    /// Open parentheses around the current position.
+    nesting: usize,
+    /// Propositions read so far.
+    terms: usize,
 }
 
 impl<'a> RuleParser<'a, '_> {
@@ -95,14 +110,31 @@ impl<'a> RuleParser<'a, '_> {
 
     fn atom(&mut self) -> Result<Expr, RuleError> {
         if self.peek() == Some(Tok::Open) {
+            if self.nesting == MAX_NESTING {
+                return Err((
+                    self.col(),
+                    format!("more than {MAX_NESTING} levels of parentheses in one rule"),
+                ));
+            }
+            self.nesting += 1;
             self.pos += 1;
             let e = self.expr()?;
+            self.nesting -= 1;
             if self.peek() != Some(Tok::Close) {
                 return Err((self.col(), "expected `)`".into()));
             }
             self.pos += 1;
             return Ok(e);
         }
+        if self.terms == MAX_TERMS {
+            return Err((
+                self.col(),
+                format!(
+                    "more than {MAX_TERMS} propositions in one rule; split it into several rules"
+                ),
+            ));
+        }
+        self.terms += 1;
         let (vc, var) = self.word("an input variable")?;
         let input = self
             .inputs
@@ -164,6 +196,8 @@ pub fn parse_rule(
         pos: 0,
         end: text.len(),
         inputs,
+        nesting: 0,
+        terms: 0,
     };
     p.keyword("if")?;
     let antecedent = p.expr()?;

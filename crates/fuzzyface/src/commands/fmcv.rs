@@ -115,7 +115,7 @@ pub fn fmcv(args: &FmcvArgs) -> Result<ExitCode> {
             crate::outln!("felt      {}", fmt(&felt))?;
             crate::outln!("displayed {}", fmt(&esv))?;
         }
-        crate::stdout::print(&format!("{}", table(&esv, &x, args.output)))?;
+        crate::stdout::print(&table(&esv, &x, args.output))?;
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -121,9 +121,12 @@ pub fn parse_defuzz(s: &str) -> Result<Defuzzifier, String> {
     }
     if let Some(n) = s.strip_prefix("sampled:") {
         return match n.parse::<u32>() {
-            Ok(n) if n > 0 => Ok(Defuzzifier::Centroid(Integration::Sampled(n))),
+            Ok(n) if (1..=fuzzy::MAX_RESOLUTION).contains(&n) => {
+                Ok(Defuzzifier::Centroid(Integration::Sampled(n)))
+            }
             _ => Err(format!(
-                "`{n}` is not a positive sample count; expected e.g. sampled:1000"
+                "`{n}` is not a positive sample count up to {}; expected e.g. sampled:1000",
+                fuzzy::MAX_RESOLUTION
             )),
         };
     }

@@ -272,14 +272,7 @@ fn a_nan_default_is_a_warning_and_zero_never_nan() {
     let dir = tempfile::tempdir().unwrap();
     let (zero, nan) = (dir.path().join("zero"), dir.path().join("nan"));
     for d in [&zero, &nan] {
-        run_ok(&[
-            "rules",
-            "export",
-            "--format",
-            "fll",
-            "--out",
-            d.to_str().unwrap(),
-        ]);
+        export_fll(d);
     }
     for entry in std::fs::read_dir(&nan).unwrap() {
         let p = entry.unwrap().path();
@@ -318,4 +311,124 @@ fn a_nan_default_is_a_warning_and_zero_never_nan() {
     let (b, glb_b) = out(nan, "nan.glb");
     assert_eq!(a, b);
     assert!(glb_a == glb_b, "the glb differs with default: nan");
+}
+
+/// `rules export --format fll --out dir`.
+fn export_fll(dir: &Path) {
+    let out = dir.to_str().unwrap();
+    run_ok(&["rules", "export", "--format", "fll", "--out", out]);
+}
+
+/// The FLL export of the embedded rules in a temporary directory, with
+/// `edit` applied to `single-anger.fll`.
+fn fll_dir_with(edit: impl Fn(&str) -> String) -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    export_fll(dir.path());
+    let p = dir.path().join("single-anger.fll");
+    let text = std::fs::read_to_string(&p).unwrap();
+    std::fs::write(&p, edit(&text)).unwrap();
+    dir
+}
+
+/// `rules check` of `dir`: fails (status 1, no crash) and prints `want`.
+fn check_fails_with(dir: &Path, want: &str) -> String {
+    let o = run(&["rules", "check", dir.to_str().unwrap()]);
+    no_panic(&o);
+    assert!(o.status.code() == Some(1), "{want}: status {:?}", o.status);
+    let out = stdout(&o);
+    assert!(
+        out.contains(want),
+        "{want}: {}",
+        &out[..out.len().min(2000)]
+    );
+    out
+}
+
+/// M5: a rule of 20,000 nested parentheses or 100,000 propositions is an
+/// error at its line and column, not a stack overflow.
+#[test]
+fn deep_rules_are_errors_not_stack_overflows() {
+    let first_antecedent = |text: &str| -> (usize, usize, String) {
+        let start = text.find("rule: if ").unwrap() + "rule: if ".len();
+        let end = start + text[start..].find(" then").unwrap();
+        (start, end, text[start..end].to_string())
+    };
+    let nested = fll_dir_with(|t| {
+        let (s, e, a) = first_antecedent(t);
+        format!(
+            "{}{}{a}{}{}",
+            &t[..s],
+            "(".repeat(20_000),
+            ")".repeat(20_000),
+            &t[e..]
+        )
+    });
+    check_fails_with(
+        nested.path(),
+        "more than 64 levels of parentheses in one rule",
+    );
+    let chain = fll_dir_with(|t| {
+        let (s, e, a) = first_antecedent(t);
+        format!("{}{}{}", &t[..s], vec![a; 100_000].join(" and "), &t[e..])
+    });
+    check_fails_with(chain.path(), "more than 1024 propositions in one rule");
+}
+
+/// L2: resolutions beyond 10^6 are refused, on the command line and in FLL.
+#[test]
+fn huge_resolutions_are_refused() {
+    let o = run(&["fmcv", "--anger", "0.5", "--defuzz", "sampled:4294967295"]);
+    no_panic(&o);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("up to 1000000"), "{}", stderr(&o));
+    let dir = fll_dir_with(|t| {
+        t.replacen(
+            "defuzzifier: Centroid 1000",
+            "defuzzifier: Centroid 4294967295",
+            1,
+        )
+    });
+    check_fails_with(
+        dir.path(),
+        "expected a resolution, an integer from 1 to 1000000, found `4294967295`",
+    );
+}
+
+/// L3 and L4: problems are capped per file, universes at 64 terms, and a
+/// file that never ends is refused at 16 MiB.
+#[test]
+fn rule_problems_and_files_are_bounded() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    run_ok(&["rules", "init", d.to_str().unwrap()]);
+    let sets_with = |terms: usize| {
+        let mut sets = String::from("intensity 0 1\n");
+        for k in 0..terms {
+            sets.push_str(&format!("  t{k} Triangle 0 0.5 1\n"));
+        }
+        sets.push_str("contraction 0 1\n  none Triangle -0.1 0 0.1\n");
+        std::fs::write(d.join("sets.txt"), sets).unwrap();
+    };
+    // 5,000 intensity terms: 64 kept, the rest one problem each, capped.
+    sets_with(5000);
+    let out = check_fails_with(d, "more than 64 terms in universe `intensity`");
+    assert!(
+        out.contains("... and 4886 more problem(s) in this file; only the first 50 are shown"),
+        "{out}"
+    );
+    assert!(out.lines().count() < 60, "{} lines", out.lines().count());
+    // 64 terms: every table misses thousands of rows, 50 shown per file.
+    sets_with(64);
+    let out = check_fails_with(d, "more problem(s) in this file");
+    assert!(
+        out.lines().count() <= 21 * 51,
+        "{} lines",
+        out.lines().count()
+    );
+    // A table that is an endless device.
+    run_ok(&["rules", "init", "--force", d.to_str().unwrap()]);
+    let table = d.join("single-fear.table");
+    std::fs::remove_file(&table).unwrap();
+    std::os::unix::fs::symlink("/dev/zero", &table).unwrap();
+    check_fails_with(d, "single-fear.table: larger than 16 MiB");
 }
