@@ -15,16 +15,16 @@ pub struct AnimateArgs {
     #[arg(value_name = "TIMELINE")]
     pub timeline: PathBuf,
     /// Frames per second.
-    #[arg(long, default_value_t = 25, value_parser = crate::params::fps)]
+    #[arg(long, default_value_t = 25, value_parser = crate::params::fps, allow_negative_numbers = true)]
     pub fps: u32,
     /// Frame width and height in pixels.
-    #[arg(long, default_value_t = 256, value_parser = crate::params::size)]
+    #[arg(long, default_value_t = 256, value_parser = crate::params::size, allow_negative_numbers = true)]
     pub size: u32,
     /// Camera: front or three-quarter.
     #[arg(long, default_value = "front", value_parser = crate::params::view)]
     pub view: crate::draw::View,
     /// Anti-aliasing: samples per pixel along each axis (1-4).
-    #[arg(long, default_value_t = 2, value_parser = crate::params::supersample)]
+    #[arg(long, default_value_t = 2, value_parser = crate::params::supersample, allow_negative_numbers = true)]
     pub supersample: u32,
     #[command(flatten)]
     pub display: DisplayArgs,

@@ -24,7 +24,7 @@ pub struct ExportArgs {
     #[arg(long, value_name = "FILE", conflicts_with_all = ["sadness", "happiness", "anger", "fear", "disgust", "surprise"])]
     pub timeline: Option<PathBuf>,
     /// Animation frames per second (with --timeline).
-    #[arg(long, default_value_t = 25, value_parser = crate::params::fps)]
+    #[arg(long, default_value_t = 25, value_parser = crate::params::fps, allow_negative_numbers = true)]
     pub fps: u32,
     /// Viseme track for the animation (with --timeline).
     #[arg(long, value_name = "TRACK", requires = "timeline")]

@@ -41,11 +41,11 @@ pub struct SystemArgs {
     #[arg(long, value_parser = parse_defuzz)]
     pub defuzz: Option<Defuzzifier>,
     /// Mode-selection threshold: an emotion counts when strictly above it.
-    #[arg(long, default_value_t = DEFAULT_THRESHOLD, value_parser = parse_threshold)]
+    #[arg(long, default_value_t = DEFAULT_THRESHOLD, value_parser = parse_threshold, allow_negative_numbers = true)]
     pub threshold: f64,
     /// Seed of the tie-breaking choice between equally strong emotions
     /// (with --strict-paper; the smooth default shares ties).
-    #[arg(long, default_value_t = DEFAULT_SEED)]
+    #[arg(long, default_value_t = DEFAULT_SEED, value_parser = parse_seed, allow_negative_numbers = true)]
     pub seed: u64,
     /// The paper's hard mode switch instead of the smooth cross-fade
     /// between modes near the threshold and near ties.
@@ -133,6 +133,15 @@ pub fn parse_defuzz(s: &str) -> Result<Defuzzifier, String> {
     Err(format!(
         "expected `exact` or `sampled:N` (e.g. sampled:1000), found `{s}`"
     ))
+}
+
+pub fn parse_seed(s: &str) -> Result<u64, String> {
+    s.trim().parse::<u64>().map_err(|_| {
+        format!(
+            "expected a whole number from 0 to {}, found `{s}`",
+            u64::MAX
+        )
+    })
 }
 
 pub fn parse_threshold(s: &str) -> Result<f64, String> {

@@ -18,13 +18,13 @@ pub struct RenderArgs {
     #[arg(long, value_name = "LIST", value_parser = crate::params::muscle_list, conflicts_with_all = ["sadness", "happiness", "anger", "fear", "disgust", "surprise"])]
     pub fmcv: Option<crate::params::MuscleSettings>,
     /// Image width and height in pixels.
-    #[arg(long, default_value_t = 512, value_parser = crate::params::size)]
+    #[arg(long, default_value_t = 512, value_parser = crate::params::size, allow_negative_numbers = true)]
     pub size: u32,
     /// Camera: front or three-quarter.
     #[arg(long, default_value = "front", value_parser = crate::params::view)]
     pub view: crate::draw::View,
     /// Anti-aliasing: samples per pixel along each axis (1-4).
-    #[arg(long, default_value_t = crate::params::RENDER_SUPERSAMPLE, value_parser = crate::params::supersample)]
+    #[arg(long, default_value_t = crate::params::RENDER_SUPERSAMPLE, value_parser = crate::params::supersample, allow_negative_numbers = true)]
     pub supersample: u32,
     /// Transparent background instead of light grey.
     #[arg(long)]
@@ -67,10 +67,10 @@ pub struct FiguresArgs {
     #[arg(long, value_name = "DIR", default_value = "fuzzyface-out")]
     pub out: PathBuf,
     /// Size of each face in pixels.
-    #[arg(long, default_value_t = 320, value_parser = crate::params::size)]
+    #[arg(long, default_value_t = 320, value_parser = crate::params::size, allow_negative_numbers = true)]
     pub size: u32,
     /// Anti-aliasing: samples per pixel along each axis (1-4).
-    #[arg(long, default_value_t = 3, value_parser = crate::params::supersample)]
+    #[arg(long, default_value_t = 3, value_parser = crate::params::supersample, allow_negative_numbers = true)]
     pub supersample: u32,
     #[command(flatten)]
     pub system: SystemArgs,

@@ -38,7 +38,28 @@ pub fn write_atomic<T>(
     if let Some(p) = permissions(path) {
         builder.permissions(p);
     }
-    let tmp = builder.tempfile_in(dir).with_context(context)?;
+    if !dir.is_dir() {
+        anyhow::bail!(
+            "cannot write {}: the directory {} does not exist",
+            path.display(),
+            dir.display()
+        );
+    }
+    // tempfile's error names the temporary file; the user named the target.
+    let tmp = builder
+        .tempfile_in(dir)
+        .map_err(|e| {
+            let os = e
+                .get_ref()
+                .and_then(|inner| inner.source())
+                .and_then(|s| s.downcast_ref::<std::io::Error>())
+                .and_then(std::io::Error::raw_os_error);
+            match os {
+                Some(code) => std::io::Error::from_raw_os_error(code),
+                None => std::io::Error::new(e.kind(), e.kind().to_string()),
+            }
+        })
+        .with_context(context)?;
     let (file, tmp_path) = tmp.into_parts();
     let mut w = BufWriter::new(file);
     let value = write(&mut w).with_context(context)?;

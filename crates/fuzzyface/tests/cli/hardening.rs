@@ -432,3 +432,38 @@ fn rule_problems_and_files_are_bounded() {
     std::os::unix::fs::symlink("/dev/zero", &table).unwrap();
     check_fails_with(d, "single-fear.table: larger than 16 MiB");
 }
+
+/// Smaller items: a negative number is a bad value of its flag (not an
+/// unknown argument `-0`), and an output in a missing directory names the
+/// target and the directory, not a temporary file.
+#[test]
+fn negative_numbers_and_missing_directories_get_clear_errors() {
+    for (args, want) in [
+        (
+            vec!["fmcv", "--threshold", "-0.1"],
+            "invalid value '-0.1' for '--threshold <THRESHOLD>': expected a number in [0, 1)",
+        ),
+        (
+            vec!["fmcv", "--seed", "-1"],
+            "invalid value '-1' for '--seed <SEED>': expected a whole number from 0",
+        ),
+        (
+            vec!["render", "--size", "-5"],
+            "invalid value '-5' for '--size <SIZE>': expected a pixel size from 16 to 4096",
+        ),
+        (
+            vec!["animate", "x.toml", "--fps", "-1", "-o", "x.gif"],
+            "invalid value '-1' for '--fps <FPS>'",
+        ),
+        (
+            vec!["render", "-o", "/nonexistent-dir/x.png"],
+            "cannot write /nonexistent-dir/x.png: the directory /nonexistent-dir does not exist",
+        ),
+    ] {
+        let o = run(&args);
+        no_panic(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        assert!(stderr(&o).contains(want), "{args:?}: {}", stderr(&o));
+        assert!(!stderr(&o).contains(".tmp"), "{}", stderr(&o));
+    }
+}
