@@ -23,7 +23,7 @@ use crate::wire::{EsvJson, Line, PresetJson, Sampled, SampledFrame};
 /// [`expression::Performer`]).
 pub(super) fn evaluate(state: &AppState, felt: &Esv) -> (Esv, Expression) {
     let p = expression::Performer::new(&state.system)
-        .with_display(state.display.as_ref())
+        .with_display(state.display.as_deref())
         .show(felt);
     (p.displayed, p.expression)
 }
@@ -84,6 +84,15 @@ pub(super) fn pose(state: &AppState, input: &Input) -> Pose {
     }
 }
 
+/// The largest `size` of `/api/render` (the CLI's is 4096): with
+/// [`super::guard::Limits::workers`] renders at once, this bounds the
+/// server's render memory.
+pub const MAX_API_SIZE: u32 = 2048;
+
+/// The most timeline samples one `/api/timeline` request may cost: frames
+/// times keys and episodes (each frame looks at each of them).
+pub const MAX_TIMELINE_WORK: f64 = 2_000_000.0;
+
 pub(super) async fn api_render(
     State(state): State<Arc<AppState>>,
     q: Result<Query<RenderQuery>, axum::extract::rejection::QueryRejection>,
@@ -95,17 +104,25 @@ pub(super) async fn api_render(
     let supersample = query_param(q.supersample.as_deref(), "supersample", params::supersample)?
         .unwrap_or(params::RENDER_SUPERSAMPLE);
     let view = query_param(q.view.as_deref(), "view", params::view)?.unwrap_or(View::Front);
+    if size > MAX_API_SIZE {
+        return Err(ApiError::bad(
+            format!("query `size`: {size} is more than the API renders ({MAX_API_SIZE}); `fuzzyface render` goes up to 4096"),
+            Some("size"),
+        ));
+    }
     let options = crate::figures::options(size, supersample, false)
         .map_err(|e| ApiError::bad(format!("query `supersample`: {e}"), Some("supersample")))?;
-    let a = pose(&state, &input);
     let face = state.face.clone();
-    let png = tokio::task::spawn_blocking(move || {
-        let mut r = FaceRenderer::new(face);
-        r.render(&a, view, &options).encode_png()
-    })
-    .await
-    .map_err(|e| internal("render", e))?
-    .map_err(|e| internal("PNG encoding", e))?;
+    let worker = state.clone();
+    let png = state
+        .heavy
+        .run(move || {
+            let a = pose(&worker, &input);
+            let mut r = FaceRenderer::new(face);
+            r.render(&a, view, &options).encode_png()
+        })
+        .await?
+        .map_err(|e| internal("PNG encoding", e))?;
     Ok(([(header::CONTENT_TYPE, "image/png")], png).into_response())
 }
 
@@ -127,17 +144,19 @@ pub(super) async fn api_export(
     let glb = query_param(q.format.as_deref(), "format", params::export_format)?
         .unwrap_or(params::ExportFormat::Glb)
         == params::ExportFormat::Glb;
-    let a = pose(&state, &input);
     let face = state.face.clone();
-    let bytes = tokio::task::spawn_blocking(move || {
-        if glb {
-            crate::output::gltf::glb(&face, &a, None)
-        } else {
-            crate::output::obj::obj(&face, &a).into_bytes()
-        }
-    })
-    .await
-    .map_err(|e| internal("export", e))?;
+    let worker = state.clone();
+    let bytes = state
+        .heavy
+        .run(move || {
+            let a = pose(&worker, &input);
+            if glb {
+                crate::output::gltf::glb(&face, &a, None)
+            } else {
+                crate::output::obj::obj(&face, &a).into_bytes()
+            }
+        })
+        .await?;
     let (ctype, name) = if glb {
         (
             "model/gltf-binary",
@@ -235,20 +254,40 @@ pub(super) struct TimelineQuery {
 
 /// Samples an uploaded timeline: `{"duration","fps","frames":[{"time","esv"}]}`.
 pub(super) async fn api_timeline(
+    State(state): State<Arc<AppState>>,
     q: Result<Query<TimelineQuery>, axum::extract::rejection::QueryRejection>,
     b: Result<Bytes, BytesRejection>,
 ) -> Result<Response, ApiError> {
     let q = query(q)?;
     let b = body(b, TIMELINE_LIMIT)?;
     let fps = query_param(q.fps.as_deref(), "fps", params::fps)?.unwrap_or(25);
-    let text = std::str::from_utf8(&b)
+    let json = state.heavy.run(move || sample_timeline(&b, fps)).await??;
+    Ok(json_response(json))
+}
+
+/// The JSON of `/api/timeline` for the timeline text `b` at `fps`.
+fn sample_timeline(b: &[u8], fps: u32) -> Result<String, ApiError> {
+    let text = std::str::from_utf8(b)
         .map_err(|_| ApiError::bad("the timeline is not UTF-8 text", None))?;
-    let t = Timeline::parse(text, "timeline.toml").map_err(|e| ApiError {
-        status: StatusCode::BAD_REQUEST,
-        field: (!e.field.is_empty()).then(|| e.field.clone()),
-        message: e.to_string(),
+    let t = Timeline::parse(text, "timeline.toml").map_err(|e| {
+        ApiError::new(
+            StatusCode::BAD_REQUEST,
+            e.to_string(),
+            (!e.field.is_empty()).then_some(e.field.as_str()),
+        )
     })?;
     crate::animate::check_length(&t, fps).map_err(|e| ApiError::bad(e, Some("duration")))?;
+    let parts = (t.keys.len() + t.episodes.len()).max(1);
+    let work = t.frame_count(fps as f64) * parts as f64;
+    if work > MAX_TIMELINE_WORK {
+        return Err(ApiError::bad(
+            format!(
+                "{} frames x {parts} keys and episodes = {work} samples, more than the {MAX_TIMELINE_WORK} one request may take; lower fps, use fewer keys, or sample with `fuzzyface animate --fmcv-out`",
+                t.frame_count(fps as f64)
+            ),
+            Some("fps"),
+        ));
+    }
     let sampled = Sampled {
         duration: t.duration,
         fps,
@@ -261,8 +300,7 @@ pub(super) async fn api_timeline(
             })
             .collect(),
     };
-    let s = serde_json::to_string(&sampled).map_err(|e| internal("timeline JSON", e))?;
-    Ok(json_response(s))
+    serde_json::to_string(&sampled).map_err(|e| internal("timeline JSON", e))
 }
 
 pub(super) async fn example_timeline() -> Response {

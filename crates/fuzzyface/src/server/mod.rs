@@ -1,6 +1,7 @@
 //! `fuzzyface serve`: the live viewer page and the HTTP + WebSocket API.
 //! This module holds the state, the router, the errors and the request
-//! helpers; [`api`] the endpoints, [`ws`] the WebSocket.
+//! helpers; [`api`] the endpoints, [`ws`] the WebSocket, [`guard`] the
+//! limits and checks that keep clients apart, [`listen`] the accept loop.
 
 use std::net::SocketAddr;
 use std::sync::Arc;
@@ -18,6 +19,7 @@ use face::Face;
 use serde_json::{Map, Value};
 
 use crate::params::{self, FieldError, Input};
+use guard::{Access, Heavy, Limits};
 
 /// Largest JSON body accepted.
 pub const JSON_LIMIT: usize = 64 * 1024;
@@ -25,6 +27,8 @@ pub const JSON_LIMIT: usize = 64 * 1024;
 pub const TIMELINE_LIMIT: usize = 1024 * 1024;
 
 mod api;
+pub mod guard;
+mod listen;
 mod ws;
 
 use api::*;
@@ -34,9 +38,13 @@ const PAGE: &str = include_str!("viewer.html");
 const EXAMPLE_TIMELINE: &str = include_str!("../../data/timeline.toml");
 
 pub struct AppState {
-    pub system: System,
+    pub system: Arc<System>,
     pub face: Arc<Face>,
-    pub display: Option<DisplayRules>,
+    pub display: Option<Arc<DisplayRules>>,
+    pub limits: Limits,
+    pub access: Access,
+    heavy: Heavy,
+    websockets: Arc<tokio::sync::Semaphore>,
     /// Built once; cloning `Bytes` shares the buffer.
     mesh_json: Bytes,
     muscles_json: Bytes,
@@ -44,13 +52,26 @@ pub struct AppState {
 
 impl AppState {
     pub fn new(system: System, display: Option<DisplayRules>) -> AppState {
+        AppState::with(system, display, Limits::default(), Access::default())
+    }
+
+    pub fn with(
+        system: System,
+        display: Option<DisplayRules>,
+        limits: Limits,
+        access: Access,
+    ) -> AppState {
         let face = Arc::new(Face::new());
         let mesh_json = Bytes::from(mesh_json(&face));
         let muscles_json = Bytes::from(muscles_json());
         AppState {
-            system,
+            system: Arc::new(system),
             face,
-            display,
+            display: display.map(Arc::new),
+            heavy: Heavy::new(&limits),
+            websockets: Arc::new(tokio::sync::Semaphore::new(limits.websockets)),
+            limits,
+            access,
             mesh_json,
             muscles_json,
         }
@@ -63,14 +84,34 @@ pub struct ApiError {
     status: StatusCode,
     message: String,
     field: Option<String>,
+    /// Seconds for a `Retry-After` header (503s).
+    retry_after: Option<u32>,
 }
 
 impl ApiError {
-    fn bad(message: impl Into<String>, field: Option<&str>) -> ApiError {
+    fn new(status: StatusCode, message: String, field: Option<&str>) -> ApiError {
         ApiError {
-            status: StatusCode::BAD_REQUEST,
-            message: message.into(),
+            status,
+            message,
             field: field.map(str::to_string),
+            retry_after: None,
+        }
+    }
+
+    fn bad(message: impl Into<String>, field: Option<&str>) -> ApiError {
+        ApiError::new(StatusCode::BAD_REQUEST, message.into(), field)
+    }
+
+    /// 503: every worker is busy and the queue is full.
+    fn busy() -> ApiError {
+        ApiError {
+            retry_after: Some(1),
+            ..ApiError::new(
+                StatusCode::SERVICE_UNAVAILABLE,
+                "the server is busy with other renders, exports and timelines; retry in a second"
+                    .into(),
+                None,
+            )
         }
     }
 
@@ -105,23 +146,32 @@ fn query_param<T>(
 impl IntoResponse for ApiError {
     fn into_response(self) -> Response {
         let body = self.json();
-        (
+        let mut r = (
             self.status,
             [(header::CONTENT_TYPE, "application/json")],
             body,
         )
-            .into_response()
+            .into_response();
+        if let Some(s) = self.retry_after {
+            r.headers_mut().insert(header::RETRY_AFTER, s.into());
+        }
+        r
     }
+}
+
+/// 413 for a body over `limit` bytes.
+fn too_large(limit: usize) -> ApiError {
+    ApiError::new(
+        StatusCode::PAYLOAD_TOO_LARGE,
+        format!("the body is larger than the limit of {limit} bytes"),
+        None,
+    )
 }
 
 fn body(b: Result<Bytes, BytesRejection>, limit: usize) -> Result<Bytes, ApiError> {
     match b {
         Ok(b) => Ok(b),
-        Err(e) if e.status() == StatusCode::PAYLOAD_TOO_LARGE => Err(ApiError {
-            status: StatusCode::PAYLOAD_TOO_LARGE,
-            message: format!("the body is larger than the limit of {limit} bytes"),
-            field: None,
-        }),
+        Err(e) if e.status() == StatusCode::PAYLOAD_TOO_LARGE => Err(too_large(limit)),
         Err(e) => Err(ApiError::bad(format!("cannot read the body: {e}"), None)),
     }
 }
@@ -150,11 +200,30 @@ fn body_input(b: Result<Bytes, BytesRejection>) -> Result<Input, ApiError> {
 }
 
 fn internal(what: &str, e: impl std::fmt::Display) -> ApiError {
-    ApiError {
-        status: StatusCode::INTERNAL_SERVER_ERROR,
-        message: format!("{what} failed: {e}"),
-        field: None,
-    }
+    ApiError::new(
+        StatusCode::INTERNAL_SERVER_ERROR,
+        format!("{what} failed: {e}"),
+        None,
+    )
+}
+
+async fn not_found(uri: axum::http::Uri) -> ApiError {
+    ApiError::new(
+        StatusCode::NOT_FOUND,
+        format!(
+            "no such endpoint `{}`; the endpoints are listed in the README's API section",
+            uri.path()
+        ),
+        None,
+    )
+}
+
+async fn method_not_allowed(method: axum::http::Method, uri: axum::http::Uri) -> ApiError {
+    ApiError::new(
+        StatusCode::METHOD_NOT_ALLOWED,
+        format!("`{}` does not take {method}", uri.path()),
+        None,
+    )
 }
 
 pub fn router(state: Arc<AppState>) -> Router {
@@ -173,7 +242,13 @@ pub fn router(state: Arc<AppState>) -> Router {
             post(api_timeline).layer(DefaultBodyLimit::max(TIMELINE_LIMIT)),
         )
         .route("/ws", get(ws))
+        .fallback(not_found)
+        .method_not_allowed_fallback(method_not_allowed)
         .layer(DefaultBodyLimit::max(JSON_LIMIT))
+        .layer(axum::middleware::from_fn_with_state(
+            state.clone(),
+            guard::check_request,
+        ))
         .with_state(state)
 }
 
@@ -183,7 +258,7 @@ pub fn serve(host: &str, port: u16, state: AppState) -> Result<()> {
         .enable_all()
         .build()
         .context("cannot start the async runtime")?;
-    rt.block_on(async move {
+    let result = rt.block_on(async move {
         let listener = tokio::net::TcpListener::bind((host, port))
             .await
             .with_context(|| format!("cannot listen on {host}:{port}"))?;
@@ -197,14 +272,14 @@ pub fn serve(host: &str, port: u16, state: AppState) -> Result<()> {
             "fuzzyface viewer at http://{addr}/ (bound to {}, {note}; Ctrl-C stops)",
             addr.ip()
         )?;
-        use std::io::Write as _;
-        std::io::stdout().flush().ok();
-        axum::serve(listener, router(Arc::new(state)))
-            .with_graceful_shutdown(async {
-                tokio::signal::ctrl_c().await.ok();
-                crate::outln!("shutting down").ok();
-            })
-            .await
-            .context("server error")
-    })
+        let limits = state.limits.clone();
+        listen::run(listener, router(Arc::new(state)), &limits, async {
+            tokio::signal::ctrl_c().await.ok();
+            crate::outln!("shutting down").ok();
+        })
+        .await
+    });
+    // A WebSocket still open does not hold the process.
+    rt.shutdown_timeout(std::time::Duration::from_millis(200));
+    result
 }

@@ -15,10 +15,56 @@ use crate::params::Input;
 use super::api::*;
 use crate::wire::Line;
 
-pub(super) async fn ws(State(state): State<Arc<AppState>>, upgrade: WebSocketUpgrade) -> Response {
-    upgrade
-        .max_message_size(JSON_LIMIT)
-        .on_upgrade(move |socket| session(state, socket))
+/// Largest WebSocket message read at all; one over [`JSON_LIMIT`] but under
+/// this is answered with the error, a larger one closes the connection.
+pub const WS_MESSAGE_LIMIT: usize = 1 << 20;
+
+pub(super) async fn ws(
+    State(state): State<Arc<AppState>>,
+    upgrade: WebSocketUpgrade,
+) -> Result<Response, ApiError> {
+    let Ok(slot) = state.websockets.clone().try_acquire_owned() else {
+        return Err(ApiError {
+            retry_after: Some(5),
+            ..ApiError::new(
+                axum::http::StatusCode::SERVICE_UNAVAILABLE,
+                format!(
+                    "{} WebSockets are open, the most this server keeps; retry later",
+                    state.limits.websockets
+                ),
+                None,
+            )
+        });
+    };
+    Ok(upgrade
+        .max_message_size(WS_MESSAGE_LIMIT)
+        .max_frame_size(WS_MESSAGE_LIMIT)
+        // One frame in flight: a client that does not read holds one
+        // frame, not a queue of them.
+        .write_buffer_size(0)
+        .max_write_buffer_size(4 << 20)
+        .on_upgrade(move |socket| async move {
+            session(state, socket).await;
+            drop(slot);
+        }))
+}
+
+/// The next message, and then whatever else has already arrived: only the
+/// newest state matters, so a client that sends faster than it reads gets
+/// frames for its latest message (bad messages are still answered).
+async fn newest(socket: &mut WebSocket) -> Option<Message> {
+    let mut msg = match socket.recv().await {
+        Some(Ok(m)) => m,
+        _ => return None,
+    };
+    loop {
+        match tokio::time::timeout(std::time::Duration::ZERO, socket.recv()).await {
+            Ok(Some(Ok(next @ Message::Text(_)))) => msg = next,
+            Ok(Some(Ok(Message::Close(_)))) | Ok(None) | Ok(Some(Err(_))) => return None,
+            Ok(Some(Ok(_))) => {}
+            Err(_) => return Some(msg),
+        }
+    }
 }
 
 /// One WebSocket client: each text message (an ESV or `{"fmcv": ...}`) is
@@ -31,10 +77,7 @@ pub(super) async fn ws(State(state): State<Arc<AppState>>, upgrade: WebSocketUpg
 /// `f32` sRGB colours (the rest colours shaded with the pose's wrinkles),
 /// little endian.
 pub(super) async fn session(state: Arc<AppState>, mut socket: WebSocket) {
-    let mut positions = Vec::new();
-    let mut normals = Vec::new();
-    let mut colors = Vec::new();
-    while let Some(Ok(msg)) = socket.recv().await {
+    while let Some(msg) = newest(&mut socket).await {
         let text = match msg {
             Message::Text(t) => t,
             Message::Binary(_) => {
@@ -47,38 +90,57 @@ pub(super) async fn session(state: Arc<AppState>, mut socket: WebSocket) {
             Message::Close(_) => return,
             _ => continue,
         };
-        let reply = match parse_input(text.as_bytes()) {
-            Err(e) => Message::Text(e.json().into()),
-            Ok(input) => {
-                let vertices = Some(state.face.mesh().positions.len());
-                let (header, a) = match &input {
-                    Input::Esv(felt) => {
-                        let (shown, x) = evaluate(&state, felt);
-                        let line = Line {
-                            vertices,
-                            ..expression_line(&state, felt, &shown, &x)
-                        };
-                        (line.text(), Pose::from_fmcv(&x.fmcv))
+        let reply = if text.len() > JSON_LIMIT {
+            Message::Text(super::too_large(JSON_LIMIT).json().into())
+        } else {
+            match parse_input(text.as_bytes()) {
+                Err(e) => Message::Text(e.json().into()),
+                Ok(input) => {
+                    let worker = state.clone();
+                    match state
+                        .heavy
+                        .run_waiting(move || posed_frame(&worker, &input))
+                        .await
+                    {
+                        Ok(bytes) => Message::Binary(bytes.into()),
+                        Err(e) => Message::Text(e.json().into()),
                     }
-                    Input::Muscles(settings) => {
-                        let (fmcv, sides) = (settings.fmcv(), settings.sides());
-                        let line = Line {
-                            vertices,
-                            ..Line::muscles(&fmcv, Some(&sides))
-                        };
-                        (line.text(), settings.pose())
-                    }
-                };
-                state.face.deform_into(&a, &mut positions);
-                state.face.normals_into(&a, &positions, &mut normals);
-                state.face.shade_into(&a, &mut colors);
-                Message::Binary(frame(&header, &positions, &normals, &colors).into())
+                }
             }
         };
-        if socket.send(reply).await.is_err() {
+        let sent = tokio::time::timeout(state.limits.send_timeout, socket.send(reply)).await;
+        if !matches!(sent, Ok(Ok(()))) {
             return;
         }
     }
+}
+
+/// The binary frame for `input`.
+fn posed_frame(state: &AppState, input: &Input) -> Vec<u8> {
+    let vertices = Some(state.face.mesh().positions.len());
+    let (header, a) = match input {
+        Input::Esv(felt) => {
+            let (shown, x) = evaluate(state, felt);
+            let line = Line {
+                vertices,
+                ..expression_line(state, felt, &shown, &x)
+            };
+            (line.text(), Pose::from_fmcv(&x.fmcv))
+        }
+        Input::Muscles(settings) => {
+            let (fmcv, sides) = (settings.fmcv(), settings.sides());
+            let line = Line {
+                vertices,
+                ..Line::muscles(&fmcv, Some(&sides))
+            };
+            (line.text(), settings.pose())
+        }
+    };
+    let (mut positions, mut normals, mut colors) = (Vec::new(), Vec::new(), Vec::new());
+    state.face.deform_into(&a, &mut positions);
+    state.face.normals_into(&a, &positions, &mut normals);
+    state.face.shade_into(&a, &mut colors);
+    frame(&header, &positions, &normals, &colors)
 }
 
 pub(super) fn frame(

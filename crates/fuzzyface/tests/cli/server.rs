@@ -31,8 +31,23 @@ impl Server {
         Server { child, url }
     }
 
+    /// POSTs `body` as the viewer does: JSON, or TOML to `/api/timeline`.
     pub(crate) fn post(&self, path: &str, body: &str) -> (u16, String, Vec<u8>) {
-        let r = ureq::post(&format!("{}{path}", self.url)).send_string(body);
+        let ctype = if path.starts_with("/api/timeline") {
+            "application/toml"
+        } else {
+            "application/json"
+        };
+        self.request(
+            ureq::post(&format!("{}{path}", self.url)).set("Content-Type", ctype),
+            body,
+        )
+    }
+
+    /// Sends `req` with `body`; any status comes back, with its content
+    /// type and body.
+    pub(crate) fn request(&self, req: ureq::Request, body: &str) -> (u16, String, Vec<u8>) {
+        let r = req.send_string(body);
         let resp = match r {
             Ok(r) => r,
             Err(ureq::Error::Status(_, r)) => r,

@@ -1,0 +1,315 @@
+//! What keeps one client from hurting the others or the machine.
+//!
+//! - [`Heavy`]: renders, exports, timelines and WebSocket frames run on the
+//!   blocking pool, at most [`Limits::workers`] at once, so the async
+//!   workers stay free for cheap calls; at most [`Limits::queue`] more wait,
+//!   and beyond that a request is answered 503 with `Retry-After`.
+//! - [`check_request`]: before a handler runs, refuse cross-site and
+//!   rebinding requests (`Origin` and `Host` checks, the `--token`), POST
+//!   bodies that are not `application/json` (or TOML for timelines), and
+//!   bodies whose declared length is over the limit (413 before a
+//!   `100 Continue` is sent); and give the handler a deadline for reading
+//!   its body.
+
+use std::sync::Arc;
+use std::time::Duration;
+
+use axum::extract::{Request, State};
+use axum::http::{header, HeaderMap, Method, StatusCode};
+use axum::middleware::Next;
+use axum::response::{IntoResponse, Response};
+use tokio::sync::Semaphore;
+
+use super::{ApiError, AppState, JSON_LIMIT, TIMELINE_LIMIT};
+
+/// The server's limits (see the README's robustness section).
+#[derive(Debug, Clone)]
+pub struct Limits {
+    /// Heavy requests running at once (renders, exports, timelines, frames).
+    pub workers: usize,
+    /// Heavy requests waiting for a worker before 503s.
+    pub queue: usize,
+    /// Open HTTP connections; more wait in the listen backlog.
+    pub connections: usize,
+    /// Open WebSockets; more are answered 503.
+    pub websockets: usize,
+    /// Time for a client to send a request's headers (also how long an
+    /// idle keep-alive connection stays open).
+    pub header_timeout: Duration,
+    /// Time for a handler to read its request body.
+    pub body_timeout: Duration,
+    /// Time for a WebSocket client to take a frame before it is dropped.
+    pub send_timeout: Duration,
+    /// After Ctrl-C, how long open requests may take to finish.
+    pub shutdown_grace: Duration,
+}
+
+impl Default for Limits {
+    fn default() -> Limits {
+        let cores = std::thread::available_parallelism().map_or(2, |n| n.get());
+        Limits {
+            // One core stays free for the cheap calls.
+            workers: cores.saturating_sub(1).max(1),
+            queue: 8,
+            connections: 512,
+            websockets: 64,
+            header_timeout: Duration::from_secs(10),
+            body_timeout: Duration::from_secs(30),
+            send_timeout: Duration::from_secs(10),
+            shutdown_grace: Duration::from_secs(5),
+        }
+    }
+}
+
+/// Who may call the server besides pages on this machine.
+#[derive(Debug, Clone, Default)]
+pub struct Access {
+    /// Origins (`http://host:port`) whose pages may call the API.
+    pub allow_origins: Vec<String>,
+    /// When set, every `/api` and `/ws` request needs it, as
+    /// `Authorization: Bearer T` or `?token=T`.
+    pub token: Option<String>,
+}
+
+/// The pool for heavy work.
+#[derive(Debug)]
+pub struct Heavy {
+    run: Arc<Semaphore>,
+    admit: Arc<Semaphore>,
+}
+
+impl Heavy {
+    pub fn new(limits: &Limits) -> Heavy {
+        Heavy {
+            run: Arc::new(Semaphore::new(limits.workers)),
+            admit: Arc::new(Semaphore::new(limits.workers + limits.queue)),
+        }
+    }
+
+    /// Runs `f` on the blocking pool when a worker is free; a 503 when the
+    /// queue is full.
+    pub async fn run<T: Send + 'static>(
+        &self,
+        f: impl FnOnce() -> T + Send + 'static,
+    ) -> Result<T, ApiError> {
+        let admitted = self
+            .admit
+            .clone()
+            .try_acquire_owned()
+            .map_err(|_| ApiError::busy())?;
+        let out = self.run_waiting(f).await;
+        drop(admitted);
+        out
+    }
+
+    /// Runs `f` on the blocking pool when a worker is free, however long
+    /// that takes (a WebSocket client waits for its own frames).
+    pub async fn run_waiting<T: Send + 'static>(
+        &self,
+        f: impl FnOnce() -> T + Send + 'static,
+    ) -> Result<T, ApiError> {
+        let permit = self
+            .run
+            .clone()
+            .acquire_owned()
+            .await
+            .map_err(|e| super::internal("the worker pool", e))?;
+        tokio::task::spawn_blocking(move || {
+            let _permit = permit;
+            f()
+        })
+        .await
+        .map_err(|e| super::internal("the work", e))
+    }
+}
+
+/// Whether `host` (a `Host` header or an origin's host, port removed) names
+/// this machine or an address: what a DNS-rebinding page cannot forge is a
+/// name resolving to us, so names other than `localhost` are refused unless
+/// allowed.
+fn host_is_safe(host: &str, access: &Access) -> bool {
+    let name = strip_port(host);
+    name.eq_ignore_ascii_case("localhost")
+        || name.parse::<std::net::IpAddr>().is_ok()
+        || name
+            .strip_prefix('[')
+            .and_then(|n| n.strip_suffix(']'))
+            .is_some_and(|n| n.parse::<std::net::Ipv6Addr>().is_ok())
+        || access
+            .allow_origins
+            .iter()
+            .any(|o| strip_port(origin_host(o)).eq_ignore_ascii_case(name))
+}
+
+fn strip_port(host: &str) -> &str {
+    if host.starts_with('[') {
+        return host.split_inclusive(']').next().unwrap_or(host);
+    }
+    host.rsplit_once(':')
+        .filter(|(_, port)| port.bytes().all(|b| b.is_ascii_digit()))
+        .map_or(host, |(h, _)| h)
+}
+
+/// `http://host:port/...` -> `host:port`.
+fn origin_host(origin: &str) -> &str {
+    let rest = origin.split_once("://").map_or(origin, |(_, r)| r);
+    rest.split('/').next().unwrap_or(rest)
+}
+
+/// Whether a page at `origin` may call: this machine's own pages (a
+/// loopback name or address, any port) or an allowed origin.
+fn origin_is_allowed(origin: &str, access: &Access) -> bool {
+    let host = strip_port(origin_host(origin));
+    let loopback = host.eq_ignore_ascii_case("localhost")
+        || host
+            .parse::<std::net::IpAddr>()
+            .is_ok_and(|ip| ip.is_loopback())
+        || host == "[::1]";
+    loopback
+        || access
+            .allow_origins
+            .iter()
+            .any(|o| o.trim_end_matches('/').eq_ignore_ascii_case(origin))
+}
+
+fn token_of<'a>(headers: &'a HeaderMap, query: Option<&'a str>) -> Option<&'a str> {
+    let bearer = headers
+        .get(header::AUTHORIZATION)
+        .and_then(|v| v.to_str().ok())
+        .and_then(|v| v.strip_prefix("Bearer "));
+    bearer.or_else(|| query?.split('&').find_map(|kv| kv.strip_prefix("token=")))
+}
+
+fn forbidden(message: String) -> Response {
+    ApiError::new(StatusCode::FORBIDDEN, message, None).into_response()
+}
+
+/// The checks before every handler (see the module docs).
+pub async fn check_request(
+    State(state): State<Arc<AppState>>,
+    req: Request,
+    next: Next,
+) -> Response {
+    let access = &state.access;
+    let headers = req.headers();
+    let host = headers
+        .get(header::HOST)
+        .and_then(|v| v.to_str().ok())
+        .unwrap_or("");
+    if !host_is_safe(host, access) {
+        return forbidden(format!(
+            "Host `{host}` is not this server's name; use an address or localhost, or start the server with --allow-origin http://{host}"
+        ));
+    }
+    if let Some(origin) = headers.get(header::ORIGIN) {
+        let origin = origin.to_str().unwrap_or("");
+        if !origin_is_allowed(origin, access) {
+            return forbidden(format!(
+                "requests from pages at `{origin}` are refused; start the server with --allow-origin {origin} to allow them"
+            ));
+        }
+    }
+    let path = req.uri().path();
+    let guarded = path.starts_with("/api/") || path == "/ws";
+    if let (Some(token), true) = (&access.token, guarded) {
+        if token_of(headers, req.uri().query()) != Some(token.as_str()) {
+            return ApiError::new(
+                StatusCode::UNAUTHORIZED,
+                "this server needs its token: `Authorization: Bearer TOKEN` or `?token=TOKEN`"
+                    .into(),
+                None,
+            )
+            .into_response();
+        }
+    }
+    if req.method() == Method::POST {
+        let timeline = path == "/api/timeline";
+        let ctype = headers
+            .get(header::CONTENT_TYPE)
+            .and_then(|v| v.to_str().ok())
+            .unwrap_or("");
+        let mime = ctype
+            .split(';')
+            .next()
+            .unwrap_or("")
+            .trim()
+            .to_ascii_lowercase();
+        let ok = if timeline {
+            mime == "application/toml"
+        } else {
+            mime == "application/json"
+        };
+        if !ok {
+            let want = if timeline {
+                "application/toml"
+            } else {
+                "application/json"
+            };
+            let found = if ctype.is_empty() { "none" } else { ctype };
+            return ApiError::new(
+                StatusCode::UNSUPPORTED_MEDIA_TYPE,
+                format!("send the body as `Content-Type: {want}` (found {found})"),
+                None,
+            )
+            .into_response();
+        }
+        let limit = if timeline { TIMELINE_LIMIT } else { JSON_LIMIT };
+        let declared = headers
+            .get(header::CONTENT_LENGTH)
+            .and_then(|v| v.to_str().ok())
+            .and_then(|v| v.parse::<u64>().ok());
+        if declared.is_some_and(|n| n > limit as u64) {
+            return super::too_large(limit).into_response();
+        }
+    }
+    match tokio::time::timeout(state.limits.body_timeout, next.run(req)).await {
+        Ok(response) => response,
+        Err(_) => ApiError::new(
+            StatusCode::REQUEST_TIMEOUT,
+            format!(
+                "the request took longer than {} s to arrive and be answered",
+                state.limits.body_timeout.as_secs()
+            ),
+            None,
+        )
+        .into_response(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn hosts_and_origins() {
+        let none = Access::default();
+        for ok in [
+            "localhost:8080",
+            "127.0.0.1:9",
+            "[::1]:80",
+            "192.168.1.5",
+            "LOCALHOST",
+        ] {
+            assert!(host_is_safe(ok, &none), "{ok}");
+        }
+        for bad in [
+            "evil.example",
+            "evil.example:8080",
+            "localhost.evil.example",
+            "",
+        ] {
+            assert!(!host_is_safe(bad, &none), "{bad}");
+        }
+        let lan = Access {
+            allow_origins: vec!["http://studio.local:8080".into()],
+            token: None,
+        };
+        assert!(host_is_safe("studio.local:8080", &lan));
+        assert!(origin_is_allowed("http://localhost:3000", &none));
+        assert!(origin_is_allowed("http://127.0.0.1:8080", &none));
+        assert!(!origin_is_allowed("http://evil.example", &none));
+        assert!(!origin_is_allowed("null", &none));
+        assert!(origin_is_allowed("http://studio.local:8080", &lan));
+        assert!(!origin_is_allowed("http://studio.local:9999", &lan));
+    }
+}
