@@ -1,5 +1,6 @@
 //! End-to-end tests of the `fuzzyface` binary (one test binary for the crate).
 
+mod abuse;
 mod animation;
 mod exports;
 mod expressions;
