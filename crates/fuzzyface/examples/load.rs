@@ -6,9 +6,11 @@
 //!
 //! `POST /api/fmcv` from CONNECTIONS keep-alive connections (one thread
 //! each) for SECONDS, then WebSocket round trips (ESV -> deformed
-//! vertices) from 1 and from 4 clients. Prints throughput, latency
-//! percentiles and errors. `scripts/bench-serve` starts the server and runs
-//! this.
+//! vertices) from 1 and from 4 clients, then `/api/fmcv` again while two
+//! clients flood `/api/render` and two flood the WebSocket. Prints
+//! throughput, latency percentiles and errors (a 503 to a render flood is
+//! the server's answer, not an error). `scripts/bench-serve` starts the
+//! server and runs this.
 
 use std::io::{BufRead, BufReader, Read, Write};
 use std::net::TcpStream;
@@ -105,22 +107,36 @@ fn ws_clients(url: &str, clients: usize, seconds: f64) -> (f64, usize) {
     (total as f64 / seconds / clients as f64, errors)
 }
 
-fn main() {
-    let args: Vec<String> = std::env::args().collect();
-    let url = args
-        .get(1)
-        .cloned()
-        .unwrap_or_else(|| "http://127.0.0.1:8080".into())
-        .trim_end_matches('/')
-        .to_string();
-    let seconds: f64 = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(5.0);
-    let connections: usize = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(16);
-    let addr = url.trim_start_matches("http://").to_string();
+/// POSTs 512 px renders back to back until `until`: (200s, 503s, others).
+fn render_flood(url: &str, until: Instant) -> (usize, usize, usize) {
+    let (mut ok, mut busy, mut errors) = (0, 0, 0);
+    while Instant::now() < until {
+        match ureq::post(&format!("{url}/api/render?size=512"))
+            .set("Content-Type", "application/json")
+            .send_string(r#"{"anger": 0.7}"#)
+        {
+            Ok(r) => {
+                let mut b = Vec::new();
+                r.into_reader().read_to_end(&mut b).ok();
+                ok += 1;
+            }
+            Err(ureq::Error::Status(503, _)) => {
+                busy += 1;
+                std::thread::sleep(Duration::from_millis(20));
+            }
+            Err(_) => errors += 1,
+        }
+    }
+    (ok, busy, errors)
+}
 
+/// `/api/fmcv` from `connections` connections for `seconds`: latencies
+/// sorted, and errors.
+fn fmcv_load(addr: &str, seconds: f64, connections: usize) -> (Vec<Duration>, usize) {
     let until = Instant::now() + Duration::from_secs_f64(seconds);
     let handles: Vec<_> = (0..connections)
         .map(|c| {
-            let addr = addr.clone();
+            let addr = addr.to_string();
             std::thread::spawn(move || http_worker(addr, until, c as u64 + 1))
         })
         .collect();
@@ -132,18 +148,68 @@ fn main() {
         errors += e;
     }
     lat.sort();
+    (lat, errors)
+}
+
+fn report(what: &str, lat: &[Duration], errors: usize, seconds: f64, connections: usize) {
     println!(
-        "POST /api/fmcv: {} requests in {seconds:.0} s over {connections} connections = {:.0} requests/s, {errors} errors; latency p50 {:.2} ms, p99 {:.2} ms, max {:.2} ms",
+        "{what}: {} requests in {seconds:.0} s over {connections} connections = {:.0} requests/s, {errors} errors; latency p50 {:.2} ms, p99 {:.2} ms, max {:.2} ms",
         lat.len(),
         lat.len() as f64 / seconds,
-        percentile(&lat, 0.5).as_secs_f64() * 1e3,
-        percentile(&lat, 0.99).as_secs_f64() * 1e3,
+        percentile(lat, 0.5).as_secs_f64() * 1e3,
+        percentile(lat, 0.99).as_secs_f64() * 1e3,
         lat.last().copied().unwrap_or_default().as_secs_f64() * 1e3,
     );
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let url = args
+        .get(1)
+        .cloned()
+        .unwrap_or_else(|| "http://127.0.0.1:8080".into())
+        .trim_end_matches('/')
+        .to_string();
+    let seconds: f64 = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(5.0);
+    let connections: usize = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(16);
+    let addr = url.trim_start_matches("http://").to_string();
+    let (lat, errors) = fmcv_load(&addr, seconds, connections);
+    report("POST /api/fmcv", &lat, errors, seconds, connections);
     for clients in [1, 4] {
         let (rate, errors) = ws_clients(&url, clients, seconds.min(3.0));
         println!(
             "WebSocket ESV -> deformed vertices: {clients} client(s), {rate:.0} round trips/s per client, {errors} errors"
         );
     }
+    // Abuse: two render flooders and two WebSocket flooders.
+    let until = Instant::now() + Duration::from_secs_f64(seconds + 0.5);
+    let renders: Vec<_> = (0..2)
+        .map(|_| {
+            let url = url.clone();
+            std::thread::spawn(move || render_flood(&url, until))
+        })
+        .collect();
+    let ws_flood = {
+        let url = url.clone();
+        std::thread::spawn(move || ws_clients(&url, 2, seconds + 0.5))
+    };
+    let (lat, errors) = fmcv_load(&addr, seconds, connections);
+    report(
+        "POST /api/fmcv during a render and a WebSocket flood",
+        &lat,
+        errors,
+        seconds,
+        connections,
+    );
+    let (mut ok, mut busy, mut failed) = (0, 0, 0);
+    for r in renders {
+        let (o, b, f) = r.join().expect("flooder");
+        ok += o;
+        busy += b;
+        failed += f;
+    }
+    let (rate, ws_errors) = ws_flood.join().expect("WebSocket flooder");
+    println!(
+        "  render flood: {ok} rendered, {busy} answered 503 (busy), {failed} errors; WebSocket flood: {rate:.0} round trips/s per client, {ws_errors} errors"
+    );
 }
