@@ -2,7 +2,6 @@
 //! animated GIF, an APNG or a numbered PNG sequence.
 
 use std::io::Write;
-use std::path::Path;
 
 use anyhow::Result;
 use expression::{DisplayRules, System, Timeline, VisemeTrack};
@@ -157,14 +156,4 @@ impl<'a> Frames<'a> {
             )
             .collect()
     }
-}
-
-/// Writes `--fmcv-out`.
-pub fn write_track(path: &Path, states: &[FrameState], sel: crate::wire::Outputs) -> Result<()> {
-    crate::output::write_atomic(path, |w| {
-        for (k, s) in states.iter().enumerate() {
-            writeln!(w, "{}", state_line(k, s, sel))?;
-        }
-        Ok(())
-    })
 }

@@ -48,7 +48,7 @@ pub struct AnimateArgs {
 
 pub fn animate(args: &AnimateArgs) -> Result<ExitCode> {
     use crate::animate::*;
-    use crate::output::{write, Output};
+    use crate::output::{write, write_track, Output};
     let output = Output::from_path(&args.out)?;
     let timeline = Timeline::load(&args.timeline).map_err(|e| anyhow::anyhow!("{e}"))?;
     crate::animate::check_length(&timeline, args.fps)

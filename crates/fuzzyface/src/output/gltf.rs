@@ -66,7 +66,7 @@ struct Bin {
 
 impl Bin {
     fn view(&mut self, bytes: &[u8], target: Option<u32>) -> usize {
-        while self.data.len() % 4 != 0 {
+        while !self.data.len().is_multiple_of(4) {
             self.data.push(0);
         }
         let mut v = json!({"buffer": 0, "byteOffset": self.data.len(), "byteLength": bytes.len()});
@@ -328,14 +328,14 @@ pub fn glb(face: &Face, pose: &Pose, clip: Option<Clip>) -> Vec<u8> {
             ]
         }]);
     }
-    while bin.data.len() % 4 != 0 {
+    while !bin.data.len().is_multiple_of(4) {
         bin.data.push(0);
     }
     root["buffers"] = json!([{"byteLength": bin.data.len()}]);
     root["bufferViews"] = Value::Array(bin.views);
     root["accessors"] = Value::Array(bin.accessors);
     let mut text = root.to_string().into_bytes();
-    while text.len() % 4 != 0 {
+    while !text.len().is_multiple_of(4) {
         text.push(b' ');
     }
     let total = 12 + 8 + text.len() + 8 + bin.data.len();

@@ -45,6 +45,21 @@ impl Output {
     }
 }
 
+/// Writes `--fmcv-out`: one JSON line per frame, atomically.
+pub fn write_track(
+    path: &Path,
+    states: &[crate::animate::FrameState],
+    sel: crate::wire::Outputs,
+) -> Result<()> {
+    use std::io::Write;
+    write_atomic(path, |w| {
+        for (k, s) in states.iter().enumerate() {
+            writeln!(w, "{}", crate::animate::state_line(k, s, sel))?;
+        }
+        Ok(())
+    })
+}
+
 /// Writes an image as a PNG file, atomically.
 pub fn save_png(image: &render::Image, path: &Path) -> Result<()> {
     let bytes = image
