@@ -1,11 +1,10 @@
 //! `fuzzyface animate`: a timeline (plus display rules and speech) to an
 //! animated GIF, an APNG or a numbered PNG sequence.
 
-use std::io::Write;
+use std::sync::Arc;
 
 use anyhow::Result;
 use expression::{DisplayRules, System, Timeline, VisemeTrack};
-use std::sync::Arc;
 
 use face::{Face, Pose};
 use rayon::prelude::*;
