@@ -72,6 +72,9 @@ fn percentile(sorted: &[Duration], p: f64) -> Duration {
     sorted[((sorted.len() as f64 - 1.0) * p).round() as usize]
 }
 
+/// The size of the last WebSocket frame received.
+static FRAME_BYTES: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+
 fn ws_clients(url: &str, clients: usize, seconds: f64) -> (f64, usize) {
     let ws_url = url.replace("http://", "ws://") + "/ws";
     let until = Instant::now() + Duration::from_secs_f64(seconds);
@@ -88,7 +91,10 @@ fn ws_clients(url: &str, clients: usize, seconds: f64) -> (f64, usize) {
                     ws.send(tungstenite::Message::Text(msg.into()))
                         .expect("send");
                     match ws.read() {
-                        Ok(tungstenite::Message::Binary(b)) if b.len() > 1000 => n += 1,
+                        Ok(tungstenite::Message::Binary(b)) if b.len() > 1000 => {
+                            n += 1;
+                            FRAME_BYTES.store(b.len(), std::sync::atomic::Ordering::Relaxed);
+                        }
                         _ => errors += 1,
                     }
                 }
@@ -178,7 +184,8 @@ fn main() {
     for clients in [1, 4] {
         let (rate, errors) = ws_clients(&url, clients, seconds.min(3.0));
         println!(
-            "WebSocket ESV -> deformed vertices: {clients} client(s), {rate:.0} round trips/s per client, {errors} errors"
+            "WebSocket ESV -> deformed vertices: {clients} client(s), {rate:.0} round trips/s per client, {errors} errors; frames of {} bytes",
+            FRAME_BYTES.load(std::sync::atomic::Ordering::Relaxed)
         );
     }
     // Abuse: two render flooders and two WebSocket flooders.

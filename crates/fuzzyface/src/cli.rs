@@ -42,6 +42,8 @@ pub enum Command {
     /// Export, check or copy rule tables.
     #[command(subcommand)]
     Rules(RulesCommand),
+    /// Write the example timeline, display rules and viseme track.
+    Examples(ExamplesArgs),
 }
 
 /// The exit status of a command that stopped on an error: 2, as clap
@@ -73,6 +75,7 @@ pub fn run() -> ExitCode {
         Some(Command::Export(args)) => export(&args),
         Some(Command::Fmcv(args)) => fmcv(&args),
         Some(Command::Rules(cmd)) => rules(cmd),
+        Some(Command::Examples(args)) => examples(&args),
     };
     match result {
         Ok(code) => code,

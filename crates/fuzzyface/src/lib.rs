@@ -5,6 +5,7 @@
 pub mod animate;
 pub mod cli;
 pub mod commands;
+pub mod data;
 pub mod draw;
 pub mod figures;
 pub mod output;

@@ -11,7 +11,7 @@ use crate::commands::*;
 
 #[derive(Args)]
 pub struct AnimateArgs {
-    /// Timeline file (TOML); see examples/timeline.toml.
+    /// Timeline file (TOML); `fuzzyface examples` writes one.
     #[arg(value_name = "TIMELINE")]
     pub timeline: PathBuf,
     /// Frames per second.
@@ -28,7 +28,7 @@ pub struct AnimateArgs {
     pub supersample: u32,
     #[command(flatten)]
     pub display: DisplayArgs,
-    /// Viseme track (`TIME VISEME` lines); see examples/visemes.txt.
+    /// Viseme track (`TIME VISEME` lines); `fuzzyface examples` writes one.
     #[arg(long, value_name = "TRACK")]
     pub visemes: Option<PathBuf>,
     /// Also write one JSON line per frame: time, felt and displayed ESV,

@@ -16,6 +16,7 @@ use crate::wire::*;
 
 pub mod animate;
 pub mod demo;
+pub mod examples;
 pub mod export;
 pub mod fmcv;
 pub mod render;
@@ -24,6 +25,7 @@ pub mod serve;
 
 pub use animate::*;
 pub use demo::*;
+pub use examples::*;
 pub use export::*;
 pub use fmcv::*;
 pub use render::*;
@@ -99,7 +101,7 @@ impl EmotionFlags {
 #[derive(Args, Clone, Default)]
 pub struct DisplayArgs {
     /// Display rules (TOML) turning the felt ESV into the displayed one;
-    /// see examples/display-rules.toml.
+    /// see `fuzzyface examples` for one.
     #[arg(long, value_name = "FILE")]
     pub display_rules: Option<PathBuf>,
 }

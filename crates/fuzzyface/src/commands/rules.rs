@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result};
 use clap::{Subcommand, ValueEnum};
 use expression::{Config, RuleBase};
 use fuzzy::Defuzzifier;
@@ -109,27 +109,7 @@ pub fn rules(cmd: RulesCommand) -> Result<ExitCode> {
             }
         }
         RulesCommand::Init { dir, force } => {
-            if !force {
-                // Refuse before writing anything.
-                let existing: Vec<String> = expression::EMBEDDED
-                    .iter()
-                    .map(|(name, _)| dir.join(name))
-                    .filter(|p| p.exists())
-                    .map(|p| p.display().to_string())
-                    .collect();
-                if !existing.is_empty() {
-                    bail!(
-                        "{} already exist(s): {}; pass --force to overwrite",
-                        existing.len(),
-                        existing.join(", ")
-                    );
-                }
-            }
-            std::fs::create_dir_all(&dir)
-                .with_context(|| format!("cannot create the directory {}", dir.display()))?;
-            for (name, text) in expression::EMBEDDED {
-                crate::output::write_bytes(&dir.join(name), text.as_bytes())?;
-            }
+            crate::output::write_files(&dir, expression::EMBEDDED, force)?;
             crate::outln!(
                 "wrote sets.txt and {} tables to {}",
                 expression::EMBEDDED.len() - 1,

@@ -45,6 +45,36 @@ impl Output {
     }
 }
 
+/// Writes `files` (name, text) into `dir`, creating it; unless `force`,
+/// refuses before writing anything when one of them exists. Returns the
+/// paths written, one per line.
+pub fn write_files(dir: &Path, files: &[(&str, &str)], force: bool) -> Result<String> {
+    if !force {
+        let existing: Vec<String> = files
+            .iter()
+            .map(|(name, _)| dir.join(name))
+            .filter(|p| p.exists())
+            .map(|p| p.display().to_string())
+            .collect();
+        if !existing.is_empty() {
+            bail!(
+                "{} already exist(s): {}; pass --force to overwrite",
+                existing.len(),
+                existing.join(", ")
+            );
+        }
+    }
+    std::fs::create_dir_all(dir)
+        .with_context(|| format!("cannot create the directory {}", dir.display()))?;
+    let mut written = String::new();
+    for (name, text) in files {
+        let path = dir.join(name);
+        write_bytes(&path, text.as_bytes())?;
+        written.push_str(&format!("{}\n", path.display()));
+    }
+    Ok(written)
+}
+
 /// Writes `--fmcv-out`: one JSON line per frame, atomically.
 pub fn write_track(
     path: &Path,

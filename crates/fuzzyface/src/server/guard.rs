@@ -2,8 +2,9 @@
 //!
 //! - [`Heavy`]: renders, exports, timelines and WebSocket frames run on the
 //!   blocking pool, at most [`Limits::workers`] at once, so the async
-//!   workers stay free for cheap calls; at most [`Limits::queue`] more wait,
-//!   and beyond that a request is answered 503 with `Retry-After`.
+//!   workers (and a core) stay free for cheap calls; at most
+//!   [`Limits::queue`] more requests wait, and beyond that a request is
+//!   answered 503 with `Retry-After` (a WebSocket frame waits instead).
 //! - [`check_request`]: before a handler runs, refuse cross-site and
 //!   rebinding requests (`Origin` and `Host` checks, the `--token`), POST
 //!   bodies that are not `application/json` (or TOML for timelines), and
@@ -79,10 +80,11 @@ pub struct Heavy {
 }
 
 impl Heavy {
-    pub fn new(limits: &Limits) -> Heavy {
+    /// `workers` at once, `queue` more waiting in [`Heavy::run`].
+    pub fn new(workers: usize, queue: usize) -> Heavy {
         Heavy {
-            run: Arc::new(Semaphore::new(limits.workers)),
-            admit: Arc::new(Semaphore::new(limits.workers + limits.queue)),
+            run: Arc::new(Semaphore::new(workers)),
+            admit: Arc::new(Semaphore::new(workers + queue)),
         }
     }
 

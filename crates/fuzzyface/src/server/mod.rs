@@ -35,7 +35,7 @@ use api::*;
 use ws::ws;
 
 const PAGE: &str = include_str!("viewer.html");
-const EXAMPLE_TIMELINE: &str = include_str!("../../data/timeline.toml");
+const EXAMPLE_TIMELINE: &str = crate::data::TIMELINE;
 
 pub struct AppState {
     pub system: Arc<System>,
@@ -68,7 +68,7 @@ impl AppState {
             system: Arc::new(system),
             face,
             display: display.map(Arc::new),
-            heavy: Heavy::new(&limits),
+            heavy: Heavy::new(limits.workers, limits.queue),
             websockets: Arc::new(tokio::sync::Semaphore::new(limits.websockets)),
             limits,
             access,

@@ -58,13 +58,27 @@ async fn newest(socket: &mut WebSocket) -> Option<Message> {
         _ => return None,
     };
     loop {
-        match tokio::time::timeout(std::time::Duration::ZERO, socket.recv()).await {
-            Ok(Some(Ok(next @ Message::Text(_)))) => msg = next,
-            Ok(Some(Ok(Message::Close(_)))) | Ok(None) | Ok(Some(Err(_))) => return None,
-            Ok(Some(Ok(_))) => {}
-            Err(_) => return Some(msg),
+        match ready_now(socket).await {
+            Some(Some(Ok(next @ Message::Text(_)))) => msg = next,
+            Some(Some(Ok(Message::Close(_)))) | Some(None) | Some(Some(Err(_))) => return None,
+            Some(Some(Ok(_))) => {}
+            None => return Some(msg),
         }
     }
+}
+
+/// The next message if one has already arrived, without waiting (`None`
+/// when none has; a timer would cost a millisecond a frame).
+async fn ready_now(socket: &mut WebSocket) -> Option<Option<Result<Message, axum::Error>>> {
+    std::future::poll_fn(|cx| {
+        let next = socket.recv();
+        let mut next = std::pin::pin!(next);
+        match std::future::Future::poll(next.as_mut(), cx) {
+            std::task::Poll::Ready(m) => std::task::Poll::Ready(Some(m)),
+            std::task::Poll::Pending => std::task::Poll::Ready(None),
+        }
+    })
+    .await
 }
 
 /// One WebSocket client: each text message (an ESV or `{"fmcv": ...}`) is
@@ -77,6 +91,8 @@ async fn newest(socket: &mut WebSocket) -> Option<Message> {
 /// `f32` sRGB colours (the rest colours shaded with the pose's wrinkles),
 /// little endian.
 pub(super) async fn session(state: Arc<AppState>, mut socket: WebSocket) {
+    // Reused from frame to frame (moved into the worker and back).
+    let mut buffers = Some(Buffers::default());
     while let Some(msg) = newest(&mut socket).await {
         let text = match msg {
             Message::Text(t) => t,
@@ -97,12 +113,13 @@ pub(super) async fn session(state: Arc<AppState>, mut socket: WebSocket) {
                 Err(e) => Message::Text(e.json().into()),
                 Ok(input) => {
                     let worker = state.clone();
-                    match state
-                        .heavy
-                        .run_waiting(move || posed_frame(&worker, &input))
-                        .await
-                    {
-                        Ok(bytes) => Message::Binary(bytes.into()),
+                    let mut b = buffers.take().unwrap_or_default();
+                    let job = move || (posed_frame(&worker, &input, &mut b), b);
+                    match state.heavy.run_waiting(job).await {
+                        Ok((bytes, b)) => {
+                            buffers = Some(b);
+                            Message::Binary(bytes.into())
+                        }
                         Err(e) => Message::Text(e.json().into()),
                     }
                 }
@@ -115,8 +132,16 @@ pub(super) async fn session(state: Arc<AppState>, mut socket: WebSocket) {
     }
 }
 
+/// A session's vertex buffers.
+#[derive(Default)]
+struct Buffers {
+    positions: Vec<Vec3>,
+    normals: Vec<Vec3>,
+    colors: Vec<Vec3>,
+}
+
 /// The binary frame for `input`.
-fn posed_frame(state: &AppState, input: &Input) -> Vec<u8> {
+fn posed_frame(state: &AppState, input: &Input, b: &mut Buffers) -> Vec<u8> {
     let vertices = Some(state.face.mesh().positions.len());
     let (header, a) = match input {
         Input::Esv(felt) => {
@@ -136,11 +161,10 @@ fn posed_frame(state: &AppState, input: &Input) -> Vec<u8> {
             (line.text(), settings.pose())
         }
     };
-    let (mut positions, mut normals, mut colors) = (Vec::new(), Vec::new(), Vec::new());
-    state.face.deform_into(&a, &mut positions);
-    state.face.normals_into(&a, &positions, &mut normals);
-    state.face.shade_into(&a, &mut colors);
-    frame(&header, &positions, &normals, &colors)
+    state.face.deform_into(&a, &mut b.positions);
+    state.face.normals_into(&a, &b.positions, &mut b.normals);
+    state.face.shade_into(&a, &mut b.colors);
+    frame(&header, &b.positions, &b.normals, &b.colors)
 }
 
 pub(super) fn frame(

@@ -282,3 +282,36 @@ pub(crate) fn fmcv_json_shows_felt_and_displayed_with_display_rules() {
     }
     assert_ne!(load(&a).rgba, load(&b).rgba);
 }
+
+/// `fuzzyface examples` writes the files the help texts point at, the same
+/// as the repository's `examples/`, and refuses to overwrite them.
+#[test]
+pub(crate) fn examples_writes_the_example_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("ex");
+    let out_s = out.to_str().unwrap();
+    run_ok(&["examples", "--out", out_s]);
+    for name in ["timeline.toml", "display-rules.toml", "visemes.txt"] {
+        let want = std::fs::read(example(name)).unwrap();
+        assert_eq!(std::fs::read(out.join(name)).unwrap(), want, "{name}");
+    }
+    let o = run(&["examples", "--out", out_s]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--force"), "{}", stderr(&o));
+    // The written timeline animates.
+    let gif = dir.path().join("t.gif");
+    run_ok(&[
+        "animate",
+        out.join("timeline.toml").to_str().unwrap(),
+        "--fps",
+        "2",
+        "--size",
+        "32",
+        "--visemes",
+        out.join("visemes.txt").to_str().unwrap(),
+        "--display-rules",
+        out.join("display-rules.toml").to_str().unwrap(),
+        "-o",
+        gif.to_str().unwrap(),
+    ]);
+}

@@ -6,6 +6,7 @@ mod exports;
 mod expressions;
 mod fll;
 mod fmcv;
+mod fuzz;
 mod hardening;
 mod oracle;
 mod parity;

@@ -1,0 +1,16 @@
+//! The example files built into the binary (`crates/fuzzyface/data/`,
+//! which `examples/` links to): the viewer's example timeline and what
+//! `fuzzyface examples` writes.
+
+/// Name and text of each example file.
+pub const EXAMPLES: [(&str, &str); 3] = [
+    ("timeline.toml", TIMELINE),
+    (
+        "display-rules.toml",
+        include_str!("../data/display-rules.toml"),
+    ),
+    ("visemes.txt", include_str!("../data/visemes.txt")),
+];
+
+/// The example timeline (10 s).
+pub const TIMELINE: &str = include_str!("../data/timeline.toml");
