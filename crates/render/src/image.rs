@@ -10,18 +10,22 @@ pub struct Image {
     pub rgba: Vec<u8>,
 }
 
-/// Writing or reading a PNG failed.
+/// Writing or reading a PNG failed. The message holds the cause (there is
+/// no separate `source`, so a chain of errors prints it once).
 #[derive(Debug, thiserror::Error)]
 pub enum PngError {
-    #[error("cannot write {path}: {source}")]
-    Io {
-        path: String,
-        source: std::io::Error,
-    },
+    #[error("cannot write {path}: {error}")]
+    Io { path: String, error: std::io::Error },
     #[error("cannot encode PNG: {0}")]
-    Encode(#[from] png::EncodingError),
+    Encode(String),
     #[error("cannot decode PNG {path}: {message}")]
     Decode { path: String, message: String },
+}
+
+impl From<png::EncodingError> for PngError {
+    fn from(e: png::EncodingError) -> PngError {
+        PngError::Encode(e.to_string())
+    }
 }
 
 impl Image {
@@ -110,9 +114,9 @@ impl Image {
     /// Writes a PNG file.
     pub fn save_png(&self, path: &Path) -> Result<(), PngError> {
         let bytes = self.encode_png()?;
-        let io = |source| PngError::Io {
+        let io = |error| PngError::Io {
             path: path.display().to_string(),
-            source,
+            error,
         };
         let mut f = std::fs::File::create(path).map_err(io)?;
         f.write_all(&bytes).map_err(io)

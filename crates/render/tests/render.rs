@@ -191,6 +191,12 @@ fn transparent_background_and_png_round_trip() {
     assert_eq!(Image::load_png(&path).unwrap(), img);
     let err = Image::load_png(&dir.join("missing.png")).unwrap_err();
     assert!(err.to_string().contains("missing.png"));
+    // The cause is in the message and not also a `source`, so an error
+    // chain (anyhow's `{:#}`) prints the OS error once.
+    let err = img.save_png(&dir.join("no-such-dir/x.png")).unwrap_err();
+    let text = err.to_string();
+    assert!(text.contains("no-such-dir/x.png") && text.contains("os error 2"), "{text}");
+    assert!(std::error::Error::source(&err).is_none());
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
