@@ -195,7 +195,10 @@ fn transparent_background_and_png_round_trip() {
     // chain (anyhow's `{:#}`) prints the OS error once.
     let err = img.save_png(&dir.join("no-such-dir/x.png")).unwrap_err();
     let text = err.to_string();
-    assert!(text.contains("no-such-dir/x.png") && text.contains("os error 2"), "{text}");
+    assert!(
+        text.contains("no-such-dir/x.png") && text.contains("os error 2"),
+        "{text}"
+    );
     assert!(std::error::Error::source(&err).is_none());
     std::fs::remove_dir_all(&dir).unwrap();
 }
