@@ -18,6 +18,7 @@
 //!   choice is a function of the ESV and the seed.
 
 mod display;
+mod explain;
 mod fll_dir;
 mod performance;
 mod readback;
@@ -29,6 +30,7 @@ mod tables;
 mod timeline;
 
 pub use display::{DisplayKind, DisplayRule, DisplayRuleError, DisplayRules, GATE_HALF_WIDTH};
+pub use explain::{Explained, ExplainedPart};
 pub use fll_dir::{is_fll_dir, load_fll_dir, nan_defaults};
 pub use model::{
     brow_lowerer_gain, Emotion, Esv, Fmcv, Muscle, OutOfRange, Region, UnknownEmotion,
@@ -42,8 +44,8 @@ pub use speech::{
     SPEECH_FADE_SECONDS,
 };
 pub use system::{
-    engine_for, select_mode, Config, EngineMismatch, Expression, Mode, Selection, System,
-    SystemScratch, DEFAULT_GAP, DEFAULT_RAMP, DEFAULT_SEED, DEFAULT_THRESHOLD,
+    engine_for, inputs_of, select_mode, Config, EngineMismatch, Expression, Mode, Parts, Selection,
+    System, SystemScratch, DEFAULT_GAP, DEFAULT_RAMP, DEFAULT_SEED, DEFAULT_THRESHOLD,
 };
 pub use tables::{
     Row, RuleBase, RuleError, RuleErrors, Sets, Table, TableKind, Universe, EMBEDDED, NONE_TERM,

@@ -204,6 +204,50 @@ impl Default for System {
 #[error("{}", .0.join("\n"))]
 pub struct EngineMismatch(pub Vec<String>);
 
+/// The rule collections one evaluation mixes, with their weights, and the
+/// mode reported (see [`System::parts`]). At most the 21 collections; no
+/// allocation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Parts {
+    pub mode: Mode,
+    len: usize,
+    kinds: [TableKind; 21],
+    weights: [f64; 21],
+}
+
+impl Parts {
+    fn empty(mode: Mode) -> Parts {
+        Parts {
+            mode,
+            len: 0,
+            kinds: [TableKind::Single(Emotion::Sadness); 21],
+            weights: [0.0; 21],
+        }
+    }
+
+    fn push(&mut self, kind: TableKind, weight: f64) {
+        self.kinds[self.len] = kind;
+        self.weights[self.len] = weight;
+        self.len += 1;
+    }
+
+    /// Each collection and its weight, singles first, in the paper's order.
+    pub fn iter(&self) -> impl Iterator<Item = (TableKind, f64)> + '_ {
+        self.kinds[..self.len]
+            .iter()
+            .copied()
+            .zip(self.weights[..self.len].iter().copied())
+    }
+}
+
+/// The inputs of collection `kind` from `esv`: its emotions' intensities.
+pub fn inputs_of(kind: TableKind, esv: &Esv) -> ([f64; 2], usize) {
+    match kind {
+        TableKind::Single(e) => ([esv.get(e), 0.0], 1),
+        TableKind::Blend(a, b) => ([esv.get(a), esv.get(b)], 2),
+    }
+}
+
 /// Reusable buffers for [`System::evaluate_with`].
 #[derive(Debug, Clone)]
 pub struct SystemScratch(Scratch);
@@ -299,12 +343,40 @@ impl System {
     /// candidate with the largest weight (ties to the first in the paper's
     /// order), neutral only when nothing shows.
     pub fn evaluate_with(&self, esv: &Esv, scratch: &mut SystemScratch) -> Expression {
-        match self.config.selection {
-            Selection::StrictPaper => self.evaluate_strict(esv, scratch),
-            Selection::Smooth { ramp, gap } => self.evaluate_smooth(esv, ramp, gap, scratch),
+        let parts = self.parts(esv);
+        let mut acc = [0.0f64; 18];
+        for (kind, w) in parts.iter() {
+            let (inputs, n) = inputs_of(kind, esv);
+            let out = self.run(kind, &inputs[..n], scratch);
+            for (a, o) in acc.iter_mut().zip(out) {
+                *a += w * o;
+            }
+        }
+        Expression {
+            mode: parts.mode,
+            fmcv: Fmcv::clamped(acc),
         }
     }
 
+    /// The rule collections the FMCV of `esv` mixes, with their weights
+    /// (see [`System::evaluate_with`]): under [`Selection::StrictPaper`] the
+    /// one collection [`select_mode`] chooses, with weight 1; none for the
+    /// neutral face.
+    pub fn parts(&self, esv: &Esv) -> Parts {
+        match self.config.selection {
+            Selection::StrictPaper => {
+                let mode = self.select_mode(esv);
+                let mut parts = Parts::empty(mode);
+                if let Some(kind) = mode.table() {
+                    parts.push(kind, 1.0);
+                }
+                parts
+            }
+            Selection::Smooth { ramp, gap } => self.smooth_parts(esv, ramp, gap),
+        }
+    }
+
+    /// The muscle values of one collection at `esv`, NaN read as 0.
     fn run(&self, kind: TableKind, inputs: &[f64], scratch: &mut SystemScratch) -> [f64; 18] {
         let mut out = [0.0; 18];
         let result = self.engine(kind).evaluate(inputs, &mut out, &mut scratch.0);
@@ -322,13 +394,7 @@ impl System {
         out
     }
 
-    fn evaluate_smooth(
-        &self,
-        esv: &Esv,
-        ramp: f64,
-        gap: f64,
-        scratch: &mut SystemScratch,
-    ) -> Expression {
+    fn smooth_parts(&self, esv: &Esv, ramp: f64, gap: f64) -> Parts {
         let v = esv.values();
         let t = self.config.threshold;
         let mut sorted = *v;
@@ -336,15 +402,12 @@ impl System {
         let own = |x: f64| unit((x - t) / ramp);
         let a1 = own(sorted[0]);
         let a2 = own(sorted[1]);
+        let mut parts = Parts::empty(Mode::Neutral);
         if a1 == 0.0 {
-            return Expression {
-                mode: Mode::Neutral,
-                fmcv: Fmcv::NEUTRAL,
-            };
+            return parts;
         }
-        let mut acc = [0.0f64; 18];
         // The reported mode: the heaviest part other than neutral.
-        let mut best: (f64, Mode) = (0.0, Mode::Neutral);
+        let mut best = 0.0;
         let single_weight = a1 - a2;
         if single_weight > 0.0 {
             let mut rho = [0.0f64; 6];
@@ -362,12 +425,9 @@ impl System {
                 }
                 let w = single_weight * r / total;
                 let e = Emotion::ALL[i];
-                let out = self.run(TableKind::Single(e), &[v[i]], scratch);
-                for (a, o) in acc.iter_mut().zip(out) {
-                    *a += w * o;
-                }
-                if w > best.0 {
-                    best = (w, Mode::Single(e));
+                parts.push(TableKind::Single(e), w);
+                if w > best {
+                    (best, parts.mode) = (w, Mode::Single(e));
                 }
             }
         }
@@ -389,42 +449,13 @@ impl System {
                     continue;
                 }
                 let w = a2 * pi[p] / total;
-                let out = self.run(
-                    TableKind::Blend(a, b),
-                    &[v[a.index()], v[b.index()]],
-                    scratch,
-                );
-                for (acc, o) in acc.iter_mut().zip(out) {
-                    *acc += w * o;
-                }
-                if w > best.0 {
-                    best = (w, Mode::Blend(a, b));
+                parts.push(TableKind::Blend(a, b), w);
+                if w > best {
+                    (best, parts.mode) = (w, Mode::Blend(a, b));
                 }
             }
         }
-        Expression {
-            mode: best.1,
-            fmcv: Fmcv::clamped(acc),
-        }
-    }
-
-    fn evaluate_strict(&self, esv: &Esv, scratch: &mut SystemScratch) -> Expression {
-        let mode = self.select_mode(esv);
-        let Some(kind) = mode.table() else {
-            return Expression {
-                mode,
-                fmcv: Fmcv::NEUTRAL,
-            };
-        };
-        let out = match mode {
-            Mode::Single(e) => self.run(kind, &[esv.get(e)], scratch),
-            Mode::Blend(a, b) => self.run(kind, &[esv.get(a), esv.get(b)], scratch),
-            Mode::Neutral => [0.0; 18],
-        };
-        Expression {
-            mode,
-            fmcv: Fmcv::clamped(out),
-        }
+        parts
     }
 
     /// ESV -> FMCV.

@@ -1093,6 +1093,51 @@ fn arkit_weights_say_what_the_face_shows() {
     assert!(action_units(&Fmcv::NEUTRAL).iter().all(|(_, v)| *v == 0.0));
 }
 
+// ---- explanations -------------------------------------------------------------
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    /// The explanation reproduces the FMCV: the weighted sum of its
+    /// collections' centroids, clamped, is the FMCV to 1e-12, in every mode
+    /// and under both selections; every rule it lists as fired concludes
+    /// with a term whose activation is at least the rule's.
+    #[test]
+    fn an_explanation_reproduces_the_fmcv(
+        v in proptest::array::uniform6(edge_or_any()),
+        strict in any::<bool>(),
+    ) {
+        let s = if strict { system() } else { System::default() };
+        let esv = Esv::new(v).unwrap();
+        let x = s.explain(&esv);
+        prop_assert_eq!(x.fmcv, s.evaluate(&esv).fmcv);
+        prop_assert_eq!(x.mode, s.evaluate(&esv).mode);
+        for (k, m) in Muscle::ALL.iter().enumerate() {
+            let mut acc = 0.0;
+            for p in &x.parts {
+                acc += p.weight * p.value(k);
+            }
+            let want = x.fmcv.get(*m);
+            prop_assert!((acc.clamp(0.0, 1.0) - want).abs() <= 1e-12, "{m}: {acc} vs {want}");
+        }
+        for p in &x.parts {
+            let engine = s.engine(p.kind);
+            for (r, fired) in engine.rules().iter().zip(&p.engine.rules) {
+                if fired.activation > 0.0 {
+                    for &(o, t) in &r.consequents {
+                        prop_assert!(p.engine.outputs[o].term_activations[t] >= fired.activation);
+                    }
+                }
+            }
+        }
+        let weights: f64 = x.parts.iter().map(|p| p.weight).sum();
+        prop_assert!(weights <= 1.0 + 1e-12);
+        if x.above.is_empty() {
+            prop_assert!(x.parts.is_empty());
+        }
+    }
+}
+
 // ---- no panics on any input -------------------------------------------------
 
 proptest! {

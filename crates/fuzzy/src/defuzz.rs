@@ -236,26 +236,59 @@ fn modify(poly: &[(f64, f64)], alpha: f64, imp: TNorm, out: &mut Vec<(f64, f64)>
     }
 }
 
-#[inline]
-fn piece(area: &mut f64, moment: &mut f64, x0: f64, y0: f64, x1: f64, y1: f64) {
-    let w = x1 - x0;
-    *area += w * (y0 + y1) * 0.5;
-    *moment += w / 6.0 * (x0 * (2.0 * y0 + y1) + x1 * (y0 + 2.0 * y1));
+/// Where the linear pieces of an envelope go: summed into an area and a
+/// first moment for the centroid, or kept as points for an explanation.
+pub(crate) trait Pieces {
+    fn piece(&mut self, x0: f64, y0: f64, x1: f64, y1: f64);
 }
 
-fn integrate(poly: &[(f64, f64)]) -> (f64, f64) {
-    let (mut area, mut moment) = (0.0, 0.0);
+/// Area and first moment.
+#[derive(Default)]
+struct AreaMoment(f64, f64);
+
+impl Pieces for AreaMoment {
+    #[inline]
+    fn piece(&mut self, x0: f64, y0: f64, x1: f64, y1: f64) {
+        let w = x1 - x0;
+        self.0 += w * (y0 + y1) * 0.5;
+        self.1 += w / 6.0 * (x0 * (2.0 * y0 + y1) + x1 * (y0 + 2.0 * y1));
+    }
+}
+
+/// The envelope's polyline, zero across the gaps between pieces. (A
+/// piece's end `xa + w t` can round an ulp past the next piece's start;
+/// the polyline keeps its x non-decreasing.)
+impl Pieces for Vec<(f64, f64)> {
+    fn piece(&mut self, x0: f64, y0: f64, x1: f64, y1: f64) {
+        let last_x = self.last().map_or(f64::NEG_INFINITY, |p| p.0);
+        let x0 = x0.max(last_x);
+        let x1 = x1.max(x0);
+        if let Some(&(lx, ly)) = self.last() {
+            if lx < x0 {
+                if ly != 0.0 {
+                    self.push((lx, 0.0));
+                }
+                self.push((x0, 0.0));
+            }
+        }
+        if self.last() != Some(&(x0, y0)) {
+            self.push((x0, y0));
+        }
+        self.push((x1, y1));
+    }
+}
+
+fn integrate(poly: &[(f64, f64)], acc: &mut impl Pieces) {
     for w in poly.windows(2) {
         let ((x0, y0), (x1, y1)) = (w[0], w[1]);
         if x1 > x0 {
-            piece(&mut area, &mut moment, x0, y0, x1, y1);
+            acc.piece(x0, y0, x1, y1);
         }
     }
-    (area, moment)
 }
 
-/// Area and first moment of the envelope of the activated terms.
-pub(crate) fn exact_area_moment(f: &Fuzzy, s: &mut DefuzzScratch) -> (f64, f64) {
+/// Feeds the envelope of the activated terms to `acc`.
+fn exact_envelope(f: &Fuzzy, s: &mut DefuzzScratch, acc: &mut impl Pieces) {
     s.points.clear();
     s.ranges.clear();
     for (t, &a) in f.alpha.iter().enumerate() {
@@ -266,10 +299,26 @@ pub(crate) fn exact_area_moment(f: &Fuzzy, s: &mut DefuzzScratch) -> (f64, f64) 
         }
     }
     match s.ranges.len() {
-        0 => (0.0, 0.0),
-        1 => integrate(&s.points),
-        _ => envelope(s),
+        0 => {}
+        1 => integrate(&s.points, acc),
+        _ => envelope(s, acc),
     }
+}
+
+/// Area and first moment of the envelope of the activated terms.
+pub(crate) fn exact_area_moment(f: &Fuzzy, s: &mut DefuzzScratch) -> (f64, f64) {
+    let mut acc = AreaMoment::default();
+    exact_envelope(f, s, &mut acc);
+    (acc.0, acc.1)
+}
+
+/// The aggregated set of a piecewise-linear output as a polyline: the
+/// upper envelope of the activated (clipped or scaled) terms, the very
+/// pieces the exact centroid integrates.
+pub(crate) fn aggregated_polyline(f: &Fuzzy, s: &mut DefuzzScratch) -> Vec<(f64, f64)> {
+    let mut points = Vec::new();
+    exact_envelope(f, s, &mut points);
+    points
 }
 
 fn exact_centroid(f: &Fuzzy, s: &mut DefuzzScratch) -> f64 {
@@ -281,15 +330,15 @@ fn exact_centroid(f: &Fuzzy, s: &mut DefuzzScratch) -> f64 {
     }
 }
 
-/// Integrates the upper envelope of the polylines in `s.points`/`s.ranges`.
-fn envelope(s: &mut DefuzzScratch) -> (f64, f64) {
+/// Feeds the upper envelope of the polylines in `s.points`/`s.ranges` to
+/// `acc`, piece by piece.
+fn envelope(s: &mut DefuzzScratch, acc: &mut impl Pieces) {
     s.xs.clear();
     s.xs.extend(s.points.iter().map(|p| p.0));
     s.xs.sort_unstable_by(f64::total_cmp);
     s.xs.dedup();
     s.cursors.clear();
     s.cursors.extend(s.ranges.iter().map(|r| r.0));
-    let (mut area, mut moment) = (0.0, 0.0);
     for i in 0..s.xs.len().saturating_sub(1) {
         let (xa, xb) = (s.xs[i], s.xs[i + 1]);
         s.lines.clear();
@@ -318,14 +367,13 @@ fn envelope(s: &mut DefuzzScratch) -> (f64, f64) {
             s.lines.push((ya, yb));
         }
         if any && !s.lines.is_empty() {
-            envelope_interval(&s.lines, xa, xb, &mut area, &mut moment);
+            envelope_interval(&s.lines, xa, xb, acc);
         }
     }
-    (area, moment)
 }
 
 /// The max of lines `l_k + (r_k - l_k) t`, `t` in `[0, 1]`, over `[xa, xb]`.
-fn envelope_interval(lines: &[(f64, f64)], xa: f64, xb: f64, area: &mut f64, moment: &mut f64) {
+fn envelope_interval(lines: &[(f64, f64)], xa: f64, xb: f64, acc: &mut impl Pieces) {
     let value = |k: usize, t: f64| lines[k].0 + (lines[k].1 - lines[k].0) * t;
     let slope = |k: usize| lines[k].1 - lines[k].0;
     let mut cur = 0;
@@ -366,7 +414,7 @@ fn envelope_interval(lines: &[(f64, f64)], xa: f64, xb: f64, area: &mut f64, mom
         } else {
             value(cur, t1)
         };
-        piece(area, moment, xa + w * t0, y0, xa + w * t1, y1);
+        acc.piece(xa + w * t0, y0, xa + w * t1, y1);
         if next.is_none() {
             break;
         }

@@ -1,5 +1,9 @@
 //! The engine: validation at construction, allocation-free evaluation.
 
+mod explain;
+
+pub use explain::{Explanation, OutputExplanation, Proposition, RuleActivation};
+
 use crate::defuzz::{defuzzify, DefuzzScratch, Fuzzy};
 use crate::rule::{Expr, ExprDisplay, Rule, SNorm, TNorm};
 use crate::variable::{InputVariable, OutputVariable};
@@ -343,13 +347,49 @@ impl Engine {
         outputs: &mut [f64],
         scratch: &mut Scratch,
     ) -> Result<(), crate::EvalError> {
-        if inputs.len() != self.inputs.len() || outputs.len() != self.outputs.len() {
-            return Err(crate::EvalError::Arity {
-                inputs: inputs.len(),
-                outputs: outputs.len(),
-                expected_inputs: self.inputs.len(),
-                expected_outputs: self.outputs.len(),
-            });
+        if outputs.len() != self.outputs.len() {
+            return Err(self.arity(inputs.len(), outputs.len()));
+        }
+        self.activate(inputs, scratch)?;
+        let c = &self.compiled;
+        for (o, var) in self.outputs.iter().enumerate() {
+            let leader = c.leader[o];
+            if leader != o {
+                outputs[o] = outputs[leader];
+                continue;
+            }
+            let off = c.term_offset[o];
+            let alpha = &scratch.alpha[off..off + var.terms.len()];
+            let value = if alpha.iter().all(|&a| a <= 0.0) {
+                f64::NAN
+            } else {
+                defuzzify(var.defuzzifier, &self.fuzzy(o, alpha), &mut scratch.defuzz)
+            };
+            let value = if value.is_nan() { var.default } else { value };
+            outputs[o] = if var.lock_range && !value.is_nan() {
+                value.clamp(var.min, var.max)
+            } else {
+                value
+            };
+        }
+        Ok(())
+    }
+
+    fn arity(&self, inputs: usize, outputs: usize) -> crate::EvalError {
+        crate::EvalError::Arity {
+            inputs,
+            outputs,
+            expected_inputs: self.inputs.len(),
+            expected_outputs: self.outputs.len(),
+        }
+    }
+
+    /// Checks `inputs`, then fills `scratch.mu` (each input term's
+    /// membership) and `scratch.alpha` (each output term's activation: the
+    /// largest activation of the rules concluding it).
+    fn activate(&self, inputs: &[f64], scratch: &mut Scratch) -> Result<(), crate::EvalError> {
+        if inputs.len() != self.inputs.len() {
+            return Err(self.arity(inputs.len(), self.outputs.len()));
         }
         if let Some(i) = inputs.iter().position(|x| x.is_nan()) {
             return Err(crate::EvalError::NotANumber {
@@ -375,36 +415,22 @@ impl Engine {
                 }
             }
         }
-        for (o, var) in self.outputs.iter().enumerate() {
-            let leader = c.leader[o];
-            if leader != o {
-                outputs[o] = outputs[leader];
-                continue;
-            }
-            let off = c.term_offset[o];
-            let alpha = &scratch.alpha[off..off + var.terms.len()];
-            let value = if alpha.iter().all(|&a| a <= 0.0) {
-                f64::NAN
-            } else {
-                let fuzzy = Fuzzy {
-                    terms: &var.terms,
-                    polylines: &c.polylines[o],
-                    piecewise_linear: c.piecewise_linear[o],
-                    alpha,
-                    implication: self.implication,
-                    min: var.min,
-                    max: var.max,
-                };
-                defuzzify(var.defuzzifier, &fuzzy, &mut scratch.defuzz)
-            };
-            let value = if value.is_nan() { var.default } else { value };
-            outputs[o] = if var.lock_range && !value.is_nan() {
-                value.clamp(var.min, var.max)
-            } else {
-                value
-            };
-        }
         Ok(())
+    }
+
+    /// The activated terms of output `o`.
+    fn fuzzy<'a>(&'a self, o: usize, alpha: &'a [f64]) -> Fuzzy<'a> {
+        let var = &self.outputs[o];
+        let c = &self.compiled;
+        Fuzzy {
+            terms: &var.terms,
+            polylines: &c.polylines[o],
+            piecewise_linear: c.piecewise_linear[o],
+            alpha,
+            implication: self.implication,
+            min: var.min,
+            max: var.max,
+        }
     }
 
     /// Allocating convenience around [`Engine::evaluate`].

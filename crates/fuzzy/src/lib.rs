@@ -65,7 +65,9 @@ mod variable;
 pub use defuzz::{
     Defuzzifier, Integration, DEFAULT_RESOLUTION, EXACT_FALLBACK_RESOLUTION, MAX_RESOLUTION,
 };
-pub use engine::{Engine, Operators, Scratch};
+pub use engine::{
+    Engine, Explanation, Operators, OutputExplanation, Proposition, RuleActivation, Scratch,
+};
 pub use fcl::to_fcl;
 pub use fll::{defuzzifier_text, from_fll, parse_rule, parse_term, to_fll, EXACT_MARKER};
 pub use rule::{Expr, Rule, SNorm, TNorm};

@@ -126,6 +126,25 @@ fn pl_term() -> impl Strategy<Value = Term> {
     .prop_map(|(t, h)| t.with_height(h))
 }
 
+/// Named terms, an activation for each (in [0.05, 1)), an implication.
+fn activated_terms() -> impl Strategy<Value = (Vec<Term>, Vec<f64>, TNorm)> {
+    (
+        proptest::collection::vec(pl_term(), 1..5),
+        proptest::collection::vec(0.05f64..1.0, 5),
+        any::<bool>(),
+    )
+        .prop_map(|(terms, alphas, product)| {
+            let terms = named(terms);
+            let alphas = alphas[..terms.len()].to_vec();
+            let imp = if product {
+                TNorm::AlgebraicProduct
+            } else {
+                TNorm::Minimum
+            };
+            (terms, alphas, imp)
+        })
+}
+
 fn named(terms: Vec<Term>) -> Vec<Term> {
     terms
         .into_iter()
@@ -141,14 +160,8 @@ proptest! {
     #![proptest_config(ProptestConfig { cases: 48, .. ProptestConfig::default() })]
 
     #[test]
-    fn exact_centroid_matches_brute_force_midpoint(
-        terms in proptest::collection::vec(pl_term(), 1..5),
-        alphas in proptest::collection::vec(0.05f64..1.0, 5),
-        product in any::<bool>(),
-    ) {
-        let terms = named(terms);
-        let alphas = &alphas[..terms.len()];
-        let imp = if product { TNorm::AlgebraicProduct } else { TNorm::Minimum };
+    fn exact_centroid_matches_brute_force_midpoint((terms, alphas, imp) in activated_terms()) {
+        let alphas = &alphas[..];
         let (lo, hi) = (-0.5, 1.5);
         let brute = brute_centroid(&terms, alphas, imp, lo, hi, 1_000_000);
         prop_assume!(brute.is_finite());
@@ -170,6 +183,35 @@ proptest! {
         let e = weighted_engine(terms, alphas, TNorm::Minimum, Defuzzifier::Centroid(Integration::Sampled(n)), -0.5, 1.5);
         let sampled = e.evaluate_vec(&[0.5]).unwrap()[0];
         prop_assert!((sampled - brute).abs() < 1e-12, "sampled {sampled} brute {brute}");
+    }
+
+    #[test]
+    fn an_explanation_reproduces_the_evaluation((terms, alphas, imp) in activated_terms()) {
+        let alphas = &alphas[..];
+        let e = weighted_engine(terms, alphas, imp, Defuzzifier::Centroid(Integration::Exact), -0.5, 1.5);
+        let x = e.explain(&[0.5]).unwrap();
+        let value = e.evaluate_vec(&[0.5]).unwrap()[0];
+        let out = &x.outputs[0];
+        prop_assert_eq!(out.value.to_bits(), value.to_bits());
+        // Each rule fires at its weight (its one proposition is fully true),
+        // and each term's activation is its rule's.
+        for (k, r) in x.rules.iter().enumerate() {
+            prop_assert_eq!(r.activation, alphas[k]);
+            prop_assert_eq!(r.propositions[0].degree, 1.0);
+            prop_assert_eq!(out.term_activations[k], alphas[k]);
+        }
+        // The centroid of the aggregated set's breakpoints is the value.
+        let poly = out.aggregated.as_ref().unwrap();
+        let (mut area, mut moment) = (0.0, 0.0);
+        for w in poly.windows(2) {
+            let ((x0, y0), (x1, y1)) = (w[0], w[1]);
+            prop_assert!(x1 >= x0 && y0 >= 0.0 && y1 >= 0.0, "{:?}", poly);
+            area += (x1 - x0) * (y0 + y1) / 2.0;
+            moment += (x1 - x0) / 6.0 * (x0 * (2.0 * y0 + y1) + x1 * (y0 + 2.0 * y1));
+        }
+        if value.is_finite() {
+            prop_assert!((moment / area - value).abs() < 1e-12, "{} vs {value}", moment / area);
+        }
     }
 
     #[test]

@@ -37,6 +37,9 @@ pub enum Command {
     Export(ExportArgs),
     /// Compute the FMCV of one ESV, or of a stream of ESVs with --jsonl.
     Fmcv(FmcvArgs),
+    /// Explain the FMCV of one ESV rule by rule: the mode selection, and per
+    /// muscle the collections, fired rules, aggregated set and centroid.
+    Explain(ExplainArgs),
     /// Print the FMCVs of the paper's figures as a table.
     Demo(SystemArgs),
     /// Export, check or copy rule tables.
@@ -74,6 +77,7 @@ pub fn run() -> ExitCode {
         Some(Command::Serve(args)) => serve(&args),
         Some(Command::Export(args)) => export(&args),
         Some(Command::Fmcv(args)) => fmcv(&args),
+        Some(Command::Explain(args)) => explain(&args),
         Some(Command::Rules(cmd)) => rules(cmd),
         Some(Command::Examples(args)) => examples(&args),
     };

@@ -284,3 +284,60 @@ impl<'a> From<&'a crate::paper::Example> for PresetJson<'a> {
         }
     }
 }
+
+/// `fuzzyface explain --json` (and, later, `/api/explain`): the mode
+/// selection, the collections mixed and, per muscle, every contribution
+/// with its fired rules, activated terms, aggregated set and centroid.
+#[derive(Serialize)]
+pub struct ExplanationJson {
+    pub mode: &'static str,
+    pub emotions: Vec<&'static str>,
+    pub selection: &'static str,
+    pub threshold: f64,
+    /// The emotions strictly above the threshold, with their intensities.
+    pub above: Vec<(&'static str, f64)>,
+    /// Each collection mixed and its weight.
+    pub collections: Vec<CollectionJson>,
+    pub fmcv: FmcvJson,
+    pub muscles: Vec<MuscleExplanationJson>,
+}
+
+#[derive(Serialize)]
+pub struct CollectionJson {
+    pub collection: String,
+    pub weight: f64,
+    pub inputs: Vec<(&'static str, f64)>,
+}
+
+#[derive(Serialize)]
+pub struct MuscleExplanationJson {
+    pub muscle: &'static str,
+    pub column: String,
+    pub value: f64,
+    pub contributions: Vec<ContributionJson>,
+}
+
+/// One collection's part in one muscle: `weight x centroid`.
+#[derive(Serialize)]
+pub struct ContributionJson {
+    pub collection: String,
+    pub weight: f64,
+    pub rules: Vec<FiredRuleJson>,
+    /// Each activated contraction term and its activation.
+    pub activated: Vec<(String, f64)>,
+    /// The aggregated set's breakpoints `[x, membership]`.
+    pub aggregated: Vec<(f64, f64)>,
+    pub centroid: f64,
+}
+
+#[derive(Serialize)]
+pub struct FiredRuleJson {
+    /// 1-based, in the collection's order (the table's row order).
+    pub rule: usize,
+    pub text: String,
+    /// `[emotion, term, degree]` per proposition.
+    pub when: Vec<(String, String, f64)>,
+    pub activation: f64,
+    /// The contraction term it concludes for this muscle.
+    pub then: String,
+}

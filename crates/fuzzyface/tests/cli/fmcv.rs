@@ -180,3 +180,85 @@ pub(crate) fn jsonl_stream_reports_bad_lines_and_goes_on() {
     assert!(ok.status.success());
     assert_eq!(stdout(&ok).lines().count(), 2);
 }
+
+/// `explain --json` reproduces `fmcv --json`: per muscle, the weighted sum
+/// of its contributions' centroids is the FMCV value, in both selections,
+/// near the threshold and in blends; `--muscle` picks muscles, `--all`
+/// adds the rules that did not fire.
+#[test]
+pub(crate) fn explain_reproduces_fmcv_rule_by_rule() {
+    for flags in [
+        vec!["--anger", "0.8", "--disgust", "0.8"],
+        vec!["--sadness", "0.7", "--fear", "0.3"],
+        vec!["--happiness", "0.2"],
+        vec!["--sadness", "0.5", "--fear", "0.5", "--anger", "0.45"],
+        vec!["--surprise", "0.9", "--strict-paper"],
+        vec![],
+    ] {
+        let mut args = vec!["explain", "--json"];
+        args.extend(&flags);
+        let x = json(&args);
+        let mut args = vec!["fmcv", "--json"];
+        args.extend(&flags);
+        let f = json(&args);
+        assert_eq!(x["fmcv"], f["fmcv"], "{flags:?}");
+        assert_eq!(x["mode"], f["mode"], "{flags:?}");
+        let muscles = x["muscles"].as_array().unwrap();
+        let nonzero = f["fmcv"]
+            .as_object()
+            .unwrap()
+            .values()
+            .filter(|v| v.as_f64() != Some(0.0))
+            .count();
+        assert_eq!(muscles.len(), nonzero, "{flags:?}");
+        for m in muscles {
+            let sum: f64 = m["contributions"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|c| c["weight"].as_f64().unwrap() * c["centroid"].as_f64().unwrap())
+                .sum();
+            let want = f["fmcv"][m["muscle"].as_str().unwrap()].as_f64().unwrap();
+            assert!(
+                (sum.clamp(0.0, 1.0) - want).abs() < 1e-12,
+                "{flags:?} {}: {sum} vs {want}",
+                m["muscle"]
+            );
+            for c in m["contributions"].as_array().unwrap() {
+                for r in c["rules"].as_array().unwrap() {
+                    assert!(r["activation"].as_f64().unwrap() > 0.0);
+                }
+            }
+        }
+    }
+    let one = json(&["explain", "--json", "--anger", "0.8", "--muscle", "m13"]);
+    assert_eq!(one["muscles"].as_array().unwrap().len(), 1);
+    assert_eq!(one["muscles"][0]["muscle"], "corrugator_supercilii");
+    let fired = one["muscles"][0]["contributions"][0]["rules"]
+        .as_array()
+        .unwrap()
+        .len();
+    let all = json(&[
+        "explain", "--json", "--anger", "0.8", "--muscle", "m13", "--all",
+    ]);
+    let listed = all["muscles"][0]["contributions"][0]["rules"]
+        .as_array()
+        .unwrap()
+        .len();
+    assert!(fired >= 1 && listed == 5, "fired {fired}, listed {listed}");
+    let o = run(&["explain", "--anger", "0.8"]);
+    assert!(o.status.success());
+    assert!(
+        stdout(&o).contains("m13 corrugator_supercilii = "),
+        "{}",
+        stdout(&o)
+    );
+    let o = run(&["explain", "--muscle", "m99"]);
+    no_panic(&o);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("unknown muscle `m99`"),
+        "{}",
+        stderr(&o)
+    );
+}

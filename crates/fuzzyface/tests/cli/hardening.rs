@@ -157,7 +157,8 @@ fn a_closed_stdout_is_quiet_and_a_full_one_an_error() {
             .take()
             .unwrap()
             .write_all(stdin.as_bytes())
-            .unwrap();
+            // A command that does not read stdin may be gone already.
+            .ok();
         child.wait_with_output().unwrap()
     };
     let dir = tempfile::tempdir().unwrap();
@@ -193,7 +194,12 @@ fn a_closed_stdout_is_quiet_and_a_full_one_an_error() {
             .stderr(Stdio::piped())
             .spawn()
             .and_then(|mut c| {
-                c.stdin.take().unwrap().write_all(b"{\"anger\": 0.5}\n")?;
+                // A command that does not read stdin may be gone already.
+                c.stdin
+                    .take()
+                    .unwrap()
+                    .write_all(b"{\"anger\": 0.5}\n")
+                    .ok();
                 c.wait_with_output()
             })
             .unwrap();
