@@ -5,7 +5,7 @@
 //! round-trip decimals.
 
 use clap::ValueEnum;
-use expression::{Emotion, Esv, Expression, Fmcv, Muscle};
+use expression::{Emotion, Esv, Explained, Expression, Fmcv, Muscle, Selection, System};
 use serde::ser::{SerializeMap, Serializer};
 use serde::Serialize;
 
@@ -340,4 +340,116 @@ pub struct FiredRuleJson {
     pub activation: f64,
     /// The contraction term it concludes for this muscle.
     pub then: String,
+}
+
+impl ExplanationJson {
+    /// The explanation of `x` for `muscles`; with `all`, the rules that did
+    /// not fire too.
+    pub fn new(
+        system: &System,
+        x: &Explained,
+        esv: &expression::Esv,
+        muscles: &[Muscle],
+        all: bool,
+    ) -> ExplanationJson {
+        let config = system.config();
+        let muscle_json = |m: Muscle| {
+            let k = m.index();
+            let contributions = x
+                .parts
+                .iter()
+                .map(|p| {
+                    let engine = system.engine(p.kind);
+                    let out = &p.engine.outputs[k];
+                    let terms = &engine.outputs()[k].terms;
+                    let rules = engine
+                        .rules()
+                        .iter()
+                        .zip(&p.engine.rules)
+                        .enumerate()
+                        .filter_map(|(r, (rule, fired))| {
+                            let &(_, t) = rule.consequents.iter().find(|c| c.0 == k)?;
+                            (all || fired.activation > 0.0).then(|| FiredRuleJson {
+                                rule: r + 1,
+                                text: engine.rule_text(rule),
+                                when: fired
+                                    .propositions
+                                    .iter()
+                                    .map(|q| {
+                                        let v = &engine.inputs()[q.input];
+                                        let not = if q.negated { "not " } else { "" };
+                                        (
+                                            v.name.clone(),
+                                            format!("{not}{}", v.terms[q.term].name),
+                                            q.degree,
+                                        )
+                                    })
+                                    .collect(),
+                                activation: fired.activation,
+                                then: terms[t].name.clone(),
+                            })
+                        })
+                        .collect();
+                    ContributionJson {
+                        collection: p.kind.stem(),
+                        weight: p.weight,
+                        rules,
+                        activated: terms
+                            .iter()
+                            .zip(&out.term_activations)
+                            .filter(|(_, &a)| a > 0.0)
+                            .map(|(t, &a)| (t.name.clone(), a))
+                            .collect(),
+                        aggregated: out.aggregated.clone().unwrap_or_default(),
+                        centroid: p.value(k),
+                    }
+                })
+                .collect();
+            MuscleExplanationJson {
+                muscle: m.id(),
+                column: m.column(),
+                value: x.fmcv.get(m),
+                contributions,
+            }
+        };
+        ExplanationJson {
+            mode: x.mode.name(),
+            emotions: x.mode.emotions().iter().map(|e| e.id()).collect(),
+            selection: match config.selection {
+                Selection::StrictPaper => "strict-paper",
+                Selection::Smooth { .. } => "smooth",
+            },
+            threshold: config.threshold,
+            above: x.above.iter().map(|e| (e.id(), esv.get(*e))).collect(),
+            collections: x
+                .parts
+                .iter()
+                .map(|p| CollectionJson {
+                    collection: p.kind.stem(),
+                    weight: p.weight,
+                    inputs: p
+                        .kind
+                        .emotions()
+                        .iter()
+                        .zip(&p.inputs)
+                        .map(|(e, &v)| (e.id(), v))
+                        .collect(),
+                })
+                .collect(),
+            fmcv: FmcvJson(x.fmcv),
+            muscles: muscles.iter().map(|&m| muscle_json(m)).collect(),
+        }
+    }
+}
+
+/// The muscles to explain: those asked for, or every one not at rest.
+pub fn explained_muscles(asked: &[Muscle], fmcv: &Fmcv) -> Vec<Muscle> {
+    if asked.is_empty() {
+        fmcv.iter()
+            .filter(|(_, v)| *v != 0.0)
+            .map(|(m, _)| m)
+            .collect()
+    } else {
+        asked.to_vec()
+    }
 }

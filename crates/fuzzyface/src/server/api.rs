@@ -8,7 +8,7 @@ use axum::extract::rejection::BytesRejection;
 use axum::extract::{Query, State};
 use axum::http::{header, HeaderValue, StatusCode};
 use axum::response::{IntoResponse, Response};
-use expression::{Esv, Expression, Muscle, Timeline};
+use expression::{Emotion, Esv, Expression, Muscle, Timeline};
 use face::{vertex_normals, Face, Landmark, Pose};
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
@@ -50,6 +50,88 @@ pub(super) fn expression_line<'a>(
 
 pub(super) fn json_response(text: String) -> Response {
     ([(header::CONTENT_TYPE, "application/json")], text).into_response()
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct ExplainQuery {
+    /// Comma-separated muscles (ids, columns or jaw).
+    muscle: Option<String>,
+    all: Option<String>,
+    sadness: Option<String>,
+    happiness: Option<String>,
+    anger: Option<String>,
+    fear: Option<String>,
+    disgust: Option<String>,
+    surprise: Option<String>,
+}
+
+/// `GET /api/explain?anger=0.8&muscle=m13` or `POST /api/explain` with an
+/// ESV body: the JSON of `fuzzyface explain --json` (for the felt ESV
+/// after the server's display rules, as `/api/fmcv`).
+pub(super) async fn api_explain(
+    State(state): State<Arc<AppState>>,
+    method: axum::http::Method,
+    q: Result<Query<ExplainQuery>, axum::extract::rejection::QueryRejection>,
+    b: Result<Bytes, BytesRejection>,
+) -> Result<Response, ApiError> {
+    let q = query(q)?;
+    let from_query = [
+        &q.sadness,
+        &q.happiness,
+        &q.anger,
+        &q.fear,
+        &q.disgust,
+        &q.surprise,
+    ];
+    let felt = if method == axum::http::Method::POST {
+        if let Some(k) = from_query.iter().position(|v| v.is_some()) {
+            return Err(ApiError::bad(
+                format!(
+                    "query `{}`: send the emotions in the body of a POST",
+                    Emotion::ALL[k]
+                ),
+                Some(Emotion::ALL[k].id()),
+            ));
+        }
+        let b = body(b, JSON_LIMIT)?;
+        params::esv(&params::json(&b)?)?
+    } else {
+        let mut esv = Esv::NEUTRAL;
+        for (e, v) in Emotion::ALL.into_iter().zip(from_query) {
+            if let Some(v) = query_param(v.as_deref(), e.id(), params::intensity)? {
+                esv = esv.with(e, v).expect("checked range");
+            }
+        }
+        esv
+    };
+    let asked = match &q.muscle {
+        None => Vec::new(),
+        Some(list) => list
+            .split(',')
+            .map(|m| {
+                params::muscle(m)
+                    .map_err(|e| ApiError::bad(format!("query `muscle`: {e}"), Some("muscle")))
+            })
+            .collect::<Result<_, _>>()?,
+    };
+    let all = match q.all.as_deref() {
+        None | Some("false") => false,
+        Some("true") | Some("") => true,
+        Some(v) => {
+            return Err(ApiError::bad(
+                format!("query `all`: expected true or false, found `{v}`"),
+                Some("all"),
+            ))
+        }
+    };
+    let (shown, _) = evaluate(&state, &felt);
+    let x = state.system.explain(&shown);
+    let muscles = crate::wire::explained_muscles(&asked, &x.fmcv);
+    let j = crate::wire::ExplanationJson::new(&state.system, &x, &shown, &muscles, all);
+    Ok(json_response(
+        serde_json::to_string(&j).expect("the explanation serializes"),
+    ))
 }
 
 pub(super) async fn api_fmcv(

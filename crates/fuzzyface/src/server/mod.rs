@@ -231,6 +231,7 @@ pub fn router(state: Arc<AppState>) -> Router {
         .route("/", get(page))
         .route("/favicon.ico", get(|| async { StatusCode::NO_CONTENT }))
         .route("/api/fmcv", post(api_fmcv))
+        .route("/api/explain", get(api_explain).post(api_explain))
         .route("/api/render", post(api_render))
         .route("/api/export", post(api_export))
         .route("/api/mesh", get(api_mesh))

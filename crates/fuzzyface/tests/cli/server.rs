@@ -518,3 +518,38 @@ pub(crate) fn viewer_page_in_headless_chromium() {
     let img = load(&shot);
     assert!(img.width >= 800);
 }
+
+/// `/api/explain` gives what `explain --json` prints, by POST (an ESV body)
+/// and by GET (emotions as query parameters), with `muscle` and `all`.
+#[test]
+pub(crate) fn api_explain_answers_like_the_cli() {
+    let s = Server::start(&[]);
+    let cli = json(&["explain", "--json", "--anger", "0.8", "--disgust", "0.2"]);
+    let (status, _, body) = s.post("/api/explain", r#"{"anger": 0.8, "disgust": 0.2}"#);
+    assert_eq!(status, 200, "{}", String::from_utf8_lossy(&body));
+    assert_eq!(json_of(&body), cli);
+    let get = |q: &str| -> (u16, Value) {
+        match ureq::get(&format!("{}/api/explain?{q}", s.url)).call() {
+            Ok(r) => (r.status(), r.into_json().unwrap()),
+            Err(ureq::Error::Status(c, r)) => (c, r.into_json().unwrap()),
+            Err(e) => panic!("{e}"),
+        }
+    };
+    assert_eq!(get("anger=0.8&disgust=0.2"), (200, cli));
+    let cli = json(&[
+        "explain", "--json", "--anger", "0.8", "--muscle", "m13", "--all",
+    ]);
+    assert_eq!(get("anger=0.8&muscle=m13&all=true"), (200, cli));
+    let (status, v) = get("anger=0.8&muscle=m99");
+    assert_eq!(status, 400);
+    assert_eq!(v["field"], "muscle");
+    assert!(
+        v["error"]
+            .as_str()
+            .unwrap()
+            .contains("unknown muscle `m99`"),
+        "{v}"
+    );
+    let (status, v) = get("anger=1.5");
+    assert_eq!((status, v["field"].as_str()), (400, Some("anger")));
+}
