@@ -153,6 +153,20 @@ pub fn unit_json(v: &Value, unit: Unit) -> Result<f64, ParamError> {
     }
 }
 
+/// What to report (`?output=` of `/api/fmcv`, as `--output`).
+pub fn outputs(s: &str) -> Result<crate::wire::Outputs, ParamError> {
+    use crate::wire::Outputs;
+    match s.trim() {
+        "fmcv" => Ok(Outputs::Fmcv),
+        "au" => Ok(Outputs::Au),
+        "arkit" => Ok(Outputs::Arkit),
+        "all" => Ok(Outputs::All),
+        other => Err(bad(format!(
+            "expected fmcv, au, arkit or all, found `{other}`"
+        ))),
+    }
+}
+
 /// An emotion intensity flag (`--anger 0.8`).
 pub fn intensity(s: &str) -> Result<f64, ParamError> {
     unit_text(s, Unit::Intensity)

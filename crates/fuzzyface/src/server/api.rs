@@ -28,11 +28,6 @@ pub(super) fn evaluate(state: &AppState, felt: &Esv) -> (Esv, Expression) {
     (p.displayed, p.expression)
 }
 
-/// The CLI's JSON for an evaluation.
-pub(super) fn expression_json(state: &AppState, felt: &Esv, shown: &Esv, x: &Expression) -> String {
-    expression_line(state, felt, shown, x).text()
-}
-
 /// The line of an evaluation, with the felt and displayed ESVs when the
 /// server has display rules.
 pub(super) fn expression_line<'a>(
@@ -40,12 +35,9 @@ pub(super) fn expression_line<'a>(
     felt: &'a Esv,
     shown: &'a Esv,
     x: &'a Expression,
+    output: crate::wire::Outputs,
 ) -> Line<'a> {
-    Line::of(
-        x,
-        state.display.as_ref().map(|_| (felt, shown)),
-        crate::wire::Outputs::Fmcv,
-    )
+    Line::of(x, state.display.as_ref().map(|_| (felt, shown)), output)
 }
 
 pub(super) fn json_response(text: String) -> Response {
@@ -134,15 +126,26 @@ pub(super) async fn api_explain(
     ))
 }
 
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct FmcvQuery {
+    output: Option<String>,
+}
+
 pub(super) async fn api_fmcv(
     State(state): State<Arc<AppState>>,
+    q: Result<Query<FmcvQuery>, axum::extract::rejection::QueryRejection>,
     b: Result<Bytes, BytesRejection>,
 ) -> Result<Response, ApiError> {
+    let q = query(q)?;
+    let output = query_param(q.output.as_deref(), "output", params::outputs)?.unwrap_or_default();
     let b = body(b, JSON_LIMIT)?;
     match parse_input(&b)? {
         Input::Esv(felt) => {
             let (shown, x) = evaluate(&state, &felt);
-            Ok(json_response(expression_json(&state, &felt, &shown, &x)))
+            Ok(json_response(
+                expression_line(&state, &felt, &shown, &x, output).text(),
+            ))
         }
         Input::Muscles(..) => Err(ApiError::bad(
             "field `fmcv`: /api/fmcv computes the FMCV from emotions; send an ESV such as {\"happiness\": 0.8}",

@@ -8,9 +8,9 @@
 //! - [`check_request`]: before a handler runs, refuse cross-site and
 //!   rebinding requests (`Origin` and `Host` checks, the `--token`), POST
 //!   bodies that are not `application/json` (or TOML for timelines), and
-//!   bodies whose declared length is over the limit (413 before a
-//!   `100 Continue` is sent); and give the handler a deadline for reading
-//!   its body.
+//!   bodies whose declared length is over the limit when the client waits
+//!   for `100 Continue` (413 instead of the invitation); and give the
+//!   handler a deadline for reading its body.
 
 use std::sync::Arc;
 use std::time::Duration;
@@ -260,7 +260,15 @@ pub async fn check_request(
             .get(header::CONTENT_LENGTH)
             .and_then(|v| v.to_str().ok())
             .and_then(|v| v.parse::<u64>().ok());
-        if declared.is_some_and(|n| n > limit as u64) {
+        // A client that waits for `100 Continue` before sending a body the
+        // server would refuse gets the 413 at once. (Without the `Expect`
+        // the body is already on its way: the handler reads up to the limit
+        // and answers 413 then, so the client sees the answer and not a
+        // reset connection.)
+        let expects = headers
+            .get(header::EXPECT)
+            .is_some_and(|v| v.as_bytes().eq_ignore_ascii_case(b"100-continue"));
+        if expects && declared.is_some_and(|n| n > limit as u64) {
             return super::too_large(limit).into_response();
         }
     }

@@ -148,7 +148,7 @@ fn posed_frame(state: &AppState, input: &Input, b: &mut Buffers) -> Vec<u8> {
             let (shown, x) = evaluate(state, felt);
             let line = Line {
                 vertices,
-                ..expression_line(state, felt, &shown, &x)
+                ..expression_line(state, felt, &shown, &x, crate::wire::Outputs::Fmcv)
             };
             (line.text(), Pose::from_fmcv(&x.fmcv))
         }

@@ -542,14 +542,35 @@ pub(crate) fn api_explain_answers_like_the_cli() {
     assert_eq!(get("anger=0.8&muscle=m13&all=true"), (200, cli));
     let (status, v) = get("anger=0.8&muscle=m99");
     assert_eq!(status, 400);
-    assert_eq!(v["field"], "muscle");
-    assert!(
-        v["error"]
-            .as_str()
-            .unwrap()
-            .contains("unknown muscle `m99`"),
-        "{v}"
-    );
+    assert_names(&v, "muscle", "unknown muscle `m99`");
     let (status, v) = get("anger=1.5");
     assert_eq!((status, v["field"].as_str()), (400, Some("anger")));
+}
+
+/// `/api/fmcv?output=` as `fmcv --output`: an unknown value or query
+/// parameter is a 400, never ignored.
+#[test]
+pub(crate) fn api_fmcv_output_as_on_the_cli() {
+    let s = Server::start(&[]);
+    for output in ["fmcv", "au", "arkit", "all"] {
+        let cli = json(&["fmcv", "--json", "--happiness", "0.8", "--output", output]);
+        let (status, _, body) = s.post(
+            &format!("/api/fmcv?output={output}"),
+            r#"{"happiness": 0.8}"#,
+        );
+        assert_eq!(status, 200);
+        assert_eq!(json_of(&body), cli, "{output}");
+    }
+    let (status, _, body) = s.post("/api/fmcv?output=blendshapes", "{}");
+    assert_eq!(status, 400);
+    assert_names(&json_of(&body), "output", "expected fmcv, au, arkit or all");
+    let (status, _, _) = s.post("/api/fmcv?outptu=au", "{}");
+    assert_eq!(status, 400);
+}
+
+/// A JSON error names `field` and says `message`.
+fn assert_names(v: &Value, field: &str, message: &str) {
+    assert_eq!(v["field"], field, "{v}");
+    let error = v["error"].as_str().unwrap_or_default();
+    assert!(error.contains(message), "{v}");
 }
