@@ -71,6 +71,20 @@ try {
   if (changed < 50) fail(`only ${changed} colour values changed around the mouth`);
   console.log(`happiness 0.9: zygomatic major ${(await bar()).toFixed(3)}, ${changed} colour values changed around the mouth`);
 
+  // Full muscle names in the bars and the direct-muscle panel.
+  const label = await page.textContent("#bar-depressor_labii .name");
+  if (label !== "m5 depressor labii") fail(`bar label is "${label}", expected the full name`);
+  const direct = await page.textContent('label[for="slider-m-depressor_labii"]');
+  if (direct !== "m5 depressor labii") fail(`direct-muscle label is "${direct}"`);
+  const jaw = await page.textContent("#bar-jaw .name");
+  if (jaw !== "jaw opening") fail(`the jaw's bar is labelled "${jaw}"`);
+  // A number field shows the value used: 5 becomes 1.
+  await page.locator("#num-surprise").fill("5");
+  const shown = await page.inputValue("#num-surprise");
+  if (+shown !== 1) fail(`typing 5 shows "${shown}", expected 1`);
+  await page.waitForFunction(() => +document.querySelector("#slider-surprise").value === 1, null, { timeout: 5000 });
+  await page.locator("#num-surprise").fill("0");
+
   // A paper preset.
   await page.click('button[data-preset="fig7-anger+disgust"]');
   await page.waitForFunction(() => document.querySelector("#mode").textContent === "blend", null, { timeout: 10000 });
