@@ -123,6 +123,16 @@ try {
   await page.waitForTimeout(200);
   await page.screenshot({ path: shot });
   console.log(`screenshot: ${shot}`);
+  // A phone (390 x 844): the face at least 300 px wide, no sideways scroll.
+  await page.setViewportSize({ width: 390, height: 844 });
+  await page.waitForTimeout(300);
+  const [canvasWidth, scrollWidth] = await page.evaluate(() => [
+    document.querySelector("#face").clientWidth, document.documentElement.scrollWidth]);
+  if (canvasWidth <= 300) fail(`on a phone the face is ${canvasWidth} px wide`);
+  if (scrollWidth > 390) fail(`on a phone the page is ${scrollWidth} px wide and scrolls sideways`);
+  const phone = shot.replace(/\.png$/, "-phone.png");
+  await page.screenshot({ path: phone });
+  console.log(`phone: face ${canvasWidth} px wide, page ${scrollWidth} px; screenshot: ${phone}`);
   if (errors.length) fail(`page errors: ${errors.join("; ")}`);
   console.log("viewer e2e: ok");
 } finally {

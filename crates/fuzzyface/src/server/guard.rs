@@ -182,6 +182,26 @@ fn token_of<'a>(headers: &'a HeaderMap, query: Option<&'a str>) -> Option<&'a st
     bearer.or_else(|| query?.split('&').find_map(|kv| kv.strip_prefix("token=")))
 }
 
+/// `uri` without its `token=` query parameters; `None` when it has none.
+fn without_token(uri: &axum::http::Uri) -> Option<axum::http::Uri> {
+    let query = uri.query()?;
+    if !query.split('&').any(|kv| kv.starts_with("token=")) {
+        return None;
+    }
+    let kept: Vec<&str> = query
+        .split('&')
+        .filter(|kv| !kv.starts_with("token="))
+        .collect();
+    let path = if kept.is_empty() {
+        uri.path().to_string()
+    } else {
+        format!("{}?{}", uri.path(), kept.join("&"))
+    };
+    let mut parts = uri.clone().into_parts();
+    parts.path_and_query = path.parse().ok();
+    axum::http::Uri::from_parts(parts).ok()
+}
+
 fn forbidden(message: String) -> Response {
     ApiError::new(StatusCode::FORBIDDEN, message, None).into_response()
 }
@@ -189,7 +209,7 @@ fn forbidden(message: String) -> Response {
 /// The checks before every handler (see the module docs).
 pub async fn check_request(
     State(state): State<Arc<AppState>>,
-    req: Request,
+    mut req: Request,
     next: Next,
 ) -> Response {
     let access = &state.access;
@@ -211,7 +231,7 @@ pub async fn check_request(
             ));
         }
     }
-    let path = req.uri().path();
+    let path = req.uri().path().to_string();
     let guarded = path.starts_with("/api/") || path == "/ws";
     if let (Some(token), true) = (&access.token, guarded) {
         if token_of(headers, req.uri().query()) != Some(token.as_str()) {
@@ -224,6 +244,11 @@ pub async fn check_request(
             .into_response();
         }
     }
+    // The endpoints check their query parameters; `token` was ours.
+    if let Some(uri) = without_token(req.uri()) {
+        *req.uri_mut() = uri;
+    }
+    let headers = req.headers();
     if req.method() == Method::POST {
         let timeline = path == "/api/timeline";
         let ctype = headers
