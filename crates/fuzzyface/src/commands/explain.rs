@@ -26,6 +26,78 @@ pub struct ExplainArgs {
     /// Print one JSON object instead of the table.
     #[arg(long)]
     pub json: bool,
+    /// Also draw the explanation as SVG: each collection's intensity sets
+    /// with the inputs marked, and per muscle the activated and aggregated
+    /// contraction sets with the centroid marked.
+    #[arg(long, value_name = "FILE.svg")]
+    pub plot: Option<std::path::PathBuf>,
+}
+
+/// The panels of `--plot`.
+fn plot_panels(
+    system: &expression::System,
+    x: &expression::Explained,
+    muscles: &[Muscle],
+) -> Vec<crate::output::svg::Panel> {
+    use crate::output::svg::Panel;
+    let mut panels = Vec::new();
+    for p in &x.parts {
+        let engine = system.engine(p.kind);
+        for (v, &input) in engine.inputs().iter().zip(&p.inputs) {
+            panels.push(Panel {
+                title: format!("{}: {} = {input:.3}", p.kind.stem(), v.name),
+                min: v.min,
+                max: v.max,
+                terms: v.terms.clone(),
+                fills: Vec::new(),
+                markers: vec![(format!("{input:.3}"), input)],
+            });
+        }
+    }
+    for &m in muscles {
+        let k = m.index();
+        for p in &x.parts {
+            let engine = system.engine(p.kind);
+            let var = &engine.outputs()[k];
+            let out = &p.engine.outputs[k];
+            let clip = |t: &fuzzy::Term, a: f64| -> Vec<(f64, f64)> {
+                (0..=400)
+                    .map(|i| var.min + (var.max - var.min) * i as f64 / 400.0)
+                    .map(|v| (v, t.membership(v).min(a)))
+                    .collect()
+            };
+            let mut fills: Vec<(String, Vec<(f64, f64)>)> = var
+                .terms
+                .iter()
+                .zip(&out.term_activations)
+                .filter(|(_, &a)| a > 0.0)
+                .map(|(t, &a)| (format!("{} at {a:.3}", t.name), clip(t, a)))
+                .collect();
+            if let Some(agg) = out.aggregated.as_ref().filter(|a| !a.is_empty()) {
+                fills.push(("aggregated".into(), agg.clone()));
+            }
+            let value = p.value(k);
+            panels.push(Panel {
+                title: format!(
+                    "{} {}: {:.3} x {} centroid {value:.4}",
+                    m.column(),
+                    m.id(),
+                    p.weight,
+                    p.kind.stem()
+                ),
+                min: var.min,
+                max: var.max,
+                terms: var.terms.clone(),
+                markers: if fills.is_empty() {
+                    Vec::new()
+                } else {
+                    vec![(format!("centroid {value:.4}"), value)]
+                },
+                fills,
+            });
+        }
+    }
+    panels
 }
 
 /// The table a person reads: the selection, then per muscle its value, the
@@ -110,6 +182,13 @@ pub fn explain(args: &ExplainArgs) -> Result<ExitCode> {
     let x = system.explain(&esv);
     let muscles = explained_muscles(&args.muscle, &x.fmcv);
     let j = ExplanationJson::new(&system, &x, &esv, &muscles, args.all);
+    if let Some(path) = &args.plot {
+        if path.extension().and_then(|e| e.to_str()) != Some("svg") {
+            anyhow::bail!("--plot {}: write the plot as .svg", path.display());
+        }
+        let svg = crate::output::svg::plot(&plot_panels(&system, &x, &muscles));
+        crate::output::write_bytes(path, svg.as_bytes())?;
+    }
     if args.json {
         crate::outln!(
             "{}",

@@ -32,6 +32,17 @@ pub enum RulesCommand {
         #[arg(value_name = "DIR")]
         dir: PathBuf,
     },
+    /// Draw the membership functions of the rule base as SVG: one file per
+    /// distinct variable (with the embedded tables, intensity.svg and
+    /// contraction.svg).
+    Plot {
+        /// Output directory (created if missing).
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+        /// Rule directory (`.table` or `.fll` files) instead of the embedded one.
+        #[arg(long, value_name = "DIR")]
+        rules: Option<PathBuf>,
+    },
     /// Copy the embedded rule tables into DIR, to edit and use with --rules.
     Init {
         #[arg(value_name = "DIR")]
@@ -108,6 +119,19 @@ pub fn rules(cmd: RulesCommand) -> Result<ExitCode> {
                 }
             }
         }
+        RulesCommand::Plot { out, rules } => {
+            let system = system_from(rules.as_deref(), None, Config::default())?;
+            let written = crate::output::write_files(
+                &out,
+                &set_plots(&system)
+                    .iter()
+                    .map(|(n, t)| (n.as_str(), t.as_str()))
+                    .collect::<Vec<_>>(),
+                true,
+            )?;
+            crate::stdout::print(&written)?;
+            Ok(ExitCode::SUCCESS)
+        }
         RulesCommand::Init { dir, force } => {
             crate::output::write_files(&dir, expression::EMBEDDED, force)?;
             crate::outln!(
@@ -118,4 +142,62 @@ pub fn rules(cmd: RulesCommand) -> Result<ExitCode> {
             Ok(ExitCode::SUCCESS)
         }
     }
+}
+
+/// One SVG per distinct variable of the system's engines (same range and
+/// terms): `intensity.svg` for the one shared by every input,
+/// `contraction.svg` for the one shared by every output, else
+/// `input-NAME.svg` / `output-NAME.svg` after its first variable.
+fn set_plots(system: &expression::System) -> Vec<(String, String)> {
+    use crate::output::svg::{plot, Panel};
+    type Group = (f64, f64, Vec<fuzzy::Term>, Vec<String>);
+    let mut inputs: Vec<Group> = Vec::new();
+    let mut outputs: Vec<Group> = Vec::new();
+    let add = |groups: &mut Vec<Group>, name: &str, min: f64, max: f64, terms: &[fuzzy::Term]| {
+        match groups
+            .iter_mut()
+            .find(|g| g.0 == min && g.1 == max && g.2 == terms)
+        {
+            Some(g) if !g.3.iter().any(|n| n == name) => g.3.push(name.to_string()),
+            Some(_) => {}
+            None => groups.push((min, max, terms.to_vec(), vec![name.to_string()])),
+        }
+    };
+    for e in system.engines() {
+        for v in e.inputs() {
+            add(&mut inputs, &v.name, v.min, v.max, &v.terms);
+        }
+        for v in e.outputs() {
+            add(&mut outputs, &v.name, v.min, v.max, &v.terms);
+        }
+    }
+    let mut files = Vec::new();
+    for (kind, shared, groups) in [
+        ("input", "intensity", inputs),
+        ("output", "contraction", outputs),
+    ] {
+        let one = groups.len() == 1;
+        for (min, max, terms, names) in groups {
+            let file = if one {
+                format!("{shared}.svg")
+            } else {
+                format!("{kind}-{}.svg", names[0])
+            };
+            let title = if one {
+                format!("{shared}: every {kind} ({})", names.join(", "))
+            } else {
+                format!("{kind}s {}", names.join(", "))
+            };
+            let panel = Panel {
+                title,
+                min,
+                max,
+                terms,
+                fills: Vec::new(),
+                markers: Vec::new(),
+            };
+            files.push((file, plot(&[panel])));
+        }
+    }
+    files
 }

@@ -8,6 +8,7 @@ pub mod gif;
 pub mod gltf;
 pub mod obj;
 pub mod sheet;
+pub mod svg;
 
 use std::path::{Path, PathBuf};
 

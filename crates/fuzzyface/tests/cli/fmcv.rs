@@ -262,3 +262,70 @@ pub(crate) fn explain_reproduces_fmcv_rule_by_rule() {
         stderr(&o)
     );
 }
+
+/// `explain --plot` and `rules plot` draw the sets as SVG (the same two
+/// files from the embedded tables and from their FLL export).
+#[test]
+pub(crate) fn explain_and_rules_plot_write_svg() {
+    let dir = tempfile::tempdir().unwrap();
+    let svg = dir.path().join("x.svg");
+    run_ok(&[
+        "explain",
+        "--anger",
+        "0.8",
+        "--disgust",
+        "0.2",
+        "--muscle",
+        "m10",
+        "--plot",
+        svg.to_str().unwrap(),
+    ]);
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.starts_with("<svg") && text.trim_end().ends_with("</svg>"));
+    assert_eq!(
+        text.matches("centroid 0.2517").count(),
+        2,
+        "title and marker of the blend's panel"
+    );
+    assert!(text.contains("blend-anger-disgust: disgust = 0.200"));
+    let o = run(&[
+        "explain",
+        "--anger",
+        "0.8",
+        "--plot",
+        dir.path().join("x.png").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("write the plot as .svg"),
+        "{}",
+        stderr(&o)
+    );
+    let fll = dir.path().join("fll");
+    run_ok(&[
+        "rules",
+        "export",
+        "--format",
+        "fll",
+        "--out",
+        fll.to_str().unwrap(),
+    ]);
+    for (name, rules) in [("embedded", None), ("fll", Some(fll.to_str().unwrap()))] {
+        let out = dir.path().join(format!("plots-{name}"));
+        let mut args = vec!["rules", "plot", "--out", out.to_str().unwrap()];
+        if let Some(r) = rules {
+            args.extend(["--rules", r]);
+        }
+        run_ok(&args);
+        let mut files: Vec<String> = std::fs::read_dir(&out)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        files.sort();
+        assert_eq!(files, ["contraction.svg", "intensity.svg"], "{name}");
+        let intensity = std::fs::read_to_string(out.join("intensity.svg")).unwrap();
+        for term in [">vl<", ">l<", ">m<", ">h<", ">vh<"] {
+            assert!(intensity.contains(term), "{name}: {term}");
+        }
+    }
+}
