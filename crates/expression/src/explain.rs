@@ -8,7 +8,7 @@
 use fuzzy::Explanation as EngineExplanation;
 use model::{Emotion, Esv, Fmcv};
 
-use crate::system::{inputs_of, Mode, System};
+use crate::system::{at_rest_if_nan, inputs_of, Mode, System};
 use crate::tables::TableKind;
 
 /// One rule collection in an explanation.
@@ -39,12 +39,7 @@ impl ExplainedPart {
     /// This collection's value for muscle output `m` (NaN read as 0, the
     /// muscle at rest), before weighting.
     pub fn value(&self, m: usize) -> f64 {
-        let v = self.engine.outputs[m].value;
-        if v.is_nan() {
-            0.0
-        } else {
-            v
-        }
+        at_rest_if_nan(self.engine.outputs[m].value)
     }
 }
 

@@ -240,6 +240,16 @@ impl Parts {
     }
 }
 
+/// A collection's muscle value with NaN (no rule fired and a NaN default)
+/// read as 0, the muscle at rest.
+pub(crate) fn at_rest_if_nan(v: f64) -> f64 {
+    if v.is_nan() {
+        0.0
+    } else {
+        v
+    }
+}
+
 /// The inputs of collection `kind` from `esv`: its emotions' intensities.
 pub fn inputs_of(kind: TableKind, esv: &Esv) -> ([f64; 2], usize) {
     match kind {
@@ -386,12 +396,7 @@ impl System {
         // default (fuzzylite's usual `default: nan` included), before the
         // smooth selection weighs collections together: 0 x NaN would
         // poison the sum.
-        for v in &mut out {
-            if v.is_nan() {
-                *v = 0.0;
-            }
-        }
-        out
+        out.map(at_rest_if_nan)
     }
 
     fn smooth_parts(&self, esv: &Esv, ramp: f64, gap: f64) -> Parts {
