@@ -35,7 +35,7 @@ pub(crate) fn animate_writes_a_gif_with_the_right_frames_and_delays() {
     let tl = short_timeline(dir.path());
     let out = dir.path().join("a.gif");
     let track = dir.path().join("track.jsonl");
-    let o = run(&[
+    let o = run_ok(&[
         "animate",
         tl.to_str().unwrap(),
         "--fps",
@@ -47,8 +47,6 @@ pub(crate) fn animate_writes_a_gif_with_the_right_frames_and_delays() {
         "-o",
         out.to_str().unwrap(),
     ]);
-    no_panic(&o);
-    assert!(o.status.success(), "{}", stderr(&o));
     // Not a terminal: no progress bar on stderr.
     assert_eq!(stderr(&o), "");
     let mut opts = gif::DecodeOptions::new();
@@ -120,7 +118,7 @@ pub(crate) fn animate_with_display_rules_and_speech() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("x.gif");
     let track = dir.path().join("t.jsonl");
-    let o = run(&[
+    run_ok(&[
         "animate",
         &example("timeline.toml"),
         "--display-rules",
@@ -138,8 +136,6 @@ pub(crate) fn animate_with_display_rules_and_speech() {
         "-o",
         out.to_str().unwrap(),
     ]);
-    no_panic(&o);
-    assert!(o.status.success(), "{}", stderr(&o));
     let lines = read_jsonl(&track);
     assert_eq!(lines.len(), 101);
     // At 8 s the agent feels sadness above 0.5 and shows a smile instead.

@@ -355,18 +355,10 @@ pub(crate) fn random_bodies_get_200_or_400_never_500_and_the_websocket_stays_up(
             .wrapping_add(1442695040888963407);
         (seed >> 33) % n
     };
-    let keys = [
-        "sadness",
-        "happiness",
-        "anger",
-        "fear",
-        "disgust",
-        "surprise",
-        "fmcv",
-        "joy",
-        "",
-        "m1",
-    ];
+    let keys: Vec<&str> = EMOTIONS
+        .into_iter()
+        .chain(["fmcv", "joy", "", "m1"])
+        .collect();
     let values = [
         "0.5",
         "1",

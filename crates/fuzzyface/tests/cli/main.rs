@@ -44,6 +44,7 @@ fn run(args: &[&str]) -> Output {
 /// Runs fuzzyface and fails the test, with its stderr, unless it succeeds.
 fn run_ok(args: &[&str]) -> Output {
     let o = run(args);
+    no_panic(&o);
     assert!(o.status.success(), "{args:?}: {}", stderr(&o));
     o
 }

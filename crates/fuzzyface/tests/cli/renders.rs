@@ -55,7 +55,7 @@ pub(crate) fn adaptive_supersampling_matches_full_supersampling() {
 pub(crate) fn render_writes_a_png_of_the_requested_size() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("face.png");
-    let o = run(&[
+    let o = run_ok(&[
         "render",
         "--happiness",
         "0.8",
@@ -64,8 +64,6 @@ pub(crate) fn render_writes_a_png_of_the_requested_size() {
         "-o",
         out.to_str().unwrap(),
     ]);
-    no_panic(&o);
-    assert!(o.status.success(), "{}", stderr(&o));
     assert_eq!(stdout(&o).trim(), out.display().to_string());
     let img = load(&out);
     assert_eq!((img.width, img.height), (96, 96));
@@ -156,7 +154,7 @@ pub(crate) fn render_errors_name_the_flag_and_what_is_valid() {
 pub(crate) fn figures_writes_every_image_sheet_and_manifest() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("figs");
-    let o = run(&[
+    let o = run_ok(&[
         "figures",
         "--out",
         out.to_str().unwrap(),
@@ -165,20 +163,10 @@ pub(crate) fn figures_writes_every_image_sheet_and_manifest() {
         "--supersample",
         "1",
     ]);
-    no_panic(&o);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let mut expected: Vec<String> = [
-        "neutral",
-        "sadness",
-        "happiness",
-        "anger",
-        "fear",
-        "disgust",
-        "surprise",
-    ]
-    .iter()
-    .map(|e| format!("fig5-{e}.png"))
-    .collect();
+    let mut expected: Vec<String> = std::iter::once("neutral")
+        .chain(EMOTIONS)
+        .map(|e| format!("fig5-{e}.png"))
+        .collect();
     for x in ["0.2", "0.4", "0.6", "0.8", "1.0"] {
         expected.push(format!("fig6-surprise-{x}.png"));
     }
