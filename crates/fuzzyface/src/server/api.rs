@@ -40,8 +40,9 @@ pub(super) fn expression_line<'a>(
     Line::of(x, state.display.as_ref().map(|_| (felt, shown)), output)
 }
 
-pub(super) fn json_response(text: String) -> Response {
-    ([(header::CONTENT_TYPE, "application/json")], text).into_response()
+/// A JSON body (text, or prepared bytes such as the mesh) with its type.
+pub(super) fn json_response(body: impl Into<axum::body::Body>) -> Response {
+    ([(header::CONTENT_TYPE, "application/json")], body.into()).into_response()
 }
 
 #[derive(Deserialize)]
@@ -320,15 +321,11 @@ pub(super) fn muscles_json() -> String {
 }
 
 pub(super) async fn api_mesh(State(state): State<Arc<AppState>>) -> Response {
-    json_bytes(state.mesh_json.clone())
+    json_response(state.mesh_json.clone())
 }
 
 pub(super) async fn api_muscles(State(state): State<Arc<AppState>>) -> Response {
-    json_bytes(state.muscles_json.clone())
-}
-
-pub(super) fn json_bytes(b: Bytes) -> Response {
-    ([(header::CONTENT_TYPE, "application/json")], b).into_response()
+    json_response(state.muscles_json.clone())
 }
 
 #[derive(Deserialize)]
