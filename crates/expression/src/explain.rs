@@ -47,7 +47,7 @@ impl System {
     /// Explains the FMCV of `esv` (see [`Explained`]).
     pub fn explain(&self, esv: &Esv) -> Explained {
         let parts = self.parts(esv);
-        let x = self.evaluate(esv);
+        let x = self.mix(esv, &parts, &mut self.scratch());
         let threshold = self.config().threshold;
         let above = Emotion::ALL
             .into_iter()

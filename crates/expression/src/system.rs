@@ -353,7 +353,11 @@ impl System {
     /// candidate with the largest weight (ties to the first in the paper's
     /// order), neutral only when nothing shows.
     pub fn evaluate_with(&self, esv: &Esv, scratch: &mut SystemScratch) -> Expression {
-        let parts = self.parts(esv);
+        self.mix(esv, &self.parts(esv), scratch)
+    }
+
+    /// The weighted sum of `parts` at `esv`, clamped: the FMCV.
+    pub(crate) fn mix(&self, esv: &Esv, parts: &Parts, scratch: &mut SystemScratch) -> Expression {
         let mut acc = [0.0f64; 18];
         for (kind, w) in parts.iter() {
             let (inputs, n) = inputs_of(kind, esv);

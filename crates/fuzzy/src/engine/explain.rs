@@ -77,8 +77,8 @@ impl Engine {
     pub fn explain(&self, inputs: &[f64]) -> Result<Explanation, crate::EvalError> {
         let mut scratch = self.scratch();
         let mut values = vec![0.0; self.outputs.len()];
+        // Leaves the memberships and term activations in `scratch`.
         self.evaluate(inputs, &mut values, &mut scratch)?;
-        self.activate(inputs, &mut scratch)?;
         let c = &self.compiled;
         let memberships = self
             .inputs
