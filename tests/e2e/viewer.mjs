@@ -4,7 +4,10 @@
 //
 // Starts `fuzzyface serve --port 0`, opens the page, moves the happiness
 // slider, checks that the zygomatic major bar rises and the pixels around
-// the mouth change, plays the example timeline, and saves a screenshot.
+// the mouth change; that updates carry weights (under 1 KB), that the
+// GPU-posed vertices match the server's and a readPixels frame matches
+// /api/render; the explain panel and the memberships; plays and speaks
+// the example timeline; checks the phone layout; and saves screenshots.
 // Exits non-zero with a message on any failure.
 
 import { spawn } from "node:child_process";
@@ -71,6 +74,56 @@ try {
   if (changed < 50) fail(`only ${changed} colour values changed around the mouth`);
   console.log(`happiness 0.9: zygomatic major ${(await bar()).toFixed(3)}, ${changed} colour values changed around the mouth`);
 
+  // GPU morphing: each update is the pose's weights, under 1 KB, and the
+  // vertices the page poses equal the server's (its vertex frames).
+  const sizes = await page.evaluate(() => window.viewer.bytes);
+  if (!sizes.length || Math.max(...sizes) >= 1024) fail(`update messages of ${sizes.join(", ")} bytes; expected under 1024`);
+  const gap = await page.evaluate(async () => {
+    const gpu = window.viewer.positions();
+    const ws = new WebSocket(`ws://${location.host}/ws`); ws.binaryType = "arraybuffer";
+    const buf = await new Promise((done) => { ws.onopen = () => ws.send(JSON.stringify({ happiness: 0.9 })); ws.onmessage = (e) => done(e.data); });
+    ws.close();
+    const len = new DataView(buf).getUint32(0, true), h = JSON.parse(new TextDecoder().decode(new Uint8Array(buf, 4, len)));
+    const cpu = new Float32Array(buf, Math.ceil((4 + len) / 4) * 4, h.vertices * 3);
+    let max = 0; for (let i = 0; i < cpu.length; i++) max = Math.max(max, Math.abs(cpu[i] - gpu[i]));
+    return { max, n: h.vertices, gpu: gpu.length / 3 };
+  });
+  if (gap.gpu !== gap.n || !(gap.max < 0.005)) fail(`GPU vertices differ from the server's by up to ${gap.max} cm (${gap.gpu} vs ${gap.n} vertices)`);
+  console.log(`GPU morphing: updates of ${Math.min(...sizes)}-${Math.max(...sizes)} bytes; ${gap.n} vertices within ${gap.max.toExponential(2)} cm of the server's`);
+
+  // The explain panel: opens on a click, its centroid is the bar's value,
+  // and it follows the sliders.
+  await page.locator("#slider-happiness").fill("0.9");
+  await page.click("#bar-zygomatic_major");
+  const explained = async (v) => {
+    await page.waitForFunction((v) => {
+      const bar = document.querySelector("#bar-zygomatic_major"), c = document.querySelectorAll("#explain .contribution");
+      return Math.abs(parseFloat(bar.dataset.value) - v) > 0 && c.length === 1 && document.querySelector("#explain").dataset.value === bar.dataset.value;
+    }, v, { timeout: 10000 });
+    return page.evaluate(() => {
+      const c = document.querySelector("#explain .contribution");
+      return { bar: parseFloat(document.querySelector("#bar-zygomatic_major").dataset.value), centroid: parseFloat(c.dataset.centroid),
+        weight: parseFloat(c.dataset.weight), rules: document.querySelectorAll("#explain .rule").length,
+        marker: !!document.querySelector("#explain .centroid-marker") };
+    });
+  };
+  const e1 = await explained(-1);
+  if (Math.abs(e1.centroid - e1.bar) > 1e-12 || e1.weight !== 1 || !e1.rules || !e1.marker)
+    fail(`explain panel: centroid ${e1.centroid}, bar ${e1.bar}, weight ${e1.weight}, ${e1.rules} rules, marker ${e1.marker}`);
+  await page.locator("#slider-happiness").fill("0.5");
+  const e2 = await explained(e1.bar);
+  if (Math.abs(e2.centroid - e2.bar) > 1e-12 || e2.bar === e1.bar) fail(`the explain panel did not follow the slider: ${JSON.stringify(e2)}`);
+  console.log(`explain panel: centroid ${e1.centroid.toFixed(4)} = bar at happiness 0.9, ${e2.centroid.toFixed(4)} = bar at 0.5, ${e1.rules} rules fired`);
+  // Hovering a slider shows its five intensity-set memberships.
+  await page.hover("#slider-happiness");
+  await page.waitForSelector("#memberships[data-emotion=happiness]", { timeout: 10000 });
+  const degrees = await page.$$eval("#memberships span", (s) => s.map((x) => [x.dataset.term, +x.dataset.degree]));
+  if (degrees.length !== 5 || Math.abs(degrees.reduce((a, d) => a + d[1], 0) - 1) > 1e-9)
+    fail(`memberships of happiness 0.5: ${JSON.stringify(degrees)}; expected five summing to 1`);
+  console.log(`memberships of happiness 0.5: ${degrees.map(([t, d]) => `${t} ${d.toFixed(2)}`).join(", ")}`);
+  await page.mouse.move(900, 400);
+  await page.click("#explain-close");
+
   // Full muscle names in the bars and the direct-muscle panel.
   const label = await page.textContent("#bar-depressor_labii .name");
   if (label !== "m5 depressor labii") fail(`bar label is "${label}", expected the full name`);
@@ -114,7 +167,30 @@ try {
   await page.click("#play");
   const frames1 = await page.evaluate(() => window.viewer.frames);
   if (frames1 - frames0 < 5) fail(`playing the timeline drew only ${frames1 - frames0} frames`);
-  console.log(`timeline: scrubber at ${await page.inputValue("#scrubber")}, ${frames1 - frames0} frames received`);
+  console.log(`timeline: scrubber at ${await page.inputValue("#scrubber")}, ${frames1 - frames0} frames drawn`);
+
+  // Speech: the example timeline saying a line; on its open vowel the jaw
+  // opens and the mouth looks different from the same moment unspoken.
+  const mouthAt = (t) => page.evaluate((t) => { showAt(t); return [window.viewer.weights[34], window.viewer.mouthPixels()]; }, t);
+  const silentFrames = await page.evaluate(() => window.viewer.timeline.frames.map((f) => f.fmcv.jaw));
+  await page.fill("#say", "Ah, hello!");
+  await page.fill("#say-at", "1");
+  await page.click("#say-apply");
+  await page.waitForFunction(() => window.viewer.timeline.frames.some((f) => f.speech > 0), null, { timeout: 10000 });
+  const vowel = await page.evaluate(() => {
+    const fs = window.viewer.timeline.frames;
+    let best = 0; for (let k = 0; k < fs.length; k++) if (fs[k].fmcv.jaw > fs[best].fmcv.jaw) best = k;
+    return { k: best, time: fs[best].time, jaw: fs[best].fmcv.jaw, speech: fs[best].speech };
+  });
+  const [spokenJaw, spoken] = await mouthAt(vowel.time);
+  await page.fill("#say", "");
+  await page.click("#say-apply");
+  await page.waitForFunction(() => window.viewer.timeline.frames.every((f) => f.speech === 0), null, { timeout: 10000 });
+  const [quietJaw, quiet] = await mouthAt(vowel.time);
+  const mouthMoved = differs(spoken, quiet);
+  if (!(vowel.speech === 1 && spokenJaw > 0.3 && spokenJaw > quietJaw + 0.2 && mouthMoved > 200))
+    fail(`speaking: at ${vowel.time} s the jaw is ${spokenJaw} (unspoken ${quietJaw}, ${silentFrames[vowel.k]}), ${mouthMoved} colour values changed (${spoken.length}, ${quiet.length} values, ${spoken.slice(0, 8)}, lost ${await page.evaluate(() => gl.isContextLost())})`);
+  console.log(`speech: at ${vowel.time.toFixed(2)} s the jaw is ${spokenJaw.toFixed(2)} spoken, ${quietJaw.toFixed(2)} unspoken; ${mouthMoved} colour values differ around the mouth`);
 
   // Back to a readable face for the screenshot.
   await page.click('button[data-preset="fig5-happiness"]');
@@ -133,6 +209,36 @@ try {
   const phone = shot.replace(/\.png$/, "-phone.png");
   await page.screenshot({ path: phone });
   console.log(`phone: face ${canvasWidth} px wide, page ${scrollWidth} px; screenshot: ${phone}`);
+  // The full-quality GPU frame, read back with readPixels, against
+  // /api/render of the same face (both sampling pixel centres once).
+  const full = await context.newPage();
+  full.on("pageerror", (e) => errors.push(String(e)));
+  await full.goto(url + "?quality=full");
+  await full.waitForFunction(() => window.viewer && window.viewer.ready && window.viewer.frames > 0, null, { timeout: 30000 });
+  const compare = (shown, rendered) => full.evaluate(async ([shown, rendered]) => {
+    setEsv(shown);
+    await new Promise((done) => { const f = window.viewer.frames; const t = setInterval(() => { if (window.viewer.frames > f && window.viewer.idle()) { clearInterval(t); done(); } }, 20); });
+    const size = 384, gpu = window.viewer.snapshot(size);
+    const r = await fetch(`/api/render?size=${size}&supersample=1`, { method: "POST", headers: { "Content-Type": "application/json" }, body: JSON.stringify(rendered) });
+    const img = await createImageBitmap(await r.blob(), { colorSpaceConversion: "none", premultiplyAlpha: "none" });
+    const c = new OffscreenCanvas(size, size), x = c.getContext("2d"); x.drawImage(img, 0, 0);
+    const cpu = x.getImageData(0, 0, size, size).data;
+    let sum = 0, off = 0;
+    for (let i = 0; i < cpu.length; i += 4) {
+      let d = 0; for (let k = 0; k < 3; k++) { const e = Math.abs(cpu[i + k] - gpu[i + k]); sum += e; d = Math.max(d, e); }
+      if (d > 24) off++;
+    }
+    return { mean: sum / (size * size * 3), off: off / (size * size), quality: window.viewer.quality.light ? "light" : "full" };
+  }, [shown, rendered]);
+  const same = await compare({ surprise: 0.9 }, { surprise: 0.9 });
+  if (same.quality !== "full" || !(same.mean < 1.0 && same.off < 0.005))
+    fail(`the GPU frame of surprise 0.9 differs from /api/render: mean ${same.mean.toFixed(3)} levels, ${(same.off * 100).toFixed(2)}% of pixels over 24 levels (${same.quality} quality)`);
+  // The comparison can fail: the same frame against a neutral render.
+  const other = await compare({ surprise: 0.9 }, {});
+  if (other.mean < 2 * same.mean || other.off < 4 * same.off) fail(`the pixel comparison cannot tell surprise from neutral: ${JSON.stringify(other)}`);
+  console.log(`readPixels vs /api/render, surprise 0.9 at 384 px: mean ${same.mean.toFixed(3)} levels, ${(same.off * 100).toFixed(3)}% of pixels over 24 (against neutral: ${other.mean.toFixed(3)}, ${(other.off * 100).toFixed(2)}%)`);
+  await full.close();
+
   if (errors.length) fail(`page errors: ${errors.join("; ")}`);
   console.log("viewer e2e: ok");
 } finally {

@@ -21,6 +21,9 @@
 //! into each other instead of switching. Speech fades in over
 //! [`SPEECH_FADE_SECONDS`] before the first viseme and out after the last.
 //!
+//! Without a track, [`VisemeTrack::from_text`] reads English text into one
+//! by spelling rules at a steady rate (see `speech/text.rs`).
+//!
 //! [`combine`] then gives, per muscle, with `w` the speech weight:
 //!
 //! | muscles | rule |
@@ -30,6 +33,8 @@
 //! | expressive mouth: m1 zygomatic major, m2 zygomatic minor, m3 triangularis, m10 levator labii nasi | `(1 - w) emotion + w max(emotion, viseme)`: a smile or a frown stays while talking |
 
 use std::path::Path;
+
+mod text;
 
 use crate::source::FileError;
 use model::{Fmcv, Muscle};
@@ -223,6 +228,16 @@ impl VisemeTrack {
             .get(k + 1)
             .map_or(start + LAST_VISEME_SECONDS, |e| e.0);
         (start, end)
+    }
+
+    /// Number of visemes in the track (never 0).
+    pub fn len(&self) -> usize {
+        self.entries.len()
+    }
+
+    /// Always false: a track has at least one viseme.
+    pub fn is_empty(&self) -> bool {
+        self.entries.is_empty()
     }
 
     /// When speech starts and ends.

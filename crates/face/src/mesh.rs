@@ -87,6 +87,12 @@ pub struct Mesh {
     /// outside; a renderer may cull them when they face away. The other
     /// parts need both sides.
     pub one_sided: usize,
+    /// A lighter level of detail over the same vertices, for software
+    /// rasterizers: the skin grid at every second row and column (the
+    /// eye and mouth rows and the slit ends kept), the other parts as in
+    /// `triangles`. Its first `light_one_sided` triangles are one-sided.
+    pub light_triangles: Vec<[u32; 3]>,
+    pub light_one_sided: usize,
 }
 
 /// Construction facts the rig needs beyond the plain mesh.
@@ -206,6 +212,8 @@ pub(crate) fn build() -> (Mesh, Layout) {
             tags: Vec::new(),
             triangles: Vec::new(),
             one_sided: 0,
+            light_triangles: Vec::new(),
+            light_one_sided: 0,
         },
         lower_lip_side: Vec::new(),
         lower_lid_side: Vec::new(),
@@ -270,6 +278,9 @@ pub(crate) fn build() -> (Mesh, Layout) {
     };
     let mut eye_rims: [Vec<(u32, u32)>; 2] = [Vec::new(), Vec::new()];
     let mut eye_ends = [[0f32; 2]; 2];
+    // Grid columns at and next to the ends of each slit (for the light
+    // level of detail).
+    let mut slit_ends = Vec::new();
     for (k, side) in Side::BOTH.iter().enumerate() {
         let s = side.sign();
         let (lo, hi) = if s > 0.0 {
@@ -288,6 +299,7 @@ pub(crate) fn build() -> (Mesh, Layout) {
         let dir: isize = if s > 0.0 { 1 } else { -1 };
         let medial = step(first, -dir);
         let lateral = step(last, dir);
+        slit_ends.extend([medial, first, last, lateral]);
 
         eye_ends[k] = [x_at(&b, eye_row, medial), x_at(&b, eye_row, lateral)];
         eye_rims[k] = dup(&mut b, eye_row, &cols);
@@ -296,6 +308,7 @@ pub(crate) fn build() -> (Mesh, Layout) {
     let m_first = mouth_cols[0];
     let m_last = *mouth_cols.last().expect("mouth slit has columns");
     let mouth_corners = [idx[mouth_row][m_first - 1], idx[mouth_row][m_last + 1]];
+    slit_ends.extend([m_first - 1, m_first, m_last, m_last + 1]);
     let mouth_rim = dup(&mut b, mouth_row, &mouth_cols);
 
     // Triangles: the strip just below a slit row takes the slit row's
@@ -316,6 +329,7 @@ pub(crate) fn build() -> (Mesh, Layout) {
     }
     let skin_count = b.mesh.positions.len();
     b.mesh.one_sided = b.mesh.triangles.len();
+    let mut light = light_skin(&idx, &lower_idx, &[eye_row, mouth_row], &slit_ends);
 
     // Sides of the slits, then the eye opening warp, then the surface.
     for &(_, l) in &mouth_rim {
@@ -393,10 +407,16 @@ pub(crate) fn build() -> (Mesh, Layout) {
     // The eyeballs are closed and wound outward too: they follow the skin
     // inside the one-sided range, so their far halves are culled.
     debug_assert_eq!(b.mesh.triangles.len(), b.mesh.one_sided);
+    let skin_triangles = b.mesh.triangles.len();
     eyes(&mut b);
     b.mesh.one_sided = b.mesh.triangles.len();
     mouth_parts(&mut b);
     ears_and_neck(&mut b);
+    // The light level keeps every part but the skin as it is.
+    light.retain(|&[a, c, e]| a != c && c != e && a != e);
+    b.mesh.light_one_sided = light.len() + b.mesh.one_sided - skin_triangles;
+    light.extend_from_slice(&b.mesh.triangles[skin_triangles..]);
+    b.mesh.light_triangles = light;
 
     let (eye_rims, mouth_rim, mouth_corners, skin_count) = layout_partial;
     let layout = Layout {
@@ -409,6 +429,41 @@ pub(crate) fn build() -> (Mesh, Layout) {
         skin_count,
     };
     (b.mesh, layout)
+}
+
+/// The skin grid's triangles at every second row and column, keeping the
+/// first and last row, the slit rows `keep_rows` and the columns `keep_cols`
+/// (the slits' ends), so the slits open as in the full grid: the strip
+/// just below a slit row takes its lower copies, as in [`build`].
+fn light_skin(
+    idx: &[Vec<u32>],
+    lower_idx: &[Vec<u32>],
+    keep_rows: &[usize],
+    keep_cols: &[usize],
+) -> Vec<[u32; 3]> {
+    let rows: Vec<usize> = (0..ROWS)
+        .filter(|j| j % 2 == 0 || *j == ROWS - 1 || keep_rows.contains(j))
+        .collect();
+    let cols: Vec<usize> = (0..COLUMNS)
+        .filter(|i| i % 2 == 0 || keep_cols.contains(i))
+        .collect();
+    let mut out = Vec::new();
+    for w in rows.windows(2) {
+        let (j, j1) = (w[0], w[1]);
+        let top = if keep_rows.contains(&j1) {
+            &lower_idx[j1]
+        } else {
+            &idx[j1]
+        };
+        for (k, &i) in cols.iter().enumerate() {
+            let i1 = cols[(k + 1) % cols.len()];
+            let (a, c) = (idx[j][i], idx[j][i1]);
+            let (d, e) = (top[i], top[i1]);
+            out.push([a, c, e]);
+            out.push([a, e, d]);
+        }
+    }
+    out
 }
 
 /// Moves the sample nearest `phi` onto it; returns its index.

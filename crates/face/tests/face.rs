@@ -101,6 +101,57 @@ fn mesh_is_big_enough_symmetric_and_deterministic() {
 }
 
 #[test]
+fn the_light_level_of_detail_covers_the_skin_with_half_the_triangles() {
+    let m = face().mesh();
+    let (full, light) = (m.triangles.len(), m.light_triangles.len());
+    assert!(
+        light * 10 < full * 6,
+        "{light} light triangles for {full} full ones"
+    );
+    // The same parts after the skin, in the same order.
+    let rest = full - m.one_sided;
+    assert_eq!(
+        m.light_triangles[light - rest..],
+        m.triangles[m.one_sided..]
+    );
+    // Every light skin triangle faces the way its corners' rest normals do
+    // (none is folded or inside out), and the slits stay open: no light
+    // triangle joins an eye's or the mouth's upper and lower rim.
+    let mut normals = Vec::new();
+    face::vertex_normals(&m.positions, &m.triangles, &mut normals);
+    let p = &m.positions;
+    let mut rims = std::collections::HashMap::new();
+    for side in Side::BOTH {
+        for &(u, l) in face().eye_rim(side) {
+            rims.insert(u, (0, (side == Side::Left) as usize));
+            rims.insert(l, (1, (side == Side::Left) as usize));
+        }
+    }
+    for &(u, l) in face().mouth_rim() {
+        rims.insert(u, (0, 2));
+        rims.insert(l, (1, 2));
+    }
+    let mut inverted = 0;
+    for t in &m.light_triangles[..m.light_one_sided] {
+        let [a, b, c] = t.map(|i| i as usize);
+        let n = (p[b] - p[a]).cross(p[c] - p[a]);
+        if n.length() > 1e-9 && n.dot(normals[a] + normals[b] + normals[c]) <= 0.0 {
+            inverted += 1;
+        }
+        let sides: Vec<_> = t.iter().filter_map(|v| rims.get(v)).collect();
+        for x in &sides {
+            for y in &sides {
+                assert!(
+                    !(x.1 == y.1 && x.0 != y.0),
+                    "light triangle {t:?} closes a slit"
+                );
+            }
+        }
+    }
+    assert_eq!(inverted, 0, "{inverted} light triangles face inward");
+}
+
+#[test]
 fn every_part_is_present_with_its_colour() {
     let m = face().mesh();
     for tag in [

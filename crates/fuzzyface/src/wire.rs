@@ -253,10 +253,19 @@ pub struct Sampled {
     pub frames: Vec<SampledFrame>,
 }
 
+/// One frame of `/api/timeline`: the felt ESV, the expression, the speech
+/// weight, the FMCV after speech, and the pose's morph and wrinkle weights
+/// (see `/api/rig`), so a client can play it without asking again.
 #[derive(Serialize)]
 pub struct SampledFrame {
     pub time: f64,
     pub esv: EsvJson,
+    pub mode: &'static str,
+    pub emotions: Vec<&'static str>,
+    pub speech: f64,
+    pub fmcv: FmcvJson,
+    pub weights: Vec<f32>,
+    pub wrinkles: Vec<f32>,
 }
 
 /// One of the paper's example faces, as `GET /api/presets` lists them:
@@ -300,6 +309,10 @@ pub struct ExplanationJson {
     pub collections: Vec<CollectionJson>,
     pub fmcv: FmcvJson,
     pub muscles: Vec<MuscleExplanationJson>,
+    /// Each emotion's membership in each of its intensity sets, `[emotion,
+    /// [[term, degree], ...]]` (from the first collection that reads the
+    /// emotion).
+    pub memberships: Vec<(&'static str, Vec<(String, f64)>)>,
 }
 
 #[derive(Serialize)]
@@ -438,6 +451,23 @@ impl ExplanationJson {
                 .collect(),
             fmcv: FmcvJson(x.fmcv),
             muscles: muscles.iter().map(|&m| muscle_json(m)).collect(),
+            memberships: expression::Emotion::ALL
+                .iter()
+                .filter_map(|&e| {
+                    let v = system
+                        .engines()
+                        .iter()
+                        .flat_map(|g| g.inputs())
+                        .find(|v| v.name == e.id())?;
+                    let x = esv.get(e);
+                    let degrees = v
+                        .terms
+                        .iter()
+                        .map(|t| (t.name.clone(), t.membership(x)))
+                        .collect();
+                    Some((e.id(), degrees))
+                })
+                .collect(),
         }
     }
 }

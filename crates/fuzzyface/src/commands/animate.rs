@@ -29,8 +29,21 @@ pub struct AnimateArgs {
     #[command(flatten)]
     pub display: DisplayArgs,
     /// Viseme track (`TIME VISEME` lines); `fuzzyface examples` writes one.
-    #[arg(long, value_name = "TRACK")]
+    #[arg(long, value_name = "TRACK", conflicts_with = "say")]
     pub visemes: Option<PathBuf>,
+    /// Say this English text (read into visemes by spelling rules); a
+    /// --visemes track from an aligner or TTS is more exact.
+    #[arg(long, value_name = "TEXT")]
+    pub say: Option<String>,
+    /// When --say starts, in seconds.
+    #[arg(
+        long,
+        value_name = "SECONDS",
+        default_value_t = 0.0,
+        requires = "say",
+        allow_negative_numbers = true
+    )]
+    pub say_at: f64,
     /// Also write one JSON line per frame: time, felt and displayed ESV,
     /// mode, speech weight and FMCV.
     #[arg(long, value_name = "FILE")]
@@ -56,9 +69,13 @@ pub fn animate(args: &AnimateArgs) -> Result<ExitCode> {
     let opts = crate::figures::options(args.size, args.supersample, false)
         .map_err(|e| anyhow::anyhow!("--size/--supersample: {e}"))?;
     let display = args.display.load()?;
-    let visemes = match &args.visemes {
-        Some(p) => Some(VisemeTrack::load(p).map_err(|e| anyhow::anyhow!("--visemes: {e}"))?),
-        None => None,
+    let visemes = match (&args.visemes, &args.say) {
+        (Some(p), _) => Some(VisemeTrack::load(p).map_err(|e| anyhow::anyhow!("--visemes: {e}"))?),
+        (None, Some(text)) => Some(
+            VisemeTrack::from_text(text, args.say_at)
+                .map_err(|e| anyhow::anyhow!("--say/--say-at: {e}"))?,
+        ),
+        (None, None) => None,
     };
     let system = system(&args.system)?;
     let script = Script {

@@ -8,7 +8,7 @@ use axum::extract::rejection::BytesRejection;
 use axum::extract::{Query, State};
 use axum::http::{header, HeaderValue, StatusCode};
 use axum::response::{IntoResponse, Response};
-use expression::{Emotion, Esv, Expression, Muscle, Timeline};
+use expression::{Emotion, Esv, Expression, Muscle, Timeline, VisemeTrack};
 use face::{vertex_normals, Face, Landmark, Pose};
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
@@ -324,6 +324,14 @@ pub(super) async fn api_mesh(State(state): State<Arc<AppState>>) -> Response {
     json_response(state.mesh_json.clone())
 }
 
+pub(super) async fn api_rig(State(state): State<Arc<AppState>>) -> Response {
+    (
+        [(header::CONTENT_TYPE, "application/octet-stream")],
+        state.rig.clone(),
+    )
+        .into_response()
+}
+
 pub(super) async fn api_muscles(State(state): State<Arc<AppState>>) -> Response {
     json_response(state.muscles_json.clone())
 }
@@ -334,24 +342,85 @@ pub(super) struct TimelineQuery {
     fps: Option<String>,
 }
 
-/// Samples an uploaded timeline: `{"duration","fps","frames":[{"time","esv"}]}`.
+/// Samples an uploaded timeline: `{"duration","fps","frames":[...]}` (see
+/// [`SampledFrame`]). The body is the timeline's TOML, or JSON
+/// `{"timeline": TOML, "visemes": TRACK}` or `{"timeline": TOML, "say":
+/// TEXT, "say_at": SECONDS}` to speak it.
 pub(super) async fn api_timeline(
     State(state): State<Arc<AppState>>,
     q: Result<Query<TimelineQuery>, axum::extract::rejection::QueryRejection>,
+    headers: axum::http::HeaderMap,
     b: Result<Bytes, BytesRejection>,
 ) -> Result<Response, ApiError> {
     let q = query(q)?;
     let b = body(b, TIMELINE_LIMIT)?;
     let fps = query_param(q.fps.as_deref(), "fps", params::fps)?.unwrap_or(25);
-    let json = state.heavy.run(move || sample_timeline(&b, fps)).await??;
+    let json = headers
+        .get(header::CONTENT_TYPE)
+        .and_then(|v| v.to_str().ok())
+        .is_some_and(|c| c.trim_start().starts_with("application/json"));
+    let worker = state.clone();
+    let json = state
+        .heavy
+        .run(move || sample_timeline(&worker, &b, json, fps))
+        .await??;
     Ok(json_response(json))
 }
 
-/// The JSON of `/api/timeline` for the timeline text `b` at `fps`.
-fn sample_timeline(b: &[u8], fps: u32) -> Result<String, ApiError> {
-    let text = std::str::from_utf8(b)
-        .map_err(|_| ApiError::bad("the timeline is not UTF-8 text", None))?;
-    let t = Timeline::parse(text, "timeline.toml").map_err(|e| {
+/// The JSON form of a timeline request.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SpokenTimeline {
+    timeline: String,
+    visemes: Option<String>,
+    say: Option<String>,
+    say_at: Option<f64>,
+}
+
+/// The timeline text and its speech, from a TOML or JSON body.
+fn timeline_request(b: &[u8], json: bool) -> Result<(String, Option<VisemeTrack>), ApiError> {
+    if !json {
+        let text = std::str::from_utf8(b)
+            .map_err(|_| ApiError::bad("the timeline is not UTF-8 text", None))?;
+        return Ok((text.to_string(), None));
+    }
+    let r: SpokenTimeline = serde_json::from_slice(b).map_err(|e| {
+        // serde names the field first: "unknown field `x`", "missing field `timeline`".
+        let msg = e.to_string();
+        let named = msg.starts_with("unknown field") || msg.starts_with("missing field");
+        let field = named
+            .then(|| msg.split('`').nth(1))
+            .flatten()
+            .map(str::to_string);
+        ApiError::bad(format!("bad timeline request: {msg}"), field.as_deref())
+    })?;
+    let track = match (&r.visemes, &r.say) {
+        (Some(_), Some(_)) => {
+            return Err(ApiError::bad(
+                "give `visemes` or `say`, not both",
+                Some("say"),
+            ))
+        }
+        (Some(v), None) => Some(
+            VisemeTrack::parse(v, "visemes")
+                .map_err(|e| ApiError::bad(e.to_string(), Some("visemes")))?,
+        ),
+        (None, Some(text)) => Some(
+            VisemeTrack::from_text(text, r.say_at.unwrap_or(0.0))
+                .map_err(|e| ApiError::bad(format!("`say`: {e}"), Some("say")))?,
+        ),
+        (None, None) if r.say_at.is_some() => {
+            return Err(ApiError::bad("`say_at` needs `say`", Some("say_at")))
+        }
+        (None, None) => None,
+    };
+    Ok((r.timeline, track))
+}
+
+/// The JSON of `/api/timeline` for the request body `b` at `fps`.
+fn sample_timeline(state: &AppState, b: &[u8], json: bool, fps: u32) -> Result<String, ApiError> {
+    let (text, visemes) = timeline_request(b, json)?;
+    let t = Timeline::parse(&text, "timeline.toml").map_err(|e| {
         ApiError::new(
             StatusCode::BAD_REQUEST,
             e.to_string(),
@@ -359,26 +428,47 @@ fn sample_timeline(b: &[u8], fps: u32) -> Result<String, ApiError> {
         )
     })?;
     crate::animate::check_length(&t, fps).map_err(|e| ApiError::bad(e, Some("duration")))?;
-    let parts = (t.keys.len() + t.episodes.len()).max(1);
+    let parts = (t.keys.len() + t.episodes.len()).max(1) + visemes.as_ref().map_or(0, |v| v.len());
     let work = t.frame_count(fps as f64) * parts as f64;
     if work > MAX_TIMELINE_WORK {
         return Err(ApiError::bad(
             format!(
-                "{} frames x {parts} keys and episodes = {work} samples, more than the {MAX_TIMELINE_WORK} one request may take; lower fps, use fewer keys, or sample with `fuzzyface animate --fmcv-out`",
+                "{} frames x {parts} keys, episodes and visemes = {work} samples, more than the {MAX_TIMELINE_WORK} one request may take; lower fps, use fewer keys, or sample with `fuzzyface animate --fmcv-out`",
                 t.frame_count(fps as f64)
             ),
             Some("fps"),
         ));
     }
+    let states = crate::animate::Script {
+        system: &state.system,
+        timeline: &t,
+        display: state.display.as_deref(),
+        visemes: visemes.as_ref(),
+    }
+    .states(fps);
     let sampled = Sampled {
         duration: t.duration,
         fps,
-        frames: t
-            .frame_times(fps as f64)
-            .into_iter()
-            .map(|time| SampledFrame {
-                time,
-                esv: EsvJson(t.sample(time)),
+        frames: states
+            .iter()
+            .map(|s| {
+                let (w, k) = super::rig::pose_weights(&Pose::from_fmcv(&s.fmcv));
+                SampledFrame {
+                    time: s.time,
+                    esv: EsvJson(s.felt),
+                    mode: s.expression.mode.name(),
+                    emotions: s
+                        .expression
+                        .mode
+                        .emotions()
+                        .iter()
+                        .map(|e| e.id())
+                        .collect(),
+                    speech: s.speech,
+                    fmcv: crate::wire::FmcvJson(s.fmcv),
+                    weights: w.to_vec(),
+                    wrinkles: k.to_vec(),
+                }
             })
             .collect(),
     };

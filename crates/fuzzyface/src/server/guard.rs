@@ -261,14 +261,10 @@ pub async fn check_request(
             .unwrap_or("")
             .trim()
             .to_ascii_lowercase();
-        let ok = if timeline {
-            mime == "application/toml"
-        } else {
-            mime == "application/json"
-        };
+        let ok = mime == "application/json" || (timeline && mime == "application/toml");
         if !ok {
             let want = if timeline {
-                "application/toml"
+                "application/toml` or `application/json"
             } else {
                 "application/json"
             };

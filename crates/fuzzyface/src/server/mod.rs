@@ -29,6 +29,7 @@ pub const TIMELINE_LIMIT: usize = 1024 * 1024;
 mod api;
 pub mod guard;
 mod listen;
+pub mod rig;
 mod ws;
 
 use api::*;
@@ -48,6 +49,7 @@ pub struct AppState {
     /// Built once; cloning `Bytes` shares the buffer.
     mesh_json: Bytes,
     muscles_json: Bytes,
+    rig: Bytes,
 }
 
 impl AppState {
@@ -64,6 +66,7 @@ impl AppState {
         let face = Arc::new(Face::new());
         let mesh_json = Bytes::from(mesh_json(&face));
         let muscles_json = Bytes::from(muscles_json());
+        let rig = Bytes::from(rig::rig_bytes(&face));
         AppState {
             system: Arc::new(system),
             face,
@@ -74,6 +77,7 @@ impl AppState {
             access,
             mesh_json,
             muscles_json,
+            rig,
         }
     }
 }
@@ -235,6 +239,7 @@ pub fn router(state: Arc<AppState>) -> Router {
         .route("/api/render", post(api_render))
         .route("/api/export", post(api_export))
         .route("/api/mesh", get(api_mesh))
+        .route("/api/rig", get(api_rig))
         .route("/api/muscles", get(api_muscles))
         .route("/api/presets", get(presets))
         .route("/api/examples/timeline", get(example_timeline))

@@ -8,6 +8,7 @@ use axum::extract::State;
 use axum::response::Response;
 use face::Pose;
 use glam::Vec3;
+use serde::Deserialize;
 
 use super::*;
 use crate::params::Input;
@@ -19,10 +20,37 @@ use crate::wire::Line;
 /// this is answered with the error, a larger one closes the connection.
 pub const WS_MESSAGE_LIMIT: usize = 1 << 20;
 
+/// What each binary frame carries.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Frames {
+    /// Posed positions, normals and colours of every vertex (about 1.6 MB).
+    Vertices,
+    /// The pose's 35 morph weights and 34 wrinkle weights, for a client
+    /// that poses the face itself from `/api/rig` (under 1 KB).
+    Weights,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct WsQuery {
+    frames: Option<String>,
+}
+
 pub(super) async fn ws(
     State(state): State<Arc<AppState>>,
+    q: Result<Query<WsQuery>, axum::extract::rejection::QueryRejection>,
     upgrade: WebSocketUpgrade,
 ) -> Result<Response, ApiError> {
+    let frames = match query(q)?.frames.as_deref() {
+        None | Some("vertices") => Frames::Vertices,
+        Some("weights") => Frames::Weights,
+        Some(other) => {
+            return Err(ApiError::bad(
+                format!("query `frames`: `{other}` is not a frame kind; use vertices or weights"),
+                Some("frames"),
+            ))
+        }
+    };
     let Ok(slot) = state.websockets.clone().try_acquire_owned() else {
         return Err(ApiError {
             retry_after: Some(5),
@@ -44,7 +72,7 @@ pub(super) async fn ws(
         .write_buffer_size(0)
         .max_write_buffer_size(4 << 20)
         .on_upgrade(move |socket| async move {
-            session(state, socket).await;
+            session(state, socket, frames).await;
             drop(slot);
         }))
 }
@@ -86,11 +114,14 @@ async fn ready_now(socket: &mut WebSocket) -> Option<Option<Result<Message, axum
 ///
 /// Binary frame: `u32` little-endian length `L` of a JSON header, the
 /// header (`mode`, `emotions`, `fmcv`, and with display rules `felt` and
-/// `displayed`; plus `vertices`), zero padding to a multiple of 4 bytes,
-/// then `vertices x 3` `f32` positions, as many `f32` normals and as many
-/// `f32` sRGB colours (the rest colours shaded with the pose's wrinkles),
-/// little endian.
-pub(super) async fn session(state: Arc<AppState>, mut socket: WebSocket) {
+/// `displayed`; plus `vertices` or `weights`), zero padding to a multiple
+/// of 4 bytes, then, little endian:
+/// - [`Frames::Vertices`]: `vertices x 3` `f32` positions, as many `f32`
+///   normals and as many `f32` sRGB colours (the rest colours shaded with
+///   the pose's wrinkles);
+/// - [`Frames::Weights`]: 35 `f32` morph weights and 34 `f32` wrinkle
+///   weights (see [`super::rig`]).
+async fn session(state: Arc<AppState>, mut socket: WebSocket, frames: Frames) {
     // Reused from frame to frame (moved into the worker and back).
     let mut buffers = Some(Buffers::default());
     while let Some(msg) = newest(&mut socket).await {
@@ -114,7 +145,7 @@ pub(super) async fn session(state: Arc<AppState>, mut socket: WebSocket) {
                 Ok(input) => {
                     let worker = state.clone();
                     let mut b = buffers.take().unwrap_or_default();
-                    let job = move || (posed_frame(&worker, &input, &mut b), b);
+                    let job = move || (posed_frame(&worker, &input, frames, &mut b), b);
                     match state.heavy.run_waiting(job).await {
                         Ok((bytes, b)) => {
                             buffers = Some(b);
@@ -141,8 +172,8 @@ struct Buffers {
 }
 
 /// The binary frame for `input`.
-fn posed_frame(state: &AppState, input: &Input, b: &mut Buffers) -> Vec<u8> {
-    let vertices = Some(state.face.mesh().positions.len());
+fn posed_frame(state: &AppState, input: &Input, frames: Frames, b: &mut Buffers) -> Vec<u8> {
+    let vertices = (frames == Frames::Vertices).then_some(state.face.mesh().positions.len());
     let (header, a) = match input {
         Input::Esv(felt) => {
             let (shown, x) = evaluate(state, felt);
@@ -161,10 +192,14 @@ fn posed_frame(state: &AppState, input: &Input, b: &mut Buffers) -> Vec<u8> {
             (line.text(), settings.pose())
         }
     };
+    if frames == Frames::Weights {
+        let (w, s) = super::rig::pose_weights(&a);
+        return frame(&header, &[], &[], &[], &[&w, &s]);
+    }
     state.face.deform_into(&a, &mut b.positions);
     state.face.normals_into(&a, &b.positions, &mut b.normals);
     state.face.shade_into(&a, &mut b.colors);
-    frame(&header, &b.positions, &b.normals, &b.colors)
+    frame(&header, &b.positions, &b.normals, &b.colors, &[])
 }
 
 pub(super) fn frame(
@@ -172,6 +207,7 @@ pub(super) fn frame(
     positions: &[Vec3],
     normals: &[Vec3],
     colors: &[Vec3],
+    floats: &[&[f32]],
 ) -> Vec<u8> {
     let h = header;
     let mut out = Vec::with_capacity(8 + h.len() + positions.len() * 36);
@@ -184,6 +220,9 @@ pub(super) fn frame(
         for c in v.to_array() {
             out.extend_from_slice(&c.to_le_bytes());
         }
+    }
+    for c in floats.iter().flat_map(|f| f.iter()) {
+        out.extend_from_slice(&c.to_le_bytes());
     }
     out
 }

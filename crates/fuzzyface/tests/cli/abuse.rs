@@ -218,7 +218,10 @@ fn content_types_and_tokens() {
     ] {
         assert_eq!(send("/api/fmcv", ctype, bearer), 415, "{ctype:?}");
     }
-    assert_eq!(send("/api/timeline", Some("application/json"), bearer), 415);
+    assert_eq!(send("/api/timeline", Some("text/plain"), bearer), 415);
+    // JSON is the spoken form, `{"timeline": ..., "say": ...}`: this body
+    // is not one.
+    assert_eq!(send("/api/timeline", Some("application/json"), bearer), 400);
     // The page itself needs no token; it passes on its own ?token=.
     let page = ureq::get(&format!("{}/", s.url)).call().unwrap();
     assert_eq!(page.status(), 200);

@@ -311,3 +311,67 @@ pub(crate) fn examples_writes_the_example_files() {
         gif.to_str().unwrap(),
     ]);
 }
+
+/// `animate --say` reads text into visemes: the mouth moves where it
+/// speaks; bad text, --say-at alone and --say with --visemes are errors
+/// that name the flag.
+#[test]
+pub(crate) fn animate_says_text() {
+    let dir = tempfile::tempdir().unwrap();
+    let track = dir.path().join("t.jsonl");
+    let gif = dir.path().join("t.gif");
+    let timeline = example("timeline.toml");
+    let base = |extra: &[&str]| {
+        let mut a = vec![
+            "animate",
+            timeline.as_str(),
+            "--fps",
+            "10",
+            "--size",
+            "16",
+            "-o",
+            gif.to_str().unwrap(),
+        ];
+        a.extend_from_slice(extra);
+        run(&a)
+    };
+    let o = base(&[
+        "--say",
+        "Open wide: aah!",
+        "--say-at",
+        "6",
+        "--fmcv-out",
+        track.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let frames: Vec<Value> = std::fs::read_to_string(&track)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    let speaking = |f: &Value| f["speech"].as_f64().unwrap() > 0.0;
+    let first = frames.iter().position(speaking).unwrap();
+    assert!((5.8..=6.0).contains(&frames[first]["time"].as_f64().unwrap()));
+    let jaw = frames
+        .iter()
+        .filter(|f| speaking(f))
+        .map(|f| f["fmcv"]["jaw"].as_f64().unwrap())
+        .fold(0.0, f64::max);
+    assert!(jaw > 0.4, "the jaw opens to {jaw} on `aah`");
+    for (extra, message) in [
+        (
+            &["--say", "123"][..],
+            "--say/--say-at: `123` has no letters to say",
+        ),
+        (&["--say-at", "1"][..], "--say"),
+        (
+            &["--say", "hi", "--visemes", "v.txt"][..],
+            "cannot be used with",
+        ),
+    ] {
+        let o = base(extra);
+        no_panic(&o);
+        assert_eq!(o.status.code(), Some(2), "{extra:?}");
+        assert!(stderr(&o).contains(message), "{extra:?}: {}", stderr(&o));
+    }
+}

@@ -574,3 +574,137 @@ fn assert_names(v: &Value, field: &str, message: &str) {
     let error = v["error"].as_str().unwrap_or_default();
     assert!(error.contains(message), "{v}");
 }
+
+/// `/ws?frames=weights` answers with the pose's weights, under 1 KB: 35
+/// morph weights (the jaw last) and 34 wrinkle weights; a bad `frames` is
+/// a 400. `/api/rig` lists its sections, which fill the body exactly.
+#[test]
+pub(crate) fn websocket_weights_frames_and_the_rig() {
+    use tungstenite::Message;
+    let s = Server::start(&[]);
+    let ws_url = s.url.replace("http://", "ws://") + "/ws?frames=weights";
+    let mut ws = tungstenite::connect(ws_url).expect("connect").0;
+    ws.send(Message::text(r#"{"anger": 0.8, "disgust": 0.8}"#))
+        .unwrap();
+    let msg = ws.read().unwrap();
+    assert!(msg.len() < 1024, "{} bytes", msg.len());
+    let (h, w) = ws_frame(msg);
+    assert_eq!(h["mode"], "blend");
+    assert!(h.get("vertices").is_none(), "{h}");
+    assert_eq!(w.len(), 35 + 34);
+    let fmcv = h["fmcv"].as_object().unwrap();
+    // Paired muscles: left and right alike, the FMCV's value (m2 carries no
+    // brow gain), the jaw last.
+    let m3 = fmcv["triangularis"].as_f64().unwrap() as f32;
+    assert!(m3 > 0.0);
+    assert_eq!((w[4], w[5]), (m3, m3));
+    assert_eq!(w[34], fmcv["jaw"].as_f64().unwrap() as f32);
+    // A direct muscle with one side.
+    ws.send(Message::text(r#"{"fmcv": {"m1:left": 0.7}}"#))
+        .unwrap();
+    let (_, w) = ws_frame(ws.read().unwrap());
+    assert_eq!((w[0], w[1], w[35], w[36]), (0.7, 0.0, 0.7, 0.0));
+    let bad = tungstenite::connect(s.url.replace("http://", "ws://") + "/ws?frames=pixels");
+    let Err(tungstenite::Error::Http(r)) = bad else {
+        panic!("expected a 400")
+    };
+    assert_eq!(r.status(), 400);
+    let body = String::from_utf8_lossy(r.body().as_deref().unwrap_or_default()).to_string();
+    assert!(body.contains("use vertices or weights"), "{body}");
+
+    let r = ureq::get(&format!("{}/api/rig", s.url)).call().unwrap();
+    assert_eq!(r.content_type(), "application/octet-stream");
+    let mut bytes = Vec::new();
+    std::io::Read::read_to_end(&mut r.into_reader(), &mut bytes).unwrap();
+    let len = u32::from_le_bytes(bytes[..4].try_into().unwrap()) as usize;
+    let header: Value = serde_json::from_slice(&bytes[4..4 + len]).unwrap();
+    let sections: usize = header["sections"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["length"].as_u64().unwrap() as usize * 4)
+        .sum();
+    assert_eq!((4 + len).div_ceil(4) * 4 + sections, bytes.len());
+    assert_eq!(header["targets"].as_array().unwrap().len(), 34);
+    assert_eq!(header["targets"][0], "zygomatic_major_left");
+}
+
+/// `/api/timeline` speaks: JSON with `say` (or a `visemes` track) mixes
+/// the mouth in as `animate --say` does; each frame carries its FMCV and
+/// weights; bad speech names its field.
+#[test]
+pub(crate) fn api_timeline_speaks_like_animate() {
+    let s = Server::start(&[]);
+    let timeline_path = workspace().join("examples/timeline.toml");
+    let timeline = std::fs::read_to_string(&timeline_path).unwrap();
+    let spoken = |body: Value| -> (u16, Value) {
+        let (status, _, b) = s.request(
+            ureq::post(&format!("{}/api/timeline?fps=10", s.url))
+                .set("Content-Type", "application/json"),
+            &body.to_string(),
+        );
+        (status, json_of(&b))
+    };
+    let (status, v) = spoken(
+        serde_json::json!({"timeline": timeline, "say": "Hello, how are you?", "say_at": 1.0}),
+    );
+    assert_eq!(status, 200, "{v}");
+    let frames = v["frames"].as_array().unwrap();
+    let talking: Vec<&Value> = frames.iter().filter(|f| f["speech"] == 1.0).collect();
+    assert!(!talking.is_empty() && talking.len() < frames.len());
+    for f in frames {
+        assert_eq!(f["weights"].as_array().unwrap().len(), 35);
+        assert_eq!(f["wrinkles"].as_array().unwrap().len(), 34);
+        assert_eq!(
+            f["weights"][34].as_f64().unwrap() as f32,
+            f["fmcv"]["jaw"].as_f64().unwrap() as f32
+        );
+    }
+    // The same as `animate --say ... --fmcv-out`, frame by frame.
+    let dir = tempfile::tempdir().unwrap();
+    let track = dir.path().join("track.jsonl");
+    let gif = dir.path().join("a.gif");
+    let o = run(&[
+        "animate",
+        timeline_path.to_str().unwrap(),
+        "--fps",
+        "10",
+        "--size",
+        "16",
+        "--say",
+        "Hello, how are you?",
+        "--say-at",
+        "1",
+        "--fmcv-out",
+        track.to_str().unwrap(),
+        "-o",
+        gif.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let lines: Vec<Value> = std::fs::read_to_string(&track)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines.len(), frames.len());
+    for (l, f) in lines.iter().zip(frames) {
+        assert_eq!(l["fmcv"], f["fmcv"]);
+        assert_eq!(l["speech"], f["speech"]);
+    }
+    let (status, v) = spoken(serde_json::json!({"timeline": timeline, "say": "..."}));
+    assert_eq!(status, 400);
+    assert_names(&v, "say", "no letters to say");
+    let (status, v) = spoken(serde_json::json!({"timeline": timeline, "visemes": "0.5 zz"}));
+    assert_eq!(status, 400);
+    assert_names(&v, "visemes", "unknown viseme `zz`");
+    let (status, v) =
+        spoken(serde_json::json!({"timeline": timeline, "visemes": "0.5 aa", "say": "hi"}));
+    assert_eq!(status, 400);
+    assert_names(&v, "say", "not both");
+    let (status, v) = spoken(serde_json::json!({"timeline": timeline, "speak": "hi"}));
+    assert_eq!(status, 400);
+    assert_names(&v, "speak", "unknown field");
+    let (status, v) = spoken(serde_json::json!({"say": "hi"}));
+    assert_eq!(status, 400);
+    assert_names(&v, "timeline", "missing field");
+}
