@@ -192,13 +192,6 @@ try {
     fail(`speaking: at ${vowel.time} s the jaw is ${spokenJaw} (unspoken ${quietJaw}, ${silentFrames[vowel.k]}), ${mouthMoved} colour values changed (${spoken.length}, ${quiet.length} values, ${spoken.slice(0, 8)}, lost ${await page.evaluate(() => gl.isContextLost())})`);
   console.log(`speech: at ${vowel.time.toFixed(2)} s the jaw is ${spokenJaw.toFixed(2)} spoken, ${quietJaw.toFixed(2)} unspoken; ${mouthMoved} colour values differ around the mouth`);
 
-  // Back to a readable face for the screenshot.
-  await page.click('button[data-preset="fig5-happiness"]');
-  await page.waitForFunction(() => document.querySelector("#mode").textContent === "single", null, { timeout: 10000 });
-  await page.evaluate(() => document.querySelector("#side").scrollTo(0, 0));
-  await page.waitForTimeout(200);
-  await page.screenshot({ path: shot });
-  console.log(`screenshot: ${shot}`);
   // A phone (390 x 844): the face at least 300 px wide, no sideways scroll.
   await page.setViewportSize({ width: 390, height: 844 });
   await page.waitForTimeout(300);
@@ -237,6 +230,15 @@ try {
   const other = await compare({ surprise: 0.9 }, {});
   if (other.mean < 2 * same.mean || other.off < 4 * same.off) fail(`the pixel comparison cannot tell surprise from neutral: ${JSON.stringify(other)}`);
   console.log(`readPixels vs /api/render, surprise 0.9 at 384 px: mean ${same.mean.toFixed(3)} levels, ${(same.off * 100).toFixed(3)}% of pixels over 24 (against neutral: ${other.mean.toFixed(3)}, ${(other.off * 100).toFixed(2)}%)`);
+  // The screenshot at full quality: a readable face with the explanation
+  // of its smile open.
+  await full.click('button[data-preset="fig5-happiness"]');
+  await full.waitForFunction(() => document.querySelector("#mode").textContent === "single", null, { timeout: 10000 });
+  await full.click("#bar-zygomatic_major");
+  await full.waitForFunction(() => document.querySelector("#explain").dataset.value === document.querySelector("#bar-zygomatic_major").dataset.value, null, { timeout: 10000 });
+  await full.waitForTimeout(300);
+  await full.screenshot({ path: shot });
+  console.log(`screenshot: ${shot}`);
   await full.close();
 
   if (errors.length) fail(`page errors: ${errors.join("; ")}`);

@@ -31,12 +31,14 @@
 //!   operations in the same order as one at a time, so the bytes do not
 //!   depend on the lane width.
 
+mod canvas;
 mod font;
 mod image;
 mod lanes;
 mod raster;
 mod scene;
 
+pub use canvas::{Anchor, Canvas};
 pub use font::{draw_text, text_width, GLYPH_HEIGHT};
 pub use image::{Image, PngError};
 pub use raster::Renderer;

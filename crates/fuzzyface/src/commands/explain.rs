@@ -26,10 +26,10 @@ pub struct ExplainArgs {
     /// Print one JSON object instead of the table.
     #[arg(long)]
     pub json: bool,
-    /// Also draw the explanation as SVG: each collection's intensity sets
+    /// Also draw the explanation (SVG or PNG, by the extension): each collection's intensity sets
     /// with the inputs marked, and per muscle the activated and aggregated
     /// contraction sets with the centroid marked.
-    #[arg(long, value_name = "FILE.svg")]
+    #[arg(long, value_name = "FILE.svg|FILE.png")]
     pub plot: Option<std::path::PathBuf>,
 }
 
@@ -38,8 +38,8 @@ fn plot_panels(
     system: &expression::System,
     x: &expression::Explained,
     muscles: &[Muscle],
-) -> Vec<crate::output::svg::Panel> {
-    use crate::output::svg::Panel;
+) -> Vec<crate::output::plot::Panel> {
+    use crate::output::plot::Panel;
     let mut panels = Vec::new();
     for p in &x.parts {
         let engine = system.engine(p.kind);
@@ -183,11 +183,11 @@ pub fn explain(args: &ExplainArgs) -> Result<ExitCode> {
     let muscles = explained_muscles(&args.muscle, &x.fmcv);
     let j = ExplanationJson::new(&system, &x, &esv, &muscles, args.all);
     if let Some(path) = &args.plot {
-        if path.extension().and_then(|e| e.to_str()) != Some("svg") {
-            anyhow::bail!("--plot {}: write the plot as .svg", path.display());
-        }
-        let svg = crate::output::svg::plot(&plot_panels(&system, &x, &muscles));
-        crate::output::write_bytes(path, svg.as_bytes())?;
+        let Some(format) = crate::output::plot::Format::of(path) else {
+            anyhow::bail!("--plot {}: name the file .svg or .png", path.display());
+        };
+        let bytes = format.encode(&plot_panels(&system, &x, &muscles))?;
+        crate::output::write_bytes(path, &bytes)?;
     }
     if args.json {
         crate::outln!(

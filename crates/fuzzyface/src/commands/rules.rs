@@ -32,13 +32,16 @@ pub enum RulesCommand {
         #[arg(value_name = "DIR")]
         dir: PathBuf,
     },
-    /// Draw the membership functions of the rule base as SVG: one file per
+    /// Draw the membership functions of the rule base: one file per
     /// distinct variable (with the embedded tables, intensity.svg and
     /// contraction.svg).
     Plot {
         /// Output directory (created if missing).
         #[arg(long, value_name = "DIR")]
         out: PathBuf,
+        /// File format.
+        #[arg(long, value_enum, default_value = "svg")]
+        format: crate::output::plot::Format,
         /// Rule directory (`.table` or `.fll` files) instead of the embedded one.
         #[arg(long, value_name = "DIR")]
         rules: Option<PathBuf>,
@@ -119,13 +122,20 @@ pub fn rules(cmd: RulesCommand) -> Result<ExitCode> {
                 }
             }
         }
-        RulesCommand::Plot { out, rules } => {
+        RulesCommand::Plot { out, rules, format } => {
             let system = system_from(rules.as_deref(), None, Config::default())?;
+            let files = set_plots(&system)
+                .into_iter()
+                .map(|(name, panel)| {
+                    let bytes = format.encode(&[panel])?;
+                    Ok((format!("{name}.{}", format.extension()), bytes))
+                })
+                .collect::<Result<Vec<_>>>()?;
             let written = crate::output::write_files(
                 &out,
-                &set_plots(&system)
+                &files
                     .iter()
-                    .map(|(n, t)| (n.as_str(), t.as_str()))
+                    .map(|(n, b)| (n.as_str(), b.as_slice()))
                     .collect::<Vec<_>>(),
                 true,
             )?;
@@ -144,12 +154,12 @@ pub fn rules(cmd: RulesCommand) -> Result<ExitCode> {
     }
 }
 
-/// One SVG per distinct variable of the system's engines (same range and
-/// terms): `intensity.svg` for the one shared by every input,
-/// `contraction.svg` for the one shared by every output, else
-/// `input-NAME.svg` / `output-NAME.svg` after its first variable.
-fn set_plots(system: &expression::System) -> Vec<(String, String)> {
-    use crate::output::svg::{plot, Panel};
+/// One panel per distinct variable of the system's engines (same range
+/// and terms), and its file stem: `intensity` for the one shared by every
+/// input, `contraction` for the one shared by every output, else
+/// `input-NAME` / `output-NAME` after its first variable.
+fn set_plots(system: &expression::System) -> Vec<(String, crate::output::plot::Panel)> {
+    use crate::output::plot::Panel;
     type Group = (f64, f64, Vec<fuzzy::Term>, Vec<String>);
     let mut inputs: Vec<Group> = Vec::new();
     let mut outputs: Vec<Group> = Vec::new();
@@ -179,9 +189,9 @@ fn set_plots(system: &expression::System) -> Vec<(String, String)> {
         let one = groups.len() == 1;
         for (min, max, terms, names) in groups {
             let file = if one {
-                format!("{shared}.svg")
+                shared.to_string()
             } else {
-                format!("{kind}-{}.svg", names[0])
+                format!("{kind}-{}", names[0])
             };
             let title = if one {
                 format!("{shared}: every {kind} ({})", names.join(", "))
@@ -196,7 +206,7 @@ fn set_plots(system: &expression::System) -> Vec<(String, String)> {
                 fills: Vec::new(),
                 markers: Vec::new(),
             };
-            files.push((file, plot(&[panel])));
+            files.push((file, panel));
         }
     }
     files

@@ -7,8 +7,8 @@ mod atomic;
 pub mod gif;
 pub mod gltf;
 pub mod obj;
+pub mod plot;
 pub mod sheet;
-pub mod svg;
 
 use std::path::{Path, PathBuf};
 
@@ -49,7 +49,7 @@ impl Output {
 /// Writes `files` (name, text) into `dir`, creating it; unless `force`,
 /// refuses before writing anything when one of them exists. Returns the
 /// paths written, one per line.
-pub fn write_files(dir: &Path, files: &[(&str, &str)], force: bool) -> Result<String> {
+pub fn write_files<B: AsRef<[u8]>>(dir: &Path, files: &[(&str, B)], force: bool) -> Result<String> {
     if !force {
         let existing: Vec<String> = files
             .iter()
@@ -70,7 +70,7 @@ pub fn write_files(dir: &Path, files: &[(&str, &str)], force: bool) -> Result<St
     let mut written = String::new();
     for (name, text) in files {
         let path = dir.join(name);
-        write_bytes(&path, text.as_bytes())?;
+        write_bytes(&path, text.as_ref())?;
         written.push_str(&format!("{}\n", path.display()));
     }
     Ok(written)

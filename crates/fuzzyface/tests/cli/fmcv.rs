@@ -263,10 +263,10 @@ pub(crate) fn explain_reproduces_fmcv_rule_by_rule() {
     );
 }
 
-/// `explain --plot` and `rules plot` draw the sets as SVG (the same two
-/// files from the embedded tables and from their FLL export).
+/// `explain --plot` and `rules plot` draw the sets as SVG or PNG (the same
+/// two files from the embedded tables and from their FLL export).
 #[test]
-pub(crate) fn explain_and_rules_plot_write_svg() {
+pub(crate) fn explain_and_rules_plot_write_svg_and_png() {
     let dir = tempfile::tempdir().unwrap();
     let svg = dir.path().join("x.svg");
     run_ok(&[
@@ -288,16 +288,42 @@ pub(crate) fn explain_and_rules_plot_write_svg() {
         "title and marker of the blend's panel"
     );
     assert!(text.contains("blend-anger-disgust: disgust = 0.200"));
+    // The same plot as PNG, twice the size: the blend's centroid (0.2517
+    // on -0.2..1.2) is a dashed dark line in the last panel.
+    let png = dir.path().join("x.png");
+    run_ok(&[
+        "explain",
+        "--anger",
+        "0.8",
+        "--disgust",
+        "0.2",
+        "--muscle",
+        "m10",
+        "--plot",
+        png.to_str().unwrap(),
+    ]);
+    let img = render::Image::load_png(&png).unwrap();
+    let panels = text.matches(r#"font-weight="bold""#).count() as u32;
+    assert_eq!((img.width, img.height), (1280, 340 * panels));
+    let x = (2.0 * (44.0 + (0.2517 + 0.2) / 1.4 * 580.0)) as u32;
+    let top = 340 * (panels - 1);
+    let dark = (top + 68..top + 280)
+        .filter(|&y| (x - 2..=x + 2).any(|x| img.pixel(x, y)[0] < 0x50))
+        .count();
+    assert!(
+        (60..200).contains(&dark),
+        "{dark} dark rows on the centroid's column"
+    );
     let o = run(&[
         "explain",
         "--anger",
         "0.8",
         "--plot",
-        dir.path().join("x.png").to_str().unwrap(),
+        dir.path().join("x.jpg").to_str().unwrap(),
     ]);
     assert_eq!(o.status.code(), Some(2));
     assert!(
-        stderr(&o).contains("write the plot as .svg"),
+        stderr(&o).contains("name the file .svg or .png"),
         "{}",
         stderr(&o)
     );
@@ -327,5 +353,18 @@ pub(crate) fn explain_and_rules_plot_write_svg() {
         for term in [">vl<", ">l<", ">m<", ">h<", ">vh<"] {
             assert!(intensity.contains(term), "{name}: {term}");
         }
+    }
+    let out = dir.path().join("plots-png");
+    run_ok(&[
+        "rules",
+        "plot",
+        "--format",
+        "png",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    for f in ["contraction.png", "intensity.png"] {
+        let img = render::Image::load_png(&out.join(f)).unwrap();
+        assert_eq!((img.width, img.height), (1280, 340), "{f}");
     }
 }
