@@ -268,18 +268,21 @@ pub(crate) fn explain_reproduces_fmcv_rule_by_rule() {
 #[test]
 pub(crate) fn explain_and_rules_plot_write_svg_and_png() {
     let dir = tempfile::tempdir().unwrap();
+    let plot = |path: &std::path::Path| {
+        run_ok(&[
+            "explain",
+            "--anger",
+            "0.8",
+            "--disgust",
+            "0.2",
+            "--muscle",
+            "m10",
+            "--plot",
+            path.to_str().unwrap(),
+        ])
+    };
     let svg = dir.path().join("x.svg");
-    run_ok(&[
-        "explain",
-        "--anger",
-        "0.8",
-        "--disgust",
-        "0.2",
-        "--muscle",
-        "m10",
-        "--plot",
-        svg.to_str().unwrap(),
-    ]);
+    plot(&svg);
     let text = std::fs::read_to_string(&svg).unwrap();
     assert!(text.starts_with("<svg") && text.trim_end().ends_with("</svg>"));
     assert_eq!(
@@ -291,17 +294,7 @@ pub(crate) fn explain_and_rules_plot_write_svg_and_png() {
     // The same plot as PNG, twice the size: the blend's centroid (0.2517
     // on -0.2..1.2) is a dashed dark line in the last panel.
     let png = dir.path().join("x.png");
-    run_ok(&[
-        "explain",
-        "--anger",
-        "0.8",
-        "--disgust",
-        "0.2",
-        "--muscle",
-        "m10",
-        "--plot",
-        png.to_str().unwrap(),
-    ]);
+    plot(&png);
     let img = render::Image::load_png(&png).unwrap();
     let panels = text.matches(r#"font-weight="bold""#).count() as u32;
     assert_eq!((img.width, img.height), (1280, 340 * panels));
