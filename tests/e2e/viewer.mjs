@@ -187,6 +187,13 @@ try {
   await page.click("#say-apply");
   await page.waitForFunction(() => window.viewer.timeline.frames.every((f) => f.speech === 0), null, { timeout: 10000 });
   const [quietJaw, quiet] = await mouthAt(vowel.time);
+  // A viseme track file instead of text: the repository's example.
+  await page.setInputFiles("#visemes-file", new URL("../../examples/visemes.txt", import.meta.url).pathname);
+  await page.waitForFunction(() => window.viewer.timeline.frames.some((f) => f.speech > 0), null, { timeout: 10000 });
+  const tracked = await page.evaluate(() => window.viewer.timeline.frames.filter((f) => f.speech === 1).length);
+  if (tracked < 10) fail(`the example viseme track speaks in only ${tracked} frames`);
+  await page.setInputFiles("#visemes-file", []);
+  await page.waitForFunction(() => window.viewer.timeline.frames.every((f) => f.speech === 0), null, { timeout: 10000 });
   const mouthMoved = differs(spoken, quiet);
   if (!(vowel.speech === 1 && spokenJaw > 0.3 && spokenJaw > quietJaw + 0.2 && mouthMoved > 200))
     fail(`speaking: at ${vowel.time} s the jaw is ${spokenJaw} (unspoken ${quietJaw}, ${silentFrames[vowel.k]}), ${mouthMoved} colour values changed (${spoken.length}, ${quiet.length} values, ${spoken.slice(0, 8)}, lost ${await page.evaluate(() => gl.isContextLost())})`);
