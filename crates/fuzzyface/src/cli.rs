@@ -37,6 +37,9 @@ pub enum Command {
     Export(ExportArgs),
     /// Compute the FMCV of one ESV, or of a stream of ESVs with --jsonl.
     Fmcv(FmcvArgs),
+    /// Stream ARKit blendshape weights over OSC (VMC protocol or plain OSC)
+    /// to an avatar app, from a timeline or from ESV lines on stdin.
+    Stream(StreamArgs),
     /// Explain the FMCV of one ESV rule by rule: the mode selection, and per
     /// muscle the collections, fired rules, aggregated set and centroid.
     Explain(ExplainArgs),
@@ -77,6 +80,7 @@ pub fn run() -> ExitCode {
         Some(Command::Serve(args)) => serve(&args),
         Some(Command::Export(args)) => export(&args),
         Some(Command::Fmcv(args)) => fmcv(&args),
+        Some(Command::Stream(args)) => crate::commands::stream::run(&args),
         Some(Command::Explain(args)) => explain(&args),
         Some(Command::Rules(cmd)) => rules(cmd),
         Some(Command::Examples(args)) => examples(&args),

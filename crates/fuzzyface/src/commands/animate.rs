@@ -5,7 +5,6 @@ use std::process::ExitCode;
 
 use anyhow::Result;
 use clap::Args;
-use expression::{Timeline, VisemeTrack};
 
 use crate::commands::*;
 
@@ -28,22 +27,8 @@ pub struct AnimateArgs {
     pub supersample: u32,
     #[command(flatten)]
     pub display: DisplayArgs,
-    /// Viseme track (`TIME VISEME` lines); `fuzzyface examples` writes one.
-    #[arg(long, value_name = "TRACK", conflicts_with = "say")]
-    pub visemes: Option<PathBuf>,
-    /// Say this English text (read into visemes by spelling rules); a
-    /// --visemes track from an aligner or TTS is more exact.
-    #[arg(long, value_name = "TEXT")]
-    pub say: Option<String>,
-    /// When --say starts, in seconds.
-    #[arg(
-        long,
-        value_name = "SECONDS",
-        default_value_t = 0.0,
-        requires = "say",
-        allow_negative_numbers = true
-    )]
-    pub say_at: f64,
+    #[command(flatten)]
+    pub speech: SpeechArgs,
     /// Also write one JSON line per frame: time, felt and displayed ESV,
     /// mode, speech weight and FMCV.
     #[arg(long, value_name = "FILE")]
@@ -63,28 +48,17 @@ pub fn animate(args: &AnimateArgs) -> Result<ExitCode> {
     use crate::animate::*;
     use crate::output::{write, write_track, Output};
     let output = Output::from_path(&args.out)?;
-    let timeline = Timeline::load(&args.timeline).map_err(|e| anyhow::anyhow!("{e}"))?;
-    crate::animate::check_length(&timeline, args.fps)
-        .map_err(|e| anyhow::anyhow!("{}: {e}", args.timeline.display()))?;
     let opts = crate::figures::options(args.size, args.supersample, false)
         .map_err(|e| anyhow::anyhow!("--size/--supersample: {e}"))?;
     let display = args.display.load()?;
-    let visemes = match (&args.visemes, &args.say) {
-        (Some(p), _) => Some(VisemeTrack::load(p).map_err(|e| anyhow::anyhow!("--visemes: {e}"))?),
-        (None, Some(text)) => Some(
-            VisemeTrack::from_text(text, args.say_at)
-                .map_err(|e| anyhow::anyhow!("--say/--say-at: {e}"))?,
-        ),
-        (None, None) => None,
-    };
     let system = system(&args.system)?;
-    let script = Script {
-        system: &system,
-        timeline: &timeline,
-        display: display.as_ref(),
-        visemes: visemes.as_ref(),
-    };
-    let states = script.states(args.fps);
+    let states = timeline_states(
+        &args.timeline,
+        args.fps,
+        &system,
+        display.as_ref(),
+        &args.speech,
+    )?;
     if let Some(p) = &args.fmcv_out {
         write_track(p, &states, args.output)?;
     }

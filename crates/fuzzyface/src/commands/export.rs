@@ -5,7 +5,6 @@ use std::process::ExitCode;
 
 use anyhow::{bail, Result};
 use clap::Args;
-use expression::{Timeline, VisemeTrack};
 
 use crate::commands::*;
 use crate::params::ExportFormat;
@@ -26,9 +25,9 @@ pub struct ExportArgs {
     /// Animation frames per second (with --timeline).
     #[arg(long, default_value_t = 25, value_parser = crate::params::fps, allow_negative_numbers = true)]
     pub fps: u32,
-    /// Viseme track for the animation (with --timeline).
-    #[arg(long, value_name = "TRACK", requires = "timeline")]
-    pub visemes: Option<PathBuf>,
+    /// Speech in the animation (with --timeline).
+    #[command(flatten)]
+    pub speech: SpeechArgs,
     #[command(flatten)]
     pub display: DisplayArgs,
     #[command(flatten)]
@@ -39,6 +38,9 @@ pub struct ExportArgs {
 }
 
 pub fn export(args: &ExportArgs) -> Result<ExitCode> {
+    if args.speech.is_set() && args.timeline.is_none() {
+        anyhow::bail!("--visemes and --say speak in an animation: add --timeline FILE");
+    }
     let want = match args.format {
         ExportFormat::Glb => "glb",
         ExportFormat::Obj => "obj",
@@ -60,20 +62,7 @@ pub fn export(args: &ExportArgs) -> Result<ExitCode> {
     let pose = if let Some(settings) = &args.fmcv {
         settings.pose()
     } else if let Some(tl) = &args.timeline {
-        let timeline = Timeline::load(tl).map_err(|e| anyhow::anyhow!("{e}"))?;
-        crate::animate::check_length(&timeline, args.fps)
-            .map_err(|e| anyhow::anyhow!("{}: {e}", tl.display()))?;
-        let visemes = match &args.visemes {
-            Some(p) => Some(VisemeTrack::load(p).map_err(|e| anyhow::anyhow!("--visemes: {e}"))?),
-            None => None,
-        };
-        let script = crate::animate::Script {
-            system: &system,
-            timeline: &timeline,
-            display: display.as_ref(),
-            visemes: visemes.as_ref(),
-        };
-        let states = script.states(args.fps);
+        let states = timeline_states(tl, args.fps, &system, display.as_ref(), &args.speech)?;
         let times: Vec<f32> = states.iter().map(|s| s.time as f32).collect();
         let poses: Vec<face::Pose> = states
             .iter()

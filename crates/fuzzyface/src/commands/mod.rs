@@ -23,6 +23,7 @@ pub mod fmcv;
 pub mod render;
 pub mod rules;
 pub mod serve;
+pub mod stream;
 
 pub use animate::*;
 pub use demo::*;
@@ -33,6 +34,7 @@ pub use fmcv::*;
 pub use render::*;
 pub use rules::*;
 pub use serve::*;
+pub use stream::{Protocol, StreamArgs};
 
 #[derive(Args, Clone)]
 pub struct SystemArgs {
@@ -55,6 +57,71 @@ pub struct SystemArgs {
     /// between modes near the threshold and near ties.
     #[arg(long)]
     pub strict_paper: bool,
+}
+
+/// Every frame of the timeline at `path` at `fps`, with display rules and
+/// speech: what `animate`, `export --timeline` and `stream --timeline`
+/// show. Errors name the file.
+pub fn timeline_states(
+    path: &Path,
+    fps: u32,
+    system: &System,
+    display: Option<&DisplayRules>,
+    speech: &SpeechArgs,
+) -> Result<Vec<crate::animate::FrameState>> {
+    let timeline = expression::Timeline::load(path).map_err(|e| anyhow::anyhow!("{e}"))?;
+    crate::animate::check_length(&timeline, fps)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+    let visemes = speech.load()?;
+    Ok(crate::animate::Script {
+        system,
+        timeline: &timeline,
+        display,
+        visemes: visemes.as_ref(),
+    }
+    .states(fps))
+}
+
+/// Speech over a timeline: a viseme track, or text read into one.
+#[derive(Args, Default, Clone)]
+pub struct SpeechArgs {
+    /// Viseme track (`TIME VISEME` lines); `fuzzyface examples` writes one.
+    #[arg(long, value_name = "TRACK", conflicts_with = "say")]
+    pub visemes: Option<PathBuf>,
+    /// Say this English text (read into visemes by spelling rules); a
+    /// --visemes track from an aligner or TTS is more exact.
+    #[arg(long, value_name = "TEXT")]
+    pub say: Option<String>,
+    /// When --say starts, in seconds.
+    #[arg(
+        long,
+        value_name = "SECONDS",
+        default_value_t = 0.0,
+        requires = "say",
+        allow_negative_numbers = true
+    )]
+    pub say_at: f64,
+}
+
+impl SpeechArgs {
+    /// The track the flags ask for, if any.
+    pub fn load(&self) -> Result<Option<expression::VisemeTrack>> {
+        use expression::VisemeTrack;
+        Ok(match (&self.visemes, &self.say) {
+            (Some(p), _) => {
+                Some(VisemeTrack::load(p).map_err(|e| anyhow::anyhow!("--visemes: {e}"))?)
+            }
+            (None, Some(text)) => Some(
+                VisemeTrack::from_text(text, self.say_at)
+                    .map_err(|e| anyhow::anyhow!("--say/--say-at: {e}"))?,
+            ),
+            (None, None) => None,
+        })
+    }
+
+    pub fn is_set(&self) -> bool {
+        self.visemes.is_some() || self.say.is_some()
+    }
 }
 
 #[derive(Args, Default, Clone)]

@@ -3,9 +3,18 @@
 //! skinned joint, the pose as default weights and optionally a timeline as
 //! an animation.
 //!
-//! glTF layout: node 0 `face` (the mesh, skinned), node 1 `head` (root
-//! joint), its child node 2 `jaw` at the temporomandibular pivot, rotated
-//! about `+x`. Vertex weights are `(1 - w, w)` on (`head`, `jaw`) with `w`
+//! Units are metres, as glTF asks ([`METRES_PER_CM`] is baked into the
+//! positions, displacements and the jaw's pivot, not put on a node). Each
+//! target carries POSITION, NORMAL and (where the muscle wrinkles the skin)
+//! COLOR_0 deltas: the normal delta is the normal of the rest mesh with
+//! that field at full contraction minus the rest normal, so real-time
+//! viewers shade moved skin (they blend normals linearly, then normalise).
+//!
+//! glTF layout: node 0 `fuzzyface_head` (the mesh, skinned; a scene root,
+//! as a skinned mesh should be), node 1 `head` (root joint), its child node
+//! 2 `jaw` at the temporomandibular pivot, rotated about `+x`, and node 3
+//! `fuzzyface_rig` holding the joints (what an importer makes an armature
+//! of). The skin is `fuzzyface_rig` too. Vertex weights are `(1 - w, w)` on (`head`, `jaw`) with `w`
 //! the face's jaw weight. Morph targets are applied before skinning, as our
 //! deformation applies the muscles before the jaw, so the muscles are
 //! exact; the jaw differs from our rotation by angle `w · θ` only where
@@ -27,6 +36,12 @@ const ELEMENT_ARRAY_BUFFER: u32 = 34963;
 /// Largest distance between the skinned jaw of the glTF and our own jaw
 /// rotation, in cm, over the whole jaw range (tested).
 pub const JAW_TOLERANCE_CM: f32 = 0.1;
+
+/// glTF is in metres; the face is in centimetres.
+pub const METRES_PER_CM: f32 = 0.01;
+
+/// Normal deltas shorter than this are left out of a target.
+const NORMAL_EPSILON: f32 = 1e-5;
 
 /// Names of the morph targets, in order: each of the 17 muscles, left then
 /// right.
@@ -204,7 +219,8 @@ pub fn glb(face: &Face, pose: &Pose, clip: Option<Clip>) -> Vec<u8> {
     };
     let normals = unit_normals(&mesh.positions, &mesh.triangles);
     let colors: Vec<Vec3> = mesh.colors.iter().map(|c| linear(*c)).collect();
-    let position = bin.vec3(&mesh.positions, Some(ARRAY_BUFFER), true);
+    let metres: Vec<Vec3> = mesh.positions.iter().map(|p| *p * METRES_PER_CM).collect();
+    let position = bin.vec3(&metres, Some(ARRAY_BUFFER), true);
     let normal = bin.vec3(&normals, Some(ARRAY_BUFFER), false);
     let color = bin.vec3(&colors, Some(ARRAY_BUFFER), false);
     // Skinning: joint 0 the head, joint 1 the jaw.
@@ -245,10 +261,34 @@ pub fn glb(face: &Face, pose: &Pose, clip: Option<Clip>) -> Vec<u8> {
     let indices = bin.accessor(json!({"bufferView": view, "componentType": UNSIGNED_INT, "count": mesh.triangles.len() * 3, "type": "SCALAR"}));
     // One sparse morph target per muscle and side.
     let mut targets = Vec::new();
+    let (mut posed, mut posed_normals) = (Vec::new(), Vec::new());
     for m in expression::Muscle::FACIAL.iter() {
         for s in Side::BOTH {
             let f = face.field(*m, s);
-            let mut target = json!({"POSITION": bin.sparse_vec3(n, &f.vertices, &f.displacements)});
+            let d: Vec<Vec3> = f.displacements.iter().map(|d| *d * METRES_PER_CM).collect();
+            let mut target = json!({"POSITION": bin.sparse_vec3(n, &f.vertices, &d)});
+            // The normals of the rest mesh with this field at 1 (the
+            // muscles' region only; without the jaw).
+            posed.clear();
+            posed.extend_from_slice(&mesh.positions);
+            for (&v, d) in f.vertices.iter().zip(&f.displacements) {
+                posed[v as usize] += *d;
+            }
+            face.normals_into(&Pose::NEUTRAL, &posed, &mut posed_normals);
+            let (nv, nd): (Vec<u32>, Vec<Vec3>) = posed_normals
+                .iter()
+                .zip(&normals)
+                .enumerate()
+                .filter_map(|(v, (p, r))| {
+                    let d = if *p == Vec3::ZERO {
+                        Vec3::ZERO
+                    } else {
+                        *p - *r
+                    };
+                    (d.length() > NORMAL_EPSILON).then_some((v as u32, d))
+                })
+                .unzip();
+            target["NORMAL"] = json!(bin.sparse_vec3(n, &nv, &nd));
             // The wrinkles as a colour target: each darkened vertex's
             // linear colour at full contraction minus its rest colour.
             let (wv, wd) = face.wrinkle(*m, s);
@@ -266,7 +306,7 @@ pub fn glb(face: &Face, pose: &Pose, clip: Option<Clip>) -> Vec<u8> {
             targets.push(target);
         }
     }
-    let pivot = face.jaw_pivot();
+    let pivot = face.jaw_pivot() * METRES_PER_CM;
     let ibm: Vec<f32> = Mat4::IDENTITY
         .to_cols_array()
         .into_iter()
@@ -277,20 +317,21 @@ pub fn glb(face: &Face, pose: &Pose, clip: Option<Clip>) -> Vec<u8> {
     let mut root = json!({
         "asset": {"version": "2.0", "generator": concat!("fuzzyface ", env!("CARGO_PKG_VERSION"))},
         "scene": 0,
-        "scenes": [{"name": "fuzzyface", "nodes": [0, 1]}],
+        "scenes": [{"name": "fuzzyface", "nodes": [0, 3]}],
         "nodes": [
-            {"name": "face", "mesh": 0, "skin": 0},
+            {"name": "fuzzyface_head", "mesh": 0, "skin": 0},
             {"name": "head", "children": [2]},
             {"name": "jaw", "translation": pivot.to_array(), "rotation": q.to_array()},
+            {"name": "fuzzyface_rig", "children": [1]},
         ],
-        "skins": [{"name": "jaw", "joints": [1, 2], "skeleton": 1, "inverseBindMatrices": ibm}],
+        "skins": [{"name": "fuzzyface_rig", "joints": [1, 2], "skeleton": 1, "inverseBindMatrices": ibm}],
         "materials": [{
             "name": "vertex colours",
             "pbrMetallicRoughness": {"baseColorFactor": [1.0, 1.0, 1.0, 1.0], "metallicFactor": 0.0, "roughnessFactor": 0.65},
             "doubleSided": true
         }],
         "meshes": [{
-            "name": "face",
+            "name": "fuzzyface_head",
             "primitives": [{
                 "attributes": {"POSITION": position, "NORMAL": normal, "COLOR_0": color, "JOINTS_0": joints, "WEIGHTS_0": weights_acc},
                 "indices": indices,
@@ -301,7 +342,7 @@ pub fn glb(face: &Face, pose: &Pose, clip: Option<Clip>) -> Vec<u8> {
             "extras": {"targetNames": target_names()}
         }],
         "extras": {
-            "units": "centimetres",
+            "units": "metres",
             "axes": "+x subject's left, +y up, +z out of the face",
             "jaw": format!("node `jaw` rotates about +x by jaw x {MAX_JAW_DEGREES} degrees; skinning matches fuzzyface's jaw to {JAW_TOLERANCE_CM} cm")
         }

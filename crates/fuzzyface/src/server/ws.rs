@@ -28,6 +28,9 @@ enum Frames {
     /// The pose's 35 morph weights and 34 wrinkle weights, for a client
     /// that poses the face itself from `/api/rig` (under 1 KB).
     Weights,
+    /// A text message: mode, emotions and the 52 ARKit weights, for web
+    /// avatars with ARKit blendshapes.
+    Arkit,
 }
 
 #[derive(Deserialize)]
@@ -44,9 +47,12 @@ pub(super) async fn ws(
     let frames = match query(q)?.frames.as_deref() {
         None | Some("vertices") => Frames::Vertices,
         Some("weights") => Frames::Weights,
+        Some("arkit") => Frames::Arkit,
         Some(other) => {
             return Err(ApiError::bad(
-                format!("query `frames`: `{other}` is not a frame kind; use vertices or weights"),
+                format!(
+                    "query `frames`: `{other}` is not a frame kind; use vertices, weights or arkit"
+                ),
                 Some("frames"),
             ))
         }
@@ -142,6 +148,10 @@ async fn session(state: Arc<AppState>, mut socket: WebSocket, frames: Frames) {
         } else {
             match parse_input(text.as_bytes()) {
                 Err(e) => Message::Text(e.json().into()),
+                // Cheap: no vertices, answered here.
+                Ok(input) if frames == Frames::Arkit => {
+                    Message::Text(arkit_line(&state, &input).into())
+                }
                 Ok(input) => {
                     let worker = state.clone();
                     let mut b = buffers.take().unwrap_or_default();
@@ -159,6 +169,23 @@ async fn session(state: Arc<AppState>, mut socket: WebSocket, frames: Frames) {
         let sent = tokio::time::timeout(state.limits.send_timeout, socket.send(reply)).await;
         if !matches!(sent, Ok(Ok(()))) {
             return;
+        }
+    }
+}
+
+/// The text frame of [`Frames::Arkit`]: the line `/api/fmcv?output=arkit`
+/// answers.
+fn arkit_line(state: &AppState, input: &Input) -> String {
+    match input {
+        Input::Esv(felt) => {
+            let (shown, x) = evaluate(state, felt);
+            expression_line(state, felt, &shown, &x, crate::wire::Outputs::Arkit).text()
+        }
+        Input::Muscles(settings) => {
+            let fmcv = settings.fmcv();
+            let mut line = Line::muscles(&fmcv, None);
+            line.retargeted.sel = crate::wire::Outputs::Arkit;
+            line.text()
         }
     }
 }

@@ -81,6 +81,13 @@ pub(crate) fn gltf_pose(path: &Path) -> Vec<[f32; 3]> {
         .collect()
 }
 
+/// A GLB's JSON and binary chunks.
+pub(crate) fn glb_parts(bytes: &[u8]) -> (Value, &[u8]) {
+    let json_len = u32::from_le_bytes(bytes[12..16].try_into().unwrap()) as usize;
+    let json: Value = serde_json::from_slice(&bytes[20..20 + json_len]).unwrap();
+    (json, &bytes[20 + json_len + 8..])
+}
+
 /// A float accessor of a GLB as dense VEC3 values (sparse ones expanded
 /// over zeros), read straight from the JSON and the binary chunk.
 pub(crate) fn glb_vec3(json: &Value, bin: &[u8], accessor: usize) -> Vec<[f32; 3]> {
@@ -120,9 +127,7 @@ pub(crate) fn glb_colour_targets_carry_the_wrinkles() {
     let out = dir.path().join("rest.glb");
     run_ok(&["export", "--format", "glb", "-o", out.to_str().unwrap()]);
     let bytes = std::fs::read(&out).unwrap();
-    let json_len = u32::from_le_bytes(bytes[12..16].try_into().unwrap()) as usize;
-    let json: Value = serde_json::from_slice(&bytes[20..20 + json_len]).unwrap();
-    let bin = &bytes[20 + json_len + 8..];
+    let (json, bin) = glb_parts(&bytes);
     let prim = &json["meshes"][0]["primitives"][0];
     let base = glb_vec3(
         &json,
@@ -174,6 +179,79 @@ pub(crate) fn glb_colour_targets_carry_the_wrinkles() {
     validate_gltf(&[&out]);
 }
 
+/// The glb is in metres (a 27 cm head is 0.27 high), with distinct names,
+/// and each target's NORMAL delta turns the rest normals into the normals
+/// of that muscle alone at full contraction.
+#[test]
+pub(crate) fn glb_is_in_metres_with_normal_targets_and_names() {
+    use face::{Face, Pose, Side};
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("rest.glb");
+    run_ok(&["export", "--format", "glb", "-o", out.to_str().unwrap()]);
+    let bytes = std::fs::read(&out).unwrap();
+    let (json, bin) = glb_parts(&bytes);
+    let prim = &json["meshes"][0]["primitives"][0];
+    let pos = &json["accessors"][prim["attributes"]["POSITION"].as_u64().unwrap() as usize];
+    let height = pos["max"][1].as_f64().unwrap() - pos["min"][1].as_f64().unwrap();
+    assert!((0.2..0.5).contains(&height), "the mesh is {height} high");
+    assert_eq!(json["extras"]["units"], "metres");
+    let names: Vec<&str> = json["nodes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|n| n["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(names, ["fuzzyface_head", "head", "jaw", "fuzzyface_rig"]);
+    assert_eq!(json["meshes"][0]["name"], "fuzzyface_head");
+    assert_eq!(json["skins"][0]["name"], "fuzzyface_rig");
+    let base = glb_vec3(
+        &json,
+        bin,
+        prim["attributes"]["NORMAL"].as_u64().unwrap() as usize,
+    );
+    let face = Face::new();
+    let targets = json["meshes"][0]["extras"]["targetNames"]
+        .as_array()
+        .unwrap();
+    for (t, name) in targets.iter().enumerate() {
+        let name = name.as_str().unwrap();
+        let (id, side) = name.rsplit_once('_').unwrap();
+        let m = expression::Muscle::parse(id).unwrap();
+        if m.is_brow_lowerer() {
+            continue; // their weight 1 is not contraction 1 (the gain)
+        }
+        let side = if side == "left" {
+            Side::Left
+        } else {
+            Side::Right
+        };
+        let delta = glb_vec3(
+            &json,
+            bin,
+            prim["targets"][t]["NORMAL"].as_u64().unwrap() as usize,
+        );
+        let mut a = Pose::NEUTRAL;
+        a.set(m, Some(side), 1.0);
+        let posed = face.deform(&a);
+        let mut ours = Vec::new();
+        face.normals_into(&a, &posed, &mut ours);
+        let mut turned = 0;
+        for (v, n) in ours.iter().enumerate() {
+            if *n == glam::Vec3::ZERO {
+                continue;
+            }
+            let theirs = glam::Vec3::from(base[v]) + glam::Vec3::from(delta[v]);
+            assert!(
+                (theirs - *n).length() < 2e-5,
+                "{name}: vertex {v}: {theirs} vs {n}"
+            );
+            turned += (glam::Vec3::from(delta[v]).length() > 1e-3) as usize;
+        }
+        assert!(turned > 20, "{name} turns only {turned} normals");
+    }
+    validate_gltf(&[&out]);
+}
+
 #[test]
 pub(crate) fn glb_morph_targets_and_jaw_reproduce_our_pose_and_validate() {
     use face::{Face, Pose, Side};
@@ -220,7 +298,11 @@ pub(crate) fn glb_morph_targets_and_jaw_reproduce_our_pose_and_validate() {
             out.to_str().unwrap(),
         ]);
         let ours = face.deform(&a);
-        let theirs = gltf_pose(&out);
+        // glTF is in metres.
+        let theirs: Vec<[f32; 3]> = gltf_pose(&out)
+            .into_iter()
+            .map(|p| p.map(|c| c * 100.0))
+            .collect();
         assert_eq!(ours.len(), theirs.len());
         for (v, (p, q)) in ours.iter().zip(&theirs).enumerate() {
             let d = (*p - glam::Vec3::from(*q)).length();

@@ -13,6 +13,7 @@ mod parity;
 mod renders;
 mod rules;
 mod server;
+mod stream;
 
 // Helpers defined in one topic and used in another (`Server`, `load`, ...).
 use {animation::*, fmcv::*, oracle::*, renders::*, server::*};

@@ -610,7 +610,22 @@ pub(crate) fn websocket_weights_frames_and_the_rig() {
     };
     assert_eq!(r.status(), 400);
     let body = String::from_utf8_lossy(r.body().as_deref().unwrap_or_default()).to_string();
-    assert!(body.contains("use vertices or weights"), "{body}");
+    assert!(body.contains("use vertices, weights or arkit"), "{body}");
+    // ARKit weights for web avatars: text frames, as /api/fmcv?output=arkit.
+    let ws_url = s.url.replace("http://", "ws://") + "/ws?frames=arkit";
+    let mut ws = tungstenite::connect(ws_url).expect("connect").0;
+    let esv = r#"{"happiness": 0.8, "surprise": 0.4}"#;
+    ws.send(Message::text(esv)).unwrap();
+    let Message::Text(t) = ws.read().unwrap() else {
+        panic!("expected a text frame")
+    };
+    let (status, _, body) = s.post("/api/fmcv?output=arkit", esv);
+    assert_eq!(status, 200);
+    assert_eq!(json_of(t.as_bytes()), json_of(&body));
+    assert_eq!(
+        json_of(t.as_bytes())["arkit"].as_object().unwrap().len(),
+        52
+    );
 
     let r = ureq::get(&format!("{}/api/rig", s.url)).call().unwrap();
     assert_eq!(r.content_type(), "application/octet-stream");

@@ -1,0 +1,206 @@
+//! `fuzzyface stream`, heard by an independent OSC receiver (python-osc,
+//! `scripts/oracle/osc_receiver.py`) on loopback.
+
+use super::*;
+
+/// One datagram: its receive time (s) and its messages `(address, args)`.
+type Datagram = (f64, Vec<(String, Vec<Value>)>);
+
+/// A receiver listening on a free port; `frames()` waits for its report.
+struct Receiver {
+    child: std::process::Child,
+    port: u16,
+}
+
+impl Receiver {
+    fn start() -> Receiver {
+        use std::io::BufRead;
+        let mut child = Command::new(python())
+            .arg(workspace().join("scripts/oracle/osc_receiver.py"))
+            .args(["1.5", "60"])
+            .stdout(Stdio::piped())
+            .spawn()
+            .expect("start the OSC receiver");
+        let mut line = String::new();
+        std::io::BufReader::new(child.stdout.as_mut().unwrap())
+            .read_line(&mut line)
+            .unwrap();
+        let port = line.trim().parse().expect("the receiver's port");
+        Receiver { child, port }
+    }
+
+    /// Each datagram: its receive time and messages `[address, args]`.
+    fn frames(self) -> Vec<Datagram> {
+        let out = self.child.wait_with_output().unwrap();
+        let v: Value = serde_json::from_slice(&out.stdout).expect("the receiver's JSON");
+        v.as_array()
+            .unwrap()
+            .iter()
+            .map(|f| {
+                let msgs = f["messages"]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|m| {
+                        (
+                            m[0].as_str().unwrap().to_string(),
+                            m[1].as_array().unwrap().clone(),
+                        )
+                    })
+                    .collect();
+                (f["t"].as_f64().unwrap(), msgs)
+            })
+            .collect()
+    }
+}
+
+const TIMELINE: &str = "duration = 1.5\n[[key]]\ntime = 0.0\nhappiness = 0.0\n[[key]]\ntime = 1.5\nhappiness = 0.9\n[[episode]]\nemotion = \"surprise\"\nonset = 0.2\napex = 0.6\noffset = 0.9\npeak = 0.8\n";
+
+/// A timeline over VMC: one bundle a frame of the 52 ARKit names in
+/// Apple's order then Apply, the values `animate --fmcv-out --output arkit`
+/// gives for the same frames, at the asked rate; and as `/arkit/<name>`.
+#[test]
+pub(crate) fn stream_sends_arkit_weights_over_vmc_and_osc() {
+    let dir = tempfile::tempdir().unwrap();
+    let timeline = dir.path().join("t.toml");
+    std::fs::write(&timeline, TIMELINE).unwrap();
+    let tl = timeline.to_str().unwrap();
+    // What the frames should carry.
+    let track = dir.path().join("track.jsonl");
+    run_ok(&[
+        "animate",
+        tl,
+        "--fps",
+        "20",
+        "--size",
+        "16",
+        "--output",
+        "arkit",
+        "--fmcv-out",
+        track.to_str().unwrap(),
+        "-o",
+        dir.path().join("a.gif").to_str().unwrap(),
+    ]);
+    let want: Vec<Value> = std::fs::read_to_string(&track)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str::<Value>(l).unwrap()["arkit"].clone())
+        .collect();
+    assert_eq!(want.len(), 31);
+    let names: Vec<String> = want[0].as_object().unwrap().keys().cloned().collect();
+    assert_eq!(names.len(), 52);
+
+    let rx = Receiver::start();
+    let osc = format!("127.0.0.1:{}", rx.port);
+    let o = run_ok(&["stream", "--osc", &osc, "--timeline", tl, "--rate", "20"]);
+    assert!(
+        stdout(&o).starts_with("sent 31 frames of 52 ARKit weights to 127.0.0.1:"),
+        "{}",
+        stdout(&o)
+    );
+    let frames = rx.frames();
+    assert_eq!(frames.len(), 31, "datagrams received");
+    for (k, (_, msgs)) in frames.iter().enumerate() {
+        assert_eq!(msgs.len(), 53, "frame {k}");
+        assert_eq!(msgs[52], ("/VMC/Ext/Blend/Apply".to_string(), vec![]));
+        for (i, (addr, args)) in msgs[..52].iter().enumerate() {
+            assert_eq!(addr, "/VMC/Ext/Blend/Val");
+            // The receiver's names come in Apple's order.
+            let name = args[0].as_str().unwrap();
+            assert_eq!(name, expression_arkit_name(i));
+            let got = args[1].as_f64().unwrap();
+            let expected = want[k][name].as_f64().unwrap() as f32 as f64;
+            assert!(
+                (got - expected).abs() < 1e-6,
+                "frame {k} {name}: {got} vs {expected}"
+            );
+        }
+    }
+    // Something moves: the smile grows, surprise comes and goes.
+    let smile = |k: usize| frames[k].1[23].1[1].as_f64().unwrap();
+    assert!(
+        smile(30) > smile(0) + 0.3,
+        "mouthSmileLeft {} -> {}",
+        smile(0),
+        smile(30)
+    );
+    // The rate: 30 intervals of 50 ms (loose: a loaded machine delays some).
+    let span = frames[30].0 - frames[0].0;
+    assert!(
+        (1.2..2.2).contains(&span),
+        "31 frames at 20/s took {span} s"
+    );
+
+    let rx = Receiver::start();
+    let osc = format!("127.0.0.1:{}", rx.port);
+    run_ok(&[
+        "stream",
+        "--osc",
+        &osc,
+        "--timeline",
+        tl,
+        "--rate",
+        "10",
+        "--protocol",
+        "arkit-osc",
+    ]);
+    let frames = rx.frames();
+    assert_eq!(frames.len(), 16);
+    let (addr, args) = &frames[15].1[23];
+    assert_eq!(addr, "/arkit/mouthSmileLeft");
+    assert_eq!(args.len(), 1);
+    assert!(
+        (args[0].as_f64().unwrap() - want[30]["mouthSmileLeft"].as_f64().unwrap()).abs() < 1e-6
+    );
+}
+
+fn expression_arkit_name(i: usize) -> &'static str {
+    expression::ARKIT[i]
+}
+
+/// ESV lines from stdin: the newest is sent at each tick; a bad line is
+/// reported with its number and skipped (exit status 1); bad flags name
+/// themselves.
+#[test]
+pub(crate) fn stream_reads_esv_lines_and_reports_bad_ones() {
+    let rx = Receiver::start();
+    let osc = format!("127.0.0.1:{}", rx.port);
+    let o = run_stdin(
+        &["stream", "--osc", &osc, "--jsonl", "--rate", "50"],
+        "{\"anger\": 0.8}\n{\"anger\": 7}\n{\"happiness\": 0.9}\n",
+    );
+    no_panic(&o);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("stdin line 2: "), "{}", stderr(&o));
+    assert!(stderr(&o).contains("anger"), "{}", stderr(&o));
+    let frames = rx.frames();
+    assert!(!frames.is_empty());
+    // The last frame is the happy face.
+    let last = &frames.last().unwrap().1;
+    let smile = last[23].1[1].as_f64().unwrap();
+    let want = json(&["fmcv", "--json", "--happiness", "0.9", "--output", "arkit"]);
+    assert!((smile - want["arkit"]["mouthSmileLeft"].as_f64().unwrap()).abs() < 1e-6);
+    for (args, message) in [
+        (
+            &["stream", "--osc", "nowhere", "--jsonl"][..],
+            "--osc `nowhere`: expected HOST:PORT",
+        ),
+        (
+            &["stream", "--osc", "127.0.0.1:9"][..],
+            "give --timeline FILE or --jsonl",
+        ),
+        (
+            &["stream", "--osc", "127.0.0.1:9", "--jsonl", "--rate", "0"][..],
+            "--rate",
+        ),
+        (
+            &["stream", "--osc", "127.0.0.1:9", "--jsonl", "--say", "hi"][..],
+            "--timeline",
+        ),
+    ] {
+        let o = run(args);
+        no_panic(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        assert!(stderr(&o).contains(message), "{args:?}: {}", stderr(&o));
+    }
+}
