@@ -496,3 +496,61 @@ pub(crate) fn random_bodies_get_200_or_400_never_500_and_the_websocket_stays_up(
         }
     }
 }
+
+/// three.js (in Chromium) loads the glb of a smile and draws it with
+/// fuzzyface's lighting on its own morphing and skinning: the frame matches
+/// fuzzyface's render, and without the NORMAL targets it clearly does not
+/// (`tests/e2e/three.mjs`).
+#[test]
+pub(crate) fn three_js_draws_the_glb_as_fuzzyface_renders_it() {
+    let root = workspace();
+    assert!(
+        root.join("node_modules/three").is_dir(),
+        "three.js is missing: run `npm ci` in {} (scripts/test does)",
+        root.display()
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let (glb, png) = (dir.path().join("smile.glb"), dir.path().join("smile.png"));
+    let esv = ["--happiness", "0.9"];
+    run_ok(
+        &[
+            &["export", "--format", "glb", "-o", glb.to_str().unwrap()][..],
+            &esv,
+        ]
+        .concat(),
+    );
+    run_ok(
+        &[
+            &[
+                "render",
+                "--size",
+                "384",
+                "--supersample",
+                "1",
+                "-o",
+                png.to_str().unwrap(),
+            ][..],
+            &esv,
+        ]
+        .concat(),
+    );
+    let shot = root.join("target/e2e/three.png");
+    std::fs::create_dir_all(shot.parent().unwrap()).unwrap();
+    let o = Command::new("node")
+        .current_dir(&root)
+        .arg("tests/e2e/three.mjs")
+        .args([&glb, &png, &shot])
+        .env(
+            "FUZZYFACE_VIEW",
+            fuzzyface::draw::viewer_settings().to_string(),
+        )
+        .output()
+        .expect("run node");
+    assert!(
+        o.status.success(),
+        "three.js e2e failed:\n{}\n{}",
+        stdout(&o),
+        stderr(&o)
+    );
+    assert!(stdout(&o).contains("three.js e2e: ok"), "{}", stdout(&o));
+}

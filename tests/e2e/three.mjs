@@ -1,0 +1,178 @@
+// three.js draws fuzzyface's glb, and the frame is compared with
+// fuzzyface's own render of the same face, in headless Chromium.
+//
+//   node tests/e2e/three.mjs FACE.glb RENDER.png [SCREENSHOT.png]
+//
+// FACE.glb and RENDER.png are the same pose (`fuzzyface export` and
+// `fuzzyface render --supersample 1 --size 384`). three.js (pinned in
+// package-lock.json) loads the glb with its GLTFLoader and applies the
+// morph targets (positions, normals, colours) and the jaw's skinning in its
+// own shader chunks; the material computes fuzzyface's lighting (the
+// camera and lights of `/api/mesh`), so what differs is what three.js made
+// of the file. It prints the mean difference and the share of pixels more
+// than 24 levels apart, with the glb's normal targets and with them
+// removed, and exits non-zero when the first is not close or the second
+// not clearly worse.
+
+import { readFileSync } from "node:fs";
+import { mkdtempSync, rmSync } from "node:fs";
+import { tmpdir } from "node:os";
+import { join, dirname } from "node:path";
+import { fileURLToPath } from "node:url";
+import { chromium } from "playwright-core";
+
+const [glbPath, renderPath, shot] = process.argv.slice(2);
+if (!glbPath || !renderPath || !process.env.FUZZYFACE_VIEW) {
+  console.error("usage: FUZZYFACE_VIEW='{\"camera\": ..., \"lighting\": ...}' node tests/e2e/three.mjs FACE.glb RENDER.png [SCREENSHOT.png]");
+  process.exit(2);
+}
+const root = join(dirname(fileURLToPath(import.meta.url)), "../..");
+const settings = JSON.parse(process.env.FUZZYFACE_VIEW || "null");
+const CHROMIUM = process.env.CHROMIUM || "/usr/bin/chromium";
+const FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--enable-unsafe-swiftshader",
+  "--disable-background-networking", "--disable-component-update", "--no-first-run"];
+const SIZE = 384;
+
+const PAGE = `<!doctype html><html><head><meta charset="utf-8">
+<script type="importmap">{"imports": {"three": "/three/build/three.module.js", "three/addons/": "/three/examples/jsm/"}}</script>
+</head><body style="margin:0"><script type="module">
+import * as THREE from "three";
+import { GLTFLoader } from "three/addons/loaders/GLTFLoader.js";
+const view = ${JSON.stringify(settings)};
+const SIZE = ${SIZE};
+const renderer = new THREE.WebGLRenderer({ antialias: false, preserveDrawingBuffer: true });
+renderer.setSize(SIZE, SIZE); renderer.setPixelRatio(1);
+renderer.outputColorSpace = THREE.LinearSRGBColorSpace;
+document.body.appendChild(renderer.domElement);
+const L = view.lighting, unit = (v) => new THREE.Vector3(...v).normalize();
+// fuzzyface's lighting (the renderer's and the viewer's) on three.js's own
+// morphing and skinning chunks. Colours in the glb are linear already.
+const material = new THREE.ShaderMaterial({
+  vertexColors: true,
+  uniforms: {
+    key: { value: unit(L.key.direction) }, keyColor: { value: new THREE.Vector3(...L.key.color) },
+    fill: { value: unit(L.fill.direction) }, fillColor: { value: new THREE.Vector3(...L.fill.color) },
+    ambient: { value: new THREE.Vector3(...L.ambient) }, specular: { value: L.specular }, shininess: { value: L.shininess },
+  },
+  vertexShader: \`
+    #include <common>
+    #include <color_pars_vertex>
+    #include <morphtarget_pars_vertex>
+    #include <skinning_pars_vertex>
+    varying vec3 vN; varying vec3 vView;
+    void main() {
+      #include <color_vertex>
+      #include <morphinstance_vertex>
+      #include <morphcolor_vertex>
+      #include <beginnormal_vertex>
+      #include <morphnormal_vertex>
+      #include <skinbase_vertex>
+      #include <skinnormal_vertex>
+      #include <begin_vertex>
+      #include <morphtarget_vertex>
+      #include <skinning_vertex>
+      #include <project_vertex>
+      vN = normalize(mat3(modelMatrix) * objectNormal);
+      vec4 world = modelMatrix * vec4(transformed, 1.0);
+      vView = normalize(cameraPosition - world.xyz);
+    }\`,
+  fragmentShader: \`
+    #include <common>
+    #include <color_pars_fragment>
+    uniform vec3 key, keyColor, fill, fillColor, ambient;
+    uniform float specular, shininess;
+    varying vec3 vN; varying vec3 vView;
+    void main() {
+      vec3 n = normalize(vN), v = normalize(vView); if (dot(n, v) < 0.0) n = -n;
+      vec3 albedo = vColor.rgb;
+      float dk = dot(n, key), df = dot(n, fill);
+      vec3 light = ambient + keyColor * max(dk, 0.0) + fillColor * max(df, 0.0);
+      float spec = 0.0;
+      if (dk > 0.0) spec += keyColor.x * pow(max(dot(n, normalize(key + v)), 0.0), shininess);
+      if (df > 0.0) spec += fillColor.x * pow(max(dot(n, normalize(fill + v)), 0.0), shininess);
+      gl_FragColor = vec4(pow(albedo * light + specular * spec, vec3(1.0 / 2.2)), 1.0);
+    }\`,
+  side: THREE.DoubleSide,
+});
+const c = view.camera, toM = 0.01, y = c.yaw * Math.PI / 180, p = c.pitch * Math.PI / 180;
+const camera = new THREE.PerspectiveCamera(c.fov_y, 1, c.distance * 0.5 * toM, c.distance * 2 * toM);
+const t = new THREE.Vector3(...c.target).multiplyScalar(toM);
+camera.position.set(t.x + c.distance * toM * Math.sin(y) * Math.cos(p), t.y + c.distance * toM * Math.sin(p), t.z + c.distance * toM * Math.cos(y) * Math.cos(p));
+camera.lookAt(t);
+const gltf = await new GLTFLoader().loadAsync("/face.glb");
+const scene = new THREE.Scene();
+scene.add(gltf.scene);
+scene.background = new THREE.Color().setRGB(236 / 255, 238 / 255, 241 / 255, THREE.LinearSRGBColorSpace);
+const head = scene.getObjectByName("fuzzyface_head");
+head.material = material;
+const draw = () => {
+  renderer.render(scene, camera);
+  const gl = renderer.getContext(), px = new Uint8Array(SIZE * SIZE * 4);
+  gl.readPixels(0, 0, SIZE, SIZE, gl.RGBA, gl.UNSIGNED_BYTE, px);
+  const rows = new Uint8Array(px.length), stride = SIZE * 4;
+  for (let r = 0; r < SIZE; r++) rows.set(px.subarray((SIZE - 1 - r) * stride, (SIZE - r) * stride), r * stride);
+  return rows;
+};
+const img = await createImageBitmap(await (await fetch("/render.png")).blob(), { colorSpaceConversion: "none", premultiplyAlpha: "none" });
+const cv = new OffscreenCanvas(SIZE, SIZE), x = cv.getContext("2d"); x.drawImage(img, 0, 0);
+const ours = x.getImageData(0, 0, SIZE, SIZE).data;
+const compare = (theirs) => {
+  let sum = 0, off = 0;
+  for (let i = 0; i < ours.length; i += 4) {
+    let d = 0; for (let k = 0; k < 3; k++) { const e = Math.abs(ours[i + k] - theirs[i + k]); sum += e; d = Math.max(d, e); }
+    if (d > 24) off++;
+  }
+  return { mean: sum / (SIZE * SIZE * 3), off: off / (SIZE * SIZE) };
+};
+const geometry = head.geometry;
+const targets = geometry.morphAttributes.position.length, normals = (geometry.morphAttributes.normal || []).length;
+const lit = compare(draw());
+window.lit = lit;
+// The same file without its normal targets: moved skin lit as at rest.
+delete geometry.morphAttributes.normal;
+head.geometry = geometry.clone();
+const flat = compare(draw());
+window.result = { targets, normals, influences: head.morphTargetInfluences.filter((w) => w > 0).length, lit, flat };
+// Back with the normals, for the screenshot.
+head.geometry = gltf.scene.getObjectByName("fuzzyface_head").geometry;
+</script></body></html>`;
+
+const profile = mkdtempSync(join(tmpdir(), "fuzzyface-three-"));
+let context;
+try {
+  context = await chromium.launchPersistentContext(profile, {
+    executablePath: CHROMIUM, headless: true, args: FLAGS, viewport: { width: SIZE, height: SIZE },
+  });
+  const page = context.pages()[0] || (await context.newPage());
+  const errors = [];
+  page.on("pageerror", (e) => errors.push(String(e)));
+  page.on("console", (m) => { if (m.type() === "error") errors.push(m.text()); });
+  await page.route("http://fuzzyface.test/**", async (route) => {
+    const path = new URL(route.request().url()).pathname;
+    const type = (ct) => ({ "content-type": ct });
+    if (path === "/") return route.fulfill({ body: PAGE, headers: type("text/html") });
+    if (path === "/face.glb") return route.fulfill({ body: readFileSync(glbPath), headers: type("model/gltf-binary") });
+    if (path === "/render.png") return route.fulfill({ body: readFileSync(renderPath), headers: type("image/png") });
+    if (path.startsWith("/three/") && !path.includes("..")) {
+      return route.fulfill({ body: readFileSync(join(root, "node_modules", path)), headers: type("text/javascript") });
+    }
+    return route.fulfill({ status: 404, body: "" });
+  });
+  await page.goto("http://fuzzyface.test/");
+  await page.waitForFunction(() => window.result || null, null, { timeout: 60000 }).catch(() => {});
+  const r = await page.evaluate(() => window.result);
+  if (!r) throw new Error(`three.js did not draw the face: ${errors.join(" | ")}`);
+  console.log(`three.js ${await page.evaluate(() => import("three").then((t) => t.REVISION))}: ${r.targets} morph targets, ${r.normals} with normals, ${r.influences} set`);
+  console.log(`with the normal targets: mean ${r.lit.mean.toFixed(3)} levels, ${(r.lit.off * 100).toFixed(3)}% of pixels over 24`);
+  console.log(`without them: mean ${r.flat.mean.toFixed(3)} levels, ${(r.flat.off * 100).toFixed(3)}% of pixels over 24`);
+  if (shot) await page.screenshot({ path: shot });
+  const fail = (m) => { throw new Error(m); };
+  if (r.normals !== r.targets || r.targets !== 34) fail(`expected 34 targets with normals, got ${r.targets} and ${r.normals}`);
+  if (!(r.lit.mean < 1.5 && r.lit.off < 0.01)) fail("three.js's frame of the glb is not fuzzyface's face");
+  if (!(r.flat.off > 2 * r.lit.off && r.flat.mean > r.lit.mean)) fail("without normal targets the frame should be clearly worse");
+  if (errors.length) fail(`page errors: ${errors.join(" | ")}`);
+  console.log("three.js e2e: ok");
+} finally {
+  if (context) await context.close();
+  rmSync(profile, { recursive: true, force: true });
+}
