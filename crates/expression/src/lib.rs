@@ -37,11 +37,11 @@ pub use model::{
     UnknownMuscle, BROW_ANTAGONISM, BROW_SHARING, FACIAL_MUSCLES,
 };
 pub use performance::{Performed, Performer};
-pub use retarget::{action_unit, action_units, arkit, ACTION_UNITS, ARKIT};
+pub use retarget::{action_unit, action_units, arkit, arkit_spoken, ACTION_UNITS, ARKIT};
 pub use source::{FileError, MAX_FILE_BYTES};
 pub use speech::{
     combination, combine, Combination, Viseme, VisemeError, VisemeTrack, LAST_VISEME_SECONDS,
-    SPEECH_FADE_SECONDS,
+    SPEECH_ARKIT, SPEECH_FADE_SECONDS,
 };
 pub use system::{
     engine_for, inputs_of, select_mode, Config, EngineMismatch, Expression, Mode, Parts, Selection,

@@ -32,6 +32,22 @@ pub struct Performed {
     pub speech: f64,
     /// The FMCV to show: the expression's, with speech on top.
     pub fmcv: Fmcv,
+    /// The visemes' ARKit mouth shapes at `time` (see
+    /// [`VisemeTrack::arkit_mouth`]), when speaking.
+    pub speech_arkit: Option<[f64; 52]>,
+}
+
+impl Performed {
+    /// ARKit weights of what is shown: with speech, the speech-owned mouth
+    /// shapes mixed as [`crate::arkit_spoken`] says.
+    pub fn arkit(&self) -> [(&'static str, f64); 52] {
+        match &self.speech_arkit {
+            Some(mouth) if self.speech > 0.0 => {
+                crate::arkit_spoken(&self.expression.fmcv, &self.fmcv, mouth, self.speech)
+            }
+            _ => crate::arkit(&self.fmcv),
+        }
+    }
 }
 
 impl<'a> Performer<'a> {
@@ -56,9 +72,13 @@ impl<'a> Performer<'a> {
     pub fn perform(&self, felt: &Esv, time: f64, scratch: &mut SystemScratch) -> Performed {
         let displayed = self.display.map_or(*felt, |d| d.apply(felt));
         let expression = self.system.evaluate_with(&displayed, scratch);
-        let (speech, fmcv) = match self.visemes {
-            Some(v) => (v.weight(time), v.apply(&expression.fmcv, time)),
-            None => (0.0, expression.fmcv),
+        let (speech, fmcv, speech_arkit) = match self.visemes {
+            Some(v) => {
+                let w = v.weight(time);
+                let mouth = (w > 0.0).then(|| v.arkit_mouth(time));
+                (w, v.apply(&expression.fmcv, time), mouth)
+            }
+            None => (0.0, expression.fmcv, None),
         };
         Performed {
             time,
@@ -67,6 +87,7 @@ impl<'a> Performer<'a> {
             expression,
             speech,
             fmcv,
+            speech_arkit,
         }
     }
 

@@ -144,6 +144,28 @@ pub fn action_unit(f: &Fmcv, name: &str) -> Option<f64> {
         .map(|(_, v)| v)
 }
 
+/// ARKit weights of a spoken face: the [`SPEECH_ARKIT`](crate::SPEECH_ARKIT)
+/// shapes are `(1 - w)` of the emotion's (`emotion`, before speech) plus
+/// `w` of the visemes' (`mouth`, from
+/// [`VisemeTrack::arkit_mouth`](crate::VisemeTrack::arkit_mouth)), as the
+/// articulator muscles combine; every other shape is [`arkit`] of the
+/// spoken FMCV `spoken` (so `jawOpen` follows the spoken jaw).
+pub fn arkit_spoken(
+    emotion: &Fmcv,
+    spoken: &Fmcv,
+    mouth: &[f64; 52],
+    w: f64,
+) -> [(&'static str, f64); 52] {
+    let w = w.clamp(0.0, 1.0);
+    let (e, mut out) = (arkit(emotion), arkit(spoken));
+    for (i, (name, v)) in out.iter_mut().enumerate() {
+        if crate::SPEECH_ARKIT.contains(name) {
+            *v = ((1.0 - w) * e[i].1 + w * mouth[i]).clamp(0.0, 1.0);
+        }
+    }
+    out
+}
+
 /// ARKit blendshape weights in [0, 1], in [`ARKIT`] order.
 pub fn arkit(f: &Fmcv) -> [(&'static str, f64); 52] {
     let mut values = [0.0f64; 52];

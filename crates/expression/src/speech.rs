@@ -93,7 +93,44 @@ visemes! {
     Ou = "ou", "u (too)", [Jaw = 0.25, OrbicularisOris = 0.85];
 }
 
+/// The ARKit shapes speech owns while talking: lip rounding, closure and
+/// pressing, lip rolls, the tongue. The others come from the spoken FMCV
+/// through the emotion's map (`jawOpen` from the jaw, smiles and frowns).
+pub const SPEECH_ARKIT: [&str; 8] = [
+    "mouthClose",
+    "mouthFunnel",
+    "mouthPucker",
+    "mouthPressLeft",
+    "mouthPressRight",
+    "mouthRollLower",
+    "mouthRollUpper",
+    "tongueOut",
+];
+
 impl Viseme {
+    /// The viseme's values of the [`SPEECH_ARKIT`] shapes (unlisted: 0):
+    /// rounded vowels and `RR` funnel and pucker the lips, `CH` funnels
+    /// them, bilabials close and press them, `FF` rolls the lower lip under
+    /// the teeth, `TH` shows the tongue.
+    pub fn arkit(self) -> &'static [(&'static str, f64)] {
+        match self {
+            Viseme::Pp => &[
+                ("mouthClose", 0.4),
+                ("mouthPressLeft", 0.5),
+                ("mouthPressRight", 0.5),
+                ("mouthRollLower", 0.15),
+                ("mouthRollUpper", 0.15),
+            ],
+            Viseme::Ff => &[("mouthRollLower", 0.6)],
+            Viseme::Th => &[("tongueOut", 0.3)],
+            Viseme::Ch => &[("mouthFunnel", 0.6), ("mouthPucker", 0.3)],
+            Viseme::Rr => &[("mouthFunnel", 0.3), ("mouthPucker", 0.4)],
+            Viseme::Oh => &[("mouthFunnel", 0.7), ("mouthPucker", 0.3)],
+            Viseme::Ou => &[("mouthFunnel", 0.4), ("mouthPucker", 0.9)],
+            _ => &[],
+        }
+    }
+
     pub fn parse(s: &str) -> Option<Viseme> {
         Viseme::ALL.into_iter().find(|v| v.id() == s)
     }
@@ -259,9 +296,10 @@ impl VisemeTrack {
         }
     }
 
-    /// The co-articulated mouth at `t`.
-    pub fn mouth(&self, t: f64) -> Fmcv {
-        let mut acc = [0.0; 18];
+    /// The co-articulated mix at `t` of a per-viseme value `of` (the
+    /// dominance weights of the module docs, normalised).
+    fn blend<const N: usize>(&self, t: f64, of: impl Fn(Viseme) -> [f64; N]) -> [f64; N] {
+        let mut acc = [0.0; N];
         let mut total = 0.0;
         for k in 0..self.entries.len() {
             let (s, e) = self.span(k);
@@ -273,19 +311,37 @@ impl VisemeTrack {
             }
             let d = (-z * z).exp();
             total += d;
-            for (a, v) in acc.iter_mut().zip(self.entries[k].1.preset().values()) {
+            for (a, v) in acc.iter_mut().zip(of(self.entries[k].1)) {
                 *a += d * v;
             }
         }
         if total <= 0.0 {
             // Far from every viseme: the nearest one.
             let k = self.entries.iter().rposition(|e| e.0 <= t).unwrap_or(0);
-            return self.entries[k].1.preset();
+            return of(self.entries[k].1);
         }
-        for a in &mut acc {
-            *a /= total;
-        }
-        Fmcv::new(acc.map(|x: f64| x.clamp(0.0, 1.0))).expect("an average of presets is in [0, 1]")
+        acc.map(|a| (a / total).clamp(0.0, 1.0))
+    }
+
+    /// The co-articulated mouth at `t`.
+    pub fn mouth(&self, t: f64) -> Fmcv {
+        Fmcv::new(self.blend(t, |v| *v.preset().values()))
+            .expect("an average of presets is in [0, 1]")
+    }
+
+    /// The co-articulated ARKit mouth shapes at `t`, in
+    /// [`ARKIT`](crate::ARKIT) order ([`Viseme::arkit`]; 0 for the shapes
+    /// speech does not own).
+    pub fn arkit_mouth(&self, t: f64) -> [f64; 52] {
+        self.blend(t, |v| {
+            let mut out = [0.0; 52];
+            for &(name, x) in v.arkit() {
+                if let Some(i) = crate::ARKIT.iter().position(|n| *n == name) {
+                    out[i] = x;
+                }
+            }
+            out
+        })
     }
 
     /// The emotion's FMCV with this track's speech at `t`.

@@ -1198,3 +1198,52 @@ fn a_performance_is_display_rules_then_the_rules_then_speech() {
     assert_eq!(plain.fmcv, system.evaluate(&timeline.sample(2.0)).fmcv);
     assert_eq!(plain.speech, 0.0);
 }
+
+/// Speech in ARKit: rounded vowels pucker and funnel the lips (not press
+/// them), bilabials close and press them, the jaw follows the spoken jaw;
+/// before and after speech the weights are the emotion's.
+#[test]
+fn arkit_speech_rounds_closes_and_presses_the_lips() {
+    use expression::{Performer, SPEECH_ARKIT};
+    let s = system();
+    let track = VisemeTrack::parse("1.0 sil\n1.1 ou\n1.5 sil\n1.7 PP\n2.0 sil\n", "t").unwrap();
+    let p = Performer::new(&s).with_visemes(Some(&track));
+    let felt = esv(&[(Happiness, 0.6)]);
+    let at = |t: f64| {
+        let f = p.perform(&felt, t, &mut s.scratch());
+        let w = f.arkit();
+        let get = |name: &str| w.iter().find(|(n, _)| *n == name).unwrap().1;
+        (
+            get("mouthPucker"),
+            get("mouthFunnel"),
+            get("mouthClose"),
+            get("mouthPressLeft"),
+            get("jawOpen"),
+            get("mouthSmileLeft"),
+            f,
+        )
+    };
+    let (pucker, funnel, _, press, _, smile, f) = at(1.3);
+    assert!(
+        f.speech == 1.0 && pucker > 0.6 && funnel > 0.25,
+        "ou: pucker {pucker}, funnel {funnel}"
+    );
+    assert!(press < 0.1, "ou presses the lips: {press}");
+    assert!(smile > 0.2, "the smile stays while talking: {smile}");
+    let (_, _, close, press, _, _, _) = at(1.85);
+    assert!(
+        close > 0.25 && press > 0.3,
+        "PP: close {close}, press {press}"
+    );
+    // Silence far from speech: the emotion's weights, exactly.
+    let (.., f) = at(5.0);
+    assert_eq!(f.speech, 0.0);
+    assert_eq!(f.arkit(), arkit(&s.evaluate(&felt).fmcv));
+    // Only the speech-owned shapes differ from arkit(spoken FMCV).
+    let (.., f) = at(1.3);
+    for ((name, a), (_, b)) in f.arkit().iter().zip(arkit(&f.fmcv)) {
+        if !SPEECH_ARKIT.contains(name) {
+            assert_eq!(*a, b, "{name}");
+        }
+    }
+}

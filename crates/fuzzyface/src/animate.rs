@@ -57,7 +57,11 @@ pub fn state_line(k: usize, s: &FrameState, sel: crate::wire::Outputs) -> String
         expression: Some(&s.expression),
         shown: Some((&s.felt, &s.displayed)),
         speech: Some(s.speech),
-        retargeted: crate::wire::Retargeted { fmcv: &s.fmcv, sel },
+        retargeted: crate::wire::Retargeted {
+            fmcv: &s.fmcv,
+            sel,
+            arkit: Some(s.arkit()),
+        },
         sides: None,
         vertices: None,
     }

@@ -84,6 +84,9 @@ impl<'a, I: Iterator<Item = (&'a str, f64)>> Serialize for Pairs<I> {
 pub struct Retargeted<'a> {
     pub fmcv: &'a Fmcv,
     pub sel: Outputs,
+    /// The ARKit weights when they are not `expression::arkit(fmcv)`: a
+    /// spoken frame's ([`expression::Performed::arkit`]).
+    pub arkit: Option<[(&'static str, f64); 52]>,
 }
 
 impl Retargeted<'_> {
@@ -96,7 +99,10 @@ impl Retargeted<'_> {
             map.serialize_entry("au", &Pairs(Some(pairs).into()))?;
         }
         if self.sel.arkit() {
-            let pairs = expression::arkit(self.fmcv).into_iter();
+            let pairs = self
+                .arkit
+                .unwrap_or_else(|| expression::arkit(self.fmcv))
+                .into_iter();
             map.serialize_entry("arkit", &Pairs(Some(pairs).into()))?;
         }
         Ok(())
@@ -202,7 +208,11 @@ impl<'a> Line<'a> {
             expression: Some(x),
             shown,
             speech: None,
-            retargeted: Retargeted { fmcv: &x.fmcv, sel },
+            retargeted: Retargeted {
+                fmcv: &x.fmcv,
+                sel,
+                arkit: None,
+            },
             sides: None,
             vertices: None,
         }
@@ -219,6 +229,7 @@ impl<'a> Line<'a> {
             retargeted: Retargeted {
                 fmcv,
                 sel: Outputs::Fmcv,
+                arkit: None,
             },
             sides,
             vertices: None,

@@ -130,8 +130,8 @@ pub fn run(args: &StreamArgs) -> Result<ExitCode> {
     let system = system(&args.system)?;
     let display = args.display.load()?;
     let period = Duration::from_secs_f64(1.0 / args.rate as f64);
-    let send = |fmcv: &expression::Fmcv| -> Result<()> {
-        let bytes = rosc::encoder::encode(&packet(args.protocol, &expression::arkit(fmcv)))
+    let send = |weights: &[(&'static str, f64); 52]| -> Result<()> {
+        let bytes = rosc::encoder::encode(&packet(args.protocol, weights))
             .context("cannot encode the OSC packet")?;
         // A receiver that is not (yet) listening is no error for UDP,
         // except where the system reports it back: keep sending.
@@ -149,7 +149,7 @@ pub fn run(args: &StreamArgs) -> Result<ExitCode> {
             if let Some(wait) = due.checked_duration_since(Instant::now()) {
                 std::thread::sleep(wait);
             }
-            send(&s.fmcv)?;
+            send(&s.arkit())?;
         }
         crate::outln!("{}", sent(states.len(), to, args))?;
         return Ok(ExitCode::SUCCESS);
@@ -204,7 +204,7 @@ pub fn run(args: &StreamArgs) -> Result<ExitCode> {
         // Send only once an ESV has arrived (and the last one once more at
         // the end, so a short input is still heard).
         if seen > 0 {
-            send(&performer.perform(&esv, 0.0, &mut scratch).fmcv)?;
+            send(&performer.perform(&esv, 0.0, &mut scratch).arkit())?;
             frames += 1;
         }
         if done {
