@@ -10,8 +10,8 @@
 //! that field at full contraction minus the rest normal, so real-time
 //! viewers shade moved skin (they blend normals linearly, then normalise).
 //!
-//! glTF layout: node 0 `fuzzyface_head` (the mesh, skinned; a scene root,
-//! as a skinned mesh should be), node 1 `head` (root joint), its child node
+//! glTF layout: node 0 `fuzzyface_head` (the mesh `fuzzyface_head_mesh`,
+//! skinned; a scene root, as a skinned mesh should be), node 1 `head` (root joint), its child node
 //! 2 `jaw` at the temporomandibular pivot, rotated about `+x`, and node 3
 //! `fuzzyface_rig` holding the joints (what an importer makes an armature
 //! of). The skin is `fuzzyface_rig` too. Vertex weights are `(1 - w, w)` on (`head`, `jaw`) with `w`
@@ -331,7 +331,7 @@ pub fn glb(face: &Face, pose: &Pose, clip: Option<Clip>) -> Vec<u8> {
             "doubleSided": true
         }],
         "meshes": [{
-            "name": "fuzzyface_head",
+            "name": "fuzzyface_head_mesh",
             "primitives": [{
                 "attributes": {"POSITION": position, "NORMAL": normal, "COLOR_0": color, "JOINTS_0": joints, "WEIGHTS_0": weights_acc},
                 "indices": indices,

@@ -202,7 +202,7 @@ pub(crate) fn glb_is_in_metres_with_normal_targets_and_names() {
         .map(|n| n["name"].as_str().unwrap())
         .collect();
     assert_eq!(names, ["fuzzyface_head", "head", "jaw", "fuzzyface_rig"]);
-    assert_eq!(json["meshes"][0]["name"], "fuzzyface_head");
+    assert_eq!(json["meshes"][0]["name"], "fuzzyface_head_mesh");
     assert_eq!(json["skins"][0]["name"], "fuzzyface_rig");
     let base = glb_vec3(
         &json,
