@@ -37,7 +37,7 @@ pub use model::{
     UnknownMuscle, BROW_ANTAGONISM, BROW_SHARING, FACIAL_MUSCLES,
 };
 pub use performance::{Performed, Performer};
-pub use retarget::{action_unit, action_units, arkit, arkit_spoken, ACTION_UNITS, ARKIT};
+pub use retarget::{action_unit, action_units, arkit, arkit_spoken, ACTION_UNITS, ARKIT, JAW_DROP};
 pub use source::{FileError, MAX_FILE_BYTES};
 pub use speech::{
     combination, combine, Combination, Viseme, VisemeError, VisemeTrack, LAST_VISEME_SECONDS,

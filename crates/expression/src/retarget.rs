@@ -23,7 +23,7 @@
 //! | AU20 | lip stretcher | m4 risorius |
 //! | AU23 | lip tightener | m7 orbicularis oris |
 //! | AU24 | lip presser | m7 orbicularis oris |
-//! | AU26 | jaw drop | min(1, jaw / 0.7) |
+//! | AU26 | jaw drop | min(1, jaw / 0.7) ([`JAW_DROP`]) |
 //! | AU27 | mouth stretch | max(0, (jaw - 0.7) / 0.3) |
 //!
 //! ARKit weights say what the face shows. Each muscle's contribution to
@@ -37,12 +37,19 @@
 //! tracker reads weakly on this face (`browDown`, `mouthPress`) is claimed
 //! weakly. `cheekSquint` and `noseSneer` stay 0: the tracker does not read
 //! them even on photographs. Gaze, blinks, jaw sideways, cheek puff and
-//! tongue are 0. The brow lowerers' contributions carry the gain by which
+//! tongue are 0. `jawOpen` shares AU26's calibration: its jaw term is
+//! `min(1, jaw / JAW_DROP)`, not the tracker's read, so the two outputs
+//! agree (the other muscles' small `jawOpen` contributions add to it).
+//! The brow lowerers' contributions carry the gain by which
 //! the face scales them ([`brow_lowerer_gain`](crate::brow_lowerer_gain):
 //! frontalis medialis overrides them, and together they share one brow).
 
 use crate::readback::READ_BACK;
 use model::{brow_lowerer_gain, Fmcv, Muscle};
+
+/// The jaw value at which the jaw drop is full: AU26 and ARKit's `jawOpen`
+/// are `min(1, jaw / JAW_DROP)`; beyond it AU27 (mouth stretch) grows.
+pub const JAW_DROP: f64 = 0.7;
 
 /// The action units reported, in order.
 pub const ACTION_UNITS: [&str; 18] = [
@@ -130,8 +137,8 @@ pub fn action_units(f: &Fmcv) -> [(&'static str, f64); 18] {
         m(Risorius),
         m(OrbicularisOris),
         m(OrbicularisOris),
-        (jaw / 0.7).min(1.0),
-        ((jaw - 0.7) / 0.3).clamp(0.0, 1.0),
+        (jaw / JAW_DROP).min(1.0),
+        ((jaw - JAW_DROP) / (1.0 - JAW_DROP)).clamp(0.0, 1.0),
     ];
     std::array::from_fn(|i| (ACTION_UNITS[i], values[i].clamp(0.0, 1.0)))
 }
@@ -176,7 +183,12 @@ pub fn arkit(f: &Fmcv) -> [(&'static str, f64); 52] {
         .map(|m| f.get(*m))
         .sum();
     let gain = brow_lowerer_gain(f.get(Muscle::FrontalisMedialis), lowerers);
+    let jaw = Muscle::Jaw.index();
     for &(muscle, name, weight) in READ_BACK {
+        // The jaw's own jawOpen is AU26's calibration (below).
+        if muscle == jaw && name == "jawOpen" {
+            continue;
+        }
         if let Some(i) = ARKIT.iter().position(|n| *n == name) {
             let scale = if Muscle::ALL[muscle].is_brow_lowerer() {
                 gain
@@ -186,5 +198,10 @@ pub fn arkit(f: &Fmcv) -> [(&'static str, f64); 52] {
             values[i] += weight * contractions[muscle] * scale;
         }
     }
+    let open = ARKIT
+        .iter()
+        .position(|n| *n == "jawOpen")
+        .expect("jawOpen is an ARKit name");
+    values[open] += (contractions[jaw] / JAW_DROP).min(1.0);
     std::array::from_fn(|i| (ARKIT[i], values[i].clamp(0.0, 1.0)))
 }

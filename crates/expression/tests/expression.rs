@@ -1247,3 +1247,25 @@ fn arkit_speech_rounds_closes_and_presses_the_lips() {
         }
     }
 }
+
+/// `jawOpen` and AU26 share one calibration: for the jaw alone they are
+/// equal, full at `JAW_DROP`, and AU27 takes over beyond it.
+#[test]
+fn jaw_open_and_au26_agree() {
+    use expression::JAW_DROP;
+    for jaw in [0.0, 0.1, 0.35, JAW_DROP, 0.85, 1.0] {
+        let f = Fmcv::NEUTRAL.with(Muscle::Jaw, jaw).unwrap();
+        let open = arkit(&f)
+            .into_iter()
+            .find(|(n, _)| *n == "jawOpen")
+            .unwrap()
+            .1;
+        let au26 = action_unit(&f, "AU26").unwrap();
+        assert!(
+            (open - au26).abs() < 1e-12,
+            "jaw {jaw}: jawOpen {open}, AU26 {au26}"
+        );
+        assert!((au26 - (jaw / JAW_DROP).min(1.0)).abs() < 1e-12);
+        assert_eq!(action_unit(&f, "AU27").unwrap() > 0.0, jaw > JAW_DROP);
+    }
+}
