@@ -25,6 +25,9 @@ pub struct ExportArgs {
     /// Animation frames per second (with --timeline).
     #[arg(long, default_value_t = 25, value_parser = crate::params::fps, allow_negative_numbers = true)]
     pub fps: u32,
+    /// Morph targets of the glb: per muscle, ARKit's 52, or both.
+    #[arg(long, value_enum, default_value = "muscles")]
+    pub targets: crate::output::gltf::Targets,
     /// Speech in the animation (with --timeline).
     #[command(flatten)]
     pub speech: SpeechArgs,
@@ -38,6 +41,9 @@ pub struct ExportArgs {
 }
 
 pub fn export(args: &ExportArgs) -> Result<ExitCode> {
+    if args.format == ExportFormat::Obj && args.targets != crate::output::gltf::Targets::Muscles {
+        anyhow::bail!("--targets picks a glb's morph targets; an OBJ is one posed mesh");
+    }
     if args.speech.is_set() && args.timeline.is_none() {
         anyhow::bail!("--visemes and --say speak in an animation: add --timeline FILE");
     }
@@ -85,6 +91,7 @@ pub fn export(args: &ExportArgs) -> Result<ExitCode> {
             clip_data
                 .as_ref()
                 .map(|(t, p)| crate::output::gltf::Clip { times: t, poses: p }),
+            args.targets,
         ),
         ExportFormat::Obj => crate::output::obj::obj(&face, &pose).into_bytes(),
     };

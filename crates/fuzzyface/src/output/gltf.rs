@@ -99,11 +99,12 @@ impl Bin {
     }
 
     /// A sparse VEC3 float accessor of `count` elements: `values` at
-    /// `indices`, zero elsewhere (an all-zero accessor without data when
-    /// there are none). Its bounds count the zeros too.
+    /// `indices`, zero elsewhere (with none, one explicit zero at vertex 0:
+    /// a sparse accessor needs an entry, and some readers want data behind
+    /// every morph target). Its bounds count the zeros too.
     fn sparse_vec3(&mut self, count: usize, indices: &[u32], values: &[Vec3]) -> usize {
         if indices.is_empty() {
-            return self.accessor(json!({"componentType": FLOAT, "count": count, "type": "VEC3", "min": [0.0, 0.0, 0.0], "max": [0.0, 0.0, 0.0]}));
+            return self.sparse_vec3(count, &[0], &[Vec3::ZERO]);
         }
         let ib: Vec<u8> = indices.iter().flat_map(|i| i.to_le_bytes()).collect();
         let iv = self.view(&ib, None);
@@ -208,8 +209,29 @@ pub struct Clip<'a> {
     pub poses: &'a [Pose],
 }
 
+/// Which morph targets a glb carries.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum Targets {
+    /// One per muscle and side (34), and the jaw as a joint.
+    #[default]
+    Muscles,
+    /// The 52 ARKit blendshapes, the face's own shape for each; the jaw in
+    /// `jawOpen`.
+    Arkit,
+    /// Both sets: the muscles' 34, then ARKit's 52 (weights 0).
+    Both,
+}
+
+/// The ARKit weights `expression::arkit` gives for a pose's FMCV.
+pub fn arkit_weights(a: &Pose) -> Vec<f32> {
+    expression::arkit(&super::arkit_basis::fmcv_of(a))
+        .iter()
+        .map(|(_, w)| *w as f32)
+        .collect()
+}
+
 /// The face as a binary glTF 2.0 file.
-pub fn glb(face: &Face, pose: &Pose, clip: Option<Clip>) -> Vec<u8> {
+pub fn glb(face: &Face, pose: &Pose, clip: Option<Clip>, kind: Targets) -> Vec<u8> {
     let mesh = face.mesh();
     let n = mesh.positions.len();
     let mut bin = Bin {
@@ -261,34 +283,47 @@ pub fn glb(face: &Face, pose: &Pose, clip: Option<Clip>) -> Vec<u8> {
     let indices = bin.accessor(json!({"bufferView": view, "componentType": UNSIGNED_INT, "count": mesh.triangles.len() * 3, "type": "SCALAR"}));
     // One sparse morph target per muscle and side.
     let mut targets = Vec::new();
+    let mut names = Vec::new();
     let (mut posed, mut posed_normals) = (Vec::new(), Vec::new());
-    for m in expression::Muscle::FACIAL.iter() {
+    // A target's POSITION and NORMAL deltas for displacements in cm: the
+    // normals of the rest mesh so displaced, minus the rest normals.
+    let mut target = |bin: &mut Bin, vertices: &[u32], cm: &[Vec3]| {
+        let d: Vec<Vec3> = cm.iter().map(|d| *d * METRES_PER_CM).collect();
+        let mut t = json!({"POSITION": bin.sparse_vec3(n, vertices, &d)});
+        posed.clear();
+        posed.extend_from_slice(&mesh.positions);
+        for (&v, d) in vertices.iter().zip(cm) {
+            posed[v as usize] += *d;
+        }
+        // (A pose with the jaw open: every vertex that can move.)
+        let region = Pose {
+            jaw: 1.0,
+            ..Pose::NEUTRAL
+        };
+        face.normals_into(&region, &posed, &mut posed_normals);
+        let (nv, nd): (Vec<u32>, Vec<Vec3>) = posed_normals
+            .iter()
+            .zip(&normals)
+            .enumerate()
+            .filter_map(|(v, (p, r))| {
+                let d = if *p == Vec3::ZERO {
+                    Vec3::ZERO
+                } else {
+                    *p - *r
+                };
+                (d.length() > NORMAL_EPSILON).then_some((v as u32, d))
+            })
+            .unzip();
+        t["NORMAL"] = json!(bin.sparse_vec3(n, &nv, &nd));
+        t
+    };
+    for m in expression::Muscle::FACIAL
+        .iter()
+        .filter(|_| kind != Targets::Arkit)
+    {
         for s in Side::BOTH {
             let f = face.field(*m, s);
-            let d: Vec<Vec3> = f.displacements.iter().map(|d| *d * METRES_PER_CM).collect();
-            let mut target = json!({"POSITION": bin.sparse_vec3(n, &f.vertices, &d)});
-            // The normals of the rest mesh with this field at 1 (the
-            // muscles' region only; without the jaw).
-            posed.clear();
-            posed.extend_from_slice(&mesh.positions);
-            for (&v, d) in f.vertices.iter().zip(&f.displacements) {
-                posed[v as usize] += *d;
-            }
-            face.normals_into(&Pose::NEUTRAL, &posed, &mut posed_normals);
-            let (nv, nd): (Vec<u32>, Vec<Vec3>) = posed_normals
-                .iter()
-                .zip(&normals)
-                .enumerate()
-                .filter_map(|(v, (p, r))| {
-                    let d = if *p == Vec3::ZERO {
-                        Vec3::ZERO
-                    } else {
-                        *p - *r
-                    };
-                    (d.length() > NORMAL_EPSILON).then_some((v as u32, d))
-                })
-                .unzip();
-            target["NORMAL"] = json!(bin.sparse_vec3(n, &nv, &nd));
+            let mut target = target(&mut bin, &f.vertices, &f.displacements);
             // The wrinkles as a colour target: each darkened vertex's
             // linear colour at full contraction minus its rest colour.
             let (wv, wd) = face.wrinkle(*m, s);
@@ -304,8 +339,31 @@ pub fn glb(face: &Face, pose: &Pose, clip: Option<Clip>) -> Vec<u8> {
                 target["COLOR_0"] = json!(bin.sparse_vec3(n, wv, &deltas));
             }
             targets.push(target);
+            names.push(format!("{}_{}", m.id(), s.id()));
         }
     }
+    if kind != Targets::Muscles {
+        // The face's own ARKit shapes (see [`super::arkit_basis`]); the jaw
+        // is in `jawOpen`.
+        for (name, vs, ds) in super::arkit_basis::shapes(face) {
+            targets.push(target(&mut bin, &vs, &ds));
+            names.push(name.to_string());
+        }
+    }
+    // The default weights: the muscles', or the ARKit ones alone.
+    let pose_weights = |a: &Pose| -> Vec<f32> {
+        match kind {
+            Targets::Muscles => weights(a),
+            Targets::Arkit => arkit_weights(a),
+            Targets::Both => {
+                let mut w = weights(a);
+                w.extend(std::iter::repeat_n(0.0, 52));
+                w
+            }
+        }
+    };
+    // Without muscle targets the jaw joint stays closed: jawOpen opens it.
+    let jaw_of = |a: &Pose| if kind == Targets::Arkit { 0.0 } else { a.jaw };
     let pivot = face.jaw_pivot() * METRES_PER_CM;
     let ibm: Vec<f32> = Mat4::IDENTITY
         .to_cols_array()
@@ -313,7 +371,7 @@ pub fn glb(face: &Face, pose: &Pose, clip: Option<Clip>) -> Vec<u8> {
         .chain(Mat4::from_translation(-pivot).to_cols_array())
         .collect();
     let ibm = bin.floats(&ibm, "MAT4", false);
-    let q = jaw_rotation(pose.jaw);
+    let q = jaw_rotation(jaw_of(pose));
     let mut root = json!({
         "asset": {"version": "2.0", "generator": concat!("fuzzyface ", env!("CARGO_PKG_VERSION"))},
         "scene": 0,
@@ -338,8 +396,8 @@ pub fn glb(face: &Face, pose: &Pose, clip: Option<Clip>) -> Vec<u8> {
                 "material": 0,
                 "targets": targets
             }],
-            "weights": weights(pose),
-            "extras": {"targetNames": target_names()}
+            "weights": pose_weights(pose),
+            "extras": {"targetNames": names}
         }],
         "extras": {
             "units": "metres",
@@ -349,12 +407,12 @@ pub fn glb(face: &Face, pose: &Pose, clip: Option<Clip>) -> Vec<u8> {
     });
     if let Some(clip) = clip {
         let input = bin.floats(clip.times, "SCALAR", true);
-        let w: Vec<f32> = clip.poses.iter().flat_map(weights).collect();
+        let w: Vec<f32> = clip.poses.iter().flat_map(pose_weights).collect();
         let output = bin.floats(&w, "SCALAR", false);
         let r: Vec<f32> = clip
             .poses
             .iter()
-            .flat_map(|p| jaw_rotation(p.jaw).to_array())
+            .flat_map(|p| jaw_rotation(jaw_of(p)).to_array())
             .collect();
         let rot = bin.floats(&r, "VEC4", false);
         root["animations"] = json!([{

@@ -3,6 +3,7 @@
 //! ([`sheet`]).
 
 pub mod apng;
+pub mod arkit_basis;
 mod atomic;
 pub mod gif;
 pub mod gltf;

@@ -237,7 +237,7 @@ pub(super) async fn api_export(
         .run(move || {
             let a = pose(&worker, &input);
             if glb {
-                crate::output::gltf::glb(&face, &a, None)
+                crate::output::gltf::glb(&face, &a, None, crate::output::gltf::Targets::Muscles)
             } else {
                 crate::output::obj::obj(&face, &a).into_bytes()
             }

@@ -81,6 +81,26 @@ pub(crate) fn gltf_pose(path: &Path) -> Vec<[f32; 3]> {
         .collect()
 }
 
+/// `export --format glb --timeline examples/timeline.toml --fps 10` with
+/// `extra` flags, written to `out` and read back.
+fn timeline_glb(out: &Path, extra: &[&str]) -> gltf::Gltf {
+    let timeline = example("timeline.toml");
+    let mut args = vec![
+        "export",
+        "--format",
+        "glb",
+        "--timeline",
+        &timeline,
+        "--fps",
+        "10",
+        "-o",
+        out.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    run_ok(&args);
+    gltf::Gltf::from_slice(&std::fs::read(out).unwrap()).unwrap()
+}
+
 /// A GLB's JSON and binary chunks.
 pub(crate) fn glb_parts(bytes: &[u8]) -> (Value, &[u8]) {
     let json_len = u32::from_le_bytes(bytes[12..16].try_into().unwrap()) as usize;
@@ -324,18 +344,7 @@ pub(crate) fn glb_morph_targets_and_jaw_reproduce_our_pose_and_validate() {
     );
     // An animation from the example timeline.
     let anim = dir.path().join("anim.glb");
-    run_ok(&[
-        "export",
-        "--format",
-        "glb",
-        "--timeline",
-        &example("timeline.toml"),
-        "--fps",
-        "10",
-        "-o",
-        anim.to_str().unwrap(),
-    ]);
-    let g = gltf::Gltf::from_slice(&std::fs::read(&anim).unwrap()).unwrap();
+    let g = timeline_glb(&anim, &[]);
     let a = g.animations().next().expect("an animation");
     let ch: Vec<_> = a.channels().collect();
     assert_eq!(ch.len(), 2);
@@ -553,4 +562,156 @@ pub(crate) fn three_js_draws_the_glb_as_fuzzyface_renders_it() {
         stderr(&o)
     );
     assert!(stdout(&o).contains("three.js e2e: ok"), "{}", stdout(&o));
+}
+
+/// The ARKit basis (`export --targets arkit`): the weights
+/// `fmcv --output arkit` gives, on the baked ARKit shapes, against
+/// fuzzyface's own deformation, for the six emotions at 0.9 and the 15
+/// blends at 0.8/0.8. Prints the errors the README quotes.
+#[test]
+pub(crate) fn arkit_basis_reproduces_the_faces() {
+    use expression::{Emotion, Esv, System};
+    use face::Face;
+    let face = Face::new();
+    let shapes = fuzzyface::output::arkit_basis::shapes(&face);
+    let system = System::new(
+        &expression::RuleBase::embedded(),
+        expression::Config::default(),
+    );
+    let rest = &face.mesh().positions;
+    let mut faces: Vec<(String, Esv)> = Emotion::ALL
+        .iter()
+        .map(|&e| (e.id().to_string(), Esv::NEUTRAL.with(e, 0.9).unwrap()))
+        .collect();
+    for (i, &a) in Emotion::ALL.iter().enumerate() {
+        for &b in &Emotion::ALL[i + 1..] {
+            let esv = Esv::NEUTRAL.with(a, 0.8).unwrap().with(b, 0.8).unwrap();
+            faces.push((format!("{}+{}", a.id(), b.id()), esv));
+        }
+    }
+    let mut worst_mean = 0.0f32;
+    for (name, esv) in &faces {
+        let fmcv = system.evaluate(esv).fmcv;
+        let ours = face.pose(&fmcv);
+        let mut theirs = rest.clone();
+        for ((_, w), (_, vs, ds)) in expression::arkit(&fmcv).iter().zip(&shapes) {
+            for (&v, d) in vs.iter().zip(ds) {
+                theirs[v as usize] += *d * *w as f32;
+            }
+        }
+        let moved: Vec<f32> = ours
+            .iter()
+            .zip(&theirs)
+            .zip(rest)
+            .filter(|((o, _), r)| (**o - **r).length() > 1e-4)
+            .map(|((o, t), _)| (*o - *t).length())
+            .collect();
+        let max = moved.iter().copied().fold(0.0, f32::max);
+        let mean = moved.iter().sum::<f32>() / moved.len().max(1) as f32;
+        println!(
+            "{name}: max {:.2} mm, mean {:.3} mm over {} moved vertices",
+            max * 10.0,
+            mean * 10.0,
+            moved.len()
+        );
+        worst_mean = worst_mean.max(mean);
+    }
+    assert!(worst_mean < 0.3, "mean error up to {worst_mean} cm");
+}
+
+/// `export --targets arkit|both`: 52 targets named as Apple's blendshapes
+/// (after the 34 muscles' with `both`), the weights `fmcv --output arkit`
+/// gives, a pose within the basis's error of fuzzyface's own, an animation
+/// on either set; every file validates.
+#[test]
+pub(crate) fn glb_with_arkit_targets() {
+    use face::Face;
+    let dir = tempfile::tempdir().unwrap();
+    let face = Face::new();
+    let esv = ["--happiness", "0.8", "--surprise", "0.5"];
+    let arkit_json = json(&[&["fmcv", "--json", "--output", "arkit"][..], &esv].concat());
+    let mut files = Vec::new();
+    for kind in ["arkit", "both"] {
+        let out = dir.path().join(format!("{kind}.glb"));
+        run_ok(
+            &[
+                &[
+                    "export",
+                    "--format",
+                    "glb",
+                    "--targets",
+                    kind,
+                    "-o",
+                    out.to_str().unwrap(),
+                ][..],
+                &esv,
+            ]
+            .concat(),
+        );
+        let bytes = std::fs::read(&out).unwrap();
+        let (j, _) = glb_parts(&bytes);
+        let names: Vec<&str> = j["meshes"][0]["extras"]["targetNames"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|n| n.as_str().unwrap())
+            .collect();
+        let skip = if kind == "both" { 34 } else { 0 };
+        assert_eq!(names.len(), skip + 52);
+        assert_eq!(&names[skip..], &expression::ARKIT[..]);
+        let weights = j["meshes"][0]["weights"].as_array().unwrap();
+        if kind == "arkit" {
+            for (name, w) in names.iter().zip(weights) {
+                let want = arkit_json["arkit"][name].as_f64().unwrap() as f32;
+                assert!((w.as_f64().unwrap() as f32 - want).abs() < 1e-6, "{name}");
+            }
+            // The pose the rig shows is fuzzyface's, within the basis's error.
+            let fmcv = expression::System::new(
+                &expression::RuleBase::embedded(),
+                expression::Config::default(),
+            )
+            .evaluate(
+                &expression::Esv::NEUTRAL
+                    .with(expression::Emotion::Happiness, 0.8)
+                    .unwrap()
+                    .with(expression::Emotion::Surprise, 0.5)
+                    .unwrap(),
+            )
+            .fmcv;
+            let ours = face.pose(&fmcv);
+            let theirs = gltf_pose(&out);
+            let mean = ours
+                .iter()
+                .zip(&theirs)
+                .map(|(o, t)| (*o - glam::Vec3::from(*t) * 100.0).length())
+                .sum::<f32>()
+                / ours.len() as f32;
+            assert!(mean < 0.05, "mean error {mean} cm");
+        } else {
+            assert!(weights[34..].iter().all(|w| w.as_f64() == Some(0.0)));
+        }
+        files.push(out);
+    }
+    let anim = dir.path().join("arkit-anim.glb");
+    let g = timeline_glb(&anim, &["--targets", "arkit"]);
+    let a = g.animations().next().expect("an animation");
+    let ch: Vec<_> = a.channels().collect();
+    assert_eq!(ch[0].sampler().output().count(), 101 * 52);
+    files.push(anim);
+    let o = run(&[
+        "export",
+        "--format",
+        "obj",
+        "--targets",
+        "arkit",
+        "-o",
+        dir.path().join("x.obj").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("--targets picks a glb's morph targets"),
+        "{}",
+        stderr(&o)
+    );
+    validate_gltf(&files.iter().map(|p| p.as_path()).collect::<Vec<_>>());
 }
