@@ -25,6 +25,15 @@ pub struct ExportArgs {
     /// Animation frames per second (with --timeline).
     #[arg(long, default_value_t = 25, value_parser = crate::params::fps, allow_negative_numbers = true)]
     pub fps: u32,
+    /// Animate your own avatar instead: a glb whose meshes have ARKit-named
+    /// morph targets gets the --timeline's ARKit weights as an animation,
+    /// the rest of the file left as it was.
+    #[arg(long, value_name = "THEIR.glb", requires = "timeline", conflicts_with_all = ["fmcv", "targets"])]
+    pub avatar: Option<PathBuf>,
+    /// With --avatar: `their_target = "arkitName"` lines for names the
+    /// automatic matching misses.
+    #[arg(long, value_name = "MAP.toml", requires = "avatar")]
+    pub names: Option<PathBuf>,
     /// Morph targets of the glb: per muscle, ARKit's 52, or both.
     #[arg(long, value_enum, default_value = "muscles")]
     pub targets: crate::output::gltf::Targets,
@@ -63,6 +72,12 @@ pub fn export(args: &ExportArgs) -> Result<ExitCode> {
     }
     let system = system(&args.system)?;
     let display = args.display.load()?;
+    if let (Some(avatar), Some(tl)) = (&args.avatar, &args.timeline) {
+        if args.format != ExportFormat::Glb {
+            bail!("--avatar writes a .glb: add --format glb");
+        }
+        return retarget(args, avatar, tl, &system, display.as_ref());
+    }
     let face = face::Face::new();
     let mut clip_data = None;
     let pose = if let Some(settings) = &args.fmcv {
@@ -97,5 +112,71 @@ pub fn export(args: &ExportArgs) -> Result<ExitCode> {
     };
     crate::output::write_bytes(&args.out, &bytes)?;
     crate::outln!("{}", args.out.display())?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `--avatar`: the timeline's ARKit weights as an animation of the user's
+/// own avatar (see [`crate::output::avatar`]).
+fn retarget(
+    args: &ExportArgs,
+    path: &std::path::Path,
+    timeline: &std::path::Path,
+    system: &expression::System,
+    display: Option<&expression::DisplayRules>,
+) -> Result<ExitCode> {
+    use crate::output::avatar::{load_names, Avatar};
+    let avatar = Avatar::load(path)?;
+    let names = match &args.names {
+        Some(p) => load_names(p)?,
+        None => Default::default(),
+    };
+    let matched = avatar.matched(&names)?;
+    let states = timeline_states(timeline, args.fps, system, display, &args.speech)?;
+    let times: Vec<f32> = states.iter().map(|s| s.time as f32).collect();
+    let frames: Vec<[f64; 52]> = states.iter().map(|s| s.arkit().map(|(_, w)| w)).collect();
+    // The blendshapes the timeline moves that no target of the avatar takes.
+    let found: std::collections::HashSet<usize> = matched
+        .iter()
+        .flat_map(|m| m.targets.iter().filter_map(|t| t.1))
+        .collect();
+    let missing: Vec<&str> = (0..52)
+        .filter(|i| !found.contains(i) && frames.iter().any(|f| f[*i] > 0.0))
+        .map(|i| expression::ARKIT[i])
+        .collect();
+    let unknown: Vec<&str> = matched
+        .iter()
+        .flat_map(|m| {
+            m.targets
+                .iter()
+                .filter(|t| t.1.is_none())
+                .map(|t| t.0.as_str())
+        })
+        .collect();
+    let bytes = avatar.with_animation("fuzzyface", &matched, &times, &frames)?;
+    crate::output::write_bytes(&args.out, &bytes)?;
+    if !missing.is_empty() {
+        eprintln!(
+            "warning: {}: no morph target for {} blendshape(s) the timeline moves: {} (name them with --names MAP.toml)",
+            path.display(),
+            missing.len(),
+            missing.join(", ")
+        );
+    }
+    if !unknown.is_empty() {
+        eprintln!(
+            "note: {} target(s) match no ARKit name and stay at 0: {}",
+            unknown.len(),
+            unknown.join(", ")
+        );
+    }
+    crate::outln!(
+        "{} ({} of the avatar's targets animated over {} frames)",
+        args.out.display(),
+        matched
+            .iter()
+            .map(|m| m.targets.iter().filter(|t| t.1.is_some()).count())
+            .sum::<usize>(),
+        frames.len()
+    )?;
     Ok(ExitCode::SUCCESS)
 }

@@ -5,6 +5,7 @@
 pub mod apng;
 pub mod arkit_basis;
 mod atomic;
+pub mod avatar;
 pub mod gif;
 pub mod gltf;
 pub mod obj;

@@ -101,6 +101,31 @@ fn timeline_glb(out: &Path, extra: &[&str]) -> gltf::Gltf {
     gltf::Gltf::from_slice(&std::fs::read(out).unwrap()).unwrap()
 }
 
+/// The `arkit` member of each frame of `animate TIMELINE --fps FPS
+/// --output arkit --fmcv-out` (written in `dir`).
+pub(crate) fn arkit_track(timeline: &str, fps: &str, dir: &Path) -> Vec<Value> {
+    let track = dir.join("track.jsonl");
+    run_ok(&[
+        "animate",
+        timeline,
+        "--fps",
+        fps,
+        "--size",
+        "16",
+        "--output",
+        "arkit",
+        "--fmcv-out",
+        track.to_str().unwrap(),
+        "-o",
+        dir.join("a.gif").to_str().unwrap(),
+    ]);
+    std::fs::read_to_string(&track)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str::<Value>(l).unwrap()["arkit"].clone())
+        .collect()
+}
+
 /// A GLB's JSON and binary chunks.
 pub(crate) fn glb_parts(bytes: &[u8]) -> (Value, &[u8]) {
     let json_len = u32::from_le_bytes(bytes[12..16].try_into().unwrap()) as usize;
@@ -714,4 +739,168 @@ pub(crate) fn glb_with_arkit_targets() {
         stderr(&o)
     );
     validate_gltf(&files.iter().map(|p| p.as_path()).collect::<Vec<_>>());
+}
+
+/// `export --avatar`: a third-party-style avatar (written by pygltflib,
+/// `scripts/oracle/make_avatar.py`) with oddly spelled ARKit targets gets
+/// the timeline's ARKit weights as an animation; the rest of the file is
+/// unchanged (its binary chunk a prefix of the new one, every JSON member
+/// as it was but the appended arrays and buffer 0's length); blendshapes
+/// the avatar lacks are a warning; the file validates.
+#[test]
+pub(crate) fn export_retargets_a_timeline_onto_an_avatar() {
+    let dir = tempfile::tempdir().unwrap();
+    let avatar = dir.path().join("avatar.glb");
+    let o = Command::new(python())
+        .arg(workspace().join("scripts/oracle/make_avatar.py"))
+        .arg(&avatar)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let names = dir.path().join("names.toml");
+    std::fs::write(&names, "Custom_Frown = \"mouthFrownLeft\"\n").unwrap();
+    let out = dir.path().join("out.glb");
+    let timeline = example("timeline.toml");
+    let o = run_ok(&[
+        "export",
+        "--format",
+        "glb",
+        "--avatar",
+        avatar.to_str().unwrap(),
+        "--names",
+        names.to_str().unwrap(),
+        "--timeline",
+        &timeline,
+        "--fps",
+        "10",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        stdout(&o).contains("(5 of the avatar's targets animated over 101 frames)"),
+        "{}",
+        stdout(&o)
+    );
+    assert!(
+        stderr(&o).contains("no morph target for") && stderr(&o).contains("browInnerUp"),
+        "{}",
+        stderr(&o)
+    );
+    // Unchanged but for the additions.
+    let (before, after) = (
+        std::fs::read(&avatar).unwrap(),
+        std::fs::read(&out).unwrap(),
+    );
+    let ((j0, b0), (j1, b1)) = (glb_parts(&before), glb_parts(&after));
+    assert_eq!(&b1[..b0.len()], b0);
+    for (k, v) in j0.as_object().unwrap() {
+        match k.as_str() {
+            "bufferViews" | "accessors" => {
+                let n = v.as_array().unwrap().len();
+                assert_eq!(&j1[k].as_array().unwrap()[..n], &v.as_array().unwrap()[..]);
+            }
+            "buffers" => {
+                let mut b = j1[k].clone();
+                b[0]["byteLength"] = v[0]["byteLength"].clone();
+                assert_eq!(&b, v);
+                assert_eq!(j1[k][0]["byteLength"].as_u64().unwrap() as usize, b1.len());
+            }
+            _ => assert_eq!(&j1[k], v, "{k}"),
+        }
+    }
+    // The weights: jawOpen (target 0) and the frown by the names map
+    // (target 3) follow `animate --fmcv-out --output arkit`.
+    let want = arkit_track(&timeline, "10", dir.path());
+    let g = gltf::Gltf::from_slice(&after).unwrap();
+    let a = g.animations().next().expect("the animation");
+    let ch = a.channels().next().unwrap();
+    assert_eq!(ch.target().node().name(), Some("Head"));
+    let blob = g.blob.clone().unwrap();
+    let reader = ch.reader(|_| Some(&blob));
+    let gltf::animation::util::ReadOutputs::MorphTargetWeights(w) = reader.read_outputs().unwrap()
+    else {
+        panic!("morph weights")
+    };
+    let w: Vec<f32> = w.into_f32().collect();
+    assert_eq!(w.len(), 101 * 5);
+    let mut opened = 0.0f32;
+    for k in 0..101 {
+        let jaw = want[k]["jawOpen"].as_f64().unwrap() as f32;
+        let frown = want[k]["mouthFrownLeft"].as_f64().unwrap() as f32;
+        assert!(
+            (w[5 * k] - jaw).abs() < 1e-6 && (w[5 * k + 3] - frown).abs() < 1e-6,
+            "frame {k}"
+        );
+        opened = opened.max(w[5 * k]);
+    }
+    assert!(opened > 0.2, "jawOpen peaks at {opened}");
+    validate_gltf(&[&out]);
+    // three.js plays it: its influences at each frame time are ours.
+    let times: Vec<f64> = (0..101).map(|k| k as f64 / 10.0).collect();
+    let values: Vec<f64> = (0..101)
+        .map(|k| want[k]["jawOpen"].as_f64().unwrap() as f32 as f64)
+        .collect();
+    let expected = dir.path().join("expected.json");
+    let body =
+        serde_json::json!({"target": "blendShape1.jawOpen", "times": times, "values": values});
+    std::fs::write(&expected, body.to_string()).unwrap();
+    let shot = workspace().join("target/e2e/three-avatar.png");
+    std::fs::create_dir_all(shot.parent().unwrap()).unwrap();
+    let o = Command::new("node")
+        .current_dir(workspace())
+        .arg("tests/e2e/three-avatar.mjs")
+        .args([&out, &expected, &shot])
+        .output()
+        .expect("run node");
+    assert!(
+        o.status.success(),
+        "three.js avatar e2e:\n{}\n{}",
+        stdout(&o),
+        stderr(&o)
+    );
+    assert!(
+        stdout(&o).contains("three.js avatar e2e: ok"),
+        "{}",
+        stdout(&o)
+    );
+    // Errors name the file.
+    std::fs::write(
+        dir.path().join("bad.toml"),
+        "Custom_Frown = \"frownLeft\"\n",
+    )
+    .unwrap();
+    for (args, message) in [
+        (
+            vec!["--avatar", "/nonexistent.glb"],
+            "cannot read /nonexistent.glb",
+        ),
+        (
+            vec!["--avatar", timeline.as_str()],
+            "not a binary glTF (.glb) file",
+        ),
+        (
+            vec![
+                "--avatar",
+                avatar.to_str().unwrap(),
+                "--names",
+                dir.path().join("bad.toml").to_str().unwrap(),
+            ],
+            "bad.toml:1: `Custom_Frown` maps to `frownLeft`",
+        ),
+    ] {
+        let mut a = vec![
+            "export",
+            "--format",
+            "glb",
+            "--timeline",
+            &timeline,
+            "-o",
+            out.to_str().unwrap(),
+        ];
+        a.extend(args.iter().copied());
+        let o = run(&a);
+        no_panic(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        assert!(stderr(&o).contains(message), "{args:?}: {}", stderr(&o));
+    }
 }

@@ -66,26 +66,7 @@ pub(crate) fn stream_sends_arkit_weights_over_vmc_and_osc() {
     std::fs::write(&timeline, TIMELINE).unwrap();
     let tl = timeline.to_str().unwrap();
     // What the frames should carry.
-    let track = dir.path().join("track.jsonl");
-    run_ok(&[
-        "animate",
-        tl,
-        "--fps",
-        "20",
-        "--size",
-        "16",
-        "--output",
-        "arkit",
-        "--fmcv-out",
-        track.to_str().unwrap(),
-        "-o",
-        dir.path().join("a.gif").to_str().unwrap(),
-    ]);
-    let want: Vec<Value> = std::fs::read_to_string(&track)
-        .unwrap()
-        .lines()
-        .map(|l| serde_json::from_str::<Value>(l).unwrap()["arkit"].clone())
-        .collect();
+    let want = exports::arkit_track(tl, "20", dir.path());
     assert_eq!(want.len(), 31);
     let names: Vec<String> = want[0].as_object().unwrap().keys().cloned().collect();
     assert_eq!(names.len(), 52);
