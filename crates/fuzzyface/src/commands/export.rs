@@ -89,8 +89,12 @@ pub fn export(args: &ExportArgs) -> Result<ExitCode> {
             .iter()
             .map(|s| face::Pose::from_fmcv(&s.fmcv))
             .collect();
+        let arkit: Vec<[f32; 52]> = states
+            .iter()
+            .map(|s| s.arkit().map(|(_, w)| w as f32))
+            .collect();
         let first = poses[0];
-        clip_data = Some((times, poses));
+        clip_data = Some((times, poses, arkit));
         first
     } else {
         let felt = args.emotions.esv()?;
@@ -105,7 +109,11 @@ pub fn export(args: &ExportArgs) -> Result<ExitCode> {
             &pose,
             clip_data
                 .as_ref()
-                .map(|(t, p)| crate::output::gltf::Clip { times: t, poses: p }),
+                .map(|(t, p, a)| crate::output::gltf::Clip {
+                    times: t,
+                    poses: p,
+                    arkit: Some(a),
+                }),
             args.targets,
         ),
         ExportFormat::Obj => crate::output::obj::obj(&face, &pose).into_bytes(),

@@ -207,6 +207,10 @@ pub(super) fn linear(c: Vec3) -> Vec3 {
 pub struct Clip<'a> {
     pub times: &'a [f32],
     pub poses: &'a [Pose],
+    /// Each frame's ARKit weights for ARKit targets (a spoken frame's are
+    /// not its FMCV's: see `expression::Performed::arkit`); `None`: from
+    /// the poses.
+    pub arkit: Option<&'a [[f32; 52]]>,
 }
 
 /// Which morph targets a glb carries.
@@ -407,7 +411,10 @@ pub fn glb(face: &Face, pose: &Pose, clip: Option<Clip>, kind: Targets) -> Vec<u
     });
     if let Some(clip) = clip {
         let input = bin.floats(clip.times, "SCALAR", true);
-        let w: Vec<f32> = clip.poses.iter().flat_map(pose_weights).collect();
+        let w: Vec<f32> = match (kind, clip.arkit) {
+            (Targets::Arkit, Some(frames)) => frames.iter().flatten().copied().collect(),
+            _ => clip.poses.iter().flat_map(pose_weights).collect(),
+        };
         let output = bin.floats(&w, "SCALAR", false);
         let r: Vec<f32> = clip
             .poses

@@ -103,9 +103,10 @@ fn timeline_glb(out: &Path, extra: &[&str]) -> gltf::Gltf {
 
 /// The `arkit` member of each frame of `animate TIMELINE --fps FPS
 /// --output arkit --fmcv-out` (written in `dir`).
-pub(crate) fn arkit_track(timeline: &str, fps: &str, dir: &Path) -> Vec<Value> {
+pub(crate) fn arkit_track(timeline: &str, fps: &str, dir: &Path, extra: &[&str]) -> Vec<Value> {
     let track = dir.join("track.jsonl");
-    run_ok(&[
+    let gif = dir.join("a.gif");
+    let mut args = vec![
         "animate",
         timeline,
         "--fps",
@@ -117,8 +118,10 @@ pub(crate) fn arkit_track(timeline: &str, fps: &str, dir: &Path) -> Vec<Value> {
         "--fmcv-out",
         track.to_str().unwrap(),
         "-o",
-        dir.join("a.gif").to_str().unwrap(),
-    ]);
+        gif.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    run_ok(&args);
     std::fs::read_to_string(&track)
         .unwrap()
         .lines()
@@ -718,8 +721,29 @@ pub(crate) fn glb_with_arkit_targets() {
         files.push(out);
     }
     let anim = dir.path().join("arkit-anim.glb");
-    let g = timeline_glb(&anim, &["--targets", "arkit"]);
+    let say = ["--say", "Who knew? Oh, you knew!", "--say-at", "1"];
+    let g = timeline_glb(&anim, &[&["--targets", "arkit"][..], &say].concat());
     let a = g.animations().next().expect("an animation");
+    // Spoken frames carry the visemes' ARKit weights, as animate reports.
+    let want = arkit_track(&example("timeline.toml"), "10", dir.path(), &say);
+    let blob = g.blob.clone().unwrap();
+    let reader = a.channels().next().unwrap().reader(|_| Some(&blob));
+    let gltf::animation::util::ReadOutputs::MorphTargetWeights(w) = reader.read_outputs().unwrap()
+    else {
+        panic!("morph weights")
+    };
+    let w: Vec<f32> = w.into_f32().collect();
+    let pucker = expression::ARKIT
+        .iter()
+        .position(|n| *n == "mouthPucker")
+        .unwrap();
+    let mut rounded = 0.0f32;
+    for (k, frame) in want.iter().enumerate() {
+        let v = frame["mouthPucker"].as_f64().unwrap() as f32;
+        assert!((w[52 * k + pucker] - v).abs() < 1e-6, "frame {k}");
+        rounded = rounded.max(v);
+    }
+    assert!(rounded > 0.3, "mouthPucker peaks at {rounded}");
     let ch: Vec<_> = a.channels().collect();
     assert_eq!(ch[0].sampler().output().count(), 101 * 52);
     files.push(anim);
@@ -810,7 +834,7 @@ pub(crate) fn export_retargets_a_timeline_onto_an_avatar() {
     }
     // The weights: jawOpen (target 0) and the frown by the names map
     // (target 3) follow `animate --fmcv-out --output arkit`.
-    let want = arkit_track(&timeline, "10", dir.path());
+    let want = arkit_track(&timeline, "10", dir.path(), &[]);
     let g = gltf::Gltf::from_slice(&after).unwrap();
     let a = g.animations().next().expect("the animation");
     let ch = a.channels().next().unwrap();

@@ -66,7 +66,7 @@ pub(crate) fn stream_sends_arkit_weights_over_vmc_and_osc() {
     std::fs::write(&timeline, TIMELINE).unwrap();
     let tl = timeline.to_str().unwrap();
     // What the frames should carry.
-    let want = exports::arkit_track(tl, "20", dir.path());
+    let want = exports::arkit_track(tl, "20", dir.path(), &[]);
     assert_eq!(want.len(), 31);
     let names: Vec<String> = want[0].as_object().unwrap().keys().cloned().collect();
     assert_eq!(names.len(), 52);
