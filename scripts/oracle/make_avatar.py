@@ -71,3 +71,14 @@ gltf = g.GLTF2(
 )
 gltf.set_binary_blob(blob)
 gltf.save_binary(sys.argv[1])
+# Also as .gltf: `python make_avatar.py OUT.glb --gltf` writes OUT.gltf with
+# the buffer in a data URI, and OUT-bin.gltf with it in a .bin file beside
+# it (pygltflib names it 0.bin).
+if "--gltf" in sys.argv:
+    base = sys.argv[1][: -len(".glb")]
+    embedded = g.GLTF2.load_binary(sys.argv[1])
+    embedded.convert_buffers(g.BufferFormat.DATAURI)
+    embedded.save_json(base + ".gltf")
+    external = g.GLTF2.load_binary(sys.argv[1])
+    external.convert_buffers(g.BufferFormat.BINFILE)
+    external.save_json(base + "-bin.gltf")

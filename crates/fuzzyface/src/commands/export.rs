@@ -50,6 +50,16 @@ pub struct ExportArgs {
 }
 
 pub fn export(args: &ExportArgs) -> Result<ExitCode> {
+    if let (Some(avatar), Some(tl)) = (&args.avatar, &args.timeline) {
+        if args.format != ExportFormat::Glb {
+            bail!(
+                "--avatar writes glTF: use --format glb (a .gltf avatar is written back as .gltf)"
+            );
+        }
+        let system = system(&args.system)?;
+        let display = args.display.load()?;
+        return retarget(args, avatar, tl, &system, display.as_ref());
+    }
     if args.format == ExportFormat::Obj && args.targets != crate::output::gltf::Targets::Muscles {
         anyhow::bail!("--targets picks a glb's morph targets; an OBJ is one posed mesh");
     }
@@ -72,12 +82,6 @@ pub fn export(args: &ExportArgs) -> Result<ExitCode> {
     }
     let system = system(&args.system)?;
     let display = args.display.load()?;
-    if let (Some(avatar), Some(tl)) = (&args.avatar, &args.timeline) {
-        if args.format != ExportFormat::Glb {
-            bail!("--avatar writes a .glb: add --format glb");
-        }
-        return retarget(args, avatar, tl, &system, display.as_ref());
-    }
     let face = face::Face::new();
     let mut clip_data = None;
     let pose = if let Some(settings) = &args.fmcv {
@@ -160,8 +164,9 @@ fn retarget(
                 .map(|t| t.0.as_str())
         })
         .collect();
-    let bytes = avatar.with_animation("fuzzyface", &matched, &times, &frames)?;
-    crate::output::write_bytes(&args.out, &bytes)?;
+    let written = avatar
+        .with_animation("fuzzyface", &matched, &times, &frames)?
+        .write(&args.out)?;
     if !missing.is_empty() {
         eprintln!(
             "warning: {}: no morph target for {} blendshape(s) the timeline moves: {} (name them with --names MAP.toml)",
@@ -179,7 +184,11 @@ fn retarget(
     }
     crate::outln!(
         "{} ({} of the avatar's targets animated over {} frames)",
-        args.out.display(),
+        written
+            .iter()
+            .map(|p| p.display().to_string())
+            .collect::<Vec<_>>()
+            .join(", "),
         matched
             .iter()
             .map(|m| m.targets.iter().filter(|t| t.1.is_some()).count())

@@ -1,10 +1,11 @@
 //! Retargeting onto the user's own avatar: `export --avatar THEIR.glb
-//! --timeline T.toml`. Any glb whose meshes have ARKit-named morph targets
+//! --timeline T.toml`. Any glTF (a `.glb`, or a `.gltf` with its buffer in
+//! a data URI or a `.bin` file) whose meshes have ARKit-named morph targets
 //! gets an animation of the timeline's ARKit weights on them; everything
 //! else in the file is left as it was, byte for byte: the new buffer views,
 //! accessors and the animation are spliced into the JSON text (no
-//! re-serialising), `buffers[0].byteLength` is the one value rewritten, and
-//! the new data is appended after the binary chunk's bytes.
+//! re-serialising), buffer 0's `byteLength` (and a `.gltf`'s `uri`) are the
+//! values rewritten, and the new data is appended after the buffer's bytes.
 //!
 //! Target names come from `mesh.extras.targetNames` (the convention
 //! three.js, Blender and most exporters follow) or, failing that, the
@@ -20,11 +21,79 @@ use std::path::Path;
 use anyhow::{bail, Context, Result};
 use serde_json::Value;
 
-/// A parsed glb: its JSON text (kept) and value, and its binary chunk.
+/// Where an avatar's buffer 0 lives.
+#[derive(Debug, Clone, PartialEq)]
+enum Source {
+    /// The binary chunk of a `.glb`.
+    Glb,
+    /// A `.gltf`'s `data:` URI, with its media type.
+    DataUri(String),
+    /// A `.gltf`'s file next to it.
+    File,
+}
+
+/// A parsed avatar: its JSON text (kept) and value, and buffer 0's bytes.
 pub struct Avatar {
     text: String,
     json: Value,
     bin: Vec<u8>,
+    source: Source,
+}
+
+/// An avatar with the animation added, ready to write.
+pub struct Animated {
+    text: String,
+    bin: Vec<u8>,
+    source: Source,
+}
+
+impl Animated {
+    /// Writes the avatar to `out` (`.glb` for a `.glb`, `.gltf` for a
+    /// `.gltf`; an external buffer goes to `OUT.bin` beside it), each file
+    /// whole or not at all. Returns the files written.
+    pub fn write(&self, out: &Path) -> Result<Vec<std::path::PathBuf>> {
+        let ext = out
+            .extension()
+            .and_then(|e| e.to_str())
+            .unwrap_or("")
+            .to_ascii_lowercase();
+        let want = if self.source == Source::Glb {
+            "glb"
+        } else {
+            "gltf"
+        };
+        if ext != want {
+            bail!(
+                "-o {}: the avatar is a .{want}, so the output is one too (e.g. -o animated.{want})",
+                out.display()
+            );
+        }
+        match &self.source {
+            Source::Glb => {
+                super::write_bytes(out, &container(&self.text, &self.bin))?;
+                Ok(vec![out.to_path_buf()])
+            }
+            Source::DataUri(mime) => {
+                use base64::Engine;
+                let data = base64::engine::general_purpose::STANDARD.encode(&self.bin);
+                let uri = Value::from(format!("data:{mime};base64,{data}")).to_string();
+                let text = splice::set_buffer0(&self.text, "uri", &uri)?;
+                super::write_bytes(out, text.as_bytes())?;
+                Ok(vec![out.to_path_buf()])
+            }
+            Source::File => {
+                let bin = out.with_extension("bin");
+                let name = bin
+                    .file_name()
+                    .and_then(|n| n.to_str())
+                    .context("the output's name is not UTF-8")?;
+                let text = splice::set_buffer0(&self.text, "uri", &Value::from(name).to_string())?;
+                super::write_bytes(&bin, &self.bin)?;
+                super::write_bytes(out, text.as_bytes())?;
+                Ok(vec![out.to_path_buf(), bin])
+            }
+        }
+    }
 }
 
 /// One mesh's targets and the ARKit blendshape each drives.
@@ -37,16 +106,71 @@ pub struct Matched {
 }
 
 impl Avatar {
-    /// Reads a binary glTF file; errors name the file and what is wrong.
+    /// Reads a `.glb` or `.gltf` file (and a `.gltf`'s buffer file);
+    /// errors name the file and what is wrong.
     pub fn load(path: &Path) -> Result<Avatar> {
         let bytes =
             std::fs::read(path).with_context(|| format!("cannot read {}", path.display()))?;
-        Avatar::parse(&bytes).with_context(|| format!("--avatar {}", path.display()))
+        let dir = path.parent().unwrap_or(Path::new("."));
+        let parsed = if bytes.starts_with(b"glTF") {
+            Avatar::parse(&bytes)
+        } else {
+            Avatar::parse_gltf(&bytes, dir)
+        };
+        parsed.with_context(|| format!("--avatar {}", path.display()))
+    }
+
+    /// A `.gltf`: JSON text, buffer 0 in a data URI or a file in `dir`.
+    fn parse_gltf(bytes: &[u8], dir: &Path) -> Result<Avatar> {
+        let text = std::str::from_utf8(bytes)
+            .map_err(|_| {
+                anyhow::anyhow!("neither a binary glTF (.glb) nor glTF JSON (.gltf) text")
+            })?
+            .to_string();
+        let json: Value = serde_json::from_str(&text)
+            .context("not a binary glTF (.glb) file, and not glTF JSON (.gltf) text")?;
+        if json["asset"]["version"].as_str() != Some("2.0") {
+            bail!(
+                "not glTF 2.0 (asset.version is {})",
+                json["asset"]["version"]
+            );
+        }
+        let Some(uri) = json["buffers"][0]["uri"].as_str() else {
+            bail!("buffer 0 has no uri: a .gltf keeps its data in a data URI or a .bin file");
+        };
+        let (bin, source) = if let Some(rest) = uri.strip_prefix("data:") {
+            use base64::Engine;
+            let (head, data) = rest
+                .split_once(',')
+                .context("buffer 0's data URI has no `,`")?;
+            let mime = head
+                .strip_suffix(";base64")
+                .context("buffer 0's data URI is not base64")?;
+            let bin = base64::engine::general_purpose::STANDARD
+                .decode(data)
+                .context("buffer 0's data URI does not decode")?;
+            (bin, Source::DataUri(mime.to_string()))
+        } else {
+            if uri.contains("..") || uri.starts_with('/') || uri.contains(':') || uri.contains('%')
+            {
+                bail!("buffer 0's uri `{uri}` is not a plain file name beside the .gltf");
+            }
+            let file = dir.join(uri);
+            let bin = std::fs::read(&file)
+                .with_context(|| format!("cannot read buffer 0, {}", file.display()))?;
+            (bin, Source::File)
+        };
+        Ok(Avatar {
+            text,
+            json,
+            bin,
+            source,
+        })
     }
 
     pub fn parse(bytes: &[u8]) -> Result<Avatar> {
         if bytes.len() < 20 || &bytes[..4] != b"glTF" {
-            bail!("not a binary glTF (.glb) file; convert a .gltf with its buffers into one .glb first");
+            bail!("not a binary glTF (.glb) file");
         }
         let word = |at: usize| -> Result<usize> {
             Ok(u32::from_le_bytes(
@@ -84,7 +208,12 @@ impl Avatar {
         if json["buffers"][0].get("uri").is_some() {
             bail!("buffer 0 is an external file; pack it into the .glb first");
         }
-        Ok(Avatar { text, json, bin })
+        Ok(Avatar {
+            text,
+            json,
+            bin,
+            source: Source::Glb,
+        })
     }
 
     /// The meshes with morph targets, each target matched to ARKit.
@@ -142,7 +271,7 @@ impl Avatar {
         matched: &[Matched],
         times: &[f32],
         frames: &[[f64; 52]],
-    ) -> Result<Vec<u8>> {
+    ) -> Result<Animated> {
         let views0 = self.json["bufferViews"].as_array().map_or(0, Vec::len);
         let accessors0 = self.json["accessors"].as_array().map_or(0, Vec::len);
         let mut data = self.bin.clone();
@@ -215,7 +344,11 @@ impl Avatar {
         text = splice::append(&text, "accessors", &accessors.join(","))?;
         text = splice::append(&text, "animations", &animation)?;
         text = splice::buffer_length(&text, data.len())?;
-        Ok(container(&text, &data))
+        Ok(Animated {
+            text,
+            bin: data,
+            source: self.source.clone(),
+        })
     }
 
     pub fn json(&self) -> &Value {
@@ -301,148 +434,7 @@ pub(super) fn container(text: &str, bin: &[u8]) -> Vec<u8> {
 }
 
 /// Edits of JSON text that keep every other byte.
-mod splice {
-    use anyhow::{bail, Result};
-
-    /// The end (exclusive) of the JSON value starting at `at`.
-    fn value_end(t: &[u8], mut at: usize) -> Result<usize> {
-        let mut depth = 0usize;
-        let mut in_string = false;
-        while at < t.len() {
-            let c = t[at];
-            if in_string {
-                if c == b'\\' {
-                    at += 1;
-                } else if c == b'"' {
-                    in_string = false;
-                    if depth == 0 {
-                        return Ok(at + 1);
-                    }
-                }
-            } else {
-                match c {
-                    b'"' => in_string = true,
-                    b'{' | b'[' => depth += 1,
-                    b'}' | b']' => {
-                        if depth == 0 {
-                            return Ok(at);
-                        }
-                        depth -= 1;
-                        if depth == 0 {
-                            return Ok(at + 1);
-                        }
-                    }
-                    b',' if depth == 0 => return Ok(at),
-                    _ => {}
-                }
-            }
-            at += 1;
-        }
-        bail!("the JSON text ends inside a value")
-    }
-
-    fn skip_ws(t: &[u8], mut at: usize) -> usize {
-        while at < t.len() && t[at].is_ascii_whitespace() {
-            at += 1;
-        }
-        at
-    }
-
-    /// The members of the object starting at `open` (`{`): (key, value
-    /// start, value end).
-    fn members(text: &str, open: usize) -> Result<Vec<(String, usize, usize)>> {
-        let t = text.as_bytes();
-        let mut out = Vec::new();
-        let mut at = skip_ws(t, open + 1);
-        while at < t.len() && t[at] != b'}' {
-            let key_end = value_end(t, at)?;
-            let key: String = serde_json::from_str(&text[at..key_end])?;
-            at = skip_ws(t, key_end);
-            if t.get(at) != Some(&b':') {
-                bail!("expected `:` after {key:?}");
-            }
-            let start = skip_ws(t, at + 1);
-            let end = value_end(t, start)?;
-            out.push((key, start, end));
-            at = skip_ws(t, end);
-            if t.get(at) == Some(&b',') {
-                at = skip_ws(t, at + 1);
-            }
-        }
-        Ok(out)
-    }
-
-    /// `items` appended to the top-level array `key` (created if missing).
-    pub fn append(text: &str, key: &str, items: &str) -> Result<String> {
-        let t = text.as_bytes();
-        let open = skip_ws(t, 0);
-        let Some((_, start, end)) = members(text, open)?.into_iter().find(|m| m.0 == key) else {
-            // A new member before the closing brace.
-            let close = text
-                .rfind('}')
-                .ok_or_else(|| anyhow::anyhow!("no closing brace"))?;
-            return Ok(format!(
-                "{},\"{key}\":[{items}]{}",
-                &text[..close],
-                &text[close..]
-            ));
-        };
-        let inner = text[start + 1..end - 1].trim();
-        let close = end - 1;
-        let sep = if inner.is_empty() { "" } else { "," };
-        Ok(format!("{}{sep}{items}{}", &text[..close], &text[close..]))
-    }
-
-    /// `buffers[0].byteLength` set to `len`.
-    pub fn buffer_length(text: &str, len: usize) -> Result<String> {
-        let t = text.as_bytes();
-        let open = skip_ws(t, 0);
-        let Some((_, start, _)) = members(text, open)?.into_iter().find(|m| m.0 == "buffers")
-        else {
-            // No buffers: add one.
-            return append(text, "buffers", &format!(r#"{{"byteLength":{len}}}"#));
-        };
-        let first = skip_ws(t, start + 1);
-        if t.get(first) != Some(&b'{') {
-            return Ok(format!(
-                "{}{{\"byteLength\":{len}}}{}",
-                &text[..first],
-                &text[first..]
-            ));
-        }
-        let Some((_, vs, ve)) = members(text, first)?
-            .into_iter()
-            .find(|m| m.0 == "byteLength")
-        else {
-            bail!("buffer 0 has no byteLength");
-        };
-        Ok(format!("{}{len}{}", &text[..vs], &text[ve..]))
-    }
-
-    #[cfg(test)]
-    mod tests {
-        use super::*;
-
-        #[test]
-        fn appends_and_rewrites_only_what_it_must() {
-            let t = r#"{ "asset" : {"version":"2.0"}, "accessors": [ {"count": 1} ],
-  "buffers":[{"byteLength": 12, "name": "a,]}"}], "x": "}" }"#;
-            let a = append(t, "accessors", r#"{"count":2}"#).unwrap();
-            assert_eq!(
-                a,
-                t.replace(r#"{"count": 1} ]"#, r#"{"count": 1} ,{"count":2}]"#)
-            );
-            let b = append(&a, "animations", "{}").unwrap();
-            assert!(b.ends_with(r#""x": "}" ,"animations":[{}]}"#), "{b}");
-            let c = buffer_length(&b, 99).unwrap();
-            assert_eq!(c, b.replace(r#""byteLength": 12"#, r#""byteLength": 99"#));
-            let v: serde_json::Value = serde_json::from_str(&c).unwrap();
-            assert_eq!(v["buffers"][0]["name"], "a,]}");
-            let e = append(r#"{"accessors":[]}"#, "accessors", "1").unwrap();
-            assert_eq!(e, r#"{"accessors":[1]}"#);
-        }
-    }
-}
+mod splice;
 
 #[cfg(test)]
 mod tests {

@@ -887,6 +887,84 @@ pub(crate) fn export_retargets_a_timeline_onto_an_avatar() {
         "{}",
         stdout(&o)
     );
+    // The same avatar as .gltf, its buffer in a data URI and in a .bin file:
+    // written back as .gltf, the buffer's old bytes a prefix of the new.
+    let o = Command::new(python())
+        .arg(workspace().join("scripts/oracle/make_avatar.py"))
+        .args([avatar.as_os_str(), "--gltf".as_ref()])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    for (input, output, bin) in [
+        ("avatar.gltf", "out.gltf", None),
+        (
+            "avatar-bin.gltf",
+            "out-bin.gltf",
+            Some(("0.bin", "out-bin.bin")),
+        ),
+    ] {
+        let (input, output) = (dir.path().join(input), dir.path().join(output));
+        let o = run_ok(&[
+            "export",
+            "--format",
+            "glb",
+            "--avatar",
+            input.to_str().unwrap(),
+            "--timeline",
+            &timeline,
+            "--fps",
+            "10",
+            "-o",
+            output.to_str().unwrap(),
+        ]);
+        assert!(
+            stdout(&o).contains("(4 of the avatar's targets animated over 101 frames)"),
+            "{}",
+            stdout(&o)
+        );
+        let j0: Value = serde_json::from_slice(&std::fs::read(&input).unwrap()).unwrap();
+        let j1: Value = serde_json::from_slice(&std::fs::read(&output).unwrap()).unwrap();
+        for (k, v) in j0.as_object().unwrap() {
+            if !["bufferViews", "accessors", "buffers"].contains(&k.as_str()) {
+                assert_eq!(&j1[k], v, "{k}");
+            }
+        }
+        if let Some((old, new)) = bin {
+            let a = std::fs::read(dir.path().join(old)).unwrap();
+            let b = std::fs::read(dir.path().join(new)).unwrap();
+            assert_eq!(&b[..a.len()], &a[..]);
+            assert_eq!(j1["buffers"][0]["uri"], new);
+        } else {
+            use base64::Engine;
+            let decode = |j: &Value| {
+                let uri = j["buffers"][0]["uri"].as_str().unwrap();
+                let (_, data) = uri.split_once(";base64,").unwrap();
+                base64::engine::general_purpose::STANDARD
+                    .decode(data)
+                    .unwrap()
+            };
+            let (a, b) = (decode(&j0), decode(&j1));
+            assert_eq!(&b[..a.len()], &a[..]);
+        }
+        validate_gltf(&[&output]);
+    }
+    let o = run(&[
+        "export",
+        "--format",
+        "glb",
+        "--avatar",
+        dir.path().join("avatar.gltf").to_str().unwrap(),
+        "--timeline",
+        &timeline,
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("the avatar is a .gltf, so the output is one too"),
+        "{}",
+        stderr(&o)
+    );
     // Errors name the file.
     std::fs::write(
         dir.path().join("bad.toml"),
@@ -900,7 +978,7 @@ pub(crate) fn export_retargets_a_timeline_onto_an_avatar() {
         ),
         (
             vec!["--avatar", timeline.as_str()],
-            "not a binary glTF (.glb) file",
+            "not a binary glTF (.glb) file, and not glTF JSON (.gltf) text",
         ),
         (
             vec![
