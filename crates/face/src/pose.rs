@@ -56,11 +56,7 @@ impl Pose {
     /// is as given, clamped to `[0, 1]` (NaN as 0). A glTF rig reproduces
     /// the pose with these as its morph weights.
     pub fn effective(&self) -> Pose {
-        let mut out = Pose {
-            left: self.left.map(sanitize),
-            right: self.right.map(sanitize),
-            jaw: sanitize(self.jaw),
-        };
+        let mut out = self.clamped();
         let lowerers = [
             Muscle::DepressorSupercilii.index(),
             Muscle::CorrugatorSupercilii.index(),
@@ -76,6 +72,16 @@ impl Pose {
             }
         }
         out
+    }
+
+    /// Every value clamped to `[0, 1]`, NaN as 0: the contractions the
+    /// wrinkles are shaded with ([`crate::Face::shade_into`]).
+    pub fn clamped(&self) -> Pose {
+        Pose {
+            left: self.left.map(sanitize),
+            right: self.right.map(sanitize),
+            jaw: sanitize(self.jaw),
+        }
     }
 
     pub fn get(&self, muscle: Muscle, side: Side) -> f32 {

@@ -142,7 +142,7 @@ fn retarget(
         Some(p) => load_names(p)?,
         None => Default::default(),
     };
-    let matched = avatar.matched(&names)?;
+    let matched = avatar.matched(&names);
     let states = timeline_states(timeline, args.fps, system, display, &args.speech)?;
     let times: Vec<f32> = states.iter().map(|s| s.time as f32).collect();
     let frames: Vec<[f64; 52]> = states.iter().map(|s| s.arkit().map(|(_, w)| w)).collect();

@@ -178,6 +178,28 @@ pub fn read_line_capped(
     }
 }
 
+/// Line `n` of an ESV stream as [`read_line_capped`] read it: the ESV, the
+/// error to report, or `None` for a blank line (a UTF-8 byte-order mark
+/// before the first line is allowed).
+pub fn esv_line(read: Line, line: &[u8], n: usize) -> Option<Result<Esv, String>> {
+    let bytes = if n == 1 {
+        line.strip_prefix(b"\xef\xbb\xbf").unwrap_or(line)
+    } else {
+        line
+    };
+    Some(match (read, std::str::from_utf8(bytes)) {
+        (Line::TooLong(len), _) => Err(format!(
+            "the line is {len} bytes, longer than {MAX_LINE}; an ESV line is a small JSON object"
+        )),
+        (Line::Whole, Err(e)) => Err(format!(
+            "not UTF-8 (byte {} of the line); lines are UTF-8 JSON",
+            e.valid_up_to() + 1
+        )),
+        (Line::Whole, Ok(text)) if text.trim().is_empty() => return None,
+        (Line::Whole, Ok(text)) => parse_line(text.trim()),
+    })
+}
+
 pub fn stream(system: &System, rules: Option<&DisplayRules>, output: Outputs) -> Result<ExitCode> {
     let stdin = std::io::stdin();
     let mut input = stdin.lock();
@@ -196,20 +218,8 @@ pub fn stream(system: &System, rules: Option<&DisplayRules>, output: Outputs) ->
             break;
         };
         n += 1;
-        let mut bytes = line.as_slice();
-        if n == 1 {
-            bytes = bytes.strip_prefix(b"\xef\xbb\xbf").unwrap_or(bytes);
-        }
-        let parsed = match (read, std::str::from_utf8(bytes)) {
-            (Line::TooLong(len), _) => Err(format!(
-                "the line is {len} bytes, longer than {MAX_LINE}; an ESV line is a small JSON object"
-            )),
-            (Line::Whole, Err(e)) => Err(format!(
-                "not UTF-8 (byte {} of the line); lines are UTF-8 JSON",
-                e.valid_up_to() + 1
-            )),
-            (Line::Whole, Ok(text)) if text.trim().is_empty() => continue,
-            (Line::Whole, Ok(text)) => parse_line(text.trim()),
+        let Some(parsed) = esv_line(read, &line, n) else {
+            continue;
         };
         buf.clear();
         match parsed {

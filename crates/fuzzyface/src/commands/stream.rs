@@ -166,17 +166,8 @@ pub fn run(args: &StreamArgs) -> Result<ExitCode> {
                 .context("reading stdin")?
             {
                 n += 1;
-                let text = String::from_utf8_lossy(&line);
-                let text = text.trim().trim_start_matches('\u{feff}');
-                if text.is_empty() {
+                let Some(parsed) = fmcv::esv_line(read, &line, n) else {
                     continue;
-                }
-                let parsed = match read {
-                    fmcv::Line::TooLong(len) => Err(format!(
-                        "the line is {len} bytes, longer than {}",
-                        fmcv::MAX_LINE
-                    )),
-                    fmcv::Line::Whole => fmcv::parse_line(text),
                 };
                 match parsed {
                     Ok(esv) => {

@@ -98,7 +98,6 @@ impl Animated {
 
 /// One mesh's targets and the ARKit blendshape each drives.
 pub struct Matched {
-    pub mesh: usize,
     /// Nodes that use the mesh (the animation's channels).
     pub nodes: Vec<usize>,
     /// Per target: its name and its ARKit index, if any.
@@ -217,7 +216,7 @@ impl Avatar {
     }
 
     /// The meshes with morph targets, each target matched to ARKit.
-    pub fn matched(&self, names: &BTreeMap<String, String>) -> Result<Vec<Matched>> {
+    pub fn matched(&self, names: &BTreeMap<String, String>) -> Vec<Matched> {
         let mut out = Vec::new();
         let meshes = self.json["meshes"].as_array().cloned().unwrap_or_default();
         for (i, mesh) in meshes.iter().enumerate() {
@@ -254,13 +253,9 @@ impl Avatar {
                         .collect()
                 })
                 .unwrap_or_default();
-            out.push(Matched {
-                mesh: i,
-                nodes,
-                targets,
-            });
+            out.push(Matched { nodes, targets });
         }
-        Ok(out)
+        out
     }
 
     /// The file with an animation named `name`: at `times`, each matched
@@ -349,14 +344,6 @@ impl Avatar {
             bin: data,
             source: self.source.clone(),
         })
-    }
-
-    pub fn json(&self) -> &Value {
-        &self.json
-    }
-
-    pub fn bin(&self) -> &[u8] {
-        &self.bin
     }
 }
 

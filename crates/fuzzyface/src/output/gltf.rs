@@ -287,7 +287,11 @@ pub fn glb(face: &Face, pose: &Pose, clip: Option<Clip>, kind: Targets) -> Vec<u
     let indices = bin.accessor(json!({"bufferView": view, "componentType": UNSIGNED_INT, "count": mesh.triangles.len() * 3, "type": "SCALAR"}));
     // One sparse morph target per muscle and side.
     let mut targets = Vec::new();
-    let mut names = Vec::new();
+    let mut names = if kind == Targets::Arkit {
+        Vec::new()
+    } else {
+        target_names()
+    };
     let (mut posed, mut posed_normals) = (Vec::new(), Vec::new());
     // A target's POSITION and NORMAL deltas for displacements in cm: the
     // normals of the rest mesh so displaced, minus the rest normals.
@@ -343,7 +347,6 @@ pub fn glb(face: &Face, pose: &Pose, clip: Option<Clip>, kind: Targets) -> Vec<u
                 target["COLOR_0"] = json!(bin.sparse_vec3(n, wv, &deltas));
             }
             targets.push(target);
-            names.push(format!("{}_{}", m.id(), s.id()));
         }
     }
     if kind != Targets::Muscles {

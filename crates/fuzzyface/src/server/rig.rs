@@ -91,25 +91,17 @@ pub fn rig_bytes(face: &Face) -> Vec<u8> {
 /// set, clamped), as [`face::Face::deform_into`] and
 /// [`face::Face::shade_into`] use them.
 pub fn pose_weights(a: &Pose) -> ([f32; TARGETS + 1], [f32; TARGETS]) {
-    let e = a.effective();
+    let (e, c) = (a.effective(), a.clamped());
     let mut w = [0.0; TARGETS + 1];
     let mut s = [0.0; TARGETS];
     for m in 0..MUSCLES {
         w[2 * m] = e.left[m];
         w[2 * m + 1] = e.right[m];
-        s[2 * m] = clamp(a.left[m]);
-        s[2 * m + 1] = clamp(a.right[m]);
+        s[2 * m] = c.left[m];
+        s[2 * m + 1] = c.right[m];
     }
     w[TARGETS] = e.jaw;
     (w, s)
-}
-
-fn clamp(c: f32) -> f32 {
-    if c.is_nan() {
-        0.0
-    } else {
-        c.clamp(0.0, 1.0)
-    }
 }
 
 fn vec3s(v: &[Vec3]) -> Vec<f32> {

@@ -344,11 +344,7 @@ pub(crate) fn animate_says_text() {
         track.to_str().unwrap(),
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
-    let frames: Vec<Value> = std::fs::read_to_string(&track)
-        .unwrap()
-        .lines()
-        .map(|l| serde_json::from_str(l).unwrap())
-        .collect();
+    let frames = read_jsonl(&track);
     let speaking = |f: &Value| f["speech"].as_f64().unwrap() > 0.0;
     let first = frames.iter().position(speaking).unwrap();
     assert!((5.8..=6.0).contains(&frames[first]["time"].as_f64().unwrap()));

@@ -122,11 +122,21 @@ pub(crate) fn arkit_track(timeline: &str, fps: &str, dir: &Path, extra: &[&str])
     ];
     args.extend_from_slice(extra);
     run_ok(&args);
-    std::fs::read_to_string(&track)
-        .unwrap()
-        .lines()
-        .map(|l| serde_json::from_str::<Value>(l).unwrap()["arkit"].clone())
+    read_jsonl(&track)
+        .into_iter()
+        .map(|l| l["arkit"].clone())
         .collect()
+}
+
+/// The muscle and side of a muscle target's name (`zygomatic_major_left`).
+fn target_muscle(name: &str) -> (expression::Muscle, face::Side) {
+    let (id, side) = name.rsplit_once('_').unwrap();
+    let side = if side == "left" {
+        face::Side::Left
+    } else {
+        face::Side::Right
+    };
+    (expression::Muscle::parse(id).unwrap(), side)
 }
 
 /// A GLB's JSON and binary chunks.
@@ -170,7 +180,7 @@ pub(crate) fn glb_vec3(json: &Value, bin: &[u8], accessor: usize) -> Vec<[f32; 3
 /// that muscle alone (in linear light, as glTF stores colours).
 #[test]
 pub(crate) fn glb_colour_targets_carry_the_wrinkles() {
-    use face::{Face, Pose, Side};
+    use face::{Face, Pose};
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("rest.glb");
     run_ok(&["export", "--format", "glb", "-o", out.to_str().unwrap()]);
@@ -196,13 +206,7 @@ pub(crate) fn glb_colour_targets_carry_the_wrinkles() {
         with_colour += 1;
         let delta = glb_vec3(&json, bin, acc.as_u64().unwrap() as usize);
         let name = name.as_str().unwrap();
-        let (id, side) = name.rsplit_once('_').unwrap();
-        let m = expression::Muscle::parse(id).unwrap();
-        let side = if side == "left" {
-            Side::Left
-        } else {
-            Side::Right
-        };
+        let (m, side) = target_muscle(name);
         let mut a = Pose::NEUTRAL;
         a.set(m, Some(side), 1.0);
         let ours = face.shade(&a);
@@ -227,12 +231,12 @@ pub(crate) fn glb_colour_targets_carry_the_wrinkles() {
     validate_gltf(&[&out]);
 }
 
-/// The glb is in metres (a 27 cm head is 0.27 high), with distinct names,
+/// The glb is in metres (the head and bust, 40.8 cm, span 0.408), with distinct names,
 /// and each target's NORMAL delta turns the rest normals into the normals
 /// of that muscle alone at full contraction.
 #[test]
 pub(crate) fn glb_is_in_metres_with_normal_targets_and_names() {
-    use face::{Face, Pose, Side};
+    use face::{Face, Pose};
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("rest.glb");
     run_ok(&["export", "--format", "glb", "-o", out.to_str().unwrap()]);
@@ -263,16 +267,10 @@ pub(crate) fn glb_is_in_metres_with_normal_targets_and_names() {
         .unwrap();
     for (t, name) in targets.iter().enumerate() {
         let name = name.as_str().unwrap();
-        let (id, side) = name.rsplit_once('_').unwrap();
-        let m = expression::Muscle::parse(id).unwrap();
+        let (m, side) = target_muscle(name);
         if m.is_brow_lowerer() {
             continue; // their weight 1 is not contraction 1 (the gain)
         }
-        let side = if side == "left" {
-            Side::Left
-        } else {
-            Side::Right
-        };
         let delta = glb_vec3(
             &json,
             bin,

@@ -696,11 +696,7 @@ pub(crate) fn api_timeline_speaks_like_animate() {
         gif.to_str().unwrap(),
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
-    let lines: Vec<Value> = std::fs::read_to_string(&track)
-        .unwrap()
-        .lines()
-        .map(|l| serde_json::from_str(l).unwrap())
-        .collect();
+    let lines = read_jsonl(&track);
     assert_eq!(lines.len(), frames.len());
     for (l, f) in lines.iter().zip(frames) {
         assert_eq!(l["fmcv"], f["fmcv"]);

@@ -161,6 +161,19 @@ pub(crate) fn stream_reads_esv_lines_and_reports_bad_ones() {
     let smile = last[23].1[1].as_f64().unwrap();
     let want = json(&["fmcv", "--json", "--happiness", "0.9", "--output", "arkit"]);
     assert!((smile - want["arkit"]["mouthSmileLeft"].as_f64().unwrap()).abs() < 1e-6);
+    // Lines are checked as `fmcv --jsonl` checks them: bytes that are not
+    // UTF-8 are reported, not read past.
+    let o = run_bytes(
+        &["stream", "--osc", "127.0.0.1:9", "--jsonl", "--rate", "50"],
+        b"\xef\xbb\xbf{\"anger\": 0.5}\n{\"anger\": \xff}\n".to_vec(),
+    );
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("stdin line 2: not UTF-8"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!stderr(&o).contains("stdin line 1"), "{}", stderr(&o));
     for (args, message) in [
         (
             &["stream", "--osc", "nowhere", "--jsonl"][..],
