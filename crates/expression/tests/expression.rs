@@ -1124,8 +1124,8 @@ proptest! {
             let engine = s.engine(p.kind);
             for (r, fired) in engine.rules().iter().zip(&p.engine.rules) {
                 if fired.activation > 0.0 {
-                    for &(o, t) in &r.consequents {
-                        prop_assert!(p.engine.outputs[o].term_activations[t] >= fired.activation);
+                    for c in &r.consequents {
+                        prop_assert!(p.engine.outputs[c.output].term_activations[c.term] >= fired.activation);
                     }
                 }
             }

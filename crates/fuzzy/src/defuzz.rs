@@ -38,8 +38,11 @@ use crate::term::Term;
 /// as fuzzylite's `Centroid N`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Integration {
-    /// Exact for piecewise-linear terms; a term set with a non-linear
-    /// term (gaussian) is sampled at [`EXACT_FALLBACK_RESOLUTION`] points.
+    /// Exact for piecewise-linear terms under maximum aggregation and
+    /// minimum or product implication. Anything else (a gaussian, a
+    /// bell, another aggregation) is sampled at
+    /// [`EXACT_FALLBACK_RESOLUTION`] midpoints, and
+    /// [`crate::Engine::integration_notes`] says which outputs are.
     Exact,
     /// The midpoint rule with this many samples (fuzzylite's `Centroid N`).
     Sampled(u32),
@@ -57,6 +60,13 @@ pub const DEFAULT_RESOLUTION: u32 = 1000;
 pub const MAX_RESOLUTION: u32 = 1_000_000;
 
 /// A defuzzifier. The sampled ones carry their resolution.
+///
+/// The weighted ones (Takagi-Sugeno and Tsukamoto outputs) do not sample:
+/// each activated term, its repeats summed (or combined with the output's
+/// aggregation), gives a weight `w` and a value `z` (its membership at `w`
+/// for Takagi-Sugeno terms, the `x` where a monotonic term reaches `w` for
+/// Tsukamoto's), and the output is `Σ w z / Σ w` (average) or that times
+/// `Σ w` (sum).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Defuzzifier {
     Centroid(Integration),
@@ -64,6 +74,29 @@ pub enum Defuzzifier {
     MeanOfMaximum(u32),
     SmallestOfMaximum(u32),
     LargestOfMaximum(u32),
+    WeightedAverage(Weighted),
+    WeightedSum(Weighted),
+}
+
+/// How a weighted defuzzifier reads a term's value.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Weighted {
+    /// Tsukamoto when every concluded term is monotonic, Takagi-Sugeno when
+    /// every one is Constant, Linear or Function, else the membership.
+    #[default]
+    Automatic,
+    TakagiSugeno,
+    Tsukamoto,
+}
+
+impl Weighted {
+    pub fn fll_name(self) -> &'static str {
+        match self {
+            Weighted::Automatic => "Automatic",
+            Weighted::TakagiSugeno => "TakagiSugeno",
+            Weighted::Tsukamoto => "Tsukamoto",
+        }
+    }
 }
 
 impl Default for Defuzzifier {
@@ -82,7 +115,17 @@ impl Defuzzifier {
             | Defuzzifier::MeanOfMaximum(n)
             | Defuzzifier::SmallestOfMaximum(n)
             | Defuzzifier::LargestOfMaximum(n) => n,
+            Defuzzifier::WeightedAverage(_) | Defuzzifier::WeightedSum(_) => 0,
         }
+    }
+
+    /// Whether this defuzzifier integrates an aggregated set (all but the
+    /// weighted ones).
+    pub fn is_integral(&self) -> bool {
+        !matches!(
+            self,
+            Defuzzifier::WeightedAverage(_) | Defuzzifier::WeightedSum(_)
+        )
     }
 }
 
@@ -111,6 +154,11 @@ pub(crate) struct Fuzzy<'a> {
 }
 
 impl Fuzzy<'_> {
+    /// Whether clipping or scaling keeps the terms piecewise linear.
+    pub fn exact_implication(&self) -> bool {
+        matches!(self.implication, TNorm::Minimum | TNorm::AlgebraicProduct)
+    }
+
     #[inline]
     fn membership(&self, x: f64) -> f64 {
         let mut y = 0.0f64;
@@ -126,14 +174,43 @@ impl Fuzzy<'_> {
 /// Defuzzifies; `NaN` when the set is empty (no rule fired).
 pub(crate) fn defuzzify(d: Defuzzifier, f: &Fuzzy, s: &mut DefuzzScratch) -> f64 {
     match d {
-        Defuzzifier::Centroid(Integration::Exact) if f.piecewise_linear => exact_centroid(f, s),
-        Defuzzifier::Centroid(Integration::Exact) => sampled_centroid(f, EXACT_FALLBACK_RESOLUTION),
-        Defuzzifier::Centroid(Integration::Sampled(n)) => sampled_centroid(f, n),
-        Defuzzifier::Bisector(n) => bisector(f, n, s),
-        Defuzzifier::MeanOfMaximum(n) => of_maximum(f, n, s, Maxima::Mean),
-        Defuzzifier::SmallestOfMaximum(n) => of_maximum(f, n, s, Maxima::Smallest),
-        Defuzzifier::LargestOfMaximum(n) => of_maximum(f, n, s, Maxima::Largest),
+        Defuzzifier::Centroid(Integration::Exact)
+            if f.piecewise_linear && f.exact_implication() =>
+        {
+            exact_centroid(f, s)
+        }
+        _ => sampled(d, &|x| f.membership(x), f.min, f.max, s),
     }
+}
+
+/// A sampled defuzzifier over the membership function `mu` on
+/// `[min, max]` (the exact centroid samples [`EXACT_FALLBACK_RESOLUTION`]
+/// midpoints; weighted defuzzifiers give NaN: they do not sample).
+pub(crate) fn sampled(
+    d: Defuzzifier,
+    mu: &impl Fn(f64) -> f64,
+    min: f64,
+    max: f64,
+    s: &mut DefuzzScratch,
+) -> f64 {
+    let r = Range { min, max };
+    match d {
+        Defuzzifier::Centroid(Integration::Exact) => {
+            sampled_centroid(mu, r, EXACT_FALLBACK_RESOLUTION)
+        }
+        Defuzzifier::Centroid(Integration::Sampled(n)) => sampled_centroid(mu, r, n),
+        Defuzzifier::Bisector(n) => bisector(mu, r, n, s),
+        Defuzzifier::MeanOfMaximum(n) => of_maximum(mu, r, n, s, Maxima::Mean),
+        Defuzzifier::SmallestOfMaximum(n) => of_maximum(mu, r, n, s, Maxima::Smallest),
+        Defuzzifier::LargestOfMaximum(n) => of_maximum(mu, r, n, s, Maxima::Largest),
+        Defuzzifier::WeightedAverage(_) | Defuzzifier::WeightedSum(_) => f64::NAN,
+    }
+}
+
+#[derive(Clone, Copy)]
+struct Range {
+    min: f64,
+    max: f64,
 }
 
 #[inline]
@@ -141,40 +218,41 @@ fn midpoint(min: f64, i: u32, dx: f64) -> f64 {
     min + (i as f64 + 0.5) * dx
 }
 
-fn sampled_centroid(f: &Fuzzy, n: u32) -> f64 {
-    let dx = (f.max - f.min) / n as f64;
+fn sampled_centroid(mu: &impl Fn(f64) -> f64, r: Range, n: u32) -> f64 {
+    let dx = (r.max - r.min) / n as f64;
     let (mut area, mut moment) = (0.0, 0.0);
     for i in 0..n {
-        let x = midpoint(f.min, i, dx);
-        let y = f.membership(x);
+        let x = midpoint(r.min, i, dx);
+        let y = mu(x);
         area += y;
         moment += x * y;
     }
     moment / area
 }
 
-fn fill_samples(f: &Fuzzy, n: u32, s: &mut DefuzzScratch) {
-    let dx = (f.max - f.min) / n as f64;
+fn fill_samples(mu: &impl Fn(f64) -> f64, r: Range, n: u32, s: &mut DefuzzScratch) {
+    let dx = (r.max - r.min) / n as f64;
     s.samples.clear();
-    s.samples
-        .extend((0..n).map(|i| f.membership(midpoint(f.min, i, dx))));
+    s.samples.extend((0..n).map(|i| mu(midpoint(r.min, i, dx))));
 }
 
-fn bisector(f: &Fuzzy, n: u32, s: &mut DefuzzScratch) -> f64 {
-    fill_samples(f, n, s);
-    let total: f64 = s.samples.iter().sum();
+fn bisector(mu: &impl Fn(f64) -> f64, r: Range, n: u32, s: &mut DefuzzScratch) -> f64 {
+    fill_samples(mu, r, n, s);
+    let total: f64 = s.samples.iter().filter(|y| !y.is_nan()).sum();
     if total <= 0.0 {
         return f64::NAN;
     }
-    let dx = (f.max - f.min) / n as f64;
+    let dx = (r.max - r.min) / n as f64;
     // fuzzylite: the mean of the x where |cumsum/total - 1/2| is smallest.
     let mut best = f64::INFINITY;
     let (mut sum_x, mut count) = (0.0, 0u32);
     let mut cum = 0.0;
     for (i, y) in s.samples.iter().enumerate() {
-        cum += y;
+        if !y.is_nan() {
+            cum += y;
+        }
         let d = (cum / total - 0.5).abs();
-        let x = midpoint(f.min, i as u32, dx);
+        let x = midpoint(r.min, i as u32, dx);
         if d < best {
             best = d;
             sum_x = x;
@@ -194,19 +272,25 @@ enum Maxima {
     Largest,
 }
 
-fn of_maximum(f: &Fuzzy, n: u32, s: &mut DefuzzScratch, which: Maxima) -> f64 {
-    fill_samples(f, n, s);
+fn of_maximum(
+    mu: &impl Fn(f64) -> f64,
+    r: Range,
+    n: u32,
+    s: &mut DefuzzScratch,
+    which: Maxima,
+) -> f64 {
+    fill_samples(mu, r, n, s);
     let top = s.samples.iter().copied().fold(0.0f64, f64::max);
     if top <= 0.0 {
         return f64::NAN;
     }
-    let dx = (f.max - f.min) / n as f64;
+    let dx = (r.max - r.min) / n as f64;
     let at_top = s
         .samples
         .iter()
         .enumerate()
         .filter(|(_, &y)| y == top)
-        .map(|(i, _)| midpoint(f.min, i as u32, dx));
+        .map(|(i, _)| midpoint(r.min, i as u32, dx));
     match which {
         Maxima::Smallest => at_top.fold(f64::INFINITY, f64::min),
         Maxima::Largest => at_top.fold(f64::NEG_INFINITY, f64::max),
@@ -220,7 +304,6 @@ fn of_maximum(f: &Fuzzy, n: u32, s: &mut DefuzzScratch, which: Maxima) -> f64 {
 /// Appends the polyline of `imp(alpha, poly(x))` to `out`.
 fn modify(poly: &[(f64, f64)], alpha: f64, imp: TNorm, out: &mut Vec<(f64, f64)>) {
     match imp {
-        TNorm::AlgebraicProduct => out.extend(poly.iter().map(|&(x, y)| (x, alpha * y))),
         TNorm::Minimum => {
             for (i, &(x0, y0)) in poly.iter().enumerate() {
                 out.push((x0, y0.min(alpha)));
@@ -233,6 +316,8 @@ fn modify(poly: &[(f64, f64)], alpha: f64, imp: TNorm, out: &mut Vec<(f64, f64)>
                 }
             }
         }
+        // Product; callers check `exact_implication` first.
+        _ => out.extend(poly.iter().map(|&(x, y)| (x, alpha * y))),
     }
 }
 

@@ -1,33 +1,59 @@
 //! The engine: validation at construction, allocation-free evaluation.
+//!
+//! # Evaluation order
+//!
+//! As fuzzylite 8 processes an engine: the inputs take their values
+//! (clamped to their range under `lock-range`); every output's fuzzy set is
+//! cleared; each enabled rule block, in order, activates its rules (each
+//! rule's degree is its weight times its antecedent's) and triggers them
+//! by its activation method, adding `(term, degree)` to the concluded
+//! outputs; then every enabled output is defuzzified in order, with
+//! `lock-previous`, `default` and `lock-range` applied in that order. An
+//! output in an antecedent reads the degree its term has reached so far
+//! (repeats combined with the output's aggregation, or summed), so rules
+//! chain in block and rule order.
+//!
+//! # Two paths
+//!
+//! Engines of the classic Mamdani form (one block, General activation,
+//! inputs only in antecedents, `not` the only hedge, maximum aggregation,
+//! minimum or product implication, integral defuzzifiers, no locks, terms
+//! that need no engine values) take a fast path: one activation per
+//! output term, outputs with identical conclusions computed once, the
+//! exact centroid on precomputed polylines. Every other engine takes the
+//! general path above. Both give fuzzylite's numbers.
 
 mod explain;
+mod fast;
+mod general;
+mod validate;
 
 pub use explain::{Explanation, OutputExplanation, Proposition, RuleActivation};
 
-use crate::defuzz::{defuzzify, DefuzzScratch, Fuzzy};
-use crate::rule::{Expr, ExprDisplay, Rule, SNorm, TNorm};
+use crate::defuzz::DefuzzScratch;
+use crate::rule::{Activation, Expr, ExprDisplay, Hedge, Rule, RuleBlock, SNorm, TNorm, Var};
+use crate::term::Shape;
 use crate::variable::{InputVariable, OutputVariable};
-use crate::EngineError;
+use crate::{Defuzzifier, EngineError, Integration};
 
-/// A Mamdani engine: inputs, outputs, and one block of rules.
+/// A fuzzy engine: inputs, outputs, and blocks of rules.
 ///
-/// Built once with [`Engine::new`], which validates everything; evaluated
-/// any number of times through `&self` (one engine can serve many
-/// threads, each with its own [`Scratch`]).
+/// Built once with [`Engine::new`] or [`Engine::with_blocks`], which
+/// validate everything; evaluated any number of times through `&self` (one
+/// engine can serve many threads, each with its own [`Scratch`]).
 #[derive(Debug, Clone)]
 pub struct Engine {
     name: String,
     description: String,
     inputs: Vec<InputVariable>,
     outputs: Vec<OutputVariable>,
-    conjunction: TNorm,
-    disjunction: SNorm,
-    implication: TNorm,
-    rules: Vec<Rule>,
-    compiled: Compiled,
+    blocks: Vec<RuleBlock>,
+    tolerance: f64,
+    compiled: fast::Compiled,
+    general: Option<general::Plan>,
 }
 
-/// The operators of a rule block. Aggregation is always Maximum.
+/// The operators of a rule block.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Operators {
     pub conjunction: TNorm,
@@ -35,39 +61,23 @@ pub struct Operators {
     pub implication: TNorm,
 }
 
-#[derive(Debug, Clone, Default)]
-struct Compiled {
-    /// Offset of each output's terms in the activation buffer.
-    term_offset: Vec<usize>,
-    /// Offset of each input's terms in the membership buffer.
-    input_offset: Vec<usize>,
-    input_terms: usize,
-    total_terms: usize,
-    /// Per output, per term: polyline on the output range.
-    polylines: Vec<Vec<Vec<(f64, f64)>>>,
-    piecewise_linear: Vec<bool>,
-    /// Outputs whose conclusions and definitions are identical share a
-    /// result: `leader[o]` is the output computed for `o`.
-    leader: Vec<usize>,
-    /// Per rule, its consequents restricted to leaders, as activation slots.
-    slots: Vec<Vec<usize>>,
-    max_points: usize,
-    max_samples: usize,
-}
-
-/// Per-thread buffers for [`Engine::evaluate`]; make one with
+/// Per-thread buffers and state for [`Engine::evaluate`]; make one with
 /// [`Engine::scratch`] and reuse it.
+///
+/// It also holds what fuzzylite keeps between evaluations: each output's
+/// last value, which `lock-previous` outputs fall back on and `Function`
+/// terms read. A fresh scratch starts with every output at NaN.
 #[derive(Debug, Clone)]
 pub struct Scratch {
     alpha: Vec<f64>,
     /// Membership of each input in each of its terms, computed once.
     mu: Vec<f64>,
     defuzz: DefuzzScratch,
+    general: general::State,
 }
 
 impl Engine {
-    /// Validates and prepares an engine. Errors name the variable, term or
-    /// rule at fault.
+    /// One block of `rules`, enabled, with General activation.
     pub fn new(
         name: impl Into<String>,
         inputs: Vec<InputVariable>,
@@ -75,17 +85,33 @@ impl Engine {
         operators: Operators,
         rules: Vec<Rule>,
     ) -> Result<Engine, EngineError> {
+        Engine::with_blocks(
+            name,
+            inputs,
+            outputs,
+            vec![RuleBlock::new("rules", operators, rules)],
+        )
+    }
+
+    /// Validates and prepares an engine. Errors name the variable, term,
+    /// block or rule at fault.
+    pub fn with_blocks(
+        name: impl Into<String>,
+        inputs: Vec<InputVariable>,
+        outputs: Vec<OutputVariable>,
+        blocks: Vec<RuleBlock>,
+    ) -> Result<Engine, EngineError> {
         let mut engine = Engine {
             name: name.into(),
             description: String::new(),
             inputs,
             outputs,
-            conjunction: operators.conjunction,
-            disjunction: operators.disjunction,
-            implication: operators.implication,
-            rules,
-            compiled: Compiled::default(),
+            blocks,
+            tolerance: 0.0,
+            compiled: fast::Compiled::default(),
+            general: None,
         };
+        engine.resolve_functions()?;
         engine.validate()?;
         engine.compile();
         Ok(engine)
@@ -94,6 +120,25 @@ impl Engine {
     pub fn with_description(mut self, description: impl Into<String>) -> Self {
         self.description = description.into();
         self
+    }
+
+    /// A copy that ignores rule activations below `tolerance` (they are not
+    /// triggered). fuzzylite 8 (pyfuzzylite) triggers every rule, which is
+    /// tolerance 0, the default; fuzzylite 6 and 7 (C++) ignore degrees
+    /// below 1e-6.
+    pub fn with_activation_tolerance(&self, tolerance: f64) -> Result<Engine, EngineError> {
+        if !(0.0..1.0).contains(&tolerance) {
+            return Err(EngineError(format!(
+                "activation tolerance {tolerance} must be in [0, 1)"
+            )));
+        }
+        let mut e = self.clone();
+        e.tolerance = tolerance;
+        Ok(e)
+    }
+
+    pub fn activation_tolerance(&self) -> f64 {
+        self.tolerance
     }
 
     pub fn name(&self) -> &str {
@@ -108,15 +153,27 @@ impl Engine {
     pub fn outputs(&self) -> &[OutputVariable] {
         &self.outputs
     }
-    pub fn rules(&self) -> &[Rule] {
-        &self.rules
+    pub fn blocks(&self) -> &[RuleBlock] {
+        &self.blocks
     }
+    /// The rules of the first block (the only one of engines made with
+    /// [`Engine::new`]).
+    pub fn rules(&self) -> &[Rule] {
+        self.blocks.first().map_or(&[], |b| &b.rules)
+    }
+    /// The operators of the first block (defaults where it has `none`).
     pub fn operators(&self) -> Operators {
-        Operators {
-            conjunction: self.conjunction,
-            disjunction: self.disjunction,
-            implication: self.implication,
-        }
+        let d = Operators::default();
+        self.blocks.first().map_or(d, |b| Operators {
+            conjunction: b.conjunction.unwrap_or(d.conjunction),
+            disjunction: b.disjunction.unwrap_or(d.disjunction),
+            implication: b.implication.unwrap_or(d.implication),
+        })
+    }
+
+    /// Whether the engine takes the fast Mamdani path (see the module docs).
+    pub fn is_fast(&self) -> bool {
+        self.general.is_none()
     }
 
     pub fn input_index(&self, name: &str) -> Option<usize> {
@@ -127,13 +184,69 @@ impl Engine {
     }
 
     /// A copy whose outputs all use `d`.
-    pub fn with_defuzzifier(&self, d: crate::Defuzzifier) -> Engine {
+    pub fn with_defuzzifier(&self, d: Defuzzifier) -> Result<Engine, EngineError> {
         let mut e = self.clone();
         for o in &mut e.outputs {
             o.defuzzifier = d;
         }
+        e.validate()?;
         e.compile();
-        e
+        Ok(e)
+    }
+
+    /// Where the exact centroid cannot be exact, one line per output saying
+    /// why and what it does instead (samples
+    /// [`crate::EXACT_FALLBACK_RESOLUTION`] midpoints). Empty when every
+    /// exact centroid is exact.
+    pub fn integration_notes(&self) -> Vec<String> {
+        let mut notes = Vec::new();
+        for (o, v) in self.outputs.iter().enumerate() {
+            if v.defuzzifier != Defuzzifier::Centroid(Integration::Exact) {
+                continue;
+            }
+            let curved: Vec<String> = v
+                .terms
+                .iter()
+                .filter(|t| !t.is_piecewise_linear())
+                .map(|t| format!("`{}` ({})", t.name, t.shape.kind()))
+                .collect();
+            let why = if !curved.is_empty() {
+                format!("its terms {} are not piecewise linear", curved.join(", "))
+            } else if v.aggregation != Some(SNorm::Maximum) {
+                format!(
+                    "its aggregation is {}, not Maximum",
+                    v.aggregation.map_or("none", |a| a.fll_name())
+                )
+            } else if let Some(i) = self
+                .implications_of(o)
+                .find(|i| !matches!(i, Some(TNorm::Minimum) | Some(TNorm::AlgebraicProduct)))
+            {
+                format!(
+                    "its rules' implication is {}, not Minimum or AlgebraicProduct",
+                    i.map_or("none", |i| i.fll_name())
+                )
+            } else {
+                continue;
+            };
+            notes.push(format!(
+                "output `{}`: {why}, so the exact centroid samples {} midpoints",
+                v.name,
+                crate::EXACT_FALLBACK_RESOLUTION
+            ));
+        }
+        notes
+    }
+
+    /// The implications of the enabled blocks that conclude output `o`.
+    fn implications_of(&self, o: usize) -> impl Iterator<Item = Option<TNorm>> + '_ {
+        self.blocks
+            .iter()
+            .filter(move |b| {
+                b.rules
+                    .iter()
+                    .any(|r| r.consequents.iter().any(|c| c.output == o))
+            })
+            .map(|b| b.implication)
     }
 
     /// The rule in fuzzylite's text form.
@@ -146,12 +259,18 @@ impl Engine {
                 top: true
             }
         );
-        for (i, &(o, t)) in rule.consequents.iter().enumerate() {
+        for (i, c) in rule.consequents.iter().enumerate() {
             if i > 0 {
                 s.push_str(" and ");
             }
-            let v = &self.outputs[o];
-            s.push_str(&format!("{} is {}", v.name, v.terms[t].name));
+            let v = &self.outputs[c.output];
+            s.push_str(&v.name);
+            s.push_str(" is ");
+            for h in &c.hedges {
+                s.push_str(h.name());
+                s.push(' ');
+            }
+            s.push_str(&v.terms[c.term].name);
         }
         if rule.weight != 1.0 {
             s.push_str(&format!(" with {:?}", rule.weight));
@@ -159,181 +278,90 @@ impl Engine {
         s
     }
 
-    fn validate(&self) -> Result<(), EngineError> {
-        let err = |m: String| Err(EngineError(m));
-        if !crate::term::is_identifier(&self.name) {
-            return err(format!("engine name `{}` is not an identifier", self.name));
-        }
-        let mut names = std::collections::HashSet::new();
-        for (kind, name, min, max, terms) in self
+    /// Binds the names in `Function` terms to the engine's variables.
+    fn resolve_functions(&mut self) -> Result<(), EngineError> {
+        let names: Vec<String> = self
             .inputs
             .iter()
-            .map(|v| ("input", &v.name, v.min, v.max, &v.terms))
-            .chain(
-                self.outputs
-                    .iter()
-                    .map(|v| ("output", &v.name, v.min, v.max, &v.terms)),
-            )
-        {
-            if !crate::term::is_identifier(name) {
-                return err(format!(
-                    "{kind} variable name `{name}` is not an identifier"
-                ));
-            }
-            if !names.insert(name.as_str()) {
-                return err(format!("variable `{name}` is defined twice"));
-            }
-            if !(min.is_finite() && max.is_finite() && min < max) {
-                return err(format!(
-                    "{kind} `{name}`: range {min} {max} must be finite with min < max"
-                ));
-            }
-            let mut tn = std::collections::HashSet::new();
-            for t in terms.iter() {
-                t.validate()
-                    .or_else(|m| err(format!("{kind} `{name}`: {m}")))?;
-                if !tn.insert(t.name.as_str()) {
-                    return err(format!(
-                        "{kind} `{name}`: term `{}` is defined twice",
-                        t.name
-                    ));
+            .map(|v| v.name.clone())
+            .chain(self.outputs.iter().map(|v| v.name.clone()))
+            .collect();
+        let names: Vec<&str> = names.iter().map(String::as_str).collect();
+        let vars = self
+            .inputs
+            .iter_mut()
+            .map(|v| (&v.name, &mut v.terms))
+            .chain(self.outputs.iter_mut().map(|v| (&v.name, &mut v.terms)));
+        for (var, terms) in vars {
+            for t in terms.iter_mut() {
+                if let Shape::Function(f) = &mut t.shape {
+                    f.resolve(&names).map_err(|m| {
+                        EngineError(format!("variable `{var}`: term `{}`: {m}", t.name))
+                    })?;
                 }
-            }
-        }
-        for o in &self.outputs {
-            if o.default.is_infinite() {
-                return err(format!(
-                    "output `{}`: default must be finite or nan",
-                    o.name
-                ));
-            }
-            // Only the exact centroid has no resolution.
-            if o.defuzzifier.resolution() == 0
-                && o.defuzzifier != crate::Defuzzifier::Centroid(crate::Integration::Exact)
-            {
-                return err(format!(
-                    "output `{}`: resolution must be at least 1",
-                    o.name
-                ));
-            }
-        }
-        for (i, r) in self.rules.iter().enumerate() {
-            let mut bad = None;
-            r.antecedent.visit(&mut |v, t| {
-                if v >= self.inputs.len() || t >= self.inputs[v].terms.len() {
-                    bad = Some(format!(
-                        "rule {}: antecedent refers to input {v} term {t}, which does not exist",
-                        i + 1
-                    ));
-                }
-            });
-            if let Some(m) = bad {
-                return err(m);
-            }
-            for &(o, t) in &r.consequents {
-                if o >= self.outputs.len() || t >= self.outputs[o].terms.len() {
-                    return err(format!(
-                        "rule {}: consequent refers to output {o} term {t}, which does not exist",
-                        i + 1
-                    ));
-                }
-            }
-            if r.consequents.is_empty() {
-                return err(format!("rule {}: no consequent", i + 1));
-            }
-            if !(0.0..=1.0).contains(&r.weight) {
-                return err(format!(
-                    "rule {}: weight {} must be in [0, 1]",
-                    i + 1,
-                    r.weight
-                ));
             }
         }
         Ok(())
     }
 
     fn compile(&mut self) {
-        let n_out = self.outputs.len();
-        let mut c = Compiled::default();
-        for v in &self.inputs {
-            c.input_offset.push(c.input_terms);
-            c.input_terms += v.terms.len();
-        }
-        let mut offset = 0;
-        for o in &self.outputs {
-            c.term_offset.push(offset);
-            offset += o.terms.len();
-            let polys: Option<Vec<_>> = o
-                .terms
-                .iter()
-                .map(|t| t.polyline(o.min, o.max).map(trim_zeros))
-                .collect();
-            c.piecewise_linear.push(polys.is_some());
-            let polys = polys.unwrap_or_default();
-            let points: usize = polys.iter().map(|p| 2 * p.len()).sum();
-            c.max_points = c.max_points.max(points);
-            c.max_samples = c.max_samples.max(o.defuzzifier.resolution() as usize);
-            c.polylines.push(polys);
-        }
-        c.total_terms = offset;
-        // Conclusion signature of each output: the term each rule gives it.
-        let signature = |o: usize| -> Vec<Vec<usize>> {
-            self.rules
-                .iter()
-                .map(|r| {
-                    r.consequents
-                        .iter()
-                        .filter(|&&(oo, _)| oo == o)
-                        .map(|&(_, t)| t)
-                        .collect()
-                })
-                .collect()
+        self.general = (!self.fast_eligible()).then(|| general::Plan::new(self));
+        self.compiled = fast::Compiled::new(self);
+    }
+
+    /// Whether the engine has the classic form the fast path evaluates.
+    fn fast_eligible(&self) -> bool {
+        let [block] = self.blocks.as_slice() else {
+            return false;
         };
-        let sigs: Vec<_> = (0..n_out).map(signature).collect();
-        for o in 0..n_out {
-            let leader = (0..o)
-                .find(|&p| {
-                    c.leader[p] == p
-                        && sigs[p] == sigs[o]
-                        && same_definition(&self.outputs[p], &self.outputs[o])
-                })
-                .unwrap_or(o);
-            c.leader.push(leader);
+        let context_free = |terms: &[crate::Term]| {
+            terms
+                .iter()
+                .all(|t| !matches!(t.shape, Shape::Linear { .. } | Shape::Function(_)))
+        };
+        let mut antecedents_ok = true;
+        for r in &block.rules {
+            r.antecedent.visit(&mut |var, term, hedges| {
+                antecedents_ok &= matches!(var, Var::Input(_))
+                    && term.is_some()
+                    && matches!(hedges, [] | [Hedge::Not]);
+            });
         }
-        c.slots = self
-            .rules
-            .iter()
-            .map(|r| {
-                r.consequents
-                    .iter()
-                    .filter(|&&(o, _)| c.leader[o] == o)
-                    .map(|&(o, t)| c.term_offset[o] + t)
-                    .collect()
+        block.enabled
+            && block.activation == Activation::General
+            && matches!(
+                block.implication,
+                Some(TNorm::Minimum) | Some(TNorm::AlgebraicProduct)
+            )
+            && antecedents_ok
+            && block
+                .rules
+                .iter()
+                .all(|r| r.enabled && r.consequents.iter().all(|c| c.hedges.is_empty()))
+            && self
+                .inputs
+                .iter()
+                .all(|v| v.enabled && !v.lock_range && context_free(&v.terms))
+            && self.outputs.iter().all(|v| {
+                v.enabled
+                    && !v.lock_previous
+                    && v.aggregation == Some(SNorm::Maximum)
+                    && v.defuzzifier.is_integral()
+                    && context_free(&v.terms)
             })
-            .collect();
-        self.compiled = c;
     }
 
     /// Buffers sized for this engine.
     pub fn scratch(&self) -> Scratch {
-        let c = &self.compiled;
-        let mut d = DefuzzScratch::default();
-        d.points.reserve(c.max_points);
-        d.xs.reserve(c.max_points);
-        let max_terms = self
-            .outputs
-            .iter()
-            .map(|o| o.terms.len())
-            .max()
-            .unwrap_or(0);
-        d.ranges.reserve(max_terms);
-        d.cursors.reserve(max_terms);
-        d.lines.reserve(max_terms);
-        d.samples.reserve(c.max_samples);
         Scratch {
-            alpha: vec![0.0; c.total_terms],
-            mu: vec![0.0; c.input_terms],
-            defuzz: d,
+            alpha: vec![0.0; self.compiled.total_terms],
+            mu: vec![0.0; self.compiled.input_terms],
+            defuzz: self.compiled.defuzz_scratch(self),
+            general: self
+                .general
+                .as_ref()
+                .map(|p| p.state(self))
+                .unwrap_or_default(),
         }
     }
 
@@ -347,32 +375,28 @@ impl Engine {
         outputs: &mut [f64],
         scratch: &mut Scratch,
     ) -> Result<(), crate::EvalError> {
-        if outputs.len() != self.outputs.len() {
+        if inputs.len() != self.inputs.len() || outputs.len() != self.outputs.len() {
             return Err(self.arity(inputs.len(), outputs.len()));
         }
-        self.activate(inputs, scratch)?;
-        let c = &self.compiled;
-        for (o, var) in self.outputs.iter().enumerate() {
-            let leader = c.leader[o];
-            if leader != o {
-                outputs[o] = outputs[leader];
-                continue;
-            }
-            let off = c.term_offset[o];
-            let alpha = &scratch.alpha[off..off + var.terms.len()];
-            let value = if alpha.iter().all(|&a| a <= 0.0) {
-                f64::NAN
-            } else {
-                defuzzify(var.defuzzifier, &self.fuzzy(o, alpha), &mut scratch.defuzz)
-            };
-            let value = if value.is_nan() { var.default } else { value };
-            outputs[o] = if var.lock_range && !value.is_nan() {
-                value.clamp(var.min, var.max)
-            } else {
-                value
-            };
+        if let Some(i) = inputs.iter().position(|x| x.is_nan()) {
+            return Err(crate::EvalError::NotANumber {
+                input: self.inputs[i].name.clone(),
+            });
+        }
+        if !self.scratch_fits(scratch) {
+            *scratch = self.scratch();
+        }
+        match &self.general {
+            None => self.evaluate_fast(inputs, outputs, scratch),
+            Some(plan) => plan.evaluate(self, inputs, outputs, scratch),
         }
         Ok(())
+    }
+
+    fn scratch_fits(&self, s: &Scratch) -> bool {
+        s.alpha.len() == self.compiled.total_terms
+            && s.mu.len() == self.compiled.input_terms
+            && self.general.as_ref().is_none_or(|p| p.fits(&s.general))
     }
 
     fn arity(&self, inputs: usize, outputs: usize) -> crate::EvalError {
@@ -384,55 +408,6 @@ impl Engine {
         }
     }
 
-    /// Checks `inputs`, then fills `scratch.mu` (each input term's
-    /// membership) and `scratch.alpha` (each output term's activation: the
-    /// largest activation of the rules concluding it).
-    fn activate(&self, inputs: &[f64], scratch: &mut Scratch) -> Result<(), crate::EvalError> {
-        if inputs.len() != self.inputs.len() {
-            return Err(self.arity(inputs.len(), self.outputs.len()));
-        }
-        if let Some(i) = inputs.iter().position(|x| x.is_nan()) {
-            return Err(crate::EvalError::NotANumber {
-                input: self.inputs[i].name.clone(),
-            });
-        }
-        let c = &self.compiled;
-        if scratch.alpha.len() != c.total_terms || scratch.mu.len() != c.input_terms {
-            *scratch = self.scratch();
-        }
-        scratch.alpha.fill(0.0);
-        for ((v, &x), &off) in self.inputs.iter().zip(inputs).zip(&c.input_offset) {
-            for (t, mu) in v.terms.iter().zip(&mut scratch.mu[off..]) {
-                *mu = t.membership(x);
-            }
-        }
-        for (rule, slots) in self.rules.iter().zip(&c.slots) {
-            let degree = rule.weight * self.degree(&rule.antecedent, &scratch.mu);
-            if degree > 0.0 {
-                for &s in slots {
-                    let a = &mut scratch.alpha[s];
-                    *a = a.max(degree);
-                }
-            }
-        }
-        Ok(())
-    }
-
-    /// The activated terms of output `o`.
-    fn fuzzy<'a>(&'a self, o: usize, alpha: &'a [f64]) -> Fuzzy<'a> {
-        let var = &self.outputs[o];
-        let c = &self.compiled;
-        Fuzzy {
-            terms: &var.terms,
-            polylines: &c.polylines[o],
-            piecewise_linear: c.piecewise_linear[o],
-            alpha,
-            implication: self.implication,
-            min: var.min,
-            max: var.max,
-        }
-    }
-
     /// Allocating convenience around [`Engine::evaluate`].
     pub fn evaluate_vec(&self, inputs: &[f64]) -> Result<Vec<f64>, crate::EvalError> {
         let mut out = vec![0.0; self.outputs.len()];
@@ -440,49 +415,60 @@ impl Engine {
         Ok(out)
     }
 
-    /// The degree of an antecedent, from the memberships `mu`.
-    fn degree(&self, e: &Expr, mu_all: &[f64]) -> f64 {
-        match *e {
-            Expr::Is {
-                input,
-                term,
-                negated,
-            } => {
-                let mu = mu_all[self.compiled.input_offset[input] + term];
-                if negated {
-                    1.0 - mu
-                } else {
-                    mu
-                }
-            }
-            Expr::And(ref a, ref b) => self
-                .conjunction
-                .apply(self.degree(a, mu_all), self.degree(b, mu_all)),
-            Expr::Or(ref a, ref b) => self
-                .disjunction
-                .apply(self.degree(a, mu_all), self.degree(b, mu_all)),
+    /// Evaluates many input rows: `inputs` holds one row of
+    /// `inputs().len()` values after another, `outputs` receives one row
+    /// of `outputs().len()` values per input row. Rows run in order
+    /// through one scratch (so `lock-previous` sees the row before). Stops
+    /// at the first bad row and says which.
+    pub fn evaluate_many(
+        &self,
+        inputs: &[f64],
+        outputs: &mut [f64],
+        scratch: &mut Scratch,
+    ) -> Result<(), (usize, crate::EvalError)> {
+        let (ni, no) = (self.inputs.len(), self.outputs.len());
+        let rows = inputs.len().checked_div(ni).unwrap_or(0);
+        if ni == 0 || rows * ni != inputs.len() || outputs.len() != rows * no {
+            return Err((0, self.arity(inputs.len(), outputs.len())));
         }
+        for r in 0..rows {
+            self.evaluate(
+                &inputs[r * ni..(r + 1) * ni],
+                &mut outputs[r * no..(r + 1) * no],
+                scratch,
+            )
+            .map_err(|e| (r, e))?;
+        }
+        Ok(())
     }
 }
 
-/// Drops the zero stretches at both ends of a polyline (keeping the knot
-/// where it leaves zero): outside its knots a trimmed polyline counts as 0.
-fn trim_zeros(mut p: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
-    while p.len() > 2 && p[p.len() - 1].1 == 0.0 && p[p.len() - 2].1 == 0.0 {
-        p.pop();
-    }
-    let lead = p.iter().take_while(|k| k.1 == 0.0).count();
-    if lead > 1 && lead < p.len() {
-        p.drain(..lead - 1);
-    }
-    p
-}
-
-fn same_definition(a: &OutputVariable, b: &OutputVariable) -> bool {
-    a.min == b.min
-        && a.max == b.max
-        && a.terms == b.terms
-        && a.defuzzifier == b.defuzzifier
-        && (a.default == b.default || (a.default.is_nan() && b.default.is_nan()))
-        && a.lock_range == b.lock_range
+/// Whether an antecedent refers to a missing variable or term; the message
+/// says which.
+fn bad_reference(engine: &Engine, e: &Expr) -> Option<String> {
+    let mut bad = None;
+    e.visit(&mut |var, term, hedges| {
+        let (kind, i, terms) = match var {
+            Var::Input(i) => ("input", i, engine.inputs.get(i).map(|v| v.terms.len())),
+            Var::Output(o) => ("output", o, engine.outputs.get(o).map(|v| v.terms.len())),
+        };
+        let Some(n) = terms else {
+            bad = Some(format!(
+                "antecedent refers to {kind} {i}, which does not exist"
+            ));
+            return;
+        };
+        match term {
+            Some(t) if t >= n => {
+                bad = Some(format!(
+                    "antecedent refers to {kind} {i} term {t}, which does not exist"
+                ))
+            }
+            None if hedges.last() != Some(&Hedge::Any) => {
+                bad = Some("a proposition without a term needs the hedge `any`".into())
+            }
+            _ => {}
+        }
+    });
+    bad
 }

@@ -1,19 +1,21 @@
-//! The FuzzyLite Language (FLL) of fuzzylite 7 and pyfuzzylite 8.
+//! The FuzzyLite Language (FLL) of fuzzylite 7 and pyfuzzylite 8: the
+//! whole language, import and export.
 //!
 //! Export writes every number in Rust's shortest round-trip form, so an
-//! engine loaded in fuzzylite has bit-identical parameters. Import reads
-//! the subset this engine evaluates (one rule block, Maximum aggregation,
-//! General activation, the `not` hedge) and says so when a file goes
-//! beyond it.
+//! engine loaded in fuzzylite has bit-identical parameters, and import
+//! followed by export reproduces the engine.
 
 use std::fmt::Write as _;
 
-use crate::rule::{Expr, Rule, SNorm, TNorm};
+use crate::formula::Formula;
+use crate::rule::{Rule, SNorm, TNorm};
 use crate::term::{Shape, Term};
 use crate::variable::{InputVariable, OutputVariable};
-use crate::{Defuzzifier, Engine, Integration, Operators, ParseError};
+use crate::{Defuzzifier, Engine, Integration, ParseError};
 
+mod import;
 mod rules;
+pub use import::from_fll;
 pub use rules::parse_rule;
 
 /// A comment line that marks `Centroid 1000` as standing for the exact
@@ -38,44 +40,64 @@ pub fn to_fll(engine: &Engine) -> String {
     }
     for v in engine.inputs() {
         let _ = writeln!(s, "InputVariable: {}", v.name);
-        let _ = writeln!(s, "  enabled: true");
-        let _ = writeln!(s, "  range: {:?} {:?}", v.min, v.max);
-        let _ = writeln!(s, "  lock-range: false");
+        let _ = writeln!(s, "  enabled: {}", v.enabled);
+        let _ = writeln!(s, "  range: {} {}", number(v.min), number(v.max));
+        let _ = writeln!(s, "  lock-range: {}", v.lock_range);
         for t in &v.terms {
             let _ = writeln!(s, "  term: {}", term_text(t));
         }
     }
     for v in engine.outputs() {
         let _ = writeln!(s, "OutputVariable: {}", v.name);
-        let _ = writeln!(s, "  enabled: true");
+        let _ = writeln!(s, "  enabled: {}", v.enabled);
         let _ = writeln!(s, "  range: {:?} {:?}", v.min, v.max);
         let _ = writeln!(s, "  lock-range: {}", v.lock_range);
-        let _ = writeln!(s, "  aggregation: Maximum");
+        let _ = writeln!(s, "  aggregation: {}", snorm(v.aggregation));
         let _ = writeln!(s, "  defuzzifier: {}", defuzzifier_text(v.defuzzifier));
         let _ = writeln!(s, "  default: {}", number(v.default));
-        let _ = writeln!(s, "  lock-previous: false");
+        let _ = writeln!(s, "  lock-previous: {}", v.lock_previous);
         for t in &v.terms {
             let _ = writeln!(s, "  term: {}", term_text(t));
         }
     }
-    let ops = engine.operators();
-    let _ = writeln!(s, "RuleBlock: rules");
-    let _ = writeln!(s, "  enabled: true");
-    let _ = writeln!(s, "  conjunction: {}", ops.conjunction.fll_name());
-    let _ = writeln!(s, "  disjunction: {}", ops.disjunction.fll_name());
-    let _ = writeln!(s, "  implication: {}", ops.implication.fll_name());
-    let _ = writeln!(s, "  activation: General");
-    for r in engine.rules() {
-        let _ = writeln!(s, "  rule: {}", engine.rule_text(r));
+    for b in engine.blocks() {
+        if b.name.is_empty() {
+            let _ = writeln!(s, "RuleBlock:");
+        } else {
+            let _ = writeln!(s, "RuleBlock: {}", b.name);
+        }
+        let _ = writeln!(s, "  enabled: {}", b.enabled);
+        let _ = writeln!(s, "  conjunction: {}", tnorm(b.conjunction));
+        let _ = writeln!(s, "  disjunction: {}", snorm(b.disjunction));
+        let _ = writeln!(s, "  implication: {}", tnorm(b.implication));
+        let _ = writeln!(s, "  activation: {}", b.activation);
+        for r in &b.rules {
+            write_rule(&mut s, engine, r);
+        }
     }
     s
+}
+
+fn write_rule(s: &mut String, engine: &Engine, r: &Rule) {
+    // FLL has no disabled rules; one is kept as a comment.
+    let prefix = if r.enabled { "" } else { "# disabled: " };
+    let _ = writeln!(s, "  {prefix}rule: {}", engine.rule_text(r));
+}
+
+fn tnorm(t: Option<TNorm>) -> &'static str {
+    t.map_or("none", TNorm::fll_name)
+}
+
+fn snorm(t: Option<SNorm>) -> &'static str {
+    t.map_or("none", SNorm::fll_name)
 }
 
 fn one_line(s: &str) -> String {
     s.split_whitespace().collect::<Vec<_>>().join(" ")
 }
 
-fn number(x: f64) -> String {
+/// A number as FLL writes it: shortest round trip, `nan`, `inf`, `-inf`.
+pub(crate) fn number(x: f64) -> String {
     if x.is_nan() {
         "nan".into()
     } else {
@@ -95,6 +117,10 @@ fn term_text(t: &Term) -> String {
 /// counterpart and is written as fuzzylite's default `Centroid 1000`
 /// (with [`EXACT_MARKER`] at the top of the file).
 pub fn defuzzifier_text(d: Defuzzifier) -> String {
+    let weighted = |name: &str, w: crate::Weighted| match w {
+        crate::Weighted::Automatic => name.to_string(),
+        w => format!("{name} {}", w.fll_name()),
+    };
     match d {
         Defuzzifier::Centroid(Integration::Exact) => {
             format!("Centroid {}", crate::DEFAULT_RESOLUTION)
@@ -104,222 +130,17 @@ pub fn defuzzifier_text(d: Defuzzifier) -> String {
         Defuzzifier::MeanOfMaximum(n) => format!("MeanOfMaximum {n}"),
         Defuzzifier::SmallestOfMaximum(n) => format!("SmallestOfMaximum {n}"),
         Defuzzifier::LargestOfMaximum(n) => format!("LargestOfMaximum {n}"),
+        Defuzzifier::WeightedAverage(w) => weighted("WeightedAverage", w),
+        Defuzzifier::WeightedSum(w) => weighted("WeightedSum", w),
     }
 }
 
-#[derive(Clone, Copy, PartialEq)]
-enum Section {
-    None,
-    Engine,
-    Input,
-    Output,
-    Rules,
-}
-
-/// Reads an engine from FLL text. Errors carry the line and column.
-pub fn from_fll(text: &str) -> Result<Engine, ParseError> {
-    let mut name = String::from("engine");
-    let mut description = String::new();
-    let mut inputs: Vec<InputVariable> = Vec::new();
-    let mut outputs: Vec<OutputVariable> = Vec::new();
-    let mut ops = Operators::default();
-    let mut rule_lines: Vec<(usize, usize, &str)> = Vec::new();
-    let mut section = Section::None;
-    let mut blocks = 0;
-    for (i, raw) in text.lines().enumerate() {
-        let line_no = i + 1;
-        let content = raw.split('#').next().unwrap_or("");
-        if content.trim().is_empty() {
-            continue;
-        }
-        let indent = content.len() - content.trim_start().len();
-        let Some(colon) = content.find(':') else {
-            return Err(ParseError::new(
-                line_no,
-                indent + 1,
-                format!("expected `key: value`, found `{}`", content.trim()),
-            ));
-        };
-        let key = content[..colon].trim();
-        let value_start =
-            colon + 1 + (content[colon + 1..].len() - content[colon + 1..].trim_start().len());
-        let value = content[colon + 1..].trim();
-        let vcol = value_start + 1;
-        let at = |msg: String| ParseError::new(line_no, vcol, msg);
-        match key {
-            "Engine" => {
-                section = Section::Engine;
-                name = value.to_string();
-            }
-            "InputVariable" => {
-                section = Section::Input;
-                inputs.push(InputVariable::new(value, 0.0, 1.0, Vec::new()));
-            }
-            "OutputVariable" => {
-                section = Section::Output;
-                outputs.push(
-                    OutputVariable::new(value, 0.0, 1.0, Vec::new()).with_defuzzifier(
-                        Defuzzifier::Centroid(Integration::Sampled(crate::DEFAULT_RESOLUTION)),
-                    ),
-                );
-            }
-            "RuleBlock" => {
-                blocks += 1;
-                if blocks > 1 {
-                    return Err(ParseError::new(
-                        line_no,
-                        indent + 1,
-                        "only one RuleBlock is supported; merge the rules into one block".into(),
-                    ));
-                }
-                section = Section::Rules;
-            }
-            "description" => {
-                if section == Section::Engine {
-                    description = value.to_string();
-                }
-            }
-            "enabled" => {
-                if value != "true" {
-                    return Err(at(format!(
-                        "only `enabled: true` is supported, found `{value}`"
-                    )));
-                }
-            }
-            "lock-previous" => {
-                if value != "false" {
-                    return Err(at(format!(
-                        "only `lock-previous: false` is supported, found `{value}`"
-                    )));
-                }
-            }
-            "aggregation" => {
-                if value != "Maximum" {
-                    return Err(at(format!(
-                        "only `aggregation: Maximum` is supported, found `{value}`"
-                    )));
-                }
-            }
-            "activation" => {
-                if !(value == "General" || value.is_empty() || value == "none") {
-                    return Err(at(format!(
-                        "only `activation: General` is supported, found `{value}`"
-                    )));
-                }
-            }
-            "range" => {
-                let nums = numbers(value, vcol, line_no)?;
-                if nums.len() != 2 {
-                    return Err(at(format!("expected `range: min max`, found `{value}`")));
-                }
-                match section {
-                    Section::Input => {
-                        let v = inputs.last_mut().expect("input section");
-                        (v.min, v.max) = (nums[0], nums[1]);
-                    }
-                    Section::Output => {
-                        let v = outputs.last_mut().expect("output section");
-                        (v.min, v.max) = (nums[0], nums[1]);
-                    }
-                    _ => return Err(at("`range` belongs to a variable".into())),
-                }
-            }
-            "lock-range" => {
-                let b = match value {
-                    "true" => true,
-                    "false" => false,
-                    _ => return Err(at(format!("expected `true` or `false`, found `{value}`"))),
-                };
-                match section {
-                    Section::Output => outputs.last_mut().expect("output").lock_range = b,
-                    Section::Input if !b => {}
-                    Section::Input => {
-                        return Err(at("`lock-range: true` on an input is not supported".into()))
-                    }
-                    _ => return Err(at("`lock-range` belongs to a variable".into())),
-                }
-            }
-            "default" => {
-                let v = number_at(value, vcol, line_no)?;
-                match section {
-                    Section::Output => outputs.last_mut().expect("output").default = v,
-                    _ => return Err(at("`default` belongs to an output variable".into())),
-                }
-            }
-            "defuzzifier" => {
-                let d = parse_defuzzifier(value).map_err(at)?;
-                match section {
-                    Section::Output => outputs.last_mut().expect("output").defuzzifier = d,
-                    _ => return Err(at("`defuzzifier` belongs to an output variable".into())),
-                }
-            }
-            "term" => {
-                let t = parse_term(value, vcol, line_no)?;
-                match section {
-                    Section::Input => inputs.last_mut().expect("input").terms.push(t),
-                    Section::Output => outputs.last_mut().expect("output").terms.push(t),
-                    _ => return Err(at("`term` belongs to a variable".into())),
-                }
-            }
-            "conjunction" | "implication" => {
-                let n = TNorm::from_fll_name(value).ok_or_else(|| {
-                    at(format!(
-                        "unknown {key} `{value}`; expected Minimum or AlgebraicProduct"
-                    ))
-                })?;
-                if key == "conjunction" {
-                    ops.conjunction = n;
-                } else {
-                    ops.implication = n;
-                }
-            }
-            "disjunction" => {
-                ops.disjunction = SNorm::from_fll_name(value).ok_or_else(|| {
-                    at(format!(
-                        "unknown disjunction `{value}`; expected Maximum or AlgebraicSum"
-                    ))
-                })?;
-            }
-            "rule" => {
-                if section != Section::Rules {
-                    return Err(at("`rule` belongs to a RuleBlock".into()));
-                }
-                rule_lines.push((line_no, vcol, value));
-            }
-            other => {
-                return Err(ParseError::new(
-                    line_no,
-                    indent + 1,
-                    format!("unknown key `{other}`"),
-                ))
-            }
-        }
-    }
-    if text.lines().any(|l| l.trim() == EXACT_MARKER) {
-        let sampled = Defuzzifier::Centroid(Integration::Sampled(crate::DEFAULT_RESOLUTION));
-        for o in &mut outputs {
-            if o.defuzzifier == sampled {
-                o.defuzzifier = Defuzzifier::Centroid(Integration::Exact);
-            }
-        }
-    }
-    let mut rules = Vec::with_capacity(rule_lines.len());
-    for (line_no, col, text) in rule_lines {
-        let r = parse_rule(text, &inputs, &outputs)
-            .map_err(|(c, m)| ParseError::new(line_no, col + c, m))?;
-        rules.push(r);
-    }
-    let engine =
-        Engine::new(name, inputs, outputs, ops, rules).map_err(|e| ParseError::new(0, 0, e.0))?;
-    Ok(engine.with_description(description))
-}
-
-fn number_at(s: &str, col: usize, line: usize) -> Result<f64, ParseError> {
+pub(crate) fn number_at(s: &str, col: usize, line: usize) -> Result<f64, ParseError> {
     s.parse::<f64>()
         .map_err(|_| ParseError::new(line, col, format!("expected a number, found `{s}`")))
 }
 
-fn numbers(s: &str, col: usize, line: usize) -> Result<Vec<f64>, ParseError> {
+pub(crate) fn numbers(s: &str, col: usize, line: usize) -> Result<Vec<f64>, ParseError> {
     words(s)
         .map(|(off, w)| number_at(w, col + off, line))
         .collect()
@@ -331,10 +152,240 @@ pub(crate) fn words(s: &str) -> impl Iterator<Item = (usize, &str)> {
         .map(move |w| (w.as_ptr() as usize - s.as_ptr() as usize, w))
 }
 
-fn parse_defuzzifier(value: &str) -> Result<Defuzzifier, String> {
+/// The term types with a fixed number of parameters (before the optional
+/// height), in fuzzylite's names.
+const ARITIES: [(&str, usize); 19] = [
+    ("Triangle", 3),
+    ("Trapezoid", 4),
+    ("Rectangle", 2),
+    ("Ramp", 2),
+    ("Gaussian", 2),
+    ("Arc", 2),
+    ("Bell", 3),
+    ("Binary", 2),
+    ("Concave", 2),
+    ("Cosine", 2),
+    ("GaussianProduct", 4),
+    ("PiShape", 4),
+    ("SemiEllipse", 2),
+    ("Sigmoid", 2),
+    ("SigmoidDifference", 4),
+    ("SigmoidProduct", 4),
+    ("Spike", 2),
+    ("SShape", 2),
+    ("ZShape", 2),
+];
+
+fn shape_of(kind: &str, p: &[f64]) -> Shape {
+    match kind {
+        "Triangle" => Shape::Triangle {
+            a: p[0],
+            b: p[1],
+            c: p[2],
+        },
+        "Trapezoid" => Shape::Trapezoid {
+            a: p[0],
+            b: p[1],
+            c: p[2],
+            d: p[3],
+        },
+        "Rectangle" => Shape::Rectangle {
+            start: p[0],
+            end: p[1],
+        },
+        "Ramp" => Shape::Ramp {
+            start: p[0],
+            end: p[1],
+        },
+        "Gaussian" => Shape::Gaussian {
+            mean: p[0],
+            sd: p[1],
+        },
+        "Arc" => Shape::Arc {
+            start: p[0],
+            end: p[1],
+        },
+        "Bell" => Shape::Bell {
+            center: p[0],
+            width: p[1],
+            slope: p[2],
+        },
+        "Binary" => Shape::Binary {
+            start: p[0],
+            direction: p[1],
+        },
+        "Concave" => Shape::Concave {
+            inflection: p[0],
+            end: p[1],
+        },
+        "Cosine" => Shape::Cosine {
+            center: p[0],
+            width: p[1],
+        },
+        "GaussianProduct" => Shape::GaussianProduct {
+            mean_a: p[0],
+            sd_a: p[1],
+            mean_b: p[2],
+            sd_b: p[3],
+        },
+        "PiShape" => Shape::PiShape {
+            bottom_left: p[0],
+            top_left: p[1],
+            top_right: p[2],
+            bottom_right: p[3],
+        },
+        "SemiEllipse" => Shape::SemiEllipse {
+            start: p[0],
+            end: p[1],
+        },
+        "Sigmoid" => Shape::Sigmoid {
+            inflection: p[0],
+            slope: p[1],
+        },
+        "SigmoidDifference" => Shape::SigmoidDifference {
+            left: p[0],
+            rising: p[1],
+            falling: p[2],
+            right: p[3],
+        },
+        "SigmoidProduct" => Shape::SigmoidProduct {
+            left: p[0],
+            rising: p[1],
+            falling: p[2],
+            right: p[3],
+        },
+        "Spike" => Shape::Spike {
+            center: p[0],
+            width: p[1],
+        },
+        "SShape" => Shape::SShape {
+            start: p[0],
+            end: p[1],
+        },
+        _ => Shape::ZShape {
+            start: p[0],
+            end: p[1],
+        },
+    }
+}
+
+/// `name Type p1 p2 ... [height]`, as in FLL and in fuzzyface's sets file.
+/// `Function` takes a formula, `Linear` its coefficients, `Discrete` x y
+/// pairs, `Constant` one value (the last three take no height).
+pub fn parse_term(value: &str, col: usize, line: usize) -> Result<Term, ParseError> {
+    let w: Vec<(usize, &str)> = words(value).collect();
+    if w.len() < 2 {
+        return Err(ParseError::new(
+            line,
+            col,
+            format!("expected `name Type parameters...`, found `{value}`"),
+        ));
+    }
+    let (name_off, name) = w[0];
+    if !crate::term::is_identifier(name) {
+        return Err(ParseError::new(
+            line,
+            col + name_off,
+            format!("term name `{name}` is not an identifier"),
+        ));
+    }
+    let (kind_off, kind) = w[1];
+    let kcol = col + kind_off;
+    if kind == "Function" {
+        let start = w.get(2).map_or(value.len(), |x| x.0);
+        let formula = Formula::parse(&value[start..])
+            .map_err(|(c, m)| ParseError::new(line, col + start + c, m))?;
+        return Ok(Term::new(name, Shape::Function(Box::new(formula))));
+    }
+    let mut p = Vec::new();
+    for &(off, s) in &w[2..] {
+        p.push(number_at(s, col + off, line)?);
+    }
+    let (shape, height) = match kind {
+        "Discrete" => {
+            let h = if p.len() % 2 == 1 { p.pop() } else { None };
+            let points = p.chunks(2).map(|c| (c[0], c[1])).collect();
+            (Shape::Discrete { points }, h)
+        }
+        "Linear" => (Shape::Linear { coefficients: p }, None),
+        "Constant" => {
+            if p.len() != 1 {
+                return Err(ParseError::new(
+                    line,
+                    kcol,
+                    format!(
+                        "Constant takes 1 parameter (and no height), found {}",
+                        p.len()
+                    ),
+                ));
+            }
+            (Shape::Constant { value: p[0] }, None)
+        }
+        _ => {
+            let Some(&(_, n)) = ARITIES.iter().find(|a| a.0 == kind) else {
+                let mut known: Vec<&str> = ARITIES.iter().map(|a| a.0).collect();
+                known.extend(["Constant", "Discrete", "Function", "Linear"]);
+                known.sort_unstable();
+                return Err(ParseError::new(
+                    line,
+                    kcol,
+                    format!(
+                        "unknown term type `{kind}`; expected one of: {}",
+                        known.join(", ")
+                    ),
+                ));
+            };
+            let h = match p.len() {
+                k if k == n => None,
+                k if k == n + 1 => Some(p[n]),
+                k => {
+                    return Err(ParseError::new(
+                        line,
+                        kcol,
+                        format!("{kind} takes {n} parameters (and an optional height), found {k}"),
+                    ))
+                }
+            };
+            (shape_of(kind, &p), h)
+        }
+    };
+    let term = Term {
+        name: name.to_string(),
+        shape,
+        height: height.unwrap_or(1.0),
+    };
+    term.validate()
+        .map_err(|m| ParseError::new(line, kcol, m))?;
+    Ok(term)
+}
+
+/// Parses a defuzzifier's FLL text (`Centroid 200`, `WeightedAverage
+/// TakagiSugeno`); the error says what would be valid.
+pub fn parse_defuzzifier(value: &str) -> Result<Defuzzifier, String> {
     let mut it = value.split_whitespace();
     let kind = it.next().unwrap_or("");
-    let n = match it.next() {
+    let param = it.next();
+    if let Some(extra) = it.next() {
+        return Err(format!("unexpected `{extra}` after the defuzzifier"));
+    }
+    if let "WeightedAverage" | "WeightedSum" = kind {
+        let w = match param {
+            None | Some("Automatic") => crate::Weighted::Automatic,
+            Some("TakagiSugeno") => crate::Weighted::TakagiSugeno,
+            Some("Tsukamoto") => crate::Weighted::Tsukamoto,
+            Some(other) => {
+                return Err(format!(
+                    "unknown {kind} type `{other}`; expected Automatic, TakagiSugeno or Tsukamoto"
+                ))
+            }
+        };
+        return Ok(if kind == "WeightedAverage" {
+            Defuzzifier::WeightedAverage(w)
+        } else {
+            Defuzzifier::WeightedSum(w)
+        });
+    }
+    let n = match param {
         None => crate::DEFAULT_RESOLUTION,
         Some(w) => w
             .parse::<u32>()
@@ -355,95 +406,22 @@ fn parse_defuzzifier(value: &str) -> Result<Defuzzifier, String> {
         "LargestOfMaximum" => Defuzzifier::LargestOfMaximum(n),
         other => {
             return Err(format!(
-            "unsupported defuzzifier `{other}`; expected Centroid, Bisector, MeanOfMaximum, SmallestOfMaximum or LargestOfMaximum"
+            "unknown defuzzifier `{other}`; expected Centroid, Bisector, MeanOfMaximum, SmallestOfMaximum, LargestOfMaximum, WeightedAverage or WeightedSum"
         ))
         }
     })
 }
 
-/// `name Type p1 p2 ... [height]`, as in FLL and in fuzzyface's sets file.
-pub fn parse_term(value: &str, col: usize, line: usize) -> Result<Term, ParseError> {
-    let w: Vec<(usize, &str)> = words(value).collect();
-    if w.len() < 2 {
-        return Err(ParseError::new(
-            line,
-            col,
-            format!("expected `name Type parameters...`, found `{value}`"),
-        ));
-    }
-    let (name_off, name) = w[0];
-    if !crate::term::is_identifier(name) {
-        return Err(ParseError::new(
-            line,
-            col + name_off,
-            format!("term name `{name}` is not an identifier"),
-        ));
-    }
-    let (kind_off, kind) = w[1];
-    let mut p = Vec::new();
-    for &(off, s) in &w[2..] {
-        p.push(number_at(s, col + off, line)?);
-    }
-    let arity = |n: usize| -> Result<Option<f64>, ParseError> {
-        match p.len() {
-            k if k == n => Ok(None),
-            k if k == n + 1 => Ok(Some(p[n])),
-            k => Err(ParseError::new(
-                line,
-                col + kind_off,
-                format!("{kind} takes {n} parameters (and an optional height), found {k}"),
-            )),
-        }
-    };
-    let (shape, height) = match kind {
-        "Triangle" => (
-            Shape::Triangle {
-                a: p.first().copied().unwrap_or(0.0),
-                b: p.get(1).copied().unwrap_or(0.0),
-                c: p.get(2).copied().unwrap_or(0.0),
-            },
-            arity(3)?,
-        ),
-        "Trapezoid" => (
-            Shape::Trapezoid {
-                a: p.first().copied().unwrap_or(0.0),
-                b: p.get(1).copied().unwrap_or(0.0),
-                c: p.get(2).copied().unwrap_or(0.0),
-                d: p.get(3).copied().unwrap_or(0.0),
-            },
-            arity(4)?,
-        ),
-        "Rectangle" | "Ramp" | "Gaussian" => {
-            let h = arity(2)?;
-            let (a, b) = (p[0], p[1]);
-            let shape = match kind {
-                "Rectangle" => Shape::Rectangle { start: a, end: b },
-                "Ramp" => Shape::Ramp { start: a, end: b },
-                _ => Shape::Gaussian { mean: a, sd: b },
-            };
-            (shape, h)
-        }
-        "Discrete" => {
-            let h = if p.len() % 2 == 1 { p.pop() } else { None };
-            let points = p.chunks(2).map(|c| (c[0], c[1])).collect();
-            (Shape::Discrete { points }, h)
-        }
-        other => {
-            return Err(ParseError::new(
-                line,
-                col + kind_off,
-                format!(
-                    "unsupported term type `{other}`; expected Triangle, Trapezoid, Rectangle, Ramp, Gaussian or Discrete"
-                ),
-            ))
-        }
-    };
-    let term = Term {
-        name: name.to_string(),
-        shape,
-        height: height.unwrap_or(1.0),
-    };
-    term.validate()
-        .map_err(|m| ParseError::new(line, col + kind_off, m))?;
-    Ok(term)
+pub(crate) fn new_input(name: &str) -> InputVariable {
+    InputVariable::new(name, f64::NEG_INFINITY, f64::INFINITY, Vec::new())
+}
+
+pub(crate) fn new_output(name: &str) -> OutputVariable {
+    let mut o = OutputVariable::new(name, f64::NAN, f64::NAN, Vec::new())
+        .with_defuzzifier(Defuzzifier::Centroid(Integration::Sampled(
+            crate::DEFAULT_RESOLUTION,
+        )))
+        .with_default(f64::NAN);
+    o.aggregation = None;
+    o
 }

@@ -58,19 +58,28 @@ mod defuzz;
 mod engine;
 mod fcl;
 mod fll;
+mod formula;
+mod norm;
 mod rule;
 mod term;
 mod variable;
 
 pub use defuzz::{
-    Defuzzifier, Integration, DEFAULT_RESOLUTION, EXACT_FALLBACK_RESOLUTION, MAX_RESOLUTION,
+    Defuzzifier, Integration, Weighted, DEFAULT_RESOLUTION, EXACT_FALLBACK_RESOLUTION,
+    MAX_RESOLUTION,
 };
 pub use engine::{
     Engine, Explanation, Operators, OutputExplanation, Proposition, RuleActivation, Scratch,
 };
 pub use fcl::to_fcl;
-pub use fll::{defuzzifier_text, from_fll, parse_rule, parse_term, to_fll, EXACT_MARKER};
-pub use rule::{Expr, Rule, SNorm, TNorm};
+pub use fll::{
+    defuzzifier_text, from_fll, parse_defuzzifier, parse_rule, parse_term, to_fll, EXACT_MARKER,
+};
+pub use formula::Formula;
+pub use norm::{snorm_names, tnorm_names};
+pub use rule::{
+    Activation, Comparator, Conclusion, Expr, Hedge, Rule, RuleBlock, SNorm, TNorm, Var,
+};
 pub use term::{is_identifier, Shape, Term};
 pub use variable::{InputVariable, OutputVariable};
 
@@ -91,6 +100,8 @@ pub enum EvalError {
     },
     #[error("input `{input}` is NaN")]
     NotANumber { input: String },
+    #[error("explanations cover single-block Mamdani engines whose antecedents read inputs, with `not` as the only hedge")]
+    NotExplained,
 }
 
 /// A parse error at a 1-based line and column (0 when it concerns the

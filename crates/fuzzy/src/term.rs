@@ -4,27 +4,9 @@
 //! exported engine evaluates the same in both): a term is 0 outside its
 //! support, linear on its slopes and `height` on its top.
 
-use std::fmt;
+mod shape;
 
-/// The shape of a membership function.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Shape {
-    /// Rises linearly from `a` to a peak at `b`, falls linearly to `c`.
-    Triangle { a: f64, b: f64, c: f64 },
-    /// Rises from `a` to `b`, flat to `c`, falls to `d`.
-    Trapezoid { a: f64, b: f64, c: f64, d: f64 },
-    /// 1 on `[start, end]`, 0 elsewhere.
-    Rectangle { start: f64, end: f64 },
-    /// 0 at `start`, 1 at `end`, linear between and constant beyond
-    /// (rising when `start < end`, falling when `start > end`).
-    Ramp { start: f64, end: f64 },
-    /// `exp(-(x - mean)^2 / (2 sd^2))`: not piecewise linear, so an exact
-    /// centroid falls back to sampling (see [`crate::Defuzzifier`]).
-    Gaussian { mean: f64, sd: f64 },
-    /// Linear interpolation between `(x, y)` points sorted by `x`, constant
-    /// beyond the first and last point.
-    Discrete { points: Vec<(f64, f64)> },
-}
+pub use shape::Shape;
 
 /// A named membership function with a height (scale) in `(0, 1]`.
 #[derive(Debug, Clone, PartialEq)]
@@ -68,10 +50,19 @@ impl Term {
         self
     }
 
-    /// The membership degree of `x`.
+    /// The membership degree of `x` (for `Linear` and `Function`, as if
+    /// the engine had no variables: see [`Term::membership_in`]).
     #[inline]
     pub fn membership(&self, x: f64) -> f64 {
         self.height * self.shape.membership(x)
+    }
+
+    /// The membership degree of `x` given the engine's input values and
+    /// all its variable values (inputs, then outputs), which `Linear` and
+    /// `Function` terms read.
+    #[inline]
+    pub fn membership_in(&self, x: f64, inputs: &[f64], values: &[f64]) -> f64 {
+        self.height * self.shape.membership_in(x, inputs, values)
     }
 
     /// Checks the parameters; the message says what would be valid.
@@ -82,69 +73,106 @@ impl Term {
                 self.name
             ));
         }
-        if !(self.height.is_finite() && self.height > 0.0 && self.height <= 1.0) {
+        if self.shape.has_height() {
+            if !(self.height.is_finite() && self.height > 0.0 && self.height <= 1.0) {
+                return Err(format!(
+                    "term `{}`: height {} must be in (0, 1]",
+                    self.name, self.height
+                ));
+            }
+        } else if self.height != 1.0 {
             return Err(format!(
-                "term `{}`: height {} must be in (0, 1]",
-                self.name, self.height
+                "term `{}`: a {} term takes no height",
+                self.name,
+                self.shape.kind()
             ));
         }
-        let nan = |v: &[f64]| v.iter().any(|x| x.is_nan());
-        let ordered = |v: &[f64]| v.windows(2).all(|w| w[0] <= w[1]);
-        let problem = match &self.shape {
-            Shape::Triangle { a, b, c } => {
-                let v = [*a, *b, *c];
-                if nan(&v) || !ordered(&v) || a == c {
-                    Some("triangle needs a <= b <= c with a < c")
-                } else {
-                    None
-                }
-            }
-            Shape::Trapezoid { a, b, c, d } => {
-                let v = [*a, *b, *c, *d];
-                if nan(&v) || !ordered(&v) || a == d {
-                    Some("trapezoid needs a <= b <= c <= d with a < d")
-                } else {
-                    None
-                }
-            }
-            Shape::Rectangle { start, end } => {
-                if !(start.is_finite() && end.is_finite() && start < end) {
-                    Some("rectangle needs finite start < end")
-                } else {
-                    None
-                }
-            }
-            Shape::Ramp { start, end } => {
-                if !(start.is_finite() && end.is_finite() && start != end) {
-                    Some("ramp needs finite start != end")
-                } else {
-                    None
-                }
-            }
-            Shape::Gaussian { mean, sd } => {
-                if !(mean.is_finite() && sd.is_finite() && *sd > 0.0) {
-                    Some("gaussian needs a finite mean and sd > 0")
-                } else {
-                    None
-                }
-            }
-            Shape::Discrete { points } => {
-                let xs: Vec<f64> = points.iter().map(|p| p.0).collect();
-                if points.is_empty()
-                    || points
-                        .iter()
-                        .any(|p| !p.0.is_finite() || !(0.0..=1.0).contains(&p.1))
-                    || !ordered(&xs)
-                {
-                    Some("discrete needs at least one point, finite x in increasing order, y in [0, 1]")
-                } else {
-                    None
-                }
-            }
-        };
-        match problem {
+        match self.shape_problem() {
             Some(p) => Err(format!("term `{}`: {p}", self.name)),
             None => Ok(()),
+        }
+    }
+
+    fn shape_problem(&self) -> Option<&'static str> {
+        let nan = |v: &[f64]| v.iter().any(|x| x.is_nan());
+        let ordered = |v: &[f64]| v.windows(2).all(|w| w[0] <= w[1]);
+        let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+        let p = self.shape.parameters();
+        let bad = |cond: bool, msg: &'static str| cond.then_some(msg);
+        match &self.shape {
+            Shape::Triangle { a, c, .. } => bad(
+                nan(&p) || !ordered(&p) || a == c,
+                "triangle needs a <= b <= c with a < c",
+            ),
+            Shape::Trapezoid { a, d, .. } => bad(
+                nan(&p) || !ordered(&p) || a == d,
+                "trapezoid needs a <= b <= c <= d with a < d",
+            ),
+            Shape::Rectangle { start, end } => bad(
+                !(finite(&p) && start < end),
+                "rectangle needs finite start < end",
+            ),
+            Shape::Ramp { start, end } => bad(
+                !(finite(&p) && start != end),
+                "ramp needs finite start != end",
+            ),
+            Shape::Gaussian { sd, .. } => bad(
+                !(finite(&p) && *sd > 0.0),
+                "gaussian needs a finite mean and sd > 0",
+            ),
+            Shape::Discrete { points } => {
+                let xs: Vec<f64> = points.iter().map(|p| p.0).collect();
+                bad(
+                    points.is_empty()
+                        || points
+                            .iter()
+                            .any(|p| !p.0.is_finite() || !(0.0..=1.0).contains(&p.1))
+                        || !ordered(&xs),
+                    "discrete needs at least one point, finite x in increasing order, y in [0, 1]",
+                )
+            }
+            Shape::Arc { start, end } | Shape::SemiEllipse { start, end } => {
+                bad(!(finite(&p) && start != end), "needs finite start != end")
+            }
+            Shape::SShape { start, end } | Shape::ZShape { start, end } => {
+                bad(!(finite(&p) && start < end), "needs finite start < end")
+            }
+            Shape::Bell { width, .. } => bad(
+                !finite(&p) || *width == 0.0,
+                "bell needs finite parameters and width != 0",
+            ),
+            Shape::Binary { start, direction } => bad(
+                !start.is_finite() || direction.is_nan() || start == direction,
+                "binary needs a finite start and a direction (a number or ±inf) other than start",
+            ),
+            Shape::Concave { inflection, end } => bad(
+                !finite(&p) || inflection == end,
+                "concave needs finite inflection != end",
+            ),
+            Shape::Constant { .. } | Shape::Linear { .. } => {
+                bad(nan(&p), "parameters must be numbers, not nan")
+            }
+            Shape::Cosine { width, .. } | Shape::Spike { width, .. } => bad(
+                !finite(&p) || *width <= 0.0,
+                "needs a finite center and width > 0",
+            ),
+            Shape::GaussianProduct { sd_a, sd_b, .. } => bad(
+                !finite(&p) || *sd_a <= 0.0 || *sd_b <= 0.0,
+                "gaussian product needs finite means and both sd > 0",
+            ),
+            Shape::PiShape {
+                bottom_left,
+                top_left,
+                top_right,
+                bottom_right,
+            } => bad(
+                !finite(&p) || bottom_left >= top_left || top_right >= bottom_right,
+                "pi shape needs finite bottom_left < top_left and top_right < bottom_right",
+            ),
+            Shape::Sigmoid { .. }
+            | Shape::SigmoidDifference { .. }
+            | Shape::SigmoidProduct { .. } => bad(!finite(&p), "parameters must be finite"),
+            Shape::Function(_) => None,
         }
     }
 
@@ -163,8 +191,13 @@ impl Term {
             }
             Shape::Ramp { start, end } if start < end => vec![(*start, 0.0), (*end, h)],
             Shape::Ramp { start, end } => vec![(*end, h), (*start, 0.0)],
-            Shape::Gaussian { .. } => return None,
+            Shape::Binary { start, direction } if direction > start => {
+                vec![(*start, 0.0), (*start, h)]
+            }
+            Shape::Binary { start, .. } => vec![(*start, h), (*start, 0.0)],
+            Shape::Constant { value } => vec![(lo, *value), (hi, *value)],
             Shape::Discrete { points } => points.iter().map(|&(x, y)| (x, h * y)).collect(),
+            _ => return None,
         };
         // Infinite knots (shoulders) stand for a constant extension.
         let knots: Vec<(f64, f64)> = knots.into_iter().filter(|k| k.0.is_finite()).collect();
@@ -177,7 +210,16 @@ impl Term {
 
     /// Whether this term is piecewise linear (and so has an exact centroid).
     pub fn is_piecewise_linear(&self) -> bool {
-        !matches!(self.shape, Shape::Gaussian { .. })
+        matches!(
+            self.shape,
+            Shape::Triangle { .. }
+                | Shape::Trapezoid { .. }
+                | Shape::Rectangle { .. }
+                | Shape::Ramp { .. }
+                | Shape::Binary { .. }
+                | Shape::Constant { .. }
+                | Shape::Discrete { .. }
+        )
     }
 }
 
@@ -213,110 +255,9 @@ fn polyline_value(knots: &[(f64, f64)], x: f64, side: Side) -> f64 {
     y0 + (y1 - y0) * (x - x0) / (x1 - x0)
 }
 
-impl Shape {
-    #[inline]
-    pub fn membership(&self, x: f64) -> f64 {
-        match *self {
-            Shape::Triangle { a, b, c } => {
-                if x < a || x > c {
-                    0.0
-                } else if x == b
-                    || (a == f64::NEG_INFINITY && x < b)
-                    || (c == f64::INFINITY && x > b)
-                {
-                    1.0
-                } else if x < b {
-                    (x - a) / (b - a)
-                } else {
-                    (c - x) / (c - b)
-                }
-            }
-            Shape::Trapezoid { a, b, c, d } => {
-                if x < a || x > d {
-                    0.0
-                } else if (b <= x && x <= c)
-                    || (a == f64::NEG_INFINITY && x < b)
-                    || (d == f64::INFINITY && x > c)
-                {
-                    1.0
-                } else if x < b {
-                    (x - a) / (b - a)
-                } else {
-                    (d - x) / (d - c)
-                }
-            }
-            Shape::Rectangle { start, end } => {
-                if start <= x && x <= end {
-                    1.0
-                } else {
-                    0.0
-                }
-            }
-            Shape::Ramp { start, end } => {
-                if start < end {
-                    if x <= start {
-                        0.0
-                    } else if x >= end {
-                        1.0
-                    } else {
-                        (x - start) / (end - start)
-                    }
-                } else if x >= start {
-                    0.0
-                } else if x <= end {
-                    1.0
-                } else {
-                    (start - x) / (start - end)
-                }
-            }
-            Shape::Gaussian { mean, sd } => (-(x - mean) * (x - mean) / (2.0 * sd * sd)).exp(),
-            Shape::Discrete { ref points } => discrete(points, x),
-        }
-    }
-}
-
-fn discrete(points: &[(f64, f64)], x: f64) -> f64 {
-    let first = points[0];
-    let last = points[points.len() - 1];
-    if x <= first.0 {
-        return first.1;
-    }
-    if x >= last.0 {
-        return last.1;
-    }
-    let i = points.partition_point(|p| p.0 <= x);
-    let (x0, y0) = points[i - 1];
-    let (x1, y1) = points[i];
-    if x1 == x0 {
-        y1
-    } else {
-        y0 + (y1 - y0) * (x - x0) / (x1 - x0)
-    }
-}
-
 /// Whether `s` is a valid variable or term name: `[A-Za-z_][A-Za-z0-9_]*`.
 pub fn is_identifier(s: &str) -> bool {
     let mut chars = s.chars();
     matches!(chars.next(), Some(c) if c.is_ascii_alphabetic() || c == '_')
         && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
-}
-
-impl fmt::Display for Shape {
-    /// The FLL form: `Triangle a b c`.
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Shape::Triangle { a, b, c } => write!(f, "Triangle {a:?} {b:?} {c:?}"),
-            Shape::Trapezoid { a, b, c, d } => write!(f, "Trapezoid {a:?} {b:?} {c:?} {d:?}"),
-            Shape::Rectangle { start, end } => write!(f, "Rectangle {start:?} {end:?}"),
-            Shape::Ramp { start, end } => write!(f, "Ramp {start:?} {end:?}"),
-            Shape::Gaussian { mean, sd } => write!(f, "Gaussian {mean:?} {sd:?}"),
-            Shape::Discrete { points } => {
-                write!(f, "Discrete")?;
-                for (x, y) in points {
-                    write!(f, " {x:?} {y:?}")?;
-                }
-                Ok(())
-            }
-        }
-    }
 }

@@ -85,6 +85,7 @@ fn brute_centroid(terms: &[Term], alphas: &[f64], imp: TNorm, lo: f64, hi: f64, 
             y = y.max(match imp {
                 TNorm::Minimum => mu.min(al),
                 TNorm::AlgebraicProduct => mu * al,
+                other => panic!("the brute force knows min and product, not {other:?}"),
             });
         }
         add(&mut a, &mut ca, y);
@@ -392,7 +393,8 @@ fn evaluation_does_not_allocate() {
             rules.clone(),
         )
         .unwrap()
-        .with_defuzzifier(d);
+        .with_defuzzifier(d)
+        .unwrap();
         let mut scratch = e.scratch();
         let mut out = [0.0; 6];
         let before = allocations();
@@ -509,7 +511,7 @@ fn fll_import_errors_name_line_and_column() {
             "  term: small Triangle 0 0.25 0.5",
             "  term: small Blob 0 0.25 0.5",
             "16:15",
-            "unsupported term type `Blob`",
+            "unknown term type `Blob`",
         ),
         (
             "if a is lo then y is small",
@@ -521,25 +523,25 @@ fn fll_import_errors_name_line_and_column() {
             "if a is lo then y is small",
             "if b is lo then y is small",
             "",
-            "unknown input variable `b`",
+            "unknown variable `b`",
         ),
         (
             "if a is lo then y is small",
-            "if a is very lo then y is small",
+            "if a is very lo then y is any",
             "",
-            "hedge `very` is not supported",
+            "the hedge `any` cannot conclude a rule",
         ),
         (
             "if a is lo then y is small",
-            "if a is lo and a is hi or a is lo then y is small",
+            "if a is lo and a is hi or then y is small",
             "",
-            "needs parentheses",
+            "unknown variable `then`",
         ),
         (
             "aggregation: Maximum",
-            "aggregation: AlgebraicSum",
+            "aggregation: Blend",
             "",
-            "only `aggregation: Maximum`",
+            "unknown s-norm `Blend`; expected none or one of: Maximum, AlgebraicSum",
         ),
         (
             "defuzzifier: Centroid 200",
@@ -609,7 +611,7 @@ fn fll_import_errors_name_line_and_column() {
 #[test]
 fn fcl_export_uses_cog_for_the_centroid() {
     let e = from_fll(SAMPLE_FLL).unwrap();
-    let fcl = to_fcl(&e);
+    let fcl = to_fcl(&e).unwrap();
     assert!(fcl.contains("METHOD : COG;"), "{fcl}");
     assert!(fcl.contains("FUNCTION_BLOCK sample"));
     assert!(
@@ -623,3 +625,6 @@ fn fcl_export_uses_cog_for_the_centroid() {
     assert!(fcl.contains("DEFAULT := NC;"));
     assert!(fcl.trim_end().ends_with("END_FUNCTION_BLOCK"));
 }
+
+#[path = "engine/suite.rs"]
+mod suite;

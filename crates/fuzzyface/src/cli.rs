@@ -50,6 +50,9 @@ pub enum Command {
     Rules(RulesCommand),
     /// Write the example timeline, display rules and viseme track.
     Examples(ExamplesArgs),
+    /// Any fuzzylite engine (FLL): evaluate rows from stdin, or time it.
+    #[command(subcommand)]
+    Fll(FllCommand),
 }
 
 /// The exit status of a command that stopped on an error: 2, as clap
@@ -84,6 +87,7 @@ pub fn run() -> ExitCode {
         Some(Command::Explain(args)) => explain(&args),
         Some(Command::Rules(cmd)) => rules(cmd),
         Some(Command::Examples(args)) => examples(&args),
+        Some(Command::Fll(cmd)) => fll(&cmd),
     };
     match result {
         Ok(code) => code,

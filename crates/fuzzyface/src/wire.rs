@@ -392,7 +392,7 @@ impl ExplanationJson {
                         .zip(&p.engine.rules)
                         .enumerate()
                         .filter_map(|(r, (rule, fired))| {
-                            let &(_, t) = rule.consequents.iter().find(|c| c.0 == k)?;
+                            let t = rule.consequents.iter().find(|c| c.output == k)?.term;
                             (all || fired.activation > 0.0).then(|| FiredRuleJson {
                                 rule: r + 1,
                                 text: engine.rule_text(rule),

@@ -5,7 +5,7 @@
 
 use super::Engine;
 use crate::defuzz::aggregated_polyline;
-use crate::rule::Expr;
+use crate::rule::{Expr, Hedge, Var};
 
 /// The explanation of one evaluation (see [`Engine::explain`]).
 #[derive(Debug, Clone, PartialEq)]
@@ -56,15 +56,16 @@ pub struct OutputExplanation {
 fn propositions(engine: &Engine, e: &Expr, mu: &[f64], out: &mut Vec<Proposition>) {
     match *e {
         Expr::Is {
-            input,
-            term,
-            negated,
+            var: Var::Input(input),
+            term: Some(term),
+            ref hedges,
         } => out.push(Proposition {
             input,
             term,
-            negated,
+            negated: hedges.first() == Some(&Hedge::Not),
             degree: engine.degree(e, mu),
         }),
+        Expr::Is { .. } => {}
         Expr::And(ref a, ref b) | Expr::Or(ref a, ref b) => {
             propositions(engine, a, mu, out);
             propositions(engine, b, mu, out);
@@ -74,7 +75,13 @@ fn propositions(engine: &Engine, e: &Expr, mu: &[f64], out: &mut Vec<Proposition
 
 impl Engine {
     /// Explains the evaluation of `inputs` (see [`Explanation`]).
+    ///
+    /// Explanations cover engines of the fast path ([`Engine::is_fast`]);
+    /// others give [`crate::EvalError::NotExplained`].
     pub fn explain(&self, inputs: &[f64]) -> Result<Explanation, crate::EvalError> {
+        if !self.is_fast() {
+            return Err(crate::EvalError::NotExplained);
+        }
         let mut scratch = self.scratch();
         let mut values = vec![0.0; self.outputs.len()];
         // Leaves the memberships and term activations in `scratch`.
@@ -87,7 +94,7 @@ impl Engine {
             .map(|(v, &off)| scratch.mu[off..off + v.terms.len()].to_vec())
             .collect();
         let rules = self
-            .rules
+            .rules()
             .iter()
             .map(|rule| {
                 let mut props = Vec::new();

@@ -1,6 +1,7 @@
 //! FLL rule lines: `if <antecedent> then <consequents> [with <weight>]`,
-//! tokenized and parsed by recursive descent. Mixing `and` and `or`
-//! without parentheses is refused rather than given a precedence.
+//! tokenized and parsed by recursive descent. As in fuzzylite, `and`
+//! binds tighter than `or` (`a or b and c` is `a or (b and c)`), both
+//! group from the left, and hedges stand between `is` and the term.
 //!
 //! An antecedent has at most [`MAX_NESTING`] levels of parentheses and
 //! [`MAX_TERMS`] propositions, so that neither the parser nor the
@@ -14,6 +15,7 @@ pub const MAX_NESTING: usize = 64;
 pub const MAX_TERMS: usize = 1024;
 
 use super::*;
+use crate::rule::{Conclusion, Expr, Hedge, Var};
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Tok<'a> {
@@ -56,6 +58,7 @@ struct RuleParser<'a, 'b> {
     pos: usize,
     end: usize,
     inputs: &'b [InputVariable],
+    outputs: &'b [OutputVariable],
     /// Open parentheses around the current position.
     nesting: usize,
     /// Propositions read so far.
@@ -87,23 +90,19 @@ impl<'a> RuleParser<'a, '_> {
     }
 
     fn expr(&mut self) -> Result<Expr, RuleError> {
-        let mut left = self.atom()?;
-        let mut op: Option<&str> = None;
-        while let Some(Tok::Word(w @ ("and" | "or"))) = self.peek() {
-            if op.is_some_and(|o| o != w) {
-                return Err((
-                    self.col(),
-                    "mixing `and` and `or` needs parentheses to say which comes first".into(),
-                ));
-            }
-            op = Some(w);
+        let mut left = self.conjunction()?;
+        while let Some(Tok::Word("or")) = self.peek() {
             self.pos += 1;
-            let right = self.atom()?;
-            left = if w == "and" {
-                left.and(right)
-            } else {
-                left.or(right)
-            };
+            left = left.or(self.conjunction()?);
+        }
+        Ok(left)
+    }
+
+    fn conjunction(&mut self) -> Result<Expr, RuleError> {
+        let mut left = self.atom()?;
+        while let Some(Tok::Word("and")) = self.peek() {
+            self.pos += 1;
+            left = left.and(self.atom()?);
         }
         Ok(left)
     }
@@ -135,48 +134,63 @@ impl<'a> RuleParser<'a, '_> {
             ));
         }
         self.terms += 1;
-        let (vc, var) = self.word("an input variable")?;
-        let input = self
-            .inputs
-            .iter()
-            .position(|v| v.name == var)
-            .ok_or_else(|| {
+        let (vc, name) = self.word("a variable")?;
+        let (var, terms) = if let Some(i) = self.inputs.iter().position(|v| v.name == name) {
+            (Var::Input(i), &self.inputs[i].terms)
+        } else if let Some(o) = self.outputs.iter().position(|v| v.name == name) {
+            (Var::Output(o), &self.outputs[o].terms)
+        } else {
+            return Err((
+                vc,
+                format!(
+                    "unknown variable `{name}`; expected one of: {}",
+                    names(
+                        self.inputs
+                            .iter()
+                            .map(|v| v.name.as_str())
+                            .chain(self.outputs.iter().map(|v| v.name.as_str()))
+                    )
+                ),
+            ));
+        };
+        self.keyword("is")?;
+        let (hedges, term) = self.hedged_term(name, terms, true)?;
+        Ok(Expr::Is { var, term, hedges })
+    }
+
+    /// `hedge* term`, or (when `any` is allowed) `hedge* any`.
+    fn hedged_term(
+        &mut self,
+        var: &str,
+        terms: &[Term],
+        any: bool,
+    ) -> Result<(Vec<Hedge>, Option<usize>), RuleError> {
+        let mut hedges = Vec::new();
+        loop {
+            let (tc, word) = self.word("a hedge or a term")?;
+            if let Some(h) = Hedge::from_name(word) {
+                if h == Hedge::Any {
+                    if !any {
+                        return Err((tc, "the hedge `any` cannot conclude a rule".into()));
+                    }
+                    hedges.push(h);
+                    return Ok((hedges, None));
+                }
+                hedges.push(h);
+                continue;
+            }
+            let t = terms.iter().rposition(|t| t.name == word).ok_or_else(|| {
                 (
-                    vc,
+                    tc,
                     format!(
-                        "unknown input variable `{var}`; expected one of: {}",
-                        names(self.inputs.iter().map(|v| v.name.as_str()))
+                        "`{word}` is not a term of `{var}`; expected one of: {} (or a hedge: not, seldom, somewhat, very, extremely{})",
+                        names(terms.iter().map(|t| t.name.as_str())),
+                        if any { ", any" } else { "" }
                     ),
                 )
             })?;
-        self.keyword("is")?;
-        let (mut tc, mut term) = self.word("a term")?;
-        let mut negated = false;
-        if term == "not" {
-            negated = true;
-            (tc, term) = self.word("a term")?;
+            return Ok((hedges, Some(t)));
         }
-        if ["very", "somewhat", "seldom", "extremely", "any"].contains(&term) {
-            return Err((
-                tc,
-                format!("hedge `{term}` is not supported; only `not` is"),
-            ));
-        }
-        let v = &self.inputs[input];
-        let t = v.term_index(term).ok_or_else(|| {
-            (
-                tc,
-                format!(
-                    "`{term}` is not a term of `{var}`; expected one of: {}",
-                    names(v.terms.iter().map(|t| t.name.as_str()))
-                ),
-            )
-        })?;
-        Ok(Expr::Is {
-            input,
-            term: t,
-            negated,
-        })
     }
 }
 
@@ -196,6 +210,7 @@ pub fn parse_rule(
         pos: 0,
         end: text.len(),
         inputs,
+        outputs,
         nesting: 0,
         terms: 0,
     };
@@ -215,17 +230,12 @@ pub fn parse_rule(
             )
         })?;
         p.keyword("is")?;
-        let (tc, term) = p.word("a term")?;
-        let t = outputs[o].term_index(term).ok_or_else(|| {
-            (
-                tc,
-                format!(
-                    "`{term}` is not a term of `{var}`; expected one of: {}",
-                    names(outputs[o].terms.iter().map(|t| t.name.as_str()))
-                ),
-            )
-        })?;
-        consequents.push((o, t));
+        let (hedges, term) = p.hedged_term(var, &outputs[o].terms, false)?;
+        consequents.push(Conclusion {
+            output: o,
+            term: term.expect("a conclusion has a term"),
+            hedges,
+        });
         match p.peek() {
             Some(Tok::Word("and")) => p.pos += 1,
             _ => break,
@@ -248,5 +258,6 @@ pub fn parse_rule(
         antecedent,
         consequents,
         weight,
+        enabled: true,
     })
 }

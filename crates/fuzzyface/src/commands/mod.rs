@@ -19,6 +19,7 @@ pub mod demo;
 pub mod examples;
 pub mod explain;
 pub mod export;
+pub mod fll;
 pub mod fmcv;
 pub mod render;
 pub mod rules;
@@ -30,6 +31,7 @@ pub use demo::*;
 pub use examples::*;
 pub use explain::*;
 pub use export::*;
+pub use fll::{fll, FllCommand};
 pub use fmcv::*;
 pub use render::*;
 pub use rules::*;
@@ -215,6 +217,22 @@ pub fn parse_seed(s: &str) -> Result<u64, String> {
     })
 }
 
+pub fn parse_tolerance(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(t) if (0.0..1.0).contains(&t) => Ok(t),
+        _ => Err(format!(
+            "expected an activation tolerance in [0, 1) such as 0 or 1e-6, found `{s}`"
+        )),
+    }
+}
+
+pub fn parse_seconds(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(t) if t.is_finite() && t > 0.0 && t <= 3600.0 => Ok(t),
+        _ => Err(format!("expected seconds in (0, 3600], found `{s}`")),
+    }
+}
+
 pub fn parse_threshold(s: &str) -> Result<f64, String> {
     match s.parse::<f64>() {
         Ok(t) if t.is_finite() && (0.0..1.0).contains(&t) => Ok(t),
@@ -261,7 +279,11 @@ pub fn system_from(
                 eprintln!("warning: {}/{w}", d.display());
             }
             let engines = match defuzz {
-                Some(x) => engines.iter().map(|e| e.with_defuzzifier(x)).collect(),
+                Some(x) => engines
+                    .iter()
+                    .map(|e| e.with_defuzzifier(x))
+                    .collect::<Result<_, _>>()
+                    .map_err(|e| anyhow::anyhow!("--defuzz: {e}"))?,
                 None => engines,
             };
             System::from_engines(engines, config)

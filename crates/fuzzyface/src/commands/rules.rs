@@ -87,7 +87,7 @@ pub fn rules(cmd: RulesCommand) -> Result<ExitCode> {
                 let engine = system.engine(kind);
                 let (ext, text) = match format {
                     ExportFormat::Fll => ("fll", fuzzy::to_fll(engine)),
-                    ExportFormat::Fcl => ("fcl", fuzzy::to_fcl(engine)),
+                    ExportFormat::Fcl => ("fcl", fuzzy::to_fcl(engine)?),
                 };
                 let path = out.join(format!("{}.{ext}", kind.stem()));
                 crate::output::write_bytes(&path, text.as_bytes())?;

@@ -1,0 +1,237 @@
+//! The fast path for classic Mamdani engines (see the module docs of
+//! [`super`]): with maximum aggregation, several rules concluding one term
+//! are one rule with the largest activation, so the engine keeps one
+//! activation per (output, term) and defuzzifies the envelope of the
+//! activated terms.
+
+use super::{Engine, Scratch};
+use crate::defuzz::{defuzzify, DefuzzScratch, Fuzzy};
+use crate::rule::{Expr, Hedge, TNorm, Var};
+use crate::variable::OutputVariable;
+
+#[derive(Debug, Clone, Default)]
+pub(super) struct Compiled {
+    /// Offset of each output's terms in the activation buffer.
+    pub term_offset: Vec<usize>,
+    /// Offset of each input's terms in the membership buffer.
+    pub input_offset: Vec<usize>,
+    pub input_terms: usize,
+    pub total_terms: usize,
+    /// Per output, per term: polyline on the output range.
+    pub polylines: Vec<Vec<Vec<(f64, f64)>>>,
+    pub piecewise_linear: Vec<bool>,
+    /// Outputs whose conclusions and definitions are identical share a
+    /// result: `leader[o]` is the output computed for `o`.
+    pub leader: Vec<usize>,
+    /// Per rule, its consequents restricted to leaders, as activation slots.
+    pub slots: Vec<Vec<usize>>,
+    max_points: usize,
+    max_samples: usize,
+}
+
+impl Compiled {
+    pub fn new(engine: &Engine) -> Compiled {
+        let n_out = engine.outputs.len();
+        let mut c = Compiled::default();
+        for v in &engine.inputs {
+            c.input_offset.push(c.input_terms);
+            c.input_terms += v.terms.len();
+        }
+        let mut offset = 0;
+        for o in &engine.outputs {
+            c.term_offset.push(offset);
+            offset += o.terms.len();
+            let polys: Option<Vec<_>> = o
+                .terms
+                .iter()
+                .map(|t| t.polyline(o.min, o.max).map(trim_zeros))
+                .collect();
+            c.piecewise_linear.push(polys.is_some());
+            let polys = polys.unwrap_or_default();
+            let points: usize = polys.iter().map(|p| 2 * p.len()).sum();
+            c.max_points = c.max_points.max(points);
+            c.max_samples = c.max_samples.max(o.defuzzifier.resolution() as usize);
+            c.polylines.push(polys);
+        }
+        c.total_terms = offset;
+        if engine.general.is_some() {
+            c.max_samples = c.max_samples.max(crate::EXACT_FALLBACK_RESOLUTION as usize);
+            c.leader = (0..n_out).collect();
+            return c;
+        }
+        let rules = engine.rules();
+        // Conclusion signature of each output: the term each rule gives it.
+        let signature = |o: usize| -> Vec<Vec<usize>> {
+            rules
+                .iter()
+                .map(|r| {
+                    r.consequents
+                        .iter()
+                        .filter(|c| c.output == o)
+                        .map(|c| c.term)
+                        .collect()
+                })
+                .collect()
+        };
+        let sigs: Vec<_> = (0..n_out).map(signature).collect();
+        for o in 0..n_out {
+            let leader = (0..o)
+                .find(|&p| {
+                    c.leader[p] == p
+                        && sigs[p] == sigs[o]
+                        && same_definition(&engine.outputs[p], &engine.outputs[o])
+                })
+                .unwrap_or(o);
+            c.leader.push(leader);
+        }
+        c.slots = rules
+            .iter()
+            .map(|r| {
+                r.consequents
+                    .iter()
+                    .filter(|k| c.leader[k.output] == k.output)
+                    .map(|k| c.term_offset[k.output] + k.term)
+                    .collect()
+            })
+            .collect();
+        c
+    }
+
+    pub fn defuzz_scratch(&self, engine: &Engine) -> DefuzzScratch {
+        let mut d = DefuzzScratch::default();
+        d.points.reserve(self.max_points);
+        d.xs.reserve(self.max_points);
+        let max_terms = engine
+            .outputs
+            .iter()
+            .map(|o| o.terms.len())
+            .max()
+            .unwrap_or(0);
+        d.ranges.reserve(max_terms);
+        d.cursors.reserve(max_terms);
+        d.lines.reserve(max_terms);
+        d.samples.reserve(self.max_samples);
+        d
+    }
+}
+
+impl Engine {
+    pub(super) fn evaluate_fast(&self, inputs: &[f64], outputs: &mut [f64], scratch: &mut Scratch) {
+        self.activate(inputs, scratch);
+        let c = &self.compiled;
+        for (o, var) in self.outputs.iter().enumerate() {
+            let leader = c.leader[o];
+            if leader != o {
+                outputs[o] = outputs[leader];
+                continue;
+            }
+            let off = c.term_offset[o];
+            let alpha = &scratch.alpha[off..off + var.terms.len()];
+            let value = if alpha.iter().all(|&a| a <= 0.0) {
+                f64::NAN
+            } else {
+                defuzzify(var.defuzzifier, &self.fuzzy(o, alpha), &mut scratch.defuzz)
+            };
+            outputs[o] = finish(var, value);
+        }
+    }
+
+    /// Fills `scratch.mu` (each input term's membership) and
+    /// `scratch.alpha` (each output term's activation: the largest
+    /// activation of the rules concluding it).
+    pub(super) fn activate(&self, inputs: &[f64], scratch: &mut Scratch) {
+        let c = &self.compiled;
+        scratch.alpha.fill(0.0);
+        for ((v, &x), &off) in self.inputs.iter().zip(inputs).zip(&c.input_offset) {
+            for (t, mu) in v.terms.iter().zip(&mut scratch.mu[off..]) {
+                *mu = t.membership(x);
+            }
+        }
+        let tol = self.tolerance;
+        for (rule, slots) in self.rules().iter().zip(&c.slots) {
+            let degree = rule.weight * self.degree(&rule.antecedent, &scratch.mu);
+            if degree > 0.0 && degree >= tol {
+                for &s in slots {
+                    let a = &mut scratch.alpha[s];
+                    *a = a.max(degree);
+                }
+            }
+        }
+    }
+
+    /// The activated terms of output `o`.
+    pub(super) fn fuzzy<'a>(&'a self, o: usize, alpha: &'a [f64]) -> Fuzzy<'a> {
+        let var = &self.outputs[o];
+        let c = &self.compiled;
+        Fuzzy {
+            terms: &var.terms,
+            polylines: &c.polylines[o],
+            piecewise_linear: c.piecewise_linear[o],
+            alpha,
+            implication: self.blocks[0].implication.unwrap_or(TNorm::Minimum),
+            min: var.min,
+            max: var.max,
+        }
+    }
+
+    /// The degree of an antecedent of the fast path, from the memberships
+    /// `mu`.
+    pub(super) fn degree(&self, e: &Expr, mu_all: &[f64]) -> f64 {
+        let block = &self.blocks[0];
+        match e {
+            Expr::Is {
+                var: Var::Input(input),
+                term: Some(term),
+                hedges,
+            } => {
+                let mu = mu_all[self.compiled.input_offset[*input] + term];
+                if hedges.first() == Some(&Hedge::Not) {
+                    1.0 - mu
+                } else {
+                    mu
+                }
+            }
+            Expr::Is { .. } => 0.0,
+            Expr::And(a, b) => block
+                .conjunction
+                .unwrap_or_default()
+                .apply(self.degree(a, mu_all), self.degree(b, mu_all)),
+            Expr::Or(a, b) => block
+                .disjunction
+                .unwrap_or_default()
+                .apply(self.degree(a, mu_all), self.degree(b, mu_all)),
+        }
+    }
+}
+
+/// The default for an output no rule fired, then the range lock.
+pub(super) fn finish(var: &OutputVariable, value: f64) -> f64 {
+    let value = if value.is_nan() { var.default } else { value };
+    if var.lock_range && !value.is_nan() {
+        value.clamp(var.min, var.max)
+    } else {
+        value
+    }
+}
+
+/// Drops the zero stretches at both ends of a polyline (keeping the knot
+/// where it leaves zero): outside its knots a trimmed polyline counts as 0.
+fn trim_zeros(mut p: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
+    while p.len() > 2 && p[p.len() - 1].1 == 0.0 && p[p.len() - 2].1 == 0.0 {
+        p.pop();
+    }
+    let lead = p.iter().take_while(|k| k.1 == 0.0).count();
+    if lead > 1 && lead < p.len() {
+        p.drain(..lead - 1);
+    }
+    p
+}
+
+fn same_definition(a: &OutputVariable, b: &OutputVariable) -> bool {
+    a.min == b.min
+        && a.max == b.max
+        && a.terms == b.terms
+        && a.defuzzifier == b.defuzzifier
+        && (a.default == b.default || (a.default.is_nan() && b.default.is_nan()))
+        && a.lock_range == b.lock_range
+}

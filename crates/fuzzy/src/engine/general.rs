@@ -1,0 +1,394 @@
+//! The general path: fuzzylite's processing order, step by step (see the
+//! module docs of [`super`]), for engines the fast path does not cover.
+
+use super::{validate, Engine, Scratch};
+use crate::defuzz::{defuzzify, sampled, Fuzzy, Weighted};
+use crate::rule::{Activation, Expr, Hedge, Rule, RuleBlock, SNorm, TNorm, Var};
+use crate::term::Term;
+use crate::Defuzzifier;
+
+/// How each output is defuzzified.
+#[derive(Debug, Clone)]
+pub(super) struct Plan {
+    outputs: Vec<OutPlan>,
+}
+
+#[derive(Debug, Clone, Copy)]
+enum OutPlan {
+    /// Maximum aggregation with one minimum or product implication: the
+    /// largest degree per term says it all, as on the fast path.
+    Alpha(TNorm),
+    /// Any other integral case: the aggregated set, sampled.
+    Sampled,
+    /// A weighted defuzzifier; `tsukamoto` reads each term's inverse.
+    Weighted { tsukamoto: bool, sum: bool },
+}
+
+/// One activated term of an output.
+#[derive(Debug, Clone, Copy)]
+struct Activated {
+    term: usize,
+    degree: f64,
+    implication: Option<TNorm>,
+}
+
+/// The general path's share of a [`Scratch`].
+#[derive(Debug, Clone, Default)]
+pub(super) struct State {
+    /// Inputs, then outputs (their last values).
+    values: Vec<f64>,
+    /// Per output, its activated terms in trigger order.
+    activated: Vec<Vec<Activated>>,
+    degrees: Vec<f64>,
+    order: Vec<(f64, usize)>,
+    grouped: Vec<(usize, f64)>,
+}
+
+impl Plan {
+    pub fn new(engine: &Engine) -> Plan {
+        let outputs = engine
+            .outputs
+            .iter()
+            .enumerate()
+            .map(|(o, v)| match v.defuzzifier {
+                Defuzzifier::WeightedAverage(w) | Defuzzifier::WeightedSum(w) => {
+                    let tsukamoto = match w {
+                        Weighted::Tsukamoto => true,
+                        Weighted::TakagiSugeno => false,
+                        Weighted::Automatic => validate::concluded_terms(engine, o)
+                            .first()
+                            .is_some_and(|&t| {
+                                validate::weighted_kind(&v.terms[t].shape) == "Tsukamoto"
+                            }),
+                    };
+                    let sum = matches!(v.defuzzifier, Defuzzifier::WeightedSum(_));
+                    OutPlan::Weighted { tsukamoto, sum }
+                }
+                _ => {
+                    let mut imps = engine.implications_of(o);
+                    let first = imps.next().flatten();
+                    let single = imps.all(|i| i == first);
+                    let context_free = v.terms.iter().all(|t| {
+                        !matches!(
+                            t.shape,
+                            crate::Shape::Linear { .. } | crate::Shape::Function(_)
+                        )
+                    });
+                    match first {
+                        Some(imp @ (TNorm::Minimum | TNorm::AlgebraicProduct))
+                            if single && context_free && v.aggregation == Some(SNorm::Maximum) =>
+                        {
+                            OutPlan::Alpha(imp)
+                        }
+                        _ => OutPlan::Sampled,
+                    }
+                }
+            })
+            .collect();
+        Plan { outputs }
+    }
+
+    pub fn state(&self, engine: &Engine) -> State {
+        let conclusions = |o: usize| {
+            engine
+                .blocks
+                .iter()
+                .flat_map(|b| &b.rules)
+                .flat_map(|r| &r.consequents)
+                .filter(|c| c.output == o)
+                .count()
+        };
+        let most_rules = engine.blocks.iter().map(|b| b.rules.len()).max();
+        let most_terms = engine.outputs.iter().map(|v| v.terms.len()).max();
+        State {
+            values: vec![f64::NAN; engine.inputs.len() + engine.outputs.len()],
+            activated: (0..engine.outputs.len())
+                .map(|o| Vec::with_capacity(conclusions(o)))
+                .collect(),
+            degrees: Vec::with_capacity(most_rules.unwrap_or(0)),
+            order: Vec::with_capacity(most_rules.unwrap_or(0)),
+            grouped: Vec::with_capacity(most_terms.unwrap_or(0)),
+        }
+    }
+
+    pub fn fits(&self, s: &State) -> bool {
+        s.activated.len() == self.outputs.len()
+    }
+
+    pub fn evaluate(&self, engine: &Engine, inputs: &[f64], outputs: &mut [f64], s: &mut Scratch) {
+        let ni = engine.inputs.len();
+        {
+            let st = &mut s.general;
+            for ((slot, &x), v) in st.values.iter_mut().zip(inputs).zip(&engine.inputs) {
+                *slot = if v.lock_range {
+                    x.clamp(v.min, v.max)
+                } else {
+                    x
+                };
+            }
+            for a in &mut st.activated {
+                a.clear();
+            }
+            for block in engine.blocks.iter().filter(|b| b.enabled) {
+                engine.run_block(block, st);
+            }
+        }
+        for (o, var) in engine.outputs.iter().enumerate() {
+            if !var.enabled {
+                outputs[o] = s.general.values[ni + o];
+                continue;
+            }
+            let value = self.defuzzify(engine, o, s);
+            let st = &mut s.general;
+            let previous = st.values[ni + o];
+            let mut value = value;
+            if var.lock_previous && value.is_nan() {
+                value = previous;
+            }
+            if value.is_nan() && !var.default.is_nan() {
+                value = var.default;
+            }
+            if var.lock_range {
+                value = value.clamp(var.min, var.max);
+            }
+            st.values[ni + o] = value;
+            outputs[o] = value;
+        }
+    }
+
+    fn defuzzify(&self, engine: &Engine, o: usize, s: &mut Scratch) -> f64 {
+        let var = &engine.outputs[o];
+        let ni = engine.inputs.len();
+        let st = &mut s.general;
+        let acts = &st.activated[o];
+        match self.outputs[o] {
+            OutPlan::Alpha(implication) => {
+                let off = engine.compiled.term_offset[o];
+                let alpha = &mut s.alpha[off..off + var.terms.len()];
+                alpha.fill(0.0);
+                for a in acts {
+                    alpha[a.term] = alpha[a.term].max(a.degree);
+                }
+                if alpha.iter().all(|&a| a <= 0.0) {
+                    return f64::NAN;
+                }
+                let fuzzy = Fuzzy {
+                    terms: &var.terms,
+                    polylines: &engine.compiled.polylines[o],
+                    piecewise_linear: engine.compiled.piecewise_linear[o],
+                    alpha,
+                    implication,
+                    min: var.min,
+                    max: var.max,
+                };
+                defuzzify(var.defuzzifier, &fuzzy, &mut s.defuzz)
+            }
+            OutPlan::Sampled => {
+                let (values, terms) = (&st.values, &var.terms);
+                let agg = var.aggregation.unwrap_or(SNorm::Maximum);
+                let mu = |x: f64| {
+                    let mut y = 0.0;
+                    for a in acts {
+                        let m = terms[a.term].membership_in(x, &values[..ni], values);
+                        let imp = a.implication.unwrap_or_default();
+                        y = agg.apply(y, imp.apply(a.degree, m));
+                    }
+                    y
+                };
+                sampled(var.defuzzifier, &mu, var.min, var.max, &mut s.defuzz)
+            }
+            OutPlan::Weighted { tsukamoto, sum } => {
+                if acts.is_empty() {
+                    return f64::NAN;
+                }
+                let agg = var.aggregation.unwrap_or(SNorm::UnboundedSum);
+                st.grouped.clear();
+                for a in acts {
+                    match st.grouped.iter_mut().find(|g| g.0 == a.term) {
+                        Some(g) => g.1 = agg.apply(g.1, a.degree),
+                        None => st.grouped.push((a.term, a.degree)),
+                    }
+                }
+                let (mut ws, mut w) = (0.0, 0.0);
+                for &(t, d) in &st.grouped {
+                    let term: &Term = &var.terms[t];
+                    let z = if tsukamoto {
+                        term.shape.tsukamoto(d, term.height)
+                    } else {
+                        term.membership_in(d, &st.values[..ni], &st.values)
+                    };
+                    ws += d * z;
+                    w += d;
+                }
+                if sum {
+                    ws / w * w
+                } else {
+                    ws / w
+                }
+            }
+        }
+    }
+}
+
+/// fuzzylite's clean-up of a degree: NaN and -inf are 0, +inf is 1.
+fn clean(d: f64) -> f64 {
+    if d.is_nan() || d == f64::NEG_INFINITY {
+        0.0
+    } else if d == f64::INFINITY {
+        1.0
+    } else {
+        d
+    }
+}
+
+impl Engine {
+    /// Activates and triggers one block's rules by its activation method.
+    fn run_block(&self, block: &RuleBlock, st: &mut State) {
+        let rules = &block.rules;
+        match block.activation {
+            Activation::General => {
+                for r in rules {
+                    let d = self.rule_degree(r, block, st);
+                    self.trigger(r, d, block.implication, st);
+                }
+            }
+            Activation::First {
+                rules: n,
+                threshold,
+            }
+            | Activation::Last {
+                rules: n,
+                threshold,
+            } => {
+                let backwards = matches!(block.activation, Activation::Last { .. });
+                let mut count = 0;
+                for k in 0..rules.len() {
+                    let r = &rules[if backwards { rules.len() - 1 - k } else { k }];
+                    let d = self.rule_degree(r, block, st);
+                    if count < n && d > 0.0 && d >= threshold {
+                        self.trigger(r, d, block.implication, st);
+                        count += 1;
+                    }
+                }
+            }
+            Activation::Highest { rules: n } | Activation::Lowest { rules: n } => {
+                st.order.clear();
+                for (i, r) in rules.iter().enumerate() {
+                    let d = self.rule_degree(r, block, st);
+                    if d > 0.0 {
+                        st.order.push((d, i));
+                    }
+                }
+                let highest = matches!(block.activation, Activation::Highest { .. });
+                st.order.sort_unstable_by(|a, b| {
+                    let by = if highest {
+                        b.0.total_cmp(&a.0)
+                    } else {
+                        a.0.total_cmp(&b.0)
+                    };
+                    by.then(a.1.cmp(&b.1))
+                });
+                for k in 0..n.min(st.order.len()) {
+                    let (d, i) = st.order[k];
+                    self.trigger(&rules[i], d, block.implication, st);
+                }
+            }
+            Activation::Proportional => {
+                st.degrees.clear();
+                let mut total = 0.0;
+                for r in rules {
+                    let d = self.rule_degree(r, block, st);
+                    st.degrees.push(d);
+                    if d > 0.0 {
+                        total += d;
+                    }
+                }
+                for (i, r) in rules.iter().enumerate() {
+                    let d = st.degrees[i];
+                    if d > 0.0 {
+                        self.trigger(r, d / total, block.implication, st);
+                    }
+                }
+            }
+            Activation::Threshold {
+                comparator,
+                threshold,
+            } => {
+                for r in rules {
+                    let d = self.rule_degree(r, block, st);
+                    if comparator.holds(d, threshold) {
+                        self.trigger(r, d, block.implication, st);
+                    }
+                }
+            }
+        }
+    }
+
+    fn rule_degree(&self, r: &Rule, block: &RuleBlock, st: &State) -> f64 {
+        r.weight * self.expr_degree(&r.antecedent, block, st)
+    }
+
+    fn expr_degree(&self, e: &Expr, block: &RuleBlock, st: &State) -> f64 {
+        match e {
+            Expr::Is { var, term, hedges } => {
+                let enabled = match *var {
+                    Var::Input(i) => self.inputs[i].enabled,
+                    Var::Output(o) => self.outputs[o].enabled,
+                };
+                if !enabled {
+                    return 0.0;
+                }
+                if hedges.last() == Some(&Hedge::Any) {
+                    return Hedge::apply_all(hedges, f64::NAN);
+                }
+                let t = term.unwrap_or(0);
+                let mu = match *var {
+                    Var::Input(i) => {
+                        let ni = self.inputs.len();
+                        self.inputs[i].terms[t].membership_in(
+                            st.values[i],
+                            &st.values[..ni],
+                            &st.values,
+                        )
+                    }
+                    Var::Output(o) => {
+                        let agg = self.outputs[o].aggregation.unwrap_or(SNorm::UnboundedSum);
+                        let mut degree: Option<f64> = None;
+                        for a in st.activated[o].iter().filter(|a| a.term == t) {
+                            degree = Some(degree.map_or(a.degree, |d| agg.apply(d, a.degree)));
+                        }
+                        degree.unwrap_or(0.0)
+                    }
+                };
+                Hedge::apply_all(hedges, mu)
+            }
+            Expr::And(a, b) => block.conjunction.unwrap_or_default().apply(
+                self.expr_degree(a, block, st),
+                self.expr_degree(b, block, st),
+            ),
+            Expr::Or(a, b) => block.disjunction.unwrap_or_default().apply(
+                self.expr_degree(a, block, st),
+                self.expr_degree(b, block, st),
+            ),
+        }
+    }
+
+    /// Adds the rule's conclusions to their outputs' activated terms.
+    fn trigger(&self, r: &Rule, degree: f64, implication: Option<TNorm>, st: &mut State) {
+        if !r.enabled || degree < self.tolerance {
+            return;
+        }
+        let mut degree = degree;
+        for c in &r.consequents {
+            if !self.outputs[c.output].enabled {
+                continue;
+            }
+            degree = Hedge::apply_all(&c.hedges, degree);
+            st.activated[c.output].push(Activated {
+                term: c.term,
+                degree: clean(degree),
+                implication,
+            });
+        }
+    }
+}
