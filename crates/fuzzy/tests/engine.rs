@@ -628,3 +628,6 @@ fn fcl_export_uses_cog_for_the_centroid() {
 
 #[path = "engine/suite.rs"]
 mod suite;
+
+#[path = "engine/variants.rs"]
+mod variants;

@@ -14,7 +14,7 @@ const TOLERANCE: f64 = 1e-6;
 
 /// The oracle's Python: `FUZZYFACE_PYTHON`, or the venv `scripts/test`
 /// makes.
-fn python() -> PathBuf {
+pub fn python() -> PathBuf {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     std::env::var("FUZZYFACE_PYTHON")
         .map(PathBuf::from)

@@ -196,3 +196,219 @@ pub(crate) fn fmcv_output_au_arkit_all() {
     let last = read_jsonl(&track).pop().unwrap();
     assert!(last["arkit"]["jawOpen"].as_f64().unwrap() > 0.3 && last.get("fmcv").is_none());
 }
+
+/// A small chained Takagi-Sugeno + Mamdani engine of our own.
+const GENERIC_FLL: &str = "Engine: heater
+InputVariable: temp
+  enabled: true
+  range: 0.0 40.0
+  lock-range: true
+  term: cold Ramp 20.0 0.0
+  term: warm Bell 20.0 8.0 2.0
+  term: hot Ramp 20.0 40.0
+OutputVariable: power
+  enabled: true
+  range: 0.0 1.0
+  lock-range: false
+  aggregation: Maximum
+  defuzzifier: Centroid 200
+  default: nan
+  lock-previous: false
+  term: low Triangle 0.0 0.25 0.5
+  term: high Triangle 0.5 0.75 1.0
+OutputVariable: fan
+  enabled: true
+  range: 0.0 100.0
+  lock-range: false
+  aggregation: none
+  defuzzifier: WeightedAverage TakagiSugeno
+  default: nan
+  lock-previous: false
+  term: off Constant 0.0
+  term: by_power Function 100 * power
+RuleBlock: heat
+  enabled: true
+  conjunction: Minimum
+  disjunction: Maximum
+  implication: Minimum
+  activation: General
+  rule: if temp is cold or temp is very warm then power is high
+  rule: if temp is hot then power is low
+RuleBlock: cool
+  enabled: true
+  conjunction: Minimum
+  disjunction: Maximum
+  implication: none
+  activation: Highest 1
+  rule: if power is low then fan is by_power
+  rule: if power is high then fan is off
+";
+
+fn generic_fll() -> (tempfile::TempDir, PathBuf) {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("heater.fll");
+    std::fs::write(&path, GENERIC_FLL).unwrap();
+    (dir, path)
+}
+
+#[test]
+fn fll_eval_reads_columns_and_json_lines_and_matches_the_engine() {
+    let (_dir, path) = generic_fll();
+    let file = path.to_str().unwrap();
+    let engine = fuzzy::from_fll(GENERIC_FLL).unwrap();
+    let mut scratch = engine.scratch();
+    let temps = [-5.0, 0.0, 12.5, 20.0, 33.0, 45.0];
+    let want: Vec<Vec<f64>> = temps
+        .iter()
+        .map(|&t| {
+            let mut out = [0.0; 2];
+            engine.evaluate(&[t], &mut out, &mut scratch).unwrap();
+            out.to_vec()
+        })
+        .collect();
+    // fld style, with a header and a comment: an .fld file back.
+    let input = format!(
+        "temp\n# a comment\n{}\n",
+        temps.map(|t| t.to_string()).join("\n")
+    );
+    let o = run_stdin(&["fll", "eval", file], &input);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("temp power fan"));
+    for (line, w) in lines.zip(&want) {
+        let got: Vec<f64> = line
+            .split_whitespace()
+            .map(|x| x.parse().unwrap())
+            .collect();
+        assert_eq!(got.len(), 3, "{line}");
+        for (g, w) in got[1..].iter().zip(w) {
+            assert!(g == w || (g.is_nan() && w.is_nan()), "{line}: want {w:?}");
+        }
+    }
+    // JSON lines keyed by name.
+    let input: String = temps
+        .iter()
+        .map(|t| format!("{{\"temp\": {t}}}\n"))
+        .collect();
+    let o = run_stdin(&["fll", "eval", file], &input);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for (line, w) in stdout(&o).lines().zip(&want) {
+        let v: Value = serde_json::from_str(line).unwrap();
+        assert_eq!(
+            v["power"].as_f64(),
+            Some(w[0]).filter(|x| x.is_finite()),
+            "{line}"
+        );
+        assert_eq!(
+            v["fan"].as_f64(),
+            Some(w[1]).filter(|x| x.is_finite()),
+            "{line}"
+        );
+    }
+    // The chained fan output follows power: 100 power when power is low.
+    assert!(want.iter().any(|w| w[1] > 0.0));
+}
+
+#[test]
+fn fll_eval_reports_bad_lines_and_goes_on() {
+    let (_dir, path) = generic_fll();
+    let file = path.to_str().unwrap();
+    let o = run_stdin(&["fll", "eval", file], "10\nten\n10 20\nnan\n30\n");
+    no_panic(&o);
+    assert_eq!(o.status.code(), Some(1));
+    assert_eq!(stdout(&o).lines().count(), 3, "{}", stdout(&o));
+    let e = stderr(&o);
+    assert!(
+        e.contains("stdin:2:1: expected a number, found `ten`"),
+        "{e}"
+    );
+    assert!(
+        e.contains("stdin:3:1: expected 1 number (temp), found 2"),
+        "{e}"
+    );
+    assert!(e.contains("stdin:4:1: input `temp` is nan"), "{e}");
+    assert!(e.contains("3 bad line(s) skipped"), "{e}");
+    let o = run_stdin(
+        &["fll", "eval", file],
+        "{\"temp\": 1}\n{\"tmp\": 1}\n{\"temp\": \"x\"}\n",
+    );
+    assert_eq!(o.status.code(), Some(1));
+    let e = stderr(&o);
+    assert!(
+        e.contains("stdin:2:1: `tmp` is not an input; expected: temp"),
+        "{e}"
+    );
+    assert!(
+        e.contains("stdin:3:1: field `temp`: expected a number"),
+        "{e}"
+    );
+}
+
+#[test]
+fn fll_errors_name_the_file_line_and_flag() {
+    let (dir, path) = generic_fll();
+    let bad = dir.path().join("bad.fll");
+    std::fs::write(
+        &bad,
+        GENERIC_FLL.replace("Ramp 20.0 40.0", "Ramp 20.0 forty"),
+    )
+    .unwrap();
+    let o = run_stdin(&["fll", "eval", bad.to_str().unwrap()], "");
+    no_panic(&o);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains(&format!(
+            "{}:8:23: expected a number, found `forty`",
+            bad.display()
+        )),
+        "{}",
+        stderr(&o)
+    );
+    let file = path.to_str().unwrap();
+    let o = run_stdin(&["fll", "eval", file, "--tolerance", "2"], "");
+    assert!(
+        stderr(&o).contains("expected an activation tolerance in [0, 1)"),
+        "{}",
+        stderr(&o)
+    );
+    let o = run_stdin(&["fll", "eval", file, "--defuzz", "Middle"], "");
+    assert!(
+        stderr(&o).contains("unknown defuzzifier `Middle`"),
+        "{}",
+        stderr(&o)
+    );
+    // A weighted defuzzifier on the Mamdani output's triangles: Tsukamoto
+    // needs monotonic terms, and says so.
+    let o = run_stdin(
+        &["fll", "eval", file, "--defuzz", "WeightedAverage Tsukamoto"],
+        "",
+    );
+    assert!(
+        stderr(&o).contains("--defuzz: output `power`: Tsukamoto needs monotonic terms"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn fll_eval_overrides_and_bench() {
+    let (_dir, path) = generic_fll();
+    let file = path.to_str().unwrap();
+    let engine = fuzzy::from_fll(GENERIC_FLL).unwrap();
+    let exact = engine
+        .with_defuzzifier(fuzzy::Defuzzifier::Centroid(fuzzy::Integration::Exact))
+        .unwrap_err();
+    // A centroid for every output fails on the Takagi-Sugeno one, whose
+    // aggregation is none: the error names it.
+    assert!(exact.to_string().contains("output `fan`"), "{exact}");
+    let o = run_stdin(&["fll", "eval", file, "--tolerance", "1e-6"], "13\n");
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = run(&["fll", "bench", file, "--rows", "50", "--seconds", "0.2"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stdout(&o).contains("per second (general path)"),
+        "{}",
+        stdout(&o)
+    );
+}
