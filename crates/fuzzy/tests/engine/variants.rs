@@ -280,7 +280,7 @@ fn language_variants_match_pyfuzzylite() {
                     (g - w).abs()
                 };
                 worst = worst.max(if d.is_nan() { f64::INFINITY } else { d });
-                if !(d <= 1e-9) && failures.len() < 20 {
+                if (d.is_nan() || d > 1e-9) && failures.len() < 20 {
                     failures.push(format!("{label}: inputs {row:?}: got {got:?}, want {w:?}"));
                 }
             }
