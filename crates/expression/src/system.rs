@@ -315,8 +315,13 @@ impl System {
         &self.engines
     }
 
+    /// Buffers for every collection's engine (one scratch serves all).
     pub fn scratch(&self) -> SystemScratch {
-        SystemScratch(self.engines[0].scratch())
+        let mut s = self.engines[0].scratch();
+        for e in &self.engines[1..] {
+            e.reserve(&mut s);
+        }
+        SystemScratch(s)
     }
 
     pub fn select_mode(&self, esv: &Esv) -> Mode {
@@ -411,6 +416,7 @@ impl System {
         let own = |x: f64| unit((x - t) / ramp);
         let a1 = own(sorted[0]);
         let a2 = own(sorted[1]);
+        let owns: [f64; 6] = std::array::from_fn(|i| own(v[i]));
         let mut parts = Parts::empty(Mode::Neutral);
         if a1 == 0.0 {
             return parts;
@@ -419,9 +425,12 @@ impl System {
         let mut best = 0.0;
         let single_weight = a1 - a2;
         if single_weight > 0.0 {
+            // Emotions at or below the threshold have own 0 and so rho 0:
+            // only those above need the product (skipping exact zeros
+            // changes no sum).
             let mut rho = [0.0f64; 6];
-            for i in 0..6 {
-                rho[i] = own(v[i])
+            for i in (0..6).filter(|&i| owns[i] > 0.0) {
+                rho[i] = owns[i]
                     * (0..6)
                         .filter(|&k| k != i)
                         .map(|k| ahead(v[i], v[k], gap))
@@ -444,9 +453,12 @@ impl System {
             let mut pi = [0.0f64; 15];
             for (p, (a, b)) in Emotion::pairs().enumerate() {
                 let (i, j) = (a.index(), b.index());
+                if owns[i] == 0.0 || owns[j] == 0.0 {
+                    continue;
+                }
                 let low = v[i].min(v[j]);
-                pi[p] = own(v[i])
-                    * own(v[j])
+                pi[p] = owns[i]
+                    * owns[j]
                     * (0..6)
                         .filter(|&k| k != i && k != j)
                         .map(|k| ahead(low, v[k], gap))

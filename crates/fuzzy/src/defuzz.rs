@@ -20,6 +20,10 @@
 //! fuzzylite 7 and pyfuzzylite 8 do, so that an exported engine gives the
 //! same numbers there.
 
+mod overlap;
+
+pub(crate) use overlap::Overlaps;
+
 use crate::rule::TNorm;
 use crate::term::Term;
 
@@ -151,6 +155,9 @@ pub(crate) struct Fuzzy<'a> {
     pub implication: TNorm,
     pub min: f64,
     pub max: f64,
+    /// The term set's pairwise minima, for the inclusion–exclusion
+    /// shortcut of the exact centroid (see [`overlap`]).
+    pub overlaps: Option<&'a Overlaps>,
 }
 
 impl Fuzzy<'_> {
@@ -392,6 +399,19 @@ fn exact_envelope(f: &Fuzzy, s: &mut DefuzzScratch, acc: &mut impl Pieces) {
 
 /// Area and first moment of the envelope of the activated terms.
 pub(crate) fn exact_area_moment(f: &Fuzzy, s: &mut DefuzzScratch) -> (f64, f64) {
+    if let (Some(o), TNorm::Minimum) = (f.overlaps, f.implication) {
+        s.cursors.clear();
+        s.cursors.extend(
+            f.alpha
+                .iter()
+                .enumerate()
+                .filter(|a| *a.1 > 0.0)
+                .map(|a| a.0),
+        );
+        if let Some(am) = o.area_moment(f.polylines, &s.cursors, f.alpha) {
+            return am;
+        }
+    }
     let mut acc = AreaMoment::default();
     exact_envelope(f, s, &mut acc);
     (acc.0, acc.1)

@@ -365,6 +365,19 @@ impl Engine {
         }
     }
 
+    /// Makes `scratch` (from another engine) large enough for this one too,
+    /// so that one scratch serves several engines without reallocating.
+    pub fn reserve(&self, scratch: &mut Scratch) {
+        let c = &self.compiled;
+        if scratch.alpha.len() < c.total_terms {
+            scratch.alpha.resize(c.total_terms, 0.0);
+        }
+        if scratch.mu.len() < c.input_terms {
+            scratch.mu.resize(c.input_terms, 0.0);
+        }
+        c.reserve_defuzz(self, &mut scratch.defuzz);
+    }
+
     /// Evaluates the rules for `inputs` (one value per input variable, in
     /// order) and writes one value per output variable to `outputs`.
     ///
@@ -394,8 +407,8 @@ impl Engine {
     }
 
     fn scratch_fits(&self, s: &Scratch) -> bool {
-        s.alpha.len() == self.compiled.total_terms
-            && s.mu.len() == self.compiled.input_terms
+        s.alpha.len() >= self.compiled.total_terms
+            && s.mu.len() >= self.compiled.input_terms
             && self.general.as_ref().is_none_or(|p| p.fits(&s.general))
     }
 

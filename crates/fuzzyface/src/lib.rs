@@ -8,6 +8,7 @@ pub mod commands;
 pub mod data;
 pub mod draw;
 pub mod figures;
+pub mod jsonl;
 pub mod output;
 pub mod paper;
 pub mod params;

@@ -5,7 +5,7 @@
 //! activated terms.
 
 use super::{Engine, Scratch};
-use crate::defuzz::{defuzzify, DefuzzScratch, Fuzzy};
+use crate::defuzz::{defuzzify, DefuzzScratch, Fuzzy, Overlaps};
 use crate::rule::{Expr, Hedge, TNorm, Var};
 use crate::variable::OutputVariable;
 
@@ -20,11 +20,23 @@ pub(super) struct Compiled {
     /// Per output, per term: polyline on the output range.
     pub polylines: Vec<Vec<Vec<(f64, f64)>>>,
     pub piecewise_linear: Vec<bool>,
+    /// Per output, its term set's entry in `overlap_tables` (piecewise
+    /// linear sets only).
+    pub overlaps: Vec<Option<usize>>,
+    pub overlap_tables: Vec<Overlaps>,
     /// Outputs whose conclusions and definitions are identical share a
     /// result: `leader[o]` is the output computed for `o`.
     pub leader: Vec<usize>,
     /// Per rule, its consequents restricted to leaders, as activation slots.
     pub slots: Vec<Vec<usize>>,
+    /// Per rule whose antecedent is a left-to-right chain of `and`s (or
+    /// one proposition): its propositions as (membership index, negated),
+    /// folded in the same order as the tree.
+    pub chains: Vec<Option<Vec<(usize, bool)>>>,
+    /// Outputs with the same definition (range, terms, defuzzifier,
+    /// default, lock) share a group: within one evaluation, equal term
+    /// activations give them equal values.
+    pub group: Vec<usize>,
     max_points: usize,
     max_samples: usize,
 }
@@ -48,6 +60,19 @@ impl Compiled {
                 .collect();
             c.piecewise_linear.push(polys.is_some());
             let polys = polys.unwrap_or_default();
+            let shared = (0..c.polylines.len()).find(|&p| {
+                let q = &engine.outputs[p];
+                c.overlaps[p].is_some() && q.min == o.min && q.max == o.max && q.terms == o.terms
+            });
+            let table = match shared {
+                Some(p) => c.overlaps[p],
+                None if c.piecewise_linear[c.polylines.len()] => Overlaps::new(&polys).map(|t| {
+                    c.overlap_tables.push(t);
+                    c.overlap_tables.len() - 1
+                }),
+                None => None,
+            };
+            c.overlaps.push(table);
             let points: usize = polys.iter().map(|p| 2 * p.len()).sum();
             c.max_points = c.max_points.max(points);
             c.max_samples = c.max_samples.max(o.defuzzifier.resolution() as usize);
@@ -59,6 +84,13 @@ impl Compiled {
             c.leader = (0..n_out).collect();
             return c;
         }
+        c.group = (0..n_out)
+            .map(|o| {
+                (0..o)
+                    .find(|&p| same_definition(&engine.outputs[p], &engine.outputs[o]))
+                    .unwrap_or(o)
+            })
+            .collect();
         let rules = engine.rules();
         // Conclusion signature of each output: the term each rule gives it.
         let signature = |o: usize| -> Vec<Vec<usize>> {
@@ -84,6 +116,13 @@ impl Compiled {
                 .unwrap_or(o);
             c.leader.push(leader);
         }
+        c.chains = rules
+            .iter()
+            .map(|r| {
+                let mut chain = Vec::new();
+                left_chain(&r.antecedent, &c.input_offset, &mut chain).then_some(chain)
+            })
+            .collect();
         c.slots = rules
             .iter()
             .map(|r| {
@@ -99,6 +138,12 @@ impl Compiled {
 
     pub fn defuzz_scratch(&self, engine: &Engine) -> DefuzzScratch {
         let mut d = DefuzzScratch::default();
+        self.reserve_defuzz(engine, &mut d);
+        d
+    }
+
+    /// Grows `d` to at least this engine's needs.
+    pub fn reserve_defuzz(&self, engine: &Engine, d: &mut DefuzzScratch) {
         d.points.reserve(self.max_points);
         d.xs.reserve(self.max_points);
         let max_terms = engine
@@ -111,7 +156,6 @@ impl Compiled {
         d.cursors.reserve(max_terms);
         d.lines.reserve(max_terms);
         d.samples.reserve(self.max_samples);
-        d
     }
 }
 
@@ -119,6 +163,11 @@ impl Engine {
     pub(super) fn evaluate_fast(&self, inputs: &[f64], outputs: &mut [f64], scratch: &mut Scratch) {
         self.activate(inputs, scratch);
         let c = &self.compiled;
+        // Outputs already computed in this evaluation, by a hash of their
+        // activations: another of the same group with the same activations
+        // has the same value.
+        let mut seen = [(0u64, 0usize); 32];
+        let mut n_seen = 0;
         for (o, var) in self.outputs.iter().enumerate() {
             let leader = c.leader[o];
             if leader != o {
@@ -127,12 +176,30 @@ impl Engine {
             }
             let off = c.term_offset[o];
             let alpha = &scratch.alpha[off..off + var.terms.len()];
+            let mut hash = c.group[o] as u64;
+            for a in alpha {
+                hash = (hash.rotate_left(7) ^ a.to_bits()).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+            }
+            let twin = seen[..n_seen].iter().find(|&&(h, p)| {
+                h == hash && c.group[p] == c.group[o] && {
+                    let q = c.term_offset[p];
+                    scratch.alpha[q..q + var.terms.len()] == *alpha
+                }
+            });
+            if let Some(&(_, p)) = twin {
+                outputs[o] = outputs[p];
+                continue;
+            }
             let value = if alpha.iter().all(|&a| a <= 0.0) {
                 f64::NAN
             } else {
                 defuzzify(var.defuzzifier, &self.fuzzy(o, alpha), &mut scratch.defuzz)
             };
             outputs[o] = finish(var, value);
+            if n_seen < seen.len() {
+                seen[n_seen] = (hash, o);
+                n_seen += 1;
+            }
         }
     }
 
@@ -141,15 +208,38 @@ impl Engine {
     /// activation of the rules concluding it).
     pub(super) fn activate(&self, inputs: &[f64], scratch: &mut Scratch) {
         let c = &self.compiled;
-        scratch.alpha.fill(0.0);
+        scratch.alpha[..c.total_terms].fill(0.0);
         for ((v, &x), &off) in self.inputs.iter().zip(inputs).zip(&c.input_offset) {
             for (t, mu) in v.terms.iter().zip(&mut scratch.mu[off..]) {
                 *mu = t.membership(x);
             }
         }
         let tol = self.tolerance;
-        for (rule, slots) in self.rules().iter().zip(&c.slots) {
-            let degree = rule.weight * self.degree(&rule.antecedent, &scratch.mu);
+        let conjunction = self.blocks[0].conjunction.unwrap_or_default();
+        for ((rule, slots), chain) in self.rules().iter().zip(&c.slots).zip(&c.chains) {
+            let degree = match chain {
+                Some(chain) => {
+                    let mu = |&(i, negated): &(usize, bool)| {
+                        let m = scratch.mu[i];
+                        if negated {
+                            1.0 - m
+                        } else {
+                            m
+                        }
+                    };
+                    let mut d = mu(&chain[0]);
+                    // Every t-norm is 0 when one side is.
+                    for p in &chain[1..] {
+                        if d == 0.0 {
+                            break;
+                        }
+                        d = conjunction.apply(d, mu(p));
+                    }
+                    d
+                }
+                None => self.degree(&rule.antecedent, &scratch.mu),
+            };
+            let degree = rule.weight * degree;
             if degree > 0.0 && degree >= tol {
                 for &s in slots {
                     let a = &mut scratch.alpha[s];
@@ -171,6 +261,7 @@ impl Engine {
             implication: self.blocks[0].implication.unwrap_or(TNorm::Minimum),
             min: var.min,
             max: var.max,
+            overlaps: c.overlaps[o].map(|t| &c.overlap_tables[t]),
         }
     }
 
@@ -201,6 +292,25 @@ impl Engine {
                 .unwrap_or_default()
                 .apply(self.degree(a, mu_all), self.degree(b, mu_all)),
         }
+    }
+}
+
+/// Whether `e` is `((p1 and p2) and p3) ...` over inputs with at most
+/// `not`; if so its propositions are appended to `out`.
+fn left_chain(e: &Expr, input_offset: &[usize], out: &mut Vec<(usize, bool)>) -> bool {
+    match e {
+        Expr::Is {
+            var: Var::Input(i),
+            term: Some(t),
+            hedges,
+        } if matches!(hedges.as_slice(), [] | [Hedge::Not]) => {
+            out.push((input_offset[*i] + t, !hedges.is_empty()));
+            true
+        }
+        Expr::And(a, b) if matches!(**b, Expr::Is { .. }) => {
+            left_chain(a, input_offset, out) && left_chain(b, input_offset, out)
+        }
+        _ => false,
     }
 }
 

@@ -180,6 +180,8 @@ impl Plan {
                     implication,
                     min: var.min,
                     max: var.max,
+                    overlaps: engine.compiled.overlaps[o]
+                        .map(|t| &engine.compiled.overlap_tables[t]),
                 };
                 defuzzify(var.defuzzifier, &fuzzy, &mut s.defuzz)
             }

@@ -209,8 +209,12 @@ pub fn stream(system: &System, rules: Option<&DisplayRules>, output: Outputs) ->
     let performer = expression::Performer::new(system).with_display(rules);
     let mut line = Vec::new();
     let mut buf = String::new();
+    let mut bytes = Vec::with_capacity(1 << 17);
     let mut failed = 0usize;
     let mut n = 0usize;
+    // Without display rules and for the FMCV alone, the common line takes
+    // the allocation-free reader and writer (crate::jsonl).
+    let fast = rules.is_none() && output == Outputs::Fmcv;
     loop {
         let Some(read) =
             read_line_capped(&mut input, &mut line, MAX_LINE).context("reading stdin")?
@@ -218,6 +222,23 @@ pub fn stream(system: &System, rules: Option<&DisplayRules>, output: Outputs) ->
             break;
         };
         n += 1;
+        if fast && read == Line::Whole && n > 1 {
+            if let Some(felt) = crate::jsonl::esv(&line) {
+                let x = system.evaluate_with(&felt, &mut scratch);
+                crate::jsonl::fmcv_line(&mut bytes, &x);
+                bytes.push(b'\n');
+                // Lines gather in `bytes`, written in blocks of 64 KiB.
+                if bytes.len() >= 1 << 16 {
+                    out.write_all(&bytes).map_err(crate::stdout::error)?;
+                    bytes.clear();
+                }
+                continue;
+            }
+        }
+        if !bytes.is_empty() {
+            out.write_all(&bytes).map_err(crate::stdout::error)?;
+            bytes.clear();
+        }
         let Some(parsed) = esv_line(read, &line, n) else {
             continue;
         };
@@ -238,6 +259,7 @@ pub fn stream(system: &System, rules: Option<&DisplayRules>, output: Outputs) ->
         out.write_all(buf.as_bytes())
             .map_err(crate::stdout::error)?;
     }
+    out.write_all(&bytes).map_err(crate::stdout::error)?;
     out.flush().map_err(crate::stdout::error)?;
     if failed > 0 {
         eprintln!(

@@ -1,0 +1,243 @@
+//! The exact centroid by inclusion–exclusion, for the common case where
+//! few activated terms overlap.
+//!
+//! Pointwise, `max(a, b) = a + b - min(a, b)`; when at most two of
+//! `a_1 ... a_n` are non-zero at any `x`, `max_i a_i = Σ a_i - Σ_{i<j}
+//! min(a_i, a_j)`. With minimum implication the activated terms are
+//! `f_i = min(α_i, T_i)` and `min(f_i, f_j) = min(min(α_i, α_j), T_i ∧
+//! T_j)`: the clip of a polyline fixed by the term set. So the area and
+//! first moment of the aggregated set are sums of clipped-polyline
+//! integrals, each a closed form per piece, with the pairwise minima
+//! `T_i ∧ T_j` computed once per term set. Whether three terms overlap
+//! anywhere is also computed once; an evaluation whose activated terms
+//! include such a triple takes the general envelope instead. The result is
+//! the same integral as the envelope's, to rounding.
+
+/// Area and first moment of the linear piece from `(x0, y0)` to `(x1, y1)`.
+#[inline]
+fn piece(acc: &mut (f64, f64), x0: f64, y0: f64, x1: f64, y1: f64) {
+    let w = x1 - x0;
+    acc.0 += w * (y0 + y1) * 0.5;
+    acc.1 += w / 6.0 * (x0 * (2.0 * y0 + y1) + x1 * (y0 + 2.0 * y1));
+}
+
+/// Area and first moment of `min(alpha, P(x))` over a polyline `P` that
+/// is 0 outside its knots.
+#[inline]
+pub(crate) fn clipped(poly: &[(f64, f64)], alpha: f64) -> (f64, f64) {
+    let mut acc = (0.0, 0.0);
+    for w in poly.windows(2) {
+        let ((x0, y0), (x1, y1)) = (w[0], w[1]);
+        if x1 <= x0 {
+            continue;
+        }
+        let (c0, c1) = (y0.min(alpha), y1.min(alpha));
+        let crosses = (y0 < alpha && y1 > alpha) || (y0 > alpha && y1 < alpha);
+        if crosses {
+            let xc = (x0 + (alpha - y0) / (y1 - y0) * (x1 - x0)).clamp(x0, x1);
+            piece(&mut acc, x0, c0, xc, alpha);
+            piece(&mut acc, xc, alpha, x1, c1);
+        } else {
+            piece(&mut acc, x0, c0, x1, c1);
+        }
+    }
+    acc
+}
+
+#[derive(Clone, Copy, PartialEq)]
+enum Side {
+    Left,
+    Right,
+}
+
+/// The value of a polyline that is 0 outside its knots, as the limit from
+/// `side` where it jumps.
+fn value(p: &[(f64, f64)], x: f64, side: Side) -> f64 {
+    let (Some(first), Some(last)) = (p.first(), p.last()) else {
+        return 0.0;
+    };
+    if x < first.0 || x > last.0 {
+        return 0.0;
+    }
+    if (x == first.0 && side == Side::Left) || (x == last.0 && side == Side::Right) {
+        return 0.0;
+    }
+    let lo = p.partition_point(|k| k.0 < x);
+    let hi = p.partition_point(|k| k.0 <= x);
+    if hi > lo {
+        return match side {
+            Side::Left => p[lo].1,
+            Side::Right => p[hi - 1].1,
+        };
+    }
+    let (x0, y0) = p[lo - 1];
+    let (x1, y1) = p[lo];
+    y0 + (y1 - y0) * ((x - x0) / (x1 - x0))
+}
+
+/// The pointwise minimum of two polylines (0 outside their knots), or an
+/// empty polyline where it is 0 everywhere.
+pub(crate) fn lower_envelope(a: &[(f64, f64)], b: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    let (Some(a0), Some(b0)) = (a.first(), b.first()) else {
+        return Vec::new();
+    };
+    let start = a0.0.max(b0.0);
+    let end = a[a.len() - 1].0.min(b[b.len() - 1].0);
+    if start >= end {
+        return Vec::new();
+    }
+    let mut xs: Vec<f64> = a
+        .iter()
+        .chain(b)
+        .map(|k| k.0)
+        .filter(|&x| x >= start && x <= end)
+        .collect();
+    xs.sort_unstable_by(f64::total_cmp);
+    xs.dedup();
+    let mut out: Vec<(f64, f64)> = Vec::new();
+    let mut push = |p: (f64, f64)| {
+        if out.last() != Some(&p) {
+            out.push(p);
+        }
+    };
+    for w in xs.windows(2) {
+        let (xa, xb) = (w[0], w[1]);
+        let (pa, qa) = (value(a, xa, Side::Right), value(b, xa, Side::Right));
+        let (pb, qb) = (value(a, xb, Side::Left), value(b, xb, Side::Left));
+        push((xa, pa.min(qa)));
+        let (da, db) = (pa - qa, pb - qb);
+        if (da < 0.0 && db > 0.0) || (da > 0.0 && db < 0.0) {
+            let t = da / (da - db);
+            push((xa + t * (xb - xa), pa + t * (pb - pa)));
+        }
+        push((xb, pb.min(qb)));
+    }
+    if out.iter().all(|p| p.1 <= 0.0) {
+        out.clear();
+    }
+    out
+}
+
+/// The pairwise minima and triple overlaps of one term set.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Overlaps {
+    n: usize,
+    /// `pairs[i * n + j]`, `i < j`: `T_i ∧ T_j`, empty when it is 0.
+    pairs: Vec<Vec<(f64, f64)>>,
+    /// `triples[(i * n + j) * n + k]`, `i < j < k`: whether `T_i ∧ T_j ∧
+    /// T_k` is non-zero somewhere.
+    triples: Vec<bool>,
+    /// Per term, then per pair: peak, area and moment of the whole
+    /// polyline (a clip at or above the peak changes nothing).
+    term_full: Vec<Full>,
+    pair_full: Vec<Full>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct Full {
+    peak: f64,
+    area: f64,
+    moment: f64,
+}
+
+impl Full {
+    fn of(p: &[(f64, f64)]) -> Full {
+        let (area, moment) = clipped(p, f64::INFINITY);
+        Full {
+            peak: p.iter().map(|k| k.1).fold(0.0, f64::max),
+            area,
+            moment,
+        }
+    }
+
+    #[inline]
+    fn clip(&self, p: &[(f64, f64)], alpha: f64) -> (f64, f64) {
+        if alpha >= self.peak {
+            (self.area, self.moment)
+        } else {
+            clipped(p, alpha)
+        }
+    }
+}
+
+/// Term sets larger than this use the general envelope only (the tables
+/// grow as the cube of the count).
+pub(crate) const MAX_TERMS: usize = 24;
+
+impl Overlaps {
+    /// For the trimmed polylines of one output's terms.
+    pub fn new(polys: &[Vec<(f64, f64)>]) -> Option<Overlaps> {
+        let n = polys.len();
+        if n > MAX_TERMS {
+            return None;
+        }
+        let mut pairs = vec![Vec::new(); n * n];
+        let mut triples = vec![false; n * n * n];
+        for i in 0..n {
+            for j in i + 1..n {
+                pairs[i * n + j] = lower_envelope(&polys[i], &polys[j]);
+            }
+        }
+        for i in 0..n {
+            for j in i + 1..n {
+                let ij = &pairs[i * n + j];
+                if ij.is_empty() {
+                    continue;
+                }
+                for k in j + 1..n {
+                    triples[(i * n + j) * n + k] = !lower_envelope(ij, &polys[k]).is_empty();
+                }
+            }
+        }
+        let term_full = polys.iter().map(|p| Full::of(p)).collect();
+        let pair_full = pairs.iter().map(|p| Full::of(p)).collect();
+        Some(Overlaps {
+            n,
+            pairs,
+            triples,
+            term_full,
+            pair_full,
+        })
+    }
+
+    /// Area and moment of the envelope of `min(α_i, T_i)` over the active
+    /// terms (indices in increasing order, α > 0), or `None` when three of
+    /// them overlap.
+    #[inline]
+    pub fn area_moment(
+        &self,
+        polys: &[Vec<(f64, f64)>],
+        active: &[usize],
+        alpha: &[f64],
+    ) -> Option<(f64, f64)> {
+        let n = self.n;
+        for (x, &i) in active.iter().enumerate() {
+            for (y, &j) in active.iter().enumerate().skip(x + 1) {
+                if self.pairs[i * n + j].is_empty() {
+                    continue;
+                }
+                if active[y + 1..]
+                    .iter()
+                    .any(|&k| self.triples[(i * n + j) * n + k])
+                {
+                    return None;
+                }
+            }
+        }
+        let (mut area, mut moment) = (0.0, 0.0);
+        for (x, &i) in active.iter().enumerate() {
+            let (a, m) = self.term_full[i].clip(&polys[i], alpha[i]);
+            area += a;
+            moment += m;
+            for &j in &active[x + 1..] {
+                let p = &self.pairs[i * n + j];
+                if !p.is_empty() {
+                    let (a, m) = self.pair_full[i * n + j].clip(p, alpha[i].min(alpha[j]));
+                    area -= a;
+                    moment -= m;
+                }
+            }
+        }
+        Some((area, moment))
+    }
+}

@@ -1,0 +1,312 @@
+//! The fast path of `fmcv --jsonl`: a reader for the common ESV line (a
+//! flat object of emotion names and plain numbers) and a writer for the
+//! default answer, both without allocation.
+//!
+//! They are shortcuts, not a second format. The reader accepts only what
+//! the full reader ([`crate::commands::fmcv::parse_line`]) accepts with
+//! the same ESV, and gives up (`None`) on anything else (escapes, other
+//! keys, values out of range, any doubt), which the full reader then
+//! reports. The writer writes byte for byte what [`crate::wire::json_line`]
+//! writes for `--output fmcv` (serde_json's shortest float digits, from the
+//! same `ryu`). A test holds both to that over many lines.
+
+use expression::{Emotion, Esv, Expression, Mode, Muscle};
+
+/// The ESV of `line` when it is a flat object of distinct-or-repeated
+/// emotion keys with JSON numbers in `[0, 1]`; `None` otherwise.
+pub fn esv(line: &[u8]) -> Option<Esv> {
+    let mut p = Cursor { b: line, i: 0 };
+    p.ws();
+    p.eat(b'{')?;
+    let mut values = [0.0f64; 6];
+    p.ws();
+    if p.peek() == Some(b'}') {
+        p.i += 1;
+    } else {
+        loop {
+            p.ws();
+            let key = p.string()?;
+            let e = Emotion::ALL.iter().position(|e| e.id().as_bytes() == key)?;
+            p.ws();
+            p.eat(b':')?;
+            p.ws();
+            let x = p.number()?;
+            if !(x.is_finite() && (0.0..=1.0).contains(&x)) {
+                return None;
+            }
+            values[e] = x;
+            p.ws();
+            match p.peek()? {
+                b',' => p.i += 1,
+                b'}' => {
+                    p.i += 1;
+                    break;
+                }
+                _ => return None,
+            }
+        }
+    }
+    p.ws();
+    if p.i != line.len() {
+        return None;
+    }
+    let mut esv = Esv::NEUTRAL;
+    for (e, x) in Emotion::ALL.iter().zip(values) {
+        esv = esv.with(*e, x).ok()?;
+    }
+    Some(esv)
+}
+
+struct Cursor<'a> {
+    b: &'a [u8],
+    i: usize,
+}
+
+impl Cursor<'_> {
+    fn peek(&self) -> Option<u8> {
+        self.b.get(self.i).copied()
+    }
+    fn eat(&mut self, c: u8) -> Option<()> {
+        (self.peek()? == c).then(|| self.i += 1)
+    }
+    fn ws(&mut self) {
+        while matches!(self.peek(), Some(b' ' | b'\t' | b'\r' | b'\n')) {
+            self.i += 1;
+        }
+    }
+    /// A string without escapes; its bytes.
+    fn string(&mut self) -> Option<&[u8]> {
+        self.eat(b'"')?;
+        let start = self.i;
+        while let Some(c) = self.peek() {
+            match c {
+                b'"' => {
+                    self.i += 1;
+                    return Some(&self.b[start..self.i - 1]);
+                }
+                b'\\' | 0..0x20 | 0x80.. => return None,
+                _ => self.i += 1,
+            }
+        }
+        None
+    }
+    /// A number in JSON's grammar, parsed exactly.
+    fn number(&mut self) -> Option<f64> {
+        let start = self.i;
+        let digits = |p: &mut Self| {
+            let s = p.i;
+            while matches!(p.peek(), Some(b'0'..=b'9')) {
+                p.i += 1;
+            }
+            p.i > s
+        };
+        if self.peek() == Some(b'-') {
+            self.i += 1;
+        }
+        match self.peek()? {
+            b'0' => self.i += 1,
+            b'1'..=b'9' => {
+                digits(self);
+            }
+            _ => return None,
+        }
+        if self.peek() == Some(b'.') {
+            self.i += 1;
+            if !digits(self) {
+                return None;
+            }
+        }
+        if matches!(self.peek(), Some(b'e' | b'E')) {
+            self.i += 1;
+            if matches!(self.peek(), Some(b'+' | b'-')) {
+                self.i += 1;
+            }
+            if !digits(self) {
+                return None;
+            }
+        }
+        std::str::from_utf8(&self.b[start..self.i])
+            .ok()?
+            .parse()
+            .ok()
+    }
+}
+
+/// Appends `{"mode":...,"emotions":[...],"fmcv":{...}}` for `x`, as
+/// [`crate::wire::json_line`] does with `--output fmcv`. Values must be
+/// finite (an FMCV is).
+pub fn fmcv_line(out: &mut Vec<u8>, x: &Expression) {
+    out.extend_from_slice(b"{\"mode\":\"");
+    out.extend_from_slice(x.mode.name().as_bytes());
+    out.extend_from_slice(b"\",\"emotions\":[");
+    let (first, second) = match x.mode {
+        Mode::Neutral => (None, None),
+        Mode::Single(e) => (Some(e), None),
+        Mode::Blend(a, b) => (Some(a), Some(b)),
+    };
+    for (k, e) in [first, second].into_iter().flatten().enumerate() {
+        if k > 0 {
+            out.push(b',');
+        }
+        out.push(b'"');
+        out.extend_from_slice(e.id().as_bytes());
+        out.push(b'"');
+    }
+    out.extend_from_slice(b"],\"fmcv\":{");
+    let mut digits = ryu::Buffer::new();
+    for (k, m) in Muscle::ALL.iter().enumerate() {
+        if k > 0 {
+            out.push(b',');
+        }
+        out.push(b'"');
+        out.extend_from_slice(m.id().as_bytes());
+        out.extend_from_slice(b"\":");
+        let v = x.fmcv.get(*m);
+        // A muscle at rest is most of them: ryu writes +0 as "0.0".
+        if v.to_bits() == 0 {
+            out.extend_from_slice(b"0.0");
+        } else if v.is_finite() {
+            out.extend_from_slice(digits.format_finite(v).as_bytes());
+        } else {
+            out.extend_from_slice(b"null");
+        }
+    }
+    out.extend_from_slice(b"}}");
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::commands::fmcv::parse_line;
+    use crate::wire::{json_line, Outputs};
+
+    /// Lines of many shapes: valid ESVs in varied spellings, and near
+    /// misses the fast reader must leave to the full one.
+    fn lines() -> Vec<String> {
+        let mut state = 7u64;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 33) as usize
+        };
+        let numbers = [
+            "0",
+            "1",
+            "0.5",
+            "0.25e0",
+            "1e-3",
+            "2.5E-1",
+            "-0",
+            "0.999999999999999999",
+            "1.0000000000000002",
+            "1.5",
+            "-0.1",
+            "01",
+            ".5",
+            "1.",
+            "1e",
+            "\"0.5\"",
+            "null",
+            "true",
+            "0.30000000000000004",
+            "1e-400",
+        ];
+        let keys = [
+            "\"sadness\"",
+            "\"happiness\"",
+            "\"anger\"",
+            "\"fear\"",
+            "\"disgust\"",
+            "\"surprise\"",
+            "\"joy\"",
+            "\"ang\\u0065r\"",
+            "anger",
+            "\"Anger\"",
+        ];
+        let spaces = ["", " ", "\t", "  "];
+        let mut out = vec![
+            "{}".to_string(),
+            " { } ".into(),
+            "{\"anger\":0.5,}".into(),
+            "{\"anger\":0.5".into(),
+            "[0.5]".into(),
+            "{\"anger\":0.5}x".into(),
+            "{\"anger\":0.5,\"anger\":0.7}".into(),
+        ];
+        for _ in 0..4000 {
+            let k = next() % 4;
+            let mut s = String::from(spaces[next() % 4]);
+            s.push('{');
+            for i in 0..k {
+                if i > 0 {
+                    s.push(',');
+                }
+                s.push_str(spaces[next() % 4]);
+                // Mostly good keys and numbers.
+                let key = if next() % 10 == 0 {
+                    keys[6 + next() % 4]
+                } else {
+                    keys[next() % 6]
+                };
+                let num = if next() % 8 == 0 {
+                    numbers[9 + next() % 11]
+                } else {
+                    numbers[next() % 9]
+                };
+                s.push_str(key);
+                s.push_str(spaces[next() % 4]);
+                s.push(':');
+                s.push_str(spaces[next() % 4]);
+                s.push_str(num);
+            }
+            s.push_str(spaces[next() % 4]);
+            s.push('}');
+            out.push(s);
+        }
+        out
+    }
+
+    #[test]
+    fn the_fast_reader_agrees_with_the_full_one() {
+        let (mut fast, mut total) = (0, 0);
+        for line in lines() {
+            let full = parse_line(line.trim());
+            if let Some(esv) = esv(line.as_bytes()) {
+                fast += 1;
+                let full = full.unwrap_or_else(|e| panic!("{line}: fast read it, full says {e}"));
+                assert_eq!(
+                    esv.values().map(f64::to_bits),
+                    full.values().map(f64::to_bits),
+                    "{line}"
+                );
+            }
+            total += 1;
+        }
+        // Most lines are common ones the fast path takes.
+        assert!(fast > total / 3, "{fast} of {total}");
+    }
+
+    #[test]
+    fn the_fast_writer_writes_what_the_full_one_does() {
+        let system = expression::System::default();
+        let strict = expression::System::new(
+            &expression::RuleBase::embedded(),
+            expression::Config::strict_paper(),
+        );
+        let mut scratch = system.scratch();
+        for line in lines() {
+            let Some(esv) = esv(line.as_bytes()) else {
+                continue;
+            };
+            for s in [&system, &strict] {
+                let x = s.evaluate_with(&esv, &mut scratch);
+                let mut fast = Vec::new();
+                fmcv_line(&mut fast, &x);
+                let mut full = String::new();
+                json_line(&mut full, &x, None, Outputs::Fmcv);
+                assert_eq!(String::from_utf8(fast).unwrap(), full, "{line}");
+            }
+        }
+    }
+}
