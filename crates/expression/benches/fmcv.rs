@@ -3,7 +3,7 @@
 //! `scripts/bench-fuzzy` runs this and prints evaluations per second.
 
 use divan::{black_box, Bencher};
-use expression::{Emotion, Esv, System};
+use expression::{Config, Emotion, Esv, RuleBase, System};
 
 fn main() {
     divan::main();
@@ -33,10 +33,34 @@ fn inputs(blend: bool) -> Vec<Esv> {
         .collect()
 }
 
-#[divan::bench(args = ["single", "blend"])]
+fn setup(mode: &str) -> (System, Vec<Esv>) {
+    let system = if mode.starts_with("strict") {
+        System::new(&RuleBase::embedded(), Config::strict_paper())
+    } else {
+        System::default()
+    };
+    (system, inputs(mode.ends_with("blend")))
+}
+
+/// The same through the batch API, [`System::evaluate_many`].
+#[divan::bench(args = ["single", "blend", "strict-single", "strict-blend"])]
+fn esv_to_fmcv_many(bencher: Bencher, mode: &str) {
+    let (system, esvs) = setup(mode);
+    let mut scratch = system.scratch();
+    let mut out = vec![system.evaluate(&esvs[0]); esvs.len()];
+    bencher
+        .counter(divan::counter::ItemsCount::new(esvs.len()))
+        .bench_local(|| {
+            system.evaluate_many(black_box(&esvs), &mut out, &mut scratch);
+            black_box(&out);
+        });
+}
+
+/// `single`/`blend`: the smooth selection (the default); `strict-*`: the
+/// paper's hard switch (`--strict-paper`), one collection per ESV.
+#[divan::bench(args = ["single", "blend", "strict-single", "strict-blend"])]
 fn esv_to_fmcv(bencher: Bencher, mode: &str) {
-    let system = System::default();
-    let esvs = inputs(mode == "blend");
+    let (system, esvs) = setup(mode);
     let mut scratch = system.scratch();
     bencher
         .counter(divan::counter::ItemsCount::new(esvs.len()))

@@ -479,6 +479,16 @@ impl System {
         parts
     }
 
+    /// Many ESVs at once: `out[i]` is the expression of `esvs[i]`, as
+    /// [`System::evaluate_with`] gives it, through one scratch; allocation
+    /// free. Panics if the slices differ in length.
+    pub fn evaluate_many(&self, esvs: &[Esv], out: &mut [Expression], scratch: &mut SystemScratch) {
+        assert_eq!(esvs.len(), out.len(), "one output per ESV");
+        for (esv, x) in esvs.iter().zip(out) {
+            *x = self.evaluate_with(esv, scratch);
+        }
+    }
+
     /// ESV -> FMCV.
     pub fn evaluate(&self, esv: &Esv) -> Expression {
         self.evaluate_with(esv, &mut self.scratch())

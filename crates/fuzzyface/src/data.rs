@@ -3,13 +3,14 @@
 //! `fuzzyface examples` writes.
 
 /// Name and text of each example file.
-pub const EXAMPLES: [(&str, &str); 3] = [
+pub const EXAMPLES: [(&str, &str); 4] = [
     ("timeline.toml", TIMELINE),
     (
         "display-rules.toml",
         include_str!("../data/display-rules.toml"),
     ),
     ("visemes.txt", include_str!("../data/visemes.txt")),
+    ("heater.fll", include_str!("../data/heater.fll")),
 ];
 
 /// The example timeline (10 s).

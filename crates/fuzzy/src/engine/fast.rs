@@ -33,10 +33,6 @@ pub(super) struct Compiled {
     /// one proposition): its propositions as (membership index, negated),
     /// folded in the same order as the tree.
     pub chains: Vec<Option<Vec<(usize, bool)>>>,
-    /// Outputs with the same definition (range, terms, defuzzifier,
-    /// default, lock) share a group: within one evaluation, equal term
-    /// activations give them equal values.
-    pub group: Vec<usize>,
     max_points: usize,
     max_samples: usize,
 }
@@ -84,13 +80,6 @@ impl Compiled {
             c.leader = (0..n_out).collect();
             return c;
         }
-        c.group = (0..n_out)
-            .map(|o| {
-                (0..o)
-                    .find(|&p| same_definition(&engine.outputs[p], &engine.outputs[o]))
-                    .unwrap_or(o)
-            })
-            .collect();
         let rules = engine.rules();
         // Conclusion signature of each output: the term each rule gives it.
         let signature = |o: usize| -> Vec<Vec<usize>> {
@@ -163,11 +152,6 @@ impl Engine {
     pub(super) fn evaluate_fast(&self, inputs: &[f64], outputs: &mut [f64], scratch: &mut Scratch) {
         self.activate(inputs, scratch);
         let c = &self.compiled;
-        // Outputs already computed in this evaluation, by a hash of their
-        // activations: another of the same group with the same activations
-        // has the same value.
-        let mut seen = [(0u64, 0usize); 32];
-        let mut n_seen = 0;
         for (o, var) in self.outputs.iter().enumerate() {
             let leader = c.leader[o];
             if leader != o {
@@ -176,30 +160,12 @@ impl Engine {
             }
             let off = c.term_offset[o];
             let alpha = &scratch.alpha[off..off + var.terms.len()];
-            let mut hash = c.group[o] as u64;
-            for a in alpha {
-                hash = (hash.rotate_left(7) ^ a.to_bits()).wrapping_mul(0x9E37_79B9_7F4A_7C15);
-            }
-            let twin = seen[..n_seen].iter().find(|&&(h, p)| {
-                h == hash && c.group[p] == c.group[o] && {
-                    let q = c.term_offset[p];
-                    scratch.alpha[q..q + var.terms.len()] == *alpha
-                }
-            });
-            if let Some(&(_, p)) = twin {
-                outputs[o] = outputs[p];
-                continue;
-            }
             let value = if alpha.iter().all(|&a| a <= 0.0) {
                 f64::NAN
             } else {
                 defuzzify(var.defuzzifier, &self.fuzzy(o, alpha), &mut scratch.defuzz)
             };
             outputs[o] = finish(var, value);
-            if n_seen < seen.len() {
-                seen[n_seen] = (hash, o);
-                n_seen += 1;
-            }
         }
     }
 

@@ -287,7 +287,12 @@ pub(crate) fn examples_writes_the_example_files() {
     let out = dir.path().join("ex");
     let out_s = out.to_str().unwrap();
     run_ok(&["examples", "--out", out_s]);
-    for name in ["timeline.toml", "display-rules.toml", "visemes.txt"] {
+    for name in [
+        "timeline.toml",
+        "display-rules.toml",
+        "visemes.txt",
+        "heater.fll",
+    ] {
         let want = std::fs::read(example(name)).unwrap();
         assert_eq!(std::fs::read(out.join(name)).unwrap(), want, "{name}");
     }

@@ -197,52 +197,9 @@ pub(crate) fn fmcv_output_au_arkit_all() {
     assert!(last["arkit"]["jawOpen"].as_f64().unwrap() > 0.3 && last.get("fmcv").is_none());
 }
 
-/// A small chained Takagi-Sugeno + Mamdani engine of our own.
-const GENERIC_FLL: &str = "Engine: heater
-InputVariable: temp
-  enabled: true
-  range: 0.0 40.0
-  lock-range: true
-  term: cold Ramp 20.0 0.0
-  term: warm Bell 20.0 8.0 2.0
-  term: hot Ramp 20.0 40.0
-OutputVariable: power
-  enabled: true
-  range: 0.0 1.0
-  lock-range: false
-  aggregation: Maximum
-  defuzzifier: Centroid 200
-  default: nan
-  lock-previous: false
-  term: low Triangle 0.0 0.25 0.5
-  term: high Triangle 0.5 0.75 1.0
-OutputVariable: fan
-  enabled: true
-  range: 0.0 100.0
-  lock-range: false
-  aggregation: none
-  defuzzifier: WeightedAverage TakagiSugeno
-  default: nan
-  lock-previous: false
-  term: off Constant 0.0
-  term: by_power Function 100 * power
-RuleBlock: heat
-  enabled: true
-  conjunction: Minimum
-  disjunction: Maximum
-  implication: Minimum
-  activation: General
-  rule: if temp is cold or temp is very warm then power is high
-  rule: if temp is hot then power is low
-RuleBlock: cool
-  enabled: true
-  conjunction: Minimum
-  disjunction: Maximum
-  implication: none
-  activation: Highest 1
-  rule: if power is low then fan is by_power
-  rule: if power is high then fan is off
-";
+/// The example engine `fuzzyface examples` writes: chained Mamdani and
+/// Takagi-Sugeno blocks.
+const GENERIC_FLL: &str = include_str!("../../data/heater.fll");
 
 fn generic_fll() -> (tempfile::TempDir, PathBuf) {
     let dir = tempfile::tempdir().unwrap();
