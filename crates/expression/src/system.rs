@@ -86,10 +86,20 @@ pub fn select_mode(esv: &Esv, threshold: f64, seed: u64) -> Mode {
                 h = mix(h ^ x.to_bits());
             }
             let key: [u64; 6] = std::array::from_fn(|i| mix(h ^ (i as u64 + 1)));
-            let mut order: [usize; 6] = [0, 1, 2, 3, 4, 5];
-            order
-                .sort_unstable_by(|&a, &b| v[b].total_cmp(&v[a]).then_with(|| key[a].cmp(&key[b])));
-            let (a, b) = (order[0].min(order[1]), order[0].max(order[1]));
+            // The first two in the order "higher intensity, then lower
+            // key": the two strongest, ties broken by the keys.
+            let ahead = |i: usize, j: usize| {
+                v[i].total_cmp(&v[j])
+                    .then_with(|| key[j].cmp(&key[i]))
+                    .is_gt()
+            };
+            let first = (1..6).fold(0, |best, i| if ahead(i, best) { i } else { best });
+            let start = if first == 0 { 1 } else { 0 };
+            let second =
+                (0..6)
+                    .filter(|&i| i != first)
+                    .fold(start, |best, i| if ahead(i, best) { i } else { best });
+            let (a, b) = (first.min(second), first.max(second));
             Mode::Blend(Emotion::ALL[a], Emotion::ALL[b])
         }
     }

@@ -20,6 +20,7 @@
 //! fuzzylite 7 and pyfuzzylite 8 do, so that an exported engine gives the
 //! same numbers there.
 
+mod clip;
 mod overlap;
 
 pub(crate) use overlap::Overlaps;
@@ -408,7 +409,7 @@ pub(crate) fn exact_area_moment(f: &Fuzzy, s: &mut DefuzzScratch) -> (f64, f64) 
                 .filter(|a| *a.1 > 0.0)
                 .map(|a| a.0),
         );
-        if let Some(am) = o.area_moment(f.polylines, &s.cursors, f.alpha) {
+        if let Some(am) = o.area_moment(&s.cursors, f.alpha) {
             return am;
         }
     }

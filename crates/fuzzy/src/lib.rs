@@ -1,33 +1,51 @@
-//! A generic Mamdani fuzzy inference engine.
+//! A generic fuzzy inference engine, compatible with fuzzylite 8.
 //!
-//! It knows nothing of faces: linguistic variables with terms, rules
-//! `if x is a and y is not b then z is c [with w]`, min/product
-//! conjunction and implication, max/probabilistic-sum disjunction, max
-//! aggregation, and these defuzzifiers:
+//! It knows nothing of faces. It reads and writes the whole FuzzyLite
+//! Language ([`from_fll`], [`to_fll`]) and evaluates what fuzzylite 8
+//! (pyfuzzylite 8.0.6) evaluates, to its numbers:
 //!
-//! - **exact centroid** (the default) for piecewise-linear sets: the
-//!   integral is summed piece by piece over the upper envelope of the
-//!   activated terms (see [`Integration::Exact`]);
-//! - **sampled centroid** with N midpoint samples, reproducing fuzzylite's
-//!   `Centroid N`;
-//! - bisector and mean / smallest / largest of maximum, sampled as in
-//!   fuzzylite.
+//! - **terms** ([`Shape`]): Arc, Bell, Binary, Concave, Constant, Cosine,
+//!   Discrete, Gaussian, GaussianProduct, Linear, PiShape, Ramp,
+//!   Rectangle, SemiEllipse, Sigmoid, SigmoidDifference, SigmoidProduct,
+//!   Spike, SShape, Trapezoid, Triangle, ZShape, and Function (a
+//!   [`Formula`] over the engine's variables, parsed once, never `eval`ed);
+//! - **hedges** ([`Hedge`]): not, seldom, somewhat, very, extremely, any;
+//! - **norms** ([`TNorm`], [`SNorm`]): all seven t-norms and nine
+//!   s-norms, or `none`, for conjunction, disjunction, implication and
+//!   aggregation;
+//! - **activation** ([`Activation`]): General, First, Last, Highest,
+//!   Lowest, Proportional, Threshold;
+//! - several rule blocks, **chaining** (outputs in antecedents, read in
+//!   fuzzylite's order), `enabled`, `lock-range`, `lock-previous`,
+//!   `default`, rule weights;
+//! - **defuzzifiers** ([`Defuzzifier`]): Centroid, Bisector, the three
+//!   maxima (sampled at midpoints as fuzzylite samples), and the weighted
+//!   average and sum of Takagi-Sugeno and Tsukamoto engines;
+//! - fuzzylite's **activation tolerance**
+//!   ([`Engine::with_activation_tolerance`]): 0, as in pyfuzzylite 8, by
+//!   default.
 //!
-//! An output that no rule fires takes its declared default. Engines are
-//! imported from and exported to FLL (fuzzylite 7, pyfuzzylite 8), and
-//! exported to FCL (IEC 61131-7).
+//! On top of fuzzylite it has the **exact centroid** (the default for
+//! engines built in code; [`Integration::Exact`]): for piecewise-linear
+//! sets under maximum aggregation and minimum or product implication, the
+//! integral in closed form; anything else is sampled, and
+//! [`Engine::integration_notes`] says which outputs are. Engines are also
+//! exported to FCL (IEC 61131-7) where FCL can express them ([`to_fcl`]).
+//!
+//! Classic Mamdani engines (the form of fuzzyface's own rule tables) take
+//! a fast path; every other engine the general one (see [`Engine`]).
 //!
 //! # Conventions
 //!
 //! - Evaluation takes `&self` and a caller-owned [`Scratch`]; it does not
 //!   allocate, so one engine serves many threads, one scratch each.
 //! - Degrees are in `[0, 1]`; a rule's activation is its weight times the
-//!   degree of its antecedent; `not` is `1 - μ`.
-//! - With max aggregation, several rules concluding the same term are
-//!   equivalent to one with the largest activation; the engine keeps one
-//!   activation per (output, term).
-//! - Outputs whose definitions and conclusions are identical in every
-//!   rule are computed once per evaluation.
+//!   degree of its antecedent; hedges apply right to left (`not very a`
+//!   is `1 - μ²`).
+//! - Term names may repeat within a variable, as in fuzzylite; a rule's
+//!   text names the last term of that name.
+//! - A [`Scratch`] also carries what fuzzylite keeps between evaluations
+//!   (each output's last value, for `lock-previous` and Function terms).
 //!
 //! ```
 //! use fuzzy::{Engine, Expr, InputVariable, OutputVariable, Operators, Rule, Term};

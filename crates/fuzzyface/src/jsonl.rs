@@ -26,7 +26,7 @@ pub fn esv(line: &[u8]) -> Option<Esv> {
         loop {
             p.ws();
             let key = p.string()?;
-            let e = Emotion::ALL.iter().position(|e| e.id().as_bytes() == key)?;
+            let e = emotion(key)?;
             p.ws();
             p.eat(b':')?;
             p.ws();
@@ -50,11 +50,22 @@ pub fn esv(line: &[u8]) -> Option<Esv> {
     if p.i != line.len() {
         return None;
     }
-    let mut esv = Esv::NEUTRAL;
-    for (e, x) in Emotion::ALL.iter().zip(values) {
-        esv = esv.with(*e, x).ok()?;
-    }
-    Some(esv)
+    Esv::new(values).ok()
+}
+
+/// The index of the emotion named `key`, by its first letter and length.
+#[inline]
+fn emotion(key: &[u8]) -> Option<usize> {
+    let i = match (key.first()?, key.len()) {
+        (b's', 7) => 0,
+        (b'h', 9) => 1,
+        (b'a', 5) => 2,
+        (b'f', 4) => 3,
+        (b'd', 7) => 4,
+        (b's', 8) => 5,
+        _ => return None,
+    };
+    (Emotion::ALL[i].id().as_bytes() == key).then_some(i)
 }
 
 struct Cursor<'a> {
@@ -132,46 +143,63 @@ impl Cursor<'_> {
     }
 }
 
-/// Appends `{"mode":...,"emotions":[...],"fmcv":{...}}` for `x`, as
-/// [`crate::wire::json_line`] does with `--output fmcv`. Values must be
-/// finite (an FMCV is).
-pub fn fmcv_line(out: &mut Vec<u8>, x: &Expression) {
-    out.extend_from_slice(b"{\"mode\":\"");
-    out.extend_from_slice(x.mode.name().as_bytes());
-    out.extend_from_slice(b"\",\"emotions\":[");
-    let (first, second) = match x.mode {
-        Mode::Neutral => (None, None),
-        Mode::Single(e) => (Some(e), None),
-        Mode::Blend(a, b) => (Some(a), Some(b)),
-    };
-    for (k, e) in [first, second].into_iter().flatten().enumerate() {
-        if k > 0 {
-            out.push(b',');
-        }
-        out.push(b'"');
-        out.extend_from_slice(e.id().as_bytes());
-        out.push(b'"');
-    }
-    out.extend_from_slice(b"],\"fmcv\":{");
-    let mut digits = ryu::Buffer::new();
-    for (k, m) in Muscle::ALL.iter().enumerate() {
-        if k > 0 {
-            out.push(b',');
-        }
-        out.push(b'"');
-        out.extend_from_slice(m.id().as_bytes());
-        out.extend_from_slice(b"\":");
-        let v = x.fmcv.get(*m);
-        // A muscle at rest is most of them: ryu writes +0 as "0.0".
-        if v.to_bits() == 0 {
-            out.extend_from_slice(b"0.0");
-        } else if v.is_finite() {
-            out.extend_from_slice(digits.format_finite(v).as_bytes());
-        } else {
-            out.extend_from_slice(b"null");
+/// Writes `{"mode":...,"emotions":[...],"fmcv":{...}}` lines, as
+/// [`crate::wire::json_line`] does with `--output fmcv`.
+pub struct FmcvWriter {
+    /// `,"emotions":[`-style fixed pieces: per muscle `"id":` with the
+    /// comma before it (none before the first).
+    keys: Vec<Vec<u8>>,
+    digits: ryu::Buffer,
+}
+
+impl Default for FmcvWriter {
+    fn default() -> Self {
+        let keys = Muscle::ALL
+            .iter()
+            .enumerate()
+            .map(|(k, m)| format!("{}\"{}\":", if k > 0 { "," } else { "" }, m.id()).into_bytes())
+            .collect();
+        FmcvWriter {
+            keys,
+            digits: ryu::Buffer::new(),
         }
     }
-    out.extend_from_slice(b"}}");
+}
+
+impl FmcvWriter {
+    /// Appends the line of `x` (without its newline). Values must be
+    /// finite (an FMCV is).
+    pub fn line(&mut self, out: &mut Vec<u8>, x: &Expression) {
+        out.extend_from_slice(b"{\"mode\":\"");
+        out.extend_from_slice(x.mode.name().as_bytes());
+        out.extend_from_slice(b"\",\"emotions\":[");
+        let (first, second) = match x.mode {
+            Mode::Neutral => (None, None),
+            Mode::Single(e) => (Some(e), None),
+            Mode::Blend(a, b) => (Some(a), Some(b)),
+        };
+        for (k, e) in [first, second].into_iter().flatten().enumerate() {
+            if k > 0 {
+                out.push(b',');
+            }
+            out.push(b'"');
+            out.extend_from_slice(e.id().as_bytes());
+            out.push(b'"');
+        }
+        out.extend_from_slice(b"],\"fmcv\":{");
+        for (key, v) in self.keys.iter().zip(x.fmcv.values()) {
+            out.extend_from_slice(key);
+            // A muscle at rest is most of them: ryu writes +0 as "0.0".
+            if v.to_bits() == 0 {
+                out.extend_from_slice(b"0.0");
+            } else if v.is_finite() {
+                out.extend_from_slice(self.digits.format_finite(*v).as_bytes());
+            } else {
+                out.extend_from_slice(b"null");
+            }
+        }
+        out.extend_from_slice(b"}}");
+    }
 }
 
 #[cfg(test)]
@@ -302,7 +330,7 @@ mod tests {
             for s in [&system, &strict] {
                 let x = s.evaluate_with(&esv, &mut scratch);
                 let mut fast = Vec::new();
-                fmcv_line(&mut fast, &x);
+                FmcvWriter::default().line(&mut fast, &x);
                 let mut full = String::new();
                 json_line(&mut full, &x, None, Outputs::Fmcv);
                 assert_eq!(String::from_utf8(fast).unwrap(), full, "{line}");

@@ -13,6 +13,8 @@
 //! include such a triple takes the general envelope instead. The result is
 //! the same integral as the envelope's, to rounding.
 
+use super::clip::Clip;
+
 /// Area and first moment of the linear piece from `(x0, y0)` to `(x1, y1)`.
 #[inline]
 fn piece(acc: &mut (f64, f64), x0: f64, y0: f64, x1: f64, y1: f64) {
@@ -127,37 +129,10 @@ pub(crate) struct Overlaps {
     /// `triples[(i * n + j) * n + k]`, `i < j < k`: whether `T_i ∧ T_j ∧
     /// T_k` is non-zero somewhere.
     triples: Vec<bool>,
-    /// Per term, then per pair: peak, area and moment of the whole
-    /// polyline (a clip at or above the peak changes nothing).
-    term_full: Vec<Full>,
-    pair_full: Vec<Full>,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-struct Full {
-    peak: f64,
-    area: f64,
-    moment: f64,
-}
-
-impl Full {
-    fn of(p: &[(f64, f64)]) -> Full {
-        let (area, moment) = clipped(p, f64::INFINITY);
-        Full {
-            peak: p.iter().map(|k| k.1).fold(0.0, f64::max),
-            area,
-            moment,
-        }
-    }
-
-    #[inline]
-    fn clip(&self, p: &[(f64, f64)], alpha: f64) -> (f64, f64) {
-        if alpha >= self.peak {
-            (self.area, self.moment)
-        } else {
-            clipped(p, alpha)
-        }
-    }
+    /// Per term, then per pair: the clipped integrals as polynomials of
+    /// the level.
+    term_clip: Vec<Clip>,
+    pair_clip: Vec<Clip>,
 }
 
 /// Term sets larger than this use the general envelope only (the tables
@@ -189,14 +164,14 @@ impl Overlaps {
                 }
             }
         }
-        let term_full = polys.iter().map(|p| Full::of(p)).collect();
-        let pair_full = pairs.iter().map(|p| Full::of(p)).collect();
+        let term_clip = polys.iter().map(|p| Clip::new(p)).collect();
+        let pair_clip = pairs.iter().map(|p| Clip::new(p)).collect();
         Some(Overlaps {
             n,
             pairs,
             triples,
-            term_full,
-            pair_full,
+            term_clip,
+            pair_clip,
         })
     }
 
@@ -204,12 +179,7 @@ impl Overlaps {
     /// terms (indices in increasing order, α > 0), or `None` when three of
     /// them overlap.
     #[inline]
-    pub fn area_moment(
-        &self,
-        polys: &[Vec<(f64, f64)>],
-        active: &[usize],
-        alpha: &[f64],
-    ) -> Option<(f64, f64)> {
+    pub fn area_moment(&self, active: &[usize], alpha: &[f64]) -> Option<(f64, f64)> {
         let n = self.n;
         for (x, &i) in active.iter().enumerate() {
             for (y, &j) in active.iter().enumerate().skip(x + 1) {
@@ -226,13 +196,13 @@ impl Overlaps {
         }
         let (mut area, mut moment) = (0.0, 0.0);
         for (x, &i) in active.iter().enumerate() {
-            let (a, m) = self.term_full[i].clip(&polys[i], alpha[i]);
+            let (a, m) = self.term_clip[i].at(alpha[i]);
             area += a;
             moment += m;
             for &j in &active[x + 1..] {
                 let p = &self.pairs[i * n + j];
                 if !p.is_empty() {
-                    let (a, m) = self.pair_full[i * n + j].clip(p, alpha[i].min(alpha[j]));
+                    let (a, m) = self.pair_clip[i * n + j].at(alpha[i].min(alpha[j]));
                     area -= a;
                     moment -= m;
                 }

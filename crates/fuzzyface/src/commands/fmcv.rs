@@ -215,6 +215,7 @@ pub fn stream(system: &System, rules: Option<&DisplayRules>, output: Outputs) ->
     // Without display rules and for the FMCV alone, the common line takes
     // the allocation-free reader and writer (crate::jsonl).
     let fast = rules.is_none() && output == Outputs::Fmcv;
+    let mut writer = crate::jsonl::FmcvWriter::default();
     loop {
         let Some(read) =
             read_line_capped(&mut input, &mut line, MAX_LINE).context("reading stdin")?
@@ -225,7 +226,7 @@ pub fn stream(system: &System, rules: Option<&DisplayRules>, output: Outputs) ->
         if fast && read == Line::Whole && n > 1 {
             if let Some(felt) = crate::jsonl::esv(&line) {
                 let x = system.evaluate_with(&felt, &mut scratch);
-                crate::jsonl::fmcv_line(&mut bytes, &x);
+                writer.line(&mut bytes, &x);
                 bytes.push(b'\n');
                 // Lines gather in `bytes`, written in blocks of 64 KiB.
                 if bytes.len() >= 1 << 16 {

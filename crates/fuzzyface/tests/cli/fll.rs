@@ -314,10 +314,17 @@ fn fll_errors_name_the_file_line_and_flag() {
     let o = run_stdin(&["fll", "eval", bad.to_str().unwrap()], "");
     no_panic(&o);
     assert_eq!(o.status.code(), Some(2));
+    let (line, text) = GENERIC_FLL
+        .lines()
+        .enumerate()
+        .find(|l| l.1.contains("Ramp 20.0 40.0"))
+        .unwrap();
+    let column = text.find("40.0").unwrap() + 1;
     assert!(
         stderr(&o).contains(&format!(
-            "{}:8:23: expected a number, found `forty`",
-            bad.display()
+            "{}:{}:{column}: expected a number, found `forty`",
+            bad.display(),
+            line + 1
         )),
         "{}",
         stderr(&o)
