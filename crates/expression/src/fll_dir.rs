@@ -90,6 +90,16 @@ pub(crate) fn engine_problems(kind: TableKind, engine: &Engine) -> Vec<String> {
             want.join(", ")
         ));
     }
+    if !engine.is_fast() {
+        problems.push(
+            "is not a classic Mamdani engine, which fuzzyface needs to explain each muscle rule by rule: \
+             one enabled rule block with General activation and Minimum or AlgebraicProduct implication, \
+             antecedents on the inputs with no hedge but `not`, every output enabled with Maximum aggregation, \
+             an integral defuzzifier (Centroid, Bisector, ...OfMaximum) and no lock-previous; \
+             `fuzzyface fll eval` evaluates any other engine"
+                .into(),
+        );
+    }
     problems
 }
 

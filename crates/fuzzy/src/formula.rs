@@ -468,11 +468,6 @@ impl Formula {
         walk(&mut self.root, names)
     }
 
-    /// Whether every name is bound (or there are none).
-    pub fn is_resolved(&self) -> bool {
-        self.names().is_empty()
-    }
-
     /// The value at `x`, with `values[i]` for the variable bound to `i`
     /// (NaN for a name left unbound).
     #[inline]

@@ -202,7 +202,7 @@ pub fn esv_line(read: Line, line: &[u8], n: usize) -> Option<Result<Esv, String>
 
 pub fn stream(system: &System, rules: Option<&DisplayRules>, output: Outputs) -> Result<ExitCode> {
     let stdin = std::io::stdin();
-    let mut input = stdin.lock();
+    let mut input = std::io::BufReader::with_capacity(1 << 16, stdin.lock());
     let stdout = std::io::stdout();
     let mut out = std::io::BufWriter::with_capacity(1 << 16, stdout.lock());
     let mut scratch = system.scratch();
@@ -217,25 +217,31 @@ pub fn stream(system: &System, rules: Option<&DisplayRules>, output: Outputs) ->
     let fast = rules.is_none() && output == Outputs::Fmcv;
     let mut writer = crate::jsonl::FmcvWriter::default();
     loop {
+        // The fast path reads a whole line in the input buffer in place.
+        if fast && n > 0 {
+            let chunk = input.fill_buf().context("reading stdin")?;
+            if let Some(end) = chunk.iter().position(|&b| b == b'\n') {
+                if let Some(felt) = crate::jsonl::esv(&chunk[..end]) {
+                    input.consume(end + 1);
+                    n += 1;
+                    let x = system.evaluate_with(&felt, &mut scratch);
+                    writer.line(&mut bytes, &x);
+                    bytes.push(b'\n');
+                    // Lines gather in `bytes`, written in blocks of 64 KiB.
+                    if bytes.len() >= 1 << 16 {
+                        out.write_all(&bytes).map_err(crate::stdout::error)?;
+                        bytes.clear();
+                    }
+                    continue;
+                }
+            }
+        }
         let Some(read) =
             read_line_capped(&mut input, &mut line, MAX_LINE).context("reading stdin")?
         else {
             break;
         };
         n += 1;
-        if fast && read == Line::Whole && n > 1 {
-            if let Some(felt) = crate::jsonl::esv(&line) {
-                let x = system.evaluate_with(&felt, &mut scratch);
-                writer.line(&mut bytes, &x);
-                bytes.push(b'\n');
-                // Lines gather in `bytes`, written in blocks of 64 KiB.
-                if bytes.len() >= 1 << 16 {
-                    out.write_all(&bytes).map_err(crate::stdout::error)?;
-                    bytes.clear();
-                }
-                continue;
-            }
-        }
         if !bytes.is_empty() {
             out.write_all(&bytes).map_err(crate::stdout::error)?;
             bytes.clear();

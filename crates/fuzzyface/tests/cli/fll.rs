@@ -138,10 +138,22 @@ pub(crate) fn bad_fll_directories_are_reported_with_file_line_and_column() {
             .replace(" jaw is ", " jaw_angle is "),
     )
     .unwrap();
+    // Valid fuzzylite, but not an engine fuzzyface can explain rule by rule.
+    let h = a.join("single-sadness.fll");
+    let text = std::fs::read_to_string(&h).unwrap();
+    std::fs::write(
+        &h,
+        text.replacen("aggregation: Maximum", "aggregation: AlgebraicSum", 1),
+    )
+    .unwrap();
     let o = run(&["rules", "check", a.to_str().unwrap()]);
     assert!(!o.status.success());
     let out = stdout(&o);
     assert!(out.contains("blend-fear-disgust.fll: cannot read"), "{out}");
+    assert!(
+        out.contains("single-sadness.fll: is not a classic Mamdani engine"),
+        "{out}"
+    );
     assert!(
         out.contains("single-anger.fll:") && out.contains("corrugator"),
         "{out}"
