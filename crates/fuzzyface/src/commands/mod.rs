@@ -271,6 +271,34 @@ pub fn system_from(
     defuzz: Option<Defuzzifier>,
     config: Config,
 ) -> Result<System> {
+    let system = system_from_dir(dir, defuzz, config)?;
+    // Never silently: say where the exact centroid has to sample.
+    let notes: Vec<(String, String)> = expression::TableKind::all()
+        .into_iter()
+        .zip(system.engines())
+        .flat_map(|(k, e)| {
+            e.integration_notes()
+                .into_iter()
+                .map(move |n| (k.stem(), n))
+        })
+        .collect();
+    if let Some((stem, first)) = notes.first() {
+        eprintln!("note: {stem}: {first}");
+        if notes.len() > 1 {
+            eprintln!(
+                "note: and {} more output(s) of the rule collections like it",
+                notes.len() - 1
+            );
+        }
+    }
+    Ok(system)
+}
+
+fn system_from_dir(
+    dir: Option<&Path>,
+    defuzz: Option<Defuzzifier>,
+    config: Config,
+) -> Result<System> {
     match dir {
         Some(d) if expression::is_fll_dir(d) => {
             let engines = expression::load_fll_dir(d)

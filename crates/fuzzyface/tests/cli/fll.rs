@@ -388,3 +388,32 @@ fn fll_eval_overrides_and_bench() {
         stdout(&o)
     );
 }
+
+/// A rule directory with a curved set: the exact centroid samples there,
+/// and says so.
+#[test]
+fn inexact_centroids_are_reported() {
+    let tmp = tempfile::tempdir().unwrap();
+    let a = tmp.path().join("a");
+    export_fll(&a, None);
+    for e in std::fs::read_dir(&a).unwrap() {
+        let p = e.unwrap().path();
+        let text = std::fs::read_to_string(&p).unwrap();
+        std::fs::write(
+            &p,
+            text.replace(
+                "term: vs Triangle -0.1 0.1 0.3",
+                "term: vs Gaussian 0.1 0.1",
+            ),
+        )
+        .unwrap();
+    }
+    let o = run(&["fmcv", "--anger", "0.5", "--rules", a.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(
+        e.contains("its terms `vs` (Gaussian) are not piecewise linear, so the exact centroid samples 10000 midpoints"),
+        "{e}"
+    );
+    assert!(e.contains("and 377 more output(s)"), "{e}");
+}
