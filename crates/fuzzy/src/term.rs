@@ -223,15 +223,16 @@ impl Term {
     }
 }
 
-#[derive(Clone, Copy)]
-enum Side {
+/// Which one-sided limit a polyline takes where it jumps.
+#[derive(Clone, Copy, PartialEq)]
+pub(crate) enum Side {
     Left,
     Right,
 }
 
 /// The value of a polyline (constant beyond its ends) at `x`, taking the
 /// limit from the given side where the polyline jumps.
-fn polyline_value(knots: &[(f64, f64)], x: f64, side: Side) -> f64 {
+pub(crate) fn polyline_value(knots: &[(f64, f64)], x: f64, side: Side) -> f64 {
     let (Some(first), Some(last)) = (knots.first(), knots.last()) else {
         return 0.0;
     };

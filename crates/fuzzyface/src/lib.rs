@@ -8,7 +8,6 @@ pub mod commands;
 pub mod data;
 pub mod draw;
 pub mod figures;
-pub mod jsonl;
 pub mod output;
 pub mod paper;
 pub mod params;

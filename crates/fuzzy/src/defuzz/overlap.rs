@@ -14,6 +14,7 @@
 //! the same integral as the envelope's, to rounding.
 
 use super::clip::Clip;
+use crate::term::{polyline_value, Side};
 
 /// Area and first moment of the linear piece from `(x0, y0)` to `(x1, y1)`.
 #[inline]
@@ -46,35 +47,17 @@ pub(crate) fn clipped(poly: &[(f64, f64)], alpha: f64) -> (f64, f64) {
     acc
 }
 
-#[derive(Clone, Copy, PartialEq)]
-enum Side {
-    Left,
-    Right,
-}
-
 /// The value of a polyline that is 0 outside its knots, as the limit from
 /// `side` where it jumps.
 fn value(p: &[(f64, f64)], x: f64, side: Side) -> f64 {
     let (Some(first), Some(last)) = (p.first(), p.last()) else {
         return 0.0;
     };
-    if x < first.0 || x > last.0 {
+    let outside = x < first.0 || x > last.0;
+    if outside || (x == first.0 && side == Side::Left) || (x == last.0 && side == Side::Right) {
         return 0.0;
     }
-    if (x == first.0 && side == Side::Left) || (x == last.0 && side == Side::Right) {
-        return 0.0;
-    }
-    let lo = p.partition_point(|k| k.0 < x);
-    let hi = p.partition_point(|k| k.0 <= x);
-    if hi > lo {
-        return match side {
-            Side::Left => p[lo].1,
-            Side::Right => p[hi - 1].1,
-        };
-    }
-    let (x0, y0) = p[lo - 1];
-    let (x1, y1) = p[lo];
-    y0 + (y1 - y0) * ((x - x0) / (x1 - x0))
+    polyline_value(p, x, side)
 }
 
 /// The pointwise minimum of two polylines (0 outside their knots), or an

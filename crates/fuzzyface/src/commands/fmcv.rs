@@ -213,15 +213,15 @@ pub fn stream(system: &System, rules: Option<&DisplayRules>, output: Outputs) ->
     let mut failed = 0usize;
     let mut n = 0usize;
     // Without display rules and for the FMCV alone, the common line takes
-    // the allocation-free reader and writer (crate::jsonl).
+    // the allocation-free reader and writer (commands::jsonl).
     let fast = rules.is_none() && output == Outputs::Fmcv;
-    let mut writer = crate::jsonl::FmcvWriter::default();
+    let mut writer = crate::commands::jsonl::FmcvWriter::default();
     loop {
         // The fast path reads a whole line in the input buffer in place.
         if fast && n > 0 {
             let chunk = input.fill_buf().context("reading stdin")?;
             if let Some(end) = chunk.iter().position(|&b| b == b'\n') {
-                if let Some(felt) = crate::jsonl::esv(&chunk[..end]) {
+                if let Some(felt) = crate::commands::jsonl::esv(&chunk[..end]) {
                     input.consume(end + 1);
                     n += 1;
                     let x = system.evaluate_with(&felt, &mut scratch);

@@ -21,6 +21,7 @@ pub mod explain;
 pub mod export;
 pub mod fll;
 pub mod fmcv;
+pub mod jsonl;
 pub mod render;
 pub mod rules;
 pub mod serve;

@@ -3,7 +3,7 @@
 //! default answer, both without allocation.
 //!
 //! They are shortcuts, not a second format. The reader accepts only what
-//! the full reader ([`crate::commands::fmcv::parse_line`]) accepts with
+//! the full reader ([`super::fmcv::parse_line`]) accepts with
 //! the same ESV, and gives up (`None`) on anything else (escapes, other
 //! keys, values out of range, any doubt), which the full reader then
 //! reports. The writer writes byte for byte what [`crate::wire::json_line`]
