@@ -68,6 +68,36 @@ fn emotion(key: &[u8]) -> Option<usize> {
     (Emotion::ALL[i].id().as_bytes() == key).then_some(i)
 }
 
+/// `d.ddd` with at most 15 digits in all, exactly: the digits as an
+/// integer below 2^53 and a power of ten up to 10^22 are both exact, so
+/// their quotient is the correctly rounded value, as `str::parse` gives
+/// (Clinger's fast path). `None` for anything else (a sign, an exponent,
+/// more digits).
+#[inline]
+fn plain_decimal(text: &[u8]) -> Option<f64> {
+    const POW10: [f64; 16] = [
+        1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+    ];
+    let (mut mantissa, mut digits, mut fraction) = (0u64, 0usize, None::<usize>);
+    for &c in text {
+        match c {
+            b'0'..=b'9' => {
+                mantissa = mantissa * 10 + u64::from(c - b'0');
+                digits += 1;
+                if let Some(f) = fraction.as_mut() {
+                    *f += 1;
+                }
+            }
+            b'.' if fraction.is_none() => fraction = Some(0),
+            _ => return None,
+        }
+    }
+    if digits == 0 || digits > 15 {
+        return None;
+    }
+    Some(mantissa as f64 / POW10[fraction.unwrap_or(0)])
+}
+
 struct Cursor<'a> {
     b: &'a [u8],
     i: usize,
@@ -136,10 +166,11 @@ impl Cursor<'_> {
                 return None;
             }
         }
-        std::str::from_utf8(&self.b[start..self.i])
-            .ok()?
-            .parse()
-            .ok()
+        let text = &self.b[start..self.i];
+        if let Some(x) = plain_decimal(text) {
+            return Some(x);
+        }
+        std::str::from_utf8(text).ok()?.parse().ok()
     }
 }
 
@@ -150,6 +181,10 @@ pub struct FmcvWriter {
     /// comma before it (none before the first).
     keys: Vec<Vec<u8>>,
     digits: ryu::Buffer,
+    /// The digits of the values written last: muscles with the same table
+    /// column share a value, so a line repeats some (compared by bits).
+    recent: [(u64, [u8; 24], usize); 4],
+    next: usize,
 }
 
 impl Default for FmcvWriter {
@@ -162,6 +197,8 @@ impl Default for FmcvWriter {
         FmcvWriter {
             keys,
             digits: ryu::Buffer::new(),
+            recent: [(0, [0; 24], 0); 4],
+            next: 0,
         }
     }
 }
@@ -193,7 +230,19 @@ impl FmcvWriter {
             if v.to_bits() == 0 {
                 out.extend_from_slice(b"0.0");
             } else if v.is_finite() {
-                out.extend_from_slice(self.digits.format_finite(*v).as_bytes());
+                let bits = v.to_bits();
+                if let Some((_, text, len)) = self.recent.iter().find(|r| r.0 == bits) {
+                    out.extend_from_slice(&text[..*len]);
+                } else {
+                    let text = self.digits.format_finite(*v).as_bytes();
+                    out.extend_from_slice(text);
+                    // ryu writes at most 24 bytes.
+                    let slot = &mut self.recent[self.next];
+                    slot.0 = bits;
+                    slot.1[..text.len()].copy_from_slice(text);
+                    slot.2 = text.len();
+                    self.next = (self.next + 1) % self.recent.len();
+                }
             } else {
                 out.extend_from_slice(b"null");
             }
@@ -293,6 +342,33 @@ mod tests {
             out.push(s);
         }
         out
+    }
+
+    #[test]
+    fn plain_decimals_parse_exactly() {
+        let mut state = 1u64;
+        for _ in 0..100_000 {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let digits = 1 + (state >> 60) as usize % 15;
+            let point = (state >> 40) as usize % (digits + 1);
+            let mut text: String = (0..digits)
+                .map(|k| char::from(b'0' + ((state >> (k * 4 % 60)) % 10) as u8))
+                .collect();
+            if point < digits {
+                text.insert(point, '.');
+            }
+            if text.starts_with('.') || text.ends_with('.') {
+                continue;
+            }
+            let want: f64 = text.parse().unwrap();
+            assert_eq!(plain_decimal(text.as_bytes()), Some(want), "{text}");
+        }
+        assert_eq!(plain_decimal(b"0.1"), Some(0.1));
+        assert_eq!(plain_decimal(b"1e3"), None);
+        assert_eq!(plain_decimal(b"-0.5"), None);
+        assert_eq!(plain_decimal(b"0.1234567890123456"), None);
     }
 
     #[test]
