@@ -1,10 +1,11 @@
 """Time pyfuzzylite 8.0.6 on each of its own example engines.
 
-Usage: python pyfuzzylite_examples_bench.py SECONDS
+Usage: python pyfuzzylite_examples_bench.py SECONDS [DIR]
 
-For every examples/**/*.fll with an .fld, evaluates the .fld's input rows
-one call at a time (as fuzzyface fll bench does) for about SECONDS, and
-prints `name evaluations/s`, one line per example.
+For every examples/**/*.fll with an .fld (or every *.fll in DIR, with its
+.fld beside it), evaluates the .fld's input rows one call at a time (as
+fuzzyface fll bench does) for about SECONDS, and prints `name
+evaluations/s`, one line per engine.
 """
 
 import glob
@@ -17,7 +18,7 @@ import fuzzylite as fl
 
 def main():
     seconds = float(sys.argv[1])
-    base = os.path.join(os.path.dirname(fl.__file__), "examples")
+    base = sys.argv[2] if len(sys.argv) > 2 else os.path.join(os.path.dirname(fl.__file__), "examples")
     for path in sorted(glob.glob(os.path.join(base, "**", "*.fll"), recursive=True)):
         engine = fl.FllImporter().from_string(open(path).read())
         n = len(engine.input_variables)
