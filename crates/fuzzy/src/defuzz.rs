@@ -187,6 +187,29 @@ pub(crate) fn defuzzify(d: Defuzzifier, f: &Fuzzy, s: &mut DefuzzScratch) -> f64
         {
             exact_centroid(f, s)
         }
+        // Samples where no activated term is non-zero add exact zeros to
+        // both sums: a piecewise-linear set is sampled over its support
+        // only, with the same result bit for bit.
+        Defuzzifier::Centroid(Integration::Sampled(n)) if f.piecewise_linear => {
+            let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+            for (p, _) in f.polylines.iter().zip(f.alpha).filter(|t| *t.1 > 0.0) {
+                if let (Some(a), Some(b)) = (p.first(), p.last()) {
+                    lo = lo.min(a.0);
+                    hi = hi.max(b.0);
+                }
+            }
+            let r = Range {
+                min: f.min,
+                max: f.max,
+            };
+            let dx = (r.max - r.min) / n as f64;
+            let first = ((lo - r.min) / dx - 1.5).floor().max(0.0);
+            let last = ((hi - r.min) / dx + 0.5).ceil().min(n as f64 - 1.0);
+            if !(first <= last) {
+                return f64::NAN;
+            }
+            centroid_over(&|x| f.membership(x), r, dx, first as u32, last as u32)
+        }
         _ => sampled(d, &|x| f.membership(x), f.min, f.max, s),
     }
 }
@@ -227,9 +250,13 @@ fn midpoint(min: f64, i: u32, dx: f64) -> f64 {
 }
 
 fn sampled_centroid(mu: &impl Fn(f64) -> f64, r: Range, n: u32) -> f64 {
-    let dx = (r.max - r.min) / n as f64;
+    centroid_over(mu, r, (r.max - r.min) / n as f64, 0, n - 1)
+}
+
+/// The midpoint-rule centroid over samples `first..=last` of step `dx`.
+fn centroid_over(mu: &impl Fn(f64) -> f64, r: Range, dx: f64, first: u32, last: u32) -> f64 {
     let (mut area, mut moment) = (0.0, 0.0);
-    for i in 0..n {
+    for i in first..=last {
         let x = midpoint(r.min, i, dx);
         let y = mu(x);
         area += y;
