@@ -205,7 +205,7 @@ pub(crate) fn defuzzify(d: Defuzzifier, f: &Fuzzy, s: &mut DefuzzScratch) -> f64
             let dx = (r.max - r.min) / n as f64;
             let first = ((lo - r.min) / dx - 1.5).floor().max(0.0);
             let last = ((hi - r.min) / dx + 0.5).ceil().min(n as f64 - 1.0);
-            if !(first <= last) {
+            if first.is_nan() || last.is_nan() || first > last {
                 return f64::NAN;
             }
             centroid_over(&|x| f.membership(x), r, dx, first as u32, last as u32)
