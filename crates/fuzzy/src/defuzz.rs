@@ -249,13 +249,9 @@ fn midpoint(min: f64, i: u32, dx: f64) -> f64 {
 }
 
 fn sampled_centroid(mu: &impl Fn(f64) -> f64, r: Range, n: u32) -> f64 {
-    centroid_over(mu, r, (r.max - r.min) / n as f64, 0, n - 1)
-}
-
-/// The midpoint-rule centroid over samples `first..=last` of step `dx`.
-fn centroid_over(mu: &impl Fn(f64) -> f64, r: Range, dx: f64, first: u32, last: u32) -> f64 {
+    let dx = (r.max - r.min) / n as f64;
     let (mut area, mut moment) = (0.0, 0.0);
-    for i in first..=last {
+    for i in 0..n {
         let x = midpoint(r.min, i, dx);
         let y = mu(x);
         area += y;
