@@ -23,10 +23,12 @@
 mod clip;
 mod midpoint;
 mod overlap;
+mod table;
 
 use midpoint::{sample_on_knot, MidpointSums};
 
 pub(crate) use overlap::Overlaps;
+pub(crate) use table::SampleTable;
 
 use crate::rule::TNorm;
 use crate::term::Term;
@@ -162,6 +164,9 @@ pub(crate) struct Fuzzy<'a> {
     /// The term set's pairwise minima, for the inclusion–exclusion
     /// shortcut of the exact centroid (see [`overlap`]).
     pub overlaps: Option<&'a Overlaps>,
+    /// The terms at the sampled defuzzifier's midpoints, when they depend
+    /// on `x` alone (see [`table`]).
+    pub table: Option<&'a SampleTable>,
 }
 
 impl Fuzzy<'_> {
@@ -209,7 +214,13 @@ pub(crate) fn defuzzify(d: Defuzzifier, f: &Fuzzy, s: &mut DefuzzScratch) -> f64
             exact_envelope(f, s, &mut sums);
             sums.moment / sums.area
         }
-        _ => sampled(d, &|x| f.membership(x), f.min, f.max, s),
+        _ => match f.table {
+            Some(t) if t.resolution() == samples_read(d) => {
+                t.envelope(f.alpha, f.implication, &mut s.samples);
+                from_samples(d, t, f.min, f.max, s)
+            }
+            _ => sampled(d, &|x| f.membership(x), f.min, f.max, s),
+        },
     }
 }
 
@@ -234,6 +245,37 @@ pub(crate) fn sampled(
         Defuzzifier::SmallestOfMaximum(n) => of_maximum(mu, r, n, s, Maxima::Smallest),
         Defuzzifier::LargestOfMaximum(n) => of_maximum(mu, r, n, s, Maxima::Largest),
         Defuzzifier::WeightedAverage(_) | Defuzzifier::WeightedSum(_) => f64::NAN,
+    }
+}
+
+/// A sampled defuzzifier over the aggregated set tabulated in
+/// `s.samples` at the midpoints `t.xs()` of `[min, max]`; the same numbers
+/// as [`sampled`] over the same set.
+pub(crate) fn from_samples(
+    d: Defuzzifier,
+    t: &SampleTable,
+    min: f64,
+    max: f64,
+    s: &DefuzzScratch,
+) -> f64 {
+    let r = Range { min, max };
+    let n = t.resolution();
+    match d {
+        Defuzzifier::Centroid(_) => table::centroid(t.xs(), &s.samples),
+        Defuzzifier::Bisector(_) => bisector_of(&s.samples, r, n),
+        Defuzzifier::MeanOfMaximum(_) => of_maximum_of(&s.samples, r, n, Maxima::Mean),
+        Defuzzifier::SmallestOfMaximum(_) => of_maximum_of(&s.samples, r, n, Maxima::Smallest),
+        Defuzzifier::LargestOfMaximum(_) => of_maximum_of(&s.samples, r, n, Maxima::Largest),
+        Defuzzifier::WeightedAverage(_) | Defuzzifier::WeightedSum(_) => f64::NAN,
+    }
+}
+
+/// The midpoints `d` reads when it samples (0 for the weighted ones); the
+/// exact centroid samples only where it cannot integrate.
+pub(crate) fn samples_read(d: Defuzzifier) -> u32 {
+    match d {
+        Defuzzifier::Centroid(Integration::Exact) => EXACT_FALLBACK_RESOLUTION,
+        _ => d.resolution(),
     }
 }
 
@@ -268,7 +310,11 @@ fn fill_samples(mu: &impl Fn(f64) -> f64, r: Range, n: u32, s: &mut DefuzzScratc
 
 fn bisector(mu: &impl Fn(f64) -> f64, r: Range, n: u32, s: &mut DefuzzScratch) -> f64 {
     fill_samples(mu, r, n, s);
-    let total: f64 = s.samples.iter().filter(|y| !y.is_nan()).sum();
+    bisector_of(&s.samples, r, n)
+}
+
+fn bisector_of(samples: &[f64], r: Range, n: u32) -> f64 {
+    let total: f64 = samples.iter().filter(|y| !y.is_nan()).sum();
     if total <= 0.0 {
         return f64::NAN;
     }
@@ -277,7 +323,7 @@ fn bisector(mu: &impl Fn(f64) -> f64, r: Range, n: u32, s: &mut DefuzzScratch) -
     let mut best = f64::INFINITY;
     let (mut sum_x, mut count) = (0.0, 0u32);
     let mut cum = 0.0;
-    for (i, y) in s.samples.iter().enumerate() {
+    for (i, y) in samples.iter().enumerate() {
         if !y.is_nan() {
             cum += y;
         }
@@ -310,13 +356,16 @@ fn of_maximum(
     which: Maxima,
 ) -> f64 {
     fill_samples(mu, r, n, s);
-    let top = s.samples.iter().copied().fold(0.0f64, f64::max);
+    of_maximum_of(&s.samples, r, n, which)
+}
+
+fn of_maximum_of(samples: &[f64], r: Range, n: u32, which: Maxima) -> f64 {
+    let top = samples.iter().copied().fold(0.0f64, f64::max);
     if top <= 0.0 {
         return f64::NAN;
     }
     let dx = (r.max - r.min) / n as f64;
-    let at_top = s
-        .samples
+    let at_top = samples
         .iter()
         .enumerate()
         .filter(|(_, &y)| y == top)

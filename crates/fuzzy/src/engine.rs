@@ -309,16 +309,25 @@ impl Engine {
         self.compiled = fast::Compiled::new(self);
     }
 
+    /// Whether output `o` is defuzzified by sampling its aggregated set
+    /// (`piecewise_linear`: whether its terms are).
+    fn samples(&self, o: usize, piecewise_linear: bool) -> bool {
+        match &self.general {
+            Some(plan) => plan.samples(self, o, piecewise_linear),
+            None => {
+                let imp = self.blocks[0].implication.unwrap_or(TNorm::Minimum);
+                let exact = matches!(imp, TNorm::Minimum | TNorm::AlgebraicProduct);
+                general::samples(self.outputs[o].defuzzifier, piecewise_linear && exact)
+            }
+        }
+    }
+
     /// Whether the engine has the classic form the fast path evaluates.
     fn fast_eligible(&self) -> bool {
         let [block] = self.blocks.as_slice() else {
             return false;
         };
-        let context_free = |terms: &[crate::Term]| {
-            terms
-                .iter()
-                .all(|t| !matches!(t.shape, Shape::Linear { .. } | Shape::Function(_)))
-        };
+        let context_free = |terms: &[crate::Term]| terms.iter().all(|t| !t.shape.reads_variables());
         let mut antecedents_ok = true;
         for r in &block.rules {
             r.antecedent.visit(&mut |var, term, hedges| {

@@ -424,6 +424,19 @@ impl Formula {
         &self.text
     }
 
+    /// Whether the formula reads a variable (bound or not), not `x` alone.
+    pub fn reads_variables(&self) -> bool {
+        fn walk(n: &Node) -> bool {
+            match n {
+                Node::Name(_) | Node::Var(_) => true,
+                Node::Unary(_, a) => walk(a),
+                Node::Binary(_, a, b) => walk(a) || walk(b),
+                Node::Const(_) | Node::X => false,
+            }
+        }
+        walk(&self.root)
+    }
+
     /// The variable names the formula reads (not `x`).
     pub fn names(&self) -> Vec<String> {
         fn walk(n: &Node, out: &mut Vec<String>) {

@@ -5,7 +5,7 @@
 //! activated terms.
 
 use super::{Engine, Scratch};
-use crate::defuzz::{defuzzify, DefuzzScratch, Fuzzy, Overlaps};
+use crate::defuzz::{defuzzify, samples_read, DefuzzScratch, Fuzzy, Overlaps, SampleTable};
 use crate::rule::{Expr, Hedge, TNorm, Var};
 use crate::variable::OutputVariable;
 
@@ -24,6 +24,9 @@ pub(super) struct Compiled {
     /// linear sets only).
     pub overlaps: Vec<Option<usize>>,
     pub overlap_tables: Vec<Overlaps>,
+    /// Per output, its terms at the midpoints its defuzzifier samples, when
+    /// it samples and the terms depend on `x` alone.
+    pub tables: Vec<Option<SampleTable>>,
     /// Outputs whose conclusions and definitions are identical share a
     /// result: `leader[o]` is the output computed for `o`.
     pub leader: Vec<usize>,
@@ -75,6 +78,15 @@ impl Compiled {
             c.polylines.push(polys);
         }
         c.total_terms = offset;
+        c.tables = (0..n_out)
+            .map(|o| {
+                let v = &engine.outputs[o];
+                engine
+                    .samples(o, c.piecewise_linear[o])
+                    .then(|| SampleTable::new(&v.terms, v.min, v.max, samples_read(v.defuzzifier)))
+                    .flatten()
+            })
+            .collect();
         if engine.general.is_some() {
             c.max_samples = c.max_samples.max(crate::EXACT_FALLBACK_RESOLUTION as usize);
             c.leader = (0..n_out).collect();
@@ -228,6 +240,7 @@ impl Engine {
             min: var.min,
             max: var.max,
             overlaps: c.overlaps[o].map(|t| &c.overlap_tables[t]),
+            table: c.tables[o].as_ref(),
         }
     }
 

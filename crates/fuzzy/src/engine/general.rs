@@ -1,9 +1,11 @@
 //! The general path: fuzzylite's processing order, step by step (see the
 //! module docs of [`super`]), for engines the fast path does not cover.
 
+mod program;
+
 use super::{validate, Engine, Scratch};
-use crate::defuzz::{defuzzify, sampled, Fuzzy, Weighted};
-use crate::rule::{Activation, Expr, Hedge, Rule, RuleBlock, SNorm, TNorm, Var};
+use crate::defuzz::{defuzzify, from_samples, sampled, samples_read, Fuzzy, Weighted};
+use crate::rule::{Activation, Hedge, Rule, RuleBlock, SNorm, TNorm, Var};
 use crate::term::Term;
 use crate::Defuzzifier;
 
@@ -11,6 +13,7 @@ use crate::Defuzzifier;
 #[derive(Debug, Clone)]
 pub(super) struct Plan {
     outputs: Vec<OutPlan>,
+    programs: program::Programs,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -42,6 +45,11 @@ pub(super) struct State {
     degrees: Vec<f64>,
     order: Vec<(f64, usize)>,
     grouped: Vec<(usize, f64)>,
+    /// Per term, its index in `grouped` (`u32::MAX`: none yet).
+    group_of: Vec<u32>,
+    /// The cached input propositions (see [`program`]).
+    props: Vec<f64>,
+    stack: Vec<f64>,
 }
 
 impl Plan {
@@ -68,12 +76,7 @@ impl Plan {
                     let mut imps = engine.implications_of(o);
                     let first = imps.next().flatten();
                     let single = imps.all(|i| i == first);
-                    let context_free = v.terms.iter().all(|t| {
-                        !matches!(
-                            t.shape,
-                            crate::Shape::Linear { .. } | crate::Shape::Function(_)
-                        )
-                    });
+                    let context_free = v.terms.iter().all(|t| !t.shape.reads_variables());
                     match first {
                         Some(imp @ (TNorm::Minimum | TNorm::AlgebraicProduct))
                             if single && context_free && v.aggregation == Some(SNorm::Maximum) =>
@@ -85,7 +88,19 @@ impl Plan {
                 }
             })
             .collect();
-        Plan { outputs }
+        Plan {
+            outputs,
+            programs: program::Programs::new(engine),
+        }
+    }
+
+    /// Whether output `o` is defuzzified by sampling its aggregated set.
+    pub fn samples(&self, engine: &Engine, o: usize, piecewise_linear: bool) -> bool {
+        match self.outputs[o] {
+            OutPlan::Alpha(_) => samples(engine.outputs[o].defuzzifier, piecewise_linear),
+            OutPlan::Sampled => true,
+            OutPlan::Weighted { .. } => false,
+        }
     }
 
     pub fn state(&self, engine: &Engine) -> State {
@@ -108,11 +123,14 @@ impl Plan {
             degrees: Vec::with_capacity(most_rules.unwrap_or(0)),
             order: Vec::with_capacity(most_rules.unwrap_or(0)),
             grouped: Vec::with_capacity(most_terms.unwrap_or(0)),
+            group_of: vec![u32::MAX; most_terms.unwrap_or(0)],
+            props: vec![0.0; self.programs.props()],
+            stack: Vec::with_capacity(self.programs.depth),
         }
     }
 
     pub fn fits(&self, s: &State) -> bool {
-        s.activated.len() == self.outputs.len()
+        s.activated.len() == self.outputs.len() && s.props.len() == self.programs.props()
     }
 
     pub fn evaluate(&self, engine: &Engine, inputs: &[f64], outputs: &mut [f64], s: &mut Scratch) {
@@ -129,8 +147,9 @@ impl Plan {
             for a in &mut st.activated {
                 a.clear();
             }
-            for block in engine.blocks.iter().filter(|b| b.enabled) {
-                engine.run_block(block, st);
+            self.programs.fill(engine, &st.values, &mut st.props);
+            for (b, block) in engine.blocks.iter().enumerate().filter(|(_, b)| b.enabled) {
+                engine.run_block(self, b, block, st);
             }
         }
         for (o, var) in engine.outputs.iter().enumerate() {
@@ -182,12 +201,24 @@ impl Plan {
                     max: var.max,
                     overlaps: engine.compiled.overlaps[o]
                         .map(|t| &engine.compiled.overlap_tables[t]),
+                    table: engine.compiled.tables[o].as_ref(),
                 };
                 defuzzify(var.defuzzifier, &fuzzy, &mut s.defuzz)
             }
             OutPlan::Sampled => {
                 let (values, terms) = (&st.values, &var.terms);
                 let agg = var.aggregation.unwrap_or(SNorm::Maximum);
+                let table = engine.compiled.tables[o].as_ref();
+                if let Some(t) = table.filter(|t| t.resolution() == samples_read(var.defuzzifier)) {
+                    let ys = &mut s.defuzz.samples;
+                    ys.clear();
+                    ys.resize(t.resolution() as usize, 0.0);
+                    for a in acts {
+                        let imp = a.implication.unwrap_or_default();
+                        t.accumulate(a.term, a.degree, imp, agg, ys);
+                    }
+                    return from_samples(var.defuzzifier, t, var.min, var.max, &s.defuzz);
+                }
                 let mu = |x: f64| {
                     let mut y = 0.0;
                     for a in acts {
@@ -205,11 +236,22 @@ impl Plan {
                 }
                 let agg = var.aggregation.unwrap_or(SNorm::UnboundedSum);
                 st.grouped.clear();
+                // Each term's place in `grouped`, in order of first
+                // activation; reset below for the terms seen.
                 for a in acts {
-                    match st.grouped.iter_mut().find(|g| g.0 == a.term) {
-                        Some(g) => g.1 = agg.apply(g.1, a.degree),
-                        None => st.grouped.push((a.term, a.degree)),
+                    match st.group_of[a.term] {
+                        u32::MAX => {
+                            st.group_of[a.term] = st.grouped.len() as u32;
+                            st.grouped.push((a.term, a.degree));
+                        }
+                        g => {
+                            let g = &mut st.grouped[g as usize];
+                            g.1 = agg.apply(g.1, a.degree);
+                        }
                     }
+                }
+                for &(t, _) in &st.grouped {
+                    st.group_of[t] = u32::MAX;
                 }
                 let (mut ws, mut w) = (0.0, 0.0);
                 for &(t, d) in &st.grouped {
@@ -232,6 +274,13 @@ impl Plan {
     }
 }
 
+/// Whether `d` samples a set of terms integrated under maximum aggregation
+/// and minimum or product implication (the exact centroid and the
+/// `Centroid N` of piecewise-linear terms are summed in closed form).
+pub(super) fn samples(d: Defuzzifier, piecewise_linear: bool) -> bool {
+    d.is_integral() && !(piecewise_linear && matches!(d, Defuzzifier::Centroid(_)))
+}
+
 /// fuzzylite's clean-up of a degree: NaN and -inf are 0, +inf is 1.
 fn clean(d: f64) -> f64 {
     if d.is_nan() || d == f64::NEG_INFINITY {
@@ -245,12 +294,12 @@ fn clean(d: f64) -> f64 {
 
 impl Engine {
     /// Activates and triggers one block's rules by its activation method.
-    fn run_block(&self, block: &RuleBlock, st: &mut State) {
+    fn run_block(&self, plan: &Plan, b: usize, block: &RuleBlock, st: &mut State) {
         let rules = &block.rules;
         match block.activation {
             Activation::General => {
-                for r in rules {
-                    let d = self.rule_degree(r, block, st);
+                for (i, r) in rules.iter().enumerate() {
+                    let d = self.rule_degree(plan, b, i, block, st);
                     self.trigger(r, d, block.implication, st);
                 }
             }
@@ -265,8 +314,9 @@ impl Engine {
                 let backwards = matches!(block.activation, Activation::Last { .. });
                 let mut count = 0;
                 for k in 0..rules.len() {
-                    let r = &rules[if backwards { rules.len() - 1 - k } else { k }];
-                    let d = self.rule_degree(r, block, st);
+                    let i = if backwards { rules.len() - 1 - k } else { k };
+                    let r = &rules[i];
+                    let d = self.rule_degree(plan, b, i, block, st);
                     if count < n && d > 0.0 && d >= threshold {
                         self.trigger(r, d, block.implication, st);
                         count += 1;
@@ -275,8 +325,8 @@ impl Engine {
             }
             Activation::Highest { rules: n } | Activation::Lowest { rules: n } => {
                 st.order.clear();
-                for (i, r) in rules.iter().enumerate() {
-                    let d = self.rule_degree(r, block, st);
+                for i in 0..rules.len() {
+                    let d = self.rule_degree(plan, b, i, block, st);
                     if d > 0.0 {
                         st.order.push((d, i));
                     }
@@ -298,8 +348,8 @@ impl Engine {
             Activation::Proportional => {
                 st.degrees.clear();
                 let mut total = 0.0;
-                for r in rules {
-                    let d = self.rule_degree(r, block, st);
+                for i in 0..rules.len() {
+                    let d = self.rule_degree(plan, b, i, block, st);
                     st.degrees.push(d);
                     if d > 0.0 {
                         total += d;
@@ -316,8 +366,8 @@ impl Engine {
                 comparator,
                 threshold,
             } => {
-                for r in rules {
-                    let d = self.rule_degree(r, block, st);
+                for (i, r) in rules.iter().enumerate() {
+                    let d = self.rule_degree(plan, b, i, block, st);
                     if comparator.holds(d, threshold) {
                         self.trigger(r, d, block.implication, st);
                     }
@@ -326,56 +376,70 @@ impl Engine {
         }
     }
 
-    fn rule_degree(&self, r: &Rule, block: &RuleBlock, st: &State) -> f64 {
-        r.weight * self.expr_degree(&r.antecedent, block, st)
+    #[inline(always)]
+    fn rule_degree(
+        &self,
+        plan: &Plan,
+        b: usize,
+        i: usize,
+        block: &RuleBlock,
+        st: &mut State,
+    ) -> f64 {
+        block.rules[i].weight * plan.programs.degree(self, b, i, block, st)
     }
 
-    fn expr_degree(&self, e: &Expr, block: &RuleBlock, st: &State) -> f64 {
-        match e {
-            Expr::Is { var, term, hedges } => {
-                let enabled = match *var {
-                    Var::Input(i) => self.inputs[i].enabled,
-                    Var::Output(o) => self.outputs[o].enabled,
-                };
-                if !enabled {
-                    return 0.0;
-                }
-                if hedges.last() == Some(&Hedge::Any) {
-                    return Hedge::apply_all(hedges, f64::NAN);
-                }
-                let t = term.unwrap_or(0);
-                let mu = match *var {
-                    Var::Input(i) => {
-                        let ni = self.inputs.len();
-                        self.inputs[i].terms[t].membership_in(
-                            st.values[i],
-                            &st.values[..ni],
-                            &st.values,
-                        )
-                    }
-                    Var::Output(o) => {
-                        let agg = self.outputs[o].aggregation.unwrap_or(SNorm::UnboundedSum);
-                        let mut degree: Option<f64> = None;
-                        for a in st.activated[o].iter().filter(|a| a.term == t) {
-                            degree = Some(degree.map_or(a.degree, |d| agg.apply(d, a.degree)));
-                        }
-                        degree.unwrap_or(0.0)
-                    }
-                };
-                Hedge::apply_all(hedges, mu)
-            }
-            Expr::And(a, b) => block.conjunction.unwrap_or_default().apply(
-                self.expr_degree(a, block, st),
-                self.expr_degree(b, block, st),
-            ),
-            Expr::Or(a, b) => block.disjunction.unwrap_or_default().apply(
-                self.expr_degree(a, block, st),
-                self.expr_degree(b, block, st),
-            ),
+    /// The degree of a proposition on input `i` whose term (if any) reads
+    /// `x` alone.
+    fn input_degree(&self, i: usize, term: Option<usize>, hedges: &[Hedge], values: &[f64]) -> f64 {
+        if !self.inputs[i].enabled {
+            return 0.0;
         }
+        if hedges.last() == Some(&Hedge::Any) {
+            return Hedge::apply_all(hedges, f64::NAN);
+        }
+        let mu = self.inputs[i].terms[term.unwrap_or(0)].membership(values[i]);
+        Hedge::apply_all(hedges, mu)
+    }
+
+    /// The degree of `var is hedges term` now.
+    fn is_degree(
+        &self,
+        var: Var,
+        term: Option<usize>,
+        hedges: &[Hedge],
+        values: &[f64],
+        activated: &[Vec<Activated>],
+    ) -> f64 {
+        let enabled = match var {
+            Var::Input(i) => self.inputs[i].enabled,
+            Var::Output(o) => self.outputs[o].enabled,
+        };
+        if !enabled {
+            return 0.0;
+        }
+        if hedges.last() == Some(&Hedge::Any) {
+            return Hedge::apply_all(hedges, f64::NAN);
+        }
+        let t = term.unwrap_or(0);
+        let mu = match var {
+            Var::Input(i) => {
+                let ni = self.inputs.len();
+                self.inputs[i].terms[t].membership_in(values[i], &values[..ni], values)
+            }
+            Var::Output(o) => {
+                let agg = self.outputs[o].aggregation.unwrap_or(SNorm::UnboundedSum);
+                let mut degree: Option<f64> = None;
+                for a in activated[o].iter().filter(|a| a.term == t) {
+                    degree = Some(degree.map_or(a.degree, |d| agg.apply(d, a.degree)));
+                }
+                degree.unwrap_or(0.0)
+            }
+        };
+        Hedge::apply_all(hedges, mu)
     }
 
     /// Adds the rule's conclusions to their outputs' activated terms.
+    #[inline(always)]
     fn trigger(&self, r: &Rule, degree: f64, implication: Option<TNorm>, st: &mut State) {
         if !r.enabled || degree < self.tolerance {
             return;

@@ -360,6 +360,16 @@ impl Shape {
         }
     }
 
+    /// Whether the membership reads the engine's variables, not `x` alone
+    /// (`Linear`, and a `Function` that names a variable).
+    pub fn reads_variables(&self) -> bool {
+        match self {
+            Shape::Linear { .. } => true,
+            Shape::Function(f) => f.reads_variables(),
+            _ => false,
+        }
+    }
+
     /// Whether the shape takes a height (all but Constant, Linear and
     /// Function, whose values are not degrees).
     pub fn has_height(&self) -> bool {

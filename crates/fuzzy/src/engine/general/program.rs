@@ -1,0 +1,213 @@
+//! The general path's antecedents, compiled once per engine.
+//!
+//! A proposition on an input (`service is very good`) has a degree that
+//! depends on that input alone, unless its term reads the engine's
+//! variables (`Linear`, a `Function` naming one). fuzzylite computes it
+//! each time a rule meets it; here each distinct one is computed once per
+//! evaluation, before any block runs, and every rule reads it from a slot.
+//! The antecedent trees become postfix programs over those slots, folded
+//! in the trees' order, so the degrees are the same to the bit.
+//! Propositions on outputs (chaining) and on terms that read variables are
+//! computed when met, as before.
+
+use super::State;
+use crate::engine::Engine;
+use crate::rule::{Expr, Hedge, RuleBlock, Var};
+
+#[derive(Debug, Clone, Copy)]
+enum Op {
+    /// Push the cached proposition `k`.
+    Prop(u32),
+    /// Push the degree of `Programs::others[k]`, computed now.
+    Other(u32),
+    And,
+    Or,
+}
+
+/// How a rule's degree is read.
+#[derive(Debug, Clone, Copy)]
+enum Form {
+    /// `((p1 and p2) and p3) ...` (or all `or`) over cached propositions:
+    /// `chains[start..end]`, folded left to right.
+    Chain { and: bool, start: u32, end: u32 },
+    /// Anything else: `ops[start..end]`.
+    Program { start: u32, end: u32 },
+}
+
+#[derive(Debug, Clone)]
+pub(super) struct Programs {
+    /// The cached propositions: (input, term, hedges).
+    props: Vec<(usize, Option<usize>, Vec<Hedge>)>,
+    /// The propositions computed when met: (variable, term, hedges).
+    others: Vec<(Var, Option<usize>, Vec<Hedge>)>,
+    ops: Vec<Op>,
+    /// Per block, per rule: how its degree is read.
+    rules: Vec<Vec<Form>>,
+    /// The slots of the `Form::Chain` rules.
+    chains: Vec<u32>,
+    /// The deepest stack a program needs.
+    pub depth: usize,
+}
+
+impl Programs {
+    pub fn new(engine: &Engine) -> Programs {
+        let mut p = Programs {
+            props: Vec::new(),
+            others: Vec::new(),
+            ops: Vec::new(),
+            rules: Vec::new(),
+            chains: Vec::new(),
+            depth: 0,
+        };
+        for block in &engine.blocks {
+            let mut forms = Vec::with_capacity(block.rules.len());
+            for r in &block.rules {
+                let start = p.ops.len() as u32;
+                let depth = p.compile(engine, &r.antecedent);
+                p.depth = p.depth.max(depth);
+                let end = p.ops.len() as u32;
+                forms.push(p.chain(start, end).unwrap_or(Form::Program { start, end }));
+            }
+            p.rules.push(forms);
+        }
+        p
+    }
+
+    /// `ops[start..end]` as a chain, if it is `Prop Prop op Prop op ...`
+    /// with one connective (or a single `Prop`).
+    fn chain(&mut self, start: u32, end: u32) -> Option<Form> {
+        let ops = &self.ops[start as usize..end as usize];
+        let and = !matches!(ops.get(2), Some(Op::Or));
+        let mut slots = Vec::new();
+        for (i, op) in ops.iter().enumerate() {
+            match (i, *op) {
+                (0, Op::Prop(k)) => slots.push(k),
+                (i, Op::Prop(k)) if i % 2 == 1 => slots.push(k),
+                (i, Op::And) if i % 2 == 0 && and => {}
+                (i, Op::Or) if i % 2 == 0 && !and => {}
+                _ => return None,
+            }
+        }
+        if ops.len().is_multiple_of(2) {
+            return None;
+        }
+        let start = self.chains.len() as u32;
+        self.chains.extend(slots);
+        Some(Form::Chain {
+            and,
+            start,
+            end: self.chains.len() as u32,
+        })
+    }
+
+    /// Appends `e`'s program; returns the stack depth it needs.
+    fn compile(&mut self, engine: &Engine, e: &Expr) -> usize {
+        match e {
+            Expr::Is { var, term, hedges } => {
+                let cacheable = match *var {
+                    Var::Input(i) => {
+                        !engine.inputs[i].enabled
+                            || hedges.last() == Some(&Hedge::Any)
+                            || term
+                                .is_some_and(|t| !engine.inputs[i].terms[t].shape.reads_variables())
+                    }
+                    Var::Output(_) => false,
+                };
+                let op = match *var {
+                    Var::Input(i) if cacheable => {
+                        let key = (i, *term, hedges.clone());
+                        let k = match self.props.iter().position(|p| *p == key) {
+                            Some(k) => k,
+                            None => {
+                                self.props.push(key);
+                                self.props.len() - 1
+                            }
+                        };
+                        Op::Prop(k as u32)
+                    }
+                    _ => {
+                        self.others.push((*var, *term, hedges.clone()));
+                        Op::Other((self.others.len() - 1) as u32)
+                    }
+                };
+                self.ops.push(op);
+                1
+            }
+            Expr::And(a, b) | Expr::Or(a, b) => {
+                let da = self.compile(engine, a);
+                let db = self.compile(engine, b);
+                self.ops.push(if matches!(e, Expr::And(..)) {
+                    Op::And
+                } else {
+                    Op::Or
+                });
+                da.max(db + 1)
+            }
+        }
+    }
+
+    pub fn props(&self) -> usize {
+        self.props.len()
+    }
+
+    /// Computes every cached proposition from the input values.
+    pub fn fill(&self, engine: &Engine, values: &[f64], out: &mut [f64]) {
+        for ((i, term, hedges), slot) in self.props.iter().zip(out) {
+            *slot = engine.input_degree(*i, *term, hedges, values);
+        }
+    }
+
+    /// The degree of rule `r` of block `b` (before its weight).
+    #[inline(always)]
+    pub fn degree(
+        &self,
+        engine: &Engine,
+        b: usize,
+        r: usize,
+        block: &RuleBlock,
+        st: &mut State,
+    ) -> f64 {
+        let conj = block.conjunction.unwrap_or_default();
+        let disj = block.disjunction.unwrap_or_default();
+        let (start, end) = match self.rules[b][r] {
+            Form::Chain { and, start, end } => {
+                let slots = &self.chains[start as usize..end as usize];
+                let props = &st.props;
+                let mut d = props[slots[0] as usize];
+                for &k in &slots[1..] {
+                    let y = props[k as usize];
+                    d = if and {
+                        conj.apply(d, y)
+                    } else {
+                        disj.apply(d, y)
+                    };
+                }
+                return d;
+            }
+            Form::Program { start, end } => (start, end),
+        };
+        let ops = &self.ops[start as usize..end as usize];
+        let stack = &mut st.stack;
+        stack.clear();
+        for op in ops {
+            match *op {
+                Op::Prop(k) => stack.push(st.props[k as usize]),
+                Op::Other(k) => {
+                    let (var, term, hedges) = &self.others[k as usize];
+                    stack.push(engine.is_degree(*var, *term, hedges, &st.values, &st.activated));
+                }
+                Op::And | Op::Or => {
+                    // Two operands are on the stack by construction.
+                    let y = stack.pop().unwrap_or(f64::NAN);
+                    let x = stack.pop().unwrap_or(f64::NAN);
+                    stack.push(if matches!(op, Op::And) {
+                        conj.apply(x, y)
+                    } else {
+                        disj.apply(x, y)
+                    });
+                }
+            }
+        }
+        stack.pop().unwrap_or(f64::NAN)
+    }
+}
