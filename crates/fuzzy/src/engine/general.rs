@@ -44,9 +44,13 @@ pub(super) struct State {
     activated: Vec<Vec<Activated>>,
     degrees: Vec<f64>,
     order: Vec<(f64, usize)>,
-    grouped: Vec<(usize, f64)>,
-    /// Per term, its index in `grouped` (`u32::MAX`: none yet).
-    group_of: Vec<u32>,
+    /// Per weighted output, its activated terms grouped as they trigger:
+    /// (term, degrees combined by the output's aggregation), in order of
+    /// first activation. Weighted outputs keep nothing in `activated`.
+    grouped: Vec<Vec<(usize, f64)>>,
+    /// Per weighted output, per term: its index in `grouped` (`u32::MAX`:
+    /// not activated).
+    group_of: Vec<Vec<u32>>,
     /// The cached input propositions (see [`program`]).
     props: Vec<f64>,
     stack: Vec<f64>,
@@ -114,7 +118,6 @@ impl Plan {
                 .count()
         };
         let most_rules = engine.blocks.iter().map(|b| b.rules.len()).max();
-        let most_terms = engine.outputs.iter().map(|v| v.terms.len()).max();
         State {
             values: vec![f64::NAN; engine.inputs.len() + engine.outputs.len()],
             activated: (0..engine.outputs.len())
@@ -122,8 +125,14 @@ impl Plan {
                 .collect(),
             degrees: Vec::with_capacity(most_rules.unwrap_or(0)),
             order: Vec::with_capacity(most_rules.unwrap_or(0)),
-            grouped: Vec::with_capacity(most_terms.unwrap_or(0)),
-            group_of: vec![u32::MAX; most_terms.unwrap_or(0)],
+            grouped: (0..engine.outputs.len())
+                .map(|o| Vec::with_capacity(engine.outputs[o].terms.len()))
+                .collect(),
+            group_of: engine
+                .outputs
+                .iter()
+                .map(|v| vec![u32::MAX; v.terms.len()])
+                .collect(),
             props: vec![0.0; self.programs.props()],
             stack: Vec::with_capacity(self.programs.depth),
         }
@@ -146,6 +155,12 @@ impl Plan {
             }
             for a in &mut st.activated {
                 a.clear();
+            }
+            for (g, of) in st.grouped.iter_mut().zip(&mut st.group_of) {
+                for &(t, _) in g.iter() {
+                    of[t] = u32::MAX;
+                }
+                g.clear();
             }
             self.programs.fill(engine, &st.values, &mut st.props);
             for (b, block) in engine.blocks.iter().enumerate().filter(|(_, b)| b.enabled) {
@@ -231,30 +246,12 @@ impl Plan {
                 sampled(var.defuzzifier, &mu, var.min, var.max, &mut s.defuzz)
             }
             OutPlan::Weighted { tsukamoto, sum } => {
-                if acts.is_empty() {
+                let grouped = &st.grouped[o];
+                if grouped.is_empty() {
                     return f64::NAN;
                 }
-                let agg = var.aggregation.unwrap_or(SNorm::UnboundedSum);
-                st.grouped.clear();
-                // Each term's place in `grouped`, in order of first
-                // activation; reset below for the terms seen.
-                for a in acts {
-                    match st.group_of[a.term] {
-                        u32::MAX => {
-                            st.group_of[a.term] = st.grouped.len() as u32;
-                            st.grouped.push((a.term, a.degree));
-                        }
-                        g => {
-                            let g = &mut st.grouped[g as usize];
-                            g.1 = agg.apply(g.1, a.degree);
-                        }
-                    }
-                }
-                for &(t, _) in &st.grouped {
-                    st.group_of[t] = u32::MAX;
-                }
                 let (mut ws, mut w) = (0.0, 0.0);
-                for &(t, d) in &st.grouped {
+                for &(t, d) in grouped {
                     let term: &Term = &var.terms[t];
                     let z = if tsukamoto {
                         term.shape.tsukamoto(d, term.height)
@@ -300,7 +297,7 @@ impl Engine {
             Activation::General => {
                 for (i, r) in rules.iter().enumerate() {
                     let d = self.rule_degree(plan, b, i, block, st);
-                    self.trigger(r, d, block.implication, st);
+                    self.trigger(plan, r, d, block.implication, st);
                 }
             }
             Activation::First {
@@ -318,7 +315,7 @@ impl Engine {
                     let r = &rules[i];
                     let d = self.rule_degree(plan, b, i, block, st);
                     if count < n && d > 0.0 && d >= threshold {
-                        self.trigger(r, d, block.implication, st);
+                        self.trigger(plan, r, d, block.implication, st);
                         count += 1;
                     }
                 }
@@ -342,7 +339,7 @@ impl Engine {
                 });
                 for k in 0..n.min(st.order.len()) {
                     let (d, i) = st.order[k];
-                    self.trigger(&rules[i], d, block.implication, st);
+                    self.trigger(plan, &rules[i], d, block.implication, st);
                 }
             }
             Activation::Proportional => {
@@ -358,7 +355,7 @@ impl Engine {
                 for (i, r) in rules.iter().enumerate() {
                     let d = st.degrees[i];
                     if d > 0.0 {
-                        self.trigger(r, d / total, block.implication, st);
+                        self.trigger(plan, r, d / total, block.implication, st);
                     }
                 }
             }
@@ -369,7 +366,7 @@ impl Engine {
                 for (i, r) in rules.iter().enumerate() {
                     let d = self.rule_degree(plan, b, i, block, st);
                     if comparator.holds(d, threshold) {
-                        self.trigger(r, d, block.implication, st);
+                        self.trigger(plan, r, d, block.implication, st);
                     }
                 }
             }
@@ -409,6 +406,7 @@ impl Engine {
         hedges: &[Hedge],
         values: &[f64],
         activated: &[Vec<Activated>],
+        grouped: &[Vec<(usize, f64)>],
     ) -> f64 {
         let enabled = match var {
             Var::Input(i) => self.inputs[i].enabled,
@@ -426,7 +424,9 @@ impl Engine {
                 let ni = self.inputs.len();
                 self.inputs[i].terms[t].membership_in(values[i], &values[..ni], values)
             }
-            Var::Output(o) => {
+            // A weighted output's terms are in `grouped`, already combined
+            // by its aggregation; any other's in `activated`.
+            Var::Output(o) if grouped[o].is_empty() => {
                 let agg = self.outputs[o].aggregation.unwrap_or(SNorm::UnboundedSum);
                 let mut degree: Option<f64> = None;
                 for a in activated[o].iter().filter(|a| a.term == t) {
@@ -434,27 +434,52 @@ impl Engine {
                 }
                 degree.unwrap_or(0.0)
             }
+            Var::Output(o) => grouped[o].iter().find(|g| g.0 == t).map_or(0.0, |g| g.1),
         };
         Hedge::apply_all(hedges, mu)
     }
 
     /// Adds the rule's conclusions to their outputs' activated terms.
     #[inline(always)]
-    fn trigger(&self, r: &Rule, degree: f64, implication: Option<TNorm>, st: &mut State) {
+    fn trigger(
+        &self,
+        plan: &Plan,
+        r: &Rule,
+        degree: f64,
+        implication: Option<TNorm>,
+        st: &mut State,
+    ) {
         if !r.enabled || degree < self.tolerance {
             return;
         }
         let mut degree = degree;
         for c in &r.consequents {
-            if !self.outputs[c.output].enabled {
+            let o = c.output;
+            if !self.outputs[o].enabled {
                 continue;
             }
             degree = Hedge::apply_all(&c.hedges, degree);
-            st.activated[c.output].push(Activated {
-                term: c.term,
-                degree: clean(degree),
-                implication,
-            });
+            let d = clean(degree);
+            if let OutPlan::Weighted { .. } = plan.outputs[o] {
+                // Grouped now, as the weighted defuzzifiers read them.
+                match st.group_of[o][c.term] {
+                    u32::MAX => {
+                        st.group_of[o][c.term] = st.grouped[o].len() as u32;
+                        st.grouped[o].push((c.term, d));
+                    }
+                    g => {
+                        let agg = self.outputs[o].aggregation.unwrap_or(SNorm::UnboundedSum);
+                        let g = &mut st.grouped[o][g as usize];
+                        g.1 = agg.apply(g.1, d);
+                    }
+                }
+            } else {
+                st.activated[o].push(Activated {
+                    term: c.term,
+                    degree: d,
+                    implication,
+                });
+            }
         }
     }
 }

@@ -194,7 +194,14 @@ impl Programs {
                 Op::Prop(k) => stack.push(st.props[k as usize]),
                 Op::Other(k) => {
                     let (var, term, hedges) = &self.others[k as usize];
-                    stack.push(engine.is_degree(*var, *term, hedges, &st.values, &st.activated));
+                    stack.push(engine.is_degree(
+                        *var,
+                        *term,
+                        hedges,
+                        &st.values,
+                        &st.activated,
+                        &st.grouped,
+                    ));
                 }
                 Op::And | Op::Or => {
                     // Two operands are on the stack by construction.
