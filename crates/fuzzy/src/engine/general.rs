@@ -5,7 +5,7 @@ mod program;
 
 use super::{validate, Engine, Scratch};
 use crate::defuzz::{defuzzify, from_samples, sampled, samples_read, Fuzzy, Weighted};
-use crate::rule::{Activation, Hedge, Rule, RuleBlock, SNorm, TNorm, Var};
+use crate::rule::{Activation, Hedge, RuleBlock, SNorm, TNorm, Var};
 use crate::term::Term;
 use crate::Defuzzifier;
 
@@ -58,7 +58,7 @@ pub(super) struct State {
 
 impl Plan {
     pub fn new(engine: &Engine) -> Plan {
-        let outputs = engine
+        let outputs: Vec<OutPlan> = engine
             .outputs
             .iter()
             .enumerate()
@@ -92,9 +92,13 @@ impl Plan {
                 }
             })
             .collect();
+        let weighted: Vec<bool> = outputs
+            .iter()
+            .map(|p| matches!(p, OutPlan::Weighted { .. }))
+            .collect();
         Plan {
+            programs: program::Programs::new(engine, &weighted),
             outputs,
-            programs: program::Programs::new(engine),
         }
     }
 
@@ -295,9 +299,9 @@ impl Engine {
         let rules = &block.rules;
         match block.activation {
             Activation::General => {
-                for (i, r) in rules.iter().enumerate() {
+                for i in 0..rules.len() {
                     let d = self.rule_degree(plan, b, i, block, st);
-                    self.trigger(plan, r, d, block.implication, st);
+                    self.trigger(plan, (b, i), d, block.implication, st);
                 }
             }
             Activation::First {
@@ -312,10 +316,9 @@ impl Engine {
                 let mut count = 0;
                 for k in 0..rules.len() {
                     let i = if backwards { rules.len() - 1 - k } else { k };
-                    let r = &rules[i];
                     let d = self.rule_degree(plan, b, i, block, st);
                     if count < n && d > 0.0 && d >= threshold {
-                        self.trigger(plan, r, d, block.implication, st);
+                        self.trigger(plan, (b, i), d, block.implication, st);
                         count += 1;
                     }
                 }
@@ -339,7 +342,7 @@ impl Engine {
                 });
                 for k in 0..n.min(st.order.len()) {
                     let (d, i) = st.order[k];
-                    self.trigger(plan, &rules[i], d, block.implication, st);
+                    self.trigger(plan, (b, i), d, block.implication, st);
                 }
             }
             Activation::Proportional => {
@@ -352,10 +355,10 @@ impl Engine {
                         total += d;
                     }
                 }
-                for (i, r) in rules.iter().enumerate() {
+                for i in 0..rules.len() {
                     let d = st.degrees[i];
                     if d > 0.0 {
-                        self.trigger(plan, r, d / total, block.implication, st);
+                        self.trigger(plan, (b, i), d / total, block.implication, st);
                     }
                 }
             }
@@ -363,10 +366,10 @@ impl Engine {
                 comparator,
                 threshold,
             } => {
-                for (i, r) in rules.iter().enumerate() {
+                for i in 0..rules.len() {
                     let d = self.rule_degree(plan, b, i, block, st);
                     if comparator.holds(d, threshold) {
-                        self.trigger(plan, r, d, block.implication, st);
+                        self.trigger(plan, (b, i), d, block.implication, st);
                     }
                 }
             }
@@ -382,7 +385,8 @@ impl Engine {
         block: &RuleBlock,
         st: &mut State,
     ) -> f64 {
-        block.rules[i].weight * plan.programs.degree(self, b, i, block, st)
+        let code = plan.programs.rule(b, i);
+        code.weight * plan.programs.degree(self, code, block, st)
     }
 
     /// The degree of a proposition on input `i` whose term (if any) reads
@@ -439,28 +443,29 @@ impl Engine {
         Hedge::apply_all(hedges, mu)
     }
 
-    /// Adds the rule's conclusions to their outputs' activated terms.
+    /// Adds rule `i` of block `b`'s conclusions to their outputs'
+    /// activated terms.
     #[inline(always)]
     fn trigger(
         &self,
         plan: &Plan,
-        r: &Rule,
+        (b, i): (usize, usize),
         degree: f64,
         implication: Option<TNorm>,
         st: &mut State,
     ) {
-        if !r.enabled || degree < self.tolerance {
+        let code = plan.programs.rule(b, i);
+        if !code.enabled || degree < self.tolerance {
             return;
         }
         let mut degree = degree;
-        for c in &r.consequents {
+        for c in plan.programs.conseqs(code) {
             let o = c.output;
-            if !self.outputs[o].enabled {
-                continue;
+            if !c.hedges.is_empty() {
+                degree = Hedge::apply_all(&c.hedges, degree);
             }
-            degree = Hedge::apply_all(&c.hedges, degree);
             let d = clean(degree);
-            if let OutPlan::Weighted { .. } = plan.outputs[o] {
+            if c.weighted {
                 // Grouped now, as the weighted defuzzifiers read them.
                 match st.group_of[o][c.term] {
                     u32::MAX => {

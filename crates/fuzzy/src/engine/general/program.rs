@@ -34,6 +34,27 @@ enum Form {
     Program { start: u32, end: u32 },
 }
 
+/// One conclusion of a rule, on an enabled output.
+#[derive(Debug, Clone)]
+pub(super) struct Conseq {
+    pub output: usize,
+    pub term: usize,
+    /// Whether the output is weighted (its activations are grouped as
+    /// they trigger).
+    pub weighted: bool,
+    pub hedges: Vec<Hedge>,
+}
+
+/// A rule, compiled.
+#[derive(Debug, Clone)]
+pub(super) struct RuleCode {
+    form: Form,
+    pub weight: f64,
+    pub enabled: bool,
+    /// Its conclusions on enabled outputs: `conseqs[start..end]`.
+    conseqs: (u32, u32),
+}
+
 #[derive(Debug, Clone)]
 pub(super) struct Programs {
     /// The cached propositions: (input, term, hedges).
@@ -41,8 +62,9 @@ pub(super) struct Programs {
     /// The propositions computed when met: (variable, term, hedges).
     others: Vec<(Var, Option<usize>, Vec<Hedge>)>,
     ops: Vec<Op>,
-    /// Per block, per rule: how its degree is read.
-    rules: Vec<Vec<Form>>,
+    /// Per block, per rule: how its degree is read, and what it concludes.
+    rules: Vec<Vec<RuleCode>>,
+    conseqs: Vec<Conseq>,
     /// The slots of the `Form::Chain` rules.
     chains: Vec<u32>,
     /// The deepest stack a program needs.
@@ -50,27 +72,60 @@ pub(super) struct Programs {
 }
 
 impl Programs {
-    pub fn new(engine: &Engine) -> Programs {
+    /// `weighted[o]`: whether output `o` has a weighted defuzzifier.
+    pub fn new(engine: &Engine, weighted: &[bool]) -> Programs {
         let mut p = Programs {
             props: Vec::new(),
             others: Vec::new(),
             ops: Vec::new(),
             rules: Vec::new(),
+            conseqs: Vec::new(),
             chains: Vec::new(),
             depth: 0,
         };
         for block in &engine.blocks {
-            let mut forms = Vec::with_capacity(block.rules.len());
+            let mut codes = Vec::with_capacity(block.rules.len());
             for r in &block.rules {
                 let start = p.ops.len() as u32;
                 let depth = p.compile(engine, &r.antecedent);
                 p.depth = p.depth.max(depth);
                 let end = p.ops.len() as u32;
-                forms.push(p.chain(start, end).unwrap_or(Form::Program { start, end }));
+                let form = p.chain(start, end).unwrap_or(Form::Program { start, end });
+                let first = p.conseqs.len() as u32;
+                // A disabled output takes no conclusion, and its hedges do
+                // not carry over to the next (fuzzylite skips it).
+                for c in r
+                    .consequents
+                    .iter()
+                    .filter(|c| engine.outputs[c.output].enabled)
+                {
+                    p.conseqs.push(Conseq {
+                        output: c.output,
+                        term: c.term,
+                        weighted: weighted[c.output],
+                        hedges: c.hedges.clone(),
+                    });
+                }
+                codes.push(RuleCode {
+                    form,
+                    weight: r.weight,
+                    enabled: r.enabled,
+                    conseqs: (first, p.conseqs.len() as u32),
+                });
             }
-            p.rules.push(forms);
+            p.rules.push(codes);
         }
         p
+    }
+
+    #[inline(always)]
+    pub fn rule(&self, b: usize, r: usize) -> &RuleCode {
+        &self.rules[b][r]
+    }
+
+    #[inline(always)]
+    pub fn conseqs(&self, code: &RuleCode) -> &[Conseq] {
+        &self.conseqs[code.conseqs.0 as usize..code.conseqs.1 as usize]
     }
 
     /// `ops[start..end]` as a chain, if it is `Prop Prop op Prop op ...`
@@ -157,19 +212,18 @@ impl Programs {
         }
     }
 
-    /// The degree of rule `r` of block `b` (before its weight).
+    /// The degree of a rule's antecedent (before its weight).
     #[inline(always)]
     pub fn degree(
         &self,
         engine: &Engine,
-        b: usize,
-        r: usize,
+        code: &RuleCode,
         block: &RuleBlock,
         st: &mut State,
     ) -> f64 {
         let conj = block.conjunction.unwrap_or_default();
         let disj = block.disjunction.unwrap_or_default();
-        let (start, end) = match self.rules[b][r] {
+        let (start, end) = match code.form {
             Form::Chain { and, start, end } => {
                 let slots = &self.chains[start as usize..end as usize];
                 let props = &st.props;
