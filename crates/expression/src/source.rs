@@ -34,7 +34,7 @@ impl std::error::Error for FileError {}
 impl FileError {
     /// A problem at `line:column` of `file` (line 0: the whole file), with
     /// no field.
-    pub(crate) fn new(
+    pub fn new(
         file: impl Into<String>,
         line: usize,
         column: usize,
@@ -50,7 +50,7 @@ impl FileError {
     }
 
     /// An error at byte `offset` of `text`.
-    pub(crate) fn at(
+    pub fn at(
         file: &str,
         text: &str,
         offset: usize,
@@ -68,7 +68,7 @@ impl FileError {
     }
 
     /// Reads `path`; returns its name for messages and its text.
-    pub(crate) fn read(path: &Path) -> Result<(String, String), FileError> {
+    pub fn read(path: &Path) -> Result<(String, String), FileError> {
         let file = path.display().to_string();
         match read_text(path) {
             Ok(text) => Ok((file, text)),

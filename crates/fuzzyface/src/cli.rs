@@ -53,6 +53,10 @@ pub enum Command {
     /// Any fuzzylite engine (FLL): evaluate rows from stdin, or time it.
     #[command(subcommand)]
     Fll(FllCommand),
+    /// Run the paper's recognition study (or your own): a questionnaire
+    /// in the browser, answers in SQLite, Table 4 from them.
+    #[command(subcommand)]
+    Study(StudyCommand),
 }
 
 /// The exit status of a command that stopped on an error: 2, as clap
@@ -88,6 +92,7 @@ pub fn run() -> ExitCode {
         Some(Command::Rules(cmd)) => rules(cmd),
         Some(Command::Examples(args)) => examples(&args),
         Some(Command::Fll(cmd)) => fll(&cmd),
+        Some(Command::Study(cmd)) => study(&cmd),
     };
     match result {
         Ok(code) => code,

@@ -13,4 +13,5 @@ pub mod paper;
 pub mod params;
 pub mod server;
 pub mod stdout;
+pub mod study;
 pub mod wire;

@@ -73,3 +73,52 @@ pub fn paper_examples() -> Vec<Example> {
     v.push(two(Emotion::Happiness, Emotion::Surprise));
     v
 }
+
+/// The expressions of the paper's Table 4, in its order.
+pub const TABLE4_LABELS: [&str; 7] = [
+    "neutral",
+    "sadness",
+    "happiness",
+    "anger",
+    "fear",
+    "disgust",
+    "surprise",
+];
+
+/// The paper's Table 4: how 20 people named the seven faces of Figure 5,
+/// in percent. `TABLE4[recognised][intended]`, both in
+/// [`TABLE4_LABELS`] order; each column sums to 100 (5% is one person).
+pub const TABLE4: [[u32; 7]; 7] = [
+    [95, 0, 0, 0, 0, 0, 5],
+    [0, 75, 0, 15, 5, 5, 0],
+    [0, 0, 100, 0, 0, 0, 0],
+    [5, 5, 0, 70, 10, 10, 0],
+    [0, 15, 0, 0, 80, 0, 5],
+    [0, 5, 0, 10, 5, 75, 5],
+    [0, 0, 0, 5, 0, 10, 85],
+];
+
+/// The paper's seven answers for the anger + disgust blend of Figure 7, in
+/// the order it lists them, with how many of its 20 people chose each.
+pub const FIGURE7_ANSWERS: [(&str, u32); 7] = [
+    ("sadness and disgust", 0),
+    ("anger and disgust", 11),
+    ("fear and anger", 0),
+    ("fear and sadness", 0),
+    ("sadness only", 3),
+    ("disgust only", 1),
+    ("anger only", 5),
+];
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn table4_columns_are_20_people() {
+        for c in 0..7 {
+            assert_eq!(TABLE4.iter().map(|r| r[c]).sum::<u32>(), 100, "column {c}");
+        }
+        assert_eq!(FIGURE7_ANSWERS.iter().map(|a| a.1).sum::<u32>(), 20);
+    }
+}

@@ -26,6 +26,7 @@ pub mod render;
 pub mod rules;
 pub mod serve;
 pub mod stream;
+pub mod study;
 
 pub use animate::*;
 pub use demo::*;
@@ -38,6 +39,7 @@ pub use render::*;
 pub use rules::*;
 pub use serve::*;
 pub use stream::{Protocol, StreamArgs};
+pub use study::{study, StudyCommand};
 
 #[derive(Args, Clone)]
 pub struct SystemArgs {

@@ -39,9 +39,9 @@ pub async fn run(
             slot = slots.clone().acquire_owned() => slot.context("the connection slots closed")?,
             () = &mut stop => break,
         };
-        let stream = tokio::select! {
+        let (stream, peer) = tokio::select! {
             accepted = listener.accept() => match accepted {
-                Ok((stream, _)) => stream,
+                Ok(accepted) => accepted,
                 // Out of file descriptors and the like: wait, do not spin.
                 Err(_) => {
                     tokio::time::sleep(std::time::Duration::from_millis(50)).await;
@@ -51,7 +51,9 @@ pub async fn run(
             () = &mut stop => break,
         };
         stream.set_nodelay(true).ok();
-        let service = TowerToHyperService::new(app.clone());
+        // Handlers that care who is calling (the study's results) read it.
+        let service =
+            TowerToHyperService::new(app.clone().layer(axum::Extension(super::study::Peer(peer))));
         let conn = http.serve_connection(TokioIo::new(stream), service);
         let mut shutdown = shutdown_rx.clone();
         tokio::spawn(async move {

@@ -30,6 +30,7 @@ mod api;
 pub mod guard;
 mod listen;
 pub mod rig;
+pub mod study;
 mod ws;
 
 use api::*;
@@ -256,6 +257,33 @@ pub fn router(state: Arc<AppState>) -> Router {
             guard::check_request,
         ))
         .with_state(state)
+}
+
+/// Serves a study until Ctrl-C; `on_listen` gets the bound address.
+pub fn serve_study(
+    host: &str,
+    port: u16,
+    state: study::StudyState,
+    on_listen: impl FnOnce(SocketAddr) -> Result<()>,
+) -> Result<()> {
+    let rt = tokio::runtime::Builder::new_multi_thread()
+        .enable_all()
+        .build()
+        .context("cannot start the async runtime")?;
+    let result = rt.block_on(async move {
+        let listener = tokio::net::TcpListener::bind((host, port))
+            .await
+            .with_context(|| format!("cannot listen on {host}:{port}"))?;
+        on_listen(listener.local_addr()?)?;
+        let limits = Limits::default();
+        listen::run(listener, study::router(Arc::new(state)), &limits, async {
+            tokio::signal::ctrl_c().await.ok();
+            crate::outln!("shutting down").ok();
+        })
+        .await
+    });
+    rt.shutdown_timeout(std::time::Duration::from_millis(200));
+    result
 }
 
 /// Runs the server until Ctrl-C.

@@ -1,0 +1,272 @@
+//! `fuzzyface study`: the paper's recognition study as a tool. `init`
+//! writes a study file, `serve` runs the questionnaire (answers into
+//! SQLite), `report` prints Table 4 from the answers, `export` writes them.
+
+use std::collections::HashMap;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::{bail, Context, Result};
+use axum::body::Bytes;
+use clap::{Args, Subcommand, ValueEnum};
+use expression::{Config, Selection, DEFAULT_SEED, DEFAULT_THRESHOLD};
+
+use crate::commands::system_from;
+use crate::study::store::Store;
+use crate::study::{Stimulus, Study, PAPER_STUDY};
+
+#[derive(Subcommand)]
+pub enum StudyCommand {
+    /// Write a study file into DIR: the paper's study (the seven faces of
+    /// Figure 5 and the anger + disgust blend of Figure 7).
+    Init(StudyInitArgs),
+    /// Serve the questionnaire to browsers on this network; every answer
+    /// is committed to the SQLite file before it is acknowledged.
+    Serve(StudyServeArgs),
+    /// Print the answers as the paper's Table 4 (percentages, intended
+    /// across, recognised down) beside the paper's values, with agreement,
+    /// Cohen's kappa and 95% intervals.
+    Report(StudyReportArgs),
+    /// Write every answer as CSV or JSON (works while a server runs).
+    Export(StudyExportArgs),
+}
+
+#[derive(Args)]
+pub struct StudyInitArgs {
+    /// Directory for study.toml (created if missing).
+    #[arg(value_name = "DIR")]
+    pub dir: PathBuf,
+    /// Overwrite an existing study.toml.
+    #[arg(long)]
+    pub force: bool,
+}
+
+#[derive(Args)]
+pub struct StudyServeArgs {
+    /// The study file (`study init` writes one).
+    #[arg(value_name = "STUDY.toml")]
+    pub study: PathBuf,
+    /// The answers' SQLite file (created if missing; one server at a time).
+    #[arg(long, value_name = "FILE")]
+    pub db: PathBuf,
+    /// Address to bind; the default lets phones and computers on the
+    /// local network take part.
+    #[arg(long, default_value = "0.0.0.0")]
+    pub host: String,
+    /// Port (0 picks a free one; the address is printed on start).
+    #[arg(long, default_value_t = 8090)]
+    pub port: u16,
+    /// Let the holder of this token read the results from any machine
+    /// (`Authorization: Bearer TOKEN`); without it, only this machine can.
+    #[arg(long, value_name = "TOKEN", value_parser = parse_token)]
+    pub admin_token: Option<String>,
+}
+
+#[derive(Args)]
+pub struct StudyReportArgs {
+    /// The answers' SQLite file.
+    #[arg(long, value_name = "FILE")]
+    pub db: PathBuf,
+    /// Also draw the matrices as a heat map (FILE.png or FILE.svg).
+    #[arg(long, value_name = "FILE")]
+    pub plot: Option<PathBuf>,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+pub enum ExportFormat {
+    Csv,
+    Json,
+}
+
+#[derive(Args)]
+pub struct StudyExportArgs {
+    /// The answers' SQLite file.
+    #[arg(long, value_name = "FILE")]
+    pub db: PathBuf,
+    #[arg(long, value_enum, default_value = "csv")]
+    pub format: ExportFormat,
+    /// Output file (default: standard output).
+    #[arg(short = 'o', long = "out", value_name = "FILE")]
+    pub out: Option<PathBuf>,
+}
+
+fn parse_token(s: &str) -> Result<String, String> {
+    if s.len() < 8 || !s.chars().all(|c| c.is_ascii_graphic()) {
+        return Err(format!(
+            "expected at least 8 printable ASCII characters without spaces, found `{s}`"
+        ));
+    }
+    Ok(s.to_string())
+}
+
+pub fn study(cmd: &StudyCommand) -> Result<ExitCode> {
+    match cmd {
+        StudyCommand::Init(a) => init(a),
+        StudyCommand::Serve(a) => serve(a),
+        StudyCommand::Report(a) => report(a),
+        StudyCommand::Export(a) => export(a),
+    }
+}
+
+fn init(args: &StudyInitArgs) -> Result<ExitCode> {
+    std::fs::create_dir_all(&args.dir)
+        .with_context(|| format!("cannot create {}", args.dir.display()))?;
+    let path = args.dir.join("study.toml");
+    if path.exists() && !args.force {
+        bail!(
+            "{} exists; give --force to overwrite it, or another directory",
+            path.display()
+        );
+    }
+    crate::output::write_bytes(&path, PAPER_STUDY.as_bytes())?;
+    crate::outln!("{}", path.display())?;
+    crate::outln!(
+        "next: fuzzyface study serve {} --db {}",
+        path.display(),
+        args.dir.join("study.sqlite").display()
+    )?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Every item's PNG: faces given as an ESV rendered with the study's
+/// rules, view and size; images read from their files.
+fn stimuli(study: &Study) -> Result<HashMap<String, Bytes>> {
+    let needs_rules = study
+        .items
+        .iter()
+        .any(|i| matches!(i.stimulus, Stimulus::Esv(_)));
+    let system = if needs_rules {
+        let config = Config {
+            defuzzifier: crate::commands::EXACT,
+            threshold: DEFAULT_THRESHOLD,
+            seed: DEFAULT_SEED,
+            selection: if study.strict_paper {
+                Selection::StrictPaper
+            } else {
+                Selection::SMOOTH
+            },
+        };
+        Some(system_from(study.rules.as_deref(), None, config).context("the study's `rules`")?)
+    } else {
+        None
+    };
+    let opts = crate::figures::options(study.size, crate::params::RENDER_SUPERSAMPLE, false)
+        .map_err(|e| anyhow::anyhow!("the study's size: {e}"))?;
+    let mut renderer = crate::draw::FaceRenderer::default();
+    let mut out = HashMap::new();
+    for item in &study.items {
+        let png = match (&item.stimulus, &system) {
+            (Stimulus::Esv(esv), Some(system)) => {
+                let p = expression::Performer::new(system).show(esv);
+                let pose = face::Pose::from_fmcv(&p.fmcv);
+                renderer
+                    .render(&pose, study.view, &opts)
+                    .encode_png()
+                    .with_context(|| format!("item `{}`: cannot encode its face", item.id))?
+            }
+            (Stimulus::Image(path), _) => std::fs::read(path)
+                .with_context(|| format!("item `{}`: cannot read {}", item.id, path.display()))?,
+            (Stimulus::Esv(_), None) => unreachable!("a system is built when an item has an ESV"),
+        };
+        out.insert(item.id.clone(), Bytes::from(png));
+    }
+    Ok(out)
+}
+
+/// This machine's address on the local network, if it has one (the UDP
+/// socket sends nothing: connecting only picks the outgoing interface).
+fn lan_address() -> Option<std::net::IpAddr> {
+    let s = std::net::UdpSocket::bind("0.0.0.0:0").ok()?;
+    s.connect("192.0.2.1:9").ok()?;
+    s.local_addr().ok().map(|a| a.ip()).filter(|ip| !ip.is_loopback() && !ip.is_unspecified())
+}
+
+fn serve(args: &StudyServeArgs) -> Result<ExitCode> {
+    let study = Study::load(&args.study)?;
+    let store = Store::open_exclusive(&args.db, &study)?;
+    eprintln!("rendering {} face(s) at {} px...", study.items.len(), study.size);
+    let images = stimuli(&study)?;
+    let state = crate::server::study::StudyState {
+        study,
+        images,
+        store: std::sync::Mutex::new(store),
+        admin_token: args.admin_token.clone(),
+    };
+    let db = args.db.display().to_string();
+    let token = args.admin_token.is_some();
+    crate::server::serve_study(&args.host, args.port, state, move |addr| {
+        let port = addr.port();
+        let local = if addr.ip().is_unspecified() {
+            format!("http://127.0.0.1:{port}/")
+        } else {
+            format!("http://{addr}/")
+        };
+        crate::outln!("study at {local} (answers into {db}; Ctrl-C stops)")?;
+        if addr.ip().is_unspecified() {
+            match lan_address() {
+                Some(ip) => crate::outln!("participants on this network: http://{ip}:{port}/")?,
+                None => crate::outln!("participants on this network: http://THIS-MACHINE:{port}/")?,
+            }
+        } else if addr.ip().is_loopback() {
+            crate::outln!("bound to {}: only this machine can take part", addr.ip())?;
+        }
+        crate::outln!(
+            "results: {local}results{}",
+            if token { " (with the admin token)" } else { " (from this machine only)" }
+        )?;
+        Ok(())
+    })?;
+    Ok(ExitCode::SUCCESS)
+}
+
+fn report(args: &StudyReportArgs) -> Result<ExitCode> {
+    let format = match &args.plot {
+        Some(p) => Some(crate::output::plot::Format::of(p).ok_or_else(|| {
+            anyhow::anyhow!("--plot {}: expected a .png or .svg file name", p.display())
+        })?),
+        None => None,
+    };
+    let store = Store::open_read(&args.db)?;
+    let report = crate::study::report::build(
+        store.title()?,
+        &store.items()?,
+        &store.sessions()?,
+        &store.answers()?,
+    );
+    crate::stdout::print(&report.text())?;
+    if let (Some(path), Some(format)) = (&args.plot, format) {
+        let bytes = match format {
+            crate::output::plot::Format::Svg => report.svg().into_bytes(),
+            crate::output::plot::Format::Png => report.png()?,
+        };
+        crate::output::write_bytes(path, &bytes)?;
+        eprintln!("wrote {}", path.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn export(args: &StudyExportArgs) -> Result<ExitCode> {
+    let store = Store::open_read(&args.db)?;
+    let answers = store.answers()?;
+    let text = match args.format {
+        ExportFormat::Csv => crate::study::csv(&answers),
+        ExportFormat::Json => {
+            let v = serde_json::json!({
+                "title": store.title()?,
+                "schema_version": crate::study::store::SCHEMA_VERSION,
+                "items": store.items()?,
+                "sessions": store.sessions()?,
+                "answers": answers,
+            });
+            format!("{}\n", serde_json::to_string_pretty(&v)?)
+        }
+    };
+    match &args.out {
+        Some(path) => {
+            crate::output::write_bytes(path, text.as_bytes())?;
+            eprintln!("wrote {}", path.display());
+        }
+        None => crate::stdout::print(&text)?,
+    }
+    Ok(ExitCode::SUCCESS)
+}

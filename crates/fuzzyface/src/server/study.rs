@@ -1,0 +1,424 @@
+//! `fuzzyface study serve`: the questionnaire's pages and its HTTP API.
+//!
+//! - `GET /`: the participant's page; `GET /results`: the live confusion
+//!   matrix for whoever runs the study.
+//! - `GET /api/study`: the study's texts and settings.
+//! - `POST /api/study/sessions` starts a participant's session:
+//!   `{"session": ID, "items": [{"id", "image", "options", "question"}], ...}`
+//!   in that participant's item order. `GET /api/study/sessions/ID`
+//!   returns the same with the answers given so far (a reloaded page
+//!   continues).
+//! - `POST /api/study/answers` `{"session", "item", "answer", "rating"?,
+//!   "comment"?, "shown_ms"?}`: 200 once the answer is committed to the
+//!   database; the same answer again is 200 and changes nothing; an unknown
+//!   session, item or option is a 400 naming the field; a different answer
+//!   to an item already answered is a 409 unless the study allows changes.
+//! - `GET /api/study/results` (`?format=csv`: one row per answer): with
+//!   `Authorization: Bearer T` when the server has an admin token, else
+//!   only from this machine (loopback). Participants never see others'
+//!   answers.
+//! - `GET /api/study/images/ID.png`: an item's face.
+
+use std::collections::HashMap;
+use std::net::SocketAddr;
+use std::sync::{Arc, Mutex};
+
+use axum::body::Bytes;
+use axum::extract::rejection::BytesRejection;
+use axum::extract::{DefaultBodyLimit, Path as UrlPath, Query, State};
+use axum::http::{header, HeaderMap, HeaderValue, StatusCode};
+use axum::response::{IntoResponse, Response};
+use axum::routing::{get, post};
+use axum::{Extension, Router};
+use serde_json::{json, Map, Value};
+
+use super::{body, method_not_allowed, not_found, ApiError};
+use crate::study::store::{now_ms, Answer, Session, Store, Stored};
+use crate::study::{order_for, random_id, Study};
+
+/// Largest answer body (a comment of a few thousand characters fits).
+const ANSWER_LIMIT: usize = 16 * 1024;
+/// Longest free-text comment, in characters.
+pub const MAX_COMMENT: usize = 2000;
+
+const PAGE: &str = include_str!("study.html");
+const RESULTS_PAGE: &str = include_str!("study-results.html");
+
+pub struct StudyState {
+    pub study: Study,
+    /// Per item id, its PNG.
+    pub images: HashMap<String, Bytes>,
+    pub store: Mutex<Store>,
+    pub admin_token: Option<String>,
+}
+
+/// The peer of a connection, put in each request by the accept loop.
+#[derive(Debug, Clone, Copy)]
+pub struct Peer(pub SocketAddr);
+
+fn html(page: &'static str) -> Response {
+    let mut r = ([(header::CONTENT_TYPE, "text/html; charset=utf-8")], page).into_response();
+    r.headers_mut()
+        .insert(header::CACHE_CONTROL, HeaderValue::from_static("no-store"));
+    r
+}
+
+fn conflict(message: String, field: &str) -> ApiError {
+    ApiError::new(StatusCode::CONFLICT, message, Some(field))
+}
+
+fn storage(e: anyhow::Error) -> ApiError {
+    super::internal("storing", format!("{e:#}"))
+}
+
+/// Runs `f` on the store, off the async threads (SQLite syncs to disk).
+async fn with_store<T: Send + 'static>(
+    state: &Arc<StudyState>,
+    f: impl FnOnce(&mut Store) -> anyhow::Result<T> + Send + 'static,
+) -> Result<T, ApiError> {
+    let state = state.clone();
+    tokio::task::spawn_blocking(move || {
+        let mut store = state.store.lock().unwrap_or_else(|p| p.into_inner());
+        f(&mut store)
+    })
+    .await
+    .map_err(|e| super::internal("storing", e))?
+    .map_err(storage)
+}
+
+async fn info(State(state): State<Arc<StudyState>>) -> Response {
+    let s = &state.study;
+    axum::Json(json!({
+        "title": s.title,
+        "instructions": s.instructions,
+        "consent": s.consent,
+        "thanks": s.thanks,
+        "items": s.items.len(),
+        "allow_changes": s.allow_changes,
+        "rating": s.rating,
+        "comment": s.comment,
+    }))
+    .into_response()
+}
+
+fn session_json(state: &StudyState, session: &Session, answers: &[Answer]) -> Value {
+    let items: Vec<Value> = session
+        .order
+        .iter()
+        .filter_map(|id| state.study.items.iter().find(|i| &i.id == id))
+        .map(|i| {
+            json!({
+                "id": i.id,
+                "image": format!("/api/study/images/{}.png", i.id),
+                "question": i.question,
+                "options": i.options,
+            })
+        })
+        .collect();
+    let mut given = Map::new();
+    for a in answers {
+        given.insert(
+            a.item.clone(),
+            json!({"answer": a.answer, "rating": a.rating, "comment": a.comment}),
+        );
+    }
+    json!({
+        "session": session.id,
+        "number": session.number,
+        "items": items,
+        "answers": given,
+        "allow_changes": state.study.allow_changes,
+        "rating": state.study.rating,
+        "comment": state.study.comment,
+    })
+}
+
+async fn new_session(State(state): State<Arc<StudyState>>) -> Result<Response, ApiError> {
+    let study_seed = state.study.seed;
+    let randomize = state.study.randomize;
+    let ids: Vec<String> = state.study.items.iter().map(|i| i.id.clone()).collect();
+    let id = random_id().map_err(|e| super::internal("making a session id", e))?;
+    let session = with_store(&state, move |store| {
+        let number = store.next_session_number()?;
+        let (seed, order) = order_for(&ids, study_seed, number, randomize);
+        store.new_session(&id, seed, &order)
+    })
+    .await?;
+    Ok((StatusCode::OK, axum::Json(session_json(&state, &session, &[]))).into_response())
+}
+
+async fn get_session(
+    State(state): State<Arc<StudyState>>,
+    UrlPath(id): UrlPath<String>,
+) -> Result<Response, ApiError> {
+    let lookup = id.clone();
+    let found = with_store(&state, move |store| {
+        Ok(match store.session(&lookup)? {
+            Some(s) => Some((store.answers_of(&s.id)?, s)),
+            None => None,
+        })
+    })
+    .await?;
+    match found {
+        Some((answers, s)) => Ok(axum::Json(session_json(&state, &s, &answers)).into_response()),
+        None => Err(ApiError::new(
+            StatusCode::NOT_FOUND,
+            format!("no session `{id}`; start one with POST /api/study/sessions"),
+            Some("session"),
+        )),
+    }
+}
+
+/// A required string field.
+fn text_field<'a>(m: &'a Map<String, Value>, name: &str) -> Result<&'a str, ApiError> {
+    match m.get(name) {
+        Some(Value::String(s)) => Ok(s),
+        Some(other) => Err(ApiError::bad(
+            format!("field `{name}`: expected a string, found {other}"),
+            Some(name),
+        )),
+        None => Err(ApiError::bad(
+            format!("field `{name}` is missing"),
+            Some(name),
+        )),
+    }
+}
+
+async fn answer(
+    State(state): State<Arc<StudyState>>,
+    b: Result<Bytes, BytesRejection>,
+) -> Result<Response, ApiError> {
+    let b = body(b, ANSWER_LIMIT)?;
+    let v = crate::params::json(&b)?;
+    let Value::Object(m) = v else {
+        return Err(ApiError::bad(
+            "expected a JSON object {\"session\", \"item\", \"answer\"}",
+            None,
+        ));
+    };
+    const FIELDS: [&str; 6] = ["session", "item", "answer", "rating", "comment", "shown_ms"];
+    if let Some(k) = m.keys().find(|k| !FIELDS.contains(&k.as_str())) {
+        return Err(ApiError::bad(
+            format!("unknown field `{k}`; expected {}", FIELDS.join(", ")),
+            Some(k),
+        ));
+    }
+    let session = text_field(&m, "session")?.to_string();
+    let item_id = text_field(&m, "item")?;
+    let study = &state.study;
+    let Some(item) = study.items.iter().find(|i| i.id == item_id) else {
+        return Err(ApiError::bad(
+            format!("no item `{item_id}` in this study"),
+            Some("item"),
+        ));
+    };
+    let given = text_field(&m, "answer")?;
+    if !item.options.iter().any(|o| o == given) {
+        return Err(ApiError::bad(
+            format!(
+                "`{given}` is not an option of item `{}`; expected one of: {}",
+                item.id,
+                item.options.join(", ")
+            ),
+            Some("answer"),
+        ));
+    }
+    let rating = match m.get("rating") {
+        None | Some(Value::Null) => None,
+        Some(_) if !study.rating => {
+            return Err(ApiError::bad(
+                "field `rating`: this study does not ask for a rating",
+                Some("rating"),
+            ))
+        }
+        Some(v) => match v.as_u64() {
+            Some(r @ 1..=7) => Some(r as u8),
+            _ => {
+                return Err(ApiError::bad(
+                    format!("field `rating`: expected a whole number from 1 to 7, found {v}"),
+                    Some("rating"),
+                ))
+            }
+        },
+    };
+    if study.rating && rating.is_none() {
+        return Err(ApiError::bad(
+            "field `rating` is missing: this study asks for an intensity rating from 1 to 7",
+            Some("rating"),
+        ));
+    }
+    let comment = match m.get("comment") {
+        None | Some(Value::Null) => None,
+        Some(_) if !study.comment => {
+            return Err(ApiError::bad(
+                "field `comment`: this study does not take comments",
+                Some("comment"),
+            ))
+        }
+        Some(Value::String(s)) if s.chars().count() <= MAX_COMMENT => {
+            Some(s.trim().to_string()).filter(|s| !s.is_empty())
+        }
+        Some(Value::String(_)) => {
+            return Err(ApiError::bad(
+                format!("field `comment`: longer than {MAX_COMMENT} characters"),
+                Some("comment"),
+            ))
+        }
+        Some(other) => {
+            return Err(ApiError::bad(
+                format!("field `comment`: expected a string, found {other}"),
+                Some("comment"),
+            ))
+        }
+    };
+    let shown_for = match m.get("shown_ms") {
+        None | Some(Value::Null) => None,
+        Some(v) => match v.as_f64() {
+            Some(ms) if ms.is_finite() && (0.0..=86_400_000.0).contains(&ms) => Some(ms as i64),
+            _ => {
+                return Err(ApiError::bad(
+                    format!(
+                        "field `shown_ms`: expected the milliseconds the face was shown, 0 to 86400000, found {v}"
+                    ),
+                    Some("shown_ms"),
+                ))
+            }
+        },
+    };
+    let answered_ms = now_ms();
+    let a = Answer {
+        session: session.clone(),
+        item: item.id.clone(),
+        answer: given.to_string(),
+        rating,
+        comment,
+        shown_ms: shown_for.map(|d| answered_ms - d),
+        answered_ms,
+    };
+    let allow = study.allow_changes;
+    let outcome = with_store(&state, move |store| {
+        if store.session(&a.session)?.is_none() {
+            return Ok(None);
+        }
+        store.answer(&a, allow).map(Some)
+    })
+    .await?;
+    match outcome {
+        None => Err(ApiError::bad(
+            format!("no session `{session}`; start one with POST /api/study/sessions"),
+            Some("session"),
+        )),
+        Some(Stored::Locked) => Err(conflict(
+            format!(
+                "item `{}` already has another answer from this session, and this study does not allow changes",
+                item.id
+            ),
+            "answer",
+        )),
+        Some(s) => Ok(axum::Json(json!({
+            "stored": match s {
+                Stored::New => "new",
+                Stored::Same => "unchanged",
+                _ => "changed",
+            }
+        }))
+        .into_response()),
+    }
+}
+
+/// Who may read the results: the admin token's holder, or (without a
+/// token) this machine.
+fn may_read_results(state: &StudyState, headers: &HeaderMap, peer: Option<Peer>) -> Result<(), ApiError> {
+    match &state.admin_token {
+        Some(token) => {
+            let given = headers
+                .get(header::AUTHORIZATION)
+                .and_then(|v| v.to_str().ok())
+                .and_then(|v| v.strip_prefix("Bearer "));
+            if given.is_some_and(|g| super::guard::same_secret(g, token)) {
+                Ok(())
+            } else {
+                Err(ApiError::new(
+                    StatusCode::UNAUTHORIZED,
+                    "the results need `Authorization: Bearer TOKEN` with the server's --admin-token".into(),
+                    None,
+                ))
+            }
+        }
+        None if peer.is_some_and(|p| p.0.ip().is_loopback()) => Ok(()),
+        None => Err(ApiError::new(
+            StatusCode::FORBIDDEN,
+            "the results are open only to this machine; start the server with --admin-token to read them from elsewhere".into(),
+            None,
+        )),
+    }
+}
+
+#[derive(serde::Deserialize)]
+struct ResultsQuery {
+    format: Option<String>,
+}
+
+async fn results(
+    State(state): State<Arc<StudyState>>,
+    peer: Option<Extension<Peer>>,
+    headers: HeaderMap,
+    q: Result<Query<ResultsQuery>, axum::extract::rejection::QueryRejection>,
+) -> Result<Response, ApiError> {
+    may_read_results(&state, &headers, peer.map(|p| p.0))?;
+    let q = super::query(q)?;
+    let csv = match q.format.as_deref() {
+        None | Some("json") => false,
+        Some("csv") => true,
+        Some(other) => {
+            return Err(ApiError::bad(
+                format!("query `format`: expected json or csv, found `{other}`"),
+                Some("format"),
+            ))
+        }
+    };
+    let (sessions, answers) = with_store(&state, |store| Ok((store.sessions()?, store.answers()?))).await?;
+    if csv {
+        let mut r = (
+            [(header::CONTENT_TYPE, "text/csv; charset=utf-8")],
+            crate::study::csv(&answers),
+        )
+            .into_response();
+        r.headers_mut()
+            .insert(header::CACHE_CONTROL, HeaderValue::from_static("no-store"));
+        return Ok(r);
+    }
+    Ok(axum::Json(crate::study::results_json(&state.study, &sessions, &answers)).into_response())
+}
+
+async fn image(
+    State(state): State<Arc<StudyState>>,
+    UrlPath(file): UrlPath<String>,
+) -> Result<Response, ApiError> {
+    let id = file.strip_suffix(".png").unwrap_or(&file);
+    match state.images.get(id) {
+        Some(png) => Ok(([(header::CONTENT_TYPE, "image/png")], png.clone()).into_response()),
+        None => Err(ApiError::new(
+            StatusCode::NOT_FOUND,
+            format!("no image `{file}`; the images are /api/study/images/ITEM.png"),
+            None,
+        )),
+    }
+}
+
+pub fn router(state: Arc<StudyState>) -> Router {
+    Router::new()
+        .route("/", get(|| async { html(PAGE) }))
+        .route("/results", get(|| async { html(RESULTS_PAGE) }))
+        .route("/favicon.ico", get(|| async { StatusCode::NO_CONTENT }))
+        .route("/api/study", get(info))
+        .route("/api/study/sessions", post(new_session))
+        .route("/api/study/sessions/{id}", get(get_session))
+        .route("/api/study/answers", post(answer))
+        .route("/api/study/results", get(results))
+        .route("/api/study/images/{file}", get(image))
+        .fallback(not_found)
+        .method_not_allowed_fallback(method_not_allowed)
+        .layer(DefaultBodyLimit::max(ANSWER_LIMIT))
+        .with_state(state)
+}
