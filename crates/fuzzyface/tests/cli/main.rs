@@ -14,6 +14,7 @@ mod renders;
 mod rules;
 mod server;
 mod stream;
+mod study;
 
 // Helpers defined in one topic and used in another (`Server`, `load`, ...).
 use {animation::*, fmcv::*, oracle::*, renders::*, server::*};

@@ -1,0 +1,423 @@
+//! `fuzzyface study`: the study file, the questionnaire's API, the SQLite
+//! store (a kill -9 in the middle of concurrent answers), the report, and
+//! the paper's study taken by 20 participants in Chromium.
+
+use super::*;
+
+/// A running `study serve`.
+struct StudyServer {
+    child: std::process::Child,
+    url: String,
+}
+
+impl StudyServer {
+    fn start(study: &Path, db: &Path, extra: &[&str]) -> StudyServer {
+        use std::io::BufRead;
+        let mut child = bin()
+            .arg("study")
+            .arg("serve")
+            .arg(study)
+            .arg("--db")
+            .arg(db)
+            .args(["--port", "0", "--host", "127.0.0.1"])
+            .args(extra)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("start the study server");
+        let mut line = String::new();
+        std::io::BufReader::new(child.stdout.as_mut().unwrap())
+            .read_line(&mut line)
+            .unwrap();
+        assert!(line.starts_with("study at http://127.0.0.1:"), "{line}");
+        let url = line
+            .split_whitespace()
+            .find(|w| w.starts_with("http://"))
+            .unwrap()
+            .trim_end_matches('/')
+            .to_string();
+        StudyServer { child, url }
+    }
+
+    fn call(&self, req: ureq::Request, body: Option<&str>) -> (u16, Value) {
+        let r = match body {
+            Some(b) => req.set("Content-Type", "application/json").send_string(b),
+            None => req.call(),
+        };
+        let resp = match r {
+            Ok(r) => r,
+            Err(ureq::Error::Status(_, r)) => r,
+            Err(e) => panic!("{e}"),
+        };
+        let status = resp.status();
+        let text = resp.into_string().unwrap();
+        let v = serde_json::from_str(&text).unwrap_or(Value::String(text));
+        (status, v)
+    }
+
+    fn post(&self, path: &str, body: &str) -> (u16, Value) {
+        self.call(ureq::post(&format!("{}{path}", self.url)), Some(body))
+    }
+
+    fn get(&self, path: &str) -> (u16, Value) {
+        self.call(ureq::get(&format!("{}{path}", self.url)), None)
+    }
+
+    fn session(&self) -> Value {
+        let (status, v) = self.post("/api/study/sessions", "{}");
+        assert_eq!(status, 200, "{v}");
+        v
+    }
+
+    fn kill(mut self) {
+        self.child.kill().unwrap();
+        self.child.wait().unwrap();
+    }
+}
+
+impl Drop for StudyServer {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+/// A study of `n` items showing one small rendered face (as an image
+/// file, so the server starts at once), with `settings` at the top.
+fn small_study(dir: &Path, n: usize, settings: &str) -> PathBuf {
+    let face = dir.join("face.png");
+    if !face.exists() {
+        run_ok(&["render", "--size", "32", "--supersample", "1", "-o", face.to_str().unwrap()]);
+    }
+    let mut text = format!("{settings}\noptions = [\"a\", \"b\", \"c\"]\n");
+    for k in 0..n {
+        text.push_str(&format!("[[item]]\nid = \"i{k}\"\nintended = \"a\"\nimage = \"face.png\"\n"));
+    }
+    let path = dir.join("study.toml");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+fn answer(s: &StudyServer, session: &str, item: &str, answer: &str) -> (u16, Value) {
+    s.post(
+        "/api/study/answers",
+        &serde_json::json!({"session": session, "item": item, "answer": answer}).to_string(),
+    )
+}
+
+#[test]
+fn init_writes_the_papers_study_and_keeps_an_existing_one() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path().join("s");
+    let o = run_ok(&["study", "init", d.to_str().unwrap()]);
+    assert!(stdout(&o).contains("next: fuzzyface study serve"), "{}", stdout(&o));
+    let text = std::fs::read_to_string(d.join("study.toml")).unwrap();
+    assert_eq!(text.matches("[[item]]").count(), 8);
+    let o = run(&["study", "init", d.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("exists; give --force"), "{}", stderr(&o));
+    run_ok(&["study", "init", d.to_str().unwrap(), "--force"]);
+}
+
+#[test]
+fn a_bad_study_file_is_named_by_line_column_and_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let study = small_study(dir.path(), 2, "");
+    let text = std::fs::read_to_string(&study).unwrap().replacen("intended = \"a\"", "intended = \"z\"", 1);
+    std::fs::write(&study, &text).unwrap();
+    let db = dir.path().join("x.sqlite");
+    let o = run(&["study", "serve", study.to_str().unwrap(), "--db", db.to_str().unwrap()]);
+    no_panic(&o);
+    assert_eq!(o.status.code(), Some(2));
+    let line = text.lines().position(|l| l.contains("\"z\"")).unwrap() + 1;
+    let want = format!("study.toml:{line}:12: item[0].intended: `z` is not one of the item's options: a, b, c");
+    assert!(stderr(&o).contains(&want), "{}", stderr(&o));
+    assert!(!db.exists(), "a bad study must not create the database");
+    for (bad, message) in [
+        ("view = \"side\"", "view: unknown view `side`; expected front or three-quarter"),
+        ("seed = -1", "seed: expected a whole number >= 0"),
+        ("colour = 1", "unknown field `colour`"),
+    ] {
+        std::fs::write(&study, format!("{bad}\n{text}")).unwrap();
+        let o = run(&["study", "serve", study.to_str().unwrap(), "--db", db.to_str().unwrap()]);
+        assert!(stderr(&o).contains("study.toml:1:"), "{bad}: {}", stderr(&o));
+        assert!(stderr(&o).contains(message), "{bad}: {}", stderr(&o));
+    }
+    std::fs::write(&study, text.replace("face.png", "missing.png")).unwrap();
+    let o = run(&["study", "serve", study.to_str().unwrap(), "--db", db.to_str().unwrap()]);
+    assert!(stderr(&o).contains("item[0].image: cannot read"), "{}", stderr(&o));
+}
+
+#[test]
+fn answers_are_checked_field_by_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let study = small_study(dir.path(), 3, "seed = 7");
+    let s = StudyServer::start(&study, &dir.path().join("a.sqlite"), &[]);
+    let v = s.session();
+    let id = v["session"].as_str().unwrap().to_string();
+    assert_eq!(v["items"].as_array().unwrap().len(), 3);
+    assert_eq!(v["items"][0]["options"], serde_json::json!(["a", "b", "c"]));
+    let image = v["items"][0]["image"].as_str().unwrap();
+    let png = ureq::get(&format!("{}{image}", s.url)).call().unwrap();
+    assert_eq!(png.content_type(), "image/png");
+
+    assert_eq!(answer(&s, &id, "i0", "a"), (200, serde_json::json!({"stored": "new"})));
+    // The same answer again changes nothing; another is refused.
+    assert_eq!(answer(&s, &id, "i0", "a"), (200, serde_json::json!({"stored": "unchanged"})));
+    let (status, v) = answer(&s, &id, "i0", "b");
+    assert_eq!(status, 409, "{v}");
+    assert_eq!(v["field"], "answer");
+    let bad = |body: &str, field: Option<&str>, message: &str| {
+        let (status, v) = s.post("/api/study/answers", body);
+        assert_eq!(status, 400, "{body}: {v}");
+        assert_eq!(v["field"].as_str(), field, "{body}: {v}");
+        assert!(v["error"].as_str().unwrap().contains(message), "{body}: {v}");
+    };
+    bad(&format!(r#"{{"session": "{id}", "item": "i9", "answer": "a"}}"#), Some("item"), "no item `i9`");
+    bad(&format!(r#"{{"session": "{id}", "item": "i1", "answer": "d"}}"#), Some("answer"), "expected one of: a, b, c");
+    bad(r#"{"session": "0000", "item": "i1", "answer": "a"}"#, Some("session"), "no session `0000`");
+    bad(&format!(r#"{{"session": "{id}", "item": "i1"}}"#), Some("answer"), "missing");
+    bad(&format!(r#"{{"session": "{id}", "item": 1, "answer": "a"}}"#), Some("item"), "expected a string");
+    bad(&format!(r#"{{"session": "{id}", "item": "i1", "answer": "a", "rating": 3}}"#), Some("rating"), "does not ask for a rating");
+    bad(&format!(r#"{{"session": "{id}", "item": "i1", "answer": "a", "comment": "x"}}"#), Some("comment"), "does not take comments");
+    bad(&format!(r#"{{"session": "{id}", "item": "i1", "answer": "a", "shown_ms": -5}}"#), Some("shown_ms"), "0 to 86400000");
+    bad(&format!(r#"{{"session": "{id}", "item": "i1", "answer": "a", "who": 1}}"#), Some("who"), "unknown field `who`");
+    bad("{\"session\": ", None, "malformed JSON at line 1");
+    bad("[]", None, "expected a JSON object");
+    let (status, _) = s.post("/api/study/answers", &format!(r#"{{"session": "{id}", "item": "i1", "answer": "{}"}}"#, "x".repeat(20_000)));
+    assert_eq!(status, 413);
+
+    // A session continues after a reload, with its answers.
+    let (status, again) = s.get(&format!("/api/study/sessions/{id}"));
+    assert_eq!(status, 200);
+    assert_eq!(again["answers"]["i0"]["answer"], "a");
+    let (status, v) = s.get("/api/study/sessions/nope");
+    assert_eq!((status, v["field"].as_str()), (404, Some("session")));
+    let (status, _) = s.get("/api/study/images/i9.png");
+    assert_eq!(status, 404);
+    let (status, v) = s.get("/api/study/results?format=xml");
+    assert_eq!((status, v["field"].as_str()), (400, Some("format")));
+    let (status, _) = s.get("/api/nothing");
+    assert_eq!(status, 404);
+    let (status, _) = s.get("/api/study/answers");
+    assert_eq!(status, 405);
+
+    let (status, r) = s.get("/api/study/results");
+    assert_eq!(status, 200, "{r}");
+    assert_eq!(r["participants"], 1);
+    assert_eq!(r["complete"], 0);
+    assert_eq!(r["items"]["i0"]["answers"]["a"], 1);
+    assert_eq!(r["items"]["i0"]["intended"], "a");
+    let csv = ureq::get(&format!("{}/api/study/results?format=csv", s.url)).call().unwrap().into_string().unwrap();
+    let rows: Vec<&str> = csv.lines().collect();
+    assert_eq!(rows[0], "session,item,answer,rating,comment,shown,answered");
+    assert_eq!(rows.len(), 2, "{csv}");
+    assert!(rows[1].starts_with(&format!("{id},i0,a,,,")), "{csv}");
+}
+
+#[test]
+fn changes_ratings_and_comments_when_the_study_asks() {
+    let dir = tempfile::tempdir().unwrap();
+    let study = small_study(dir.path(), 2, "allow_changes = true\nrating = true\ncomment = true\nrandomize = false");
+    let s = StudyServer::start(&study, &dir.path().join("c.sqlite"), &[]);
+    let v = s.session();
+    let ids: Vec<&str> = v["items"].as_array().unwrap().iter().map(|i| i["id"].as_str().unwrap()).collect();
+    assert_eq!(ids, ["i0", "i1"], "randomize = false keeps the file's order");
+    let id = v["session"].as_str().unwrap();
+    let send = |answer: &str, rating: Value| {
+        s.post(
+            "/api/study/answers",
+            &serde_json::json!({"session": id, "item": "i0", "answer": answer, "rating": rating, "comment": "looks, \"odd\"", "shown_ms": 1500}).to_string(),
+        )
+    };
+    let (status, v) = send("a", Value::Null);
+    assert_eq!((status, v["field"].as_str()), (400, Some("rating")), "{v}");
+    let (status, v) = send("a", serde_json::json!(8));
+    assert_eq!((status, v["field"].as_str()), (400, Some("rating")), "{v}");
+    assert_eq!(send("a", serde_json::json!(5)).1["stored"], "new");
+    assert_eq!(send("b", serde_json::json!(5)).1["stored"], "changed");
+    let csv = ureq::get(&format!("{}/api/study/results?format=csv", s.url)).call().unwrap().into_string().unwrap();
+    let row = csv.lines().nth(1).unwrap();
+    assert!(row.starts_with(&format!("{id},i0,b,5,\"looks, \"\"odd\"\"\",")), "{row}");
+}
+
+#[test]
+fn results_need_the_admin_token_when_one_is_set() {
+    let dir = tempfile::tempdir().unwrap();
+    let study = small_study(dir.path(), 1, "");
+    let s = StudyServer::start(&study, &dir.path().join("t.sqlite"), &["--admin-token", "s3cret-token"]);
+    let (status, _) = s.get("/api/study/results");
+    assert_eq!(status, 401);
+    let wrong = ureq::get(&format!("{}/api/study/results", s.url)).set("Authorization", "Bearer s3cret-tokeN");
+    assert_eq!(s.call(wrong, None).0, 401);
+    let right = ureq::get(&format!("{}/api/study/results", s.url)).set("Authorization", "Bearer s3cret-token");
+    let (status, v) = s.call(right, None);
+    assert_eq!((status, v["participants"].as_u64()), (200, Some(0)), "{v}");
+    // Participants' own calls need no token.
+    assert_eq!(s.post("/api/study/sessions", "").0, 200);
+    let o = run(&["study", "serve", study.to_str().unwrap(), "--db", "x.sqlite", "--admin-token", "short"]);
+    assert!(stderr(&o).contains("at least 8 printable"), "{}", stderr(&o));
+}
+
+#[test]
+fn a_second_server_on_the_same_file_is_refused_and_another_study_too() {
+    let dir = tempfile::tempdir().unwrap();
+    let study = small_study(dir.path(), 2, "");
+    let db = dir.path().join("one.sqlite");
+    let s = StudyServer::start(&study, &db, &[]);
+    let o = run(&["study", "serve", study.to_str().unwrap(), "--db", db.to_str().unwrap(), "--port", "0"]);
+    no_panic(&o);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("is in use by another `fuzzyface study serve`"), "{}", stderr(&o));
+    // Reading works while it serves.
+    run_ok(&["study", "export", "--db", db.to_str().unwrap()]);
+    s.kill();
+    // Another study's items on the same file: refused, nothing changed.
+    let other = dir.path().join("other");
+    std::fs::create_dir_all(&other).unwrap();
+    let study2 = small_study(&other, 3, "");
+    let o = run(&["study", "serve", study2.to_str().unwrap(), "--db", db.to_str().unwrap(), "--port", "0"]);
+    assert!(stderr(&o).contains("holds another study's answers"), "{}", stderr(&o));
+    let o = run(&["study", "report", "--db", dir.path().join("none.sqlite").to_str().unwrap()]);
+    assert!(stderr(&o).contains("no such study database"), "{}", stderr(&o));
+    std::fs::write(dir.path().join("junk.sqlite"), "not a database at all, just text").unwrap();
+    let o = run(&["study", "report", "--db", dir.path().join("junk.sqlite").to_str().unwrap()]);
+    no_panic(&o);
+    assert!(stderr(&o).contains("junk.sqlite"), "{}", stderr(&o));
+}
+
+/// 50 sessions of 10 items from 10 threads; the server is killed with
+/// SIGKILL halfway. Every answer it acknowledged is in the file after a
+/// restart, and a session continues where it stopped.
+#[test]
+fn a_kill_9_loses_no_acknowledged_answer() {
+    let dir = tempfile::tempdir().unwrap();
+    let study = small_study(dir.path(), 10, "");
+    let db = dir.path().join("crash.sqlite");
+    let s = StudyServer::start(&study, &db, &[]);
+    let sessions: Vec<(String, Vec<String>)> = (0..50)
+        .map(|_| {
+            let v = s.session();
+            let items = v["items"].as_array().unwrap().iter().map(|i| i["id"].as_str().unwrap().to_string()).collect();
+            (v["session"].as_str().unwrap().to_string(), items)
+        })
+        .collect();
+    let acked = std::sync::Arc::new(std::sync::Mutex::new(Vec::new()));
+    let sent = std::sync::Arc::new(std::sync::atomic::AtomicUsize::new(0));
+    let url = s.url.clone();
+    let threads: Vec<_> = (0..10)
+        .map(|t| {
+            let mine: Vec<(String, Vec<String>)> = sessions.iter().skip(t).step_by(10).cloned().collect();
+            let (acked, sent, url) = (acked.clone(), sent.clone(), url.clone());
+            std::thread::spawn(move || {
+                let agent = ureq::AgentBuilder::new().timeout(std::time::Duration::from_secs(5)).build();
+                for k in 0..10 {
+                    for (session, items) in &mine {
+                        let body = serde_json::json!({"session": session, "item": items[k], "answer": "b"}).to_string();
+                        sent.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+                        match agent.post(&format!("{url}/api/study/answers")).set("Content-Type", "application/json").send_string(&body) {
+                            Ok(r) if r.status() == 200 => acked.lock().unwrap().push((session.clone(), items[k].clone())),
+                            Ok(r) => panic!("status {}", r.status()),
+                            // The server is gone: stop this client.
+                            Err(_) => return,
+                        }
+                    }
+                }
+            })
+        })
+        .collect();
+    while sent.load(std::sync::atomic::Ordering::SeqCst) < 250 {
+        std::thread::sleep(std::time::Duration::from_millis(1));
+    }
+    s.kill();
+    for t in threads {
+        t.join().unwrap();
+    }
+    let acked = acked.lock().unwrap().clone();
+    assert!(acked.len() >= 200 && acked.len() < 500, "{} acknowledged", acked.len());
+    let o = run_ok(&["study", "export", "--db", db.to_str().unwrap(), "--format", "json"]);
+    let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let stored: std::collections::HashSet<(String, String)> = v["answers"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|a| (a["session"].as_str().unwrap().to_string(), a["item"].as_str().unwrap().to_string()))
+        .collect();
+    let lost: Vec<_> = acked.iter().filter(|a| !stored.contains(a)).collect();
+    assert!(lost.is_empty(), "{} acknowledged answers lost, e.g. {:?}", lost.len(), lost.first());
+    assert_eq!(v["sessions"].as_array().unwrap().len(), 50);
+    // Restarted on the same file, it resumes: a session continues.
+    let s = StudyServer::start(&study, &db, &[]);
+    let (session, items) = &sessions[0];
+    let (status, v) = s.get(&format!("/api/study/sessions/{session}"));
+    assert_eq!(status, 200);
+    let given = v["answers"].as_object().unwrap().len();
+    let open = items.iter().find(|i| !v["answers"].as_object().unwrap().contains_key(*i));
+    if let Some(item) = open {
+        assert_eq!(answer(&s, session, item, "c").0, 200);
+        let (_, v) = s.get(&format!("/api/study/sessions/{session}"));
+        assert_eq!(v["answers"].as_object().unwrap().len(), given + 1);
+    }
+}
+
+/// The paper's study in Chromium: 20 participants (half on a phone-sized
+/// page, half with the keyboard only) whose answers reproduce Table 4 and
+/// Figure 7's counts; `study report` must print exactly the paper's
+/// percentages (tests/e2e/study.mjs).
+#[test]
+fn twenty_participants_in_chromium_reproduce_table_4() {
+    let root = workspace();
+    assert!(
+        root.join("node_modules/playwright-core").exists(),
+        "node_modules/playwright-core is missing: run `npm ci` (scripts/test does)"
+    );
+    let chromium = std::env::var("CHROMIUM").unwrap_or_else(|_| "/usr/bin/chromium".into());
+    assert!(Path::new(&chromium).exists(), "{chromium} is missing: apt-get install chromium (.ci/run does)");
+    let dir = tempfile::tempdir().unwrap();
+    let shots = root.join("target/e2e");
+    std::fs::create_dir_all(&shots).unwrap();
+    let o = Command::new("node")
+        .current_dir(&root)
+        .arg("tests/e2e/study.mjs")
+        .arg(env!("CARGO_BIN_EXE_fuzzyface"))
+        .arg(dir.path())
+        .arg(&shots)
+        .output()
+        .expect("run node");
+    assert!(o.status.success(), "study e2e failed:\n{}\n{}", stdout(&o), stderr(&o));
+    assert!(stdout(&o).contains("study e2e: ok"), "{}", stdout(&o));
+    let db = dir.path().join("study.sqlite");
+    let report = stdout(&run_ok(&["study", "report", "--db", db.to_str().unwrap()]));
+    assert!(report.contains("20 participant(s), 20 complete, 160 answer(s)"), "{report}");
+    // Every cell of the matrix is the paper's: `ours (paper)`.
+    let labels = ["neutral", "sadness", "happiness", "anger", "fear", "disgust", "surprise"];
+    let mut cells = 0;
+    for line in report.lines().skip_while(|l| !l.starts_with("Recognised as")).skip(2).take(7) {
+        let label = line.split_whitespace().next().unwrap();
+        assert!(labels.contains(&label), "{line}");
+        let rest = &line[label.len()..];
+        for cell in rest.split(')').filter(|c| !c.trim().is_empty()) {
+            let (ours, paper) = cell.trim().split_once(" (").unwrap();
+            assert_eq!(ours, paper, "{label}: {line}");
+            cells += 1;
+        }
+    }
+    assert_eq!(cells, 49, "{report}");
+    for (answer, n) in [("anger and disgust", 11), ("sadness only", 3), ("disgust only", 1), ("anger only", 5), ("fear and anger", 0)] {
+        let line = report.lines().find(|l| l.trim_start_matches([' ', '*']).starts_with(answer)).unwrap();
+        let words: Vec<&str> = line.split_whitespace().collect();
+        let k = words.iter().position(|w| *w == "paper").unwrap();
+        assert_eq!(words[k + 1], n.to_string(), "{line}");
+        assert!(line.contains(&format!(" {n} ")), "{line}");
+    }
+    // The heat map.
+    let plot = dir.path().join("table4.png");
+    run_ok(&["study", "report", "--db", db.to_str().unwrap(), "--plot", plot.to_str().unwrap()]);
+    let img = load(&plot);
+    assert!(img.width > 600 && img.height > 400, "{}x{}", img.width, img.height);
+    let svg = dir.path().join("table4.svg");
+    run_ok(&["study", "report", "--db", db.to_str().unwrap(), "--plot", svg.to_str().unwrap()]);
+    assert!(std::fs::read_to_string(&svg).unwrap().contains(">95%</text>"));
+    let o = run(&["study", "report", "--db", db.to_str().unwrap(), "--plot", "x.gif"]);
+    assert!(stderr(&o).contains("expected a .png or .svg"), "{}", stderr(&o));
+}
