@@ -28,7 +28,7 @@ mod table;
 use midpoint::{sample_on_knot, MidpointSums};
 
 pub(crate) use overlap::Overlaps;
-pub(crate) use table::SampleTable;
+pub(crate) use table::{from_samples, samples_read, SampleTable};
 
 use crate::rule::TNorm;
 use crate::term::Term;
@@ -245,37 +245,6 @@ pub(crate) fn sampled(
         Defuzzifier::SmallestOfMaximum(n) => of_maximum(mu, r, n, s, Maxima::Smallest),
         Defuzzifier::LargestOfMaximum(n) => of_maximum(mu, r, n, s, Maxima::Largest),
         Defuzzifier::WeightedAverage(_) | Defuzzifier::WeightedSum(_) => f64::NAN,
-    }
-}
-
-/// A sampled defuzzifier over the aggregated set tabulated in
-/// `s.samples` at the midpoints `t.xs()` of `[min, max]`; the same numbers
-/// as [`sampled`] over the same set.
-pub(crate) fn from_samples(
-    d: Defuzzifier,
-    t: &SampleTable,
-    min: f64,
-    max: f64,
-    s: &DefuzzScratch,
-) -> f64 {
-    let r = Range { min, max };
-    let n = t.resolution();
-    match d {
-        Defuzzifier::Centroid(_) => table::centroid(t.xs(), &s.samples),
-        Defuzzifier::Bisector(_) => bisector_of(&s.samples, r, n),
-        Defuzzifier::MeanOfMaximum(_) => of_maximum_of(&s.samples, r, n, Maxima::Mean),
-        Defuzzifier::SmallestOfMaximum(_) => of_maximum_of(&s.samples, r, n, Maxima::Smallest),
-        Defuzzifier::LargestOfMaximum(_) => of_maximum_of(&s.samples, r, n, Maxima::Largest),
-        Defuzzifier::WeightedAverage(_) | Defuzzifier::WeightedSum(_) => f64::NAN,
-    }
-}
-
-/// The midpoints `d` reads when it samples (0 for the weighted ones); the
-/// exact centroid samples only where it cannot integrate.
-pub(crate) fn samples_read(d: Defuzzifier) -> u32 {
-    match d {
-        Defuzzifier::Centroid(Integration::Exact) => EXACT_FALLBACK_RESOLUTION,
-        _ => d.resolution(),
     }
 }
 

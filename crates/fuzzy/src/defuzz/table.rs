@@ -15,7 +15,10 @@
 //! (only the loops are nested the other way), and the midpoints are
 //! computed by the same expression.
 
-use super::midpoint;
+use super::{
+    bisector_of, midpoint, of_maximum_of, DefuzzScratch, Defuzzifier, Integration, Maxima, Range,
+    EXACT_FALLBACK_RESOLUTION,
+};
 use crate::rule::{SNorm, TNorm};
 use crate::term::Term;
 
@@ -140,6 +143,37 @@ impl SampleTable {
             SNorm::EinsteinSum => each(ys, col, degree, imp, |a, b| (a + b) / (1.0 + a * b)),
             _ => each(ys, col, degree, imp, |a, b| agg.apply(a, b)),
         }
+    }
+}
+
+/// A sampled defuzzifier over the aggregated set tabulated in
+/// `s.samples` at the midpoints `t.xs()` of `[min, max]`; the same numbers
+/// as [`sampled`] over the same set.
+pub(crate) fn from_samples(
+    d: Defuzzifier,
+    t: &SampleTable,
+    min: f64,
+    max: f64,
+    s: &DefuzzScratch,
+) -> f64 {
+    let r = Range { min, max };
+    let n = t.resolution();
+    match d {
+        Defuzzifier::Centroid(_) => centroid(t.xs(), &s.samples),
+        Defuzzifier::Bisector(_) => bisector_of(&s.samples, r, n),
+        Defuzzifier::MeanOfMaximum(_) => of_maximum_of(&s.samples, r, n, Maxima::Mean),
+        Defuzzifier::SmallestOfMaximum(_) => of_maximum_of(&s.samples, r, n, Maxima::Smallest),
+        Defuzzifier::LargestOfMaximum(_) => of_maximum_of(&s.samples, r, n, Maxima::Largest),
+        Defuzzifier::WeightedAverage(_) | Defuzzifier::WeightedSum(_) => f64::NAN,
+    }
+}
+
+/// The midpoints `d` reads when it samples (0 for the weighted ones); the
+/// exact centroid samples only where it cannot integrate.
+pub(crate) fn samples_read(d: Defuzzifier) -> u32 {
+    match d {
+        Defuzzifier::Centroid(Integration::Exact) => EXACT_FALLBACK_RESOLUTION,
+        _ => d.resolution(),
     }
 }
 

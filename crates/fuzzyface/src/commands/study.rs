@@ -178,13 +178,20 @@ fn stimuli(study: &Study) -> Result<HashMap<String, Bytes>> {
 fn lan_address() -> Option<std::net::IpAddr> {
     let s = std::net::UdpSocket::bind("0.0.0.0:0").ok()?;
     s.connect("192.0.2.1:9").ok()?;
-    s.local_addr().ok().map(|a| a.ip()).filter(|ip| !ip.is_loopback() && !ip.is_unspecified())
+    s.local_addr()
+        .ok()
+        .map(|a| a.ip())
+        .filter(|ip| !ip.is_loopback() && !ip.is_unspecified())
 }
 
 fn serve(args: &StudyServeArgs) -> Result<ExitCode> {
     let study = Study::load(&args.study)?;
     let store = Store::open_exclusive(&args.db, &study)?;
-    eprintln!("rendering {} face(s) at {} px...", study.items.len(), study.size);
+    eprintln!(
+        "rendering {} face(s) at {} px...",
+        study.items.len(),
+        study.size
+    );
     let images = stimuli(&study)?;
     let state = crate::server::study::StudyState {
         study,
@@ -212,7 +219,11 @@ fn serve(args: &StudyServeArgs) -> Result<ExitCode> {
         }
         crate::outln!(
             "results: {local}results{}",
-            if token { " (with the admin token)" } else { " (from this machine only)" }
+            if token {
+                " (with the admin token)"
+            } else {
+                " (from this machine only)"
+            }
         )?;
         Ok(())
     })?;

@@ -307,6 +307,17 @@ pub async fn check_request(
     }
 }
 
+/// Whether `given` is `secret`, comparing every byte (no early exit on
+/// the first difference, so timing does not reveal a prefix).
+pub fn same_secret(given: &str, secret: &str) -> bool {
+    let (a, b) = (given.as_bytes(), secret.as_bytes());
+    let mut diff = a.len() ^ b.len();
+    for (i, &y) in b.iter().enumerate() {
+        diff |= (a.get(i).copied().unwrap_or(0) ^ y) as usize;
+    }
+    diff == 0
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -343,15 +354,4 @@ mod tests {
         assert!(origin_is_allowed("http://studio.local:8080", &lan));
         assert!(!origin_is_allowed("http://studio.local:9999", &lan));
     }
-}
-
-/// Whether `given` is `secret`, comparing every byte (no early exit on
-/// the first difference, so timing does not reveal a prefix).
-pub fn same_secret(given: &str, secret: &str) -> bool {
-    let (a, b) = (given.as_bytes(), secret.as_bytes());
-    let mut diff = a.len() ^ b.len();
-    for (i, &y) in b.iter().enumerate() {
-        diff |= (a.get(i).copied().unwrap_or(0) ^ y) as usize;
-    }
-    diff == 0
 }

@@ -144,7 +144,11 @@ async fn new_session(State(state): State<Arc<StudyState>>) -> Result<Response, A
         store.new_session(&id, seed, &order)
     })
     .await?;
-    Ok((StatusCode::OK, axum::Json(session_json(&state, &session, &[]))).into_response())
+    Ok((
+        StatusCode::OK,
+        axum::Json(session_json(&state, &session, &[])),
+    )
+        .into_response())
 }
 
 async fn get_session(
@@ -328,7 +332,11 @@ async fn answer(
 
 /// Who may read the results: the admin token's holder, or (without a
 /// token) this machine.
-fn may_read_results(state: &StudyState, headers: &HeaderMap, peer: Option<Peer>) -> Result<(), ApiError> {
+fn may_read_results(
+    state: &StudyState,
+    headers: &HeaderMap,
+    peer: Option<Peer>,
+) -> Result<(), ApiError> {
     match &state.admin_token {
         Some(token) => {
             let given = headers
@@ -377,7 +385,8 @@ async fn results(
             ))
         }
     };
-    let (sessions, answers) = with_store(&state, |store| Ok((store.sessions()?, store.answers()?))).await?;
+    let (sessions, answers) =
+        with_store(&state, |store| Ok((store.sessions()?, store.answers()?))).await?;
     if csv {
         let mut r = (
             [(header::CONTENT_TYPE, "text/csv; charset=utf-8")],
@@ -388,7 +397,12 @@ async fn results(
             .insert(header::CACHE_CONTROL, HeaderValue::from_static("no-store"));
         return Ok(r);
     }
-    Ok(axum::Json(crate::study::results_json(&state.study, &sessions, &answers)).into_response())
+    Ok(axum::Json(crate::study::results_json(
+        &state.study,
+        &sessions,
+        &answers,
+    ))
+    .into_response())
 }
 
 async fn image(

@@ -116,7 +116,12 @@ struct Ctx<'a> {
 }
 
 impl Ctx<'_> {
-    fn err(&self, span: Range<usize>, field: impl Into<String>, message: impl Into<String>) -> FileError {
+    fn err(
+        &self,
+        span: Range<usize>,
+        field: impl Into<String>,
+        message: impl Into<String>,
+    ) -> FileError {
         FileError::at(self.file, self.text, span.start, field.into(), message)
     }
 }
@@ -125,7 +130,8 @@ impl Ctx<'_> {
 pub fn is_item_id(s: &str) -> bool {
     !s.is_empty()
         && s.len() <= 64
-        && s.chars().all(|c| c.is_ascii_alphanumeric() || "-_+.".contains(c))
+        && s.chars()
+            .all(|c| c.is_ascii_alphanumeric() || "-_+.".contains(c))
 }
 
 impl Study {
@@ -146,7 +152,9 @@ impl Study {
         })?;
         let view = match &raw.view {
             None => View::Front,
-            Some(v) => crate::params::view(v.get_ref()).map_err(|e| cx.err(v.span(), "view", e.0))?,
+            Some(v) => {
+                crate::params::view(v.get_ref()).map_err(|e| cx.err(v.span(), "view", e.0))?
+            }
         };
         let size = match &raw.size {
             None => 384,
@@ -168,8 +176,13 @@ impl Study {
         };
         let seed = match &raw.seed {
             None => 2001,
-            Some(s) => u64::try_from(*s.get_ref())
-                .map_err(|_| cx.err(s.span(), "seed", format!("expected a whole number >= 0, found {}", s.get_ref())))?,
+            Some(s) => u64::try_from(*s.get_ref()).map_err(|_| {
+                cx.err(
+                    s.span(),
+                    "seed",
+                    format!("expected a whole number >= 0, found {}", s.get_ref()),
+                )
+            })?,
         };
         let defaults = match &raw.options {
             Some(o) => Some(options(&cx, o, "options")?),
@@ -185,9 +198,15 @@ impl Study {
         }
         if raw.item.len() > MAX_ITEMS {
             let span = raw.item[MAX_ITEMS].span();
-            return Err(cx.err(span, format!("item[{MAX_ITEMS}]"), format!("more than {MAX_ITEMS} items")));
+            return Err(cx.err(
+                span,
+                format!("item[{MAX_ITEMS}]"),
+                format!("more than {MAX_ITEMS} items"),
+            ));
         }
-        let question = raw.question.unwrap_or_else(|| "Which emotion does this face show?".into());
+        let question = raw
+            .question
+            .unwrap_or_else(|| "Which emotion does this face show?".into());
         let mut items: Vec<Item> = Vec::with_capacity(raw.item.len());
         for (k, spanned) in raw.item.iter().enumerate() {
             let it = spanned.get_ref();
@@ -201,7 +220,11 @@ impl Study {
                 ));
             }
             if let Some(j) = items.iter().position(|i| i.id == id) {
-                return Err(cx.err(it.id.span(), field("id"), format!("`{id}` is already the id of item[{j}]; ids must be unique")));
+                return Err(cx.err(
+                    it.id.span(),
+                    field("id"),
+                    format!("`{id}` is already the id of item[{j}]; ids must be unique"),
+                ));
             }
             let opts = match (&it.options, &defaults) {
                 (Some(o), _) => options(&cx, o, &field("options"))?,
@@ -219,7 +242,10 @@ impl Study {
                 return Err(cx.err(
                     it.intended.span(),
                     field("intended"),
-                    format!("`{intended}` is not one of the item's options: {}", opts.join(", ")),
+                    format!(
+                        "`{intended}` is not one of the item's options: {}",
+                        opts.join(", ")
+                    ),
                 ));
             }
             let stimulus = match (&it.esv, &it.image) {
@@ -252,7 +278,9 @@ impl Study {
             title: raw.title.unwrap_or_else(|| "Facial expressions".into()),
             instructions: raw.instructions.unwrap_or_default(),
             consent: raw.consent.unwrap_or_default(),
-            thanks: raw.thanks.unwrap_or_else(|| "Thank you. Your answers are saved.".into()),
+            thanks: raw
+                .thanks
+                .unwrap_or_else(|| "Thank you. Your answers are saved.".into()),
             randomize: raw.randomize.unwrap_or(true),
             seed,
             allow_changes: raw.allow_changes.unwrap_or(false),
@@ -267,7 +295,11 @@ impl Study {
     }
 }
 
-fn options(cx: &Ctx, o: &Spanned<Vec<Spanned<String>>>, field: &str) -> Result<Vec<String>, FileError> {
+fn options(
+    cx: &Ctx,
+    o: &Spanned<Vec<Spanned<String>>>,
+    field: &str,
+) -> Result<Vec<String>, FileError> {
     let list = o.get_ref();
     if list.len() < 2 || list.len() > MAX_OPTIONS {
         return Err(cx.err(
@@ -280,10 +312,18 @@ fn options(cx: &Ctx, o: &Spanned<Vec<Spanned<String>>>, field: &str) -> Result<V
     for (k, s) in list.iter().enumerate() {
         let v = s.get_ref().trim().to_string();
         if v.is_empty() || v.len() > 80 || v.contains(['\n', '\r', '\t']) {
-            return Err(cx.err(s.span(), format!("{field}[{k}]"), "an option is 1 to 80 characters on one line"));
+            return Err(cx.err(
+                s.span(),
+                format!("{field}[{k}]"),
+                "an option is 1 to 80 characters on one line",
+            ));
         }
         if out.contains(&v) {
-            return Err(cx.err(s.span(), format!("{field}[{k}]"), format!("`{v}` is given twice")));
+            return Err(cx.err(
+                s.span(),
+                format!("{field}[{k}]"),
+                format!("`{v}` is given twice"),
+            ));
         }
         out.push(v);
     }
@@ -292,13 +332,24 @@ fn options(cx: &Ctx, o: &Spanned<Vec<Spanned<String>>>, field: &str) -> Result<V
 
 fn esv(cx: &Ctx, e: &Spanned<RawEsv>, field: &str) -> Result<Esv, FileError> {
     let r = e.get_ref();
-    let fields = [&r.sadness, &r.happiness, &r.anger, &r.fear, &r.disgust, &r.surprise];
+    let fields = [
+        &r.sadness,
+        &r.happiness,
+        &r.anger,
+        &r.fear,
+        &r.disgust,
+        &r.surprise,
+    ];
     let mut esv = Esv::NEUTRAL;
     for (emotion, v) in Emotion::ALL.into_iter().zip(fields) {
         if let Some(v) = v {
             let x = *v.get_ref();
             esv = esv.with(emotion, x).map_err(|_| {
-                cx.err(v.span(), format!("{field}.{emotion}"), format!("{x} is out of range; an intensity is in [0, 1]"))
+                cx.err(
+                    v.span(),
+                    format!("{field}.{emotion}"),
+                    format!("{x} is out of range; an intensity is in [0, 1]"),
+                )
             })?;
         }
     }
@@ -313,7 +364,10 @@ fn check_png(path: &Path) -> Result<(), String> {
         .and_then(|mut f| f.read_exact(&mut head))
         .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
     if head != *b"\x89PNG\r\n\x1a\n" {
-        return Err(format!("{} is not a PNG file; images must be PNG", path.display()));
+        return Err(format!(
+            "{} is not a PNG file; images must be PNG",
+            path.display()
+        ));
     }
     Ok(())
 }
@@ -420,18 +474,34 @@ mod tests {
         let bad = PAPER_STUDY.replace("intended = \"fear\"", "intended = \"terror\"");
         let e = parse(&bad).unwrap_err();
         let line = bad.lines().position(|l| l.contains("terror")).unwrap() + 1;
-        assert!(e.starts_with(&format!("s.toml:{line}:12: item[4].intended: `terror` is not one of")), "{e}");
+        assert!(
+            e.starts_with(&format!(
+                "s.toml:{line}:12: item[4].intended: `terror` is not one of"
+            )),
+            "{e}"
+        );
         let e = parse(&PAPER_STUDY.replace("sadness = 0.9", "sadness = 1.5")).unwrap_err();
-        assert!(e.contains("item[1].esv.sadness: 1.5 is out of range"), "{e}");
+        assert!(
+            e.contains("item[1].esv.sadness: 1.5 is out of range"),
+            "{e}"
+        );
         let e = parse(&PAPER_STUDY.replace("id = \"fear\"", "id = \"anger\"")).unwrap_err();
-        assert!(e.contains("item[4].id: `anger` is already the id of item[3]"), "{e}");
-        let e = parse(&PAPER_STUDY.replace("esv = { fear = 0.9 }", "esv = { fera = 0.9 }")).unwrap_err();
+        assert!(
+            e.contains("item[4].id: `anger` is already the id of item[3]"),
+            "{e}"
+        );
+        let e = parse(&PAPER_STUDY.replace("esv = { fear = 0.9 }", "esv = { fera = 0.9 }"))
+            .unwrap_err();
         assert!(e.contains("unknown field `fera`"), "{e}");
         let e = parse(&PAPER_STUDY.replace("size = 384", "size = 5")).unwrap_err();
-        assert!(e.contains("size: expected a pixel size from 16 to 4096, found 5"), "{e}");
+        assert!(
+            e.contains("size: expected a pixel size from 16 to 4096, found 5"),
+            "{e}"
+        );
         let e = parse("title = \"x\"\n").unwrap_err();
         assert!(e.contains("no items"), "{e}");
-        let e = parse("[[item]]\nid = \"a\"\nintended = \"x\"\noptions = [\"x\", \"y\"]\n").unwrap_err();
+        let e = parse("[[item]]\nid = \"a\"\nintended = \"x\"\noptions = [\"x\", \"y\"]\n")
+            .unwrap_err();
         assert!(e.contains("item[0].esv: the item shows nothing"), "{e}");
     }
 }

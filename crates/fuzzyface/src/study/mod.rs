@@ -1,9 +1,11 @@
 //! The paper's recognition study as a tool (`fuzzyface study`): a study
-//! file ([`file`]) becomes a questionnaire served to browsers (the
-//! server's [`crate::server::study`]), whose answers are kept in SQLite
-//! ([`store`]) and summarised as the paper's Table 4 ([`report`]).
+//! file ([`file`]) becomes a questionnaire served to browsers (by the
+//! server module's `study` routes), whose answers are kept in SQLite
+//! ([`store`]) and summarised as the paper's Table 4 ([`report`], drawn
+//! by [`plot`]).
 
 pub mod file;
+pub mod plot;
 pub mod report;
 pub mod store;
 
@@ -27,7 +29,12 @@ fn splitmix(state: &mut u64) -> u64 {
 /// seed drawn from the study's seed and the number, or as given when the
 /// study does not randomise. Returns the seed (recorded with the session,
 /// so the order can be re-derived) and the order.
-pub fn order_for(ids: &[String], study_seed: u64, number: i64, randomize: bool) -> (u64, Vec<String>) {
+pub fn order_for(
+    ids: &[String],
+    study_seed: u64,
+    number: i64,
+    randomize: bool,
+) -> (u64, Vec<String>) {
     let mut s = study_seed ^ (number as u64).wrapping_mul(0xD1B5_4A32_D192_ED03);
     let seed = splitmix(&mut s);
     let mut order = ids.to_vec();
@@ -109,7 +116,10 @@ pub fn results_json(study: &Study, sessions: &[Session], answers: &[Answer]) -> 
     for item in &study.items {
         let mut counts = Map::new();
         for o in &item.options {
-            let n = answers.iter().filter(|a| a.item == item.id && a.answer == *o).count();
+            let n = answers
+                .iter()
+                .filter(|a| a.item == item.id && a.answer == *o)
+                .count();
             counts.insert(o.clone(), json!(n));
         }
         items.insert(
@@ -119,7 +129,12 @@ pub fn results_json(study: &Study, sessions: &[Session], answers: &[Answer]) -> 
     }
     let complete = sessions
         .iter()
-        .filter(|s| study.items.iter().all(|i| answers.iter().any(|a| a.session == s.id && a.item == i.id)))
+        .filter(|s| {
+            study
+                .items
+                .iter()
+                .all(|i| answers.iter().any(|a| a.session == s.id && a.item == i.id))
+        })
         .count();
     json!({
         "participants": sessions.len(),

@@ -62,7 +62,10 @@ pub fn wilson(k: u32, n: u32) -> (f64, f64) {
     let centre = p + z2 / (2.0 * n);
     let half = Z95 * (p * (1.0 - p) / n + z2 / (4.0 * n * n)).sqrt();
     let d = 1.0 + z2 / n;
-    (((centre - half) / d).max(0.0), ((centre + half) / d).min(1.0))
+    (
+        ((centre - half) / d).max(0.0),
+        ((centre + half) / d).min(1.0),
+    )
 }
 
 impl Matrix {
@@ -97,13 +100,21 @@ impl Matrix {
 
     /// The share of item `c`'s answers that are its intended one.
     pub fn agreement(&self, c: usize) -> (u32, u32) {
-        let row = self.options.iter().position(|o| *o == self.items[c].intended);
+        let row = self
+            .options
+            .iter()
+            .position(|o| *o == self.items[c].intended);
         (row.map_or(0, |r| self.counts[r][c]), self.totals[c])
     }
 }
 
 /// Builds the report from what the database holds.
-pub fn build(title: String, items: &[StoredItem], sessions: &[Session], answers: &[Answer]) -> Report {
+pub fn build(
+    title: String,
+    items: &[StoredItem],
+    sessions: &[Session],
+    answers: &[Answer],
+) -> Report {
     let mut matrices: Vec<Matrix> = Vec::new();
     for item in items {
         let m = match matrices.iter_mut().find(|m| m.options == item.options) {
@@ -142,7 +153,11 @@ pub fn build(title: String, items: &[StoredItem], sessions: &[Session], answers:
             .iter()
             .map(|i| {
                 let twice = m.items.iter().filter(|j| j.intended == i.intended).count() > 1;
-                if twice { i.id.clone() } else { i.intended.clone() }
+                if twice {
+                    i.id.clone()
+                } else {
+                    i.intended.clone()
+                }
             })
             .collect();
         let labels: Vec<String> = TABLE4_LABELS.iter().map(|s| s.to_string()).collect();
@@ -154,7 +169,9 @@ pub fn build(title: String, items: &[StoredItem], sessions: &[Session], answers:
                         let r = TABLE4_LABELS.iter().position(|l| l == row).unwrap_or(0);
                         m.columns
                             .iter()
-                            .map(|col| TABLE4[r][TABLE4_LABELS.iter().position(|l| l == col).unwrap_or(0)])
+                            .map(|col| {
+                                TABLE4[r][TABLE4_LABELS.iter().position(|l| l == col).unwrap_or(0)]
+                            })
                             .collect()
                     })
                     .collect(),
@@ -163,7 +180,11 @@ pub fn build(title: String, items: &[StoredItem], sessions: &[Session], answers:
     }
     let complete = sessions
         .iter()
-        .filter(|s| items.iter().all(|i| answers.iter().any(|a| a.session == s.id && a.item == i.id)))
+        .filter(|s| {
+            items
+                .iter()
+                .all(|i| answers.iter().any(|a| a.session == s.id && a.item == i.id))
+        })
         .count();
     Report {
         title,
@@ -174,7 +195,7 @@ pub fn build(title: String, items: &[StoredItem], sessions: &[Session], answers:
     }
 }
 
-fn percent(k: u32, n: u32) -> String {
+pub(super) fn percent(k: u32, n: u32) -> String {
     if n == 0 {
         "n/a".into()
     } else if k == 0 {
@@ -226,10 +247,28 @@ impl Report {
         let _ = writeln!(
             s,
             "Recognised as (down), by the face's intended expression (across){}:",
-            if paper.is_some() { "; the paper's Table 4 in brackets" } else { "" }
+            if paper.is_some() {
+                "; the paper's Table 4 in brackets"
+            } else {
+                ""
+            }
         );
-        let label_w = m.options.iter().map(|o| o.chars().count()).max().unwrap_or(0).max(12) + 2;
-        let cell_w = m.columns.iter().map(|c| c.chars().count()).max().unwrap_or(0).max(if paper.is_some() { 10 } else { 5 }) + 2;
+        let label_w = m
+            .options
+            .iter()
+            .map(|o| o.chars().count())
+            .max()
+            .unwrap_or(0)
+            .max(12)
+            + 2;
+        let cell_w = m
+            .columns
+            .iter()
+            .map(|c| c.chars().count())
+            .max()
+            .unwrap_or(0)
+            .max(if paper.is_some() { 10 } else { 5 })
+            + 2;
         let _ = write!(s, "{:label_w$}", "");
         for c in &m.columns {
             let _ = write!(s, "{c:>cell_w$}");
@@ -241,7 +280,15 @@ impl Report {
                 let mut cell = percent(m.counts[r][c], m.totals[c]);
                 if let Some(p) = paper {
                     let pv = p[r][c];
-                    let _ = write!(cell, " ({})", if pv == 0 { "-".to_string() } else { format!("{pv}%") });
+                    let _ = write!(
+                        cell,
+                        " ({})",
+                        if pv == 0 {
+                            "-".to_string()
+                        } else {
+                            format!("{pv}%")
+                        }
+                    );
                 }
                 let _ = write!(s, "{cell:>cell_w$}");
             }
@@ -253,12 +300,29 @@ impl Report {
         }
         let _ = writeln!(s);
         let _ = writeln!(s);
-        let _ = writeln!(s, "Agreement with the intended answer (95% Wilson interval){}:", if paper.is_some() { ", and the paper's" } else { "" });
+        let _ = writeln!(
+            s,
+            "Agreement with the intended answer (95% Wilson interval){}:",
+            if paper.is_some() {
+                ", and the paper's"
+            } else {
+                ""
+            }
+        );
         for (c, col) in m.columns.iter().enumerate() {
             let (k, n) = m.agreement(c);
-            let _ = write!(s, "  {col:label_w$}{k:>4} of {n:<4} {:>5}  [{}]", percent(k, n).replace('-', "0%"), interval(k, n));
+            let _ = write!(
+                s,
+                "  {col:label_w$}{k:>4} of {n:<4} {:>5}  [{}]",
+                percent(k, n).replace('-', "0%"),
+                interval(k, n)
+            );
             if let Some(p) = paper {
-                let r = m.options.iter().position(|o| *o == m.items[c].intended).unwrap_or(0);
+                let r = m
+                    .options
+                    .iter()
+                    .position(|o| *o == m.items[c].intended)
+                    .unwrap_or(0);
                 let _ = write!(s, "  paper {}%", p[r][c]);
             }
             let _ = writeln!(s);
@@ -266,9 +330,15 @@ impl Report {
         let k = m.kappa();
         let n: u32 = m.totals.iter().sum();
         if k.is_nan() {
-            let _ = writeln!(s, "Cohen's kappa, answers against intended expressions: n/a ({n} answers)");
+            let _ = writeln!(
+                s,
+                "Cohen's kappa, answers against intended expressions: n/a ({n} answers)"
+            );
         } else {
-            let _ = writeln!(s, "Cohen's kappa, answers against intended expressions: {k:.3} ({n} answers)");
+            let _ = writeln!(
+                s,
+                "Cohen's kappa, answers against intended expressions: {k:.3} ({n} answers)"
+            );
         }
         let _ = writeln!(s);
         let _ = writeln!(s, "95% Wilson interval of each cell:");
@@ -291,124 +361,45 @@ impl Report {
         let item = &m.items[0];
         let paper = figure7(m);
         let n = m.totals[0];
-        let _ = writeln!(s, "{} (intended: {}), {n} answer(s){}:", item.id, item.intended, if paper.is_some() { "; the paper's Figure 7 counts of 20 beside" } else { "" });
-        let w = m.options.iter().map(|o| o.chars().count()).max().unwrap_or(0) + 2;
+        let _ = writeln!(
+            s,
+            "{} (intended: {}), {n} answer(s){}:",
+            item.id,
+            item.intended,
+            if paper.is_some() {
+                "; the paper's Figure 7 counts of 20 beside"
+            } else {
+                ""
+            }
+        );
+        let w = m
+            .options
+            .iter()
+            .map(|o| o.chars().count())
+            .max()
+            .unwrap_or(0)
+            + 2;
         for (r, option) in m.options.iter().enumerate() {
             let k = m.counts[r][0];
             let mark = if *option == item.intended { "*" } else { " " };
-            let _ = write!(s, " {mark}{option:w$}{k:>4} {:>5}  [{}]", percent(k, n).replace('-', "0%"), interval(k, n));
+            let _ = write!(
+                s,
+                " {mark}{option:w$}{k:>4} {:>5}  [{}]",
+                percent(k, n).replace('-', "0%"),
+                interval(k, n)
+            );
             if let Some(p) = &paper {
                 let _ = write!(s, "  paper {:>2}", p[r]);
             }
             let _ = writeln!(s);
         }
         let (k, n) = m.agreement(0);
-        let _ = writeln!(s, "Agreement with the intended answer (*): {k} of {n} ({})", percent(k, n).replace('-', "0%"));
-    }
-
-    /// The matrices as a heat map, SVG text.
-    pub fn svg(&self) -> String {
-        let layout = self.layout();
-        let mut s = format!(
-            r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="sans-serif" font-size="12">"#,
-            w = layout.width,
-            h = layout.height
+        let _ = writeln!(
+            s,
+            "Agreement with the intended answer (*): {k} of {n} ({})",
+            percent(k, n).replace('-', "0%")
         );
-        s.push_str(r#"<rect width="100%" height="100%" fill="white"/>"#);
-        for shape in &layout.shapes {
-            match shape {
-                Shape::Cell { x, y, w, h, shade } => {
-                    let [r, g, b] = heat(*shade);
-                    let _ = write!(s, r#"<rect x="{x}" y="{y}" width="{w}" height="{h}" fill="rgb({r},{g},{b})" stroke="white"/>"#);
-                }
-                Shape::Text { x, y, text, anchor, light } => {
-                    let anchor = match anchor {
-                        render::Anchor::Start => "start",
-                        render::Anchor::Middle => "middle",
-                        render::Anchor::End => "end",
-                    };
-                    let fill = if *light { "white" } else { "black" };
-                    let _ = write!(s, r#"<text x="{x}" y="{y}" text-anchor="{anchor}" fill="{fill}">{}</text>"#, xml(text));
-                }
-            }
-        }
-        s.push_str("</svg>\n");
-        s
     }
-
-    /// The matrices as a heat map, drawn in the bitmap font.
-    pub fn png(&self) -> anyhow::Result<Vec<u8>> {
-        let layout = self.layout();
-        let mut c = render::Canvas::new(layout.width, layout.height, [255, 255, 255]);
-        for shape in &layout.shapes {
-            match shape {
-                Shape::Cell { x, y, w, h, shade } => {
-                    let (x, y, w, h) = (*x as f32 + 1.0, *y as f32 + 1.0, *w as f32 - 2.0, *h as f32 - 2.0);
-                    c.fill(&[(x, y), (x + w, y), (x + w, y + h), (x, y + h)], heat(*shade), 1.0);
-                }
-                Shape::Text { x, y, text, anchor, light } => {
-                    let rgb = if *light { [255, 255, 255] } else { [0, 0, 0] };
-                    c.text(*x as f32, *y as f32, *anchor, 1, text, rgb);
-                }
-            }
-        }
-        Ok(c.into_image().encode_png()?)
-    }
-
-    fn layout(&self) -> Layout {
-        const CELL_W: u32 = 78;
-        const CELL_H: u32 = 26;
-        const LABEL_W: u32 = 150;
-        let mut shapes = Vec::new();
-        let mut y = 10;
-        let mut width = 0;
-        shapes.push(Shape::Text { x: 10, y: y + 14, text: format!("{}: {} participants", self.title, self.participants), anchor: render::Anchor::Start, light: false });
-        y += 30;
-        for m in &self.matrices {
-            shapes.push(Shape::Text { x: LABEL_W, y: y + 12, text: "intended (across), recognised as (down), % of answers".into(), anchor: render::Anchor::Start, light: false });
-            y += 22;
-            for (c, col) in m.columns.iter().enumerate() {
-                shapes.push(Shape::Text { x: LABEL_W + c as u32 * CELL_W + CELL_W / 2, y: y + 12, text: col.clone(), anchor: render::Anchor::Middle, light: false });
-            }
-            y += 20;
-            for (r, option) in m.options.iter().enumerate() {
-                shapes.push(Shape::Text { x: LABEL_W - 8, y: y + 17, text: option.clone(), anchor: render::Anchor::End, light: false });
-                for c in 0..m.columns.len() {
-                    let n = m.totals[c];
-                    let share = if n == 0 { 0.0 } else { m.counts[r][c] as f64 / n as f64 };
-                    let x = LABEL_W + c as u32 * CELL_W;
-                    shapes.push(Shape::Cell { x, y, w: CELL_W, h: CELL_H, shade: share });
-                    shapes.push(Shape::Text { x: x + CELL_W / 2, y: y + 17, text: percent(m.counts[r][c], n), anchor: render::Anchor::Middle, light: share > 0.55 });
-                }
-                y += CELL_H;
-            }
-            width = width.max(LABEL_W + m.columns.len() as u32 * CELL_W + 20);
-            y += 24;
-        }
-        Layout { width: width.max(420), height: y, shapes }
-    }
-}
-
-enum Shape {
-    Cell { x: u32, y: u32, w: u32, h: u32, shade: f64 },
-    Text { x: u32, y: u32, text: String, anchor: render::Anchor, light: bool },
-}
-
-struct Layout {
-    width: u32,
-    height: u32,
-    shapes: Vec<Shape>,
-}
-
-/// White to dark blue.
-fn heat(share: f64) -> [u8; 3] {
-    let t = share.clamp(0.0, 1.0);
-    let mix = |a: f64, b: f64| (a + (b - a) * t).round() as u8;
-    [mix(247.0, 8.0), mix(251.0, 48.0), mix(255.0, 107.0)]
-}
-
-fn xml(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
 }
 
 #[cfg(test)]
@@ -419,14 +410,22 @@ mod tests {
     fn wilson_matches_known_values() {
         // 19 of 20: 0.7639 to 0.9911 (Wilson 1927; e.g. Newcombe 1998).
         let (lo, hi) = wilson(19, 20);
-        assert!((lo - 0.7639).abs() < 1e-4 && (hi - 0.9911).abs() < 1e-4, "{lo} {hi}");
+        assert!(
+            (lo - 0.7639).abs() < 1e-4 && (hi - 0.9911).abs() < 1e-4,
+            "{lo} {hi}"
+        );
         let (lo, hi) = wilson(0, 20);
         assert!(lo == 0.0 && (hi - 0.1611).abs() < 1e-4, "{lo} {hi}");
     }
 
     #[test]
     fn kappa_of_a_perfect_and_a_chance_matrix() {
-        let item = |id: &str| StoredItem { id: id.into(), position: 0, intended: id.into(), options: vec!["a".into(), "b".into()] };
+        let item = |id: &str| StoredItem {
+            id: id.into(),
+            position: 0,
+            intended: id.into(),
+            options: vec!["a".into(), "b".into()],
+        };
         let mut m = Matrix {
             options: vec!["a".into(), "b".into()],
             columns: vec!["a".into(), "b".into()],

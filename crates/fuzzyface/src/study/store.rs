@@ -121,7 +121,10 @@ impl Store {
     /// a server runs.
     pub fn open_read(db: &Path) -> Result<Store> {
         if !db.is_file() {
-            bail!("{}: no such study database; `fuzzyface study serve` creates it", db.display());
+            bail!(
+                "{}: no such study database; `fuzzyface study serve` creates it",
+                db.display()
+            );
         }
         Store::open_with(db, false)
     }
@@ -151,7 +154,11 @@ impl Store {
             bail!(
                 "{}: schema version {version}, but this fuzzyface reads version {SCHEMA_VERSION}{}",
                 db.display(),
-                if version == 0 { " (is it a fuzzyface study database?)" } else { "" }
+                if version == 0 {
+                    " (is it a fuzzyface study database?)"
+                } else {
+                    ""
+                }
             );
         }
         conn.pragma_update(None, "journal_mode", "WAL")?;
@@ -180,7 +187,12 @@ impl Store {
             for i in &wanted {
                 tx.execute(
                     "INSERT INTO item (id, position, intended, options) VALUES (?1, ?2, ?3, ?4)",
-                    params![i.id, i.position as i64, i.intended, serde_json::to_string(&i.options)?],
+                    params![
+                        i.id,
+                        i.position as i64,
+                        i.intended,
+                        serde_json::to_string(&i.options)?
+                    ],
                 )?;
             }
             tx.execute(
@@ -191,7 +203,10 @@ impl Store {
             return Ok(());
         }
         let key = |v: &[StoredItem]| {
-            let mut v: Vec<_> = v.iter().map(|i| (i.id.clone(), i.intended.clone(), i.options.clone())).collect();
+            let mut v: Vec<_> = v
+                .iter()
+                .map(|i| (i.id.clone(), i.intended.clone(), i.options.clone()))
+                .collect();
             v.sort();
             v
         };
@@ -217,13 +232,18 @@ impl Store {
             .conn
             .prepare("SELECT id, position, intended, options FROM item ORDER BY position")?;
         let rows = st.query_map([], |r| {
-            Ok((r.get::<_, String>(0)?, r.get::<_, i64>(1)?, r.get::<_, String>(2)?, r.get::<_, String>(3)?))
+            Ok((
+                r.get::<_, String>(0)?,
+                r.get::<_, i64>(1)?,
+                r.get::<_, String>(2)?,
+                r.get::<_, String>(3)?,
+            ))
         })?;
         let mut out = Vec::new();
         for row in rows {
             let (id, position, intended, options) = row?;
-            let options: Vec<String> =
-                serde_json::from_str(&options).map_err(|e| anyhow!("item `{id}`: its stored options are not a JSON list: {e}"))?;
+            let options: Vec<String> = serde_json::from_str(&options)
+                .map_err(|e| anyhow!("item `{id}`: its stored options are not a JSON list: {e}"))?;
             out.push(StoredItem {
                 id,
                 position: position as usize,
@@ -237,7 +257,11 @@ impl Store {
     /// Starts a session with the item order `order` drawn from `seed`.
     pub fn new_session(&mut self, id: &str, seed: u64, order: &[String]) -> Result<Session> {
         let tx = self.conn.transaction()?;
-        let number: i64 = tx.query_row("SELECT coalesce(max(number), 0) + 1 FROM session", [], |r| r.get(0))?;
+        let number: i64 = tx.query_row(
+            "SELECT coalesce(max(number), 0) + 1 FROM session",
+            [],
+            |r| r.get(0),
+        )?;
         let created_ms = now_ms();
         tx.execute(
             "INSERT INTO session (id, number, seed, item_order, created_ms) VALUES (?1, ?2, ?3, ?4, ?5)",
@@ -255,9 +279,11 @@ impl Store {
 
     /// The number the next session will get.
     pub fn next_session_number(&self) -> Result<i64> {
-        Ok(self
-            .conn
-            .query_row("SELECT coalesce(max(number), 0) + 1 FROM session", [], |r| r.get(0))?)
+        Ok(self.conn.query_row(
+            "SELECT coalesce(max(number), 0) + 1 FROM session",
+            [],
+            |r| r.get(0),
+        )?)
     }
 
     pub fn session(&self, id: &str) -> Result<Option<Session>> {
@@ -273,9 +299,9 @@ impl Store {
     }
 
     pub fn sessions(&self) -> Result<Vec<Session>> {
-        let mut st = self
-            .conn
-            .prepare("SELECT id, number, seed, item_order, created_ms FROM session ORDER BY number")?;
+        let mut st = self.conn.prepare(
+            "SELECT id, number, seed, item_order, created_ms FROM session ORDER BY number",
+        )?;
         let rows = st.query_map([], session_row)?;
         let mut out = Vec::new();
         for row in rows {
@@ -287,7 +313,9 @@ impl Store {
 
     /// Stores an answer, committed before it returns (see the module docs).
     pub fn answer(&mut self, a: &Answer, allow_changes: bool) -> Result<Stored> {
-        let tx = self.conn.transaction_with_behavior(rusqlite::TransactionBehavior::Immediate)?;
+        let tx = self
+            .conn
+            .transaction_with_behavior(rusqlite::TransactionBehavior::Immediate)?;
         let old: Option<(String, Option<u8>, Option<String>)> = tx
             .query_row(
                 "SELECT answer, rating, comment FROM answer WHERE session = ?1 AND item = ?2",
@@ -296,7 +324,9 @@ impl Store {
             )
             .optional()?;
         let outcome = match old {
-            Some((answer, rating, comment)) if answer == a.answer && rating == a.rating && comment == a.comment => {
+            Some((answer, rating, comment))
+                if answer == a.answer && rating == a.rating && comment == a.comment =>
+            {
                 return Ok(Stored::Same)
             }
             Some(_) if !allow_changes => return Ok(Stored::Locked),
@@ -342,7 +372,11 @@ impl Store {
 
     /// The answers of one session.
     pub fn answers_of(&self, session: &str) -> Result<Vec<Answer>> {
-        Ok(self.answers()?.into_iter().filter(|a| a.session == session).collect())
+        Ok(self
+            .answers()?
+            .into_iter()
+            .filter(|a| a.session == session)
+            .collect())
     }
 }
 
@@ -360,7 +394,12 @@ fn session_row(r: &rusqlite::Row) -> rusqlite::Result<(Session, String)> {
 }
 
 fn finish_session(mut s: Session, order: &str) -> Result<Session> {
-    s.order = serde_json::from_str(order).map_err(|e| anyhow!("session {}: its stored item order is not a JSON list: {e}", s.id))?;
+    s.order = serde_json::from_str(order).map_err(|e| {
+        anyhow!(
+            "session {}: its stored item order is not a JSON list: {e}",
+            s.id
+        )
+    })?;
     Ok(s)
 }
 

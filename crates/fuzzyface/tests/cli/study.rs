@@ -87,11 +87,21 @@ impl Drop for StudyServer {
 fn small_study(dir: &Path, n: usize, settings: &str) -> PathBuf {
     let face = dir.join("face.png");
     if !face.exists() {
-        run_ok(&["render", "--size", "32", "--supersample", "1", "-o", face.to_str().unwrap()]);
+        run_ok(&[
+            "render",
+            "--size",
+            "32",
+            "--supersample",
+            "1",
+            "-o",
+            face.to_str().unwrap(),
+        ]);
     }
     let mut text = format!("{settings}\noptions = [\"a\", \"b\", \"c\"]\n");
     for k in 0..n {
-        text.push_str(&format!("[[item]]\nid = \"i{k}\"\nintended = \"a\"\nimage = \"face.png\"\n"));
+        text.push_str(&format!(
+            "[[item]]\nid = \"i{k}\"\nintended = \"a\"\nimage = \"face.png\"\n"
+        ));
     }
     let path = dir.join("study.toml");
     std::fs::write(&path, text).unwrap();
@@ -110,12 +120,20 @@ fn init_writes_the_papers_study_and_keeps_an_existing_one() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path().join("s");
     let o = run_ok(&["study", "init", d.to_str().unwrap()]);
-    assert!(stdout(&o).contains("next: fuzzyface study serve"), "{}", stdout(&o));
+    assert!(
+        stdout(&o).contains("next: fuzzyface study serve"),
+        "{}",
+        stdout(&o)
+    );
     let text = std::fs::read_to_string(d.join("study.toml")).unwrap();
     assert_eq!(text.matches("[[item]]").count(), 8);
     let o = run(&["study", "init", d.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("exists; give --force"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("exists; give --force"),
+        "{}",
+        stderr(&o)
+    );
     run_ok(&["study", "init", d.to_str().unwrap(), "--force"]);
 }
 
@@ -123,29 +141,61 @@ fn init_writes_the_papers_study_and_keeps_an_existing_one() {
 fn a_bad_study_file_is_named_by_line_column_and_field() {
     let dir = tempfile::tempdir().unwrap();
     let study = small_study(dir.path(), 2, "");
-    let text = std::fs::read_to_string(&study).unwrap().replacen("intended = \"a\"", "intended = \"z\"", 1);
+    let good = std::fs::read_to_string(&study).unwrap();
+    let text = good.replacen("intended = \"a\"", "intended = \"z\"", 1);
     std::fs::write(&study, &text).unwrap();
     let db = dir.path().join("x.sqlite");
-    let o = run(&["study", "serve", study.to_str().unwrap(), "--db", db.to_str().unwrap()]);
+    let o = run(&[
+        "study",
+        "serve",
+        study.to_str().unwrap(),
+        "--db",
+        db.to_str().unwrap(),
+    ]);
     no_panic(&o);
     assert_eq!(o.status.code(), Some(2));
     let line = text.lines().position(|l| l.contains("\"z\"")).unwrap() + 1;
-    let want = format!("study.toml:{line}:12: item[0].intended: `z` is not one of the item's options: a, b, c");
+    let want = format!(
+        "study.toml:{line}:12: item[0].intended: `z` is not one of the item's options: a, b, c"
+    );
     assert!(stderr(&o).contains(&want), "{}", stderr(&o));
     assert!(!db.exists(), "a bad study must not create the database");
     for (bad, message) in [
-        ("view = \"side\"", "view: unknown view `side`; expected front or three-quarter"),
+        (
+            "view = \"side\"",
+            "view: unknown view `side`; expected front or three-quarter",
+        ),
         ("seed = -1", "seed: expected a whole number >= 0"),
         ("colour = 1", "unknown field `colour`"),
     ] {
         std::fs::write(&study, format!("{bad}\n{text}")).unwrap();
-        let o = run(&["study", "serve", study.to_str().unwrap(), "--db", db.to_str().unwrap()]);
-        assert!(stderr(&o).contains("study.toml:1:"), "{bad}: {}", stderr(&o));
+        let o = run(&[
+            "study",
+            "serve",
+            study.to_str().unwrap(),
+            "--db",
+            db.to_str().unwrap(),
+        ]);
+        assert!(
+            stderr(&o).contains("study.toml:1:"),
+            "{bad}: {}",
+            stderr(&o)
+        );
         assert!(stderr(&o).contains(message), "{bad}: {}", stderr(&o));
     }
-    std::fs::write(&study, text.replace("face.png", "missing.png")).unwrap();
-    let o = run(&["study", "serve", study.to_str().unwrap(), "--db", db.to_str().unwrap()]);
-    assert!(stderr(&o).contains("item[0].image: cannot read"), "{}", stderr(&o));
+    std::fs::write(&study, good.replace("face.png", "missing.png")).unwrap();
+    let o = run(&[
+        "study",
+        "serve",
+        study.to_str().unwrap(),
+        "--db",
+        db.to_str().unwrap(),
+    ]);
+    assert!(
+        stderr(&o).contains("item[0].image: cannot read"),
+        "{}",
+        stderr(&o)
+    );
 }
 
 #[test]
@@ -161,9 +211,15 @@ fn answers_are_checked_field_by_field() {
     let png = ureq::get(&format!("{}{image}", s.url)).call().unwrap();
     assert_eq!(png.content_type(), "image/png");
 
-    assert_eq!(answer(&s, &id, "i0", "a"), (200, serde_json::json!({"stored": "new"})));
+    assert_eq!(
+        answer(&s, &id, "i0", "a"),
+        (200, serde_json::json!({"stored": "new"}))
+    );
     // The same answer again changes nothing; another is refused.
-    assert_eq!(answer(&s, &id, "i0", "a"), (200, serde_json::json!({"stored": "unchanged"})));
+    assert_eq!(
+        answer(&s, &id, "i0", "a"),
+        (200, serde_json::json!({"stored": "unchanged"}))
+    );
     let (status, v) = answer(&s, &id, "i0", "b");
     assert_eq!(status, 409, "{v}");
     assert_eq!(v["field"], "answer");
@@ -171,20 +227,65 @@ fn answers_are_checked_field_by_field() {
         let (status, v) = s.post("/api/study/answers", body);
         assert_eq!(status, 400, "{body}: {v}");
         assert_eq!(v["field"].as_str(), field, "{body}: {v}");
-        assert!(v["error"].as_str().unwrap().contains(message), "{body}: {v}");
+        assert!(
+            v["error"].as_str().unwrap().contains(message),
+            "{body}: {v}"
+        );
     };
-    bad(&format!(r#"{{"session": "{id}", "item": "i9", "answer": "a"}}"#), Some("item"), "no item `i9`");
-    bad(&format!(r#"{{"session": "{id}", "item": "i1", "answer": "d"}}"#), Some("answer"), "expected one of: a, b, c");
-    bad(r#"{"session": "0000", "item": "i1", "answer": "a"}"#, Some("session"), "no session `0000`");
-    bad(&format!(r#"{{"session": "{id}", "item": "i1"}}"#), Some("answer"), "missing");
-    bad(&format!(r#"{{"session": "{id}", "item": 1, "answer": "a"}}"#), Some("item"), "expected a string");
-    bad(&format!(r#"{{"session": "{id}", "item": "i1", "answer": "a", "rating": 3}}"#), Some("rating"), "does not ask for a rating");
-    bad(&format!(r#"{{"session": "{id}", "item": "i1", "answer": "a", "comment": "x"}}"#), Some("comment"), "does not take comments");
-    bad(&format!(r#"{{"session": "{id}", "item": "i1", "answer": "a", "shown_ms": -5}}"#), Some("shown_ms"), "0 to 86400000");
-    bad(&format!(r#"{{"session": "{id}", "item": "i1", "answer": "a", "who": 1}}"#), Some("who"), "unknown field `who`");
+    bad(
+        &format!(r#"{{"session": "{id}", "item": "i9", "answer": "a"}}"#),
+        Some("item"),
+        "no item `i9`",
+    );
+    bad(
+        &format!(r#"{{"session": "{id}", "item": "i1", "answer": "d"}}"#),
+        Some("answer"),
+        "expected one of: a, b, c",
+    );
+    bad(
+        r#"{"session": "0000", "item": "i1", "answer": "a"}"#,
+        Some("session"),
+        "no session `0000`",
+    );
+    bad(
+        &format!(r#"{{"session": "{id}", "item": "i1"}}"#),
+        Some("answer"),
+        "missing",
+    );
+    bad(
+        &format!(r#"{{"session": "{id}", "item": 1, "answer": "a"}}"#),
+        Some("item"),
+        "expected a string",
+    );
+    bad(
+        &format!(r#"{{"session": "{id}", "item": "i1", "answer": "a", "rating": 3}}"#),
+        Some("rating"),
+        "does not ask for a rating",
+    );
+    bad(
+        &format!(r#"{{"session": "{id}", "item": "i1", "answer": "a", "comment": "x"}}"#),
+        Some("comment"),
+        "does not take comments",
+    );
+    bad(
+        &format!(r#"{{"session": "{id}", "item": "i1", "answer": "a", "shown_ms": -5}}"#),
+        Some("shown_ms"),
+        "0 to 86400000",
+    );
+    bad(
+        &format!(r#"{{"session": "{id}", "item": "i1", "answer": "a", "who": 1}}"#),
+        Some("who"),
+        "unknown field `who`",
+    );
     bad("{\"session\": ", None, "malformed JSON at line 1");
     bad("[]", None, "expected a JSON object");
-    let (status, _) = s.post("/api/study/answers", &format!(r#"{{"session": "{id}", "item": "i1", "answer": "{}"}}"#, "x".repeat(20_000)));
+    let (status, _) = s.post(
+        "/api/study/answers",
+        &format!(
+            r#"{{"session": "{id}", "item": "i1", "answer": "{}"}}"#,
+            "x".repeat(20_000)
+        ),
+    );
     assert_eq!(status, 413);
 
     // A session continues after a reload, with its answers.
@@ -208,7 +309,11 @@ fn answers_are_checked_field_by_field() {
     assert_eq!(r["complete"], 0);
     assert_eq!(r["items"]["i0"]["answers"]["a"], 1);
     assert_eq!(r["items"]["i0"]["intended"], "a");
-    let csv = ureq::get(&format!("{}/api/study/results?format=csv", s.url)).call().unwrap().into_string().unwrap();
+    let csv = ureq::get(&format!("{}/api/study/results?format=csv", s.url))
+        .call()
+        .unwrap()
+        .into_string()
+        .unwrap();
     let rows: Vec<&str> = csv.lines().collect();
     assert_eq!(rows[0], "session,item,answer,rating,comment,shown,answered");
     assert_eq!(rows.len(), 2, "{csv}");
@@ -218,11 +323,24 @@ fn answers_are_checked_field_by_field() {
 #[test]
 fn changes_ratings_and_comments_when_the_study_asks() {
     let dir = tempfile::tempdir().unwrap();
-    let study = small_study(dir.path(), 2, "allow_changes = true\nrating = true\ncomment = true\nrandomize = false");
+    let study = small_study(
+        dir.path(),
+        2,
+        "allow_changes = true\nrating = true\ncomment = true\nrandomize = false",
+    );
     let s = StudyServer::start(&study, &dir.path().join("c.sqlite"), &[]);
     let v = s.session();
-    let ids: Vec<&str> = v["items"].as_array().unwrap().iter().map(|i| i["id"].as_str().unwrap()).collect();
-    assert_eq!(ids, ["i0", "i1"], "randomize = false keeps the file's order");
+    let ids: Vec<&str> = v["items"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|i| i["id"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        ids,
+        ["i0", "i1"],
+        "randomize = false keeps the file's order"
+    );
     let id = v["session"].as_str().unwrap();
     let send = |answer: &str, rating: Value| {
         s.post(
@@ -236,27 +354,52 @@ fn changes_ratings_and_comments_when_the_study_asks() {
     assert_eq!((status, v["field"].as_str()), (400, Some("rating")), "{v}");
     assert_eq!(send("a", serde_json::json!(5)).1["stored"], "new");
     assert_eq!(send("b", serde_json::json!(5)).1["stored"], "changed");
-    let csv = ureq::get(&format!("{}/api/study/results?format=csv", s.url)).call().unwrap().into_string().unwrap();
+    let csv = ureq::get(&format!("{}/api/study/results?format=csv", s.url))
+        .call()
+        .unwrap()
+        .into_string()
+        .unwrap();
     let row = csv.lines().nth(1).unwrap();
-    assert!(row.starts_with(&format!("{id},i0,b,5,\"looks, \"\"odd\"\"\",")), "{row}");
+    assert!(
+        row.starts_with(&format!("{id},i0,b,5,\"looks, \"\"odd\"\"\",")),
+        "{row}"
+    );
 }
 
 #[test]
 fn results_need_the_admin_token_when_one_is_set() {
     let dir = tempfile::tempdir().unwrap();
     let study = small_study(dir.path(), 1, "");
-    let s = StudyServer::start(&study, &dir.path().join("t.sqlite"), &["--admin-token", "s3cret-token"]);
+    let s = StudyServer::start(
+        &study,
+        &dir.path().join("t.sqlite"),
+        &["--admin-token", "s3cret-token"],
+    );
     let (status, _) = s.get("/api/study/results");
     assert_eq!(status, 401);
-    let wrong = ureq::get(&format!("{}/api/study/results", s.url)).set("Authorization", "Bearer s3cret-tokeN");
+    let wrong = ureq::get(&format!("{}/api/study/results", s.url))
+        .set("Authorization", "Bearer s3cret-tokeN");
     assert_eq!(s.call(wrong, None).0, 401);
-    let right = ureq::get(&format!("{}/api/study/results", s.url)).set("Authorization", "Bearer s3cret-token");
+    let right = ureq::get(&format!("{}/api/study/results", s.url))
+        .set("Authorization", "Bearer s3cret-token");
     let (status, v) = s.call(right, None);
     assert_eq!((status, v["participants"].as_u64()), (200, Some(0)), "{v}");
     // Participants' own calls need no token.
     assert_eq!(s.post("/api/study/sessions", "").0, 200);
-    let o = run(&["study", "serve", study.to_str().unwrap(), "--db", "x.sqlite", "--admin-token", "short"]);
-    assert!(stderr(&o).contains("at least 8 printable"), "{}", stderr(&o));
+    let o = run(&[
+        "study",
+        "serve",
+        study.to_str().unwrap(),
+        "--db",
+        "x.sqlite",
+        "--admin-token",
+        "short",
+    ]);
+    assert!(
+        stderr(&o).contains("at least 8 printable"),
+        "{}",
+        stderr(&o)
+    );
 }
 
 #[test]
@@ -265,10 +408,22 @@ fn a_second_server_on_the_same_file_is_refused_and_another_study_too() {
     let study = small_study(dir.path(), 2, "");
     let db = dir.path().join("one.sqlite");
     let s = StudyServer::start(&study, &db, &[]);
-    let o = run(&["study", "serve", study.to_str().unwrap(), "--db", db.to_str().unwrap(), "--port", "0"]);
+    let o = run(&[
+        "study",
+        "serve",
+        study.to_str().unwrap(),
+        "--db",
+        db.to_str().unwrap(),
+        "--port",
+        "0",
+    ]);
     no_panic(&o);
     assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("is in use by another `fuzzyface study serve`"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("is in use by another `fuzzyface study serve`"),
+        "{}",
+        stderr(&o)
+    );
     // Reading works while it serves.
     run_ok(&["study", "export", "--db", db.to_str().unwrap()]);
     s.kill();
@@ -276,12 +431,42 @@ fn a_second_server_on_the_same_file_is_refused_and_another_study_too() {
     let other = dir.path().join("other");
     std::fs::create_dir_all(&other).unwrap();
     let study2 = small_study(&other, 3, "");
-    let o = run(&["study", "serve", study2.to_str().unwrap(), "--db", db.to_str().unwrap(), "--port", "0"]);
-    assert!(stderr(&o).contains("holds another study's answers"), "{}", stderr(&o));
-    let o = run(&["study", "report", "--db", dir.path().join("none.sqlite").to_str().unwrap()]);
-    assert!(stderr(&o).contains("no such study database"), "{}", stderr(&o));
-    std::fs::write(dir.path().join("junk.sqlite"), "not a database at all, just text").unwrap();
-    let o = run(&["study", "report", "--db", dir.path().join("junk.sqlite").to_str().unwrap()]);
+    let o = run(&[
+        "study",
+        "serve",
+        study2.to_str().unwrap(),
+        "--db",
+        db.to_str().unwrap(),
+        "--port",
+        "0",
+    ]);
+    assert!(
+        stderr(&o).contains("holds another study's answers"),
+        "{}",
+        stderr(&o)
+    );
+    let o = run(&[
+        "study",
+        "report",
+        "--db",
+        dir.path().join("none.sqlite").to_str().unwrap(),
+    ]);
+    assert!(
+        stderr(&o).contains("no such study database"),
+        "{}",
+        stderr(&o)
+    );
+    std::fs::write(
+        dir.path().join("junk.sqlite"),
+        "not a database at all, just text",
+    )
+    .unwrap();
+    let o = run(&[
+        "study",
+        "report",
+        "--db",
+        dir.path().join("junk.sqlite").to_str().unwrap(),
+    ]);
     no_panic(&o);
     assert!(stderr(&o).contains("junk.sqlite"), "{}", stderr(&o));
 }
@@ -298,7 +483,12 @@ fn a_kill_9_loses_no_acknowledged_answer() {
     let sessions: Vec<(String, Vec<String>)> = (0..50)
         .map(|_| {
             let v = s.session();
-            let items = v["items"].as_array().unwrap().iter().map(|i| i["id"].as_str().unwrap().to_string()).collect();
+            let items = v["items"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|i| i["id"].as_str().unwrap().to_string())
+                .collect();
             (v["session"].as_str().unwrap().to_string(), items)
         })
         .collect();
@@ -334,17 +524,38 @@ fn a_kill_9_loses_no_acknowledged_answer() {
         t.join().unwrap();
     }
     let acked = acked.lock().unwrap().clone();
-    assert!(acked.len() >= 200 && acked.len() < 500, "{} acknowledged", acked.len());
-    let o = run_ok(&["study", "export", "--db", db.to_str().unwrap(), "--format", "json"]);
+    assert!(
+        acked.len() >= 200 && acked.len() < 500,
+        "{} acknowledged",
+        acked.len()
+    );
+    let o = run_ok(&[
+        "study",
+        "export",
+        "--db",
+        db.to_str().unwrap(),
+        "--format",
+        "json",
+    ]);
     let v: Value = serde_json::from_slice(&o.stdout).unwrap();
     let stored: std::collections::HashSet<(String, String)> = v["answers"]
         .as_array()
         .unwrap()
         .iter()
-        .map(|a| (a["session"].as_str().unwrap().to_string(), a["item"].as_str().unwrap().to_string()))
+        .map(|a| {
+            (
+                a["session"].as_str().unwrap().to_string(),
+                a["item"].as_str().unwrap().to_string(),
+            )
+        })
         .collect();
     let lost: Vec<_> = acked.iter().filter(|a| !stored.contains(a)).collect();
-    assert!(lost.is_empty(), "{} acknowledged answers lost, e.g. {:?}", lost.len(), lost.first());
+    assert!(
+        lost.is_empty(),
+        "{} acknowledged answers lost, e.g. {:?}",
+        lost.len(),
+        lost.first()
+    );
     assert_eq!(v["sessions"].as_array().unwrap().len(), 50);
     // Restarted on the same file, it resumes: a session continues.
     let s = StudyServer::start(&study, &db, &[]);
@@ -352,7 +563,9 @@ fn a_kill_9_loses_no_acknowledged_answer() {
     let (status, v) = s.get(&format!("/api/study/sessions/{session}"));
     assert_eq!(status, 200);
     let given = v["answers"].as_object().unwrap().len();
-    let open = items.iter().find(|i| !v["answers"].as_object().unwrap().contains_key(*i));
+    let open = items
+        .iter()
+        .find(|i| !v["answers"].as_object().unwrap().contains_key(*i));
     if let Some(item) = open {
         assert_eq!(answer(&s, session, item, "c").0, 200);
         let (_, v) = s.get(&format!("/api/study/sessions/{session}"));
@@ -372,7 +585,10 @@ fn twenty_participants_in_chromium_reproduce_table_4() {
         "node_modules/playwright-core is missing: run `npm ci` (scripts/test does)"
     );
     let chromium = std::env::var("CHROMIUM").unwrap_or_else(|_| "/usr/bin/chromium".into());
-    assert!(Path::new(&chromium).exists(), "{chromium} is missing: apt-get install chromium (.ci/run does)");
+    assert!(
+        Path::new(&chromium).exists(),
+        "{chromium} is missing: apt-get install chromium (.ci/run does)"
+    );
     let dir = tempfile::tempdir().unwrap();
     let shots = root.join("target/e2e");
     std::fs::create_dir_all(&shots).unwrap();
@@ -384,15 +600,28 @@ fn twenty_participants_in_chromium_reproduce_table_4() {
         .arg(&shots)
         .output()
         .expect("run node");
-    assert!(o.status.success(), "study e2e failed:\n{}\n{}", stdout(&o), stderr(&o));
+    assert!(
+        o.status.success(),
+        "study e2e failed:\n{}\n{}",
+        stdout(&o),
+        stderr(&o)
+    );
     assert!(stdout(&o).contains("study e2e: ok"), "{}", stdout(&o));
     let db = dir.path().join("study.sqlite");
     let report = stdout(&run_ok(&["study", "report", "--db", db.to_str().unwrap()]));
-    assert!(report.contains("20 participant(s), 20 complete, 160 answer(s)"), "{report}");
+    assert!(
+        report.contains("20 participant(s), 20 complete, 160 answer(s)"),
+        "{report}"
+    );
     // Every cell of the matrix is the paper's: `ours (paper)`.
-    let labels = ["neutral", "sadness", "happiness", "anger", "fear", "disgust", "surprise"];
+    let labels = fuzzyface::paper::TABLE4_LABELS;
     let mut cells = 0;
-    for line in report.lines().skip_while(|l| !l.starts_with("Recognised as")).skip(2).take(7) {
+    for line in report
+        .lines()
+        .skip_while(|l| !l.starts_with("Recognised as"))
+        .skip(2)
+        .take(7)
+    {
         let label = line.split_whitespace().next().unwrap();
         assert!(labels.contains(&label), "{line}");
         let rest = &line[label.len()..];
@@ -403,8 +632,17 @@ fn twenty_participants_in_chromium_reproduce_table_4() {
         }
     }
     assert_eq!(cells, 49, "{report}");
-    for (answer, n) in [("anger and disgust", 11), ("sadness only", 3), ("disgust only", 1), ("anger only", 5), ("fear and anger", 0)] {
-        let line = report.lines().find(|l| l.trim_start_matches([' ', '*']).starts_with(answer)).unwrap();
+    for (answer, n) in [
+        ("anger and disgust", 11),
+        ("sadness only", 3),
+        ("disgust only", 1),
+        ("anger only", 5),
+        ("fear and anger", 0),
+    ] {
+        let line = report
+            .lines()
+            .find(|l| l.trim_start_matches([' ', '*']).starts_with(answer))
+            .unwrap();
         let words: Vec<&str> = line.split_whitespace().collect();
         let k = words.iter().position(|w| *w == "paper").unwrap();
         assert_eq!(words[k + 1], n.to_string(), "{line}");
@@ -412,12 +650,44 @@ fn twenty_participants_in_chromium_reproduce_table_4() {
     }
     // The heat map.
     let plot = dir.path().join("table4.png");
-    run_ok(&["study", "report", "--db", db.to_str().unwrap(), "--plot", plot.to_str().unwrap()]);
+    run_ok(&[
+        "study",
+        "report",
+        "--db",
+        db.to_str().unwrap(),
+        "--plot",
+        plot.to_str().unwrap(),
+    ]);
     let img = load(&plot);
-    assert!(img.width > 600 && img.height > 400, "{}x{}", img.width, img.height);
+    assert!(
+        img.width > 600 && img.height > 400,
+        "{}x{}",
+        img.width,
+        img.height
+    );
     let svg = dir.path().join("table4.svg");
-    run_ok(&["study", "report", "--db", db.to_str().unwrap(), "--plot", svg.to_str().unwrap()]);
-    assert!(std::fs::read_to_string(&svg).unwrap().contains(">95%</text>"));
-    let o = run(&["study", "report", "--db", db.to_str().unwrap(), "--plot", "x.gif"]);
-    assert!(stderr(&o).contains("expected a .png or .svg"), "{}", stderr(&o));
+    run_ok(&[
+        "study",
+        "report",
+        "--db",
+        db.to_str().unwrap(),
+        "--plot",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(std::fs::read_to_string(&svg)
+        .unwrap()
+        .contains(">95%</text>"));
+    let o = run(&[
+        "study",
+        "report",
+        "--db",
+        db.to_str().unwrap(),
+        "--plot",
+        "x.gif",
+    ]);
+    assert!(
+        stderr(&o).contains("expected a .png or .svg"),
+        "{}",
+        stderr(&o)
+    );
 }
