@@ -353,13 +353,31 @@ fn may_read_results(
                 ))
             }
         }
-        None if peer.is_some_and(|p| p.0.ip().is_loopback()) => Ok(()),
+        // From this machine, and addressed to it by a loopback name: a page
+        // elsewhere that rebinds its own name to 127.0.0.1 sends its name.
+        None if peer.is_some_and(|p| p.0.ip().is_loopback()) && loopback_host(headers) => Ok(()),
         None => Err(ApiError::new(
             StatusCode::FORBIDDEN,
             "the results are open only to this machine; start the server with --admin-token to read them from elsewhere".into(),
             None,
         )),
     }
+}
+
+/// Whether the request's `Host` is `localhost`, a loopback address, or
+/// absent.
+fn loopback_host(headers: &HeaderMap) -> bool {
+    let Some(host) = headers.get(header::HOST).and_then(|h| h.to_str().ok()) else {
+        return true;
+    };
+    let name = match host.strip_prefix('[') {
+        Some(v6) => v6.split(']').next().unwrap_or(""),
+        None => host.rsplit_once(':').map_or(host, |(h, _)| h),
+    };
+    name.eq_ignore_ascii_case("localhost")
+        || name
+            .parse::<std::net::IpAddr>()
+            .is_ok_and(|ip| ip.is_loopback())
 }
 
 #[derive(serde::Deserialize)]

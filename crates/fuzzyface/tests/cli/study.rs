@@ -303,6 +303,9 @@ fn answers_are_checked_field_by_field() {
     let (status, _) = s.get("/api/study/answers");
     assert_eq!(status, 405);
 
+    // From this machine but under another name (DNS rebinding): refused.
+    let rebound = ureq::get(&format!("{}/api/study/results", s.url)).set("Host", "evil.example:80");
+    assert_eq!(s.call(rebound, None).0, 403);
     let (status, r) = s.get("/api/study/results");
     assert_eq!(status, 200, "{r}");
     assert_eq!(r["participants"], 1);
