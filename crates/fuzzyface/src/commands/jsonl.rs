@@ -176,10 +176,22 @@ impl Cursor<'_> {
 
 /// Writes `{"mode":...,"emotions":[...],"fmcv":{...}}` lines, as
 /// [`crate::wire::json_line`] does with `--output fmcv`.
+///
+/// Most muscles of a face are at rest, so the writer keeps the text of a
+/// face at rest (`"zygomatic_major":0.0,"zygomatic_minor":0.0,...`) and
+/// copies each run of resting muscles from it in one piece; only the
+/// contracted ones are formatted. The `{"mode":...,"fmcv":{` head of each
+/// of the 37 modes is made once.
 pub struct FmcvWriter {
-    /// `,"emotions":[`-style fixed pieces: per muscle `"id":` with the
-    /// comma before it (none before the first).
-    keys: Vec<Vec<u8>>,
+    /// Per mode (neutral, the 6 singles, the 36 ordered pairs of a blend),
+    /// the line's text up to the first muscle.
+    heads: Vec<Vec<u8>>,
+    /// Every muscle as `,"id":0.0` (no comma before the first), in order.
+    zeros: Vec<u8>,
+    /// Where muscle `k`'s piece starts in `zeros`; `starts[18]` is its end.
+    starts: [usize; 19],
+    /// The length of muscle `k`'s `,"id":`.
+    key_len: [usize; 18],
     digits: ryu::Buffer,
     /// The digits of the values written last: muscles with the same table
     /// column share a value, so a line repeats some (compared by bits).
@@ -187,15 +199,41 @@ pub struct FmcvWriter {
     next: usize,
 }
 
+fn head(emotions: &[Emotion]) -> Vec<u8> {
+    let mode = match emotions.len() {
+        0 => "neutral",
+        1 => "single",
+        _ => "blend",
+    };
+    let names: Vec<String> = emotions.iter().map(|e| format!("\"{}\"", e.id())).collect();
+    format!(
+        "{{\"mode\":\"{mode}\",\"emotions\":[{}],\"fmcv\":{{",
+        names.join(",")
+    )
+    .into_bytes()
+}
+
 impl Default for FmcvWriter {
     fn default() -> Self {
-        let keys = Muscle::ALL
-            .iter()
-            .enumerate()
-            .map(|(k, m)| format!("{}\"{}\":", if k > 0 { "," } else { "" }, m.id()).into_bytes())
-            .collect();
+        let mut heads = vec![head(&[])];
+        heads.extend(Emotion::ALL.iter().map(|&e| head(&[e])));
+        for a in Emotion::ALL {
+            heads.extend(Emotion::ALL.iter().map(|&b| head(&[a, b])));
+        }
+        let (mut zeros, mut starts, mut key_len) = (Vec::new(), [0; 19], [0; 18]);
+        for (k, m) in Muscle::ALL.iter().enumerate() {
+            starts[k] = zeros.len();
+            let key = format!("{}\"{}\":", if k > 0 { "," } else { "" }, m.id());
+            key_len[k] = key.len();
+            zeros.extend_from_slice(key.as_bytes());
+            zeros.extend_from_slice(b"0.0");
+        }
+        starts[18] = zeros.len();
         FmcvWriter {
-            keys,
+            heads,
+            zeros,
+            starts,
+            key_len,
             digits: ryu::Buffer::new(),
             recent: [(0, [0; 24], 0); 4],
             next: 0,
@@ -207,46 +245,41 @@ impl FmcvWriter {
     /// Appends the line of `x` (without its newline). Values must be
     /// finite (an FMCV is).
     pub fn line(&mut self, out: &mut Vec<u8>, x: &Expression) {
-        out.extend_from_slice(b"{\"mode\":\"");
-        out.extend_from_slice(x.mode.name().as_bytes());
-        out.extend_from_slice(b"\",\"emotions\":[");
-        let (first, second) = match x.mode {
-            Mode::Neutral => (None, None),
-            Mode::Single(e) => (Some(e), None),
-            Mode::Blend(a, b) => (Some(a), Some(b)),
+        let h = match x.mode {
+            Mode::Neutral => 0,
+            Mode::Single(e) => 1 + e.index(),
+            Mode::Blend(a, b) => 7 + 6 * a.index() + b.index(),
         };
-        for (k, e) in [first, second].into_iter().flatten().enumerate() {
-            if k > 0 {
-                out.push(b',');
-            }
-            out.push(b'"');
-            out.extend_from_slice(e.id().as_bytes());
-            out.push(b'"');
-        }
-        out.extend_from_slice(b"],\"fmcv\":{");
-        for (key, v) in self.keys.iter().zip(x.fmcv.values()) {
-            out.extend_from_slice(key);
-            // A muscle at rest is most of them: ryu writes +0 as "0.0".
+        out.extend_from_slice(&self.heads[h]);
+        // The resting muscles since `run` are copied with the next
+        // contracted one's key.
+        let mut run = 0;
+        for (k, v) in x.fmcv.values().iter().enumerate() {
+            // ryu writes +0 as "0.0", as the resting text has it.
             if v.to_bits() == 0 {
-                out.extend_from_slice(b"0.0");
-            } else if v.is_finite() {
-                let bits = v.to_bits();
-                if let Some((_, text, len)) = self.recent.iter().find(|r| r.0 == bits) {
-                    out.extend_from_slice(&text[..*len]);
-                } else {
-                    let text = self.digits.format_finite(*v).as_bytes();
-                    out.extend_from_slice(text);
-                    // ryu writes at most 24 bytes.
-                    let slot = &mut self.recent[self.next];
-                    slot.0 = bits;
-                    slot.1[..text.len()].copy_from_slice(text);
-                    slot.2 = text.len();
-                    self.next = (self.next + 1) % self.recent.len();
-                }
-            } else {
+                continue;
+            }
+            out.extend_from_slice(&self.zeros[self.starts[run]..self.starts[k] + self.key_len[k]]);
+            run = k + 1;
+            if !v.is_finite() {
                 out.extend_from_slice(b"null");
+                continue;
+            }
+            let bits = v.to_bits();
+            if let Some((_, text, len)) = self.recent.iter().find(|r| r.0 == bits) {
+                out.extend_from_slice(&text[..*len]);
+            } else {
+                let text = self.digits.format_finite(*v).as_bytes();
+                out.extend_from_slice(text);
+                // ryu writes at most 24 bytes.
+                let slot = &mut self.recent[self.next];
+                slot.0 = bits;
+                slot.1[..text.len()].copy_from_slice(text);
+                slot.2 = text.len();
+                self.next = (self.next + 1) % self.recent.len();
             }
         }
+        out.extend_from_slice(&self.zeros[self.starts[run]..]);
         out.extend_from_slice(b"}}");
     }
 }
