@@ -626,6 +626,46 @@ fn fcl_export_uses_cog_for_the_centroid() {
     assert!(fcl.trim_end().ends_with("END_FUNCTION_BLOCK"));
 }
 
+/// A scratch made for one general-path engine, handed to another, is
+/// replaced, not indexed out of bounds: the results are a fresh scratch's.
+#[test]
+fn a_scratch_from_another_engine_is_replaced() {
+    let small = |inputs: usize, terms: usize| {
+        let mut text = String::from("Engine: e\n");
+        for i in 0..inputs {
+            text.push_str(&format!(
+                "InputVariable: x{i}\n  range: 0 1\n  term: lo Ramp 1 0\n  term: hi Ramp 0 1\n"
+            ));
+        }
+        text.push_str("OutputVariable: y\n  range: 0 1\n  aggregation: none\n  defuzzifier: WeightedAverage TakagiSugeno\n");
+        for t in 0..terms {
+            text.push_str(&format!("  term: t{t} Constant 0.{t}\n"));
+        }
+        text.push_str(
+            "RuleBlock: b\n  conjunction: Minimum\n  implication: none\n  activation: General\n",
+        );
+        for t in 0..terms {
+            text.push_str(&format!(
+                "  rule: if x0 is {} then y is t{t}\n",
+                if t % 2 == 0 { "lo" } else { "hi" }
+            ));
+        }
+        from_fll(&text).unwrap()
+    };
+    let (a, b) = (small(1, 2), small(3, 7));
+    assert!(!a.is_fast() && !b.is_fast());
+    let mut scratch = a.scratch();
+    let mut out = [0.0];
+    a.evaluate(&[0.3], &mut out, &mut scratch).unwrap();
+    b.evaluate(&[0.3, 0.5, 0.9], &mut out, &mut scratch)
+        .unwrap();
+    let mut fresh = [0.0];
+    b.evaluate(&[0.3, 0.5, 0.9], &mut fresh, &mut b.scratch())
+        .unwrap();
+    assert_eq!(out, fresh);
+    a.evaluate(&[0.3], &mut out, &mut scratch).unwrap();
+}
+
 #[path = "engine/suite.rs"]
 mod suite;
 

@@ -14,6 +14,10 @@ use crate::Defuzzifier;
 pub(super) struct Plan {
     outputs: Vec<OutPlan>,
     programs: program::Programs,
+    /// The engine's inputs and outputs, and each output's terms: the
+    /// sizes of a [`State`] for it.
+    values: usize,
+    terms: Vec<usize>,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -99,6 +103,8 @@ impl Plan {
         Plan {
             programs: program::Programs::new(engine, &weighted),
             outputs,
+            values: engine.inputs.len() + engine.outputs.len(),
+            terms: engine.outputs.iter().map(|v| v.terms.len()).collect(),
         }
     }
 
@@ -142,8 +148,16 @@ impl Plan {
         }
     }
 
+    /// Whether `s` was made for this plan's engine (a scratch from another
+    /// engine is replaced, not indexed out of bounds).
     pub fn fits(&self, s: &State) -> bool {
-        s.activated.len() == self.outputs.len() && s.props.len() == self.programs.props()
+        s.activated.len() == self.outputs.len()
+            && s.values.len() == self.values
+            && s.props.len() == self.programs.props()
+            && s.group_of
+                .iter()
+                .map(Vec::len)
+                .eq(self.terms.iter().copied())
     }
 
     pub fn evaluate(&self, engine: &Engine, inputs: &[f64], outputs: &mut [f64], s: &mut Scratch) {
