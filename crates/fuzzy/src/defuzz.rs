@@ -236,10 +236,7 @@ pub(crate) fn sampled(
 ) -> f64 {
     let r = Range { min, max };
     match d {
-        Defuzzifier::Centroid(Integration::Exact) => {
-            sampled_centroid(mu, r, EXACT_FALLBACK_RESOLUTION)
-        }
-        Defuzzifier::Centroid(Integration::Sampled(n)) => sampled_centroid(mu, r, n),
+        Defuzzifier::Centroid(_) => sampled_centroid(mu, r, samples_read(d)),
         Defuzzifier::Bisector(n) => bisector(mu, r, n, s),
         Defuzzifier::MeanOfMaximum(n) => of_maximum(mu, r, n, s, Maxima::Mean),
         Defuzzifier::SmallestOfMaximum(n) => of_maximum(mu, r, n, s, Maxima::Smallest),

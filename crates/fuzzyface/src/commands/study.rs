@@ -131,32 +131,18 @@ fn init(args: &StudyInitArgs) -> Result<ExitCode> {
 /// Every item's PNG: faces given as an ESV rendered with the study's
 /// rules, view and size; images read from their files.
 fn stimuli(study: &Study) -> Result<HashMap<String, Bytes>> {
-    let needs_rules = study
-        .items
-        .iter()
-        .any(|i| matches!(i.stimulus, Stimulus::Esv(_)));
-    let system = if needs_rules {
-        let config = Config {
-            defuzzifier: crate::commands::EXACT,
-            threshold: DEFAULT_THRESHOLD,
-            seed: DEFAULT_SEED,
-            selection: if study.strict_paper {
-                Selection::StrictPaper
-            } else {
-                Selection::SMOOTH
-            },
-        };
-        Some(system_from(study.rules.as_deref(), None, config).context("the study's `rules`")?)
-    } else {
-        None
-    };
     let opts = crate::figures::options(study.size, crate::params::RENDER_SUPERSAMPLE, false)
         .map_err(|e| anyhow::anyhow!("the study's size: {e}"))?;
-    let mut renderer = crate::draw::FaceRenderer::default();
+    // The rules and the renderer, made at the first face to render.
+    let mut drawing: Option<(expression::System, crate::draw::FaceRenderer)> = None;
     let mut out = HashMap::new();
     for item in &study.items {
-        let png = match (&item.stimulus, &system) {
-            (Stimulus::Esv(esv), Some(system)) => {
+        let png = match &item.stimulus {
+            Stimulus::Esv(esv) => {
+                let (system, renderer) = match &mut drawing {
+                    Some(d) => d,
+                    None => drawing.insert((study_system(study)?, Default::default())),
+                };
                 let p = expression::Performer::new(system).show(esv);
                 let pose = face::Pose::from_fmcv(&p.fmcv);
                 renderer
@@ -164,13 +150,27 @@ fn stimuli(study: &Study) -> Result<HashMap<String, Bytes>> {
                     .encode_png()
                     .with_context(|| format!("item `{}`: cannot encode its face", item.id))?
             }
-            (Stimulus::Image(path), _) => std::fs::read(path)
+            Stimulus::Image(path) => std::fs::read(path)
                 .with_context(|| format!("item `{}`: cannot read {}", item.id, path.display()))?,
-            (Stimulus::Esv(_), None) => unreachable!("a system is built when an item has an ESV"),
         };
         out.insert(item.id.clone(), Bytes::from(png));
     }
     Ok(out)
+}
+
+/// The rule system of a study's `rules` and `strict_paper`.
+fn study_system(study: &Study) -> Result<expression::System> {
+    let config = Config {
+        defuzzifier: crate::commands::EXACT,
+        threshold: DEFAULT_THRESHOLD,
+        seed: DEFAULT_SEED,
+        selection: if study.strict_paper {
+            Selection::StrictPaper
+        } else {
+            Selection::SMOOTH
+        },
+    };
+    system_from(study.rules.as_deref(), None, config).context("the study's `rules`")
 }
 
 /// This machine's address on the local network, if it has one (the UDP

@@ -6,7 +6,7 @@ use std::sync::Arc;
 use axum::body::Bytes;
 use axum::extract::rejection::BytesRejection;
 use axum::extract::{Query, State};
-use axum::http::{header, HeaderValue, StatusCode};
+use axum::http::{header, StatusCode};
 use axum::response::{IntoResponse, Response};
 use expression::{Emotion, Esv, Expression, Muscle, Timeline, VisemeTrack};
 use face::{vertex_normals, Face, Landmark, Pose};
@@ -490,8 +490,5 @@ pub(super) async fn presets() -> Response {
 }
 
 pub(super) async fn page() -> Response {
-    let mut r = ([(header::CONTENT_TYPE, "text/html; charset=utf-8")], PAGE).into_response();
-    r.headers_mut()
-        .insert(header::CACHE_CONTROL, HeaderValue::from_static("no-store"));
-    r
+    super::html(PAGE)
 }

@@ -174,7 +174,8 @@ fn origin_is_allowed(origin: &str, access: &Access) -> bool {
             .any(|o| o.trim_end_matches('/').eq_ignore_ascii_case(origin))
 }
 
-fn token_of<'a>(headers: &'a HeaderMap, query: Option<&'a str>) -> Option<&'a str> {
+/// The token of a request: `Authorization: Bearer T`, else `?token=T`.
+pub(super) fn token_of<'a>(headers: &'a HeaderMap, query: Option<&'a str>) -> Option<&'a str> {
     let bearer = headers
         .get(header::AUTHORIZATION)
         .and_then(|v| v.to_str().ok())
@@ -234,7 +235,7 @@ pub async fn check_request(
     let path = req.uri().path().to_string();
     let guarded = path.starts_with("/api/") || path == "/ws";
     if let (Some(token), true) = (&access.token, guarded) {
-        if token_of(headers, req.uri().query()) != Some(token.as_str()) {
+        if !token_of(headers, req.uri().query()).is_some_and(|t| same_secret(t, token)) {
             return ApiError::new(
                 StatusCode::UNAUTHORIZED,
                 "this server needs its token: `Authorization: Bearer TOKEN` or `?token=TOKEN`"

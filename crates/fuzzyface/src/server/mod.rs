@@ -259,11 +259,23 @@ pub fn router(state: Arc<AppState>) -> Router {
         .with_state(state)
 }
 
-/// Serves a study until Ctrl-C; `on_listen` gets the bound address.
-pub fn serve_study(
+/// An HTML page, never cached (a new binary serves a new page).
+fn html(page: &'static str) -> Response {
+    let mut r = ([(header::CONTENT_TYPE, "text/html; charset=utf-8")], page).into_response();
+    r.headers_mut().insert(
+        header::CACHE_CONTROL,
+        axum::http::HeaderValue::from_static("no-store"),
+    );
+    r
+}
+
+/// Binds `host:port`, tells `on_listen` the address, and serves `app`
+/// with `limits` until Ctrl-C.
+fn run_until_ctrl_c(
     host: &str,
     port: u16,
-    state: study::StudyState,
+    app: Router,
+    limits: &Limits,
     on_listen: impl FnOnce(SocketAddr) -> Result<()>,
 ) -> Result<()> {
     let rt = tokio::runtime::Builder::new_multi_thread()
@@ -275,39 +287,7 @@ pub fn serve_study(
             .await
             .with_context(|| format!("cannot listen on {host}:{port}"))?;
         on_listen(listener.local_addr()?)?;
-        let limits = Limits::default();
-        listen::run(listener, study::router(Arc::new(state)), &limits, async {
-            tokio::signal::ctrl_c().await.ok();
-            crate::outln!("shutting down").ok();
-        })
-        .await
-    });
-    rt.shutdown_timeout(std::time::Duration::from_millis(200));
-    result
-}
-
-/// Runs the server until Ctrl-C.
-pub fn serve(host: &str, port: u16, state: AppState) -> Result<()> {
-    let rt = tokio::runtime::Builder::new_multi_thread()
-        .enable_all()
-        .build()
-        .context("cannot start the async runtime")?;
-    let result = rt.block_on(async move {
-        let listener = tokio::net::TcpListener::bind((host, port))
-            .await
-            .with_context(|| format!("cannot listen on {host}:{port}"))?;
-        let addr: SocketAddr = listener.local_addr()?;
-        let note = if addr.ip().is_loopback() {
-            "only this machine can connect"
-        } else {
-            "other machines can connect"
-        };
-        crate::outln!(
-            "fuzzyface viewer at http://{addr}/ (bound to {}, {note}; Ctrl-C stops)",
-            addr.ip()
-        )?;
-        let limits = state.limits.clone();
-        listen::run(listener, router(Arc::new(state)), &limits, async {
+        listen::run(listener, app, limits, async {
             tokio::signal::ctrl_c().await.ok();
             crate::outln!("shutting down").ok();
         })
@@ -316,4 +296,31 @@ pub fn serve(host: &str, port: u16, state: AppState) -> Result<()> {
     // A WebSocket still open does not hold the process.
     rt.shutdown_timeout(std::time::Duration::from_millis(200));
     result
+}
+
+/// Serves a study until Ctrl-C; `on_listen` gets the bound address.
+pub fn serve_study(
+    host: &str,
+    port: u16,
+    state: study::StudyState,
+    on_listen: impl FnOnce(SocketAddr) -> Result<()>,
+) -> Result<()> {
+    let app = study::router(Arc::new(state));
+    run_until_ctrl_c(host, port, app, &Limits::default(), on_listen)
+}
+
+/// Runs the server until Ctrl-C.
+pub fn serve(host: &str, port: u16, state: AppState) -> Result<()> {
+    let limits = state.limits.clone();
+    run_until_ctrl_c(host, port, router(Arc::new(state)), &limits, |addr| {
+        let note = if addr.ip().is_loopback() {
+            "only this machine can connect"
+        } else {
+            "other machines can connect"
+        };
+        crate::outln!(
+            "fuzzyface viewer at http://{addr}/ (bound to {}, {note}; Ctrl-C stops)",
+            addr.ip()
+        )
+    })
 }

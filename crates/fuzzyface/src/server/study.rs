@@ -32,7 +32,7 @@ use axum::routing::{get, post};
 use axum::{Extension, Router};
 use serde_json::{json, Map, Value};
 
-use super::{body, method_not_allowed, not_found, ApiError};
+use super::{body, html, method_not_allowed, not_found, ApiError};
 use crate::study::store::{now_ms, Answer, Session, Store, Stored};
 use crate::study::{order_for, random_id, Study};
 
@@ -55,13 +55,6 @@ pub struct StudyState {
 /// The peer of a connection, put in each request by the accept loop.
 #[derive(Debug, Clone, Copy)]
 pub struct Peer(pub SocketAddr);
-
-fn html(page: &'static str) -> Response {
-    let mut r = ([(header::CONTENT_TYPE, "text/html; charset=utf-8")], page).into_response();
-    r.headers_mut()
-        .insert(header::CACHE_CONTROL, HeaderValue::from_static("no-store"));
-    r
-}
 
 fn conflict(message: String, field: &str) -> ApiError {
     ApiError::new(StatusCode::CONFLICT, message, Some(field))
@@ -139,9 +132,7 @@ async fn new_session(State(state): State<Arc<StudyState>>) -> Result<Response, A
     let ids: Vec<String> = state.study.items.iter().map(|i| i.id.clone()).collect();
     let id = random_id().map_err(|e| super::internal("making a session id", e))?;
     let session = with_store(&state, move |store| {
-        let number = store.next_session_number()?;
-        let (seed, order) = order_for(&ids, study_seed, number, randomize);
-        store.new_session(&id, seed, &order)
+        store.new_session(&id, |number| order_for(&ids, study_seed, number, randomize))
     })
     .await?;
     Ok((
@@ -339,10 +330,7 @@ fn may_read_results(
 ) -> Result<(), ApiError> {
     match &state.admin_token {
         Some(token) => {
-            let given = headers
-                .get(header::AUTHORIZATION)
-                .and_then(|v| v.to_str().ok())
-                .and_then(|v| v.strip_prefix("Bearer "));
+            let given = super::guard::token_of(headers, None);
             if given.is_some_and(|g| super::guard::same_secret(g, token)) {
                 Ok(())
             } else {

@@ -9,6 +9,7 @@ pub mod plot;
 pub mod report;
 pub mod store;
 
+use std::collections::HashMap;
 use std::fmt::Write as _;
 
 use serde_json::{json, Map, Value};
@@ -110,16 +111,30 @@ pub fn csv(answers: &[Answer]) -> String {
     s
 }
 
+/// How many sessions answered every one of `items` items. The database
+/// keeps one answer per session and item, so that is a count per session.
+pub fn complete_sessions(items: usize, answers: &[Answer]) -> usize {
+    let mut per_session: HashMap<&str, usize> = HashMap::new();
+    for a in answers {
+        *per_session.entry(&a.session).or_default() += 1;
+    }
+    per_session.values().filter(|&&n| n == items).count()
+}
+
 /// `{"participants", "complete", "items": {ID: {"intended", "answers": {OPTION: COUNT}}}}`.
 pub fn results_json(study: &Study, sessions: &[Session], answers: &[Answer]) -> Value {
+    let mut counted: HashMap<(&str, &str), usize> = HashMap::new();
+    for a in answers {
+        *counted.entry((&a.item, &a.answer)).or_default() += 1;
+    }
     let mut items = Map::new();
     for item in &study.items {
         let mut counts = Map::new();
         for o in &item.options {
-            let n = answers
-                .iter()
-                .filter(|a| a.item == item.id && a.answer == *o)
-                .count();
+            let n = counted
+                .get(&(item.id.as_str(), o.as_str()))
+                .copied()
+                .unwrap_or(0);
             counts.insert(o.clone(), json!(n));
         }
         items.insert(
@@ -127,18 +142,9 @@ pub fn results_json(study: &Study, sessions: &[Session], answers: &[Answer]) -> 
             json!({"intended": item.intended, "options": item.options, "answers": counts}),
         );
     }
-    let complete = sessions
-        .iter()
-        .filter(|s| {
-            study
-                .items
-                .iter()
-                .all(|i| answers.iter().any(|a| a.session == s.id && a.item == i.id))
-        })
-        .count();
     json!({
         "participants": sessions.len(),
-        "complete": complete,
+        "complete": complete_sessions(study.items.len(), answers),
         "answers": answers.len(),
         "items": items,
     })

@@ -178,18 +178,10 @@ pub fn build(
             );
         }
     }
-    let complete = sessions
-        .iter()
-        .filter(|s| {
-            items
-                .iter()
-                .all(|i| answers.iter().any(|a| a.session == s.id && a.item == i.id))
-        })
-        .count();
     Report {
         title,
         participants: sessions.len(),
-        complete,
+        complete: super::complete_sessions(items.len(), answers),
         answers: answers.len(),
         matrices,
     }

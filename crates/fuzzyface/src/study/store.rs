@@ -254,36 +254,33 @@ impl Store {
         Ok(out)
     }
 
-    /// Starts a session with the item order `order` drawn from `seed`.
-    pub fn new_session(&mut self, id: &str, seed: u64, order: &[String]) -> Result<Session> {
+    /// Starts session `id`; `order` gives the seed and the item order of
+    /// the session's number (1, 2, ...).
+    pub fn new_session(
+        &mut self,
+        id: &str,
+        order: impl FnOnce(i64) -> (u64, Vec<String>),
+    ) -> Result<Session> {
         let tx = self.conn.transaction()?;
         let number: i64 = tx.query_row(
             "SELECT coalesce(max(number), 0) + 1 FROM session",
             [],
             |r| r.get(0),
         )?;
+        let (seed, order) = order(number);
         let created_ms = now_ms();
         tx.execute(
             "INSERT INTO session (id, number, seed, item_order, created_ms) VALUES (?1, ?2, ?3, ?4, ?5)",
-            params![id, number, seed as i64, serde_json::to_string(order)?, created_ms],
+            params![id, number, seed as i64, serde_json::to_string(&order)?, created_ms],
         )?;
         tx.commit()?;
         Ok(Session {
             id: id.to_string(),
             number,
             seed,
-            order: order.to_vec(),
+            order,
             created_ms,
         })
-    }
-
-    /// The number the next session will get.
-    pub fn next_session_number(&self) -> Result<i64> {
-        Ok(self.conn.query_row(
-            "SELECT coalesce(max(number), 0) + 1 FROM session",
-            [],
-            |r| r.get(0),
-        )?)
     }
 
     pub fn session(&self, id: &str) -> Result<Option<Session>> {
@@ -351,12 +348,21 @@ impl Store {
 
     /// Every answer, by session number then item position.
     pub fn answers(&self) -> Result<Vec<Answer>> {
-        let mut st = self.conn.prepare(
+        self.select_answers("", [])
+    }
+
+    /// The answers of one session, by item position.
+    pub fn answers_of(&self, session: &str) -> Result<Vec<Answer>> {
+        self.select_answers("WHERE a.session = ?1", [session])
+    }
+
+    fn select_answers<P: rusqlite::Params>(&self, filter: &str, params: P) -> Result<Vec<Answer>> {
+        let mut st = self.conn.prepare(&format!(
             "SELECT a.session, a.item, a.answer, a.rating, a.comment, a.shown_ms, a.answered_ms
              FROM answer a JOIN session s ON s.id = a.session JOIN item i ON i.id = a.item
-             ORDER BY s.number, i.position",
-        )?;
-        let rows = st.query_map([], |r| {
+             {filter} ORDER BY s.number, i.position"
+        ))?;
+        let rows = st.query_map(params, |r| {
             Ok(Answer {
                 session: r.get(0)?,
                 item: r.get(1)?,
@@ -368,15 +374,6 @@ impl Store {
             })
         })?;
         Ok(rows.collect::<Result<_, _>>()?)
-    }
-
-    /// The answers of one session.
-    pub fn answers_of(&self, session: &str) -> Result<Vec<Answer>> {
-        Ok(self
-            .answers()?
-            .into_iter()
-            .filter(|a| a.session == session)
-            .collect())
     }
 }
 

@@ -560,20 +560,22 @@ fn a_kill_9_loses_no_acknowledged_answer() {
         lost.first()
     );
     assert_eq!(v["sessions"].as_array().unwrap().len(), 50);
-    // Restarted on the same file, it resumes: a session continues.
+    // Restarted on the same file, it resumes: a session stopped by the
+    // kill (fewer than 500 answers are stored, so one is) continues.
     let s = StudyServer::start(&study, &db, &[]);
-    let (session, items) = &sessions[0];
-    let (status, v) = s.get(&format!("/api/study/sessions/{session}"));
-    assert_eq!(status, 200);
-    let given = v["answers"].as_object().unwrap().len();
-    let open = items
+    let (session, item, given) = sessions
         .iter()
-        .find(|i| !v["answers"].as_object().unwrap().contains_key(*i));
-    if let Some(item) = open {
-        assert_eq!(answer(&s, session, item, "c").0, 200);
-        let (_, v) = s.get(&format!("/api/study/sessions/{session}"));
-        assert_eq!(v["answers"].as_object().unwrap().len(), given + 1);
-    }
+        .find_map(|(session, items)| {
+            let (status, v) = s.get(&format!("/api/study/sessions/{session}"));
+            assert_eq!(status, 200);
+            let given = v["answers"].as_object().unwrap().clone();
+            let open = items.iter().find(|i| !given.contains_key(*i))?;
+            Some((session, open, given.len()))
+        })
+        .expect("a session the kill stopped");
+    assert_eq!(answer(&s, session, item, "c").0, 200);
+    let (_, v) = s.get(&format!("/api/study/sessions/{session}"));
+    assert_eq!(v["answers"].as_object().unwrap().len(), given + 1);
 }
 
 /// The paper's study in Chromium: 20 participants (half on a phone-sized
