@@ -21,7 +21,11 @@
 //! that need no engine values) take a fast path: one activation per
 //! output term, outputs with identical conclusions computed once, the
 //! exact centroid on precomputed polylines. Every other engine takes the
-//! general path above. Both give fuzzylite's numbers.
+//! general path above. On it, weighted engines (Takagi-Sugeno,
+//! Tsukamoto) whose blocks activate by General and whose rules fold input
+//! propositions with one connective take a flat loop over the rules, and,
+//! when no term is concluded twice, give each conclusion a fixed place
+//! instead of grouping at run time. All give fuzzylite's numbers.
 
 mod explain;
 mod fast;
@@ -400,19 +404,32 @@ impl Engine {
         if inputs.len() != self.inputs.len() || outputs.len() != self.outputs.len() {
             return Err(self.arity(inputs.len(), outputs.len()));
         }
-        if let Some(i) = inputs.iter().position(|x| x.is_nan()) {
-            return Err(crate::EvalError::NotANumber {
-                input: self.inputs[i].name.clone(),
-            });
-        }
+        self.check_numbers(inputs)?;
         if !self.scratch_fits(scratch) {
             *scratch = self.scratch();
         }
+        self.run(inputs, outputs, scratch);
+        Ok(())
+    }
+
+    /// An error for the first input that is not a number.
+    #[inline]
+    fn check_numbers(&self, inputs: &[f64]) -> Result<(), crate::EvalError> {
+        match inputs.iter().position(|x| x.is_nan()) {
+            None => Ok(()),
+            Some(i) => Err(crate::EvalError::NotANumber {
+                input: self.inputs[i].name.clone(),
+            }),
+        }
+    }
+
+    /// Evaluates one row of checked inputs with a scratch that fits.
+    #[inline]
+    fn run(&self, inputs: &[f64], outputs: &mut [f64], scratch: &mut Scratch) {
         match &self.general {
             None => self.evaluate_fast(inputs, outputs, scratch),
             Some(plan) => plan.evaluate(self, inputs, outputs, scratch),
         }
-        Ok(())
     }
 
     fn scratch_fits(&self, s: &Scratch) -> bool {
@@ -453,13 +470,13 @@ impl Engine {
         if ni == 0 || rows * ni != inputs.len() || outputs.len() != rows * no {
             return Err((0, self.arity(inputs.len(), outputs.len())));
         }
+        if !self.scratch_fits(scratch) {
+            *scratch = self.scratch();
+        }
         for r in 0..rows {
-            self.evaluate(
-                &inputs[r * ni..(r + 1) * ni],
-                &mut outputs[r * no..(r + 1) * no],
-                scratch,
-            )
-            .map_err(|e| (r, e))?;
+            let row = &inputs[r * ni..(r + 1) * ni];
+            self.check_numbers(row).map_err(|e| (r, e))?;
+            self.run(row, &mut outputs[r * no..(r + 1) * no], scratch);
         }
         Ok(())
     }

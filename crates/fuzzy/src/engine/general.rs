@@ -1,7 +1,11 @@
 //! The general path: fuzzylite's processing order, step by step (see the
 //! module docs of [`super`]), for engines the fast path does not cover.
 
+mod flat;
+mod groups;
 mod program;
+
+use groups::Groups;
 
 use super::{validate, Engine, Scratch};
 use crate::defuzz::{defuzzify, from_samples, sampled, samples_read, Fuzzy, Weighted};
@@ -13,11 +17,15 @@ use crate::Defuzzifier;
 #[derive(Debug, Clone)]
 pub(super) struct Plan {
     outputs: Vec<OutPlan>,
+    /// The engine's flat form, if it has one (see [`flat`]).
+    flat: Option<flat::Flat>,
     programs: program::Programs,
     /// The engine's inputs and outputs, and each output's terms: the
     /// sizes of a [`State`] for it.
     values: usize,
-    terms: Vec<usize>,
+    /// Each output's first term's slot in [`Groups`], then the number of
+    /// slots.
+    slots: Vec<usize>,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -48,13 +56,11 @@ pub(super) struct State {
     activated: Vec<Vec<Activated>>,
     degrees: Vec<f64>,
     order: Vec<(f64, usize)>,
-    /// Per weighted output, its activated terms grouped as they trigger:
-    /// (term, degrees combined by the output's aggregation), in order of
-    /// first activation. Weighted outputs keep nothing in `activated`.
-    grouped: Vec<Vec<(usize, f64)>>,
-    /// Per weighted output, per term: its index in `grouped` (`u32::MAX`:
-    /// not activated).
-    group_of: Vec<Vec<u32>>,
+    /// Per weighted output, its activated terms grouped as they trigger.
+    /// Weighted outputs keep nothing in `activated`.
+    groups: Groups,
+    /// The flat path's places (see [`flat`]).
+    places: flat::Places,
     /// The cached input propositions (see [`program`]).
     props: Vec<f64>,
     stack: Vec<f64>,
@@ -100,11 +106,18 @@ impl Plan {
             .iter()
             .map(|p| matches!(p, OutPlan::Weighted { .. }))
             .collect();
+        let programs = program::Programs::new(engine, &weighted);
         Plan {
-            programs: program::Programs::new(engine, &weighted),
+            flat: flat::Flat::new(engine, &outputs, &programs),
+            programs,
             outputs,
             values: engine.inputs.len() + engine.outputs.len(),
-            terms: engine.outputs.iter().map(|v| v.terms.len()).collect(),
+            slots: std::iter::once(0)
+                .chain(engine.outputs.iter().scan(0, |n, v| {
+                    *n += v.terms.len();
+                    Some(*n)
+                }))
+                .collect(),
         }
     }
 
@@ -135,14 +148,12 @@ impl Plan {
                 .collect(),
             degrees: Vec::with_capacity(most_rules.unwrap_or(0)),
             order: Vec::with_capacity(most_rules.unwrap_or(0)),
-            grouped: (0..engine.outputs.len())
-                .map(|o| Vec::with_capacity(engine.outputs[o].terms.len()))
-                .collect(),
-            group_of: engine
-                .outputs
-                .iter()
-                .map(|v| vec![u32::MAX; v.terms.len()])
-                .collect(),
+            groups: Groups::new(engine.outputs.iter().map(|v| v.terms.len())),
+            places: self
+                .flat
+                .as_ref()
+                .map(flat::Flat::places)
+                .unwrap_or_default(),
             props: vec![0.0; self.programs.props()],
             stack: Vec::with_capacity(self.programs.depth),
         }
@@ -154,13 +165,14 @@ impl Plan {
         s.activated.len() == self.outputs.len()
             && s.values.len() == self.values
             && s.props.len() == self.programs.props()
-            && s.group_of
-                .iter()
-                .map(Vec::len)
-                .eq(self.terms.iter().copied())
+            && s.groups.fits(&self.slots)
+            && self.flat.as_ref().is_none_or(|f| f.fits(&s.places))
     }
 
     pub fn evaluate(&self, engine: &Engine, inputs: &[f64], outputs: &mut [f64], s: &mut Scratch) {
+        if let Some(flat) = &self.flat {
+            return flat.evaluate(engine, &self.programs, inputs, outputs, &mut s.general);
+        }
         let ni = engine.inputs.len();
         {
             let st = &mut s.general;
@@ -174,12 +186,7 @@ impl Plan {
             for a in &mut st.activated {
                 a.clear();
             }
-            for (g, of) in st.grouped.iter_mut().zip(&mut st.group_of) {
-                for &(t, _) in g.iter() {
-                    of[t] = u32::MAX;
-                }
-                g.clear();
-            }
+            st.groups.clear();
             self.programs.fill(engine, &st.values, &mut st.props);
             for (b, block) in engine.blocks.iter().enumerate().filter(|(_, b)| b.enabled) {
                 engine.run_block(self, b, block, st);
@@ -191,20 +198,7 @@ impl Plan {
                 continue;
             }
             let value = self.defuzzify(engine, o, s);
-            let st = &mut s.general;
-            let previous = st.values[ni + o];
-            let mut value = value;
-            if var.lock_previous && value.is_nan() {
-                value = previous;
-            }
-            if value.is_nan() && !var.default.is_nan() {
-                value = var.default;
-            }
-            if var.lock_range {
-                value = value.clamp(var.min, var.max);
-            }
-            st.values[ni + o] = value;
-            outputs[o] = value;
+            outputs[o] = settle(var, value, &mut s.general.values[ni + o]);
         }
     }
 
@@ -263,30 +257,53 @@ impl Plan {
                 };
                 sampled(var.defuzzifier, &mu, var.min, var.max, &mut s.defuzz)
             }
-            OutPlan::Weighted { tsukamoto, sum } => {
-                let grouped = &st.grouped[o];
-                if grouped.is_empty() {
-                    return f64::NAN;
-                }
-                let (mut ws, mut w) = (0.0, 0.0);
-                for &(t, d) in grouped {
-                    let term: &Term = &var.terms[t];
-                    let z = if tsukamoto {
-                        term.shape.tsukamoto(d, term.height)
-                    } else {
-                        term.membership_in(d, &st.values[..ni], &st.values)
-                    };
-                    ws += d * z;
-                    w += d;
-                }
-                if sum {
-                    ws / w * w
-                } else {
-                    ws / w
-                }
-            }
+            OutPlan::Weighted { tsukamoto, sum } => weighted(engine, o, tsukamoto, sum, st),
         }
     }
+}
+
+/// Output `o`'s weighted average (or sum) of its grouped terms: each
+/// term's value (Takagi-Sugeno) or its inverse at the degree (Tsukamoto).
+#[inline]
+fn weighted(engine: &Engine, o: usize, tsukamoto: bool, sum: bool, st: &State) -> f64 {
+    if st.groups.is_empty(o) {
+        return f64::NAN;
+    }
+    let (terms, ni) = (&engine.outputs[o].terms, engine.inputs.len());
+    let (mut ws, mut w) = (0.0, 0.0);
+    for (t, d) in st.groups.of(o) {
+        let term: &Term = &terms[t];
+        let z = if tsukamoto {
+            term.shape.tsukamoto(d, term.height)
+        } else {
+            term.membership_in(d, &st.values[..ni], &st.values)
+        };
+        ws += d * z;
+        w += d;
+    }
+    if sum {
+        ws / w * w
+    } else {
+        ws / w
+    }
+}
+
+/// An output's value after `lock-previous`, `default` and `lock-range`;
+/// `last` holds its previous value and receives this one.
+#[inline]
+fn settle(var: &crate::variable::OutputVariable, value: f64, last: &mut f64) -> f64 {
+    let mut value = value;
+    if var.lock_previous && value.is_nan() {
+        value = *last;
+    }
+    if value.is_nan() && !var.default.is_nan() {
+        value = var.default;
+    }
+    if var.lock_range {
+        value = value.clamp(var.min, var.max);
+    }
+    *last = value;
+    value
 }
 
 /// Whether `d` samples a set of terms integrated under maximum aggregation
@@ -313,9 +330,9 @@ impl Engine {
         let rules = &block.rules;
         match block.activation {
             Activation::General => {
-                for i in 0..rules.len() {
-                    let d = self.rule_degree(plan, b, i, block, st);
-                    self.trigger(plan, (b, i), d, block.implication, st);
+                for code in plan.programs.block(b) {
+                    let d = code.weight * plan.programs.degree(self, code, block, st);
+                    self.trigger(plan, code, d, block.implication, st);
                 }
             }
             Activation::First {
@@ -332,7 +349,7 @@ impl Engine {
                     let i = if backwards { rules.len() - 1 - k } else { k };
                     let d = self.rule_degree(plan, b, i, block, st);
                     if count < n && d > 0.0 && d >= threshold {
-                        self.trigger(plan, (b, i), d, block.implication, st);
+                        self.trigger(plan, &plan.programs.block(b)[i], d, block.implication, st);
                         count += 1;
                     }
                 }
@@ -356,7 +373,7 @@ impl Engine {
                 });
                 for k in 0..n.min(st.order.len()) {
                     let (d, i) = st.order[k];
-                    self.trigger(plan, (b, i), d, block.implication, st);
+                    self.trigger(plan, &plan.programs.block(b)[i], d, block.implication, st);
                 }
             }
             Activation::Proportional => {
@@ -372,7 +389,13 @@ impl Engine {
                 for i in 0..rules.len() {
                     let d = st.degrees[i];
                     if d > 0.0 {
-                        self.trigger(plan, (b, i), d / total, block.implication, st);
+                        self.trigger(
+                            plan,
+                            &plan.programs.block(b)[i],
+                            d / total,
+                            block.implication,
+                            st,
+                        );
                     }
                 }
             }
@@ -383,7 +406,7 @@ impl Engine {
                 for i in 0..rules.len() {
                     let d = self.rule_degree(plan, b, i, block, st);
                     if comparator.holds(d, threshold) {
-                        self.trigger(plan, (b, i), d, block.implication, st);
+                        self.trigger(plan, &plan.programs.block(b)[i], d, block.implication, st);
                     }
                 }
             }
@@ -399,7 +422,7 @@ impl Engine {
         block: &RuleBlock,
         st: &mut State,
     ) -> f64 {
-        let code = plan.programs.rule(b, i);
+        let code = &plan.programs.block(b)[i];
         code.weight * plan.programs.degree(self, code, block, st)
     }
 
@@ -424,7 +447,7 @@ impl Engine {
         hedges: &[Hedge],
         values: &[f64],
         activated: &[Vec<Activated>],
-        grouped: &[Vec<(usize, f64)>],
+        groups: &Groups,
     ) -> f64 {
         let enabled = match var {
             Var::Input(i) => self.inputs[i].enabled,
@@ -442,9 +465,9 @@ impl Engine {
                 let ni = self.inputs.len();
                 self.inputs[i].terms[t].membership_in(values[i], &values[..ni], values)
             }
-            // A weighted output's terms are in `grouped`, already combined
+            // A weighted output's terms are in `groups`, already combined
             // by its aggregation; any other's in `activated`.
-            Var::Output(o) if grouped[o].is_empty() => {
+            Var::Output(o) if groups.is_empty(o) => {
                 let agg = self.outputs[o].aggregation.unwrap_or(SNorm::UnboundedSum);
                 let mut degree: Option<f64> = None;
                 for a in activated[o].iter().filter(|a| a.term == t) {
@@ -452,23 +475,21 @@ impl Engine {
                 }
                 degree.unwrap_or(0.0)
             }
-            Var::Output(o) => grouped[o].iter().find(|g| g.0 == t).map_or(0.0, |g| g.1),
+            Var::Output(o) => groups.degree(o, t),
         };
         Hedge::apply_all(hedges, mu)
     }
 
-    /// Adds rule `i` of block `b`'s conclusions to their outputs'
-    /// activated terms.
+    /// Adds a rule's conclusions to their outputs' activated terms.
     #[inline(always)]
     fn trigger(
         &self,
         plan: &Plan,
-        (b, i): (usize, usize),
+        code: &program::RuleCode,
         degree: f64,
         implication: Option<TNorm>,
         st: &mut State,
     ) {
-        let code = plan.programs.rule(b, i);
         if !code.enabled || degree < self.tolerance {
             return;
         }
@@ -481,17 +502,8 @@ impl Engine {
             let d = clean(degree);
             if c.weighted {
                 // Grouped now, as the weighted defuzzifiers read them.
-                match st.group_of[o][c.term] {
-                    u32::MAX => {
-                        st.group_of[o][c.term] = st.grouped[o].len() as u32;
-                        st.grouped[o].push((c.term, d));
-                    }
-                    g => {
-                        let agg = self.outputs[o].aggregation.unwrap_or(SNorm::UnboundedSum);
-                        let g = &mut st.grouped[o][g as usize];
-                        g.1 = agg.apply(g.1, d);
-                    }
-                }
+                let agg = self.outputs[o].aggregation.unwrap_or(SNorm::UnboundedSum);
+                st.groups.add(o, c.term, c.slot, d, agg);
             } else {
                 st.activated[o].push(Activated {
                     term: c.term,

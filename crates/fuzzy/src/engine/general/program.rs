@@ -13,6 +13,7 @@
 use super::State;
 use crate::engine::Engine;
 use crate::rule::{Expr, Hedge, RuleBlock, Var};
+use crate::term::Term;
 
 #[derive(Debug, Clone, Copy)]
 enum Op {
@@ -27,6 +28,8 @@ enum Op {
 /// How a rule's degree is read.
 #[derive(Debug, Clone, Copy)]
 enum Form {
+    /// One cached proposition, `props[k]`.
+    Single(u32),
     /// `((p1 and p2) and p3) ...` (or all `or`) over cached propositions:
     /// `chains[start..end]`, folded left to right.
     Chain { and: bool, start: u32, end: u32 },
@@ -39,6 +42,9 @@ enum Form {
 pub(super) struct Conseq {
     pub output: usize,
     pub term: usize,
+    /// The term's index among all the outputs' terms (its slot in
+    /// `Groups`).
+    pub slot: usize,
     /// Whether the output is weighted (its activations are grouped as
     /// they trigger).
     pub weighted: bool,
@@ -55,15 +61,28 @@ pub(super) struct RuleCode {
     conseqs: (u32, u32),
 }
 
+/// A cached proposition on an input.
+#[derive(Debug, Clone, PartialEq)]
+struct Prop {
+    input: usize,
+    term: Option<usize>,
+    hedges: Vec<Hedge>,
+    /// The term itself when the input is enabled and no hedge applies:
+    /// the degree is its membership, read without the general checks.
+    plain: Option<Term>,
+}
+
 #[derive(Debug, Clone)]
 pub(super) struct Programs {
-    /// The cached propositions: (input, term, hedges).
-    props: Vec<(usize, Option<usize>, Vec<Hedge>)>,
+    props: Vec<Prop>,
     /// The propositions computed when met: (variable, term, hedges).
     others: Vec<(Var, Option<usize>, Vec<Hedge>)>,
     ops: Vec<Op>,
-    /// Per block, per rule: how its degree is read, and what it concludes.
-    rules: Vec<Vec<RuleCode>>,
+    /// Every block's rules in order: how each one's degree is read, and
+    /// what it concludes.
+    rules: Vec<RuleCode>,
+    /// Per block, its rules: `rules[start..end]`.
+    blocks: Vec<(u32, u32)>,
     conseqs: Vec<Conseq>,
     /// The slots of the `Form::Chain` rules.
     chains: Vec<u32>,
@@ -79,12 +98,19 @@ impl Programs {
             others: Vec::new(),
             ops: Vec::new(),
             rules: Vec::new(),
+            blocks: Vec::new(),
             conseqs: Vec::new(),
             chains: Vec::new(),
             depth: 0,
         };
+        let mut slot_of = Vec::with_capacity(engine.outputs.len());
+        let mut slots = 0;
+        for v in &engine.outputs {
+            slot_of.push(slots);
+            slots += v.terms.len();
+        }
         for block in &engine.blocks {
-            let mut codes = Vec::with_capacity(block.rules.len());
+            let first_rule = p.rules.len() as u32;
             for r in &block.rules {
                 let start = p.ops.len() as u32;
                 let depth = p.compile(engine, &r.antecedent);
@@ -102,30 +128,45 @@ impl Programs {
                     p.conseqs.push(Conseq {
                         output: c.output,
                         term: c.term,
+                        slot: slot_of[c.output] + c.term,
                         weighted: weighted[c.output],
                         hedges: c.hedges.clone(),
                     });
                 }
-                codes.push(RuleCode {
+                p.rules.push(RuleCode {
                     form,
                     weight: r.weight,
                     enabled: r.enabled,
                     conseqs: (first, p.conseqs.len() as u32),
                 });
             }
-            p.rules.push(codes);
+            p.blocks.push((first_rule, p.rules.len() as u32));
         }
         p
     }
 
+    /// Block `b`'s rules, compiled, in order.
     #[inline(always)]
-    pub fn rule(&self, b: usize, r: usize) -> &RuleCode {
-        &self.rules[b][r]
+    pub fn block(&self, b: usize) -> &[RuleCode] {
+        let (start, end) = self.blocks[b];
+        &self.rules[start as usize..end as usize]
     }
 
     #[inline(always)]
     pub fn conseqs(&self, code: &RuleCode) -> &[Conseq] {
         &self.conseqs[code.conseqs.0 as usize..code.conseqs.1 as usize]
+    }
+
+    /// A rule's antecedent as a fold of cached propositions: whether by
+    /// `and` (else `or`), and their slots; `None` for a program.
+    pub fn chain_of<'a>(&'a self, code: &'a RuleCode) -> Option<(bool, &'a [u32])> {
+        match code.form {
+            Form::Single(ref k) => Some((true, std::slice::from_ref(k))),
+            Form::Chain { and, start, end } => {
+                Some((and, &self.chains[start as usize..end as usize]))
+            }
+            Form::Program { .. } => None,
+        }
     }
 
     /// `ops[start..end]` as a chain, if it is `Prop Prop op Prop op ...`
@@ -145,6 +186,9 @@ impl Programs {
         }
         if ops.len().is_multiple_of(2) {
             return None;
+        }
+        if let [k] = slots[..] {
+            return Some(Form::Single(k));
         }
         let start = self.chains.len() as u32;
         self.chains.extend(slots);
@@ -170,7 +214,15 @@ impl Programs {
                 };
                 let op = match *var {
                     Var::Input(i) if cacheable => {
-                        let key = (i, *term, hedges.clone());
+                        let v = &engine.inputs[i];
+                        let key = Prop {
+                            input: i,
+                            term: *term,
+                            hedges: hedges.clone(),
+                            plain: term
+                                .filter(|_| v.enabled && hedges.is_empty())
+                                .map(|t| v.terms[t].clone()),
+                        };
                         let k = match self.props.iter().position(|p| *p == key) {
                             Some(k) => k,
                             None => {
@@ -207,8 +259,11 @@ impl Programs {
 
     /// Computes every cached proposition from the input values.
     pub fn fill(&self, engine: &Engine, values: &[f64], out: &mut [f64]) {
-        for ((i, term, hedges), slot) in self.props.iter().zip(out) {
-            *slot = engine.input_degree(*i, *term, hedges, values);
+        for (p, slot) in self.props.iter().zip(out) {
+            *slot = match &p.plain {
+                Some(term) => term.membership(values[p.input]),
+                None => engine.input_degree(p.input, p.term, &p.hedges, values),
+            };
         }
     }
 
@@ -224,6 +279,7 @@ impl Programs {
         let conj = block.conjunction.unwrap_or_default();
         let disj = block.disjunction.unwrap_or_default();
         let (start, end) = match code.form {
+            Form::Single(k) => return st.props[k as usize],
             Form::Chain { and, start, end } => {
                 let slots = &self.chains[start as usize..end as usize];
                 let props = &st.props;
@@ -254,7 +310,7 @@ impl Programs {
                         hedges,
                         &st.values,
                         &st.activated,
-                        &st.grouped,
+                        &st.groups,
                     ));
                 }
                 Op::And | Op::Or => {
