@@ -219,9 +219,13 @@ impl Engine {
             };
             let degree = rule.weight * degree;
             if degree > 0.0 && degree >= tol {
+                // No activation is NaN (`degree > 0` holds, and the slots
+                // start at 0), so this is `max`, without its NaN check.
                 for &s in slots {
                     let a = &mut scratch.alpha[s];
-                    *a = a.max(degree);
+                    if degree > *a {
+                        *a = degree;
+                    }
                 }
             }
         }

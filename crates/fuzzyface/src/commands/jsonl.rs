@@ -53,49 +53,20 @@ pub fn esv(line: &[u8]) -> Option<Esv> {
     Esv::new(values).ok()
 }
 
-/// The index of the emotion named `key`, by its first letter and length.
+/// The index of the emotion named `key` (in `Emotion::ALL`'s order, which
+/// a test checks): a match on the bytes, compiled to a few integer
+/// comparisons.
 #[inline]
 fn emotion(key: &[u8]) -> Option<usize> {
-    let i = match (key.first()?, key.len()) {
-        (b's', 7) => 0,
-        (b'h', 9) => 1,
-        (b'a', 5) => 2,
-        (b'f', 4) => 3,
-        (b'd', 7) => 4,
-        (b's', 8) => 5,
+    Some(match key {
+        b"sadness" => 0,
+        b"happiness" => 1,
+        b"anger" => 2,
+        b"fear" => 3,
+        b"disgust" => 4,
+        b"surprise" => 5,
         _ => return None,
-    };
-    (Emotion::ALL[i].id().as_bytes() == key).then_some(i)
-}
-
-/// `d.ddd` with at most 15 digits in all, exactly: the digits as an
-/// integer below 2^53 and a power of ten up to 10^22 are both exact, so
-/// their quotient is the correctly rounded value, as `str::parse` gives
-/// (Clinger's fast path). `None` for anything else (a sign, an exponent,
-/// more digits).
-#[inline]
-fn plain_decimal(text: &[u8]) -> Option<f64> {
-    const POW10: [f64; 16] = [
-        1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
-    ];
-    let (mut mantissa, mut digits, mut fraction) = (0u64, 0usize, None::<usize>);
-    for &c in text {
-        match c {
-            b'0'..=b'9' => {
-                mantissa = mantissa * 10 + u64::from(c - b'0');
-                digits += 1;
-                if let Some(f) = fraction.as_mut() {
-                    *f += 1;
-                }
-            }
-            b'.' if fraction.is_none() => fraction = Some(0),
-            _ => return None,
-        }
-    }
-    if digits == 0 || digits > 15 {
-        return None;
-    }
-    Some(mantissa as f64 / POW10[fraction.unwrap_or(0)])
+    })
 }
 
 struct Cursor<'a> {
@@ -131,46 +102,70 @@ impl Cursor<'_> {
         }
         None
     }
-    /// A number in JSON's grammar, parsed exactly.
-    fn number(&mut self) -> Option<f64> {
-        let start = self.i;
-        let digits = |p: &mut Self| {
-            let s = p.i;
-            while matches!(p.peek(), Some(b'0'..=b'9')) {
-                p.i += 1;
-            }
-            p.i > s
-        };
-        if self.peek() == Some(b'-') {
+    /// The digits from here, appended to `m` (wrapping: only read when
+    /// there are 15 or fewer); how many.
+    #[inline]
+    fn digits(&mut self, m: &mut u64) -> usize {
+        let s = self.i;
+        while let Some(c @ b'0'..=b'9') = self.peek() {
+            *m = m.wrapping_mul(10).wrapping_add(u64::from(c - b'0'));
             self.i += 1;
         }
-        match self.peek()? {
-            b'0' => self.i += 1,
-            b'1'..=b'9' => {
-                digits(self);
-            }
-            _ => return None,
+        self.i - s
+    }
+
+    /// A number in JSON's grammar, parsed exactly.
+    ///
+    /// `d.ddd` with at most 15 digits in all is read as it is scanned: the
+    /// digits as an integer below 2^53 and a power of ten up to 10^15 are
+    /// both exact, so their quotient is the correctly rounded value, as
+    /// `str::parse` gives (Clinger's fast path). Anything else (a sign,
+    /// an exponent, more digits) goes to `str::parse`.
+    fn number(&mut self) -> Option<f64> {
+        const POW10: [f64; 16] = [
+            1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+        ];
+        let start = self.i;
+        let mut m = 0u64;
+        let negative = self.peek() == Some(b'-');
+        if negative {
+            self.i += 1;
         }
+        let mut n = match self.peek()? {
+            b'0' => {
+                self.i += 1;
+                1
+            }
+            b'1'..=b'9' => self.digits(&mut m),
+            _ => return None,
+        };
+        let mut fraction = 0;
         if self.peek() == Some(b'.') {
             self.i += 1;
-            if !digits(self) {
+            fraction = self.digits(&mut m);
+            if fraction == 0 {
                 return None;
             }
+            n += fraction;
         }
+        let mut exponent = false;
         if matches!(self.peek(), Some(b'e' | b'E')) {
+            exponent = true;
             self.i += 1;
             if matches!(self.peek(), Some(b'+' | b'-')) {
                 self.i += 1;
             }
-            if !digits(self) {
+            if self.digits(&mut 0) == 0 {
                 return None;
             }
         }
-        let text = &self.b[start..self.i];
-        if let Some(x) = plain_decimal(text) {
-            return Some(x);
+        if !negative && !exponent && n <= 15 {
+            return Some(m as f64 / POW10[fraction]);
         }
-        std::str::from_utf8(text).ok()?.parse().ok()
+        std::str::from_utf8(&self.b[start..self.i])
+            .ok()?
+            .parse()
+            .ok()
     }
 }
 
@@ -266,18 +261,25 @@ impl FmcvWriter {
                 continue;
             }
             let bits = v.to_bits();
-            if let Some((_, text, len)) = self.recent.iter().find(|r| r.0 == bits) {
-                out.extend_from_slice(&text[..*len]);
-            } else {
-                let text = self.digits.format_finite(*v).as_bytes();
-                out.extend_from_slice(text);
-                // ryu writes at most 24 bytes.
-                let slot = &mut self.recent[self.next];
-                slot.0 = bits;
-                slot.1[..text.len()].copy_from_slice(text);
-                slot.2 = text.len();
-                self.next = (self.next + 1) % self.recent.len();
-            }
+            let slot = match self.recent.iter().position(|r| r.0 == bits) {
+                Some(i) => i,
+                None => {
+                    // ryu writes at most 24 bytes.
+                    let text = self.digits.format_finite(*v).as_bytes();
+                    let i = self.next;
+                    let slot = &mut self.recent[i];
+                    slot.0 = bits;
+                    slot.1[..text.len()].copy_from_slice(text);
+                    slot.2 = text.len();
+                    self.next = (i + 1) % self.recent.len();
+                    i
+                }
+            };
+            // All 24 bytes, then the surplus cut: a copy of a fixed size
+            // is a few moves, where one of the text's length is a call.
+            let (_, text, len) = &self.recent[slot];
+            out.extend_from_slice(text);
+            out.truncate(out.len() - (text.len() - len));
         }
         out.extend_from_slice(&self.zeros[self.starts[run]..]);
         out.extend_from_slice(b"}}");
@@ -287,6 +289,15 @@ impl FmcvWriter {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn emotion_names_are_the_emotions_ids() {
+        for (i, e) in Emotion::ALL.iter().enumerate() {
+            assert_eq!(emotion(e.id().as_bytes()), Some(i));
+            assert_eq!(emotion(&e.id().as_bytes()[1..]), None);
+        }
+        assert_eq!(emotion(b"joy"), None);
+    }
     use crate::commands::fmcv::parse_line;
     use crate::wire::{json_line, Outputs};
 
@@ -377,14 +388,26 @@ mod tests {
         out
     }
 
+    /// The number that is all of `text`, as the reader reads it.
+    fn number(text: &str) -> Option<f64> {
+        let mut p = Cursor {
+            b: text.as_bytes(),
+            i: 0,
+        };
+        p.number().filter(|_| p.i == text.len())
+    }
+
+    /// Decimals of up to 18 digits (the fast path takes those of up to
+    /// 15), with signs and exponents (which `str::parse` reads), come out
+    /// as `str::parse` gives them, to the bit.
     #[test]
-    fn plain_decimals_parse_exactly() {
+    fn numbers_parse_exactly() {
         let mut state = 1u64;
         for _ in 0..100_000 {
             state = state
                 .wrapping_mul(6364136223846793005)
                 .wrapping_add(1442695040888963407);
-            let digits = 1 + (state >> 60) as usize % 15;
+            let digits = 1 + (state >> 59) as usize % 18;
             let point = (state >> 40) as usize % (digits + 1);
             let mut text: String = (0..digits)
                 .map(|k| char::from(b'0' + ((state >> (k * 4 % 60)) % 10) as u8))
@@ -395,13 +418,28 @@ mod tests {
             if text.starts_with('.') || text.ends_with('.') {
                 continue;
             }
+            // JSON has no leading zeros.
+            if text.starts_with('0') && !text[1..].starts_with('.') && text.len() > 1 {
+                text.replace_range(0..1, "1");
+            }
+            match (state >> 20) % 4 {
+                0 => text.insert(0, '-'),
+                1 => text.push_str(&format!("e-{}", (state >> 8) % 30)),
+                _ => {}
+            }
             let want: f64 = text.parse().unwrap();
-            assert_eq!(plain_decimal(text.as_bytes()), Some(want), "{text}");
+            assert_eq!(
+                number(&text).map(f64::to_bits),
+                Some(want.to_bits()),
+                "{text}"
+            );
         }
-        assert_eq!(plain_decimal(b"0.1"), Some(0.1));
-        assert_eq!(plain_decimal(b"1e3"), None);
-        assert_eq!(plain_decimal(b"-0.5"), None);
-        assert_eq!(plain_decimal(b"0.1234567890123456"), None);
+        assert_eq!(number("0.1"), Some(0.1));
+        assert_eq!(number("-0"), Some(-0.0));
+        assert_eq!(number("0.123456789012345678"), "0.123456789012345678".parse().ok());
+        for bad in ["01", ".5", "1.", "1e", "-", "+1", "0x1"] {
+            assert_eq!(number(bad), None, "{bad}");
+        }
     }
 
     #[test]
