@@ -220,20 +220,18 @@ pub fn stream(system: &System, rules: Option<&DisplayRules>, output: Outputs) ->
         // The fast path reads a whole line in the input buffer in place.
         if fast && n > 0 {
             let chunk = input.fill_buf().context("reading stdin")?;
-            if let Some(end) = chunk.iter().position(|&b| b == b'\n') {
-                if let Some(felt) = crate::commands::jsonl::esv(&chunk[..end]) {
-                    input.consume(end + 1);
-                    n += 1;
-                    let x = system.evaluate_with(&felt, &mut scratch);
-                    writer.line(&mut bytes, &x);
-                    bytes.push(b'\n');
-                    // Lines gather in `bytes`, written in blocks of 64 KiB.
-                    if bytes.len() >= 1 << 16 {
-                        out.write_all(&bytes).map_err(crate::stdout::error)?;
-                        bytes.clear();
-                    }
-                    continue;
+            if let Some((felt, len)) = crate::commands::jsonl::esv_line(chunk) {
+                input.consume(len);
+                n += 1;
+                let x = system.evaluate_with(&felt, &mut scratch);
+                writer.line(&mut bytes, &x);
+                bytes.push(b'\n');
+                // Lines gather in `bytes`, written in blocks of 64 KiB.
+                if bytes.len() >= 1 << 16 {
+                    out.write_all(&bytes).map_err(crate::stdout::error)?;
+                    bytes.clear();
                 }
+                continue;
             }
         }
         let Some(read) =

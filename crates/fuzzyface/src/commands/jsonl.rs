@@ -16,6 +16,23 @@ use expression::{Emotion, Esv, Expression, Mode, Muscle};
 /// emotion keys with JSON numbers in `[0, 1]`; `None` otherwise.
 pub fn esv(line: &[u8]) -> Option<Esv> {
     let mut p = Cursor { b: line, i: 0 };
+    let esv = object(&mut p)?;
+    (p.i == line.len()).then_some(esv)
+}
+
+/// [`esv`] of the line that starts `text` and ends at its first `\n`,
+/// and the length of that line with its `\n`; `None` when [`esv`] would
+/// say so, or no `\n` ends the line in `text`. One pass: the line's end
+/// is found by reading it.
+pub fn esv_line(text: &[u8]) -> Option<(Esv, usize)> {
+    let mut p = Cursor { b: text, i: 0 };
+    let esv = object(&mut p)?;
+    (p.peek() == Some(b'\n')).then_some((esv, p.i + 1))
+}
+
+/// The object from the cursor on, and the blanks after it (`\n` is not
+/// one: it ends the line).
+fn object(p: &mut Cursor) -> Option<Esv> {
     p.ws();
     p.eat(b'{')?;
     let mut values = [0.0f64; 6];
@@ -47,9 +64,6 @@ pub fn esv(line: &[u8]) -> Option<Esv> {
         }
     }
     p.ws();
-    if p.i != line.len() {
-        return None;
-    }
     Esv::new(values).ok()
 }
 
@@ -81,8 +95,9 @@ impl Cursor<'_> {
     fn eat(&mut self, c: u8) -> Option<()> {
         (self.peek()? == c).then(|| self.i += 1)
     }
+    /// Blanks within a line (the line's `\n` is not one).
     fn ws(&mut self) {
-        while matches!(self.peek(), Some(b' ' | b'\t' | b'\r' | b'\n')) {
+        while matches!(self.peek(), Some(b' ' | b'\t' | b'\r')) {
             self.i += 1;
         }
     }
@@ -436,7 +451,10 @@ mod tests {
         }
         assert_eq!(number("0.1"), Some(0.1));
         assert_eq!(number("-0"), Some(-0.0));
-        assert_eq!(number("0.123456789012345678"), "0.123456789012345678".parse().ok());
+        assert_eq!(
+            number("0.123456789012345678"),
+            "0.123456789012345678".parse().ok()
+        );
         for bad in ["01", ".5", "1.", "1e", "-", "+1", "0x1"] {
             assert_eq!(number(bad), None, "{bad}");
         }
@@ -460,6 +478,21 @@ mod tests {
         }
         // Most lines are common ones the fast path takes.
         assert!(fast > total / 3, "{fast} of {total}");
+    }
+
+    /// A line read from the input buffer is the line read alone, and the
+    /// reader stops at its `\n`.
+    #[test]
+    fn a_line_in_the_buffer_is_the_line_alone() {
+        let bits = |e: Esv| e.values().map(f64::to_bits);
+        for line in lines().iter().filter(|l| !l.contains('\n')) {
+            let alone = esv(line.as_bytes()).map(bits);
+            let text = format!("{line}\n{{\"anger\": 0.5}}\n");
+            let in_buffer = esv_line(text.as_bytes()).map(|(e, len)| (bits(e), len));
+            assert_eq!(in_buffer, alone.map(|b| (b, line.len() + 1)), "{line}");
+            assert!(esv_line(line.as_bytes()).is_none(), "{line}: no newline");
+        }
+        assert!(esv_line(b"{\"anger\":\n0.5}\n").is_none());
     }
 
     #[test]
