@@ -266,25 +266,33 @@ impl Plan {
 /// term's value (Takagi-Sugeno) or its inverse at the degree (Tsukamoto).
 #[inline]
 fn weighted(engine: &Engine, o: usize, tsukamoto: bool, sum: bool, st: &State) -> f64 {
-    if st.groups.is_empty(o) {
-        return f64::NAN;
-    }
     let (terms, ni) = (&engine.outputs[o].terms, engine.inputs.len());
-    let (mut ws, mut w) = (0.0, 0.0);
-    for (t, d) in st.groups.of(o) {
+    let pairs = st.groups.of(o).map(|(t, d)| {
         let term: &Term = &terms[t];
         let z = if tsukamoto {
             term.shape.tsukamoto(d, term.height)
         } else {
             term.membership_in(d, &st.values[..ni], &st.values)
         };
+        (d, z)
+    });
+    average(pairs, sum)
+}
+
+/// The weighted average of `(degree, value)` pairs, or with `sum` the
+/// weighted sum (fuzzylite's `ws / w * w`); NaN without any.
+#[inline(always)]
+fn average(pairs: impl Iterator<Item = (f64, f64)>, sum: bool) -> f64 {
+    let (mut ws, mut w, mut any) = (0.0, 0.0, false);
+    for (d, z) in pairs {
         ws += d * z;
         w += d;
+        any = true;
     }
-    if sum {
-        ws / w * w
-    } else {
-        ws / w
+    match (any, sum) {
+        (false, _) => f64::NAN,
+        (true, true) => ws / w * w,
+        (true, false) => ws / w,
     }
 }
 

@@ -6,12 +6,16 @@
 //! `a and b and c` over propositions on inputs (see [`super::program`]),
 //! and no conclusion has a hedge, an evaluation is three flat loops: the
 //! propositions, the rules (each one's degree grouped into its
-//! conclusions' terms), and one weighted average per output. The steps
-//! and their order are those of [`Plan::evaluate`](super::Plan), so the
-//! results are the same to the bit.
+//! conclusions' terms), and one weighted average per output. When no
+//! term is concluded twice (the usual Takagi-Sugeno table), each
+//! conclusion has a fixed place that its rule overwrites every time, so
+//! nothing is grouped or cleared, and `Constant` and `Linear` values are
+//! read inline. The steps and their order are those of
+//! [`Plan::evaluate`](super::Plan), so the results are the same to the
+//! bit.
 
 use super::groups::Groups;
-use super::{clean, program::Programs, settle, weighted, OutPlan, State};
+use super::{average, clean, program::Programs, settle, OutPlan, State};
 use crate::engine::Engine;
 use crate::rule::{Activation, SNorm, TNorm};
 use crate::term::Shape;
@@ -20,9 +24,7 @@ use crate::term::Shape;
 pub(super) struct Flat {
     /// Per output: (tsukamoto, sum, aggregation).
     outputs: Vec<(bool, bool, SNorm)>,
-    /// When no term is concluded twice: per output, its conclusions' terms
-    /// in rule order (which is the order they are first activated in),
-    /// `places[start..end]`; and per conclusion, its place.
+    /// When no term is concluded twice: a fixed place per conclusion.
     unique: Option<Unique>,
     /// The enabled blocks: conjunction, disjunction, and their enabled
     /// rules `rules[start..end]`.
@@ -32,22 +34,27 @@ pub(super) struct Flat {
     slots: Vec<u32>,
     /// The rules' conclusions, one run each: (output, term, group slot).
     conclusions: Vec<(u32, u32, u32)>,
-}
-
-#[derive(Debug, Clone)]
-struct Unique {
-    outputs: Vec<(u32, u32)>,
-    terms: Vec<u32>,
-    /// Per place, how its term's value is read.
+    /// Per slot (every output's terms in turn), how its value is read.
     values: Vec<Value>,
     /// The coefficients of the `Linear` values, one run each.
     coefficients: Vec<f64>,
+}
+
+/// The places of an engine whose terms are each concluded once at most.
+#[derive(Debug, Clone)]
+struct Unique {
+    /// Per output, its places `start..end`: its conclusions in rule order,
+    /// which is the order their terms are first activated in.
+    outputs: Vec<(u32, u32)>,
+    /// Per place, its term and the term's slot.
+    terms: Vec<(u32, u32)>,
+    /// Per conclusion, its place.
     place_of: Vec<u32>,
 }
 
-/// How a Takagi-Sugeno term's value is read: `Constant` and `Linear`
-/// inline, in the same operations as [`Shape::membership_in`]
-/// (`crate::term::Shape`), any other through the term.
+/// How a term's value is read (at a degree, for a weighted average):
+/// `Constant` and `Linear` inline, in the same operations as
+/// `Term::membership_in`, any other through the term.
 #[derive(Debug, Clone, Copy)]
 enum Value {
     /// The term's height times its value.
@@ -95,6 +102,8 @@ impl Flat {
             rules: Vec::new(),
             slots: Vec::new(),
             conclusions: Vec::new(),
+            values: Vec::new(),
+            coefficients: Vec::new(),
         };
         for (v, p) in engine.outputs.iter().zip(outputs) {
             let OutPlan::Weighted { tsukamoto, sum } = *p else {
@@ -102,6 +111,33 @@ impl Flat {
             };
             let agg = v.aggregation.unwrap_or(SNorm::UnboundedSum);
             flat.outputs.push((tsukamoto, sum, agg));
+            for term in &v.terms {
+                let value = match &term.shape {
+                    _ if tsukamoto => Value::Term,
+                    &Shape::Constant { value } => Value::Constant {
+                        value,
+                        height: term.height,
+                    },
+                    Shape::Linear { coefficients } => {
+                        let ni = engine.inputs.len();
+                        let n = ni.min(coefficients.len());
+                        let start = flat.coefficients.len() as u32;
+                        flat.coefficients.extend_from_slice(&coefficients[..n]);
+                        Value::Linear {
+                            start,
+                            n: n as u32,
+                            constant: if coefficients.len() > ni {
+                                coefficients[coefficients.len() - 1]
+                            } else {
+                                0.0
+                            },
+                            height: term.height,
+                        }
+                    }
+                    _ => Value::Term,
+                };
+                flat.values.push(value);
+            }
         }
         for (b, block) in engine.blocks.iter().enumerate() {
             if !block.enabled {
@@ -137,12 +173,12 @@ impl Flat {
                 flat.rules.len() as u32,
             ));
         }
-        flat.unique = flat.unique(engine);
+        flat.unique = flat.unique();
         Some(flat)
     }
 
     /// The places of the conclusions, if no term is concluded twice.
-    fn unique(&self, engine: &Engine) -> Option<Unique> {
+    fn unique(&self) -> Option<Unique> {
         let mut seen = std::collections::HashSet::new();
         if !self
             .conclusions
@@ -154,42 +190,14 @@ impl Flat {
         let mut u = Unique {
             outputs: Vec::new(),
             terms: Vec::new(),
-            values: Vec::new(),
-            coefficients: Vec::new(),
             place_of: vec![0; self.conclusions.len()],
         };
         for o in 0..self.outputs.len() as u32 {
             let start = u.terms.len() as u32;
-            for (k, &(of, t, _)) in self.conclusions.iter().enumerate() {
+            for (k, &(of, t, slot)) in self.conclusions.iter().enumerate() {
                 if of == o {
                     u.place_of[k] = u.terms.len() as u32;
-                    u.terms.push(t);
-                    let term = &engine.outputs[o as usize].terms[t as usize];
-                    let value = match (&term.shape, self.outputs[o as usize].0) {
-                        (_, true) => Value::Term,
-                        (&Shape::Constant { value }, false) => Value::Constant {
-                            value,
-                            height: term.height,
-                        },
-                        (Shape::Linear { coefficients }, false) => {
-                            let ni = engine.inputs.len();
-                            let n = ni.min(coefficients.len());
-                            let start = u.coefficients.len() as u32;
-                            u.coefficients.extend_from_slice(&coefficients[..n]);
-                            Value::Linear {
-                                start,
-                                n: n as u32,
-                                constant: if coefficients.len() > ni {
-                                    coefficients[coefficients.len() - 1]
-                                } else {
-                                    0.0
-                                },
-                                height: term.height,
-                            }
-                        }
-                        _ => Value::Term,
-                    };
-                    u.values.push(value);
+                    u.terms.push((t, slot));
                 }
             }
             u.outputs.push((start, u.terms.len() as u32));
@@ -238,59 +246,70 @@ impl Flat {
             {
                 let terms = &var.terms;
                 let (start, end) = (u.outputs[o].0 as usize, u.outputs[o].1 as usize);
-                let (mut ws, mut w, mut any) = (0.0, 0.0, false);
-                for (((&t, &value), &d), &on) in u.terms[start..end]
+                let pairs = u.terms[start..end]
                     .iter()
-                    .zip(&u.values[start..end])
                     .zip(&degree[start..end])
                     .zip(&on[start..end])
-                {
-                    if on {
-                        // As `Term::membership_in`: the height times the
-                        // shape's value.
-                        let z = match value {
-                            Value::Constant { value, height } => height * value,
-                            Value::Linear {
-                                start,
-                                n,
-                                constant,
-                                height,
-                            } => {
-                                let c = &u.coefficients[start as usize..(start + n) as usize];
-                                let mut y = 0.0;
-                                for (c, x) in c.iter().zip(&values[..ni]) {
-                                    y += c * x;
-                                }
-                                height * (y + constant)
-                            }
-                            Value::Term => {
-                                let term = &terms[t as usize];
-                                if tsukamoto {
-                                    term.shape.tsukamoto(d, term.height)
-                                } else {
-                                    term.membership_in(d, &values[..ni], values)
-                                }
-                            }
-                        };
-                        ws += d * z;
-                        w += d;
-                        any = true;
-                    }
-                }
-                let value = match (any, sum) {
-                    (false, _) => f64::NAN,
-                    (true, true) => ws / w * w,
-                    (true, false) => ws / w,
-                };
+                    .filter(|(_, &on)| on)
+                    .map(|((&(t, slot), &d), _)| {
+                        let z =
+                            self.value(slot as usize, terms, t as usize, d, tsukamoto, ni, values);
+                        (d, z)
+                    });
+                let value = average(pairs, sum);
                 outputs[o] = settle(var, value, &mut values[ni + o]);
             }
             return;
         }
         self.run(engine.tolerance, &st.props, &mut st.groups);
+        let (values, groups) = (&mut st.values, &st.groups);
         for (o, (var, &(tsukamoto, sum, _))) in engine.outputs.iter().zip(&self.outputs).enumerate()
         {
-            let value = weighted(engine, o, tsukamoto, sum, st);
-            outputs[o] = settle(var, value, &mut st.values[ni + o]);
+            // As `super::weighted`, with the values read inline.
+            let first = groups.first(o);
+            let pairs = groups.of(o).map(|(t, d)| {
+                (
+                    d,
+                    self.value(first + t, &var.terms, t, d, tsukamoto, ni, values),
+                )
+            });
+            let value = average(pairs, sum);
+            outputs[o] = settle(var, value, &mut values[ni + o]);
+        }
+    }
+
+    /// The value of `terms[t]`, whose slot is `slot`, at degree `d` for
+    /// a weighted average: as `Term::membership_in` (the height times the
+    /// shape's value), or its inverse for Tsukamoto.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn value(
+        &self,
+        slot: usize,
+        terms: &[crate::term::Term],
+        t: usize,
+        d: f64,
+        tsukamoto: bool,
+        ni: usize,
+        values: &[f64],
+    ) -> f64 {
+        match self.values[slot] {
+            Value::Constant { value, height } => height * value,
+            Value::Linear {
+                start,
+                n,
+                constant,
+                height,
+            } => {
+                let c = &self.coefficients[start as usize..(start + n) as usize];
+                let mut y = 0.0;
+                for (c, x) in c.iter().zip(&values[..ni]) {
+                    y += c * x;
+                }
+                height * (y + constant)
+            }
+            Value::Term if tsukamoto => terms[t].shape.tsukamoto(d, terms[t].height),
+            Value::Term => terms[t].membership_in(d, &values[..ni], values),
         }
     }
 

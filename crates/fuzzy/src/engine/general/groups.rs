@@ -78,6 +78,12 @@ impl Groups {
         }
     }
 
+    /// Output `o`'s first slot.
+    #[inline]
+    pub fn first(&self, o: usize) -> usize {
+        self.first[o]
+    }
+
     /// Whether output `o` has an activated term.
     #[inline]
     pub fn is_empty(&self, o: usize) -> bool {
