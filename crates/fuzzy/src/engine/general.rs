@@ -106,18 +106,19 @@ impl Plan {
             .iter()
             .map(|p| matches!(p, OutPlan::Weighted { .. }))
             .collect();
-        let programs = program::Programs::new(engine, &weighted);
+        let slots: Vec<usize> = std::iter::once(0)
+            .chain(engine.outputs.iter().scan(0, |n, v| {
+                *n += v.terms.len();
+                Some(*n)
+            }))
+            .collect();
+        let programs = program::Programs::new(engine, &weighted, &slots);
         Plan {
             flat: flat::Flat::new(engine, &outputs, &programs),
             programs,
             outputs,
             values: engine.inputs.len() + engine.outputs.len(),
-            slots: std::iter::once(0)
-                .chain(engine.outputs.iter().scan(0, |n, v| {
-                    *n += v.terms.len();
-                    Some(*n)
-                }))
-                .collect(),
+            slots,
         }
     }
 
@@ -148,7 +149,7 @@ impl Plan {
                 .collect(),
             degrees: Vec::with_capacity(most_rules.unwrap_or(0)),
             order: Vec::with_capacity(most_rules.unwrap_or(0)),
-            groups: Groups::new(engine.outputs.iter().map(|v| v.terms.len())),
+            groups: Groups::new(&self.slots),
             places: self
                 .flat
                 .as_ref()
@@ -176,13 +177,7 @@ impl Plan {
         let ni = engine.inputs.len();
         {
             let st = &mut s.general;
-            for ((slot, &x), v) in st.values.iter_mut().zip(inputs).zip(&engine.inputs) {
-                *slot = if v.lock_range {
-                    x.clamp(v.min, v.max)
-                } else {
-                    x
-                };
-            }
+            set_inputs(engine, inputs, &mut st.values);
             for a in &mut st.activated {
                 a.clear();
             }
@@ -277,6 +272,19 @@ fn weighted(engine: &Engine, o: usize, tsukamoto: bool, sum: bool, st: &State) -
         (d, z)
     });
     average(pairs, sum)
+}
+
+/// The input values of an evaluation, clamped to their ranges under
+/// `lock-range`, into the first slots of `values`.
+#[inline]
+fn set_inputs(engine: &Engine, inputs: &[f64], values: &mut [f64]) {
+    for ((slot, &x), v) in values.iter_mut().zip(inputs).zip(&engine.inputs) {
+        *slot = if v.lock_range {
+            x.clamp(v.min, v.max)
+        } else {
+            x
+        };
+    }
 }
 
 /// The weighted average of `(degree, value)` pairs, or with `sum` the

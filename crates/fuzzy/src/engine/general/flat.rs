@@ -15,7 +15,7 @@
 //! bit.
 
 use super::groups::Groups;
-use super::{average, clean, program::Programs, settle, OutPlan, State};
+use super::{average, clean, program::Programs, set_inputs, settle, OutPlan, State};
 use crate::engine::Engine;
 use crate::rule::{Activation, SNorm, TNorm};
 use crate::term::Shape;
@@ -229,13 +229,7 @@ impl Flat {
         st: &mut State,
     ) {
         let ni = inputs.len();
-        for ((slot, &x), v) in st.values.iter_mut().zip(inputs).zip(&engine.inputs) {
-            *slot = if v.lock_range {
-                x.clamp(v.min, v.max)
-            } else {
-                x
-            };
-        }
+        set_inputs(engine, inputs, &mut st.values);
         programs.fill(engine, &st.values, &mut st.props);
         if let Some(u) = &self.unique {
             self.run_unique(u, engine.tolerance, &st.props, &mut st.places);

@@ -24,16 +24,13 @@ pub(in crate::engine) struct Groups {
 }
 
 impl Groups {
-    /// Groups for outputs with `sizes` terms each.
-    pub fn new(sizes: impl IntoIterator<Item = usize>) -> Groups {
-        let mut first = vec![0];
-        for n in sizes {
-            first.push(first[first.len() - 1] + n);
-        }
+    /// Groups for outputs whose first slots are `first` (then the number
+    /// of slots).
+    pub fn new(first: &[usize]) -> Groups {
         let slots = first[first.len() - 1];
         Groups {
             len: vec![0; first.len() - 1],
-            first,
+            first: first.to_vec(),
             place: vec![u32::MAX; slots],
             terms: vec![0; slots],
             degrees: vec![0.0; slots],

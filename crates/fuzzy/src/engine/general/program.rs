@@ -91,8 +91,9 @@ pub(super) struct Programs {
 }
 
 impl Programs {
-    /// `weighted[o]`: whether output `o` has a weighted defuzzifier.
-    pub fn new(engine: &Engine, weighted: &[bool]) -> Programs {
+    /// `weighted[o]`: whether output `o` has a weighted defuzzifier;
+    /// `slots[o]`: the slot of its first term (see `Groups`).
+    pub fn new(engine: &Engine, weighted: &[bool], slots: &[usize]) -> Programs {
         let mut p = Programs {
             props: Vec::new(),
             others: Vec::new(),
@@ -103,12 +104,6 @@ impl Programs {
             chains: Vec::new(),
             depth: 0,
         };
-        let mut slot_of = Vec::with_capacity(engine.outputs.len());
-        let mut slots = 0;
-        for v in &engine.outputs {
-            slot_of.push(slots);
-            slots += v.terms.len();
-        }
         for block in &engine.blocks {
             let first_rule = p.rules.len() as u32;
             for r in &block.rules {
@@ -128,7 +123,7 @@ impl Programs {
                     p.conseqs.push(Conseq {
                         output: c.output,
                         term: c.term,
-                        slot: slot_of[c.output] + c.term,
+                        slot: slots[c.output] + c.term,
                         weighted: weighted[c.output],
                         hedges: c.hedges.clone(),
                     });
