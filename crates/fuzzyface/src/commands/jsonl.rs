@@ -12,18 +12,11 @@
 
 use expression::{Emotion, Esv, Expression, Mode, Muscle};
 
-/// The ESV of `line` when it is a flat object of distinct-or-repeated
-/// emotion keys with JSON numbers in `[0, 1]`; `None` otherwise.
-pub fn esv(line: &[u8]) -> Option<Esv> {
-    let mut p = Cursor { b: line, i: 0 };
-    let esv = object(&mut p)?;
-    (p.i == line.len()).then_some(esv)
-}
-
-/// [`esv`] of the line that starts `text` and ends at its first `\n`,
-/// and the length of that line with its `\n`; `None` when [`esv`] would
-/// say so, or no `\n` ends the line in `text`. One pass: the line's end
-/// is found by reading it.
+/// The ESV of the line that starts `text` and ends at its first `\n`,
+/// when that line is a flat object of distinct-or-repeated emotion keys
+/// with JSON numbers in `[0, 1]`, and the line's length with its `\n`;
+/// `None` otherwise, or when no `\n` ends the line in `text`. One pass:
+/// the line's end is found by reading it.
 pub fn esv_line(text: &[u8]) -> Option<(Esv, usize)> {
     let mut p = Cursor { b: text, i: 0 };
     let esv = object(&mut p)?;
@@ -460,12 +453,20 @@ mod tests {
         }
     }
 
+    /// The fast reader's ESV of `line` alone, read to its end.
+    fn esv(line: &str) -> Option<Esv> {
+        let text = format!("{line}\n");
+        esv_line(text.as_bytes())
+            .filter(|&(_, len)| len == text.len())
+            .map(|(esv, _)| esv)
+    }
+
     #[test]
     fn the_fast_reader_agrees_with_the_full_one() {
         let (mut fast, mut total) = (0, 0);
         for line in lines() {
             let full = parse_line(line.trim());
-            if let Some(esv) = esv(line.as_bytes()) {
+            if let Some(esv) = esv(&line) {
                 fast += 1;
                 let full = full.unwrap_or_else(|e| panic!("{line}: fast read it, full says {e}"));
                 assert_eq!(
@@ -480,13 +481,13 @@ mod tests {
         assert!(fast > total / 3, "{fast} of {total}");
     }
 
-    /// A line read from the input buffer is the line read alone, and the
-    /// reader stops at its `\n`.
+    /// A line read from the input buffer with more lines after it is the
+    /// line read alone: the reader stops at its `\n`.
     #[test]
     fn a_line_in_the_buffer_is_the_line_alone() {
         let bits = |e: Esv| e.values().map(f64::to_bits);
         for line in lines().iter().filter(|l| !l.contains('\n')) {
-            let alone = esv(line.as_bytes()).map(bits);
+            let alone = esv(line).map(bits);
             let text = format!("{line}\n{{\"anger\": 0.5}}\n");
             let in_buffer = esv_line(text.as_bytes()).map(|(e, len)| (bits(e), len));
             assert_eq!(in_buffer, alone.map(|b| (b, line.len() + 1)), "{line}");
@@ -504,7 +505,7 @@ mod tests {
         );
         let mut scratch = system.scratch();
         for line in lines() {
-            let Some(esv) = esv(line.as_bytes()) else {
+            let Some(esv) = esv(&line) else {
                 continue;
             };
             for s in [&system, &strict] {
