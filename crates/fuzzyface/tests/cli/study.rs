@@ -108,6 +108,20 @@ fn small_study(dir: &Path, n: usize, settings: &str) -> PathBuf {
     path
 }
 
+/// `study serve STUDY --db DB EXTRA...` that is expected to stop (on an
+/// error), with its output.
+fn serve_once(study: &Path, db: &Path, extra: &[&str]) -> Output {
+    let mut args = vec![
+        "study",
+        "serve",
+        study.to_str().unwrap(),
+        "--db",
+        db.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    run(&args)
+}
+
 fn answer(s: &StudyServer, session: &str, item: &str, answer: &str) -> (u16, Value) {
     s.post(
         "/api/study/answers",
@@ -145,13 +159,7 @@ fn a_bad_study_file_is_named_by_line_column_and_field() {
     let text = good.replacen("intended = \"a\"", "intended = \"z\"", 1);
     std::fs::write(&study, &text).unwrap();
     let db = dir.path().join("x.sqlite");
-    let o = run(&[
-        "study",
-        "serve",
-        study.to_str().unwrap(),
-        "--db",
-        db.to_str().unwrap(),
-    ]);
+    let o = serve_once(&study, &db, &[]);
     no_panic(&o);
     assert_eq!(o.status.code(), Some(2));
     let line = text.lines().position(|l| l.contains("\"z\"")).unwrap() + 1;
@@ -169,13 +177,7 @@ fn a_bad_study_file_is_named_by_line_column_and_field() {
         ("colour = 1", "unknown field `colour`"),
     ] {
         std::fs::write(&study, format!("{bad}\n{text}")).unwrap();
-        let o = run(&[
-            "study",
-            "serve",
-            study.to_str().unwrap(),
-            "--db",
-            db.to_str().unwrap(),
-        ]);
+        let o = serve_once(&study, &db, &[]);
         assert!(
             stderr(&o).contains("study.toml:1:"),
             "{bad}: {}",
@@ -184,13 +186,7 @@ fn a_bad_study_file_is_named_by_line_column_and_field() {
         assert!(stderr(&o).contains(message), "{bad}: {}", stderr(&o));
     }
     std::fs::write(&study, good.replace("face.png", "missing.png")).unwrap();
-    let o = run(&[
-        "study",
-        "serve",
-        study.to_str().unwrap(),
-        "--db",
-        db.to_str().unwrap(),
-    ]);
+    let o = serve_once(&study, &db, &[]);
     assert!(
         stderr(&o).contains("item[0].image: cannot read"),
         "{}",
@@ -389,15 +385,7 @@ fn results_need_the_admin_token_when_one_is_set() {
     assert_eq!((status, v["participants"].as_u64()), (200, Some(0)), "{v}");
     // Participants' own calls need no token.
     assert_eq!(s.post("/api/study/sessions", "").0, 200);
-    let o = run(&[
-        "study",
-        "serve",
-        study.to_str().unwrap(),
-        "--db",
-        "x.sqlite",
-        "--admin-token",
-        "short",
-    ]);
+    let o = serve_once(&study, Path::new("x.sqlite"), &["--admin-token", "short"]);
     assert!(
         stderr(&o).contains("at least 8 printable"),
         "{}",
@@ -411,15 +399,7 @@ fn a_second_server_on_the_same_file_is_refused_and_another_study_too() {
     let study = small_study(dir.path(), 2, "");
     let db = dir.path().join("one.sqlite");
     let s = StudyServer::start(&study, &db, &[]);
-    let o = run(&[
-        "study",
-        "serve",
-        study.to_str().unwrap(),
-        "--db",
-        db.to_str().unwrap(),
-        "--port",
-        "0",
-    ]);
+    let o = serve_once(&study, &db, &["--port", "0"]);
     no_panic(&o);
     assert_eq!(o.status.code(), Some(2));
     assert!(
@@ -434,15 +414,7 @@ fn a_second_server_on_the_same_file_is_refused_and_another_study_too() {
     let other = dir.path().join("other");
     std::fs::create_dir_all(&other).unwrap();
     let study2 = small_study(&other, 3, "");
-    let o = run(&[
-        "study",
-        "serve",
-        study2.to_str().unwrap(),
-        "--db",
-        db.to_str().unwrap(),
-        "--port",
-        "0",
-    ]);
+    let o = serve_once(&study2, &db, &["--port", "0"]);
     assert!(
         stderr(&o).contains("holds another study's answers"),
         "{}",
