@@ -8,7 +8,7 @@
 use divan::{black_box, Bencher};
 use expression::{Emotion, Esv, System};
 use face::{Face, Pose};
-use fuzzyface::draw::{FaceRenderer, View};
+use fuzzyface::scene::draw::{FaceRenderer, View};
 use render::{Image, Options};
 
 fn main() {

@@ -13,7 +13,7 @@ use std::path::PathBuf;
 
 use expression::{arkit, Config, Emotion, Esv, Fmcv, Muscle, System};
 use face::Pose;
-use fuzzyface::draw::{FaceRenderer, View};
+use fuzzyface::scene::draw::{FaceRenderer, View};
 use render::{Image, Options};
 
 struct Item {

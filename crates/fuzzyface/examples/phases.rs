@@ -5,7 +5,7 @@
 
 use expression::{Emotion, Esv, System};
 use face::Pose;
-use fuzzyface::draw::{FaceRenderer, View};
+use fuzzyface::scene::draw::{FaceRenderer, View};
 use render::{Image, Options};
 use std::time::Instant;
 

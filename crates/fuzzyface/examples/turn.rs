@@ -1,7 +1,7 @@
 //! Renders the neutral face from several directions into one sheet, to look
 //! at the whole head: `cargo run --release -p fuzzyface --example turn -- OUT.png`
 use face::Pose;
-use fuzzyface::draw::FaceRenderer;
+use fuzzyface::scene::draw::FaceRenderer;
 use glam::Vec3;
 use render::{Camera, Image, Options};
 

@@ -6,7 +6,19 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 use expression::{DEFAULT_SEED, DEFAULT_THRESHOLD};
 
-use crate::commands::*;
+use crate::commands::animate::{animate, AnimateArgs};
+use crate::commands::demo::demo;
+use crate::commands::examples::{examples, ExamplesArgs};
+use crate::commands::explain::{explain, ExplainArgs};
+use crate::commands::export::{export, ExportArgs};
+use crate::commands::figures::{figures, FiguresArgs};
+use crate::commands::fll::{fll, FllCommand};
+use crate::commands::fmcv::{fmcv, FmcvArgs};
+use crate::commands::render::{render, RenderArgs};
+use crate::commands::rules::{rules, RulesCommand};
+use crate::commands::serve::{serve, ServeArgs};
+use crate::commands::study::{study, StudyCommand};
+use crate::params::flags::SystemArgs;
 
 #[derive(Parser)]
 #[command(
@@ -39,7 +51,7 @@ pub enum Command {
     Fmcv(FmcvArgs),
     /// Stream ARKit blendshape weights over OSC (VMC protocol or plain OSC)
     /// to an avatar app, from a timeline or from ESV lines on stdin.
-    Stream(StreamArgs),
+    Stream(crate::commands::stream::StreamArgs),
     /// Explain the FMCV of one ESV rule by rule: the mode selection, and per
     /// muscle the collections, fired rules, aggregated set and centroid.
     Explain(ExplainArgs),
@@ -97,7 +109,7 @@ pub fn run() -> ExitCode {
     match result {
         Ok(code) => code,
         // `| head`: the reader has what it wanted.
-        Err(e) if e.downcast_ref::<crate::stdout::Closed>().is_some() => ExitCode::SUCCESS,
+        Err(e) if e.downcast_ref::<crate::io::stdout::Closed>().is_some() => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e:#}");
             ExitCode::from(EXIT_ERROR)

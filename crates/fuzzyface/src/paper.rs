@@ -112,7 +112,7 @@ pub const FIGURE7_ANSWERS: [(&str, u32); 7] = [
 
 #[cfg(test)]
 mod tests {
-    use super::*;
+    use super::{FIGURE7_ANSWERS, TABLE4};
 
     #[test]
     fn table4_columns_are_20_people() {

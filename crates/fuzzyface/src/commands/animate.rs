@@ -6,7 +6,8 @@ use std::process::ExitCode;
 use anyhow::Result;
 use clap::Args;
 
-use crate::commands::*;
+use crate::params::flags::{system, timeline_states, DisplayArgs, SpeechArgs, SystemArgs};
+use crate::wire::Outputs;
 
 #[derive(Args)]
 pub struct AnimateArgs {
@@ -21,7 +22,7 @@ pub struct AnimateArgs {
     pub size: u32,
     /// Camera: front or three-quarter.
     #[arg(long, default_value = "front", value_parser = crate::params::view)]
-    pub view: crate::draw::View,
+    pub view: crate::scene::draw::View,
     /// Anti-aliasing: samples per pixel along each axis (1-4).
     #[arg(long, default_value_t = 2, value_parser = crate::params::supersample, allow_negative_numbers = true)]
     pub supersample: u32,
@@ -45,10 +46,10 @@ pub struct AnimateArgs {
 }
 
 pub fn animate(args: &AnimateArgs) -> Result<ExitCode> {
-    use crate::animate::*;
-    use crate::output::{write, write_track, Output};
+    use crate::media::{write, write_track, Output};
+    use crate::scene::frames::{progress, Frames};
     let output = Output::from_path(&args.out)?;
-    let opts = crate::figures::options(args.size, args.supersample, false)
+    let opts = crate::media::figures::options(args.size, args.supersample, false)
         .map_err(|e| anyhow::anyhow!("--size/--supersample: {e}"))?;
     let display = args.display.load()?;
     let system = system(&args.system)?;

@@ -6,7 +6,8 @@ use std::process::ExitCode;
 use anyhow::Result;
 use expression::Muscle;
 
-use crate::commands::*;
+use crate::paper::paper_examples;
+use crate::params::flags::{system, SystemArgs};
 
 pub fn demo(args: &SystemArgs) -> Result<ExitCode> {
     let system = system(args)?;
@@ -30,7 +31,7 @@ pub fn demo(args: &SystemArgs) -> Result<ExitCode> {
         }
         s.push('\n');
     }
-    crate::stdout::print(&s)?;
+    crate::io::stdout::print(&s)?;
     crate::outln!("\nColumns are the paper's Table 1 muscles (m1 zygomatic major .. m17 orbicularis oculi orbitalis) and the jaw; `.` is 0.")?;
     crate::outln!(
         "Try: fuzzyface fmcv --sadness 0.7 --fear 0.3    (fuzzyface --help for all commands)"

@@ -21,7 +21,7 @@ pub struct ExamplesArgs {
 }
 
 pub fn examples(args: &ExamplesArgs) -> Result<ExitCode> {
-    let written = crate::output::write_files(&args.out, &EXAMPLES, args.force)?;
-    crate::stdout::print(&written)?;
+    let written = crate::io::write_files(&args.out, &EXAMPLES, args.force)?;
+    crate::io::stdout::print(&written)?;
     Ok(ExitCode::SUCCESS)
 }

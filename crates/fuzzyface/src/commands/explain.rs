@@ -7,7 +7,7 @@ use anyhow::Result;
 use clap::Args;
 use expression::Muscle;
 
-use crate::commands::*;
+use crate::params::flags::{system, EmotionFlags, SystemArgs};
 use crate::wire::{explained_muscles, ExplanationJson};
 
 #[derive(Args)]
@@ -38,8 +38,8 @@ fn plot_panels(
     system: &expression::System,
     x: &expression::Explained,
     muscles: &[Muscle],
-) -> Vec<crate::output::plot::Panel> {
-    use crate::output::plot::Panel;
+) -> Vec<crate::plot::Panel> {
+    use crate::plot::Panel;
     let mut panels = Vec::new();
     for p in &x.parts {
         let engine = system.engine(p.kind);
@@ -183,11 +183,11 @@ pub fn explain(args: &ExplainArgs) -> Result<ExitCode> {
     let muscles = explained_muscles(&args.muscle, &x.fmcv);
     let j = ExplanationJson::new(&system, &x, &esv, &muscles, args.all);
     if let Some(path) = &args.plot {
-        let Some(format) = crate::output::plot::Format::of(path) else {
+        let Some(format) = crate::plot::Format::of(path) else {
             anyhow::bail!("--plot {}: name the file .svg or .png", path.display());
         };
         let bytes = format.encode(&plot_panels(&system, &x, &muscles))?;
-        crate::output::write_bytes(path, &bytes)?;
+        crate::io::write_bytes(path, &bytes)?;
     }
     if args.json {
         crate::outln!(
@@ -195,7 +195,7 @@ pub fn explain(args: &ExplainArgs) -> Result<ExitCode> {
             serde_json::to_string(&j).expect("the explanation serializes")
         )?;
     } else {
-        crate::stdout::print(&explanation_text(&j))?;
+        crate::io::stdout::print(&explanation_text(&j))?;
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -6,7 +6,9 @@ use std::process::ExitCode;
 use anyhow::{bail, Result};
 use clap::Args;
 
-use crate::commands::*;
+use crate::params::flags::{
+    system, timeline_states, DisplayArgs, EmotionFlags, SpeechArgs, SystemArgs,
+};
 use crate::params::ExportFormat;
 
 #[derive(Args)]
@@ -36,7 +38,7 @@ pub struct ExportArgs {
     pub names: Option<PathBuf>,
     /// Morph targets of the glb: per muscle, ARKit's 52, or both.
     #[arg(long, value_enum, default_value = "muscles")]
-    pub targets: crate::output::gltf::Targets,
+    pub targets: crate::export::gltf::Targets,
     /// Speech in the animation (with --timeline).
     #[command(flatten)]
     pub speech: SpeechArgs,
@@ -60,7 +62,7 @@ pub fn export(args: &ExportArgs) -> Result<ExitCode> {
         let display = args.display.load()?;
         return retarget(args, avatar, tl, &system, display.as_ref());
     }
-    if args.format == ExportFormat::Obj && args.targets != crate::output::gltf::Targets::Muscles {
+    if args.format == ExportFormat::Obj && args.targets != crate::export::gltf::Targets::Muscles {
         anyhow::bail!("--targets picks a glb's morph targets; an OBJ is one posed mesh");
     }
     if args.speech.is_set() && args.timeline.is_none() {
@@ -108,27 +110,27 @@ pub fn export(args: &ExportArgs) -> Result<ExitCode> {
         face::Pose::from_fmcv(&p.fmcv)
     };
     let bytes = match args.format {
-        ExportFormat::Glb => crate::output::gltf::glb(
+        ExportFormat::Glb => crate::export::gltf::glb(
             &face,
             &pose,
             clip_data
                 .as_ref()
-                .map(|(t, p, a)| crate::output::gltf::Clip {
+                .map(|(t, p, a)| crate::export::gltf::Clip {
                     times: t,
                     poses: p,
                     arkit: Some(a),
                 }),
             args.targets,
         ),
-        ExportFormat::Obj => crate::output::obj::obj(&face, &pose).into_bytes(),
+        ExportFormat::Obj => crate::export::obj::obj(&face, &pose).into_bytes(),
     };
-    crate::output::write_bytes(&args.out, &bytes)?;
+    crate::io::write_bytes(&args.out, &bytes)?;
     crate::outln!("{}", args.out.display())?;
     Ok(ExitCode::SUCCESS)
 }
 
 /// `--avatar`: the timeline's ARKit weights as an animation of the user's
-/// own avatar (see [`crate::output::avatar`]).
+/// own avatar (see [`crate::export::avatar`]).
 fn retarget(
     args: &ExportArgs,
     path: &std::path::Path,
@@ -136,7 +138,7 @@ fn retarget(
     system: &expression::System,
     display: Option<&expression::DisplayRules>,
 ) -> Result<ExitCode> {
-    use crate::output::avatar::{load_names, Avatar};
+    use crate::export::avatar::{load_names, Avatar};
     let avatar = Avatar::load(path)?;
     let names = match &args.names {
         Some(p) => load_names(p)?,

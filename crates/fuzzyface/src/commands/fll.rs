@@ -1,22 +1,14 @@
-//! `fuzzyface fll eval|bench FILE.fll`: any fuzzylite engine, evaluated
-//! row by row from stdin, or timed.
-//!
-//! Input rows are either whitespace-separated numbers in the input
-//! variables' order (fuzzylite's `.fld` style: `#` comments; a first line
-//! of names maps the columns by name, so a `.fld` file can be piped in as
-//! it is) or JSON objects keyed by input name, one per line. The output
-//! has the same form, inputs then outputs: an `.fld` file, or JSON lines.
-//! A bad line is reported as `stdin:LINE:COLUMN` and skipped; the status is
-//! then 1.
+//! `fuzzyface fll eval|bench FILE.fll`: the flags; the work is
+//! [`crate::fll`]'s.
 
-use std::io::{BufRead, Write};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
-use std::time::{Duration, Instant};
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::{Args, Subcommand};
-use fuzzy::{Defuzzifier, Engine, Integration};
+use fuzzy::Defuzzifier;
+
+use crate::params::{fll_defuzz, seconds, tolerance};
 
 #[derive(Subcommand)]
 pub enum FllCommand {
@@ -34,11 +26,11 @@ pub struct EngineArgs {
     /// Defuzzifier for every output, in FLL words (`Centroid 200`,
     /// `Bisector`, `WeightedAverage TakagiSugeno`) or `exact` (the exact
     /// centroid).
-    #[arg(long, value_name = "DEFUZZIFIER", value_parser = parse_fll_defuzz)]
+    #[arg(long, value_name = "DEFUZZIFIER", value_parser = fll_defuzz)]
     pub defuzz: Option<Defuzzifier>,
     /// Rule activations below this are not triggered: 0 (fuzzylite 8, the
     /// default) or e.g. 1e-6 (fuzzylite 6 and 7).
-    #[arg(long, value_name = "T", default_value_t = 0.0, value_parser = crate::commands::parse_tolerance)]
+    #[arg(long, value_name = "T", default_value_t = 0.0, value_parser = tolerance)]
     pub tolerance: f64,
 }
 
@@ -56,349 +48,20 @@ pub struct FllBenchArgs {
     #[arg(long, default_value_t = 10_000, value_parser = clap::value_parser!(u32).range(1..=10_000_000))]
     pub rows: u32,
     /// Run for at least this long.
-    #[arg(long, default_value_t = 1.0, value_parser = crate::commands::parse_seconds)]
+    #[arg(long, default_value_t = 1.0, value_parser = seconds)]
     pub seconds: f64,
-}
-
-fn parse_fll_defuzz(s: &str) -> Result<Defuzzifier, String> {
-    if s == "exact" {
-        return Ok(Defuzzifier::Centroid(Integration::Exact));
-    }
-    fuzzy::parse_defuzzifier(s)
-}
-
-/// Loads the engine and applies the flags; notes about inexact
-/// integration go to stderr.
-fn load(args: &EngineArgs) -> Result<Engine> {
-    let text = std::fs::read_to_string(&args.file)
-        .with_context(|| format!("cannot read {}", args.file.display()))?;
-    let mut engine = fuzzy::from_fll(&text).map_err(|e| located(&args.file, &e))?;
-    if let Some(d) = args.defuzz {
-        engine = engine
-            .with_defuzzifier(d)
-            .map_err(|e| anyhow::anyhow!("--defuzz: {e}"))?;
-    }
-    engine = engine
-        .with_activation_tolerance(args.tolerance)
-        .map_err(|e| anyhow::anyhow!("--tolerance: {e}"))?;
-    for note in engine.integration_notes() {
-        eprintln!("note: {note}");
-    }
-    Ok(engine)
-}
-
-fn located(file: &Path, e: &fuzzy::ParseError) -> anyhow::Error {
-    if e.line == 0 {
-        anyhow::anyhow!("{}: {}", file.display(), e.message)
-    } else {
-        anyhow::anyhow!("{}:{}:{}: {}", file.display(), e.line, e.column, e.message)
-    }
 }
 
 pub fn fll(cmd: &FllCommand) -> Result<ExitCode> {
     match cmd {
-        FllCommand::Eval(args) => eval(args),
-        FllCommand::Bench(args) => bench(args),
-    }
-}
-
-#[derive(Clone, Copy, PartialEq)]
-enum Form {
-    Columns,
-    Json,
-}
-
-/// How the columns of a row map to the inputs.
-struct Reader {
-    form: Option<Form>,
-    /// `columns[k]`: the input column `k` fills, or None (an output column
-    /// of a `.fld` file).
-    columns: Vec<Option<usize>>,
-}
-
-fn number(s: &str) -> Option<f64> {
-    s.parse::<f64>().ok()
-}
-
-impl Reader {
-    /// Reads one line into `row`; `Ok(false)` for a line with no data (a
-    /// comment, blank, or the header).
-    fn read(
-        &mut self,
-        engine: &Engine,
-        line: &str,
-        row: &mut [f64],
-    ) -> Result<bool, (usize, String)> {
-        let body = line.split('#').next().unwrap_or("");
-        let start = body.len() - body.trim_start().len();
-        if body.trim().is_empty() {
-            return Ok(false);
+        FllCommand::Eval(args) => {
+            let e = &args.engine;
+            crate::fll::eval(&crate::fll::load(&e.file, e.defuzz, e.tolerance)?)
         }
-        let form = *self
-            .form
-            .get_or_insert(if body.trim_start().starts_with('{') {
-                Form::Json
-            } else {
-                Form::Columns
-            });
-        match form {
-            Form::Json => self.json(engine, line, row),
-            Form::Columns => self.columns(engine, body, start, row),
+        FllCommand::Bench(args) => {
+            let e = &args.engine;
+            let engine = crate::fll::load(&e.file, e.defuzz, e.tolerance)?;
+            crate::fll::bench(&engine, &e.file, args.rows, args.seconds)
         }
     }
-
-    fn columns(
-        &mut self,
-        engine: &Engine,
-        body: &str,
-        start: usize,
-        row: &mut [f64],
-    ) -> Result<bool, (usize, String)> {
-        let words: Vec<(usize, &str)> = body
-            .split_whitespace()
-            .map(|w| (w.as_ptr() as usize - body.as_ptr() as usize, w))
-            .collect();
-        if self.columns.is_empty() && number(words[0].1).is_none() {
-            // A header of names.
-            for &(col, w) in &words {
-                self.columns.push(engine.input_index(w));
-                if engine.input_index(w).is_none() && engine.output_index(w).is_none() {
-                    return Err((col, format!("`{w}` is not a variable of the engine; the header names its inputs (and outputs)")));
-                }
-            }
-            if let Some(v) = engine
-                .inputs()
-                .iter()
-                .find(|v| !self.columns.contains(&engine.input_index(&v.name)))
-            {
-                return Err((start, format!("the header lacks the input `{}`", v.name)));
-            }
-            return Ok(false);
-        }
-        if self.columns.is_empty() {
-            self.columns = (0..engine.inputs().len()).map(Some).collect();
-        }
-        let wanted = self.columns.len();
-        if words.len() != wanted {
-            let plural = if wanted == 1 { "" } else { "s" };
-            return Err((
-                start,
-                format!(
-                    "expected {wanted} number{plural} ({}), found {}",
-                    self.column_names(engine),
-                    words.len()
-                ),
-            ));
-        }
-        for (&(col, w), slot) in words.iter().zip(&self.columns) {
-            let x = number(w).ok_or_else(|| (col, format!("expected a number, found `{w}`")))?;
-            if let Some(i) = slot {
-                if x.is_nan() {
-                    return Err((col, format!("input `{}` is nan", engine.inputs()[*i].name)));
-                }
-                row[*i] = x;
-            }
-        }
-        Ok(true)
-    }
-
-    fn column_names(&self, engine: &Engine) -> String {
-        let names: Vec<&str> = self
-            .columns
-            .iter()
-            .map(|c| c.map_or("an output", |i| engine.inputs()[i].name.as_str()))
-            .collect();
-        names.join(", ")
-    }
-
-    fn json(&self, engine: &Engine, line: &str, row: &mut [f64]) -> Result<bool, (usize, String)> {
-        let value: serde_json::Value = serde_json::from_str(line)
-            .map_err(|e| (e.column().saturating_sub(1), format!("not JSON: {e}")))?;
-        let Some(obj) = value.as_object() else {
-            return Err((0, "expected a JSON object keyed by input name".into()));
-        };
-        for (k, v) in obj {
-            let Some(i) = engine.input_index(k) else {
-                let names: Vec<&str> = engine.inputs().iter().map(|v| v.name.as_str()).collect();
-                return Err((
-                    0,
-                    format!("`{k}` is not an input; expected: {}", names.join(", ")),
-                ));
-            };
-            row[i] = v
-                .as_f64()
-                .ok_or_else(|| (0, format!("field `{k}`: expected a number, found {v}")))?;
-        }
-        if let Some(v) = engine.inputs().iter().find(|v| !obj.contains_key(&v.name)) {
-            return Err((0, format!("missing field `{}`", v.name)));
-        }
-        Ok(true)
-    }
-}
-
-fn write_row(out: &mut String, engine: &Engine, form: Form, inputs: &[f64], outputs: &[f64]) {
-    use std::fmt::Write as _;
-    let names = engine
-        .inputs()
-        .iter()
-        .map(|v| &v.name)
-        .chain(engine.outputs().iter().map(|v| &v.name));
-    let values = inputs.iter().chain(outputs);
-    match form {
-        Form::Columns => {
-            for (k, x) in values.enumerate() {
-                if k > 0 {
-                    out.push(' ');
-                }
-                let _ = write!(out, "{}", fuzzy_number(*x));
-            }
-        }
-        Form::Json => {
-            out.push('{');
-            for (k, (name, x)) in names.zip(values).enumerate() {
-                if k > 0 {
-                    out.push(',');
-                }
-                let v = if x.is_finite() {
-                    format!("{x:?}")
-                } else {
-                    "null".into()
-                };
-                let _ = write!(out, "{}:{v}", serde_json::Value::from(name.as_str()));
-            }
-            out.push('}');
-        }
-    }
-    out.push('\n');
-}
-
-fn fuzzy_number(x: f64) -> String {
-    if x.is_nan() {
-        "nan".into()
-    } else {
-        format!("{x:?}")
-    }
-}
-
-fn eval(args: &FllEvalArgs) -> Result<ExitCode> {
-    let engine = load(&args.engine)?;
-    let mut reader = Reader {
-        form: None,
-        columns: Vec::new(),
-    };
-    let mut scratch = engine.scratch();
-    let mut row = vec![0.0; engine.inputs().len()];
-    let mut outputs = vec![0.0; engine.outputs().len()];
-    let stdin = std::io::stdin();
-    let mut stdout = std::io::BufWriter::new(std::io::stdout().lock());
-    let mut text = String::new();
-    let mut bad = 0usize;
-    let mut header_written = false;
-    let mut line = String::new();
-    let mut input = stdin.lock();
-    for n in 1.. {
-        line.clear();
-        match input.read_line(&mut line) {
-            Ok(0) => break,
-            Ok(_) => {}
-            Err(e) => {
-                eprintln!("stdin:{n}: cannot read the line: {e}");
-                bad += 1;
-                continue;
-            }
-        }
-        let content = line.trim_end_matches(['\n', '\r']);
-        text.clear();
-        match reader.read(&engine, content, &mut row) {
-            Ok(false) => continue,
-            Ok(true) => {}
-            Err((col, m)) => {
-                eprintln!("stdin:{n}:{}: {m}", col + 1);
-                bad += 1;
-                continue;
-            }
-        }
-        let form = reader.form.unwrap_or(Form::Columns);
-        if form == Form::Columns && !header_written {
-            let names: Vec<&str> = engine
-                .inputs()
-                .iter()
-                .map(|v| v.name.as_str())
-                .chain(engine.outputs().iter().map(|v| v.name.as_str()))
-                .collect();
-            text.push_str(&names.join(" "));
-            text.push('\n');
-        }
-        header_written = true;
-        engine
-            .evaluate(&row, &mut outputs, &mut scratch)
-            .map_err(|e| anyhow::anyhow!("stdin:{n}: {e}"))?;
-        write_row(&mut text, &engine, form, &row, &outputs);
-        stdout
-            .write_all(text.as_bytes())
-            .map_err(crate::stdout::error)?;
-    }
-    stdout.flush().map_err(crate::stdout::error)?;
-    if bad > 0 {
-        eprintln!("{bad} bad line(s) skipped");
-        return Ok(ExitCode::from(1));
-    }
-    Ok(ExitCode::SUCCESS)
-}
-
-/// A small seeded generator (splitmix64), so a bench is repeatable.
-fn splitmix(state: &mut u64) -> f64 {
-    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    let mut z = *state;
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-}
-
-fn bench(args: &FllBenchArgs) -> Result<ExitCode> {
-    let engine = load(&args.engine)?;
-    let ni = engine.inputs().len();
-    let mut state = 2001u64;
-    let rows: Vec<f64> = (0..args.rows as usize * ni)
-        .map(|k| {
-            let v = &engine.inputs()[k % ni];
-            let (lo, hi) = if v.min.is_finite() && v.max.is_finite() {
-                (v.min, v.max)
-            } else {
-                (-1.0, 1.0)
-            };
-            lo + (hi - lo) * splitmix(&mut state)
-        })
-        .collect();
-    let mut scratch = engine.scratch();
-    let mut out = vec![0.0; engine.outputs().len() * args.rows as usize];
-    let mut evaluations = 0u64;
-    let start = Instant::now();
-    let budget = Duration::from_secs_f64(args.seconds);
-    // Batches of up to 1,000 rows between looks at the clock.
-    let batch = (args.rows as usize).min(1000);
-    let no = engine.outputs().len();
-    let mut next = 0;
-    while start.elapsed() < budget || evaluations == 0 {
-        let rows_left = args.rows as usize - next;
-        let n = batch.min(rows_left);
-        engine
-            .evaluate_many(
-                &rows[next * ni..(next + n) * ni],
-                &mut out[next * no..(next + n) * no],
-                &mut scratch,
-            )
-            .map_err(|(r, e)| anyhow::anyhow!("row {}: {e}", next + r + 1))?;
-        evaluations += n as u64;
-        next = (next + n) % args.rows as usize;
-    }
-    let secs = start.elapsed().as_secs_f64();
-    crate::outln!(
-        "{}: {} evaluations in {secs:.3} s on one thread: {:.0} per second ({} path)",
-        args.engine.file.display(),
-        evaluations,
-        evaluations as f64 / secs,
-        if engine.is_fast() { "fast" } else { "general" }
-    )?;
-    Ok(ExitCode::SUCCESS)
 }

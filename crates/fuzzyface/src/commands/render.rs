@@ -1,5 +1,4 @@
-//! `fuzzyface render` (one face to a PNG) and `fuzzyface figures` (the
-//! paper's Figures 5-7).
+//! `fuzzyface render`: one face to a PNG.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -7,7 +6,7 @@ use std::process::ExitCode;
 use anyhow::Result;
 use clap::Args;
 
-use crate::commands::*;
+use crate::params::flags::{system, DisplayArgs, EmotionFlags, SystemArgs};
 
 #[derive(Args)]
 pub struct RenderArgs {
@@ -22,7 +21,7 @@ pub struct RenderArgs {
     pub size: u32,
     /// Camera: front or three-quarter.
     #[arg(long, default_value = "front", value_parser = crate::params::view)]
-    pub view: crate::draw::View,
+    pub view: crate::scene::draw::View,
     /// Anti-aliasing: samples per pixel along each axis (1-4).
     #[arg(long, default_value_t = crate::params::RENDER_SUPERSAMPLE, value_parser = crate::params::supersample, allow_negative_numbers = true)]
     pub supersample: u32,
@@ -39,7 +38,7 @@ pub struct RenderArgs {
 }
 
 pub fn render(args: &RenderArgs) -> Result<ExitCode> {
-    crate::figures::ensure_png_path(&args.out)?;
+    crate::media::figures::ensure_png_path(&args.out)?;
     let pose = match &args.fmcv {
         Some(settings) => settings.pose(),
         None => {
@@ -52,35 +51,11 @@ pub fn render(args: &RenderArgs) -> Result<ExitCode> {
             face::Pose::from_fmcv(&p.fmcv)
         }
     };
-    let mut r = crate::draw::FaceRenderer::default();
-    let opts = crate::figures::options(args.size, args.supersample, args.transparent)
+    let mut r = crate::scene::draw::FaceRenderer::default();
+    let opts = crate::media::figures::options(args.size, args.supersample, args.transparent)
         .map_err(|e| anyhow::anyhow!("--size/--supersample: {e}"))?;
     let img = r.render(&pose, args.view, &opts);
-    crate::output::save_png(&img, &args.out)?;
+    crate::media::save_png(&img, &args.out)?;
     crate::outln!("{}", args.out.display())?;
-    Ok(ExitCode::SUCCESS)
-}
-
-#[derive(Args)]
-pub struct FiguresArgs {
-    /// Output directory (created if missing).
-    #[arg(long, value_name = "DIR", default_value = "fuzzyface-out")]
-    pub out: PathBuf,
-    /// Size of each face in pixels.
-    #[arg(long, default_value_t = 320, value_parser = crate::params::size, allow_negative_numbers = true)]
-    pub size: u32,
-    /// Anti-aliasing: samples per pixel along each axis (1-4).
-    #[arg(long, default_value_t = 3, value_parser = crate::params::supersample, allow_negative_numbers = true)]
-    pub supersample: u32,
-    #[command(flatten)]
-    pub system: SystemArgs,
-}
-
-pub fn figures(args: &FiguresArgs) -> Result<ExitCode> {
-    let system = system(&args.system)?;
-    let paths = crate::figures::write_figures(&system, &args.out, args.size, args.supersample)?;
-    for p in paths {
-        crate::outln!("{}", p.display())?;
-    }
     Ok(ExitCode::SUCCESS)
 }

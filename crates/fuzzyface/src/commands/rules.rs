@@ -9,7 +9,7 @@ use clap::{Subcommand, ValueEnum};
 use expression::{Config, RuleBase};
 use fuzzy::Defuzzifier;
 
-use crate::commands::*;
+use crate::params::flags::{system_from, EXACT};
 
 #[derive(Subcommand)]
 pub enum RulesCommand {
@@ -24,7 +24,7 @@ pub enum RulesCommand {
         #[arg(long, value_name = "DIR")]
         rules: Option<PathBuf>,
         /// Default: exact, or what the FLL files say.
-        #[arg(long, value_parser = parse_defuzz)]
+        #[arg(long, value_parser = crate::params::defuzz)]
         defuzz: Option<Defuzzifier>,
     },
     /// Validate a rule directory; report every problem as file:line:column.
@@ -41,7 +41,7 @@ pub enum RulesCommand {
         out: PathBuf,
         /// File format.
         #[arg(long, value_enum, default_value = "svg")]
-        format: crate::output::plot::Format,
+        format: crate::plot::Format,
         /// Rule directory (`.table` or `.fll` files) instead of the embedded one.
         #[arg(long, value_name = "DIR")]
         rules: Option<PathBuf>,
@@ -90,10 +90,10 @@ pub fn rules(cmd: RulesCommand) -> Result<ExitCode> {
                     ExportFormat::Fcl => ("fcl", fuzzy::to_fcl(engine)?),
                 };
                 let path = out.join(format!("{}.{ext}", kind.stem()));
-                crate::output::write_bytes(&path, text.as_bytes())?;
+                crate::io::write_bytes(&path, text.as_bytes())?;
                 written.push_str(&format!("{}\n", path.display()));
             }
-            crate::stdout::print(&written)?;
+            crate::io::stdout::print(&written)?;
             Ok(ExitCode::SUCCESS)
         }
         RulesCommand::Check { dir } => {
@@ -131,7 +131,7 @@ pub fn rules(cmd: RulesCommand) -> Result<ExitCode> {
                     Ok((format!("{name}.{}", format.extension()), bytes))
                 })
                 .collect::<Result<Vec<_>>>()?;
-            let written = crate::output::write_files(
+            let written = crate::io::write_files(
                 &out,
                 &files
                     .iter()
@@ -139,11 +139,11 @@ pub fn rules(cmd: RulesCommand) -> Result<ExitCode> {
                     .collect::<Vec<_>>(),
                 true,
             )?;
-            crate::stdout::print(&written)?;
+            crate::io::stdout::print(&written)?;
             Ok(ExitCode::SUCCESS)
         }
         RulesCommand::Init { dir, force } => {
-            crate::output::write_files(&dir, expression::EMBEDDED, force)?;
+            crate::io::write_files(&dir, expression::EMBEDDED, force)?;
             crate::outln!(
                 "wrote sets.txt and {} tables to {}",
                 expression::EMBEDDED.len() - 1,
@@ -158,8 +158,8 @@ pub fn rules(cmd: RulesCommand) -> Result<ExitCode> {
 /// and terms), and its file stem: `intensity` for the one shared by every
 /// input, `contraction` for the one shared by every output, else
 /// `input-NAME` / `output-NAME` after its first variable.
-fn set_plots(system: &expression::System) -> Vec<(String, crate::output::plot::Panel)> {
-    use crate::output::plot::Panel;
+fn set_plots(system: &expression::System) -> Vec<(String, crate::plot::Panel)> {
+    use crate::plot::Panel;
     type Group = (f64, f64, Vec<fuzzy::Term>, Vec<String>);
     let mut inputs: Vec<Group> = Vec::new();
     let mut outputs: Vec<Group> = Vec::new();

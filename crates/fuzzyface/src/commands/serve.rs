@@ -5,7 +5,7 @@ use std::process::ExitCode;
 use anyhow::Result;
 use clap::Args;
 
-use crate::commands::*;
+use crate::params::flags::{system, DisplayArgs, SystemArgs};
 
 #[derive(Args)]
 pub struct ServeArgs {
@@ -78,16 +78,16 @@ pub fn serve(args: &ServeArgs) -> Result<ExitCode> {
     }
     let system = system(&args.system)?;
     let display = args.display.load()?;
-    let access = crate::server::guard::Access {
+    let access = crate::http::guard::Access {
         allow_origins: args.allow_origin.clone(),
         token: args.token.clone(),
     };
-    let state = crate::server::AppState::with(
+    let state = crate::viewer::AppState::with(
         system,
         display,
-        crate::server::guard::Limits::default(),
+        crate::http::guard::Limits::default(),
         access,
     );
-    crate::server::serve(&args.host, args.port, state)?;
+    crate::viewer::serve(&args.host, args.port, state)?;
     Ok(ExitCode::SUCCESS)
 }

@@ -4,28 +4,14 @@
 //! timeline played in real time, or ESV JSON lines from stdin (the newest
 //! line is sent at each tick), so an agent can pipe its emotions live.
 
-use std::net::{SocketAddr, ToSocketAddrs, UdpSocket};
 use std::path::PathBuf;
 use std::process::ExitCode;
-use std::sync::{Arc, Mutex};
-use std::time::{Duration, Instant};
 
-use anyhow::{bail, Context, Result};
-use clap::{Args, ValueEnum};
-use expression::Esv;
-use rosc::{OscBundle, OscMessage, OscPacket, OscTime, OscType};
+use anyhow::{bail, Result};
+use clap::Args;
 
-use crate::commands::*;
-
-/// The OSC message layouts.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum Protocol {
-    /// Virtual Motion Capture: `/VMC/Ext/Blend/Val` (name, value) per shape,
-    /// then `/VMC/Ext/Blend/Apply`, in one bundle a frame.
-    Vmc,
-    /// `/arkit/<shape>` (value) per shape, in one bundle a frame.
-    ArkitOsc,
-}
+use crate::params::flags::{system, timeline_states, DisplayArgs, SpeechArgs, SystemArgs};
+use crate::stream::osc::{Protocol, Source, Stream};
 
 #[derive(Args)]
 pub struct StreamArgs {
@@ -53,63 +39,6 @@ pub struct StreamArgs {
     pub system: SystemArgs,
 }
 
-/// The OSC packet of one frame: a bundle of the 52 ARKit weights.
-pub fn packet(protocol: Protocol, weights: &[(&'static str, f64); 52]) -> OscPacket {
-    let mut content: Vec<OscPacket> = weights
-        .iter()
-        .map(|&(name, v)| {
-            OscPacket::Message(match protocol {
-                Protocol::Vmc => OscMessage {
-                    addr: "/VMC/Ext/Blend/Val".into(),
-                    args: vec![OscType::String(name.into()), OscType::Float(v as f32)],
-                },
-                Protocol::ArkitOsc => OscMessage {
-                    addr: format!("/arkit/{name}"),
-                    args: vec![OscType::Float(v as f32)],
-                },
-            })
-        })
-        .collect();
-    if protocol == Protocol::Vmc {
-        content.push(OscPacket::Message(OscMessage {
-            addr: "/VMC/Ext/Blend/Apply".into(),
-            args: vec![],
-        }));
-    }
-    OscPacket::Bundle(OscBundle {
-        // "Immediately".
-        timetag: OscTime {
-            seconds: 0,
-            fractional: 1,
-        },
-        content,
-    })
-}
-
-/// The closing report.
-fn sent(frames: usize, to: SocketAddr, args: &StreamArgs) -> String {
-    let protocol = match args.protocol {
-        Protocol::Vmc => "VMC",
-        Protocol::ArkitOsc => "ARKit OSC",
-    };
-    let s = if frames == 1 { "" } else { "s" };
-    format!(
-        "sent {frames} frame{s} of 52 ARKit weights to {to} ({protocol}, {} frames/s)",
-        args.rate
-    )
-}
-
-fn target(osc: &str) -> Result<SocketAddr> {
-    let addrs: Vec<SocketAddr> = osc
-        .to_socket_addrs()
-        .with_context(|| format!("--osc `{osc}`: expected HOST:PORT, such as 127.0.0.1:39539"))?
-        .collect();
-    addrs
-        .into_iter()
-        .next()
-        .with_context(|| format!("--osc `{osc}`: the host has no address"))
-}
-
 pub fn run(args: &StreamArgs) -> Result<ExitCode> {
     if args.timeline.is_none() && !args.jsonl {
         bail!("give --timeline FILE or --jsonl (ESV lines on stdin) as the source");
@@ -117,103 +46,25 @@ pub fn run(args: &StreamArgs) -> Result<ExitCode> {
     if args.timeline.is_none() && args.speech.is_set() {
         bail!("--say and --visemes speak over a --timeline; ESV lines carry no speech");
     }
-    let to = target(&args.osc)?;
-    let bind: SocketAddr = if to.is_ipv4() {
-        "0.0.0.0:0".parse().expect("an address")
-    } else {
-        "[::]:0".parse().expect("an address")
-    };
-    let socket = UdpSocket::bind(bind).context("cannot open a UDP socket")?;
-    socket
-        .connect(to)
-        .with_context(|| format!("--osc {to}: cannot send there"))?;
+    let to = crate::params::osc_target(&args.osc)?;
     let system = system(&args.system)?;
     let display = args.display.load()?;
-    let period = Duration::from_secs_f64(1.0 / args.rate as f64);
-    let send = |weights: &[(&'static str, f64); 52]| -> Result<()> {
-        let bytes = rosc::encoder::encode(&packet(args.protocol, weights))
-            .context("cannot encode the OSC packet")?;
-        // A receiver that is not (yet) listening is no error for UDP,
-        // except where the system reports it back: keep sending.
-        match socket.send(&bytes) {
-            Ok(_) => Ok(()),
-            Err(e) if e.kind() == std::io::ErrorKind::ConnectionRefused => Ok(()),
-            Err(e) => Err(e).with_context(|| format!("cannot send to {to}")),
-        }
+    let source = match &args.timeline {
+        Some(path) => Source::Frames(timeline_states(
+            path,
+            args.rate,
+            &system,
+            display.as_ref(),
+            &args.speech,
+        )?),
+        None => Source::Lines,
     };
-    if let Some(path) = &args.timeline {
-        let states = timeline_states(path, args.rate, &system, display.as_ref(), &args.speech)?;
-        let start = Instant::now();
-        for (k, s) in states.iter().enumerate() {
-            let due = start + period * k as u32;
-            if let Some(wait) = due.checked_duration_since(Instant::now()) {
-                std::thread::sleep(wait);
-            }
-            send(&s.arkit())?;
-        }
-        crate::outln!("{}", sent(states.len(), to, args))?;
-        return Ok(ExitCode::SUCCESS);
-    }
-    // ESV lines: a reader thread keeps the newest; the sender ticks.
-    let latest: Arc<Mutex<(Esv, bool, usize)>> = Arc::new(Mutex::new((Esv::NEUTRAL, false, 0)));
-    let reader = {
-        let latest = latest.clone();
-        std::thread::spawn(move || -> Result<usize> {
-            let stdin = std::io::stdin();
-            let mut input = stdin.lock();
-            let (mut line, mut n, mut failed) = (Vec::new(), 0usize, 0usize);
-            while let Some(read) = fmcv::read_line_capped(&mut input, &mut line, fmcv::MAX_LINE)
-                .context("reading stdin")?
-            {
-                n += 1;
-                let Some(parsed) = fmcv::esv_line(read, &line, n) else {
-                    continue;
-                };
-                match parsed {
-                    Ok(esv) => {
-                        let mut l = latest
-                            .lock()
-                            .expect("the reader holds no lock while panicking");
-                        l.0 = esv;
-                        l.2 += 1;
-                    }
-                    Err(e) => {
-                        failed += 1;
-                        eprintln!("stdin line {n}: {e}");
-                    }
-                }
-            }
-            latest.lock().expect("no panic holds the lock").1 = true;
-            Ok(failed)
-        })
+    let stream = Stream {
+        to,
+        protocol: args.protocol,
+        rate: args.rate,
+        system: &system,
+        display: display.as_ref(),
     };
-    let performer = expression::Performer::new(&system).with_display(display.as_ref());
-    let mut scratch = system.scratch();
-    let (start, mut k, mut frames) = (Instant::now(), 0u32, 0usize);
-    loop {
-        let (esv, done, seen) = *latest.lock().expect("no panic holds the lock");
-        // Send only once an ESV has arrived (and the last one once more at
-        // the end, so a short input is still heard).
-        if seen > 0 {
-            send(&performer.perform(&esv, 0.0, &mut scratch).arkit())?;
-            frames += 1;
-        }
-        if done {
-            break;
-        }
-        k += 1;
-        let due = start + period * k;
-        if let Some(wait) = due.checked_duration_since(Instant::now()) {
-            std::thread::sleep(wait);
-        }
-    }
-    let failed = reader
-        .join()
-        .map_err(|_| anyhow::anyhow!("the stdin reader panicked"))??;
-    crate::outln!("{}", sent(frames, to, args))?;
-    if failed > 0 {
-        eprintln!("error: {failed} stdin line(s) failed (reported above) and were skipped");
-        return Ok(ExitCode::FAILURE);
-    }
-    Ok(ExitCode::SUCCESS)
+    crate::stream::osc::run(&stream, source)
 }

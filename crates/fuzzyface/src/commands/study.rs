@@ -11,7 +11,7 @@ use axum::body::Bytes;
 use clap::{Args, Subcommand, ValueEnum};
 use expression::{Config, Selection, DEFAULT_SEED, DEFAULT_THRESHOLD};
 
-use crate::commands::system_from;
+use crate::params::flags::{system_from, EXACT};
 use crate::study::store::Store;
 use crate::study::{Stimulus, Study, PAPER_STUDY};
 
@@ -118,7 +118,7 @@ fn init(args: &StudyInitArgs) -> Result<ExitCode> {
             path.display()
         );
     }
-    crate::output::write_bytes(&path, PAPER_STUDY.as_bytes())?;
+    crate::io::write_bytes(&path, PAPER_STUDY.as_bytes())?;
     crate::outln!("{}", path.display())?;
     crate::outln!(
         "next: fuzzyface study serve {} --db {}",
@@ -131,10 +131,10 @@ fn init(args: &StudyInitArgs) -> Result<ExitCode> {
 /// Every item's PNG: faces given as an ESV rendered with the study's
 /// rules, view and size; images read from their files.
 fn stimuli(study: &Study) -> Result<HashMap<String, Bytes>> {
-    let opts = crate::figures::options(study.size, crate::params::RENDER_SUPERSAMPLE, false)
+    let opts = crate::media::figures::options(study.size, crate::params::RENDER_SUPERSAMPLE, false)
         .map_err(|e| anyhow::anyhow!("the study's size: {e}"))?;
     // The rules and the renderer, made at the first face to render.
-    let mut drawing: Option<(expression::System, crate::draw::FaceRenderer)> = None;
+    let mut drawing: Option<(expression::System, crate::scene::draw::FaceRenderer)> = None;
     let mut out = HashMap::new();
     for item in &study.items {
         let png = match &item.stimulus {
@@ -161,7 +161,7 @@ fn stimuli(study: &Study) -> Result<HashMap<String, Bytes>> {
 /// The rule system of a study's `rules` and `strict_paper`.
 fn study_system(study: &Study) -> Result<expression::System> {
     let config = Config {
-        defuzzifier: crate::commands::EXACT,
+        defuzzifier: EXACT,
         threshold: DEFAULT_THRESHOLD,
         seed: DEFAULT_SEED,
         selection: if study.strict_paper {
@@ -193,7 +193,7 @@ fn serve(args: &StudyServeArgs) -> Result<ExitCode> {
         study.size
     );
     let images = stimuli(&study)?;
-    let state = crate::server::study::StudyState {
+    let state = crate::study::server::StudyState {
         study,
         images,
         store: std::sync::Mutex::new(store),
@@ -201,7 +201,7 @@ fn serve(args: &StudyServeArgs) -> Result<ExitCode> {
     };
     let db = args.db.display().to_string();
     let token = args.admin_token.is_some();
-    crate::server::serve_study(&args.host, args.port, state, move |addr| {
+    crate::study::server::serve(&args.host, args.port, state, move |addr| {
         let port = addr.port();
         let local = if addr.ip().is_unspecified() {
             format!("http://127.0.0.1:{port}/")
@@ -232,7 +232,7 @@ fn serve(args: &StudyServeArgs) -> Result<ExitCode> {
 
 fn report(args: &StudyReportArgs) -> Result<ExitCode> {
     let format = match &args.plot {
-        Some(p) => Some(crate::output::plot::Format::of(p).ok_or_else(|| {
+        Some(p) => Some(crate::plot::Format::of(p).ok_or_else(|| {
             anyhow::anyhow!("--plot {}: expected a .png or .svg file name", p.display())
         })?),
         None => None,
@@ -244,13 +244,13 @@ fn report(args: &StudyReportArgs) -> Result<ExitCode> {
         &store.sessions()?,
         &store.answers()?,
     );
-    crate::stdout::print(&report.text())?;
+    crate::io::stdout::print(&report.text())?;
     if let (Some(path), Some(format)) = (&args.plot, format) {
         let bytes = match format {
-            crate::output::plot::Format::Svg => report.svg().into_bytes(),
-            crate::output::plot::Format::Png => report.png()?,
+            crate::plot::Format::Svg => report.svg().into_bytes(),
+            crate::plot::Format::Png => report.png()?,
         };
-        crate::output::write_bytes(path, &bytes)?;
+        crate::io::write_bytes(path, &bytes)?;
         eprintln!("wrote {}", path.display());
     }
     Ok(ExitCode::SUCCESS)
@@ -274,10 +274,10 @@ fn export(args: &StudyExportArgs) -> Result<ExitCode> {
     };
     match &args.out {
         Some(path) => {
-            crate::output::write_bytes(path, text.as_bytes())?;
+            crate::io::write_bytes(path, text.as_bytes())?;
             eprintln!("wrote {}", path.display());
         }
-        None => crate::stdout::print(&text)?,
+        None => crate::io::stdout::print(&text)?,
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -12,7 +12,7 @@ use expression::{Emotion, Esv, FileError};
 use serde::Deserialize;
 use toml::Spanned;
 
-use crate::draw::View;
+use crate::scene::draw::View;
 
 /// The largest number of items, and of options per item.
 pub const MAX_ITEMS: usize = 500;
@@ -453,7 +453,7 @@ esv = { anger = 0.8, disgust = 0.8 }
 
 #[cfg(test)]
 mod tests {
-    use super::*;
+    use super::{Esv, Path, Stimulus, Study, PAPER_STUDY};
 
     fn parse(text: &str) -> Result<Study, String> {
         Study::parse(text, "s.toml", Path::new(".")).map_err(|e| e.to_string())

@@ -7,6 +7,7 @@
 pub mod file;
 pub mod plot;
 pub mod report;
+pub mod server;
 pub mod store;
 
 use std::collections::HashMap;
@@ -152,7 +153,7 @@ pub fn results_json(study: &Study, sessions: &[Session], answers: &[Answer]) -> 
 
 #[cfg(test)]
 mod tests {
-    use super::*;
+    use super::{csv_field, order_for, utc};
 
     #[test]
     fn orders_are_seeded_permutations() {

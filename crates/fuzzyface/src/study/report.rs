@@ -396,7 +396,7 @@ impl Report {
 
 #[cfg(test)]
 mod tests {
-    use super::*;
+    use super::{wilson, Matrix, StoredItem};
 
     #[test]
     fn wilson_matches_known_values() {

@@ -577,7 +577,7 @@ pub(crate) fn three_js_draws_the_glb_as_fuzzyface_renders_it() {
         .args([&glb, &png, &shot])
         .env(
             "FUZZYFACE_VIEW",
-            fuzzyface::draw::viewer_settings().to_string(),
+            fuzzyface::scene::draw::viewer_settings().to_string(),
         )
         .output()
         .expect("run node");
@@ -599,7 +599,7 @@ pub(crate) fn arkit_basis_reproduces_the_faces() {
     use expression::{Emotion, Esv, System};
     use face::Face;
     let face = Face::new();
-    let shapes = fuzzyface::output::arkit_basis::shapes(&face);
+    let shapes = fuzzyface::export::arkit_basis::shapes(&face);
     let system = System::new(
         &expression::RuleBase::embedded(),
         expression::Config::default(),

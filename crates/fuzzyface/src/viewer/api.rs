@@ -12,11 +12,15 @@ use expression::{Emotion, Esv, Expression, Muscle, Timeline, VisemeTrack};
 use face::{vertex_normals, Face, Landmark, Pose};
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
-use serde_json::Value;
+use serde_json::{Map, Value};
 
-use super::*;
-use crate::draw::{FaceRenderer, View};
+use super::{
+    body, body_input, parse_input, query, query_param, AppState, EXAMPLE_TIMELINE, JSON_LIMIT,
+    PAGE, TIMELINE_LIMIT,
+};
+use crate::http::{internal, ApiError};
 use crate::params::{self, Input};
+use crate::scene::draw::{FaceRenderer, View};
 use crate::wire::{EsvJson, Line, PresetJson, Sampled, SampledFrame};
 
 /// The displayed ESV and the expression for `felt` (see
@@ -196,7 +200,7 @@ pub(super) async fn api_render(
             Some("size"),
         ));
     }
-    let options = crate::figures::options(size, supersample, false)
+    let options = crate::media::figures::options(size, supersample, false)
         .map_err(|e| ApiError::bad(format!("query `supersample`: {e}"), Some("supersample")))?;
     let face = state.face.clone();
     let worker = state.clone();
@@ -237,9 +241,9 @@ pub(super) async fn api_export(
         .run(move || {
             let a = pose(&worker, &input);
             if glb {
-                crate::output::gltf::glb(&face, &a, None, crate::output::gltf::Targets::Muscles)
+                crate::export::gltf::glb(&face, &a, None, crate::export::gltf::Targets::Muscles)
             } else {
-                crate::output::obj::obj(&face, &a).into_bytes()
+                crate::export::obj::obj(&face, &a).into_bytes()
             }
         })
         .await?;
@@ -283,7 +287,7 @@ pub(super) fn mesh_json(face: &Face) -> String {
     let mut normals = Vec::new();
     vertex_normals(&mesh.positions, &mesh.triangles, &mut normals);
     let flat = |v: &[Vec3]| -> Vec<f32> { v.iter().flat_map(|p| p.to_array()).collect() };
-    let settings = crate::draw::viewer_settings();
+    let settings = crate::scene::draw::viewer_settings();
     let json = MeshJson {
         units: "cm",
         axes: "+x subject's left, +y up, +z toward the viewer",
@@ -427,7 +431,7 @@ fn sample_timeline(state: &AppState, b: &[u8], json: bool, fps: u32) -> Result<S
             (!e.field.is_empty()).then_some(e.field.as_str()),
         )
     })?;
-    crate::animate::check_length(&t, fps).map_err(|e| ApiError::bad(e, Some("duration")))?;
+    crate::scene::frames::check_length(&t, fps).map_err(|e| ApiError::bad(e, Some("duration")))?;
     let parts = (t.keys.len() + t.episodes.len()).max(1) + visemes.as_ref().map_or(0, |v| v.len());
     let work = t.frame_count(fps as f64) * parts as f64;
     if work > MAX_TIMELINE_WORK {
@@ -439,7 +443,7 @@ fn sample_timeline(state: &AppState, b: &[u8], json: bool, fps: u32) -> Result<S
             Some("fps"),
         ));
     }
-    let states = crate::animate::Script {
+    let states = crate::scene::frames::Script {
         system: &state.system,
         timeline: &t,
         display: state.display.as_deref(),

@@ -70,7 +70,7 @@ impl Animated {
         }
         match &self.source {
             Source::Glb => {
-                super::write_bytes(out, &container(&self.text, &self.bin))?;
+                crate::io::write_bytes(out, &container(&self.text, &self.bin))?;
                 Ok(vec![out.to_path_buf()])
             }
             Source::DataUri(mime) => {
@@ -78,7 +78,7 @@ impl Animated {
                 let data = base64::engine::general_purpose::STANDARD.encode(&self.bin);
                 let uri = Value::from(format!("data:{mime};base64,{data}")).to_string();
                 let text = splice::set_buffer0(&self.text, "uri", &uri)?;
-                super::write_bytes(out, text.as_bytes())?;
+                crate::io::write_bytes(out, text.as_bytes())?;
                 Ok(vec![out.to_path_buf()])
             }
             Source::File => {
@@ -88,8 +88,8 @@ impl Animated {
                     .and_then(|n| n.to_str())
                     .context("the output's name is not UTF-8")?;
                 let text = splice::set_buffer0(&self.text, "uri", &Value::from(name).to_string())?;
-                super::write_bytes(&bin, &self.bin)?;
-                super::write_bytes(out, text.as_bytes())?;
+                crate::io::write_bytes(&bin, &self.bin)?;
+                crate::io::write_bytes(out, text.as_bytes())?;
                 Ok(vec![out.to_path_buf(), bin])
             }
         }

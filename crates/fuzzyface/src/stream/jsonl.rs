@@ -296,7 +296,7 @@ impl FmcvWriter {
 
 #[cfg(test)]
 mod tests {
-    use super::*;
+    use super::{emotion, esv_line, Cursor, Emotion, Esv, FmcvWriter};
 
     #[test]
     fn emotion_names_are_the_emotions_ids() {
@@ -306,7 +306,7 @@ mod tests {
         }
         assert_eq!(emotion(b"joy"), None);
     }
-    use crate::commands::fmcv::parse_line;
+    use crate::stream::lines::parse_line;
     use crate::wire::{json_line, Outputs};
 
     /// Lines of many shapes: valid ESVs in varied spellings, and near

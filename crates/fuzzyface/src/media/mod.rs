@@ -1,25 +1,20 @@
-//! Where frames and faces go: animated GIF and PNG, PNG sequences
-//! ([`write`]), glTF 2.0 and OBJ ([`gltf`], [`obj`]), and contact sheets
-//! ([`sheet`]).
+//! Faces as images: the paper's figures ([`figures`]), contact sheets
+//! ([`sheet`]), PNG files, and a timeline's frames as an animated GIF, an
+//! APNG or a PNG sequence ([`write`]).
 
 pub mod apng;
-pub mod arkit_basis;
-mod atomic;
-pub mod avatar;
+pub mod figures;
 pub mod gif;
-pub mod gltf;
-pub mod obj;
-pub mod plot;
 pub mod sheet;
 
 use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
 
-use crate::animate::Frames;
+use crate::io::write_bytes;
+use crate::scene::frames::Frames;
 
 pub use apng::write_apng;
-pub use atomic::{write_atomic, write_bytes};
 pub use gif::{gif_delay, write_gif};
 
 /// Where the frames go, chosen by the `-o` path.
@@ -48,46 +43,16 @@ impl Output {
     }
 }
 
-/// Writes `files` (name, text) into `dir`, creating it; unless `force`,
-/// refuses before writing anything when one of them exists. Returns the
-/// paths written, one per line.
-pub fn write_files<B: AsRef<[u8]>>(dir: &Path, files: &[(&str, B)], force: bool) -> Result<String> {
-    if !force {
-        let existing: Vec<String> = files
-            .iter()
-            .map(|(name, _)| dir.join(name))
-            .filter(|p| p.exists())
-            .map(|p| p.display().to_string())
-            .collect();
-        if !existing.is_empty() {
-            bail!(
-                "{} already exist(s): {}; pass --force to overwrite",
-                existing.len(),
-                existing.join(", ")
-            );
-        }
-    }
-    std::fs::create_dir_all(dir)
-        .with_context(|| format!("cannot create the directory {}", dir.display()))?;
-    let mut written = String::new();
-    for (name, text) in files {
-        let path = dir.join(name);
-        write_bytes(&path, text.as_ref())?;
-        written.push_str(&format!("{}\n", path.display()));
-    }
-    Ok(written)
-}
-
 /// Writes `--fmcv-out`: one JSON line per frame, atomically.
 pub fn write_track(
     path: &Path,
-    states: &[crate::animate::FrameState],
+    states: &[crate::scene::frames::FrameState],
     sel: crate::wire::Outputs,
 ) -> Result<()> {
     use std::io::Write;
-    write_atomic(path, |w| {
+    crate::io::write_atomic(path, |w| {
         for (k, s) in states.iter().enumerate() {
-            writeln!(w, "{}", crate::animate::state_line(k, s, sel))?;
+            writeln!(w, "{}", crate::scene::frames::state_line(k, s, sel))?;
         }
         Ok(())
     })

@@ -14,7 +14,11 @@ use expression::{Emotion, Esv, Fmcv, Muscle};
 use face::{Pose, Side};
 use serde_json::Value;
 
-use crate::draw::View;
+use fuzzy::{Defuzzifier, Integration};
+
+use crate::scene::draw::View;
+
+pub mod flags;
 
 /// A value that is not valid, with the message saying why.
 #[derive(Debug, Clone, PartialEq)]
@@ -400,4 +404,83 @@ fn esv_fields(map: &serde_json::Map<String, Value>, also: &str) -> Result<Esv, F
         esv = esv.with(e, x).expect("checked range");
     }
     Ok(esv)
+}
+
+/// `--defuzz`: `exact` or `sampled:N`.
+pub fn defuzz(s: &str) -> Result<Defuzzifier, ParamError> {
+    if s == "exact" {
+        return Ok(Defuzzifier::Centroid(Integration::Exact));
+    }
+    if let Some(n) = s.strip_prefix("sampled:") {
+        return match n.parse::<u32>() {
+            Ok(n) if (1..=fuzzy::MAX_RESOLUTION).contains(&n) => {
+                Ok(Defuzzifier::Centroid(Integration::Sampled(n)))
+            }
+            _ => Err(bad(format!(
+                "`{n}` is not a positive sample count up to {}; expected e.g. sampled:1000",
+                fuzzy::MAX_RESOLUTION
+            ))),
+        };
+    }
+    Err(bad(format!(
+        "expected `exact` or `sampled:N` (e.g. sampled:1000), found `{s}`"
+    )))
+}
+
+/// `--seed`.
+pub fn seed(s: &str) -> Result<u64, ParamError> {
+    s.trim().parse::<u64>().map_err(|_| {
+        bad(format!(
+            "expected a whole number from 0 to {}, found `{s}`",
+            u64::MAX
+        ))
+    })
+}
+
+/// `--tolerance` of `fll`.
+pub fn tolerance(s: &str) -> Result<f64, ParamError> {
+    match s.parse::<f64>() {
+        Ok(t) if (0.0..1.0).contains(&t) => Ok(t),
+        _ => Err(bad(format!(
+            "expected an activation tolerance in [0, 1) such as 0 or 1e-6, found `{s}`"
+        ))),
+    }
+}
+
+/// `--seconds` of `fll bench`.
+pub fn seconds(s: &str) -> Result<f64, ParamError> {
+    match s.parse::<f64>() {
+        Ok(t) if t.is_finite() && t > 0.0 && t <= 3600.0 => Ok(t),
+        _ => Err(bad(format!("expected seconds in (0, 3600], found `{s}`"))),
+    }
+}
+
+/// `--threshold`.
+pub fn threshold(s: &str) -> Result<f64, ParamError> {
+    match s.parse::<f64>() {
+        Ok(t) if t.is_finite() && (0.0..1.0).contains(&t) => Ok(t),
+        _ => Err(bad(format!("expected a number in [0, 1), found `{s}`"))),
+    }
+}
+
+/// `--osc HOST:PORT`: the first address the host resolves to.
+pub fn osc_target(osc: &str) -> anyhow::Result<std::net::SocketAddr> {
+    use anyhow::Context;
+    use std::net::{SocketAddr, ToSocketAddrs};
+    let addrs: Vec<SocketAddr> = osc
+        .to_socket_addrs()
+        .with_context(|| format!("--osc `{osc}`: expected HOST:PORT, such as 127.0.0.1:39539"))?
+        .collect();
+    addrs
+        .into_iter()
+        .next()
+        .with_context(|| format!("--osc `{osc}`: the host has no address"))
+}
+
+/// `--defuzz` of `fll`: a defuzzifier in FLL words, or `exact`.
+pub fn fll_defuzz(s: &str) -> Result<Defuzzifier, ParamError> {
+    if s == "exact" {
+        return Ok(Defuzzifier::Centroid(Integration::Exact));
+    }
+    fuzzy::parse_defuzzifier(s).map_err(bad)
 }

@@ -4,8 +4,8 @@ use std::path::Path;
 
 use anyhow::Result;
 
-use super::write_atomic;
-use crate::animate::Frames;
+use crate::io::write_atomic;
+use crate::scene::frames::Frames;
 
 pub fn write_apng(
     path: &Path,

@@ -55,13 +55,13 @@ pub fn rig_bytes(face: &Face) -> Vec<u8> {
             sections.f32s(&format!("{k}.wrinkle_darkening"), wd.to_vec());
         }
     }
-    let settings = crate::draw::viewer_settings();
+    let settings = crate::scene::draw::viewer_settings();
     let pivot = face.jaw_pivot();
     let header = json!({
         "units": "cm",
         "axes": "+x subject's left, +y up, +z toward the viewer",
         "vertices": mesh.positions.len(),
-        "targets": crate::output::gltf::target_names(),
+        "targets": crate::export::gltf::target_names(),
         "one_sided": mesh.one_sided,
         "light_one_sided": mesh.light_one_sided,
         "jaw_pivot": [pivot.x, pivot.y, pivot.z],
@@ -139,7 +139,7 @@ mod tests {
     //! The rig, read back the way the viewer reads it and applied by the
     //! steps in the module docs, gives the face's own pose bit for bit.
 
-    use super::*;
+    use super::{pose_weights, rig_bytes, Face, Pose, Value, Vec3, MUSCLES, TARGETS};
     use std::collections::HashMap;
 
     struct Parsed {

@@ -7,10 +7,10 @@ use anyhow::Result;
 use expression::{DisplayRules, System, Timeline, VisemeTrack};
 
 use face::{Face, Pose};
-use rayon::prelude::*;
+use rayon::iter::{IntoParallelRefIterator, ParallelIterator};
 use render::{Image, Options};
 
-use crate::draw::{FaceRenderer, View};
+use crate::scene::draw::{FaceRenderer, View};
 
 /// One frame's expression: the felt and displayed ESV, the emotion's
 /// expression and the FMCV after speech.

@@ -494,3 +494,12 @@ pub fn explained_muscles(asked: &[Muscle], fmcv: &Fmcv) -> Vec<Muscle> {
         asked.to_vec()
     }
 }
+
+/// The body of every API error: `{"error": ..., "field": ...}`, the field
+/// when one is to blame.
+#[derive(Serialize)]
+pub struct ErrorJson<'a> {
+    pub error: &'a str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub field: Option<&'a str>,
+}

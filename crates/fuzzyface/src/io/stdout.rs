@@ -29,10 +29,10 @@ pub fn print(text: &str) -> anyhow::Result<()> {
 }
 
 /// `println!` that returns an error instead of panicking (see
-/// [`crate::stdout`]).
+/// [`crate::io::stdout`]).
 #[macro_export]
 macro_rules! outln {
     ($($arg:tt)*) => {
-        $crate::stdout::print(&format!("{}\n", format_args!($($arg)*)))
+        $crate::io::stdout::print(&format!("{}\n", format_args!($($arg)*)))
     };
 }

@@ -4,16 +4,17 @@
 use std::sync::Arc;
 
 use axum::extract::ws::{Message, WebSocket, WebSocketUpgrade};
-use axum::extract::State;
+use axum::extract::{Query, State};
 use axum::response::Response;
 use face::Pose;
 use glam::Vec3;
 use serde::Deserialize;
 
-use super::*;
+use super::{parse_input, query, AppState, JSON_LIMIT};
+use crate::http::{too_large, ApiError};
 use crate::params::Input;
 
-use super::api::*;
+use super::api::{evaluate, expression_line};
 use crate::wire::Line;
 
 /// Largest WebSocket message read at all; one over [`JSON_LIMIT`] but under
@@ -58,17 +59,15 @@ pub(super) async fn ws(
         }
     };
     let Ok(slot) = state.websockets.clone().try_acquire_owned() else {
-        return Err(ApiError {
-            retry_after: Some(5),
-            ..ApiError::new(
-                axum::http::StatusCode::SERVICE_UNAVAILABLE,
-                format!(
-                    "{} WebSockets are open, the most this server keeps; retry later",
-                    state.limits.websockets
-                ),
-                None,
-            )
-        });
+        return Err(ApiError::new(
+            axum::http::StatusCode::SERVICE_UNAVAILABLE,
+            format!(
+                "{} WebSockets are open, the most this server keeps; retry later",
+                state.limits.websockets
+            ),
+            None,
+        )
+        .retry_after(5));
     };
     Ok(upgrade
         .max_message_size(WS_MESSAGE_LIMIT)
@@ -144,7 +143,7 @@ async fn session(state: Arc<AppState>, mut socket: WebSocket, frames: Frames) {
             _ => continue,
         };
         let reply = if text.len() > JSON_LIMIT {
-            Message::Text(super::too_large(JSON_LIMIT).json().into())
+            Message::Text(too_large(JSON_LIMIT).json().into())
         } else {
             match parse_input(text.as_bytes()) {
                 Err(e) => Message::Text(e.json().into()),

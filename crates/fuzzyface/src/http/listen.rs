@@ -53,7 +53,7 @@ pub async fn run(
         stream.set_nodelay(true).ok();
         // Handlers that care who is calling (the study's results) read it.
         let service =
-            TowerToHyperService::new(app.clone().layer(axum::Extension(super::study::Peer(peer))));
+            TowerToHyperService::new(app.clone().layer(axum::Extension(super::Peer(peer))));
         let conn = http.serve_connection(TokioIo::new(stream), service);
         let mut shutdown = shutdown_rx.clone();
         tokio::spawn(async move {

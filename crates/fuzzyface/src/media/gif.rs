@@ -4,8 +4,8 @@ use std::path::Path;
 
 use anyhow::{bail, Result};
 
-use super::write_atomic;
-use crate::animate::Frames;
+use crate::io::write_atomic;
+use crate::scene::frames::Frames;
 
 /// One palette for the whole animation, from pixels of frames spread over
 /// it, so colours do not flicker between frames; a 32 x 32 x 32 lookup

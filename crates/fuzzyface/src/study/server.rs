@@ -32,7 +32,10 @@ use axum::routing::{get, post};
 use axum::{Extension, Router};
 use serde_json::{json, Map, Value};
 
-use super::{body, html, method_not_allowed, not_found, ApiError};
+use crate::http::guard::Limits;
+use crate::http::{
+    body, html, method_not_allowed, not_found, query, run_until_ctrl_c, ApiError, Peer,
+};
 use crate::study::store::{now_ms, Answer, Session, Store, Stored};
 use crate::study::{order_for, random_id, Study};
 
@@ -52,16 +55,12 @@ pub struct StudyState {
     pub admin_token: Option<String>,
 }
 
-/// The peer of a connection, put in each request by the accept loop.
-#[derive(Debug, Clone, Copy)]
-pub struct Peer(pub SocketAddr);
-
 fn conflict(message: String, field: &str) -> ApiError {
     ApiError::new(StatusCode::CONFLICT, message, Some(field))
 }
 
 fn storage(e: anyhow::Error) -> ApiError {
-    super::internal("storing", format!("{e:#}"))
+    crate::http::internal("storing", format!("{e:#}"))
 }
 
 /// Runs `f` on the store, off the async threads (SQLite syncs to disk).
@@ -75,7 +74,7 @@ async fn with_store<T: Send + 'static>(
         f(&mut store)
     })
     .await
-    .map_err(|e| super::internal("storing", e))?
+    .map_err(|e| crate::http::internal("storing", e))?
     .map_err(storage)
 }
 
@@ -130,7 +129,7 @@ async fn new_session(State(state): State<Arc<StudyState>>) -> Result<Response, A
     let study_seed = state.study.seed;
     let randomize = state.study.randomize;
     let ids: Vec<String> = state.study.items.iter().map(|i| i.id.clone()).collect();
-    let id = random_id().map_err(|e| super::internal("making a session id", e))?;
+    let id = random_id().map_err(|e| crate::http::internal("making a session id", e))?;
     let session = with_store(&state, move |store| {
         store.new_session(&id, |number| order_for(&ids, study_seed, number, randomize))
     })
@@ -330,8 +329,8 @@ fn may_read_results(
 ) -> Result<(), ApiError> {
     match &state.admin_token {
         Some(token) => {
-            let given = super::guard::token_of(headers, None);
-            if given.is_some_and(|g| super::guard::same_secret(g, token)) {
+            let given = crate::http::guard::token_of(headers, None);
+            if given.is_some_and(|g| crate::http::guard::same_secret(g, token)) {
                 Ok(())
             } else {
                 Err(ApiError::new(
@@ -380,7 +379,7 @@ async fn results(
     q: Result<Query<ResultsQuery>, axum::extract::rejection::QueryRejection>,
 ) -> Result<Response, ApiError> {
     may_read_results(&state, &headers, peer.map(|p| p.0))?;
-    let q = super::query(q)?;
+    let q = query(q)?;
     let csv = match q.format.as_deref() {
         None | Some("json") => false,
         Some("csv") => true,
@@ -441,4 +440,15 @@ pub fn router(state: Arc<StudyState>) -> Router {
         .method_not_allowed_fallback(method_not_allowed)
         .layer(DefaultBodyLimit::max(ANSWER_LIMIT))
         .with_state(state)
+}
+
+/// Serves a study until Ctrl-C; `on_listen` gets the bound address.
+pub fn serve(
+    host: &str,
+    port: u16,
+    state: StudyState,
+    on_listen: impl FnOnce(SocketAddr) -> anyhow::Result<()>,
+) -> anyhow::Result<()> {
+    let app = router(Arc::new(state));
+    run_until_ctrl_c(host, port, app, &Limits::default(), on_listen)
 }

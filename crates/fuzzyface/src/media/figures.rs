@@ -6,13 +6,13 @@ use std::path::{Path, PathBuf};
 use anyhow::{bail, Context, Result};
 use expression::{Emotion, Esv, Expression, Fmcv, Mode, Muscle, System};
 use face::Pose;
-use rayon::prelude::*;
+use rayon::iter::{IntoParallelRefIterator, ParallelIterator};
 use render::{Background, Image, Options};
 use serde::Serialize;
 
 use crate::wire::{EsvJson, FmcvJson};
 
-use crate::draw::{FaceRenderer, View};
+use crate::scene::draw::{FaceRenderer, View};
 
 /// Largest `size x supersample`: the renderer keeps 16 bytes per sample,
 /// so this caps its buffers at 256 MiB.
@@ -218,7 +218,7 @@ pub fn write_figures(
     let mut rows: Vec<Vec<(Image, String)>> = vec![Vec::new(); figures.len()];
     for ((f, p, Expression { mode, fmcv }), img) in panels.iter().zip(images) {
         let path = out.join(&p.file);
-        crate::output::save_png(&img, &path)?;
+        crate::media::save_png(&img, &path)?;
         written.push(path);
         entries.push(FigureEntry {
             file: p.file.clone(),
@@ -238,8 +238,8 @@ pub fn write_figures(
     for ((name, caption, _), row) in figures.iter().zip(&rows) {
         let file = format!("{name}.png");
         let path = out.join(&file);
-        crate::output::save_png(
-            &crate::output::sheet::sheet(row, caption, columns(name)),
+        crate::media::save_png(
+            &crate::media::sheet::sheet(row, caption, columns(name)),
             &path,
         )?;
         written.push(path);
@@ -248,19 +248,20 @@ pub fn write_figures(
     // Figure 6 in motion.
     let fps = 25;
     let timeline = rising_surprise();
-    let script = crate::animate::Script {
+    let script = crate::scene::frames::Script {
         system,
         timeline: &timeline,
         display: None,
         visemes: None,
     };
     let states = script.states(fps);
-    let bar = crate::animate::progress(states.len(), "fig6.gif");
+    let bar = crate::scene::frames::progress(states.len(), "fig6.gif");
     let mut anim_opts = opts;
     anim_opts.supersample = supersample.min(2);
-    let mut frames = crate::animate::Frames::with_face(&states, View::Front, &anim_opts, face);
+    let mut frames =
+        crate::scene::frames::Frames::with_face(&states, View::Front, &anim_opts, face);
     let gif = out.join("fig6.gif");
-    crate::output::write_gif(&gif, &mut frames, fps, &bar)?;
+    crate::media::write_gif(&gif, &mut frames, fps, &bar)?;
     bar.finish_and_clear();
     written.push(gif);
     let animations = vec![Animation {
@@ -279,7 +280,7 @@ pub fn write_figures(
     };
     let path = out.join("figures.json");
     let text = serde_json::to_string_pretty(&manifest).expect("manifest serializes");
-    crate::output::write_bytes(&path, (text + "\n").as_bytes())?;
+    crate::io::write_bytes(&path, (text + "\n").as_bytes())?;
     written.push(path);
     Ok(written)
 }

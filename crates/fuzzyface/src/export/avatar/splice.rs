@@ -134,7 +134,7 @@ pub fn buffer_length(text: &str, len: usize) -> Result<String> {
 
 #[cfg(test)]
 mod tests {
-    use super::*;
+    use super::{append, buffer_length};
 
     #[test]
     fn appends_and_rewrites_only_what_it_must() {

@@ -11,7 +11,7 @@ use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::Path;
 
-use anyhow::{Context, Result};
+use anyhow::{bail, Context, Result};
 
 /// Writes `path` through `write`, atomically (see the module docs).
 pub fn write_atomic<T>(
@@ -95,4 +95,34 @@ fn permissions(path: &Path) -> Option<std::fs::Permissions> {
 /// Writes `bytes` to `path`, atomically.
 pub fn write_bytes(path: &Path, bytes: &[u8]) -> Result<()> {
     write_atomic(path, |w| Ok(w.write_all(bytes)?))
+}
+
+/// Writes `files` (name, text) into `dir`, creating it; unless `force`,
+/// refuses before writing anything when one of them exists. Returns the
+/// paths written, one per line.
+pub fn write_files<B: AsRef<[u8]>>(dir: &Path, files: &[(&str, B)], force: bool) -> Result<String> {
+    if !force {
+        let existing: Vec<String> = files
+            .iter()
+            .map(|(name, _)| dir.join(name))
+            .filter(|p| p.exists())
+            .map(|p| p.display().to_string())
+            .collect();
+        if !existing.is_empty() {
+            bail!(
+                "{} already exist(s): {}; pass --force to overwrite",
+                existing.len(),
+                existing.join(", ")
+            );
+        }
+    }
+    std::fs::create_dir_all(dir)
+        .with_context(|| format!("cannot create the directory {}", dir.display()))?;
+    let mut written = String::new();
+    for (name, text) in files {
+        let path = dir.join(name);
+        write_bytes(&path, text.as_ref())?;
+        written.push_str(&format!("{}\n", path.display()));
+    }
+    Ok(written)
 }

@@ -21,7 +21,23 @@ use axum::middleware::Next;
 use axum::response::{IntoResponse, Response};
 use tokio::sync::Semaphore;
 
-use super::{ApiError, AppState, JSON_LIMIT, TIMELINE_LIMIT};
+use super::host::{is_address, is_loopback, origin_host, strip_port};
+use super::ApiError;
+
+/// What [`check_request`] checks a server's requests against.
+#[derive(Debug, Clone)]
+pub struct Guard {
+    pub access: Access,
+    /// The deadline for a request's body to arrive and be answered.
+    pub body_timeout: Duration,
+    /// Largest JSON body, in bytes.
+    pub json_limit: usize,
+    /// The one path that also takes TOML, and its larger limit.
+    pub toml_path: Option<(&'static str, usize)>,
+    /// Where a token is needed (when the server has one): the paths under
+    /// each entry that ends in `/`, and each other entry itself.
+    pub guarded: &'static [&'static str],
+}
 
 /// The server's limits (see the README's robustness section).
 #[derive(Debug, Clone)]
@@ -132,42 +148,17 @@ impl Heavy {
 fn host_is_safe(host: &str, access: &Access) -> bool {
     let name = strip_port(host);
     name.eq_ignore_ascii_case("localhost")
-        || name.parse::<std::net::IpAddr>().is_ok()
-        || name
-            .strip_prefix('[')
-            .and_then(|n| n.strip_suffix(']'))
-            .is_some_and(|n| n.parse::<std::net::Ipv6Addr>().is_ok())
+        || is_address(name)
         || access
             .allow_origins
             .iter()
             .any(|o| strip_port(origin_host(o)).eq_ignore_ascii_case(name))
 }
 
-fn strip_port(host: &str) -> &str {
-    if host.starts_with('[') {
-        return host.split_inclusive(']').next().unwrap_or(host);
-    }
-    host.rsplit_once(':')
-        .filter(|(_, port)| port.bytes().all(|b| b.is_ascii_digit()))
-        .map_or(host, |(h, _)| h)
-}
-
-/// `http://host:port/...` -> `host:port`.
-fn origin_host(origin: &str) -> &str {
-    let rest = origin.split_once("://").map_or(origin, |(_, r)| r);
-    rest.split('/').next().unwrap_or(rest)
-}
-
 /// Whether a page at `origin` may call: this machine's own pages (a
 /// loopback name or address, any port) or an allowed origin.
 fn origin_is_allowed(origin: &str, access: &Access) -> bool {
-    let host = strip_port(origin_host(origin));
-    let loopback = host.eq_ignore_ascii_case("localhost")
-        || host
-            .parse::<std::net::IpAddr>()
-            .is_ok_and(|ip| ip.is_loopback())
-        || host == "[::1]";
-    loopback
+    is_loopback(strip_port(origin_host(origin)))
         || access
             .allow_origins
             .iter()
@@ -175,7 +166,7 @@ fn origin_is_allowed(origin: &str, access: &Access) -> bool {
 }
 
 /// The token of a request: `Authorization: Bearer T`, else `?token=T`.
-pub(super) fn token_of<'a>(headers: &'a HeaderMap, query: Option<&'a str>) -> Option<&'a str> {
+pub fn token_of<'a>(headers: &'a HeaderMap, query: Option<&'a str>) -> Option<&'a str> {
     let bearer = headers
         .get(header::AUTHORIZATION)
         .and_then(|v| v.to_str().ok())
@@ -209,11 +200,11 @@ fn forbidden(message: String) -> Response {
 
 /// The checks before every handler (see the module docs).
 pub async fn check_request(
-    State(state): State<Arc<AppState>>,
+    State(guard): State<Arc<Guard>>,
     mut req: Request,
     next: Next,
 ) -> Response {
-    let access = &state.access;
+    let access = &guard.access;
     let headers = req.headers();
     let host = headers
         .get(header::HOST)
@@ -233,7 +224,13 @@ pub async fn check_request(
         }
     }
     let path = req.uri().path().to_string();
-    let guarded = path.starts_with("/api/") || path == "/ws";
+    let guarded = guard.guarded.iter().any(|p| {
+        if p.ends_with('/') {
+            path.starts_with(p)
+        } else {
+            path == *p
+        }
+    });
     if let (Some(token), true) = (&access.token, guarded) {
         if !token_of(headers, req.uri().query()).is_some_and(|t| same_secret(t, token)) {
             return ApiError::new(
@@ -251,7 +248,7 @@ pub async fn check_request(
     }
     let headers = req.headers();
     if req.method() == Method::POST {
-        let timeline = path == "/api/timeline";
+        let timeline = guard.toml_path.is_some_and(|(p, _)| path == p);
         let ctype = headers
             .get(header::CONTENT_TYPE)
             .and_then(|v| v.to_str().ok())
@@ -277,7 +274,10 @@ pub async fn check_request(
             )
             .into_response();
         }
-        let limit = if timeline { TIMELINE_LIMIT } else { JSON_LIMIT };
+        let limit = match guard.toml_path {
+            Some((_, limit)) if timeline => limit,
+            _ => guard.json_limit,
+        };
         let declared = headers
             .get(header::CONTENT_LENGTH)
             .and_then(|v| v.to_str().ok())
@@ -294,13 +294,13 @@ pub async fn check_request(
             return super::too_large(limit).into_response();
         }
     }
-    match tokio::time::timeout(state.limits.body_timeout, next.run(req)).await {
+    match tokio::time::timeout(guard.body_timeout, next.run(req)).await {
         Ok(response) => response,
         Err(_) => ApiError::new(
             StatusCode::REQUEST_TIMEOUT,
             format!(
                 "the request took longer than {} s to arrive and be answered",
-                state.limits.body_timeout.as_secs()
+                guard.body_timeout.as_secs()
             ),
             None,
         )
@@ -321,7 +321,7 @@ pub fn same_secret(given: &str, secret: &str) -> bool {
 
 #[cfg(test)]
 mod tests {
-    use super::*;
+    use super::{host_is_safe, origin_is_allowed, Access};
 
     #[test]
     fn hosts_and_origins() {

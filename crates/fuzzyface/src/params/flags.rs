@@ -1,0 +1,244 @@
+//! The flag groups several commands share (the rule system, the
+//! emotions, the display rules, speech) and the system they build.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::Result;
+use clap::Args;
+use expression::{
+    Config, DisplayRules, Esv, RuleBase, Selection, System, DEFAULT_SEED, DEFAULT_THRESHOLD,
+};
+use fuzzy::{Defuzzifier, Integration};
+
+use crate::params::{defuzz, intensity, seed, threshold};
+
+#[derive(Args, Clone)]
+pub struct SystemArgs {
+    /// Rule directory replacing the embedded tables: `.table` files (see
+    /// `rules init`) or the `.fll` files `rules export --format fll` writes.
+    #[arg(long, value_name = "DIR")]
+    pub rules: Option<PathBuf>,
+    /// Defuzzifier: `exact` centroid or `sampled:N` (fuzzylite's Centroid N).
+    /// Default: exact, or what the FLL files say.
+    #[arg(long, value_parser = defuzz)]
+    pub defuzz: Option<Defuzzifier>,
+    /// Mode-selection threshold: an emotion counts when strictly above it.
+    #[arg(long, default_value_t = DEFAULT_THRESHOLD, value_parser = threshold, allow_negative_numbers = true)]
+    pub threshold: f64,
+    /// Seed of the tie-breaking choice between equally strong emotions
+    /// (with --strict-paper; the smooth default shares ties).
+    #[arg(long, default_value_t = DEFAULT_SEED, value_parser = seed, allow_negative_numbers = true)]
+    pub seed: u64,
+    /// The paper's hard mode switch instead of the smooth cross-fade
+    /// between modes near the threshold and near ties.
+    #[arg(long)]
+    pub strict_paper: bool,
+}
+
+/// Every frame of the timeline at `path` at `fps`, with display rules and
+/// speech: what `animate`, `export --timeline` and `stream --timeline`
+/// show. Errors name the file.
+pub fn timeline_states(
+    path: &Path,
+    fps: u32,
+    system: &System,
+    display: Option<&DisplayRules>,
+    speech: &SpeechArgs,
+) -> Result<Vec<crate::scene::frames::FrameState>> {
+    let timeline = expression::Timeline::load(path).map_err(|e| anyhow::anyhow!("{e}"))?;
+    crate::scene::frames::check_length(&timeline, fps)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+    let visemes = speech.load()?;
+    Ok(crate::scene::frames::Script {
+        system,
+        timeline: &timeline,
+        display,
+        visemes: visemes.as_ref(),
+    }
+    .states(fps))
+}
+
+/// Speech over a timeline: a viseme track, or text read into one.
+#[derive(Args, Default, Clone)]
+pub struct SpeechArgs {
+    /// Viseme track (`TIME VISEME` lines); `fuzzyface examples` writes one.
+    #[arg(long, value_name = "TRACK", conflicts_with = "say")]
+    pub visemes: Option<PathBuf>,
+    /// Say this English text (read into visemes by spelling rules); a
+    /// --visemes track from an aligner or TTS is more exact.
+    #[arg(long, value_name = "TEXT")]
+    pub say: Option<String>,
+    /// When --say starts, in seconds.
+    #[arg(
+        long,
+        value_name = "SECONDS",
+        default_value_t = 0.0,
+        requires = "say",
+        allow_negative_numbers = true
+    )]
+    pub say_at: f64,
+}
+
+impl SpeechArgs {
+    /// The track the flags ask for, if any.
+    pub fn load(&self) -> Result<Option<expression::VisemeTrack>> {
+        use expression::VisemeTrack;
+        Ok(match (&self.visemes, &self.say) {
+            (Some(p), _) => {
+                Some(VisemeTrack::load(p).map_err(|e| anyhow::anyhow!("--visemes: {e}"))?)
+            }
+            (None, Some(text)) => Some(
+                VisemeTrack::from_text(text, self.say_at)
+                    .map_err(|e| anyhow::anyhow!("--say/--say-at: {e}"))?,
+            ),
+            (None, None) => None,
+        })
+    }
+
+    pub fn is_set(&self) -> bool {
+        self.visemes.is_some() || self.say.is_some()
+    }
+}
+
+#[derive(Args, Default, Clone)]
+pub struct EmotionFlags {
+    /// Intensity of sadness, in [0, 1] (default 0).
+    #[arg(long, value_name = "X", allow_negative_numbers = true, value_parser = intensity)]
+    pub sadness: Option<f64>,
+    /// Intensity of happiness, in [0, 1] (default 0).
+    #[arg(long, value_name = "X", allow_negative_numbers = true, value_parser = intensity)]
+    pub happiness: Option<f64>,
+    /// Intensity of anger, in [0, 1] (default 0).
+    #[arg(long, value_name = "X", allow_negative_numbers = true, value_parser = intensity)]
+    pub anger: Option<f64>,
+    /// Intensity of fear, in [0, 1] (default 0).
+    #[arg(long, value_name = "X", allow_negative_numbers = true, value_parser = intensity)]
+    pub fear: Option<f64>,
+    /// Intensity of disgust, in [0, 1] (default 0).
+    #[arg(long, value_name = "X", allow_negative_numbers = true, value_parser = intensity)]
+    pub disgust: Option<f64>,
+    /// Intensity of surprise, in [0, 1] (default 0).
+    #[arg(long, value_name = "X", allow_negative_numbers = true, value_parser = intensity)]
+    pub surprise: Option<f64>,
+}
+
+impl EmotionFlags {
+    pub fn any(&self) -> bool {
+        self.values().iter().any(|v| v.is_some())
+    }
+    pub fn values(&self) -> [Option<f64>; 6] {
+        [
+            self.sadness,
+            self.happiness,
+            self.anger,
+            self.fear,
+            self.disgust,
+            self.surprise,
+        ]
+    }
+    /// The ESV of the flags (each checked by [`crate::params::intensity`]).
+    pub fn esv(&self) -> Result<Esv> {
+        let values = self.values().map(|v| v.unwrap_or(0.0));
+        Esv::new(values).map_err(|e| anyhow::anyhow!("--{}: {e}", e.name))
+    }
+}
+
+#[derive(Args, Clone, Default)]
+pub struct DisplayArgs {
+    /// Display rules (TOML) turning the felt ESV into the displayed one;
+    /// see `fuzzyface examples` for one.
+    #[arg(long, value_name = "FILE")]
+    pub display_rules: Option<PathBuf>,
+}
+
+impl DisplayArgs {
+    pub fn load(&self) -> Result<Option<DisplayRules>> {
+        match &self.display_rules {
+            None => Ok(None),
+            Some(p) => Ok(Some(
+                DisplayRules::load(p).map_err(|e| anyhow::anyhow!("--display-rules: {e}"))?,
+            )),
+        }
+    }
+}
+
+pub fn load_rules(dir: Option<&Path>) -> Result<RuleBase> {
+    match dir {
+        None => Ok(RuleBase::embedded()),
+        Some(d) => RuleBase::from_dir(d)
+            .map_err(|e| anyhow::anyhow!("the rule directory has problems:\n{e}")),
+    }
+}
+
+pub fn system(args: &SystemArgs) -> Result<System> {
+    let config = Config {
+        defuzzifier: args.defuzz.unwrap_or(EXACT),
+        threshold: args.threshold,
+        seed: args.seed,
+        selection: if args.strict_paper {
+            Selection::StrictPaper
+        } else {
+            Selection::SMOOTH
+        },
+    };
+    system_from(args.rules.as_deref(), args.defuzz, config)
+}
+
+pub const EXACT: Defuzzifier = Defuzzifier::Centroid(Integration::Exact);
+
+/// The system over the embedded tables, a table directory, or an FLL
+/// directory (whose defuzzifiers stand unless `defuzz` is given).
+pub fn system_from(
+    dir: Option<&Path>,
+    defuzz: Option<Defuzzifier>,
+    config: Config,
+) -> Result<System> {
+    let system = system_from_dir(dir, defuzz, config)?;
+    // Never silently: say where the exact centroid has to sample.
+    let notes: Vec<(String, String)> = expression::TableKind::all()
+        .into_iter()
+        .zip(system.engines())
+        .flat_map(|(k, e)| {
+            e.integration_notes()
+                .into_iter()
+                .map(move |n| (k.stem(), n))
+        })
+        .collect();
+    if let Some((stem, first)) = notes.first() {
+        eprintln!("note: {stem}: {first}");
+        if notes.len() > 1 {
+            eprintln!(
+                "note: and {} more output(s) of the rule collections like it",
+                notes.len() - 1
+            );
+        }
+    }
+    Ok(system)
+}
+
+fn system_from_dir(
+    dir: Option<&Path>,
+    defuzz: Option<Defuzzifier>,
+    config: Config,
+) -> Result<System> {
+    match dir {
+        Some(d) if expression::is_fll_dir(d) => {
+            let engines = expression::load_fll_dir(d)
+                .map_err(|e| anyhow::anyhow!("the FLL rule directory has problems:\n{e}"))?;
+            for w in expression::nan_defaults(&engines) {
+                eprintln!("warning: {}/{w}", d.display());
+            }
+            let engines = match defuzz {
+                Some(x) => engines
+                    .iter()
+                    .map(|e| e.with_defuzzifier(x))
+                    .collect::<Result<_, _>>()
+                    .map_err(|e| anyhow::anyhow!("--defuzz: {e}"))?,
+                None => engines,
+            };
+            System::from_engines(engines, config)
+                .map_err(|e| anyhow::anyhow!("the FLL rule directory has problems:\n{e}"))
+        }
+        _ => Ok(System::new(&load_rules(dir)?, config)),
+    }
+}

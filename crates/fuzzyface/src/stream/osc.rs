@@ -1,0 +1,195 @@
+//! `fuzzyface stream`: ARKit blendshape weights over OSC (UDP) at a fixed
+//! rate, for avatar apps: the VMC protocol (VSeeFace, Warudo, VNyan and
+//! other VMC receivers) or plain per-shape OSC addresses. The source is a
+//! timeline's frames played in real time, or ESV JSON lines from stdin (the
+//! newest line is sent at each tick), so an agent can pipe its emotions
+//! live.
+
+use std::net::{SocketAddr, UdpSocket};
+use std::process::ExitCode;
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+use anyhow::{Context, Result};
+use clap::ValueEnum;
+use expression::{DisplayRules, Esv, System};
+use rosc::{OscBundle, OscMessage, OscPacket, OscTime, OscType};
+
+use super::lines::{esv_line, read_line_capped, MAX_LINE};
+use crate::scene::frames::FrameState;
+
+/// The OSC message layouts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Protocol {
+    /// Virtual Motion Capture: `/VMC/Ext/Blend/Val` (name, value) per shape,
+    /// then `/VMC/Ext/Blend/Apply`, in one bundle a frame.
+    Vmc,
+    /// `/arkit/<shape>` (value) per shape, in one bundle a frame.
+    ArkitOsc,
+}
+
+/// Where the weights come from.
+pub enum Source {
+    /// A timeline's frames, at the rate.
+    Frames(Vec<FrameState>),
+    /// ESV JSON lines on stdin.
+    Lines,
+}
+
+/// A stream's settings.
+pub struct Stream<'a> {
+    pub to: SocketAddr,
+    pub protocol: Protocol,
+    /// Frames per second.
+    pub rate: u32,
+    pub system: &'a System,
+    pub display: Option<&'a DisplayRules>,
+}
+
+/// The OSC packet of one frame: a bundle of the 52 ARKit weights.
+pub fn packet(protocol: Protocol, weights: &[(&'static str, f64); 52]) -> OscPacket {
+    let mut content: Vec<OscPacket> = weights
+        .iter()
+        .map(|&(name, v)| {
+            OscPacket::Message(match protocol {
+                Protocol::Vmc => OscMessage {
+                    addr: "/VMC/Ext/Blend/Val".into(),
+                    args: vec![OscType::String(name.into()), OscType::Float(v as f32)],
+                },
+                Protocol::ArkitOsc => OscMessage {
+                    addr: format!("/arkit/{name}"),
+                    args: vec![OscType::Float(v as f32)],
+                },
+            })
+        })
+        .collect();
+    if protocol == Protocol::Vmc {
+        content.push(OscPacket::Message(OscMessage {
+            addr: "/VMC/Ext/Blend/Apply".into(),
+            args: vec![],
+        }));
+    }
+    OscPacket::Bundle(OscBundle {
+        // "Immediately".
+        timetag: OscTime {
+            seconds: 0,
+            fractional: 1,
+        },
+        content,
+    })
+}
+
+/// The closing report.
+fn sent(frames: usize, s: &Stream) -> String {
+    let protocol = match s.protocol {
+        Protocol::Vmc => "VMC",
+        Protocol::ArkitOsc => "ARKit OSC",
+    };
+    let plural = if frames == 1 { "" } else { "s" };
+    format!(
+        "sent {frames} frame{plural} of 52 ARKit weights to {} ({protocol}, {} frames/s)",
+        s.to, s.rate
+    )
+}
+
+/// Sends the `source`'s frames to `s.to` until its end; the exit status is
+/// a failure when stdin lines were bad (each is reported on stderr).
+pub fn run(s: &Stream, source: Source) -> Result<ExitCode> {
+    let to = s.to;
+    let bind: SocketAddr = if to.is_ipv4() {
+        "0.0.0.0:0".parse().expect("an address")
+    } else {
+        "[::]:0".parse().expect("an address")
+    };
+    let socket = UdpSocket::bind(bind).context("cannot open a UDP socket")?;
+    socket
+        .connect(to)
+        .with_context(|| format!("--osc {to}: cannot send there"))?;
+    let system = s.system;
+    let period = Duration::from_secs_f64(1.0 / s.rate as f64);
+    let send = |weights: &[(&'static str, f64); 52]| -> Result<()> {
+        let bytes = rosc::encoder::encode(&packet(s.protocol, weights))
+            .context("cannot encode the OSC packet")?;
+        // A receiver that is not (yet) listening is no error for UDP,
+        // except where the system reports it back: keep sending.
+        match socket.send(&bytes) {
+            Ok(_) => Ok(()),
+            Err(e) if e.kind() == std::io::ErrorKind::ConnectionRefused => Ok(()),
+            Err(e) => Err(e).with_context(|| format!("cannot send to {to}")),
+        }
+    };
+    if let Source::Frames(states) = source {
+        let start = Instant::now();
+        for (k, f) in states.iter().enumerate() {
+            let due = start + period * k as u32;
+            if let Some(wait) = due.checked_duration_since(Instant::now()) {
+                std::thread::sleep(wait);
+            }
+            send(&f.arkit())?;
+        }
+        crate::outln!("{}", sent(states.len(), s))?;
+        return Ok(ExitCode::SUCCESS);
+    }
+    // ESV lines: a reader thread keeps the newest; the sender ticks.
+    let latest: Arc<Mutex<(Esv, bool, usize)>> = Arc::new(Mutex::new((Esv::NEUTRAL, false, 0)));
+    let reader = {
+        let latest = latest.clone();
+        std::thread::spawn(move || -> Result<usize> {
+            let stdin = std::io::stdin();
+            let mut input = stdin.lock();
+            let (mut line, mut n, mut failed) = (Vec::new(), 0usize, 0usize);
+            while let Some(read) =
+                read_line_capped(&mut input, &mut line, MAX_LINE).context("reading stdin")?
+            {
+                n += 1;
+                let Some(parsed) = esv_line(read, &line, n) else {
+                    continue;
+                };
+                match parsed {
+                    Ok(esv) => {
+                        let mut l = latest
+                            .lock()
+                            .expect("the reader holds no lock while panicking");
+                        l.0 = esv;
+                        l.2 += 1;
+                    }
+                    Err(e) => {
+                        failed += 1;
+                        eprintln!("stdin line {n}: {e}");
+                    }
+                }
+            }
+            latest.lock().expect("no panic holds the lock").1 = true;
+            Ok(failed)
+        })
+    };
+    let performer = expression::Performer::new(system).with_display(s.display);
+    let mut scratch = system.scratch();
+    let (start, mut k, mut frames) = (Instant::now(), 0u32, 0usize);
+    loop {
+        let (esv, done, seen) = *latest.lock().expect("no panic holds the lock");
+        // Send only once an ESV has arrived (and the last one once more at
+        // the end, so a short input is still heard).
+        if seen > 0 {
+            send(&performer.perform(&esv, 0.0, &mut scratch).arkit())?;
+            frames += 1;
+        }
+        if done {
+            break;
+        }
+        k += 1;
+        let due = start + period * k;
+        if let Some(wait) = due.checked_duration_since(Instant::now()) {
+            std::thread::sleep(wait);
+        }
+    }
+    let failed = reader
+        .join()
+        .map_err(|_| anyhow::anyhow!("the stdin reader panicked"))??;
+    crate::outln!("{}", sent(frames, s))?;
+    if failed > 0 {
+        eprintln!("error: {failed} stdin line(s) failed (reported above) and were skipped");
+        return Ok(ExitCode::FAILURE);
+    }
+    Ok(ExitCode::SUCCESS)
+}

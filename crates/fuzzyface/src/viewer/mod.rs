@@ -1,0 +1,162 @@
+//! `fuzzyface serve`: the live viewer page and the HTTP + WebSocket API.
+//! This module holds the state, the router and the request helpers;
+//! [`api`] the endpoints, [`ws`] the WebSocket, [`rig`] the glb the page
+//! draws. The limits, guards and accept loop are [`crate::http`]'s.
+
+use std::sync::Arc;
+
+use anyhow::Result;
+use axum::body::Bytes;
+use axum::extract::rejection::BytesRejection;
+use axum::extract::DefaultBodyLimit;
+use axum::http::StatusCode;
+use axum::routing::{get, post};
+use axum::Router;
+use expression::{DisplayRules, Esv, System};
+use face::Face;
+
+use crate::http::guard::{check_request, Access, Guard, Heavy, Limits};
+use crate::http::{body, html, method_not_allowed, not_found, query, run_until_ctrl_c, ApiError};
+use crate::params::{self, Input};
+
+/// Largest JSON body accepted.
+pub const JSON_LIMIT: usize = 64 * 1024;
+/// Largest timeline accepted.
+pub const TIMELINE_LIMIT: usize = 1024 * 1024;
+
+mod api;
+pub mod rig;
+mod ws;
+
+use api::{
+    api_explain, api_export, api_fmcv, api_mesh, api_muscles, api_render, api_rig, api_timeline,
+    example_timeline, mesh_json, muscles_json, page, presets,
+};
+use ws::ws;
+
+pub(crate) const PAGE: &str = include_str!("viewer.html");
+pub(crate) const EXAMPLE_TIMELINE: &str = crate::data::TIMELINE;
+
+pub struct AppState {
+    pub system: Arc<System>,
+    pub face: Arc<Face>,
+    pub display: Option<Arc<DisplayRules>>,
+    pub limits: Limits,
+    pub access: Access,
+    heavy: Heavy,
+    websockets: Arc<tokio::sync::Semaphore>,
+    /// Built once; cloning `Bytes` shares the buffer.
+    mesh_json: Bytes,
+    muscles_json: Bytes,
+    rig: Bytes,
+}
+
+impl AppState {
+    pub fn new(system: System, display: Option<DisplayRules>) -> AppState {
+        AppState::with(system, display, Limits::default(), Access::default())
+    }
+
+    pub fn with(
+        system: System,
+        display: Option<DisplayRules>,
+        limits: Limits,
+        access: Access,
+    ) -> AppState {
+        let face = Arc::new(Face::new());
+        let mesh_json = Bytes::from(mesh_json(&face));
+        let muscles_json = Bytes::from(muscles_json());
+        let rig = Bytes::from(rig::rig_bytes(&face));
+        AppState {
+            system: Arc::new(system),
+            face,
+            display: display.map(Arc::new),
+            heavy: Heavy::new(limits.workers, limits.queue),
+            websockets: Arc::new(tokio::sync::Semaphore::new(limits.websockets)),
+            limits,
+            access,
+            mesh_json,
+            muscles_json,
+            rig,
+        }
+    }
+}
+
+/// An optional query parameter through its [`crate::params`] parser; a bad
+/// value is ``query `name`: `` and the parser's message.
+fn query_param<T>(
+    value: Option<&str>,
+    name: &str,
+    parse: impl Fn(&str) -> Result<T, params::ParamError>,
+) -> Result<Option<T>, ApiError> {
+    value
+        .map(|v| parse(v).map_err(|e| ApiError::bad(format!("query `{name}`: {e}"), Some(name))))
+        .transpose()
+}
+
+/// Parses a request body: an ESV object or a muscle object (see
+/// [`crate::params::input`]).
+pub fn parse_input(text: &[u8]) -> Result<Input, ApiError> {
+    params::json(text)
+        .and_then(|v| params::input(&v))
+        .map_err(ApiError::from)
+}
+
+/// An ESV or FMCV body; an empty body is the neutral face.
+fn body_input(b: Result<Bytes, BytesRejection>) -> Result<Input, ApiError> {
+    let b = body(b, JSON_LIMIT)?;
+    if b.iter().all(u8::is_ascii_whitespace) {
+        Ok(Input::Esv(Esv::NEUTRAL))
+    } else {
+        parse_input(&b)
+    }
+}
+
+pub fn router(state: Arc<AppState>) -> Router {
+    Router::new()
+        .route("/", get(page))
+        .route("/favicon.ico", get(|| async { StatusCode::NO_CONTENT }))
+        .route("/api/fmcv", post(api_fmcv))
+        .route("/api/explain", get(api_explain).post(api_explain))
+        .route("/api/render", post(api_render))
+        .route("/api/export", post(api_export))
+        .route("/api/mesh", get(api_mesh))
+        .route("/api/rig", get(api_rig))
+        .route("/api/muscles", get(api_muscles))
+        .route("/api/presets", get(presets))
+        .route("/api/examples/timeline", get(example_timeline))
+        .route(
+            "/api/timeline",
+            post(api_timeline).layer(DefaultBodyLimit::max(TIMELINE_LIMIT)),
+        )
+        .route("/ws", get(ws))
+        .fallback(not_found)
+        .method_not_allowed_fallback(method_not_allowed)
+        .layer(DefaultBodyLimit::max(JSON_LIMIT))
+        .layer(axum::middleware::from_fn_with_state(
+            Arc::new(Guard {
+                access: state.access.clone(),
+                body_timeout: state.limits.body_timeout,
+                json_limit: JSON_LIMIT,
+                toml_path: Some(("/api/timeline", TIMELINE_LIMIT)),
+                guarded: &["/api/", "/ws"],
+            }),
+            check_request,
+        ))
+        .with_state(state)
+}
+
+/// Runs the server until Ctrl-C.
+pub fn serve(host: &str, port: u16, state: AppState) -> Result<()> {
+    let limits = state.limits.clone();
+    run_until_ctrl_c(host, port, router(Arc::new(state)), &limits, |addr| {
+        let note = if addr.ip().is_loopback() {
+            "only this machine can connect"
+        } else {
+            "other machines can connect"
+        };
+        crate::outln!(
+            "fuzzyface viewer at http://{addr}/ (bound to {}, {note}; Ctrl-C stops)",
+            addr.ip()
+        )
+    })
+}
