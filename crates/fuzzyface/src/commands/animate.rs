@@ -49,7 +49,7 @@ pub fn animate(args: &AnimateArgs) -> Result<ExitCode> {
     use crate::media::{write, write_track, Output};
     use crate::scene::frames::{progress, Frames};
     let output = Output::from_path(&args.out)?;
-    let opts = crate::media::figures::options(args.size, args.supersample, false)
+    let opts = crate::scene::draw::options(args.size, args.supersample, false)
         .map_err(|e| anyhow::anyhow!("--size/--supersample: {e}"))?;
     let display = args.display.load()?;
     let system = system(&args.system)?;

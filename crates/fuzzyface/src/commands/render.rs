@@ -52,7 +52,7 @@ pub fn render(args: &RenderArgs) -> Result<ExitCode> {
         }
     };
     let mut r = crate::scene::draw::FaceRenderer::default();
-    let opts = crate::media::figures::options(args.size, args.supersample, args.transparent)
+    let opts = crate::scene::draw::options(args.size, args.supersample, args.transparent)
         .map_err(|e| anyhow::anyhow!("--size/--supersample: {e}"))?;
     let img = r.render(&pose, args.view, &opts);
     crate::media::save_png(&img, &args.out)?;

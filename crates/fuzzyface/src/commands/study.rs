@@ -131,7 +131,7 @@ fn init(args: &StudyInitArgs) -> Result<ExitCode> {
 /// Every item's PNG: faces given as an ESV rendered with the study's
 /// rules, view and size; images read from their files.
 fn stimuli(study: &Study) -> Result<HashMap<String, Bytes>> {
-    let opts = crate::media::figures::options(study.size, crate::params::RENDER_SUPERSAMPLE, false)
+    let opts = crate::scene::draw::options(study.size, crate::params::RENDER_SUPERSAMPLE, false)
         .map_err(|e| anyhow::anyhow!("the study's size: {e}"))?;
     // The rules and the renderer, made at the first face to render.
     let mut drawing: Option<(expression::System, crate::scene::draw::FaceRenderer)> = None;

@@ -7,33 +7,12 @@ use anyhow::{bail, Context, Result};
 use expression::{Emotion, Esv, Expression, Fmcv, Mode, Muscle, System};
 use face::Pose;
 use rayon::iter::{IntoParallelRefIterator, ParallelIterator};
-use render::{Background, Image, Options};
+use render::Image;
 use serde::Serialize;
 
 use crate::wire::{EsvJson, FmcvJson};
 
-use crate::scene::draw::{FaceRenderer, View};
-
-/// Largest `size x supersample`: the renderer keeps 16 bytes per sample,
-/// so this caps its buffers at 256 MiB.
-pub const MAX_SAMPLES_PER_SIDE: u32 = 4096;
-
-/// Render options of a face image; an error when `size x supersample` is
-/// more than [`MAX_SAMPLES_PER_SIDE`].
-pub fn options(size: u32, supersample: u32, transparent: bool) -> Result<Options, String> {
-    if size * supersample > MAX_SAMPLES_PER_SIDE {
-        return Err(format!(
-            "size {size} x supersample {supersample} = {} samples per side is more than {MAX_SAMPLES_PER_SIDE}; lower the size or the supersampling",
-            size * supersample
-        ));
-    }
-    let mut o = Options::square(size);
-    o.supersample = supersample;
-    if transparent {
-        o.background = Background::Transparent;
-    }
-    Ok(o)
-}
+use crate::scene::draw::{options, FaceRenderer, View};
 
 /// One face of a figure: from an ESV through the rules, or (the muscle
 /// sheet) from an FMCV set directly.

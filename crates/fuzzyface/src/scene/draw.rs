@@ -5,7 +5,28 @@ use std::sync::Arc;
 use clap::ValueEnum;
 use face::{Face, Pose};
 use glam::Vec3;
-use render::{Camera, Image, Options, Renderer, Scene};
+use render::{Background, Camera, Image, Options, Renderer, Scene};
+
+/// Largest `size x supersample`: the renderer keeps 16 bytes per sample,
+/// so this caps its buffers at 256 MiB.
+pub const MAX_SAMPLES_PER_SIDE: u32 = 4096;
+
+/// Render options of a face image; an error when `size x supersample` is
+/// more than [`MAX_SAMPLES_PER_SIDE`].
+pub fn options(size: u32, supersample: u32, transparent: bool) -> Result<Options, String> {
+    if size * supersample > MAX_SAMPLES_PER_SIDE {
+        return Err(format!(
+            "size {size} x supersample {supersample} = {} samples per side is more than {MAX_SAMPLES_PER_SIDE}; lower the size or the supersampling",
+            size * supersample
+        ));
+    }
+    let mut o = Options::square(size);
+    o.supersample = supersample;
+    if transparent {
+        o.background = Background::Transparent;
+    }
+    Ok(o)
+}
 
 /// Camera presets.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]

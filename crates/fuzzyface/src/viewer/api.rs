@@ -200,7 +200,7 @@ pub(super) async fn api_render(
             Some("size"),
         ));
     }
-    let options = crate::media::figures::options(size, supersample, false)
+    let options = crate::scene::draw::options(size, supersample, false)
         .map_err(|e| ApiError::bad(format!("query `supersample`: {e}"), Some("supersample")))?;
     let face = state.face.clone();
     let worker = state.clone();
