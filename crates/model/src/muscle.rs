@@ -14,6 +14,17 @@ pub enum Region {
     Mouth,
 }
 
+impl Region {
+    /// `brows`, `eyes` or `mouth`: the region's name in files and JSON.
+    pub fn id(self) -> &'static str {
+        match self {
+            Region::Brows => "brows",
+            Region::Eyes => "eyes",
+            Region::Mouth => "mouth",
+        }
+    }
+}
+
 macro_rules! muscles {
     ($($variant:ident = $id:literal, $number:expr, $region:ident, $au:literal;)*) => {
         /// The 17 muscles of the paper's Table 1, in its numbering, and the

@@ -21,6 +21,10 @@ use std::path::Path;
 use anyhow::{bail, Context, Result};
 use serde_json::Value;
 
+use crate::wire::gltf::{
+    f32_number, text, AddedAccessor, Animation, BufferView, Channel, ChannelTarget, Sampler,
+};
+
 /// Where an avatar's buffer 0 lives.
 #[derive(Debug, Clone, PartialEq)]
 enum Source {
@@ -76,7 +80,7 @@ impl Animated {
             Source::DataUri(mime) => {
                 use base64::Engine;
                 let data = base64::engine::general_purpose::STANDARD.encode(&self.bin);
-                let uri = Value::from(format!("data:{mime};base64,{data}")).to_string();
+                let uri = text(&format!("data:{mime};base64,{data}"));
                 let text = splice::set_buffer0(&self.text, "uri", &uri)?;
                 crate::io::write_bytes(out, text.as_bytes())?;
                 Ok(vec![out.to_path_buf()])
@@ -87,7 +91,7 @@ impl Animated {
                     .file_name()
                     .and_then(|n| n.to_str())
                     .context("the output's name is not UTF-8")?;
-                let text = splice::set_buffer0(&self.text, "uri", &Value::from(name).to_string())?;
+                let text = splice::set_buffer0(&self.text, "uri", &text(&name))?;
                 crate::io::write_bytes(&bin, &self.bin)?;
                 crate::io::write_bytes(out, text.as_bytes())?;
                 Ok(vec![out.to_path_buf(), bin])
@@ -272,32 +276,41 @@ impl Avatar {
         let mut data = self.bin.clone();
         let (mut views, mut accessors, mut samplers, mut channels) =
             (Vec::new(), Vec::new(), Vec::new(), Vec::new());
-        let mut push =
-            |data: &mut Vec<u8>, floats: &[f32], kind: &str, count: usize, bounds: bool| -> usize {
-                while !data.len().is_multiple_of(4) {
-                    data.push(0);
-                }
-                views.push(format!(
-                    r#"{{"buffer":0,"byteOffset":{},"byteLength":{}}}"#,
-                    data.len(),
-                    floats.len() * 4
-                ));
-                for f in floats {
-                    data.extend_from_slice(&f.to_le_bytes());
-                }
-                let mut a = format!(
-                    r#"{{"bufferView":{},"componentType":5126,"count":{count},"type":"{kind}""#,
-                    views0 + views.len() - 1
-                );
-                if bounds {
-                    let lo = floats.iter().copied().fold(f32::INFINITY, f32::min);
-                    let hi = floats.iter().copied().fold(f32::NEG_INFINITY, f32::max);
-                    a.push_str(&format!(r#","min":[{lo}],"max":[{hi}]"#));
-                }
-                a.push('}');
-                accessors.push(a);
-                accessors0 + accessors.len() - 1
+        let mut push = |data: &mut Vec<u8>,
+                        floats: &[f32],
+                        kind: &'static str,
+                        count: usize,
+                        bounds: bool|
+         -> usize {
+            while !data.len().is_multiple_of(4) {
+                data.push(0);
+            }
+            views.push(text(&BufferView {
+                buffer: 0,
+                byte_offset: data.len(),
+                byte_length: floats.len() * 4,
+                target: None,
+            }));
+            for f in floats {
+                data.extend_from_slice(&f.to_le_bytes());
+            }
+            let mut a = AddedAccessor {
+                buffer_view: views0 + views.len() - 1,
+                component_type: 5126,
+                count,
+                kind,
+                min: None,
+                max: None,
             };
+            if bounds {
+                let lo = floats.iter().copied().fold(f32::INFINITY, f32::min);
+                let hi = floats.iter().copied().fold(f32::NEG_INFINITY, f32::max);
+                a.min = Some([f32_number(lo)]);
+                a.max = Some([f32_number(hi)]);
+            }
+            accessors.push(text(&a));
+            accessors0 + accessors.len() - 1
+        };
         let input = push(&mut data, times, "SCALAR", times.len(), true);
         for m in matched {
             if m.targets.iter().all(|t| t.1.is_none()) {
@@ -313,13 +326,18 @@ impl Avatar {
                 .collect();
             let output = push(&mut data, &w, "SCALAR", w.len(), false);
             for &node in &m.nodes {
-                samplers.push(format!(
-                    r#"{{"input":{input},"output":{output},"interpolation":"LINEAR"}}"#
-                ));
-                channels.push(format!(
-                    r#"{{"sampler":{},"target":{{"node":{node},"path":"weights"}}}}"#,
-                    samplers.len() - 1
-                ));
+                samplers.push(Sampler {
+                    input,
+                    output,
+                    interpolation: "LINEAR",
+                });
+                channels.push(Channel {
+                    sampler: samplers.len() - 1,
+                    target: ChannelTarget {
+                        node,
+                        path: "weights",
+                    },
+                });
             }
         }
         if channels.is_empty() {
@@ -328,12 +346,11 @@ impl Avatar {
         while !data.len().is_multiple_of(4) {
             data.push(0);
         }
-        let animation = format!(
-            r#"{{"name":{},"samplers":[{}],"channels":[{}]}}"#,
-            Value::from(name),
-            samplers.join(","),
-            channels.join(",")
-        );
+        let animation = text(&Animation {
+            name: name.to_string(),
+            samplers,
+            channels,
+        });
         let mut text = self.text.trim_end_matches([' ', '\0']).to_string();
         text = splice::append(&text, "bufferViews", &views.join(","))?;
         text = splice::append(&text, "accessors", &accessors.join(","))?;

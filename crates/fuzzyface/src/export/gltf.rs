@@ -21,9 +21,13 @@
 //! `0 < w < 1` (linear blend skinning mixes the end points instead), by at
 //! most [`JAW_TOLERANCE_CM`].
 
+use crate::wire::gltf::{
+    wide, Accessor, Animation, Asset, Attributes, Buffer, BufferView, Channel, ChannelTarget,
+    Document, DocumentExtras, Material, Mesh, MeshExtras, MorphTarget, Node, Pbr, Primitive,
+    SceneJson, Skin, Sparse, SparseIndices, SparseValues,
+};
 use face::{vertex_normals, Face, Pose, Side, MAX_DARKENING, MAX_JAW_DEGREES, MUSCLES};
 use glam::{Mat4, Quat, Vec3};
-use serde_json::{json, Value};
 
 /// glTF 2.0 accessor component types (the OpenGL enums the spec uses).
 const UNSIGNED_BYTE: u32 = 5121;
@@ -75,8 +79,8 @@ pub fn jaw_rotation(jaw: f32) -> Quat {
 
 struct Bin {
     data: Vec<u8>,
-    views: Vec<Value>,
-    accessors: Vec<Value>,
+    views: Vec<BufferView>,
+    accessors: Vec<Accessor>,
 }
 
 impl Bin {
@@ -84,16 +88,18 @@ impl Bin {
         while !self.data.len().is_multiple_of(4) {
             self.data.push(0);
         }
-        let mut v = json!({"buffer": 0, "byteOffset": self.data.len(), "byteLength": bytes.len()});
-        if let Some(t) = target {
-            v["target"] = json!(t);
-        }
+        let v = BufferView {
+            buffer: 0,
+            byte_offset: self.data.len(),
+            byte_length: bytes.len(),
+            target,
+        };
         self.data.extend_from_slice(bytes);
         self.views.push(v);
         self.views.len() - 1
     }
 
-    fn accessor(&mut self, a: Value) -> usize {
+    fn accessor(&mut self, a: Accessor) -> usize {
         self.accessors.push(a);
         self.accessors.len() - 1
     }
@@ -116,27 +122,36 @@ impl Bin {
                 hi[k] = hi[k].max(0.0);
             }
         }
-        self.accessor(json!({
-            "componentType": FLOAT, "count": count, "type": "VEC3", "min": lo, "max": hi,
-            "sparse": {"count": indices.len(),
-                       "indices": {"bufferView": iv, "componentType": UNSIGNED_INT},
-                       "values": {"bufferView": vv}}
-        }))
+        self.accessor(Accessor {
+            buffer_view: None,
+            component_type: FLOAT,
+            count,
+            kind: "VEC3",
+            min: Some(wide(lo).to_vec()),
+            max: Some(wide(hi).to_vec()),
+            sparse: Some(Sparse {
+                count: indices.len(),
+                indices: SparseIndices {
+                    buffer_view: iv,
+                    component_type: UNSIGNED_INT,
+                },
+                values: SparseValues { buffer_view: vv },
+            }),
+        })
     }
 
     fn vec3(&mut self, v: &[Vec3], target: Option<u32>, bounds: bool) -> usize {
         let view = self.view(&vec3_bytes(v), target);
-        let mut a =
-            json!({"bufferView": view, "componentType": FLOAT, "count": v.len(), "type": "VEC3"});
+        let mut a = dense(view, FLOAT, v.len(), "VEC3");
         if bounds {
             let (lo, hi) = min_max(v);
-            a["min"] = json!(lo);
-            a["max"] = json!(hi);
+            a.min = Some(wide(lo).to_vec());
+            a.max = Some(wide(hi).to_vec());
         }
         self.accessor(a)
     }
 
-    fn floats(&mut self, v: &[f32], kind: &str, bounds: bool) -> usize {
+    fn floats(&mut self, v: &[f32], kind: &'static str, bounds: bool) -> usize {
         let bytes: Vec<u8> = v.iter().flat_map(|x| x.to_le_bytes()).collect();
         let view = self.view(&bytes, None);
         let width = match kind {
@@ -145,14 +160,27 @@ impl Bin {
             "MAT4" => 16,
             _ => 3,
         };
-        let mut a = json!({"bufferView": view, "componentType": FLOAT, "count": v.len() / width, "type": kind});
+        let mut a = dense(view, FLOAT, v.len() / width, kind);
         if bounds {
             let lo = v.iter().copied().fold(f32::INFINITY, f32::min);
             let hi = v.iter().copied().fold(f32::NEG_INFINITY, f32::max);
-            a["min"] = json!([lo]);
-            a["max"] = json!([hi]);
+            a.min = Some(vec![f64::from(lo)]);
+            a.max = Some(vec![f64::from(hi)]);
         }
         self.accessor(a)
+    }
+}
+
+/// A dense accessor without bounds.
+fn dense(view: usize, component_type: u32, count: usize, kind: &'static str) -> Accessor {
+    Accessor {
+        buffer_view: Some(view),
+        component_type,
+        count,
+        kind,
+        min: None,
+        max: None,
+        sparse: None,
     }
 }
 
@@ -265,9 +293,7 @@ pub fn glb(face: &Face, pose: &Pose, clip: Option<Clip>, kind: Targets) -> Vec<u
         })
         .collect();
     let view = bin.view(&joints, Some(ARRAY_BUFFER));
-    let joints = bin.accessor(
-        json!({"bufferView": view, "componentType": UNSIGNED_BYTE, "count": n, "type": "VEC4"}),
-    );
+    let joints = bin.accessor(dense(view, UNSIGNED_BYTE, n, "VEC4"));
     let wts: Vec<f32> = jaw_w
         .iter()
         .flat_map(|&w| match w {
@@ -277,14 +303,19 @@ pub fn glb(face: &Face, pose: &Pose, clip: Option<Clip>, kind: Targets) -> Vec<u
         .collect();
     let weights_acc = bin.floats(&wts, "VEC4", false);
     let last = bin.views.len() - 1;
-    bin.views[last]["target"] = json!(ARRAY_BUFFER);
+    bin.views[last].target = Some(ARRAY_BUFFER);
     let idx: Vec<u8> = mesh
         .triangles
         .iter()
         .flat_map(|t| t.iter().flat_map(|i| i.to_le_bytes()))
         .collect();
     let view = bin.view(&idx, Some(ELEMENT_ARRAY_BUFFER));
-    let indices = bin.accessor(json!({"bufferView": view, "componentType": UNSIGNED_INT, "count": mesh.triangles.len() * 3, "type": "SCALAR"}));
+    let indices = bin.accessor(dense(
+        view,
+        UNSIGNED_INT,
+        mesh.triangles.len() * 3,
+        "SCALAR",
+    ));
     // One sparse morph target per muscle and side.
     let mut targets = Vec::new();
     let mut names = if kind == Targets::Arkit {
@@ -297,7 +328,7 @@ pub fn glb(face: &Face, pose: &Pose, clip: Option<Clip>, kind: Targets) -> Vec<u
     // normals of the rest mesh so displaced, minus the rest normals.
     let mut target = |bin: &mut Bin, vertices: &[u32], cm: &[Vec3]| {
         let d: Vec<Vec3> = cm.iter().map(|d| *d * METRES_PER_CM).collect();
-        let mut t = json!({"POSITION": bin.sparse_vec3(n, vertices, &d)});
+        let position = bin.sparse_vec3(n, vertices, &d);
         posed.clear();
         posed.extend_from_slice(&mesh.positions);
         for (&v, d) in vertices.iter().zip(cm) {
@@ -322,8 +353,11 @@ pub fn glb(face: &Face, pose: &Pose, clip: Option<Clip>, kind: Targets) -> Vec<u
                 (d.length() > NORMAL_EPSILON).then_some((v as u32, d))
             })
             .unzip();
-        t["NORMAL"] = json!(bin.sparse_vec3(n, &nv, &nd));
-        t
+        MorphTarget {
+            position,
+            normal: bin.sparse_vec3(n, &nv, &nd),
+            color: None,
+        }
     };
     for m in expression::Muscle::FACIAL
         .iter()
@@ -344,7 +378,7 @@ pub fn glb(face: &Face, pose: &Pose, clip: Option<Clip>, kind: Targets) -> Vec<u
                         linear(c) - colors[v as usize]
                     })
                     .collect();
-                target["COLOR_0"] = json!(bin.sparse_vec3(n, wv, &deltas));
+                target.color = Some(bin.sparse_vec3(n, wv, &deltas));
             }
             targets.push(target);
         }
@@ -379,39 +413,7 @@ pub fn glb(face: &Face, pose: &Pose, clip: Option<Clip>, kind: Targets) -> Vec<u
         .collect();
     let ibm = bin.floats(&ibm, "MAT4", false);
     let q = jaw_rotation(jaw_of(pose));
-    let mut root = json!({
-        "asset": {"version": "2.0", "generator": concat!("fuzzyface ", env!("CARGO_PKG_VERSION"))},
-        "scene": 0,
-        "scenes": [{"name": "fuzzyface", "nodes": [0, 3]}],
-        "nodes": [
-            {"name": "fuzzyface_head", "mesh": 0, "skin": 0},
-            {"name": "head", "children": [2]},
-            {"name": "jaw", "translation": pivot.to_array(), "rotation": q.to_array()},
-            {"name": "fuzzyface_rig", "children": [1]},
-        ],
-        "skins": [{"name": "fuzzyface_rig", "joints": [1, 2], "skeleton": 1, "inverseBindMatrices": ibm}],
-        "materials": [{
-            "name": "vertex colours",
-            "pbrMetallicRoughness": {"baseColorFactor": [1.0, 1.0, 1.0, 1.0], "metallicFactor": 0.0, "roughnessFactor": 0.65},
-            "doubleSided": true
-        }],
-        "meshes": [{
-            "name": "fuzzyface_head_mesh",
-            "primitives": [{
-                "attributes": {"POSITION": position, "NORMAL": normal, "COLOR_0": color, "JOINTS_0": joints, "WEIGHTS_0": weights_acc},
-                "indices": indices,
-                "material": 0,
-                "targets": targets
-            }],
-            "weights": pose_weights(pose),
-            "extras": {"targetNames": names}
-        }],
-        "extras": {
-            "units": "metres",
-            "axes": "+x subject's left, +y up, +z out of the face",
-            "jaw": format!("node `jaw` rotates about +x by jaw x {MAX_JAW_DEGREES} degrees; skinning matches fuzzyface's jaw to {JAW_TOLERANCE_CM} cm")
-        }
-    });
+    let mut animations = Vec::new();
     if let Some(clip) = clip {
         let input = bin.floats(clip.times, "SCALAR", true);
         let w: Vec<f32> = match (kind, clip.arkit) {
@@ -425,23 +427,105 @@ pub fn glb(face: &Face, pose: &Pose, clip: Option<Clip>, kind: Targets) -> Vec<u
             .flat_map(|p| jaw_rotation(jaw_of(p)).to_array())
             .collect();
         let rot = bin.floats(&r, "VEC4", false);
-        root["animations"] = json!([{
-            "name": "timeline",
-            "samplers": [
-                {"input": input, "output": output, "interpolation": "LINEAR"},
-                {"input": input, "output": rot, "interpolation": "LINEAR"}
-            ],
-            "channels": [
-                {"sampler": 0, "target": {"node": 0, "path": "weights"}},
-                {"sampler": 1, "target": {"node": 2, "path": "rotation"}}
-            ]
-        }]);
+        let channel = |sampler, node, path| Channel {
+            sampler,
+            target: ChannelTarget { node, path },
+        };
+        animations.push(Animation {
+            name: "timeline".into(),
+            samplers: [output, rot]
+                .map(|output| crate::wire::gltf::Sampler {
+                    input,
+                    output,
+                    interpolation: "LINEAR",
+                })
+                .into(),
+            channels: vec![channel(0, 0, "weights"), channel(1, 2, "rotation")],
+        });
     }
     while !bin.data.len().is_multiple_of(4) {
         bin.data.push(0);
     }
-    root["buffers"] = json!([{"byteLength": bin.data.len()}]);
-    root["bufferViews"] = Value::Array(bin.views);
-    root["accessors"] = Value::Array(bin.accessors);
-    super::avatar::container(&root.to_string(), &bin.data)
+    let named = |name| Node {
+        name,
+        ..Node::default()
+    };
+    let root = Document {
+        asset: Asset {
+            version: "2.0",
+            generator: concat!("fuzzyface ", env!("CARGO_PKG_VERSION")),
+        },
+        scene: 0,
+        scenes: vec![SceneJson {
+            name: "fuzzyface",
+            nodes: vec![0, 3],
+        }],
+        nodes: vec![
+            Node {
+                mesh: Some(0),
+                skin: Some(0),
+                ..named("fuzzyface_head")
+            },
+            Node {
+                children: Some(vec![2]),
+                ..named("head")
+            },
+            Node {
+                translation: Some(wide(pivot.to_array())),
+                rotation: Some(wide(q.to_array())),
+                ..named("jaw")
+            },
+            Node {
+                children: Some(vec![1]),
+                ..named("fuzzyface_rig")
+            },
+        ],
+        skins: vec![Skin {
+            name: "fuzzyface_rig",
+            joints: vec![1, 2],
+            skeleton: 1,
+            inverse_bind_matrices: ibm,
+        }],
+        materials: vec![Material {
+            name: "vertex colours",
+            pbr: Pbr {
+                base_color_factor: [1.0, 1.0, 1.0, 1.0],
+                metallic_factor: 0.0,
+                roughness_factor: 0.65,
+            },
+            double_sided: true,
+        }],
+        meshes: vec![Mesh {
+            name: "fuzzyface_head_mesh",
+            primitives: vec![Primitive {
+                attributes: Attributes {
+                    position,
+                    normal,
+                    color,
+                    joints,
+                    weights: weights_acc,
+                },
+                indices,
+                material: 0,
+                targets,
+            }],
+            weights: pose_weights(pose).into_iter().map(f64::from).collect(),
+            extras: MeshExtras {
+                target_names: names,
+            },
+        }],
+        extras: DocumentExtras {
+            units: "metres",
+            axes: "+x subject's left, +y up, +z out of the face",
+            jaw: format!("node `jaw` rotates about +x by jaw x {MAX_JAW_DEGREES} degrees; skinning matches fuzzyface's jaw to {JAW_TOLERANCE_CM} cm"),
+        },
+        animations,
+        buffers: vec![Buffer {
+            byte_length: bin.data.len(),
+        }],
+        buffer_views: bin.views,
+        accessors: bin.accessors,
+    };
+    let text = serde_json::to_string(&root).expect("the glTF document serializes");
+    super::avatar::container(&text, &bin.data)
 }

@@ -2,6 +2,7 @@
 
 use std::sync::Arc;
 
+use crate::wire::viewer::{CameraJson, LightJson, LightingJson, ViewerSettings};
 use clap::ValueEnum;
 use face::{Face, Pose};
 use glam::Vec3;
@@ -81,26 +82,32 @@ pub struct Orbit {
 
 /// The front view's orbit and the renderer's default lighting, as JSON for
 /// the browser viewer, which draws with them.
-pub fn viewer_settings() -> serde_json::Value {
+pub fn viewer_settings() -> ViewerSettings {
     let o = View::Front.orbit();
     let l = render::Lighting::default();
-    let v = |v: Vec3| [v.x, v.y, v.z];
-    serde_json::json!({
-        "camera": {
-            "target": v(o.target),
-            "distance": o.distance,
-            "yaw": o.yaw,
-            "pitch": o.pitch,
-            "fov_y": o.fov_y,
+    let v = |v: Vec3| [v.x, v.y, v.z].map(f64::from);
+    ViewerSettings {
+        camera: CameraJson {
+            target: v(o.target),
+            distance: o.distance.into(),
+            yaw: o.yaw.into(),
+            pitch: o.pitch.into(),
+            fov_y: o.fov_y.into(),
         },
-        "lighting": {
-            "key": {"direction": v(l.key.direction), "color": v(l.key.color)},
-            "fill": {"direction": v(l.fill.direction), "color": v(l.fill.color)},
-            "ambient": v(l.ambient),
-            "specular": l.specular,
-            "shininess": l.shininess,
+        lighting: LightingJson {
+            key: LightJson {
+                direction: v(l.key.direction),
+                color: v(l.key.color),
+            },
+            fill: LightJson {
+                direction: v(l.fill.direction),
+                color: v(l.fill.color),
+            },
+            ambient: v(l.ambient),
+            specular: l.specular.into(),
+            shininess: l.shininess,
         },
-    })
+    }
 }
 
 /// Poses and renders the face; keeps its buffers between frames.

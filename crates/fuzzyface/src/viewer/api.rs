@@ -11,8 +11,7 @@ use axum::response::{IntoResponse, Response};
 use expression::{Emotion, Esv, Expression, Muscle, Timeline, VisemeTrack};
 use face::{vertex_normals, Face, Landmark, Pose};
 use glam::Vec3;
-use serde::{Deserialize, Serialize};
-use serde_json::{Map, Value};
+use serde::Deserialize;
 
 use super::{
     body, body_input, parse_input, query, query_param, AppState, EXAMPLE_TIMELINE, JSON_LIMIT,
@@ -21,7 +20,8 @@ use super::{
 use crate::http::{internal, ApiError};
 use crate::params::{self, Input};
 use crate::scene::draw::{FaceRenderer, View};
-use crate::wire::{EsvJson, Line, PresetJson, Sampled, SampledFrame};
+use crate::wire::viewer::{MeshJson, MuscleJson};
+use crate::wire::{Entries, EsvJson, Line, PresetJson, Sampled, SampledFrame};
 
 /// The displayed ESV and the expression for `felt` (see
 /// [`expression::Performer`]).
@@ -267,21 +267,6 @@ pub(super) async fn api_export(
 
 /// `GET /api/mesh`: the rest mesh, flat arrays, and the camera and lights
 /// the renders use, for the viewer.
-#[derive(Serialize)]
-struct MeshJson<'a> {
-    units: &'static str,
-    axes: &'static str,
-    vertices: usize,
-    positions: Vec<f32>,
-    normals: Vec<f32>,
-    colors: Vec<f32>,
-    indices: Vec<u32>,
-    one_sided: usize,
-    landmarks: Map<String, Value>,
-    camera: &'a Value,
-    lighting: &'a Value,
-}
-
 pub(super) fn mesh_json(face: &Face) -> String {
     let mesh = face.mesh();
     let mut normals = Vec::new();
@@ -297,31 +282,36 @@ pub(super) fn mesh_json(face: &Face) -> String {
         colors: flat(&mesh.colors),
         indices: mesh.triangles.iter().flatten().copied().collect(),
         one_sided: mesh.one_sided,
-        landmarks: Landmark::all()
-            .iter()
-            .map(|l| (l.id().to_string(), Value::from(face.landmark(*l))))
-            .collect(),
-        camera: &settings["camera"],
-        lighting: &settings["lighting"],
+        landmarks: landmarks(face),
+        camera: &settings.camera,
+        lighting: &settings.lighting,
     };
     serde_json::to_string(&json).expect("the mesh serializes")
 }
 
+/// Landmark id -> vertex, in [`Landmark::all`]'s order.
+pub(super) fn landmarks(face: &Face) -> Entries<String, u32> {
+    Entries(
+        Landmark::all()
+            .iter()
+            .map(|l| (l.id().to_string(), face.landmark(*l)))
+            .collect(),
+    )
+}
+
 pub(super) fn muscles_json() -> String {
-    let list: Vec<Value> = Muscle::ALL
+    let list: Vec<MuscleJson> = Muscle::ALL
         .iter()
-        .map(|m| {
-            serde_json::json!({
-                "id": m.id(),
-                "column": m.column(),
-                "number": m.paper_number(),
-                "region": format!("{:?}", m.region()).to_lowercase(),
-                "action_units": m.action_units(),
-                "paired": m.is_paired(),
-            })
+        .map(|m| MuscleJson {
+            id: m.id(),
+            column: m.column(),
+            number: m.paper_number(),
+            region: m.region().id(),
+            action_units: m.action_units(),
+            paired: m.is_paired(),
         })
         .collect();
-    Value::Array(list).to_string()
+    serde_json::to_string(&list).expect("the muscles serialize")
 }
 
 pub(super) async fn api_mesh(State(state): State<Arc<AppState>>) -> Response {

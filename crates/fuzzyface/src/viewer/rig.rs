@@ -23,9 +23,9 @@
 //! bytes, zero padding to a multiple of 4, then the sections the header's
 //! `sections` lists, in order, each `length` elements of `f32` or `u32`.
 
-use face::{Face, Landmark, Pose, Side, MAX_DARKENING, MAX_JAW_DEGREES, MUSCLES};
+use crate::wire::viewer::{RigHeader, Section};
+use face::{Face, Pose, Side, MAX_DARKENING, MAX_JAW_DEGREES, MUSCLES};
 use glam::Vec3;
-use serde_json::{json, Value};
 
 /// Morph targets: one per muscle and side.
 pub const TARGETS: usize = 2 * MUSCLES;
@@ -57,25 +57,22 @@ pub fn rig_bytes(face: &Face) -> Vec<u8> {
     }
     let settings = crate::scene::draw::viewer_settings();
     let pivot = face.jaw_pivot();
-    let header = json!({
-        "units": "cm",
-        "axes": "+x subject's left, +y up, +z toward the viewer",
-        "vertices": mesh.positions.len(),
-        "targets": crate::export::gltf::target_names(),
-        "one_sided": mesh.one_sided,
-        "light_one_sided": mesh.light_one_sided,
-        "jaw_pivot": [pivot.x, pivot.y, pivot.z],
-        "max_jaw_degrees": MAX_JAW_DEGREES,
-        "max_darkening": MAX_DARKENING,
-        "landmarks": Landmark::all()
-            .iter()
-            .map(|l| (l.id().to_string(), Value::from(face.landmark(*l))))
-            .collect::<serde_json::Map<_, _>>(),
-        "camera": settings["camera"],
-        "lighting": settings["lighting"],
-        "sections": sections.index,
-    });
-    let header = header.to_string();
+    let header = RigHeader {
+        units: "cm",
+        axes: "+x subject's left, +y up, +z toward the viewer",
+        vertices: mesh.positions.len(),
+        targets: crate::export::gltf::target_names(),
+        one_sided: mesh.one_sided,
+        light_one_sided: mesh.light_one_sided,
+        jaw_pivot: [pivot.x, pivot.y, pivot.z].map(f64::from),
+        max_jaw_degrees: MAX_JAW_DEGREES.into(),
+        max_darkening: MAX_DARKENING.into(),
+        landmarks: super::api::landmarks(face),
+        camera: &settings.camera,
+        lighting: &settings.lighting,
+        sections: &sections.index,
+    };
+    let header = serde_json::to_string(&header).expect("the rig header serializes");
     let mut out = Vec::with_capacity(8 + header.len() + sections.data.len());
     out.extend_from_slice(&(header.len() as u32).to_le_bytes());
     out.extend_from_slice(header.as_bytes());
@@ -110,14 +107,17 @@ fn vec3s(v: &[Vec3]) -> Vec<f32> {
 
 #[derive(Default)]
 struct Sections {
-    index: Vec<Value>,
+    index: Vec<Section>,
     data: Vec<u8>,
 }
 
 impl Sections {
     fn f32s(&mut self, name: &str, v: Vec<f32>) {
-        self.index
-            .push(json!({"name": name, "type": "f32", "length": v.len()}));
+        self.index.push(Section {
+            name: name.to_string(),
+            kind: "f32",
+            length: v.len(),
+        });
         for x in v {
             self.data.extend_from_slice(&x.to_le_bytes());
         }
@@ -129,8 +129,11 @@ impl Sections {
             self.data.extend_from_slice(&x.to_le_bytes());
         }
         let length = (self.data.len() - start) / 4;
-        self.index
-            .push(json!({"name": name, "type": "u32", "length": length}));
+        self.index.push(Section {
+            name: name.to_string(),
+            kind: "u32",
+            length,
+        });
     }
 }
 
@@ -139,7 +142,8 @@ mod tests {
     //! The rig, read back the way the viewer reads it and applied by the
     //! steps in the module docs, gives the face's own pose bit for bit.
 
-    use super::{pose_weights, rig_bytes, Face, Pose, Value, Vec3, MUSCLES, TARGETS};
+    use super::{pose_weights, rig_bytes, Face, Pose, Vec3, MUSCLES, TARGETS};
+    use serde_json::Value;
     use std::collections::HashMap;
 
     struct Parsed {

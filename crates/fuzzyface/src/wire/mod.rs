@@ -1,8 +1,28 @@
-//! The one JSON format of the CLI (`fmcv --json`, `--jsonl`, `animate
-//! --fmcv-out`) and the server (`/api/fmcv`, `/api/timeline`, the
-//! WebSocket frame header): serde types, written with `serde_json` in the
-//! order the fields are declared. Numbers are `serde_json`'s shortest
-//! round-trip decimals.
+//! Every JSON shape that leaves the program, as serde types written with
+//! `serde_json` in the order the fields are declared. Numbers are
+//! `serde_json`'s shortest round-trip decimals.
+//!
+//! This module: the one format of the CLI (`fmcv --json`, `--jsonl`,
+//! `animate --fmcv-out`) and the server (`/api/fmcv`, `/api/timeline`, the
+//! WebSocket frame header). Beside it: [`gltf`] (the glb's JSON chunk),
+//! [`viewer`] (what the viewer page reads).
+
+pub mod gltf;
+pub mod viewer;
+
+/// Key-value pairs written as a JSON object, in their order.
+#[derive(Debug, Clone, Default)]
+pub struct Entries<K, V>(pub Vec<(K, V)>);
+
+impl<K: Serialize, V: Serialize> Serialize for Entries<K, V> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut m = s.serialize_map(Some(self.0.len()))?;
+        for (k, v) in &self.0 {
+            m.serialize_entry(k, v)?;
+        }
+        m.end()
+    }
+}
 
 use clap::ValueEnum;
 use expression::{Emotion, Esv, Explained, Expression, Fmcv, Muscle, Selection, System};

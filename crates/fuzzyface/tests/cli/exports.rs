@@ -577,7 +577,7 @@ pub(crate) fn three_js_draws_the_glb_as_fuzzyface_renders_it() {
         .args([&glb, &png, &shot])
         .env(
             "FUZZYFACE_VIEW",
-            fuzzyface::scene::draw::viewer_settings().to_string(),
+            serde_json::to_string(&fuzzyface::scene::draw::viewer_settings()).unwrap(),
         )
         .output()
         .expect("run node");

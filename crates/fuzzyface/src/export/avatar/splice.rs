@@ -107,19 +107,25 @@ pub fn set_buffer0(text: &str, key: &str, value: &str) -> Result<String> {
     Ok(format!("{}{value}{}", &text[..vs], &text[ve..]))
 }
 
+/// A buffer of `len` bytes, as JSON.
+fn buffer(len: usize) -> String {
+    crate::wire::gltf::text(&crate::wire::gltf::Buffer { byte_length: len })
+}
+
 /// `buffers[0].byteLength` set to `len`.
 pub fn buffer_length(text: &str, len: usize) -> Result<String> {
     let t = text.as_bytes();
     let open = skip_ws(t, 0);
     let Some((_, start, _)) = members(text, open)?.into_iter().find(|m| m.0 == "buffers") else {
         // No buffers: add one.
-        return append(text, "buffers", &format!(r#"{{"byteLength":{len}}}"#));
+        return append(text, "buffers", &buffer(len));
     };
     let first = skip_ws(t, start + 1);
     if t.get(first) != Some(&b'{') {
         return Ok(format!(
-            "{}{{\"byteLength\":{len}}}{}",
+            "{}{}{}",
             &text[..first],
+            buffer(len),
             &text[first..]
         ));
     }
