@@ -262,13 +262,13 @@ fn export(args: &StudyExportArgs) -> Result<ExitCode> {
     let text = match args.format {
         ExportFormat::Csv => crate::study::csv(&answers),
         ExportFormat::Json => {
-            let v = serde_json::json!({
-                "title": store.title()?,
-                "schema_version": crate::study::store::SCHEMA_VERSION,
-                "items": store.items()?,
-                "sessions": store.sessions()?,
-                "answers": answers,
-            });
+            let v = crate::wire::study::ExportJson {
+                title: store.title()?,
+                schema_version: crate::study::store::SCHEMA_VERSION,
+                items: store.items()?,
+                sessions: store.sessions()?,
+                answers,
+            };
             format!("{}\n", serde_json::to_string_pretty(&v)?)
         }
     };

@@ -197,19 +197,10 @@ fn write_row(out: &mut String, engine: &Engine, form: Form, inputs: &[f64], outp
             }
         }
         Form::Json => {
-            out.push('{');
-            for (k, (name, x)) in names.zip(values).enumerate() {
-                if k > 0 {
-                    out.push(',');
-                }
-                let v = if x.is_finite() {
-                    format!("{x:?}")
-                } else {
-                    "null".into()
-                };
-                let _ = write!(out, "{}:{v}", serde_json::Value::from(name.as_str()));
-            }
-            out.push('}');
+            out.push_str(&crate::wire::fll::row(
+                names.map(String::as_str),
+                values.copied(),
+            ));
         }
     }
     out.push('\n');

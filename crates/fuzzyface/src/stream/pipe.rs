@@ -26,7 +26,7 @@ pub fn run(system: &System, rules: Option<&DisplayRules>, output: Outputs) -> Re
     // Without display rules and for the FMCV alone, the common line takes
     // the allocation-free reader and writer (commands::jsonl).
     let fast = rules.is_none() && output == Outputs::Fmcv;
-    let mut writer = crate::stream::jsonl::FmcvWriter::default();
+    let mut writer = crate::wire::jsonl::FmcvWriter::default();
     loop {
         // The fast path reads a whole line in the input buffer in place.
         if fast && n > 0 {

@@ -4,6 +4,7 @@
 //! ([`store`]) and summarised as the paper's Table 4 ([`report`], drawn
 //! by [`plot`]).
 
+pub mod answer;
 pub mod file;
 pub mod plot;
 pub mod report;
@@ -13,7 +14,8 @@ pub mod store;
 use std::collections::HashMap;
 use std::fmt::Write as _;
 
-use serde_json::{json, Map, Value};
+use crate::wire::study::{ItemResults, ResultsJson};
+use crate::wire::Entries;
 
 pub use file::{Item, Stimulus, Study, PAPER_STUDY};
 use store::{Answer, Session};
@@ -122,33 +124,46 @@ pub fn complete_sessions(items: usize, answers: &[Answer]) -> usize {
     per_session.values().filter(|&&n| n == items).count()
 }
 
-/// `{"participants", "complete", "items": {ID: {"intended", "answers": {OPTION: COUNT}}}}`.
-pub fn results_json(study: &Study, sessions: &[Session], answers: &[Answer]) -> Value {
+/// `{"participants", "complete", "answers", "items": {ID: {"intended",
+/// "options", "answers": {OPTION: COUNT}}}}`.
+pub fn results_json<'a>(
+    study: &'a Study,
+    sessions: &[Session],
+    answers: &[Answer],
+) -> ResultsJson<'a> {
     let mut counted: HashMap<(&str, &str), usize> = HashMap::new();
     for a in answers {
         *counted.entry((&a.item, &a.answer)).or_default() += 1;
     }
-    let mut items = Map::new();
-    for item in &study.items {
-        let mut counts = Map::new();
-        for o in &item.options {
-            let n = counted
-                .get(&(item.id.as_str(), o.as_str()))
-                .copied()
-                .unwrap_or(0);
-            counts.insert(o.clone(), json!(n));
-        }
-        items.insert(
-            item.id.clone(),
-            json!({"intended": item.intended, "options": item.options, "answers": counts}),
-        );
+    let items = study
+        .items
+        .iter()
+        .map(|item| {
+            let counts = item
+                .options
+                .iter()
+                .map(|o| {
+                    let n = counted
+                        .get(&(item.id.as_str(), o.as_str()))
+                        .copied()
+                        .unwrap_or(0);
+                    (o.as_str(), n)
+                })
+                .collect();
+            let results = ItemResults {
+                intended: &item.intended,
+                options: &item.options,
+                answers: Entries(counts),
+            };
+            (item.id.as_str(), results)
+        })
+        .collect();
+    ResultsJson {
+        participants: sessions.len(),
+        complete: complete_sessions(study.items.len(), answers),
+        answers: answers.len(),
+        items: Entries(items),
     }
-    json!({
-        "participants": sessions.len(),
-        "complete": complete_sessions(study.items.len(), answers),
-        "answers": answers.len(),
-        "items": items,
-    })
 }
 
 #[cfg(test)]

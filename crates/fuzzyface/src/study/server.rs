@@ -23,6 +23,8 @@ use std::collections::HashMap;
 use std::net::SocketAddr;
 use std::sync::{Arc, Mutex};
 
+use crate::wire::study::{GivenAnswer, SessionItem, SessionJson, StoredJson, StudyInfo};
+use crate::wire::Entries;
 use axum::body::Bytes;
 use axum::extract::rejection::BytesRejection;
 use axum::extract::{DefaultBodyLimit, Path as UrlPath, Query, State};
@@ -30,7 +32,6 @@ use axum::http::{header, HeaderMap, HeaderValue, StatusCode};
 use axum::response::{IntoResponse, Response};
 use axum::routing::{get, post};
 use axum::{Extension, Router};
-use serde_json::{json, Map, Value};
 
 use crate::http::guard::Limits;
 use crate::http::{
@@ -41,8 +42,6 @@ use crate::study::{order_for, random_id, Study};
 
 /// Largest answer body (a comment of a few thousand characters fits).
 const ANSWER_LIMIT: usize = 16 * 1024;
-/// Longest free-text comment, in characters.
-pub const MAX_COMMENT: usize = 2000;
 
 const PAGE: &str = include_str!("study.html");
 const RESULTS_PAGE: &str = include_str!("study-results.html");
@@ -80,49 +79,57 @@ async fn with_store<T: Send + 'static>(
 
 async fn info(State(state): State<Arc<StudyState>>) -> Response {
     let s = &state.study;
-    axum::Json(json!({
-        "title": s.title,
-        "instructions": s.instructions,
-        "consent": s.consent,
-        "thanks": s.thanks,
-        "items": s.items.len(),
-        "allow_changes": s.allow_changes,
-        "rating": s.rating,
-        "comment": s.comment,
-    }))
+    axum::Json(StudyInfo {
+        title: &s.title,
+        instructions: &s.instructions,
+        consent: &s.consent,
+        thanks: &s.thanks,
+        items: s.items.len(),
+        allow_changes: s.allow_changes,
+        rating: s.rating,
+        comment: s.comment,
+    })
     .into_response()
 }
 
-fn session_json(state: &StudyState, session: &Session, answers: &[Answer]) -> Value {
-    let items: Vec<Value> = session
+fn session_json<'a>(
+    state: &'a StudyState,
+    session: &'a Session,
+    answers: &'a [Answer],
+) -> SessionJson<'a> {
+    let items = session
         .order
         .iter()
         .filter_map(|id| state.study.items.iter().find(|i| &i.id == id))
-        .map(|i| {
-            json!({
-                "id": i.id,
-                "image": format!("/api/study/images/{}.png", i.id),
-                "question": i.question,
-                "options": i.options,
-            })
+        .map(|i| SessionItem {
+            id: &i.id,
+            image: format!("/api/study/images/{}.png", i.id),
+            question: &i.question,
+            options: &i.options,
         })
         .collect();
-    let mut given = Map::new();
+    // One entry per item: a later answer to an item replaces the earlier.
+    let mut given: Vec<(&str, GivenAnswer)> = Vec::new();
     for a in answers {
-        given.insert(
-            a.item.clone(),
-            json!({"answer": a.answer, "rating": a.rating, "comment": a.comment}),
-        );
+        let g = GivenAnswer {
+            answer: &a.answer,
+            rating: a.rating,
+            comment: a.comment.as_deref(),
+        };
+        match given.iter_mut().find(|(k, _)| *k == a.item) {
+            Some(e) => e.1 = g,
+            None => given.push((&a.item, g)),
+        }
     }
-    json!({
-        "session": session.id,
-        "number": session.number,
-        "items": items,
-        "answers": given,
-        "allow_changes": state.study.allow_changes,
-        "rating": state.study.rating,
-        "comment": state.study.comment,
-    })
+    SessionJson {
+        session: &session.id,
+        number: session.number,
+        items,
+        answers: Entries(given),
+        allow_changes: state.study.allow_changes,
+        rating: state.study.rating,
+        comment: state.study.comment,
+    }
 }
 
 async fn new_session(State(state): State<Arc<StudyState>>) -> Result<Response, ApiError> {
@@ -164,132 +171,15 @@ async fn get_session(
 }
 
 /// A required string field.
-fn text_field<'a>(m: &'a Map<String, Value>, name: &str) -> Result<&'a str, ApiError> {
-    match m.get(name) {
-        Some(Value::String(s)) => Ok(s),
-        Some(other) => Err(ApiError::bad(
-            format!("field `{name}`: expected a string, found {other}"),
-            Some(name),
-        )),
-        None => Err(ApiError::bad(
-            format!("field `{name}` is missing"),
-            Some(name),
-        )),
-    }
-}
-
 async fn answer(
     State(state): State<Arc<StudyState>>,
     b: Result<Bytes, BytesRejection>,
 ) -> Result<Response, ApiError> {
     let b = body(b, ANSWER_LIMIT)?;
-    let v = crate::params::json(&b)?;
-    let Value::Object(m) = v else {
-        return Err(ApiError::bad(
-            "expected a JSON object {\"session\", \"item\", \"answer\"}",
-            None,
-        ));
-    };
-    const FIELDS: [&str; 6] = ["session", "item", "answer", "rating", "comment", "shown_ms"];
-    if let Some(k) = m.keys().find(|k| !FIELDS.contains(&k.as_str())) {
-        return Err(ApiError::bad(
-            format!("unknown field `{k}`; expected {}", FIELDS.join(", ")),
-            Some(k),
-        ));
-    }
-    let session = text_field(&m, "session")?.to_string();
-    let item_id = text_field(&m, "item")?;
-    let study = &state.study;
-    let Some(item) = study.items.iter().find(|i| i.id == item_id) else {
-        return Err(ApiError::bad(
-            format!("no item `{item_id}` in this study"),
-            Some("item"),
-        ));
-    };
-    let given = text_field(&m, "answer")?;
-    if !item.options.iter().any(|o| o == given) {
-        return Err(ApiError::bad(
-            format!(
-                "`{given}` is not an option of item `{}`; expected one of: {}",
-                item.id,
-                item.options.join(", ")
-            ),
-            Some("answer"),
-        ));
-    }
-    let rating = match m.get("rating") {
-        None | Some(Value::Null) => None,
-        Some(_) if !study.rating => {
-            return Err(ApiError::bad(
-                "field `rating`: this study does not ask for a rating",
-                Some("rating"),
-            ))
-        }
-        Some(v) => match v.as_u64() {
-            Some(r @ 1..=7) => Some(r as u8),
-            _ => {
-                return Err(ApiError::bad(
-                    format!("field `rating`: expected a whole number from 1 to 7, found {v}"),
-                    Some("rating"),
-                ))
-            }
-        },
-    };
-    if study.rating && rating.is_none() {
-        return Err(ApiError::bad(
-            "field `rating` is missing: this study asks for an intensity rating from 1 to 7",
-            Some("rating"),
-        ));
-    }
-    let comment = match m.get("comment") {
-        None | Some(Value::Null) => None,
-        Some(_) if !study.comment => {
-            return Err(ApiError::bad(
-                "field `comment`: this study does not take comments",
-                Some("comment"),
-            ))
-        }
-        Some(Value::String(s)) if s.chars().count() <= MAX_COMMENT => {
-            Some(s.trim().to_string()).filter(|s| !s.is_empty())
-        }
-        Some(Value::String(_)) => {
-            return Err(ApiError::bad(
-                format!("field `comment`: longer than {MAX_COMMENT} characters"),
-                Some("comment"),
-            ))
-        }
-        Some(other) => {
-            return Err(ApiError::bad(
-                format!("field `comment`: expected a string, found {other}"),
-                Some("comment"),
-            ))
-        }
-    };
-    let shown_for = match m.get("shown_ms") {
-        None | Some(Value::Null) => None,
-        Some(v) => match v.as_f64() {
-            Some(ms) if ms.is_finite() && (0.0..=86_400_000.0).contains(&ms) => Some(ms as i64),
-            _ => {
-                return Err(ApiError::bad(
-                    format!(
-                        "field `shown_ms`: expected the milliseconds the face was shown, 0 to 86400000, found {v}"
-                    ),
-                    Some("shown_ms"),
-                ))
-            }
-        },
-    };
-    let answered_ms = now_ms();
-    let a = Answer {
-        session: session.clone(),
-        item: item.id.clone(),
-        answer: given.to_string(),
-        rating,
-        comment,
-        shown_ms: shown_for.map(|d| answered_ms - d),
-        answered_ms,
-    };
-    let allow = study.allow_changes;
+    let given = super::answer::parse(&b)?;
+    let a = super::answer::check(given, &state.study, now_ms())?;
+    let (session, item) = (a.session.clone(), a.item.clone());
+    let allow = state.study.allow_changes;
     let outcome = with_store(&state, move |store| {
         if store.session(&a.session)?.is_none() {
             return Ok(None);
@@ -304,18 +194,17 @@ async fn answer(
         )),
         Some(Stored::Locked) => Err(conflict(
             format!(
-                "item `{}` already has another answer from this session, and this study does not allow changes",
-                item.id
+                "item `{item}` already has another answer from this session, and this study does not allow changes"
             ),
             "answer",
         )),
-        Some(s) => Ok(axum::Json(json!({
-            "stored": match s {
+        Some(s) => Ok(axum::Json(StoredJson {
+            stored: match s {
                 Stored::New => "new",
                 Stored::Same => "unchanged",
                 _ => "changed",
-            }
-        }))
+            },
+        })
         .into_response()),
     }
 }

@@ -5,9 +5,13 @@
 //! This module: the one format of the CLI (`fmcv --json`, `--jsonl`,
 //! `animate --fmcv-out`) and the server (`/api/fmcv`, `/api/timeline`, the
 //! WebSocket frame header). Beside it: [`gltf`] (the glb's JSON chunk),
-//! [`viewer`] (what the viewer page reads).
+//! [`viewer`] (what the viewer page reads), [`study`] (the study server and
+//! its export).
 
+pub mod fll;
 pub mod gltf;
+pub mod jsonl;
+pub mod study;
 pub mod viewer;
 
 /// Key-value pairs written as a JSON object, in their order.
