@@ -28,18 +28,12 @@ const FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-backgro
 function fail(msg) { throw new Error(msg); }
 
 // The paper's Table 4 (percent; rows recognised, columns intended) and the
-// Figure 7 answers: the facts the answers must reproduce.
-const LABELS = ["neutral", "sadness", "happiness", "anger", "fear", "disgust", "surprise"];
-const TABLE4 = [
-  [95, 0, 0, 0, 0, 0, 5],
-  [0, 75, 0, 15, 5, 5, 0],
-  [0, 0, 100, 0, 0, 0, 0],
-  [5, 5, 0, 70, 10, 10, 0],
-  [0, 15, 0, 0, 80, 0, 5],
-  [0, 5, 0, 10, 5, 75, 5],
-  [0, 0, 0, 5, 0, 10, 85],
-];
-const FIG7 = { "anger and disgust": 11, "sadness only": 3, "disgust only": 1, "anger only": 5 };
+// Figure 7 answers: the facts the answers must reproduce, from the one
+// place the code keeps them (`fuzzyface study table4 --json`).
+const paper = JSON.parse(execFileSync(bin, ["study", "table4", "--json"], { encoding: "utf8" }));
+const LABELS = paper.labels;
+const TABLE4 = paper.table4;
+const FIG7 = Object.fromEntries(paper.figure7.filter(([, n]) => n > 0));
 
 // answers[item][p]: participant p's answer to item (20 per item).
 const answers = {};

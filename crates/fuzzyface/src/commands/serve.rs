@@ -18,7 +18,7 @@ pub struct ServeArgs {
     /// Also accept requests from pages at this origin (e.g.
     /// http://studio.local:8080), and its host name; repeatable. Pages on
     /// this machine (localhost, 127.0.0.1) are always accepted.
-    #[arg(long, value_name = "ORIGIN", value_parser = parse_origin)]
+    #[arg(long, value_name = "ORIGIN", value_parser = crate::params::origin)]
     pub allow_origin: Vec<String>,
     /// Require this token on every /api and /ws request
     /// (`Authorization: Bearer TOKEN` or `?token=TOKEN`; the viewer passes
@@ -31,35 +31,8 @@ pub struct ServeArgs {
     pub display: DisplayArgs,
 }
 
-/// `--allow-origin`: `http(s)://host[:port]`, no path.
-pub fn parse_origin(s: &str) -> Result<String, String> {
-    let rest = s
-        .strip_prefix("http://")
-        .or_else(|| s.strip_prefix("https://"))
-        .ok_or_else(|| {
-            format!("expected an origin such as http://studio.local:8080, found `{s}`")
-        })?;
-    let rest = rest.strip_suffix('/').unwrap_or(rest);
-    if rest.is_empty() || rest.contains('/') {
-        return Err(format!(
-            "expected an origin (scheme, host and port, no path) such as http://studio.local:8080, found `{s}`"
-        ));
-    }
-    Ok(s.trim_end_matches('/').to_string())
-}
-
-/// Whether `host` is a loopback name or address.
-fn is_loopback(host: &str) -> bool {
-    host.eq_ignore_ascii_case("localhost")
-        || host
-            .trim_start_matches('[')
-            .trim_end_matches(']')
-            .parse::<std::net::IpAddr>()
-            .is_ok_and(|ip| ip.is_loopback())
-}
-
 pub fn serve(args: &ServeArgs) -> Result<ExitCode> {
-    if !is_loopback(&args.host) {
+    if !crate::http::host::is_loopback(&args.host) {
         if args.allow_origin.is_empty() && args.token.is_none() {
             anyhow::bail!(
                 "--host {}: other machines could reach the server, and with it any web page they open; pass --token TOKEN (and open http://HOST:PORT/?token=TOKEN) or --allow-origin http://HOST:PORT for the pages that may call it",

@@ -29,6 +29,16 @@ pub enum StudyCommand {
     Report(StudyReportArgs),
     /// Write every answer as CSV or JSON (works while a server runs).
     Export(StudyExportArgs),
+    /// Print the paper's own results: Table 4 (percent, recognised down,
+    /// intended across) and the Figure 7 blend's answers, as text or JSON.
+    Table4(StudyTable4Args),
+}
+
+#[derive(Args)]
+pub struct StudyTable4Args {
+    /// One JSON object `{"labels", "table4", "figure7"}` instead of text.
+    #[arg(long)]
+    pub json: bool,
 }
 
 #[derive(Args)]
@@ -58,7 +68,7 @@ pub struct StudyServeArgs {
     pub port: u16,
     /// Let the holder of this token read the results from any machine
     /// (`Authorization: Bearer TOKEN`); without it, only this machine can.
-    #[arg(long, value_name = "TOKEN", value_parser = parse_token)]
+    #[arg(long, value_name = "TOKEN", value_parser = crate::params::admin_token)]
     pub admin_token: Option<String>,
 }
 
@@ -90,21 +100,13 @@ pub struct StudyExportArgs {
     pub out: Option<PathBuf>,
 }
 
-fn parse_token(s: &str) -> Result<String, String> {
-    if s.len() < 8 || !s.chars().all(|c| c.is_ascii_graphic()) {
-        return Err(format!(
-            "expected at least 8 printable ASCII characters without spaces, found `{s}`"
-        ));
-    }
-    Ok(s.to_string())
-}
-
 pub fn study(cmd: &StudyCommand) -> Result<ExitCode> {
     match cmd {
         StudyCommand::Init(a) => init(a),
         StudyCommand::Serve(a) => serve(a),
         StudyCommand::Report(a) => report(a),
         StudyCommand::Export(a) => export(a),
+        StudyCommand::Table4(a) => table4(a),
     }
 }
 
@@ -279,5 +281,31 @@ fn export(args: &StudyExportArgs) -> Result<ExitCode> {
         }
         None => crate::io::stdout::print(&text)?,
     }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn table4(args: &StudyTable4Args) -> Result<ExitCode> {
+    let t = crate::wire::study::PaperResults::new();
+    if args.json {
+        crate::outln!("{}", crate::wire::text(&t))?;
+        return Ok(ExitCode::SUCCESS);
+    }
+    let mut s = format!("{:<12}", "recognised");
+    for l in t.labels {
+        s.push_str(&format!("{l:>10}"));
+    }
+    s.push('\n');
+    for (label, row) in t.labels.iter().zip(t.table4) {
+        s.push_str(&format!("{label:<12}"));
+        for v in row {
+            s.push_str(&format!("{:>9}%", v));
+        }
+        s.push('\n');
+    }
+    s.push_str("\nanger+disgust (Figure 7), of 20 people:\n");
+    for (answer, n) in t.figure7 {
+        s.push_str(&format!("  {n:>2}  {answer}\n"));
+    }
+    crate::io::stdout::print(&s)?;
     Ok(ExitCode::SUCCESS)
 }

@@ -22,8 +22,9 @@ use anyhow::{bail, Context, Result};
 use serde_json::Value;
 
 use crate::wire::gltf::{
-    f32_number, text, AddedAccessor, Animation, BufferView, Channel, ChannelTarget, Sampler,
+    f32_number, AddedAccessor, Animation, BufferView, Channel, ChannelTarget, Sampler,
 };
+use crate::wire::text;
 
 /// Where an avatar's buffer 0 lives.
 #[derive(Debug, Clone, PartialEq)]

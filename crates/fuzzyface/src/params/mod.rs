@@ -484,3 +484,33 @@ pub fn fll_defuzz(s: &str) -> Result<Defuzzifier, ParamError> {
     }
     fuzzy::parse_defuzzifier(s).map_err(bad)
 }
+
+/// `--allow-origin`: `http(s)://host[:port]`, no path; a trailing `/` is
+/// dropped.
+pub fn origin(s: &str) -> Result<String, ParamError> {
+    let rest = s
+        .strip_prefix("http://")
+        .or_else(|| s.strip_prefix("https://"))
+        .ok_or_else(|| {
+            bad(format!(
+                "expected an origin such as http://studio.local:8080, found `{s}`"
+            ))
+        })?;
+    let rest = rest.strip_suffix('/').unwrap_or(rest);
+    if rest.is_empty() || rest.contains('/') {
+        return Err(bad(format!(
+            "expected an origin (scheme, host and port, no path) such as http://studio.local:8080, found `{s}`"
+        )));
+    }
+    Ok(s.trim_end_matches('/').to_string())
+}
+
+/// `study serve --admin-token`: at least 8 printable ASCII characters.
+pub fn admin_token(s: &str) -> Result<String, ParamError> {
+    if s.len() < 8 || !s.chars().all(|c| c.is_ascii_graphic()) {
+        return Err(bad(format!(
+            "expected at least 8 printable ASCII characters without spaces, found `{s}`"
+        )));
+    }
+    Ok(s.to_string())
+}

@@ -245,11 +245,6 @@ pub fn f32_number(x: f32) -> Box<serde_json::value::RawValue> {
     serde_json::value::RawValue::from_string(text).expect("a decimal is a JSON number")
 }
 
-/// Any value as compact JSON text (a string literal, an object).
-pub fn text(v: &impl Serialize) -> String {
-    serde_json::to_string(v).expect("the value serializes")
-}
-
 /// `f32`s as the `f64`s they are.
 pub fn wide<const N: usize>(v: [f32; N]) -> [f64; N] {
     v.map(f64::from)

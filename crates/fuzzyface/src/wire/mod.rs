@@ -14,6 +14,11 @@ pub mod jsonl;
 pub mod study;
 pub mod viewer;
 
+/// Any value as compact JSON text (a string literal, an object).
+pub fn text(v: &impl Serialize) -> String {
+    serde_json::to_string(v).expect("the value serializes")
+}
+
 /// Key-value pairs written as a JSON object, in their order.
 #[derive(Debug, Clone, Default)]
 pub struct Entries<K, V>(pub Vec<(K, V)>);

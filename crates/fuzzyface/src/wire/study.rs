@@ -102,3 +102,31 @@ pub struct AnswerBody {
 
 /// The fields an answer may have.
 pub const ANSWER_FIELDS: [&str; 6] = ["session", "item", "answer", "rating", "comment", "shown_ms"];
+
+/// `study table4 --json`: the paper's own results, the one source the
+/// scripts and the browser test read them from.
+#[derive(Serialize)]
+pub struct PaperResults {
+    /// The seven expressions, in the table's order.
+    pub labels: [&'static str; 7],
+    /// Percent, `table4[recognised][intended]` (5% is one of 20 people).
+    pub table4: [[u32; 7]; 7],
+    /// The anger + disgust blend's answers and how many chose each.
+    pub figure7: [(&'static str, u32); 7],
+}
+
+impl PaperResults {
+    pub fn new() -> PaperResults {
+        PaperResults {
+            labels: crate::paper::TABLE4_LABELS,
+            table4: crate::paper::TABLE4,
+            figure7: crate::paper::FIGURE7_ANSWERS,
+        }
+    }
+}
+
+impl Default for PaperResults {
+    fn default() -> Self {
+        PaperResults::new()
+    }
+}

@@ -109,7 +109,7 @@ pub fn set_buffer0(text: &str, key: &str, value: &str) -> Result<String> {
 
 /// A buffer of `len` bytes, as JSON.
 fn buffer(len: usize) -> String {
-    crate::wire::gltf::text(&crate::wire::gltf::Buffer { byte_length: len })
+    crate::wire::text(&crate::wire::gltf::Buffer { byte_length: len })
 }
 
 /// `buffers[0].byteLength` set to `len`.
