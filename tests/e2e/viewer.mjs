@@ -171,7 +171,7 @@ try {
 
   // Speech: the example timeline saying a line; on its open vowel the jaw
   // opens and the mouth looks different from the same moment unspoken.
-  const mouthAt = (t) => page.evaluate((t) => { showAt(t); return [window.viewer.weights[34], window.viewer.mouthPixels()]; }, t);
+  const mouthAt = (t) => page.evaluate((t) => { window.viewer.showAt(t); return [window.viewer.weights[34], window.viewer.mouthPixels()]; }, t);
   const silentFrames = await page.evaluate(() => window.viewer.timeline.frames.map((f) => f.fmcv.jaw));
   await page.fill("#say", "Ah, hello!");
   await page.fill("#say-at", "1");
@@ -216,7 +216,7 @@ try {
   await full.goto(url + "?quality=full");
   await full.waitForFunction(() => window.viewer && window.viewer.ready && window.viewer.frames > 0, null, { timeout: 30000 });
   const compare = (shown, rendered) => full.evaluate(async ([shown, rendered]) => {
-    setEsv(shown);
+    window.viewer.setEsv(shown);
     await new Promise((done) => { const f = window.viewer.frames; const t = setInterval(() => { if (window.viewer.frames > f && window.viewer.idle()) { clearInterval(t); done(); } }, 20); });
     const size = 384, gpu = window.viewer.snapshot(size);
     const r = await fetch(`/api/render?size=${size}&supersample=1`, { method: "POST", headers: { "Content-Type": "application/json" }, body: JSON.stringify(rendered) });

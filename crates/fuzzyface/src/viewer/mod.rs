@@ -34,7 +34,41 @@ use api::{
 };
 use ws::ws;
 
-pub(crate) const PAGE: &str = include_str!("viewer.html");
+pub(crate) const PAGE: &str = include_str!("page/viewer.html");
+/// The page's ES modules (`page/*.js`), served at `/viewer/NAME`.
+const SCRIPTS: [(&str, &str); 8] = [
+    ("main.js", include_str!("page/main.js")),
+    ("state.js", include_str!("page/state.js")),
+    ("api.js", include_str!("page/api.js")),
+    ("shader.js", include_str!("page/shader.js")),
+    ("rig.js", include_str!("page/rig.js")),
+    ("controls.js", include_str!("page/controls.js")),
+    ("explain.js", include_str!("page/explain.js")),
+    ("timeline.js", include_str!("page/timeline.js")),
+];
+
+/// One of the page's modules, never cached (a new binary serves new ones).
+async fn script(
+    axum::extract::Path(name): axum::extract::Path<String>,
+) -> axum::response::Response {
+    use axum::response::IntoResponse;
+    match SCRIPTS.iter().find(|(n, _)| *n == name) {
+        Some((_, text)) => (
+            [
+                (
+                    axum::http::header::CONTENT_TYPE,
+                    "text/javascript; charset=utf-8",
+                ),
+                (axum::http::header::CACHE_CONTROL, "no-store"),
+            ],
+            *text,
+        )
+            .into_response(),
+        None => not_found(format!("/viewer/{name}").parse().expect("a path"))
+            .await
+            .into_response(),
+    }
+}
 pub(crate) const EXAMPLE_TIMELINE: &str = crate::data::TIMELINE;
 
 pub struct AppState {
@@ -114,6 +148,7 @@ fn body_input(b: Result<Bytes, BytesRejection>) -> Result<Input, ApiError> {
 pub fn router(state: Arc<AppState>) -> Router {
     Router::new()
         .route("/", get(page))
+        .route("/viewer/{name}", get(script))
         .route("/favicon.ico", get(|| async { StatusCode::NO_CONTENT }))
         .route("/api/fmcv", post(api_fmcv))
         .route("/api/explain", get(api_explain).post(api_explain))

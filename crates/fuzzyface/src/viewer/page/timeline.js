@@ -1,0 +1,76 @@
+// Timelines: /api/timeline samples the timeline (and its speech) once, with
+// each frame's morph weights; playback then poses the face in the page at
+// the display rate, blending the two frames around the moment, without
+// asking the server again.
+import { $, EMOTIONS, viewer, esv, hooks, showError, TARGETS } from "./state.js";
+import { api } from "./api.js";
+import { pose, draw } from "./rig.js";
+import { setEmotion, showExpression } from "./controls.js";
+
+let timeline = null, playing = false, playStart = 0;
+async function loadTimeline(text) {
+  // Speech: the text to say, else the viewer's viseme track, if any.
+  const say = $("say").value.trim();
+  const spoken = say ? { timeline: text, say, say_at: parseFloat($("say-at").value) || 0 }
+    : visemesText ? { timeline: text, visemes: visemesText } : null;
+  const body = spoken ? JSON.stringify(spoken) : text;
+  const ctype = spoken ? "application/json" : "application/toml";
+  const r = await api("/api/timeline?fps=25", { method: "POST", body, headers: { "Content-Type": ctype } });
+  const parsed = await r.json();
+  if (!r.ok) { showError(parsed.error); return; }
+  showError("");
+  timelineText = text;
+  timeline = parsed; viewer.timeline = parsed;
+  for (const f of parsed.frames) { f.w = Float32Array.from(f.weights); f.s = Float32Array.from(f.wrinkles); }
+  $("scrubber").max = parsed.frames.length - 1; $("scrubber").value = 0;
+  $("scrubber").disabled = false; $("play").disabled = false; showAt(0);
+}
+let timelineText = null, visemesText = null, shownFrame = -1;
+const blendW = new Float32Array(TARGETS + 1), blendS = new Float32Array(TARGETS);
+/** Shows the timeline at `t` seconds: the face blended between frames, the
+ * controls at the nearer frame. */
+function showAt(t) {
+  const frames = timeline.frames, x = Math.min(Math.max(t * timeline.fps, 0), frames.length - 1);
+  const k = Math.floor(x), a = x - k, f0 = frames[k], f1 = frames[Math.min(k + 1, frames.length - 1)];
+  for (let i = 0; i <= TARGETS; i++) blendW[i] = f0.w[i] + (f1.w[i] - f0.w[i]) * a;
+  for (let i = 0; i < TARGETS; i++) blendS[i] = f0.s[i] + (f1.s[i] - f0.s[i]) * a;
+  const near = a < 0.5 ? k : Math.min(k + 1, frames.length - 1);
+  if (near !== shownFrame) {
+    shownFrame = near;
+    const f = frames[near];
+    $("scrubber").value = near; $("time").textContent = f.time.toFixed(2) + " s";
+    for (const e of EMOTIONS) { esv[e] = f.esv[e]; setEmotion[e](esv[e]); }
+    showExpression(f.mode, f.emotions, f.fmcv);
+    $("speech").textContent = f.speech > 0 ? `speaking (${f.speech.toFixed(2)})` : "";
+    viewer.header = { mode: f.mode, emotions: f.emotions, fmcv: f.fmcv, speech: f.speech };
+    hooks.refreshExplain();
+  }
+  pose(blendW, blendS); draw(); viewer.frames++;
+}
+const stop = hooks.stop = () => { playing = false; $("play").textContent = "Play"; }
+function tick(now) {
+  if (!playing) return;
+  // A frame's timestamp can precede the click that started playback.
+  const t = Math.max(0, (now - playStart) / 1000);
+  if (t >= timeline.duration) { showAt(timeline.duration); stop(); return; }
+  showAt(t); requestAnimationFrame(tick);
+}
+$("play").addEventListener("click", () => {
+  if (playing) { stop(); return; }
+  playing = true; $("play").textContent = "Pause";
+  let k = +$("scrubber").value; if (k >= timeline.frames.length - 1) k = 0;
+  playStart = performance.now() - k / timeline.fps * 1000; requestAnimationFrame(tick);
+});
+$("scrubber").addEventListener("input", (e) => { stop(); showAt(+e.target.value / timeline.fps); });
+$("timeline-example").addEventListener("click", async () => loadTimeline(await (await api("/api/examples/timeline")).text()));
+$("timeline-file").addEventListener("change", async (e) => { if (e.target.files[0]) loadTimeline(await e.target.files[0].text()); });
+$("visemes-file").addEventListener("change", async (e) => {
+  visemesText = e.target.files[0] ? await e.target.files[0].text() : null;
+  loadTimeline(timelineText || await (await api("/api/examples/timeline")).text());
+});
+$("say-apply").addEventListener("click", async () => {
+  loadTimeline(timelineText || await (await api("/api/examples/timeline")).text());
+});
+
+/** For tests: show the loaded timeline at `t` seconds. */
+viewer.showAt = showAt;
