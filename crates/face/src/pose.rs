@@ -3,7 +3,9 @@
 use model::{brow_lowerer_gain, Fmcv, Muscle};
 
 use crate::mesh::Side;
-use crate::rig::MUSCLES;
+
+/// The 17 muscles of Table 1 (the jaw is separate).
+pub const MUSCLES: usize = model::FACIAL_MUSCLES;
 
 /// A pose of the face: the contraction of each muscle on each side, and
 /// the jaw. Values are clamped to `[0, 1]` when applied. (A pose, not an

@@ -14,8 +14,7 @@ use crate::landmarks::{find_landmarks, Landmark};
 use crate::mesh::{build, Layout, Mesh, Side};
 use crate::wrinkles::{darkening, MAX_DARKENING};
 
-/// The 17 muscles of Table 1 (the jaw is separate).
-pub const MUSCLES: usize = model::FACIAL_MUSCLES;
+pub use crate::pose::MUSCLES;
 
 /// No vertex moves farther than this from rest, in cm, for any pose
 /// in `[0, 1]`. [`Face::displacement_bound`] computes the bound from the

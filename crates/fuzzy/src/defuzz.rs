@@ -20,6 +20,7 @@
 //! fuzzylite 7 and pyfuzzylite 8 do, so that an exported engine gives the
 //! same numbers there.
 
+mod area;
 mod clip;
 mod midpoint;
 mod overlap;

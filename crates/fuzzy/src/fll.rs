@@ -10,6 +10,7 @@ use std::fmt::Write as _;
 use crate::formula::Formula;
 use crate::rule::{Rule, SNorm, TNorm};
 use crate::term::{Shape, Term};
+use crate::text::{number, number_at, words};
 use crate::variable::{InputVariable, OutputVariable};
 use crate::{Defuzzifier, Engine, Integration, ParseError};
 
@@ -96,15 +97,6 @@ fn one_line(s: &str) -> String {
     s.split_whitespace().collect::<Vec<_>>().join(" ")
 }
 
-/// A number as FLL writes it: shortest round trip, `nan`, `inf`, `-inf`.
-pub(crate) fn number(x: f64) -> String {
-    if x.is_nan() {
-        "nan".into()
-    } else {
-        format!("{x:?}")
-    }
-}
-
 fn term_text(t: &Term) -> String {
     if t.height == 1.0 {
         format!("{} {}", t.name, t.shape)
@@ -133,23 +125,6 @@ pub fn defuzzifier_text(d: Defuzzifier) -> String {
         Defuzzifier::WeightedAverage(w) => weighted("WeightedAverage", w),
         Defuzzifier::WeightedSum(w) => weighted("WeightedSum", w),
     }
-}
-
-pub(crate) fn number_at(s: &str, col: usize, line: usize) -> Result<f64, ParseError> {
-    s.parse::<f64>()
-        .map_err(|_| ParseError::new(line, col, format!("expected a number, found `{s}`")))
-}
-
-pub(crate) fn numbers(s: &str, col: usize, line: usize) -> Result<Vec<f64>, ParseError> {
-    words(s)
-        .map(|(off, w)| number_at(w, col + off, line))
-        .collect()
-}
-
-/// Whitespace-separated words with their byte offsets.
-pub(crate) fn words(s: &str) -> impl Iterator<Item = (usize, &str)> {
-    s.split_whitespace()
-        .map(move |w| (w.as_ptr() as usize - s.as_ptr() as usize, w))
 }
 
 /// The term types with a fixed number of parameters (before the optional

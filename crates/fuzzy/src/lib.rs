@@ -80,6 +80,7 @@ mod formula;
 mod norm;
 mod rule;
 mod term;
+mod text;
 mod variable;
 
 pub use defuzz::{

@@ -206,7 +206,7 @@ impl Activation {
 impl fmt::Display for Activation {
     /// The FLL form: `General`, `First 2 0.5`, `Threshold > 0.1`.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let n = crate::fll::number;
+        let n = crate::text::number;
         match *self {
             Activation::First { rules, threshold } | Activation::Last { rules, threshold } => {
                 write!(f, "{} {rules} {}", self.fll_name(), n(threshold))

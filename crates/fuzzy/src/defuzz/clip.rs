@@ -17,7 +17,7 @@
 //! `s = w / (y0 - y1)`): `A = w y1 + w u - s u²/2`, `M = y1 K + K u - x1 s
 //! u²/2 + s² u³/6`. Summed per interval and expanded in `α`, the area is a
 //! quadratic and the moment a cubic. The same integral as the piecewise
-//! sum of [`super::overlap`], to rounding.
+//! sum of [`super::area`], to rounding.
 
 /// Coefficients of `A` (degree 2) and `M` (degree 3) in `α` on one
 /// interval of levels.
@@ -93,7 +93,7 @@ impl Clip {
         Clip {
             levels,
             polys,
-            full: super::overlap::clipped(p, f64::INFINITY),
+            full: super::area::clipped(p, f64::INFINITY),
         }
     }
 
@@ -113,7 +113,7 @@ impl Clip {
 
 #[cfg(test)]
 mod tests {
-    use super::super::overlap::clipped;
+    use super::super::area::clipped;
     use super::*;
 
     #[test]

@@ -5,10 +5,9 @@
 //! a NaN default, operators are `none`; unlike fuzzylite, a missing
 //! `activation` is General and a missing `defuzzifier` is `Centroid 1000`.
 
-use super::{
-    new_input, new_output, number_at, numbers, parse_defuzzifier, parse_term, EXACT_MARKER,
-};
+use super::{new_input, new_output, parse_defuzzifier, parse_term, EXACT_MARKER};
 use crate::rule::{Activation, Comparator, RuleBlock, SNorm, TNorm};
+use crate::text::{number_at, numbers};
 use crate::variable::{InputVariable, OutputVariable};
 use crate::{Defuzzifier, Engine, Integration, ParseError};
 

@@ -493,7 +493,7 @@ impl fmt::Display for Shape {
             return write!(f, " {formula}");
         }
         for p in self.parameters() {
-            write!(f, " {}", crate::fll::number(p))?;
+            write!(f, " {}", crate::text::number(p))?;
         }
         Ok(())
     }
