@@ -168,6 +168,9 @@ pub(crate) struct Fuzzy<'a> {
     /// The terms at the sampled defuzzifier's midpoints, when they depend
     /// on `x` alone (see [`table`]).
     pub table: Option<&'a SampleTable>,
+    /// Whether a sampled centroid of piecewise-linear terms may be summed
+    /// in closed form (see [`crate::Paths`]).
+    pub closed_form: bool,
 }
 
 impl Fuzzy<'_> {
@@ -201,7 +204,10 @@ pub(crate) fn defuzzify(d: Defuzzifier, f: &Fuzzy, s: &mut DefuzzScratch) -> f64
         // per piece in closed form; where a sample falls exactly on a knot
         // (the set may jump there) it is sampled point by point instead.
         Defuzzifier::Centroid(Integration::Sampled(n))
-            if f.piecewise_linear && f.exact_implication() && !sample_on_knot(f, n) =>
+            if f.closed_form
+                && f.piecewise_linear
+                && f.exact_implication()
+                && !sample_on_knot(f, n) =>
         {
             let dx = (f.max - f.min) / n as f64;
             let mut sums = MidpointSums {

@@ -55,6 +55,50 @@ pub struct Engine {
     tolerance: f64,
     compiled: fast::Compiled,
     general: Option<general::Plan>,
+    paths: Paths,
+}
+
+/// Which of its evaluation paths an engine may take (see the module
+/// docs); by default all, each where it applies. Every combination gives
+/// the same numbers, to rounding: the test `every_path_gives_the_same_numbers`
+/// holds them to that on every FLL the suite reads.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Paths {
+    /// The fast Mamdani path, for the engines of its form.
+    pub fast: bool,
+    /// The flat loop of weighted engines.
+    pub flat: bool,
+    /// The exact centroid's precomputed pairwise overlaps.
+    pub overlaps: bool,
+    /// Sampled centroids of piecewise-linear sets summed in closed form.
+    pub closed_form: bool,
+    /// The terms tabulated at the sampled defuzzifiers' points.
+    pub tables: bool,
+}
+
+impl Paths {
+    /// Every path where it applies (the default).
+    pub const ALL: Paths = Paths {
+        fast: true,
+        flat: true,
+        overlaps: true,
+        closed_form: true,
+        tables: true,
+    };
+    /// The general path alone: no shortcut at all.
+    pub const NONE: Paths = Paths {
+        fast: false,
+        flat: false,
+        overlaps: false,
+        closed_form: false,
+        tables: false,
+    };
+}
+
+impl Default for Paths {
+    fn default() -> Paths {
+        Paths::ALL
+    }
 }
 
 /// The operators of a rule block.
@@ -114,6 +158,7 @@ impl Engine {
             tolerance: 0.0,
             compiled: fast::Compiled::default(),
             general: None,
+            paths: Paths::ALL,
         };
         engine.resolve_functions()?;
         engine.validate()?;
@@ -173,6 +218,20 @@ impl Engine {
             disjunction: b.disjunction.unwrap_or(d.disjunction),
             implication: b.implication.unwrap_or(d.implication),
         })
+    }
+
+    /// The same engine restricted to `paths` (for tests and benches that
+    /// compare the paths).
+    pub fn with_paths(&self, paths: Paths) -> Engine {
+        let mut e = self.clone();
+        e.paths = paths;
+        e.compile();
+        e
+    }
+
+    /// The paths the engine may take.
+    pub fn paths(&self) -> Paths {
+        self.paths
     }
 
     /// Whether the engine takes the fast Mamdani path (see the module docs).
@@ -309,7 +368,8 @@ impl Engine {
     }
 
     fn compile(&mut self) {
-        self.general = (!self.fast_eligible()).then(|| general::Plan::new(self));
+        self.general =
+            (!self.paths.fast || !self.fast_eligible()).then(|| general::Plan::new(self));
         self.compiled = fast::Compiled::new(self);
     }
 

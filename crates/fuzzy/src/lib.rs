@@ -88,7 +88,7 @@ pub use defuzz::{
     MAX_RESOLUTION,
 };
 pub use engine::{
-    Engine, Explanation, Operators, OutputExplanation, Proposition, RuleActivation, Scratch,
+    Engine, Explanation, Operators, OutputExplanation, Paths, Proposition, RuleActivation, Scratch,
 };
 pub use fcl::to_fcl;
 pub use fll::{

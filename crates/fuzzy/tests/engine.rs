@@ -666,6 +666,9 @@ fn a_scratch_from_another_engine_is_replaced() {
     a.evaluate(&[0.3], &mut out, &mut scratch).unwrap();
 }
 
+#[path = "engine/paths.rs"]
+mod paths;
+
 #[path = "engine/suite.rs"]
 mod suite;
 

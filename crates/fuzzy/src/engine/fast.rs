@@ -65,10 +65,12 @@ impl Compiled {
             });
             let table = match shared {
                 Some(p) => c.overlaps[p],
-                None if c.piecewise_linear[c.polylines.len()] => Overlaps::new(&polys).map(|t| {
-                    c.overlap_tables.push(t);
-                    c.overlap_tables.len() - 1
-                }),
+                None if engine.paths.overlaps && c.piecewise_linear[c.polylines.len()] => {
+                    Overlaps::new(&polys).map(|t| {
+                        c.overlap_tables.push(t);
+                        c.overlap_tables.len() - 1
+                    })
+                }
                 None => None,
             };
             c.overlaps.push(table);
@@ -81,8 +83,7 @@ impl Compiled {
         c.tables = (0..n_out)
             .map(|o| {
                 let v = &engine.outputs[o];
-                engine
-                    .samples(o, c.piecewise_linear[o])
+                (engine.paths.tables && engine.samples(o, c.piecewise_linear[o]))
                     .then(|| SampleTable::new(&v.terms, v.min, v.max, samples_read(v.defuzzifier)))
                     .flatten()
             })
@@ -245,6 +246,7 @@ impl Engine {
             max: var.max,
             overlaps: c.overlaps[o].map(|t| &c.overlap_tables[t]),
             table: c.tables[o].as_ref(),
+            closed_form: self.paths.closed_form,
         }
     }
 

@@ -114,7 +114,11 @@ impl Plan {
             .collect();
         let programs = program::Programs::new(engine, &weighted, &slots);
         Plan {
-            flat: flat::Flat::new(engine, &outputs, &programs),
+            flat: engine
+                .paths
+                .flat
+                .then(|| flat::Flat::new(engine, &outputs, &programs))
+                .flatten(),
             programs,
             outputs,
             values: engine.inputs.len() + engine.outputs.len(),
@@ -224,6 +228,7 @@ impl Plan {
                     overlaps: engine.compiled.overlaps[o]
                         .map(|t| &engine.compiled.overlap_tables[t]),
                     table: engine.compiled.tables[o].as_ref(),
+                    closed_form: engine.paths.closed_form,
                 };
                 defuzzify(var.defuzzifier, &fuzzy, &mut s.defuzz)
             }

@@ -22,7 +22,7 @@ pub fn python() -> PathBuf {
 }
 
 /// The pyfuzzylite examples directory, from the oracle's Python.
-fn examples_dir() -> PathBuf {
+pub fn examples_dir() -> PathBuf {
     let python = python();
     let out = Command::new(&python)
         .args([
@@ -40,7 +40,7 @@ fn examples_dir() -> PathBuf {
     PathBuf::from(String::from_utf8(out.stdout).unwrap().trim())
 }
 
-fn fll_files(dir: &Path, out: &mut Vec<PathBuf>) {
+pub fn fll_files(dir: &Path, out: &mut Vec<PathBuf>) {
     let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
         .unwrap()
         .map(|e| e.unwrap().path())
@@ -56,7 +56,7 @@ fn fll_files(dir: &Path, out: &mut Vec<PathBuf>) {
 }
 
 /// The rows of an `.fld` file: a header of names, then numbers.
-fn read_fld(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
+pub fn read_fld(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
     let text = std::fs::read_to_string(path).unwrap();
     let mut lines = text
         .lines()
