@@ -75,6 +75,7 @@
 mod defuzz;
 mod engine;
 mod fcl;
+mod fld;
 mod fll;
 mod formula;
 mod norm;
@@ -91,6 +92,7 @@ pub use engine::{
     Engine, Explanation, Operators, OutputExplanation, Paths, Proposition, RuleActivation, Scratch,
 };
 pub use fcl::to_fcl;
+pub use fld::{fld_header, fld_row, FldReader};
 pub use fll::{
     defuzzifier_text, from_fll, parse_defuzzifier, parse_rule, parse_term, to_fll, EXACT_MARKER,
 };

@@ -51,16 +51,11 @@ enum Form {
     Json,
 }
 
-/// How the columns of a row map to the inputs.
+/// The form of the rows (from the first), and how an FLD row's columns
+/// map to the inputs.
 struct Reader {
     form: Option<Form>,
-    /// `columns[k]`: the input column `k` fills, or None (an output column
-    /// of a `.fld` file).
-    columns: Vec<Option<usize>>,
-}
-
-fn number(s: &str) -> Option<f64> {
-    s.parse::<f64>().ok()
+    fld: fuzzy::FldReader,
 }
 
 impl Reader {
@@ -86,72 +81,8 @@ impl Reader {
             });
         match form {
             Form::Json => self.json(engine, line, row),
-            Form::Columns => self.columns(engine, body, start, row),
+            Form::Columns => self.fld.read(engine, body, start, row),
         }
-    }
-
-    fn columns(
-        &mut self,
-        engine: &Engine,
-        body: &str,
-        start: usize,
-        row: &mut [f64],
-    ) -> Result<bool, (usize, String)> {
-        let words: Vec<(usize, &str)> = body
-            .split_whitespace()
-            .map(|w| (w.as_ptr() as usize - body.as_ptr() as usize, w))
-            .collect();
-        if self.columns.is_empty() && number(words[0].1).is_none() {
-            // A header of names.
-            for &(col, w) in &words {
-                self.columns.push(engine.input_index(w));
-                if engine.input_index(w).is_none() && engine.output_index(w).is_none() {
-                    return Err((col, format!("`{w}` is not a variable of the engine; the header names its inputs (and outputs)")));
-                }
-            }
-            if let Some(v) = engine
-                .inputs()
-                .iter()
-                .find(|v| !self.columns.contains(&engine.input_index(&v.name)))
-            {
-                return Err((start, format!("the header lacks the input `{}`", v.name)));
-            }
-            return Ok(false);
-        }
-        if self.columns.is_empty() {
-            self.columns = (0..engine.inputs().len()).map(Some).collect();
-        }
-        let wanted = self.columns.len();
-        if words.len() != wanted {
-            let plural = if wanted == 1 { "" } else { "s" };
-            return Err((
-                start,
-                format!(
-                    "expected {wanted} number{plural} ({}), found {}",
-                    self.column_names(engine),
-                    words.len()
-                ),
-            ));
-        }
-        for (&(col, w), slot) in words.iter().zip(&self.columns) {
-            let x = number(w).ok_or_else(|| (col, format!("expected a number, found `{w}`")))?;
-            if let Some(i) = slot {
-                if x.is_nan() {
-                    return Err((col, format!("input `{}` is nan", engine.inputs()[*i].name)));
-                }
-                row[*i] = x;
-            }
-        }
-        Ok(true)
-    }
-
-    fn column_names(&self, engine: &Engine) -> String {
-        let names: Vec<&str> = self
-            .columns
-            .iter()
-            .map(|c| c.map_or("an output", |i| engine.inputs()[i].name.as_str()))
-            .collect();
-        names.join(", ")
     }
 
     fn json(&self, engine: &Engine, line: &str, row: &mut [f64]) -> Result<bool, (usize, String)> {
@@ -180,7 +111,6 @@ impl Reader {
 }
 
 fn write_row(out: &mut String, engine: &Engine, form: Form, inputs: &[f64], outputs: &[f64]) {
-    use std::fmt::Write as _;
     let names = engine
         .inputs()
         .iter()
@@ -188,14 +118,7 @@ fn write_row(out: &mut String, engine: &Engine, form: Form, inputs: &[f64], outp
         .chain(engine.outputs().iter().map(|v| &v.name));
     let values = inputs.iter().chain(outputs);
     match form {
-        Form::Columns => {
-            for (k, x) in values.enumerate() {
-                if k > 0 {
-                    out.push(' ');
-                }
-                let _ = write!(out, "{}", fuzzy_number(*x));
-            }
-        }
+        Form::Columns => out.push_str(&fuzzy::fld_row(values.copied())),
         Form::Json => {
             out.push_str(&crate::wire::fll::row(
                 names.map(String::as_str),
@@ -206,19 +129,11 @@ fn write_row(out: &mut String, engine: &Engine, form: Form, inputs: &[f64], outp
     out.push('\n');
 }
 
-fn fuzzy_number(x: f64) -> String {
-    if x.is_nan() {
-        "nan".into()
-    } else {
-        format!("{x:?}")
-    }
-}
-
 /// Evaluates `engine` on the rows of stdin (see the module docs).
 pub fn eval(engine: &Engine) -> Result<ExitCode> {
     let mut reader = Reader {
         form: None,
-        columns: Vec::new(),
+        fld: fuzzy::FldReader::default(),
     };
     let mut scratch = engine.scratch();
     let mut row = vec![0.0; engine.inputs().len()];
@@ -254,13 +169,7 @@ pub fn eval(engine: &Engine) -> Result<ExitCode> {
         }
         let form = reader.form.unwrap_or(Form::Columns);
         if form == Form::Columns && !header_written {
-            let names: Vec<&str> = engine
-                .inputs()
-                .iter()
-                .map(|v| v.name.as_str())
-                .chain(engine.outputs().iter().map(|v| v.name.as_str()))
-                .collect();
-            text.push_str(&names.join(" "));
+            text.push_str(&fuzzy::fld_header(engine));
             text.push('\n');
         }
         header_written = true;
