@@ -115,7 +115,13 @@ pub const ARKIT: [&str; 52] = [
 
 /// AU intensities in [0, 1], in [`ACTION_UNITS`] order.
 pub fn action_units(f: &Fmcv) -> [(&'static str, f64); 18] {
-    use Muscle::*;
+    use Muscle::{
+        CorrugatorSupercilii, DepressorGlabellae, DepressorLabii, DepressorSupercilii,
+        FrontalisLateralis, FrontalisMedialis, Jaw, LevatorLabiiNasi, LevatorLabiiSuperioris,
+        LevatorPalpebraeSuperioris, Mentalis, OrbicularisOculiOrbitalis,
+        OrbicularisOculiPalpebralis, OrbicularisOris, Risorius, Triangularis, ZygomaticMajor,
+        ZygomaticMinor,
+    };
     let m = |x: Muscle| f.get(x);
     let jaw = m(Jaw);
     let values = [

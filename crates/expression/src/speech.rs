@@ -148,7 +148,10 @@ pub enum Combination {
 }
 
 pub fn combination(m: Muscle) -> Combination {
-    use Muscle::*;
+    use Muscle::{
+        DepressorLabii, Jaw, LevatorLabiiNasi, LevatorLabiiSuperioris, Mentalis, OrbicularisOris,
+        Risorius, Triangularis, ZygomaticMajor, ZygomaticMinor,
+    };
     match m {
         Risorius | DepressorLabii | Mentalis | OrbicularisOris | LevatorLabiiSuperioris | Jaw => {
             Combination::Speech

@@ -4,7 +4,9 @@ use expression::{
     select_mode, Config, Emotion, Esv, Fmcv, Mode, Muscle, Region, RuleBase, System, TableKind,
 };
 use fuzzy::Shape;
-use proptest::prelude::*;
+use proptest::prelude::{
+    any, prop, prop_assert, prop_assert_eq, prop_oneof, proptest, Just, ProptestConfig, Strategy,
+};
 
 /// The paper's system: hard mode switch. (The smooth default is tested
 /// at the end of this file.)
@@ -18,7 +20,7 @@ fn esv(pairs: &[(Emotion, f64)]) -> Esv {
         .fold(Esv::NEUTRAL, |e, &(k, v)| e.with(k, v).unwrap())
 }
 
-use Emotion::*;
+use Emotion::{Anger, Disgust, Fear, Happiness, Sadness, Surprise};
 
 #[test]
 fn zero_esv_gives_zero_fmcv_exactly() {
@@ -195,7 +197,12 @@ fn a_row_firing_alone_gives_the_centroids_of_its_terms() {
 
 #[test]
 fn each_emotion_uses_the_muscles_facs_gives_it() {
-    use Muscle::*;
+    use Muscle::{
+        CorrugatorSupercilii, DepressorGlabellae, DepressorLabii, DepressorSupercilii,
+        FrontalisLateralis, FrontalisMedialis, Jaw, LevatorLabiiNasi, LevatorLabiiSuperioris,
+        LevatorPalpebraeSuperioris, Mentalis, OrbicularisOculiOrbitalis,
+        OrbicularisOculiPalpebralis, OrbicularisOris, Risorius, Triangularis, ZygomaticMajor,
+    };
     let rb = RuleBase::embedded();
     // docs/emotions.md, main muscles (the paper's choice for sadness).
     let main: [(Emotion, &[Muscle]); 6] = [

@@ -1,7 +1,7 @@
 use glam::Vec3;
 
 use crate::mesh::{Layout, Mesh, Side, Tag};
-use crate::shape::*;
+use crate::shape::EYE_X;
 
 /// Named points on the face, each a vertex of the mesh, readable before and
 /// after deformation.

@@ -10,7 +10,10 @@
 
 use glam::Vec3;
 
-use crate::shape::*;
+use crate::shape::{
+    almond, elevation_of, eye_rho, front_surface, skull, smoothstep, EYE_HALF_WIDTH, EYE_X, EYE_Y,
+    LOWER_OPENING, MOUTH_HALF_WIDTH, MOUTH_Y, UPPER_OPENING,
+};
 
 mod parts;
 use parts::{ears_and_neck, eyes, mouth_parts};

@@ -22,7 +22,9 @@ use glam::Vec3;
 use model::Muscle;
 
 use crate::mesh::{Layout, Mesh, Side, Tag};
-use crate::shape::*;
+use crate::shape::{
+    eye_centre, eye_rho, front_surface, smoothstep, EYE_Y, MOUTH_HALF_WIDTH, MOUTH_Y, UPPER_OPENING,
+};
 
 /// Where a muscle may act: a weight in `[0, 1]` per vertex.
 #[derive(Debug, Clone, Copy)]
@@ -168,8 +170,14 @@ fn ring(
 pub(crate) fn parts(muscle: Muscle, side: Side) -> Vec<Linear> {
     let s = side.sign();
     let p = |x: f32, y: f32| (s * x, y);
-    use Mask::*;
-    use Muscle::*;
+    use Mask::{Brow, Lids, Lips, LowerLip, LowerLipMiddle, UpperLid, UpperLip};
+    use Muscle::{
+        CorrugatorSupercilii, DepressorGlabellae, DepressorLabii, DepressorSupercilii,
+        FrontalisLateralis, FrontalisMedialis, Jaw, LevatorLabiiNasi, LevatorLabiiSuperioris,
+        LevatorPalpebraeSuperioris, Mentalis, OrbicularisOculiOrbitalis,
+        OrbicularisOculiPalpebralis, OrbicularisOris, Risorius, Triangularis, ZygomaticMajor,
+        ZygomaticMinor,
+    };
     let mw = MOUTH_HALF_WIDTH;
     let my = MOUTH_Y;
     match muscle {

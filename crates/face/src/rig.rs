@@ -4,7 +4,10 @@ mod normals;
 use glam::Vec3;
 use model::{Fmcv, Muscle};
 
-use fields::*;
+use fields::{
+    carry_upper_lip, jaw_weights, limit_lid_closure, mirror_map, mirrored, muscle_field, seal_lips,
+    skin_neighbours, smooth_field, tangent_on_lids, SMOOTHING_PASSES,
+};
 pub use normals::vertex_normals;
 use normals::PoseNormals;
 

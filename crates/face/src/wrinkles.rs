@@ -43,7 +43,11 @@ pub(crate) fn darkening(m: Muscle, side: f32, p: Vec3) -> f32 {
     let half = if ax < 0.05 { 0.5 } else { 1.0 };
     let e = eye_centre(side);
     let (ex, ey) = ((p.x - e.x) * side, p.y - e.y);
-    use Muscle::*;
+    use Muscle::{
+        CorrugatorSupercilii, DepressorGlabellae, DepressorSupercilii, FrontalisLateralis,
+        FrontalisMedialis, LevatorLabiiNasi, LevatorLabiiSuperioris, Mentalis,
+        OrbicularisOculiOrbitalis, ZygomaticMajor, ZygomaticMinor,
+    };
     let d = match m {
         FrontalisMedialis | FrontalisLateralis => {
             let band = smoothstep(2.5, 2.9, p.y) * (1.0 - smoothstep(5.2, 5.9, p.y));

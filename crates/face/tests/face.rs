@@ -5,7 +5,9 @@
 use face::{Face, Landmark, Pose, Side, Tag, MAX_DISPLACEMENT};
 use face::{Fmcv, Muscle};
 use glam::Vec3;
-use proptest::prelude::*;
+use proptest::prelude::{
+    any, prop, prop_assert, prop_assert_eq, proptest, ProptestConfig, Strategy,
+};
 use std::sync::OnceLock;
 
 fn face() -> &'static Face {

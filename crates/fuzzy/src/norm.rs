@@ -241,7 +241,7 @@ impl Hedge {
 
 #[cfg(test)]
 mod tests {
-    use super::*;
+    use super::{Hedge, SNorm, TNorm, SNORMS, TNORMS};
 
     #[test]
     fn norms_have_their_identities() {

@@ -7,7 +7,10 @@ use fuzzy::{
     from_fll, to_fcl, to_fll, Defuzzifier, Engine, Expr, InputVariable, Integration, Operators,
     OutputVariable, Rule, SNorm, Shape, TNorm, Term,
 };
-use proptest::prelude::*;
+use proptest::prelude::{
+    any, prop_assert, prop_assert_eq, prop_assume, prop_oneof, proptest, Just, ProptestConfig,
+    Strategy,
+};
 
 // ---- allocation counting -------------------------------------------------
 

@@ -205,7 +205,7 @@ impl Canvas {
 
 #[cfg(test)]
 mod tests {
-    use super::*;
+    use super::{Anchor, Canvas};
 
     #[test]
     fn a_square_is_filled_with_exact_edges() {

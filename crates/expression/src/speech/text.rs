@@ -19,7 +19,7 @@ pub const MAX_TEXT: usize = 10_000;
 
 /// Letters and letter pairs, longest first, and their visemes.
 const RULES: &[(&str, &[Viseme])] = {
-    use Viseme::*;
+    use Viseme::{Aa, Ch, Dd, Ff, Ih, Kk, Nn, Oh, Ou, Pp, Rr, Ss, Th, E};
     &[
         ("tch", &[Ch]),
         ("igh", &[Aa, Ih]),
@@ -169,7 +169,7 @@ impl VisemeTrack {
 
 #[cfg(test)]
 mod tests {
-    use super::*;
+    use super::{word, Viseme, VisemeTrack, MAX_TEXT};
 
     #[test]
     fn hello_opens_then_closes_the_mouth() {

@@ -3,7 +3,7 @@
 
 use model::Muscle;
 
-use super::*;
+use super::{Row, RuleError, Sets, Table, TableKind, Universe, NONE_TERM};
 
 /// Words of a line (comment stripped) with 1-based columns.
 fn words(line: &str) -> Vec<(usize, &str)> {

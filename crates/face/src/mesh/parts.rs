@@ -1,10 +1,13 @@
 //! The separate parts of the head: eyeballs, teeth, tongue and mouth
 //! cavity, ears and neck with the bust.
 
-use crate::shape::*;
+use crate::shape::{eye_centre, EYE_RADIUS};
 use glam::Vec3;
 
-use super::*;
+use super::{
+    front_surface, mix, smoothstep, Builder, Tag, CAVITY, GUM, IRIS, IRIS_RIM, MOUTH_Y, PUPIL,
+    SCLERA, SHIRT, SKIN, TONGUE, TOOTH,
+};
 
 /// A UV sphere around `c` with radii `r`, poles along `+z`; `color(n)`
 /// colours by the unit direction.

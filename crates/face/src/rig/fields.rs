@@ -7,7 +7,7 @@ use model::Muscle;
 
 use crate::mesh::{Layout, Mesh, Side, Tag};
 use crate::muscles::{brow_sheet, lip_press_sheet, mask_weight, orbit_sheet, parts, Mask};
-use crate::shape::*;
+use crate::shape::{eye_centre, eye_rho, smoothstep, MOUTH_HALF_WIDTH, MOUTH_Y};
 
 /// Dense field of one muscle: the sum of its linear parts, masked, with
 /// displacements on the lids reduced to their part tangent to the sphere

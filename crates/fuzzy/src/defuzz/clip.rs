@@ -114,7 +114,7 @@ impl Clip {
 #[cfg(test)]
 mod tests {
     use super::super::area::clipped;
-    use super::*;
+    use super::Clip;
 
     #[test]
     fn the_polynomials_give_the_piecewise_integrals() {

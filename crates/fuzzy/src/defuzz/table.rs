@@ -189,7 +189,7 @@ pub(crate) fn centroid(xs: &[f64], ys: &[f64]) -> f64 {
 
 #[cfg(test)]
 mod tests {
-    use super::*;
+    use super::{midpoint, SNorm, SampleTable, TNorm, Term};
     use crate::norm::{snorm_names, tnorm_names};
 
     fn terms() -> Vec<Term> {

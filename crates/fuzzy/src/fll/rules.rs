@@ -14,7 +14,7 @@ pub const MAX_NESTING: usize = 64;
 /// Most `variable is term` propositions in one antecedent.
 pub const MAX_TERMS: usize = 1024;
 
-use super::*;
+use super::{InputVariable, OutputVariable, Rule, Term};
 use crate::rule::{Conclusion, Expr, Hedge, Var};
 
 #[derive(Debug, Clone, Copy, PartialEq)]

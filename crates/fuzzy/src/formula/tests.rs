@@ -1,5 +1,5 @@
 //! Unit tests of the formula parser and evaluator.
-use super::*;
+use super::Formula;
 
 fn at(text: &str, x: f64) -> f64 {
     Formula::parse(text).unwrap().eval(x, &[])

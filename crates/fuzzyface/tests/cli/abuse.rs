@@ -6,7 +6,7 @@ use std::io::{Read, Write as _};
 use std::net::TcpStream;
 use std::time::{Duration, Instant};
 
-use super::*;
+use super::{no_panic, run, stderr, ws_connect, ws_frame, Server, Value};
 
 /// `host:port` of a server's URL.
 fn addr(s: &Server) -> String {

@@ -1,6 +1,8 @@
 //! Animation.
 
-use super::*;
+use super::{
+    json, load, no_panic, run, run_ok, run_stdin, stderr, stdout, workspace, Path, PathBuf, Value,
+};
 
 pub(crate) fn example(name: &str) -> String {
     workspace()

@@ -1,6 +1,9 @@
 //! Exports.
 
-use super::*;
+use super::{
+    example, json, no_panic, python, read_jsonl, run, run_ok, stderr, stdout, workspace,
+    ws_connect, Command, Path, Server, Value, EMOTIONS,
+};
 
 pub(crate) fn validate_gltf(files: &[&Path]) {
     let root = workspace();

@@ -158,7 +158,7 @@ fn slow_emotion_changes_move_the_face_a_little_per_frame() {
             .iter()
             .fold(Esv::NEUTRAL, |v, &(k, x)| v.with(k, x).unwrap())
     };
-    use Emotion::*;
+    use Emotion::{Anger, Disgust, Fear, Happiness, Sadness, Surprise};
     let steps = |n: usize| (0..=n).map(move |k| k as f64 / n as f64);
     let tracks: Vec<Vec<Esv>> = vec![
         steps(100).map(|x| e(&[(Surprise, x)])).collect(),

@@ -1,6 +1,9 @@
 //! FLL import.
 
-use super::*;
+use super::{
+    esv_line, json, no_panic, oracle_esvs, read_jsonl, run, run_ok, run_stdin, short_timeline,
+    stderr, stdout, BTreeMap, Path, PathBuf, Value,
+};
 
 pub(crate) fn esv_lines() -> String {
     oracle_esvs(40).iter().map(esv_line).collect()

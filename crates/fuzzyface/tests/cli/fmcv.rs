@@ -1,6 +1,6 @@
 //! Fmcv.
 
-use super::*;
+use super::{no_panic, run, run_ok, run_stdin, stderr, stdout, Value};
 
 pub(crate) fn json(args: &[&str]) -> Value {
     let o = run(args);

@@ -8,10 +8,10 @@
 //! `FUZZ_CASES` sets the cases per target (default 256, what `scripts/test`
 //! runs); `scripts/fuzz` runs many more.
 
-use proptest::prelude::*;
+use proptest::prelude::{any, prop, prop_assert, prop_oneof, Strategy};
 use proptest::test_runner::{Config, TestRunner};
 
-use super::*;
+use super::{example, Path};
 
 /// One parser under test: its name, seed texts and the call.
 struct Target {

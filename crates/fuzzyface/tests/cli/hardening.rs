@@ -2,7 +2,11 @@
 //! crashed, froze or corrupted something. The README's robustness section
 //! lists them.
 
-use super::*;
+use super::{
+    bin, example, load, no_panic, run, run_bytes, run_ok, stderr, stdout, Command, Output, Path,
+    Server, Stdio, Value,
+};
+use std::io::Write;
 
 /// M1: a duration or an episode end too large for a frame count is refused
 /// with the limit named, by `animate`, `export --timeline` and the API.

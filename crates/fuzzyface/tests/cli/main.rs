@@ -17,7 +17,11 @@ mod stream;
 mod study;
 
 // Helpers defined in one topic and used in another (`Server`, `load`, ...).
-use {animation::*, fmcv::*, oracle::*, renders::*, server::*};
+use animation::{example, read_jsonl, short_timeline};
+use fmcv::json;
+use oracle::{esv_line, oracle_esvs, python};
+use renders::load;
+use server::{ws_connect, ws_frame, Server};
 
 use std::collections::BTreeMap;
 use std::io::Write;

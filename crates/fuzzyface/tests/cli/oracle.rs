@@ -1,6 +1,9 @@
 //! The oracle.
 
-use super::*;
+use super::{
+    run_ok, run_stdin, stderr, stdout, workspace, BTreeMap, Command, Output, PathBuf, Value,
+    EMOTIONS,
+};
 
 /// SplitMix64, enough for reproducible test data.
 pub(crate) struct Rng(u64);

@@ -1,6 +1,6 @@
 //! Render and figures.
 
-use super::*;
+use super::{bin, no_panic, run, run_ok, stderr, stdout, Path, Value, EMOTIONS};
 
 pub(crate) fn load(path: &Path) -> render::Image {
     render::Image::load_png(path).unwrap_or_else(|e| panic!("{e}"))

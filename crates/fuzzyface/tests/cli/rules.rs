@@ -1,6 +1,6 @@
 //! Rules.
 
-use super::*;
+use super::{json, no_panic, run, run_ok, stderr, stdout};
 
 #[test]
 pub(crate) fn rules_export_writes_every_collection() {

@@ -1,6 +1,9 @@
 //! The server.
 
-use super::*;
+use super::{
+    bin, example, json, load, no_panic, read_jsonl, run, run_ok, stderr, stdout, workspace,
+    Command, Output, Path, Stdio, Value,
+};
 
 pub(crate) struct Server {
     pub(crate) child: std::process::Child,

@@ -1,7 +1,10 @@
 //! `fuzzyface stream`, heard by an independent OSC receiver (python-osc,
 //! `scripts/oracle/osc_receiver.py`) on loopback.
 
-use super::*;
+use super::{
+    exports, json, no_panic, python, run, run_bytes, run_ok, run_stdin, stderr, stdout, workspace,
+    Command, Stdio, Value,
+};
 
 /// One datagram: its receive time (s) and its messages `(address, args)`.
 type Datagram = (f64, Vec<(String, Vec<Value>)>);

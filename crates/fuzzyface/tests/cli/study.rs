@@ -2,7 +2,10 @@
 //! store (a kill -9 in the middle of concurrent answers), the report, and
 //! the paper's study taken by 20 participants in Chromium.
 
-use super::*;
+use super::{
+    bin, load, no_panic, run, run_ok, stderr, stdout, workspace, Command, Output, Path, PathBuf,
+    Stdio, Value,
+};
 
 /// A running `study serve`.
 struct StudyServer {
