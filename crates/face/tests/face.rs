@@ -2,15 +2,12 @@
 //! invariants over random poses. (The paper's emotions through the
 //! rules are tested with the app, in `crates/fuzzyface/tests/cli/expressions.rs`.)
 
-use face::{Face, Landmark, Pose, Side, Tag, MAX_DISPLACEMENT};
+use face::{Face, Landmark, Pose, Side, Tag};
 use face::{Fmcv, Muscle};
 use glam::Vec3;
-use proptest::prelude::{
-    any, prop, prop_assert, prop_assert_eq, proptest, ProptestConfig, Strategy,
-};
 use std::sync::OnceLock;
 
-fn face() -> &'static Face {
+pub(crate) fn face() -> &'static Face {
     static FACE: OnceLock<Face> = OnceLock::new();
     FACE.get_or_init(Face::new)
 }
@@ -69,7 +66,7 @@ const MM: f32 = 0.1;
 // ---- the rest mesh --------------------------------------------------------
 
 #[test]
-fn mesh_is_big_enough_symmetric_and_deterministic() {
+pub(crate) fn mesh_is_big_enough_symmetric_and_deterministic() {
     let m = face().mesh();
     assert!(m.positions.len() >= 4000, "{} vertices", m.positions.len());
     assert_eq!(m.positions.len(), m.colors.len());
@@ -103,7 +100,7 @@ fn mesh_is_big_enough_symmetric_and_deterministic() {
 }
 
 #[test]
-fn the_light_level_of_detail_covers_the_skin_with_half_the_triangles() {
+pub(crate) fn the_light_level_of_detail_covers_the_skin_with_half_the_triangles() {
     let m = face().mesh();
     let (full, light) = (m.triangles.len(), m.light_triangles.len());
     assert!(
@@ -154,7 +151,7 @@ fn the_light_level_of_detail_covers_the_skin_with_half_the_triangles() {
 }
 
 #[test]
-fn every_part_is_present_with_its_colour() {
+pub(crate) fn every_part_is_present_with_its_colour() {
     let m = face().mesh();
     for tag in [
         Tag::Skin,
@@ -186,14 +183,14 @@ fn every_part_is_present_with_its_colour() {
 }
 
 #[test]
-fn neutral_leaves_the_rest_mesh_exactly_unchanged() {
+pub(crate) fn neutral_leaves_the_rest_mesh_exactly_unchanged() {
     let rest = &face().mesh().positions;
     assert_eq!(&face().deform(&Pose::NEUTRAL), rest);
     assert_eq!(&face().pose(&Fmcv::NEUTRAL), rest);
 }
 
 #[test]
-fn lips_touch_and_eyes_are_open_at_rest() {
+pub(crate) fn lips_touch_and_eyes_are_open_at_rest() {
     let m = Moved::of(&Pose::NEUTRAL);
     assert_eq!(m.at(Landmark::UpperLip), m.at(Landmark::LowerLip));
     for side in Side::BOTH {
@@ -204,14 +201,14 @@ fn lips_touch_and_eyes_are_open_at_rest() {
 
 // ---- one muscle at a time ------------------------------------------------
 
-fn both_sides(check: impl Fn(Side, f32)) {
+pub(crate) fn both_sides(check: impl Fn(Side, f32)) {
     for side in Side::BOTH {
         check(side, side.sign());
     }
 }
 
 #[test]
-fn zygomatic_major_lifts_the_lip_corner_up_and_out() {
+pub(crate) fn zygomatic_major_lifts_the_lip_corner_up_and_out() {
     let m = Moved::muscle(Muscle::ZygomaticMajor);
     both_sides(|s, sign| {
         let d = m.d(Landmark::LipCorner(s));
@@ -220,7 +217,7 @@ fn zygomatic_major_lifts_the_lip_corner_up_and_out() {
 }
 
 #[test]
-fn zygomatic_minor_lifts_the_upper_lip_beside_the_centre() {
+pub(crate) fn zygomatic_minor_lifts_the_upper_lip_beside_the_centre() {
     let m = Moved::muscle(Muscle::ZygomaticMinor);
     let rim = face().mouth_rim();
     let rest = &m.rest;
@@ -235,7 +232,7 @@ fn zygomatic_minor_lifts_the_upper_lip_beside_the_centre() {
 }
 
 #[test]
-fn triangularis_pulls_the_lip_corner_down() {
+pub(crate) fn triangularis_pulls_the_lip_corner_down() {
     let m = Moved::muscle(Muscle::Triangularis);
     both_sides(|s, _| {
         let d = m.d(Landmark::LipCorner(s));
@@ -244,7 +241,7 @@ fn triangularis_pulls_the_lip_corner_down() {
 }
 
 #[test]
-fn risorius_moves_the_lip_corner_outward() {
+pub(crate) fn risorius_moves_the_lip_corner_outward() {
     let m = Moved::muscle(Muscle::Risorius);
     both_sides(|s, sign| {
         let d = m.d(Landmark::LipCorner(s));
@@ -255,14 +252,14 @@ fn risorius_moves_the_lip_corner_outward() {
 }
 
 #[test]
-fn depressor_labii_pulls_the_lower_lip_down() {
+pub(crate) fn depressor_labii_pulls_the_lower_lip_down() {
     let m = Moved::muscle(Muscle::DepressorLabii);
     assert!(m.d(Landmark::LowerLip).y < -2.0 * MM);
     assert!(m.d(Landmark::UpperLip).y.abs() < 0.5 * MM);
 }
 
 #[test]
-fn mentalis_raises_the_chin_and_pushes_the_lower_lip_up() {
+pub(crate) fn mentalis_raises_the_chin_and_pushes_the_lower_lip_up() {
     let m = Moved::muscle(Muscle::Mentalis);
     assert!(m.d(Landmark::Chin).y > 1.0 * MM, "{}", m.d(Landmark::Chin));
     assert!(m.d(Landmark::LowerLip).y > 0.5 * MM);
@@ -270,7 +267,7 @@ fn mentalis_raises_the_chin_and_pushes_the_lower_lip_up() {
 }
 
 #[test]
-fn orbicularis_oris_presses_the_lips_thin_without_narrowing_the_mouth() {
+pub(crate) fn orbicularis_oris_presses_the_lips_thin_without_narrowing_the_mouth() {
     let m = Moved::muscle(Muscle::OrbicularisOris);
     let (rest, posed) = m.width();
     assert!((posed - rest).abs() < 1.0 * MM, "width {rest} -> {posed}");
@@ -296,7 +293,7 @@ fn orbicularis_oris_presses_the_lips_thin_without_narrowing_the_mouth() {
 /// poses with each side drawn on its own. (The emotions and blends
 /// through the paper's rules: `crates/fuzzyface/tests/cli/expressions.rs`.)
 #[test]
-fn no_pose_folds_the_skin() {
+pub(crate) fn no_pose_folds_the_skin() {
     let mut poses: Vec<(String, Pose)> = Vec::new();
     for m in Muscle::ALL {
         let mut a = Pose::NEUTRAL;
@@ -341,7 +338,7 @@ fn no_pose_folds_the_skin() {
 }
 
 #[test]
-fn frontalis_medialis_lifts_the_inner_brow() {
+pub(crate) fn frontalis_medialis_lifts_the_inner_brow() {
     let m = Moved::muscle(Muscle::FrontalisMedialis);
     both_sides(|s, _| {
         let inner = m.d(Landmark::InnerBrow(s)).y;
@@ -351,7 +348,7 @@ fn frontalis_medialis_lifts_the_inner_brow() {
 }
 
 #[test]
-fn frontalis_lateralis_lifts_the_outer_brow() {
+pub(crate) fn frontalis_lateralis_lifts_the_outer_brow() {
     let m = Moved::muscle(Muscle::FrontalisLateralis);
     both_sides(|s, _| {
         let inner = m.d(Landmark::InnerBrow(s)).y;
@@ -361,7 +358,7 @@ fn frontalis_lateralis_lifts_the_outer_brow() {
 }
 
 #[test]
-fn levator_labii_nasi_lifts_the_nostril_wing() {
+pub(crate) fn levator_labii_nasi_lifts_the_nostril_wing() {
     let m = Moved::muscle(Muscle::LevatorLabiiNasi);
     both_sides(|s, _| {
         let d = m.d(Landmark::NostrilWing(s));
@@ -370,7 +367,7 @@ fn levator_labii_nasi_lifts_the_nostril_wing() {
 }
 
 #[test]
-fn levator_labii_superioris_lifts_the_upper_lip() {
+pub(crate) fn levator_labii_superioris_lifts_the_upper_lip() {
     let m = Moved::muscle(Muscle::LevatorLabiiSuperioris);
     assert!(
         m.d(Landmark::UpperLip).y > 1.5 * MM,
@@ -381,13 +378,13 @@ fn levator_labii_superioris_lifts_the_upper_lip() {
 }
 
 #[test]
-fn depressor_supercilii_lowers_the_brow() {
+pub(crate) fn depressor_supercilii_lowers_the_brow() {
     let m = Moved::muscle(Muscle::DepressorSupercilii);
     both_sides(|s, _| assert!(m.d(Landmark::InnerBrow(s)).y < -1.5 * MM));
 }
 
 #[test]
-fn corrugator_draws_the_inner_brows_together_and_down() {
+pub(crate) fn corrugator_draws_the_inner_brows_together_and_down() {
     let m = Moved::muscle(Muscle::CorrugatorSupercilii);
     both_sides(|s, sign| {
         let d = m.d(Landmark::InnerBrow(s));
@@ -396,7 +393,7 @@ fn corrugator_draws_the_inner_brows_together_and_down() {
 }
 
 #[test]
-fn depressor_glabellae_lowers_the_brow_centre() {
+pub(crate) fn depressor_glabellae_lowers_the_brow_centre() {
     let m = Moved::muscle(Muscle::DepressorGlabellae);
     both_sides(|s, _| {
         let d = m.d(Landmark::InnerBrow(s));
@@ -406,7 +403,7 @@ fn depressor_glabellae_lowers_the_brow_centre() {
 }
 
 #[test]
-fn levator_palpebrae_lifts_the_upper_lid() {
+pub(crate) fn levator_palpebrae_lifts_the_upper_lid() {
     let m = Moved::muscle(Muscle::LevatorPalpebraeSuperioris);
     both_sides(|s, _| {
         assert!(m.d(Landmark::UpperLid(s)).y > 1.5 * MM);
@@ -416,7 +413,7 @@ fn levator_palpebrae_lifts_the_upper_lid() {
 }
 
 #[test]
-fn orbicularis_oculi_palpebralis_narrows_the_eye() {
+pub(crate) fn orbicularis_oculi_palpebralis_narrows_the_eye() {
     let m = Moved::muscle(Muscle::OrbicularisOculiPalpebralis);
     both_sides(|s, _| {
         let (rest, posed) = m.opening(s);
@@ -425,7 +422,7 @@ fn orbicularis_oculi_palpebralis_narrows_the_eye() {
 }
 
 #[test]
-fn orbicularis_oculi_orbitalis_lifts_the_cheek_and_lower_lid() {
+pub(crate) fn orbicularis_oculi_orbitalis_lifts_the_cheek_and_lower_lid() {
     let m = Moved::muscle(Muscle::OrbicularisOculiOrbitalis);
     both_sides(|s, _| {
         assert!(
@@ -438,7 +435,7 @@ fn orbicularis_oculi_orbitalis_lifts_the_cheek_and_lower_lid() {
 }
 
 #[test]
-fn jaw_drops_the_chin_and_lower_lip_only() {
+pub(crate) fn jaw_drops_the_chin_and_lower_lip_only() {
     let m = Moved::muscle(Muscle::Jaw);
     assert!(m.d(Landmark::Chin).y < -1.5, "{}", m.d(Landmark::Chin));
     assert!(m.d(Landmark::LowerLip).y < -1.0);
@@ -455,7 +452,7 @@ fn jaw_drops_the_chin_and_lower_lip_only() {
 }
 
 #[test]
-fn one_side_moves_only_its_own_half() {
+pub(crate) fn one_side_moves_only_its_own_half() {
     let mut a = Pose::NEUTRAL;
     a.set(Muscle::ZygomaticMajor, Some(Side::Left), 1.0);
     let m = Moved::of(&a);
@@ -463,150 +460,5 @@ fn one_side_moves_only_its_own_half() {
     assert!(m.d(Landmark::LipCorner(Side::Right)).length() < 0.3 * MM);
 }
 
-// ---- invariants -----------------------------------------------------------
-
-fn pose() -> impl Strategy<Value = Pose> {
-    (
-        prop::array::uniform17(0.0f32..=1.0),
-        prop::array::uniform17(0.0f32..=1.0),
-        0.0f32..=1.0,
-    )
-        .prop_map(|(left, right, jaw)| Pose { left, right, jaw })
-}
-
-proptest! {
-    #![proptest_config(ProptestConfig::with_cases(200))]
-
-    #[test]
-    fn random_activations_keep_the_face_sound(mut a in pose(), closed in any::<bool>()) {
-        if closed {
-            a.jaw = 0.0;
-        }
-        let posed = face().deform(&a);
-        let rest = &face().mesh().positions;
-        for (p, r) in posed.iter().zip(rest) {
-            prop_assert!(p.is_finite());
-            prop_assert!((*p - *r).length() <= MAX_DISPLACEMENT, "moved {}", (*p - *r).length());
-        }
-        if closed {
-            for &(u, l) in face().mouth_rim() {
-                prop_assert!(posed[u as usize].y >= posed[l as usize].y - 1e-5);
-            }
-        }
-        for side in Side::BOTH {
-            for &(u, l) in face().eye_rim(side) {
-                prop_assert!(posed[u as usize].y > posed[l as usize].y);
-            }
-            // No vertex of the lids gets inside the eyeball.
-            let c = face::shape::eye_centre(side.sign());
-            for (v, t) in face().mesh().tags.iter().enumerate() {
-                if matches!(t, Tag::UpperLid | Tag::LowerLid) {
-                    prop_assert!((posed[v] - c).length() > face::shape::EYE_RADIUS);
-                }
-            }
-        }
-    }
-
-    /// The pose normals recomputed only where the skin can move are the
-    /// normals computed everywhere, bit for bit.
-    #[test]
-    fn pose_normals_equal_normals_from_scratch(mut a in pose(), closed in any::<bool>()) {
-        if closed {
-            a.jaw = 0.0;
-        }
-        let posed = face().deform(&a);
-        let (mut fast, mut full) = (Vec::new(), Vec::new());
-        face().normals_into(&a, &posed, &mut fast);
-        face::vertex_normals(&posed, &face().mesh().triangles, &mut full);
-        prop_assert!(fast == full, "{} normals differ", fast.iter().zip(&full).filter(|(a, b)| a != b).count());
-    }
-
-    /// Apart from the jaw the pose is a plain sum of fields (what glTF
-    /// morph targets reproduce): the two sides moved together move each
-    /// vertex by the sum of each side moved alone.
-    #[test]
-    fn without_the_jaw_the_pose_is_a_sum_of_the_sides(values in prop::array::uniform17(0.0f32..=1.0)) {
-        let both = Pose { left: values, right: values, jaw: 0.0 };
-        let left = Pose { right: [0.0; 17], ..both };
-        let right = Pose { left: [0.0; 17], ..both };
-        let rest = &face().mesh().positions;
-        let (b, l, r) = (face().deform(&both), face().deform(&left), face().deform(&right));
-        for (v, p) in rest.iter().enumerate() {
-            let sum = l[v] + r[v] - *p;
-            prop_assert!((b[v] - sum).length() < 1e-4, "vertex {} off by {}", v, (b[v] - sum).length());
-        }
-        let fmcv = Fmcv::new(std::array::from_fn(|i| if i < 17 { values[i] as f64 } else { 0.0 })).unwrap();
-        prop_assert_eq!(Pose::from_fmcv(&fmcv).left, values);
-    }
-}
-
-/// Pairs each vertex with its mirror image through the plane x = 0.
-fn mirror_pairs() -> Vec<(usize, usize)> {
-    let m = face().mesh();
-    let key = |p: Vec3| {
-        (
-            (p.x * 1e3).round() as i64,
-            (p.y * 1e3).round() as i64,
-            (p.z * 1e3).round() as i64,
-        )
-    };
-    let mut map = std::collections::HashMap::new();
-    for (i, p) in m.positions.iter().enumerate() {
-        map.entry(key(*p)).or_insert_with(Vec::new).push(i);
-    }
-    let mut out = Vec::new();
-    for (i, p) in m.positions.iter().enumerate() {
-        if let Some(js) = map.get(&key(Vec3::new(-p.x, p.y, p.z))) {
-            // Slit copies share a position: pair copies with equal tags.
-            if let Some(&j) = js.iter().find(|&&j| m.tags[j] == m.tags[i]) {
-                out.push((i, j));
-            }
-        }
-    }
-    out
-}
-
-#[test]
-fn a_symmetric_pose_gives_a_symmetric_face() {
-    let pairs = mirror_pairs();
-    let mut seed = 0x5eed_u64;
-    for i in 0..20 {
-        let fmcv = Fmcv::new(std::array::from_fn(|_| {
-            seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        }))
-        .unwrap();
-        let posed = face().pose(&fmcv);
-        let worst = pairs
-            .iter()
-            .map(|&(i, j)| {
-                let (a, b) = (posed[i], posed[j]);
-                (a - Vec3::new(-b.x, b.y, b.z)).length()
-            })
-            .fold(0.0f32, f32::max);
-        assert!(worst < 1e-3, "FMCV {i}: mirror images differ by {worst} cm");
-    }
-}
-
-#[test]
-fn the_stated_displacement_bound_holds() {
-    let bound = face().displacement_bound();
-    assert!(bound <= MAX_DISPLACEMENT, "computed bound {bound} cm");
-    assert!(
-        bound > 0.5 * MAX_DISPLACEMENT,
-        "the stated bound is loose: {bound} cm"
-    );
-}
-
-#[test]
-fn out_of_range_and_nan_contractions_are_clamped() {
-    let mut a = Pose::NEUTRAL;
-    a.set(Muscle::ZygomaticMajor, None, f32::NAN);
-    a.set(Muscle::Jaw, None, -3.0);
-    assert_eq!(&face().deform(&a), &face().mesh().positions);
-    let mut big = Pose::NEUTRAL;
-    big.set(Muscle::Risorius, None, 7.0);
-    let mut one = Pose::NEUTRAL;
-    one.set(Muscle::Risorius, None, 1.0);
-    assert_eq!(face().deform(&big), face().deform(&one));
-}
+#[path = "face/invariants.rs"]
+mod invariants;

@@ -4,7 +4,7 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
 use fuzzy::{
-    from_fll, to_fcl, to_fll, Defuzzifier, Engine, Expr, InputVariable, Integration, Operators,
+    from_fll, to_fll, Defuzzifier, Engine, Expr, InputVariable, Integration, Operators,
     OutputVariable, Rule, SNorm, Shape, TNorm, Term,
 };
 use proptest::prelude::{
@@ -34,7 +34,7 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
-fn allocations() -> usize {
+pub(crate) fn allocations() -> usize {
     ALLOCS.with(|c| c.get())
 }
 
@@ -43,7 +43,7 @@ fn allocations() -> usize {
 /// An engine whose rule `k` fires output term `k` with activation `alphas[k]`
 /// (a rule weight on an always-true antecedent), so the aggregated set is
 /// `max_k imp(alpha_k, mu_k)`.
-fn weighted_engine(
+pub(crate) fn weighted_engine(
     terms: Vec<Term>,
     alphas: &[f64],
     imp: TNorm,
@@ -68,7 +68,14 @@ fn weighted_engine(
 }
 
 /// Brute-force midpoint centroid with compensated summation.
-fn brute_centroid(terms: &[Term], alphas: &[f64], imp: TNorm, lo: f64, hi: f64, n: usize) -> f64 {
+pub(crate) fn brute_centroid(
+    terms: &[Term],
+    alphas: &[f64],
+    imp: TNorm,
+    lo: f64,
+    hi: f64,
+    n: usize,
+) -> f64 {
     let dx = (hi - lo) / n as f64;
     let (mut a, mut ca, mut m, mut cm) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
     let add = |s: &mut f64, c: &mut f64, v: f64| {
@@ -99,7 +106,7 @@ fn brute_centroid(terms: &[Term], alphas: &[f64], imp: TNorm, lo: f64, hi: f64, 
 
 /// A continuous piecewise-linear term inside [-0.5, 1.5] with slopes at
 /// least 0.02 wide (no jumps, so the midpoint rule converges as dx^2).
-fn pl_term() -> impl Strategy<Value = Term> {
+pub(crate) fn pl_term() -> impl Strategy<Value = Term> {
     let sorted = |n: usize| {
         proptest::collection::vec(-0.5f64..1.5, n).prop_map(|mut v| {
             v.sort_by(f64::total_cmp);
@@ -131,7 +138,7 @@ fn pl_term() -> impl Strategy<Value = Term> {
 }
 
 /// Named terms, an activation for each (in [0.05, 1)), an implication.
-fn activated_terms() -> impl Strategy<Value = (Vec<Term>, Vec<f64>, TNorm)> {
+pub(crate) fn activated_terms() -> impl Strategy<Value = (Vec<Term>, Vec<f64>, TNorm)> {
     (
         proptest::collection::vec(pl_term(), 1..5),
         proptest::collection::vec(0.05f64..1.0, 5),
@@ -149,7 +156,7 @@ fn activated_terms() -> impl Strategy<Value = (Vec<Term>, Vec<f64>, TNorm)> {
         })
 }
 
-fn named(terms: Vec<Term>) -> Vec<Term> {
+pub(crate) fn named(terms: Vec<Term>) -> Vec<Term> {
     terms
         .into_iter()
         .enumerate()
@@ -234,7 +241,7 @@ proptest! {
 }
 
 #[test]
-fn exact_centroid_of_single_terms_is_known() {
+pub(crate) fn exact_centroid_of_single_terms_is_known() {
     // A full triangle's centroid is (a + b + c) / 3.
     let e = weighted_engine(
         vec![Term::triangle("t0", 0.0, 0.2, 1.0)],
@@ -268,7 +275,7 @@ fn exact_centroid_of_single_terms_is_known() {
 }
 
 #[test]
-fn two_overlapping_clipped_triangles_match_hand_computation() {
+pub(crate) fn two_overlapping_clipped_triangles_match_hand_computation() {
     // t0 = tri(0,0.25,0.5) clipped at 0.5 and t1 = tri(0.25,0.5,0.75) at 1.
     let terms = vec![
         Term::triangle("t0", 0.0, 0.25, 0.5),
@@ -288,7 +295,7 @@ fn two_overlapping_clipped_triangles_match_hand_computation() {
 }
 
 #[test]
-fn no_rule_fired_gives_the_default() {
+pub(crate) fn no_rule_fired_gives_the_default() {
     let input = InputVariable::new("x", 0.0, 1.0, vec![Term::triangle("low", 0.0, 0.0, 0.5)]);
     let out = OutputVariable::new("y", 0.0, 1.0, vec![Term::triangle("a", 0.0, 0.5, 1.0)])
         .with_default(0.25);
@@ -305,7 +312,7 @@ fn no_rule_fired_gives_the_default() {
 }
 
 #[test]
-fn operators_and_not() {
+pub(crate) fn operators_and_not() {
     let terms = || vec![Term::ramp("lo", 1.0, 0.0), Term::ramp("hi", 0.0, 1.0)];
     // One rule concludes tri(0, 0.5, 1); clipped at the rule's degree h, its
     // flat top starts at h/2, which the smallest of maximum reads back.
@@ -357,7 +364,7 @@ fn operators_and_not() {
 }
 
 #[test]
-fn evaluation_does_not_allocate() {
+pub(crate) fn evaluation_does_not_allocate() {
     let terms: Vec<Term> = (0..5)
         .map(|i| {
             Term::triangle(
@@ -411,7 +418,7 @@ fn evaluation_does_not_allocate() {
 }
 
 #[test]
-fn evaluate_rejects_bad_calls() {
+pub(crate) fn evaluate_rejects_bad_calls() {
     let e = weighted_engine(
         vec![Term::triangle("t0", 0.0, 0.5, 1.0)],
         &[1.0],
@@ -429,7 +436,7 @@ fn evaluate_rejects_bad_calls() {
 }
 
 #[test]
-fn engine_validation_names_the_problem() {
+pub(crate) fn engine_validation_names_the_problem() {
     let bad = Engine::new(
         "t",
         vec![InputVariable::new("x", 1.0, 0.0, vec![])],
@@ -483,156 +490,10 @@ RuleBlock: rules
   rule: if a is not lo then y is big with 0.5
 ";
 
-#[test]
-fn fll_import_reads_fuzzylite_text() {
-    let e = from_fll(SAMPLE_FLL).unwrap();
-    assert_eq!(e.inputs()[0].terms.len(), 2);
-    assert_eq!(
-        e.outputs()[0].defuzzifier,
-        Defuzzifier::Centroid(Integration::Sampled(200))
-    );
-    assert!(e.outputs()[0].default.is_nan());
-    assert_eq!(e.outputs()[0].terms[1].height, 0.9);
-    assert_eq!(e.rules()[1].weight, 0.5);
-    assert_eq!(e.rules()[1].antecedent, Expr::is_not(0, 0));
-    assert_eq!(
-        from_fll(&to_fll(&e)).unwrap().evaluate_vec(&[0.3]).unwrap(),
-        e.evaluate_vec(&[0.3]).unwrap()
-    );
-}
-
-#[test]
-fn fll_import_errors_name_line_and_column() {
-    let cases = [
-        (
-            "  term: small Triangle 0 0.25 0.5",
-            "  term: small Triangle 0 x 0.5",
-            "16:26",
-            "expected a number",
-        ),
-        (
-            "  term: small Triangle 0 0.25 0.5",
-            "  term: small Blob 0 0.25 0.5",
-            "16:15",
-            "unknown term type `Blob`",
-        ),
-        (
-            "if a is lo then y is small",
-            "if a is lo then y is huge",
-            "24:30",
-            "`huge` is not a term of `y`",
-        ),
-        (
-            "if a is lo then y is small",
-            "if b is lo then y is small",
-            "",
-            "unknown variable `b`",
-        ),
-        (
-            "if a is lo then y is small",
-            "if a is very lo then y is any",
-            "",
-            "the hedge `any` cannot conclude a rule",
-        ),
-        (
-            "if a is lo then y is small",
-            "if a is lo and a is hi or then y is small",
-            "",
-            "unknown variable `then`",
-        ),
-        (
-            "aggregation: Maximum",
-            "aggregation: Blend",
-            "",
-            "unknown s-norm `Blend`; expected none or one of: Maximum, AlgebraicSum",
-        ),
-        (
-            "defuzzifier: Centroid 200",
-            "defuzzifier: Centroid -3",
-            "",
-            "an integer from 1 to 1000000",
-        ),
-        (
-            "defuzzifier: Centroid 200",
-            "defuzzifier: Centroid 1000001",
-            "",
-            "an integer from 1 to 1000000, found `1000001`",
-        ),
-    ];
-    // Bounded depth: neither the parser nor the evaluation can overflow
-    // the stack.
-    let nested = |levels: usize| {
-        format!(
-            "rule: if {}a is lo{} then y is small",
-            "(".repeat(levels),
-            ")".repeat(levels)
-        )
-    };
-    let chain = |terms: usize| {
-        format!(
-            "rule: if {} then y is small",
-            vec!["a is lo"; terms].join(" and ")
-        )
-    };
-    let (ok_nested, ok_chain, nested, chain) = (nested(64), chain(1024), nested(65), chain(1025));
-    for ok in [&ok_nested, &ok_chain] {
-        let text = SAMPLE_FLL.replace("rule: if a is lo then y is small", ok);
-        let engine = from_fll(&text).unwrap_or_else(|e| panic!("{}: {e}", &ok[..40]));
-        let inputs = vec![0.1; engine.inputs().len()];
-        assert!(engine.evaluate_vec(&inputs).is_ok());
-    }
-    let cases: Vec<(&str, &str, &str, &str)> = cases
-        .into_iter()
-        .chain([
-            (
-                "rule: if a is lo then y is small",
-                nested.as_str(),
-                "",
-                "more than 64 levels of parentheses in one rule",
-            ),
-            (
-                "rule: if a is lo then y is small",
-                chain.as_str(),
-                "",
-                "more than 1024 propositions in one rule",
-            ),
-        ])
-        .collect();
-    for (from, to, at, msg) in cases {
-        let text = SAMPLE_FLL.replace(from, to);
-        assert_ne!(text, SAMPLE_FLL, "case {to}");
-        let err = from_fll(&text).unwrap_err();
-        let s = err.to_string();
-        assert!(s.contains(msg), "{to}: {s}");
-        assert!(err.line > 0, "{to}: no line in {s}");
-        if !at.is_empty() {
-            assert!(s.contains(at), "{to}: expected position {at} in {s}");
-        }
-    }
-}
-
-#[test]
-fn fcl_export_uses_cog_for_the_centroid() {
-    let e = from_fll(SAMPLE_FLL).unwrap();
-    let fcl = to_fcl(&e).unwrap();
-    assert!(fcl.contains("METHOD : COG;"), "{fcl}");
-    assert!(fcl.contains("FUNCTION_BLOCK sample"));
-    assert!(
-        fcl.contains("TERM small := (0.0, 0.0) (0.25, 1.0) (0.5, 0.0) (1.0, 0.0);"),
-        "{fcl}"
-    );
-    assert!(
-        fcl.contains("RULE 2 : IF a IS NOT lo THEN y IS big WITH 0.5;"),
-        "{fcl}"
-    );
-    assert!(fcl.contains("DEFAULT := NC;"));
-    assert!(fcl.trim_end().ends_with("END_FUNCTION_BLOCK"));
-}
-
 /// A scratch made for one general-path engine, handed to another, is
 /// replaced, not indexed out of bounds: the results are a fresh scratch's.
 #[test]
-fn a_scratch_from_another_engine_is_replaced() {
+pub(crate) fn a_scratch_from_another_engine_is_replaced() {
     let small = |inputs: usize, terms: usize| {
         let mut text = String::from("Engine: e\n");
         for i in 0..inputs {
@@ -677,3 +538,6 @@ mod suite;
 
 #[path = "engine/variants.rs"]
 mod variants;
+
+#[path = "engine/formats.rs"]
+mod formats;

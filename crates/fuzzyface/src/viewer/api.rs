@@ -9,7 +9,7 @@ use axum::extract::{Query, State};
 use axum::http::{header, StatusCode};
 use axum::response::{IntoResponse, Response};
 use expression::{Emotion, Esv, Expression, Muscle, Timeline, VisemeTrack};
-use face::{vertex_normals, Face, Landmark, Pose};
+use face::{vertex_normals, Face, Pose};
 use glam::Vec3;
 use serde::Deserialize;
 
@@ -21,7 +21,7 @@ use crate::http::{internal, ApiError};
 use crate::params::{self, Input};
 use crate::scene::draw::{FaceRenderer, View};
 use crate::wire::viewer::{MeshJson, MuscleJson};
-use crate::wire::{Entries, EsvJson, Line, PresetJson, Sampled, SampledFrame};
+use crate::wire::{EsvJson, Line, PresetJson, Sampled, SampledFrame};
 
 /// The displayed ESV and the expression for `felt` (see
 /// [`expression::Performer`]).
@@ -282,21 +282,11 @@ pub(super) fn mesh_json(face: &Face) -> String {
         colors: flat(&mesh.colors),
         indices: mesh.triangles.iter().flatten().copied().collect(),
         one_sided: mesh.one_sided,
-        landmarks: landmarks(face),
+        landmarks: super::landmarks(face),
         camera: &settings.camera,
         lighting: &settings.lighting,
     };
     serde_json::to_string(&json).expect("the mesh serializes")
-}
-
-/// Landmark id -> vertex, in [`Landmark::all`]'s order.
-pub(super) fn landmarks(face: &Face) -> Entries<String, u32> {
-    Entries(
-        Landmark::all()
-            .iter()
-            .map(|l| (l.id().to_string(), face.landmark(*l)))
-            .collect(),
-    )
 }
 
 pub(super) fn muscles_json() -> String {

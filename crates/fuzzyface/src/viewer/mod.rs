@@ -195,3 +195,13 @@ pub fn serve(host: &str, port: u16, state: AppState) -> Result<()> {
         )
     })
 }
+
+/// Landmark id -> vertex, in [`face::Landmark::all`]'s order.
+pub(crate) fn landmarks(face: &Face) -> crate::wire::Entries<String, u32> {
+    crate::wire::Entries(
+        face::Landmark::all()
+            .iter()
+            .map(|l| (l.id().to_string(), face.landmark(*l)))
+            .collect(),
+    )
+}

@@ -67,7 +67,7 @@ pub fn rig_bytes(face: &Face) -> Vec<u8> {
         jaw_pivot: [pivot.x, pivot.y, pivot.z].map(f64::from),
         max_jaw_degrees: MAX_JAW_DEGREES.into(),
         max_darkening: MAX_DARKENING.into(),
-        landmarks: super::api::landmarks(face),
+        landmarks: super::landmarks(face),
         camera: &settings.camera,
         lighting: &settings.lighting,
         sections: &sections.index,

@@ -11,10 +11,13 @@ mod hardening;
 mod oracle;
 mod parity;
 mod renders;
+mod rigs;
 mod rules;
 mod server;
 mod stream;
 mod study;
+mod study_browser;
+mod viewer;
 
 // Helpers defined in one topic and used in another (`Server`, `load`, ...).
 use animation::{example, read_jsonl, short_timeline};

@@ -1,0 +1,480 @@
+//! Other rigs and clients: three.js drawing the glb, the ARKit basis and
+//! its glb, and a timeline retargeted onto someone else's avatar.
+
+use super::exports::{arkit_track, glb_parts, gltf_pose, timeline_glb, validate_gltf};
+use super::{
+    example, json, no_panic, python, run, run_ok, stderr, stdout, workspace, Command, Value,
+};
+
+/// three.js (in Chromium) loads the glb of a smile and draws it with
+/// fuzzyface's lighting on its own morphing and skinning: the frame matches
+/// fuzzyface's render, and without the NORMAL targets it clearly does not
+/// (`tests/e2e/three.mjs`).
+#[test]
+pub(crate) fn three_js_draws_the_glb_as_fuzzyface_renders_it() {
+    let root = workspace();
+    assert!(
+        root.join("node_modules/three").is_dir(),
+        "three.js is missing: run `npm ci` in {} (scripts/test does)",
+        root.display()
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let (glb, png) = (dir.path().join("smile.glb"), dir.path().join("smile.png"));
+    let esv = ["--happiness", "0.9"];
+    run_ok(
+        &[
+            &["export", "--format", "glb", "-o", glb.to_str().unwrap()][..],
+            &esv,
+        ]
+        .concat(),
+    );
+    run_ok(
+        &[
+            &[
+                "render",
+                "--size",
+                "384",
+                "--supersample",
+                "1",
+                "-o",
+                png.to_str().unwrap(),
+            ][..],
+            &esv,
+        ]
+        .concat(),
+    );
+    let shot = root.join("target/e2e/three.png");
+    std::fs::create_dir_all(shot.parent().unwrap()).unwrap();
+    let o = Command::new("node")
+        .current_dir(&root)
+        .arg("tests/e2e/three.mjs")
+        .args([&glb, &png, &shot])
+        .env(
+            "FUZZYFACE_VIEW",
+            serde_json::to_string(&fuzzyface::scene::draw::viewer_settings()).unwrap(),
+        )
+        .output()
+        .expect("run node");
+    assert!(
+        o.status.success(),
+        "three.js e2e failed:\n{}\n{}",
+        stdout(&o),
+        stderr(&o)
+    );
+    assert!(stdout(&o).contains("three.js e2e: ok"), "{}", stdout(&o));
+}
+
+/// The ARKit basis (`export --targets arkit`): the weights
+/// `fmcv --output arkit` gives, on the baked ARKit shapes, against
+/// fuzzyface's own deformation, for the six emotions at 0.9 and the 15
+/// blends at 0.8/0.8. Prints the errors the README quotes.
+#[test]
+pub(crate) fn arkit_basis_reproduces_the_faces() {
+    use expression::{Emotion, Esv, System};
+    use face::Face;
+    let face = Face::new();
+    let shapes = fuzzyface::export::arkit_basis::shapes(&face);
+    let system = System::new(
+        &expression::RuleBase::embedded(),
+        expression::Config::default(),
+    );
+    let rest = &face.mesh().positions;
+    let mut faces: Vec<(String, Esv)> = Emotion::ALL
+        .iter()
+        .map(|&e| (e.id().to_string(), Esv::NEUTRAL.with(e, 0.9).unwrap()))
+        .collect();
+    for (i, &a) in Emotion::ALL.iter().enumerate() {
+        for &b in &Emotion::ALL[i + 1..] {
+            let esv = Esv::NEUTRAL.with(a, 0.8).unwrap().with(b, 0.8).unwrap();
+            faces.push((format!("{}+{}", a.id(), b.id()), esv));
+        }
+    }
+    let mut worst_mean = 0.0f32;
+    for (name, esv) in &faces {
+        let fmcv = system.evaluate(esv).fmcv;
+        let ours = face.pose(&fmcv);
+        let mut theirs = rest.clone();
+        for ((_, w), (_, vs, ds)) in expression::arkit(&fmcv).iter().zip(&shapes) {
+            for (&v, d) in vs.iter().zip(ds) {
+                theirs[v as usize] += *d * *w as f32;
+            }
+        }
+        let moved: Vec<f32> = ours
+            .iter()
+            .zip(&theirs)
+            .zip(rest)
+            .filter(|((o, _), r)| (**o - **r).length() > 1e-4)
+            .map(|((o, t), _)| (*o - *t).length())
+            .collect();
+        let max = moved.iter().copied().fold(0.0, f32::max);
+        let mean = moved.iter().sum::<f32>() / moved.len().max(1) as f32;
+        println!(
+            "{name}: max {:.2} mm, mean {:.3} mm over {} moved vertices",
+            max * 10.0,
+            mean * 10.0,
+            moved.len()
+        );
+        worst_mean = worst_mean.max(mean);
+    }
+    assert!(worst_mean < 0.3, "mean error up to {worst_mean} cm");
+}
+
+/// `export --targets arkit|both`: 52 targets named as Apple's blendshapes
+/// (after the 34 muscles' with `both`), the weights `fmcv --output arkit`
+/// gives, a pose within the basis's error of fuzzyface's own, an animation
+/// on either set; every file validates.
+#[test]
+pub(crate) fn glb_with_arkit_targets() {
+    use face::Face;
+    let dir = tempfile::tempdir().unwrap();
+    let face = Face::new();
+    let esv = ["--happiness", "0.8", "--surprise", "0.5"];
+    let arkit_json = json(&[&["fmcv", "--json", "--output", "arkit"][..], &esv].concat());
+    let mut files = Vec::new();
+    for kind in ["arkit", "both"] {
+        let out = dir.path().join(format!("{kind}.glb"));
+        run_ok(
+            &[
+                &[
+                    "export",
+                    "--format",
+                    "glb",
+                    "--targets",
+                    kind,
+                    "-o",
+                    out.to_str().unwrap(),
+                ][..],
+                &esv,
+            ]
+            .concat(),
+        );
+        let bytes = std::fs::read(&out).unwrap();
+        let (j, _) = glb_parts(&bytes);
+        let names: Vec<&str> = j["meshes"][0]["extras"]["targetNames"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|n| n.as_str().unwrap())
+            .collect();
+        let skip = if kind == "both" { 34 } else { 0 };
+        assert_eq!(names.len(), skip + 52);
+        assert_eq!(&names[skip..], &expression::ARKIT[..]);
+        let weights = j["meshes"][0]["weights"].as_array().unwrap();
+        if kind == "arkit" {
+            for (name, w) in names.iter().zip(weights) {
+                let want = arkit_json["arkit"][name].as_f64().unwrap() as f32;
+                assert!((w.as_f64().unwrap() as f32 - want).abs() < 1e-6, "{name}");
+            }
+            // The pose the rig shows is fuzzyface's, within the basis's error.
+            let fmcv = expression::System::new(
+                &expression::RuleBase::embedded(),
+                expression::Config::default(),
+            )
+            .evaluate(
+                &expression::Esv::NEUTRAL
+                    .with(expression::Emotion::Happiness, 0.8)
+                    .unwrap()
+                    .with(expression::Emotion::Surprise, 0.5)
+                    .unwrap(),
+            )
+            .fmcv;
+            let ours = face.pose(&fmcv);
+            let theirs = gltf_pose(&out);
+            let mean = ours
+                .iter()
+                .zip(&theirs)
+                .map(|(o, t)| (*o - glam::Vec3::from(*t) * 100.0).length())
+                .sum::<f32>()
+                / ours.len() as f32;
+            assert!(mean < 0.05, "mean error {mean} cm");
+        } else {
+            assert!(weights[34..].iter().all(|w| w.as_f64() == Some(0.0)));
+        }
+        files.push(out);
+    }
+    let anim = dir.path().join("arkit-anim.glb");
+    let say = ["--say", "Who knew? Oh, you knew!", "--say-at", "1"];
+    let g = timeline_glb(&anim, &[&["--targets", "arkit"][..], &say].concat());
+    let a = g.animations().next().expect("an animation");
+    // Spoken frames carry the visemes' ARKit weights, as animate reports.
+    let want = arkit_track(&example("timeline.toml"), "10", dir.path(), &say);
+    let blob = g.blob.clone().unwrap();
+    let reader = a.channels().next().unwrap().reader(|_| Some(&blob));
+    let gltf::animation::util::ReadOutputs::MorphTargetWeights(w) = reader.read_outputs().unwrap()
+    else {
+        panic!("morph weights")
+    };
+    let w: Vec<f32> = w.into_f32().collect();
+    let pucker = expression::ARKIT
+        .iter()
+        .position(|n| *n == "mouthPucker")
+        .unwrap();
+    let mut rounded = 0.0f32;
+    for (k, frame) in want.iter().enumerate() {
+        let v = frame["mouthPucker"].as_f64().unwrap() as f32;
+        assert!((w[52 * k + pucker] - v).abs() < 1e-6, "frame {k}");
+        rounded = rounded.max(v);
+    }
+    assert!(rounded > 0.3, "mouthPucker peaks at {rounded}");
+    let ch: Vec<_> = a.channels().collect();
+    assert_eq!(ch[0].sampler().output().count(), 101 * 52);
+    files.push(anim);
+    let o = run(&[
+        "export",
+        "--format",
+        "obj",
+        "--targets",
+        "arkit",
+        "-o",
+        dir.path().join("x.obj").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("--targets picks a glb's morph targets"),
+        "{}",
+        stderr(&o)
+    );
+    validate_gltf(&files.iter().map(|p| p.as_path()).collect::<Vec<_>>());
+}
+
+/// `export --avatar`: a third-party-style avatar (written by pygltflib,
+/// `scripts/oracle/make_avatar.py`) with oddly spelled ARKit targets gets
+/// the timeline's ARKit weights as an animation; the rest of the file is
+/// unchanged (its binary chunk a prefix of the new one, every JSON member
+/// as it was but the appended arrays and buffer 0's length); blendshapes
+/// the avatar lacks are a warning; the file validates.
+#[test]
+pub(crate) fn export_retargets_a_timeline_onto_an_avatar() {
+    let dir = tempfile::tempdir().unwrap();
+    let avatar = dir.path().join("avatar.glb");
+    let o = Command::new(python())
+        .arg(workspace().join("scripts/oracle/make_avatar.py"))
+        .arg(&avatar)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let names = dir.path().join("names.toml");
+    std::fs::write(&names, "Custom_Frown = \"mouthFrownLeft\"\n").unwrap();
+    let out = dir.path().join("out.glb");
+    let timeline = example("timeline.toml");
+    let o = run_ok(&[
+        "export",
+        "--format",
+        "glb",
+        "--avatar",
+        avatar.to_str().unwrap(),
+        "--names",
+        names.to_str().unwrap(),
+        "--timeline",
+        &timeline,
+        "--fps",
+        "10",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        stdout(&o).contains("(5 of the avatar's targets animated over 101 frames)"),
+        "{}",
+        stdout(&o)
+    );
+    assert!(
+        stderr(&o).contains("no morph target for") && stderr(&o).contains("browInnerUp"),
+        "{}",
+        stderr(&o)
+    );
+    // Unchanged but for the additions.
+    let (before, after) = (
+        std::fs::read(&avatar).unwrap(),
+        std::fs::read(&out).unwrap(),
+    );
+    let ((j0, b0), (j1, b1)) = (glb_parts(&before), glb_parts(&after));
+    assert_eq!(&b1[..b0.len()], b0);
+    for (k, v) in j0.as_object().unwrap() {
+        match k.as_str() {
+            "bufferViews" | "accessors" => {
+                let n = v.as_array().unwrap().len();
+                assert_eq!(&j1[k].as_array().unwrap()[..n], &v.as_array().unwrap()[..]);
+            }
+            "buffers" => {
+                let mut b = j1[k].clone();
+                b[0]["byteLength"] = v[0]["byteLength"].clone();
+                assert_eq!(&b, v);
+                assert_eq!(j1[k][0]["byteLength"].as_u64().unwrap() as usize, b1.len());
+            }
+            _ => assert_eq!(&j1[k], v, "{k}"),
+        }
+    }
+    // The weights: jawOpen (target 0) and the frown by the names map
+    // (target 3) follow `animate --fmcv-out --output arkit`.
+    let want = arkit_track(&timeline, "10", dir.path(), &[]);
+    let g = gltf::Gltf::from_slice(&after).unwrap();
+    let a = g.animations().next().expect("the animation");
+    let ch = a.channels().next().unwrap();
+    assert_eq!(ch.target().node().name(), Some("Head"));
+    let blob = g.blob.clone().unwrap();
+    let reader = ch.reader(|_| Some(&blob));
+    let gltf::animation::util::ReadOutputs::MorphTargetWeights(w) = reader.read_outputs().unwrap()
+    else {
+        panic!("morph weights")
+    };
+    let w: Vec<f32> = w.into_f32().collect();
+    assert_eq!(w.len(), 101 * 5);
+    let mut opened = 0.0f32;
+    for k in 0..101 {
+        let jaw = want[k]["jawOpen"].as_f64().unwrap() as f32;
+        let frown = want[k]["mouthFrownLeft"].as_f64().unwrap() as f32;
+        assert!(
+            (w[5 * k] - jaw).abs() < 1e-6 && (w[5 * k + 3] - frown).abs() < 1e-6,
+            "frame {k}"
+        );
+        opened = opened.max(w[5 * k]);
+    }
+    assert!(opened > 0.2, "jawOpen peaks at {opened}");
+    validate_gltf(&[&out]);
+    // three.js plays it: its influences at each frame time are ours.
+    let times: Vec<f64> = (0..101).map(|k| k as f64 / 10.0).collect();
+    let values: Vec<f64> = (0..101)
+        .map(|k| want[k]["jawOpen"].as_f64().unwrap() as f32 as f64)
+        .collect();
+    let expected = dir.path().join("expected.json");
+    let body =
+        serde_json::json!({"target": "blendShape1.jawOpen", "times": times, "values": values});
+    std::fs::write(&expected, body.to_string()).unwrap();
+    let shot = workspace().join("target/e2e/three-avatar.png");
+    std::fs::create_dir_all(shot.parent().unwrap()).unwrap();
+    let o = Command::new("node")
+        .current_dir(workspace())
+        .arg("tests/e2e/three-avatar.mjs")
+        .args([&out, &expected, &shot])
+        .output()
+        .expect("run node");
+    assert!(
+        o.status.success(),
+        "three.js avatar e2e:\n{}\n{}",
+        stdout(&o),
+        stderr(&o)
+    );
+    assert!(
+        stdout(&o).contains("three.js avatar e2e: ok"),
+        "{}",
+        stdout(&o)
+    );
+    // The same avatar as .gltf, its buffer in a data URI and in a .bin file:
+    // written back as .gltf, the buffer's old bytes a prefix of the new.
+    let o = Command::new(python())
+        .arg(workspace().join("scripts/oracle/make_avatar.py"))
+        .args([avatar.as_os_str(), "--gltf".as_ref()])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    for (input, output, bin) in [
+        ("avatar.gltf", "out.gltf", None),
+        (
+            "avatar-bin.gltf",
+            "out-bin.gltf",
+            Some(("0.bin", "out-bin.bin")),
+        ),
+    ] {
+        let (input, output) = (dir.path().join(input), dir.path().join(output));
+        let o = run_ok(&[
+            "export",
+            "--format",
+            "glb",
+            "--avatar",
+            input.to_str().unwrap(),
+            "--timeline",
+            &timeline,
+            "--fps",
+            "10",
+            "-o",
+            output.to_str().unwrap(),
+        ]);
+        assert!(
+            stdout(&o).contains("(4 of the avatar's targets animated over 101 frames)"),
+            "{}",
+            stdout(&o)
+        );
+        let j0: Value = serde_json::from_slice(&std::fs::read(&input).unwrap()).unwrap();
+        let j1: Value = serde_json::from_slice(&std::fs::read(&output).unwrap()).unwrap();
+        for (k, v) in j0.as_object().unwrap() {
+            if !["bufferViews", "accessors", "buffers"].contains(&k.as_str()) {
+                assert_eq!(&j1[k], v, "{k}");
+            }
+        }
+        if let Some((old, new)) = bin {
+            let a = std::fs::read(dir.path().join(old)).unwrap();
+            let b = std::fs::read(dir.path().join(new)).unwrap();
+            assert_eq!(&b[..a.len()], &a[..]);
+            assert_eq!(j1["buffers"][0]["uri"], new);
+        } else {
+            use base64::Engine;
+            let decode = |j: &Value| {
+                let uri = j["buffers"][0]["uri"].as_str().unwrap();
+                let (_, data) = uri.split_once(";base64,").unwrap();
+                base64::engine::general_purpose::STANDARD
+                    .decode(data)
+                    .unwrap()
+            };
+            let (a, b) = (decode(&j0), decode(&j1));
+            assert_eq!(&b[..a.len()], &a[..]);
+        }
+        validate_gltf(&[&output]);
+    }
+    let o = run(&[
+        "export",
+        "--format",
+        "glb",
+        "--avatar",
+        dir.path().join("avatar.gltf").to_str().unwrap(),
+        "--timeline",
+        &timeline,
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("the avatar is a .gltf, so the output is one too"),
+        "{}",
+        stderr(&o)
+    );
+    // Errors name the file.
+    std::fs::write(
+        dir.path().join("bad.toml"),
+        "Custom_Frown = \"frownLeft\"\n",
+    )
+    .unwrap();
+    for (args, message) in [
+        (
+            vec!["--avatar", "/nonexistent.glb"],
+            "cannot read /nonexistent.glb",
+        ),
+        (
+            vec!["--avatar", timeline.as_str()],
+            "not a binary glTF (.glb) file, and not glTF JSON (.gltf) text",
+        ),
+        (
+            vec![
+                "--avatar",
+                avatar.to_str().unwrap(),
+                "--names",
+                dir.path().join("bad.toml").to_str().unwrap(),
+            ],
+            "bad.toml:1: `Custom_Frown` maps to `frownLeft`",
+        ),
+    ] {
+        let mut a = vec![
+            "export",
+            "--format",
+            "glb",
+            "--timeline",
+            &timeline,
+            "-o",
+            out.to_str().unwrap(),
+        ];
+        a.extend(args.iter().copied());
+        let o = run(&a);
+        no_panic(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        assert!(stderr(&o).contains(message), "{args:?}: {}", stderr(&o));
+    }
+}
