@@ -33,34 +33,41 @@ pub struct Cli {
 
 #[derive(Subcommand)]
 pub enum Command {
-    /// Reproduce the paper's Figures 5, 6 and 7 as PNG files, contact
-    /// sheets and figures.json (the default when no command is given).
+    /// Reproduce the paper's Figures 5, 6 and 7 and each muscle alone: a PNG
+    /// per face, a contact sheet per figure (muscles.png for the muscles),
+    /// fig6.gif and figures.json (the default when no command is given).
     Figures(FiguresArgs),
     /// Render one face to a PNG file, from emotions (through the rules) or
     /// from muscle values.
     Render(RenderArgs),
     /// Animate a timeline of emotions (with display rules and speech) into
-    /// an animated GIF, an APNG, or a numbered PNG sequence.
+    /// an animated GIF, an APNG, or a numbered PNG sequence, and optionally
+    /// a JSON line per frame (--fmcv-out).
     Animate(AnimateArgs),
     /// Serve the live viewer page and the HTTP + WebSocket API.
     Serve(ServeArgs),
-    /// Export the face: glTF 2.0 (.glb) with a morph target per muscle, a
-    /// jaw joint and optionally a timeline animation; or a posed OBJ.
+    /// Export the face: glTF 2.0 (.glb) with a morph target per muscle (or
+    /// per ARKit blendshape), a jaw joint and optionally a timeline
+    /// animation; a posed OBJ; or a timeline's ARKit weights as an animation
+    /// of your own avatar (--avatar).
     Export(ExportArgs),
-    /// Compute the FMCV of one ESV, or of a stream of ESVs with --jsonl.
+    /// Compute the FMCV (or FACS action units, or ARKit weights) of one
+    /// ESV as a table or JSON, or of a stream of ESV lines with --jsonl.
     Fmcv(FmcvArgs),
     /// Stream ARKit blendshape weights over OSC (VMC protocol or plain OSC)
     /// to an avatar app, from a timeline or from ESV lines on stdin.
     Stream(crate::commands::stream::StreamArgs),
     /// Explain the FMCV of one ESV rule by rule: the mode selection, and per
-    /// muscle the collections, fired rules, aggregated set and centroid.
+    /// muscle the collections, fired rules, aggregated set and centroid, as
+    /// a table or JSON, and optionally drawn (--plot).
     Explain(ExplainArgs),
     /// Print the FMCVs of the paper's figures as a table.
     Demo(SystemArgs),
-    /// Export, check or copy rule tables.
+    /// Export, check, plot or copy rule tables.
     #[command(subcommand)]
     Rules(RulesCommand),
-    /// Write the example timeline, display rules and viseme track.
+    /// Write the example timeline, display rules, viseme track and FLL
+    /// engine (heater.fll).
     Examples(ExamplesArgs),
     /// Any fuzzylite engine (FLL): evaluate rows from stdin, or time it.
     #[command(subcommand)]
@@ -69,6 +76,59 @@ pub enum Command {
     /// in the browser, answers in SQLite, Table 4 from them.
     #[command(subcommand)]
     Study(StudyCommand),
+    /// Print a shell completion script (bash, zsh, fish or powershell) to
+    /// standard output.
+    Completions(CompletionsArgs),
+    /// Write the manual pages (fuzzyface.1 and one per command) into DIR.
+    Man(ManArgs),
+}
+
+#[derive(clap::Args)]
+pub struct CompletionsArgs {
+    /// The shell.
+    #[arg(value_enum)]
+    pub shell: clap_complete::Shell,
+}
+
+#[derive(clap::Args)]
+pub struct ManArgs {
+    /// Directory for the pages (created if missing).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+}
+
+/// `fuzzyface completions SHELL`.
+fn completions(args: &CompletionsArgs) -> anyhow::Result<ExitCode> {
+    use clap::CommandFactory;
+    let mut out = Vec::new();
+    clap_complete::generate(args.shell, &mut Cli::command(), "fuzzyface", &mut out);
+    crate::io::stdout::print(&String::from_utf8_lossy(&out))?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `fuzzyface man --out DIR`: `fuzzyface.1`, and `fuzzyface-CMD.1` (and
+/// `fuzzyface-CMD-SUB.1`) for every command.
+fn man(args: &ManArgs) -> anyhow::Result<ExitCode> {
+    use anyhow::Context;
+    use clap::CommandFactory;
+    fn pages(cmd: &clap::Command, name: &str, out: &mut Vec<(String, Vec<u8>)>) -> anyhow::Result<()> {
+        let cmd = cmd.clone().name(name.to_string());
+        let mut page = Vec::new();
+        clap_mangen::Man::new(cmd.clone())
+            .render(&mut page)
+            .context("cannot render a manual page")?;
+        out.push((format!("{name}.1"), page));
+        for sub in cmd.get_subcommands().filter(|s| s.get_name() != "help") {
+            pages(sub, &format!("{name}-{}", sub.get_name()), out)?;
+        }
+        Ok(())
+    }
+    let mut all = Vec::new();
+    pages(&Cli::command(), "fuzzyface", &mut all)?;
+    let files: Vec<(&str, &[u8])> = all.iter().map(|(n, p)| (n.as_str(), p.as_slice())).collect();
+    let written = crate::io::write_files(&args.out, &files, true)?;
+    crate::io::stdout::print(&written)?;
+    Ok(ExitCode::SUCCESS)
 }
 
 /// The exit status of a command that stopped on an error: 2, as clap
@@ -105,6 +165,8 @@ pub fn run() -> ExitCode {
         Some(Command::Examples(args)) => examples(&args),
         Some(Command::Fll(cmd)) => fll(&cmd),
         Some(Command::Study(cmd)) => study(&cmd),
+        Some(Command::Completions(args)) => completions(&args),
+        Some(Command::Man(args)) => man(&args),
     };
     match result {
         Ok(code) => code,
