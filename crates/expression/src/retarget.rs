@@ -2,7 +2,7 @@
 //! ARKit's 52 blendshapes. (In this workspace a "rig" is only the face
 //! crate's muscles bound to its mesh.)
 //!
-//! Action units follow the muscles that produce them (`docs/face.md`,
+//! Action units follow the muscles that produce them (`docs/src/reference/face.md`,
 //! section 1), one AU per muscle except where several muscles share one:
 //!
 //! | AU | name | from |

@@ -3,7 +3,7 @@
 //! A linear muscle pulls skin toward its bony attachment `A` inside a cone
 //! around `A -> I` (zone angle `Ω`), with the angular factor
 //! `cos(μ/Ω · π/2)` and the radial factor that rises to 1 at `Rs` and falls
-//! to 0 at `Rf` (Waters, SIGGRAPH 1987; `docs/face.md`, section 4). The
+//! to 0 at `Rf` (Waters, SIGGRAPH 1987; `docs/src/reference/face.md`, section 4). The
 //! displacement is linear in the contraction, so each muscle is computed
 //! once on the rest mesh as a field and a pose is the rest mesh plus the
 //! contraction-weighted sum of fields.

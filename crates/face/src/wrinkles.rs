@@ -1,6 +1,6 @@
 //! Wrinkles and folds as shading: the appearance cues by which FACS
 //! recognises many action units (Ekman & Friesen's descriptions, in
-//! `docs/face.md`). Each muscle has a precomputed darkening per skin
+//! `docs/src/reference/face.md`). Each muscle has a precomputed darkening per skin
 //! vertex at full contraction; a pose's colours are the rest colours times
 //! `1 - min(MAX_DARKENING, sum of contraction x darkening)`. The lines
 //! are drawn at rest positions, so they travel with the skin.

@@ -136,7 +136,7 @@ impl Muscle {
 
 /// How far frontalis medialis (m8, AU1) overrides the brow lowerers
 /// (m12-m14, AU4). In AU1+4, the oblique brows of sadness and fear, the
-/// inner brow rises (Ekman & Friesen's FACS; `docs/face.md`): the
+/// inner brow rises (Ekman & Friesen's FACS; `docs/src/reference/face.md`): the
 /// lowerers give way to the frontalis.
 pub const BROW_ANTAGONISM: f64 = 0.7;
 

@@ -15,7 +15,7 @@ pub(crate) fn each_emotion_uses_the_muscles_facs_gives_it() {
         OrbicularisOculiPalpebralis, OrbicularisOris, Risorius, Triangularis, ZygomaticMajor,
     };
     let rb = RuleBase::embedded();
-    // docs/emotions.md, main muscles (the paper's choice for sadness).
+    // docs/src/reference/emotions.md, main muscles (the paper's choice for sadness).
     let main: [(Emotion, &[Muscle]); 6] = [
         (
             Sadness,

@@ -13,7 +13,7 @@ use expression::{action_unit, action_units, arkit, ARKIT};
 
 #[test]
 pub(crate) fn each_basic_emotion_shows_its_emfacs_action_units_strongest() {
-    // EMFACS prototypes (docs/emotions.md). Sadness also has AU6: the
+    // EMFACS prototypes (docs/src/reference/emotions.md). Sadness also has AU6: the
     // paper's Table 2 drives orbicularis oculi orbitalis as strongly as the
     // brows. Fear leaves out AU7, as some sources do. AU23 and AU24 come
     // from one muscle and count as one.

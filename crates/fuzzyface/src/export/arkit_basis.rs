@@ -12,7 +12,7 @@
 //! (taken at [`JAW_SAMPLE`]). Then `Σ_j w_j D_j = Σ_m (B A c)_m d_m`,
 //! which is the face's own displacement where `B A = I`: the error is where
 //! the ARKit basis cannot tell muscles apart, where a weight clamps at 1,
-//! and the jaw's curvature (`tests/cli/exports.rs` measures it).
+//! and the jaw's curvature (`tests/cli/rigs.rs` measures it).
 
 use face::{Face, Fmcv, Muscle, Pose, Side};
 use glam::Vec3;

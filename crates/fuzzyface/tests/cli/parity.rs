@@ -1,5 +1,5 @@
 //! The command line and the HTTP API check the same values with the same
-//! code (`crates/fuzzyface/src/params.rs`): for each bad value, the message
+//! code (`crates/fuzzyface/src/params/`): for each bad value, the message
 //! after the front end's own prefix (clap's `invalid value 'X' for
 //! '--flag'`, the API's ``query `name`: `` or ``field `name`: ``) is the
 //! same.
