@@ -111,7 +111,11 @@ fn completions(args: &CompletionsArgs) -> anyhow::Result<ExitCode> {
 fn man(args: &ManArgs) -> anyhow::Result<ExitCode> {
     use anyhow::Context;
     use clap::CommandFactory;
-    fn pages(cmd: &clap::Command, name: &str, out: &mut Vec<(String, Vec<u8>)>) -> anyhow::Result<()> {
+    fn pages(
+        cmd: &clap::Command,
+        name: &str,
+        out: &mut Vec<(String, Vec<u8>)>,
+    ) -> anyhow::Result<()> {
         let cmd = cmd.clone().name(name.to_string());
         let mut page = Vec::new();
         clap_mangen::Man::new(cmd.clone())
@@ -125,7 +129,10 @@ fn man(args: &ManArgs) -> anyhow::Result<ExitCode> {
     }
     let mut all = Vec::new();
     pages(&Cli::command(), "fuzzyface", &mut all)?;
-    let files: Vec<(&str, &[u8])> = all.iter().map(|(n, p)| (n.as_str(), p.as_slice())).collect();
+    let files: Vec<(&str, &[u8])> = all
+        .iter()
+        .map(|(n, p)| (n.as_str(), p.as_slice()))
+        .collect();
     let written = crate::io::write_files(&args.out, &files, true)?;
     crate::io::stdout::print(&written)?;
     Ok(ExitCode::SUCCESS)

@@ -14,6 +14,7 @@ mod renders;
 mod rigs;
 mod rules;
 mod server;
+mod shell;
 mod stream;
 mod study;
 mod study_browser;
