@@ -5,6 +5,9 @@
 //! drawn as a PNG on [`render::Canvas`] (at twice the size, in its bitmap
 //! font).
 
+pub mod explain;
+pub mod sets;
+
 use std::fmt::Write as _;
 
 use fuzzy::Term;

@@ -9,6 +9,7 @@ pub mod file;
 pub mod plot;
 pub mod report;
 pub mod server;
+pub mod stimuli;
 pub mod store;
 
 use std::collections::HashMap;
