@@ -1,5 +1,5 @@
 //! `fuzzyface examples`: writes the example files the help texts and the
-//! README use (a timeline, display rules, a viseme track, an FLL engine), so an installed
+//! manual use (a timeline, display rules, a viseme track, an FLL engine), so an installed
 //! binary has them too.
 
 use std::path::PathBuf;

@@ -39,7 +39,7 @@ pub struct Guard {
     pub guarded: &'static [&'static str],
 }
 
-/// The server's limits (see the README's robustness section).
+/// The server's limits (see the manual's robustness page, docs/src/robustness.md).
 #[derive(Debug, Clone)]
 pub struct Limits {
     /// Heavy requests running at once (renders, exports, timelines, frames).

@@ -137,7 +137,7 @@ pub async fn not_found(uri: axum::http::Uri) -> ApiError {
     ApiError::new(
         StatusCode::NOT_FOUND,
         format!(
-            "no such endpoint `{}`; the endpoints are listed in the README's API section",
+            "no such endpoint `{}`; the endpoints are listed in the manual's API page (docs/src/viewer.md)",
             uri.path()
         ),
         None,

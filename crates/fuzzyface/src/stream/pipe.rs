@@ -24,7 +24,7 @@ pub fn run(system: &System, rules: Option<&DisplayRules>, output: Outputs) -> Re
     let mut failed = 0usize;
     let mut n = 0usize;
     // Without display rules and for the FMCV alone, the common line takes
-    // the allocation-free reader and writer (commands::jsonl).
+    // the allocation-free reader (stream::jsonl) and writer (wire::jsonl).
     let fast = rules.is_none() && output == Outputs::Fmcv;
     let mut writer = crate::wire::jsonl::FmcvWriter::default();
     loop {

@@ -1,6 +1,6 @@
 //! Regression tests of the server's hardening (issue 12): each client here
 //! once froze the server, exhausted its memory or got through a check it
-//! should not have. The README's robustness section lists them.
+//! should not have. The manual's robustness page (docs/src/robustness.md) lists them.
 
 use std::io::{Read, Write as _};
 use std::net::TcpStream;

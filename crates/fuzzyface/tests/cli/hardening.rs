@@ -1,5 +1,5 @@
 //! Regression tests of the hardening pass (issue 12): each input here once
-//! crashed, froze or corrupted something. The README's robustness section
+//! crashed, froze or corrupted something. The manual's robustness page (docs/src/robustness.md)
 //! lists them.
 
 use super::{

@@ -67,7 +67,7 @@ pub(crate) fn three_js_draws_the_glb_as_fuzzyface_renders_it() {
 /// The ARKit basis (`export --targets arkit`): the weights
 /// `fmcv --output arkit` gives, on the baked ARKit shapes, against
 /// fuzzyface's own deformation, for the six emotions at 0.9 and the 15
-/// blends at 0.8/0.8. Prints the errors the README quotes.
+/// blends at 0.8/0.8. Prints the errors the manual quotes (docs/src/rigs.md).
 #[test]
 pub(crate) fn arkit_basis_reproduces_the_faces() {
     use expression::{Emotion, Esv, System};
