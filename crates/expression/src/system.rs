@@ -1,4 +1,5 @@
-//! Expression Mode Selection and the two fuzzy rule systems.
+//! The two fuzzy rule systems of the paper over one rule base, fed by
+//! Expression Mode Selection ([`selection`]).
 
 use fuzzy::{
     Defuzzifier, Engine, Expr, InputVariable, Integration, Operators, OutputVariable, Rule, Scratch,
@@ -7,80 +8,15 @@ use fuzzy::{
 use crate::tables::{RuleBase, Table, TableKind};
 use model::{Emotion, Esv, Fmcv, Muscle};
 
-mod select;
+mod selection;
 
-pub use select::select_mode;
+pub use selection::{select_mode, Mode, Parts, Selection, DEFAULT_GAP, DEFAULT_RAMP};
 
 /// The paper's threshold (footnote 1).
 pub const DEFAULT_THRESHOLD: f64 = 0.1;
 
 /// The seed of the tie-breaking generator unless one is given.
 pub const DEFAULT_SEED: u64 = 2001;
-
-/// Which rule collection an ESV goes to, and with which emotions.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Mode {
-    /// No emotion above the threshold: every muscle at rest.
-    Neutral,
-    /// Exactly one emotion above the threshold.
-    Single(Emotion),
-    /// The two strongest emotions, in the paper's order.
-    Blend(Emotion, Emotion),
-}
-
-impl Mode {
-    pub fn name(self) -> &'static str {
-        match self {
-            Mode::Neutral => "neutral",
-            Mode::Single(_) => "single",
-            Mode::Blend(..) => "blend",
-        }
-    }
-
-    /// The emotions fed to the rules, in the paper's order.
-    pub fn emotions(self) -> Vec<Emotion> {
-        match self {
-            Mode::Neutral => vec![],
-            Mode::Single(e) => vec![e],
-            Mode::Blend(a, b) => vec![a, b],
-        }
-    }
-
-    pub fn table(self) -> Option<TableKind> {
-        match self {
-            Mode::Neutral => None,
-            Mode::Single(e) => Some(TableKind::Single(e)),
-            Mode::Blend(a, b) => Some(TableKind::Blend(a, b)),
-        }
-    }
-}
-
-/// Width of the intensity band above the threshold over which a mode
-/// fades in (smooth selection).
-pub const DEFAULT_RAMP: f64 = 0.2;
-
-/// Intensity gap over which two candidates for a place in the ranking
-/// share it (smooth selection).
-pub const DEFAULT_GAP: f64 = 0.25;
-
-/// How the mode is chosen.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Selection {
-    /// The paper's hard switch ([`select_mode`]): one rule collection per
-    /// ESV; a muscle can jump when an emotion crosses the threshold or the
-    /// ranking changes.
-    StrictPaper,
-    /// A continuous mixture of the collections the paper would choose
-    /// near this ESV ([`System::evaluate_with`] explains the weights).
-    Smooth { ramp: f64, gap: f64 },
-}
-
-impl Selection {
-    pub const SMOOTH: Selection = Selection::Smooth {
-        ramp: DEFAULT_RAMP,
-        gap: DEFAULT_GAP,
-    };
-}
 
 /// How ESVs become FMCVs.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -112,17 +48,6 @@ impl Config {
             ..Config::default()
         }
     }
-}
-
-/// `clamp(x, 0, 1)`.
-fn unit(x: f64) -> f64 {
-    x.clamp(0.0, 1.0)
-}
-
-/// Soft "`a` ranks above `b`": 1 when `a` leads by `gap` or more, 0 when it
-/// trails by as much, linear between (0.5 for a tie).
-fn ahead(a: f64, b: f64, gap: f64) -> f64 {
-    unit(0.5 + 0.5 * (a - b) / gap)
 }
 
 /// The result of one evaluation.
@@ -163,42 +88,6 @@ impl Default for System {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{}", .0.join("\n"))]
 pub struct EngineMismatch(pub Vec<String>);
-
-/// The rule collections one evaluation mixes, with their weights, and the
-/// mode reported (see [`System::parts`]). At most the 21 collections; no
-/// allocation.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Parts {
-    pub mode: Mode,
-    len: usize,
-    kinds: [TableKind; 21],
-    weights: [f64; 21],
-}
-
-impl Parts {
-    fn empty(mode: Mode) -> Parts {
-        Parts {
-            mode,
-            len: 0,
-            kinds: [TableKind::Single(Emotion::Sadness); 21],
-            weights: [0.0; 21],
-        }
-    }
-
-    fn push(&mut self, kind: TableKind, weight: f64) {
-        self.kinds[self.len] = kind;
-        self.weights[self.len] = weight;
-        self.len += 1;
-    }
-
-    /// Each collection and its weight, singles first, in the paper's order.
-    pub fn iter(&self) -> impl Iterator<Item = (TableKind, f64)> + '_ {
-        self.kinds[..self.len]
-            .iter()
-            .copied()
-            .zip(self.weights[..self.len].iter().copied())
-    }
-}
 
 /// A collection's muscle value with NaN (no rule fired and a NaN default)
 /// read as 0, the muscle at rest.
@@ -344,14 +233,11 @@ impl System {
     pub fn parts(&self, esv: &Esv) -> Parts {
         match self.config.selection {
             Selection::StrictPaper => {
-                let mode = self.select_mode(esv);
-                let mut parts = Parts::empty(mode);
-                if let Some(kind) = mode.table() {
-                    parts.push(kind, 1.0);
-                }
-                parts
+                selection::strict_parts(esv, self.config.threshold, self.config.seed)
             }
-            Selection::Smooth { ramp, gap } => self.smooth_parts(esv, ramp, gap),
+            Selection::Smooth { ramp, gap } => {
+                selection::smooth_parts(esv, self.config.threshold, ramp, gap)
+            }
         }
     }
 
@@ -366,77 +252,6 @@ impl System {
         // smooth selection weighs collections together: 0 x NaN would
         // poison the sum.
         out.map(at_rest_if_nan)
-    }
-
-    fn smooth_parts(&self, esv: &Esv, ramp: f64, gap: f64) -> Parts {
-        let v = esv.values();
-        let t = self.config.threshold;
-        let mut sorted = *v;
-        sorted.sort_unstable_by(|a, b| b.total_cmp(a));
-        let own = |x: f64| unit((x - t) / ramp);
-        let a1 = own(sorted[0]);
-        let a2 = own(sorted[1]);
-        let owns: [f64; 6] = std::array::from_fn(|i| own(v[i]));
-        let mut parts = Parts::empty(Mode::Neutral);
-        if a1 == 0.0 {
-            return parts;
-        }
-        // The reported mode: the heaviest part other than neutral.
-        let mut best = 0.0;
-        let single_weight = a1 - a2;
-        if single_weight > 0.0 {
-            // Emotions at or below the threshold have own 0 and so rho 0:
-            // only those above need the product (skipping exact zeros
-            // changes no sum).
-            let mut rho = [0.0f64; 6];
-            for i in (0..6).filter(|&i| owns[i] > 0.0) {
-                rho[i] = owns[i]
-                    * (0..6)
-                        .filter(|&k| k != i)
-                        .map(|k| ahead(v[i], v[k], gap))
-                        .product::<f64>();
-            }
-            let total: f64 = rho.iter().sum();
-            for (i, &r) in rho.iter().enumerate() {
-                if r <= 0.0 {
-                    continue;
-                }
-                let w = single_weight * r / total;
-                let e = Emotion::ALL[i];
-                parts.push(TableKind::Single(e), w);
-                if w > best {
-                    (best, parts.mode) = (w, Mode::Single(e));
-                }
-            }
-        }
-        if a2 > 0.0 {
-            let mut pi = [0.0f64; 15];
-            for (p, (a, b)) in Emotion::pairs().enumerate() {
-                let (i, j) = (a.index(), b.index());
-                if owns[i] == 0.0 || owns[j] == 0.0 {
-                    continue;
-                }
-                let low = v[i].min(v[j]);
-                pi[p] = owns[i]
-                    * owns[j]
-                    * (0..6)
-                        .filter(|&k| k != i && k != j)
-                        .map(|k| ahead(low, v[k], gap))
-                        .product::<f64>();
-            }
-            let total: f64 = pi.iter().sum();
-            for (p, (a, b)) in Emotion::pairs().enumerate() {
-                if pi[p] <= 0.0 {
-                    continue;
-                }
-                let w = a2 * pi[p] / total;
-                parts.push(TableKind::Blend(a, b), w);
-                if w > best {
-                    (best, parts.mode) = (w, Mode::Blend(a, b));
-                }
-            }
-        }
-        parts
     }
 
     /// Many ESVs at once: `out[i]` is the expression of `esvs[i]`, as
