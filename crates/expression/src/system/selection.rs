@@ -199,42 +199,6 @@ fn clear_top_two(v: &[f64; 6]) -> Option<(usize, usize)> {
     clear.then(|| (first.min(second), first.max(second)))
 }
 
-#[cfg(test)]
-mod tests {
-    use super::{clear_top_two, keyed_top_two};
-
-    /// Wherever the shortcut answers, it answers what the keys would, and
-    /// it leaves every tie for second place to them.
-    #[test]
-    fn the_clear_top_two_are_the_keyed_top_two() {
-        let levels = [0.0, -0.0, 0.2, 0.5, 0.5000000000000001, 0.9, 1.0];
-        let mut state = 3u64;
-        let (mut clear, mut tied) = (0, 0);
-        for _ in 0..20_000 {
-            let v: [f64; 6] = std::array::from_fn(|_| {
-                state = state
-                    .wrapping_mul(6364136223846793005)
-                    .wrapping_add(1442695040888963407);
-                levels[(state >> 33) as usize % levels.len()]
-            });
-            let seed = state >> 7;
-            match clear_top_two(&v) {
-                Some(pair) => {
-                    clear += 1;
-                    assert_eq!(pair, keyed_top_two(&v, seed), "{v:?}");
-                }
-                None => {
-                    tied += 1;
-                    let mut sorted = v;
-                    sorted.sort_by(|a, b| b.total_cmp(a));
-                    assert_eq!(sorted[1].to_bits(), sorted[2].to_bits(), "{v:?}");
-                }
-            }
-        }
-        assert!(clear > 1000 && tied > 1000, "{clear} clear, {tied} tied");
-    }
-}
-
 pub(crate) fn smooth_parts(esv: &Esv, t: f64, ramp: f64, gap: f64) -> Parts {
     let v = esv.values();
     let mut sorted = *v;
@@ -314,4 +278,40 @@ pub(crate) fn strict_parts(esv: &Esv, threshold: f64, seed: u64) -> Parts {
         parts.push(kind, 1.0);
     }
     parts
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{clear_top_two, keyed_top_two};
+
+    /// Wherever the shortcut answers, it answers what the keys would, and
+    /// it leaves every tie for second place to them.
+    #[test]
+    fn the_clear_top_two_are_the_keyed_top_two() {
+        let levels = [0.0, -0.0, 0.2, 0.5, 0.5000000000000001, 0.9, 1.0];
+        let mut state = 3u64;
+        let (mut clear, mut tied) = (0, 0);
+        for _ in 0..20_000 {
+            let v: [f64; 6] = std::array::from_fn(|_| {
+                state = state
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                levels[(state >> 33) as usize % levels.len()]
+            });
+            let seed = state >> 7;
+            match clear_top_two(&v) {
+                Some(pair) => {
+                    clear += 1;
+                    assert_eq!(pair, keyed_top_two(&v, seed), "{v:?}");
+                }
+                None => {
+                    tied += 1;
+                    let mut sorted = v;
+                    sorted.sort_by(|a, b| b.total_cmp(a));
+                    assert_eq!(sorted[1].to_bits(), sorted[2].to_bits(), "{v:?}");
+                }
+            }
+        }
+        assert!(clear > 1000 && tied > 1000, "{clear} clear, {tied} tied");
+    }
 }
