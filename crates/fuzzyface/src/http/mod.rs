@@ -154,12 +154,20 @@ pub async fn method_not_allowed(method: axum::http::Method, uri: axum::http::Uri
 
 /// An HTML page, never cached (a new binary serves a new page).
 pub fn html(page: &'static str) -> Response {
-    let mut r = ([(header::CONTENT_TYPE, "text/html; charset=utf-8")], page).into_response();
-    r.headers_mut().insert(
-        header::CACHE_CONTROL,
-        axum::http::HeaderValue::from_static("no-store"),
-    );
-    r
+    built_in("text/html; charset=utf-8", page)
+}
+
+/// A text built into the binary, of `content_type`, never cached (a new
+/// binary serves new ones).
+pub fn built_in(content_type: &'static str, text: &'static str) -> Response {
+    (
+        [
+            (header::CONTENT_TYPE, content_type),
+            (header::CACHE_CONTROL, "no-store"),
+        ],
+        text,
+    )
+        .into_response()
 }
 
 /// Binds `host:port`, tells `on_listen` the address, and serves `app`

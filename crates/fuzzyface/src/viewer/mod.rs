@@ -50,23 +50,12 @@ const SCRIPTS: [(&str, &str); 8] = [
 /// One of the page's modules, never cached (a new binary serves new ones).
 async fn script(
     axum::extract::Path(name): axum::extract::Path<String>,
+    uri: axum::http::Uri,
 ) -> axum::response::Response {
     use axum::response::IntoResponse;
     match SCRIPTS.iter().find(|(n, _)| *n == name) {
-        Some((_, text)) => (
-            [
-                (
-                    axum::http::header::CONTENT_TYPE,
-                    "text/javascript; charset=utf-8",
-                ),
-                (axum::http::header::CACHE_CONTROL, "no-store"),
-            ],
-            *text,
-        )
-            .into_response(),
-        None => not_found(format!("/viewer/{name}").parse().expect("a path"))
-            .await
-            .into_response(),
+        Some((_, text)) => crate::http::built_in("text/javascript; charset=utf-8", text),
+        None => not_found(uri).await.into_response(),
     }
 }
 pub(crate) const EXAMPLE_TIMELINE: &str = crate::data::TIMELINE;

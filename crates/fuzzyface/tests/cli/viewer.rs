@@ -240,3 +240,53 @@ pub(crate) fn api_timeline_speaks_like_animate() {
     assert_eq!(status, 400);
     assert_names(&v, "timeline", "missing field");
 }
+
+/// The page's ES modules come from the binary, each as JavaScript, never
+/// cached; the page loads them by name; an unknown name is a 404 naming
+/// the path, whatever bytes it holds.
+#[test]
+pub(crate) fn the_page_modules_are_served_from_the_binary() {
+    let s = Server::start(&[]);
+    let (status, ctype, page) = s.request(ureq::get(&format!("{}/", s.url)), "");
+    assert_eq!(status, 200);
+    assert!(ctype.starts_with("text/html"), "{ctype}");
+    let page = String::from_utf8(page).unwrap();
+    assert!(
+        page.contains(r#"<script type="module" src="/viewer/main.js">"#),
+        "{page}"
+    );
+    let dir = workspace().join("crates/fuzzyface/src/viewer/page");
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_none_or(|e| e != "js") {
+            continue;
+        }
+        let name = path.file_name().unwrap().to_str().unwrap().to_string();
+        let (status, ctype, body) = s.request(ureq::get(&format!("{}/viewer/{name}", s.url)), "");
+        assert_eq!(status, 200, "{name}");
+        assert_eq!(ctype, "text/javascript", "{name}");
+        assert_eq!(
+            body,
+            std::fs::read(&path).unwrap(),
+            "{name} differs from the source"
+        );
+        // Every module another imports is served too.
+        let text = String::from_utf8(body).unwrap();
+        for import in text.split("from \"./").skip(1) {
+            let m = import.split('"').next().unwrap();
+            assert!(
+                dir.join(m).exists(),
+                "{name} imports {m}, which is not in page/"
+            );
+        }
+    }
+    for bad in ["nope.js", "%20x", "..%2Fmod.rs"] {
+        let (status, ctype, body) = s.request(ureq::get(&format!("{}/viewer/{bad}", s.url)), "");
+        assert_eq!(status, 404, "{bad}");
+        assert_eq!(ctype, "application/json", "{bad}");
+        let v = json_of(&body);
+        assert!(v["error"].as_str().unwrap().contains("/viewer/"), "{v}");
+    }
+    let out = s.interrupt();
+    assert!(!stderr(&out).contains("panicked"), "{}", stderr(&out));
+}
