@@ -29,8 +29,8 @@ pub struct ExplainArgs {
     /// Also draw the explanation (SVG or PNG, by the extension): each collection's intensity sets
     /// with the inputs marked, and per muscle the activated and aggregated
     /// contraction sets with the centroid marked.
-    #[arg(long, value_name = "FILE.svg|FILE.png")]
-    pub plot: Option<std::path::PathBuf>,
+    #[arg(long, value_name = "FILE.svg|FILE.png", value_parser = crate::params::plot_file)]
+    pub plot: Option<crate::params::PlotFile>,
 }
 
 /// The table a person reads: the selection, then per muscle its value, the
@@ -115,12 +115,11 @@ pub fn explain(args: &ExplainArgs) -> Result<ExitCode> {
     let x = system.explain(&esv);
     let muscles = explained_muscles(&args.muscle, &x.fmcv);
     let j = ExplanationJson::new(&system, &x, &esv, &muscles, args.all);
-    if let Some(path) = &args.plot {
-        let Some(format) = crate::plot::Format::of(path) else {
-            anyhow::bail!("--plot {}: name the file .svg or .png", path.display());
-        };
-        let bytes = format.encode(&crate::plot::explain::panels(&system, &x, &muscles))?;
-        crate::io::write_bytes(path, &bytes)?;
+    if let Some(plot) = &args.plot {
+        let bytes = plot
+            .format
+            .encode(&crate::plot::explain::panels(&system, &x, &muscles))?;
+        crate::io::write_bytes(&plot.path, &bytes)?;
     }
     if args.json {
         crate::outln!(

@@ -74,8 +74,8 @@ pub struct StudyReportArgs {
     #[arg(long, value_name = "FILE")]
     pub db: PathBuf,
     /// Also draw the matrices as a heat map (FILE.png or FILE.svg).
-    #[arg(long, value_name = "FILE")]
-    pub plot: Option<PathBuf>,
+    #[arg(long, value_name = "FILE", value_parser = crate::params::plot_file)]
+    pub plot: Option<crate::params::PlotFile>,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -173,12 +173,6 @@ fn serve(args: &StudyServeArgs) -> Result<ExitCode> {
 }
 
 fn report(args: &StudyReportArgs) -> Result<ExitCode> {
-    let format = match &args.plot {
-        Some(p) => Some(crate::plot::Format::of(p).ok_or_else(|| {
-            anyhow::anyhow!("--plot {}: expected a .png or .svg file name", p.display())
-        })?),
-        None => None,
-    };
     let store = Store::open_read(&args.db)?;
     let report = crate::study::report::build(
         store.title()?,
@@ -187,13 +181,13 @@ fn report(args: &StudyReportArgs) -> Result<ExitCode> {
         &store.answers()?,
     );
     crate::io::stdout::print(&report.text())?;
-    if let (Some(path), Some(format)) = (&args.plot, format) {
-        let bytes = match format {
-            crate::plot::Format::Svg => report.svg().into_bytes(),
-            crate::plot::Format::Png => report.png()?,
+    if let Some(plot) = &args.plot {
+        let bytes = match plot.format {
+            crate::params::PlotFormat::Svg => report.svg().into_bytes(),
+            crate::params::PlotFormat::Png => report.png()?,
         };
-        crate::io::write_bytes(path, &bytes)?;
-        eprintln!("wrote {}", path.display());
+        crate::io::write_bytes(&plot.path, &bytes)?;
+        eprintln!("wrote {}", plot.path.display());
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -20,6 +20,8 @@ use crate::scene::draw::View;
 
 pub mod flags;
 
+use std::path::PathBuf;
+
 /// A value that is not valid, with the message saying why.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ParamError(pub String);
@@ -513,4 +515,37 @@ pub fn admin_token(s: &str) -> Result<String, ParamError> {
         )));
     }
     Ok(s.to_string())
+}
+
+/// A plot's file formats.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum PlotFormat {
+    Svg,
+    Png,
+}
+
+/// A file to draw a plot into, and its format by the extension.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlotFile {
+    pub path: PathBuf,
+    pub format: PlotFormat,
+}
+
+/// `--plot FILE.svg|FILE.png` (the extension in any case).
+pub fn plot_file(s: &str) -> Result<PlotFile, ParamError> {
+    let path = PathBuf::from(s);
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    let format = match ext.as_deref() {
+        Some("svg") => PlotFormat::Svg,
+        Some("png") => PlotFormat::Png,
+        _ => {
+            return Err(bad(format!(
+                "expected a file name ending in .svg or .png, found `{s}`"
+            )))
+        }
+    };
+    Ok(PlotFile { path, format })
 }

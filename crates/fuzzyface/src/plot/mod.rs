@@ -29,23 +29,9 @@ pub struct Panel {
     pub markers: Vec<(String, f64)>,
 }
 
-/// A plot's file formats.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum Format {
-    Svg,
-    Png,
-}
+pub use crate::params::PlotFormat as Format;
 
 impl Format {
-    /// The format a file name asks for by its extension.
-    pub fn of(path: &std::path::Path) -> Option<Format> {
-        match path.extension()?.to_str()?.to_ascii_lowercase().as_str() {
-            "svg" => Some(Format::Svg),
-            "png" => Some(Format::Png),
-            _ => None,
-        }
-    }
-
     pub fn extension(self) -> &'static str {
         match self {
             Format::Svg => "svg",

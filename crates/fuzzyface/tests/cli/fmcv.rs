@@ -316,7 +316,7 @@ pub(crate) fn explain_and_rules_plot_write_svg_and_png() {
     ]);
     assert_eq!(o.status.code(), Some(2));
     assert!(
-        stderr(&o).contains("name the file .svg or .png"),
+        stderr(&o).contains("expected a file name ending in .svg or .png, found `"),
         "{}",
         stderr(&o)
     );

@@ -222,7 +222,8 @@ fn twenty_participants_in_chromium_reproduce_table_4() {
         "x.gif",
     ]);
     assert!(
-        stderr(&o).contains("expected a .png or .svg"),
+        stderr(&o).contains("--plot <FILE>")
+            && stderr(&o).contains("expected a file name ending in .svg or .png, found `x.gif`"),
         "{}",
         stderr(&o)
     );
