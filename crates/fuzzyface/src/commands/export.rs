@@ -9,13 +9,13 @@ use clap::Args;
 use crate::params::flags::{
     system, timeline_states, DisplayArgs, EmotionFlags, SpeechArgs, SystemArgs,
 };
-use crate::params::ExportFormat;
+use crate::params::FaceFormat;
 
 #[derive(Args)]
 pub struct ExportArgs {
     /// glb (binary glTF 2.0) or obj (Wavefront OBJ with vertex colours).
     #[arg(long, value_parser = crate::params::export_format)]
-    pub format: ExportFormat,
+    pub format: FaceFormat,
     #[command(flatten)]
     pub emotions: EmotionFlags,
     /// Set muscles directly: NAME[:left|:right]=VALUE,...
@@ -53,7 +53,7 @@ pub struct ExportArgs {
 
 pub fn export(args: &ExportArgs) -> Result<ExitCode> {
     if let (Some(avatar), Some(tl)) = (&args.avatar, &args.timeline) {
-        if args.format != ExportFormat::Glb {
+        if args.format != FaceFormat::Glb {
             bail!(
                 "--avatar writes glTF: use --format glb (a .gltf avatar is written back as .gltf)"
             );
@@ -62,15 +62,15 @@ pub fn export(args: &ExportArgs) -> Result<ExitCode> {
         let display = args.display.load()?;
         return retarget(args, avatar, tl, &system, display.as_ref());
     }
-    if args.format == ExportFormat::Obj && args.targets != crate::export::gltf::Targets::Muscles {
+    if args.format == FaceFormat::Obj && args.targets != crate::export::gltf::Targets::Muscles {
         anyhow::bail!("--targets picks a glb's morph targets; an OBJ is one posed mesh");
     }
     if args.speech.is_set() && args.timeline.is_none() {
         anyhow::bail!("--visemes and --say speak in an animation: add --timeline FILE");
     }
     let want = match args.format {
-        ExportFormat::Glb => "glb",
-        ExportFormat::Obj => "obj",
+        FaceFormat::Glb => "glb",
+        FaceFormat::Obj => "obj",
     };
     match args.out.extension().and_then(|e| e.to_str()) {
         Some(e) if e.eq_ignore_ascii_case(want) => {}
@@ -79,7 +79,7 @@ pub fn export(args: &ExportArgs) -> Result<ExitCode> {
             args.out.display()
         ),
     }
-    if args.format == ExportFormat::Obj && args.timeline.is_some() {
+    if args.format == FaceFormat::Obj && args.timeline.is_some() {
         bail!("--timeline: OBJ holds one posed face; use --format glb for an animation");
     }
     let system = system(&args.system)?;
@@ -110,7 +110,7 @@ pub fn export(args: &ExportArgs) -> Result<ExitCode> {
         face::Pose::from_fmcv(&p.fmcv)
     };
     let bytes = match args.format {
-        ExportFormat::Glb => crate::export::gltf::glb(
+        FaceFormat::Glb => crate::export::gltf::glb(
             &face,
             &pose,
             clip_data
@@ -122,7 +122,7 @@ pub fn export(args: &ExportArgs) -> Result<ExitCode> {
                 }),
             args.targets,
         ),
-        ExportFormat::Obj => crate::export::obj::obj(&face, &pose).into_bytes(),
+        FaceFormat::Obj => crate::export::obj::obj(&face, &pose).into_bytes(),
     };
     crate::io::write_bytes(&args.out, &bytes)?;
     crate::outln!("{}", args.out.display())?;

@@ -16,7 +16,7 @@ pub enum RulesCommand {
     /// Write every rule collection as fuzzylite FLL or IEC 61131-7 FCL.
     Export {
         #[arg(long, value_enum)]
-        format: ExportFormat,
+        format: RulesFormat,
         /// Output directory (created if missing).
         #[arg(long, value_name = "DIR")]
         out: PathBuf,
@@ -57,7 +57,7 @@ pub enum RulesCommand {
 }
 
 #[derive(Clone, Copy, ValueEnum)]
-pub enum ExportFormat {
+pub enum RulesFormat {
     Fll,
     Fcl,
 }
@@ -86,8 +86,8 @@ pub fn rules(cmd: RulesCommand) -> Result<ExitCode> {
             for kind in expression::TableKind::all() {
                 let engine = system.engine(kind);
                 let (ext, text) = match format {
-                    ExportFormat::Fll => ("fll", fuzzy::to_fll(engine)),
-                    ExportFormat::Fcl => ("fcl", fuzzy::to_fcl(engine)?),
+                    RulesFormat::Fll => ("fll", fuzzy::to_fll(engine)),
+                    RulesFormat::Fcl => ("fcl", fuzzy::to_fcl(engine)?),
                 };
                 let path = out.join(format!("{}.{ext}", kind.stem()));
                 crate::io::write_bytes(&path, text.as_bytes())?;

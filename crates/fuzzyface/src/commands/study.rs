@@ -79,7 +79,7 @@ pub struct StudyReportArgs {
 }
 
 #[derive(Clone, Copy, ValueEnum)]
-pub enum ExportFormat {
+pub enum AnswersFormat {
     Csv,
     Json,
 }
@@ -90,7 +90,7 @@ pub struct StudyExportArgs {
     #[arg(long, value_name = "FILE")]
     pub db: PathBuf,
     #[arg(long, value_enum, default_value = "csv")]
-    pub format: ExportFormat,
+    pub format: AnswersFormat,
     /// Output file (default: standard output).
     #[arg(short = 'o', long = "out", value_name = "FILE")]
     pub out: Option<PathBuf>,
@@ -196,8 +196,8 @@ fn export(args: &StudyExportArgs) -> Result<ExitCode> {
     let store = Store::open_read(&args.db)?;
     let answers = store.answers()?;
     let text = match args.format {
-        ExportFormat::Csv => crate::study::csv(&answers),
-        ExportFormat::Json => {
+        AnswersFormat::Csv => crate::study::csv(&answers),
+        AnswersFormat::Json => {
             let v = crate::wire::study::ExportJson {
                 title: store.title()?,
                 schema_version: crate::study::store::SCHEMA_VERSION,

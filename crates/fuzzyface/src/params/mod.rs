@@ -97,7 +97,7 @@ pub fn view(s: &str) -> Result<View, ParamError> {
 
 /// A file format of `export`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ExportFormat {
+pub enum FaceFormat {
     /// Binary glTF 2.0.
     Glb,
     /// Wavefront OBJ with vertex colours.
@@ -105,10 +105,10 @@ pub enum ExportFormat {
 }
 
 /// `--format`, `?format=`.
-pub fn export_format(s: &str) -> Result<ExportFormat, ParamError> {
+pub fn export_format(s: &str) -> Result<FaceFormat, ParamError> {
     match s.trim() {
-        "glb" => Ok(ExportFormat::Glb),
-        "obj" => Ok(ExportFormat::Obj),
+        "glb" => Ok(FaceFormat::Glb),
+        "obj" => Ok(FaceFormat::Obj),
         _ => Err(bad(format!("unknown format `{s}`; expected glb or obj"))),
     }
 }

@@ -200,12 +200,6 @@ fn hex(rgb: [u8; 3]) -> String {
     format!("#{:02x}{:02x}{:02x}", rgb[0], rgb[1], rgb[2])
 }
 
-fn esc(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-}
-
 fn points(poly: &[(f64, f64)]) -> String {
     poly.iter()
         .map(|&(a, b)| format!("{a:.2},{b:.2}"))
@@ -243,7 +237,7 @@ pub fn svg(panels: &[Panel]) -> String {
                     at.0,
                     at.1,
                     hex(rgb),
-                    esc(&text)
+                    crate::io::xml::escape(&text)
                 )
             }
             Shape::Line {
@@ -273,7 +267,7 @@ pub fn svg(panels: &[Panel]) -> String {
                 s,
                 r#"<polygon points="{}" fill="{c}" fill-opacity="{opacity}" stroke="{c}" stroke-width="{stroke}"><title>{}</title></polygon>"#,
                 points(&p),
-                esc(&title),
+                crate::io::xml::escape(&title),
                 c = hex(FILL)
             ),
         };

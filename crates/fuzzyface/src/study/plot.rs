@@ -42,7 +42,7 @@ impl Report {
                     let _ = write!(
                         s,
                         r#"<text x="{x}" y="{y}" text-anchor="{anchor}" fill="{fill}">{}</text>"#,
-                        xml(text)
+                        crate::io::xml::escape(text)
                     );
                 }
             }
@@ -191,11 +191,4 @@ fn heat(share: f64) -> [u8; 3] {
     let t = share.clamp(0.0, 1.0);
     let mix = |a: f64, b: f64| (a + (b - a) * t).round() as u8;
     [mix(247.0, 8.0), mix(251.0, 48.0), mix(255.0, 107.0)]
-}
-
-fn xml(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
 }

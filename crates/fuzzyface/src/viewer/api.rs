@@ -232,8 +232,8 @@ pub(super) async fn api_export(
     let q = query(q)?;
     let input = body_input(b)?;
     let glb = query_param(q.format.as_deref(), "format", params::export_format)?
-        .unwrap_or(params::ExportFormat::Glb)
-        == params::ExportFormat::Glb;
+        .unwrap_or(params::FaceFormat::Glb)
+        == params::FaceFormat::Glb;
     let face = state.face.clone();
     let worker = state.clone();
     let bytes = state
