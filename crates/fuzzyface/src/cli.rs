@@ -180,7 +180,7 @@ pub fn run() -> ExitCode {
         // `| head`: the reader has what it wanted.
         Err(e) if e.downcast_ref::<crate::io::stdout::Closed>().is_some() => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            crate::errln!("error: {e:#}");
             ExitCode::from(EXIT_ERROR)
         }
     }

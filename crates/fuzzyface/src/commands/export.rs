@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use anyhow::{bail, Result};
+use anyhow::{bail, Context, Result};
 use clap::Args;
 
 use crate::params::flags::{
@@ -167,10 +167,11 @@ fn retarget(
         })
         .collect();
     let written = avatar
-        .with_animation("fuzzyface", &matched, &times, &frames)?
+        .with_animation("fuzzyface", &matched, &times, &frames)
+        .with_context(|| format!("--avatar {}", path.display()))?
         .write(&args.out)?;
     if !missing.is_empty() {
-        eprintln!(
+        crate::errln!(
             "warning: {}: no morph target for {} blendshape(s) the timeline moves: {} (name them with --names MAP.toml)",
             path.display(),
             missing.len(),
@@ -178,7 +179,7 @@ fn retarget(
         );
     }
     if !unknown.is_empty() {
-        eprintln!(
+        crate::errln!(
             "note: {} target(s) match no ARKit name and stay at 0: {}",
             unknown.len(),
             unknown.join(", ")

@@ -100,7 +100,7 @@ pub fn rules(cmd: RulesCommand) -> Result<ExitCode> {
             let checked = if expression::is_fll_dir(&dir) {
                 expression::load_fll_dir(&dir).map(|e| {
                     for w in expression::nan_defaults(&e) {
-                        eprintln!("warning: {}/{w}", dir.display());
+                        crate::errln!("warning: {}/{w}", dir.display());
                     }
                     format!("{} FLL collections", e.len())
                 })
@@ -117,7 +117,7 @@ pub fn rules(cmd: RulesCommand) -> Result<ExitCode> {
                     for e in &errors.0 {
                         crate::outln!("{e}")?;
                     }
-                    eprintln!("error: {} problem(s) in {}", errors.0.len(), dir.display());
+                    crate::errln!("error: {} problem(s) in {}", errors.0.len(), dir.display());
                     Ok(ExitCode::FAILURE)
                 }
             }

@@ -23,7 +23,7 @@ pub struct ServeArgs {
     /// Require this token on every /api and /ws request
     /// (`Authorization: Bearer TOKEN` or `?token=TOKEN`; the viewer passes
     /// on the `?token=` of its own address).
-    #[arg(long, value_name = "TOKEN")]
+    #[arg(long, value_name = "TOKEN", value_parser = crate::params::token)]
     pub token: Option<String>,
     #[command(flatten)]
     pub system: SystemArgs,
@@ -39,7 +39,7 @@ pub fn serve(args: &ServeArgs) -> Result<ExitCode> {
                 args.host
             );
         }
-        eprintln!(
+        crate::errln!(
             "warning: --host {} lets other machines connect{}",
             args.host,
             if args.token.is_some() {

@@ -64,7 +64,7 @@ pub struct StudyServeArgs {
     pub port: u16,
     /// Let the holder of this token read the results from any machine
     /// (`Authorization: Bearer TOKEN`); without it, only this machine can.
-    #[arg(long, value_name = "TOKEN", value_parser = crate::params::admin_token)]
+    #[arg(long, value_name = "TOKEN", value_parser = crate::params::token)]
     pub admin_token: Option<String>,
 }
 
@@ -129,7 +129,7 @@ fn init(args: &StudyInitArgs) -> Result<ExitCode> {
 fn serve(args: &StudyServeArgs) -> Result<ExitCode> {
     let study = Study::load(&args.study)?;
     let store = Store::open_exclusive(&args.db, &study)?;
-    eprintln!(
+    crate::errln!(
         "rendering {} face(s) at {} px...",
         study.items.len(),
         study.size
@@ -187,7 +187,7 @@ fn report(args: &StudyReportArgs) -> Result<ExitCode> {
             crate::params::PlotFormat::Png => report.png()?,
         };
         crate::io::write_bytes(&plot.path, &bytes)?;
-        eprintln!("wrote {}", plot.path.display());
+        crate::errln!("wrote {}", plot.path.display());
     }
     Ok(ExitCode::SUCCESS)
 }
@@ -211,7 +211,7 @@ fn export(args: &StudyExportArgs) -> Result<ExitCode> {
     match &args.out {
         Some(path) => {
             crate::io::write_bytes(path, text.as_bytes())?;
-            eprintln!("wrote {}", path.display());
+            crate::errln!("wrote {}", path.display());
         }
         None => crate::io::stdout::print(&text)?,
     }

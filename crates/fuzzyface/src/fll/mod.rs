@@ -32,7 +32,7 @@ pub fn load(file: &Path, defuzz: Option<Defuzzifier>, tolerance: f64) -> Result<
         .with_activation_tolerance(tolerance)
         .map_err(|e| anyhow::anyhow!("--tolerance: {e}"))?;
     for note in engine.integration_notes() {
-        eprintln!("note: {note}");
+        crate::errln!("note: {note}");
     }
     Ok(engine)
 }
@@ -151,7 +151,7 @@ pub fn eval(engine: &Engine) -> Result<ExitCode> {
             Ok(0) => break,
             Ok(_) => {}
             Err(e) => {
-                eprintln!("stdin:{n}: cannot read the line: {e}");
+                crate::errln!("stdin:{n}: cannot read the line: {e}");
                 bad += 1;
                 continue;
             }
@@ -162,7 +162,7 @@ pub fn eval(engine: &Engine) -> Result<ExitCode> {
             Ok(false) => continue,
             Ok(true) => {}
             Err((col, m)) => {
-                eprintln!("stdin:{n}:{}: {m}", col + 1);
+                crate::errln!("stdin:{n}:{}: {m}", col + 1);
                 bad += 1;
                 continue;
             }
@@ -183,7 +183,7 @@ pub fn eval(engine: &Engine) -> Result<ExitCode> {
     }
     stdout.flush().map_err(crate::io::stdout::error)?;
     if bad > 0 {
-        eprintln!("{bad} bad line(s) skipped");
+        crate::errln!("{bad} bad line(s) skipped");
         return Ok(ExitCode::from(1));
     }
     Ok(ExitCode::SUCCESS)

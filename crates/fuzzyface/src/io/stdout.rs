@@ -2,7 +2,9 @@
 //! -1`) ends the command quietly with status 0 and the work already done
 //! kept, as grep and ripgrep do; any other write error (a full disk) is an
 //! error with a message. Commands print through [`outln!`](crate::outln)
-//! and [`print`] instead of `println!`, which panics on a closed pipe.
+//! and [`print`] instead of `println!`, which panics on a closed pipe;
+//! messages go to standard error through [`errln!`](crate::errln), which
+//! never panics.
 
 use std::io::Write;
 
@@ -35,4 +37,16 @@ macro_rules! outln {
     ($($arg:tt)*) => {
         $crate::io::stdout::print(&format!("{}\n", format_args!($($arg)*)))
     };
+}
+
+/// `eprintln!` that never panics: a message to standard error, dropped
+/// when standard error is closed or full (a command's outcome is its exit
+/// status and its standard output; a message that cannot be shown must not
+/// stop it, nor panic a thread another waits for).
+#[macro_export]
+macro_rules! errln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr(), $($arg)*);
+    }};
 }

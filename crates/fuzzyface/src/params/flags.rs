@@ -205,9 +205,9 @@ pub fn system_from(
         })
         .collect();
     if let Some((stem, first)) = notes.first() {
-        eprintln!("note: {stem}: {first}");
+        crate::errln!("note: {stem}: {first}");
         if notes.len() > 1 {
-            eprintln!(
+            crate::errln!(
                 "note: and {} more output(s) of the rule collections like it",
                 notes.len() - 1
             );
@@ -226,7 +226,7 @@ fn system_from_dir(
             let engines = expression::load_fll_dir(d)
                 .map_err(|e| anyhow::anyhow!("the FLL rule directory has problems:\n{e}"))?;
             for w in expression::nan_defaults(&engines) {
-                eprintln!("warning: {}/{w}", d.display());
+                crate::errln!("warning: {}/{w}", d.display());
             }
             let engines = match defuzz {
                 Some(x) => engines

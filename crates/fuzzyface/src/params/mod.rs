@@ -507,8 +507,9 @@ pub fn origin(s: &str) -> Result<String, ParamError> {
     Ok(s.trim_end_matches('/').to_string())
 }
 
-/// `study serve --admin-token`: at least 8 printable ASCII characters.
-pub fn admin_token(s: &str) -> Result<String, ParamError> {
+/// `serve --token`, `study serve --admin-token`: at least 8 printable
+/// ASCII characters (an empty or one-letter token would open the server).
+pub fn token(s: &str) -> Result<String, ParamError> {
     if s.len() < 8 || !s.chars().all(|c| c.is_ascii_graphic()) {
         return Err(bad(format!(
             "expected at least 8 printable ASCII characters without spaces, found `{s}`"

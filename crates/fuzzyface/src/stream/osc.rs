@@ -155,7 +155,7 @@ pub fn run(s: &Stream, source: Source) -> Result<ExitCode> {
                     }
                     Err(e) => {
                         failed += 1;
-                        eprintln!("stdin line {n}: {e}");
+                        crate::errln!("stdin line {n}: {e}");
                     }
                 }
             }
@@ -188,7 +188,7 @@ pub fn run(s: &Stream, source: Source) -> Result<ExitCode> {
         .map_err(|_| anyhow::anyhow!("the stdin reader panicked"))??;
     crate::outln!("{}", sent(frames, s))?;
     if failed > 0 {
-        eprintln!("error: {failed} stdin line(s) failed (reported above) and were skipped");
+        crate::errln!("error: {failed} stdin line(s) failed (reported above) and were skipped");
         return Ok(ExitCode::FAILURE);
     }
     Ok(ExitCode::SUCCESS)

@@ -78,7 +78,7 @@ pub fn run(system: &System, rules: Option<&DisplayRules>, output: Outputs) -> Re
     out.write_all(&bytes).map_err(crate::io::stdout::error)?;
     out.flush().map_err(crate::io::stdout::error)?;
     if failed > 0 {
-        eprintln!(
+        crate::errln!(
             "error: {failed} of {n} line(s) failed; see the {{\"line\":N,\"error\":...}} objects"
         );
         return Ok(ExitCode::FAILURE);

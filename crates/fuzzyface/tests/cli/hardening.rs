@@ -477,3 +477,119 @@ fn negative_numbers_and_missing_directories_get_clear_errors() {
         assert!(!stderr(&o).contains(".tmp"), "{}", stderr(&o));
     }
 }
+
+/// `serve --token` takes what `study serve --admin-token` takes: an empty
+/// or short token would let `?token=` open every API and WebSocket call.
+#[test]
+fn serve_refuses_an_empty_or_short_token() {
+    for bad in ["", "a", "short77", "has space!"] {
+        let o = run(&["serve", "--port", "0", "--token", bad]);
+        no_panic(&o);
+        assert_eq!(o.status.code(), Some(2), "--token {bad:?}");
+        assert!(
+            stderr(&o).contains("--token <TOKEN>")
+                && stderr(&o).contains("at least 8 printable ASCII characters"),
+            "--token {bad:?}: {}",
+            stderr(&o)
+        );
+    }
+}
+
+/// A full or closed standard error stops no command and panics none: the
+/// messages are dropped, the exit status still says what happened, and
+/// `stream --jsonl` (whose reader thread reports bad lines) still ends.
+#[test]
+fn a_full_or_closed_stderr_panics_nothing() {
+    let bin = env!("CARGO_BIN_EXE_fuzzyface");
+    let heater = super::workspace().join("examples/heater.fll");
+    let cases = [
+        format!("printf '{{\"x\":1}}\\n' | timeout 60 {bin} stream --osc 127.0.0.1:29541 --jsonl"),
+        format!("printf '{{\"x\":1}}\\n' | timeout 60 {bin} fmcv --jsonl"),
+        format!(
+            "printf 'x\\n' | timeout 60 {bin} fll eval {}",
+            heater.display()
+        ),
+        format!("timeout 60 {bin} render --anger 0.5 -o /nonexistent/x.png"),
+        format!("timeout 60 {bin} render --nope"),
+    ];
+    for case in &cases {
+        for redirect in ["2>/dev/full", "2>&-"] {
+            let o = Command::new("bash")
+                .arg("-c")
+                .arg(format!("{case} {redirect}"))
+                .output()
+                .expect("run bash");
+            let code = o.status.code();
+            assert!(
+                matches!(code, Some(1) | Some(2)),
+                "`{case} {redirect}`: status {code:?} (124 is a hang, 101 a panic, 134 an abort)"
+            );
+        }
+    }
+}
+
+/// An avatar whose top-level `animations`, `bufferViews` or `accessors` is
+/// not an array is refused, naming the file and the member (it panicked).
+#[test]
+fn an_avatar_with_a_non_array_member_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let avatar = dir.path().join("avatar.glb");
+    let o = Command::new(super::python())
+        .arg(super::workspace().join("scripts/oracle/make_avatar.py"))
+        .arg(&avatar)
+        .output()
+        .expect("run the avatar maker");
+    assert!(o.status.success(), "{}", stderr(&o));
+    let bytes = std::fs::read(&avatar).unwrap();
+    let len = u32::from_le_bytes(bytes[12..16].try_into().unwrap()) as usize;
+    let mut json: Value = serde_json::from_str(
+        std::str::from_utf8(&bytes[20..20 + len])
+            .unwrap()
+            .trim_end(),
+    )
+    .unwrap();
+    let timeline = super::workspace().join("examples/timeline.toml");
+    for (key, value, kind) in [
+        ("animations", serde_json::json!({}), "an object"),
+        ("bufferViews", serde_json::json!(5), "a number"),
+        ("accessors", serde_json::json!("x"), "a string"),
+    ] {
+        let saved = json[key].clone();
+        json[key] = value;
+        let mut text = serde_json::to_vec(&json).unwrap();
+        json[key] = saved;
+        while !text.len().is_multiple_of(4) {
+            text.push(b' ');
+        }
+        let mut glb = bytes[..12].to_vec();
+        glb.extend_from_slice(&(text.len() as u32).to_le_bytes());
+        glb.extend_from_slice(b"JSON");
+        glb.extend_from_slice(&text);
+        glb.extend_from_slice(&bytes[20 + len..]);
+        let total = glb.len() as u32;
+        glb[8..12].copy_from_slice(&total.to_le_bytes());
+        let bad = dir.path().join(format!("bad-{key}.glb"));
+        std::fs::write(&bad, &glb).unwrap();
+        let out = dir.path().join(format!("out-{key}.glb"));
+        let o = run(&[
+            "export",
+            "--format",
+            "glb",
+            "--avatar",
+            bad.to_str().unwrap(),
+            "--timeline",
+            timeline.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+        ]);
+        no_panic(&o);
+        assert_eq!(o.status.code(), Some(2), "{key}: {}", stderr(&o));
+        let e = stderr(&o);
+        assert!(
+            e.contains(&format!("bad-{key}.glb"))
+                && e.contains(&format!("the top-level `{key}` is {kind}, not an array")),
+            "{key}: {e}"
+        );
+        assert!(!out.exists(), "{key}: an output was written");
+    }
+}

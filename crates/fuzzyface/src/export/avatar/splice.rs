@@ -87,10 +87,28 @@ pub fn append(text: &str, key: &str, items: &str) -> Result<String> {
             &text[close..]
         ));
     };
+    if t.get(start) != Some(&b'[') || t.get(end - 1) != Some(&b']') {
+        bail!(
+            "the top-level `{key}` is {}, not an array; glTF's `{key}` is a list",
+            kind_of(t.get(start).copied())
+        );
+    }
     let inner = text[start + 1..end - 1].trim();
     let close = end - 1;
     let sep = if inner.is_empty() { "" } else { "," };
     Ok(format!("{}{sep}{items}{}", &text[..close], &text[close..]))
+}
+
+/// What kind of JSON value starts with `first`, for messages.
+fn kind_of(first: Option<u8>) -> &'static str {
+    match first {
+        Some(b'{') => "an object",
+        Some(b'"') => "a string",
+        Some(b't' | b'f') => "a boolean",
+        Some(b'n') => "null",
+        Some(_) => "a number",
+        None => "empty",
+    }
 }
 
 /// `buffers[0].<key>`'s value replaced by the JSON text `value`.
