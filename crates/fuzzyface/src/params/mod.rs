@@ -469,6 +469,20 @@ pub fn threshold(s: &str) -> Result<f64, ParamError> {
 pub fn osc_target(osc: &str) -> anyhow::Result<std::net::SocketAddr> {
     use anyhow::Context;
     use std::net::{SocketAddr, ToSocketAddrs};
+    // The form first, so that no name is looked up for a malformed value.
+    let expected = "expected HOST:PORT, such as 127.0.0.1:39539 or [::1]:39539";
+    let Some((host, port)) = osc.rsplit_once(':') else {
+        anyhow::bail!("--osc `{osc}`: {expected}");
+    };
+    let bracketed = host.starts_with('[') && host.ends_with(']') && host.len() > 2;
+    if host.is_empty() || (host.contains(':') && !bracketed) || host.contains(['/', ' ']) {
+        anyhow::bail!("--osc `{osc}`: {expected}");
+    }
+    match port.parse::<u16>() {
+        Ok(0) => anyhow::bail!("--osc `{osc}`: port 0 is no place to send to; {expected}"),
+        Ok(_) if port.bytes().all(|b| b.is_ascii_digit()) => {}
+        _ => anyhow::bail!("--osc `{osc}`: `{port}` is not a port (1 to 65535); {expected}"),
+    }
     let addrs: Vec<SocketAddr> = osc
         .to_socket_addrs()
         .with_context(|| format!("--osc `{osc}`: expected HOST:PORT, such as 127.0.0.1:39539"))?

@@ -87,8 +87,15 @@ pub fn utc(ms: i64) -> String {
     )
 }
 
+/// A CSV field, quoted where it must be. A field that a spreadsheet would
+/// read as a formula (starting with `=`, `+`, `-`, `@`, a tab or a carriage
+/// return: a participant's comment can) gets a leading `'` and quotes, as
+/// OWASP advises against CSV injection.
 fn csv_field(s: &str) -> String {
-    if s.contains([',', '"', '\n', '\r']) {
+    let formula = s.starts_with(['=', '+', '-', '@', '\t', '\r']);
+    if formula {
+        format!("\"'{}\"", s.replace('"', "\"\""))
+    } else if s.contains([',', '"', '\n', '\r']) {
         format!("\"{}\"", s.replace('"', "\"\""))
     } else {
         s.to_string()
@@ -196,5 +203,24 @@ mod tests {
     fn csv_quotes_what_needs_it() {
         assert_eq!(csv_field("anger and disgust"), "anger and disgust");
         assert_eq!(csv_field("a, \"b\""), "\"a, \"\"b\"\"\"");
+    }
+
+    /// A comment a spreadsheet would run as a formula is written as text
+    /// (OWASP's CSV injection advice): a leading `'`, quoted.
+    #[test]
+    fn csv_formulas_are_written_as_text() {
+        for (comment, want) in [
+            (
+                "=HYPERLINK(\"http://x\")",
+                "\"'=HYPERLINK(\"\"http://x\"\")\"",
+            ),
+            ("+1", "\"'+1\""),
+            ("-2+3", "\"'-2+3\""),
+            ("@SUM(A1)", "\"'@SUM(A1)\""),
+            ("\tx", "\"'\tx\""),
+        ] {
+            assert_eq!(csv_field(comment), want, "{comment}");
+        }
+        assert_eq!(csv_field("fine = good"), "fine = good");
     }
 }

@@ -201,3 +201,31 @@ pub(crate) fn stream_reads_esv_lines_and_reports_bad_ones() {
         assert!(stderr(&o).contains(message), "{args:?}: {}", stderr(&o));
     }
 }
+
+/// A malformed `--osc` is refused before any name is looked up, and port
+/// 0 is no destination (it "sent" to nowhere and reported success).
+#[test]
+pub(crate) fn malformed_osc_targets_are_refused_before_any_lookup() {
+    for (bad, says) in [
+        (":9", "expected HOST:PORT"),
+        ("127.0.0.1:29539:1", "expected HOST:PORT"),
+        ("127.0.0.1:0", "port 0 is no place to send to"),
+        ("127.0.0.1:x", "`x` is not a port"),
+        ("127.0.0.1:+9", "`+9` is not a port"),
+        ("no-port", "expected HOST:PORT"),
+        ("a b:9", "expected HOST:PORT"),
+    ] {
+        let o = super::run(&["stream", "--osc", bad, "--jsonl"]);
+        super::no_panic(&o);
+        assert_eq!(o.status.code(), Some(2), "--osc {bad}");
+        let e = super::stderr(&o);
+        assert!(
+            e.contains(&format!("--osc `{bad}`")) && e.contains(says),
+            "--osc {bad}: {e}"
+        );
+        assert!(
+            !e.contains("failed to lookup"),
+            "--osc {bad} was looked up: {e}"
+        );
+    }
+}
