@@ -184,7 +184,7 @@ fn origins_hosts_and_websockets_are_checked() {
 /// --allow-origin, and the token is then required.
 #[test]
 fn content_types_and_tokens() {
-    let s = Server::start(&["--token", "s3cret"]);
+    let s = Server::start(&["--token", "s3cret-token"]);
     let send = |path: &str, ctype: Option<&str>, auth: Option<&str>| {
         let mut req = ureq::post(&format!("{}{path}", s.url));
         if let Some(c) = ctype {
@@ -195,7 +195,7 @@ fn content_types_and_tokens() {
         }
         s.request(req, r#"{"anger": 0.5}"#).0
     };
-    let bearer = Some("Bearer s3cret");
+    let bearer = Some("Bearer s3cret-token");
     assert_eq!(send("/api/fmcv", Some("application/json"), None), 401);
     assert_eq!(
         send("/api/fmcv", Some("application/json"), Some("Bearer nope")),
@@ -204,7 +204,7 @@ fn content_types_and_tokens() {
     assert_eq!(send("/api/fmcv", Some("application/json"), bearer), 200);
     assert_eq!(
         send(
-            "/api/fmcv?token=s3cret",
+            "/api/fmcv?token=s3cret-token",
             Some("application/json; charset=utf-8"),
             None
         ),
