@@ -27,6 +27,8 @@ struct Block<'a> {
 
 /// Reads an engine from FLL text. Errors carry the line and column.
 pub fn from_fll(text: &str) -> Result<Engine, ParseError> {
+    // A UTF-8 byte-order mark (as some editors write) is no part of the text.
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut name = String::from("engine");
     let mut description = String::new();
     let mut inputs: Vec<InputVariable> = Vec::new();
@@ -204,6 +206,14 @@ pub fn from_fll(text: &str) -> Result<Engine, ParseError> {
             *line,
             1,
             format!("output `{}` has no `range: min max`", o.name),
+        ));
+    }
+    if outputs.is_empty() {
+        return Err(ParseError::new(
+            0,
+            0,
+            "no `OutputVariable:`; an FLL engine has at least one output (is this an FLL file?)"
+                .into(),
         ));
     }
     let mut outputs: Vec<OutputVariable> = outputs.into_iter().map(|o| o.0).collect();

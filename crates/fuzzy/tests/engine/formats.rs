@@ -148,3 +148,24 @@ pub(crate) fn fcl_export_uses_cog_for_the_centroid() {
     assert!(fcl.contains("DEFAULT := NC;"));
     assert!(fcl.trim_end().ends_with("END_FUNCTION_BLOCK"));
 }
+
+/// A byte-order mark before the first line is no error (it failed on an
+/// invisible character), and a file with no output is refused, not taken
+/// as an engine that computes nothing.
+#[test]
+pub(crate) fn fll_import_skips_a_bom_and_refuses_an_engine_without_outputs() {
+    let with_bom = format!("\u{feff}{SAMPLE_FLL}");
+    let e = from_fll(&with_bom).unwrap();
+    assert_eq!(
+        e.inputs().len(),
+        from_fll(SAMPLE_FLL).unwrap().inputs().len()
+    );
+    for empty in ["", "\u{feff}", "# only a comment\n", "Engine: nothing\n"] {
+        let err = from_fll(empty).unwrap_err();
+        assert!(
+            err.message.contains("no `OutputVariable:`"),
+            "{empty:?}: {}",
+            err.message
+        );
+    }
+}
