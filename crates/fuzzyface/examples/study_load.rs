@@ -23,6 +23,7 @@ fn participant(url: String, until: Instant, seed: u64) -> (Vec<Duration>, usize,
     while Instant::now() < until {
         let v: serde_json::Value = match agent
             .post(&format!("{url}/api/study/sessions"))
+            .set("Content-Type", "application/json")
             .send_string("{}")
             .map_err(|e| e.to_string())
             .and_then(|r| r.into_json().map_err(|e| e.to_string()))

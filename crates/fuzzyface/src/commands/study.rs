@@ -66,6 +66,17 @@ pub struct StudyServeArgs {
     /// (`Authorization: Bearer TOKEN`); without it, only this machine can.
     #[arg(long, value_name = "TOKEN", value_parser = crate::params::token)]
     pub admin_token: Option<String>,
+    /// Also accept requests from pages at this origin and its host name
+    /// (e.g. http://study.lab.local:8090); repeatable. Addresses (such as
+    /// the LAN address printed on start) and localhost are always
+    /// accepted.
+    #[arg(long, value_name = "ORIGIN", value_parser = crate::params::origin)]
+    pub allow_origin: Vec<String>,
+    /// New sessions one address may start per minute (and at once); more
+    /// are answered 429. Raise it when participants share one address (a
+    /// proxy); 0 removes the limit.
+    #[arg(long, value_name = "N", default_value_t = 30)]
+    pub session_rate: u32,
 }
 
 #[derive(Args)]
@@ -140,6 +151,8 @@ fn serve(args: &StudyServeArgs) -> Result<ExitCode> {
         images,
         store: std::sync::Mutex::new(store),
         admin_token: args.admin_token.clone(),
+        allow_origins: args.allow_origin.clone(),
+        budget: crate::study::server::SessionBudget::new(args.session_rate),
     };
     let db = args.db.display().to_string();
     let token = args.admin_token.is_some();

@@ -48,6 +48,8 @@ pub struct Limits {
     pub queue: usize,
     /// Open HTTP connections; more wait in the listen backlog.
     pub connections: usize,
+    /// Open HTTP connections from one address; more are closed at once.
+    pub per_peer: usize,
     /// Open WebSockets; more are answered 503.
     pub websockets: usize,
     /// Time for a client to send a request's headers (also how long an
@@ -69,6 +71,9 @@ impl Default for Limits {
             workers: cores.saturating_sub(1).max(1),
             queue: 8,
             connections: 512,
+            // A lab behind one NAT address still fits (a browser opens
+            // six), and one client leaves three quarters to the others.
+            per_peer: 128,
             websockets: 64,
             header_timeout: Duration::from_secs(10),
             body_timeout: Duration::from_secs(30),
@@ -194,6 +199,15 @@ fn without_token(uri: &axum::http::Uri) -> Option<axum::http::Uri> {
     axum::http::Uri::from_parts(parts).ok()
 }
 
+fn bad_host(message: String) -> Response {
+    ApiError::new(
+        StatusCode::BAD_REQUEST,
+        format!("{message}; send one `Host: NAME[:PORT]`"),
+        None,
+    )
+    .into_response()
+}
+
 fn forbidden(message: String) -> Response {
     ApiError::new(StatusCode::FORBIDDEN, message, None).into_response()
 }
@@ -206,10 +220,17 @@ pub async fn check_request(
 ) -> Response {
     let access = &guard.access;
     let headers = req.headers();
-    let host = headers
-        .get(header::HOST)
-        .and_then(|v| v.to_str().ok())
-        .unwrap_or("");
+    let mut hosts = headers.get_all(header::HOST).iter();
+    let host = match (hosts.next(), hosts.next()) {
+        (Some(one), None) => match one.to_str() {
+            Ok(host) => host,
+            Err(_) => return bad_host("the `Host` header is not UTF-8 text".into()),
+        },
+        (None, _) => return bad_host("the request has no `Host` header".into()),
+        (Some(_), Some(_)) => {
+            return bad_host("the request has more than one `Host` header".into())
+        }
+    };
     if !host_is_safe(host, access) {
         return forbidden(format!(
             "Host `{host}` is not this server's name; use an address or localhost, or start the server with --allow-origin http://{host}"

@@ -3,6 +3,9 @@
 //!
 //! - At most [`Limits::connections`] connections are open; more wait in the
 //!   kernel's listen backlog until one closes.
+//! - At most [`Limits::per_peer`] of them come from one address: a
+//!   connection past that is closed at once, so one client cannot take
+//!   the slots of the others.
 //! - A client has [`Limits::header_timeout`] to send a request's headers,
 //!   counted from the connection's start and again from each response, so
 //!   a half-open or idle keep-alive connection is closed (hyper's header
@@ -11,7 +14,9 @@
 //!   for up to [`Limits::shutdown_grace`], and returns; what is still
 //!   running then (a WebSocket) is dropped with the runtime.
 
-use std::sync::Arc;
+use std::collections::HashMap;
+use std::net::IpAddr;
+use std::sync::{Arc, Mutex};
 
 use anyhow::{Context, Result};
 use hyper_util::rt::{TokioIo, TokioTimer};
@@ -19,6 +24,43 @@ use hyper_util::service::TowerToHyperService;
 use tokio::sync::{watch, Semaphore};
 
 use super::guard::Limits;
+
+/// Open connections per peer address.
+#[derive(Default)]
+struct Peers(Mutex<HashMap<IpAddr, usize>>);
+
+impl Peers {
+    /// Counts a connection from `ip`; `false` (and not counted) when that
+    /// address already has `cap` open.
+    fn enter(&self, ip: IpAddr, cap: usize) -> bool {
+        let mut open = self.0.lock().unwrap_or_else(|p| p.into_inner());
+        let n = open.entry(ip).or_insert(0);
+        if *n >= cap {
+            return false;
+        }
+        *n += 1;
+        true
+    }
+
+    fn leave(&self, ip: IpAddr) {
+        let mut open = self.0.lock().unwrap_or_else(|p| p.into_inner());
+        if let Some(n) = open.get_mut(&ip) {
+            *n -= 1;
+            if *n == 0 {
+                open.remove(&ip);
+            }
+        }
+    }
+}
+
+/// A peer's count, given back when the connection ends.
+struct PeerSlot(Arc<Peers>, IpAddr);
+
+impl Drop for PeerSlot {
+    fn drop(&mut self) {
+        self.0.leave(self.1);
+    }
+}
 
 /// Serves `app` on `listener` until `stop` resolves.
 pub async fn run(
@@ -28,6 +70,7 @@ pub async fn run(
     stop: impl std::future::Future<Output = ()>,
 ) -> Result<()> {
     let slots = Arc::new(Semaphore::new(limits.connections));
+    let peers = Arc::new(Peers::default());
     let (shutdown_tx, shutdown_rx) = watch::channel(false);
     let mut http = hyper::server::conn::http1::Builder::new();
     http.timer(TokioTimer::new())
@@ -50,6 +93,12 @@ pub async fn run(
             },
             () = &mut stop => break,
         };
+        if !peers.enter(peer.ip(), limits.per_peer) {
+            // Closed unanswered: this address has its share open already.
+            drop(stream);
+            continue;
+        }
+        let peer_slot = PeerSlot(peers.clone(), peer.ip());
         stream.set_nodelay(true).ok();
         // Handlers that care who is calling (the study's results) read it.
         let service =
@@ -57,7 +106,7 @@ pub async fn run(
         let conn = http.serve_connection(TokioIo::new(stream), service);
         let mut shutdown = shutdown_rx.clone();
         tokio::spawn(async move {
-            let _slot = slot;
+            let _slot = (slot, peer_slot);
             let mut conn = std::pin::pin!(conn.with_upgrades());
             tokio::select! {
                 _ = conn.as_mut() => return,

@@ -124,6 +124,16 @@ pub fn csv(answers: &[Answer]) -> String {
 
 /// How many sessions answered every one of `items` items. The database
 /// keeps one answer per session and item, so that is a count per session.
+/// Participants: the sessions with at least one answer (a page opened
+/// and left counts for nothing).
+pub fn participants(answers: &[Answer]) -> usize {
+    answers
+        .iter()
+        .map(|a| a.session.as_str())
+        .collect::<std::collections::HashSet<&str>>()
+        .len()
+}
+
 pub fn complete_sessions(items: usize, answers: &[Answer]) -> usize {
     let mut per_session: HashMap<&str, usize> = HashMap::new();
     for a in answers {
@@ -132,7 +142,7 @@ pub fn complete_sessions(items: usize, answers: &[Answer]) -> usize {
     per_session.values().filter(|&&n| n == items).count()
 }
 
-/// `{"participants", "complete", "answers", "items": {ID: {"intended",
+/// `{"participants", "sessions", "complete", "answers", "items": {ID: {"intended",
 /// "options", "answers": {OPTION: COUNT}}}}`.
 pub fn results_json<'a>(
     study: &'a Study,
@@ -167,7 +177,8 @@ pub fn results_json<'a>(
         })
         .collect();
     ResultsJson {
-        participants: sessions.len(),
+        participants: participants(answers),
+        sessions: sessions.len(),
         complete: complete_sessions(study.items.len(), answers),
         answers: answers.len(),
         items: Entries(items),

@@ -45,7 +45,10 @@ pub struct Matrix {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Report {
     pub title: String,
+    /// Sessions with at least one answer.
     pub participants: usize,
+    /// Sessions started without an answer.
+    pub unanswered: usize,
     pub complete: usize,
     pub answers: usize,
     pub matrices: Vec<Matrix>,
@@ -178,9 +181,11 @@ pub fn build(
             );
         }
     }
+    let participants = super::participants(answers);
     Report {
         title,
-        participants: sessions.len(),
+        participants,
+        unanswered: sessions.len().saturating_sub(participants),
         complete: super::complete_sessions(items.len(), answers),
         answers: answers.len(),
         matrices,
@@ -220,8 +225,19 @@ impl Report {
         let mut s = String::new();
         let _ = writeln!(
             s,
-            "{}: {} participant(s), {} complete, {} answer(s)",
-            self.title, self.participants, self.complete, self.answers
+            "{}: {} participant(s), {} complete, {} answer(s){}",
+            self.title,
+            self.participants,
+            self.complete,
+            self.answers,
+            if self.unanswered > 0 {
+                format!(
+                    " ({} more session(s) started without an answer)",
+                    self.unanswered
+                )
+            } else {
+                String::new()
+            }
         );
         for m in &self.matrices {
             let _ = writeln!(s);

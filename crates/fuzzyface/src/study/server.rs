@@ -33,7 +33,7 @@ use axum::response::{IntoResponse, Response};
 use axum::routing::{get, post};
 use axum::{Extension, Router};
 
-use crate::http::guard::Limits;
+use crate::http::guard::{check_request, Access, Guard, Limits};
 use crate::http::{
     body, html, method_not_allowed, not_found, query, run_until_ctrl_c, ApiError, Peer,
 };
@@ -42,6 +42,58 @@ use crate::study::{order_for, random_id, Study};
 
 /// Largest answer body (a comment of a few thousand characters fits).
 const ANSWER_LIMIT: usize = 16 * 1024;
+
+/// Sessions a study takes in all; past that, new ones are refused.
+pub const MAX_SESSIONS: usize = 100_000;
+/// Addresses the session budget remembers; past that the full ones are
+/// forgotten.
+const BUDGET_PEERS: usize = 10_000;
+
+/// Per address, the sessions it may still start now: a token bucket of
+/// `per_minute` (a lab of that many behind one NAT address can start
+/// together), refilled at `per_minute` a minute.
+pub struct SessionBudget {
+    per_minute: u32,
+    peers: Mutex<HashMap<std::net::IpAddr, (f64, std::time::Instant)>>,
+}
+
+impl SessionBudget {
+    /// `per_minute` sessions per address and minute; 0 for no limit.
+    pub fn new(per_minute: u32) -> SessionBudget {
+        SessionBudget {
+            per_minute,
+            peers: Mutex::new(HashMap::new()),
+        }
+    }
+
+    /// Takes one session from `ip`'s budget; `Err(seconds)` to wait when
+    /// it has none left.
+    fn take(&self, ip: std::net::IpAddr) -> Result<(), u32> {
+        if self.per_minute == 0 {
+            return Ok(());
+        }
+        let (burst, rate) = (
+            f64::from(self.per_minute),
+            f64::from(self.per_minute) / 60.0,
+        );
+        let now = std::time::Instant::now();
+        let mut peers = self.peers.lock().unwrap_or_else(|p| p.into_inner());
+        if peers.len() >= BUDGET_PEERS && !peers.contains_key(&ip) {
+            // Addresses that have refilled are the same as new ones.
+            peers.retain(|_, (left, at)| {
+                *left + now.duration_since(*at).as_secs_f64() * rate < burst
+            });
+        }
+        let (left, at) = peers.entry(ip).or_insert((burst, now));
+        *left = (*left + now.duration_since(*at).as_secs_f64() * rate).min(burst);
+        *at = now;
+        if *left < 1.0 {
+            return Err(((1.0 - *left) / rate).ceil() as u32);
+        }
+        *left -= 1.0;
+        Ok(())
+    }
+}
 
 const PAGE: &str = include_str!("study.html");
 const RESULTS_PAGE: &str = include_str!("study-results.html");
@@ -52,6 +104,11 @@ pub struct StudyState {
     pub images: HashMap<String, Bytes>,
     pub store: Mutex<Store>,
     pub admin_token: Option<String>,
+    /// Pages (and host names) besides this machine's and addresses that
+    /// may call the API (`--allow-origin`).
+    pub allow_origins: Vec<String>,
+    /// New sessions per address.
+    pub budget: SessionBudget,
 }
 
 fn conflict(message: String, field: &str) -> ApiError {
@@ -132,15 +189,43 @@ fn session_json<'a>(
     }
 }
 
-async fn new_session(State(state): State<Arc<StudyState>>) -> Result<Response, ApiError> {
+async fn new_session(
+    State(state): State<Arc<StudyState>>,
+    peer: Option<Extension<Peer>>,
+) -> Result<Response, ApiError> {
+    if let Some(Extension(Peer(addr))) = peer {
+        state.budget.take(addr.ip()).map_err(|wait| {
+            ApiError::new(
+                StatusCode::TOO_MANY_REQUESTS,
+                format!(
+                    "this address has started {} sessions within a minute (the server's --session-rate); start another in {wait} s",
+                    state.budget.per_minute
+                ),
+                None,
+            )
+            .retry_after(wait)
+        })?;
+    }
     let study_seed = state.study.seed;
     let randomize = state.study.randomize;
     let ids: Vec<String> = state.study.items.iter().map(|i| i.id.clone()).collect();
     let id = random_id().map_err(|e| crate::http::internal("making a session id", e))?;
     let session = with_store(&state, move |store| {
-        store.new_session(&id, |number| order_for(&ids, study_seed, number, randomize))
+        if store.session_count()? >= MAX_SESSIONS {
+            return Ok(None);
+        }
+        store
+            .new_session(&id, |number| order_for(&ids, study_seed, number, randomize))
+            .map(Some)
     })
-    .await?;
+    .await?
+    .ok_or_else(|| {
+        ApiError::new(
+            StatusCode::SERVICE_UNAVAILABLE,
+            format!("this study has its {MAX_SESSIONS} sessions; it takes no more participants"),
+            None,
+        )
+    })?;
     Ok((
         StatusCode::OK,
         axum::Json(session_json(&state, &session, &[])),
@@ -240,13 +325,16 @@ fn may_read_results(
     }
 }
 
-/// Whether the request's `Host` is `localhost`, a loopback address, or
-/// absent.
+/// Whether the request's one `Host` is `localhost` or a loopback address
+/// ([`check_request`] has refused a missing, repeated or non-UTF-8 one).
 fn loopback_host(headers: &HeaderMap) -> bool {
-    let Some(host) = headers.get(header::HOST).and_then(|h| h.to_str().ok()) else {
-        return true;
-    };
-    crate::http::host::is_loopback(crate::http::host::strip_port(host))
+    let mut hosts = headers.get_all(header::HOST).iter();
+    match (hosts.next().map(|h| h.to_str()), hosts.next()) {
+        (Some(Ok(host)), None) => {
+            crate::http::host::is_loopback(crate::http::host::strip_port(host))
+        }
+        _ => false,
+    }
 }
 
 #[derive(serde::Deserialize)]
@@ -307,7 +395,19 @@ async fn image(
     }
 }
 
-pub fn router(state: Arc<StudyState>) -> Router {
+pub fn router(state: Arc<StudyState>, limits: &Limits) -> Router {
+    let guard = Guard {
+        access: Access {
+            allow_origins: state.allow_origins.clone(),
+            // The results check the admin token themselves; participants
+            // need none.
+            token: None,
+        },
+        body_timeout: limits.body_timeout,
+        json_limit: ANSWER_LIMIT,
+        toml_path: None,
+        guarded: &[],
+    };
     Router::new()
         .route("/", get(|| async { html(PAGE) }))
         .route("/results", get(|| async { html(RESULTS_PAGE) }))
@@ -321,6 +421,10 @@ pub fn router(state: Arc<StudyState>) -> Router {
         .fallback(not_found)
         .method_not_allowed_fallback(method_not_allowed)
         .layer(DefaultBodyLimit::max(ANSWER_LIMIT))
+        .layer(axum::middleware::from_fn_with_state(
+            Arc::new(guard),
+            check_request,
+        ))
         .with_state(state)
 }
 
@@ -331,6 +435,7 @@ pub fn serve(
     state: StudyState,
     on_listen: impl FnOnce(SocketAddr) -> anyhow::Result<()>,
 ) -> anyhow::Result<()> {
-    let app = router(Arc::new(state));
-    run_until_ctrl_c(host, port, app, &Limits::default(), on_listen)
+    let limits = Limits::default();
+    let app = router(Arc::new(state), &limits);
+    run_until_ctrl_c(host, port, app, &limits, on_listen)
 }

@@ -283,6 +283,14 @@ impl Store {
         })
     }
 
+    /// How many sessions were started.
+    pub fn session_count(&self) -> Result<usize> {
+        let n: i64 = self
+            .conn
+            .query_row("SELECT count(*) FROM session", [], |r| r.get(0))?;
+        Ok(usize::try_from(n).unwrap_or(usize::MAX))
+    }
+
     pub fn session(&self, id: &str) -> Result<Option<Session>> {
         self.conn
             .query_row(

@@ -68,7 +68,10 @@ pub struct ItemResults<'a> {
 /// `GET /api/study/results`.
 #[derive(Serialize)]
 pub struct ResultsJson<'a> {
+    /// Sessions with at least one answer.
     pub participants: usize,
+    /// Sessions started, answered or not.
+    pub sessions: usize,
     pub complete: usize,
     pub answers: usize,
     /// Item id -> its counts.

@@ -18,6 +18,7 @@ mod shell;
 mod stream;
 mod study;
 mod study_browser;
+mod study_guards;
 mod viewer;
 
 // Helpers defined in one topic and used in another (`Server`, `load`, ...).

@@ -13,7 +13,8 @@ fn a_kill_9_loses_no_acknowledged_answer() {
     let dir = tempfile::tempdir().unwrap();
     let study = small_study(dir.path(), 10, "");
     let db = dir.path().join("crash.sqlite");
-    let s = StudyServer::start(&study, &db, &[]);
+    // 50 sessions from one address at once: no per-address budget.
+    let s = StudyServer::start(&study, &db, &["--session-rate", "0"]);
     let sessions: Vec<(String, Vec<String>)> = (0..50)
         .map(|_| {
             let v = s.session();
