@@ -120,6 +120,37 @@ fn half_open_connections_are_closed_and_do_not_hold_shutdown() {
     );
 }
 
+/// M2 (round two): one client holding 600 half-open connections (more
+/// than the 512 slots) does not delay another client (1,000 made it wait
+/// 9.8-17 s): past 128 from one address they are closed at once.
+#[test]
+fn one_address_with_600_half_open_connections_delays_no_one() {
+    let s = Server::start(&[]);
+    let to: std::net::SocketAddr = addr(&s).parse().unwrap();
+    let held: Vec<TcpStream> = (0..600)
+        .map(|_| {
+            let mut c = super::connect_from(to, [127, 0, 0, 1]);
+            let _ = c.write_all(b"GET /api/muscles HTTP/1.1\r\nHost: localhost\r\n");
+            c
+        })
+        .collect();
+    let start = Instant::now();
+    let mut c = super::connect_from(to, [127, 0, 0, 2]);
+    c.set_read_timeout(Some(Duration::from_secs(20))).unwrap();
+    c.write_all(b"GET /api/muscles HTTP/1.1\r\nHost: localhost\r\nConnection: close\r\n\r\n")
+        .unwrap();
+    let mut out = Vec::new();
+    let _ = c.read_to_end(&mut out);
+    let took = start.elapsed();
+    assert!(
+        out.starts_with(b"HTTP/1.1 200"),
+        "{}",
+        String::from_utf8_lossy(&out)
+    );
+    assert!(took < Duration::from_secs(2), "{took:?}");
+    drop(held);
+}
+
 /// M3: foreign Origins and Hosts are refused (CSRF, DNS rebinding), on the
 /// API and the WebSocket; an oversized WebSocket message is answered with
 /// the error and the connection stays open; past 64 WebSockets, 503.

@@ -101,3 +101,14 @@ fn workspace() -> PathBuf {
         .canonicalize()
         .unwrap()
 }
+
+/// A TCP connection to `to` from loopback address `from` (127.0.0.1 or
+/// another of 127/8: another peer as a server counts them).
+fn connect_from(to: std::net::SocketAddr, from: [u8; 4]) -> std::net::TcpStream {
+    let socket = socket2::Socket::new(socket2::Domain::IPV4, socket2::Type::STREAM, None).unwrap();
+    socket
+        .bind(&std::net::SocketAddr::from((from, 0)).into())
+        .unwrap();
+    socket.connect(&to.into()).unwrap();
+    socket.into()
+}

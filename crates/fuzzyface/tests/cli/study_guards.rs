@@ -14,13 +14,9 @@ fn addr(s: &StudyServer) -> SocketAddr {
     s.url.trim_start_matches("http://").parse().unwrap()
 }
 
-/// A connection to `s` from loopback address `from` (127.0.0.1 or another
-/// of 127/8: another peer as the server counts them).
+/// A connection to `s` from loopback address `from`.
 fn connect_from(s: &StudyServer, from: [u8; 4]) -> TcpStream {
-    let socket = socket2::Socket::new(socket2::Domain::IPV4, socket2::Type::STREAM, None).unwrap();
-    socket.bind(&SocketAddr::from((from, 0)).into()).unwrap();
-    socket.connect(&addr(s).into()).unwrap();
-    socket.into()
+    super::connect_from(addr(s), from)
 }
 
 /// Sends `request` and reads what comes back until the server closes the
