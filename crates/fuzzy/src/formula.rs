@@ -21,6 +21,13 @@ use std::fmt;
 /// evaluation (both recursive) can exhaust the stack.
 pub const MAX_DEPTH: usize = 64;
 
+/// Most tokens (numbers, names, operators, parentheses) in one formula. A
+/// chain such as `x + x + ...` is a tree as deep as it is long, and
+/// evaluating, resolving and dropping it recurse along that depth: at this
+/// length the deepest tree takes a few hundred KiB of stack, under a
+/// thread's 2 MiB (60,000 terms overflowed it).
+pub const MAX_TOKENS: usize = 4096;
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Op1 {
     Not,
@@ -141,6 +148,24 @@ const SYMBOLS: [&str; 14] = [
     "**", ".-", ".+", "^", "*", "/", "%", "+", "-", "!", "~", "(", ")", ",",
 ];
 
+/// Appends a token; an error at its offset past [`MAX_TOKENS`].
+fn push<'a>(
+    out: &mut Vec<(usize, Tok<'a>)>,
+    at: usize,
+    tok: Tok<'a>,
+) -> Result<(), (usize, String)> {
+    if out.len() >= MAX_TOKENS {
+        return Err((
+            at,
+            format!(
+                "formula has more than {MAX_TOKENS} numbers, names and operators; split it, or compute the value elsewhere"
+            ),
+        ));
+    }
+    out.push((at, tok));
+    Ok(())
+}
+
 fn tokens(s: &str) -> Result<Vec<(usize, Tok<'_>)>, (usize, String)> {
     let b = s.as_bytes();
     let mut out = Vec::new();
@@ -172,15 +197,15 @@ fn tokens(s: &str) -> Result<Vec<(usize, Tok<'_>)>, (usize, String)> {
             let v = text
                 .parse::<f64>()
                 .map_err(|_| (start, format!("`{text}` is not a number")))?;
-            out.push((start, Tok::Num(v)));
+            push(&mut out, start, Tok::Num(v))?;
         } else if c.is_ascii_alphabetic() || c == b'_' {
             let start = i;
             while i < b.len() && (b[i].is_ascii_alphanumeric() || b[i] == b'_') {
                 i += 1;
             }
-            out.push((start, Tok::Ident(&s[start..i])));
+            push(&mut out, start, Tok::Ident(&s[start..i]))?;
         } else if let Some(sym) = SYMBOLS.iter().find(|sym| s[i..].starts_with(**sym)) {
-            out.push((i, Tok::Sym(sym)));
+            push(&mut out, i, Tok::Sym(sym))?;
             i += sym.len();
         } else {
             let ch = s[i..].chars().next().unwrap_or('?');

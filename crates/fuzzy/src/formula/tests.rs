@@ -48,3 +48,24 @@ fn errors_point_at_the_problem() {
     let deep = "(".repeat(100) + "1" + &")".repeat(100);
     assert!(Formula::parse(&deep).unwrap_err().1.contains("nests"));
 }
+
+/// A chain as long as a formula may be parses, evaluates and drops on a
+/// 2 MiB thread (the test harness's); one token more is an error at that
+/// token (60,000 terms overflowed the stack).
+#[test]
+fn long_chains_are_bounded_and_evaluate() {
+    let terms = (super::MAX_TOKENS + 1) / 2;
+    let longest = vec!["x"; terms].join(" + ");
+    let f = Formula::parse(&longest).unwrap();
+    assert_eq!(f.eval(1.0, &[]), terms as f64);
+    let mut named = Formula::parse(&vec!["a"; terms].join(" - ")).unwrap();
+    named.resolve(&["a"]).unwrap();
+    assert_eq!(named.eval(0.0, &[1.0]), 2.0 - terms as f64);
+    drop((f, named));
+    let over = longest.clone() + " + x";
+    let (at, message) = Formula::parse(&over).unwrap_err();
+    assert_eq!(at, longest.len() + 3, "{message}");
+    assert!(message.contains("more than 4096"), "{message}");
+    let (_, message) = Formula::parse(&vec!["x"; 60_000].join(" + ")).unwrap_err();
+    assert!(message.contains("more than 4096"), "{message}");
+}

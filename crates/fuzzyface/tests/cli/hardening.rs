@@ -324,14 +324,14 @@ fn a_nan_default_is_a_warning_and_zero_never_nan() {
 }
 
 /// `rules export --format fll --out dir`.
-fn export_fll(dir: &Path) {
+pub(crate) fn export_fll(dir: &Path) {
     let out = dir.to_str().unwrap();
     run_ok(&["rules", "export", "--format", "fll", "--out", out]);
 }
 
 /// The FLL export of the embedded rules in a temporary directory, with
 /// `edit` applied to `single-anger.fll`.
-fn fll_dir_with(edit: impl Fn(&str) -> String) -> tempfile::TempDir {
+pub(crate) fn fll_dir_with(edit: impl Fn(&str) -> String) -> tempfile::TempDir {
     let dir = tempfile::tempdir().unwrap();
     export_fll(dir.path());
     let p = dir.path().join("single-anger.fll");
@@ -341,7 +341,7 @@ fn fll_dir_with(edit: impl Fn(&str) -> String) -> tempfile::TempDir {
 }
 
 /// `rules check` of `dir`: fails (status 1, no crash) and prints `want`.
-fn check_fails_with(dir: &Path, want: &str) -> String {
+pub(crate) fn check_fails_with(dir: &Path, want: &str) -> String {
     let o = run(&["rules", "check", dir.to_str().unwrap()]);
     no_panic(&o);
     assert!(o.status.code() == Some(1), "{want}: status {:?}", o.status);

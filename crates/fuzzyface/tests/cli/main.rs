@@ -10,6 +10,7 @@ mod fuzz;
 mod hardening;
 mod oracle;
 mod parity;
+mod readers;
 mod renders;
 mod rigs;
 mod rules;
