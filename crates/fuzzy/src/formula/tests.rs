@@ -54,7 +54,7 @@ fn errors_point_at_the_problem() {
 /// token (60,000 terms overflowed the stack).
 #[test]
 fn long_chains_are_bounded_and_evaluate() {
-    let terms = (super::MAX_TOKENS + 1) / 2;
+    let terms = super::MAX_TOKENS.div_ceil(2);
     let longest = vec!["x"; terms].join(" + ");
     let f = Formula::parse(&longest).unwrap();
     assert_eq!(f.eval(1.0, &[]), terms as f64);
