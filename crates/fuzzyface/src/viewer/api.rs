@@ -122,13 +122,22 @@ pub(super) async fn api_explain(
             ))
         }
     };
-    let (shown, _) = evaluate(&state, &felt);
-    let x = state.system.explain(&shown);
-    let muscles = crate::wire::explained_muscles(&asked, &x.fmcv);
-    let j = crate::wire::ExplanationJson::new(&state.system, &x, &shown, &muscles, all);
-    Ok(json_response(
-        serde_json::to_string(&j).expect("the explanation serializes"),
-    ))
+    // Explaining evaluates every collection and serializes every set: on
+    // the heavy pool, as renders are, so a flood of them leaves the async
+    // workers to the cheap calls.
+    let worker = state.clone();
+    let text = state
+        .heavy
+        .run(move || {
+            let (shown, _) = evaluate(&worker, &felt);
+            let x = worker.system.explain(&shown);
+            let muscles = crate::wire::explained_muscles(&asked, &x.fmcv);
+            let j = crate::wire::ExplanationJson::new(&worker.system, &x, &shown, &muscles, all);
+            serde_json::to_string(&j)
+        })
+        .await?
+        .map_err(|e| internal("the explanation", e))?;
+    Ok(json_response(text))
 }
 
 #[derive(Deserialize)]

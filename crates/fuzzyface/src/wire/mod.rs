@@ -520,7 +520,15 @@ pub fn explained_muscles(asked: &[Muscle], fmcv: &Fmcv) -> Vec<Muscle> {
             .map(|(m, _)| m)
             .collect()
     } else {
-        asked.to_vec()
+        // Each once, in the order first asked (a list repeating a muscle
+        // thousands of times multiplied the answer).
+        let mut once: Vec<Muscle> = Vec::with_capacity(Muscle::ALL.len());
+        for m in asked {
+            if !once.contains(m) {
+                once.push(*m);
+            }
+        }
+        once
     }
 }
 

@@ -151,6 +151,27 @@ fn one_address_with_600_half_open_connections_delays_no_one() {
     drop(held);
 }
 
+/// M8 (round two): a `muscle=` list repeating a muscle 6,000 times gave a
+/// 1 MB answer; each muscle is explained once, in the order asked.
+#[test]
+fn a_repeated_muscle_is_explained_once() {
+    let s = Server::start(&[]);
+    let list = vec!["m1,m17"; 3000].join(",");
+    let r = ureq::get(&format!("{}/api/explain?anger=0.8&muscle={list}", s.url))
+        .call()
+        .unwrap();
+    let text = r.into_string().unwrap();
+    let v: Value = serde_json::from_str(&text).unwrap();
+    let ids: Vec<&str> = v["muscles"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| m["column"].as_str().unwrap())
+        .collect();
+    assert_eq!(ids, ["m1", "m17"]);
+    assert!(text.len() < 50_000, "{} bytes", text.len());
+}
+
 /// M3: foreign Origins and Hosts are refused (CSRF, DNS rebinding), on the
 /// API and the WebSocket; an oversized WebSocket message is answered with
 /// the error and the connection stays open; past 64 WebSockets, 503.
