@@ -92,7 +92,7 @@ pub use engine::{
     Engine, Explanation, Operators, OutputExplanation, Paths, Proposition, RuleActivation, Scratch,
 };
 pub use fcl::to_fcl;
-pub use fld::{fld_header, fld_row, FldReader};
+pub use fld::{fld_header, fld_row, write_fld_row, FldReader};
 pub use fll::{
     defuzzifier_text, from_fll, parse_defuzzifier, parse_rule, parse_term, to_fll, EXACT_MARKER,
 };
@@ -102,6 +102,7 @@ pub use rule::{
     Activation, Comparator, Conclusion, Expr, Hedge, Rule, RuleBlock, SNorm, TNorm, Var,
 };
 pub use term::{is_identifier, Shape, Term};
+pub use text::write_number;
 pub use variable::{InputVariable, OutputVariable};
 
 /// An engine definition that does not hold together.

@@ -9,7 +9,7 @@
 //! A bad line is reported as `stdin:LINE:COLUMN` and skipped; the status is
 //! then 1.
 
-use std::io::{BufRead, Write};
+use std::io::Write;
 use std::path::Path;
 use std::process::ExitCode;
 use std::time::{Duration, Instant};
@@ -110,53 +110,79 @@ impl Reader {
     }
 }
 
-fn write_row(out: &mut String, engine: &Engine, form: Form, inputs: &[f64], outputs: &[f64]) {
-    let names = engine
-        .inputs()
-        .iter()
-        .map(|v| &v.name)
-        .chain(engine.outputs().iter().map(|v| &v.name));
-    let values = inputs.iter().chain(outputs);
+/// Appends the row of `inputs` then `outputs`, and a newline.
+fn write_row(
+    out: &mut String,
+    json: &crate::wire::fll::RowWriter,
+    form: Form,
+    inputs: &[f64],
+    outputs: &[f64],
+) {
+    let values = inputs.iter().chain(outputs).copied();
     match form {
-        Form::Columns => out.push_str(&fuzzy::fld_row(values.copied())),
-        Form::Json => {
-            out.push_str(&crate::wire::fll::row(
-                names.map(String::as_str),
-                values.copied(),
-            ));
-        }
+        Form::Columns => fuzzy::write_fld_row(out, values),
+        Form::Json => json.write(out, values),
     }
     out.push('\n');
 }
 
-/// Evaluates `engine` on the rows of stdin (see the module docs).
+/// Evaluates `engine` on the rows of stdin (see the module docs). Output
+/// is flushed whenever no more input is waiting, so an agent writing a
+/// row at a time gets each answer at once, and a file in bulk is written
+/// in large blocks.
 pub fn eval(engine: &Engine) -> Result<ExitCode> {
+    use crate::io::lines::{read_line_capped, Line, MAX_LINE};
     let mut reader = Reader {
         form: None,
         fld: fuzzy::FldReader::default(),
     };
+    let json = crate::wire::fll::RowWriter::new(
+        engine
+            .inputs()
+            .iter()
+            .map(|v| v.name.as_str())
+            .chain(engine.outputs().iter().map(|v| v.name.as_str())),
+    );
     let mut scratch = engine.scratch();
     let mut row = vec![0.0; engine.inputs().len()];
     let mut outputs = vec![0.0; engine.outputs().len()];
-    let stdin = std::io::stdin();
-    let mut stdout = std::io::BufWriter::new(std::io::stdout().lock());
+    let mut stdout = std::io::BufWriter::with_capacity(1 << 16, std::io::stdout().lock());
+    let mut input = std::io::BufReader::with_capacity(1 << 16, std::io::stdin().lock());
+    crate::io::lines::hint_if_terminal("fll eval", "rows of numbers (or JSON objects)");
     let mut text = String::new();
     let mut bad = 0usize;
     let mut header_written = false;
-    let mut line = String::new();
-    let mut input = stdin.lock();
+    let mut bytes = Vec::new();
     for n in 1.. {
-        line.clear();
-        match input.read_line(&mut line) {
-            Ok(0) => break,
-            Ok(_) => {}
+        if input.buffer().is_empty() {
+            // Nothing more is waiting: what is written goes out now.
+            stdout.flush().map_err(crate::io::stdout::error)?;
+        }
+        let read = match read_line_capped(&mut input, &mut bytes, MAX_LINE) {
+            Ok(None) => break,
+            Ok(Some(read)) => read,
             Err(e) => {
                 crate::errln!("stdin:{n}: cannot read the line: {e}");
                 bad += 1;
                 continue;
             }
-        }
-        let content = line.trim_end_matches(['\n', '\r']);
+        };
+        let content = match (read, std::str::from_utf8(&bytes)) {
+            (Line::TooLong(len), _) => {
+                crate::errln!("stdin:{n}: the line is {len} bytes, longer than {MAX_LINE}; a row is a line of numbers");
+                bad += 1;
+                continue;
+            }
+            (Line::Whole, Err(e)) => {
+                crate::errln!(
+                    "stdin:{n}:{}: the line is not UTF-8 text",
+                    e.valid_up_to() + 1
+                );
+                bad += 1;
+                continue;
+            }
+            (Line::Whole, Ok(line)) => line.trim_end_matches('\r'),
+        };
         text.clear();
         match reader.read(engine, content, &mut row) {
             Ok(false) => continue,
@@ -176,7 +202,7 @@ pub fn eval(engine: &Engine) -> Result<ExitCode> {
         engine
             .evaluate(&row, &mut outputs, &mut scratch)
             .map_err(|e| anyhow::anyhow!("stdin:{n}: {e}"))?;
-        write_row(&mut text, engine, form, &row, &outputs);
+        write_row(&mut text, &json, form, &row, &outputs);
         stdout
             .write_all(text.as_bytes())
             .map_err(crate::io::stdout::error)?;

@@ -1,8 +1,10 @@
-//! Where output goes: standard output that a closed pipe does not break
-//! ([`stdout`]), files written whole or not at all ([`atomic`]), and text
-//! escaped for the SVG files ([`xml`]).
+//! Where output goes and how lines come in: standard output that a closed
+//! pipe does not break ([`stdout`]), files written whole or not at all
+//! ([`atomic`]), text escaped for the SVG files ([`xml`]), and input lines
+//! of bounded length ([`lines`]).
 
 pub mod atomic;
+pub mod lines;
 pub mod stdout;
 pub mod xml;
 

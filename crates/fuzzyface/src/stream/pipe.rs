@@ -1,6 +1,8 @@
 //! `fmcv --jsonl`: one ESV JSON object per line in, one FMCV JSON object
-//! per line out, in blocks of 64 KiB. A bad line is answered by a
-//! `{"line": N, "error": ...}` object and the stream goes on.
+//! per line out, in blocks of 64 KiB, and whenever no more input is
+//! waiting (an agent writing a line at a time gets each answer at once).
+//! A bad line is answered by a `{"line": N, "error": ...}` object and the
+//! stream goes on.
 
 use std::io::{BufRead, Write};
 use std::process::ExitCode;
@@ -27,7 +29,14 @@ pub fn run(system: &System, rules: Option<&DisplayRules>, output: Outputs) -> Re
     // the allocation-free reader (stream::jsonl) and writer (wire::jsonl).
     let fast = rules.is_none() && output == Outputs::Fmcv;
     let mut writer = crate::wire::jsonl::FmcvWriter::default();
+    crate::io::lines::hint_if_terminal("fmcv --jsonl", "ESV JSON objects");
     loop {
+        if input.buffer().is_empty() {
+            // Reading on would wait: what is answered goes out first.
+            out.write_all(&bytes).map_err(crate::io::stdout::error)?;
+            bytes.clear();
+            out.flush().map_err(crate::io::stdout::error)?;
+        }
         // The fast path reads a whole line in the input buffer in place.
         if fast && n > 0 {
             let chunk = input.fill_buf().context("reading stdin")?;

@@ -47,3 +47,99 @@ fn a_long_function_chain_is_an_error_not_a_stack_overflow() {
     let o = run_stdin(&["fll", "eval", path.to_str().unwrap()], "a\n0.5\n");
     assert!(o.status.success(), "{}", stderr(&o));
 }
+
+/// Item 20: an agent writing one line at a time gets each answer before
+/// it writes the next (both commands held every answer until the input
+/// ended).
+#[test]
+fn pipes_answer_each_line_as_it_comes() {
+    use std::io::{BufRead, BufReader, Write};
+    let dir = tempfile::tempdir().unwrap();
+    super::run_ok(&["examples", "--out", dir.path().to_str().unwrap()]);
+    let heater = dir.path().join("heater.fll");
+    let cases: [(Vec<&str>, &str); 3] = [
+        (vec!["fmcv", "--jsonl"], "{\"happiness\": 0.8}\n"),
+        (
+            vec!["fmcv", "--jsonl", "--output", "arkit"],
+            "{\"anger\": 0.5}\n",
+        ),
+        (
+            vec!["fll", "eval", heater.to_str().unwrap()],
+            "{\"temp\": 12}\n",
+        ),
+    ];
+    for (args, line) in cases {
+        let mut child = super::bin()
+            .args(&args)
+            .stdin(std::process::Stdio::piped())
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        let mut stdin = child.stdin.take().unwrap();
+        let (tx, rx) = std::sync::mpsc::channel();
+        let stdout = child.stdout.take().unwrap();
+        std::thread::spawn(move || {
+            for l in BufReader::new(stdout).lines() {
+                if tx.send(l.unwrap()).is_err() {
+                    break;
+                }
+            }
+        });
+        for k in 0..3 {
+            stdin.write_all(line.as_bytes()).unwrap();
+            stdin.flush().unwrap();
+            let answer = rx.recv_timeout(std::time::Duration::from_secs(10));
+            assert!(
+                answer.is_ok(),
+                "{args:?}: no answer to line {} while the input stays open",
+                k + 1
+            );
+            assert!(answer.unwrap().starts_with('{'), "{args:?}");
+        }
+        drop(stdin);
+        assert!(child.wait().unwrap().success(), "{args:?}");
+    }
+}
+
+/// Items 13 and 16 for `fll eval`: a 2 MiB line is reported and skipped
+/// (a 1 GB one came out as `inf`), a header naming a variable twice is an
+/// error at the second (it dropped a column), and the rows after both are
+/// evaluated.
+#[test]
+fn fll_eval_skips_huge_lines_and_refuses_a_repeated_header_name() {
+    let dir = tempfile::tempdir().unwrap();
+    super::run_ok(&["examples", "--out", dir.path().to_str().unwrap()]);
+    let heater = dir.path().join("heater.fll");
+    let huge = "1".repeat(2 << 20);
+    let o = run_stdin(
+        &["fll", "eval", heater.to_str().unwrap()],
+        &format!("{huge}\n12\n"),
+    );
+    no_panic(&o);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(
+        err.contains("stdin:1: the line is 2097152 bytes, longer than 1048576"),
+        "{err}"
+    );
+    let out = super::stdout(&o);
+    assert_eq!(out.lines().count(), 2, "{out}");
+    assert!(!out.contains("inf"), "{out}");
+    let o = run_stdin(
+        &["fll", "eval", heater.to_str().unwrap()],
+        "temp temp\ntemp\n12\n",
+    );
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("stdin:1:6: `temp` is named twice in the header"),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(
+        super::stdout(&o).lines().count(),
+        2,
+        "{}",
+        super::stdout(&o)
+    );
+}
