@@ -278,7 +278,26 @@ pub fn parse_term(value: &str, col: usize, line: usize) -> Result<Term, ParseErr
     }
     let (shape, height) = match kind {
         "Discrete" => {
+            // fuzzylite's reading: x y pairs, an odd last number the height.
             let h = if p.len() % 2 == 1 { p.pop() } else { None };
+            let pairs = p.len() / 2;
+            if pairs < 2 {
+                let height = h.map_or(String::new(), |h| {
+                    format!(" (an odd last number is the height, here {h})")
+                });
+                return Err(ParseError::new(
+                    line,
+                    kcol,
+                    format!("Discrete takes `x y` pairs, at least 2, and an optional height; found {pairs} pair(s){height}"),
+                ));
+            }
+            if pairs > MAX_DISCRETE_POINTS {
+                return Err(ParseError::new(
+                    line,
+                    kcol,
+                    format!("Discrete has {pairs} points, more than the {MAX_DISCRETE_POINTS} a term may have (compiling its clipped areas takes time quadratic in them)"),
+                ));
+            }
             let points = p.chunks(2).map(|c| (c[0], c[1])).collect();
             (Shape::Discrete { points }, h)
         }
@@ -333,6 +352,11 @@ pub fn parse_term(value: &str, col: usize, line: usize) -> Result<Term, ParseErr
         .map_err(|m| ParseError::new(line, kcol, m))?;
     Ok(term)
 }
+
+/// Most points of a `Discrete` term: its clipped areas are compiled per
+/// distinct height, in time quadratic in the points (100,000 took 15 s;
+/// 4,096 take milliseconds, and fuzzylite's examples have at most 102).
+pub const MAX_DISCRETE_POINTS: usize = 4096;
 
 /// Parses a defuzzifier's FLL text (`Centroid 200`, `WeightedAverage
 /// TakagiSugeno`); the error says what would be valid.

@@ -75,8 +75,10 @@ fn run_bytes(args: &[&str], stdin: Vec<u8>) -> Output {
         .spawn()
         .expect("spawn fuzzyface");
     let mut pipe = child.stdin.take().unwrap();
+    // A command that stops on an error before reading closes the pipe:
+    // what it was not sent is no failure of the test.
     let writer = std::thread::spawn(move || {
-        pipe.write_all(&stdin).unwrap();
+        let _ = pipe.write_all(&stdin);
     });
     let out = child.wait_with_output().unwrap();
     writer.join().unwrap();

@@ -143,3 +143,47 @@ fn fll_eval_skips_huge_lines_and_refuses_a_repeated_header_name() {
         super::stdout(&o)
     );
 }
+
+/// Items 11 and 16: a `Discrete` of 100,000 points took 15 s to compile
+/// (quadratic) and `Discrete 0 1 0.5` was taken silently as one point of
+/// height 0.5; both are errors at the term, and 4,096 points load.
+#[test]
+fn discrete_terms_need_two_points_and_at_most_4096() {
+    let engine = |points: &str| {
+        format!(
+            "Engine: d\nInputVariable: a\n  range: 0 1\n  term: t Discrete {points}\nOutputVariable: y\n  range: 0 1\n  aggregation: Maximum\n  defuzzifier: Centroid 100\n  term: s Triangle 0 0.5 1\nRuleBlock: r\n  implication: Minimum\n  rule: if a is t then y is s\n"
+        )
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let eval = |points: &str| {
+        let path = dir.path().join("d.fll");
+        std::fs::write(&path, engine(points)).unwrap();
+        let o = run_stdin(&["fll", "eval", path.to_str().unwrap()], "0.5\n");
+        no_panic(&o);
+        o
+    };
+    let o = eval("0 1 0.5");
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("d.fll:4:11: Discrete takes `x y` pairs, at least 2, and an optional height; found 1 pair(s) (an odd last number is the height, here 0.5)"),
+        "{}",
+        stderr(&o)
+    );
+    let points = |n: usize| {
+        (0..n)
+            .map(|k| format!("{} {}", k as f64 / n as f64, (k % 7) as f64 / 7.0))
+            .collect::<Vec<_>>()
+            .join(" ")
+    };
+    let o = eval(&points(100_000));
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("Discrete has 100000 points, more than the 4096"),
+        "{}",
+        stderr(&o)
+    );
+    let o = eval(&points(4096));
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = eval("0 0 1 1 0.5");
+    assert!(o.status.success(), "{}", stderr(&o));
+}
