@@ -26,6 +26,18 @@ use crate::wire::gltf::{
 };
 use crate::wire::text;
 
+/// Largest avatar file (and `.gltf` buffer file) read: avatars are tens
+/// of MiB; `/dev/zero` must not fill the memory.
+pub const MAX_AVATAR_BYTES: u64 = 1 << 30;
+
+/// Most weights one animation holds (targets times frames): 64 MiB of
+/// floats, which 52 targets take for 80 minutes at 60 fps (100,000 targets
+/// over an hour tried 3.3 GB at once).
+pub const MAX_WEIGHTS: usize = 16 << 20;
+
+/// Largest `--names` file.
+const MAX_NAMES_BYTES: u64 = 16 << 20;
+
 /// Where an avatar's buffer 0 lives.
 #[derive(Debug, Clone, PartialEq)]
 enum Source {
@@ -113,8 +125,7 @@ impl Avatar {
     /// Reads a `.glb` or `.gltf` file (and a `.gltf`'s buffer file);
     /// errors name the file and what is wrong.
     pub fn load(path: &Path) -> Result<Avatar> {
-        let bytes =
-            std::fs::read(path).with_context(|| format!("cannot read {}", path.display()))?;
+        let bytes = crate::io::read::read_capped(path, MAX_AVATAR_BYTES, "an avatar")?;
         let dir = path.parent().unwrap_or(Path::new("."));
         let parsed = if bytes.starts_with(b"glTF") {
             Avatar::parse(&bytes)
@@ -160,10 +171,19 @@ impl Avatar {
                 bail!("buffer 0's uri `{uri}` is not a plain file name beside the .gltf");
             }
             let file = dir.join(uri);
-            let bin = std::fs::read(&file)
-                .with_context(|| format!("cannot read buffer 0, {}", file.display()))?;
+            // A link could point anywhere (/etc/passwd), and its bytes
+            // would be copied into the output.
+            if std::fs::symlink_metadata(&file).is_ok_and(|m| m.file_type().is_symlink()) {
+                bail!(
+                    "buffer 0's file {} is a symbolic link; copy the file itself beside the .gltf",
+                    file.display()
+                );
+            }
+            let bin = crate::io::read::read_capped(&file, MAX_AVATAR_BYTES, "a buffer")
+                .context("buffer 0")?;
             (bin, Source::File)
         };
+        check::members(&json, &bin, false)?;
         Ok(Avatar {
             text,
             json,
@@ -173,45 +193,13 @@ impl Avatar {
     }
 
     pub fn parse(bytes: &[u8]) -> Result<Avatar> {
-        if bytes.len() < 20 || &bytes[..4] != b"glTF" {
-            bail!("not a binary glTF (.glb) file");
-        }
-        let word = |at: usize| -> Result<usize> {
-            Ok(u32::from_le_bytes(
-                bytes
-                    .get(at..at + 4)
-                    .context("the file ends inside a chunk header")?
-                    .try_into()?,
-            ) as usize)
-        };
-        if word(4)? != 2 {
-            bail!("glTF version {} (expected 2)", word(4)?);
-        }
-        let json_len = word(12)?;
-        if &bytes[16..20] != b"JSON" || bytes.len() < 20 + json_len {
-            bail!("the first chunk is not a whole JSON chunk");
-        }
-        let text = std::str::from_utf8(&bytes[20..20 + json_len])
-            .context("the JSON chunk is not UTF-8")?
-            .to_string();
+        let (text, bin) = check::glb(bytes)?;
         let json: Value = serde_json::from_str(text.trim_end_matches([' ', '\0']))
             .context("the JSON chunk does not parse")?;
-        let at = 20 + json_len;
-        let bin = if bytes.len() >= at + 8 && &bytes[at + 4..at + 8] == b"BIN\0" {
-            let n = word(at)?;
-            bytes
-                .get(at + 8..at + 8 + n)
-                .context("the binary chunk is cut short")?
-                .to_vec()
-        } else {
-            Vec::new()
-        };
-        if json["buffers"].as_array().is_none_or(|b| b.is_empty()) && !bin.is_empty() {
-            bail!("the file has a binary chunk but no buffers");
-        }
         if json["buffers"][0].get("uri").is_some() {
             bail!("buffer 0 is an external file; pack it into the .glb first");
         }
+        check::members(&json, &bin, true)?;
         Ok(Avatar {
             text,
             json,
@@ -224,6 +212,21 @@ impl Avatar {
     pub fn matched(&self, names: &BTreeMap<String, String>) -> Vec<Matched> {
         let mut out = Vec::new();
         let meshes = self.json["meshes"].as_array().cloned().unwrap_or_default();
+        // Mesh -> the nodes that use it, in one pass over the nodes.
+        let mut users: Vec<Vec<usize>> = vec![Vec::new(); meshes.len()];
+        for (k, node) in self.json["nodes"]
+            .as_array()
+            .into_iter()
+            .flatten()
+            .enumerate()
+        {
+            if let Some(m) = node["mesh"]
+                .as_u64()
+                .and_then(|m| users.get_mut(m as usize))
+            {
+                m.push(k);
+            }
+        }
         for (i, mesh) in meshes.iter().enumerate() {
             let count = mesh["primitives"][0]["targets"]
                 .as_array()
@@ -248,16 +251,7 @@ impl Avatar {
                     (name, index)
                 })
                 .collect();
-            let nodes = self.json["nodes"]
-                .as_array()
-                .map(|ns| {
-                    ns.iter()
-                        .enumerate()
-                        .filter(|(_, n)| n["mesh"].as_u64() == Some(i as u64))
-                        .map(|(k, _)| k)
-                        .collect()
-                })
-                .unwrap_or_default();
+            let nodes = std::mem::take(&mut users[i]);
             out.push(Matched { nodes, targets });
         }
         out
@@ -272,6 +266,18 @@ impl Avatar {
         times: &[f32],
         frames: &[[f64; 52]],
     ) -> Result<Animated> {
+        let weights: usize = matched
+            .iter()
+            .filter(|m| m.targets.iter().any(|t| t.1.is_some()))
+            .map(|m| m.targets.len())
+            .sum::<usize>()
+            .saturating_mul(frames.len());
+        if weights > MAX_WEIGHTS {
+            bail!(
+                "the animation would hold {weights} weights ({} frames of the matched meshes' targets), more than the {MAX_WEIGHTS} an export writes; lower --fps, shorten the timeline, or give fewer meshes ARKit names",
+                frames.len()
+            );
+        }
         let views0 = self.json["bufferViews"].as_array().map_or(0, Vec::len);
         let accessors0 = self.json["accessors"].as_array().map_or(0, Vec::len);
         let mut data = self.bin.clone();
@@ -396,8 +402,7 @@ pub fn arkit_index(name: &str) -> Option<usize> {
 
 /// Reads `--names MAP.toml`: `their_name = "arkitName"` lines.
 pub fn load_names(path: &Path) -> Result<BTreeMap<String, String>> {
-    let text =
-        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let text = crate::io::read::read_text_capped(path, MAX_NAMES_BYTES, "a --names file")?;
     let map: BTreeMap<String, String> =
         toml::from_str(&text).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
     for (theirs, ours) in &map {
@@ -439,6 +444,7 @@ pub(super) fn container(text: &str, bin: &[u8]) -> Vec<u8> {
 }
 
 /// Edits of JSON text that keep every other byte.
+mod check;
 mod splice;
 
 #[cfg(test)]

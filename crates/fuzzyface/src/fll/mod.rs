@@ -14,14 +14,13 @@ use std::path::Path;
 use std::process::ExitCode;
 use std::time::{Duration, Instant};
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use fuzzy::{Defuzzifier, Engine};
 
 /// Loads the engine and applies the flags; notes about inexact
 /// integration go to stderr.
 pub fn load(file: &Path, defuzz: Option<Defuzzifier>, tolerance: f64) -> Result<Engine> {
-    let text =
-        std::fs::read_to_string(file).with_context(|| format!("cannot read {}", file.display()))?;
+    let text = crate::io::read::read_text_capped(file, expression::MAX_FILE_BYTES, "an FLL file")?;
     let mut engine = fuzzy::from_fll(&text).map_err(|e| located(file, &e))?;
     if let Some(d) = defuzz {
         engine = engine

@@ -33,13 +33,18 @@ pub fn stimuli(study: &Study) -> Result<HashMap<String, Bytes>> {
                     .encode_png()
                     .with_context(|| format!("item `{}`: cannot encode its face", item.id))?
             }
-            Stimulus::Image(path) => std::fs::read(path)
-                .with_context(|| format!("item `{}`: cannot read {}", item.id, path.display()))?,
+            Stimulus::Image(path) => {
+                crate::io::read::read_capped(path, MAX_IMAGE_BYTES, "a study image")
+                    .with_context(|| format!("item `{}`", item.id))?
+            }
         };
         out.insert(item.id.clone(), Bytes::from(png));
     }
     Ok(out)
 }
+
+/// Largest image file a study item shows (a phone photo is a few MiB).
+const MAX_IMAGE_BYTES: u64 = 64 << 20;
 
 /// The rule system of a study's `rules` and `strict_paper`.
 pub fn study_system(study: &Study) -> Result<expression::System> {
