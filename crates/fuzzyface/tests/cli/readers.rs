@@ -221,13 +221,13 @@ fn glb_of(json: &serde_json::Value, rest: &[u8], total: Option<u32>) -> Vec<u8> 
     glb
 }
 
-/// `export --avatar FILE` of the example timeline: its output.
-fn export_avatar(
+/// `export --avatar AVATAR --timeline TIMELINE -o OUT EXTRA...`.
+fn export_to(
     avatar: &std::path::Path,
+    timeline: &std::path::Path,
+    out: &std::path::Path,
     extra: &[&str],
-) -> (std::process::Output, std::path::PathBuf) {
-    let out = avatar.with_extension("out.glb");
-    let timeline = super::workspace().join("examples/timeline.toml");
+) -> std::process::Output {
     let mut args = vec![
         "export",
         "--format",
@@ -242,7 +242,17 @@ fn export_avatar(
     args.extend_from_slice(extra);
     let o = super::run(&args);
     no_panic(&o);
-    (o, out)
+    o
+}
+
+/// `export --avatar FILE` of the example timeline: its output.
+fn export_avatar(
+    avatar: &std::path::Path,
+    extra: &[&str],
+) -> (std::process::Output, std::path::PathBuf) {
+    let out = avatar.with_extension("out.glb");
+    let timeline = super::workspace().join("examples/timeline.toml");
+    (export_to(avatar, &timeline, &out, extra), out)
 }
 
 /// Items 9 and 13: a damaged binary chunk (cut inside its header, tagged
@@ -337,17 +347,7 @@ fn damaged_avatars_are_refused_with_the_part_named() {
     std::fs::write(&path, serde_json::to_vec(&gltf).unwrap()).unwrap();
     let out = dir.path().join("linked.out.gltf");
     let timeline = super::workspace().join("examples/timeline.toml");
-    let o = super::run(&[
-        "export",
-        "--format",
-        "glb",
-        "--avatar",
-        path.to_str().unwrap(),
-        "--timeline",
-        timeline.to_str().unwrap(),
-        "-o",
-        out.to_str().unwrap(),
-    ]);
+    let o = export_to(&path, &timeline, &out, &[]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("is a symbolic link"), "{}", stderr(&o));
 }
@@ -375,18 +375,7 @@ fn an_avatar_animation_too_large_to_hold_is_refused() {
     )
     .unwrap();
     let out = dir.path().join("many.out.glb");
-    let o = super::run(&[
-        "export",
-        "--format",
-        "glb",
-        "--avatar",
-        path.to_str().unwrap(),
-        "--timeline",
-        timeline.to_str().unwrap(),
-        "-o",
-        out.to_str().unwrap(),
-    ]);
-    no_panic(&o);
+    let o = export_to(&path, &timeline, &out, &[]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(
         stderr(&o).contains("would hold 36000000 weights (90000 frames"),
