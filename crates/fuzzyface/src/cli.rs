@@ -145,7 +145,10 @@ fn man(args: &ManArgs) -> anyhow::Result<ExitCode> {
 pub const EXIT_ERROR: u8 = 2;
 
 pub fn run() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => return parse_error(e),
+    };
     let result = match cli.command {
         None => figures(&FiguresArgs {
             out: PathBuf::from("fuzzyface-out"),
@@ -184,4 +187,44 @@ pub fn run() -> ExitCode {
             ExitCode::from(EXIT_ERROR)
         }
     }
+}
+
+/// clap's error for the command line, with a tip where an emotion was
+/// written the way another tool takes it (`--joy 0.5`, `render happiness`).
+fn parse_error(e: clap::Error) -> ExitCode {
+    use clap::error::{ContextKind, ContextValue, ErrorKind};
+    let unknown = match (e.kind(), e.get(ContextKind::InvalidArg)) {
+        (ErrorKind::UnknownArgument, Some(ContextValue::String(arg))) => arg.clone(),
+        _ => e.exit(),
+    };
+    let sub = std::env::args().nth(1).unwrap_or_default();
+    let takes_emotions = <Cli as clap::CommandFactory>::command()
+        .find_subcommand(&sub)
+        .is_some_and(|c| c.get_arguments().any(|a| a.get_id() == "happiness"));
+    let word = unknown.trim_start_matches('-');
+    let tip = if !takes_emotions {
+        None
+    } else if let Ok(emotion) = word.parse::<expression::Emotion>() {
+        Some(format!(
+            "tip: an emotion is a flag with its intensity: --{} X, X in [0, 1]",
+            emotion.id()
+        ))
+    } else if unknown.starts_with("--") && e.get(ContextKind::SuggestedArg).is_none() {
+        Some(
+            "tip: the emotions are --sadness, --happiness, --anger, --fear, --disgust and --surprise, each with an intensity in [0, 1]"
+                .to_string(),
+        )
+    } else {
+        None
+    };
+    let Some(tip) = tip else { e.exit() };
+    let text = e.render().to_string();
+    let mut lines = text.lines();
+    if let Some(first) = lines.next() {
+        crate::errln!("{first}\n\n  {tip}");
+    }
+    for line in lines {
+        crate::errln!("{line}");
+    }
+    ExitCode::from(EXIT_ERROR)
 }

@@ -7,7 +7,7 @@ use anyhow::Result;
 use clap::Args;
 use expression::Muscle;
 
-use crate::params::flags::{system, EmotionFlags, SystemArgs};
+use crate::params::flags::{system, DisplayArgs, EmotionFlags, SystemArgs};
 use crate::wire::{explained_muscles, ExplanationJson};
 
 #[derive(Args)]
@@ -16,6 +16,8 @@ pub struct ExplainArgs {
     pub emotions: EmotionFlags,
     #[command(flatten)]
     pub system: SystemArgs,
+    #[command(flatten)]
+    pub display: DisplayArgs,
     /// Explain this muscle (id, table column or jaw); repeatable. Default:
     /// every muscle that is not at rest.
     #[arg(long, value_name = "ID", value_parser = crate::params::muscle)]
@@ -43,6 +45,21 @@ pub fn explanation_text(j: &ExplanationJson) -> String {
             .collect::<Vec<_>>()
             .join(", ")
     };
+    if let (Some(felt), Some(displayed)) = (&j.felt, &j.displayed) {
+        let present = |e: &expression::Esv| {
+            expression::Emotion::ALL
+                .iter()
+                .filter(|m| e.get(**m) > 0.0)
+                .map(|m| (m.id(), e.get(*m)))
+                .collect::<Vec<_>>()
+        };
+        let _ = writeln!(s, "felt      {}", list(&present(&felt.0)));
+        let _ = writeln!(
+            s,
+            "displayed {} (explained below)",
+            list(&present(&displayed.0))
+        );
+    }
     let _ = writeln!(s, "mode      {} ({} selection)", j.mode, j.selection);
     let _ = writeln!(
         s,
@@ -111,10 +128,25 @@ pub fn explanation_text(j: &ExplanationJson) -> String {
 
 pub fn explain(args: &ExplainArgs) -> Result<ExitCode> {
     let system = system(&args.system)?;
-    let esv = args.emotions.esv()?;
+    let rules = args.display.load()?;
+    let felt = args.emotions.esv()?;
+    // With display rules, what is explained is the displayed ESV.
+    let esv = match &rules {
+        Some(r) => {
+            expression::Performer::new(&system)
+                .with_display(Some(r))
+                .show(&felt)
+                .displayed
+        }
+        None => felt,
+    };
     let x = system.explain(&esv);
     let muscles = explained_muscles(&args.muscle, &x.fmcv);
-    let j = ExplanationJson::new(&system, &x, &esv, &muscles, args.all);
+    let mut j = ExplanationJson::new(&system, &x, &esv, &muscles, args.all);
+    if rules.is_some() {
+        j.felt = Some(crate::wire::EsvJson(felt));
+        j.displayed = Some(crate::wire::EsvJson(esv));
+    }
     if let Some(plot) = &args.plot {
         let bytes = plot
             .format

@@ -97,6 +97,14 @@ pub fn rules(cmd: RulesCommand) -> Result<ExitCode> {
             Ok(ExitCode::SUCCESS)
         }
         RulesCommand::Check { dir } => {
+            // A directory that is not there is a bad argument (status 2),
+            // not a rule base with problems (1).
+            if !dir.is_dir() {
+                anyhow::bail!(
+                    "{}: no such directory; `rules check` takes a rule directory (`fuzzyface rules init DIR` writes one)",
+                    dir.display()
+                );
+            }
             let checked = if expression::is_fll_dir(&dir) {
                 expression::load_fll_dir(&dir).map(|e| {
                     for w in expression::nan_defaults(&e) {

@@ -13,9 +13,51 @@ use std::path::Path;
 
 use anyhow::{bail, Context, Result};
 
-/// Writes `path` through `write`, atomically (see the module docs).
+/// Writes `path` through `write`, atomically (see the module docs); a
+/// temporary of `path` that an interrupted run left is removed first.
 pub fn write_atomic<T>(
     path: &Path,
+    write: impl FnOnce(&mut BufWriter<File>) -> Result<T>,
+) -> Result<T> {
+    write_atomic_with(path, true, write)
+}
+
+/// Whether `file` is one of our temporaries of the file `name`:
+/// `.NAME.XXXXXX.tmp`, six letters or digits in the middle.
+fn is_temporary_of(file: &str, name: &str) -> bool {
+    file.strip_prefix('.')
+        .and_then(|f| f.strip_prefix(name))
+        .and_then(|f| f.strip_prefix('.'))
+        .and_then(|f| f.strip_suffix(".tmp"))
+        .is_some_and(|mid| mid.len() == 6 && mid.bytes().all(|b| b.is_ascii_alphanumeric()))
+}
+
+/// Removes the temporaries in `dir` of the files `is_ours` names that
+/// are over a minute old (younger ones may be another run's, still
+/// writing).
+pub fn remove_stale_temporaries(dir: &Path, is_ours: impl Fn(&str) -> bool) {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    let minute_ago = std::time::SystemTime::now() - std::time::Duration::from_secs(60);
+    for entry in entries.flatten() {
+        let name = entry.file_name();
+        let Some(name) = name.to_str() else { continue };
+        let old = entry
+            .metadata()
+            .and_then(|m| m.modified())
+            .is_ok_and(|t| t < minute_ago);
+        if old && is_ours(name) {
+            let _ = std::fs::remove_file(entry.path());
+        }
+    }
+}
+
+/// [`write_atomic`], with `clean` saying whether to look for stale
+/// temporaries (a sequence of frames looks once, not per frame).
+pub fn write_atomic_with<T>(
+    path: &Path,
+    clean: bool,
     write: impl FnOnce(&mut BufWriter<File>) -> Result<T>,
 ) -> Result<T> {
     let context = || format!("cannot write {}", path.display());
@@ -33,6 +75,9 @@ pub fn write_atomic<T>(
         .file_name()
         .map_or_else(|| "output".into(), |n| n.to_string_lossy().into_owned());
     let prefix = format!(".{name}.");
+    if clean {
+        remove_stale_temporaries(dir, |f| is_temporary_of(f, &name));
+    }
     let mut builder = tempfile::Builder::new();
     builder.prefix(&prefix).suffix(".tmp");
     if let Some(p) = permissions(path) {
@@ -125,4 +170,18 @@ pub fn write_files<B: AsRef<[u8]>>(dir: &Path, files: &[(&str, B)], force: bool)
         written.push_str(&format!("{}\n", path.display()));
     }
     Ok(written)
+}
+
+/// Creates the output directory `dir` (and its parents) if missing; an
+/// existing file or device there is named as such (`figures --out
+/// /dev/full` said "File exists").
+pub fn out_dir(dir: &Path) -> Result<()> {
+    if dir.exists() && !dir.is_dir() {
+        anyhow::bail!(
+            "--out {}: exists and is not a directory; --out takes a directory (created if missing)",
+            dir.display()
+        );
+    }
+    std::fs::create_dir_all(dir)
+        .with_context(|| format!("cannot create the output directory {}", dir.display()))
 }

@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{bail, Context, Result};
+use anyhow::{bail, Result};
 use expression::{Emotion, Esv, Expression, Fmcv, Mode, Muscle, System};
 use face::Pose;
 use rayon::iter::{IntoParallelRefIterator, ParallelIterator};
@@ -161,8 +161,7 @@ pub fn write_figures(
     size: u32,
     supersample: u32,
 ) -> Result<Vec<PathBuf>> {
-    std::fs::create_dir_all(out)
-        .with_context(|| format!("cannot create the output directory {}", out.display()))?;
+    crate::io::atomic::out_dir(out)?;
     let opts = options(size, supersample, false)
         .map_err(|e| anyhow::anyhow!("--size/--supersample: {e}"))?;
     let mut written = Vec::new();

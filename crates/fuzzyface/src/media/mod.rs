@@ -71,10 +71,46 @@ pub fn write_sequence(
     frames: &mut Frames,
     bar: &indicatif::ProgressBar,
 ) -> Result<usize> {
-    std::fs::create_dir_all(dir)
-        .with_context(|| format!("cannot create the output directory {}", dir.display()))?;
+    crate::io::atomic::out_dir(dir)?;
+    // A longer run before left frames past this one's end, and an
+    // interrupted one its temporaries: both go, so the directory holds
+    // this run's frames alone.
+    let frame_index = |f: &str| -> Option<usize> {
+        let digits = f.strip_prefix("frame-")?.strip_suffix(".png")?;
+        (digits.len() >= 5 && digits.bytes().all(|b| b.is_ascii_digit()))
+            .then(|| digits.parse().ok())
+            .flatten()
+    };
+    if let Ok(entries) = std::fs::read_dir(dir) {
+        for entry in entries.flatten() {
+            if entry
+                .file_name()
+                .to_str()
+                .and_then(frame_index)
+                .is_some_and(|k| k >= frames.len())
+            {
+                std::fs::remove_file(entry.path()).with_context(|| {
+                    format!("cannot remove the earlier frame {}", entry.path().display())
+                })?;
+            }
+        }
+    }
+    crate::io::atomic::remove_stale_temporaries(dir, |f| {
+        f.strip_prefix('.')
+            .and_then(|f| f.rsplit_once(".png."))
+            .is_some_and(|(frame, tmp)| {
+                frame_index(&format!("{frame}.png")).is_some() && tmp.ends_with(".tmp")
+            })
+    });
     for k in 0..frames.len() {
-        save_png(&frames.render(k), &dir.join(format!("frame-{k:05}.png")))?;
+        let path = dir.join(format!("frame-{k:05}.png"));
+        let bytes = frames
+            .render(k)
+            .encode_png()
+            .with_context(|| format!("cannot encode {}", path.display()))?;
+        crate::io::atomic::write_atomic_with(&path, false, |w| {
+            Ok(std::io::Write::write_all(w, &bytes)?)
+        })?;
         bar.inc(1);
     }
     Ok(frames.len())

@@ -19,6 +19,9 @@ use fuzzy::{Defuzzifier, Integration};
 use crate::scene::draw::View;
 
 pub mod flags;
+mod net;
+
+pub use net::{origin, osc_target, token};
 
 use std::path::PathBuf;
 
@@ -36,6 +39,18 @@ impl std::error::Error for ParamError {}
 
 fn bad(message: String) -> ParamError {
     ParamError(message)
+}
+
+/// Most characters of an input echoed in an error.
+pub const ECHO: usize = 200;
+
+/// `s` as an error echoes it: whole up to [`ECHO`] characters, else its
+/// start and how long it is (a 50 MB key came back in full).
+pub fn cut(s: &str) -> std::borrow::Cow<'_, str> {
+    match s.char_indices().nth(ECHO) {
+        None => s.into(),
+        Some((end, _)) => format!("{}... ({} bytes in all)", &s[..end], s.len()).into(),
+    }
 }
 
 /// Image width and height in pixels.
@@ -141,7 +156,10 @@ fn in_unit(x: f64, unit: Unit) -> Result<f64, ParamError> {
 }
 
 fn not_a_number(found: &str) -> ParamError {
-    bad(format!("expected a number in [0, 1], found `{found}`"))
+    bad(format!(
+        "expected a number in [0, 1], found `{}`",
+        cut(found)
+    ))
 }
 
 /// A number in `[0, 1]` from text (`--anger 0.8`, `m1=0.8`).
@@ -154,6 +172,12 @@ pub fn unit_text(s: &str, unit: Unit) -> Result<f64, ParamError> {
 pub fn unit_json(v: &Value, unit: Unit) -> Result<f64, ParamError> {
     match v {
         Value::Number(n) => in_unit(n.as_f64().unwrap_or(f64::NAN), unit),
+        // A number in quotes: say so (other text gets the message the
+        // command line gives for it).
+        Value::String(s) if s.trim().parse::<f64>().is_ok() => Err(bad(format!(
+            "expected a number in [0, 1], found the string \"{}\"; send the number without quotes",
+            cut(s)
+        ))),
         Value::String(s) => Err(not_a_number(s)),
         other => Err(not_a_number(&other.to_string())),
     }
@@ -309,7 +333,7 @@ impl fmt::Display for FieldError {
 
 fn field_error(field: &str, e: ParamError) -> FieldError {
     FieldError {
-        field: Some(field.to_string()),
+        field: Some(cut(field).into_owned()),
         message: e.0,
     }
 }
@@ -327,6 +351,21 @@ fn whole(message: String) -> FieldError {
 pub enum Input {
     Esv(Esv),
     Muscles(MuscleSettings),
+}
+
+/// Parses line `n` of a stream as JSON, locating a syntax error by that
+/// line and the column in it.
+pub fn json_line(text: &[u8], n: usize) -> Result<Value, FieldError> {
+    serde_json::from_slice(text).map_err(|e| {
+        let msg = e.to_string();
+        let msg = msg
+            .rsplit_once(" at line ")
+            .map_or(msg.as_str(), |(m, _)| m);
+        whole(format!(
+            "malformed JSON at line {n} column {}: {msg}",
+            e.column()
+        ))
+    })
 }
 
 /// Parses JSON text, locating a syntax error by line and column.
@@ -365,7 +404,10 @@ pub fn input(v: &Value) -> Result<Input, FieldError> {
     let Value::Object(values) = m else {
         return Err(field_error(
             "fmcv",
-            bad(format!("expected an object of muscle values, found {m}")),
+            bad(format!(
+                "expected an object of muscle values, found {}",
+                cut(&m.to_string())
+            )),
         ));
     };
     let mut settings = Vec::new();
@@ -386,7 +428,8 @@ fn object(v: &Value) -> Result<&serde_json::Map<String, Value>, FieldError> {
     match v {
         Value::Object(map) => Ok(map),
         _ => Err(whole(format!(
-            "expected a JSON object such as {{\"happiness\": 0.8}}, found {v}"
+            "expected a JSON object such as {{\"happiness\": 0.8}}, found {}",
+            cut(&v.to_string())
         ))),
     }
 }
@@ -465,71 +508,12 @@ pub fn threshold(s: &str) -> Result<f64, ParamError> {
     }
 }
 
-/// `--osc HOST:PORT`: the first address the host resolves to.
-pub fn osc_target(osc: &str) -> anyhow::Result<std::net::SocketAddr> {
-    use anyhow::Context;
-    use std::net::{SocketAddr, ToSocketAddrs};
-    // The form first, so that no name is looked up for a malformed value.
-    let expected = "expected HOST:PORT, such as 127.0.0.1:39539 or [::1]:39539";
-    let Some((host, port)) = osc.rsplit_once(':') else {
-        anyhow::bail!("--osc `{osc}`: {expected}");
-    };
-    let bracketed = host.starts_with('[') && host.ends_with(']') && host.len() > 2;
-    if host.is_empty() || (host.contains(':') && !bracketed) || host.contains(['/', ' ']) {
-        anyhow::bail!("--osc `{osc}`: {expected}");
-    }
-    match port.parse::<u16>() {
-        Ok(0) => anyhow::bail!("--osc `{osc}`: port 0 is no place to send to; {expected}"),
-        Ok(_) if port.bytes().all(|b| b.is_ascii_digit()) => {}
-        _ => anyhow::bail!("--osc `{osc}`: `{port}` is not a port (1 to 65535); {expected}"),
-    }
-    let addrs: Vec<SocketAddr> = osc
-        .to_socket_addrs()
-        .with_context(|| format!("--osc `{osc}`: expected HOST:PORT, such as 127.0.0.1:39539"))?
-        .collect();
-    addrs
-        .into_iter()
-        .next()
-        .with_context(|| format!("--osc `{osc}`: the host has no address"))
-}
-
 /// `--defuzz` of `fll`: a defuzzifier in FLL words, or `exact`.
 pub fn fll_defuzz(s: &str) -> Result<Defuzzifier, ParamError> {
     if s == "exact" {
         return Ok(Defuzzifier::Centroid(Integration::Exact));
     }
     fuzzy::parse_defuzzifier(s).map_err(bad)
-}
-
-/// `--allow-origin`: `http(s)://host[:port]`, no path; a trailing `/` is
-/// dropped.
-pub fn origin(s: &str) -> Result<String, ParamError> {
-    let rest = s
-        .strip_prefix("http://")
-        .or_else(|| s.strip_prefix("https://"))
-        .ok_or_else(|| {
-            bad(format!(
-                "expected an origin such as http://studio.local:8080, found `{s}`"
-            ))
-        })?;
-    let rest = rest.strip_suffix('/').unwrap_or(rest);
-    if rest.is_empty() || rest.contains('/') {
-        return Err(bad(format!(
-            "expected an origin (scheme, host and port, no path) such as http://studio.local:8080, found `{s}`"
-        )));
-    }
-    Ok(s.trim_end_matches('/').to_string())
-}
-
-/// `serve --token`, `study serve --admin-token`: at least 8 printable
-/// ASCII characters (an empty or one-letter token would open the server).
-pub fn token(s: &str) -> Result<String, ParamError> {
-    if s.len() < 8 || !s.chars().all(|c| c.is_ascii_graphic()) {
-        return Err(bad(format!(
-            "expected at least 8 printable ASCII characters without spaces, found `{s}`"
-        )));
-    }
-    Ok(s.to_string())
 }
 
 /// A plot's file formats.

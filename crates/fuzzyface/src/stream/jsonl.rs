@@ -349,7 +349,7 @@ mod tests {
     fn the_fast_reader_agrees_with_the_full_one() {
         let (mut fast, mut total) = (0, 0);
         for line in lines() {
-            let full = parse_line(line.trim());
+            let full = parse_line(line.trim(), 1);
             if let Some(esv) = esv(&line) {
                 fast += 1;
                 let full = full.unwrap_or_else(|e| panic!("{line}: fast read it, full says {e}"));

@@ -9,8 +9,8 @@ pub use crate::io::lines::{read_line_capped, Line, MAX_LINE};
 
 /// One line of `--jsonl`: an ESV object, checked as the HTTP API checks
 /// a request body ([`crate::params::input`]).
-pub fn parse_line(line: &str) -> Result<Esv, String> {
-    let v = crate::params::json(line.as_bytes()).map_err(|e| e.to_string())?;
+pub fn parse_line(line: &str, n: usize) -> Result<Esv, String> {
+    let v = crate::params::json_line(line.as_bytes(), n).map_err(|e| e.to_string())?;
     crate::params::esv(&v).map_err(|e| e.to_string())
 }
 
@@ -32,6 +32,6 @@ pub fn esv_line(read: Line, line: &[u8], n: usize) -> Option<Result<Esv, String>
             e.valid_up_to() + 1
         )),
         (Line::Whole, Ok(text)) if text.trim().is_empty() => return None,
-        (Line::Whole, Ok(text)) => parse_line(text.trim()),
+        (Line::Whole, Ok(text)) => parse_line(text.trim(), n),
     })
 }

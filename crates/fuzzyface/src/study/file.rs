@@ -156,19 +156,21 @@ impl Study {
                 crate::params::view(v.get_ref()).map_err(|e| cx.err(v.span(), "view", e.0))?
             }
         };
+        // The faces are drawn supersampled, so the largest size is the
+        // renderer's largest over the supersampling (4096 / 3 = 1365).
+        let largest = crate::params::SIZE.end() / crate::params::RENDER_SUPERSAMPLE;
         let size = match &raw.size {
             None => 384,
             Some(s) => u32::try_from(*s.get_ref())
                 .ok()
-                .filter(|n| crate::params::SIZE.contains(n))
+                .filter(|n| (*crate::params::SIZE.start()..=largest).contains(n))
                 .ok_or_else(|| {
                     cx.err(
                         s.span(),
                         "size",
                         format!(
-                            "expected a pixel size from {} to {}, found {}",
+                            "expected a pixel size from {} to {largest}, found {}",
                             crate::params::SIZE.start(),
-                            crate::params::SIZE.end(),
                             s.get_ref()
                         ),
                     )
@@ -493,9 +495,11 @@ mod tests {
         let e = parse(&PAPER_STUDY.replace("esv = { fear = 0.9 }", "esv = { fera = 0.9 }"))
             .unwrap_err();
         assert!(e.contains("unknown field `fera`"), "{e}");
+        let e = parse(&PAPER_STUDY.replace("size = 384", "size = 4096")).unwrap_err();
+        assert!(e.contains("from 16 to 1365, found 4096"), "{e}");
         let e = parse(&PAPER_STUDY.replace("size = 384", "size = 5")).unwrap_err();
         assert!(
-            e.contains("size: expected a pixel size from 16 to 4096, found 5"),
+            e.contains("size: expected a pixel size from 16 to 1365, found 5"),
             "{e}"
         );
         let e = parse("title = \"x\"\n").unwrap_err();

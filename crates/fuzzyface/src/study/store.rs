@@ -83,6 +83,13 @@ pub fn now_ms() -> i64 {
         .map_or(0, |d| d.as_millis() as i64)
 }
 
+/// `db` with `suffix` after its name (SQLite's `-wal` and `-shm`).
+fn with_suffix(db: &Path, suffix: &str) -> PathBuf {
+    let mut name = db.as_os_str().to_owned();
+    name.push(suffix);
+    PathBuf::from(name)
+}
+
 fn lock_path(db: &Path) -> PathBuf {
     let mut name = db.as_os_str().to_owned();
     name.push(".lock");
@@ -93,12 +100,40 @@ impl Store {
     /// Opens (creating if missing) `db` for a server of `study`, alone: a
     /// second server on the same file is refused.
     pub fn open_exclusive(db: &Path, study: &Study) -> Result<Store> {
+        if db.is_dir() {
+            bail!(
+                "--db {}: a directory; give a file name such as {}",
+                db.display(),
+                db.join("study.sqlite").display()
+            );
+        }
+        // What this call creates, it removes again if it fails (a full
+        // disk left the .sqlite and .lock files behind).
         let lock_file = lock_path(db);
+        let created: Vec<PathBuf> = [
+            lock_file.clone(),
+            db.to_path_buf(),
+            with_suffix(db, "-wal"),
+            with_suffix(db, "-shm"),
+        ]
+        .into_iter()
+        .filter(|p| !p.exists())
+        .collect();
+        let opened = Store::open_locked(db, &lock_file, study);
+        if opened.is_err() {
+            for p in &created {
+                let _ = std::fs::remove_file(p);
+            }
+        }
+        opened
+    }
+
+    fn open_locked(db: &Path, lock_file: &Path, study: &Study) -> Result<Store> {
         let lock = std::fs::OpenOptions::new()
             .create(true)
             .truncate(false)
             .write(true)
-            .open(&lock_file)
+            .open(lock_file)
             .with_context(|| format!("cannot create the lock file {}", lock_file.display()))?;
         match lock.try_lock() {
             Ok(()) => {}
@@ -113,7 +148,9 @@ impl Store {
         }
         let mut store = Store::open_with(db, true)?;
         store._lock = Some(lock);
-        store.adopt(study)?;
+        store
+            .adopt(study)
+            .with_context(|| format!("cannot record the study in {}", db.display()))?;
         Ok(store)
     }
 
@@ -146,8 +183,10 @@ impl Store {
         let tables: i64 = conn
             .query_row("SELECT count(*) FROM sqlite_master", [], |r| r.get(0))
             .with_context(ctx)?;
+        let setup = || format!("cannot set up {}", db.display());
         if version == 0 && tables == 0 && create {
-            conn.pragma_update(None, "journal_mode", "WAL")?;
+            conn.pragma_update(None, "journal_mode", "WAL")
+                .with_context(setup)?;
             conn.execute_batch(SCHEMA)
                 .with_context(|| format!("cannot create the tables in {}", db.display()))?;
         } else if version != SCHEMA_VERSION {
@@ -161,9 +200,12 @@ impl Store {
                 }
             );
         }
-        conn.pragma_update(None, "journal_mode", "WAL")?;
-        conn.pragma_update(None, "synchronous", "FULL")?;
-        conn.pragma_update(None, "foreign_keys", "ON")?;
+        conn.pragma_update(None, "journal_mode", "WAL")
+            .with_context(setup)?;
+        conn.pragma_update(None, "synchronous", "FULL")
+            .with_context(setup)?;
+        conn.pragma_update(None, "foreign_keys", "ON")
+            .with_context(setup)?;
         Ok(Store { conn, _lock: None })
     }
 

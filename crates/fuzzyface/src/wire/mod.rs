@@ -339,6 +339,11 @@ impl<'a> From<&'a crate::paper::Example> for PresetJson<'a> {
 /// with its fired rules, activated terms, aggregated set and centroid.
 #[derive(Serialize)]
 pub struct ExplanationJson {
+    /// With display rules: the felt ESV (the rest explains the displayed).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub felt: Option<EsvJson>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub displayed: Option<EsvJson>,
     pub mode: &'static str,
     pub emotions: Vec<&'static str>,
     pub selection: &'static str,
@@ -466,6 +471,8 @@ impl ExplanationJson {
             }
         };
         ExplanationJson {
+            felt: None,
+            displayed: None,
             mode: x.mode.name(),
             emotions: x.mode.emotions().iter().map(|e| e.id()).collect(),
             selection: match config.selection {

@@ -148,7 +148,7 @@ fn targets() -> Vec<Target> {
             )
             .collect(),
             parse: |t| {
-                fuzzyface::stream::lines::parse_line(t)?;
+                fuzzyface::stream::lines::parse_line(t, 1)?;
                 let v = fuzzyface::params::json(t.as_bytes()).map_err(|e| e.to_string())?;
                 fuzzyface::params::input(&v)
                     .map(|_| ())

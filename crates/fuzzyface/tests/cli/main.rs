@@ -8,6 +8,8 @@ mod fll;
 mod fmcv;
 mod fuzz;
 mod hardening;
+mod leftovers;
+mod mistakes;
 mod oracle;
 mod parity;
 mod readers;
