@@ -19,8 +19,10 @@ use fuzzy::{Defuzzifier, Integration};
 use crate::scene::draw::View;
 
 pub mod flags;
+mod json;
 mod net;
 
+pub use json::{json, json_line, json_object};
 pub use net::{origin, osc_target, token};
 
 use std::path::PathBuf;
@@ -146,12 +148,25 @@ impl Unit {
 
 fn in_unit(x: f64, unit: Unit) -> Result<f64, ParamError> {
     if x.is_finite() && (0.0..=1.0).contains(&x) {
-        Ok(x)
+        // -0 is 0 (it was echoed as -0.0 in `felt`).
+        Ok(x + 0.0)
     } else {
         Err(bad(format!(
-            "{x} is out of range; {} is a number in [0, 1]",
+            "{} is out of range; {} is a number in [0, 1]",
+            number(x),
             unit.what()
         )))
+    }
+}
+
+/// `x` as a message shows it: as written for ordinary sizes (`1.5`,
+/// `1000000000`), in scientific notation for huge and tiny ones (`1e308`
+/// was echoed as 309 digits).
+pub fn number(x: f64) -> String {
+    if x.is_finite() && x != 0.0 && !(1e-4..1e16).contains(&x.abs()) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
     }
 }
 
@@ -351,36 +366,6 @@ fn whole(message: String) -> FieldError {
 pub enum Input {
     Esv(Esv),
     Muscles(MuscleSettings),
-}
-
-/// Parses line `n` of a stream as JSON, locating a syntax error by that
-/// line and the column in it.
-pub fn json_line(text: &[u8], n: usize) -> Result<Value, FieldError> {
-    serde_json::from_slice(text).map_err(|e| {
-        let msg = e.to_string();
-        let msg = msg
-            .rsplit_once(" at line ")
-            .map_or(msg.as_str(), |(m, _)| m);
-        whole(format!(
-            "malformed JSON at line {n} column {}: {msg}",
-            e.column()
-        ))
-    })
-}
-
-/// Parses JSON text, locating a syntax error by line and column.
-pub fn json(text: &[u8]) -> Result<Value, FieldError> {
-    serde_json::from_slice(text).map_err(|e| {
-        let msg = e.to_string();
-        let msg = msg
-            .rsplit_once(" at line ")
-            .map_or(msg.as_str(), |(m, _)| m);
-        whole(format!(
-            "malformed JSON at line {} column {}: {msg}",
-            e.line(),
-            e.column()
-        ))
-    })
 }
 
 /// An ESV object (`{"happiness": 0.8}`, missing emotions 0).

@@ -92,6 +92,27 @@ fn sent(frames: usize, s: &Stream) -> String {
     )
 }
 
+/// The report of the sends `to` refused (the system says so after an
+/// ICMP "port unreachable"): a failure when nothing got through.
+fn refusals(refused: usize, frames: usize, to: SocketAddr) -> ExitCode {
+    if refused == 0 {
+        return ExitCode::SUCCESS;
+    }
+    let what = format!(
+        "{to} refused the frames {refused} time(s) in {frames}: nothing listens there (start the receiver, or check --osc)"
+    );
+    // UDP hears of a refusal on the send after the one refused, and that
+    // send reports it instead: at a closed port every other send fails,
+    // and then no frame arrived.
+    if 2 * refused + 1 >= frames {
+        crate::errln!("error: {what}");
+        ExitCode::FAILURE
+    } else {
+        crate::errln!("warning: {what}");
+        ExitCode::SUCCESS
+    }
+}
+
 /// Sends the `source`'s frames to `s.to` until its end; the exit status is
 /// a failure when stdin lines were bad (each is reported on stderr).
 pub fn run(s: &Stream, source: Source) -> Result<ExitCode> {
@@ -107,6 +128,8 @@ pub fn run(s: &Stream, source: Source) -> Result<ExitCode> {
         .with_context(|| format!("--osc {to}: cannot send there"))?;
     let system = s.system;
     let period = Duration::from_secs_f64(1.0 / s.rate as f64);
+    // Sends the system reported refused (nothing listening there).
+    let refused = std::cell::Cell::new(0usize);
     let send = |weights: &[(&'static str, f64); 52]| -> Result<()> {
         let bytes = rosc::encoder::encode(&packet(s.protocol, weights))
             .context("cannot encode the OSC packet")?;
@@ -114,8 +137,23 @@ pub fn run(s: &Stream, source: Source) -> Result<ExitCode> {
         // except where the system reports it back: keep sending.
         match socket.send(&bytes) {
             Ok(_) => Ok(()),
-            Err(e) if e.kind() == std::io::ErrorKind::ConnectionRefused => Ok(()),
+            Err(e) if e.kind() == std::io::ErrorKind::ConnectionRefused => {
+                refused.set(refused.get() + 1);
+                Ok(())
+            }
             Err(e) => Err(e).with_context(|| format!("cannot send to {to}")),
+        }
+    };
+    // The refusal of the last send comes back after it: look once more.
+    let last_refusal = || {
+        std::thread::sleep(Duration::from_millis(50));
+        if socket
+            .take_error()
+            .ok()
+            .flatten()
+            .is_some_and(|e| e.kind() == std::io::ErrorKind::ConnectionRefused)
+        {
+            refused.set(refused.get() + 1);
         }
     };
     if let Source::Frames(states) = source {
@@ -127,8 +165,9 @@ pub fn run(s: &Stream, source: Source) -> Result<ExitCode> {
             }
             send(&f.arkit())?;
         }
+        last_refusal();
         crate::outln!("{}", sent(states.len(), s))?;
-        return Ok(ExitCode::SUCCESS);
+        return Ok(refusals(refused.get(), states.len(), to));
     }
     // ESV lines: a reader thread keeps the newest; the sender ticks.
     let latest: Arc<Mutex<(Esv, bool, usize)>> = Arc::new(Mutex::new((Esv::NEUTRAL, false, 0)));
@@ -186,10 +225,12 @@ pub fn run(s: &Stream, source: Source) -> Result<ExitCode> {
     let failed = reader
         .join()
         .map_err(|_| anyhow::anyhow!("the stdin reader panicked"))??;
+    last_refusal();
     crate::outln!("{}", sent(frames, s))?;
+    let code = refusals(refused.get(), frames, to);
     if failed > 0 {
         crate::errln!("error: {failed} stdin line(s) failed (reported above) and were skipped");
         return Ok(ExitCode::FAILURE);
     }
-    Ok(ExitCode::SUCCESS)
+    Ok(code)
 }

@@ -229,3 +229,25 @@ pub(crate) fn malformed_osc_targets_are_refused_before_any_lookup() {
         );
     }
 }
+
+/// Item 16: streaming to a port where nothing listens reported "sent 93
+/// frames" with status 0; the refusals are reported and the status is 1.
+#[test]
+pub(crate) fn a_closed_port_is_reported_not_called_sent() {
+    // A port that was free a moment ago: nothing listens there.
+    let port = std::net::UdpSocket::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port();
+    let osc = format!("127.0.0.1:{port}");
+    let o = super::run_stdin(
+        &["stream", "--osc", &osc, "--jsonl", "--rate", "60"],
+        &"{\"happiness\": 0.5}\n".repeat(20),
+    );
+    super::no_panic(&o);
+    let e = super::stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{e}");
+    assert!(e.contains(&format!("{osc} refused the frames")), "{e}");
+    assert!(e.contains("nothing listens there"), "{e}");
+}

@@ -223,3 +223,31 @@ fn sessions_are_budgeted_per_address_and_participants_are_who_answered() {
         "{v}"
     );
 }
+
+/// Item 16: an answer naming a field twice was taken with the last value;
+/// it is a 400 naming the field, and nothing is stored.
+#[test]
+fn an_answer_with_a_field_given_twice_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let study = small_study(dir.path(), 2, "");
+    let s = StudyServer::start(&study, &dir.path().join("d.sqlite"), &[]);
+    let v = s.session();
+    let id = v["session"].as_str().unwrap();
+    let item = v["items"][0]["id"].as_str().unwrap();
+    let (status, e) = s.post(
+        "/api/study/answers",
+        &format!(r#"{{"session": "{id}", "item": "{item}", "answer": "a", "answer": "b"}}"#),
+    );
+    assert_eq!(status, 400, "{e}");
+    assert!(
+        e["error"]
+            .as_str()
+            .unwrap()
+            .contains("field `answer` is given twice"),
+        "{e}"
+    );
+    let (_, r) = s.get("/api/study/results");
+    assert_eq!(r["answers"], 0, "{r}");
+    // The same body without the repetition is stored.
+    assert_eq!(answer(&s, id, item, "b").0, 200);
+}
