@@ -110,17 +110,65 @@ pub(super) fn skin_neighbours(mesh: &Mesh, skin_count: usize) -> Vec<Vec<u32>> {
 }
 
 /// Jacobi passes of `d <- (d + mean of neighbours) / 2`.
+///
+/// A pass moves a displacement one ring further, so only the vertices
+/// within `passes` rings of a non-zero one can change: the passes visit
+/// those alone, in the same order and with the same sums as passes over
+/// every vertex (the rest are zero before and after; a `-0` among them
+/// becomes `+0`, as a pass over it would leave it).
 pub(super) fn smooth_field(field: &mut [Vec3], neighbours: &[Vec<u32>], passes: usize) {
-    let mut next = field.to_vec();
-    for _ in 0..passes {
-        for (v, nb) in neighbours.iter().enumerate() {
-            if nb.is_empty() {
-                continue;
+    let n = neighbours.len();
+    // Ring distance from the support, up to `passes`.
+    let mut ring = vec![u32::MAX; n];
+    let mut frontier: Vec<u32> = (0..n as u32)
+        .filter(|&v| field[v as usize] != Vec3::ZERO)
+        .collect();
+    for &v in &frontier {
+        ring[v as usize] = 0;
+    }
+    for r in 1..=passes as u32 {
+        let mut next = Vec::new();
+        for &v in &frontier {
+            for &u in &neighbours[v as usize] {
+                if ring[u as usize] == u32::MAX {
+                    ring[u as usize] = r;
+                    next.push(u);
+                }
             }
-            let mean = nb.iter().map(|&u| field[u as usize]).sum::<Vec3>() / nb.len() as f32;
-            next[v] = (field[v] + mean) * 0.5;
         }
-        field[..neighbours.len()].copy_from_slice(&next[..neighbours.len()]);
+        frontier = next;
+    }
+    // By ring: pass p changes only the vertices within p rings (further
+    // ones see zeros all round and stay zero), so it visits a prefix.
+    let mut active: Vec<usize> = (0..n)
+        .filter(|&v| ring[v] != u32::MAX && !neighbours[v].is_empty())
+        .collect();
+    active.sort_by_key(|&v| ring[v]);
+    // Vec3A: the same lane-wise f32 arithmetic, in SIMD registers.
+    let mut work: Vec<glam::Vec3A> = field[..n].iter().map(|&d| d.into()).collect();
+    let mut next = vec![glam::Vec3A::ZERO; n];
+    let mut reach = 0usize;
+    for p in 1..=passes as u32 {
+        while reach < active.len() && ring[active[reach]] <= p {
+            reach += 1;
+        }
+        let visit = &active[..reach];
+        for &v in visit {
+            let nb = &neighbours[v];
+            let mean = nb.iter().map(|&u| work[u as usize]).sum::<glam::Vec3A>() / nb.len() as f32;
+            next[v] = (work[v] + mean) * 0.5;
+        }
+        for &v in visit {
+            work[v] = next[v];
+        }
+    }
+    for &v in &active {
+        field[v] = work[v].into();
+    }
+    if passes > 0 {
+        for v in (0..n).filter(|&v| ring[v] == u32::MAX && !neighbours[v].is_empty()) {
+            field[v] = Vec3::ZERO;
+        }
     }
 }
 
@@ -263,6 +311,14 @@ pub(super) const COLUMN_LIMIT: usize = 1024;
 /// the rims and lids, fading out over the skin beyond them, so the lids and
 /// the skin round them move without a step (which would fold the skin).
 pub(super) fn limit_lid_closure(fields: &mut [Vec<Vec3>], mesh: &Mesh, layout: &Layout) {
+    // Per column, its front skin vertices in order (what the loop over
+    // every skin vertex below would pick out).
+    let mut by_column: std::collections::HashMap<_, Vec<usize>> = std::collections::HashMap::new();
+    for v in 0..layout.skin_count {
+        if mesh.positions[v].z >= 0.0 {
+            by_column.entry(layout.column[v]).or_default().push(v);
+        }
+    }
     for rim in &layout.eye_rims {
         for &(u, l) in rim {
             let (u, l) = (u as usize, l as usize);
@@ -277,14 +333,12 @@ pub(super) fn limit_lid_closure(fields: &mut [Vec<Vec3>], mesh: &Mesh, layout: &
             let scale = 0.9 * gap / closure;
             let col = layout.column[u];
             let (upper_y, lower_y) = (mesh.positions[u].y, mesh.positions[l].y);
+            let column = by_column.get(&col).map_or(&[][..], Vec::as_slice);
             for f in fields.iter_mut() {
                 if (-f[u].y).max(0.0) + f[l].y.max(0.0) <= 0.0 {
                     continue;
                 }
-                for (v, d) in f.iter_mut().enumerate().take(layout.skin_count) {
-                    if layout.column[v] != col || mesh.positions[v].z < 0.0 {
-                        continue;
-                    }
+                for &v in column {
                     // Fully on the rims and the lids, fading out over the
                     // skin beyond, so lid and skin move without a step.
                     let y = mesh.positions[v].y;
@@ -294,7 +348,7 @@ pub(super) fn limit_lid_closure(fields: &mut [Vec<Vec3>], mesh: &Mesh, layout: &
                         y - upper_y
                     };
                     let far = smoothstep(0.45, 1.2, from_rim);
-                    *d *= scale + (1.0 - scale) * far;
+                    f[v] *= scale + (1.0 - scale) * far;
                 }
             }
         }
