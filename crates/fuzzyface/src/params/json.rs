@@ -2,11 +2,9 @@
 //! line and column (a stream's own line number for a stream), and objects
 //! whose keys must be unique.
 
-use std::fmt;
-
 use serde_json::Value;
 
-use super::{cut, whole, FieldError};
+use super::{whole, FieldError};
 
 /// Parses line `n` of a stream as JSON, locating a syntax error by that
 /// line and the column in it.
@@ -23,43 +21,9 @@ pub fn json_line(text: &[u8], n: usize) -> Result<Value, FieldError> {
     })
 }
 
-/// A JSON object whose keys are each given once (`{"answer": "fear",
-/// "answer": "anger"}` kept the last, silently).
-pub struct UniqueObject(pub serde_json::Map<String, Value>);
-
-impl<'de> serde::Deserialize<'de> for UniqueObject {
-    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<UniqueObject, D::Error> {
-        struct Visit;
-        impl<'de> serde::de::Visitor<'de> for Visit {
-            type Value = UniqueObject;
-            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-                f.write_str("a JSON object")
-            }
-            fn visit_map<A: serde::de::MapAccess<'de>>(
-                self,
-                mut a: A,
-            ) -> Result<UniqueObject, A::Error> {
-                let mut map = serde_json::Map::new();
-                while let Some(key) = a.next_key::<String>()? {
-                    if map.contains_key(&key) {
-                        return Err(serde::de::Error::custom(format!(
-                            "field `{}` is given twice; give each field once",
-                            cut(&key)
-                        )));
-                    }
-                    let value: Value = a.next_value()?;
-                    map.insert(key, value);
-                }
-                Ok(UniqueObject(map))
-            }
-        }
-        d.deserialize_map(Visit)
-    }
-}
-
 /// Parses a JSON object whose keys must be unique.
 pub fn json_object(text: &[u8]) -> Result<serde_json::Map<String, Value>, FieldError> {
-    let parsed: Result<UniqueObject, _> = serde_json::from_slice(text);
+    let parsed: Result<crate::wire::UniqueObject, _> = serde_json::from_slice(text);
     match parsed {
         Ok(o) => Ok(o.0),
         Err(e) if e.is_data() => {

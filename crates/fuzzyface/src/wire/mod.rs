@@ -8,6 +8,9 @@
 //! [`viewer`] (what the viewer page reads), [`study`] (the study server and
 //! its export).
 
+mod unique;
+
+pub use unique::UniqueObject;
 pub mod fll;
 pub mod gltf;
 pub mod jsonl;
