@@ -75,16 +75,25 @@ pub(super) fn mirror_map(mesh: &Mesh) -> Vec<u32> {
             (p.z * 1e4).round() as i64,
         )
     };
-    let mut at = std::collections::HashMap::new();
-    for (v, p) in mesh.positions.iter().enumerate() {
-        at.entry((key(*p), mesh.tags[v])).or_insert(v as u32);
-    }
+    // Sorted by (position key, tag, index): the first vertex at a key is
+    // the one a lookup finds (a table filled in index order keeps it).
+    let mut at: Vec<((i64, i64, i64), Tag, u32)> = mesh
+        .positions
+        .iter()
+        .enumerate()
+        .map(|(v, p)| (key(*p), mesh.tags[v], v as u32))
+        .collect();
+    at.sort_unstable_by(|a, b| (a.0, a.1 as u8, a.2).cmp(&(b.0, b.1 as u8, b.2)));
     mesh.positions
         .iter()
         .enumerate()
         .map(|(v, p)| {
-            let q = Vec3::new(-p.x, p.y, p.z);
-            *at.get(&(key(q), mesh.tags[v])).unwrap_or(&(v as u32))
+            let want = (key(Vec3::new(-p.x, p.y, p.z)), mesh.tags[v] as u8);
+            let k = at.partition_point(|e| (e.0, e.1 as u8) < want);
+            match at.get(k) {
+                Some(e) if (e.0, e.1 as u8) == want => e.2,
+                _ => v as u32,
+            }
         })
         .collect()
 }
