@@ -83,7 +83,7 @@ pub(super) fn mirror_map(mesh: &Mesh) -> Vec<u32> {
         .enumerate()
         .map(|(v, p)| (key(*p), mesh.tags[v], v as u32))
         .collect();
-    at.sort_unstable_by(|a, b| (a.0, a.1 as u8, a.2).cmp(&(b.0, b.1 as u8, b.2)));
+    at.sort_unstable_by_key(|e| (e.0, e.1 as u8, e.2));
     mesh.positions
         .iter()
         .enumerate()
