@@ -39,7 +39,7 @@ mod wrinkles;
 pub use landmarks::Landmark;
 pub use mesh::{Mesh, Side, Tag};
 pub use pose::Pose;
-pub use rig::{vertex_normals, Face, Field, MAX_DISPLACEMENT, MAX_JAW_DEGREES, MUSCLES};
+pub use rig::{vertex_normals, Face, Field, BUILD_ID, MAX_DISPLACEMENT, MAX_JAW_DEGREES, MUSCLES};
 pub use wrinkles::MAX_DARKENING;
 
 /// The vocabulary the face is driven by, from the `model` crate.

@@ -79,7 +79,7 @@ pub enum Tag {
 
 /// The rest mesh: positions, colours (linear RGB in `[0, 1]`), tags and
 /// counter-clockwise triangles (seen from outside).
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Mesh {
     pub positions: Vec<Vec3>,
     pub colors: Vec<Vec3>,
@@ -99,7 +99,7 @@ pub struct Mesh {
 }
 
 /// Construction facts the rig needs beyond the plain mesh.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub(crate) struct Layout {
     /// Per vertex: on the lower side of the mouth slit (hard side inside the
     /// mouth's width).

@@ -1,3 +1,5 @@
+mod baked;
+mod bytes;
 mod fields;
 mod normals;
 
@@ -19,6 +21,10 @@ use crate::wrinkles::{darkening, MAX_DARKENING};
 
 pub use crate::pose::MUSCLES;
 
+/// Identifies the code that builds the face: a face stored by
+/// [`Face::to_bytes`] is this build's face only under the same id.
+pub const BUILD_ID: &str = env!("FACE_BUILD_ID");
+
 /// No vertex moves farther than this from rest, in cm, for any pose
 /// in `[0, 1]`. [`Face::displacement_bound`] computes the bound from the
 /// fields and the jaw (about 6.6 cm, mostly the chin at full jaw opening);
@@ -30,7 +36,7 @@ pub const MAX_JAW_DEGREES: f32 = 14.0;
 
 /// A precomputed displacement field: sparse vertex indices and their
 /// displacement at contraction 1.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct Field {
     pub vertices: Vec<u32>,
     pub displacements: Vec<Vec3>,
@@ -39,7 +45,7 @@ pub struct Field {
 /// The muscle-driven face: the rest mesh, one field per muscle and side,
 /// the jaw weights and the landmarks. Immutable after construction; posing
 /// is a pure function of the pose.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Face {
     mesh: Mesh,
     layout: Layout,

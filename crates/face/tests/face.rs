@@ -460,5 +460,7 @@ pub(crate) fn one_side_moves_only_its_own_half() {
     assert!(m.d(Landmark::LipCorner(Side::Right)).length() < 0.3 * MM);
 }
 
+#[path = "face/baked.rs"]
+mod baked;
 #[path = "face/invariants.rs"]
 mod invariants;

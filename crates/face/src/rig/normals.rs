@@ -43,17 +43,52 @@ impl Face {
 
 /// What [`Face::normals_into`] recomputes, with the jaw open and closed,
 /// and the rest normals for everything else.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub(super) struct PoseNormals {
     with_jaw: Region,
     without_jaw: Region,
     rest: Vec<Vec3>,
 }
 
+impl PoseNormals {
+    pub(super) fn write(&self, w: &mut super::bytes::Writer) {
+        for r in [&self.with_jaw, &self.without_jaw] {
+            w.u32s(&r.vertices);
+            w.u32s(&r.triangles);
+        }
+        w.vec3s(&self.rest);
+    }
+
+    /// Whether the indices fit a mesh of `vertices` and `triangles`.
+    pub(super) fn fits(&self, vertices: usize, triangles: usize) -> bool {
+        self.rest.len() == vertices
+            && [&self.with_jaw, &self.without_jaw].iter().all(|r| {
+                r.vertices.iter().all(|&v| (v as usize) < vertices)
+                    && r.triangles.iter().all(|&t| (t as usize) < triangles)
+            })
+    }
+
+    pub(super) fn read(r: &mut super::bytes::Reader) -> Option<PoseNormals> {
+        let mut region = || {
+            Some(Region {
+                vertices: r.u32s()?,
+                triangles: r.u32s()?,
+            })
+        };
+        let with_jaw = region()?;
+        let without_jaw = region()?;
+        Some(PoseNormals {
+            with_jaw,
+            without_jaw,
+            rest: r.vec3s()?,
+        })
+    }
+}
+
 /// The vertices on a triangle that can move, and the triangles around
 /// them in index order (so each sum adds in the same order as
 /// [`vertex_normals`]).
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 struct Region {
     vertices: Vec<u32>,
     triangles: Vec<u32>,

@@ -84,7 +84,7 @@ pub fn export(args: &ExportArgs) -> Result<ExitCode> {
     }
     let system = system(&args.system)?;
     let display = args.display.load()?;
-    let face = face::Face::new();
+    let face = crate::scene::cache::face();
     let mut clip_data = None;
     let pose = if let Some(settings) = &args.fmcv {
         settings.pose()

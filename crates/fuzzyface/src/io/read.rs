@@ -34,7 +34,12 @@ pub fn read_capped(path: &Path, limit: u64, what: &str) -> Result<Vec<u8>> {
             limit >> 20
         );
     }
-    let mut bytes = Vec::new();
+    // Sized once for a regular file (no regrowing and copying).
+    let mut bytes = Vec::with_capacity(if meta.is_file() {
+        usize::try_from(meta.len().min(limit) + 1).unwrap_or(0)
+    } else {
+        0
+    });
     file.take(limit + 1)
         .read_to_end(&mut bytes)
         .with_context(|| format!("cannot read {}", path.display()))?;

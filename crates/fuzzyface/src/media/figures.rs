@@ -169,7 +169,7 @@ pub fn write_figures(
     let mut sheets = Vec::new();
     // Every panel is rendered in parallel (one renderer per worker), then
     // the files are written in order.
-    let face = std::sync::Arc::new(face::Face::new());
+    let face = std::sync::Arc::new(crate::scene::cache::face());
     let figures = figures();
     let panels: Vec<(usize, &Panel, Expression)> = figures
         .iter()

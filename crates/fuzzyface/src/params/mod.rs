@@ -19,6 +19,8 @@ use fuzzy::{Defuzzifier, Integration};
 use crate::scene::draw::View;
 
 pub mod flags;
+
+pub use crate::wire::{cut, ECHO};
 mod json;
 mod net;
 
@@ -41,18 +43,6 @@ impl std::error::Error for ParamError {}
 
 fn bad(message: String) -> ParamError {
     ParamError(message)
-}
-
-/// Most characters of an input echoed in an error.
-pub const ECHO: usize = 200;
-
-/// `s` as an error echoes it: whole up to [`ECHO`] characters, else its
-/// start and how long it is (a 50 MB key came back in full).
-pub fn cut(s: &str) -> std::borrow::Cow<'_, str> {
-    match s.char_indices().nth(ECHO) {
-        None => s.into(),
-        Some((end, _)) => format!("{}... ({} bytes in all)", &s[..end], s.len()).into(),
-    }
 }
 
 /// Image width and height in pixels.

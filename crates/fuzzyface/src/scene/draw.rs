@@ -121,7 +121,7 @@ pub struct FaceRenderer {
 
 impl Default for FaceRenderer {
     fn default() -> Self {
-        FaceRenderer::new(Arc::new(Face::new()))
+        FaceRenderer::new(Arc::new(super::cache::face()))
     }
 }
 

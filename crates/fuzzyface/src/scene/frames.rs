@@ -99,7 +99,7 @@ pub struct Frames<'a> {
 
 impl<'a> Frames<'a> {
     pub fn new(states: &'a [FrameState], view: View, options: &Options) -> Frames<'a> {
-        Frames::with_face(states, view, options, Arc::new(Face::new()))
+        Frames::with_face(states, view, options, Arc::new(super::cache::face()))
     }
 
     /// As [`Frames::new`], on a face already built.

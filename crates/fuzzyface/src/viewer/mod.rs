@@ -85,7 +85,7 @@ impl AppState {
         limits: Limits,
         access: Access,
     ) -> AppState {
-        let face = Arc::new(Face::new());
+        let face = Arc::new(crate::scene::cache::face());
         let mesh_json = Bytes::from(mesh_json(&face));
         let muscles_json = Bytes::from(muscles_json());
         let rig = Bytes::from(rig::rig_bytes(&face));

@@ -11,6 +11,18 @@
 mod unique;
 
 pub use unique::UniqueObject;
+
+/// Most characters of an input echoed in an error.
+pub const ECHO: usize = 200;
+
+/// `s` as an error echoes it (the API's and the command line's): whole up to [`ECHO`] characters, else its
+/// start and how long it is (a 50 MB key came back in full).
+pub fn cut(s: &str) -> std::borrow::Cow<'_, str> {
+    match s.char_indices().nth(ECHO) {
+        None => s.into(),
+        Some((end, _)) => format!("{}... ({} bytes in all)", &s[..end], s.len()).into(),
+    }
+}
 pub mod fll;
 pub mod gltf;
 pub mod jsonl;

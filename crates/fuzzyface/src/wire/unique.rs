@@ -24,7 +24,7 @@ impl<'de> serde::Deserialize<'de> for UniqueObject {
                     if map.contains_key(&key) {
                         return Err(serde::de::Error::custom(format!(
                             "field `{}` is given twice; give each field once",
-                            crate::params::cut(&key)
+                            super::cut(&key)
                         )));
                     }
                     let value: Value = a.next_value()?;

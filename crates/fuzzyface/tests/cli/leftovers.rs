@@ -151,3 +151,64 @@ fn a_study_server_that_does_not_start_leaves_no_files() {
     );
     assert!(!dir.path().join("b.sqlite").exists() && !dir.path().join("b.sqlite.lock").exists());
 }
+
+/// Item 21: the built face is kept in `$FUZZYFACE_CACHE` (one file, this
+/// build's); a render from it is byte-identical to one that builds the
+/// face, and a damaged or foreign cache file is rebuilt, never trusted.
+#[test]
+fn the_cached_face_draws_the_same_face_and_a_damaged_one_is_rebuilt() {
+    let dir = tempfile::tempdir().unwrap();
+    let cache = dir.path().join("cache");
+    let render = |cache_var: &str, out: &str| {
+        let path = dir.path().join(out);
+        let o = super::bin()
+            .env("FUZZYFACE_CACHE", cache_var)
+            .args([
+                "render",
+                "--size",
+                "48",
+                "--supersample",
+                "1",
+                "--anger",
+                "0.7",
+                "-o",
+            ])
+            .arg(&path)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", stderr(&o));
+        std::fs::read(path).unwrap()
+    };
+    let built = render("off", "built.png");
+    assert!(!cache.exists(), "FUZZYFACE_CACHE=off wrote a cache");
+    let first = render(cache.to_str().unwrap(), "first.png");
+    let files: Vec<_> = std::fs::read_dir(&cache)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    assert_eq!(files.len(), 1, "{files:?}");
+    let kept = files[0].clone();
+    assert!(kept
+        .file_name()
+        .unwrap()
+        .to_string_lossy()
+        .starts_with("face-"));
+    let second = render(cache.to_str().unwrap(), "second.png");
+    assert!(
+        built == first && first == second,
+        "the cached face draws another picture"
+    );
+    // Damaged: cut in half; and a foreign build's file beside it.
+    let bytes = std::fs::read(&kept).unwrap();
+    std::fs::write(&kept, &bytes[..bytes.len() / 2]).unwrap();
+    let foreign = cache.join("face-0000000000000000.bin");
+    std::fs::write(&foreign, b"another build").unwrap();
+    let third = render(cache.to_str().unwrap(), "third.png");
+    assert!(third == built);
+    assert_eq!(
+        std::fs::read(&kept).unwrap(),
+        bytes,
+        "the damaged file was not rebuilt"
+    );
+    assert!(!foreign.exists(), "another build's face was kept");
+}

@@ -1,0 +1,61 @@
+//! The built face, kept on disk between runs: building the rig costs a
+//! tenth of a second or more of CPU, reading it back a few milliseconds,
+//! so a command that draws one face (`render`, `figures`, `export`, a
+//! study's stimuli) mostly reads.
+//!
+//! The file is `face-ID.bin` (ID: [`face::BUILD_ID`], a hash of the code
+//! that builds the face) in `$FUZZYFACE_CACHE`, else
+//! `$XDG_CACHE_HOME/fuzzyface`, else `~/.cache/fuzzyface`; faces of other
+//! builds there are removed. A missing, damaged or foreign file is
+//! rebuilt; a cache that cannot be written is only slower.
+//! `FUZZYFACE_CACHE=off` builds every time.
+
+use std::path::PathBuf;
+
+use face::Face;
+
+/// Largest cache file read (the face is about 10 MB).
+const MAX_BYTES: u64 = 256 << 20;
+
+/// Where the face is kept, or `None` to build it every time.
+fn dir() -> Option<PathBuf> {
+    let var = |k: &str| std::env::var_os(k).filter(|v| !v.is_empty());
+    match var("FUZZYFACE_CACHE") {
+        Some(v) if v == "off" => None,
+        Some(v) => Some(PathBuf::from(v)),
+        None => var("XDG_CACHE_HOME")
+            .map(PathBuf::from)
+            .or_else(|| var("HOME").map(|h| PathBuf::from(h).join(".cache")))
+            .map(|d| d.join("fuzzyface")),
+    }
+}
+
+/// The face: read from the cache, or built (and then kept).
+pub fn face() -> Face {
+    let Some(dir) = dir() else {
+        return Face::new();
+    };
+    let name = format!("face-{}.bin", face::BUILD_ID);
+    let path = dir.join(&name);
+    if let Some(face) = crate::io::read::read_capped(&path, MAX_BYTES, "a cached face")
+        .ok()
+        .and_then(|b| Face::from_bytes(&b))
+    {
+        return face;
+    }
+    let face = Face::new();
+    if std::fs::create_dir_all(&dir).is_ok()
+        && crate::io::write_bytes(&path, &face.to_bytes()).is_ok()
+    {
+        // Faces of other builds will not be read again.
+        if let Ok(entries) = std::fs::read_dir(&dir) {
+            for e in entries.flatten() {
+                let other = e.file_name().to_string_lossy().into_owned();
+                if other != name && other.starts_with("face-") && other.ends_with(".bin") {
+                    let _ = std::fs::remove_file(e.path());
+                }
+            }
+        }
+    }
+    face
+}
