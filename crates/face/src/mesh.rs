@@ -77,6 +77,25 @@ pub enum Tag {
     Neck,
 }
 
+impl Tag {
+    /// Every tag, in declaration order.
+    pub const ALL: [Tag; 13] = [
+        Tag::Skin,
+        Tag::Scalp,
+        Tag::UpperLid,
+        Tag::LowerLid,
+        Tag::UpperLip,
+        Tag::LowerLip,
+        Tag::Chin,
+        Tag::Eyeball,
+        Tag::UpperTeeth,
+        Tag::LowerTeeth,
+        Tag::Mouth,
+        Tag::Ear,
+        Tag::Neck,
+    ];
+}
+
 /// The rest mesh: positions, colours (linear RGB in `[0, 1]`), tags and
 /// counter-clockwise triangles (seen from outside).
 #[derive(Debug, Clone, PartialEq)]

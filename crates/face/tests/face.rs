@@ -153,21 +153,7 @@ pub(crate) fn the_light_level_of_detail_covers_the_skin_with_half_the_triangles(
 #[test]
 pub(crate) fn every_part_is_present_with_its_colour() {
     let m = face().mesh();
-    for tag in [
-        Tag::Skin,
-        Tag::Scalp,
-        Tag::UpperLid,
-        Tag::LowerLid,
-        Tag::UpperLip,
-        Tag::LowerLip,
-        Tag::Chin,
-        Tag::Eyeball,
-        Tag::UpperTeeth,
-        Tag::LowerTeeth,
-        Tag::Mouth,
-        Tag::Ear,
-        Tag::Neck,
-    ] {
+    for tag in Tag::ALL {
         assert!(m.tags.contains(&tag), "no {tag:?} vertices");
     }
     // The eyeballs hold dark pupils, coloured irises and a light sclera.

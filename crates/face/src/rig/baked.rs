@@ -13,22 +13,6 @@ use crate::mesh::{Layout, Mesh, Tag};
 /// The first bytes of an encoded face, with the format's version.
 const MAGIC: &[u8; 8] = b"ffface\x01\n";
 
-const TAGS: [Tag; 13] = [
-    Tag::Skin,
-    Tag::Scalp,
-    Tag::UpperLid,
-    Tag::LowerLid,
-    Tag::UpperLip,
-    Tag::LowerLip,
-    Tag::Chin,
-    Tag::Eyeball,
-    Tag::UpperTeeth,
-    Tag::LowerTeeth,
-    Tag::Mouth,
-    Tag::Ear,
-    Tag::Neck,
-];
-
 impl Face {
     /// The face as bytes, for [`Face::from_bytes`].
     pub fn to_bytes(&self) -> Vec<u8> {
@@ -41,7 +25,7 @@ impl Face {
         w.0.extend(
             m.tags
                 .iter()
-                .map(|t| TAGS.iter().position(|x| x == t).unwrap_or(0) as u8),
+                .map(|t| Tag::ALL.iter().position(|x| x == t).unwrap_or(0) as u8),
         );
         w.triangles(&m.triangles);
         w.len(m.one_sided);
@@ -88,7 +72,7 @@ impl Face {
         let colors = r.vec3s()?;
         let n = r.len(1)?;
         let tags = (0..n)
-            .map(|_| TAGS.get(usize::from(r.u8()?)).copied())
+            .map(|_| Tag::ALL.get(usize::from(r.u8()?)).copied())
             .collect::<Option<Vec<Tag>>>()?;
         let triangles = r.triangles()?;
         let one_sided = r.len(0)?;
