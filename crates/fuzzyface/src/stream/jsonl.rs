@@ -43,7 +43,8 @@ fn object(p: &mut Cursor) -> Option<Esv> {
             if !(x.is_finite() && (0.0..=1.0).contains(&x)) {
                 return None;
             }
-            values[e] = x;
+            // -0 is 0, as the full reader reads it.
+            values[e] = x + 0.0;
             p.ws();
             match p.peek()? {
                 b',' => p.i += 1,
