@@ -6,50 +6,46 @@ use serde_json::Value;
 
 use super::{whole, FieldError};
 
+/// A syntax error at `line` (serde's own, or the stream's) and the
+/// column serde found.
+fn malformed(e: &serde_json::Error, line: usize) -> FieldError {
+    let msg = e.to_string();
+    let msg = msg
+        .rsplit_once(" at line ")
+        .map_or(msg.as_str(), |(m, _)| m);
+    whole(format!(
+        "malformed JSON at line {line} column {}: {msg}",
+        e.column()
+    ))
+}
+
 /// Parses line `n` of a stream as JSON, locating a syntax error by that
 /// line and the column in it.
 pub fn json_line(text: &[u8], n: usize) -> Result<Value, FieldError> {
-    serde_json::from_slice(text).map_err(|e| {
-        let msg = e.to_string();
-        let msg = msg
-            .rsplit_once(" at line ")
-            .map_or(msg.as_str(), |(m, _)| m);
-        whole(format!(
-            "malformed JSON at line {n} column {}: {msg}",
-            e.column()
-        ))
-    })
-}
-
-/// Parses a JSON object whose keys must be unique.
-pub fn json_object(text: &[u8]) -> Result<serde_json::Map<String, Value>, FieldError> {
-    let parsed: Result<crate::wire::UniqueObject, _> = serde_json::from_slice(text);
-    match parsed {
-        Ok(o) => Ok(o.0),
-        Err(e) if e.is_data() => {
-            // Valid JSON: a repeated key, or not an object at all.
-            json(text)?;
-            let msg = e.to_string();
-            match msg.rsplit_once(" at line ") {
-                Some((m, _)) if m.contains("given twice") => Err(whole(m.to_string())),
-                _ => Err(whole("expected a JSON object".into())),
-            }
-        }
-        Err(_) => json(text).and(Err(whole("expected a JSON object".into()))),
-    }
+    serde_json::from_slice(text).map_err(|e| malformed(&e, n))
 }
 
 /// Parses JSON text, locating a syntax error by line and column.
 pub fn json(text: &[u8]) -> Result<Value, FieldError> {
-    serde_json::from_slice(text).map_err(|e| {
+    serde_json::from_slice(text).map_err(|e| malformed(&e, e.line()))
+}
+
+/// Parses a JSON object whose keys must each be given once; `expected`
+/// says what object, for a body that is valid JSON but no object.
+pub fn json_object(
+    text: &[u8],
+    expected: &str,
+) -> Result<serde_json::Map<String, Value>, FieldError> {
+    // Syntax first, located as `json` locates it; then the object's keys.
+    if !json(text)?.is_object() {
+        return Err(whole(format!("expected {expected}")));
+    }
+    let unique: crate::wire::UniqueObject = serde_json::from_slice(text).map_err(|e| {
         let msg = e.to_string();
-        let msg = msg
-            .rsplit_once(" at line ")
-            .map_or(msg.as_str(), |(m, _)| m);
-        whole(format!(
-            "malformed JSON at line {} column {}: {msg}",
-            e.line(),
-            e.column()
-        ))
-    })
+        whole(
+            msg.rsplit_once(" at line ")
+                .map_or(msg.clone(), |(m, _)| m.to_string()),
+        )
+    })?;
+    Ok(unique.0)
 }

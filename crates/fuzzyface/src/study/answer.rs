@@ -34,16 +34,7 @@ fn given<'a>(m: &'a Map<String, Value>, name: &str) -> Option<&'a Value> {
 
 /// The body's JSON, each field of its type.
 pub fn parse(body: &[u8]) -> Result<AnswerBody, ApiError> {
-    let m = match crate::params::json_object(body) {
-        Ok(m) => m,
-        Err(e) if e.message == "expected a JSON object" => {
-            return Err(ApiError::bad(
-                "expected a JSON object {\"session\", \"item\", \"answer\"}",
-                None,
-            ))
-        }
-        Err(e) => return Err(e.into()),
-    };
+    let m = crate::params::json_object(body, "a JSON object {\"session\", \"item\", \"answer\"}")?;
     if let Some(k) = m.keys().find(|k| !ANSWER_FIELDS.contains(&k.as_str())) {
         return Err(bad(
             format!("unknown field `{k}`; expected {}", ANSWER_FIELDS.join(", ")),

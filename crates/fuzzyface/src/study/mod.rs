@@ -122,8 +122,6 @@ pub fn csv(answers: &[Answer]) -> String {
     s
 }
 
-/// How many sessions answered every one of `items` items. The database
-/// keeps one answer per session and item, so that is a count per session.
 /// Participants: the sessions with at least one answer (a page opened
 /// and left counts for nothing).
 pub fn participants(answers: &[Answer]) -> usize {
@@ -134,6 +132,8 @@ pub fn participants(answers: &[Answer]) -> usize {
         .len()
 }
 
+/// How many sessions answered every one of `items` items. The database
+/// keeps one answer per session and item, so that is a count per session.
 pub fn complete_sessions(items: usize, answers: &[Answer]) -> usize {
     let mut per_session: HashMap<&str, usize> = HashMap::new();
     for a in answers {
