@@ -24,7 +24,7 @@ pub fn write_atomic<T>(
 
 /// Whether `file` is one of our temporaries of the file `name`:
 /// `.NAME.XXXXXX.tmp`, six letters or digits in the middle.
-fn is_temporary_of(file: &str, name: &str) -> bool {
+pub fn is_temporary_of(file: &str, name: &str) -> bool {
     file.strip_prefix('.')
         .and_then(|f| f.strip_prefix(name))
         .and_then(|f| f.strip_prefix('.'))

@@ -11,7 +11,6 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
 
-use crate::io::write_bytes;
 use crate::scene::frames::Frames;
 
 pub use apng::write_apng;
@@ -60,10 +59,16 @@ pub fn write_track(
 
 /// Writes an image as a PNG file, atomically.
 pub fn save_png(image: &render::Image, path: &Path) -> Result<()> {
+    save_png_cleaning(image, path, true)
+}
+
+/// [`save_png`], looking for stale temporaries of `path` only when
+/// `clean` (a sequence of frames looks once, not per frame).
+fn save_png_cleaning(image: &render::Image, path: &Path, clean: bool) -> Result<()> {
     let bytes = image
         .encode_png()
         .with_context(|| format!("cannot encode {}", path.display()))?;
-    write_bytes(path, &bytes)
+    crate::io::atomic::write_atomic_with(path, clean, |w| Ok(std::io::Write::write_all(w, &bytes)?))
 }
 
 pub fn write_sequence(
@@ -97,20 +102,15 @@ pub fn write_sequence(
     }
     crate::io::atomic::remove_stale_temporaries(dir, |f| {
         f.strip_prefix('.')
-            .and_then(|f| f.rsplit_once(".png."))
-            .is_some_and(|(frame, tmp)| {
-                frame_index(&format!("{frame}.png")).is_some() && tmp.ends_with(".tmp")
+            .and_then(|f| f.split_once(".png."))
+            .is_some_and(|(frame, _)| {
+                let name = format!("{frame}.png");
+                frame_index(&name).is_some() && crate::io::atomic::is_temporary_of(f, &name)
             })
     });
     for k in 0..frames.len() {
         let path = dir.join(format!("frame-{k:05}.png"));
-        let bytes = frames
-            .render(k)
-            .encode_png()
-            .with_context(|| format!("cannot encode {}", path.display()))?;
-        crate::io::atomic::write_atomic_with(&path, false, |w| {
-            Ok(std::io::Write::write_all(w, &bytes)?)
-        })?;
+        save_png_cleaning(&frames.render(k), &path, false)?;
         bar.inc(1);
     }
     Ok(frames.len())

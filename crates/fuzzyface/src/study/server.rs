@@ -328,13 +328,10 @@ fn may_read_results(
 /// Whether the request's one `Host` is `localhost` or a loopback address
 /// ([`check_request`] has refused a missing, repeated or non-UTF-8 one).
 fn loopback_host(headers: &HeaderMap) -> bool {
-    let mut hosts = headers.get_all(header::HOST).iter();
-    match (hosts.next().map(|h| h.to_str()), hosts.next()) {
-        (Some(Ok(host)), None) => {
-            crate::http::host::is_loopback(crate::http::host::strip_port(host))
-        }
-        _ => false,
-    }
+    headers
+        .get(header::HOST)
+        .and_then(|h| h.to_str().ok())
+        .is_some_and(|host| crate::http::host::is_loopback(crate::http::host::strip_port(host)))
 }
 
 #[derive(serde::Deserialize)]

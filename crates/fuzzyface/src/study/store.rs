@@ -83,7 +83,7 @@ pub fn now_ms() -> i64 {
         .map_or(0, |d| d.as_millis() as i64)
 }
 
-/// `db` with `suffix` after its name (SQLite's `-wal` and `-shm`).
+/// `db` with `suffix` after its name (`.lock`, SQLite's `-wal` and `-shm`).
 fn with_suffix(db: &Path, suffix: &str) -> PathBuf {
     let mut name = db.as_os_str().to_owned();
     name.push(suffix);
@@ -91,9 +91,7 @@ fn with_suffix(db: &Path, suffix: &str) -> PathBuf {
 }
 
 fn lock_path(db: &Path) -> PathBuf {
-    let mut name = db.as_os_str().to_owned();
-    name.push(".lock");
-    PathBuf::from(name)
+    with_suffix(db, ".lock")
 }
 
 impl Store {
