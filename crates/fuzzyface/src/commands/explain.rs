@@ -131,15 +131,7 @@ pub fn explain(args: &ExplainArgs) -> Result<ExitCode> {
     let rules = args.display.load()?;
     let felt = args.emotions.esv()?;
     // With display rules, what is explained is the displayed ESV.
-    let esv = match &rules {
-        Some(r) => {
-            expression::Performer::new(&system)
-                .with_display(Some(r))
-                .show(&felt)
-                .displayed
-        }
-        None => felt,
-    };
+    let esv = rules.as_ref().map_or(felt, |r| r.apply(&felt));
     let x = system.explain(&esv);
     let muscles = explained_muscles(&args.muscle, &x.fmcv);
     let mut j = ExplanationJson::new(&system, &x, &esv, &muscles, args.all);
