@@ -533,21 +533,7 @@ fn a_full_or_closed_stderr_panics_nothing() {
 #[test]
 fn an_avatar_with_a_non_array_member_is_refused() {
     let dir = tempfile::tempdir().unwrap();
-    let avatar = dir.path().join("avatar.glb");
-    let o = Command::new(super::python())
-        .arg(super::workspace().join("scripts/oracle/make_avatar.py"))
-        .arg(&avatar)
-        .output()
-        .expect("run the avatar maker");
-    assert!(o.status.success(), "{}", stderr(&o));
-    let bytes = std::fs::read(&avatar).unwrap();
-    let len = u32::from_le_bytes(bytes[12..16].try_into().unwrap()) as usize;
-    let mut json: Value = serde_json::from_str(
-        std::str::from_utf8(&bytes[20..20 + len])
-            .unwrap()
-            .trim_end(),
-    )
-    .unwrap();
+    let (mut json, _, rest) = super::readers::avatar_parts(dir.path());
     let timeline = super::workspace().join("examples/timeline.toml");
     for (key, value, kind) in [
         ("animations", serde_json::json!({}), "an object"),
@@ -556,33 +542,12 @@ fn an_avatar_with_a_non_array_member_is_refused() {
     ] {
         let saved = json[key].clone();
         json[key] = value;
-        let mut text = serde_json::to_vec(&json).unwrap();
+        let glb = super::readers::glb_of(&json, &rest, None);
         json[key] = saved;
-        while !text.len().is_multiple_of(4) {
-            text.push(b' ');
-        }
-        let mut glb = bytes[..12].to_vec();
-        glb.extend_from_slice(&(text.len() as u32).to_le_bytes());
-        glb.extend_from_slice(b"JSON");
-        glb.extend_from_slice(&text);
-        glb.extend_from_slice(&bytes[20 + len..]);
-        let total = glb.len() as u32;
-        glb[8..12].copy_from_slice(&total.to_le_bytes());
         let bad = dir.path().join(format!("bad-{key}.glb"));
         std::fs::write(&bad, &glb).unwrap();
         let out = dir.path().join(format!("out-{key}.glb"));
-        let o = run(&[
-            "export",
-            "--format",
-            "glb",
-            "--avatar",
-            bad.to_str().unwrap(),
-            "--timeline",
-            timeline.to_str().unwrap(),
-            "-o",
-            out.to_str().unwrap(),
-        ]);
-        no_panic(&o);
+        let o = super::readers::export_to(&bad, &timeline, &out, &[]);
         assert_eq!(o.status.code(), Some(2), "{key}: {}", stderr(&o));
         let e = stderr(&o);
         assert!(

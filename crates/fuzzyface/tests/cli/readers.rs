@@ -190,7 +190,7 @@ fn discrete_terms_need_two_points_and_at_most_4096() {
 
 /// The avatar maker's glb (scripts/oracle/make_avatar.py) as its JSON and
 /// the bytes after the JSON chunk.
-fn avatar_parts(dir: &std::path::Path) -> (serde_json::Value, Vec<u8>, Vec<u8>) {
+pub(crate) fn avatar_parts(dir: &std::path::Path) -> (serde_json::Value, Vec<u8>, Vec<u8>) {
     let avatar = dir.join("avatar.glb");
     let o = std::process::Command::new(super::python())
         .arg(super::workspace().join("scripts/oracle/make_avatar.py"))
@@ -206,7 +206,7 @@ fn avatar_parts(dir: &std::path::Path) -> (serde_json::Value, Vec<u8>, Vec<u8>) 
 
 /// A glb of `json` and `rest` (the bytes after the JSON chunk), its
 /// header's length right unless `total` says otherwise.
-fn glb_of(json: &serde_json::Value, rest: &[u8], total: Option<u32>) -> Vec<u8> {
+pub(crate) fn glb_of(json: &serde_json::Value, rest: &[u8], total: Option<u32>) -> Vec<u8> {
     let mut text = serde_json::to_vec(json).unwrap();
     while !text.len().is_multiple_of(4) {
         text.push(b' ');
@@ -222,7 +222,7 @@ fn glb_of(json: &serde_json::Value, rest: &[u8], total: Option<u32>) -> Vec<u8> 
 }
 
 /// `export --avatar AVATAR --timeline TIMELINE -o OUT EXTRA...`.
-fn export_to(
+pub(crate) fn export_to(
     avatar: &std::path::Path,
     timeline: &std::path::Path,
     out: &std::path::Path,
