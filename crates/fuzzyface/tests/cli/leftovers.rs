@@ -159,10 +159,14 @@ fn a_study_server_that_does_not_start_leaves_no_files() {
 fn the_cached_face_draws_the_same_face_and_a_damaged_one_is_rebuilt() {
     let dir = tempfile::tempdir().unwrap();
     let cache = dir.path().join("cache");
+    // Where the face would go without FUZZYFACE_CACHE.
+    let xdg = dir.path().join("xdg");
     let render = |cache_var: &str, out: &str| {
         let path = dir.path().join(out);
         let o = super::bin()
             .env("FUZZYFACE_CACHE", cache_var)
+            .env("XDG_CACHE_HOME", &xdg)
+            .current_dir(dir.path())
             .args([
                 "render",
                 "--size",
@@ -180,7 +184,11 @@ fn the_cached_face_draws_the_same_face_and_a_damaged_one_is_rebuilt() {
         std::fs::read(path).unwrap()
     };
     let built = render("off", "built.png");
-    assert!(!cache.exists(), "FUZZYFACE_CACHE=off wrote a cache");
+    let written = [&xdg, &cache, &dir.path().join("off")];
+    assert!(
+        written.iter().all(|p| !p.exists()),
+        "FUZZYFACE_CACHE=off wrote a cache"
+    );
     let first = render(cache.to_str().unwrap(), "first.png");
     let files: Vec<_> = std::fs::read_dir(&cache)
         .unwrap()
