@@ -17,6 +17,7 @@
 //! - All functions are pure: no global state; the tie-breaking "random"
 //!   choice is a function of the ESV and the seed.
 
+pub mod behaviour;
 mod display;
 mod explain;
 mod fll_dir;
@@ -29,15 +30,19 @@ mod system;
 mod tables;
 mod timeline;
 
+pub use behaviour::{Behaviour, Conversation, Liveliness};
 pub use display::{DisplayKind, DisplayRule, DisplayRuleError, DisplayRules, GATE_HALF_WIDTH};
 pub use explain::{Explained, ExplainedPart};
 pub use fll_dir::{is_fll_dir, load_fll_dir, nan_defaults};
 pub use model::{
-    brow_lowerer_gain, Emotion, Esv, Fmcv, Muscle, OutOfRange, Region, UnknownEmotion,
+    brow_lowerer_gain, Emotion, Esv, Fmcv, Motion, Muscle, OutOfRange, Region, UnknownEmotion,
     UnknownMuscle, BROW_ANTAGONISM, BROW_SHARING, FACIAL_MUSCLES,
 };
 pub use performance::{Performed, Performer};
-pub use retarget::{action_unit, action_units, arkit, arkit_spoken, ACTION_UNITS, ARKIT, JAW_DROP};
+pub use retarget::{
+    action_unit, action_units, arkit, arkit_spoken, arkit_with_motion, ACTION_UNITS, ARKIT,
+    EYE_LOOK_PITCH, EYE_LOOK_YAW, JAW_DROP,
+};
 pub use source::{FileError, MAX_FILE_BYTES};
 pub use speech::{
     combination, combine, Combination, Viseme, VisemeError, VisemeTrack, LAST_VISEME_SECONDS,
@@ -50,4 +55,4 @@ pub use system::{
 pub use tables::{
     Row, RuleBase, RuleError, RuleErrors, Sets, Table, TableKind, Universe, EMBEDDED, NONE_TERM,
 };
-pub use timeline::{Episode, Interp, Keyframe, Timeline, TimelineError};
+pub use timeline::{Episode, Interp, Keyframe, Timeline, TimelineError, GAZE_TARGETS};

@@ -1,11 +1,14 @@
 //! One performance, the chain every front end runs: what the agent feels
 //! (an ESV, or a timeline of them) -> what it shows (display rules, if any)
 //! -> the rule system (mode selection and the fuzzy rules) -> the FMCV,
-//! with speech (visemes, if any) on top. Kept in one place so the command
-//! line, the animation, the exports and the server cannot drift apart.
+//! with speech (visemes, if any) on top, and the living face's motion
+//! (gaze, blinks, head, breath: [`crate::behaviour`]) beside it. Kept in
+//! one place so the command line, the animation, the exports and the
+//! server cannot drift apart.
 
-use model::{Esv, Fmcv};
+use model::{Esv, Fmcv, Motion};
 
+use crate::behaviour::{emotion_weights, Behaviour, Context, Conversation, Liveliness, Script};
 use crate::{DisplayRules, Expression, System, SystemScratch, Timeline, VisemeTrack};
 
 /// The parts of a performance: the rule system, and optionally display
@@ -15,6 +18,10 @@ pub struct Performer<'a> {
     pub system: &'a System,
     pub display: Option<&'a DisplayRules>,
     pub visemes: Option<&'a VisemeTrack>,
+    /// The living face's behaviour over a timeline and its seed
+    /// ([`Liveliness::STILL`] by default: only scripted events move).
+    pub live: Liveliness,
+    pub seed: u64,
 }
 
 /// One moment of a performance.
@@ -35,17 +42,29 @@ pub struct Performed {
     /// The visemes' ARKit mouth shapes at `time` (see
     /// [`VisemeTrack::arkit_mouth`]), when speaking.
     pub speech_arkit: Option<[f64; 52]>,
+    /// The conversational state at `time`.
+    pub state: Conversation,
+    /// Gaze, blink, head and breath at `time` ([`Motion::REST`] for a
+    /// still).
+    pub motion: Motion,
 }
 
 impl Performed {
     /// ARKit weights of what is shown: with speech, the speech-owned mouth
     /// shapes mixed as [`crate::arkit_spoken`] says.
+    /// With the motion, `eyeBlink*` and `eyeLook*` follow the blink and
+    /// the gaze ([`crate::arkit_with_motion`]).
     pub fn arkit(&self) -> [(&'static str, f64); 52] {
-        match &self.speech_arkit {
+        let weights = match &self.speech_arkit {
             Some(mouth) if self.speech > 0.0 => {
                 crate::arkit_spoken(&self.expression.fmcv, &self.fmcv, mouth, self.speech)
             }
             _ => crate::arkit(&self.fmcv),
+        };
+        if self.motion == Motion::REST {
+            weights
+        } else {
+            crate::arkit_with_motion(weights, &self.motion)
         }
     }
 }
@@ -57,7 +76,52 @@ impl<'a> Performer<'a> {
             system,
             display: None,
             visemes: None,
+            live: Liveliness::STILL,
+            seed: crate::DEFAULT_SEED,
         }
+    }
+
+    /// With the living face's behaviour (`live`, seeded by `seed`) over
+    /// timelines.
+    pub fn with_liveliness(self, live: Liveliness, seed: u64) -> Performer<'a> {
+        Performer { live, seed, ..self }
+    }
+
+    /// A behaviour for `timeline`: its script, and the stressed syllables
+    /// of the speech for emphasis nods.
+    pub fn behaviour(&self, script: &Script) -> Behaviour {
+        let mut script = script.clone();
+        if let Some(v) = self.visemes {
+            script.stresses = v.stresses();
+        }
+        Behaviour::new(self.live, script.sorted(), self.seed)
+    }
+
+    /// The conversational state at `t`: speaking while the visemes sound,
+    /// else the script's, else idle.
+    pub fn state_at(&self, behaviour: &Behaviour, t: f64) -> Conversation {
+        match self.visemes {
+            Some(v) if v.weight(t) > 0.0 => Conversation::Speaking,
+            _ => behaviour.state_at(t, Conversation::Idle),
+        }
+    }
+
+    /// [`Performer::perform`], with the behaviour stepped to `time`.
+    pub fn perform_live(
+        &self,
+        felt: &Esv,
+        time: f64,
+        behaviour: &mut Behaviour,
+        scratch: &mut SystemScratch,
+    ) -> Performed {
+        let mut p = self.perform(felt, time, scratch);
+        let ctx = Context {
+            state: self.state_at(behaviour, time),
+            emotions: emotion_weights(&self.system.parts(&p.displayed), &p.displayed),
+        };
+        p.state = ctx.state;
+        p.motion = behaviour.at(time, &ctx);
+        p
     }
 
     pub fn with_display(self, display: Option<&'a DisplayRules>) -> Performer<'a> {
@@ -88,6 +152,8 @@ impl<'a> Performer<'a> {
             speech,
             fmcv,
             speech_arkit,
+            state: Conversation::Idle,
+            motion: Motion::REST,
         }
     }
 
@@ -96,13 +162,16 @@ impl<'a> Performer<'a> {
         self.perform(felt, 0.0, &mut self.system.scratch())
     }
 
-    /// Every frame of `timeline` at `fps` frames per second.
+    /// Every frame of `timeline` at `fps` frames per second, with the
+    /// behaviour ([`Performer::with_liveliness`]) and the timeline's
+    /// scripted events.
     pub fn timeline(&self, timeline: &Timeline, fps: f64) -> Vec<Performed> {
         let mut scratch = self.system.scratch();
+        let mut behaviour = self.behaviour(&timeline.script);
         timeline
             .frame_times(fps)
             .into_iter()
-            .map(|t| self.perform(&timeline.sample(t), t, &mut scratch))
+            .map(|t| self.perform_live(&timeline.sample(t), t, &mut behaviour, &mut scratch))
             .collect()
     }
 }

@@ -211,3 +211,36 @@ pub fn arkit(f: &Fmcv) -> [(&'static str, f64); 52] {
     values[open] += (contractions[jaw] / JAW_DROP).min(1.0);
     std::array::from_fn(|i| (ARKIT[i], values[i].clamp(0.0, 1.0)))
 }
+
+/// The eye rotation (degrees) that ARKit's `eyeLook*` shapes read as 1:
+/// the rig's largest gaze.
+pub const EYE_LOOK_YAW: f64 = 35.0;
+pub const EYE_LOOK_PITCH: f64 = 25.0;
+
+/// ARKit weights with the living face's motion on top: `eyeBlink*` the
+/// larger of the muscles' and the blink's; the eight `eyeLook*` from the
+/// gaze (yaw toward the subject's left is `eyeLookOutLeft` and
+/// `eyeLookInRight`; 1 at [`EYE_LOOK_YAW`] and [`EYE_LOOK_PITCH`]). The
+/// head's rotation is not a blendshape: it goes beside them, as Live
+/// Link Face sends it.
+pub fn arkit_with_motion(
+    mut weights: [(&'static str, f64); 52],
+    m: &model::Motion,
+) -> [(&'static str, f64); 52] {
+    let unit = |x: f64| x.clamp(0.0, 1.0);
+    let (yaw, pitch) = (m.gaze_yaw / EYE_LOOK_YAW, m.gaze_pitch / EYE_LOOK_PITCH);
+    for (name, w) in weights.iter_mut() {
+        let set = match *name {
+            "eyeBlinkLeft" | "eyeBlinkRight" => Some(w.max(unit(m.blink))),
+            "eyeLookOutLeft" | "eyeLookInRight" => Some(unit(yaw)),
+            "eyeLookInLeft" | "eyeLookOutRight" => Some(unit(-yaw)),
+            "eyeLookUpLeft" | "eyeLookUpRight" => Some(unit(pitch)),
+            "eyeLookDownLeft" | "eyeLookDownRight" => Some(unit(-pitch)),
+            _ => None,
+        };
+        if let Some(v) = set {
+            *w = v;
+        }
+    }
+    weights
+}

@@ -270,6 +270,26 @@ impl VisemeTrack {
         (start, end)
     }
 
+    /// Where stressed syllables may fall: the start of each vowel viseme
+    /// that follows a consonant or silence (seconds, increasing).
+    pub fn stresses(&self) -> Vec<f64> {
+        let vowel = |v: Viseme| {
+            matches!(
+                v,
+                Viseme::Aa | Viseme::E | Viseme::Ih | Viseme::Oh | Viseme::Ou
+            )
+        };
+        let mut out = Vec::new();
+        let mut previous = None;
+        for &(t, v) in &self.entries {
+            if vowel(v) && !previous.is_some_and(vowel) {
+                out.push(t);
+            }
+            previous = Some(v);
+        }
+        out
+    }
+
     /// Number of visemes in the track (never 0).
     pub fn len(&self) -> usize {
         self.entries.len()

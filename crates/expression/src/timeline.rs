@@ -1,5 +1,7 @@
 //! Emotions over time: ESV keyframes with an interpolation per segment,
-//! and emotion episodes in the attack / sustain / decay form.
+//! and emotion episodes in the attack / sustain / decay form; and the
+//! living face's events (gaze, head, blinks, conversational state: see
+//! `timeline/live.rs`).
 //!
 //! A timeline is a TOML file:
 //!
@@ -38,8 +40,12 @@ use std::path::Path;
 use serde::Deserialize;
 use toml::Spanned;
 
+use crate::behaviour::Script;
 use crate::source::FileError;
 use model::{Emotion, Esv};
+
+mod live;
+pub use live::GAZE_TARGETS;
 
 /// How a segment between two keys is shaped.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
@@ -107,6 +113,9 @@ pub struct Timeline {
     pub keys: Vec<Keyframe>,
     pub episodes: Vec<Episode>,
     pub duration: f64,
+    /// The living face's events (`[[gaze]]`, `[[head]]`, `[[blink]]`,
+    /// `[[state]]`; see `timeline/live.rs`).
+    pub script: Script,
 }
 
 /// A problem in a timeline file, with its place.
@@ -120,6 +129,14 @@ struct RawTimeline {
     key: Vec<Spanned<RawKey>>,
     #[serde(default)]
     episode: Vec<Spanned<RawEpisode>>,
+    #[serde(default)]
+    gaze: Vec<Spanned<live::RawGaze>>,
+    #[serde(default)]
+    head: Vec<Spanned<live::RawHead>>,
+    #[serde(default)]
+    blink: Vec<Spanned<live::RawBlink>>,
+    #[serde(default)]
+    state: Vec<Spanned<live::RawState>>,
 }
 
 #[derive(Deserialize)]
@@ -286,11 +303,13 @@ impl Timeline {
                 peak,
             });
         }
+        let script = live::script(&cx, &raw.gaze, &raw.head, &raw.blink, &raw.state)?;
         let natural = keys
             .last()
             .map(|k| k.time)
             .into_iter()
             .chain(episodes.iter().map(|e| e.end))
+            .chain([live::end(&script)])
             .fold(0.0, f64::max);
         let duration = match &raw.duration {
             Some(d) => {
@@ -310,13 +329,14 @@ impl Timeline {
             return Err(cx.err(
                 0..0,
                 String::new(),
-                "the timeline is empty: add [[key]] or [[episode]] tables, or a duration",
+                "the timeline is empty: add [[key]], [[episode]], [[gaze]], [[head]], [[blink]] or [[state]] tables, or a duration",
             ));
         }
         Ok(Timeline {
             keys,
             episodes,
             duration,
+            script,
         })
     }
 

@@ -38,6 +38,7 @@ fn main() {
             left: [1.0; 17],
             right: [1.0; 17],
             jaw: 1.0,
+            ..Pose::NEUTRAL
         },
     ));
     for (name, a) in poses {

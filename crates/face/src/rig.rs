@@ -1,6 +1,7 @@
 mod baked;
 mod bytes;
 mod fields;
+mod live;
 mod normals;
 
 use glam::Vec3;
@@ -10,6 +11,8 @@ use fields::{
     carry_upper_lip, jaw_weights, limit_lid_closure, mirror_map, mirrored, muscle_field, seal_lips,
     skin_neighbours, smooth_field, tangent_on_lids, SMOOTHING_PASSES,
 };
+pub use live::head_rotation;
+use live::Live;
 pub use normals::vertex_normals;
 use normals::PoseNormals;
 
@@ -58,6 +61,8 @@ pub struct Face {
     /// Index `muscle * 2 + side`: wrinkle darkening at contraction 1.
     wrinkles: Vec<(Vec<u32>, Vec<f32>)>,
     normals: PoseNormals,
+    /// Eyes, lids, head and breath (derived from the mesh and layout).
+    live: Live,
 }
 
 impl Default for Face {
@@ -122,7 +127,9 @@ impl Face {
             }
         }
         let normals = PoseNormals::new(&mesh, &fields, &jaw_vertices);
+        let live = Live::new(&mesh, &layout);
         Face {
+            live,
             wrinkles,
             mesh,
             layout,
@@ -202,7 +209,9 @@ impl Face {
     }
 
     /// Poses the face: rest + sum of contraction x field, then the jaw
-    /// rotation. Writes every vertex position into `out`.
+    /// rotation; then the living channels: the lids follow the gaze and
+    /// blink, the eyes turn, the chest breathes and the head turns about
+    /// the neck. Writes every vertex position into `out`.
     pub fn deform_into(&self, a: &Pose, out: &mut Vec<Vec3>) {
         out.clear();
         out.extend_from_slice(&self.mesh.positions);
@@ -229,6 +238,14 @@ impl Face {
                 out[v as usize] = pivot + Vec3::new(q.x, q.y * c - q.z * s, q.y * s + q.z * c);
             }
         }
+        if a.is_live() {
+            self.live.apply(&a, out);
+        }
+    }
+
+    /// The point the head turns about (see [`crate::Head`]).
+    pub fn neck_pivot(&self) -> Vec3 {
+        live::NECK_PIVOT
     }
 
     /// Vertex colours of the pose: the rest colours darkened along the
@@ -286,20 +303,39 @@ impl Face {
         sum.into_iter().fold(0.0, f32::max)
     }
 
-    /// One-sided triangles (the skin; the eyeballs never move) that `posed`
-    /// folds over: their normal turns by more
-    /// than 90 degrees from the rest normal, so the surface has inverted
-    /// there. Returns triangle indices (into the mesh's triangles).
+    /// One-sided triangles (the skin and the eyeballs) that `posed` folds
+    /// over: their normal turns by more than 90 degrees from the rest
+    /// normal, so the surface has inverted there. Triangles without area at
+    /// rest (the slivers at the eyeballs' back poles, under 1e-6 cm²) have
+    /// no direction to keep and are not counted. Returns triangle indices
+    /// (into the mesh's triangles).
     pub fn folded_triangles(&self, posed: &[Vec3]) -> Vec<u32> {
+        self.folded_from(posed, |_| glam::Quat::IDENTITY)
+    }
+
+    /// [`Face::folded_triangles`] for a pose that may turn the head:
+    /// each triangle's rest normal is first turned as the head's rotation
+    /// carries its first vertex (fully above the neck, by its share on the
+    /// neck), so a triangle counts only where the skin itself inverted.
+    pub fn folds(&self, a: &Pose, posed: &[Vec3]) -> Vec<u32> {
+        let rotations = self.live.rotations(a.clamped().head);
+        self.folded_from(posed, |v| rotations[v])
+    }
+
+    /// The one-sided triangles whose posed normal turns by more than 90
+    /// degrees from their rest normal turned by `turn` of their first
+    /// vertex.
+    fn folded_from(&self, posed: &[Vec3], turn: impl Fn(usize) -> glam::Quat) -> Vec<u32> {
         let rest = &self.mesh.positions;
         self.mesh.triangles[..self.mesh.one_sided]
             .iter()
             .enumerate()
             .filter(|(_, t)| {
                 let [a, b, c] = t.map(|i| i as usize);
-                let n0 = (rest[b] - rest[a]).cross(rest[c] - rest[a]);
+                let n0 = turn(a) * (rest[b] - rest[a]).cross(rest[c] - rest[a]);
                 let n1 = (posed[b] - posed[a]).cross(posed[c] - posed[a]);
-                n0.dot(n1) <= 0.0 && n0.length_squared() > 0.0
+                // |n0| is twice the area: 2e-6 is an area of 1e-6 cm².
+                n0.dot(n1) <= 0.0 && n0.length_squared() > 4e-12
             })
             .map(|(i, _)| i as u32)
             .collect()

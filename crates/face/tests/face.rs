@@ -291,6 +291,7 @@ pub(crate) fn no_pose_folds_the_skin() {
             left: [1.0; 17],
             right: [1.0; 17],
             jaw,
+            ..Pose::NEUTRAL
         };
         poses.push((format!("every muscle at 1.0, jaw {jaw}"), all));
     }
@@ -311,7 +312,15 @@ pub(crate) fn no_pose_folds_the_skin() {
         let left = std::array::from_fn(|_| next());
         let right = std::array::from_fn(|_| next());
         let jaw = next();
-        poses.push((format!("random sides {i}"), Pose { left, right, jaw }));
+        poses.push((
+            format!("random sides {i}"),
+            Pose {
+                left,
+                right,
+                jaw,
+                ..Pose::NEUTRAL
+            },
+        ));
     }
     let folding: Vec<String> = poses
         .iter()
@@ -450,3 +459,5 @@ pub(crate) fn one_side_moves_only_its_own_half() {
 mod baked;
 #[path = "face/invariants.rs"]
 mod invariants;
+#[path = "face/live.rs"]
+mod live;

@@ -3,8 +3,9 @@
 //! `fuzzyface examples` writes.
 
 /// Name and text of each example file.
-pub const EXAMPLES: [(&str, &str); 4] = [
+pub const EXAMPLES: [(&str, &str); 5] = [
     ("timeline.toml", TIMELINE),
+    ("living.toml", include_str!("../data/living.toml")),
     (
         "display-rules.toml",
         include_str!("../data/display-rules.toml"),

@@ -21,10 +21,12 @@
 //!   that carries it ([`UnknownEmotion`], [`UnknownMuscle`]).
 
 mod emotion;
+mod motion;
 mod muscle;
 mod vectors;
 
 pub use emotion::{Emotion, UnknownEmotion};
+pub use motion::Motion;
 pub use muscle::{
     brow_lowerer_gain, Muscle, Region, UnknownMuscle, BROW_ANTAGONISM, BROW_SHARING, FACIAL_MUSCLES,
 };

@@ -207,6 +207,11 @@ pub(super) fn mouth_parts(b: &mut Builder) {
     );
 }
 
+/// Rings of the neck's cylinder, collar to jaw, less one.
+const NECK_RINGS: usize = 32;
+/// Vertices round each ring of the neck.
+const NECK_SEGMENTS: usize = 64;
+
 pub(super) fn ears_and_neck(b: &mut Builder) {
     for side in [1.0f32, -1.0] {
         let c = Vec3::new(side * 6.9, -0.6, -2.2);
@@ -241,11 +246,12 @@ pub(super) fn ears_and_neck(b: &mut Builder) {
     }
     // Neck: an open cylinder up into the head, from the top of the bust.
     let mut idx = Vec::new();
-    for j in 0..=8 {
-        let y = -15.5 + 8.5 * j as f32 / 8.0;
+    // Fine rings, so that the neck bends smoothly when the head turns.
+    for j in 0..=NECK_RINGS {
+        let y = -15.5 + 8.5 * j as f32 / NECK_RINGS as f32;
         let mut row = Vec::new();
-        for i in 0..32 {
-            let a = std::f32::consts::TAU * i as f32 / 32.0;
+        for i in 0..NECK_SEGMENTS {
+            let a = std::f32::consts::TAU * i as f32 / NECK_SEGMENTS as f32;
             let p = Vec3::new(5.0 * a.sin(), y, -3.0 + 5.0 * a.cos());
             row.push(b.push(p, SKIN * 0.93, Tag::Neck));
         }

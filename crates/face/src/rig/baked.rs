@@ -121,7 +121,9 @@ impl Face {
         if !r.0.is_empty() {
             return None;
         }
+        let live = super::Live::new(&mesh, &layout);
         let face = Face {
+            live,
             mesh,
             layout,
             fields,

@@ -15,8 +15,9 @@ impl Face {
     /// elsewhere (the back of the head, the hair, the bust).
     pub fn normals_into(&self, a: &Pose, posed: &[Vec3], out: &mut Vec<Vec3>) {
         let n = &self.normals;
-        if posed.len() != n.rest.len() {
-            // Not a pose of this face: every normal from scratch.
+        if posed.len() != n.rest.len() || a.is_live() {
+            // Not a pose of this face, or one whose eyes, lids, head or
+            // chest moved: every normal from scratch.
             return vertex_normals(posed, &self.mesh.triangles, out);
         }
         out.clear();

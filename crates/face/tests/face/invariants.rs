@@ -16,7 +16,12 @@ pub(crate) fn pose() -> impl Strategy<Value = Pose> {
         prop::array::uniform17(0.0f32..=1.0),
         0.0f32..=1.0,
     )
-        .prop_map(|(left, right, jaw)| Pose { left, right, jaw })
+        .prop_map(|(left, right, jaw)| Pose {
+            left,
+            right,
+            jaw,
+            ..Pose::NEUTRAL
+        })
 }
 
 proptest! {
@@ -71,7 +76,7 @@ proptest! {
     /// vertex by the sum of each side moved alone.
     #[test]
     fn without_the_jaw_the_pose_is_a_sum_of_the_sides(values in prop::array::uniform17(0.0f32..=1.0)) {
-        let both = Pose { left: values, right: values, jaw: 0.0 };
+        let both = Pose { left: values, right: values, ..Pose::NEUTRAL };
         let left = Pose { right: [0.0; 17], ..both };
         let right = Pose { left: [0.0; 17], ..both };
         let rest = &face().mesh().positions;

@@ -39,6 +39,8 @@ pub struct AnimateArgs {
     #[arg(long, value_enum, default_value = "fmcv")]
     pub output: Outputs,
     #[command(flatten)]
+    pub still: crate::params::live::StillArg,
+    #[command(flatten)]
     pub system: SystemArgs,
     /// Output: out.gif, out.png (APNG), or DIR/ for frame-00000.png, ...
     #[arg(short = 'o', long = "out", value_name = "PATH")]
@@ -59,6 +61,7 @@ pub fn animate(args: &AnimateArgs) -> Result<ExitCode> {
         &system,
         display.as_ref(),
         &args.speech,
+        args.still.liveliness(),
     )?;
     if let Some(p) = &args.fmcv_out {
         write_track(p, &states, args.output)?;

@@ -89,7 +89,14 @@ pub fn export(args: &ExportArgs) -> Result<ExitCode> {
     let pose = if let Some(settings) = &args.fmcv {
         settings.pose()
     } else if let Some(tl) = &args.timeline {
-        let states = timeline_states(tl, args.fps, &system, display.as_ref(), &args.speech)?;
+        let states = timeline_states(
+            tl,
+            args.fps,
+            &system,
+            display.as_ref(),
+            &args.speech,
+            expression::Liveliness::STILL,
+        )?;
         let times: Vec<f32> = states.iter().map(|s| s.time as f32).collect();
         let poses: Vec<face::Pose> = states
             .iter()
@@ -145,7 +152,14 @@ fn retarget(
         None => Default::default(),
     };
     let matched = avatar.matched(&names);
-    let states = timeline_states(timeline, args.fps, system, display, &args.speech)?;
+    let states = timeline_states(
+        timeline,
+        args.fps,
+        system,
+        display,
+        &args.speech,
+        expression::Liveliness::STILL,
+    )?;
     let times: Vec<f32> = states.iter().map(|s| s.time as f32).collect();
     let frames: Vec<[f64; 52]> = states.iter().map(|s| s.arkit().map(|(_, w)| w)).collect();
     // The blendshapes the timeline moves that no target of the avatar takes.

@@ -32,6 +32,8 @@ pub struct RenderArgs {
     pub system: SystemArgs,
     #[command(flatten)]
     pub display: DisplayArgs,
+    #[command(flatten)]
+    pub look: crate::params::live::LookArgs,
     /// Output PNG file.
     #[arg(short = 'o', long = "out", value_name = "FILE")]
     pub out: PathBuf,
@@ -51,6 +53,7 @@ pub fn render(args: &RenderArgs) -> Result<ExitCode> {
             face::Pose::from_fmcv(&p.fmcv)
         }
     };
+    let pose = args.look.apply(pose);
     let mut r = crate::scene::draw::FaceRenderer::default();
     let opts = crate::scene::draw::options(args.size, args.supersample, args.transparent)
         .map_err(|e| anyhow::anyhow!("--size/--supersample: {e}"))?;

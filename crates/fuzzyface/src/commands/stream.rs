@@ -36,6 +36,8 @@ pub struct StreamArgs {
     #[command(flatten)]
     pub display: DisplayArgs,
     #[command(flatten)]
+    pub still: crate::params::live::StillArg,
+    #[command(flatten)]
     pub system: SystemArgs,
 }
 
@@ -56,6 +58,7 @@ pub fn run(args: &StreamArgs) -> Result<ExitCode> {
             &system,
             display.as_ref(),
             &args.speech,
+            args.still.liveliness(),
         )?),
         None => Source::Lines,
     };
@@ -65,6 +68,7 @@ pub fn run(args: &StreamArgs) -> Result<ExitCode> {
         rate: args.rate,
         system: &system,
         display: display.as_ref(),
+        live: args.still.liveliness(),
     };
     crate::stream::osc::run(&stream, source)
 }

@@ -69,6 +69,7 @@ fn rising_surprise() -> expression::Timeline {
         keys: vec![key(0.0, 0.0), key(2.0, 1.0)],
         episodes: vec![],
         duration: 2.5,
+        script: Default::default(),
     }
 }
 
@@ -231,6 +232,9 @@ pub fn write_figures(
         timeline: &timeline,
         display: None,
         visemes: None,
+        // The paper's figures: no blinks, gaze or head motion.
+        live: expression::Liveliness::STILL,
+        seed: expression::DEFAULT_SEED,
     };
     let states = script.states(fps);
     let bar = crate::scene::frames::progress(states.len(), "fig6.gif");

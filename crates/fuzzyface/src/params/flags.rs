@@ -26,7 +26,8 @@ pub struct SystemArgs {
     #[arg(long, default_value_t = DEFAULT_THRESHOLD, value_parser = threshold, allow_negative_numbers = true)]
     pub threshold: f64,
     /// Seed of the tie-breaking choice between equally strong emotions
-    /// (with --strict-paper; the smooth default shares ties).
+    /// (with --strict-paper; the smooth default shares ties), and of the
+    /// living face's blinks, gaze and head motion.
     #[arg(long, default_value_t = DEFAULT_SEED, value_parser = seed, allow_negative_numbers = true)]
     pub seed: u64,
     /// The paper's hard mode switch instead of the smooth cross-fade
@@ -35,8 +36,9 @@ pub struct SystemArgs {
     pub strict_paper: bool,
 }
 
-/// Every frame of the timeline at `path` at `fps`, with display rules and
-/// speech: what `animate`, `export --timeline` and `stream --timeline`
+/// Every frame of the timeline at `path` at `fps`, with display rules,
+/// speech and the living face's behaviour (seeded by the system's
+/// `--seed`): what `animate`, `export --timeline` and `stream --timeline`
 /// show. Errors name the file.
 pub fn timeline_states(
     path: &Path,
@@ -44,6 +46,7 @@ pub fn timeline_states(
     system: &System,
     display: Option<&DisplayRules>,
     speech: &SpeechArgs,
+    live: expression::Liveliness,
 ) -> Result<Vec<crate::scene::frames::FrameState>> {
     let timeline = expression::Timeline::load(path).map_err(|e| anyhow::anyhow!("{e}"))?;
     crate::scene::frames::check_length(&timeline, fps)
@@ -54,6 +57,8 @@ pub fn timeline_states(
         timeline: &timeline,
         display,
         visemes: visemes.as_ref(),
+        live,
+        seed: system.config().seed,
     }
     .states(fps))
 }

@@ -22,6 +22,7 @@ pub mod flags;
 
 pub use crate::wire::{cut, ECHO};
 mod json;
+pub mod live;
 mod net;
 
 pub use json::{json, json_line, json_object};

@@ -4,7 +4,7 @@
 use std::sync::Arc;
 
 use anyhow::Result;
-use expression::{DisplayRules, System, Timeline, VisemeTrack};
+use expression::{DisplayRules, Liveliness, System, Timeline, VisemeTrack};
 
 use face::{Face, Pose};
 use rayon::iter::{IntoParallelRefIterator, ParallelIterator};
@@ -22,6 +22,10 @@ pub struct Script<'a> {
     pub timeline: &'a Timeline,
     pub display: Option<&'a DisplayRules>,
     pub visemes: Option<&'a VisemeTrack>,
+    /// The living face's behaviour and its seed ([`Liveliness::STILL`]:
+    /// only the timeline's scripted events move).
+    pub live: Liveliness,
+    pub seed: u64,
 }
 
 /// Most frames one animation may have (an hour at 25 fps).
@@ -46,6 +50,7 @@ impl Script<'_> {
         expression::Performer::new(self.system)
             .with_display(self.display)
             .with_visemes(self.visemes)
+            .with_liveliness(self.live, self.seed)
             .timeline(self.timeline, fps as f64)
     }
 }
@@ -57,6 +62,7 @@ pub fn state_line(k: usize, s: &FrameState, sel: crate::wire::Outputs) -> String
         expression: Some(&s.expression),
         shown: Some((&s.felt, &s.displayed)),
         speech: Some(s.speech),
+        motion: Some((&s.motion, s.state)),
         retargeted: crate::wire::Retargeted {
             fmcv: &s.fmcv,
             sel,
@@ -155,7 +161,14 @@ impl<'a> Frames<'a> {
         ks.par_iter()
             .map_init(
                 || FaceRenderer::new(face.clone()),
-                |r, &k| r.render(&Pose::from_fmcv(&self.states[k].fmcv), view, options),
+                |r, &k| {
+                    let s = &self.states[k];
+                    r.render(
+                        &Pose::from_fmcv(&s.fmcv).with_motion(&s.motion),
+                        view,
+                        options,
+                    )
+                },
             )
             .collect()
     }

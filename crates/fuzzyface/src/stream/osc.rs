@@ -44,10 +44,49 @@ pub struct Stream<'a> {
     pub rate: u32,
     pub system: &'a System,
     pub display: Option<&'a DisplayRules>,
+    /// The living face's behaviour for ESV lines (a timeline's frames carry
+    /// their own).
+    pub live: expression::Liveliness,
 }
 
-/// The OSC packet of one frame: a bundle of the 52 ARKit weights.
-pub fn packet(protocol: Protocol, weights: &[(&'static str, f64); 52]) -> OscPacket {
+/// The VMC bones of the living face, with the share of the head's
+/// rotation each carries (the neck takes part, the head the rest).
+const BONES: [&str; 4] = ["Neck", "Head", "LeftEye", "RightEye"];
+const NECK_SHARE: f32 = 0.4;
+
+/// A rotation of fuzzyface's frame (right-handed: `+x` the subject's left,
+/// `+y` up, `+z` out of the face) in Unity's (left-handed: `+x` the
+/// subject's right, `+y` up, `+z` forward): the mirror image in `x`.
+fn unity(q: glam::Quat) -> [f32; 4] {
+    [q.x, -q.y, -q.z, q.w]
+}
+
+/// The local rotations of [`BONES`] for `m`, as Unity quaternions
+/// `[x, y, z, w]`.
+pub fn bone_rotations(m: &expression::Motion) -> [[f32; 4]; 4] {
+    let head = face::head_rotation(m.head_yaw as f32, m.head_pitch as f32, m.head_roll as f32);
+    let neck = glam::Quat::IDENTITY.slerp(head, NECK_SHARE);
+    let eyes = glam::Quat::from_rotation_y((m.gaze_yaw as f32).to_radians())
+        * glam::Quat::from_rotation_x(-(m.gaze_pitch as f32).to_radians());
+    [
+        unity(neck),
+        unity(neck.inverse() * head),
+        unity(eyes),
+        unity(eyes),
+    ]
+}
+
+/// The OSC packet of one frame: a bundle of the 52 ARKit weights, and the
+/// head and eyes. VMC gets `/VMC/Ext/Bone/Pos` (name, position, rotation)
+/// for Neck, Head, LeftEye and RightEye after the blendshapes, then
+/// `/VMC/Ext/Blend/Apply`; ARKit OSC gets `/arkit/headYaw`,
+/// `/arkit/headPitch` and `/arkit/headRoll` in degrees (the eyes are in
+/// the `eyeLook*` shapes).
+pub fn packet(
+    protocol: Protocol,
+    weights: &[(&'static str, f64); 52],
+    m: &expression::Motion,
+) -> OscPacket {
     let mut content: Vec<OscPacket> = weights
         .iter()
         .map(|&(name, v)| {
@@ -63,11 +102,41 @@ pub fn packet(protocol: Protocol, weights: &[(&'static str, f64); 52]) -> OscPac
             })
         })
         .collect();
-    if protocol == Protocol::Vmc {
-        content.push(OscPacket::Message(OscMessage {
-            addr: "/VMC/Ext/Blend/Apply".into(),
-            args: vec![],
-        }));
+    match protocol {
+        Protocol::Vmc => {
+            // Rest offsets from the parent bone, metres (receivers of a
+            // humanoid take the rotations).
+            let offsets = [
+                [0.0, 0.1, 0.0],
+                [0.0, 0.08, 0.0],
+                [-0.031, 0.06, 0.08],
+                [0.031, 0.06, 0.08],
+            ];
+            for ((name, q), p) in BONES.iter().zip(bone_rotations(m)).zip(offsets) {
+                let mut args = vec![OscType::String((*name).into())];
+                args.extend(p.iter().chain(&q).map(|&x| OscType::Float(x)));
+                content.push(OscPacket::Message(OscMessage {
+                    addr: "/VMC/Ext/Bone/Pos".into(),
+                    args,
+                }));
+            }
+            content.push(OscPacket::Message(OscMessage {
+                addr: "/VMC/Ext/Blend/Apply".into(),
+                args: vec![],
+            }));
+        }
+        Protocol::ArkitOsc => {
+            for (name, v) in [
+                ("headYaw", m.head_yaw),
+                ("headPitch", m.head_pitch),
+                ("headRoll", m.head_roll),
+            ] {
+                content.push(OscPacket::Message(OscMessage {
+                    addr: format!("/arkit/{name}"),
+                    args: vec![OscType::Float(v as f32)],
+                }));
+            }
+        }
     }
     OscPacket::Bundle(OscBundle {
         // "Immediately".
@@ -87,7 +156,7 @@ fn sent(frames: usize, s: &Stream) -> String {
     };
     let plural = if frames == 1 { "" } else { "s" };
     format!(
-        "sent {frames} frame{plural} of 52 ARKit weights to {} ({protocol}, {} frames/s)",
+        "sent {frames} frame{plural} of 52 ARKit weights and the head and eyes to {} ({protocol}, {} frames/s)",
         s.to, s.rate
     )
 }
@@ -130,8 +199,8 @@ pub fn run(s: &Stream, source: Source) -> Result<ExitCode> {
     let period = Duration::from_secs_f64(1.0 / s.rate as f64);
     // Sends the system reported refused (nothing listening there).
     let refused = std::cell::Cell::new(0usize);
-    let send = |weights: &[(&'static str, f64); 52]| -> Result<()> {
-        let bytes = rosc::encoder::encode(&packet(s.protocol, weights))
+    let send = |weights: &[(&'static str, f64); 52], m: &expression::Motion| -> Result<()> {
+        let bytes = rosc::encoder::encode(&packet(s.protocol, weights, m))
             .context("cannot encode the OSC packet")?;
         // A receiver that is not (yet) listening is no error for UDP,
         // except where the system reports it back: keep sending.
@@ -163,7 +232,7 @@ pub fn run(s: &Stream, source: Source) -> Result<ExitCode> {
             if let Some(wait) = due.checked_duration_since(Instant::now()) {
                 std::thread::sleep(wait);
             }
-            send(&f.arkit())?;
+            send(&f.arkit(), &f.motion)?;
         }
         last_refusal();
         crate::outln!("{}", sent(states.len(), s))?;
@@ -202,7 +271,10 @@ pub fn run(s: &Stream, source: Source) -> Result<ExitCode> {
             Ok(failed)
         })
     };
-    let performer = expression::Performer::new(system).with_display(s.display);
+    let performer = expression::Performer::new(system)
+        .with_display(s.display)
+        .with_liveliness(s.live, system.config().seed);
+    let mut behaviour = performer.behaviour(&Default::default());
     let mut scratch = system.scratch();
     let (start, mut k, mut frames) = (Instant::now(), 0u32, 0usize);
     loop {
@@ -210,7 +282,9 @@ pub fn run(s: &Stream, source: Source) -> Result<ExitCode> {
         // Send only once an ESV has arrived (and the last one once more at
         // the end, so a short input is still heard).
         if seen > 0 {
-            send(&performer.perform(&esv, 0.0, &mut scratch).arkit())?;
+            let t = k as f64 / s.rate as f64;
+            let p = performer.perform_live(&esv, t, &mut behaviour, &mut scratch);
+            send(&p.arkit(), &p.motion)?;
             frames += 1;
         }
         if done {

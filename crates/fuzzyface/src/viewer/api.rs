@@ -437,6 +437,8 @@ fn sample_timeline(state: &AppState, b: &[u8], json: bool, fps: u32) -> Result<S
         timeline: &t,
         display: state.display.as_deref(),
         visemes: visemes.as_ref(),
+        live: expression::Liveliness::STILL,
+        seed: expression::DEFAULT_SEED,
     }
     .states(fps);
     let sampled = Sampled {

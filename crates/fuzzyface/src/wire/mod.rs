@@ -8,6 +8,7 @@
 //! [`viewer`] (what the viewer page reads), [`study`] (the study server and
 //! its export).
 
+mod motion;
 mod unique;
 
 pub use unique::UniqueObject;
@@ -186,6 +187,9 @@ pub struct Line<'a> {
     pub shown: Option<(&'a Esv, &'a Esv)>,
     /// `speech`, for a frame of an animation.
     pub speech: Option<f64>,
+    /// `state`, `gaze`, `blink`, `head`, `breath` after `speech`, for a
+    /// frame of an animation.
+    pub motion: Option<(&'a expression::Motion, expression::Conversation)>,
     pub retargeted: Retargeted<'a>,
     /// `sides`, after the FMCV: `{"m": {"left": l, "right": r}}` for each
     /// muscle set differently on its two sides (the FMCV holds their mean).
@@ -232,6 +236,9 @@ impl Serialize for Line<'_> {
         if let Some(speech) = self.speech {
             map.serialize_entry("speech", &speech)?;
         }
+        if let Some((m, state)) = self.motion {
+            motion::entries::<S>(&mut map, m, state)?;
+        }
         self.retargeted.entries(&mut map)?;
         if let Some(sides) = self.sides {
             map.serialize_entry("sides", &Sides(sides))?;
@@ -252,6 +259,7 @@ impl<'a> Line<'a> {
             expression: Some(x),
             shown,
             speech: None,
+            motion: None,
             retargeted: Retargeted {
                 fmcv: &x.fmcv,
                 sel,
@@ -270,6 +278,7 @@ impl<'a> Line<'a> {
             expression: None,
             shown: None,
             speech: None,
+            motion: None,
             retargeted: Retargeted {
                 fmcv,
                 sel: Outputs::Fmcv,

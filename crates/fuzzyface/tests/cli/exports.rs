@@ -107,8 +107,19 @@ pub(crate) fn timeline_glb(out: &Path, extra: &[&str]) -> gltf::Gltf {
 /// The `arkit` member of each frame of `animate TIMELINE --fps FPS
 /// --output arkit --fmcv-out` (written in `dir`).
 pub(crate) fn arkit_track(timeline: &str, fps: &str, dir: &Path, extra: &[&str]) -> Vec<Value> {
-    let track = dir.join("track.jsonl");
-    let gif = dir.join("a.gif");
+    let mut args = vec!["--output", "arkit"];
+    args.extend_from_slice(extra);
+    motion_track(timeline, fps, dir, &args)
+        .into_iter()
+        .map(|l| l["arkit"].clone())
+        .collect()
+}
+
+/// Every frame line of `animate --fmcv-out` for `timeline` at `fps` (the
+/// living face's members included).
+pub(crate) fn motion_track(timeline: &str, fps: &str, dir: &Path, extra: &[&str]) -> Vec<Value> {
+    let track = dir.join("motion.jsonl");
+    let gif = dir.join("m.gif");
     let mut args = vec![
         "animate",
         timeline,
@@ -116,8 +127,6 @@ pub(crate) fn arkit_track(timeline: &str, fps: &str, dir: &Path, extra: &[&str])
         fps,
         "--size",
         "16",
-        "--output",
-        "arkit",
         "--fmcv-out",
         track.to_str().unwrap(),
         "-o",
@@ -126,9 +135,6 @@ pub(crate) fn arkit_track(timeline: &str, fps: &str, dir: &Path, extra: &[&str])
     args.extend_from_slice(extra);
     run_ok(&args);
     read_jsonl(&track)
-        .into_iter()
-        .map(|l| l["arkit"].clone())
-        .collect()
 }
 
 /// The muscle and side of a muscle target's name (`zygomatic_major_left`).

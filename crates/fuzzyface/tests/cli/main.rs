@@ -9,6 +9,7 @@ mod fmcv;
 mod fuzz;
 mod hardening;
 mod leftovers;
+mod living;
 mod mistakes;
 mod oracle;
 mod parity;

@@ -84,9 +84,40 @@ pub(crate) fn stream_sends_arkit_weights_over_vmc_and_osc() {
     );
     let frames = rx.frames();
     assert_eq!(frames.len(), 31, "datagrams received");
+    let motion = exports::motion_track(tl, "20", dir.path(), &[]);
     for (k, (_, msgs)) in frames.iter().enumerate() {
-        assert_eq!(msgs.len(), 53, "frame {k}");
-        assert_eq!(msgs[52], ("/VMC/Ext/Blend/Apply".to_string(), vec![]));
+        assert_eq!(msgs.len(), 57, "frame {k}");
+        assert_eq!(msgs[56], ("/VMC/Ext/Blend/Apply".to_string(), vec![]));
+        // The head and eyes: four Unity humanoid bones, each a position
+        // and a unit quaternion; the head's yaw is the model's.
+        for (b, name) in ["Neck", "Head", "LeftEye", "RightEye"].iter().enumerate() {
+            let (addr, args) = &msgs[52 + b];
+            assert_eq!(addr, "/VMC/Ext/Bone/Pos");
+            assert_eq!(args.len(), 8);
+            assert_eq!(args[0].as_str().unwrap(), *name);
+            let q: Vec<f64> = args[4..8].iter().map(|x| x.as_f64().unwrap()).collect();
+            let norm = q.iter().map(|x| x * x).sum::<f64>().sqrt();
+            assert!((norm - 1.0).abs() < 1e-5, "frame {k} {name}: |q| = {norm}");
+        }
+        // Neck and head together turn by the model's head yaw (Unity's y
+        // is mirrored: a turn toward the subject's left is negative).
+        let quat = |b: usize| {
+            let a = &msgs[52 + b].1;
+            glam::DQuat::from_xyzw(
+                a[4].as_f64().unwrap(),
+                a[5].as_f64().unwrap(),
+                a[6].as_f64().unwrap(),
+                a[7].as_f64().unwrap(),
+            )
+        };
+        let head = quat(0) * quat(1);
+        let forward = head * glam::DVec3::Z;
+        let yaw = -forward.x.atan2(forward.z).to_degrees();
+        let want_yaw = motion[k]["head"]["yaw"].as_f64().unwrap();
+        assert!(
+            (yaw - want_yaw).abs() < 0.05,
+            "frame {k}: head yaw {yaw} vs {want_yaw}"
+        );
         for (i, (addr, args)) in msgs[..52].iter().enumerate() {
             assert_eq!(addr, "/VMC/Ext/Blend/Val");
             // The receiver's names come in Apple's order.

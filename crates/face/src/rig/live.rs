@@ -1,0 +1,336 @@
+//! The living face's rig: eyeballs that turn, lids that follow the gaze
+//! and blink, a head that turns about the neck, and a chest that breathes
+//! (the [`Pose`] channels beside the muscles).
+//!
+//! - **Eyes** turn rigidly about their centres ([`eye_centre`]).
+//! - **Lids** hug a sphere round the eyeball ([`crate::shape::LID_GAP`]),
+//!   so they move by turning about the eye's horizontal axis: column by
+//!   column, the margin's angle about that axis is where the lid is. The
+//!   upper lid follows vertical gaze closely, the lower lid less (lid-eye
+//!   coupling), and a blink carries both margins to a meeting angle a fifth
+//!   of the way up from the lower one, from wherever the muscles and the
+//!   gaze left them: the margins meet at 1 and never cross, and the lids
+//!   stay on their sphere, outside the eyeball. Each lid's skin follows
+//!   its margin fully and less with distance from it, so the skin stretches
+//!   without a step.
+//! - **Head:** everything above the neck turns about a pivot at the top of
+//!   the neck; the neck's rings take a share of the rotation that grows
+//!   smoothly from nothing at the collar to all of it under the jaw, so the
+//!   neck bends and twists along its length instead of at a hinge.
+//! - **Breath** lifts the shoulders and chest a few millimetres and swells
+//!   the chest; the neck's lower rings stretch with them.
+//!
+//! All of it is computed from the mesh and the layout at load time (a few
+//! milliseconds); nothing is stored with the face's bytes.
+
+use glam::{Quat, Vec3};
+
+use crate::mesh::{Layout, Mesh, Tag};
+use crate::pose::Pose;
+use crate::shape::{eye_centre, smoothstep};
+
+/// Where the head turns: on the neck's axis, just under the jaw.
+pub(super) const NECK_PIVOT: Vec3 = Vec3::new(0.0, -9.0, -3.0);
+
+/// Heights of the neck (cm) over which its share of the head's rotation
+/// grows from 0 to 1: just under the collar (the top of the bust, at
+/// -15.5) and the underside of the head.
+const NECK_LOW: f32 = -18.0;
+const NECK_HIGH: f32 = -11.5;
+
+/// How far (cm) a breath lifts the shoulders, and swells the chest.
+const BREATH_LIFT: f32 = 0.35;
+const BREATH_SWELL: f32 = 0.25;
+
+/// How far (cm, along the skin from the margin) each lid's skin follows
+/// its margin, fading to nothing.
+const UPPER_REACH: f32 = 1.1;
+const LOWER_REACH: f32 = 0.8;
+
+/// Lid-eye coupling: degrees of lid rotation per degree of eye pitch, for
+/// the upper and the lower lid, looking down and looking up.
+const UPPER_DOWN: f32 = 0.85;
+const UPPER_UP: f32 = 0.55;
+const LOWER_DOWN: f32 = 0.4;
+const LOWER_UP: f32 = 0.3;
+
+/// Where a blink's margins meet: this fraction of the open angle above
+/// the lower margin (the upper lid does most of the closing).
+const MEET: f32 = 0.2;
+
+/// Distance (cm) from each canthus over which the lid skin's share of the
+/// margin's motion widens from the margin alone to its full reach.
+const TAPER: f32 = 1.0;
+
+/// Distance (cm) from each canthus over which the gaze's lid motion
+/// fades in.
+const CORNER: f32 = 0.6;
+
+/// One column of one eye's slit: the margin vertices and the lid skin
+/// that follows each, with weights.
+#[derive(Debug, Clone, PartialEq)]
+struct LidColumn {
+    /// Share of the gaze's lid motion this column takes: none at the
+    /// canthi, which the canthal tendons hold.
+    corner: f32,
+    upper: u32,
+    lower: u32,
+    upper_skin: Vec<(u32, f32)>,
+    lower_skin: Vec<(u32, f32)>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct Live {
+    /// Per eye (left, right).
+    lids: [Vec<LidColumn>; 2],
+    eyes: [Vec<u32>; 2],
+    centres: [Vec3; 2],
+    /// Vertices that follow the head only in part, with their share.
+    neck: Vec<(u32, f32)>,
+    /// Per vertex: whether it turns fully with the head (not the bust, not
+    /// the neck's lower rings).
+    full: Vec<bool>,
+    breath: Vec<(u32, Vec3)>,
+}
+
+impl Live {
+    pub(super) fn new(mesh: &Mesh, layout: &Layout) -> Live {
+        let n = mesh.positions.len();
+        let mut by_column: std::collections::HashMap<u32, Vec<u32>> = Default::default();
+        for v in 0..layout.skin_count {
+            if mesh.positions[v].z >= 0.0 {
+                by_column
+                    .entry(layout.column[v])
+                    .or_default()
+                    .push(v as u32);
+            }
+        }
+        let centres = [eye_centre(1.0), eye_centre(-1.0)];
+        let ends: [(f32, f32); 2] = std::array::from_fn(|k| {
+            let xs = layout.eye_rims[k]
+                .iter()
+                .map(|&(u, _)| mesh.positions[u as usize].x);
+            xs.fold((f32::MAX, f32::MIN), |(lo, hi), x| (lo.min(x), hi.max(x)))
+        });
+        let lids = std::array::from_fn(|k| {
+            let c = centres[k];
+            layout.eye_rims[k]
+                .iter()
+                .map(|&(u, l)| {
+                    let (pu, pl) = (mesh.positions[u as usize], mesh.positions[l as usize]);
+                    // Toward the canthi the lids move less, down to nothing
+                    // at the corners, so the skin beyond them (which does
+                    // not move) joins without a step.
+                    let ends = ends[k];
+                    let from_corner = (pu.x - ends.0).abs().min((pu.x - ends.1).abs());
+                    let taper = smoothstep(0.0, TAPER, from_corner);
+                    let (mut upper_skin, mut lower_skin) = (Vec::new(), Vec::new());
+                    let column = by_column.get(&layout.column[u as usize]);
+                    for &v in column.map_or(&[][..], Vec::as_slice) {
+                        let p = mesh.positions[v as usize];
+                        if (p.x - c.x).abs() > 2.5 || v == u || v == l {
+                            continue;
+                        }
+                        if layout.lower_lid_side[v as usize] {
+                            let d = pl.y - p.y;
+                            if (0.0..LOWER_REACH).contains(&d) {
+                                lower_skin.push((v, follow(d, LOWER_REACH, taper)));
+                            }
+                        } else {
+                            let d = p.y - pu.y;
+                            if (0.0..UPPER_REACH).contains(&d) {
+                                upper_skin.push((v, follow(d, UPPER_REACH, taper)));
+                            }
+                        }
+                    }
+                    LidColumn {
+                        corner: smoothstep(0.0, CORNER, from_corner),
+                        upper: u,
+                        lower: l,
+                        upper_skin,
+                        lower_skin,
+                    }
+                })
+                .collect()
+        });
+        let mut eyes = [Vec::new(), Vec::new()];
+        let mut neck = Vec::new();
+        let mut full = vec![true; n];
+        let mut breath = Vec::new();
+        for (v, (&p, &tag)) in mesh.positions.iter().zip(&mesh.tags).enumerate() {
+            match tag {
+                Tag::Eyeball => eyes[usize::from(p.x < 0.0)].push(v as u32),
+                Tag::Neck => {
+                    let share = smoothstep(NECK_LOW, NECK_HIGH, p.y);
+                    if share < 1.0 {
+                        full[v] = false;
+                        if share > 0.0 {
+                            neck.push((v as u32, share));
+                        }
+                    }
+                    // Shoulders and chest rise; the neck's lower rings
+                    // stretch with them.
+                    let lift = 1.0 - smoothstep(-19.0, -14.0, p.y);
+                    let front = smoothstep(-4.0, 1.0, p.z) * smoothstep(-18.0, -22.0, p.y);
+                    let d = Vec3::new(0.0, BREATH_LIFT * lift, BREATH_SWELL * front);
+                    if d != Vec3::ZERO {
+                        breath.push((v as u32, d));
+                    }
+                }
+                _ => {}
+            }
+        }
+        Live {
+            lids,
+            eyes,
+            centres,
+            neck,
+            full,
+            breath,
+        }
+    }
+
+    /// Applies the living channels of `a` (clamped) to `out`, the posed
+    /// muscles and jaw: lids, eyes, breath, then the head.
+    pub(super) fn apply(&self, a: &Pose, out: &mut [Vec3]) {
+        let a = a.clamped();
+        let pitch = a.gaze.pitch.to_radians();
+        if a.blink > 0.0 || pitch != 0.0 {
+            self.lids(pitch, a.blink, out);
+        }
+        if a.gaze.yaw != 0.0 || pitch != 0.0 {
+            let q = Quat::from_rotation_y(a.gaze.yaw.to_radians()) * Quat::from_rotation_x(-pitch);
+            for (eye, &c) in self.eyes.iter().zip(&self.centres) {
+                for &v in eye {
+                    let p = &mut out[v as usize];
+                    *p = c + q * (*p - c);
+                }
+            }
+        }
+        if a.breath > 0.0 {
+            for &(v, d) in &self.breath {
+                out[v as usize] += d * a.breath;
+            }
+        }
+        let h = a.head;
+        if h.yaw != 0.0 || h.pitch != 0.0 || h.roll != 0.0 {
+            let q = head_rotation(h.yaw, h.pitch, h.roll);
+            let pivot = NECK_PIVOT;
+            for (p, &full) in out.iter_mut().zip(&self.full) {
+                if full {
+                    *p = pivot + q * (*p - pivot);
+                }
+            }
+            for &(v, share) in &self.neck {
+                let p = &mut out[v as usize];
+                *p = pivot + Quat::IDENTITY.slerp(q, share) * (*p - pivot);
+            }
+        }
+    }
+
+    /// Per vertex, the rotation the head's turn `head` gives it: all of it
+    /// above the neck, a share on the neck, none on the bust.
+    pub(super) fn rotations(&self, head: crate::Head) -> Vec<Quat> {
+        let q = head_rotation(head.yaw, head.pitch, head.roll);
+        let mut out: Vec<Quat> = self
+            .full
+            .iter()
+            .map(|&f| if f { q } else { Quat::IDENTITY })
+            .collect();
+        for &(v, share) in &self.neck {
+            out[v as usize] = Quat::IDENTITY.slerp(q, share);
+        }
+        out
+    }
+
+    /// Turns each lid column about its eye's horizontal axis: gaze
+    /// following (`pitch`, radians), then the blink.
+    fn lids(&self, pitch: f32, blink: f32, out: &mut [Vec3]) {
+        let (up_gain, low_gain) = if pitch < 0.0 {
+            (UPPER_DOWN, LOWER_DOWN)
+        } else {
+            (UPPER_UP, LOWER_UP)
+        };
+        for (columns, &c) in self.lids.iter().zip(&self.centres) {
+            let polar = |p: Vec3| {
+                let (dy, dz) = (p.y - c.y, p.z - c.z);
+                (dy.atan2(dz), dy.hypot(dz), p.x)
+            };
+            for col in columns {
+                let (au, ru, xu) = polar(out[col.upper as usize]);
+                let (al, rl, xl) = polar(out[col.lower as usize]);
+                let mut gu = au + col.corner * up_gain * pitch;
+                let gl = al + col.corner * low_gain * pitch;
+                // Gaze never closes the eye past the lower lid.
+                gu = gu.max(gl);
+                let meet = gl + MEET * (gu - gl);
+                // Closing, the margins also come to one distance from the
+                // eye's axis and one x, so that at 1 they meet exactly.
+                let (rm, xm) = ((ru + rl) / 2.0, (xu + xl) / 2.0);
+                let upper = Shift {
+                    angle: (gu + blink * (meet - gu)) - au,
+                    radius: blink * (rm - ru),
+                    x: blink * (xm - xu),
+                };
+                let lower = Shift {
+                    angle: (gl + blink * (meet - gl)) - al,
+                    radius: blink * (rm - rl),
+                    x: blink * (xm - xl),
+                };
+                upper.apply(out, c, col.upper, 1.0);
+                lower.apply(out, c, col.lower, 1.0);
+                for &(v, w) in &col.upper_skin {
+                    upper.apply(out, c, v, w);
+                }
+                for &(v, w) in &col.lower_skin {
+                    lower.apply(out, c, v, w);
+                }
+            }
+        }
+    }
+}
+
+/// A lid vertex's move: a turn about its eye's horizontal axis (radians,
+/// positive upward at the front), a change of its distance from that
+/// axis, and of its `x` (cm).
+struct Shift {
+    angle: f32,
+    radius: f32,
+    x: f32,
+}
+
+impl Shift {
+    /// Moves vertex `v` by `share` of the shift, about the eye centre `c`.
+    fn apply(&self, out: &mut [Vec3], c: Vec3, v: u32, share: f32) {
+        let p = &mut out[v as usize];
+        let (dy, dz) = (p.y - c.y, p.z - c.z);
+        let r = dy.hypot(dz);
+        if r <= 0.0 {
+            return;
+        }
+        let angle = dy.atan2(dz) + share * self.angle;
+        let r = r + share * self.radius;
+        let (s, k) = angle.sin_cos();
+        p.y = c.y + r * s;
+        p.z = c.z + r * k;
+        p.x += share * self.x;
+    }
+}
+
+/// How much of its margin's turn a lid vertex `d` cm from the margin
+/// takes: all of it at the margin, fading out by `reach`; toward the
+/// canthi (`taper` below 1) it fades out sooner, so the still skin
+/// beyond the corners joins without a step.
+fn follow(d: f32, reach: f32, taper: f32) -> f32 {
+    let near = 1.0 - smoothstep(0.0, 0.3, d);
+    (1.0 - smoothstep(0.0, reach, d)) * (taper + (1.0 - taper) * near)
+}
+
+/// The head's rotation for yaw, pitch and roll in degrees (see
+/// [`crate::Head`]): yaw about `+y` toward `+x`, then pitch up, then roll
+/// of the top toward `+x`.
+pub fn head_rotation(yaw: f32, pitch: f32, roll: f32) -> Quat {
+    Quat::from_rotation_y(yaw.to_radians())
+        * Quat::from_rotation_x(-pitch.to_radians())
+        * Quat::from_rotation_z(-roll.to_radians())
+}

@@ -1,0 +1,150 @@
+//! The living face's still-pose values: `--gaze YAW,PITCH`,
+//! `--head YAW,PITCH,ROLL` (degrees) and `--blink X`, for `render` and
+//! `export`, and the same fields over HTTP.
+
+use clap::Args;
+use face::{Gaze, Head, Pose};
+
+use super::{bad, cut, number, ParamError};
+
+/// One angle list: `names.len()` comma-separated degrees, each within its
+/// limit.
+fn angles<const N: usize>(
+    s: &str,
+    names: [&str; N],
+    limits: [f32; N],
+) -> Result<[f32; N], ParamError> {
+    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+    let form = names.map(str::to_uppercase).join(",");
+    if parts.len() != N {
+        return Err(bad(format!(
+            "expected {N} angles in degrees, {form}, found `{}`",
+            cut(s.trim())
+        )));
+    }
+    let mut out = [0.0f32; N];
+    for (k, part) in parts.iter().enumerate() {
+        let x: f64 = part.parse().map_err(|_| {
+            bad(format!(
+                "{}: expected a number of degrees, found `{}` (the form is {form})",
+                names[k],
+                cut(part)
+            ))
+        })?;
+        out[k] = degrees(x, names[k], limits[k])?;
+    }
+    Ok(out)
+}
+
+/// One angle in `[-limit, limit]` degrees.
+pub fn degrees(x: f64, name: &str, limit: f32) -> Result<f32, ParamError> {
+    let x = if x == 0.0 { 0.0 } else { x };
+    if !x.is_finite() || x.abs() > f64::from(limit) {
+        return Err(bad(format!(
+            "{name} {} is outside [-{limit}, {limit}] degrees",
+            number(x)
+        )));
+    }
+    Ok(x as f32)
+}
+
+/// `YAW,PITCH` in degrees: positive yaw toward the subject's left,
+/// positive pitch up.
+pub fn gaze(s: &str) -> Result<Gaze, ParamError> {
+    let [yaw, pitch] = angles(
+        s,
+        ["yaw", "pitch"],
+        [face::MAX_GAZE_YAW, face::MAX_GAZE_PITCH],
+    )?;
+    Ok(Gaze { yaw, pitch })
+}
+
+/// `YAW,PITCH,ROLL` in degrees.
+pub fn head(s: &str) -> Result<Head, ParamError> {
+    let [yaw, pitch, roll] = angles(
+        s,
+        ["yaw", "pitch", "roll"],
+        [
+            face::MAX_HEAD_YAW,
+            face::MAX_HEAD_PITCH,
+            face::MAX_HEAD_ROLL,
+        ],
+    )?;
+    Ok(Head { yaw, pitch, roll })
+}
+
+/// `--still`: the living face's behaviour is on unless it is given.
+#[derive(Args, Clone, Default, Debug)]
+pub struct StillArg {
+    /// No blinks, gaze shifts, head motion or breathing of the agent's own
+    /// (the timeline's [[gaze]], [[head]] and [[blink]] events still play).
+    /// The behaviour is seeded by --seed.
+    #[arg(long)]
+    pub still: bool,
+}
+
+impl StillArg {
+    pub fn liveliness(&self) -> expression::Liveliness {
+        if self.still {
+            expression::Liveliness::STILL
+        } else {
+            expression::Liveliness::default()
+        }
+    }
+}
+
+/// The still-pose flags of the living face.
+#[derive(Args, Clone, Default, Debug)]
+pub struct LookArgs {
+    /// Where the eyes look, YAW,PITCH in degrees relative to the head:
+    /// positive yaw toward the subject's left (the viewer's right), positive
+    /// pitch up; at most 35 and 25.
+    #[arg(long, value_name = "YAW,PITCH", value_parser = gaze, allow_hyphen_values = true)]
+    pub gaze: Option<Gaze>,
+    /// Head rotation about the neck, YAW,PITCH,ROLL in degrees: positive yaw
+    /// toward the subject's left, positive pitch up, positive roll tilts the
+    /// top of the head toward the subject's left; at most 40, 25 and 20.
+    #[arg(long, value_name = "YAW,PITCH,ROLL", value_parser = head, allow_hyphen_values = true)]
+    pub head: Option<Head>,
+    /// Eyelid closure (a blink, FACS AU45), 0 open to 1 closed.
+    #[arg(long, value_name = "X", value_parser = blink, allow_negative_numbers = true)]
+    pub blink: Option<f32>,
+}
+
+/// `--blink`: a closure in `[0, 1]`.
+pub fn blink(s: &str) -> Result<f32, ParamError> {
+    let x: f64 = s.trim().parse().map_err(|_| {
+        bad(format!(
+            "expected a closure in [0, 1] (0 open, 1 closed), found `{}`",
+            cut(s.trim())
+        ))
+    })?;
+    if !(0.0..=1.0).contains(&x) {
+        return Err(bad(format!(
+            "expected a closure in [0, 1] (0 open, 1 closed), found {}",
+            number(x)
+        )));
+    }
+    Ok(x as f32)
+}
+
+impl LookArgs {
+    /// Whether any flag is given.
+    pub fn any(&self) -> bool {
+        self.gaze.is_some() || self.head.is_some() || self.blink.is_some()
+    }
+
+    /// `pose` with the given channels set.
+    pub fn apply(&self, mut pose: Pose) -> Pose {
+        if let Some(g) = self.gaze {
+            pose.gaze = g;
+        }
+        if let Some(h) = self.head {
+            pose.head = h;
+        }
+        if let Some(b) = self.blink {
+            pose.blink = b;
+        }
+        pose
+    }
+}

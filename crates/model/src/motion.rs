@@ -1,0 +1,33 @@
+//! The living face's channels beside the FMCV: where the eyes look, how
+//! far the lids are closed by a blink, how the head is turned and how far
+//! a breath has gone in.
+
+/// One moment of the living face's motion. Angles are in degrees:
+/// positive yaw toward the subject's left, positive pitch up, positive
+/// roll tilting the top of the head toward the subject's left. The gaze
+/// is relative to the head.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Motion {
+    pub gaze_yaw: f64,
+    pub gaze_pitch: f64,
+    /// Lid closure of a blink (FACS AU45): 0 open, 1 closed.
+    pub blink: f64,
+    pub head_yaw: f64,
+    pub head_pitch: f64,
+    pub head_roll: f64,
+    /// Breath: 0 exhaled, 1 inhaled.
+    pub breath: f64,
+}
+
+impl Motion {
+    /// The still face: eyes ahead, lids open, head upright, exhaled.
+    pub const REST: Motion = Motion {
+        gaze_yaw: 0.0,
+        gaze_pitch: 0.0,
+        blink: 0.0,
+        head_yaw: 0.0,
+        head_pitch: 0.0,
+        head_roll: 0.0,
+        breath: 0.0,
+    };
+}
