@@ -78,7 +78,8 @@ pub(crate) fn stream_sends_arkit_weights_over_vmc_and_osc() {
     let osc = format!("127.0.0.1:{}", rx.port);
     let o = run_ok(&["stream", "--osc", &osc, "--timeline", tl, "--rate", "20"]);
     assert!(
-        stdout(&o).starts_with("sent 31 frames of 52 ARKit weights and the head and eyes to 127.0.0.1:"),
+        stdout(&o)
+            .starts_with("sent 31 frames of 52 ARKit weights and the head and eyes to 127.0.0.1:"),
         "{}",
         stdout(&o)
     );
