@@ -55,12 +55,13 @@ for path, animated_file in [(still, False), (animated, True)]:
     want = "fuzzyface_head_mesh" if animated_file else "fuzzyface_head"
     check(mesh.name == want, f"the mesh object is `{want}` (found `{mesh.name}`)")
     check(rig.name == "fuzzyface_rig", f"the armature is `fuzzyface_rig` (found `{rig.name}`)")
-    check([b.name for b in rig.data.bones] == ["head", "jaw"], f"bones head and jaw (found {[b.name for b in rig.data.bones]})")
+    bones = sorted(b.name for b in rig.data.bones)
+    check(bones == ["body", "eye_left", "eye_right", "head", "jaw"], f"bones body, head, jaw, eye_left, eye_right (found {bones})")
     check(mesh.parent == rig, "the mesh is parented to the armature")
     height = mesh.dimensions.z
     check(0.2 < height < 0.5, f"the head and bust are {height:.3f} m tall (glTF metres)")
     keys = mesh.data.shape_keys.key_blocks if mesh.data.shape_keys else []
-    check(len(keys) == 35, f"35 shape keys (Basis and 34 muscles; found {len(keys)})")
+    check(len(keys) == 37, f"37 shape keys (Basis, 34 muscles and 2 blinks; found {len(keys)})")
     names = [k.name for k in keys]
     check("zygomatic_major_left" in names and "orbicularis_oculi_orbitalis_right" in names, "shape keys named by muscle and side")
     if not animated_file:
@@ -71,7 +72,7 @@ for path, animated_file in [(still, False), (animated, True)]:
     action = anim.action if anim else None
     curves = fcurves(action) if action else []
     key_curves = [c for c in curves if c.data_path.startswith("key_blocks[")]
-    check(len(key_curves) == 34, f"34 shape-key curves (found {len(key_curves)})")
+    check(len(key_curves) == 36, f"36 shape-key curves (34 muscles, 2 blinks; found {len(key_curves)})")
     if key_curves:
         counts = {len(c.keyframe_points) for c in key_curves}
         check(counts == {frames}, f"{frames} keyframes on each (found {sorted(counts)})")

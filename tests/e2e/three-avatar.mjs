@@ -7,11 +7,8 @@
 // weight the named target should have at each time. Exits non-zero when
 // three.js's influence differs by more than 1e-4 at any of them.
 
-import { readFileSync, mkdtempSync, rmSync } from "node:fs";
-import { tmpdir } from "node:os";
-import { join, dirname } from "node:path";
-import { fileURLToPath } from "node:url";
-import { chromium } from "playwright-core";
+import { readFileSync } from "node:fs";
+import { withThreePage, IMPORTS } from "./three-page.mjs";
 
 const [glbPath, expectedPath, shot] = process.argv.slice(2);
 if (!glbPath || !expectedPath) {
@@ -19,12 +16,9 @@ if (!glbPath || !expectedPath) {
   process.exit(2);
 }
 const expected = JSON.parse(readFileSync(expectedPath, "utf8"));
-const root = join(dirname(fileURLToPath(import.meta.url)), "../..");
-const CHROMIUM = process.env.CHROMIUM || "/usr/bin/chromium";
-const FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--enable-unsafe-swiftshader", "--no-first-run"];
 
 const PAGE = `<!doctype html><html><head><meta charset="utf-8">
-<script type="importmap">{"imports": {"three": "/three/build/three.module.js", "three/addons/": "/three/examples/jsm/"}}</script>
+${IMPORTS}
 </head><body style="margin:0"><script type="module">
 import * as THREE from "three";
 import { GLTFLoader } from "three/addons/loaders/GLTFLoader.js";
@@ -53,35 +47,11 @@ renderer.render(scene, camera);
 window.result = { clip: clip.name, duration: clip.duration, got, peak };
 </script></body></html>`;
 
-const profile = mkdtempSync(join(tmpdir(), "fuzzyface-three-avatar-"));
-let context;
-try {
-  context = await chromium.launchPersistentContext(profile, {
-    executablePath: CHROMIUM, headless: true, args: FLAGS, viewport: { width: 320, height: 320 },
-  });
-  const page = context.pages()[0] || (await context.newPage());
-  const errors = [];
-  page.on("pageerror", (e) => errors.push(String(e)));
-  await page.route("http://fuzzyface.test/**", async (route) => {
-    const path = new URL(route.request().url()).pathname;
-    if (path === "/") return route.fulfill({ body: PAGE, headers: { "content-type": "text/html" } });
-    if (path === "/out.glb") return route.fulfill({ body: readFileSync(glbPath), headers: { "content-type": "model/gltf-binary" } });
-    if (path.startsWith("/three/") && !path.includes("..")) {
-      return route.fulfill({ body: readFileSync(join(root, "node_modules", path)), headers: { "content-type": "text/javascript" } });
-    }
-    return route.fulfill({ status: 404, body: "" });
-  });
-  await page.goto("http://fuzzyface.test/");
-  await page.waitForFunction(() => window.result, null, { timeout: 60000 }).catch(() => {});
-  const r = await page.evaluate(() => window.result);
+await withThreePage("three-avatar", PAGE, { "/out.glb": [glbPath, "model/gltf-binary"] }, async (r, page, errors) => {
   if (!r) throw new Error(`three.js did not play the avatar: ${errors.join(" | ")}`);
   const worst = Math.max(...r.got.map((g, i) => Math.abs(g - expected.values[i])));
   console.log(`three.js played "${r.clip}" (${r.duration.toFixed(2)} s): ${expected.target} at ${expected.times.length} times, largest difference ${worst.toExponential(2)}`);
   if (shot) await page.screenshot({ path: shot });
   if (!(worst < 1e-4)) throw new Error(`three.js's influences differ by ${worst}`);
-  if (errors.length) throw new Error(`page errors: ${errors.join(" | ")}`);
   console.log("three.js avatar e2e: ok");
-} finally {
-  if (context) await context.close();
-  rmSync(profile, { recursive: true, force: true });
-}
+});

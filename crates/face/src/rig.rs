@@ -243,6 +243,36 @@ impl Face {
         }
     }
 
+    /// Per vertex, the share of the head's rotation it takes (see
+    /// [`crate::Head`]): 1 above the neck, rising from 0 to 1 up the neck,
+    /// 0 on the bust.
+    pub fn head_shares(&self) -> Vec<f32> {
+        self.live.shares()
+    }
+
+    /// The eyeball vertices of `side` and the centre they turn about.
+    pub fn eye(&self, side: Side) -> (&[u32], Vec3) {
+        self.live.eye(side.index())
+    }
+
+    /// What a full blink moves on `side` from rest, as a field (cm): the
+    /// lids' displacement at blink 1 with every muscle at rest, for rigs
+    /// that blink with a morph target.
+    pub fn blink_field(&self, side: Side) -> Field {
+        let closed = self.deform(&Pose {
+            blink: 1.0,
+            ..Pose::NEUTRAL
+        });
+        let mut f = Field::default();
+        for (v, (p, r)) in closed.iter().zip(&self.mesh.positions).enumerate() {
+            if *p != *r && r.x.signum() == side.sign() {
+                f.vertices.push(v as u32);
+                f.displacements.push(*p - *r);
+            }
+        }
+        f
+    }
+
     /// The point the head turns about (see [`crate::Head`]).
     pub fn neck_pivot(&self) -> Vec3 {
         live::NECK_PIVOT

@@ -228,6 +228,24 @@ impl Live {
         }
     }
 
+    /// Per vertex, the share of the head's turn it takes.
+    pub(super) fn shares(&self) -> Vec<f32> {
+        let mut out: Vec<f32> = self
+            .full
+            .iter()
+            .map(|&f| if f { 1.0 } else { 0.0 })
+            .collect();
+        for &(v, share) in &self.neck {
+            out[v as usize] = share;
+        }
+        out
+    }
+
+    /// The eyeball vertices of eye `k` (0 left, 1 right) and its centre.
+    pub(super) fn eye(&self, k: usize) -> (&[u32], Vec3) {
+        (&self.eyes[k], self.centres[k])
+    }
+
     /// Per vertex, the rotation the head's turn `head` gives it: all of it
     /// above the neck, a share on the neck, none on the bust.
     pub(super) fn rotations(&self, head: crate::Head) -> Vec<Quat> {

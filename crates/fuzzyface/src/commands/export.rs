@@ -45,6 +45,11 @@ pub struct ExportArgs {
     #[command(flatten)]
     pub display: DisplayArgs,
     #[command(flatten)]
+    pub look: crate::params::live::LookArgs,
+    /// With --timeline:
+    #[command(flatten)]
+    pub still: crate::params::live::StillArg,
+    #[command(flatten)]
     pub system: SystemArgs,
     /// Output file (.glb or .obj).
     #[arg(short = 'o', long = "out", value_name = "FILE")]
@@ -82,12 +87,15 @@ pub fn export(args: &ExportArgs) -> Result<ExitCode> {
     if args.format == FaceFormat::Obj && args.timeline.is_some() {
         bail!("--timeline: OBJ holds one posed face; use --format glb for an animation");
     }
+    if args.look.any() && args.timeline.is_some() {
+        bail!("--gaze, --head and --blink pose a still; a --timeline moves by itself (its [[gaze]], [[head]] and [[blink]] sections steer it)");
+    }
     let system = system(&args.system)?;
     let display = args.display.load()?;
     let face = crate::scene::cache::face();
     let mut clip_data = None;
     let pose = if let Some(settings) = &args.fmcv {
-        settings.pose()
+        args.look.apply(settings.pose())
     } else if let Some(tl) = &args.timeline {
         let states = timeline_states(
             tl,
@@ -95,12 +103,12 @@ pub fn export(args: &ExportArgs) -> Result<ExitCode> {
             &system,
             display.as_ref(),
             &args.speech,
-            expression::Liveliness::STILL,
+            args.still.liveliness(),
         )?;
         let times: Vec<f32> = states.iter().map(|s| s.time as f32).collect();
         let poses: Vec<face::Pose> = states
             .iter()
-            .map(|s| face::Pose::from_fmcv(&s.fmcv))
+            .map(|s| face::Pose::from_fmcv(&s.fmcv).with_motion(&s.motion))
             .collect();
         let arkit: Vec<[f32; 52]> = states
             .iter()
@@ -114,7 +122,7 @@ pub fn export(args: &ExportArgs) -> Result<ExitCode> {
         let p = expression::Performer::new(&system)
             .with_display(display.as_ref())
             .show(&felt);
-        face::Pose::from_fmcv(&p.fmcv)
+        args.look.apply(face::Pose::from_fmcv(&p.fmcv))
     };
     let bytes = match args.format {
         FaceFormat::Glb => crate::export::gltf::glb(
@@ -158,7 +166,7 @@ fn retarget(
         system,
         display,
         &args.speech,
-        expression::Liveliness::STILL,
+        args.still.liveliness(),
     )?;
     let times: Vec<f32> = states.iter().map(|s| s.time as f32).collect();
     let frames: Vec<[f64; 52]> = states.iter().map(|s| s.arkit().map(|(_, w)| w)).collect();

@@ -11,15 +11,20 @@
 //! viewers shade moved skin (they blend normals linearly, then normalise).
 //!
 //! glTF layout: node 0 `fuzzyface_head` (the mesh `fuzzyface_head_mesh`,
-//! skinned; a scene root, as a skinned mesh should be), node 1 `head` (root joint), its child node
-//! 2 `jaw` at the temporomandibular pivot, rotated about `+x`, and node 3
-//! `fuzzyface_rig` holding the joints (what an importer makes an armature
-//! of). The skin is `fuzzyface_rig` too. Vertex weights are `(1 - w, w)` on (`head`, `jaw`) with `w`
-//! the face's jaw weight. Morph targets are applied before skinning, as our
-//! deformation applies the muscles before the jaw, so the muscles are
-//! exact; the jaw differs from our rotation by angle `w · θ` only where
-//! `0 < w < 1` (linear blend skinning mixes the end points instead), by at
-//! most [`JAW_TOLERANCE_CM`].
+//! skinned; a scene root, as a skinned mesh should be), nodes 1-5 the
+//! joints of [`super::gltf_rig`] (`body`, its child `head` at the neck
+//! pivot, and the head's children `jaw` at the temporomandibular pivot,
+//! rotated about `+x`, `eye_left` and `eye_right` at the eye centres), and
+//! node 6 `fuzzyface_rig` holding the joints (what an importer makes an
+//! armature of). The skin is `fuzzyface_rig` too. After the muscles'
+//! targets come `blink_left` and `blink_right` (the lids closed from rest).
+//! Morph targets are applied before skinning, as our deformation applies
+//! the muscles before the jaw, so the muscles are exact; the jaw differs
+//! from our rotation by angle `w · θ` only where `0 < w < 1` (linear blend
+//! skinning mixes the end points instead), by at most [`JAW_TOLERANCE_CM`];
+//! the neck likewise by at most [`super::gltf_rig::NECK_TOLERANCE_CM`].
+//! A timeline's animation has the weights and the rotations of the head,
+//! the jaw and the eyes.
 
 use crate::wire::gltf::{
     wide, Accessor, Animation, Asset, Attributes, Buffer, BufferView, Channel, ChannelTarget,
@@ -277,30 +282,10 @@ pub fn glb(face: &Face, pose: &Pose, clip: Option<Clip>, kind: Targets) -> Vec<u
     let position = bin.vec3(&metres, Some(ARRAY_BUFFER), true);
     let normal = bin.vec3(&normals, Some(ARRAY_BUFFER), false);
     let color = bin.vec3(&colors, Some(ARRAY_BUFFER), false);
-    // Skinning: joint 0 the head, joint 1 the jaw.
-    let mut jaw_w = vec![0.0f32; n];
-    let (jv, jw) = face.jaw_weights();
-    for (&v, &w) in jv.iter().zip(jw) {
-        jaw_w[v as usize] = w.clamp(0.0, 1.0);
-    }
-    // A joint that carries no weight is listed as joint 0, as glTF asks.
-    let joints: Vec<u8> = jaw_w
-        .iter()
-        .flat_map(|&w| match w {
-            0.0 => [0u8, 0, 0, 0],
-            1.0 => [1, 0, 0, 0],
-            _ => [0, 1, 0, 0],
-        })
-        .collect();
+    // Skinning: the body, the head, the jaw and the eyes.
+    let (joints, wts) = super::gltf_rig::skinning(face);
     let view = bin.view(&joints, Some(ARRAY_BUFFER));
     let joints = bin.accessor(dense(view, UNSIGNED_BYTE, n, "VEC4"));
-    let wts: Vec<f32> = jaw_w
-        .iter()
-        .flat_map(|&w| match w {
-            0.0 | 1.0 => [1.0, 0.0, 0.0, 0.0],
-            _ => [1.0 - w, w, 0.0, 0.0],
-        })
-        .collect();
     let weights_acc = bin.floats(&wts, "VEC4", false);
     let last = bin.views.len() - 1;
     bin.views[last].target = Some(ARRAY_BUFFER);
@@ -383,6 +368,14 @@ pub fn glb(face: &Face, pose: &Pose, clip: Option<Clip>, kind: Targets) -> Vec<u
             targets.push(target);
         }
     }
+    if kind != Targets::Arkit {
+        // A blink per eye: the lids closed from rest.
+        for side in Side::BOTH {
+            let f = face.blink_field(side);
+            targets.push(target(&mut bin, &f.vertices, &f.displacements));
+            names.push(format!("blink_{}", side.id()));
+        }
+    }
     if kind != Targets::Muscles {
         // The face's own ARKit shapes (see [`super::arkit_basis`]); the jaw
         // is in `jawOpen`.
@@ -393,26 +386,29 @@ pub fn glb(face: &Face, pose: &Pose, clip: Option<Clip>, kind: Targets) -> Vec<u
     }
     // The default weights: the muscles', or the ARKit ones alone.
     let pose_weights = |a: &Pose| -> Vec<f32> {
+        let blink = a.clamped().blink;
         match kind {
-            Targets::Muscles => weights(a),
+            Targets::Muscles => [weights(a), vec![blink, blink]].concat(),
             Targets::Arkit => arkit_weights(a),
             Targets::Both => {
                 let mut w = weights(a);
+                w.extend([blink, blink]);
                 w.extend(std::iter::repeat_n(0.0, 52));
                 w
             }
         }
     };
     // Without muscle targets the jaw joint stays closed: jawOpen opens it.
-    let jaw_of = |a: &Pose| if kind == Targets::Arkit { 0.0 } else { a.jaw };
-    let pivot = face.jaw_pivot() * METRES_PER_CM;
-    let ibm: Vec<f32> = Mat4::IDENTITY
-        .to_cols_array()
-        .into_iter()
-        .chain(Mat4::from_translation(-pivot).to_cols_array())
+    let jaw_on = kind != Targets::Arkit;
+    let pivots = super::gltf_rig::pivots(face).map(|p| p * METRES_PER_CM);
+    let ibm: Vec<f32> = pivots
+        .iter()
+        .flat_map(|p| Mat4::from_translation(-*p).to_cols_array())
         .collect();
     let ibm = bin.floats(&ibm, "MAT4", false);
-    let q = jaw_rotation(jaw_of(pose));
+    let rest = super::gltf_rig::rotations(pose, jaw_on);
+    // Nodes 1-5 are the joints; the body stays still.
+    const FIRST_JOINT: usize = 1;
     let mut animations = Vec::new();
     if let Some(clip) = clip {
         let input = bin.floats(clip.times, "SCALAR", true);
@@ -420,27 +416,40 @@ pub fn glb(face: &Face, pose: &Pose, clip: Option<Clip>, kind: Targets) -> Vec<u
             (Targets::Arkit, Some(frames)) => frames.iter().flatten().copied().collect(),
             _ => clip.poses.iter().flat_map(pose_weights).collect(),
         };
-        let output = bin.floats(&w, "SCALAR", false);
-        let r: Vec<f32> = clip
-            .poses
-            .iter()
-            .flat_map(|p| jaw_rotation(jaw_of(p)).to_array())
-            .collect();
-        let rot = bin.floats(&r, "VEC4", false);
-        let channel = |sampler, node, path| Channel {
-            sampler,
-            target: ChannelTarget { node, path },
-        };
+        let mut outputs = vec![bin.floats(&w, "SCALAR", false)];
+        let mut channels = vec![Channel {
+            sampler: 0,
+            target: ChannelTarget {
+                node: 0,
+                path: "weights",
+            },
+        }];
+        for j in 1..super::gltf_rig::JOINTS.len() {
+            let r: Vec<f32> = clip
+                .poses
+                .iter()
+                .flat_map(|p| super::gltf_rig::rotations(p, jaw_on)[j].to_array())
+                .collect();
+            outputs.push(bin.floats(&r, "VEC4", false));
+            channels.push(Channel {
+                sampler: outputs.len() - 1,
+                target: ChannelTarget {
+                    node: FIRST_JOINT + j,
+                    path: "rotation",
+                },
+            });
+        }
         animations.push(Animation {
             name: "timeline".into(),
-            samplers: [output, rot]
+            samplers: outputs
+                .into_iter()
                 .map(|output| crate::wire::gltf::Sampler {
                     input,
                     output,
                     interpolation: "LINEAR",
                 })
-                .into(),
-            channels: vec![channel(0, 0, "weights"), channel(1, 2, "rotation")],
+                .collect(),
+            channels,
         });
     }
     while !bin.data.len().is_multiple_of(4) {
@@ -458,32 +467,40 @@ pub fn glb(face: &Face, pose: &Pose, clip: Option<Clip>, kind: Targets) -> Vec<u
         scene: 0,
         scenes: vec![SceneJson {
             name: "fuzzyface",
-            nodes: vec![0, 3],
+            nodes: vec![0, 1 + super::gltf_rig::JOINTS.len()],
         }],
-        nodes: vec![
-            Node {
+        nodes: {
+            let mut nodes = vec![Node {
                 mesh: Some(0),
                 skin: Some(0),
                 ..named("fuzzyface_head")
-            },
-            Node {
-                children: Some(vec![2]),
-                ..named("head")
-            },
-            Node {
-                translation: Some(wide(pivot.to_array())),
-                rotation: Some(wide(q.to_array())),
-                ..named("jaw")
-            },
-            Node {
-                children: Some(vec![1]),
+            }];
+            for (j, name) in super::gltf_rig::JOINTS.iter().enumerate() {
+                let parent = super::gltf_rig::PARENT[j];
+                let children: Vec<usize> = (0..super::gltf_rig::JOINTS.len())
+                    .filter(|&k| super::gltf_rig::PARENT[k] == Some(j))
+                    .map(|k| FIRST_JOINT + k)
+                    .collect();
+                let offset = pivots[j] - parent.map_or(Vec3::ZERO, |p| pivots[p]);
+                nodes.push(Node {
+                    children: (!children.is_empty()).then_some(children),
+                    translation: (offset != Vec3::ZERO).then(|| wide(offset.to_array())),
+                    rotation: (rest[j] != Quat::IDENTITY).then(|| wide(rest[j].to_array())),
+                    ..named(name)
+                });
+            }
+            nodes.push(Node {
+                children: Some(vec![FIRST_JOINT]),
                 ..named("fuzzyface_rig")
-            },
-        ],
+            });
+            nodes
+        },
         skins: vec![Skin {
             name: "fuzzyface_rig",
-            joints: vec![1, 2],
-            skeleton: 1,
+            joints: (0..super::gltf_rig::JOINTS.len())
+                .map(|j| FIRST_JOINT + j)
+                .collect(),
+            skeleton: FIRST_JOINT,
             inverse_bind_matrices: ibm,
         }],
         materials: vec![Material {

@@ -6,4 +6,5 @@
 pub mod arkit_basis;
 pub mod avatar;
 pub mod gltf;
+pub mod gltf_rig;
 pub mod obj;

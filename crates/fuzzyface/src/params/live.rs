@@ -148,3 +148,96 @@ impl LookArgs {
         pose
     }
 }
+
+/// The still-pose members of an API body, taken out of `map`:
+/// `"gaze": {"yaw": Y, "pitch": P}`, `"head": {"yaw": Y, "pitch": P,
+/// "roll": R}` (degrees, each member optional, 0 when left out) and
+/// `"blink": X`. What remains is the ESV or muscle object.
+pub fn take_look(
+    map: &mut serde_json::Map<String, serde_json::Value>,
+) -> Result<LookArgs, super::FieldError> {
+    use serde_json::Value;
+    let err = |field: &str, message: String| super::FieldError {
+        field: Some(field.to_string()),
+        message,
+    };
+    let angles =
+        |v: &Value, field: &str, names: &[(&str, f32)]| -> Result<Vec<f32>, super::FieldError> {
+            let Value::Object(m) = v else {
+                let form: Vec<String> = names
+                    .iter()
+                    .map(|(n, _)| format!("\"{n}\": degrees"))
+                    .collect();
+                return Err(err(
+                    field,
+                    format!("expected an object such as {{{}}}", form.join(", ")),
+                ));
+            };
+            if let Some(k) = m.keys().find(|k| !names.iter().any(|(n, _)| n == k)) {
+                let known: Vec<&str> = names.iter().map(|(n, _)| *n).collect();
+                return Err(err(
+                    &format!("{field}.{}", cut(k)),
+                    format!("unknown member; expected {}", known.join(", ")),
+                ));
+            }
+            names
+                .iter()
+                .map(|(n, limit)| match m.get(*n) {
+                    None => Ok(0.0),
+                    Some(Value::Number(x)) => degrees(x.as_f64().unwrap_or(f64::NAN), n, *limit)
+                        .map_err(|e| err(&format!("{field}.{n}"), e.0)),
+                    Some(other) => Err(err(
+                        &format!("{field}.{n}"),
+                        format!(
+                            "expected a number of degrees, found {}",
+                            cut(&other.to_string())
+                        ),
+                    )),
+                })
+                .collect()
+        };
+    let mut look = LookArgs::default();
+    if let Some(v) = map.remove("gaze") {
+        let a = angles(
+            &v,
+            "gaze",
+            &[("yaw", face::MAX_GAZE_YAW), ("pitch", face::MAX_GAZE_PITCH)],
+        )?;
+        look.gaze = Some(Gaze {
+            yaw: a[0],
+            pitch: a[1],
+        });
+    }
+    if let Some(v) = map.remove("head") {
+        let a = angles(
+            &v,
+            "head",
+            &[
+                ("yaw", face::MAX_HEAD_YAW),
+                ("pitch", face::MAX_HEAD_PITCH),
+                ("roll", face::MAX_HEAD_ROLL),
+            ],
+        )?;
+        look.head = Some(Head {
+            yaw: a[0],
+            pitch: a[1],
+            roll: a[2],
+        });
+    }
+    if let Some(v) = map.remove("blink") {
+        let x = match &v {
+            Value::Number(x) => blink(&x.to_string()).map_err(|e| err("blink", e.0))?,
+            other => {
+                return Err(err(
+                    "blink",
+                    format!(
+                        "expected a closure in [0, 1] (0 open, 1 closed), found {}",
+                        cut(&other.to_string())
+                    ),
+                ))
+            }
+        };
+        look.blink = Some(x);
+    }
+    Ok(look)
+}

@@ -14,7 +14,7 @@ use glam::Vec3;
 use serde::Deserialize;
 
 use super::{
-    body, body_input, parse_input, query, query_param, AppState, EXAMPLE_TIMELINE, JSON_LIMIT,
+    body, body_pose_input, parse_input, query, query_param, AppState, EXAMPLE_TIMELINE, JSON_LIMIT,
     PAGE, TIMELINE_LIMIT,
 };
 use crate::http::{internal, ApiError};
@@ -198,7 +198,7 @@ pub(super) async fn api_render(
     b: Result<Bytes, BytesRejection>,
 ) -> Result<Response, ApiError> {
     let q = query(q)?;
-    let input = body_input(b)?;
+    let (input, look) = body_pose_input(b)?;
     let size = query_param(q.size.as_deref(), "size", params::size)?.unwrap_or(512);
     let supersample = query_param(q.supersample.as_deref(), "supersample", params::supersample)?
         .unwrap_or(params::RENDER_SUPERSAMPLE);
@@ -216,7 +216,7 @@ pub(super) async fn api_render(
     let png = state
         .heavy
         .run(move || {
-            let a = pose(&worker, &input);
+            let a = look.apply(pose(&worker, &input));
             let mut r = FaceRenderer::new(face);
             r.render(&a, view, &options).encode_png()
         })
@@ -239,7 +239,7 @@ pub(super) async fn api_export(
     b: Result<Bytes, BytesRejection>,
 ) -> Result<Response, ApiError> {
     let q = query(q)?;
-    let input = body_input(b)?;
+    let (input, look) = body_pose_input(b)?;
     let glb = query_param(q.format.as_deref(), "format", params::export_format)?
         .unwrap_or(params::FaceFormat::Glb)
         == params::FaceFormat::Glb;
@@ -248,7 +248,7 @@ pub(super) async fn api_export(
     let bytes = state
         .heavy
         .run(move || {
-            let a = pose(&worker, &input);
+            let a = look.apply(pose(&worker, &input));
             if glb {
                 crate::export::gltf::glb(&face, &a, None, crate::export::gltf::Targets::Muscles)
             } else {

@@ -124,14 +124,22 @@ pub fn parse_input(text: &[u8]) -> Result<Input, ApiError> {
         .map_err(ApiError::from)
 }
 
-/// An ESV or FMCV body; an empty body is the neutral face.
-fn body_input(b: Result<Bytes, BytesRejection>) -> Result<Input, ApiError> {
+/// An ESV or FMCV body with the still pose's `gaze`, `head` and `blink`
+/// members (see [`params::live::take_look`]); an empty body is the
+/// neutral face.
+fn body_pose_input(
+    b: Result<Bytes, BytesRejection>,
+) -> Result<(Input, params::live::LookArgs), ApiError> {
     let b = body(b, JSON_LIMIT)?;
     if b.iter().all(u8::is_ascii_whitespace) {
-        Ok(Input::Esv(Esv::NEUTRAL))
-    } else {
-        parse_input(&b)
+        return Ok((Input::Esv(Esv::NEUTRAL), Default::default()));
     }
+    let mut v = params::json(&b).map_err(ApiError::from)?;
+    let look = match &mut v {
+        serde_json::Value::Object(map) => params::live::take_look(map).map_err(ApiError::from)?,
+        _ => Default::default(),
+    };
+    Ok((params::input(&v).map_err(ApiError::from)?, look))
 }
 
 pub fn router(state: Arc<AppState>) -> Router {

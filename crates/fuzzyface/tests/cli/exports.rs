@@ -50,10 +50,25 @@ pub(crate) fn gltf_pose(path: &Path) -> Vec<[f32; 3]> {
             *v += Vec3::from(d) * weights[t];
         }
     }
-    let world = |i: usize| {
+    let local = |i: usize| {
         let n = g.nodes().nth(i).unwrap();
         let (t, r, s) = n.transform().decomposed();
         Mat4::from_scale_rotation_translation(Vec3::from(s), Quat::from_array(r), Vec3::from(t))
+    };
+    // Each node's world transform, from its chain of parents.
+    let mut parent = vec![None; g.nodes().count()];
+    for n in g.nodes() {
+        for c in n.children() {
+            parent[c.index()] = Some(n.index());
+        }
+    }
+    let world = |mut i: usize| {
+        let mut m = local(i);
+        while let Some(p) = parent[i] {
+            m = local(p) * m;
+            i = p;
+        }
+        m
     };
     let skin = g.skins().next().unwrap();
     let sr = skin.reader(|_| Some(&blob));
@@ -62,12 +77,11 @@ pub(crate) fn gltf_pose(path: &Path) -> Vec<[f32; 3]> {
         .unwrap()
         .map(|m| Mat4::from_cols_array_2d(&m))
         .collect();
-    let joints: Vec<usize> = skin.joints().map(|j| j.index()).collect();
-    // Joint 1 (the jaw) is a child of joint 0 (the head).
-    let jm = [
-        world(joints[0]) * ibm[0],
-        world(joints[0]) * world(joints[1]) * ibm[1],
-    ];
+    let jm: Vec<Mat4> = skin
+        .joints()
+        .zip(&ibm)
+        .map(|(j, ibm)| world(j.index()) * *ibm)
+        .collect();
     let js: Vec<[u16; 4]> = reader.read_joints(0).unwrap().into_u16().collect();
     let ws: Vec<[f32; 4]> = reader.read_weights(0).unwrap().into_f32().collect();
     pos.iter()
@@ -262,7 +276,18 @@ pub(crate) fn glb_is_in_metres_with_normal_targets_and_names() {
         .iter()
         .map(|n| n["name"].as_str().unwrap())
         .collect();
-    assert_eq!(names, ["fuzzyface_head", "head", "jaw", "fuzzyface_rig"]);
+    assert_eq!(
+        names,
+        [
+            "fuzzyface_head",
+            "body",
+            "head",
+            "jaw",
+            "eye_left",
+            "eye_right",
+            "fuzzyface_rig"
+        ]
+    );
     assert_eq!(json["meshes"][0]["name"], "fuzzyface_head_mesh");
     assert_eq!(json["skins"][0]["name"], "fuzzyface_rig");
     let base = glb_vec3(
@@ -276,18 +301,37 @@ pub(crate) fn glb_is_in_metres_with_normal_targets_and_names() {
         .unwrap();
     for (t, name) in targets.iter().enumerate() {
         let name = name.as_str().unwrap();
-        let (m, side) = target_muscle(name);
-        if m.is_brow_lowerer() {
-            continue; // their weight 1 is not contraction 1 (the gain)
-        }
         let delta = glb_vec3(
             &json,
             bin,
             prim["targets"][t]["NORMAL"].as_u64().unwrap() as usize,
         );
-        let mut a = Pose::NEUTRAL;
-        a.set(m, Some(side), 1.0);
-        let posed = face.deform(&a);
+        // A blink target: the lids of one side closed from rest.
+        let (a, posed) = if let Some(side) = name.strip_prefix("blink_") {
+            let side = if side == "left" {
+                face::Side::Left
+            } else {
+                face::Side::Right
+            };
+            let f = face.blink_field(side);
+            let mut posed = face.mesh().positions.clone();
+            for (&v, d) in f.vertices.iter().zip(&f.displacements) {
+                posed[v as usize] += *d;
+            }
+            let a = Pose {
+                blink: 1.0,
+                ..Pose::NEUTRAL
+            };
+            (a, posed)
+        } else {
+            let (m, side) = target_muscle(name);
+            if m.is_brow_lowerer() {
+                continue; // their weight 1 is not contraction 1 (the gain)
+            }
+            let mut a = Pose::NEUTRAL;
+            a.set(m, Some(side), 1.0);
+            (a, face.deform(&a))
+        };
         let mut ours = Vec::new();
         face.normals_into(&a, &posed, &mut ours);
         let mut turned = 0;
@@ -382,9 +426,19 @@ pub(crate) fn glb_morph_targets_and_jaw_reproduce_our_pose_and_validate() {
     let g = timeline_glb(&anim, &[]);
     let a = g.animations().next().expect("an animation");
     let ch: Vec<_> = a.channels().collect();
-    assert_eq!(ch.len(), 2);
+    // The weights (34 muscle targets and the two blinks), and the
+    // rotations of the head, the jaw and the eyes.
+    assert_eq!(ch.len(), 5);
     assert_eq!(ch[0].sampler().input().count(), 101);
-    assert_eq!(ch[0].sampler().output().count(), 101 * 34);
+    assert_eq!(ch[0].sampler().output().count(), 101 * 36);
+    let rotated: Vec<&str> = ch[1..]
+        .iter()
+        .map(|c| {
+            assert_eq!(c.target().property(), gltf::animation::Property::Rotation);
+            c.target().node().name().unwrap()
+        })
+        .collect();
+    assert_eq!(rotated, ["head", "jaw", "eye_left", "eye_right"]);
     let names = g
         .meshes()
         .next()

@@ -234,3 +234,232 @@ fn render_poses_a_still_and_refuses_bad_angles() {
         assert!(e.contains(flag) && e.contains(want), "{flag} {value}: {e}");
     }
 }
+
+/// `export` poses a still: the glb's head, eye joints and blink targets
+/// put the face where fuzzyface's rig does (the neck within its documented
+/// skinning tolerance), and the OBJ at the extreme head angles with a blink
+/// folds no triangle.
+#[test]
+fn export_poses_the_head_eyes_and_lids() {
+    use face::{Face, Gaze, Head, Pose};
+    let face = Face::new();
+    let dir = tempfile::tempdir().unwrap();
+    let glb = dir.path().join("posed.glb");
+    run_ok(&[
+        "export",
+        "--format",
+        "glb",
+        "--head",
+        "30,-20,15",
+        "--gaze",
+        "20,0",
+        "--blink",
+        "1",
+        "-o",
+        glb.to_str().unwrap(),
+    ]);
+    let pose = Pose {
+        head: Head {
+            yaw: 30.0,
+            pitch: -20.0,
+            roll: 15.0,
+        },
+        gaze: Gaze {
+            yaw: 20.0,
+            pitch: 0.0,
+        },
+        blink: 1.0,
+        ..Pose::NEUTRAL
+    };
+    let ours = face.deform(&pose);
+    let theirs = super::exports::gltf_pose(&glb);
+    let shares = face.head_shares();
+    let (mut rigid, mut neck) = (0.0f32, 0.0f32);
+    for (v, (p, q)) in ours.iter().zip(&theirs).enumerate() {
+        let d = (*p - glam::Vec3::from(*q) * 100.0).length();
+        if shares[v] > 0.0 && shares[v] < 1.0 {
+            neck = neck.max(d);
+        } else {
+            rigid = rigid.max(d);
+        }
+    }
+    assert!(rigid < 1e-3, "head, eyes and lids differ by {rigid} cm");
+    assert!(
+        neck <= fuzzyface::export::gltf_rig::NECK_TOLERANCE_CM,
+        "the neck differs by {neck} cm"
+    );
+    super::exports::validate_gltf(&[&glb]);
+    for (yaw, pitch, roll) in [(30, 20, 15), (-30, -20, -15), (30, -20, -15), (-30, 20, 15)] {
+        let obj = dir.path().join("posed.obj");
+        let head = format!("{yaw},{pitch},{roll}");
+        run_ok(&[
+            "export",
+            "--format",
+            "obj",
+            &format!("--head={head}"),
+            "--blink",
+            "1",
+            "--gaze=-35,25",
+            "--anger",
+            "0.8",
+            "-o",
+            obj.to_str().unwrap(),
+        ]);
+        let text = std::fs::read_to_string(&obj).unwrap();
+        let posed: Vec<glam::Vec3> = text
+            .lines()
+            .filter_map(|l| l.strip_prefix("v "))
+            .map(|l| {
+                let c: Vec<f32> = l.split(' ').take(3).map(|x| x.parse().unwrap()).collect();
+                glam::Vec3::new(c[0], c[1], c[2])
+            })
+            .collect();
+        let pose = Pose {
+            head: Head {
+                yaw: yaw as f32,
+                pitch: pitch as f32,
+                roll: roll as f32,
+            },
+            ..Pose::NEUTRAL
+        };
+        let folded = face.folds(&pose, &posed);
+        assert!(folded.is_empty(), "{head}: {} triangles fold", folded.len());
+    }
+    // A still's flags do not mix with a timeline.
+    let o = run(&[
+        "export",
+        "--format",
+        "glb",
+        "--timeline",
+        "x.toml",
+        "--blink",
+        "1",
+        "-o",
+        glb.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("--gaze, --head and --blink pose a still"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+/// three.js (in Chromium) plays a living timeline's glb: the head joint,
+/// the left eye and the blink target follow the model frame by frame
+/// (`tests/e2e/three-live.mjs`).
+#[test]
+fn three_js_plays_the_head_eye_and_blink_channels() {
+    let root = super::workspace();
+    assert!(
+        root.join("node_modules/three").is_dir(),
+        "three.js is missing: run `npm ci` in {} (scripts/test does)",
+        root.display()
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let tl = dir.path().join("live.toml");
+    std::fs::write(
+        &tl,
+        "duration = 6.0\n[[state]]\ntime = 0.0\nstate = \"listening\"\n\
+         [[head]]\ntime = 1.0\ngesture = \"SHAKE\"\namplitude = 15.0\n\
+         [[gaze]]\ntime = 3.0\ntarget = \"right\"\nduration = 1.0\n\
+         [[blink]]\ntime = 4.5\n",
+    )
+    .unwrap();
+    let glb = dir.path().join("live.glb");
+    let tls = tl.to_str().unwrap();
+    run_ok(&[
+        "export",
+        "--format",
+        "glb",
+        "--timeline",
+        tls,
+        "--fps",
+        "10",
+        "-o",
+        glb.to_str().unwrap(),
+    ]);
+    let lines = super::exports::motion_track(tls, "10", dir.path(), &[]);
+    let pick: Vec<&Value> = lines.iter().step_by(2).collect();
+    let quat = |q: glam::Quat| serde_json::json!([q.x, q.y, q.z, q.w]);
+    let deg = |l: &Value, a: &str, b: &str| l[a][b].as_f64().unwrap() as f32;
+    let expected = serde_json::json!({
+        "times": pick.iter().map(|l| l["time"].as_f64().unwrap()).collect::<Vec<_>>(),
+        "head": pick.iter().map(|l| quat(face::head_rotation(deg(l, "head", "yaw"), deg(l, "head", "pitch"), deg(l, "head", "roll")))).collect::<Vec<_>>(),
+        "eye_left": pick.iter().map(|l| quat(glam::Quat::from_rotation_y(deg(l, "gaze", "yaw").to_radians()) * glam::Quat::from_rotation_x(-deg(l, "gaze", "pitch").to_radians()))).collect::<Vec<_>>(),
+        "blink": pick.iter().map(|l| l["blink"].as_f64().unwrap()).collect::<Vec<_>>(),
+    });
+    assert!(
+        pick.iter().any(|l| l["blink"].as_f64().unwrap() > 0.9),
+        "a blink is sampled"
+    );
+    let exp = dir.path().join("expected.json");
+    std::fs::write(&exp, expected.to_string()).unwrap();
+    let shot = root.join("target/e2e/three-live.png");
+    std::fs::create_dir_all(shot.parent().unwrap()).unwrap();
+    let o = std::process::Command::new("node")
+        .current_dir(&root)
+        .arg("tests/e2e/three-live.mjs")
+        .args([&glb, &exp, &shot])
+        .output()
+        .expect("run node");
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        o.status.success() && out.contains("three.js live e2e: ok"),
+        "{out}\n{}",
+        stderr(&o)
+    );
+}
+
+/// `/api/render` and `/api/export` take the still pose's `gaze`, `head`
+/// and `blink` beside the emotions or muscles: the same picture as the
+/// CLI's flags, and a located 400 for a bad one.
+#[test]
+fn the_api_poses_a_still_as_the_cli_does() {
+    let s = super::Server::start(&[]);
+    let dir = tempfile::tempdir().unwrap();
+    let body = r#"{"happiness": 0.6, "gaze": {"yaw": 20}, "head": {"yaw": 10, "pitch": -5, "roll": 0}, "blink": 0.3}"#;
+    let (status, _, png) = s.post("/api/render?size=96", body);
+    assert_eq!(status, 200, "{}", String::from_utf8_lossy(&png));
+    let cli = dir.path().join("cli.png");
+    run_ok(&[
+        "render",
+        "--size",
+        "96",
+        "--happiness",
+        "0.6",
+        "--gaze",
+        "20,0",
+        "--head=10,-5,0",
+        "--blink",
+        "0.3",
+        "-o",
+        cli.to_str().unwrap(),
+    ]);
+    assert!(
+        super::load(&cli) == {
+            let p = dir.path().join("api.png");
+            std::fs::write(&p, &png).unwrap();
+            super::load(&p)
+        }
+    );
+    let (status, _, obj) = s.post(
+        "/api/export?format=obj",
+        r#"{"fmcv": {"m1": 1}, "head": {"yaw": 30}}"#,
+    );
+    assert_eq!(status, 200);
+    let (_, _, still) = s.post("/api/export?format=obj", r#"{"fmcv": {"m1": 1}}"#);
+    assert_ne!(obj, still);
+    for (body, field) in [
+        (r#"{"head": {"yaw": 90}}"#, "head.yaw"),
+        (r#"{"head": {"tilt": 5}}"#, "head.tilt"),
+        (r#"{"gaze": [1, 2]}"#, "gaze"),
+        (r#"{"blink": "1"}"#, "blink"),
+        (r#"{"blink": 1.5}"#, "blink"),
+    ] {
+        let (status, _, text) = s.post("/api/render?size=32", body);
+        let text = String::from_utf8_lossy(&text);
+        assert_eq!(status, 400, "{body}: {text}");
+        assert!(text.contains(&format!("field `{field}`")), "{body}: {text}");
+    }
+}

@@ -156,7 +156,8 @@ pub(crate) fn glb_with_arkit_targets() {
             .iter()
             .map(|n| n.as_str().unwrap())
             .collect();
-        let skip = if kind == "both" { 34 } else { 0 };
+        // With muscles too: 34 muscle targets and the two blinks first.
+        let skip = if kind == "both" { 36 } else { 0 };
         assert_eq!(names.len(), skip + 52);
         assert_eq!(&names[skip..], &expression::ARKIT[..]);
         let weights = j["meshes"][0]["weights"].as_array().unwrap();
