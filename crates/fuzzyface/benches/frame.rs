@@ -45,6 +45,39 @@ fn frame(bencher: Bencher, supersample: u32) {
     });
 }
 
+/// The whole frame with the living face on: as [`frame`], and the
+/// behaviour stepped 1/25 s a frame (blinks, gaze, head, breath), whose
+/// motion the face then shows (scripts/bench-frame compares the two).
+#[divan::bench(args = [1, 2, 3])]
+fn frame_live(bencher: Bencher, supersample: u32) {
+    use expression::behaviour::{
+        emotion_weights, Behaviour, Context, Conversation, Liveliness, Script,
+    };
+    let system = System::default();
+    let mut r = FaceRenderer::default();
+    let mut scratch = system.scratch();
+    let mut image = Image::new(512, 512);
+    let mut options = Options::square(512);
+    options.supersample = supersample;
+    let camera = View::Front.camera();
+    let esvs = esvs();
+    let mut behaviour = Behaviour::new(Liveliness::default(), Script::default(), 1);
+    let mut k = 0;
+    bencher.bench_local(|| {
+        let esv = &esvs[k % esvs.len()];
+        let x = system.evaluate_with(esv, &mut scratch);
+        let ctx = Context {
+            state: Conversation::Listening,
+            emotions: emotion_weights(&system.parts(esv), esv),
+        };
+        let m = behaviour.at(k as f64 / 25.0, &ctx);
+        k += 1;
+        r.pose(&Pose::from_fmcv(&x.fmcv).with_motion(&m));
+        r.draw_into(&camera, &options, &mut image);
+        black_box(&image);
+    });
+}
+
 /// Deformation alone: FMCV -> posed positions and normals.
 #[divan::bench]
 fn deformation(bencher: Bencher) {
@@ -56,6 +89,35 @@ fn deformation(bencher: Bencher) {
     let mut k = 0;
     bencher.bench_local(|| {
         let a = Pose::from_fmcv(&fmcvs[k % fmcvs.len()]);
+        face.deform_into(&a, &mut positions);
+        k += 1;
+        face.normals_into(&a, &positions, &mut normals);
+        black_box(&normals);
+    });
+}
+
+/// Deformation alone with the living face's motion (a turned head, a look
+/// aside, lids half closed): the eyes, lids, head and neck on top, and
+/// every normal renewed.
+#[divan::bench]
+fn deformation_live(bencher: Bencher) {
+    let system = System::default();
+    let face = Face::new();
+    let fmcvs: Vec<_> = esvs().iter().map(|e| system.evaluate(e).fmcv).collect();
+    let motion = expression::Motion {
+        gaze_yaw: 12.0,
+        gaze_pitch: -5.0,
+        blink: 0.4,
+        head_yaw: 8.0,
+        head_pitch: -3.0,
+        head_roll: 2.0,
+        breath: 0.5,
+    };
+    let mut positions = Vec::new();
+    let mut normals = Vec::new();
+    let mut k = 0;
+    bencher.bench_local(|| {
+        let a = Pose::from_fmcv(&fmcvs[k % fmcvs.len()]).with_motion(&motion);
         face.deform_into(&a, &mut positions);
         k += 1;
         face.normals_into(&a, &positions, &mut normals);

@@ -201,9 +201,10 @@ impl Live {
         if a.gaze.yaw != 0.0 || pitch != 0.0 {
             let q = Quat::from_rotation_y(a.gaze.yaw.to_radians()) * Quat::from_rotation_x(-pitch);
             for (eye, &c) in self.eyes.iter().zip(&self.centres) {
+                let turn = about(q, c);
                 for &v in eye {
                     let p = &mut out[v as usize];
-                    *p = c + q * (*p - c);
+                    *p = turn.transform_point3(*p);
                 }
             }
         }
@@ -215,15 +216,20 @@ impl Live {
         let h = a.head;
         if h.yaw != 0.0 || h.pitch != 0.0 || h.roll != 0.0 {
             let q = head_rotation(h.yaw, h.pitch, h.roll);
-            let pivot = NECK_PIVOT;
+            let turn = about(q, NECK_PIVOT);
             for (p, &full) in out.iter_mut().zip(&self.full) {
                 if full {
-                    *p = pivot + q * (*p - pivot);
+                    *p = turn.transform_point3(*p);
                 }
             }
+            // A ring's vertices share a share: one partial turn per ring.
+            let mut ring = (f32::NAN, turn);
             for &(v, share) in &self.neck {
+                if share != ring.0 {
+                    ring = (share, about(Quat::IDENTITY.slerp(q, share), NECK_PIVOT));
+                }
                 let p = &mut out[v as usize];
-                *p = pivot + Quat::IDENTITY.slerp(q, share) * (*p - pivot);
+                *p = ring.1.transform_point3(*p);
             }
         }
     }
@@ -326,13 +332,19 @@ impl Shift {
         if r <= 0.0 {
             return;
         }
-        let angle = dy.atan2(dz) + share * self.angle;
-        let r = r + share * self.radius;
-        let (s, k) = angle.sin_cos();
-        p.y = c.y + r * s;
-        p.z = c.z + r * k;
+        // Turned by `share` of the angle, then moved along the radius.
+        let (s, k) = (share * self.angle).sin_cos();
+        let scale = (r + share * self.radius) / r;
+        p.y = c.y + scale * (dy * k + dz * s);
+        p.z = c.z + scale * (dz * k - dy * s);
         p.x += share * self.x;
     }
+}
+
+/// The turn `q` about the point `c`, as an affine map (a matrix is
+/// cheaper than a quaternion per vertex).
+fn about(q: Quat, c: Vec3) -> glam::Affine3A {
+    glam::Affine3A::from_rotation_translation(q, c) * glam::Affine3A::from_translation(-c)
 }
 
 /// How much of its margin's turn a lid vertex `d` cm from the margin
