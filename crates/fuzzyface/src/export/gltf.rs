@@ -77,11 +77,6 @@ pub fn weights(a: &Pose) -> Vec<f32> {
     v
 }
 
-/// The jaw joint's rotation for a jaw value.
-pub fn jaw_rotation(jaw: f32) -> Quat {
-    Quat::from_rotation_x(jaw.clamp(0.0, 1.0) * MAX_JAW_DEGREES.to_radians())
-}
-
 struct Bin {
     data: Vec<u8>,
     views: Vec<BufferView>,

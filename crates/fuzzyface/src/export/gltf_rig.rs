@@ -10,7 +10,7 @@
 //! each ring by its share, so the glb's neck differs from ours by at most
 //! [`NECK_TOLERANCE_CM`] at the rig's largest turns (tested).
 
-use face::{Face, Pose, Side};
+use face::{Face, Pose, Side, MAX_JAW_DEGREES};
 use glam::{Quat, Vec3};
 
 /// The joints, in skin order.
@@ -80,6 +80,11 @@ pub fn rotations(a: &Pose, jaw: bool) -> [Quat; 5] {
     let head = face::head_rotation(a.head.yaw, a.head.pitch, a.head.roll);
     let gaze = Quat::from_rotation_y(a.gaze.yaw.to_radians())
         * Quat::from_rotation_x(-a.gaze.pitch.to_radians());
-    let jaw = super::gltf::jaw_rotation(if jaw { a.jaw } else { 0.0 });
+    let jaw = jaw_rotation(if jaw { a.jaw } else { 0.0 });
     [Quat::IDENTITY, head, jaw, gaze, gaze]
+}
+
+/// The jaw joint's rotation for a jaw value.
+pub fn jaw_rotation(jaw: f32) -> Quat {
+    Quat::from_rotation_x(jaw.clamp(0.0, 1.0) * MAX_JAW_DEGREES.to_radians())
 }

@@ -73,22 +73,68 @@ pub fn head(s: &str) -> Result<Head, ParamError> {
     Ok(Head { yaw, pitch, roll })
 }
 
-/// `--still`: the living face's behaviour is on unless it is given.
+/// What the living face does of its own: everything unless `--still`,
+/// or with parts turned off (`--still-parts`) or the gaze held
+/// (`--look-at`).
 #[derive(Args, Clone, Default, Debug)]
 pub struct StillArg {
     /// No blinks, gaze shifts, head motion or breathing of the agent's own
     /// (the timeline's [[gaze]], [[head]] and [[blink]] events still play).
     /// The behaviour is seeded by --seed.
-    #[arg(long)]
+    #[arg(long, conflicts_with_all = ["still_parts", "look_at"])]
     pub still: bool,
+    /// Turn off these parts of the agent's own motion only:
+    /// blinks, gaze, head, breath (comma-separated).
+    #[arg(long, value_name = "PARTS", value_parser = parts)]
+    pub still_parts: Option<Parts>,
+    /// Hold the gaze on YAW,PITCH degrees (relative to the head) instead of
+    /// the model's glances; blinks, head and breath go on.
+    #[arg(long, value_name = "YAW,PITCH", value_parser = gaze, allow_hyphen_values = true)]
+    pub look_at: Option<Gaze>,
+}
+
+/// Parts of the behaviour, as `--still-parts` names them.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Parts {
+    pub blinks: bool,
+    pub gaze: bool,
+    pub head: bool,
+    pub breath: bool,
+}
+
+/// `--still-parts`: a comma-separated list of blinks, gaze, head, breath.
+pub fn parts(s: &str) -> Result<Parts, ParamError> {
+    let mut p = Parts::default();
+    for name in s.split(',').map(str::trim) {
+        match name {
+            "blinks" | "blink" => p.blinks = true,
+            "gaze" => p.gaze = true,
+            "head" => p.head = true,
+            "breath" => p.breath = true,
+            other => {
+                return Err(bad(format!(
+                    "unknown part `{}`; expected blinks, gaze, head or breath, comma-separated",
+                    cut(other)
+                )))
+            }
+        }
+    }
+    Ok(p)
 }
 
 impl StillArg {
     pub fn liveliness(&self) -> expression::Liveliness {
         if self.still {
-            expression::Liveliness::STILL
-        } else {
-            expression::Liveliness::default()
+            return expression::Liveliness::STILL;
+        }
+        let off = self.still_parts.unwrap_or_default();
+        expression::Liveliness {
+            blinks: !off.blinks,
+            gaze: !off.gaze,
+            head: !off.head,
+            breath: !off.breath,
+            fixed_gaze: self.look_at.map(|g| (f64::from(g.yaw), f64::from(g.pitch))),
+            ..expression::Liveliness::default()
         }
     }
 }

@@ -463,3 +463,44 @@ fn the_api_poses_a_still_as_the_cli_does() {
         assert!(text.contains(&format!("field `{field}`")), "{body}: {text}");
     }
 }
+
+/// `--still-parts` turns off single parts of the behaviour and `--look-at`
+/// holds the gaze; a bad part is a clear error.
+#[test]
+fn parts_of_the_behaviour_turn_off_alone() {
+    let dir = tempfile::tempdir().unwrap();
+    let all = frames(dir.path(), LISTENING, &[]);
+    let quiet = frames(dir.path(), LISTENING, &["--still-parts", "blinks,breath"]);
+    assert!(quiet
+        .iter()
+        .all(|l| l["blink"] == 0.0 && l["breath"] == 0.0));
+    assert!(
+        quiet
+            .iter()
+            .any(|l| l["gaze"]["yaw"].as_f64().unwrap().abs() > 2.0),
+        "the eyes still move"
+    );
+    assert!(all.iter().any(|l| l["blink"].as_f64().unwrap() > 0.5));
+    let held = frames(dir.path(), LISTENING, &["--look-at=-10,5"]);
+    assert!(held[10..]
+        .iter()
+        .all(|l| l["gaze"]["yaw"] == -10.0 && l["gaze"]["pitch"] == 5.0));
+    assert!(
+        held.iter().any(|l| l["blink"].as_f64().unwrap() > 0.5),
+        "blinks go on"
+    );
+    let o = run(&[
+        "animate",
+        "x.toml",
+        "--still-parts",
+        "eyebrows",
+        "-o",
+        "x.gif",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("unknown part `eyebrows`; expected blinks, gaze, head or breath"),
+        "{}",
+        stderr(&o)
+    );
+}
