@@ -222,6 +222,15 @@ impl Behaviour {
         self.script.state_at(t).unwrap_or(fallback)
     }
 
+    /// From `t` on, the conversation is in `state` (as a `[[state]]`
+    /// section says it; for live input such as `stream --jsonl`).
+    pub fn change_state(&mut self, t: f64, state: Conversation) {
+        self.script
+            .states
+            .push(script::StateChange { time: t, state });
+        self.script.states.sort_by(|a, b| a.time.total_cmp(&b.time));
+    }
+
     /// The motion at `t` (seconds; not before the previous call's).
     pub fn at(&mut self, t: f64, ctx: &Context) -> Motion {
         let dt = match self.last {

@@ -277,3 +277,14 @@ fn blink_times_do_not_depend_on_the_frame_rate() {
         assert!((x - y).abs() <= 0.05, "{x} vs {y}");
     }
 }
+
+#[test]
+fn a_live_state_change_holds_from_its_time() {
+    let mut b = Behaviour::new(Liveliness::default(), Script::default(), 1);
+    assert_eq!(b.state_at(1.0, Conversation::Idle), Conversation::Idle);
+    b.change_state(2.0, Conversation::Speaking);
+    b.change_state(1.0, Conversation::Listening);
+    assert_eq!(b.state_at(0.5, Conversation::Idle), Conversation::Idle);
+    assert_eq!(b.state_at(1.5, Conversation::Idle), Conversation::Listening);
+    assert_eq!(b.state_at(9.0, Conversation::Idle), Conversation::Speaking);
+}

@@ -3,7 +3,7 @@
 //! mark allowed before the first, blank lines skipped, and each line
 //! checked as the HTTP API checks a request body.
 
-use expression::Esv;
+use expression::{Conversation, Esv};
 
 pub use crate::io::lines::{read_line_capped, Line, MAX_LINE};
 
@@ -14,10 +14,51 @@ pub fn parse_line(line: &str, n: usize) -> Result<Esv, String> {
     crate::params::esv(&v).map_err(|e| e.to_string())
 }
 
+/// One line of `stream --jsonl`: an ESV object that may also say the
+/// conversation's state (`"state": "idle"`, `"listening"` or
+/// `"speaking"`), which the living face follows from that line on.
+pub fn parse_stream_line(line: &str, n: usize) -> Result<(Esv, Option<Conversation>), String> {
+    let mut v = crate::params::json_line(line.as_bytes(), n).map_err(|e| e.to_string())?;
+    let state = match v.as_object_mut().and_then(|m| m.remove("state")) {
+        None => None,
+        Some(serde_json::Value::String(s)) => {
+            Some(Conversation::parse(s.trim()).ok_or_else(|| {
+                format!(
+                    "field `state`: unknown state `{}`; expected idle, listening or speaking",
+                    crate::params::cut(&s)
+                )
+            })?)
+        }
+        Some(other) => {
+            return Err(format!(
+                "field `state`: expected \"idle\", \"listening\" or \"speaking\", found {}",
+                crate::params::cut(&other.to_string())
+            ))
+        }
+    };
+    Ok((crate::params::esv(&v).map_err(|e| e.to_string())?, state))
+}
+
+/// [`esv_line`] for `stream --jsonl`, whose lines may carry a `state`
+/// ([`parse_stream_line`]).
+pub fn stream_line(
+    read: Line,
+    line: &[u8],
+    n: usize,
+) -> Option<Result<(Esv, Option<Conversation>), String>> {
+    checked_text(read, line, n).map(|t| t.and_then(|text| parse_stream_line(text, n)))
+}
+
 /// Line `n` of an ESV stream as [`read_line_capped`] read it: the ESV, the
 /// error to report, or `None` for a blank line (a UTF-8 byte-order mark
 /// before the first line is allowed).
 pub fn esv_line(read: Line, line: &[u8], n: usize) -> Option<Result<Esv, String>> {
+    checked_text(read, line, n).map(|t| t.and_then(|text| parse_line(text, n)))
+}
+
+/// The text of line `n`, trimmed; an error for a line too long or not
+/// UTF-8; `None` for a blank line.
+fn checked_text(read: Line, line: &[u8], n: usize) -> Option<Result<&str, String>> {
     let bytes = if n == 1 {
         line.strip_prefix(b"\xef\xbb\xbf").unwrap_or(line)
     } else {
@@ -32,6 +73,6 @@ pub fn esv_line(read: Line, line: &[u8], n: usize) -> Option<Result<Esv, String>
             e.valid_up_to() + 1
         )),
         (Line::Whole, Ok(text)) if text.trim().is_empty() => return None,
-        (Line::Whole, Ok(text)) => parse_line(text.trim(), n),
+        (Line::Whole, Ok(text)) => Ok(text.trim()),
     })
 }

@@ -12,10 +12,10 @@ use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result};
 use clap::ValueEnum;
-use expression::{DisplayRules, Esv, System};
+use expression::{Conversation, DisplayRules, Esv, System};
 use rosc::{OscBundle, OscMessage, OscPacket, OscTime, OscType};
 
-use super::lines::{esv_line, read_line_capped, MAX_LINE};
+use super::lines::{read_line_capped, stream_line, MAX_LINE};
 use crate::scene::frames::FrameState;
 
 /// The OSC message layouts.
@@ -182,6 +182,11 @@ fn refusals(refused: usize, frames: usize, to: SocketAddr) -> ExitCode {
     }
 }
 
+/// What the stdin reader leaves for the sender: the newest ESV, whether the
+/// input ended, how many lines were taken, and the conversation's state
+/// the lines last gave.
+type Latest = (Esv, bool, usize, Option<Conversation>);
+
 /// Sends the `source`'s frames to `s.to` until its end; the exit status is
 /// a failure when stdin lines were bad (each is reported on stderr).
 pub fn run(s: &Stream, source: Source) -> Result<ExitCode> {
@@ -239,7 +244,7 @@ pub fn run(s: &Stream, source: Source) -> Result<ExitCode> {
         return Ok(refusals(refused.get(), states.len(), to));
     }
     // ESV lines: a reader thread keeps the newest; the sender ticks.
-    let latest: Arc<Mutex<(Esv, bool, usize)>> = Arc::new(Mutex::new((Esv::NEUTRAL, false, 0)));
+    let latest: Arc<Mutex<Latest>> = Arc::new(Mutex::new((Esv::NEUTRAL, false, 0, None)));
     let reader = {
         let latest = latest.clone();
         std::thread::spawn(move || -> Result<usize> {
@@ -250,16 +255,19 @@ pub fn run(s: &Stream, source: Source) -> Result<ExitCode> {
                 read_line_capped(&mut input, &mut line, MAX_LINE).context("reading stdin")?
             {
                 n += 1;
-                let Some(parsed) = esv_line(read, &line, n) else {
+                let Some(parsed) = stream_line(read, &line, n) else {
                     continue;
                 };
                 match parsed {
-                    Ok(esv) => {
+                    Ok((esv, state)) => {
                         let mut l = latest
                             .lock()
                             .expect("the reader holds no lock while panicking");
                         l.0 = esv;
                         l.2 += 1;
+                        if state.is_some() {
+                            l.3 = state;
+                        }
                     }
                     Err(e) => {
                         failed += 1;
@@ -275,14 +283,20 @@ pub fn run(s: &Stream, source: Source) -> Result<ExitCode> {
         .with_display(s.display)
         .with_liveliness(s.live, system.config().seed);
     let mut behaviour = performer.behaviour(&Default::default());
+    // The lines' `state` goes into the behaviour as a script of changes.
+    let mut stated: Option<Conversation> = None;
     let mut scratch = system.scratch();
     let (start, mut k, mut frames) = (Instant::now(), 0u32, 0usize);
     loop {
-        let (esv, done, seen) = *latest.lock().expect("no panic holds the lock");
+        let (esv, done, seen, state) = *latest.lock().expect("no panic holds the lock");
         // Send only once an ESV has arrived (and the last one once more at
         // the end, so a short input is still heard).
         if seen > 0 {
             let t = k as f64 / s.rate as f64;
+            if state.is_some() && state != stated {
+                stated = state;
+                behaviour.change_state(t, state.unwrap_or_default());
+            }
             let p = performer.perform_live(&esv, t, &mut behaviour, &mut scratch);
             send(&p.arkit(), &p.motion)?;
             frames += 1;

@@ -283,3 +283,25 @@ pub(crate) fn a_closed_port_is_reported_not_called_sent() {
     assert!(e.contains(&format!("{osc} refused the frames")), "{e}");
     assert!(e.contains("nothing listens there"), "{e}");
 }
+
+/// ESV lines may say the conversation's state, which the living face
+/// follows; a bad state is reported with its line and skipped.
+#[test]
+pub(crate) fn stream_lines_carry_the_conversations_state() {
+    let rx = Receiver::start();
+    let osc = format!("127.0.0.1:{}", rx.port);
+    let o = run_stdin(
+        &["stream", "--osc", &osc, "--jsonl", "--rate", "50"],
+        "{\"happiness\": 0.5, \"state\": \"speaking\"}\n{\"anger\": 0.2, \"state\": \"asleep\"}\n{\"happiness\": 0.4, \"state\": 3}\n{\"happiness\": 0.6, \"state\": \"listening\"}\n",
+    );
+    no_panic(&o);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(e.contains("stdin line 2: field `state`: unknown state `asleep`; expected idle, listening or speaking"), "{e}");
+    assert!(e.contains("stdin line 3: field `state`: expected \"idle\", \"listening\" or \"speaking\", found 3"), "{e}");
+    assert!(
+        !e.contains("stdin line 1") && !e.contains("stdin line 4"),
+        "{e}"
+    );
+    assert!(!rx.frames().is_empty());
+}
