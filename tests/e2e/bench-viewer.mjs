@@ -30,7 +30,7 @@ const context = await chromium.launchPersistentContext(profile, {
 try {
   for (const quality of ["auto", "full"]) {
     const page = await context.newPage();
-    await page.goto(`${url}?quality=${quality}`);
+    await page.goto(`${url}?quality=${quality}&still`);
     await page.waitForFunction(() => window.viewer && window.viewer.ready && window.viewer.frames > 0, null, { timeout: 60000 });
     const r = await page.evaluate(async (updates) => {
       const v = window.viewer, slider = document.querySelector("#slider-happiness");

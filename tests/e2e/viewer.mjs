@@ -58,7 +58,7 @@ try {
   const page = context.pages()[0] || (await context.newPage());
   const errors = [];
   page.on("pageerror", (e) => errors.push(String(e)));
-  await page.goto(url);
+  await page.goto(url + "?still");
   await page.waitForFunction(() => window.viewer && window.viewer.ready && window.viewer.frames > 0, null, { timeout: 30000 });
   const bar = () => page.$eval("#bar-zygomatic_major", (b) => parseFloat(b.dataset.value));
   if ((await bar()) !== 0) fail(`zygomatic major starts at ${await bar()}, expected 0`);
@@ -213,7 +213,7 @@ try {
   // /api/render of the same face (both sampling pixel centres once).
   const full = await context.newPage();
   full.on("pageerror", (e) => errors.push(String(e)));
-  await full.goto(url + "?quality=full");
+  await full.goto(url + "?quality=full&still");
   await full.waitForFunction(() => window.viewer && window.viewer.ready && window.viewer.frames > 0, null, { timeout: 30000 });
   const compare = (shown, rendered) => full.evaluate(async ([shown, rendered]) => {
     window.viewer.setEsv(shown);
@@ -237,6 +237,37 @@ try {
   const other = await compare({ surprise: 0.9 }, {});
   if (other.mean < 2 * same.mean || other.off < 4 * same.off) fail(`the pixel comparison cannot tell surprise from neutral: ${JSON.stringify(other)}`);
   console.log(`readPixels vs /api/render, surprise 0.9 at 384 px: mean ${same.mean.toFixed(3)} levels, ${(same.off * 100).toFixed(3)}% of pixels over 24 (against neutral: ${other.mean.toFixed(3)}, ${(other.off * 100).toFixed(2)}%)`);
+  // The living face on the GPU: a turned head, a look aside and a blink
+  // posed by the page's shader against /api/render of the same still.
+  const look = { gaze: { yaw: 20, pitch: 0 }, head: { yaw: 20, pitch: -8, roll: 5 } };
+  await full.evaluate((look) => { window.viewer.look = look; }, look);
+  const turned = await compare({ happiness: 0.6 }, { happiness: 0.6, ...look });
+  await full.evaluate(() => { window.viewer.look = { blink: 1 }; });
+  const shut = await compare({}, { blink: 1 });
+  await full.evaluate(() => { window.viewer.look = null; });
+  for (const [name, r] of [["head and gaze", turned], ["blink", shut]]) {
+    if (!(r.mean < 1.0 && r.off < 0.005)) fail(`the GPU's ${name} differ from /api/render: mean ${r.mean.toFixed(3)} levels, ${(r.off * 100).toFixed(2)}% of pixels over 24`);
+  }
+  console.log(`the living face on the GPU against /api/render: head and gaze mean ${turned.mean.toFixed(3)} levels, blink ${shut.mean.toFixed(3)}`);
+  // Alive (the default): frames keep coming with no input, and they move.
+  const alive = await context.newPage();
+  alive.on("pageerror", (e) => errors.push(String(e)));
+  await alive.goto(url);
+  await alive.waitForFunction(() => window.viewer && window.viewer.ready && window.viewer.frames > 0, null, { timeout: 30000 });
+  const moving = await alive.evaluate(async () => {
+    const f0 = window.viewer.frames, seen = new Set();
+    for (let i = 0; i < 40; i++) { await new Promise((r) => setTimeout(r, 100)); seen.add(JSON.stringify((window.viewer.motion || []).map((x) => x.toFixed(2)))); }
+    return { frames: window.viewer.frames - f0, motions: seen.size, state: window.viewer.header.state, last: window.viewer.motion };
+  });
+  if (moving.frames < 10 || moving.motions < 5 || moving.state !== "listening") fail(`the alive viewer: ${JSON.stringify(moving)}`);
+  await alive.selectOption("#live-state", "speaking");
+  await alive.waitForFunction(() => window.viewer.header.state === "speaking", null, { timeout: 10000 });
+  await alive.uncheck("#live-toggle");
+  await alive.waitForFunction(() => window.viewer.header.state === undefined && window.viewer.idle(), null, { timeout: 10000 });
+  const still = await alive.evaluate(async () => { const f = window.viewer.frames; await new Promise((r) => setTimeout(r, 600)); return window.viewer.frames - f; });
+  if (still !== 0) fail(`with the toggle off the viewer still sends frames (${still} in 0.6 s)`);
+  console.log(`alive: ${moving.frames} frames in 4 s with no input, ${moving.motions} distinct motions; the state selector and the toggle work`);
+  await alive.close();
   // The screenshot at full quality: a readable face with the explanation
   // of its smile open.
   await full.click('button[data-preset="fig5-happiness"]');

@@ -19,6 +19,17 @@
 //! 4. Normals are the area-weighted vertex normals of the posed mesh over
 //!    `triangles` (the light level of detail shares them).
 //!
+//! A frame of the living face (a WebSocket message with `live`) also
+//! carries 7 `f32` after the wrinkle weights: gaze yaw and pitch, blink,
+//! head yaw, pitch and roll (degrees) and breath. The viewer shows them
+//! as follows, after step 2: the lids close by `blink` times the
+//! `blink_left` and `blink_right` fields; each `eye_left`/`eye_right`
+//! vertex turns about its eye's centre by the gaze (yaw about `+y`, then
+//! pitch up); every vertex turns about `neck_pivot` by `head_shares[v]`
+//! of the head's rotation (its axis, that share of its angle). (The rig's
+//! own lids also follow vertical gaze, and its chest breathes; the viewer
+//! leaves those out.)
+//!
 //! Binary layout, little endian: a `u32` length `L`, a JSON header of `L`
 //! bytes, zero padding to a multiple of 4, then the sections the header's
 //! `sections` lists, in order, each `length` elements of `f32` or `u32`.
@@ -55,8 +66,23 @@ pub fn rig_bytes(face: &Face) -> Vec<u8> {
             sections.f32s(&format!("{k}.wrinkle_darkening"), wd.to_vec());
         }
     }
+    sections.f32s("head_shares", face.head_shares());
+    for side in Side::BOTH {
+        let (vs, _) = face.eye(side);
+        sections.u32s(&format!("eye_{}.vertices", side.id()), vs.iter().copied());
+        let f = face.blink_field(side);
+        sections.u32s(
+            &format!("blink_{}.vertices", side.id()),
+            f.vertices.iter().copied(),
+        );
+        sections.f32s(
+            &format!("blink_{}.displacements", side.id()),
+            vec3s(&f.displacements),
+        );
+    }
     let settings = crate::scene::draw::viewer_settings();
     let pivot = face.jaw_pivot();
+    let wide = |v: Vec3| [v.x, v.y, v.z].map(f64::from);
     let header = RigHeader {
         units: "cm",
         axes: "+x subject's left, +y up, +z toward the viewer",
@@ -66,6 +92,8 @@ pub fn rig_bytes(face: &Face) -> Vec<u8> {
         light_one_sided: mesh.light_one_sided,
         jaw_pivot: [pivot.x, pivot.y, pivot.z].map(f64::from),
         max_jaw_degrees: MAX_JAW_DEGREES.into(),
+        neck_pivot: wide(face.neck_pivot()),
+        eye_centres: [wide(face.eye(Side::Left).1), wide(face.eye(Side::Right).1)],
         max_darkening: MAX_DARKENING.into(),
         landmarks: super::landmarks(face),
         camera: &settings.camera,

@@ -10,7 +10,7 @@ use face::Pose;
 use glam::Vec3;
 use serde::Deserialize;
 
-use super::{parse_input, query, AppState, JSON_LIMIT};
+use super::{query, AppState, JSON_LIMIT};
 use crate::http::{too_large, ApiError};
 use crate::params::Input;
 
@@ -124,8 +124,15 @@ async fn ready_now(socket: &mut WebSocket) -> Option<Option<Result<Message, axum
 /// - [`Frames::Vertices`]: `vertices x 3` `f32` positions, as many `f32`
 ///   normals and as many `f32` sRGB colours (the rest colours shaded with
 ///   the pose's wrinkles);
-/// - [`Frames::Weights`]: 35 `f32` morph weights and 34 `f32` wrinkle
-///   weights (see [`super::rig`]).
+/// - [`Frames::Weights`]: 35 `f32` morph weights, 34 `f32` wrinkle
+///   weights and the living face's 7 `f32` (gaze yaw, pitch, blink, head
+///   yaw, pitch, roll, breath; all 0 without `live`; see [`super::rig`]).
+///
+/// A message may carry `"live": {"time": T, "state": S}`: the session's
+/// living face is stepped to `T` seconds in state `S`, the header gets
+/// its `state`, `gaze`, `blink`, `head` and `breath`, and the pose shows
+/// them. It may also pose a still as `/api/render`'s body does (`gaze`,
+/// `head`, `blink`), which wins over the living face's.
 async fn session(state: Arc<AppState>, mut socket: WebSocket, frames: Frames) {
     // Reused from frame to frame (moved into the worker and back).
     let mut buffers = Some(Buffers::default());
@@ -145,15 +152,16 @@ async fn session(state: Arc<AppState>, mut socket: WebSocket, frames: Frames) {
         let reply = if text.len() > JSON_LIMIT {
             Message::Text(too_large(JSON_LIMIT).json().into())
         } else {
-            match parse_input(text.as_bytes()) {
+            match live_input(text.as_bytes()) {
                 Err(e) => Message::Text(e.json().into()),
                 // Cheap: no vertices, answered here.
-                Ok(input) if frames == Frames::Arkit => {
+                Ok((input, ..)) if frames == Frames::Arkit => {
                     Message::Text(arkit_line(&state, &input).into())
                 }
-                Ok(input) => {
+                Ok((input, live, look)) => {
                     let worker = state.clone();
                     let mut b = buffers.take().unwrap_or_default();
+                    (b.live, b.look) = (live, look);
                     let job = move || (posed_frame(&worker, &input, frames, &mut b), b);
                     match state.heavy.run_waiting(job).await {
                         Ok((bytes, b)) => {
@@ -189,38 +197,148 @@ fn arkit_line(state: &AppState, input: &Input) -> String {
     }
 }
 
-/// A session's vertex buffers.
+/// A session's vertex buffers, and its living face.
 #[derive(Default)]
 struct Buffers {
     positions: Vec<Vec3>,
     normals: Vec<Vec3>,
     colors: Vec<Vec3>,
+    /// This message's `live` member, if it has one, and its still pose's
+    /// `gaze`, `head` and `blink` (which win over the living face's).
+    live: Option<Live>,
+    look: crate::params::live::LookArgs,
+    /// The session's behaviour, made by its first `live` message.
+    behaviour: Option<expression::Behaviour>,
+}
+
+/// A message's `live` member: `{"time": T, "state": S}`, the session's
+/// clock in seconds (not decreasing) and the conversation's state.
+#[derive(Debug, Clone, Copy)]
+struct Live {
+    time: f64,
+    state: expression::Conversation,
+}
+
+/// A message: an ESV or muscle object, with `live` taken out
+/// (`{"time": 1.5, "state": "listening"}`: step the session's living face
+/// to that time; state idle when left out).
+fn live_input(
+    text: &[u8],
+) -> Result<(Input, Option<Live>, crate::params::live::LookArgs), ApiError> {
+    let mut v = crate::params::json(text).map_err(ApiError::from)?;
+    let (mut live, mut look) = (None, Default::default());
+    if let Some(m) = v.as_object_mut() {
+        if let Some(l) = m.remove("live") {
+            live = Some(live_member(&l)?);
+        }
+        look = crate::params::live::take_look(m).map_err(ApiError::from)?;
+    }
+    Ok((
+        crate::params::input(&v).map_err(ApiError::from)?,
+        live,
+        look,
+    ))
+}
+
+fn live_member(v: &serde_json::Value) -> Result<Live, ApiError> {
+    let bad = |field: &str, m: String| ApiError::bad(format!("field `{field}`: {m}"), Some("live"));
+    let Some(m) = v.as_object() else {
+        return Err(bad(
+            "live",
+            "expected an object such as {\"time\": 1.5, \"state\": \"listening\"}".into(),
+        ));
+    };
+    if let Some(k) = m.keys().find(|k| *k != "time" && *k != "state") {
+        return Err(bad(
+            &format!("live.{}", crate::params::cut(k)),
+            "unknown member; expected time, state".into(),
+        ));
+    }
+    let time = match m.get("time").and_then(|t| t.as_f64()) {
+        Some(t) if t.is_finite() && (0.0..=1e7).contains(&t) => t,
+        _ => return Err(bad("live.time", "expected seconds in [0, 10000000]".into())),
+    };
+    let state = match m.get("state") {
+        None => expression::Conversation::Idle,
+        Some(s) => s
+            .as_str()
+            .and_then(|s| expression::Conversation::parse(s.trim()))
+            .ok_or_else(|| {
+                bad(
+                    "live.state",
+                    "expected \"idle\", \"listening\" or \"speaking\"".into(),
+                )
+            })?,
+    };
+    Ok(Live { time, state })
 }
 
 /// The binary frame for `input`.
 fn posed_frame(state: &AppState, input: &Input, frames: Frames, b: &mut Buffers) -> Vec<u8> {
     let vertices = (frames == Frames::Vertices).then_some(state.face.mesh().positions.len());
-    let (header, a) = match input {
+    // The living face: the session's behaviour stepped to the message's
+    // time, with the emotions as the face shows them.
+    let motion = |b: &mut Buffers, shown: Option<&expression::Esv>| {
+        let live = b.live?;
+        let behaviour = b.behaviour.get_or_insert_with(|| {
+            let seed = state.system.config().seed;
+            expression::Behaviour::new(expression::Liveliness::default(), Default::default(), seed)
+        });
+        let emotions = shown.map_or([0.0; 6], |e| {
+            expression::behaviour::emotion_weights(&state.system.parts(e), e)
+        });
+        let ctx = expression::behaviour::Context {
+            state: live.state,
+            emotions,
+        };
+        Some((behaviour.at(live.time, &ctx), live.state))
+    };
+    let (header, a, m) = match input {
         Input::Esv(felt) => {
             let (shown, x) = evaluate(state, felt);
+            let m = motion(b, Some(&shown));
             let line = Line {
                 vertices,
+                motion: m.as_ref().map(|(m, s)| (m, *s)),
                 ..expression_line(state, felt, &shown, &x, crate::wire::Outputs::Fmcv)
             };
-            (line.text(), Pose::from_fmcv(&x.fmcv))
+            (line.text(), Pose::from_fmcv(&x.fmcv), m)
         }
         Input::Muscles(settings) => {
             let (fmcv, sides) = (settings.fmcv(), settings.sides());
+            let m = motion(b, None);
             let line = Line {
                 vertices,
+                motion: m.as_ref().map(|(m, s)| (m, *s)),
                 ..Line::muscles(&fmcv, Some(&sides))
             };
-            (line.text(), settings.pose())
+            (line.text(), settings.pose(), m)
         }
+    };
+    let m = m.map_or(expression::Motion::REST, |(m, _)| m);
+    let a = b.look.apply(a.with_motion(&m));
+    let m = expression::Motion {
+        gaze_yaw: f64::from(a.gaze.yaw),
+        gaze_pitch: f64::from(a.gaze.pitch),
+        blink: f64::from(a.blink),
+        head_yaw: f64::from(a.head.yaw),
+        head_pitch: f64::from(a.head.pitch),
+        head_roll: f64::from(a.head.roll),
+        breath: f64::from(a.breath),
     };
     if frames == Frames::Weights {
         let (w, s) = super::rig::pose_weights(&a);
-        return frame(&header, &[], &[], &[], &[&w, &s]);
+        let motion = [
+            m.gaze_yaw,
+            m.gaze_pitch,
+            m.blink,
+            m.head_yaw,
+            m.head_pitch,
+            m.head_roll,
+            m.breath,
+        ]
+        .map(|x| x as f32);
+        return frame(&header, &[], &[], &[], &[&w, &s, &motion]);
     }
     state.face.deform_into(&a, &mut b.positions);
     state.face.normals_into(&a, &b.positions, &mut b.normals);

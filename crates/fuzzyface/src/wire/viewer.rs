@@ -77,6 +77,10 @@ pub struct RigHeader<'a> {
     pub light_one_sided: usize,
     pub jaw_pivot: [f64; 3],
     pub max_jaw_degrees: f64,
+    /// The living face: the point the head turns about, and the eyes'
+    /// centres (left, right).
+    pub neck_pivot: [f64; 3],
+    pub eye_centres: [[f64; 3]; 2],
     pub max_darkening: f64,
     pub landmarks: Entries<String, u32>,
     pub camera: &'a CameraJson,

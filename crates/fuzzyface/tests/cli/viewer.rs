@@ -112,7 +112,9 @@ pub(crate) fn websocket_weights_frames_and_the_rig() {
     let (h, w) = ws_frame(msg);
     assert_eq!(h["mode"], "blend");
     assert!(h.get("vertices").is_none(), "{h}");
-    assert_eq!(w.len(), 35 + 34);
+    // And the living face's 7, at rest without `live`.
+    assert_eq!(w.len(), 35 + 34 + 7);
+    assert!(w[69..].iter().all(|&x| x == 0.0), "{:?}", &w[69..]);
     let fmcv = h["fmcv"].as_object().unwrap();
     // Paired muscles: left and right alike, the FMCV's value (m2 carries no
     // brow gain), the jaw last.
@@ -125,6 +127,45 @@ pub(crate) fn websocket_weights_frames_and_the_rig() {
         .unwrap();
     let (_, w) = ws_frame(ws.read().unwrap());
     assert_eq!((w[0], w[1], w[35], w[36]), (0.7, 0.0, 0.7, 0.0));
+    // With `live`, the session's living face steps with the messages'
+    // times: the motion moves, the header says the state; a still pose's
+    // members win; a bad `live` is a located error.
+    let mut seen = std::collections::BTreeSet::new();
+    for k in 0..60 {
+        let t = k as f64 * 0.1;
+        ws.send(Message::text(format!(
+            r#"{{"happiness": 0.5, "live": {{"time": {t}, "state": "speaking"}}}}"#
+        )))
+        .unwrap();
+        let (h, w) = ws_frame(ws.read().unwrap());
+        assert_eq!(h["state"], "speaking");
+        assert_eq!(h["head"]["yaw"].as_f64().unwrap() as f32, w[72]);
+        seen.insert(
+            w[69..]
+                .iter()
+                .map(|x| format!("{x:.2}"))
+                .collect::<Vec<_>>()
+                .join(","),
+        );
+    }
+    assert!(seen.len() > 30, "{} distinct motions in 6 s", seen.len());
+    ws.send(Message::text(
+        r#"{"live": {"time": 7}, "head": {"yaw": 25}, "blink": 1}"#,
+    ))
+    .unwrap();
+    let (_, w) = ws_frame(ws.read().unwrap());
+    assert_eq!((w[71], w[72]), (1.0, 25.0));
+    for (text, field) in [
+        (r#"{"live": {"time": -1}}"#, "live.time"),
+        (r#"{"live": {"time": 1, "state": "dozing"}}"#, "live.state"),
+        (r#"{"live": {"time": 1, "mood": 2}}"#, "live.mood"),
+        (r#"{"live": 3}"#, "live"),
+    ] {
+        ws.send(Message::text(text)).unwrap();
+        let msg = ws.read().unwrap();
+        let e = msg.to_text().unwrap_or_default();
+        assert!(e.contains(&format!("field `{field}`")), "{text}: {e}");
+    }
     let bad = tungstenite::connect(s.url.replace("http://", "ws://") + "/ws?frames=pixels");
     let Err(tungstenite::Error::Http(r)) = bad else {
         panic!("expected a 400")

@@ -1,6 +1,6 @@
 // The controls: sliders, the WebSocket (ESV in, mode + FMCV + the pose's
 // weights out), the muscle bars, the presets and the downloads.
-import { $, EMOTIONS, viewer, esv, S, hooks, showError, TARGETS } from "./state.js";
+import { $, EMOTIONS, viewer, esv, S, hooks, showError, TARGETS, live, MOTION } from "./state.js";
 import { api, postJson, token } from "./api.js";
 import { pose, draw, cam } from "./rig.js";
 
@@ -54,13 +54,25 @@ export function connect() {
     if (pending) { pending = false; send(); }
   };
 }
-export function send() {
+export function send(refresh = true) {
   if (!ws || ws.readyState !== 1) return;
   if (busy) { pending = true; return; }
   busy = true;
-  ws.send(JSON.stringify(S.direct ? { fmcv: S.direct } : esv));
-  hooks.refreshExplain();
+  const msg = S.direct ? { fmcv: S.direct } : { ...esv };
+  if (live.on) msg.live = { time: (performance.now() - live.t0) / 1000, state: live.state };
+  // For tests: a still pose's gaze, head and blink, as /api/render takes them.
+  if (viewer.look) Object.assign(msg, viewer.look);
+  ws.send(JSON.stringify(msg));
+  if (refresh) hooks.refreshExplain();
 }
+// The living face moves by itself: while it is on, the page asks for a
+// frame 25 times a second (the newest wins: one in flight at a time).
+setInterval(() => { if (live.on && !busy) send(false); }, 40);
+// ?still: the face does nothing of its own until the box is ticked.
+if (new URLSearchParams(location.search).has("still")) { live.on = false; $("live-toggle").checked = false; }
+$("live-toggle").addEventListener("change", (e) => { live.on = e.target.checked; send(); });
+$("live-state").addEventListener("change", (e) => { live.state = e.target.value; send(); });
+viewer.live = live;
 function receive(buf) {
   const started = performance.now();
   const dv = new DataView(buf);
@@ -69,10 +81,12 @@ function receive(buf) {
   const start = Math.ceil((4 + len) / 4) * 4;
   const weights = new Float32Array(buf, start, TARGETS + 1);
   const wrinkles = new Float32Array(buf, start + (TARGETS + 1) * 4, TARGETS);
+  const motion = new Float32Array(buf, start + (2 * TARGETS + 1) * 4, MOTION);
   viewer.header = header;
+  viewer.motion = Array.from(motion);
   showError("");
   showExpression(header.mode, header.emotions, header.fmcv);
-  pose(weights, wrinkles);
+  pose(weights, wrinkles, false, motion);
   draw();
   viewer.frames++;
   // The page's own work for this update: the frame's arrival to its draw

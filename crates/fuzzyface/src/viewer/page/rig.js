@@ -72,6 +72,8 @@ function setupGL() {
     for (const v of S[name + ".wrinkle_vertices"]) moves[v] = Math.max(moves[v], 1);
   }
   for (const v of S.jaw_vertices) moves[v] = 2;
+  for (const v of S["blink_left.vertices"]) moves[v] = 2;
+  for (const v of S["blink_right.vertices"]) moves[v] = 2;
   const tris0 = S.triangles;
   for (let t = 0; t < tris0.length; t += 3) {
     if (moves[tris0[t]] === 2 || moves[tris0[t + 1]] === 2 || moves[tris0[t + 2]] === 2) {
@@ -96,7 +98,15 @@ function setupGL() {
   const jaw = new Float32Array(n);
   S.jaw_vertices.forEach((v, i) => { jaw[inv[v]] = S.jaw_weights[i]; });
   attribute(G.morph, "jawWeight", jaw, 1);
-  const layer = TEX_W * Math.ceil(G.moved / TEX_W), dense = new Float32Array(layer * 4 * TARGETS);
+  // The living face: each vertex's share of the head's turn, and its eye
+  // (1 left, 2 right, 0 none).
+  attribute(G.morph, "share", per(S.head_shares, 1), 1);
+  const eye = new Float32Array(n);
+  S["eye_left.vertices"].forEach((v) => { eye[inv[v]] = 1; });
+  S["eye_right.vertices"].forEach((v) => { eye[inv[v]] = 2; });
+  attribute(G.morph, "eyeId", eye, 1);
+  const LAYERS = TARGETS + 2;
+  const layer = TEX_W * Math.ceil(G.moved / TEX_W), dense = new Float32Array(layer * 4 * LAYERS);
   h.targets.forEach((name, k) => {
     const base = k * layer * 4;
     const vs = S[name + ".vertices"], ds = S[name + ".displacements"];
@@ -104,8 +114,13 @@ function setupGL() {
     const wv = S[name + ".wrinkle_vertices"], wd = S[name + ".wrinkle_darkening"];
     for (let i = 0; i < wv.length; i++) dense[base + 4 * inv[wv[i]] + 3] = wd[i];
   });
+  ["blink_left", "blink_right"].forEach((name, k) => {
+    const base = (TARGETS + k) * layer * 4;
+    const vs = S[name + ".vertices"], ds = S[name + ".displacements"];
+    for (let i = 0; i < vs.length; i++) dense.set(ds.subarray(3 * i, 3 * i + 3), base + 4 * inv[vs[i]]);
+  });
   G.fields = texture(gl.TEXTURE_2D_ARRAY);
-  gl.texImage3D(gl.TEXTURE_2D_ARRAY, 0, gl.RGBA32F, TEX_W, layer / TEX_W, TARGETS, 0, gl.RGBA, gl.FLOAT, dense);
+  gl.texImage3D(gl.TEXTURE_2D_ARRAY, 0, gl.RGBA32F, TEX_W, layer / TEX_W, LAYERS, 0, gl.RGBA, gl.FLOAT, dense);
   // Posed positions and darkening: every vertex at rest to begin with.
   const posed = new Float32Array(TEX_W * rows * 4);
   for (let i = 0; i < n; i++) posed.set(rest.subarray(3 * i, 3 * i + 3), 4 * i);
@@ -156,9 +171,33 @@ function setupGL() {
   // Every normal once (the rest pose); later poses renew the first ranges.
   pose(new Float32Array(TARGETS + 1), new Float32Array(TARGETS), true);
 }
+/** The living face's uniforms for `m` (gaze yaw, pitch, blink, head yaw,
+ * pitch, roll, breath; degrees); whether it moves more than the lids. */
+function motionUniforms(m) {
+  const rad = Math.PI / 180, [gy, gp, blink, hy, hp, hr] = m ? Array.from(m) : [0, 0, 0, 0, 0, 0];
+  gl.uniform1f(G.u(G.morph, "blink"), Math.max(0, Math.min(1, blink)));
+  // Gaze: yaw about +y, then pitch up (about -x); column-major.
+  const cy = Math.cos(gy * rad), sy = Math.sin(gy * rad), cp = Math.cos(-gp * rad), sp = Math.sin(-gp * rad);
+  gl.uniformMatrix3fv(G.u(G.morph, "gaze"), false, [cy, 0, -sy, sy * sp, cp, cy * sp, sy * cp, -sp, cy * cp]);
+  gl.uniform3fv(G.u(G.morph, "eyeL"), rig.header.eye_centres[0]);
+  gl.uniform3fv(G.u(G.morph, "eyeR"), rig.header.eye_centres[1]);
+  // Head: yaw, then pitch up, then roll (quaternions), as axis and angle.
+  const mul = (a, b) => [a[3] * b[0] + a[0] * b[3] + a[1] * b[2] - a[2] * b[1], a[3] * b[1] - a[0] * b[2] + a[1] * b[3] + a[2] * b[0],
+    a[3] * b[2] + a[0] * b[1] - a[1] * b[0] + a[2] * b[3], a[3] * b[3] - a[0] * b[0] - a[1] * b[1] - a[2] * b[2]];
+  const half = (d) => [Math.sin(d * rad / 2), Math.cos(d * rad / 2)];
+  const [y0, y1] = half(hy), [p0, p1] = half(-hp), [r0, r1] = half(-hr);
+  const q = mul(mul([0, y0, 0, y1], [p0, 0, 0, p1]), [0, 0, r0, r1]);
+  const angle = 2 * Math.acos(Math.min(1, Math.abs(q[3]))), sgn = q[3] < 0 ? -1 : 1, sh = Math.sin(angle / 2);
+  const axis = sh > 1e-9 ? [sgn * q[0] / sh, sgn * q[1] / sh, sgn * q[2] / sh] : [1, 0, 0];
+  gl.uniform3fv(G.u(G.morph, "headAxis"), axis);
+  gl.uniform1f(G.u(G.morph, "headAngle"), sh > 1e-9 ? angle : 0);
+  gl.uniform3fv(G.u(G.morph, "neckPivot"), rig.header.neck_pivot);
+  return gy !== 0 || gp !== 0 || (sh > 1e-9);
+}
 /** Poses the face on the GPU: morph weights `w` (35) and wrinkle weights
- * `s` (34); `everything` renews every normal, not only those a pose moves. */
-export function pose(w, s, everything = false) {
+ * `s` (34), and the living face's motion `m` (7, or none); `everything`
+ * renews every normal, not only those a pose moves. */
+export function pose(w, s, everything = false, m = null) {
   const ids = [], ws = [], ss = [];
   for (let k = 0; k < TARGETS; k++) if (w[k] !== 0 || s[k] !== 0) { ids.push(k); ws.push(w[k]); ss.push(s[k]); }
   viewer.weights = Array.from(w);
@@ -169,6 +208,12 @@ export function pose(w, s, everything = false) {
   }
   gl.uniform1f(G.u(G.morph, "jawAngle"), Math.fround(w[TARGETS] * G.jawRadians));
   gl.uniform3fv(G.u(G.morph, "pivot"), rig.header.jaw_pivot);
+  gl.uniform1i(G.u(G.morph, "moved"), G.moved);
+  // A turned head or eyes move vertices beyond the fields': every vertex
+  // is posed and every normal renewed (and once more when they stop).
+  const turning = motionUniforms(m);
+  const all = everything || turning || G.turned;
+  G.turned = turning;
   gl.activeTexture(gl.TEXTURE0); gl.bindTexture(gl.TEXTURE_2D_ARRAY, G.fields);
   gl.uniform1i(G.u(G.morph, "fields"), 0);
   const feedback = (vao, out, count) => {
@@ -183,17 +228,17 @@ export function pose(w, s, everything = false) {
     gl.bindBufferBase(gl.TRANSFORM_FEEDBACK_BUFFER, 0, null);
     gl.bindTransformFeedback(gl.TRANSFORM_FEEDBACK, null);
   };
-  feedback(G.morphVao, G.posed, G.moved);
+  feedback(G.morphVao, G.posed, all ? G.n : G.moved);
   // The posed positions as a texture, copied on the GPU.
   gl.bindBuffer(gl.PIXEL_UNPACK_BUFFER, G.posed);
   gl.bindTexture(gl.TEXTURE_2D, G.positions);
-  gl.texSubImage2D(gl.TEXTURE_2D, 0, 0, 0, TEX_W, everything ? G.rows : Math.ceil(G.moved / TEX_W), gl.RGBA, gl.FLOAT, 0);
+  gl.texSubImage2D(gl.TEXTURE_2D, 0, 0, 0, TEX_W, all ? G.rows : Math.ceil(G.moved / TEX_W), gl.RGBA, gl.FLOAT, 0);
   gl.bindBuffer(gl.PIXEL_UNPACK_BUFFER, null);
   gl.useProgram(G.normal);
   gl.activeTexture(gl.TEXTURE1); gl.bindTexture(gl.TEXTURE_2D, G.positions);
   gl.activeTexture(gl.TEXTURE2); gl.bindTexture(gl.TEXTURE_2D, G.ring);
   gl.uniform1i(G.u(G.normal, "positions"), 1); gl.uniform1i(G.u(G.normal, "ring"), 2);
-  feedback(G.normalVao, G.normals, everything ? G.n : G.renormed);
+  feedback(G.normalVao, G.normals, all ? G.n : G.renormed);
 }
 function sub(a, b) { return [a[0] - b[0], a[1] - b[1], a[2] - b[2]]; }
 function cross(a, b) { return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]; }

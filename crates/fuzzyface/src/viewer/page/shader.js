@@ -6,23 +6,36 @@ export const TEX_W = 256, RING_W = 1024;
 
 export const MORPH_VS = `#version 300 es
 precision highp float; precision highp int; precision highp sampler2DArray;
-in vec3 rest; in float jawWeight;
+in vec3 rest; in float jawWeight; in float share; in float eyeId;
 uniform sampler2DArray fields;
 uniform int count; uniform int ids[${TARGETS}]; uniform float w[${TARGETS}]; uniform float s[${TARGETS}];
-uniform float jawAngle; uniform vec3 pivot;
+uniform float jawAngle; uniform vec3 pivot; uniform int moved;
+uniform float blink; uniform mat3 gaze; uniform vec3 eyeL, eyeR;
+uniform vec3 headAxis; uniform float headAngle; uniform vec3 neckPivot;
 out vec4 posed;
+// v turned by angle a about the unit axis k (Rodrigues).
+vec3 turn(vec3 v, vec3 k, float a) { float c = cos(a), sn = sin(a); return v * c + cross(k, v) * sn + k * dot(k, v) * (1.0 - c); }
 void main() {
   ivec2 at = ivec2(gl_VertexID % ${TEX_W}, gl_VertexID / ${TEX_W});
   vec3 p = rest; float dark = 0.0;
-  for (int i = 0; i < count; i++) {
-    vec4 d = texelFetch(fields, ivec3(at, ids[i]), 0);
-    p += d.xyz * w[i]; dark += d.w * s[i];
+  // The fields cover the vertices a field moves (numbered first) only.
+  if (gl_VertexID < moved) {
+    for (int i = 0; i < count; i++) {
+      vec4 d = texelFetch(fields, ivec3(at, ids[i]), 0);
+      p += d.xyz * w[i]; dark += d.w * s[i];
+    }
   }
   if (jawAngle > 0.0 && jawWeight > 0.0) {
     float a = jawAngle * jawWeight, sn = sin(a), c = cos(a);
     vec3 q = p - pivot;
     p = pivot + vec3(q.x, q.y * c - q.z * sn, q.y * sn + q.z * c);
   }
+  // The living face: the blink's lids, the eyes' gaze, the head's turn.
+  if (blink > 0.0 && gl_VertexID < moved) {
+    p += (texelFetch(fields, ivec3(at, ${TARGETS}), 0).xyz + texelFetch(fields, ivec3(at, ${TARGETS + 1}), 0).xyz) * blink;
+  }
+  if (eyeId > 0.5) { vec3 c = eyeId < 1.5 ? eyeL : eyeR; p = c + gaze * (p - c); }
+  if (headAngle != 0.0 && share > 0.0) p = neckPivot + turn(p - neckPivot, headAxis, headAngle * share);
   posed = vec4(p, dark);
 }`;
 export const NORMAL_VS = `#version 300 es

@@ -8,6 +8,10 @@ export const viewer = window.viewer = { ready: false, frames: 0, header: null, b
 export const esv = Object.fromEntries(EMOTIONS.map((e) => [e, 0]));
 /** Morph targets of the rig: the 17 muscles on both sides. */
 export const TARGETS = 34;
+/** The living face: on, the conversation's state, the clock's start. */
+export const live = { on: true, state: "listening", t0: performance.now() };
+/** Floats of the living face after a frame's wrinkle weights. */
+export const MOTION = 7;
 /** `muscles`: /api/muscles; `direct`: muscles set directly, or null. */
 export const S = { muscles: [], direct: null };
 /** Set by the modules that own them. */
