@@ -266,7 +266,18 @@ try {
   await alive.waitForFunction(() => window.viewer.header.state === undefined && window.viewer.idle(), null, { timeout: 10000 });
   const still = await alive.evaluate(async () => { const f = window.viewer.frames; await new Promise((r) => setTimeout(r, 600)); return window.viewer.frames - f; });
   if (still !== 0) fail(`with the toggle off the viewer still sends frames (${still} in 0.6 s)`);
-  console.log(`alive: ${moving.frames} frames in 4 s with no input, ${moving.motions} distinct motions; the state selector and the toggle work`);
+  // A timeline, alive: its frames carry the living face, and the page
+  // stops asking for live frames while it shows the timeline.
+  await alive.check("#live-toggle");
+  await alive.click("#timeline-example");
+  await alive.waitForFunction(() => window.viewer.timeline && window.viewer.timelineShown, null, { timeout: 10000 });
+  const paused = await alive.evaluate(async () => {
+    const f = window.viewer.frames; await new Promise((r) => setTimeout(r, 600));
+    const heads = window.viewer.timeline.frames.map((x) => x.motion[3]);
+    return { frames: window.viewer.frames - f, moving: heads.some((h) => h !== 0), length: window.viewer.timeline.frames[0].motion.length };
+  });
+  if (paused.frames !== 0 || !paused.moving || paused.length !== 7) fail(`alive with a timeline: ${JSON.stringify(paused)}`);
+  console.log(`alive: ${moving.frames} frames in 4 s with no input, ${moving.motions} distinct motions; the state selector and the toggle work; a timeline's frames carry the motion and pause the live frames`);
   await alive.close();
   // The screenshot at full quality: a readable face with the explanation
   // of its smile open.

@@ -333,10 +333,12 @@ pub(super) async fn api_muscles(State(state): State<Arc<AppState>>) -> Response 
 #[serde(deny_unknown_fields)]
 pub(super) struct TimelineQuery {
     fps: Option<String>,
+    still: Option<String>,
 }
 
 /// Samples an uploaded timeline: `{"duration","fps","frames":[...]}` (see
-/// [`SampledFrame`]). The body is the timeline's TOML, or JSON
+/// [`SampledFrame`]), with the living face's behaviour unless
+/// `?still=true`. The body is the timeline's TOML, or JSON
 /// `{"timeline": TOML, "visemes": TRACK}` or `{"timeline": TOML, "say":
 /// TEXT, "say_at": SECONDS}` to speak it.
 pub(super) async fn api_timeline(
@@ -348,6 +350,19 @@ pub(super) async fn api_timeline(
     let q = query(q)?;
     let b = body(b, TIMELINE_LIMIT)?;
     let fps = query_param(q.fps.as_deref(), "fps", params::fps)?.unwrap_or(25);
+    let live = match q.still.as_deref() {
+        None | Some("false") => expression::Liveliness::default(),
+        Some("true") => expression::Liveliness::STILL,
+        Some(other) => {
+            return Err(ApiError::bad(
+                format!(
+                    "query `still`: expected true or false, found `{}`",
+                    params::cut(other)
+                ),
+                Some("still"),
+            ))
+        }
+    };
     let json = headers
         .get(header::CONTENT_TYPE)
         .and_then(|v| v.to_str().ok())
@@ -355,7 +370,7 @@ pub(super) async fn api_timeline(
     let worker = state.clone();
     let json = state
         .heavy
-        .run(move || sample_timeline(&worker, &b, json, fps))
+        .run(move || sample_timeline(&worker, &b, json, fps, live))
         .await??;
     Ok(json_response(json))
 }
@@ -411,7 +426,13 @@ fn timeline_request(b: &[u8], json: bool) -> Result<(String, Option<VisemeTrack>
 }
 
 /// The JSON of `/api/timeline` for the request body `b` at `fps`.
-fn sample_timeline(state: &AppState, b: &[u8], json: bool, fps: u32) -> Result<String, ApiError> {
+fn sample_timeline(
+    state: &AppState,
+    b: &[u8],
+    json: bool,
+    fps: u32,
+    live: expression::Liveliness,
+) -> Result<String, ApiError> {
     let (text, visemes) = timeline_request(b, json)?;
     let t = Timeline::parse(&text, "timeline.toml").map_err(|e| {
         ApiError::new(
@@ -437,8 +458,8 @@ fn sample_timeline(state: &AppState, b: &[u8], json: bool, fps: u32) -> Result<S
         timeline: &t,
         display: state.display.as_deref(),
         visemes: visemes.as_ref(),
-        live: expression::Liveliness::STILL,
-        seed: expression::DEFAULT_SEED,
+        live,
+        seed: state.system.config().seed,
     }
     .states(fps);
     let sampled = Sampled {
@@ -448,6 +469,7 @@ fn sample_timeline(state: &AppState, b: &[u8], json: bool, fps: u32) -> Result<S
             .iter()
             .map(|s| {
                 let (w, k) = super::rig::pose_weights(&Pose::from_fmcv(&s.fmcv));
+                let m = &s.motion;
                 SampledFrame {
                     time: s.time,
                     esv: EsvJson(s.felt),
@@ -463,6 +485,17 @@ fn sample_timeline(state: &AppState, b: &[u8], json: bool, fps: u32) -> Result<S
                     fmcv: crate::wire::FmcvJson(s.fmcv),
                     weights: w.to_vec(),
                     wrinkles: k.to_vec(),
+                    state: s.state.id(),
+                    motion: [
+                        m.gaze_yaw,
+                        m.gaze_pitch,
+                        m.blink,
+                        m.head_yaw,
+                        m.head_pitch,
+                        m.head_roll,
+                        m.breath,
+                    ]
+                    .map(|x| x as f32),
                 }
             })
             .collect(),

@@ -263,7 +263,43 @@ pub(crate) fn api_timeline_speaks_like_animate() {
     for (l, f) in lines.iter().zip(frames) {
         assert_eq!(l["fmcv"], f["fmcv"]);
         assert_eq!(l["speech"], f["speech"]);
+        // The living face as `animate` has it (the same seed and frames).
+        assert_eq!(l["state"], f["state"]);
+        let m = f["motion"].as_array().unwrap();
+        assert_eq!(m.len(), 7);
+        assert_eq!(
+            m[2].as_f64().unwrap() as f32,
+            l["blink"].as_f64().unwrap() as f32
+        );
+        assert_eq!(
+            m[3].as_f64().unwrap() as f32,
+            l["head"]["yaw"].as_f64().unwrap() as f32
+        );
     }
+    assert!(
+        frames.iter().any(|f| f["motion"][3] != 0.0),
+        "the head moves"
+    );
+    // ?still=true: only the timeline's own events move.
+    let (status, _, b) = s.request(
+        ureq::post(&format!("{}/api/timeline?fps=10&still=true", s.url))
+            .set("Content-Type", "application/toml"),
+        &timeline,
+    );
+    assert_eq!(status, 200);
+    let still = json_of(&b);
+    assert!(still["frames"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .all(|f| f["motion"].as_array().unwrap().iter().all(|x| x == 0.0)));
+    let (status, _, b) = s.request(
+        ureq::post(&format!("{}/api/timeline?fps=10&still=maybe", s.url))
+            .set("Content-Type", "application/toml"),
+        &timeline,
+    );
+    assert_eq!(status, 400);
+    assert_names(&json_of(&b), "still", "expected true or false");
     let (status, v) = spoken(serde_json::json!({"timeline": timeline, "say": "..."}));
     assert_eq!(status, 400);
     assert_names(&v, "say", "no letters to say");

@@ -63,11 +63,12 @@ export function send(refresh = true) {
   // For tests: a still pose's gaze, head and blink, as /api/render takes them.
   if (viewer.look) Object.assign(msg, viewer.look);
   ws.send(JSON.stringify(msg));
-  if (refresh) hooks.refreshExplain();
+  // A control's change takes the face back from a shown timeline.
+  if (refresh) { viewer.timelineShown = false; hooks.refreshExplain(); }
 }
 // The living face moves by itself: while it is on, the page asks for a
 // frame 25 times a second (the newest wins: one in flight at a time).
-setInterval(() => { if (live.on && !busy) send(false); }, 40);
+setInterval(() => { if (live.on && !busy && !viewer.timelineShown) send(false); }, 40);
 // ?still: the face does nothing of its own until the box is ticked.
 if (new URLSearchParams(location.search).has("still")) { live.on = false; $("live-toggle").checked = false; }
 $("live-toggle").addEventListener("change", (e) => { live.on = e.target.checked; send(); });

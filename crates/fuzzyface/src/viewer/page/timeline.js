@@ -2,7 +2,7 @@
 // each frame's morph weights; playback then poses the face in the page at
 // the display rate, blending the two frames around the moment, without
 // asking the server again.
-import { $, EMOTIONS, viewer, esv, hooks, showError, TARGETS } from "./state.js";
+import { $, EMOTIONS, viewer, esv, hooks, showError, TARGETS, MOTION, live } from "./state.js";
 import { api } from "./api.js";
 import { pose, draw } from "./rig.js";
 import { setEmotion, showExpression } from "./controls.js";
@@ -15,18 +15,18 @@ async function loadTimeline(text) {
     : visemesText ? { timeline: text, visemes: visemesText } : null;
   const body = spoken ? JSON.stringify(spoken) : text;
   const ctype = spoken ? "application/json" : "application/toml";
-  const r = await api("/api/timeline?fps=25", { method: "POST", body, headers: { "Content-Type": ctype } });
+  const r = await api(`/api/timeline?fps=25&still=${!live.on}`, { method: "POST", body, headers: { "Content-Type": ctype } });
   const parsed = await r.json();
   if (!r.ok) { showError(parsed.error); return; }
   showError("");
   timelineText = text;
   timeline = parsed; viewer.timeline = parsed;
-  for (const f of parsed.frames) { f.w = Float32Array.from(f.weights); f.s = Float32Array.from(f.wrinkles); }
+  for (const f of parsed.frames) { f.w = Float32Array.from(f.weights); f.s = Float32Array.from(f.wrinkles); f.m = Float32Array.from(f.motion); }
   $("scrubber").max = parsed.frames.length - 1; $("scrubber").value = 0;
   $("scrubber").disabled = false; $("play").disabled = false; showAt(0);
 }
 let timelineText = null, visemesText = null, shownFrame = -1;
-const blendW = new Float32Array(TARGETS + 1), blendS = new Float32Array(TARGETS);
+const blendW = new Float32Array(TARGETS + 1), blendS = new Float32Array(TARGETS), blendM = new Float32Array(MOTION);
 /** Shows the timeline at `t` seconds: the face blended between frames, the
  * controls at the nearer frame. */
 function showAt(t) {
@@ -34,6 +34,9 @@ function showAt(t) {
   const k = Math.floor(x), a = x - k, f0 = frames[k], f1 = frames[Math.min(k + 1, frames.length - 1)];
   for (let i = 0; i <= TARGETS; i++) blendW[i] = f0.w[i] + (f1.w[i] - f0.w[i]) * a;
   for (let i = 0; i < TARGETS; i++) blendS[i] = f0.s[i] + (f1.s[i] - f0.s[i]) * a;
+  for (let i = 0; i < MOTION; i++) blendM[i] = f0.m[i] + (f1.m[i] - f0.m[i]) * a;
+  // The timeline owns the face until a control is touched.
+  viewer.timelineShown = true;
   const near = a < 0.5 ? k : Math.min(k + 1, frames.length - 1);
   if (near !== shownFrame) {
     shownFrame = near;
@@ -45,7 +48,7 @@ function showAt(t) {
     viewer.header = { mode: f.mode, emotions: f.emotions, fmcv: f.fmcv, speech: f.speech };
     hooks.refreshExplain();
   }
-  pose(blendW, blendS); draw(); viewer.frames++;
+  pose(blendW, blendS, false, blendM); draw(); viewer.frames++;
 }
 const stop = hooks.stop = () => { playing = false; $("play").textContent = "Play"; }
 function tick(now) {
