@@ -30,4 +30,18 @@ impl Motion {
         head_roll: 0.0,
         breath: 0.0,
     };
+
+    /// The values in this order: gaze yaw, gaze pitch, blink, head yaw,
+    /// head pitch, head roll, breath (the order of the viewer's frames).
+    pub fn values(&self) -> [f64; 7] {
+        [
+            self.gaze_yaw,
+            self.gaze_pitch,
+            self.blink,
+            self.head_yaw,
+            self.head_pitch,
+            self.head_roll,
+            self.breath,
+        ]
+    }
 }

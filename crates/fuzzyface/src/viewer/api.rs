@@ -486,16 +486,7 @@ fn sample_timeline(
                     weights: w.to_vec(),
                     wrinkles: k.to_vec(),
                     state: s.state.id(),
-                    motion: [
-                        m.gaze_yaw,
-                        m.gaze_pitch,
-                        m.blink,
-                        m.head_yaw,
-                        m.head_pitch,
-                        m.head_roll,
-                        m.breath,
-                    ]
-                    .map(|x| x as f32),
+                    motion: m.values().map(|x| x as f32),
                 }
             })
             .collect(),

@@ -328,16 +328,7 @@ fn posed_frame(state: &AppState, input: &Input, frames: Frames, b: &mut Buffers)
     };
     if frames == Frames::Weights {
         let (w, s) = super::rig::pose_weights(&a);
-        let motion = [
-            m.gaze_yaw,
-            m.gaze_pitch,
-            m.blink,
-            m.head_yaw,
-            m.head_pitch,
-            m.head_roll,
-            m.breath,
-        ]
-        .map(|x| x as f32);
+        let motion = m.values().map(|x| x as f32);
         return frame(&header, &[], &[], &[], &[&w, &s, &motion]);
     }
     state.face.deform_into(&a, &mut b.positions);
