@@ -19,24 +19,78 @@ pub fn parse_line(line: &str, n: usize) -> Result<Esv, String> {
 /// `"speaking"`), which the living face follows from that line on.
 pub fn parse_stream_line(line: &str, n: usize) -> Result<(Esv, Option<Conversation>), String> {
     let mut v = crate::params::json_line(line.as_bytes(), n).map_err(|e| e.to_string())?;
-    let state = match v.as_object_mut().and_then(|m| m.remove("state")) {
-        None => None,
+    let state = state_member(v.as_object_mut().and_then(|m| m.remove("state")))?;
+    Ok((crate::params::esv(&v).map_err(|e| e.to_string())?, state))
+}
+
+/// A line's `state` member, if it has one.
+fn state_member(v: Option<serde_json::Value>) -> Result<Option<Conversation>, String> {
+    match v {
+        None => Ok(None),
         Some(serde_json::Value::String(s)) => {
-            Some(Conversation::parse(s.trim()).ok_or_else(|| {
+            Conversation::parse(s.trim()).map(Some).ok_or_else(|| {
                 format!(
                     "field `state`: unknown state `{}`; expected idle, listening or speaking",
                     crate::params::cut(&s)
                 )
-            })?)
+            })
+        }
+        Some(other) => Err(format!(
+            "field `state`: expected \"idle\", \"listening\" or \"speaking\", found {}",
+            crate::params::cut(&other.to_string())
+        )),
+    }
+}
+
+/// A line of `fmcv --jsonl` with a moment: `"time"` (seconds) and
+/// optionally `"state"`, at which the living face is stepped.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Moment {
+    pub time: f64,
+    pub state: Conversation,
+}
+
+/// One line of `fmcv --jsonl`: an ESV object that may carry a `"time"` in
+/// seconds (and then a `"state"`), for the living face's motion.
+pub fn parse_timed_line(line: &str, n: usize) -> Result<(Esv, Option<Moment>), String> {
+    let mut v = crate::params::json_line(line.as_bytes(), n).map_err(|e| e.to_string())?;
+    let map = v.as_object_mut();
+    let (time, state) = match map {
+        Some(m) => (m.remove("time"), m.remove("state")),
+        None => (None, None),
+    };
+    let moment = match time {
+        None if state.is_some() => {
+            return Err("field `state`: a state needs a `time` (seconds) on its line".into())
+        }
+        None => None,
+        Some(serde_json::Value::Number(t))
+            if t.as_f64().is_some_and(|t| (0.0..=1e7).contains(&t)) =>
+        {
+            let state = state_member(state)?.unwrap_or_default();
+            Some(Moment {
+                time: t.as_f64().unwrap_or(0.0),
+                state,
+            })
         }
         Some(other) => {
             return Err(format!(
-                "field `state`: expected \"idle\", \"listening\" or \"speaking\", found {}",
+                "field `time`: expected seconds in [0, 10000000], found {}",
                 crate::params::cut(&other.to_string())
             ))
         }
     };
-    Ok((crate::params::esv(&v).map_err(|e| e.to_string())?, state))
+    Ok((crate::params::esv(&v).map_err(|e| e.to_string())?, moment))
+}
+
+/// [`esv_line`] for `fmcv --jsonl`, whose lines may carry a moment
+/// ([`parse_timed_line`]).
+pub fn timed_line(
+    read: Line,
+    line: &[u8],
+    n: usize,
+) -> Option<Result<(Esv, Option<Moment>), String>> {
+    checked_text(read, line, n).map(|t| t.and_then(|text| parse_timed_line(text, n)))
 }
 
 /// [`esv_line`] for `stream --jsonl`, whose lines may carry a `state`

@@ -2,7 +2,9 @@
 //! per line out, in blocks of 64 KiB, and whenever no more input is
 //! waiting (an agent writing a line at a time gets each answer at once).
 //! A bad line is answered by a `{"line": N, "error": ...}` object and the
-//! stream goes on.
+//! stream goes on. A line with a `"time"` (seconds, not decreasing) and
+//! optionally a `"state"` also steps the living face (seeded by `--seed`),
+//! and its answer gains `state`, `gaze`, `blink`, `head` and `breath`.
 
 use std::io::{BufRead, Write};
 use std::process::ExitCode;
@@ -10,8 +12,8 @@ use std::process::ExitCode;
 use anyhow::{Context, Result};
 use expression::{DisplayRules, System};
 
-use super::lines::{esv_line, read_line_capped, MAX_LINE};
-use crate::wire::{json_line, Outputs};
+use super::lines::{read_line_capped, timed_line, MAX_LINE};
+use crate::wire::{Line, Outputs};
 
 pub fn run(system: &System, rules: Option<&DisplayRules>, output: Outputs) -> Result<ExitCode> {
     let stdin = std::io::stdin();
@@ -25,6 +27,8 @@ pub fn run(system: &System, rules: Option<&DisplayRules>, output: Outputs) -> Re
     let mut bytes = Vec::with_capacity(1 << 17);
     let mut failed = 0usize;
     let mut n = 0usize;
+    // The living face, made by the first line with a time.
+    let mut behaviour: Option<(expression::Behaviour, f64)> = None;
     // Without display rules and for the FMCV alone, the common line takes
     // the allocation-free reader (stream::jsonl) and writer (wire::jsonl).
     let fast = rules.is_none() && output == Outputs::Fmcv;
@@ -64,15 +68,46 @@ pub fn run(system: &System, rules: Option<&DisplayRules>, output: Outputs) -> Re
             out.write_all(&bytes).map_err(crate::io::stdout::error)?;
             bytes.clear();
         }
-        let Some(parsed) = esv_line(read, &line, n) else {
+        let Some(parsed) = timed_line(read, &line, n) else {
             continue;
         };
         buf.clear();
+        let parsed = parsed.and_then(|(felt, moment)| match (moment, &behaviour) {
+            (Some(m), Some((_, last))) if m.time < *last => Err(format!(
+                "field `time`: time goes backwards ({} after {last}); lines must not go back in time",
+                m.time
+            )),
+            _ => Ok((felt, moment)),
+        });
         match parsed {
-            Ok(felt) => {
+            Ok((felt, moment)) => {
                 let p = performer.perform(&felt, 0.0, &mut scratch);
                 let shown = rules.map(|_| (&felt, &p.displayed));
-                json_line(&mut buf, &p.expression, shown, output);
+                let mut l = Line::of(&p.expression, shown, output);
+                let motion = moment.map(|m| {
+                    let (b, last) = behaviour.get_or_insert_with(|| {
+                        let live = expression::Liveliness::default();
+                        (
+                            expression::Behaviour::new(
+                                live,
+                                Default::default(),
+                                system.config().seed,
+                            ),
+                            0.0,
+                        )
+                    });
+                    *last = m.time;
+                    let ctx = expression::behaviour::Context {
+                        state: m.state,
+                        emotions: expression::behaviour::emotion_weights(
+                            &system.parts(&p.displayed),
+                            &p.displayed,
+                        ),
+                    };
+                    (b.at(m.time, &ctx), m.state)
+                });
+                l.motion = motion.as_ref().map(|(m, s)| (m, *s));
+                buf.push_str(&l.text());
             }
             Err(e) => {
                 failed += 1;

@@ -504,3 +504,61 @@ fn parts_of_the_behaviour_turn_off_alone() {
         stderr(&o)
     );
 }
+
+/// `fmcv --jsonl` lines with a `"time"` (and a `"state"`) step the living
+/// face and answer with its motion; lines without one answer as before;
+/// bad or backward times are located line errors.
+#[test]
+fn fmcv_jsonl_lines_with_a_time_carry_the_motion() {
+    let mut input = String::new();
+    for k in 0..100 {
+        input += &format!(
+            "{{\"happiness\": 0.5, \"time\": {}, \"state\": \"listening\"}}\n",
+            k as f64 * 0.1
+        );
+    }
+    input += "{\"anger\": 0.3}\n{\"sadness\": 0.2, \"time\": 3.0}\n{\"fear\": 0.2, \"state\": \"speaking\"}\n{\"fear\": 0.2, \"time\": \"soon\"}\n{\"fear\": 0.2, \"time\": 20, \"state\": \"asleep\"}\n";
+    let o = super::run_stdin(&["fmcv", "--jsonl"], &input);
+    no_panic(&o);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let lines: Vec<Value> = String::from_utf8_lossy(&o.stdout)
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines.len(), 105);
+    assert!(lines[..100]
+        .iter()
+        .all(|l| l["state"] == "listening" && l["gaze"].is_object()));
+    let blinks = lines[..100]
+        .iter()
+        .filter(|l| l["blink"].as_f64().unwrap() > 0.5)
+        .count();
+    let heads: std::collections::BTreeSet<String> = lines[..100]
+        .iter()
+        .map(|l| format!("{:.3}", l["head"]["yaw"].as_f64().unwrap()))
+        .collect();
+    assert!(
+        heads.len() > 50 && blinks < 100,
+        "{} head yaws, {blinks} blinking lines",
+        heads.len()
+    );
+    // Without a time: the answer as before, no motion.
+    let plain = super::run_stdin(&["fmcv", "--jsonl"], "{\"anger\": 0.3}\n");
+    assert_eq!(
+        String::from_utf8_lossy(&o.stdout).lines().nth(100).unwrap(),
+        String::from_utf8_lossy(&plain.stdout).trim_end()
+    );
+    for (k, want) in [
+        (101, "time goes backwards (3 after 9.9"),
+        (102, "a state needs a `time`"),
+        (103, "field `time`: expected seconds"),
+        (104, "unknown state `asleep`"),
+    ] {
+        assert_eq!(lines[k]["line"], k + 1);
+        assert!(
+            lines[k]["error"].as_str().unwrap().contains(want),
+            "{}",
+            lines[k]
+        );
+    }
+}
