@@ -371,6 +371,14 @@ pub fn glb(face: &Face, pose: &Pose, clip: Option<Clip>, kind: Targets) -> Vec<u
             names.push(format!("blink_{}", side.id()));
         }
     }
+    // Every target carries COLOR_0 once one does: a reader (three.js's
+    // GLTFLoader) fills a target's missing colour with the base colour and
+    // adds it, which washes the skin out wherever such a target is on.
+    if targets.iter().any(|t| t.color.is_some()) {
+        for t in targets.iter_mut().filter(|t| t.color.is_none()) {
+            t.color = Some(bin.sparse_vec3(n, &[], &[]));
+        }
+    }
     if kind != Targets::Muscles {
         // The face's own ARKit shapes (see [`super::arkit_basis`]); the jaw
         // is in `jawOpen`.

@@ -223,15 +223,24 @@ pub(crate) fn glb_colour_targets_carry_the_wrinkles() {
     let mut with_colour = 0;
     for (t, name) in names.iter().enumerate() {
         let target = &prim["targets"][t];
-        let Some(acc) = target.get("COLOR_0") else {
-            continue;
-        };
-        with_colour += 1;
+        // Every target carries COLOR_0 (three.js fills a missing one with
+        // the base colour and adds it: the skin washes out).
+        let acc = target
+            .get("COLOR_0")
+            .unwrap_or_else(|| panic!("target {t} has no COLOR_0"));
         let delta = glb_vec3(&json, bin, acc.as_u64().unwrap() as usize);
         let name = name.as_str().unwrap();
-        let (m, side) = target_muscle(name);
-        let mut a = Pose::NEUTRAL;
-        a.set(m, Some(side), 1.0);
+        // A blink darkens nothing; a muscle as fuzzyface shades it alone.
+        let (a, wrinkles) = match name.strip_prefix("blink_") {
+            Some(_) => (Pose::NEUTRAL, false),
+            None => {
+                let (m, side) = target_muscle(name);
+                let mut a = Pose::NEUTRAL;
+                a.set(m, Some(side), 1.0);
+                (a, !face.wrinkle(m, side).0.is_empty())
+            }
+        };
+        with_colour += usize::from(wrinkles);
         let ours = face.shade(&a);
         let mut darker = 0;
         for (v, c) in ours.iter().enumerate() {
@@ -246,7 +255,11 @@ pub(crate) fn glb_colour_targets_carry_the_wrinkles() {
             }
             darker += (delta[v][0] < -1e-4) as usize;
         }
-        assert!(darker > 10, "{name} darkens only {darker} vertices");
+        if wrinkles {
+            assert!(darker > 10, "{name} darkens only {darker} vertices");
+        } else {
+            assert_eq!(darker, 0, "{name} has no wrinkles but darkens");
+        }
     }
     // Every muscle with a wrinkle pattern, both sides: forehead, brows,
     // nose, eyes, nasolabial fold, chin.

@@ -6,7 +6,7 @@ use super::{
     example, json, no_panic, python, run, run_ok, stderr, stdout, workspace, Command, Value,
 };
 
-/// three.js (in Chromium) loads the glb of a smile and draws it with
+/// three.js (in Chromium) loads the glb of a smile, and of anger, and draws it with
 /// fuzzyface's lighting on its own morphing and skinning: the frame matches
 /// fuzzyface's render, and without the NORMAL targets it clearly does not
 /// (`tests/e2e/three.mjs`).
@@ -18,13 +18,20 @@ pub(crate) fn three_js_draws_the_glb_as_fuzzyface_renders_it() {
         "three.js is missing: run `npm ci` in {} (scripts/test does)",
         root.display()
     );
+    // A smile, and anger, whose targets without wrinkles washed the skin
+    // out in three.js while they carried no COLOR_0.
+    for esv in [["--happiness", "0.9"], ["--anger", "0.9"]] {
+        draws_as_fuzzyface_renders(&root, &esv);
+    }
+}
+
+fn draws_as_fuzzyface_renders(root: &std::path::Path, esv: &[&str]) {
     let dir = tempfile::tempdir().unwrap();
-    let (glb, png) = (dir.path().join("smile.glb"), dir.path().join("smile.png"));
-    let esv = ["--happiness", "0.9"];
+    let (glb, png) = (dir.path().join("face.glb"), dir.path().join("face.png"));
     run_ok(
         &[
             &["export", "--format", "glb", "-o", glb.to_str().unwrap()][..],
-            &esv,
+            esv,
         ]
         .concat(),
     );
@@ -39,14 +46,14 @@ pub(crate) fn three_js_draws_the_glb_as_fuzzyface_renders_it() {
                 "-o",
                 png.to_str().unwrap(),
             ][..],
-            &esv,
+            esv,
         ]
         .concat(),
     );
     let shot = root.join("target/e2e/three.png");
     std::fs::create_dir_all(shot.parent().unwrap()).unwrap();
     let o = Command::new("node")
-        .current_dir(&root)
+        .current_dir(root)
         .arg("tests/e2e/three.mjs")
         .args([&glb, &png, &shot])
         .env(
@@ -57,7 +64,7 @@ pub(crate) fn three_js_draws_the_glb_as_fuzzyface_renders_it() {
         .expect("run node");
     assert!(
         o.status.success(),
-        "three.js e2e failed:\n{}\n{}",
+        "three.js e2e failed for {esv:?}:\n{}\n{}",
         stdout(&o),
         stderr(&o)
     );
