@@ -23,6 +23,7 @@ mod stream;
 mod study;
 mod study_browser;
 mod study_guards;
+mod targets;
 mod viewer;
 
 // Helpers defined in one topic and used in another (`Server`, `load`, ...).
