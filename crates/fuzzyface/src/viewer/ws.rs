@@ -155,14 +155,13 @@ async fn session(state: Arc<AppState>, mut socket: WebSocket, frames: Frames) {
             match live_input(text.as_bytes()) {
                 Err(e) => Message::Text(e.json().into()),
                 // Cheap: no vertices, answered here.
-                Ok((input, ..)) if frames == Frames::Arkit => {
-                    Message::Text(arkit_line(&state, &input).into())
+                Ok(req) if frames == Frames::Arkit => {
+                    Message::Text(arkit_line(&state, &req.input).into())
                 }
-                Ok((input, live, look)) => {
+                Ok(req) => {
                     let worker = state.clone();
                     let mut b = buffers.take().unwrap_or_default();
-                    (b.live, b.look) = (live, look);
-                    let job = move || (posed_frame(&worker, &input, frames, &mut b), b);
+                    let job = move || (posed_frame(&worker, &req, frames, &mut b), b);
                     match state.heavy.run_waiting(job).await {
                         Ok((bytes, b)) => {
                             buffers = Some(b);
@@ -203,10 +202,6 @@ struct Buffers {
     positions: Vec<Vec3>,
     normals: Vec<Vec3>,
     colors: Vec<Vec3>,
-    /// This message's `live` member, if it has one, and its still pose's
-    /// `gaze`, `head` and `blink` (which win over the living face's).
-    live: Option<Live>,
-    look: crate::params::live::LookArgs,
     /// The session's behaviour, made by its first `live` message.
     behaviour: Option<expression::Behaviour>,
 }
@@ -222,9 +217,16 @@ struct Live {
 /// A message: an ESV or muscle object, with `live` taken out
 /// (`{"time": 1.5, "state": "listening"}`: step the session's living face
 /// to that time; state idle when left out).
-fn live_input(
-    text: &[u8],
-) -> Result<(Input, Option<Live>, crate::params::live::LookArgs), ApiError> {
+/// One message: the ESV or muscles, its `live` member if it has one, and
+/// its still pose's `gaze`, `head` and `blink` (which win over the living
+/// face's).
+struct Request {
+    input: Input,
+    live: Option<Live>,
+    look: crate::params::live::LookArgs,
+}
+
+fn live_input(text: &[u8]) -> Result<Request, ApiError> {
     let mut v = crate::params::json(text).map_err(ApiError::from)?;
     let (mut live, mut look) = (None, Default::default());
     if let Some(m) = v.as_object_mut() {
@@ -233,11 +235,8 @@ fn live_input(
         }
         look = crate::params::live::take_look(m).map_err(ApiError::from)?;
     }
-    Ok((
-        crate::params::input(&v).map_err(ApiError::from)?,
-        live,
-        look,
-    ))
+    let input = crate::params::input(&v).map_err(ApiError::from)?;
+    Ok(Request { input, live, look })
 }
 
 fn live_member(v: &serde_json::Value) -> Result<Live, ApiError> {
@@ -274,12 +273,13 @@ fn live_member(v: &serde_json::Value) -> Result<Live, ApiError> {
 }
 
 /// The binary frame for `input`.
-fn posed_frame(state: &AppState, input: &Input, frames: Frames, b: &mut Buffers) -> Vec<u8> {
+fn posed_frame(state: &AppState, req: &Request, frames: Frames, b: &mut Buffers) -> Vec<u8> {
+    let input = &req.input;
     let vertices = (frames == Frames::Vertices).then_some(state.face.mesh().positions.len());
     // The living face: the session's behaviour stepped to the message's
     // time, with the emotions as the face shows them.
     let motion = |b: &mut Buffers, shown: Option<&expression::Esv>| {
-        let live = b.live?;
+        let live = req.live?;
         let behaviour = b.behaviour.get_or_insert_with(|| {
             let seed = state.system.config().seed;
             expression::Behaviour::new(expression::Liveliness::default(), Default::default(), seed)
@@ -316,7 +316,7 @@ fn posed_frame(state: &AppState, input: &Input, frames: Frames, b: &mut Buffers)
         }
     };
     let m = m.map_or(expression::Motion::REST, |(m, _)| m);
-    let a = b.look.apply(a.with_motion(&m));
+    let a = req.look.apply(a.with_motion(&m));
     let m = expression::Motion {
         gaze_yaw: f64::from(a.gaze.yaw),
         gaze_pitch: f64::from(a.gaze.pitch),
