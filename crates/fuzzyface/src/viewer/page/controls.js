@@ -37,6 +37,8 @@ export function setEsv(values) {
 let ws, busy = false, pending = false;
 /** No update in flight or waiting (for tests and benches). */
 viewer.idle = () => !busy && !pending;
+// Whether the request in flight is a live tick (not a control's change).
+let tick = false;
 export function connect() {
   const q = "?frames=weights" + (token ? "&token=" + encodeURIComponent(token) : "");
   ws = new WebSocket(`ws://${location.host}/ws` + q);
@@ -47,10 +49,14 @@ export function connect() {
   ws.onclose = () => { $("status").textContent = "disconnected; retrying"; busy = false; pending = false; setTimeout(connect, 1000); };
   ws.onmessage = (ev) => {
     busy = false;
+    // A live tick's answer that arrives after a timeline took the face
+    // would pull the face off the timeline: drop it.
+    const stale = tick && viewer.timelineShown;
+    tick = false;
     viewer.bytes.push(typeof ev.data === "string" ? ev.data.length : ev.data.byteLength);
     if (viewer.bytes.length > 100) viewer.bytes.shift();
     if (typeof ev.data === "string") { showError(JSON.parse(ev.data).error); }
-    else { receive(ev.data); }
+    else if (!stale) { receive(ev.data); }
     if (pending) { pending = false; send(); }
   };
 }
@@ -58,6 +64,7 @@ export function send(refresh = true) {
   if (!ws || ws.readyState !== 1) return;
   if (busy) { pending = true; return; }
   busy = true;
+  tick = !refresh;
   const msg = S.direct ? { fmcv: S.direct } : { ...esv };
   if (live.on) msg.live = { time: (performance.now() - live.t0) / 1000, state: live.state };
   // For tests: a still pose's gaze, head and blink, as /api/render takes them.
