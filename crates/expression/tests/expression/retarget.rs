@@ -256,3 +256,101 @@ pub(crate) fn jaw_open_and_au26_agree() {
         assert_eq!(action_unit(&f, "AU27").unwrap() > 0.0, jaw > JAW_DROP);
     }
 }
+
+#[test]
+pub(crate) fn arkit_with_motion_sets_the_lids_and_eyes_and_keeps_the_squint() {
+    use expression::arkit_with_motion;
+    use model::Motion;
+    let s = system();
+    let f = s.evaluate(&esv(&[(Happiness, 0.9)])).fmcv;
+    let base = arkit(&f);
+    let get = |ws: &[(&str, f64); 52], name: &str| ws.iter().find(|(n, _)| *n == name).unwrap().1;
+    let squint = get(&base, "eyeSquintLeft");
+    assert!(squint > 0.2, "the smile's squint: {squint}");
+    // A blink closes the upper lids; the smile's lid tightening stays
+    // (ARKit's eyeSquint is the lower lid and cheek, not the blink).
+    let shut = arkit_with_motion(
+        base,
+        &Motion {
+            blink: 1.0,
+            ..Motion::REST
+        },
+    );
+    for side in ["Left", "Right"] {
+        assert_eq!(get(&shut, &format!("eyeBlink{side}")), 1.0);
+        assert_eq!(
+            get(&shut, &format!("eyeSquint{side}")),
+            get(&base, &format!("eyeSquint{side}"))
+        );
+    }
+    // A slight blink never opens lids the muscles close more.
+    let lid = get(&base, "eyeBlinkLeft");
+    assert!(lid > 0.01, "the smile's lid: {lid}");
+    let slight = arkit_with_motion(
+        base,
+        &Motion {
+            blink: lid / 2.0,
+            ..Motion::REST
+        },
+    );
+    assert_eq!(get(&slight, "eyeBlinkLeft"), lid);
+    let more = arkit_with_motion(
+        base,
+        &Motion {
+            blink: 0.5 + lid / 2.0,
+            ..Motion::REST
+        },
+    );
+    assert_eq!(get(&more, "eyeBlinkLeft"), 0.5 + lid / 2.0);
+    // Gaze up and to the agent's left, at the rig's largest angles and at
+    // half of them: eyeLook* carry the lids' follow of the gaze (Apple's
+    // definition), so the squint is untouched.
+    for k in [0.5, 1.0] {
+        let m = Motion {
+            gaze_yaw: 35.0 * k,
+            gaze_pitch: 25.0 * k,
+            ..Motion::REST
+        };
+        let look = arkit_with_motion(base, &m);
+        for (name, want) in [
+            ("eyeLookOutLeft", k),
+            ("eyeLookInRight", k),
+            ("eyeLookInLeft", 0.0),
+            ("eyeLookOutRight", 0.0),
+            ("eyeLookUpLeft", k),
+            ("eyeLookUpRight", k),
+            ("eyeLookDownLeft", 0.0),
+            ("eyeLookDownRight", 0.0),
+        ] {
+            assert!(
+                (get(&look, name) - want).abs() < 1e-12,
+                "{name} at {k}: {}",
+                get(&look, name)
+            );
+        }
+        assert_eq!(get(&look, "eyeSquintLeft"), squint);
+        let down = arkit_with_motion(
+            base,
+            &Motion {
+                gaze_yaw: -35.0 * k,
+                gaze_pitch: -25.0 * k,
+                ..Motion::REST
+            },
+        );
+        assert!(
+            (get(&down, "eyeLookDownLeft") - k).abs() < 1e-12
+                && (get(&down, "eyeLookInLeft") - k).abs() < 1e-12
+        );
+    }
+    // Beyond the rig's range the shapes stop at 1.
+    let far = arkit_with_motion(
+        base,
+        &Motion {
+            gaze_pitch: -90.0,
+            blink: 3.0,
+            ..Motion::REST
+        },
+    );
+    assert_eq!(get(&far, "eyeLookDownLeft"), 1.0);
+    assert_eq!(get(&far, "eyeBlinkRight"), 1.0);
+}
