@@ -61,7 +61,7 @@ for path, animated_file in [(still, False), (animated, True)]:
     height = mesh.dimensions.z
     check(0.2 < height < 0.5, f"the head and bust are {height:.3f} m tall (glTF metres)")
     keys = mesh.data.shape_keys.key_blocks if mesh.data.shape_keys else []
-    check(len(keys) == 37, f"37 shape keys (Basis, 34 muscles and 2 blinks; found {len(keys)})")
+    check(len(keys) == 39, f"39 shape keys (Basis, 34 muscles, 2 blinks, 2 lid follows; found {len(keys)})")
     names = [k.name for k in keys]
     check("zygomatic_major_left" in names and "orbicularis_oculi_orbitalis_right" in names, "shape keys named by muscle and side")
     if not animated_file:
@@ -72,7 +72,7 @@ for path, animated_file in [(still, False), (animated, True)]:
     action = anim.action if anim else None
     curves = fcurves(action) if action else []
     key_curves = [c for c in curves if c.data_path.startswith("key_blocks[")]
-    check(len(key_curves) == 36, f"36 shape-key curves (34 muscles, 2 blinks; found {len(key_curves)})")
+    check(len(key_curves) == 38, f"38 shape-key curves (34 muscles, 2 blinks, 2 lid follows; found {len(key_curves)})")
     if key_curves:
         counts = {len(c.keyframe_points) for c in key_curves}
         check(counts == {frames}, f"{frames} keyframes on each (found {sorted(counts)})")

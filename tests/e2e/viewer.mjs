@@ -244,11 +244,17 @@ try {
   const turned = await compare({ happiness: 0.6 }, { happiness: 0.6, ...look });
   await full.evaluate(() => { window.viewer.look = { blink: 1 }; });
   const shut = await compare({}, { blink: 1 });
+  // A look down and up: the lids follow the eyes.
+  const lookDown = { gaze: { yaw: -10, pitch: -22 } }, lookUp = { gaze: { yaw: 0, pitch: 20 } };
+  await full.evaluate((l) => { window.viewer.look = l; }, lookDown);
+  const down = await compare({ sadness: 0.6 }, { sadness: 0.6, ...lookDown });
+  await full.evaluate((l) => { window.viewer.look = l; }, lookUp);
+  const up = await compare({}, lookUp);
   await full.evaluate(() => { window.viewer.look = null; });
-  for (const [name, r] of [["head and gaze", turned], ["blink", shut]]) {
+  for (const [name, r] of [["head and gaze", turned], ["blink", shut], ["look down", down], ["look up", up]]) {
     if (!(r.mean < 1.0 && r.off < 0.005)) fail(`the GPU's ${name} differ from /api/render: mean ${r.mean.toFixed(3)} levels, ${(r.off * 100).toFixed(2)}% of pixels over 24`);
   }
-  console.log(`the living face on the GPU against /api/render: head and gaze mean ${turned.mean.toFixed(3)} levels, blink ${shut.mean.toFixed(3)}`);
+  console.log(`the living face on the GPU against /api/render: head and gaze mean ${turned.mean.toFixed(3)} levels, blink ${shut.mean.toFixed(3)}, look down ${down.mean.toFixed(3)} (${(down.off * 100).toFixed(3)}% over 24), look up ${up.mean.toFixed(3)} (${(up.off * 100).toFixed(3)}%)`);
   // Alive (the default): frames keep coming with no input, and they move.
   const alive = await context.newPage();
   alive.on("pageerror", (e) => errors.push(String(e)));

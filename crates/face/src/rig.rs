@@ -16,7 +16,7 @@ use live::Live;
 pub use normals::vertex_normals;
 use normals::PoseNormals;
 
-use crate::pose::{sanitize, Pose};
+use crate::pose::{sanitize, Gaze, Pose, MAX_GAZE_PITCH};
 
 use crate::landmarks::{find_landmarks, Landmark};
 use crate::mesh::{build, Layout, Mesh, Side};
@@ -266,6 +266,32 @@ impl Face {
         let mut f = Field::default();
         for (v, (p, r)) in closed.iter().zip(&self.mesh.positions).enumerate() {
             if *p != *r && r.x.signum() == side.sign() {
+                f.vertices.push(v as u32);
+                f.displacements.push(*p - *r);
+            }
+        }
+        f
+    }
+
+    /// What the lids' follow of a full vertical gaze moves, as a field
+    /// (cm): the lids at gaze pitch `+MAX_GAZE_PITCH` (`up`) or
+    /// `-MAX_GAZE_PITCH` with every muscle at rest, without the eyeballs
+    /// (an eye joint turns those), for rigs that turn the eyes with joints.
+    pub fn lid_follow_field(&self, up: bool) -> Field {
+        let pitch = if up { MAX_GAZE_PITCH } else { -MAX_GAZE_PITCH };
+        let looked = self.deform(&Pose {
+            gaze: Gaze { yaw: 0.0, pitch },
+            ..Pose::NEUTRAL
+        });
+        let mut eyeball = vec![false; looked.len()];
+        for side in Side::BOTH {
+            for &v in self.eye(side).0 {
+                eyeball[v as usize] = true;
+            }
+        }
+        let mut f = Field::default();
+        for (v, (p, r)) in looked.iter().zip(&self.mesh.positions).enumerate() {
+            if *p != *r && !eyeball[v] {
                 f.vertices.push(v as u32);
                 f.displacements.push(*p - *r);
             }

@@ -83,6 +83,28 @@ fn the_lids_follow_vertical_gaze() {
         );
         assert!(down[up].y > down[low].y, "the eye stays open");
     }
+    // The lid-follow fields (for rigs that turn the eyes with joints) are
+    // the full look's lids, without the eyeballs.
+    for (up, pitch) in [(true, face::MAX_GAZE_PITCH), (false, -face::MAX_GAZE_PITCH)] {
+        let f = face().lid_follow_field(up);
+        let looked = face().deform(&with(|p| p.gaze.pitch = pitch));
+        let eyes: Vec<u32> = Side::BOTH
+            .iter()
+            .flat_map(|s| face().eye(*s).0.to_vec())
+            .collect();
+        assert!(f.vertices.iter().all(|v| !eyes.contains(v)));
+        assert!(f.vertices.len() > 100, "{} lid vertices", f.vertices.len());
+        for (&v, d) in f.vertices.iter().zip(&f.displacements) {
+            assert!((rest[v as usize] + *d - looked[v as usize]).length() < 1e-5);
+        }
+        let lid = face().landmark(Landmark::UpperLid(Side::Left));
+        let k = f
+            .vertices
+            .iter()
+            .position(|&v| v == lid)
+            .expect("the upper lid moves");
+        assert_eq!(f.displacements[k].y > 0.0, up);
+    }
 }
 
 /// The gap between the lid margins, largest over the slit, and whether

@@ -17,7 +17,9 @@
 //! rotated about `+x`, `eye_left` and `eye_right` at the eye centres), and
 //! node 6 `fuzzyface_rig` holding the joints (what an importer makes an
 //! armature of). The skin is `fuzzyface_rig` too. After the muscles'
-//! targets come `blink_left` and `blink_right` (the lids closed from rest).
+//! targets come `blink_left` and `blink_right` (the lids closed from rest),
+//! then `lids_look_up` and `lids_look_down` (the lids' follow of a full
+//! vertical gaze; weighted by the gaze's pitch times `1 - blink`).
 //! Morph targets are applied before skinning, as our deformation applies
 //! the muscles before the jaw, so the muscles are exact; the jaw differs
 //! from our rotation by angle `w · θ` only where `0 < w < 1` (linear blend
@@ -370,6 +372,13 @@ pub fn glb(face: &Face, pose: &Pose, clip: Option<Clip>, kind: Targets) -> Vec<u
             targets.push(target(&mut bin, &f.vertices, &f.displacements));
             names.push(format!("blink_{}", side.id()));
         }
+        // The lids' follow of the gaze, up and down (the eye joints turn
+        // the eyeballs).
+        for up in [true, false] {
+            let f = face.lid_follow_field(up);
+            targets.push(target(&mut bin, &f.vertices, &f.displacements));
+            names.push(if up { "lids_look_up" } else { "lids_look_down" }.into());
+        }
     }
     // Every target carries COLOR_0 once one does: a reader (three.js's
     // GLTFLoader) fills a target's missing colour with the base colour and
@@ -389,13 +398,17 @@ pub fn glb(face: &Face, pose: &Pose, clip: Option<Clip>, kind: Targets) -> Vec<u
     }
     // The default weights: the muscles', or the ARKit ones alone.
     let pose_weights = |a: &Pose| -> Vec<f32> {
-        let blink = a.clamped().blink;
+        let c = a.clamped();
+        // The lids follow the gaze, less as a blink closes them (the blink
+        // target closes them from rest).
+        let look = c.gaze.pitch / face::MAX_GAZE_PITCH * (1.0 - c.blink);
+        let lids = [c.blink, c.blink, look.max(0.0), (-look).max(0.0)];
         match kind {
-            Targets::Muscles => [weights(a), vec![blink, blink]].concat(),
+            Targets::Muscles => [weights(a), lids.to_vec()].concat(),
             Targets::Arkit => arkit_weights(a),
             Targets::Both => {
                 let mut w = weights(a);
-                w.extend([blink, blink]);
+                w.extend(lids);
                 w.extend(std::iter::repeat_n(0.0, 52));
                 w
             }

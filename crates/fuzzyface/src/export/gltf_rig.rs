@@ -23,6 +23,11 @@ pub const PARENT: [Option<usize>; 5] = [None, Some(0), Some(1), Some(1), Some(1)
 /// (tested).
 pub const NECK_TOLERANCE_CM: f32 = 0.5;
 
+/// Largest distance between the glb's lids and our own at a vertical gaze
+/// (the follow targets are linear where our rig turns the lids about the
+/// eye), in cm (tested).
+pub const LID_TOLERANCE_CM: f32 = 0.05;
+
 /// Each vertex's joints (VEC4 of u8) and weights (VEC4 of f32).
 pub fn skinning(face: &Face) -> (Vec<u8>, Vec<f32>) {
     let n = face.mesh().positions.len();

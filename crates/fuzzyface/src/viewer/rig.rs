@@ -23,12 +23,13 @@
 //! carries 7 `f32` after the wrinkle weights: gaze yaw and pitch, blink,
 //! head yaw, pitch and roll (degrees) and breath. The viewer shows them
 //! as follows, after step 2: the lids close by `blink` times the
-//! `blink_left` and `blink_right` fields; each `eye_left`/`eye_right`
-//! vertex turns about its eye's centre by the gaze (yaw about `+y`, then
-//! pitch up); every vertex turns about `neck_pivot` by `head_shares[v]`
-//! of the head's rotation (its axis, that share of its angle). (The rig's
-//! own lids also follow vertical gaze, and its chest breathes; the viewer
-//! leaves those out.)
+//! `blink_left` and `blink_right` fields, and follow the gaze by
+//! `max(0, u)` times `lids_look_up` and `max(0, -u)` times
+//! `lids_look_down`, with `u = pitch / 25 * (1 - blink)`; each
+//! `eye_left`/`eye_right` vertex turns about its eye's centre by the gaze
+//! (yaw about `+y`, then pitch up); every vertex turns about `neck_pivot`
+//! by `head_shares[v]` of the head's rotation (its axis, that share of its
+//! angle). (The rig's chest also breathes; the viewer leaves that out.)
 //!
 //! Binary layout, little endian: a `u32` length `L`, a JSON header of `L`
 //! bytes, zero padding to a multiple of 4, then the sections the header's
@@ -79,6 +80,12 @@ pub fn rig_bytes(face: &Face) -> Vec<u8> {
             &format!("blink_{}.displacements", side.id()),
             vec3s(&f.displacements),
         );
+    }
+    for up in [true, false] {
+        let f = face.lid_follow_field(up);
+        let k = if up { "lids_look_up" } else { "lids_look_down" };
+        sections.u32s(&format!("{k}.vertices"), f.vertices.iter().copied());
+        sections.f32s(&format!("{k}.displacements"), vec3s(&f.displacements));
     }
     let settings = crate::scene::draw::viewer_settings();
     let pivot = face.jaw_pivot();

@@ -262,11 +262,12 @@ pub(crate) fn glb_morph_targets_and_jaw_reproduce_our_pose_and_validate() {
     let g = timeline_glb(&anim, &[]);
     let a = g.animations().next().expect("an animation");
     let ch: Vec<_> = a.channels().collect();
-    // The weights (34 muscle targets and the two blinks), and the
+    // The weights (34 muscle targets, the two blinks and the two lid
+    // follows), and the
     // rotations of the head, the jaw and the eyes.
     assert_eq!(ch.len(), 5);
     assert_eq!(ch[0].sampler().input().count(), 101);
-    assert_eq!(ch[0].sampler().output().count(), 101 * 36);
+    assert_eq!(ch[0].sampler().output().count(), 101 * 38);
     let rotated: Vec<&str> = ch[1..]
         .iter()
         .map(|c| {

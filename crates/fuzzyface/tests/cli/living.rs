@@ -289,6 +289,36 @@ fn export_poses_the_head_eyes_and_lids() {
         "the neck differs by {neck} cm"
     );
     super::exports::validate_gltf(&[&glb]);
+    // The lids follow a look up or down in the glb as on our face (its
+    // follow targets are linear; the rig turns the lids about the eye).
+    for (yaw, pitch) in [(0.0, -25.0), (10.0, -12.0), (-20.0, 15.0), (0.0, 25.0)] {
+        let looked = dir.path().join("looked.glb");
+        let gaze = format!("--gaze={yaw},{pitch}");
+        run_ok(&[
+            "export",
+            "--format",
+            "glb",
+            &gaze,
+            "-o",
+            looked.to_str().unwrap(),
+        ]);
+        let pose = Pose {
+            gaze: Gaze { yaw, pitch },
+            ..Pose::NEUTRAL
+        };
+        let (ours, theirs) = (face.deform(&pose), super::exports::gltf_pose(&looked));
+        let rest = &face.mesh().positions;
+        let (mut worst, mut moved) = (0.0f32, 0.0f32);
+        for ((p, q), r) in ours.iter().zip(&theirs).zip(rest) {
+            worst = worst.max((*p - glam::Vec3::from(*q) * 100.0).length());
+            moved = moved.max((*p - *r).length());
+        }
+        eprintln!("gaze {yaw},{pitch}: the glb's lids differ by at most {worst} cm of {moved}");
+        assert!(
+            worst < fuzzyface::export::gltf_rig::LID_TOLERANCE_CM,
+            "gaze {yaw},{pitch}: the glb's lids differ by {worst} cm"
+        );
+    }
     for (yaw, pitch, roll) in [(30, 20, 15), (-30, -20, -15), (30, -20, -15), (-30, 20, 15)] {
         let obj = dir.path().join("posed.obj");
         let head = format!("{yaw},{pitch},{roll}");

@@ -19,13 +19,23 @@ pub(crate) fn three_js_draws_the_glb_as_fuzzyface_renders_it() {
         root.display()
     );
     // A smile, and anger, whose targets without wrinkles washed the skin
-    // out in three.js while they carried no COLOR_0.
-    for esv in [["--happiness", "0.9"], ["--anger", "0.9"]] {
-        draws_as_fuzzyface_renders(&root, &esv);
+    // out in three.js while they carried no COLOR_0; and a sad look down,
+    // the lids following the eyes, with a turned head.
+    // Without the normal targets the first two are clearly worse; the
+    // turned head's shading is mostly the skin's joints'.
+    for (esv, flat_worse) in [
+        (&["--happiness", "0.9"][..], true),
+        (&["--anger", "0.9"], true),
+        (
+            &["--sadness", "0.6", "--gaze=-10,-22", "--head=8,-6,0"],
+            false,
+        ),
+    ] {
+        draws_as_fuzzyface_renders(&root, esv, flat_worse);
     }
 }
 
-fn draws_as_fuzzyface_renders(root: &std::path::Path, esv: &[&str]) {
+fn draws_as_fuzzyface_renders(root: &std::path::Path, esv: &[&str], flat_worse: bool) {
     let dir = tempfile::tempdir().unwrap();
     let (glb, png) = (dir.path().join("face.glb"), dir.path().join("face.png"));
     run_ok(
@@ -50,7 +60,10 @@ fn draws_as_fuzzyface_renders(root: &std::path::Path, esv: &[&str]) {
         ]
         .concat(),
     );
-    let shot = root.join("target/e2e/three.png");
+    let shot = root.join(format!(
+        "target/e2e/three-{}.png",
+        esv[0].trim_start_matches('-')
+    ));
     std::fs::create_dir_all(shot.parent().unwrap()).unwrap();
     let o = Command::new("node")
         .current_dir(root)
@@ -60,6 +73,7 @@ fn draws_as_fuzzyface_renders(root: &std::path::Path, esv: &[&str]) {
             "FUZZYFACE_VIEW",
             serde_json::to_string(&fuzzyface::scene::draw::viewer_settings()).unwrap(),
         )
+        .env("FUZZYFACE_FLAT_WORSE", if flat_worse { "1" } else { "" })
         .output()
         .expect("run node");
     assert!(
@@ -163,8 +177,9 @@ pub(crate) fn glb_with_arkit_targets() {
             .iter()
             .map(|n| n.as_str().unwrap())
             .collect();
-        // With muscles too: 34 muscle targets and the two blinks first.
-        let skip = if kind == "both" { 36 } else { 0 };
+        // With muscles too: 34 muscle targets, the two blinks and the two lid
+        // follows first.
+        let skip = if kind == "both" { 38 } else { 0 };
         assert_eq!(names.len(), skip + 52);
         assert_eq!(&names[skip..], &expression::ARKIT[..]);
         let weights = j["meshes"][0]["weights"].as_array().unwrap();

@@ -48,10 +48,11 @@ pub(crate) fn glb_colour_targets_carry_the_wrinkles() {
             .unwrap_or_else(|| panic!("target {t} has no COLOR_0"));
         let delta = glb_vec3(&json, bin, acc.as_u64().unwrap() as usize);
         let name = name.as_str().unwrap();
-        // A blink darkens nothing; a muscle as fuzzyface shades it alone.
-        let (a, wrinkles) = match name.strip_prefix("blink_") {
-            Some(_) => (Pose::NEUTRAL, false),
-            None => {
+        // A blink and the lids' follow darken nothing; a muscle as
+        // fuzzyface shades it alone.
+        let (a, wrinkles) = match name.starts_with("blink_") || name.starts_with("lids_") {
+            true => (Pose::NEUTRAL, false),
+            false => {
                 let (m, side) = target_muscle(name);
                 let mut a = Pose::NEUTRAL;
                 a.set(m, Some(side), 1.0);
@@ -137,22 +138,39 @@ pub(crate) fn glb_is_in_metres_with_normal_targets_and_names() {
             bin,
             prim["targets"][t]["NORMAL"].as_u64().unwrap() as usize,
         );
-        // A blink target: the lids of one side closed from rest.
-        let (a, posed) = if let Some(side) = name.strip_prefix("blink_") {
-            let side = if side == "left" {
-                face::Side::Left
-            } else {
-                face::Side::Right
-            };
-            let f = face.blink_field(side);
+        // A blink target: the lids of one side closed from rest; a lid
+        // follow: the lids at a full vertical gaze, the eyeballs left.
+        let lids = match name {
+            "blink_left" | "blink_right" => {
+                let side = if name == "blink_left" {
+                    face::Side::Left
+                } else {
+                    face::Side::Right
+                };
+                let a = Pose {
+                    blink: 1.0,
+                    ..Pose::NEUTRAL
+                };
+                Some((a, face.blink_field(side)))
+            }
+            "lids_look_up" | "lids_look_down" => {
+                let up = name == "lids_look_up";
+                let a = Pose {
+                    gaze: face::Gaze {
+                        yaw: 0.0,
+                        pitch: if up { 25.0 } else { -25.0 },
+                    },
+                    ..Pose::NEUTRAL
+                };
+                Some((a, face.lid_follow_field(up)))
+            }
+            _ => None,
+        };
+        let (a, posed) = if let Some((a, f)) = lids {
             let mut posed = face.mesh().positions.clone();
             for (&v, d) in f.vertices.iter().zip(&f.displacements) {
                 posed[v as usize] += *d;
             }
-            let a = Pose {
-                blink: 1.0,
-                ..Pose::NEUTRAL
-            };
             (a, posed)
         } else {
             let (m, side) = target_muscle(name);

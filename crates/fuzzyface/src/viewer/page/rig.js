@@ -74,6 +74,8 @@ function setupGL() {
   for (const v of S.jaw_vertices) moves[v] = 2;
   for (const v of S["blink_left.vertices"]) moves[v] = 2;
   for (const v of S["blink_right.vertices"]) moves[v] = 2;
+  for (const v of S["lids_look_up.vertices"]) moves[v] = 2;
+  for (const v of S["lids_look_down.vertices"]) moves[v] = 2;
   const tris0 = S.triangles;
   for (let t = 0; t < tris0.length; t += 3) {
     if (moves[tris0[t]] === 2 || moves[tris0[t + 1]] === 2 || moves[tris0[t + 2]] === 2) {
@@ -105,7 +107,7 @@ function setupGL() {
   S["eye_left.vertices"].forEach((v) => { eye[inv[v]] = 1; });
   S["eye_right.vertices"].forEach((v) => { eye[inv[v]] = 2; });
   attribute(G.morph, "eyeId", eye, 1);
-  const LAYERS = TARGETS + 2;
+  const LAYERS = TARGETS + 4;
   const layer = TEX_W * Math.ceil(G.moved / TEX_W), dense = new Float32Array(layer * 4 * LAYERS);
   h.targets.forEach((name, k) => {
     const base = k * layer * 4;
@@ -114,7 +116,7 @@ function setupGL() {
     const wv = S[name + ".wrinkle_vertices"], wd = S[name + ".wrinkle_darkening"];
     for (let i = 0; i < wv.length; i++) dense[base + 4 * inv[wv[i]] + 3] = wd[i];
   });
-  ["blink_left", "blink_right"].forEach((name, k) => {
+  ["blink_left", "blink_right", "lids_look_up", "lids_look_down"].forEach((name, k) => {
     const base = (TARGETS + k) * layer * 4;
     const vs = S[name + ".vertices"], ds = S[name + ".displacements"];
     for (let i = 0; i < vs.length; i++) dense.set(ds.subarray(3 * i, 3 * i + 3), base + 4 * inv[vs[i]]);
@@ -175,7 +177,11 @@ function setupGL() {
  * pitch, roll, breath; degrees); whether it moves more than the lids. */
 function motionUniforms(m) {
   const rad = Math.PI / 180, [gy, gp, blink, hy, hp, hr] = m ? Array.from(m) : [0, 0, 0, 0, 0, 0];
-  gl.uniform1f(G.u(G.morph, "blink"), Math.max(0, Math.min(1, blink)));
+  const shut = Math.max(0, Math.min(1, blink));
+  gl.uniform1f(G.u(G.morph, "blink"), shut);
+  // The lids follow the gaze, less as a blink closes them.
+  const look = Math.max(-1, Math.min(1, gp / 25)) * (1 - shut);
+  gl.uniform2f(G.u(G.morph, "lidLook"), Math.max(0, look), Math.max(0, -look));
   // Gaze: yaw about +y, then pitch up (about -x); column-major.
   const cy = Math.cos(gy * rad), sy = Math.sin(gy * rad), cp = Math.cos(-gp * rad), sp = Math.sin(-gp * rad);
   gl.uniformMatrix3fv(G.u(G.morph, "gaze"), false, [cy, 0, -sy, sy * sp, cp, cy * sp, sy * cp, -sp, cy * cp]);

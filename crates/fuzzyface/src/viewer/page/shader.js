@@ -10,7 +10,7 @@ in vec3 rest; in float jawWeight; in float share; in float eyeId;
 uniform sampler2DArray fields;
 uniform int count; uniform int ids[${TARGETS}]; uniform float w[${TARGETS}]; uniform float s[${TARGETS}];
 uniform float jawAngle; uniform vec3 pivot; uniform int moved;
-uniform float blink; uniform mat3 gaze; uniform vec3 eyeL, eyeR;
+uniform float blink; uniform vec2 lidLook; uniform mat3 gaze; uniform vec3 eyeL, eyeR;
 uniform vec3 headAxis; uniform float headAngle; uniform vec3 neckPivot;
 out vec4 posed;
 // v turned by angle a about the unit axis k (Rodrigues).
@@ -34,6 +34,8 @@ void main() {
   if (blink > 0.0 && gl_VertexID < moved) {
     p += (texelFetch(fields, ivec3(at, ${TARGETS}), 0).xyz + texelFetch(fields, ivec3(at, ${TARGETS + 1}), 0).xyz) * blink;
   }
+  if (lidLook.x > 0.0 && gl_VertexID < moved) p += texelFetch(fields, ivec3(at, ${TARGETS + 2}), 0).xyz * lidLook.x;
+  if (lidLook.y > 0.0 && gl_VertexID < moved) p += texelFetch(fields, ivec3(at, ${TARGETS + 3}), 0).xyz * lidLook.y;
   if (eyeId > 0.5) { vec3 c = eyeId < 1.5 ? eyeL : eyeR; p = c + gaze * (p - c); }
   if (headAngle != 0.0 && share > 0.0) p = neckPivot + turn(p - neckPivot, headAxis, headAngle * share);
   posed = vec4(p, dark);
