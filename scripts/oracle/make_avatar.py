@@ -3,7 +3,11 @@ pygltflib (not fuzzyface): a small face mesh whose morph targets carry
 ARKit names spelled as other tools spell them, a target named nothing
 ARKit knows, a second mesh without targets, a material and a node tree.
 
-    python make_avatar.py OUT.glb"""
+    python make_avatar.py OUT.glb [--gltf] [--suffix .001] [--second-buffer]
+
+`--suffix S` appends S to every target name (Blender names duplicates
+`jawOpen.001`); `--second-buffer` keeps the morph targets in a second
+buffer (a data URI), as some exporters split their data."""
 
 import struct
 import sys
@@ -17,21 +21,27 @@ for y in range(2):
     for x in range(2):
         a = y * 3 + x
         indices += [a, a + 1, a + 4, a, a + 4, a + 3]
+import base64
+
 names = ["blendShape1.jawOpen", "MouthSmile_L", "mouthSmileRight", "Custom_Frown", "eyeBlink_L"]
+if "--suffix" in sys.argv:
+    names = [n + sys.argv[sys.argv.index("--suffix") + 1] for n in names]
+second = "--second-buffer" in sys.argv
 # Each target moves one vertex up.
 targets = [[(0.0, 0.02 if v == k else 0.0, 0.0) for v in range(9)] for k in range(len(names))]
 
-blob = b""
+blobs = [b"", b""]
 views, accessors = [], []
 
 
-def add(data, fmt, count, kind, ctype, target=None, bounds=None):
-    global blob
+def add(data, fmt, count, kind, ctype, target=None, bounds=None, buffer=0):
+    blob = blobs[buffer]
     while len(blob) % 4:
         blob += b"\0"
     offset = len(blob)
     blob += b"".join(struct.pack(fmt, *d) if isinstance(d, tuple) else struct.pack(fmt, d) for d in data)
-    views.append(g.BufferView(buffer=0, byteOffset=offset, byteLength=len(blob) - offset, target=target))
+    blobs[buffer] = blob
+    views.append(g.BufferView(buffer=buffer, byteOffset=offset, byteLength=len(blob) - offset, target=target))
     acc = g.Accessor(bufferView=len(views) - 1, componentType=ctype, count=count, type=kind)
     if bounds:
         acc.min, acc.max = bounds
@@ -41,7 +51,7 @@ def add(data, fmt, count, kind, ctype, target=None, bounds=None):
 
 pos = add(positions, "<3f", 9, g.VEC3, g.FLOAT, g.ARRAY_BUFFER, ([0, 0, 0], [0.2, 0.2, 0]))
 idx = add(indices, "<H", len(indices), g.SCALAR, g.UNSIGNED_SHORT, g.ELEMENT_ARRAY_BUFFER)
-tgt = [add(t, "<3f", 9, g.VEC3, g.FLOAT, None, ([0, 0, 0], [0, 0.02, 0])) for t in targets]
+tgt = [add(t, "<3f", 9, g.VEC3, g.FLOAT, None, ([0, 0, 0], [0, 0.02, 0]), 1 if second else 0) for t in targets]
 eye_pos = add(positions[:3], "<3f", 3, g.VEC3, g.FLOAT, g.ARRAY_BUFFER, ([0, 0, 0], [0.2, 0, 0]))
 
 gltf = g.GLTF2(
@@ -66,10 +76,11 @@ gltf = g.GLTF2(
     ],
     accessors=accessors,
     bufferViews=views,
-    buffers=[g.Buffer(byteLength=len(blob))],
+    buffers=[g.Buffer(byteLength=len(blobs[0]))]
+    + ([g.Buffer(byteLength=len(blobs[1]), uri="data:application/octet-stream;base64," + base64.b64encode(blobs[1]).decode())] if second else []),
     extras={"made by": "scripts/oracle/make_avatar.py"},
 )
-gltf.set_binary_blob(blob)
+gltf.set_binary_blob(blobs[0])
 gltf.save_binary(sys.argv[1])
 # Also as .gltf: `python make_avatar.py OUT.glb --gltf` writes OUT.gltf with
 # the buffer in a data URI, and OUT-bin.gltf with it in a .bin file beside

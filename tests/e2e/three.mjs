@@ -1,18 +1,19 @@
 // three.js draws fuzzyface's glb, and the frame is compared with
 // fuzzyface's own render of the same face, in headless Chromium.
 //
-//   node tests/e2e/three.mjs FACE.glb RENDER.png [SCREENSHOT.png]
+//   node tests/e2e/three.mjs CASES.json
 //
-// FACE.glb and RENDER.png are the same pose (`fuzzyface export` and
-// `fuzzyface render --supersample 1 --size 384`). three.js (pinned in
-// package-lock.json) loads the glb with its GLTFLoader and applies the
-// morph targets (positions, normals, colours) and the jaw's skinning in its
-// own shader chunks; the material computes fuzzyface's lighting (the
-// camera and lights of `/api/mesh`), so what differs is what three.js made
-// of the file. It prints the mean difference and the share of pixels more
-// than 24 levels apart, with the glb's normal targets and with them
-// removed, and exits non-zero when the first is not close or the second
-// not clearly worse.
+// CASES.json lists the poses: `[{"name", "glb", "png", "shot", "flat_worse"}]`,
+// each glb and png the same pose (`fuzzyface export` and `fuzzyface render
+// --supersample 1 --size 384`). three.js (pinned in package-lock.json)
+// loads the glb with its GLTFLoader and applies the morph targets
+// (positions, normals, colours) and the skinning in its own shader chunks;
+// the material computes fuzzyface's lighting (the camera and lights of
+// `/api/mesh`), so what differs is what three.js made of the file. For each
+// pose it prints the mean difference and the share of pixels more than 24
+// levels apart, with the glb's normal targets and with them removed, and
+// exits non-zero when the first is not close, or (where `flat_worse`) the
+// second not clearly worse.
 
 import { readFileSync } from "node:fs";
 import { mkdtempSync, rmSync } from "node:fs";
@@ -21,11 +22,12 @@ import { join, dirname } from "node:path";
 import { fileURLToPath } from "node:url";
 import { chromium } from "playwright-core";
 
-const [glbPath, renderPath, shot] = process.argv.slice(2);
-if (!glbPath || !renderPath || !process.env.FUZZYFACE_VIEW) {
-  console.error("usage: FUZZYFACE_VIEW='{\"camera\": ..., \"lighting\": ...}' node tests/e2e/three.mjs FACE.glb RENDER.png [SCREENSHOT.png]");
+const [casesPath] = process.argv.slice(2);
+if (!casesPath || !process.env.FUZZYFACE_VIEW) {
+  console.error("usage: FUZZYFACE_VIEW='{\"camera\": ..., \"lighting\": ...}' node tests/e2e/three.mjs CASES.json");
   process.exit(2);
 }
+const cases = JSON.parse(readFileSync(casesPath, "utf8"));
 const root = join(dirname(fileURLToPath(import.meta.url)), "../..");
 const settings = JSON.parse(process.env.FUZZYFACE_VIEW || "null");
 const CHROMIUM = process.env.CHROMIUM || "/usr/bin/chromium";
@@ -139,40 +141,42 @@ head.geometry = gltf.scene.getObjectByName("fuzzyface_head").geometry;
 
 const profile = mkdtempSync(join(tmpdir(), "fuzzyface-three-"));
 let context;
+const fail = (m) => { throw new Error(m); };
 try {
   context = await chromium.launchPersistentContext(profile, {
     executablePath: CHROMIUM, headless: true, args: FLAGS, viewport: { width: SIZE, height: SIZE },
   });
-  const page = context.pages()[0] || (await context.newPage());
-  const errors = [];
-  page.on("pageerror", (e) => errors.push(String(e)));
-  page.on("console", (m) => { if (m.type() === "error") errors.push(m.text()); });
-  await page.route("http://fuzzyface.test/**", async (route) => {
-    const path = new URL(route.request().url()).pathname;
-    const type = (ct) => ({ "content-type": ct });
-    if (path === "/") return route.fulfill({ body: PAGE, headers: type("text/html") });
-    if (path === "/face.glb") return route.fulfill({ body: readFileSync(glbPath), headers: type("model/gltf-binary") });
-    if (path === "/render.png") return route.fulfill({ body: readFileSync(renderPath), headers: type("image/png") });
-    if (path.startsWith("/three/") && !path.includes("..")) {
-      return route.fulfill({ body: readFileSync(join(root, "node_modules", path)), headers: type("text/javascript") });
-    }
-    return route.fulfill({ status: 404, body: "" });
-  });
-  await page.goto("http://fuzzyface.test/");
-  await page.waitForFunction(() => window.result || null, null, { timeout: 60000 }).catch(() => {});
-  const r = await page.evaluate(() => window.result);
-  if (!r) throw new Error(`three.js did not draw the face: ${errors.join(" | ")}`);
-  console.log(`three.js ${await page.evaluate(() => import("three").then((t) => t.REVISION))}: ${r.targets} morph targets, ${r.normals} with normals, ${r.influences} set`);
-  console.log(`with the normal targets: mean ${r.lit.mean.toFixed(3)} levels, ${(r.lit.off * 100).toFixed(3)}% of pixels over 24`);
-  console.log(`without them: mean ${r.flat.mean.toFixed(3)} levels, ${(r.flat.off * 100).toFixed(3)}% of pixels over 24`);
-  if (shot) await page.screenshot({ path: shot });
-  const fail = (m) => { throw new Error(m); };
-  if (r.normals !== r.targets || r.targets !== 38) fail(`expected 38 targets (34 muscles, 2 blinks, 2 lid follows) with normals, got ${r.targets} and ${r.normals}`);
-  if (!(r.lit.mean < 1.5 && r.lit.off < 0.01)) fail("three.js's frame of the glb is not fuzzyface's face");
-  // (Asked for poses where the targets' normals carry the shading.)
-  if (process.env.FUZZYFACE_FLAT_WORSE && !(r.flat.off > 2 * r.lit.off && r.flat.mean > r.lit.mean)) fail("without normal targets the frame should be clearly worse");
-  if (errors.length) fail(`page errors: ${errors.join(" | ")}`);
-  console.log("three.js e2e: ok");
+  for (const c of cases) {
+    const page = await context.newPage();
+    const errors = [];
+    page.on("pageerror", (e) => errors.push(String(e)));
+    page.on("console", (m) => { if (m.type() === "error") errors.push(m.text()); });
+    await page.route("http://fuzzyface.test/**", async (route) => {
+      const path = new URL(route.request().url()).pathname;
+      const type = (ct) => ({ "content-type": ct });
+      if (path === "/") return route.fulfill({ body: PAGE, headers: type("text/html") });
+      if (path === "/face.glb") return route.fulfill({ body: readFileSync(c.glb), headers: type("model/gltf-binary") });
+      if (path === "/render.png") return route.fulfill({ body: readFileSync(c.png), headers: type("image/png") });
+      if (path.startsWith("/three/") && !path.includes("..")) {
+        return route.fulfill({ body: readFileSync(join(root, "node_modules", path)), headers: type("text/javascript") });
+      }
+      return route.fulfill({ status: 404, body: "" });
+    });
+    await page.goto("http://fuzzyface.test/");
+    await page.waitForFunction(() => window.result || null, null, { timeout: 60000 }).catch(() => {});
+    const r = await page.evaluate(() => window.result);
+    if (!r) fail(`${c.name}: three.js did not draw the face: ${errors.join(" | ")}`);
+    const revision = await page.evaluate(() => import("three").then((t) => t.REVISION));
+    console.log(`${c.name}: three.js ${revision}, ${r.targets} morph targets, ${r.normals} with normals, ${r.influences} set; mean ${r.lit.mean.toFixed(3)} levels, ${(r.lit.off * 100).toFixed(3)}% of pixels over 24; without the normal targets ${r.flat.mean.toFixed(3)}, ${(r.flat.off * 100).toFixed(3)}%`);
+    if (c.shot) await page.screenshot({ path: c.shot });
+    if (r.normals !== r.targets || r.targets !== 38) fail(`${c.name}: expected 38 targets (34 muscles, 2 blinks, 2 lid follows) with normals, got ${r.targets} and ${r.normals}`);
+    if (!(r.lit.mean < 1.5 && r.lit.off < 0.01)) fail(`${c.name}: three.js's frame of the glb is not fuzzyface's face`);
+    // (Asked for poses where the targets' normals carry the shading.)
+    if (c.flat_worse && !(r.flat.off > 2 * r.lit.off && r.flat.mean > r.lit.mean)) fail(`${c.name}: without normal targets the frame should be clearly worse`);
+    if (errors.length) fail(`${c.name}: page errors: ${errors.join(" | ")}`);
+    await page.close();
+  }
+  console.log(`three.js e2e: ok (${cases.length} poses)`);
 } finally {
   if (context) await context.close();
   rmSync(profile, { recursive: true, force: true });

@@ -112,6 +112,7 @@ impl Episode {
 pub struct Timeline {
     pub keys: Vec<Keyframe>,
     pub episodes: Vec<Episode>,
+    /// Seconds; 0 for a still (keys at time 0 only: one frame).
     pub duration: f64,
     /// The living face's events (`[[gaze]]`, `[[head]]`, `[[blink]]`,
     /// `[[state]]`; see `timeline/live.rs`).
@@ -325,7 +326,8 @@ impl Timeline {
             }
             None => natural,
         };
-        if duration <= 0.0 {
+        // A timeline of keys at 0 only is a still pose: one frame.
+        if duration <= 0.0 && keys.is_empty() {
             return Err(cx.err(
                 0..0,
                 String::new(),

@@ -114,6 +114,10 @@ pub(crate) fn bad_timelines_name_file_line_and_field() {
         let e = Timeline::parse(text, "t.toml").unwrap_err().to_string();
         assert!(e.contains(want), "{text:?}: {e}");
     }
+    // A key at 0 alone is a still pose: one frame.
+    let still = Timeline::parse("[[key]]\ntime = 0.0\nhappiness = 0.8\n", "t.toml").unwrap();
+    assert_eq!(still.duration, 0.0);
+    assert_eq!(still.frame_times(25.0), [0.0]);
     let e = Timeline::load(std::path::Path::new("/nonexistent/t.toml")).unwrap_err();
     assert!(e.to_string().contains("/nonexistent/t.toml"));
 }

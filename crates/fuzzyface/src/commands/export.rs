@@ -27,11 +27,16 @@ pub struct ExportArgs {
     /// Animation frames per second (with --timeline).
     #[arg(long, default_value_t = 25, value_parser = crate::params::fps, allow_negative_numbers = true)]
     pub fps: u32,
-    /// Animate your own avatar instead: a glb whose meshes have ARKit-named
-    /// morph targets gets the --timeline's ARKit weights as an animation,
-    /// the rest of the file left as it was.
-    #[arg(long, value_name = "THEIR.glb", requires = "timeline", conflicts_with_all = ["fmcv", "targets"])]
+    /// Pose or animate your own avatar instead: a glb whose meshes have
+    /// ARKit-named morph targets gets the pose's ARKit weights as its
+    /// default weights, or the --timeline's as an animation, the rest of
+    /// the file left as it was.
+    #[arg(long, value_name = "THEIR.glb", conflicts_with = "targets")]
     pub avatar: Option<PathBuf>,
+    /// With --avatar and a still pose: write it as a one-frame animation
+    /// instead of the meshes' default weights.
+    #[arg(long, requires = "avatar", conflicts_with = "timeline")]
+    pub animate: bool,
     /// With --avatar: `their_target = "arkitName"` lines for names the
     /// automatic matching misses.
     #[arg(long, value_name = "MAP.toml", requires = "avatar")]
@@ -57,7 +62,13 @@ pub struct ExportArgs {
 }
 
 pub fn export(args: &ExportArgs) -> Result<ExitCode> {
-    if let (Some(avatar), Some(tl)) = (&args.avatar, &args.timeline) {
+    if args.speech.is_set() && args.timeline.is_none() {
+        anyhow::bail!("--visemes and --say speak in an animation: add --timeline FILE");
+    }
+    if args.look.any() && args.timeline.is_some() {
+        bail!("--gaze, --head and --blink pose a still; a --timeline moves by itself (its [[gaze]], [[head]] and [[blink]] sections steer it)");
+    }
+    if let Some(avatar) = &args.avatar {
         if args.format != FaceFormat::Glb {
             bail!(
                 "--avatar writes glTF: use --format glb (a .gltf avatar is written back as .gltf)"
@@ -65,13 +76,10 @@ pub fn export(args: &ExportArgs) -> Result<ExitCode> {
         }
         let system = system(&args.system)?;
         let display = args.display.load()?;
-        return retarget(args, avatar, tl, &system, display.as_ref());
+        return retarget(args, avatar, &system, display.as_ref());
     }
     if args.format == FaceFormat::Obj && args.targets != crate::export::gltf::Targets::Muscles {
         anyhow::bail!("--targets picks a glb's morph targets; an OBJ is one posed mesh");
-    }
-    if args.speech.is_set() && args.timeline.is_none() {
-        anyhow::bail!("--visemes and --say speak in an animation: add --timeline FILE");
     }
     let want = match args.format {
         FaceFormat::Glb => "glb",
@@ -86,9 +94,6 @@ pub fn export(args: &ExportArgs) -> Result<ExitCode> {
     }
     if args.format == FaceFormat::Obj && args.timeline.is_some() {
         bail!("--timeline: OBJ holds one posed face; use --format glb for an animation");
-    }
-    if args.look.any() && args.timeline.is_some() {
-        bail!("--gaze, --head and --blink pose a still; a --timeline moves by itself (its [[gaze]], [[head]] and [[blink]] sections steer it)");
     }
     let system = system(&args.system)?;
     let display = args.display.load()?;
@@ -144,12 +149,42 @@ pub fn export(args: &ExportArgs) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// `--avatar`: the timeline's ARKit weights as an animation of the user's
-/// own avatar (see [`crate::export::avatar`]).
+/// The ARKit weights of a still pose for `--avatar`: the emotions' (or
+/// `--fmcv`'s) with the gaze and the blink on the eyeLook and eyeBlink
+/// shapes.
+fn still_arkit(
+    args: &ExportArgs,
+    system: &expression::System,
+    display: Option<&expression::DisplayRules>,
+) -> Result<[f64; 52]> {
+    if args.look.head.is_some() {
+        bail!("--head: --avatar moves the avatar's morph targets only, and a head turn is a bone's rotation; leave --head out (--gaze and --blink go on its eyeLook and eyeBlink shapes)");
+    }
+    let weights = if let Some(settings) = &args.fmcv {
+        expression::arkit(&crate::export::arkit_basis::fmcv_of(&settings.pose()))
+    } else {
+        let felt = args.emotions.esv()?;
+        expression::Performer::new(system)
+            .with_display(display)
+            .show(&felt)
+            .arkit()
+    };
+    let gaze = args.look.gaze.unwrap_or_default();
+    let motion = expression::Motion {
+        gaze_yaw: gaze.yaw.into(),
+        gaze_pitch: gaze.pitch.into(),
+        blink: args.look.blink.unwrap_or(0.0).into(),
+        ..expression::Motion::REST
+    };
+    Ok(expression::arkit_with_motion(weights, &motion).map(|(_, w)| w))
+}
+
+/// `--avatar`: a still pose's ARKit weights as the default weights of the
+/// user's own avatar, or a timeline's as its animation (see
+/// [`crate::export::avatar`]).
 fn retarget(
     args: &ExportArgs,
     path: &std::path::Path,
-    timeline: &std::path::Path,
     system: &expression::System,
     display: Option<&expression::DisplayRules>,
 ) -> Result<ExitCode> {
@@ -160,16 +195,23 @@ fn retarget(
         None => Default::default(),
     };
     let matched = avatar.matched(&names);
-    let states = timeline_states(
-        timeline,
-        args.fps,
-        system,
-        display,
-        &args.speech,
-        args.still.liveliness(),
-    )?;
-    let times: Vec<f32> = states.iter().map(|s| s.time as f32).collect();
-    let frames: Vec<[f64; 52]> = states.iter().map(|s| s.arkit().map(|(_, w)| w)).collect();
+    let (times, frames): (Vec<f32>, Vec<[f64; 52]>) = match &args.timeline {
+        Some(timeline) => {
+            let states = timeline_states(
+                timeline,
+                args.fps,
+                system,
+                display,
+                &args.speech,
+                args.still.liveliness(),
+            )?;
+            states
+                .iter()
+                .map(|s| (s.time as f32, s.arkit().map(|(_, w)| w)))
+                .unzip()
+        }
+        None => (vec![0.0], vec![still_arkit(args, system, display)?]),
+    };
     // The blendshapes the timeline moves that no target of the avatar takes.
     let found: std::collections::HashSet<usize> = matched
         .iter()
@@ -188,37 +230,47 @@ fn retarget(
                 .map(|t| t.0.as_str())
         })
         .collect();
-    let written = avatar
-        .with_animation("fuzzyface", &matched, &times, &frames)
-        .with_context(|| format!("--avatar {}", path.display()))?
-        .write(&args.out)?;
+    let animated = args.timeline.is_some() || args.animate;
+    let written = if animated {
+        avatar.with_animation("fuzzyface", &matched, &times, &frames)
+    } else {
+        avatar.with_weights(&matched, &frames[0])
+    }
+    .with_context(|| format!("--avatar {}", path.display()))?
+    .write(&args.out)?;
     if !missing.is_empty() {
         crate::errln!(
-            "warning: {}: no morph target for {} blendshape(s) the timeline moves: {} (name them with --names MAP.toml)",
+            "warning: {}: no morph target for {} blendshape(s) the {} moves: {} (name them with --names MAP.toml)",
             path.display(),
             missing.len(),
+            if args.timeline.is_some() { "timeline" } else { "pose" },
             missing.join(", ")
         );
     }
     if !unknown.is_empty() {
         crate::errln!(
-            "note: {} target(s) match no ARKit name and stay at 0: {}",
+            "note: {} target(s) match no ARKit name and stay as they were: {}",
             unknown.len(),
             unknown.join(", ")
         );
     }
-    crate::outln!(
-        "{} ({} of the avatar's targets animated over {} frames)",
-        written
-            .iter()
-            .map(|p| p.display().to_string())
-            .collect::<Vec<_>>()
-            .join(", "),
-        matched
-            .iter()
-            .map(|m| m.targets.iter().filter(|t| t.1.is_some()).count())
-            .sum::<usize>(),
-        frames.len()
-    )?;
+    let files = written
+        .iter()
+        .map(|p| p.display().to_string())
+        .collect::<Vec<_>>()
+        .join(", ");
+    let count = matched
+        .iter()
+        .map(|m| m.targets.iter().filter(|t| t.1.is_some()).count())
+        .sum::<usize>();
+    if animated {
+        let frames = match frames.len() {
+            1 => "1 frame".to_string(),
+            n => format!("{n} frames"),
+        };
+        crate::outln!("{files} ({count} of the avatar's targets animated over {frames})")?;
+    } else {
+        crate::outln!("{files} ({count} of the avatar's targets posed)")?;
+    }
     Ok(ExitCode::SUCCESS)
 }

@@ -12,8 +12,8 @@
 //! first primitive's `extras.targetNames`. A name matches an ARKit
 //! blendshape case-insensitively, ignoring `_`, `-`, `.` and spaces, after
 //! dropping a prefix up to the last `.` or `:` (`blendShape1.jawOpen`,
-//! `ARKit:jawOpen`), with `_L`/`_R`/`.L`/`.R`/`Left`/`Right` as the
-//! side; `--names MAP.toml` (`their_name = "arkitName"`) says the rest.
+//! `ARKit:jawOpen`) and a numbered duplicate's suffix (Blender's
+//! `jawOpen.001`), with `_L`/`_R`/`.L`/`.R`/`Left`/`Right` as the side; `--names MAP.toml` (`their_name = "arkitName"`) says the rest.
 
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -115,6 +115,8 @@ impl Animated {
 
 /// One mesh's targets and the ARKit blendshape each drives.
 pub struct Matched {
+    /// The mesh's index in `meshes`.
+    pub mesh: usize,
     /// Nodes that use the mesh (the animation's channels).
     pub nodes: Vec<usize>,
     /// Per target: its name and its ARKit index, if any.
@@ -252,9 +254,52 @@ impl Avatar {
                 })
                 .collect();
             let nodes = std::mem::take(&mut users[i]);
-            out.push(Matched { nodes, targets });
+            out.push(Matched {
+                mesh: i,
+                nodes,
+                targets,
+            });
         }
         out
+    }
+
+    /// The file posed by one ARKit frame: each matched mesh's default
+    /// `weights` (and those of any node using it that overrides them)
+    /// are its blendshapes' in `frame`; a target that matches no ARKit
+    /// name keeps its default (0 when there is none).
+    pub fn with_weights(&self, matched: &[Matched], frame: &[f64; 52]) -> Result<Animated> {
+        let mut out = self.text.trim_end_matches([' ', '\0']).to_string();
+        let mut posed = 0;
+        for m in matched {
+            if m.targets.iter().all(|t| t.1.is_none()) {
+                continue;
+            }
+            let old = &self.json["meshes"][m.mesh]["weights"];
+            let w: Vec<f32> = m
+                .targets
+                .iter()
+                .enumerate()
+                .map(|(k, (_, a))| match a {
+                    Some(a) => frame[*a] as f32,
+                    None => old[k].as_f64().unwrap_or(0.0) as f32,
+                })
+                .collect();
+            out = splice::set_in_item(&out, "meshes", m.mesh, "weights", &text(&w))?;
+            for &node in &m.nodes {
+                if self.json["nodes"][node].get("weights").is_some() {
+                    out = splice::set_in_item(&out, "nodes", node, "weights", &text(&w))?;
+                }
+            }
+            posed += 1;
+        }
+        if posed == 0 {
+            bail!("no mesh of the avatar has an ARKit-named morph target (see --names)");
+        }
+        Ok(Animated {
+            text: out,
+            bin: self.bin.clone(),
+            source: self.source.clone(),
+        })
     }
 
     /// The file with an animation named `name`: at `times`, each matched
@@ -373,6 +418,11 @@ impl Avatar {
 
 /// The ARKit index of a third-party target name (see the module docs).
 pub fn arkit_index(name: &str) -> Option<usize> {
+    // Blender's duplicate suffix (`jawOpen.001`) is no part of the name.
+    let name = match name.rsplit_once('.') {
+        Some((stem, n)) if !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()) => stem,
+        _ => name,
+    };
     let base = name.rsplit(['.', ':']).next().unwrap_or(name);
     // A `.L`/`.R` side suffix is not a prefix's end: keep the whole name.
     let base = if base.len() == 1 { name } else { base };
@@ -462,5 +512,11 @@ mod tests {
         assert_eq!(idx("mouth_smile_R"), Some("mouthSmileRight"));
         assert_eq!(idx("eye_blink_left"), Some("eyeBlinkLeft"));
         assert_eq!(idx("Fcl_MTH_A"), None);
+        // Blender's numbered duplicates.
+        assert_eq!(idx("jawOpen.001"), Some("jawOpen"));
+        assert_eq!(idx("MouthSmile_L.002"), Some("mouthSmileLeft"));
+        assert_eq!(idx("blendShape1.jawOpen.001"), Some("jawOpen"));
+        assert_eq!(idx("eyeBlink.L.001"), Some("eyeBlinkLeft"));
+        assert_eq!(idx("jawOpen.x01"), None);
     }
 }

@@ -229,10 +229,26 @@ pub(super) async fn api_render(
 #[serde(deny_unknown_fields)]
 pub(super) struct ExportQuery {
     format: Option<String>,
+    targets: Option<String>,
 }
 
-/// The posed face as a file: `.glb` (morph targets, jaw joint, this pose
-/// as the default weights) or `.obj`.
+/// `?targets=`: a glb's morph targets, as `export --targets` takes them.
+fn targets(s: &str) -> Result<crate::export::gltf::Targets, params::ParamError> {
+    use crate::export::gltf::Targets;
+    match s.trim() {
+        "muscles" => Ok(Targets::Muscles),
+        "arkit" => Ok(Targets::Arkit),
+        "both" => Ok(Targets::Both),
+        _ => Err(params::ParamError(format!(
+            "unknown targets `{}`; expected muscles, arkit or both",
+            crate::wire::cut(s)
+        ))),
+    }
+}
+
+/// The posed face as a file: `.glb` (morph targets, per muscle, ARKit's
+/// 52 or both by `?targets=`, the joints, this pose as the default
+/// weights) or `.obj`.
 pub(super) async fn api_export(
     State(state): State<Arc<AppState>>,
     q: Result<Query<ExportQuery>, axum::extract::rejection::QueryRejection>,
@@ -243,6 +259,13 @@ pub(super) async fn api_export(
     let glb = query_param(q.format.as_deref(), "format", params::export_format)?
         .unwrap_or(params::FaceFormat::Glb)
         == params::FaceFormat::Glb;
+    let kind = query_param(q.targets.as_deref(), "targets", targets)?.unwrap_or_default();
+    if !glb && kind != crate::export::gltf::Targets::Muscles {
+        return Err(ApiError::bad(
+            "query `targets`: picks a glb's morph targets; an OBJ is one posed mesh (use format=glb)",
+            Some("targets"),
+        ));
+    }
     let face = state.face.clone();
     let worker = state.clone();
     let bytes = state
@@ -250,7 +273,7 @@ pub(super) async fn api_export(
         .run(move || {
             let a = look.apply(pose(&worker, &input));
             if glb {
-                crate::export::gltf::glb(&face, &a, None, crate::export::gltf::Targets::Muscles)
+                crate::export::gltf::glb(&face, &a, None, kind)
             } else {
                 crate::export::obj::obj(&face, &a).into_bytes()
             }

@@ -2,6 +2,7 @@
 
 mod abuse;
 mod animation;
+mod avatar;
 mod exports;
 mod expressions;
 mod fll;

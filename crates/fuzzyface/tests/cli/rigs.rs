@@ -6,10 +6,11 @@ use super::{
     example, json, no_panic, python, run, run_ok, stderr, stdout, workspace, Command, Value,
 };
 
-/// three.js (in Chromium) loads the glb of a smile, and of anger, and draws it with
-/// fuzzyface's lighting on its own morphing and skinning: the frame matches
-/// fuzzyface's render, and without the NORMAL targets it clearly does not
-/// (`tests/e2e/three.mjs`).
+/// three.js (in Chromium) loads the glb of every basic emotion, two
+/// blends, a spoken frame and a sad look down with a turned head, and
+/// draws each with fuzzyface's lighting on its own morphing and skinning:
+/// every frame matches fuzzyface's render, and without the NORMAL targets
+/// the first ones clearly do not (`tests/e2e/three.mjs`).
 #[test]
 pub(crate) fn three_js_draws_the_glb_as_fuzzyface_renders_it() {
     let root = workspace();
@@ -18,71 +19,115 @@ pub(crate) fn three_js_draws_the_glb_as_fuzzyface_renders_it() {
         "three.js is missing: run `npm ci` in {} (scripts/test does)",
         root.display()
     );
-    // A smile, and anger, whose targets without wrinkles washed the skin
-    // out in three.js while they carried no COLOR_0; and a sad look down,
-    // the lids following the eyes, with a turned head.
-    // Without the normal targets the first two are clearly worse; the
-    // turned head's shading is mostly the skin's joints'.
-    for (esv, flat_worse) in [
-        (&["--happiness", "0.9"][..], true),
-        (&["--anger", "0.9"], true),
-        (
-            &["--sadness", "0.6", "--gaze=-10,-22", "--head=8,-6,0"],
-            false,
-        ),
-    ] {
-        draws_as_fuzzyface_renders(&root, esv, flat_worse);
-    }
-}
-
-fn draws_as_fuzzyface_renders(root: &std::path::Path, esv: &[&str], flat_worse: bool) {
-    let dir = tempfile::tempdir().unwrap();
-    let (glb, png) = (dir.path().join("face.glb"), dir.path().join("face.png"));
-    run_ok(
-        &[
-            &["export", "--format", "glb", "-o", glb.to_str().unwrap()][..],
-            esv,
-        ]
-        .concat(),
-    );
-    run_ok(
-        &[
-            &[
-                "render",
-                "--size",
-                "384",
-                "--supersample",
-                "1",
-                "-o",
-                png.to_str().unwrap(),
-            ][..],
-            esv,
-        ]
-        .concat(),
-    );
-    let shot = root.join(format!(
-        "target/e2e/three-{}.png",
-        esv[0].trim_start_matches('-')
+    // A frame of the example timeline's speech, its FMCV as --fmcv.
+    let spoken = {
+        use expression::{Esv, Performer, System, VisemeTrack};
+        let system = System::new(
+            &expression::RuleBase::embedded(),
+            expression::Config::default(),
+        );
+        let text = std::fs::read_to_string(example("visemes.txt")).unwrap();
+        let track = VisemeTrack::parse(&text, "visemes.txt").unwrap();
+        let felt = Esv::NEUTRAL
+            .with(expression::Emotion::Happiness, 0.5)
+            .unwrap();
+        let p = Performer::new(&system).with_visemes(Some(&track));
+        let done = p.perform(&felt, 1.16, &mut system.scratch());
+        assert!(done.speech > 0.5 && done.fmcv.get(expression::Muscle::Jaw) > 0.2);
+        let list: Vec<String> = done
+            .fmcv
+            .iter()
+            .map(|(m, v)| format!("{}={v}", m.id()))
+            .collect();
+        list.join(",")
+    };
+    // Every emotion; anger and the rest washed the skin out in three.js
+    // while their targets carried no COLOR_0. Without the normal targets
+    // the smile and anger are clearly worse; the turned head's shading is
+    // mostly the skin's joints'.
+    let mut cases: Vec<(String, Vec<String>, bool)> = expression::Emotion::ALL
+        .iter()
+        .map(|e| {
+            let flag = format!("--{}", e.id());
+            let worse = matches!(e.id(), "happiness" | "anger");
+            (e.id().to_string(), vec![flag, "0.9".to_string()], worse)
+        })
+        .collect();
+    let owned = |v: &[&str]| v.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+    cases.push((
+        "happiness+surprise".into(),
+        owned(&["--happiness", "0.7", "--surprise", "0.6"]),
+        false,
     ));
-    std::fs::create_dir_all(shot.parent().unwrap()).unwrap();
+    cases.push((
+        "sadness+anger".into(),
+        owned(&["--sadness", "0.6", "--anger", "0.6"]),
+        false,
+    ));
+    cases.push(("spoken".into(), vec!["--fmcv".into(), spoken], false));
+    cases.push((
+        "sad-look-down".into(),
+        owned(&["--sadness", "0.6", "--gaze=-10,-22", "--head=8,-6,0"]),
+        false,
+    ));
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir_all(root.join("target/e2e")).unwrap();
+    let mut list = Vec::new();
+    for (name, args, flat_worse) in &cases {
+        let glb = dir.path().join(format!("{name}.glb"));
+        let png = dir.path().join(format!("{name}.png"));
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        run_ok(
+            &[
+                &["export", "--format", "glb", "-o", glb.to_str().unwrap()][..],
+                &args,
+            ]
+            .concat(),
+        );
+        run_ok(
+            &[
+                &[
+                    "render",
+                    "--size",
+                    "384",
+                    "--supersample",
+                    "1",
+                    "-o",
+                    png.to_str().unwrap(),
+                ][..],
+                &args,
+            ]
+            .concat(),
+        );
+        let shot = root.join(format!("target/e2e/three-{name}.png"));
+        list.push(serde_json::json!({
+            "name": name, "glb": glb, "png": png, "shot": shot, "flat_worse": flat_worse,
+        }));
+    }
+    let cases_file = dir.path().join("cases.json");
+    std::fs::write(&cases_file, serde_json::to_string(&list).unwrap()).unwrap();
     let o = Command::new("node")
-        .current_dir(root)
+        .current_dir(&root)
         .arg("tests/e2e/three.mjs")
-        .args([&glb, &png, &shot])
+        .arg(&cases_file)
         .env(
             "FUZZYFACE_VIEW",
             serde_json::to_string(&fuzzyface::scene::draw::viewer_settings()).unwrap(),
         )
-        .env("FUZZYFACE_FLAT_WORSE", if flat_worse { "1" } else { "" })
         .output()
         .expect("run node");
     assert!(
         o.status.success(),
-        "three.js e2e failed for {esv:?}:\n{}\n{}",
+        "three.js e2e failed:\n{}\n{}",
         stdout(&o),
         stderr(&o)
     );
-    assert!(stdout(&o).contains("three.js e2e: ok"), "{}", stdout(&o));
+    let out = stdout(&o);
+    assert!(
+        out.contains(&format!("three.js e2e: ok ({} poses)", cases.len())),
+        "{out}"
+    );
+    eprintln!("{out}");
 }
 
 /// The ARKit basis (`export --targets arkit`): the weights

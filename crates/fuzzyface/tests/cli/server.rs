@@ -218,6 +218,49 @@ pub(crate) fn api_endpoints_answer_like_the_cli() {
     assert!(obj.starts_with(b"# fuzzyface"));
     let (status, _, _) = s.post("/api/export?format=fbx", "{}");
     assert_eq!(status, 400);
+    // ?targets= as `export --targets`: the same bytes as the CLI's file.
+    let dir = tempfile::tempdir().unwrap();
+    for kind in ["arkit", "both", "muscles"] {
+        let (status, _, glb) = s.post(
+            &format!("/api/export?format=glb&targets={kind}"),
+            r#"{"happiness": 0.8}"#,
+        );
+        assert_eq!(status, 200, "{kind}");
+        let file = dir.path().join(format!("{kind}.glb"));
+        run_ok(&[
+            "export",
+            "--format",
+            "glb",
+            "--targets",
+            kind,
+            "--happiness",
+            "0.8",
+            "-o",
+            file.to_str().unwrap(),
+        ]);
+        assert!(
+            std::fs::read(&file).unwrap() == glb,
+            "targets={kind}: the API's glb is not the CLI's"
+        );
+    }
+    for (path, want) in [
+        (
+            "/api/export?format=glb&targets=blendshapes",
+            "unknown targets `blendshapes`; expected muscles, arkit or both",
+        ),
+        (
+            "/api/export?format=obj&targets=arkit",
+            "an OBJ is one posed mesh",
+        ),
+    ] {
+        let (status, _, body) = s.post(path, "{}");
+        assert_eq!(status, 400, "{path}");
+        let body = String::from_utf8_lossy(&body);
+        assert!(
+            body.contains(want) && body.contains("targets"),
+            "{path}: {body}"
+        );
+    }
 
     let out = s.interrupt();
     assert!(out.status.success(), "{:?}", out.status);

@@ -125,6 +125,56 @@ pub fn set_buffer0(text: &str, key: &str, value: &str) -> Result<String> {
     Ok(format!("{}{value}{}", &text[..vs], &text[ve..]))
 }
 
+/// The elements of the array starting at `open` (`[`): (start, end).
+fn elements(text: &str, open: usize) -> Result<Vec<(usize, usize)>> {
+    let t = text.as_bytes();
+    let mut out = Vec::new();
+    let mut at = skip_ws(t, open + 1);
+    while at < t.len() && t[at] != b']' {
+        let end = value_end(t, at)?;
+        out.push((at, end));
+        at = skip_ws(t, end);
+        if t.get(at) == Some(&b',') {
+            at = skip_ws(t, at + 1);
+        }
+    }
+    Ok(out)
+}
+
+/// `<list>[index].<key>` set to the JSON text `value` (added when the
+/// object has no such member), e.g. a mesh's default `weights`.
+pub fn set_in_item(text: &str, list: &str, index: usize, key: &str, value: &str) -> Result<String> {
+    let t = text.as_bytes();
+    let open = skip_ws(t, 0);
+    let Some((_, start, _)) = members(text, open)?.into_iter().find(|m| m.0 == list) else {
+        bail!("no `{list}`");
+    };
+    let Some(&(item, end)) = elements(text, start)?.get(index) else {
+        bail!("no `{list}[{index}]`");
+    };
+    if t.get(item) != Some(&b'{') {
+        bail!(
+            "`{list}[{index}]` is {}, not an object",
+            kind_of(t.get(item).copied())
+        );
+    }
+    if let Some((_, vs, ve)) = members(text, item)?.into_iter().find(|m| m.0 == key) {
+        return Ok(format!("{}{value}{}", &text[..vs], &text[ve..]));
+    }
+    // A new member before the object's closing brace.
+    let close = end - 1;
+    let sep = if text[item + 1..close].trim().is_empty() {
+        ""
+    } else {
+        ","
+    };
+    Ok(format!(
+        "{}{sep}\"{key}\":{value}{}",
+        &text[..close],
+        &text[close..]
+    ))
+}
+
 /// A buffer of `len` bytes, as JSON.
 fn buffer(len: usize) -> String {
     crate::wire::text(&crate::wire::gltf::Buffer { byte_length: len })
@@ -177,5 +227,19 @@ mod tests {
         assert_eq!(v["buffers"][0]["name"], "a,]}");
         let e = append(r#"{"accessors":[]}"#, "accessors", "1").unwrap();
         assert_eq!(e, r#"{"accessors":[1]}"#);
+    }
+
+    #[test]
+    fn sets_a_member_of_one_list_item_only() {
+        use super::set_in_item;
+        let t = r#"{"meshes": [ {"name": "a]"}, {"weights": [0, 0], "x": {}} , {} ]}"#;
+        let a = set_in_item(t, "meshes", 1, "weights", "[0.5,1]").unwrap();
+        assert_eq!(a, t.replace("[0, 0]", "[0.5,1]"));
+        let b = set_in_item(t, "meshes", 0, "weights", "[1]").unwrap();
+        assert_eq!(b, t.replace(r#""a]"}"#, r#""a]","weights":[1]}"#));
+        let c = set_in_item(t, "meshes", 2, "weights", "[1]").unwrap();
+        assert_eq!(c, t.replace("{} ]", r#"{"weights":[1]} ]"#));
+        assert!(set_in_item(t, "meshes", 3, "weights", "[1]").is_err());
+        assert!(set_in_item(r#"{"meshes": [1]}"#, "meshes", 0, "weights", "[1]").is_err());
     }
 }
