@@ -153,8 +153,8 @@ const PUPIL: Vec3 = Vec3::new(0.03, 0.03, 0.03);
 const TOOTH: Vec3 = Vec3::new(0.93, 0.91, 0.84);
 const GUM: Vec3 = Vec3::new(0.70, 0.32, 0.33);
 const SHIRT: Vec3 = Vec3::new(0.2, 0.29, 0.36);
-const CAVITY: Vec3 = Vec3::new(0.25, 0.06, 0.07);
-const TONGUE: Vec3 = Vec3::new(0.68, 0.30, 0.31);
+pub(crate) const CAVITY: Vec3 = Vec3::new(0.25, 0.06, 0.07);
+pub(crate) const TONGUE: Vec3 = Vec3::new(0.68, 0.30, 0.31);
 
 /// Distribute `n` samples over `[-1, 1]` with density `1 + gain * bump(t)`
 /// (a Gaussian of width `width` at `centre`); odd symmetry when `centre` is 0.

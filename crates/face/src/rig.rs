@@ -299,6 +299,44 @@ impl Face {
         f
     }
 
+    /// The tongue: each mouth vertex with how much of it is tongue (its
+    /// colour between the cavity's and the tongue's, 0 to 1), where above
+    /// 0, for rigs that move it.
+    pub fn tongue(&self) -> Vec<(u32, f32)> {
+        use crate::mesh::{CAVITY, TONGUE};
+        let axis = TONGUE - CAVITY;
+        (0..self.mesh.positions.len())
+            .filter(|&v| self.mesh.tags[v] == crate::Tag::Mouth)
+            .filter_map(|v| {
+                let t = ((self.mesh.colors[v] - CAVITY).dot(axis) / axis.length_squared())
+                    .clamp(0.0, 1.0);
+                (t > 0.0).then_some((v as u32, t))
+            })
+            .collect()
+    }
+
+    /// `side`'s lids turned about the eye's horizontal axis, the upper by
+    /// `upper` and the lower by `lower` degrees (positive up), as a field
+    /// (cm), every muscle at rest: for rigs that move the lids apart from
+    /// the rig's own coupling to the gaze.
+    pub fn lids_turned(&self, side: Side, upper: f32, lower: f32) -> Field {
+        let mut out = self.mesh.positions.clone();
+        self.live.turn_lids(
+            side.index(),
+            upper.to_radians(),
+            lower.to_radians(),
+            &mut out,
+        );
+        let mut f = Field::default();
+        for (v, (p, r)) in out.iter().zip(&self.mesh.positions).enumerate() {
+            if *p != *r {
+                f.vertices.push(v as u32);
+                f.displacements.push(*p - *r);
+            }
+        }
+        f
+    }
+
     /// The point the head turns about (see [`crate::Head`]).
     pub fn neck_pivot(&self) -> Vec3 {
         live::NECK_PIVOT

@@ -252,6 +252,27 @@ impl Live {
         (&self.eyes[k], self.centres[k])
     }
 
+    /// Turns eye `k`'s lids (and their skin) in `out` about the eye's
+    /// horizontal axis: the upper by `upper`, the lower by `lower`
+    /// (radians, positive up), each column by its share toward the
+    /// corners, as gaze following does.
+    pub(super) fn turn_lids(&self, k: usize, upper: f32, lower: f32, out: &mut [Vec3]) {
+        let c = self.centres[k];
+        for col in &self.lids[k] {
+            let up = Shift {
+                angle: col.corner * upper,
+                radius: 0.0,
+                x: 0.0,
+            };
+            let low = Shift {
+                angle: col.corner * lower,
+                radius: 0.0,
+                x: 0.0,
+            };
+            col.shift(&up, &low, c, out);
+        }
+    }
+
     /// Per vertex, the rotation the head's turn `head` gives it: all of it
     /// above the neck, a share on the neck, none on the bust.
     pub(super) fn rotations(&self, head: crate::Head) -> Vec<Quat> {
@@ -301,15 +322,23 @@ impl Live {
                     radius: blink * (rm - rl),
                     x: blink * (xm - xl),
                 };
-                upper.apply(out, c, col.upper, 1.0);
-                lower.apply(out, c, col.lower, 1.0);
-                for &(v, w) in &col.upper_skin {
-                    upper.apply(out, c, v, w);
-                }
-                for &(v, w) in &col.lower_skin {
-                    lower.apply(out, c, v, w);
-                }
+                col.shift(&upper, &lower, c, out);
             }
+        }
+    }
+}
+
+impl LidColumn {
+    /// Moves the column's upper margin and skin by `upper`, its lower by
+    /// `lower`, about the eye centre `c`.
+    fn shift(&self, upper: &Shift, lower: &Shift, c: Vec3, out: &mut [Vec3]) {
+        upper.apply(out, c, self.upper, 1.0);
+        lower.apply(out, c, self.lower, 1.0);
+        for &(v, w) in &self.upper_skin {
+            upper.apply(out, c, v, w);
+        }
+        for &(v, w) in &self.lower_skin {
+            lower.apply(out, c, v, w);
         }
     }
 }

@@ -338,3 +338,37 @@ fn live_normals_are_the_posed_surface_normals() {
     face::vertex_normals(&still, &face().mesh().triangles, &mut full);
     assert_eq!(fast, full);
 }
+
+#[test]
+fn lids_turn_alone_and_the_tongue_is_found() {
+    let rest = &face().mesh().positions;
+    for side in Side::BOTH {
+        let f = face().lids_turned(side, -15.0, -15.0);
+        let up = face().landmark(Landmark::UpperLid(side));
+        let low = face().landmark(Landmark::LowerLid(side));
+        let moved = |v: u32| {
+            let k = f
+                .vertices
+                .iter()
+                .position(|&x| x == v)
+                .expect("the lid moves");
+            f.displacements[k]
+        };
+        assert!(
+            moved(up).y < -0.1 && moved(low).y < -0.05,
+            "both lids go down"
+        );
+        // Only that side's lids, none of the eyeball.
+        assert!(f
+            .vertices
+            .iter()
+            .all(|&v| rest[v as usize].x * side.sign() > 0.0));
+        assert!(f.vertices.iter().all(|v| !face().eye(side).0.contains(v)));
+    }
+    let tongue = face().tongue();
+    assert!(tongue.len() > 50, "{} tongue vertices", tongue.len());
+    assert!(tongue
+        .iter()
+        .all(|&(v, t)| face().mesh().tags[v as usize] == Tag::Mouth && t > 0.0 && t <= 1.0));
+    assert!(tongue.iter().any(|&(_, t)| t > 0.9));
+}

@@ -2,6 +2,7 @@
 
 mod abuse;
 mod animation;
+mod arkit;
 mod avatar;
 mod exports;
 mod expressions;

@@ -130,65 +130,10 @@ pub(crate) fn three_js_draws_the_glb_as_fuzzyface_renders_it() {
     eprintln!("{out}");
 }
 
-/// The ARKit basis (`export --targets arkit`): the weights
-/// `fmcv --output arkit` gives, on the baked ARKit shapes, against
-/// fuzzyface's own deformation, for the six emotions at 0.9 and the 15
-/// blends at 0.8/0.8. Prints the errors the manual quotes (docs/src/rigs.md).
-#[test]
-pub(crate) fn arkit_basis_reproduces_the_faces() {
-    use expression::{Emotion, Esv, System};
-    use face::Face;
-    let face = Face::new();
-    let shapes = fuzzyface::export::arkit_basis::shapes(&face);
-    let system = System::new(
-        &expression::RuleBase::embedded(),
-        expression::Config::default(),
-    );
-    let rest = &face.mesh().positions;
-    let mut faces: Vec<(String, Esv)> = Emotion::ALL
-        .iter()
-        .map(|&e| (e.id().to_string(), Esv::NEUTRAL.with(e, 0.9).unwrap()))
-        .collect();
-    for (i, &a) in Emotion::ALL.iter().enumerate() {
-        for &b in &Emotion::ALL[i + 1..] {
-            let esv = Esv::NEUTRAL.with(a, 0.8).unwrap().with(b, 0.8).unwrap();
-            faces.push((format!("{}+{}", a.id(), b.id()), esv));
-        }
-    }
-    let mut worst_mean = 0.0f32;
-    for (name, esv) in &faces {
-        let fmcv = system.evaluate(esv).fmcv;
-        let ours = face.pose(&fmcv);
-        let mut theirs = rest.clone();
-        for ((_, w), (_, vs, ds)) in expression::arkit(&fmcv).iter().zip(&shapes) {
-            for (&v, d) in vs.iter().zip(ds) {
-                theirs[v as usize] += *d * *w as f32;
-            }
-        }
-        let moved: Vec<f32> = ours
-            .iter()
-            .zip(&theirs)
-            .zip(rest)
-            .filter(|((o, _), r)| (**o - **r).length() > 1e-4)
-            .map(|((o, t), _)| (*o - *t).length())
-            .collect();
-        let max = moved.iter().copied().fold(0.0, f32::max);
-        let mean = moved.iter().sum::<f32>() / moved.len().max(1) as f32;
-        println!(
-            "{name}: max {:.2} mm, mean {:.3} mm over {} moved vertices",
-            max * 10.0,
-            mean * 10.0,
-            moved.len()
-        );
-        worst_mean = worst_mean.max(mean);
-    }
-    assert!(worst_mean < 0.3, "mean error up to {worst_mean} cm");
-}
-
 /// `export --targets arkit|both`: 52 targets named as Apple's blendshapes
 /// (after the 34 muscles' with `both`), the weights `fmcv --output arkit`
-/// gives, a pose within the basis's error of fuzzyface's own, an animation
-/// on either set; every file validates.
+/// gives, the sculpted shapes at those weights exactly, an animation on
+/// either set; every file validates.
 #[test]
 pub(crate) fn glb_with_arkit_targets() {
     use face::Face;
@@ -233,28 +178,28 @@ pub(crate) fn glb_with_arkit_targets() {
                 let want = arkit_json["arkit"][name].as_f64().unwrap() as f32;
                 assert!((w.as_f64().unwrap() as f32 - want).abs() < 1e-6, "{name}");
             }
-            // The pose the rig shows is fuzzyface's, within the basis's error.
-            let fmcv = expression::System::new(
-                &expression::RuleBase::embedded(),
-                expression::Config::default(),
-            )
-            .evaluate(
-                &expression::Esv::NEUTRAL
-                    .with(expression::Emotion::Happiness, 0.8)
-                    .unwrap()
-                    .with(expression::Emotion::Surprise, 0.5)
-                    .unwrap(),
-            )
-            .fmcv;
-            let ours = face.pose(&fmcv);
+            // The pose the glb shows is the sculpted shapes at those
+            // weights, exactly, and folds nothing.
+            let shapes = fuzzyface::export::arkit_basis::shapes(&face);
+            let mut ours = face.mesh().positions.clone();
+            for ((name, vs, ds), w) in shapes.iter().zip(weights) {
+                let w = w.as_f64().unwrap() as f32;
+                assert!((w - arkit_json["arkit"][name].as_f64().unwrap() as f32).abs() < 1e-6);
+                for (&v, d) in vs.iter().zip(ds) {
+                    ours[v as usize] += *d * w;
+                }
+            }
             let theirs = gltf_pose(&out);
-            let mean = ours
+            let worst = ours
                 .iter()
                 .zip(&theirs)
                 .map(|(o, t)| (*o - glam::Vec3::from(*t) * 100.0).length())
-                .sum::<f32>()
-                / ours.len() as f32;
-            assert!(mean < 0.05, "mean error {mean} cm");
+                .fold(0.0, f32::max);
+            assert!(
+                worst < 1e-3,
+                "the glb differs from the shapes by {worst} cm"
+            );
+            assert!(face.folded_triangles(&ours).is_empty());
         } else {
             assert!(weights[34..].iter().all(|w| w.as_f64() == Some(0.0)));
         }
