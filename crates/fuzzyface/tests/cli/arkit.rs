@@ -339,7 +339,7 @@ pub(crate) fn arkit_recipes_are_documented() {
             .or_else(|| name.strip_suffix("Right"))
             .unwrap_or(name);
         assert!(
-            RECIPES.iter().any(|(s, _)| *s == stem),
+            RECIPES.iter().any(|(s, _)| *s == stem || *s == name),
             "{name} has no recipe"
         );
     }
