@@ -208,4 +208,5 @@ def main():
         print("every living-face criterion holds")
 
 
-main()
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,106 @@
+"""Reads each sculpted ARKit target back with MediaPipe FaceLandmarker.
+
+FRAMES_DIR holds three.js's frames of the ARKit glb (tests/e2e/three-arkit.mjs
+writes them): rest.png and NAME.png for each of the 52 targets at weight 1.
+The tracker outputs the same 52 names. For each target, the blendshape
+whose score rose most from rest must be the target's own name, or one of
+its group (GROUPS: shapes the tracker tells apart poorly, listed in
+docs/src/rigs.md). At least MIN_READ of the 52 must pass.
+
+Usage: arkit_tracker.py FRAMES_DIR [--check]
+Writes FRAMES_DIR/results.json and prints one line per target; with
+--check exits 1 when fewer than MIN_READ pass.
+"""
+
+import json
+import os
+import sys
+
+os.environ.setdefault("GLOG_minloglevel", "2")
+os.environ.setdefault("TF_CPP_MIN_LOG_LEVEL", "3")
+
+from living_tracker import read, tracker  # noqa: E402
+
+MIN_READ = 45
+
+ARKIT = [
+    "eyeBlinkLeft", "eyeLookDownLeft", "eyeLookInLeft", "eyeLookOutLeft", "eyeLookUpLeft",
+    "eyeSquintLeft", "eyeWideLeft", "eyeBlinkRight", "eyeLookDownRight", "eyeLookInRight",
+    "eyeLookOutRight", "eyeLookUpRight", "eyeSquintRight", "eyeWideRight", "jawForward",
+    "jawLeft", "jawRight", "jawOpen", "mouthClose", "mouthFunnel", "mouthPucker", "mouthLeft",
+    "mouthRight", "mouthSmileLeft", "mouthSmileRight", "mouthFrownLeft", "mouthFrownRight",
+    "mouthDimpleLeft", "mouthDimpleRight", "mouthStretchLeft", "mouthStretchRight",
+    "mouthRollLower", "mouthRollUpper", "mouthShrugLower", "mouthShrugUpper", "mouthPressLeft",
+    "mouthPressRight", "mouthLowerDownLeft", "mouthLowerDownRight", "mouthUpperUpLeft",
+    "mouthUpperUpRight", "browDownLeft", "browDownRight", "browInnerUp", "browOuterUpLeft",
+    "browOuterUpRight", "cheekPuff", "cheekSquintLeft", "cheekSquintRight", "noseSneerLeft",
+    "noseSneerRight", "tongueOut",
+]
+
+
+def twin(name):
+    if name.endswith("Left"):
+        return name[:-4] + "Right"
+    if name.endswith("Right"):
+        return name[:-5] + "Left"
+    return name
+
+
+# Where the tracker is weak, a shape may read as one of these. Each group
+# is a region whose shapes the tracker's model mixes up on photographs too.
+GROUP_LIST = [
+    # The lips closing, pressing and rolling in.
+    {"mouthClose", "mouthRollLower", "mouthRollUpper", "mouthPressLeft", "mouthPressRight",
+     "mouthShrugLower", "mouthShrugUpper"},
+    # The lips pushed forward.
+    {"mouthPucker", "mouthFunnel"},
+    # The mouth and jaw moved sideways.
+    {"mouthLeft", "mouthRight", "jawLeft", "jawRight"},
+    # The lip corners drawn back or out.
+    {"mouthDimpleLeft", "mouthDimpleRight", "mouthStretchLeft", "mouthStretchRight"},
+]
+
+
+def group(name):
+    out = {name, twin(name)}
+    for g in GROUP_LIST:
+        if name in g:
+            out |= g
+    return out
+
+
+def main():
+    args = [a for a in sys.argv[1:] if not a.startswith("--")]
+    check = "--check" in sys.argv
+    if len(args) != 1:
+        sys.exit("usage: arkit_tracker.py FRAMES_DIR [--check]")
+    root = args[0]
+    lm = tracker()
+    rest = read(lm, os.path.join(root, "rest.png"))
+    if rest is None:
+        sys.exit("arkit_tracker: no face found at rest")
+    results, by_name, by_group = {}, 0, 0
+    for name in ARKIT:
+        got = read(lm, os.path.join(root, f"{name}.png"))
+        if got is None:
+            results[name] = {"read": None, "pass": False}
+            print(f"{name:20s} no face found")
+            continue
+        deltas = {k: got["shapes"][k] - rest["shapes"].get(k, 0.0) for k in got["shapes"]}
+        top = max(deltas, key=deltas.get)
+        own = deltas.get(name, 0.0)
+        how = "name" if top == name else "group" if top in group(name) else None
+        by_name += how == "name"
+        by_group += how == "group"
+        results[name] = {"top": top, "top_delta": deltas[top], "own_delta": own, "pass": how is not None, "by": how}
+        print(f"{name:20s} strongest {top:20s} {deltas[top]:+.3f}  own {own:+.3f}  {how or 'MISS'}")
+    passed = by_name + by_group
+    print(f"{passed} of 52 read as themselves ({by_name} by name, {by_group} by group); at least {MIN_READ} wanted")
+    json.dump({"results": results, "by_name": by_name, "by_group": by_group, "passed": passed},
+              open(os.path.join(root, "results.json"), "w"), indent=1)
+    if check and passed < MIN_READ:
+        sys.exit(1)
+
+
+if __name__ == "__main__":
+    main()
