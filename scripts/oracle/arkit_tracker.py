@@ -46,8 +46,9 @@ def twin(name):
     return name
 
 
-# Where the tracker is weak, a shape may read as one of these. Each group
-# is a region whose shapes the tracker's model mixes up on photographs too.
+# Where the tracker is weak, a shape may read as one of these (besides its
+# twin, and for a sideways look the other eye's look the same way). Each
+# group is a region whose shapes the tracker's model mixes up.
 GROUP_LIST = [
     # The lips closing, pressing and rolling in.
     {"mouthClose", "mouthRollLower", "mouthRollUpper", "mouthPressLeft", "mouthPressRight",
@@ -61,8 +62,17 @@ GROUP_LIST = [
 ]
 
 
+def conjugate(name):
+    """The other eye's look the same way: the tracker turns both eyes
+    together, so one eye looking in reads as the other looking out."""
+    for a, b in (("eyeLookInLeft", "eyeLookOutRight"), ("eyeLookOutLeft", "eyeLookInRight")):
+        if name in (a, b):
+            return {a, b}
+    return set()
+
+
 def group(name):
-    out = {name, twin(name)}
+    out = {name, twin(name)} | conjugate(name)
     for g in GROUP_LIST:
         if name in g:
             out |= g

@@ -40,7 +40,7 @@ pub const RECIPES: &[(&str, &str)] = &[
     ),
     (
         "eyeLookUp",
-        "the rig's gaze 25 degrees up, that eye and its lids",
+        "that eye turned 25 degrees up, its upper lid 14 degrees up, its lower 2",
     ),
     (
         "eyeSquint",
@@ -163,6 +163,11 @@ fn split(name: &str) -> (&str, Option<Side>) {
 /// How far both lids turn down with `eyeLookDown`, in degrees.
 pub const LOOK_DOWN_LIDS: f32 = 15.0;
 
+/// How far the upper and the lower lid turn up with `eyeLookUp`, in
+/// degrees: the upper follows the eye, the lower hardly (raised, it would
+/// read as a squint).
+pub const LOOK_UP_LIDS: (f32, f32) = (14.0, 2.0);
+
 /// Half the width of the band across the midline where a sided shape
 /// fades from its own side to nothing, in cm.
 pub const SIDE_BAND: f32 = 0.6;
@@ -244,14 +249,23 @@ impl<'a> Sculptor<'a> {
     /// than the lower; turned alike, a blink on top still closes the eye
     /// without the lids crossing).
     fn look_down(&self, side: Side) -> Vec<Vec3> {
-        let turned = self.gaze(Some(side), 0.0, -face::MAX_GAZE_PITCH);
+        self.look_vertically(
+            side,
+            -face::MAX_GAZE_PITCH,
+            -LOOK_DOWN_LIDS,
+            -LOOK_DOWN_LIDS,
+        )
+    }
+
+    /// That eye turned `pitch` degrees, its upper lid `upper` and its
+    /// lower lid `lower` degrees.
+    fn look_vertically(&self, side: Side, pitch: f32, upper: f32, lower: f32) -> Vec<Vec3> {
+        let turned = self.gaze(Some(side), 0.0, pitch);
         let mut d = self.zero();
         for &v in self.face.eye(side).0 {
             d[v as usize] = turned[v as usize];
         }
-        let lids = self
-            .face
-            .lids_turned(side, -LOOK_DOWN_LIDS, -LOOK_DOWN_LIDS);
+        let lids = self.face.lids_turned(side, upper, lower);
         for (&v, x) in lids.vertices.iter().zip(&lids.displacements) {
             d[v as usize] += *x;
         }
@@ -457,7 +471,12 @@ impl<'a> Sculptor<'a> {
                 side,
             ),
             "eyeLookDown" => self.look_down(side.expect("eyeLookDown is sided")),
-            "eyeLookUp" => self.gaze(side, 0.0, face::MAX_GAZE_PITCH),
+            "eyeLookUp" => self.look_vertically(
+                side.expect("eyeLookUp is sided"),
+                face::MAX_GAZE_PITCH,
+                LOOK_UP_LIDS.0,
+                LOOK_UP_LIDS.1,
+            ),
             // Out: toward the ear of that eye's side (+x for the left eye).
             "eyeLookOut" => self.gaze(side, face::MAX_GAZE_YAW * sign, 0.0),
             "eyeLookIn" => self.gaze(side, -face::MAX_GAZE_YAW * sign, 0.0),
