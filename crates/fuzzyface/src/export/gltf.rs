@@ -308,7 +308,9 @@ pub fn glb(face: &Face, pose: &Pose, clip: Option<Clip>, kind: Targets) -> Vec<u
     let (mut posed, mut posed_normals) = (Vec::new(), Vec::new());
     // A target's POSITION and NORMAL deltas for displacements in cm: the
     // normals of the rest mesh so displaced, minus the rest normals.
-    let mut target = |bin: &mut Bin, vertices: &[u32], cm: &[Vec3]| {
+    // `everywhere`: the normals of every vertex, for shapes that move more
+    // than the muscles and the jaw can (the ARKit shapes' eyes and tongue).
+    let mut target = |bin: &mut Bin, vertices: &[u32], cm: &[Vec3], everywhere: bool| {
         let d: Vec<Vec3> = cm.iter().map(|d| *d * METRES_PER_CM).collect();
         let position = bin.sparse_vec3(n, vertices, &d);
         posed.clear();
@@ -316,9 +318,11 @@ pub fn glb(face: &Face, pose: &Pose, clip: Option<Clip>, kind: Targets) -> Vec<u
         for (&v, d) in vertices.iter().zip(cm) {
             posed[v as usize] += *d;
         }
-        // (A pose with the jaw open: every vertex that can move.)
+        // (A pose with the jaw open: every vertex the muscles and the jaw
+        // can move; with a blink, a living pose: every vertex.)
         let region = Pose {
             jaw: 1.0,
+            blink: if everywhere { 1.0 } else { 0.0 },
             ..Pose::NEUTRAL
         };
         face.normals_into(&region, &posed, &mut posed_normals);
@@ -347,7 +351,7 @@ pub fn glb(face: &Face, pose: &Pose, clip: Option<Clip>, kind: Targets) -> Vec<u
     {
         for s in Side::BOTH {
             let f = face.field(*m, s);
-            let mut target = target(&mut bin, &f.vertices, &f.displacements);
+            let mut target = target(&mut bin, &f.vertices, &f.displacements, false);
             // The wrinkles as a colour target: each darkened vertex's
             // linear colour at full contraction minus its rest colour.
             let (wv, wd) = face.wrinkle(*m, s);
@@ -369,14 +373,14 @@ pub fn glb(face: &Face, pose: &Pose, clip: Option<Clip>, kind: Targets) -> Vec<u
         // A blink per eye: the lids closed from rest.
         for side in Side::BOTH {
             let f = face.blink_field(side);
-            targets.push(target(&mut bin, &f.vertices, &f.displacements));
+            targets.push(target(&mut bin, &f.vertices, &f.displacements, false));
             names.push(format!("blink_{}", side.id()));
         }
         // The lids' follow of the gaze, up and down (the eye joints turn
         // the eyeballs).
         for up in [true, false] {
             let f = face.lid_follow_field(up);
-            targets.push(target(&mut bin, &f.vertices, &f.displacements));
+            targets.push(target(&mut bin, &f.vertices, &f.displacements, false));
             names.push(if up { "lids_look_up" } else { "lids_look_down" }.into());
         }
     }
@@ -392,7 +396,7 @@ pub fn glb(face: &Face, pose: &Pose, clip: Option<Clip>, kind: Targets) -> Vec<u
         // The face's own ARKit shapes (see [`super::arkit_basis`]); the jaw
         // is in `jawOpen`.
         for (name, vs, ds) in super::arkit_basis::shapes(face) {
-            targets.push(target(&mut bin, &vs, &ds));
+            targets.push(target(&mut bin, &vs, &ds, true));
             names.push(name.to_string());
         }
     }

@@ -74,6 +74,21 @@ fn stretch(face: &Face, posed: &[Vec3]) -> f32 {
     worst
 }
 
+/// `export --targets arkit` of the neutral face into `dir`.
+fn arkit_glb(dir: &std::path::Path) -> std::path::PathBuf {
+    let glb = dir.join("arkit.glb");
+    super::run_ok(&[
+        "export",
+        "--format",
+        "glb",
+        "--targets",
+        "arkit",
+        "-o",
+        glb.to_str().unwrap(),
+    ]);
+    glb
+}
+
 /// A small deterministic generator for the random mixes.
 fn uniform(state: &mut u64) -> f32 {
     *state ^= *state << 13;
@@ -273,16 +288,7 @@ pub(crate) fn fuzzyfaces_own_arkit_output_drives_the_shapes_without_tearing() {
 pub(crate) fn three_js_draws_every_arkit_target() {
     let root = super::workspace();
     let dir = tempfile::tempdir().unwrap();
-    let glb = dir.path().join("arkit.glb");
-    super::run_ok(&[
-        "export",
-        "--format",
-        "glb",
-        "--targets",
-        "arkit",
-        "-o",
-        glb.to_str().unwrap(),
-    ]);
+    let glb = arkit_glb(dir.path());
     let sheet = root.join("target/e2e/arkit-sheet.png");
     std::fs::create_dir_all(sheet.parent().unwrap()).unwrap();
     let frames = dir.path().join("frames");
@@ -343,4 +349,64 @@ pub(crate) fn arkit_recipes_are_documented() {
             "{name} has no recipe"
         );
     }
+}
+
+/// The ARKit glb's NORMAL deltas are the normals of the mesh moved by each
+/// shape minus the rest normals, at every vertex: the eyeballs of a look
+/// and the tongue too, not only the skin the muscles move.
+#[test]
+pub(crate) fn arkit_targets_carry_their_normals_everywhere() {
+    use super::exports::{glb_parts, glb_vec3};
+    let face = Face::new();
+    let dir = tempfile::tempdir().unwrap();
+    let out = arkit_glb(dir.path());
+    let bytes = std::fs::read(&out).unwrap();
+    let (json, bin) = glb_parts(&bytes);
+    let prim = &json["meshes"][0]["primitives"][0];
+    let base = glb_vec3(
+        &json,
+        bin,
+        prim["attributes"]["NORMAL"].as_u64().unwrap() as usize,
+    );
+    let shapes = fuzzyface::export::arkit_basis::shapes(&face);
+    let rest = &face.mesh().positions;
+    let mut normals = Vec::new();
+    for (k, (name, vs, ds)) in shapes.iter().enumerate() {
+        let mut posed = rest.clone();
+        for (&v, d) in vs.iter().zip(ds) {
+            posed[v as usize] += *d;
+        }
+        face::vertex_normals(&posed, &face.mesh().triangles, &mut normals);
+        let delta = glb_vec3(
+            &json,
+            bin,
+            prim["targets"][k]["NORMAL"].as_u64().unwrap() as usize,
+        );
+        let mut worst = 0.0f32;
+        for (v, n) in normals.iter().enumerate() {
+            let theirs = Vec3::from(base[v]) + Vec3::from(delta[v]);
+            worst = worst.max((theirs - *n).length());
+        }
+        assert!(worst < 2e-5, "{name}: a normal is {worst} off");
+    }
+    // A look turns the eyeball's normals with it.
+    let k = expression::ARKIT
+        .iter()
+        .position(|n| *n == "eyeLookOutLeft")
+        .unwrap();
+    let delta = glb_vec3(
+        &json,
+        bin,
+        prim["targets"][k]["NORMAL"].as_u64().unwrap() as usize,
+    );
+    let (eye, _) = face.eye(face::Side::Left);
+    let turned = eye
+        .iter()
+        .filter(|&&v| Vec3::from(delta[v as usize]).length() > 0.1)
+        .count();
+    assert!(
+        turned > eye.len() / 4,
+        "{turned} of {} eyeball normals turn",
+        eye.len()
+    );
 }
