@@ -3,7 +3,8 @@
 //
 //   node tests/e2e/three.mjs CASES.json
 //
-// CASES.json lists the poses: `[{"name", "glb", "png", "shot", "flat_worse"}]`,
+// CASES.json lists the poses: `[{"name", "glb", "png", "shot", "flat_worse",
+// "targets"}]` (`targets`: how many the glb has, 38 when left out),
 // each glb and png the same pose (`fuzzyface export` and `fuzzyface render
 // --supersample 1 --size 384`). three.js (pinned in package-lock.json)
 // loads the glb with its GLTFLoader and applies the morph targets
@@ -169,7 +170,9 @@ try {
     const revision = await page.evaluate(() => import("three").then((t) => t.REVISION));
     console.log(`${c.name}: three.js ${revision}, ${r.targets} morph targets, ${r.normals} with normals, ${r.influences} set; mean ${r.lit.mean.toFixed(3)} levels, ${(r.lit.off * 100).toFixed(3)}% of pixels over 24; without the normal targets ${r.flat.mean.toFixed(3)}, ${(r.flat.off * 100).toFixed(3)}%`);
     if (c.shot) await page.screenshot({ path: c.shot });
-    if (r.normals !== r.targets || r.targets !== 38) fail(`${c.name}: expected 38 targets (34 muscles, 2 blinks, 2 lid follows) with normals, got ${r.targets} and ${r.normals}`);
+    // 38 targets (34 muscles, 2 blinks, 2 lid follows), or a case's own count.
+    const want = c.targets || 38;
+    if (r.normals !== r.targets || r.targets !== want) fail(`${c.name}: expected ${want} targets with normals, got ${r.targets} and ${r.normals}`);
     if (!(r.lit.mean < 1.5 && r.lit.off < 0.01)) fail(`${c.name}: three.js's frame of the glb is not fuzzyface's face`);
     // (Asked for poses where the targets' normals carry the shading.)
     if (c.flat_worse && !(r.flat.off > 2 * r.lit.off && r.flat.mean > r.lit.mean)) fail(`${c.name}: without normal targets the frame should be clearly worse`);

@@ -153,6 +153,20 @@ impl FaceRenderer {
         self.face.shade_into(pose, &mut self.colors);
     }
 
+    /// Shows the mesh at `positions` (one per vertex, cm; an ARKit rig's
+    /// pose, say): normals from those positions, the rest colours. Kept
+    /// for [`FaceRenderer::draw_into`] like a pose.
+    pub fn show_positions(&mut self, positions: &[Vec3]) {
+        self.positions.clear();
+        self.positions.extend_from_slice(positions);
+        face::vertex_normals(
+            &self.positions,
+            &self.face.mesh().triangles,
+            &mut self.normals,
+        );
+        self.face.shade_into(&Pose::NEUTRAL, &mut self.colors);
+    }
+
     /// Renders the last pose (the rest face before any) into `image`.
     pub fn draw_into(&mut self, camera: &Camera, options: &Options, image: &mut Image) {
         self.draw_timed(camera, options, image, std::time::Instant::now);

@@ -74,18 +74,13 @@ fn stretch(face: &Face, posed: &[Vec3]) -> f32 {
     worst
 }
 
-/// `export --targets arkit` of the neutral face into `dir`.
-fn arkit_glb(dir: &std::path::Path) -> std::path::PathBuf {
-    let glb = dir.join("arkit.glb");
-    super::run_ok(&[
-        "export",
-        "--format",
-        "glb",
-        "--targets",
-        "arkit",
-        "-o",
-        glb.to_str().unwrap(),
-    ]);
+/// `export --targets arkit` with `flags` (the neutral face for none) into
+/// `dir/NAME.glb`.
+fn arkit_glb(dir: &std::path::Path, name: &str, flags: &[&str]) -> std::path::PathBuf {
+    let glb = dir.join(format!("{name}.glb"));
+    let out = glb.to_str().unwrap();
+    let base = ["export", "--format", "glb", "--targets", "arkit", "-o", out];
+    super::run_ok(&[&base[..], flags].concat());
     glb
 }
 
@@ -288,7 +283,7 @@ pub(crate) fn fuzzyfaces_own_arkit_output_drives_the_shapes_without_tearing() {
 pub(crate) fn three_js_draws_every_arkit_target() {
     let root = super::workspace();
     let dir = tempfile::tempdir().unwrap();
-    let glb = arkit_glb(dir.path());
+    let glb = arkit_glb(dir.path(), "arkit", &[]);
     let sheet = root.join("target/e2e/arkit-sheet.png");
     std::fs::create_dir_all(sheet.parent().unwrap()).unwrap();
     let frames = dir.path().join("frames");
@@ -359,7 +354,7 @@ pub(crate) fn arkit_targets_carry_their_normals_everywhere() {
     use super::exports::{glb_parts, glb_vec3};
     let face = Face::new();
     let dir = tempfile::tempdir().unwrap();
-    let out = arkit_glb(dir.path());
+    let out = arkit_glb(dir.path(), "arkit", &[]);
     let bytes = std::fs::read(&out).unwrap();
     let (json, bin) = glb_parts(&bytes);
     let prim = &json["meshes"][0]["primitives"][0];
@@ -408,5 +403,66 @@ pub(crate) fn arkit_targets_carry_their_normals_everywhere() {
         turned > eye.len() / 4,
         "{turned} of {} eyeball normals turn",
         eye.len()
+    );
+}
+
+/// three.js draws the ARKit glb posed by fuzzyface's ARKit weights as
+/// fuzzyface's renderer draws the same shapes at those weights (its
+/// lighting on three.js's morphing, `tests/e2e/three.mjs`): the normal
+/// targets carry the shading, so no part of the face is smudged.
+#[test]
+pub(crate) fn three_js_draws_the_arkit_glb_as_fuzzyface_renders_its_shapes() {
+    use fuzzyface::scene::draw::{options, FaceRenderer, View};
+    let root = super::workspace();
+    let face = std::sync::Arc::new(Face::new());
+    let shapes = fuzzyface::export::arkit_basis::shapes(&face);
+    let dir = tempfile::tempdir().unwrap();
+    let mut cases = Vec::new();
+    for (name, flags) in [
+        ("arkit-happiness", ["--happiness", "0.9"]),
+        ("arkit-surprise", ["--surprise", "0.9"]),
+        ("arkit-fear", ["--fear", "0.9"]),
+    ] {
+        let glb = arkit_glb(dir.path(), name, &flags);
+        let png = dir.path().join(format!("{name}.png"));
+        let weights = super::json(&[&["fmcv", "--output", "arkit", "--json"][..], &flags].concat());
+        let w: Vec<f32> = expression::ARKIT
+            .iter()
+            .map(|n| weights["arkit"][n].as_f64().unwrap() as f32)
+            .collect();
+        let posed = mix(&face, &shapes, &w);
+        let mut r = FaceRenderer::new(face.clone());
+        r.show_positions(&posed);
+        let mut img = render::Image::new(384, 384);
+        r.draw_into(
+            &View::Front.camera(),
+            &options(384, 1, false).unwrap(),
+            &mut img,
+        );
+        img.save_png(&png).unwrap();
+        let shot = root.join(format!("target/e2e/three-{name}.png"));
+        cases.push(serde_json::json!({
+            "name": name, "glb": glb, "png": png, "shot": shot, "flat_worse": true, "targets": 52,
+        }));
+    }
+    let list = dir.path().join("cases.json");
+    std::fs::write(&list, serde_json::to_string(&cases).unwrap()).unwrap();
+    std::fs::create_dir_all(root.join("target/e2e")).unwrap();
+    let o = super::Command::new("node")
+        .current_dir(&root)
+        .arg("tests/e2e/three.mjs")
+        .arg(&list)
+        .env(
+            "FUZZYFACE_VIEW",
+            serde_json::to_string(&fuzzyface::scene::draw::viewer_settings()).unwrap(),
+        )
+        .output()
+        .expect("run node");
+    println!("{}", super::stdout(&o));
+    assert!(
+        o.status.success(),
+        "{}\n{}",
+        super::stdout(&o),
+        super::stderr(&o)
     );
 }
