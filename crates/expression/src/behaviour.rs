@@ -85,6 +85,15 @@ pub struct Context {
 }
 
 impl Context {
+    /// The context of a face that shows `shown` by `system`'s mode
+    /// selection, in the conversation's `state`.
+    pub fn shown(system: &crate::System, state: Conversation, shown: &Esv) -> Context {
+        Context {
+            state,
+            emotions: emotion_weights(&system.parts(shown), shown),
+        }
+    }
+
     pub fn emotion(&self, e: Emotion) -> f64 {
         self.emotions[e.index()]
     }

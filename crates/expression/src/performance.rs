@@ -8,7 +8,7 @@
 
 use model::{Esv, Fmcv, Motion};
 
-use crate::behaviour::{emotion_weights, Behaviour, Context, Conversation, Liveliness, Script};
+use crate::behaviour::{Behaviour, Context, Conversation, Liveliness, Script};
 use crate::{DisplayRules, Expression, System, SystemScratch, Timeline, VisemeTrack};
 
 /// The parts of a performance: the rule system, and optionally display
@@ -115,10 +115,7 @@ impl<'a> Performer<'a> {
         scratch: &mut SystemScratch,
     ) -> Performed {
         let mut p = self.perform(felt, time, scratch);
-        let ctx = Context {
-            state: self.state_at(behaviour, time),
-            emotions: emotion_weights(&self.system.parts(&p.displayed), &p.displayed),
-        };
+        let ctx = Context::shown(self.system, self.state_at(behaviour, time), &p.displayed);
         p.state = ctx.state;
         p.motion = behaviour.at(time, &ctx);
         p

@@ -263,9 +263,16 @@ impl Face {
             blink: 1.0,
             ..Pose::NEUTRAL
         });
+        let rest = &self.mesh.positions;
+        self.moved(&closed, |v| rest[v].x.signum() == side.sign())
+    }
+
+    /// The field of what `posed` moves from rest, at the vertices `keep`
+    /// takes.
+    fn moved(&self, posed: &[Vec3], keep: impl Fn(usize) -> bool) -> Field {
         let mut f = Field::default();
-        for (v, (p, r)) in closed.iter().zip(&self.mesh.positions).enumerate() {
-            if *p != *r && r.x.signum() == side.sign() {
+        for (v, (p, r)) in posed.iter().zip(&self.mesh.positions).enumerate() {
+            if *p != *r && keep(v) {
                 f.vertices.push(v as u32);
                 f.displacements.push(*p - *r);
             }
@@ -289,14 +296,7 @@ impl Face {
                 eyeball[v as usize] = true;
             }
         }
-        let mut f = Field::default();
-        for (v, (p, r)) in looked.iter().zip(&self.mesh.positions).enumerate() {
-            if *p != *r && !eyeball[v] {
-                f.vertices.push(v as u32);
-                f.displacements.push(*p - *r);
-            }
-        }
-        f
+        self.moved(&looked, |v| !eyeball[v])
     }
 
     /// The tongue: each mouth vertex with how much of it is tongue (its
@@ -327,14 +327,7 @@ impl Face {
             lower.to_radians(),
             &mut out,
         );
-        let mut f = Field::default();
-        for (v, (p, r)) in out.iter().zip(&self.mesh.positions).enumerate() {
-            if *p != *r {
-                f.vertices.push(v as u32);
-                f.displacements.push(*p - *r);
-            }
-        }
-        f
+        self.moved(&out, |_| true)
     }
 
     /// The point the head turns about (see [`crate::Head`]).

@@ -23,17 +23,26 @@ fn esvs() -> Vec<Esv> {
     v
 }
 
+/// What a whole-frame bench needs: the system, a renderer, a 512 px image
+/// and its options at `supersample`, the front camera.
+fn frame_setup(supersample: u32) -> (System, FaceRenderer, Image, Options, render::Camera) {
+    let mut options = Options::square(512);
+    options.supersample = supersample;
+    (
+        System::default(),
+        FaceRenderer::default(),
+        Image::new(512, 512),
+        options,
+        View::Front.camera(),
+    )
+}
+
 /// The whole frame: rules, deformation, wrinkle colours, normals, raster
 /// and shading.
 #[divan::bench(args = [1, 2, 3])]
 fn frame(bencher: Bencher, supersample: u32) {
-    let system = System::default();
-    let mut r = FaceRenderer::default();
+    let (system, mut r, mut image, options, camera) = frame_setup(supersample);
     let mut scratch = system.scratch();
-    let mut image = Image::new(512, 512);
-    let mut options = Options::square(512);
-    options.supersample = supersample;
-    let camera = View::Front.camera();
     let esvs = esvs();
     let mut k = 0;
     bencher.bench_local(|| {
@@ -50,26 +59,16 @@ fn frame(bencher: Bencher, supersample: u32) {
 /// motion the face then shows (scripts/bench-frame compares the two).
 #[divan::bench(args = [1, 2, 3])]
 fn frame_live(bencher: Bencher, supersample: u32) {
-    use expression::behaviour::{
-        emotion_weights, Behaviour, Context, Conversation, Liveliness, Script,
-    };
-    let system = System::default();
-    let mut r = FaceRenderer::default();
+    use expression::behaviour::{Behaviour, Context, Conversation, Liveliness, Script};
+    let (system, mut r, mut image, options, camera) = frame_setup(supersample);
     let mut scratch = system.scratch();
-    let mut image = Image::new(512, 512);
-    let mut options = Options::square(512);
-    options.supersample = supersample;
-    let camera = View::Front.camera();
     let esvs = esvs();
     let mut behaviour = Behaviour::new(Liveliness::default(), Script::default(), 1);
     let mut k = 0;
     bencher.bench_local(|| {
         let esv = &esvs[k % esvs.len()];
         let x = system.evaluate_with(esv, &mut scratch);
-        let ctx = Context {
-            state: Conversation::Listening,
-            emotions: emotion_weights(&system.parts(esv), esv),
-        };
+        let ctx = Context::shown(&system, Conversation::Listening, esv);
         let m = behaviour.at(k as f64 / 25.0, &ctx);
         k += 1;
         r.pose(&Pose::from_fmcv(&x.fmcv).with_motion(&m));

@@ -19,6 +19,7 @@
 //! The recipe of every shape is the table [`RECIPES`] (docs/src/rigs.md
 //! prints it). `Left` and `Right` are the subject's, as ARKit's are.
 
+use face::shape::smoothstep;
 use face::{vertex_normals, Face, Gaze, Landmark, Muscle, Pose, Side, Tag};
 use glam::Vec3;
 
@@ -172,11 +173,6 @@ pub const LOOK_UP_LIDS: (f32, f32) = (14.0, 2.0);
 /// fades from its own side to nothing, in cm.
 pub const SIDE_BAND: f32 = 0.6;
 
-fn smoothstep(e0: f32, e1: f32, x: f32) -> f32 {
-    let t = ((x - e0) / (e1 - e0)).clamp(0.0, 1.0);
-    t * t * (3.0 - 2.0 * t)
-}
-
 struct Sculptor<'a> {
     face: &'a Face,
     rest: &'a [Vec3],
@@ -291,13 +287,17 @@ impl<'a> Sculptor<'a> {
         d
     }
 
-    /// Whether a vertex is the face's outer surface around the mouth (skin
-    /// and lips facing forward, not the teeth, cavity or eyes).
-    fn front_skin(&self, v: usize) -> bool {
+    /// Whether a vertex is the skin of the lower face (skin, lips, chin;
+    /// not the teeth, cavity, lids or eyes).
+    fn outer_skin(&self, v: usize) -> bool {
         let tag = self.face.mesh().tags[v];
         matches!(tag, Tag::Skin | Tag::UpperLip | Tag::LowerLip | Tag::Chin)
-            && self.normals[v].z > 0.1
-            && self.rest[v].z > self.centre.z - 3.0
+    }
+
+    /// Whether a vertex is the face's outer surface around the mouth
+    /// ([`Sculptor::outer_skin`] facing forward).
+    fn front_skin(&self, v: usize) -> bool {
+        self.outer_skin(v) && self.normals[v].z > 0.1 && self.rest[v].z > self.centre.z - 3.0
     }
 
     /// 1 over the lips and around them, fading out by 1.5 mouth widths
@@ -416,10 +416,7 @@ impl<'a> Sculptor<'a> {
             let at = |l| self.rest[self.face.landmark(l) as usize];
             let centre = at(Landmark::Cheek(side)).lerp(at(Landmark::LipCorner(side)), 0.55);
             for (v, out) in d.iter_mut().enumerate() {
-                let tag = self.face.mesh().tags[v];
-                if !matches!(tag, Tag::Skin | Tag::UpperLip | Tag::LowerLip | Tag::Chin)
-                    || self.rest[v].x * side.sign() <= 0.0
-                {
+                if !self.outer_skin(v) || self.rest[v].x * side.sign() <= 0.0 {
                     continue;
                 }
                 // Less on and around the lips, smoothly (no step at a tag).

@@ -13,7 +13,8 @@
 //! blendshape case-insensitively, ignoring `_`, `-`, `.` and spaces, after
 //! dropping a prefix up to the last `.` or `:` (`blendShape1.jawOpen`,
 //! `ARKit:jawOpen`) and a numbered duplicate's suffix (Blender's
-//! `jawOpen.001`), with `_L`/`_R`/`.L`/`.R`/`Left`/`Right` as the side; `--names MAP.toml` (`their_name = "arkitName"`) says the rest.
+//! `jawOpen.001`), with `_L`/`_R`/`.L`/`.R`/`Left`/`Right` as the side;
+//! `--names MAP.toml` (`their_name = "arkitName"`) says the rest.
 
 use std::collections::BTreeMap;
 use std::path::Path;

@@ -36,6 +36,10 @@ use crate::wire::gltf::{
 use face::{vertex_normals, Face, Pose, Side, MAX_DARKENING, MAX_JAW_DEGREES, MUSCLES};
 use glam::{Mat4, Quat, Vec3};
 
+/// The lid-follow targets' names, looking up and looking down (after the
+/// blinks; `/api/rig` names its fields so too).
+pub const LID_FOLLOW: [&str; 2] = ["lids_look_up", "lids_look_down"];
+
 /// glTF 2.0 accessor component types (the OpenGL enums the spec uses).
 const UNSIGNED_BYTE: u32 = 5121;
 const UNSIGNED_INT: u32 = 5125;
@@ -318,14 +322,17 @@ pub fn glb(face: &Face, pose: &Pose, clip: Option<Clip>, kind: Targets) -> Vec<u
         for (&v, d) in vertices.iter().zip(cm) {
             posed[v as usize] += *d;
         }
-        // (A pose with the jaw open: every vertex the muscles and the jaw
-        // can move; with a blink, a living pose: every vertex.)
-        let region = Pose {
-            jaw: 1.0,
-            blink: if everywhere { 1.0 } else { 0.0 },
-            ..Pose::NEUTRAL
-        };
-        face.normals_into(&region, &posed, &mut posed_normals);
+        if everywhere {
+            vertex_normals(&posed, &mesh.triangles, &mut posed_normals);
+        } else {
+            // (A pose with the jaw open: every vertex the muscles and the
+            // jaw can move.)
+            let region = Pose {
+                jaw: 1.0,
+                ..Pose::NEUTRAL
+            };
+            face.normals_into(&region, &posed, &mut posed_normals);
+        }
         let (nv, nd): (Vec<u32>, Vec<Vec3>) = posed_normals
             .iter()
             .zip(&normals)
@@ -378,10 +385,10 @@ pub fn glb(face: &Face, pose: &Pose, clip: Option<Clip>, kind: Targets) -> Vec<u
         }
         // The lids' follow of the gaze, up and down (the eye joints turn
         // the eyeballs).
-        for up in [true, false] {
+        for (up, name) in [true, false].into_iter().zip(LID_FOLLOW) {
             let f = face.lid_follow_field(up);
             targets.push(target(&mut bin, &f.vertices, &f.displacements, false));
-            names.push(if up { "lids_look_up" } else { "lids_look_down" }.into());
+            names.push(name.into());
         }
     }
     // Every target carries COLOR_0 once one does: a reader (three.js's

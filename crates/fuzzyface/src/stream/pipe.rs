@@ -97,13 +97,7 @@ pub fn run(system: &System, rules: Option<&DisplayRules>, output: Outputs) -> Re
                         )
                     });
                     *last = m.time;
-                    let ctx = expression::behaviour::Context {
-                        state: m.state,
-                        emotions: expression::behaviour::emotion_weights(
-                            &system.parts(&p.displayed),
-                            &p.displayed,
-                        ),
-                    };
+                    let ctx = expression::behaviour::Context::shown(system, m.state, &p.displayed);
                     (b.at(m.time, &ctx), m.state)
                 });
                 l.motion = motion.as_ref().map(|(m, s)| (m, *s));

@@ -25,7 +25,7 @@
 //! as follows, after step 2: the lids close by `blink` times the
 //! `blink_left` and `blink_right` fields, and follow the gaze by
 //! `max(0, u)` times `lids_look_up` and `max(0, -u)` times
-//! `lids_look_down`, with `u = pitch / 25 * (1 - blink)`; each
+//! `lids_look_down`, with `u = pitch / max_gaze_pitch * (1 - blink)`; each
 //! `eye_left`/`eye_right` vertex turns about its eye's centre by the gaze
 //! (yaw about `+y`, then pitch up); every vertex turns about `neck_pivot`
 //! by `head_shares[v]` of the head's rotation (its axis, that share of its
@@ -81,9 +81,11 @@ pub fn rig_bytes(face: &Face) -> Vec<u8> {
             vec3s(&f.displacements),
         );
     }
-    for up in [true, false] {
+    for (up, k) in [true, false]
+        .into_iter()
+        .zip(crate::export::gltf::LID_FOLLOW)
+    {
         let f = face.lid_follow_field(up);
-        let k = if up { "lids_look_up" } else { "lids_look_down" };
         sections.u32s(&format!("{k}.vertices"), f.vertices.iter().copied());
         sections.f32s(&format!("{k}.displacements"), vec3s(&f.displacements));
     }
@@ -97,8 +99,9 @@ pub fn rig_bytes(face: &Face) -> Vec<u8> {
         targets: crate::export::gltf::target_names(),
         one_sided: mesh.one_sided,
         light_one_sided: mesh.light_one_sided,
-        jaw_pivot: [pivot.x, pivot.y, pivot.z].map(f64::from),
+        jaw_pivot: wide(pivot),
         max_jaw_degrees: MAX_JAW_DEGREES.into(),
+        max_gaze_pitch: face::MAX_GAZE_PITCH.into(),
         neck_pivot: wide(face.neck_pivot()),
         eye_centres: [wide(face.eye(Side::Left).1), wide(face.eye(Side::Right).1)],
         max_darkening: MAX_DARKENING.into(),

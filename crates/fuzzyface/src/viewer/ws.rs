@@ -284,12 +284,12 @@ fn posed_frame(state: &AppState, req: &Request, frames: Frames, b: &mut Buffers)
             let seed = state.system.config().seed;
             expression::Behaviour::new(expression::Liveliness::default(), Default::default(), seed)
         });
-        let emotions = shown.map_or([0.0; 6], |e| {
-            expression::behaviour::emotion_weights(&state.system.parts(e), e)
-        });
-        let ctx = expression::behaviour::Context {
-            state: live.state,
-            emotions,
+        let ctx = match shown {
+            Some(e) => expression::behaviour::Context::shown(&state.system, live.state, e),
+            None => expression::behaviour::Context {
+                state: live.state,
+                ..Default::default()
+            },
         };
         Some((behaviour.at(live.time, &ctx), live.state))
     };

@@ -77,6 +77,8 @@ pub struct RigHeader<'a> {
     pub light_one_sided: usize,
     pub jaw_pivot: [f64; 3],
     pub max_jaw_degrees: f64,
+    /// The gaze pitch (degrees) at which the lid-follow fields are full.
+    pub max_gaze_pitch: f64,
     /// The living face: the point the head turns about, and the eyes'
     /// centres (left, right).
     pub neck_pivot: [f64; 3],

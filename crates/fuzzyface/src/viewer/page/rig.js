@@ -180,7 +180,7 @@ function motionUniforms(m) {
   const shut = Math.max(0, Math.min(1, blink));
   gl.uniform1f(G.u(G.morph, "blink"), shut);
   // The lids follow the gaze, less as a blink closes them.
-  const look = Math.max(-1, Math.min(1, gp / 25)) * (1 - shut);
+  const look = Math.max(-1, Math.min(1, gp / rig.header.max_gaze_pitch)) * (1 - shut);
   gl.uniform2f(G.u(G.morph, "lidLook"), Math.max(0, look), Math.max(0, -look));
   // Gaze: yaw about +y, then pitch up (about -x); column-major.
   const cy = Math.cos(gy * rad), sy = Math.sin(gy * rad), cp = Math.cos(-gp * rad), sp = Math.sin(-gp * rad);
