@@ -41,62 +41,14 @@ const PAGE = `<!doctype html><html><head><meta charset="utf-8">
 </head><body style="margin:0"><script type="module">
 import * as THREE from "three";
 import { GLTFLoader } from "three/addons/loaders/GLTFLoader.js";
+import { fuzzyfaceMaterial } from "/e2e/material.js";
 const view = ${JSON.stringify(settings)};
 const SIZE = ${SIZE};
 const renderer = new THREE.WebGLRenderer({ antialias: false, preserveDrawingBuffer: true });
 renderer.setSize(SIZE, SIZE); renderer.setPixelRatio(1);
 renderer.outputColorSpace = THREE.LinearSRGBColorSpace;
 document.body.appendChild(renderer.domElement);
-const L = view.lighting, unit = (v) => new THREE.Vector3(...v).normalize();
-// fuzzyface's lighting (the renderer's and the viewer's) on three.js's own
-// morphing and skinning chunks. Colours in the glb are linear already.
-const material = new THREE.ShaderMaterial({
-  vertexColors: true,
-  uniforms: {
-    key: { value: unit(L.key.direction) }, keyColor: { value: new THREE.Vector3(...L.key.color) },
-    fill: { value: unit(L.fill.direction) }, fillColor: { value: new THREE.Vector3(...L.fill.color) },
-    ambient: { value: new THREE.Vector3(...L.ambient) }, specular: { value: L.specular }, shininess: { value: L.shininess },
-  },
-  vertexShader: \`
-    #include <common>
-    #include <color_pars_vertex>
-    #include <morphtarget_pars_vertex>
-    #include <skinning_pars_vertex>
-    varying vec3 vN; varying vec3 vView;
-    void main() {
-      #include <color_vertex>
-      #include <morphinstance_vertex>
-      #include <morphcolor_vertex>
-      #include <beginnormal_vertex>
-      #include <morphnormal_vertex>
-      #include <skinbase_vertex>
-      #include <skinnormal_vertex>
-      #include <begin_vertex>
-      #include <morphtarget_vertex>
-      #include <skinning_vertex>
-      #include <project_vertex>
-      vN = normalize(mat3(modelMatrix) * objectNormal);
-      vec4 world = modelMatrix * vec4(transformed, 1.0);
-      vView = normalize(cameraPosition - world.xyz);
-    }\`,
-  fragmentShader: \`
-    #include <common>
-    #include <color_pars_fragment>
-    uniform vec3 key, keyColor, fill, fillColor, ambient;
-    uniform float specular, shininess;
-    varying vec3 vN; varying vec3 vView;
-    void main() {
-      vec3 n = normalize(vN), v = normalize(vView); if (dot(n, v) < 0.0) n = -n;
-      vec3 albedo = vColor.rgb;
-      float dk = dot(n, key), df = dot(n, fill);
-      vec3 light = ambient + keyColor * max(dk, 0.0) + fillColor * max(df, 0.0);
-      float spec = 0.0;
-      if (dk > 0.0) spec += keyColor.x * pow(max(dot(n, normalize(key + v)), 0.0), shininess);
-      if (df > 0.0) spec += fillColor.x * pow(max(dot(n, normalize(fill + v)), 0.0), shininess);
-      gl_FragColor = vec4(pow(albedo * light + specular * spec, vec3(1.0 / 2.2)), 1.0);
-    }\`,
-  side: THREE.DoubleSide,
-});
+const material = fuzzyfaceMaterial(view);
 const c = view.camera, toM = 0.01, y = c.yaw * Math.PI / 180, p = c.pitch * Math.PI / 180;
 const camera = new THREE.PerspectiveCamera(c.fov_y, 1, c.distance * 0.5 * toM, c.distance * 2 * toM);
 const t = new THREE.Vector3(...c.target).multiplyScalar(toM);
@@ -157,6 +109,7 @@ try {
       const type = (ct) => ({ "content-type": ct });
       if (path === "/") return route.fulfill({ body: PAGE, headers: type("text/html") });
       if (path === "/face.glb") return route.fulfill({ body: readFileSync(c.glb), headers: type("model/gltf-binary") });
+      if (path === "/e2e/material.js") return route.fulfill({ body: readFileSync(join(root, "tests/e2e/material.js")), headers: type("text/javascript") });
       if (path === "/render.png") return route.fulfill({ body: readFileSync(c.png), headers: type("image/png") });
       if (path.startsWith("/three/") && !path.includes("..")) {
         return route.fulfill({ body: readFileSync(join(root, "node_modules", path)), headers: type("text/javascript") });

@@ -367,6 +367,17 @@ impl VisemeTrack {
         })
     }
 
+    /// How much each of the vowels `aa`, `ih`, `ou`, `E` and `oh` shows at
+    /// `t`: each viseme's share of the co-articulated mix, times the speech
+    /// [`weight`](Self::weight) (what a rig with only vowel shapes, such as
+    /// a VRM avatar's `aa`, `ih`, `ou`, `ee` and `oh`, can show of speech).
+    pub fn vowels(&self, t: f64) -> [f64; 5] {
+        const VOWELS: [Viseme; 5] = [Viseme::Aa, Viseme::Ih, Viseme::Ou, Viseme::E, Viseme::Oh];
+        let w = self.weight(t);
+        self.blend(t, |v| VOWELS.map(|x| if x == v { 1.0 } else { 0.0 }))
+            .map(|x| x * w)
+    }
+
     /// The emotion's FMCV with this track's speech at `t`.
     pub fn apply(&self, emotion: &Fmcv, t: f64) -> Fmcv {
         let w = self.weight(t);

@@ -48,8 +48,9 @@ pub enum Command {
     Serve(ServeArgs),
     /// Export the face: glTF 2.0 (.glb) with a morph target per muscle (or
     /// per ARKit blendshape), a jaw joint and optionally a timeline
-    /// animation; a posed OBJ; or a timeline's ARKit weights as an animation
-    /// of your own avatar (--avatar).
+    /// animation; a posed OBJ; a VRM 1.0 avatar or a timeline as a VRM
+    /// Animation; or a timeline's ARKit weights as an animation of your own
+    /// avatar (--avatar).
     Export(ExportArgs),
     /// Compute the FMCV (or FACS action units, or ARKit weights) of one
     /// ESV as a table or JSON, or of a stream of ESV lines with --jsonl.

@@ -13,7 +13,9 @@ use crate::params::FaceFormat;
 
 #[derive(Args)]
 pub struct ExportArgs {
-    /// glb (binary glTF 2.0) or obj (Wavefront OBJ with vertex colours).
+    /// glb (binary glTF 2.0), obj (Wavefront OBJ with vertex colours), vrm
+    /// (the face as a VRM 1.0 avatar) or vrma (a --timeline as a VRM
+    /// Animation that any VRM 1.0 avatar plays).
     #[arg(long, value_parser = crate::params::export_format)]
     pub format: FaceFormat,
     #[command(flatten)]
@@ -44,6 +46,11 @@ pub struct ExportArgs {
     /// Morph targets of the glb: per muscle, ARKit's 52, or both.
     #[arg(long, value_enum, default_value = "muscles")]
     pub targets: crate::export::gltf::Targets,
+    /// With --format vrma: the expressions it drives: VRM's presets (any
+    /// avatar), fuzzyface's muscle targets (fuzzyface's own VRM, exactly) or
+    /// the 52 ARKit names (perfect-sync avatars).
+    #[arg(long, value_enum, default_value = "presets")]
+    pub expressions: crate::export::vrma::Expressions,
     /// Speech in the animation (with --timeline).
     #[command(flatten)]
     pub speech: SpeechArgs,
@@ -56,7 +63,7 @@ pub struct ExportArgs {
     pub still: crate::params::live::StillArg,
     #[command(flatten)]
     pub system: SystemArgs,
-    /// Output file (.glb or .obj).
+    /// Output file (.glb, .obj, .vrm or .vrma).
     #[arg(short = 'o', long = "out", value_name = "FILE")]
     pub out: PathBuf,
 }
@@ -68,6 +75,11 @@ pub fn export(args: &ExportArgs) -> Result<ExitCode> {
     if args.look.any() && args.timeline.is_some() {
         bail!("--gaze, --head and --blink pose a still; a --timeline moves by itself (its [[gaze]], [[head]] and [[blink]] sections steer it)");
     }
+    if args.format != FaceFormat::Vrma
+        && args.expressions != crate::export::vrma::Expressions::default()
+    {
+        bail!("--expressions picks what a VRM Animation drives: use it with --format vrma");
+    }
     if let Some(avatar) = &args.avatar {
         if args.format != FaceFormat::Glb {
             bail!(
@@ -78,13 +90,17 @@ pub fn export(args: &ExportArgs) -> Result<ExitCode> {
         let display = args.display.load()?;
         return retarget(args, avatar, &system, display.as_ref());
     }
-    if args.format == FaceFormat::Obj && args.targets != crate::export::gltf::Targets::Muscles {
-        anyhow::bail!("--targets picks a glb's morph targets; an OBJ is one posed mesh");
+    if args.format != FaceFormat::Glb && args.targets != crate::export::gltf::Targets::Muscles {
+        bail!(
+            "--targets picks a glb's morph targets; {}",
+            match args.format {
+                FaceFormat::Vrm => "a VRM has both sets (the muscles' and ARKit's 52)",
+                FaceFormat::Vrma => "a VRM Animation drives expressions: see --expressions",
+                _ => "an OBJ is one posed mesh",
+            }
+        );
     }
-    let want = match args.format {
-        FaceFormat::Glb => "glb",
-        FaceFormat::Obj => "obj",
-    };
+    let want = args.format.id();
     match args.out.extension().and_then(|e| e.to_str()) {
         Some(e) if e.eq_ignore_ascii_case(want) => {}
         _ => bail!(
@@ -95,21 +111,47 @@ pub fn export(args: &ExportArgs) -> Result<ExitCode> {
     if args.format == FaceFormat::Obj && args.timeline.is_some() {
         bail!("--timeline: OBJ holds one posed face; use --format glb for an animation");
     }
+    if args.format == FaceFormat::Vrm {
+        if args.emotions.any() || args.fmcv.is_some() || args.timeline.is_some() || args.look.any()
+        {
+            bail!("--format vrm writes the avatar, whose expressions an app sets; leave out the pose (emotions, --fmcv, --gaze, --head, --blink) and write a --timeline as --format vrma");
+        }
+        let system = system(&args.system)?;
+        let face = crate::scene::cache::face();
+        crate::io::write_bytes(&args.out, &crate::export::vrm::vrm(&face, &system))?;
+        crate::outln!("{}", args.out.display())?;
+        return Ok(ExitCode::SUCCESS);
+    }
     let system = system(&args.system)?;
     let display = args.display.load()?;
-    let face = crate::scene::cache::face();
-    let mut clip_data = None;
-    let pose = if let Some(settings) = &args.fmcv {
-        args.look.apply(settings.pose())
-    } else if let Some(tl) = &args.timeline {
-        let states = timeline_states(
+    let states_of = |tl: &std::path::Path| {
+        timeline_states(
             tl,
             args.fps,
             &system,
             display.as_ref(),
             &args.speech,
             args.still.liveliness(),
-        )?;
+        )
+    };
+    if args.format == FaceFormat::Vrma {
+        let Some(tl) = &args.timeline else {
+            bail!("--format vrma writes an animation: add --timeline FILE");
+        };
+        let states = states_of(tl)?;
+        let speech = args.speech.load()?;
+        let face = crate::scene::cache::face();
+        let bytes = crate::export::vrma::vrma(&face, &states, speech.as_ref(), args.expressions);
+        crate::io::write_bytes(&args.out, &bytes)?;
+        crate::outln!("{}", args.out.display())?;
+        return Ok(ExitCode::SUCCESS);
+    }
+    let face = crate::scene::cache::face();
+    let mut clip_data = None;
+    let pose = if let Some(settings) = &args.fmcv {
+        args.look.apply(settings.pose())
+    } else if let Some(tl) = &args.timeline {
+        let states = states_of(tl)?;
         let times: Vec<f32> = states.iter().map(|s| s.time as f32).collect();
         let poses: Vec<face::Pose> = states
             .iter()
@@ -142,7 +184,7 @@ pub fn export(args: &ExportArgs) -> Result<ExitCode> {
                 }),
             args.targets,
         ),
-        FaceFormat::Obj => crate::export::obj::obj(&face, &pose).into_bytes(),
+        _ => crate::export::obj::obj(&face, &pose).into_bytes(),
     };
     crate::io::write_bytes(&args.out, &bytes)?;
     crate::outln!("{}", args.out.display())?;

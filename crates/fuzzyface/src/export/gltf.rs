@@ -83,10 +83,12 @@ pub fn weights(a: &Pose) -> Vec<f32> {
     v
 }
 
-struct Bin {
-    data: Vec<u8>,
-    views: Vec<BufferView>,
-    accessors: Vec<Accessor>,
+/// A glb's binary buffer with its views and accessors, as they are made.
+#[derive(Default)]
+pub(super) struct Bin {
+    pub data: Vec<u8>,
+    pub views: Vec<BufferView>,
+    pub accessors: Vec<Accessor>,
 }
 
 impl Bin {
@@ -157,7 +159,9 @@ impl Bin {
         self.accessor(a)
     }
 
-    fn floats(&mut self, v: &[f32], kind: &'static str, bounds: bool) -> usize {
+    /// A dense float accessor of `kind` (SCALAR, VEC3, VEC4 or MAT4);
+    /// with `bounds`, its min and max (a SCALAR's).
+    pub(super) fn floats(&mut self, v: &[f32], kind: &'static str, bounds: bool) -> usize {
         let bytes: Vec<u8> = v.iter().flat_map(|x| x.to_le_bytes()).collect();
         let view = self.view(&bytes, None);
         let width = match kind {
@@ -268,15 +272,31 @@ pub fn arkit_weights(a: &Pose) -> Vec<f32> {
         .collect()
 }
 
+/// The weights of `blink_left`, `blink_right`, `lids_look_up` and
+/// `lids_look_down` for a pose: the lids follow the gaze, less as a blink
+/// closes them (the blink targets close them from rest).
+pub fn lid_weights(a: &Pose) -> [f32; 4] {
+    let c = a.clamped();
+    let look = c.gaze.pitch / face::MAX_GAZE_PITCH * (1.0 - c.blink);
+    [c.blink, c.blink, look.max(0.0), (-look).max(0.0)]
+}
+
 /// The face as a binary glTF 2.0 file.
 pub fn glb(face: &Face, pose: &Pose, clip: Option<Clip>, kind: Targets) -> Vec<u8> {
+    let (doc, bin) = document(face, pose, clip, kind);
+    super::avatar::container(&doc.text(), &bin)
+}
+
+/// The face's glTF document and its binary buffer (see [`glb`]).
+pub fn document(
+    face: &Face,
+    pose: &Pose,
+    clip: Option<Clip>,
+    kind: Targets,
+) -> (Document, Vec<u8>) {
     let mesh = face.mesh();
     let n = mesh.positions.len();
-    let mut bin = Bin {
-        data: Vec::new(),
-        views: Vec::new(),
-        accessors: Vec::new(),
-    };
+    let mut bin = Bin::default();
     let normals = unit_normals(&mesh.positions, &mesh.triangles);
     let colors: Vec<Vec3> = mesh.colors.iter().map(|c| linear(*c)).collect();
     let metres: Vec<Vec3> = mesh.positions.iter().map(|p| *p * METRES_PER_CM).collect();
@@ -391,14 +411,6 @@ pub fn glb(face: &Face, pose: &Pose, clip: Option<Clip>, kind: Targets) -> Vec<u
             names.push(name.into());
         }
     }
-    // Every target carries COLOR_0 once one does: a reader (three.js's
-    // GLTFLoader) fills a target's missing colour with the base colour and
-    // adds it, which washes the skin out wherever such a target is on.
-    if targets.iter().any(|t| t.color.is_some()) {
-        for t in targets.iter_mut().filter(|t| t.color.is_none()) {
-            t.color = Some(bin.sparse_vec3(n, &[], &[]));
-        }
-    }
     if kind != Targets::Muscles {
         // The face's own ARKit shapes (see [`super::arkit_basis`]); the jaw
         // is in `jawOpen`.
@@ -407,13 +419,18 @@ pub fn glb(face: &Face, pose: &Pose, clip: Option<Clip>, kind: Targets) -> Vec<u
             names.push(name.to_string());
         }
     }
+    // Every target carries COLOR_0 once one does (the ARKit
+    // shapes of `both` too): a reader (three.js's
+    // GLTFLoader) fills a target's missing colour with the base colour and
+    // adds it, which washes the skin out wherever such a target is on.
+    if targets.iter().any(|t| t.color.is_some()) {
+        for t in targets.iter_mut().filter(|t| t.color.is_none()) {
+            t.color = Some(bin.sparse_vec3(n, &[], &[]));
+        }
+    }
     // The default weights: the muscles', or the ARKit ones alone.
     let pose_weights = |a: &Pose| -> Vec<f32> {
-        let c = a.clamped();
-        // The lids follow the gaze, less as a blink closes them (the blink
-        // target closes them from rest).
-        let look = c.gaze.pitch / face::MAX_GAZE_PITCH * (1.0 - c.blink);
-        let lids = [c.blink, c.blink, look.max(0.0), (-look).max(0.0)];
+        let lids = lid_weights(a);
         match kind {
             Targets::Muscles => [weights(a), lids.to_vec()].concat(),
             Targets::Arkit => arkit_weights(a),
@@ -487,6 +504,8 @@ pub fn glb(face: &Face, pose: &Pose, clip: Option<Clip>, kind: Targets) -> Vec<u
         ..Node::default()
     };
     let root = Document {
+        extensions_used: Vec::new(),
+        extensions: None,
         asset: Asset {
             version: "2.0",
             generator: concat!("fuzzyface ", env!("CARGO_PKG_VERSION")),
@@ -570,6 +589,5 @@ pub fn glb(face: &Face, pose: &Pose, clip: Option<Clip>, kind: Targets) -> Vec<u
         buffer_views: bin.views,
         accessors: bin.accessors,
     };
-    let text = serde_json::to_string(&root).expect("the glTF document serializes");
-    super::avatar::container(&text, &bin.data)
+    (root, bin.data)
 }

@@ -66,10 +66,14 @@ pub fn skinning(face: &Face) -> (Vec<u8>, Vec<f32>) {
     (joints, weights)
 }
 
+/// How far the still `body` joint is below the neck pivot, in cm (it
+/// never turns; a VRM names it the chest).
+pub const BODY_BELOW_NECK_CM: f32 = 15.0;
+
 /// Each joint's pivot in the rest pose (cm).
 pub fn pivots(face: &Face) -> [Vec3; 5] {
     [
-        Vec3::ZERO,
+        face.neck_pivot() - Vec3::new(0.0, BODY_BELOW_NECK_CM, 0.0),
         face.neck_pivot(),
         face.jaw_pivot(),
         face.eye(Side::Left).1,

@@ -32,8 +32,8 @@ pub struct Guard {
     pub body_timeout: Duration,
     /// Largest JSON body, in bytes.
     pub json_limit: usize,
-    /// The one path that also takes TOML, and its larger limit.
-    pub toml_path: Option<(&'static str, usize)>,
+    /// The paths that also take TOML (a timeline), and their larger limit.
+    pub toml_path: Option<(&'static [&'static str], usize)>,
     /// Where a token is needed (when the server has one): the paths under
     /// each entry that ends in `/`, and each other entry itself.
     pub guarded: &'static [&'static str],
@@ -269,7 +269,9 @@ pub async fn check_request(
     }
     let headers = req.headers();
     if req.method() == Method::POST {
-        let timeline = guard.toml_path.is_some_and(|(p, _)| path == p);
+        let timeline = guard
+            .toml_path
+            .is_some_and(|(p, _)| p.contains(&path.as_str()));
         let ctype = headers
             .get(header::CONTENT_TYPE)
             .and_then(|v| v.to_str().ok())

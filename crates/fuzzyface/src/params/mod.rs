@@ -110,6 +110,22 @@ pub enum FaceFormat {
     Glb,
     /// Wavefront OBJ with vertex colours.
     Obj,
+    /// A VRM 1.0 avatar (binary glTF with `VRMC_vrm`).
+    Vrm,
+    /// A VRM Animation (binary glTF with `VRMC_vrm_animation`).
+    Vrma,
+}
+
+impl FaceFormat {
+    /// The format's name and file extension.
+    pub fn id(self) -> &'static str {
+        match self {
+            FaceFormat::Glb => "glb",
+            FaceFormat::Obj => "obj",
+            FaceFormat::Vrm => "vrm",
+            FaceFormat::Vrma => "vrma",
+        }
+    }
 }
 
 /// `--format`, `?format=`.
@@ -117,7 +133,12 @@ pub fn export_format(s: &str) -> Result<FaceFormat, ParamError> {
     match s.trim() {
         "glb" => Ok(FaceFormat::Glb),
         "obj" => Ok(FaceFormat::Obj),
-        _ => Err(bad(format!("unknown format `{s}`; expected glb or obj"))),
+        "vrm" => Ok(FaceFormat::Vrm),
+        "vrma" => Ok(FaceFormat::Vrma),
+        _ => Err(bad(format!(
+            "unknown format `{}`; expected glb, obj, vrm or vrma",
+            crate::wire::cut(s)
+        ))),
     }
 }
 

@@ -225,78 +225,6 @@ pub(super) async fn api_render(
     Ok(([(header::CONTENT_TYPE, "image/png")], png).into_response())
 }
 
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(super) struct ExportQuery {
-    format: Option<String>,
-    targets: Option<String>,
-}
-
-/// `?targets=`: a glb's morph targets, as `export --targets` takes them.
-fn targets(s: &str) -> Result<crate::export::gltf::Targets, params::ParamError> {
-    use crate::export::gltf::Targets;
-    match s.trim() {
-        "muscles" => Ok(Targets::Muscles),
-        "arkit" => Ok(Targets::Arkit),
-        "both" => Ok(Targets::Both),
-        _ => Err(params::ParamError(format!(
-            "unknown targets `{}`; expected muscles, arkit or both",
-            crate::wire::cut(s)
-        ))),
-    }
-}
-
-/// The posed face as a file: `.glb` (morph targets, per muscle, ARKit's
-/// 52 or both by `?targets=`, the joints, this pose as the default
-/// weights) or `.obj`.
-pub(super) async fn api_export(
-    State(state): State<Arc<AppState>>,
-    q: Result<Query<ExportQuery>, axum::extract::rejection::QueryRejection>,
-    b: Result<Bytes, BytesRejection>,
-) -> Result<Response, ApiError> {
-    let q = query(q)?;
-    let (input, look) = body_pose_input(b)?;
-    let glb = query_param(q.format.as_deref(), "format", params::export_format)?
-        .unwrap_or(params::FaceFormat::Glb)
-        == params::FaceFormat::Glb;
-    let kind = query_param(q.targets.as_deref(), "targets", targets)?.unwrap_or_default();
-    if !glb && kind != crate::export::gltf::Targets::Muscles {
-        return Err(ApiError::bad(
-            "query `targets`: picks a glb's morph targets; an OBJ is one posed mesh (use format=glb)",
-            Some("targets"),
-        ));
-    }
-    let face = state.face.clone();
-    let worker = state.clone();
-    let bytes = state
-        .heavy
-        .run(move || {
-            let a = look.apply(pose(&worker, &input));
-            if glb {
-                crate::export::gltf::glb(&face, &a, None, kind)
-            } else {
-                crate::export::obj::obj(&face, &a).into_bytes()
-            }
-        })
-        .await?;
-    let (ctype, name) = if glb {
-        (
-            "model/gltf-binary",
-            "attachment; filename=\"fuzzyface.glb\"",
-        )
-    } else {
-        ("model/obj", "attachment; filename=\"fuzzyface.obj\"")
-    };
-    Ok((
-        [
-            (header::CONTENT_TYPE, ctype),
-            (header::CONTENT_DISPOSITION, name),
-        ],
-        bytes,
-    )
-        .into_response())
-}
-
 /// `GET /api/mesh`: the rest mesh, flat arrays, and the camera and lights
 /// the renders use, for the viewer.
 pub(super) fn mesh_json(face: &Face) -> String {
@@ -373,23 +301,8 @@ pub(super) async fn api_timeline(
     let q = query(q)?;
     let b = body(b, TIMELINE_LIMIT)?;
     let fps = query_param(q.fps.as_deref(), "fps", params::fps)?.unwrap_or(25);
-    let live = match q.still.as_deref() {
-        None | Some("false") => expression::Liveliness::default(),
-        Some("true") => expression::Liveliness::STILL,
-        Some(other) => {
-            return Err(ApiError::bad(
-                format!(
-                    "query `still`: expected true or false, found `{}`",
-                    params::cut(other)
-                ),
-                Some("still"),
-            ))
-        }
-    };
-    let json = headers
-        .get(header::CONTENT_TYPE)
-        .and_then(|v| v.to_str().ok())
-        .is_some_and(|c| c.trim_start().starts_with("application/json"));
+    let live = liveliness(q.still.as_deref())?;
+    let json = is_json(&headers);
     let worker = state.clone();
     let json = state
         .heavy
@@ -448,14 +361,16 @@ fn timeline_request(b: &[u8], json: bool) -> Result<(String, Option<VisemeTrack>
     Ok((r.timeline, track))
 }
 
-/// The JSON of `/api/timeline` for the request body `b` at `fps`.
-fn sample_timeline(
+/// The frames of a timeline request (see [`api_timeline`]) at `fps`: its
+/// states, its speech and its duration; bounded by
+/// [`MAX_TIMELINE_WORK`].
+pub(super) fn timeline_states(
     state: &AppState,
     b: &[u8],
     json: bool,
     fps: u32,
     live: expression::Liveliness,
-) -> Result<String, ApiError> {
+) -> Result<(Vec<expression::Performed>, Option<VisemeTrack>, f64), ApiError> {
     let (text, visemes) = timeline_request(b, json)?;
     let t = Timeline::parse(&text, "timeline.toml").map_err(|e| {
         ApiError::new(
@@ -485,8 +400,43 @@ fn sample_timeline(
         seed: state.system.config().seed,
     }
     .states(fps);
+    Ok((states, visemes, t.duration))
+}
+
+/// `?still=`: the living face's own motion, or none.
+pub(super) fn liveliness(still: Option<&str>) -> Result<expression::Liveliness, ApiError> {
+    match still {
+        None | Some("false") => Ok(expression::Liveliness::default()),
+        Some("true") => Ok(expression::Liveliness::STILL),
+        Some(other) => Err(ApiError::bad(
+            format!(
+                "query `still`: expected true or false, found `{}`",
+                params::cut(other)
+            ),
+            Some("still"),
+        )),
+    }
+}
+
+/// Whether a request says its body is JSON.
+pub(super) fn is_json(headers: &axum::http::HeaderMap) -> bool {
+    headers
+        .get(header::CONTENT_TYPE)
+        .and_then(|v| v.to_str().ok())
+        .is_some_and(|c| c.trim_start().starts_with("application/json"))
+}
+
+/// The JSON of `/api/timeline` for the request body `b` at `fps`.
+fn sample_timeline(
+    state: &AppState,
+    b: &[u8],
+    json: bool,
+    fps: u32,
+    live: expression::Liveliness,
+) -> Result<String, ApiError> {
+    let (states, _, duration) = timeline_states(state, b, json, fps, live)?;
     let sampled = Sampled {
-        duration: t.duration,
+        duration,
         fps,
         frames: states
             .iter()

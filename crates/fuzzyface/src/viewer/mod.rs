@@ -25,13 +25,15 @@ pub const JSON_LIMIT: usize = 64 * 1024;
 pub const TIMELINE_LIMIT: usize = 1024 * 1024;
 
 mod api;
+mod export;
 pub mod rig;
 mod ws;
 
 use api::{
-    api_explain, api_export, api_fmcv, api_mesh, api_muscles, api_render, api_rig, api_timeline,
+    api_explain, api_fmcv, api_mesh, api_muscles, api_render, api_rig, api_timeline,
     example_timeline, mesh_json, muscles_json, page, presets,
 };
+use export::api_export;
 use ws::ws;
 
 pub(crate) const PAGE: &str = include_str!("page/viewer.html");
@@ -169,7 +171,7 @@ pub fn router(state: Arc<AppState>) -> Router {
                 access: state.access.clone(),
                 body_timeout: state.limits.body_timeout,
                 json_limit: JSON_LIMIT,
-                toml_path: Some(("/api/timeline", TIMELINE_LIMIT)),
+                toml_path: Some((&["/api/timeline", "/api/export"], TIMELINE_LIMIT)),
                 guarded: &["/api/", "/ws"],
             }),
             check_request,

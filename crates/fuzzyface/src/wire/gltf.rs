@@ -9,12 +9,19 @@ use serde::Serialize;
 /// The whole document, in the order its keys are written.
 #[derive(Serialize)]
 pub struct Document {
+    #[serde(rename = "extensionsUsed", skip_serializing_if = "Vec::is_empty")]
+    pub extensions_used: Vec<&'static str>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub extensions: Option<super::vrm::Extensions>,
     pub asset: Asset,
     pub scene: usize,
     pub scenes: Vec<SceneJson>,
     pub nodes: Vec<Node>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
     pub skins: Vec<Skin>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
     pub materials: Vec<Material>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
     pub meshes: Vec<Mesh>,
     pub extras: DocumentExtras,
     #[serde(skip_serializing_if = "Vec::is_empty")]
@@ -23,6 +30,13 @@ pub struct Document {
     #[serde(rename = "bufferViews")]
     pub buffer_views: Vec<BufferView>,
     pub accessors: Vec<Accessor>,
+}
+
+impl Document {
+    /// The JSON chunk's text.
+    pub fn text(&self) -> String {
+        serde_json::to_string(self).expect("the glTF document serializes")
+    }
 }
 
 #[derive(Serialize)]

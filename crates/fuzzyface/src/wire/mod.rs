@@ -6,7 +6,7 @@
 //! `animate --fmcv-out`) and the server (`/api/fmcv`, `/api/timeline`, the
 //! WebSocket frame header). Beside it: [`gltf`] (the glb's JSON chunk),
 //! [`viewer`] (what the viewer page reads), [`study`] (the study server and
-//! its export).
+//! its export), [`vrm`] (the VRM extensions of a glb).
 
 mod motion;
 mod unique;
@@ -29,6 +29,7 @@ pub mod gltf;
 pub mod jsonl;
 pub mod study;
 pub mod viewer;
+pub mod vrm;
 
 /// Any value as compact JSON text (a string literal, an object).
 pub fn text(v: &impl Serialize) -> String {

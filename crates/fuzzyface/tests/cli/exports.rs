@@ -351,7 +351,7 @@ pub(crate) fn obj_export_is_the_posed_face_with_colours() {
         ),
         (
             vec!["export", "--format", "stl", "-o", "x.stl"],
-            "unknown format `stl`; expected glb or obj",
+            "unknown format `stl`; expected glb, obj, vrm or vrma",
         ),
     ] {
         let o = run(&args);

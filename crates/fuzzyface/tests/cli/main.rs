@@ -27,6 +27,7 @@ mod study_browser;
 mod study_guards;
 mod targets;
 mod viewer;
+mod vrm;
 
 // Helpers defined in one topic and used in another (`Server`, `load`, ...).
 use animation::{example, read_jsonl, short_timeline};

@@ -35,7 +35,7 @@ impl Server {
 
     /// POSTs `body` as the viewer does: JSON, or TOML to `/api/timeline`.
     pub(crate) fn post(&self, path: &str, body: &str) -> (u16, String, Vec<u8>) {
-        let ctype = if path.starts_with("/api/timeline") {
+        let ctype = if path.starts_with("/api/timeline") || path.contains("format=vrma") {
             "application/toml"
         } else {
             "application/json"

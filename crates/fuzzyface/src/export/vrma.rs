@@ -1,0 +1,269 @@
+//! A timeline as a VRM Animation (`export --format vrma`): a glb with the
+//! `VRMC_vrm_animation` 1.0 extension (VRM Consortium) that any VRM 1.0
+//! runtime plays on any avatar.
+//!
+//! The file has the humanoid bones fuzzyface moves (`hips`, `spine`,
+//! `chest`, `head`, and `jaw` with `--expressions muscles`) at the rest
+//! places of fuzzyface's own VRM ([`super::vrm`]), a look-at node and one
+//! node per expression, and one animation: the head's turn and the gaze
+//! (the look-at node's rotation: yaw about `+y`, then pitch, as VRM reads
+//! it) at every frame, and each expression's weight as its node's
+//! `translation.x`, as the extension specifies. Which expressions it
+//! drives, by [`Expressions`]:
+//!
+//! - `presets` (the default, for any avatar): `happy`, `angry`, `sad` and
+//!   `surprised` at the shown intensity of their emotion (after the display
+//!   rules), and the custom `fear` and `disgust` that fuzzyface's VRM has;
+//!   the vowels `aa`, `ih`, `ou`, `ee`, `oh` from the speech
+//!   ([`expression::VisemeTrack::vowels`]); `blink`; the gaze on the
+//!   look-at. VRM mixes these linearly, so on fuzzyface's own VRM this is
+//!   an approximation of fuzzyface's frames.
+//! - `muscles` (fuzzyface's own VRM, exactly): each muscle target by its
+//!   glb name, the lid follow, `blink`, the jaw bone and the look-at: the
+//!   same weights and joints as the glb's animation.
+//! - `arkit` (avatars with the 52 ARKit names as custom expressions, the
+//!   "perfect sync" convention): fuzzyface's ARKit weights, which carry
+//!   the gaze and blinks in `eyeLook*` and `eyeBlink*`, so there is no
+//!   look-at track.
+
+use std::collections::BTreeMap;
+
+use expression::{Emotion, Performed, VisemeTrack};
+use face::{Face, Pose};
+
+use crate::wire::gltf::{
+    wide, Animation, Asset, Buffer, Channel, ChannelTarget, Document, DocumentExtras, Node,
+    Sampler, SceneJson,
+};
+use crate::wire::vrm::{AnimationExpressions, Extensions, Humanoid, NodeRef, VrmAnimation};
+
+use super::gltf::Bin;
+use super::gltf_rig::rotations;
+use super::vrm::{bone_position, LIFT_M};
+
+/// Which expressions a VRM Animation drives (see the module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum Expressions {
+    /// VRM's presets (emotions, vowels, blink) and the look-at: any avatar.
+    #[default]
+    Presets,
+    /// fuzzyface's muscle targets, the jaw bone and the look-at:
+    /// fuzzyface's own VRM, exactly.
+    Muscles,
+    /// The 52 ARKit names: avatars with perfect-sync expressions.
+    Arkit,
+}
+
+/// The emotion presets a `presets` animation drives, and the custom
+/// expressions for the emotions VRM has no preset for.
+const EMOTIONS: [(&str, Emotion, bool); 6] = [
+    ("happy", Emotion::Happiness, true),
+    ("angry", Emotion::Anger, true),
+    ("sad", Emotion::Sadness, true),
+    ("surprised", Emotion::Surprise, true),
+    ("fear", Emotion::Fear, false),
+    ("disgust", Emotion::Disgust, false),
+];
+
+const VOWELS: [&str; 5] = ["aa", "ih", "ou", "ee", "oh"];
+
+/// One expression track: its name, whether it is a VRM preset, a weight
+/// per frame.
+struct Track {
+    name: String,
+    preset: bool,
+    weights: Vec<f32>,
+}
+
+/// The pose a frame shows.
+fn pose_of(s: &Performed) -> Pose {
+    Pose::from_fmcv(&s.fmcv).with_motion(&s.motion)
+}
+
+fn tracks(states: &[Performed], speech: Option<&VisemeTrack>, kind: Expressions) -> Vec<Track> {
+    let mut out = Vec::new();
+    let mut push = |name: &str, preset: bool, f: &dyn Fn(&Performed) -> f32| {
+        out.push(Track {
+            name: name.to_string(),
+            preset,
+            weights: states.iter().map(f).collect(),
+        });
+    };
+    match kind {
+        Expressions::Presets => {
+            for (name, e, preset) in EMOTIONS {
+                push(name, preset, &|s| s.displayed.get(e) as f32);
+            }
+            for (k, name) in VOWELS.iter().enumerate() {
+                push(name, true, &|s| {
+                    speech.map_or(0.0, |v| v.vowels(s.time)[k] as f32)
+                });
+            }
+            push("blink", true, &|s| s.motion.blink as f32);
+        }
+        Expressions::Muscles => {
+            for (k, name) in super::gltf::target_names().iter().enumerate() {
+                push(name, false, &|s| super::gltf::weights(&pose_of(s))[k]);
+            }
+            push("blink", true, &|s| super::gltf::lid_weights(&pose_of(s))[0]);
+            for (k, name) in super::gltf::LID_FOLLOW.iter().enumerate() {
+                push(name, false, &|s| {
+                    super::gltf::lid_weights(&pose_of(s))[2 + k]
+                });
+            }
+        }
+        Expressions::Arkit => {
+            for (k, name) in expression::ARKIT.iter().enumerate() {
+                push(name, false, &|s| s.arkit()[k].1 as f32);
+            }
+        }
+    }
+    out
+}
+
+/// The bones of the animation: VRM name, parent (an index into this list).
+const BONES: [(&str, Option<usize>); 5] = [
+    ("hips", None),
+    ("spine", Some(0)),
+    ("chest", Some(1)),
+    ("head", Some(2)),
+    ("jaw", Some(3)),
+];
+
+/// A VRM Animation of `states` (one per frame, in time order).
+pub fn vrma(
+    face: &Face,
+    states: &[Performed],
+    speech: Option<&VisemeTrack>,
+    kind: Expressions,
+) -> Vec<u8> {
+    let mut bin = Bin::default();
+    let times: Vec<f32> = states.iter().map(|s| s.time as f32).collect();
+    let input = bin.floats(&times, "SCALAR", true);
+    let lift = glam::Vec3::new(0.0, LIFT_M, 0.0);
+    let mut nodes: Vec<Node> = Vec::new();
+    let bones = if kind == Expressions::Muscles { 5 } else { 4 };
+    for (k, (name, parent)) in BONES.iter().take(bones).enumerate() {
+        let at = bone_position(face, name) + lift;
+        let offset = parent.map_or(at, |p| at - (bone_position(face, BONES[p].0) + lift));
+        let child = (k + 1 < bones).then(|| vec![k + 1]);
+        nodes.push(Node {
+            name,
+            children: child,
+            translation: Some(wide(offset.to_array())),
+            ..Node::default()
+        });
+    }
+    let mut human_bones = BTreeMap::new();
+    for (k, (name, _)) in BONES.iter().take(bones).enumerate() {
+        human_bones.insert(*name, NodeRef { node: k });
+    }
+    let mut samplers = Vec::new();
+    let mut channels = Vec::new();
+    let mut animate =
+        |bin: &mut Bin, node: usize, path: &'static str, kind: &'static str, v: Vec<f32>| {
+            let output = bin.floats(&v, kind, false);
+            samplers.push(Sampler {
+                input,
+                output,
+                interpolation: "LINEAR",
+            });
+            channels.push(Channel {
+                sampler: samplers.len() - 1,
+                target: ChannelTarget { node, path },
+            });
+        };
+    let poses: Vec<Pose> = states.iter().map(pose_of).collect();
+    let rotation = |j: usize| -> Vec<f32> {
+        poses
+            .iter()
+            .flat_map(|p| rotations(p, true)[j].to_array())
+            .collect()
+    };
+    // The head (joint 1 of the rig) and, driving the muscles, the jaw (2).
+    animate(&mut bin, 3, "rotation", "VEC4", rotation(1));
+    if kind == Expressions::Muscles {
+        animate(&mut bin, 4, "rotation", "VEC4", rotation(2));
+    }
+    let mut look_at = None;
+    if kind != Expressions::Arkit {
+        // Under the head, between the eyes; turned as the eyes are.
+        let eyes = 0.5 * (bone_position(face, "leftEye") + bone_position(face, "rightEye"));
+        nodes.push(Node {
+            name: "lookAt",
+            translation: Some(wide((eyes - bone_position(face, "head")).to_array())),
+            ..Node::default()
+        });
+        let k = nodes.len() - 1;
+        let head = &mut nodes[3];
+        head.children.get_or_insert_with(Vec::new).push(k);
+        look_at = Some(NodeRef { node: k });
+        animate(&mut bin, k, "rotation", "VEC4", rotation(3));
+    }
+    let mut preset = BTreeMap::new();
+    let mut custom = BTreeMap::new();
+    let mut roots = vec![0];
+    for t in tracks(states, speech, kind) {
+        let k = nodes.len();
+        nodes.push(Node {
+            name: "expression",
+            ..Node::default()
+        });
+        roots.push(k);
+        let v: Vec<f32> = t.weights.iter().flat_map(|&w| [w, 0.0, 0.0]).collect();
+        animate(&mut bin, k, "translation", "VEC3", v);
+        if t.preset {
+            let name = super::vrm::PRESETS
+                .iter()
+                .find(|p| **p == t.name)
+                .expect("a preset name");
+            preset.insert(*name, NodeRef { node: k });
+        } else {
+            custom.insert(t.name, NodeRef { node: k });
+        }
+    }
+    while !bin.data.len().is_multiple_of(4) {
+        bin.data.push(0);
+    }
+    let doc = Document {
+        extensions_used: vec!["VRMC_vrm_animation"],
+        extensions: Some(Extensions {
+            vrm: None,
+            animation: Some(VrmAnimation {
+                spec_version: "1.0",
+                humanoid: Humanoid { human_bones },
+                expressions: AnimationExpressions { preset, custom },
+                look_at,
+            }),
+        }),
+        asset: Asset {
+            version: "2.0",
+            generator: concat!("fuzzyface ", env!("CARGO_PKG_VERSION")),
+        },
+        scene: 0,
+        scenes: vec![SceneJson {
+            name: "fuzzyface",
+            nodes: roots,
+        }],
+        nodes,
+        skins: Vec::new(),
+        materials: Vec::new(),
+        meshes: Vec::new(),
+        extras: DocumentExtras {
+            units: "metres",
+            axes: "+x subject's left, +y up, +z out of the face",
+            jaw: String::from("the jaw bone turns about +x"),
+        },
+        animations: vec![Animation {
+            name: "fuzzyface".into(),
+            samplers,
+            channels,
+        }],
+        buffers: vec![Buffer {
+            byte_length: bin.data.len(),
+        }],
+        buffer_views: bin.views,
+        accessors: bin.accessors,
+    };
+    super::avatar::container(&doc.text(), &bin.data)
+}
