@@ -3,11 +3,15 @@ pygltflib (not fuzzyface): a small face mesh whose morph targets carry
 ARKit names spelled as other tools spell them, a target named nothing
 ARKit knows, a second mesh without targets, a material and a node tree.
 
-    python make_avatar.py OUT.glb [--gltf] [--suffix .001] [--second-buffer]
+    python make_avatar.py OUT.glb [--gltf] [--suffix .001] [--second-buffer] [--vrm 1.0|0.x]
 
 `--suffix S` appends S to every target name (Blender names duplicates
 `jawOpen.001`); `--second-buffer` keeps the morph targets in a second
-buffer (a data URI), as some exporters split their data."""
+buffer (a data URI), as some exporters split their data. `--vrm 1.0` makes
+it a VRM 1.0 avatar (`VRMC_vrm`: a bare humanoid skeleton, the presets
+`happy`, `aa` and `blink`, and its three ARKit-named and one other target
+as custom expressions); `--vrm 0.x` a VRM 0.x one (`VRM`: the groups
+`Joy`, `A` and `Blink` with their presets, and `Fun_Custom`)."""
 
 import struct
 import sys
@@ -80,6 +84,49 @@ gltf = g.GLTF2(
     + ([g.Buffer(byteLength=len(blobs[1]), uri="data:application/octet-stream;base64," + base64.b64encode(blobs[1]).decode())] if second else []),
     extras={"made by": "scripts/oracle/make_avatar.py"},
 )
+vrm = sys.argv[sys.argv.index("--vrm") + 1] if "--vrm" in sys.argv else None
+if vrm:
+    # The humanoid bones VRM requires, as bare nodes under the root, in a
+    # T-pose: (name, parent, position).
+    bones = [("hips", None, (0, 1.0, 0)), ("spine", "hips", (0, 1.1, 0)), ("head", "spine", (0, 1.5, 0))]
+    for side, x in (("left", 1), ("right", -1)):
+        bones += [(f"{side}UpperLeg", "hips", (0.1 * x, 0.95, 0)), (f"{side}LowerLeg", f"{side}UpperLeg", (0.1 * x, 0.5, 0)),
+                  (f"{side}Foot", f"{side}LowerLeg", (0.1 * x, 0.08, 0)), (f"{side}UpperArm", "spine", (0.2 * x, 1.4, 0)),
+                  (f"{side}LowerArm", f"{side}UpperArm", (0.45 * x, 1.4, 0)), (f"{side}Hand", f"{side}LowerArm", (0.7 * x, 1.4, 0))]
+    first = len(gltf.nodes)
+    at = {name: first + k for k, (name, _, _) in enumerate(bones)}
+    where = {name: pos for name, _, pos in bones}
+    for name, parent, pos in bones:
+        local = [p - q for p, q in zip(pos, where[parent])] if parent else list(pos)
+        gltf.nodes.append(g.Node(name=name.capitalize(), translation=local,
+                                 children=[at[c] for c, p, _ in bones if p == name] or None))
+    gltf.scenes[0].nodes.append(at["hips"])
+    gltf.extensionsUsed = ["VRMC_vrm" if vrm == "1.0" else "VRM"]
+    bind = lambda k, w: {"node": 1, "index": k, "weight": w}
+    if vrm == "1.0":
+        expression = lambda *binds: {"morphTargetBinds": list(binds)}
+        gltf.extensions = {"VRMC_vrm": {
+            "specVersion": "1.0",
+            "meta": {"name": "test avatar", "authors": ["make_avatar.py"], "licenseUrl": "https://vrm.dev/licenses/1.0/"},
+            "humanoid": {"humanBones": {name: {"node": at[name]} for name, _, _ in bones}},
+            "expressions": {
+                "preset": {"happy": expression(bind(1, 1.0), bind(2, 1.0)), "aa": expression(bind(0, 1.0)),
+                           "blink": expression(bind(4, 1.0))},
+                "custom": {names[k]: expression(bind(k, 1.0)) for k in (1, 2, 3)},
+            },
+        }}
+    else:
+        group = lambda name, preset, *binds: {"name": name, "presetName": preset, "isBinary": False,
+                                              "binds": [{"mesh": 0, "index": k, "weight": 100 * w} for k, w in binds]}
+        gltf.extensions = {"VRM": {
+            "exporterVersion": "make_avatar.py", "specVersion": "0.0",
+            "meta": {"title": "test avatar", "version": "1", "author": "make_avatar.py"},
+            "humanoid": {"humanBones": [{"bone": name, "node": at[name], "useDefaultValues": True} for name, _, _ in bones]},
+            "blendShapeMaster": {"blendShapeGroups": [
+                group("Joy", "joy", (1, 1.0), (2, 1.0)), group("A", "a", (0, 1.0)), group("Blink", "blink", (4, 1.0)),
+                group("Fun_Custom", "unknown", (3, 1.0)),
+            ]},
+        }}
 gltf.set_binary_blob(blobs[0])
 gltf.save_binary(sys.argv[1])
 # Also as .gltf: `python make_avatar.py OUT.glb --gltf` writes OUT.gltf with

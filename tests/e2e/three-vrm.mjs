@@ -4,7 +4,7 @@
 //   FUZZYFACE_VIEW='{"camera": ..., "lighting": ...}' node tests/e2e/three-vrm.mjs CASES.json
 //
 // CASES.json: `{"vrm": FILE, "vrma": {NAME: FILE}, "cases": [...]}`, each
-// case `{"name", "png", "shot"}` and either `"set": {EXPRESSION: WEIGHT}`
+// case `{"name", "png", "shot"}` (and `"vrm"`: another avatar) and either `"set": {EXPRESSION: WEIGHT}`
 // (expressions set on the avatar's expression manager) or `"vrma": NAME,
 // "time": SECONDS` (the animation played through three-vrm-animation's
 // clip at that time), or `"values": {EXPRESSION: WEIGHT}` with a VRMA: no
@@ -57,15 +57,16 @@ loader.register((parser) => new VRMLoaderPlugin(parser));
 loader.register((parser) => new VRMAnimationLoaderPlugin(parser));
 const gltf = await loader.loadAsync("/face.vrm");
 const vrm = gltf.userData.vrm;
-if (!vrm || !vrm.expressionManager || !vrm.lookAt || !vrm.humanoid) throw new Error("three-vrm made no VRM of the file");
+if (!vrm || !vrm.expressionManager || !vrm.humanoid || (!c.vrm && !vrm.lookAt)) throw new Error("three-vrm made no VRM of the file");
 const scene = new THREE.Scene();
 scene.add(vrm.scene);
 scene.background = new THREE.Color().setRGB(236 / 255, 238 / 255, 241 / 255, THREE.LinearSRGBColorSpace);
+// fuzzyface's head with fuzzyface's lighting (another avatar as it comes).
 const head = vrm.scene.getObjectByName("fuzzyface_head");
-head.material = material;
-head.frustumCulled = false;
+if (head) { head.material = material; head.frustumCulled = false; }
 // The face stands on the skeleton, lifted by the rig node.
-const lift = vrm.scene.getObjectByName("fuzzyface_rig").position.y;
+const rig = vrm.scene.getObjectByName("fuzzyface_rig");
+const lift = rig ? rig.position.y : 0;
 const cam = view.camera, toM = 0.01, y = cam.yaw * Math.PI / 180, p = cam.pitch * Math.PI / 180;
 const camera = new THREE.PerspectiveCamera(cam.fov_y, 1, cam.distance * 0.5 * toM, cam.distance * 2 * toM);
 const t = new THREE.Vector3(...cam.target).multiplyScalar(toM).add(new THREE.Vector3(0, lift, 0));
@@ -73,7 +74,7 @@ camera.position.set(t.x + cam.distance * toM * Math.sin(y) * Math.cos(p), t.y + 
 camera.lookAt(t);
 const result = { presets: Object.keys(vrm.expressionManager.presetExpressionMap).length,
   custom: Object.keys(vrm.expressionManager.customExpressionMap).length,
-  bones: Object.keys(vrm.humanoid.humanBones).length, lookAt: vrm.lookAt.applier.constructor.type || vrm.lookAt.applier.type };
+  bones: Object.keys(vrm.humanoid.humanBones).length, lookAt: vrm.lookAt ? vrm.lookAt.applier.constructor.type || vrm.lookAt.applier.type : "none" };
 if (c.set) {
   for (const [k, w] of Object.entries(c.set)) vrm.expressionManager.setValue(k, w);
   vrm.update(0);
@@ -81,9 +82,11 @@ if (c.set) {
   const anim = await loader.loadAsync("/clip.vrma");
   const va = anim.userData.vrmAnimations && anim.userData.vrmAnimations[0];
   if (!va) throw new Error("three-vrm-animation made no animation of the VRMA");
-  const proxy = new VRMLookAtQuaternionProxy(vrm.lookAt);
-  proxy.name = "VRMLookAtQuaternionProxy";
-  vrm.scene.add(proxy);
+  if (vrm.lookAt) {
+    const proxy = new VRMLookAtQuaternionProxy(vrm.lookAt);
+    proxy.name = "VRMLookAtQuaternionProxy";
+    vrm.scene.add(proxy);
+  }
   const clip = createVRMAnimationClip(va, vrm);
   const mixer = new THREE.AnimationMixer(vrm.scene);
   mixer.clipAction(clip).play();
@@ -93,7 +96,7 @@ if (c.set) {
   result.duration = clip.duration;
   result.values = {};
   for (const k of Object.keys(c.values || {})) result.values[k] = vrm.expressionManager.getValue(k);
-  result.lookAtYawPitch = [vrm.lookAt.yaw, vrm.lookAt.pitch];
+  result.lookAtYawPitch = vrm.lookAt ? [vrm.lookAt.yaw, vrm.lookAt.pitch] : [0, 0];
 }
 renderer.render(scene, camera);
 const gl = renderer.getContext(), px = new Uint8Array(SIZE * SIZE * 4);
@@ -134,7 +137,7 @@ try {
       const path = new URL(route.request().url()).pathname;
       const type = (ct) => ({ "content-type": ct });
       if (path === "/") return route.fulfill({ body: page(c), headers: type("text/html") });
-      if (path === "/face.vrm") return route.fulfill({ body: readFileSync(spec.vrm), headers: type("model/gltf-binary") });
+      if (path === "/face.vrm") return route.fulfill({ body: readFileSync(c.vrm || spec.vrm), headers: type("model/gltf-binary") });
       if (path === "/clip.vrma") return route.fulfill({ body: readFileSync(spec.vrma[c.vrma]), headers: type("model/gltf-binary") });
       if (path === "/e2e/material.js") return route.fulfill({ body: readFileSync(join(root, "tests/e2e/material.js")), headers: type("text/javascript") });
       if (path === "/render.png") return route.fulfill({ body: readFileSync(c.png), headers: type("image/png") });

@@ -223,6 +223,41 @@ pub(crate) fn visemes_are_mouth_presets() {
     assert!(Viseme::Ou.preset().get(Muscle::OrbicularisOris) > 0.5);
 }
 
+/// `VisemeTrack::vowels`: a held `aa` is all `aa`; the vowels never sum
+/// past the speech weight, consonants count for none of them, and nothing
+/// shows far from the speech.
+#[test]
+pub(crate) fn vowels_are_each_vowels_share_of_the_mouth() {
+    let held = VisemeTrack::parse("0.0 aa\n1.0 sil\n", "t").unwrap();
+    let v = held.vowels(0.5);
+    assert!(
+        (v[0] - 1.0).abs() < 1e-9 && v[1..].iter().all(|&x| x == 0.0),
+        "{v:?}"
+    );
+    let track = VisemeTrack::parse(
+        "0.0 PP\n0.2 E\n0.4 ou\n0.6 SS\n0.8 oh\n1.0 ih\n1.2 sil\n",
+        "t",
+    )
+    .unwrap();
+    let mut seen = [0.0f64; 5];
+    for k in 0..=140 {
+        let t = k as f64 / 100.0;
+        let v = track.vowels(t);
+        let sum: f64 = v.iter().sum();
+        assert!(sum <= track.weight(t) + 1e-9, "{t}: {v:?}");
+        for (s, x) in seen.iter_mut().zip(v) {
+            *s = s.max(x);
+        }
+    }
+    // Every vowel but `aa` (absent) shows; E is `ee`, the fourth.
+    assert!(
+        seen[0] == 0.0 && seen[1..].iter().all(|&x| x > 0.3),
+        "{seen:?}"
+    );
+    assert!(track.vowels(0.05)[3] < track.vowels(0.3)[3]);
+    assert_eq!(track.vowels(5.0), [0.0; 5]);
+}
+
 #[test]
 pub(crate) fn speech_moves_only_the_mouth_and_keeps_the_emotion_elsewhere() {
     let track = VisemeTrack::load(&examples().join("visemes.txt")).unwrap();

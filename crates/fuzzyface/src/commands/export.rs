@@ -81,9 +81,14 @@ pub fn export(args: &ExportArgs) -> Result<ExitCode> {
         bail!("--expressions picks what a VRM Animation drives: use it with --format vrma");
     }
     if let Some(avatar) = &args.avatar {
+        if args.format == FaceFormat::Vrma {
+            let system = system(&args.system)?;
+            let display = args.display.load()?;
+            return retarget_vrm(args, avatar, &system, display.as_ref());
+        }
         if args.format != FaceFormat::Glb {
             bail!(
-                "--avatar writes glTF: use --format glb (a .gltf avatar is written back as .gltf)"
+                "--avatar writes glTF: use --format glb (a .gltf avatar is written back as .gltf), or --format vrma for a VRM avatar"
             );
         }
         let system = system(&args.system)?;
@@ -236,6 +241,13 @@ fn retarget(
         Some(p) => load_names(p)?,
         None => Default::default(),
     };
+    if let Some(vrm) = avatar.vrm_expressions() {
+        crate::errln!(
+            "note: {} is a VRM {} avatar: VRM runtimes (three-vrm, UniVRM) drive its expressions and override these morph weights; --format vrma -o OUT.vrma writes an animation they play",
+            path.display(),
+            vrm.version
+        );
+    }
     let matched = avatar.matched(&names);
     let (times, frames): (Vec<f32>, Vec<[f64; 52]>) = match &args.timeline {
         Some(timeline) => {
@@ -314,5 +326,106 @@ fn retarget(
     } else {
         crate::outln!("{files} ({count} of the avatar's targets posed)")?;
     }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `--format vrma --avatar THEIR.vrm`: a VRM Animation that drives the
+/// avatar's own expressions (see [`crate::export::vrma::avatar_drive`]).
+fn retarget_vrm(
+    args: &ExportArgs,
+    path: &std::path::Path,
+    system: &expression::System,
+    display: Option<&expression::DisplayRules>,
+) -> Result<ExitCode> {
+    use crate::export::avatar::{load_names, Avatar};
+    match args.out.extension().and_then(|e| e.to_str()) {
+        Some(e) if e.eq_ignore_ascii_case("vrma") => {}
+        _ => bail!(
+            "-o {}: --format vrma writes a .vrma file, e.g. -o face.vrma",
+            args.out.display()
+        ),
+    }
+    if args.fmcv.is_some() {
+        bail!("--fmcv: a VRM avatar's expressions have names, not muscles; give emotions or a --timeline");
+    }
+    let avatar = Avatar::load(path)?;
+    let Some(vrm) = avatar.vrm_expressions() else {
+        bail!(
+            "--avatar {}: no VRM expressions in it (neither VRMC_vrm nor a VRM 0.x blendShapeMaster); --format glb animates a glb's ARKit-named morph targets",
+            path.display()
+        );
+    };
+    let names = match &args.names {
+        Some(p) => load_names(p)?,
+        None => Default::default(),
+    };
+    let (states, speech) = match &args.timeline {
+        Some(tl) => {
+            let states = timeline_states(
+                tl,
+                args.fps,
+                system,
+                display,
+                &args.speech,
+                args.still.liveliness(),
+            )?;
+            (states, args.speech.load()?)
+        }
+        None => {
+            let felt = args.emotions.esv()?;
+            let mut still = expression::Performer::new(system)
+                .with_display(display)
+                .show(&felt);
+            let gaze = args.look.gaze.unwrap_or_default();
+            let head = args.look.head.unwrap_or_default();
+            still.motion = expression::Motion {
+                gaze_yaw: gaze.yaw.into(),
+                gaze_pitch: gaze.pitch.into(),
+                blink: args.look.blink.unwrap_or(0.0).into(),
+                head_yaw: head.yaw.into(),
+                head_pitch: head.pitch.into(),
+                head_roll: head.roll.into(),
+                ..expression::Motion::REST
+            };
+            (vec![still], None)
+        }
+    };
+    let d = crate::export::vrma::avatar_drive(&vrm, &names, &states, speech.as_ref());
+    let total = vrm.presets.len() + vrm.custom.len();
+    if d.drive.tracks.is_empty() {
+        bail!(
+            "--avatar {}: none of its {total} expressions is named as an ARKit blendshape or is a preset fuzzyface drives (blink, the vowels, happy, angry, sad, surprised); name ARKit ones with --names MAP.toml",
+            path.display()
+        );
+    }
+    let face = crate::scene::cache::face();
+    let (count, matched, presets) = (d.drive.tracks.len(), d.matched.len(), d.presets.join(", "));
+    let look_at = d.drive.look_at;
+    crate::io::write_bytes(
+        &args.out,
+        &crate::export::vrma::vrma_of(&face, &states, d.drive),
+    )?;
+    if !d.unmatched.is_empty() {
+        crate::errln!(
+            "note: {} custom expression(s) match no ARKit name and are not driven: {}",
+            d.unmatched.len(),
+            d.unmatched.join(", ")
+        );
+    }
+    let frames = match states.len() {
+        1 => "1 frame".to_string(),
+        n => format!("{n} frames"),
+    };
+    let presets = if presets.is_empty() {
+        String::new()
+    } else {
+        format!("; presets {presets}")
+    };
+    let gaze = if look_at { "; gaze on the look-at" } else { "" };
+    crate::outln!(
+        "{} ({count} of the VRM {} avatar's {total} expressions over {frames}: {matched} by ARKit name{presets}{gaze})",
+        args.out.display(),
+        vrm.version
+    )?;
     Ok(ExitCode::SUCCESS)
 }

@@ -497,6 +497,9 @@ pub(super) fn container(text: &str, bin: &[u8]) -> Vec<u8> {
 /// Edits of JSON text that keep every other byte.
 mod check;
 mod splice;
+mod vrm;
+
+pub use vrm::VrmExpressions;
 
 #[cfg(test)]
 mod tests {

@@ -69,10 +69,20 @@ const VOWELS: [&str; 5] = ["aa", "ih", "ou", "ee", "oh"];
 
 /// One expression track: its name, whether it is a VRM preset, a weight
 /// per frame.
-struct Track {
-    name: String,
-    preset: bool,
-    weights: Vec<f32>,
+pub struct Track {
+    pub name: String,
+    pub preset: bool,
+    pub weights: Vec<f32>,
+}
+
+/// What an animation drives: its expression tracks, whether the jaw bone
+/// turns (fuzzyface's muscles; elsewhere `jawOpen` or the vowels open the
+/// mouth) and whether the gaze goes on the look-at (where no `eyeLook*`
+/// shapes carry it). The head always turns.
+pub struct Drive {
+    pub tracks: Vec<Track>,
+    pub jaw: bool,
+    pub look_at: bool,
 }
 
 /// The pose a frame shows.
@@ -130,19 +140,30 @@ const BONES: [(&str, Option<usize>); 5] = [
     ("jaw", Some(3)),
 ];
 
-/// A VRM Animation of `states` (one per frame, in time order).
+/// A VRM Animation of `states` (one per frame, in time order) driving
+/// the expressions `kind` picks.
 pub fn vrma(
     face: &Face,
     states: &[Performed],
     speech: Option<&VisemeTrack>,
     kind: Expressions,
 ) -> Vec<u8> {
+    let drive = Drive {
+        tracks: tracks(states, speech, kind),
+        jaw: kind == Expressions::Muscles,
+        look_at: kind != Expressions::Arkit,
+    };
+    vrma_of(face, states, drive)
+}
+
+/// A VRM Animation of `states` as `drive` says.
+pub fn vrma_of(face: &Face, states: &[Performed], drive: Drive) -> Vec<u8> {
     let mut bin = Bin::default();
     let times: Vec<f32> = states.iter().map(|s| s.time as f32).collect();
     let input = bin.floats(&times, "SCALAR", true);
     let lift = glam::Vec3::new(0.0, LIFT_M, 0.0);
     let mut nodes: Vec<Node> = Vec::new();
-    let bones = if kind == Expressions::Muscles { 5 } else { 4 };
+    let bones = if drive.jaw { 5 } else { 4 };
     for (k, (name, parent)) in BONES.iter().take(bones).enumerate() {
         let at = bone_position(face, name) + lift;
         let offset = parent.map_or(at, |p| at - (bone_position(face, BONES[p].0) + lift));
@@ -182,11 +203,11 @@ pub fn vrma(
     };
     // The head (joint 1 of the rig) and, driving the muscles, the jaw (2).
     animate(&mut bin, 3, "rotation", "VEC4", rotation(1));
-    if kind == Expressions::Muscles {
+    if drive.jaw {
         animate(&mut bin, 4, "rotation", "VEC4", rotation(2));
     }
     let mut look_at = None;
-    if kind != Expressions::Arkit {
+    if drive.look_at {
         // Under the head, between the eyes; turned as the eyes are.
         let eyes = 0.5 * (bone_position(face, "leftEye") + bone_position(face, "rightEye"));
         nodes.push(Node {
@@ -203,7 +224,7 @@ pub fn vrma(
     let mut preset = BTreeMap::new();
     let mut custom = BTreeMap::new();
     let mut roots = vec![0];
-    for t in tracks(states, speech, kind) {
+    for t in drive.tracks {
         let k = nodes.len();
         nodes.push(Node {
             name: "expression",
@@ -266,4 +287,126 @@ pub fn vrma(
         accessors: bin.accessors,
     };
     super::avatar::container(&doc.text(), &bin.data)
+}
+
+/// The ARKit shapes of the eyes' closing and of the gaze, and the one that
+/// opens the mouth for speech (see [`avatar_drive`]).
+const BLINKS: [&str; 2] = ["eyeBlinkLeft", "eyeBlinkRight"];
+const LOOKS: [&str; 8] = [
+    "eyeLookDownLeft",
+    "eyeLookInLeft",
+    "eyeLookOutLeft",
+    "eyeLookUpLeft",
+    "eyeLookDownRight",
+    "eyeLookInRight",
+    "eyeLookOutRight",
+    "eyeLookUpRight",
+];
+
+/// What drives someone else's VRM avatar, and how (for the report).
+pub struct AvatarDrive {
+    pub drive: Drive,
+    /// The avatar's custom expressions matched to ARKit, and the rest.
+    pub matched: Vec<String>,
+    pub unmatched: Vec<String>,
+    /// The presets driven in place of missing ARKit names.
+    pub presets: Vec<String>,
+}
+
+/// The drive of a VRM avatar whose expressions are `names`: every custom
+/// expression named as an ARKit blendshape (matched as morph target names
+/// are, [`super::avatar::arkit_index`], or by `map`) gets fuzzyface's
+/// ARKit weight; where the avatar lacks ARKit names, its presets stand in:
+///
+/// - no `eyeBlinkLeft` and `eyeBlinkRight`: `blinkLeft` and `blinkRight`,
+///   else `blink`;
+/// - not all eight `eyeLook*`: the look-at;
+/// - no `jawOpen`: the vowels `aa`, `ih`, `ou`, `ee`, `oh` from the speech;
+/// - no ARKit shape of the brows, cheeks, nose or mouth: `happy`, `angry`,
+///   `sad`, `surprised` at the shown intensity of their emotion, and
+///   custom expressions named `fear` and `disgust`.
+///
+/// The head always turns; the jaw bone does not (the avatar's own
+/// expressions open its mouth).
+pub fn avatar_drive(
+    names: &super::avatar::VrmExpressions,
+    map: &BTreeMap<String, String>,
+    states: &[Performed],
+    speech: Option<&VisemeTrack>,
+) -> AvatarDrive {
+    let arkit: Vec<[(&str, f64); 52]> = states.iter().map(Performed::arkit).collect();
+    let index = |name: &str| match map.get(name) {
+        Some(a) => expression::ARKIT.iter().position(|n| n == a),
+        None => super::avatar::arkit_index(name),
+    };
+    let mut tracks = Vec::new();
+    let (mut matched, mut unmatched, mut found) = (Vec::new(), Vec::new(), Vec::new());
+    for name in &names.custom {
+        match index(name) {
+            Some(i) => {
+                tracks.push(Track {
+                    name: name.clone(),
+                    preset: false,
+                    weights: arkit.iter().map(|a| a[i].1 as f32).collect(),
+                });
+                matched.push(name.clone());
+                found.push(expression::ARKIT[i]);
+            }
+            None => unmatched.push(name.clone()),
+        }
+    }
+    let has = |n: &str| found.contains(&n);
+    let preset = |n: &str| names.presets.iter().any(|p| p == n);
+    let mut presets = Vec::new();
+    let mut stand_in = |name: &'static str, preset: bool, f: &dyn Fn(&Performed) -> f32| {
+        tracks.push(Track {
+            name: name.to_string(),
+            preset,
+            weights: states.iter().map(f).collect(),
+        });
+        presets.push(name.to_string());
+    };
+    if !BLINKS.iter().all(|n| has(n)) {
+        if preset("blinkLeft") && preset("blinkRight") {
+            stand_in("blinkLeft", true, &|s| s.motion.blink as f32);
+            stand_in("blinkRight", true, &|s| s.motion.blink as f32);
+        } else if preset("blink") {
+            stand_in("blink", true, &|s| s.motion.blink as f32);
+        }
+    }
+    if !has("jawOpen") {
+        for (k, name) in VOWELS.iter().enumerate() {
+            if preset(name) {
+                stand_in(name, true, &|s| {
+                    speech.map_or(0.0, |v| v.vowels(s.time)[k] as f32)
+                });
+            }
+        }
+    }
+    let face_shapes = found
+        .iter()
+        .any(|n| !BLINKS.contains(n) && !LOOKS.contains(n) && *n != "jawOpen");
+    if !face_shapes {
+        for (name, e, is_preset) in EMOTIONS {
+            let there = if is_preset {
+                preset(name)
+            } else {
+                names.custom.iter().any(|c| c == name)
+            };
+            if there {
+                stand_in(name, is_preset, &|s| s.displayed.get(e) as f32);
+            }
+        }
+    }
+    let look_at = !LOOKS.iter().all(|n| has(n));
+    AvatarDrive {
+        drive: Drive {
+            tracks,
+            jaw: false,
+            look_at,
+        },
+        matched,
+        unmatched,
+        presets,
+    }
 }

@@ -7,7 +7,7 @@ use super::exports::{glb_parts, validate_gltf};
 use super::{json, python, run, run_ok, stderr, stdout, workspace, Command, Path, Value};
 
 /// The third-party-style avatar of `scripts/oracle/make_avatar.py`.
-fn make_avatar(out: &Path, extra: &[&str]) {
+pub(crate) fn make_avatar(out: &Path, extra: &[&str]) {
     let o = Command::new(python())
         .arg(workspace().join("scripts/oracle/make_avatar.py"))
         .arg(out)

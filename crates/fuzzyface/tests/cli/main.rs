@@ -28,6 +28,7 @@ mod study_guards;
 mod targets;
 mod viewer;
 mod vrm;
+mod vrm_avatars;
 
 // Helpers defined in one topic and used in another (`Server`, `load`, ...).
 use animation::{example, read_jsonl, short_timeline};

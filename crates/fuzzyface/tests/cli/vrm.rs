@@ -13,7 +13,7 @@ const SPOKEN: [&str; 5] = [
     "--fps",
 ];
 
-fn json_of(path: &std::path::Path) -> Value {
+pub(crate) fn json_of(path: &std::path::Path) -> Value {
     let bytes = std::fs::read(path).unwrap();
     glb_parts(&bytes).0
 }
@@ -238,10 +238,21 @@ pub(crate) fn three_vrm_plays_the_vrm_and_its_animations_as_fuzzyface_renders_th
         "vrma": vrmas.iter().map(|(k, f)| (k.to_string(), Value::from(f.to_str().unwrap()))).collect::<serde_json::Map<_, _>>(),
         "cases": cases,
     });
-    let spec_file = p("cases.json");
-    std::fs::write(&spec_file, serde_json::to_string(&spec).unwrap()).unwrap();
+    let out = three_vrm(&spec, dir.path());
+    assert!(
+        out.contains(&format!("three-vrm e2e: ok ({} cases)", cases.len())),
+        "{out}"
+    );
+    eprintln!("{out}");
+}
+
+/// Runs `tests/e2e/three-vrm.mjs` on `spec` (written into `dir`); its
+/// output, after it succeeded.
+pub(crate) fn three_vrm(spec: &Value, dir: &std::path::Path) -> String {
+    let spec_file = dir.join("cases.json");
+    std::fs::write(&spec_file, serde_json::to_string(spec).unwrap()).unwrap();
     let o = Command::new("node")
-        .current_dir(&root)
+        .current_dir(workspace())
         .arg("tests/e2e/three-vrm.mjs")
         .arg(&spec_file)
         .env(
@@ -256,11 +267,7 @@ pub(crate) fn three_vrm_plays_the_vrm_and_its_animations_as_fuzzyface_renders_th
         "three-vrm e2e failed:\n{out}\n{}",
         stderr(&o)
     );
-    assert!(
-        out.contains(&format!("three-vrm e2e: ok ({} cases)", cases.len())),
-        "{out}"
-    );
-    eprintln!("{out}");
+    out
 }
 
 /// What `--format vrm|vrma` cannot honour is an error that says what to do.
