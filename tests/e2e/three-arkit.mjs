@@ -1,19 +1,23 @@
 // three.js draws each of the ARKit glb's 52 morph targets at weight 1,
 // with its own stock material and lights, in headless Chromium.
 //
-//   node tests/e2e/three-arkit.mjs ARKIT.glb SHEET.png [FRAMES_DIR]
+//   node tests/e2e/three-arkit.mjs ARKIT.glb SHEET.png [FRAMES_DIR [WEIGHTS.json]]
 //
 // ARKIT.glb is `fuzzyface export --format glb --targets arkit` of the
 // neutral face. SHEET.png is a contact sheet of the 52 shapes (and rest,
 // and jawOpen with mouthClose and with tongueOut), each labelled; FRAMES_DIR, if given, gets each shape alone as NAME.png
-// (and rest.png), 384 px, for the tracker. Prints the targets' names and
-// exits non-zero when the file has not 52 targets or the page fails.
+// (and rest.png), 384 px, for the tracker. WEIGHTS.json, if given,
+// `{NAME: {shape: weight}}`, adds a frame NAME.png per entry with those
+// weights (the photo round trip of scripts/oracle/arkit_photos.py). Prints
+// the targets' names and exits non-zero when the file has not 52 targets
+// or the page fails.
 
-import { writeFileSync, mkdirSync } from "node:fs";
+import { writeFileSync, mkdirSync, readFileSync } from "node:fs";
 import { join } from "node:path";
 import { withThreePage, IMPORTS } from "./three-page.mjs";
 
-const [glbPath, sheetPath, framesDir] = process.argv.slice(2);
+const [glbPath, sheetPath, framesDir, weightsPath] = process.argv.slice(2);
+const weights = weightsPath ? JSON.parse(readFileSync(weightsPath, "utf8")) : {};
 if (!glbPath || !sheetPath) {
   console.error("usage: node tests/e2e/three-arkit.mjs ARKIT.glb SHEET.png [FRAMES_DIR]");
   process.exit(2);
@@ -24,6 +28,7 @@ const PAGE = `<!doctype html><html><head><meta charset="utf-8">${IMPORTS}</head>
 import * as THREE from "three";
 import { GLTFLoader } from "three/addons/loaders/GLTFLoader.js";
 const CELL = ${CELL}, FRAME = ${FRAME}, COLS = ${COLS}, FRAMES = ${framesDir ? "true" : "false"};
+const WEIGHTS = ${JSON.stringify(weights)};
 const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
 renderer.setSize(FRAME, FRAME); renderer.setPixelRatio(1);
 document.body.appendChild(renderer.domElement);
@@ -60,12 +65,24 @@ cells.forEach((name, k) => {
   g.fillText(name, x + CELL / 2, y + CELL + 13);
   if (FRAMES) frames[name] = renderer.domElement.toDataURL("image/png");
 });
-window.result = { names, sheet: sheet.toDataURL("image/png"), frames };
+// The weight sets asked for, each a frame of its own.
+const unknown = [];
+for (const [name, set] of Object.entries(WEIGHTS)) {
+  mesh.morphTargetInfluences.fill(0);
+  for (const [shape, w] of Object.entries(set)) {
+    const i = mesh.morphTargetDictionary[shape];
+    if (i === undefined) unknown.push(shape); else mesh.morphTargetInfluences[i] = w;
+  }
+  renderer.render(scene, camera);
+  frames[name] = renderer.domElement.toDataURL("image/png");
+}
+window.result = { names, sheet: sheet.toDataURL("image/png"), frames, unknown };
 </script></body></html>`;
 
 await withThreePage("arkit", PAGE, { "/face.glb": [glbPath, "model/gltf-binary"] }, async (r) => {
   if (!r) throw new Error("three.js did not draw the ARKit glb");
   if (r.names.length !== 52) throw new Error(`expected 52 targets, found ${r.names.length}`);
+  if (r.unknown.length) throw new Error(`WEIGHTS names shapes the glb has not: ${[...new Set(r.unknown)].join(", ")}`);
   const png = (url) => Buffer.from(url.slice(url.indexOf(",") + 1), "base64");
   writeFileSync(sheetPath, png(r.sheet));
   if (framesDir) {
