@@ -60,9 +60,11 @@ def main():
     with open(os.path.join(work, "weights.json"), "w") as f:
         json.dump(readings, f, indent=1)
     frames = os.path.join(work, "frames")
-    subprocess.run(["node", os.path.join(ROOT, "tests/e2e/three-arkit.mjs"), glb,
-                    os.path.join(work, "sheet.png"), frames, os.path.join(work, "weights.json")],
-                   check=True, stdout=subprocess.DEVNULL)
+    drawn = subprocess.run(["node", os.path.join(ROOT, "tests/e2e/three-arkit.mjs"), glb,
+                            os.path.join(work, "sheet.png"), frames, os.path.join(work, "weights.json")],
+                           capture_output=True, text=True)
+    if drawn.returncode != 0:
+        sys.exit(f"arkit_photos: three.js did not draw the weights (exit {drawn.returncode}):\n{drawn.stdout}{drawn.stderr}")
     rest = read(lm, os.path.join(frames, "rest.png"))
     if rest is None:
         sys.exit("arkit_photos: no face found in the rest frame")

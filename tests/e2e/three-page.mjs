@@ -36,7 +36,8 @@ export async function withThreePage(name, PAGE, files, check) {
       return route.fulfill({ status: 404, body: "" });
     });
     await page.goto("http://fuzzyface.test/");
-    await page.waitForFunction(() => window.result, null, { timeout: 60000 }).catch(() => {});
+    // (Generous: beside a test run on two cores a page can take minutes.)
+    await page.waitForFunction(() => window.result, null, { timeout: 240000 }).catch(() => {});
     const r = await page.evaluate(() => window.result);
     await check(r, page, errors);
     if (errors.length) throw new Error(`page errors: ${errors.join(" | ")}`);
