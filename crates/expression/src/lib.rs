@@ -18,6 +18,7 @@
 //!   choice is a function of the ESV and the seed.
 
 pub mod behaviour;
+pub mod bml;
 mod display;
 mod explain;
 mod fll_dir;

@@ -300,6 +300,12 @@ impl VisemeTrack {
         self.entries.is_empty()
     }
 
+    /// When the last viseme begins (from text: when the text has been
+    /// said, the closing silence).
+    pub fn spoken_until(&self) -> f64 {
+        self.entries.last().map_or(0.0, |e| e.0)
+    }
+
     /// When speech starts and ends.
     pub fn extent(&self) -> (f64, f64) {
         (self.entries[0].0, self.span(self.entries.len() - 1).1)

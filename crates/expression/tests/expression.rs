@@ -73,3 +73,7 @@ mod time;
 
 #[path = "expression/retarget.rs"]
 mod retarget;
+
+// BML blocks: the reader and the scheduler.
+#[path = "expression/bml.rs"]
+mod bml;

@@ -68,11 +68,14 @@ pub enum Command {
     #[command(subcommand)]
     Rules(RulesCommand),
     /// Write the example timeline, display rules, viseme track and FLL
-    /// engine (heater.fll).
+    /// engine (heater.fll) and a BML block (greeting.xml).
     Examples(ExamplesArgs),
     /// Any fuzzylite engine (FLL): evaluate rows from stdin, or time it.
     #[command(subcommand)]
     Fll(FllCommand),
+    /// Behavior Markup Language (BML 1.0) blocks: their schedule.
+    #[command(subcommand)]
+    Bml(crate::commands::bml::BmlCommand),
     /// Run the paper's recognition study (or your own): a questionnaire
     /// in the browser, answers in SQLite, Table 4 from them.
     #[command(subcommand)]
@@ -176,6 +179,7 @@ pub fn run() -> ExitCode {
         Some(Command::Examples(args)) => examples(&args),
         Some(Command::Fll(cmd)) => fll(&cmd),
         Some(Command::Study(cmd)) => study(&cmd),
+        Some(Command::Bml(cmd)) => crate::commands::bml::bml(&cmd),
         Some(Command::Completions(args)) => completions(&args),
         Some(Command::Man(args)) => man(&args),
     };

@@ -3,7 +3,7 @@
 //! `fuzzyface examples` writes.
 
 /// Name and text of each example file.
-pub const EXAMPLES: [(&str, &str); 5] = [
+pub const EXAMPLES: [(&str, &str); 6] = [
     ("timeline.toml", TIMELINE),
     ("living.toml", include_str!("../data/living.toml")),
     (
@@ -12,6 +12,7 @@ pub const EXAMPLES: [(&str, &str); 5] = [
     ),
     ("visemes.txt", include_str!("../data/visemes.txt")),
     ("heater.fll", include_str!("../data/heater.fll")),
+    ("greeting.xml", include_str!("../data/greeting.xml")),
 ];
 
 /// The example timeline (10 s).

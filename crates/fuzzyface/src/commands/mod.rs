@@ -2,6 +2,7 @@
 //! parses them through [`crate::params`] and calls one product.
 
 pub mod animate;
+pub mod bml;
 pub mod demo;
 pub mod examples;
 pub mod explain;

@@ -48,6 +48,9 @@ pub fn timeline_states(
     speech: &SpeechArgs,
     live: expression::Liveliness,
 ) -> Result<Vec<crate::scene::frames::FrameState>> {
+    if is_bml(path) {
+        return bml_states(path, fps, system, display, speech, live);
+    }
     let timeline = expression::Timeline::load(path).map_err(|e| anyhow::anyhow!("{e}"))?;
     crate::scene::frames::check_length(&timeline, fps)
         .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
@@ -61,6 +64,47 @@ pub fn timeline_states(
         seed: system.config().seed,
     }
     .states(fps))
+}
+
+/// Whether a timeline path is a BML block (`.xml`).
+pub fn is_bml(path: &Path) -> bool {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("xml"))
+}
+
+/// Largest BML block read.
+const MAX_BML_BYTES: u64 = 4 << 20;
+
+/// A BML block's frames (see [`expression::bml`]): read, scheduled and
+/// realized, its warnings on stderr.
+fn bml_states(
+    path: &Path,
+    fps: u32,
+    system: &System,
+    display: Option<&DisplayRules>,
+    speech: &SpeechArgs,
+    live: expression::Liveliness,
+) -> Result<Vec<crate::scene::frames::FrameState>> {
+    if speech.is_set() {
+        anyhow::bail!("--visemes and --say: a BML block speaks in its own <speech> elements");
+    }
+    let text = crate::io::read::read_text_capped(path, MAX_BML_BYTES, "a BML block")?;
+    let name = path.display().to_string();
+    let block = expression::bml::Block::parse(&text, &name).map_err(|e| anyhow::anyhow!("{e}"))?;
+    let schedule = block.schedule().map_err(|e| anyhow::anyhow!("{e}"))?;
+    let r = block
+        .realize(&schedule)
+        .map_err(|e| anyhow::anyhow!("{e}"))?;
+    for w in &r.warnings {
+        crate::errln!("warning: {name}:{}:{}: {}", w.line, w.column, w.message);
+    }
+    crate::scene::frames::check_length(&r.timeline, fps)
+        .map_err(|e| anyhow::anyhow!("{name}: {e}"))?;
+    let performer = expression::Performer::new(system)
+        .with_display(display)
+        .with_liveliness(live, system.config().seed);
+    Ok(r.frames(&performer, f64::from(fps)))
 }
 
 /// Speech over a timeline: a viseme track, or text read into one.

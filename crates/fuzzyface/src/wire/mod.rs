@@ -24,6 +24,7 @@ pub fn cut(s: &str) -> std::borrow::Cow<'_, str> {
         Some((end, _)) => format!("{}... ({} bytes in all)", &s[..end], s.len()).into(),
     }
 }
+pub mod bml;
 pub mod fll;
 pub mod gltf;
 pub mod jsonl;

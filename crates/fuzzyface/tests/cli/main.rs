@@ -4,6 +4,7 @@ mod abuse;
 mod animation;
 mod arkit;
 mod avatar;
+mod bml;
 mod exports;
 mod expressions;
 mod fll;

@@ -1,0 +1,434 @@
+//! The reader: XML (roxmltree, which keeps every node's place in the text)
+//! to a [`Block`]. Errors carry the line and column of the element or
+//! attribute at fault and say what would be valid.
+
+use roxmltree::{Document, Node};
+
+use super::{At, Behaviour, Block, Composition, Kind, Warning, SYNC_POINTS};
+use crate::source::FileError;
+
+/// BML 1.0's namespace.
+pub const BML_NAMESPACE: &str = "http://www.bml-initiative.org/bml/bml-1.0";
+/// fuzzyface's extension namespace (`<ff:emotion>`).
+pub const FF_NAMESPACE: &str = "urn:fuzzyface:bml";
+
+/// Largest block read, in bytes.
+const MAX_BYTES: usize = 4 << 20;
+/// Most behaviours in one block.
+const MAX_BEHAVIOURS: usize = 10_000;
+
+struct Reader<'a> {
+    doc: &'a Document<'a>,
+    file: &'a str,
+}
+
+impl Reader<'_> {
+    fn at(&self, pos: usize) -> (usize, usize) {
+        let p = self.doc.text_pos_at(pos);
+        (p.row as usize, p.col as usize)
+    }
+
+    fn error(&self, pos: usize, field: &str, message: String) -> FileError {
+        let (line, column) = self.at(pos);
+        FileError {
+            file: self.file.to_string(),
+            line,
+            column,
+            field: field.to_string(),
+            message,
+        }
+    }
+
+    /// An attribute's value and where it is.
+    fn attr<'n>(&self, node: Node<'n, 'n>, name: &str) -> Option<(&'n str, usize)> {
+        node.attributes()
+            .find(|a| a.name() == name && a.namespace().is_none())
+            .map(|a| (a.value(), a.range().start))
+    }
+
+    fn number(
+        &self,
+        node: Node,
+        name: &str,
+        default: f64,
+        lo: f64,
+        hi: f64,
+    ) -> Result<f64, FileError> {
+        let Some((v, pos)) = self.attr(node, name) else {
+            return Ok(default);
+        };
+        match v.trim().parse::<f64>() {
+            Ok(x) if x.is_finite() && (lo..=hi).contains(&x) => Ok(x),
+            _ => Err(self.error(
+                pos,
+                name,
+                format!("`{}` is not a number from {lo} to {hi}", cut(v)),
+            )),
+        }
+    }
+
+    fn text<'n>(&self, node: Node<'n, 'n>, name: &str, what: &str) -> Result<&'n str, FileError> {
+        match self.attr(node, name) {
+            Some((v, _)) if !v.trim().is_empty() => Ok(v.trim()),
+            Some((_, pos)) => Err(self.error(pos, name, format!("is empty; it names {what}"))),
+            None => Err(self.error(
+                node.range().start,
+                name,
+                format!(
+                    "<{}> needs {} `{name}` attribute: {what}",
+                    node.tag_name().name(),
+                    if name.starts_with(['a', 'e', 'i', 'o', 'u']) {
+                        "an"
+                    } else {
+                        "a"
+                    }
+                ),
+            )),
+        }
+    }
+}
+
+/// `s` as an error echoes it: whole up to 60 characters.
+fn cut(s: &str) -> String {
+    match s.char_indices().nth(60) {
+        None => s.to_string(),
+        Some((end, _)) => format!("{}... ({} bytes)", &s[..end], s.len()),
+    }
+}
+
+/// A sync reference: `1.5`, `id:sync`, `id:sync+1.5`, `id:sync-0.3`, or
+/// `block:id:sync` with the same offsets.
+pub(super) fn parse_at(s: &str) -> Result<At, String> {
+    let s = s.trim();
+    if let Ok(t) = s.parse::<f64>() {
+        return if t.is_finite() && t >= 0.0 {
+            Ok(At::Time(t))
+        } else {
+            Err(format!("`{s}` is not a time in seconds >= 0"))
+        };
+    }
+    let (path, offset) = match s.rfind(['+', '-']) {
+        Some(k) if k > 0 => {
+            let off = s[k..].trim();
+            match off.parse::<f64>() {
+                Ok(x) if x.is_finite() => (s[..k].trim(), x),
+                _ => {
+                    return Err(format!(
+                        "`{off}` in `{s}` is not an offset in seconds such as +1.5 or -0.3"
+                    ))
+                }
+            }
+        }
+        _ => (s, 0.0),
+    };
+    let parts: Vec<&str> = path.split(':').map(str::trim).collect();
+    let ok = |p: &&str| !p.is_empty();
+    match parts.as_slice() {
+        [b, s] if ok(b) && ok(s) => Ok(At::Ref {
+            block: None,
+            behaviour: b.to_string(),
+            sync: s.to_string(),
+            offset,
+        }),
+        [k, b, s] if ok(k) && ok(b) && ok(s) => Ok(At::Ref {
+            block: Some(k.to_string()),
+            behaviour: b.to_string(),
+            sync: s.to_string(),
+            offset,
+        }),
+        _ => Err(format!(
+            "`{}` is neither a time nor a sync reference (id:sync, id:sync+1.5, block:id:sync)",
+            cut(s)
+        )),
+    }
+}
+
+/// The sync points each element names (face ones say attackPeak).
+fn sync_names(element: &str) -> &'static [&'static str] {
+    match element {
+        "faceLexeme" | "faceFacs" | "ff:emotion" => &["start", "attackPeak", "relax", "end"],
+        "gaze" => &["start", "ready", "relax", "end"],
+        "head" => &SYNC_POINTS,
+        _ => &["start", "end"],
+    }
+}
+
+pub(super) fn parse(text: &str, file: &str) -> Result<Block, FileError> {
+    if text.len() > MAX_BYTES {
+        return Err(FileError::new(
+            file,
+            0,
+            0,
+            format!(
+                "is {} bytes, more than the {MAX_BYTES} a block may be",
+                text.len()
+            ),
+        ));
+    }
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let doc = Document::parse(text).map_err(|e| {
+        let p = e.pos();
+        FileError::new(
+            file,
+            p.row as usize,
+            p.col as usize,
+            format!("not XML: {e}"),
+        )
+    })?;
+    let r = Reader { doc: &doc, file };
+    let root = doc.root_element();
+    if root.tag_name().name() != "bml" {
+        return Err(r.error(
+            root.range().start,
+            "",
+            format!(
+                "the root element is <{}>; a BML block is <bml>",
+                root.tag_name().name()
+            ),
+        ));
+    }
+    if let Some(ns) = root.tag_name().namespace() {
+        if ns != BML_NAMESPACE {
+            return Err(r.error(
+                root.range().start,
+                "xmlns",
+                format!("<bml> is in the namespace `{ns}`; BML 1.0's is `{BML_NAMESPACE}`"),
+            ));
+        }
+    }
+    let id = r
+        .text(root, "id", "the block (every block has one)")?
+        .to_string();
+    let composition = match r.attr(root, "composition") {
+        None => Composition::Merge,
+        Some((v, pos)) => match v.trim().to_ascii_uppercase().as_str() {
+            "MERGE" => Composition::Merge,
+            "APPEND" => Composition::Append,
+            "REPLACE" => Composition::Replace,
+            _ => {
+                return Err(r.error(
+                    pos,
+                    "composition",
+                    format!("`{}` is not MERGE, APPEND or REPLACE", cut(v)),
+                ))
+            }
+        },
+    };
+    let mut block = Block {
+        id,
+        character_id: r.attr(root, "characterId").map(|(v, _)| v.to_string()),
+        composition,
+        behaviours: Vec::new(),
+        warnings: Vec::new(),
+        file: file.to_string(),
+    };
+    for node in root.children().filter(Node::is_element) {
+        if block.behaviours.len() >= MAX_BEHAVIOURS {
+            return Err(r.error(
+                node.range().start,
+                "",
+                format!("more than {MAX_BEHAVIOURS} behaviours in one block"),
+            ));
+        }
+        let (line, column) = r.at(node.range().start);
+        let local = node.tag_name().name();
+        let element = match node.tag_name().namespace() {
+            Some(FF_NAMESPACE) => format!("ff:{local}"),
+            Some(BML_NAMESPACE) | None => local.to_string(),
+            Some(other) => {
+                block.warnings.push(Warning {
+                    line,
+                    column,
+                    message: format!("<{local}> of the namespace `{other}` skipped: fuzzyface knows BML 1.0's and `{FF_NAMESPACE}`"),
+                });
+                continue;
+            }
+        };
+        let kind = match element.as_str() {
+            "faceLexeme" => Kind::FaceLexeme {
+                lexeme: r
+                    .text(node, "lexeme", "the face lexeme (e.g. RAISE_BROWS)")?
+                    .to_string(),
+                amount: r.number(node, "amount", 0.5, 0.0, 1.0)?,
+            },
+            "faceShift" => Kind::FaceShift {
+                lexeme: r
+                    .text(node, "lexeme", "the face lexeme (e.g. RAISE_BROWS)")?
+                    .to_string(),
+                amount: r.number(node, "amount", 0.5, 0.0, 1.0)?,
+            },
+            "faceFacs" => {
+                let (v, pos) = r.attr(node, "au").ok_or_else(|| {
+                    r.error(
+                        node.range().start,
+                        "au",
+                        "<faceFacs> needs an `au` attribute: the action unit's number (e.g. 12)"
+                            .into(),
+                    )
+                })?;
+                let au = v.trim().parse::<u32>().map_err(|_| {
+                    r.error(
+                        pos,
+                        "au",
+                        format!("`{}` is not an action unit's number such as 12", cut(v)),
+                    )
+                })?;
+                let side = r
+                    .attr(node, "side")
+                    .map_or("BOTH", |a| a.0)
+                    .to_ascii_uppercase();
+                if !["BOTH", "LEFT", "RIGHT"].contains(&side.as_str()) {
+                    let pos = r.attr(node, "side").map_or(node.range().start, |a| a.1);
+                    return Err(r.error(
+                        pos,
+                        "side",
+                        format!("`{side}` is not BOTH, LEFT or RIGHT"),
+                    ));
+                }
+                Kind::FaceFacs {
+                    au,
+                    side,
+                    amount: r.number(node, "amount", 0.5, 0.0, 1.0)?,
+                }
+            }
+            "gaze" | "gazeShift" => {
+                let target = r.text(node, "target", "what the eyes go to")?.to_string();
+                let influence = r
+                    .attr(node, "influence")
+                    .map_or("EYES", |a| a.0)
+                    .to_string();
+                if element == "gaze" {
+                    Kind::Gaze { target, influence }
+                } else {
+                    Kind::GazeShift { target, influence }
+                }
+            }
+            "head" => {
+                let repetition = r.number(node, "repetition", 1.0, 1.0, 100.0)?;
+                Kind::Head {
+                    lexeme: r
+                        .text(node, "lexeme", "the head movement (e.g. NOD, SHAKE)")?
+                        .to_string(),
+                    repetition: repetition.round() as u32,
+                    amount: r.number(node, "amount", 0.5, 0.0, 1.0)?,
+                }
+            }
+            "headDirectionShift" => Kind::HeadDirectionShift {
+                lexeme: r
+                    .text(node, "target", "where the head turns to")?
+                    .to_string(),
+            },
+            "speech" => speech(&r, node)?,
+            "wait" => Kind::Wait {
+                duration: match r.attr(node, "duration") {
+                    None => None,
+                    Some(_) => Some(r.number(node, "duration", 0.0, 0.0, 3600.0)?),
+                },
+            },
+            "constraint" => {
+                block.warnings.push(Warning {
+                    line,
+                    column,
+                    message: "<constraint> skipped: fuzzyface does not solve constraint elements yet; place the sync points with attributes".into(),
+                });
+                continue;
+            }
+            "ff:emotion" => Kind::Emotion {
+                name: r
+                    .text(node, "name", "the emotion (e.g. anger)")?
+                    .to_string(),
+                intensity: r.number(node, "intensity", 1.0, 0.0, 1.0)?,
+            },
+            _ => {
+                block.warnings.push(Warning {
+                    line,
+                    column,
+                    message: format!(
+                        "<{element}> skipped: fuzzyface realizes the face, gaze, head and speech"
+                    ),
+                });
+                continue;
+            }
+        };
+        let id = r
+            .text(node, "id", "the behaviour (every behaviour has one)")?
+            .to_string();
+        if block.behaviours.iter().any(|b| b.id == id) {
+            let pos = r.attr(node, "id").map_or(node.range().start, |a| a.1);
+            return Err(r.error(
+                pos,
+                "id",
+                format!("`{id}` is the id of an earlier behaviour too"),
+            ));
+        }
+        let names = sync_names(&element);
+        let mut syncs = Vec::new();
+        for a in node.attributes().filter(|a| a.namespace().is_none()) {
+            let is_sync = SYNC_POINTS.contains(&a.name()) || a.name() == "attackPeak";
+            if !is_sync {
+                continue;
+            }
+            if !names.contains(&a.name()) {
+                return Err(r.error(
+                    a.range().start,
+                    a.name(),
+                    format!(
+                        "<{element}> has no sync point `{}`; it has {}",
+                        a.name(),
+                        names.join(", ")
+                    ),
+                ));
+            }
+            let at = parse_at(a.value()).map_err(|m| r.error(a.range().start, a.name(), m))?;
+            syncs.push((a.name().to_string(), at, r.at(a.range().start)));
+        }
+        block.behaviours.push(Behaviour {
+            id,
+            element,
+            kind,
+            syncs,
+            line,
+            column,
+        });
+    }
+    Ok(block)
+}
+
+/// `<speech><text>Hello <sync id="s1"/>world</text></speech>`: the text,
+/// and each marker with the text before it.
+fn speech(r: &Reader, node: Node) -> Result<Kind, FileError> {
+    let Some(text_node) = node
+        .children()
+        .find(|c| c.is_element() && c.tag_name().name() == "text")
+    else {
+        return Err(r.error(
+            node.range().start,
+            "text",
+            "<speech> needs a <text> child with what is said".into(),
+        ));
+    };
+    let (mut text, mut markers) = (String::new(), Vec::new());
+    for c in text_node.children() {
+        if c.is_text() {
+            text.push_str(c.text().unwrap_or(""));
+        } else if c.is_element() && c.tag_name().name() == "sync" {
+            let id = r.text(c, "id", "the sync point, for references such as speech1:ID")?;
+            if markers.iter().any(|(m, _): &(String, String)| m == id) {
+                return Err(r.error(
+                    c.range().start,
+                    "id",
+                    format!("`{id}` marks two places of the text"),
+                ));
+            }
+            markers.push((id.to_string(), text.clone()));
+        }
+    }
+    if !text.chars().any(|c| c.is_ascii_alphabetic()) {
+        return Err(r.error(
+            text_node.range().start,
+            "text",
+            "has no letters to say".into(),
+        ));
+    }
+    Ok(Kind::Speech { text, markers })
+}

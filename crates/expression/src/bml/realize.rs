@@ -1,0 +1,277 @@
+//! A scheduled block as a performance: what the timeline's parts can say
+//! goes into a [`Timeline`] (emotions as episodes, gaze, head and blinks
+//! as its script), speech into a viseme track, and the face behaviours
+//! into muscle envelopes laid over the rules' FMCV.
+//!
+//! - `ff:emotion`: an episode of that emotion, attack from `start` to
+//!   `attackPeak`, held to `relax`, gone at `end`, at `intensity`;
+//! - `faceLexeme`, `faceShift` and `faceFacs`: the muscles of [`LEXEMES`]
+//!   or of the action unit (the muscles whose FACS units include it) at
+//!   `amount`, with the same envelope, each muscle the larger of the
+//!   rules' value and the envelope's (a shift holds from its end on);
+//!   AU45 is a blink at `start`, and AU43 and `CLOSE_EYES` close the lids
+//!   over the envelope;
+//! - `gaze` and `gazeShift`: a gaze event toward the target
+//!   ([`crate::GAZE_TARGETS`] by name, or `YAW,PITCH` in degrees) from
+//!   `start` to `end` (a shift: to the block's end);
+//! - `head`: NOD, SHAKE, TILT_LEFT and TILT_RIGHT as the timeline's head
+//!   gestures, `amount` 1 being 12 degrees, spread over start..end;
+//! - `speech`: the text read into visemes from its `start`.
+//!
+//! Fuzzyface's FMCV has no sides, so a `_LEFT`/`_RIGHT` lexeme or a sided
+//! AU moves both sides (a warning says so).
+
+use model::{Emotion, Fmcv, Muscle};
+
+use super::{Block, Kind, Schedule, Warning};
+use crate::behaviour::{GazeEvent, Gesture, GestureKind, HeadEvent};
+use crate::{Episode, Performed, Performer, Timeline, VisemeTrack};
+
+/// The face lexemes of BML 1.0 and the muscles each contracts (at the
+/// behaviour's `amount`).
+pub const LEXEMES: [(&str, &[Muscle]); 17] = {
+    use Muscle::{
+        CorrugatorSupercilii, DepressorGlabellae, DepressorLabii, DepressorSupercilii,
+        FrontalisLateralis, FrontalisMedialis, Jaw, LevatorLabiiSuperioris,
+        LevatorPalpebraeSuperioris, Triangularis, ZygomaticMajor,
+    };
+    [
+        ("OBLIQUE_BROWS", &[FrontalisMedialis, CorrugatorSupercilii]),
+        ("RAISE_BROWS", &[FrontalisMedialis, FrontalisLateralis]),
+        ("RAISE_LEFT_BROW", &[FrontalisMedialis, FrontalisLateralis]),
+        ("RAISE_RIGHT_BROW", &[FrontalisMedialis, FrontalisLateralis]),
+        (
+            "LOWER_BROWS",
+            &[
+                DepressorSupercilii,
+                CorrugatorSupercilii,
+                DepressorGlabellae,
+            ],
+        ),
+        (
+            "LOWER_LEFT_BROW",
+            &[DepressorSupercilii, CorrugatorSupercilii],
+        ),
+        (
+            "LOWER_RIGHT_BROW",
+            &[DepressorSupercilii, CorrugatorSupercilii],
+        ),
+        ("LOWER_MOUTH_CORNERS", &[Triangularis]),
+        ("LOWER_LEFT_MOUTH_CORNER", &[Triangularis]),
+        ("LOWER_RIGHT_MOUTH_CORNER", &[Triangularis]),
+        ("RAISE_MOUTH_CORNERS", &[ZygomaticMajor]),
+        ("RAISE_LEFT_MOUTH_CORNER", &[ZygomaticMajor]),
+        ("RAISE_RIGHT_MOUTH_CORNER", &[ZygomaticMajor]),
+        ("OPEN_MOUTH", &[Jaw]),
+        ("OPEN_LIPS", &[DepressorLabii, LevatorLabiiSuperioris]),
+        ("WIDEN_EYES", &[LevatorPalpebraeSuperioris]),
+        ("CLOSE_EYES", &[]),
+    ]
+};
+
+/// When a shift's hold ends: never, in practice (seconds).
+const HELD: f64 = 1e9;
+
+/// How far `amount` 1 turns the head in a gesture, degrees.
+pub const HEAD_DEGREES: f64 = 12.0;
+
+/// A muscle envelope over the rules' FMCV (or, with no muscles, the lids
+/// closed).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Overlay {
+    pub muscles: Vec<Muscle>,
+    pub blink: bool,
+    pub amount: f64,
+    pub envelope: Episode,
+}
+
+/// A block ready to play.
+#[derive(Debug, Clone)]
+pub struct Realization {
+    pub timeline: Timeline,
+    pub speech: Option<VisemeTrack>,
+    pub overlays: Vec<Overlay>,
+    pub warnings: Vec<Warning>,
+}
+
+fn envelope(s: &super::Scheduled, peak: f64) -> Episode {
+    let at = |p: &str| s.at(p);
+    let start = at("start").unwrap_or(0.0);
+    let end = at("end").unwrap_or(start);
+    Episode {
+        emotion: Emotion::Happiness,
+        onset: start,
+        apex: at("attackPeak").or(at("ready")).unwrap_or(start),
+        offset: at("relax").unwrap_or(end),
+        end,
+        peak,
+    }
+}
+
+/// The muscles of a FACS action unit (their units include `au`).
+fn au_muscles(au: u32) -> Vec<Muscle> {
+    Muscle::ALL
+        .into_iter()
+        .filter(|m| {
+            m.action_units()
+                .trim_start_matches("AU")
+                .split('/')
+                .any(|n| n.parse() == Ok(au))
+        })
+        .collect()
+}
+
+/// A gaze target's yaw and pitch, degrees.
+fn target(name: &str) -> Option<(f64, f64)> {
+    if let Some((y, p)) = name.split_once(',') {
+        let (y, p) = (y.trim().parse::<f64>().ok()?, p.trim().parse::<f64>().ok()?);
+        return (y.is_finite() && p.is_finite()).then_some((y, p));
+    }
+    crate::GAZE_TARGETS
+        .iter()
+        .find(|(n, ..)| n.eq_ignore_ascii_case(name))
+        .map(|&(_, y, p)| (y, p))
+}
+
+impl Block {
+    /// The block scheduled as `s` ([`Block::schedule`]), ready to play.
+    pub fn realize(&self, s: &Schedule) -> Result<Realization, crate::FileError> {
+        let mut warnings = self.warnings.clone();
+        let mut episodes = Vec::new();
+        let mut overlays = Vec::new();
+        let mut script = crate::behaviour::Script::default();
+        let mut speech: Option<VisemeTrack> = None;
+        let err = |b: &super::Behaviour, field: &str, message: String| crate::FileError {
+            file: self.file.clone(),
+            line: b.line,
+            column: b.column,
+            field: format!("{}.{field}", b.id),
+            message,
+        };
+        for (b, sb) in self.behaviours.iter().zip(&s.behaviours) {
+            let start = sb.at("start").unwrap_or(0.0);
+            let end = sb.at("end").unwrap_or(start);
+            let warn = |warnings: &mut Vec<Warning>, message: String| {
+                warnings.push(Warning {
+                    line: b.line,
+                    column: b.column,
+                    message,
+                });
+            };
+            match &b.kind {
+                Kind::Emotion { name, intensity } => {
+                    let e = Emotion::ALL
+                        .into_iter()
+                        .find(|e| e.id().eq_ignore_ascii_case(name))
+                        .ok_or_else(|| {
+                            let all: Vec<&str> = Emotion::ALL.iter().map(|e| e.id()).collect();
+                            err(b, "name", format!("`{name}` is not an emotion fuzzyface knows ({})", all.join(", ")))
+                        })?;
+                    episodes.push(Episode { emotion: e, ..envelope(sb, *intensity) });
+                }
+                Kind::FaceLexeme { lexeme, amount } | Kind::FaceShift { lexeme, amount } => {
+                    let Some((name, muscles)) = LEXEMES.iter().find(|(n, _)| n.eq_ignore_ascii_case(lexeme)) else {
+                        let all: Vec<&str> = LEXEMES.iter().map(|l| l.0).collect();
+                        return Err(err(b, "lexeme", format!("`{lexeme}` is not one of BML's face lexemes ({})", all.join(", "))));
+                    };
+                    if name.contains("LEFT") || name.contains("RIGHT") {
+                        warn(&mut warnings, format!("{name} moves both sides: fuzzyface's FMCV has no sides"));
+                    }
+                    let mut env = envelope(sb, *amount);
+                    if matches!(b.kind, Kind::FaceShift { .. }) {
+                        env.apex = end;
+                        // Held: the new neutral from its end on.
+                        env.offset = HELD;
+                        env.end = HELD;
+                    }
+                    overlays.push(Overlay { muscles: muscles.to_vec(), blink: muscles.is_empty(), amount: *amount, envelope: env });
+                }
+                Kind::FaceFacs { au: 45, .. } => script.blinks.push(start),
+                Kind::FaceFacs { au, side, amount } => {
+                    let blink = *au == 43;
+                    let muscles = au_muscles(*au);
+                    if !blink && muscles.is_empty() {
+                        warn(&mut warnings, format!("AU{au} skipped: no muscle of fuzzyface's face makes it"));
+                        continue;
+                    }
+                    if side != "BOTH" {
+                        warn(&mut warnings, format!("AU{au} on the {} side moves both sides: fuzzyface's FMCV has no sides", side.to_ascii_lowercase()));
+                    }
+                    overlays.push(Overlay { muscles, blink, amount: *amount, envelope: envelope(sb, *amount) });
+                }
+                Kind::Gaze { target: t, .. } | Kind::GazeShift { target: t, .. } => {
+                    let (yaw, pitch) = target(t).ok_or_else(|| {
+                        let all: Vec<&str> = crate::GAZE_TARGETS.iter().map(|g| g.0).collect();
+                        err(b, "target", format!("`{t}` is no gaze target: one of {}, or YAW,PITCH in degrees", all.join(", ")))
+                    })?;
+                    let until = if matches!(b.kind, Kind::GazeShift { .. }) { s.end.max(end) + 1.0 } else { end };
+                    script.gaze.push(GazeEvent { time: start, yaw, pitch, duration: (until - start).max(0.0) });
+                }
+                Kind::Head { lexeme, repetition, amount } => {
+                    let Some(kind) = GestureKind::parse(lexeme) else {
+                        warn(&mut warnings, format!("head lexeme {lexeme} skipped: fuzzyface plays NOD, SHAKE, TILT_LEFT and TILT_RIGHT"));
+                        continue;
+                    };
+                    let reps = (*repetition).max(1);
+                    script.head.push(HeadEvent::Gesture(Gesture {
+                        kind,
+                        time: start,
+                        amplitude: amount * HEAD_DEGREES,
+                        repetitions: reps,
+                        period: ((end - start) / f64::from(reps)).max(0.05),
+                    }));
+                }
+                Kind::HeadDirectionShift { .. } => warn(&mut warnings, "headDirectionShift is read and scheduled; fuzzyface does not turn the head to a target yet".into()),
+                Kind::Speech { text, .. } => {
+                    if speech.is_some() {
+                        warn(&mut warnings, "a second speech skipped: fuzzyface speaks one per block".into());
+                        continue;
+                    }
+                    speech = Some(VisemeTrack::from_text(text, start).map_err(|m| err(b, "text", m))?);
+                }
+                Kind::Wait { .. } => {}
+            }
+        }
+        let timeline = Timeline {
+            keys: Vec::new(),
+            episodes,
+            duration: s.end,
+            script,
+        };
+        Ok(Realization {
+            timeline,
+            speech,
+            overlays,
+            warnings,
+        })
+    }
+}
+
+impl Realization {
+    /// Every frame at `fps`: the timeline performed by `performer` (its
+    /// visemes replaced by the block's speech), the overlays on top.
+    pub fn frames(&self, performer: &Performer, fps: f64) -> Vec<Performed> {
+        let p = Performer {
+            visemes: self.speech.as_ref(),
+            ..*performer
+        };
+        let mut frames = p.timeline(&self.timeline, fps);
+        for f in &mut frames {
+            let mut v = *f.fmcv.values();
+            for o in &self.overlays {
+                let w = o.envelope.value(f.time);
+                if w <= 0.0 {
+                    continue;
+                }
+                for m in &o.muscles {
+                    v[m.index()] = v[m.index()].max(w.min(1.0));
+                }
+                if o.blink {
+                    f.motion.blink = f.motion.blink.max(w.min(1.0));
+                }
+            }
+            f.fmcv = Fmcv::new(v.map(|x| x.clamp(0.0, 1.0))).unwrap_or(f.fmcv);
+        }
+        frames
+    }
+}

@@ -1,0 +1,313 @@
+//! The timing of a block: every behaviour's sync points as seconds from
+//! the block's start.
+//!
+//! Each behaviour's points form a chain in the standard's order, with a
+//! default gap between neighbours (seconds):
+//!
+//! | behaviour | points | default gaps |
+//! |---|---|---|
+//! | `faceLexeme`, `faceFacs`, `ff:emotion` | start, attackPeak, relax, end | 0.3, 1.0, 0.3 |
+//! | `gaze` | start, ready, relax, end | 0.25, 1.5, 0.25 |
+//! | `head` | start, ready, strokeStart, stroke, strokeEnd, relax, end | 0.1, 0, then `0.6 × repetition − 0.2` split at the stroke, 0, 0.1 |
+//! | `speech` | start, its `<sync>` markers, end | the time the text takes to say up to each marker, and all of it (fixed) |
+//! | `faceShift`, `gazeShift`, `headDirectionShift` | start, end | 0.3 |
+//! | `wait` | start, end | its `duration` (else 0) |
+//!
+//! The points a behaviour's attributes give are fixed (a time, or another
+//! behaviour's point plus an offset, solved first); the others follow
+//! from the nearest fixed ones by the default gaps, stretched
+//! proportionally between two fixed points. Speech keeps its gaps: two of
+//! its points given must be as far apart as the text takes. A behaviour
+//! with no point given starts with the block. Errors (nothing is played):
+//! a reference to a missing behaviour or sync point, a cycle of
+//! references, points out of order (a negative duration), a point before
+//! the block's start, or a reference to another block.
+
+use super::{At, Behaviour, Block, Kind};
+use crate::source::FileError;
+use crate::VisemeTrack;
+
+/// One behaviour's solved sync points, in chain order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scheduled {
+    pub id: String,
+    pub element: String,
+    pub points: Vec<(String, f64)>,
+}
+
+impl Scheduled {
+    /// The time of a sync point.
+    pub fn at(&self, sync: &str) -> Option<f64> {
+        self.points.iter().find(|p| p.0 == sync).map(|p| p.1)
+    }
+}
+
+/// A block's solved timing.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Schedule {
+    pub block: String,
+    pub behaviours: Vec<Scheduled>,
+    /// The latest `end`.
+    pub end: f64,
+}
+
+impl Schedule {
+    pub fn behaviour(&self, id: &str) -> Option<&Scheduled> {
+        self.behaviours.iter().find(|b| b.id == id)
+    }
+}
+
+/// The time the text takes to say (the spelling rules' timing,
+/// [`VisemeTrack::from_text`]); 0 for text without letters.
+fn spoken(text: &str) -> f64 {
+    VisemeTrack::from_text(text, 0.0).map_or(0.0, |t| t.spoken_until())
+}
+
+/// A behaviour's chain: point names and the default gaps between them;
+/// `true` when the gaps are fixed (speech).
+fn chain(b: &Behaviour) -> (Vec<String>, Vec<f64>, bool) {
+    let names = |v: &[&str]| v.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+    match &b.kind {
+        Kind::FaceLexeme { .. } | Kind::FaceFacs { .. } | Kind::Emotion { .. } => (
+            names(&["start", "attackPeak", "relax", "end"]),
+            vec![0.3, 1.0, 0.3],
+            false,
+        ),
+        Kind::Gaze { .. } => (
+            names(&["start", "ready", "relax", "end"]),
+            vec![0.25, 1.5, 0.25],
+            false,
+        ),
+        Kind::Head { repetition, .. } => {
+            let half = (0.6 * f64::from(*repetition) - 0.2).max(0.1) / 2.0;
+            (
+                names(&super::SYNC_POINTS),
+                vec![0.1, 0.0, half, half, 0.0, 0.1],
+                false,
+            )
+        }
+        Kind::Speech { text, markers } => {
+            let mut n = vec!["start".to_string()];
+            let mut at = vec![0.0];
+            for (id, before) in markers {
+                n.push(id.clone());
+                at.push(spoken(before));
+            }
+            n.push("end".into());
+            // The end: where the track's speech weight starts to fade.
+            let end = VisemeTrack::from_text(text, 0.0).map_or(0.0, |t| t.extent().1);
+            at.push(end.max(*at.last().unwrap_or(&0.0)));
+            let gaps = at.windows(2).map(|w| w[1] - w[0]).collect();
+            (n, gaps, true)
+        }
+        Kind::Wait { duration } => (
+            names(&["start", "end"]),
+            vec![duration.unwrap_or(0.0)],
+            false,
+        ),
+        Kind::FaceShift { .. } | Kind::GazeShift { .. } | Kind::HeadDirectionShift { .. } => {
+            (names(&["start", "end"]), vec![0.3], false)
+        }
+    }
+}
+
+pub(super) fn solve(block: &Block) -> Result<Schedule, FileError> {
+    let err = |pos: (usize, usize), field: &str, message: String| FileError {
+        file: block.file.clone(),
+        line: pos.0,
+        column: pos.1,
+        field: field.to_string(),
+        message,
+    };
+    let n = block.behaviours.len();
+    let mut solved: Vec<Option<Scheduled>> = vec![None; n];
+    let mut left = n;
+    while left > 0 {
+        let mut progress = false;
+        for (k, b) in block.behaviours.iter().enumerate() {
+            if solved[k].is_some() {
+                continue;
+            }
+            // Ready when every reference's behaviour is solved.
+            let mut ready = true;
+            for (attr, at, pos) in &b.syncs {
+                if let At::Ref {
+                    block: other,
+                    behaviour,
+                    ..
+                } = at
+                {
+                    if let Some(o) = other.as_deref().filter(|o| *o != block.id) {
+                        return Err(err(*pos, &format!("{}.{attr}", b.id), format!("refers to the block `{o}`; a block's schedule is solved on its own, so refer to this block's behaviours (or `{}:...`)", block.id)));
+                    }
+                    match block.behaviours.iter().position(|x| &x.id == behaviour) {
+                        None => {
+                            let known: Vec<&str> =
+                                block.behaviours.iter().map(|x| x.id.as_str()).collect();
+                            return Err(err(*pos, &format!("{}.{attr}", b.id), format!("refers to `{behaviour}`, which is no behaviour of this block (they are {})", known.join(", "))));
+                        }
+                        Some(j) if solved[j].is_none() => ready = false,
+                        Some(_) => {}
+                    }
+                }
+            }
+            if !ready {
+                continue;
+            }
+            solved[k] = Some(place(b, &solved, block, &err)?);
+            left -= 1;
+            progress = true;
+        }
+        if !progress {
+            let (_, b) = block
+                .behaviours
+                .iter()
+                .enumerate()
+                .find(|(k, _)| solved[*k].is_none())
+                .expect("one is left");
+            let (attr, _, pos) = b
+                .syncs
+                .iter()
+                .find(|s| matches!(s.1, At::Ref { .. }))
+                .expect("an unsolved behaviour waits on a reference");
+            return Err(err(
+                *pos,
+                &format!("{}.{attr}", b.id),
+                "is part of a cycle of references: no behaviour of it can start first".into(),
+            ));
+        }
+    }
+    let behaviours: Vec<Scheduled> = solved.into_iter().map(|s| s.expect("solved")).collect();
+    let end = behaviours
+        .iter()
+        .filter_map(|b| b.at("end"))
+        .fold(0.0, f64::max);
+    Ok(Schedule {
+        block: block.id.clone(),
+        behaviours,
+        end,
+    })
+}
+
+/// An error at a line and column, for a field.
+type ErrorAt<'a> = dyn Fn((usize, usize), &str, String) -> FileError + 'a;
+
+/// One behaviour's points, its references' behaviours solved.
+fn place(
+    b: &Behaviour,
+    solved: &[Option<Scheduled>],
+    block: &Block,
+    err: &ErrorAt<'_>,
+) -> Result<Scheduled, FileError> {
+    let (names, gaps, rigid) = chain(b);
+    let mut fixed: Vec<(usize, f64, (usize, usize), &str)> = Vec::new();
+    for (attr, at, pos) in &b.syncs {
+        let field = format!("{}.{attr}", b.id);
+        let i = names
+            .iter()
+            .position(|n| n == attr)
+            .expect("the reader checked the name");
+        let t = match at {
+            At::Time(t) => *t,
+            At::Ref {
+                behaviour,
+                sync,
+                offset,
+                ..
+            } => {
+                let j = block
+                    .behaviours
+                    .iter()
+                    .position(|x| &x.id == behaviour)
+                    .expect("checked");
+                let other = solved[j].as_ref().expect("solved first");
+                match other.at(sync) {
+                    Some(t) => t + offset,
+                    None => {
+                        let known: Vec<&str> = other.points.iter().map(|p| p.0.as_str()).collect();
+                        return Err(err(
+                            *pos,
+                            &field,
+                            format!(
+                                "`{behaviour}` has no sync point `{sync}` (it has {})",
+                                known.join(", ")
+                            ),
+                        ));
+                    }
+                }
+            }
+        };
+        fixed.push((i, t, *pos, attr.as_str()));
+    }
+    fixed.sort_by_key(|f| f.0);
+    if fixed.is_empty() {
+        fixed.push((0, 0.0, (b.line, b.column), "start"));
+    }
+    for w in fixed.windows(2) {
+        if w[1].1 < w[0].1 {
+            return Err(err(
+                w[1].2,
+                &format!("{}.{}", b.id, w[1].3),
+                format!(
+                    "is at {:.3} s, before its `{}` at {:.3} s: a negative duration",
+                    w[1].1, w[0].3, w[0].1
+                ),
+            ));
+        }
+    }
+    let mut t = vec![f64::NAN; names.len()];
+    let (first, last) = (fixed[0], fixed[fixed.len() - 1]);
+    if rigid {
+        let offset = |i: usize| gaps[..i].iter().sum::<f64>();
+        let start = first.1 - offset(first.0);
+        for f in &fixed[1..] {
+            let want = start + offset(f.0);
+            if (f.1 - want).abs() > 1e-3 {
+                return Err(err(f.2, &format!("{}.{}", b.id, f.3), format!("is at {:.3} s, but the speech reaches it at {want:.3} s: speech keeps its own pace", f.1)));
+            }
+        }
+        for (i, x) in t.iter_mut().enumerate() {
+            *x = start + offset(i);
+        }
+    } else {
+        for f in &fixed {
+            t[f.0] = f.1;
+        }
+        for i in (0..first.0).rev() {
+            t[i] = t[i + 1] - gaps[i];
+        }
+        for i in last.0 + 1..names.len() {
+            t[i] = t[i - 1] + gaps[i - 1];
+        }
+        for w in fixed.windows(2) {
+            let (a, b_) = (w[0].0, w[1].0);
+            let span: f64 = gaps[a..b_].iter().sum();
+            let mut acc = 0.0;
+            for i in a + 1..b_ {
+                acc += gaps[i - 1];
+                let share = if span > 0.0 {
+                    acc / span
+                } else {
+                    (i - a) as f64 / (b_ - a) as f64
+                };
+                t[i] = w[0].1 + share * (w[1].1 - w[0].1);
+            }
+        }
+    }
+    if let Some(i) = t.iter().position(|&x| x < -1e-9) {
+        return Err(err(
+            (b.line, b.column),
+            &format!("{}.{}", b.id, names[i]),
+            format!("would be at {:.3} s, before the block starts", t[i]),
+        ));
+    }
+    Ok(Scheduled {
+        id: b.id.clone(),
+        element: b.element.clone(),
+        // To the microsecond: sums of the default gaps print cleanly.
+        points: names
+            .into_iter()
+            .zip(t.into_iter().map(|x| (x.max(0.0) * 1e6).round() / 1e6))
+            .collect(),
+    })
+}

@@ -1,0 +1,1 @@
+../crates/fuzzyface/data/greeting.xml
