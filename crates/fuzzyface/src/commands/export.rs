@@ -143,8 +143,14 @@ pub fn export(args: &ExportArgs) -> Result<ExitCode> {
         let Some(tl) = &args.timeline else {
             bail!("--format vrma writes an animation: add --timeline FILE");
         };
-        let states = states_of(tl)?;
-        let speech = args.speech.load()?;
+        let (states, speech) = crate::params::flags::timeline_performance(
+            tl,
+            args.fps,
+            &system,
+            display.as_ref(),
+            &args.speech,
+            args.still.liveliness(),
+        )?;
         let face = crate::scene::cache::face();
         let bytes = crate::export::vrma::vrma(&face, &states, speech.as_ref(), args.expressions);
         crate::io::write_bytes(&args.out, &bytes)?;
@@ -360,17 +366,14 @@ fn retarget_vrm(
         None => Default::default(),
     };
     let (states, speech) = match &args.timeline {
-        Some(tl) => {
-            let states = timeline_states(
-                tl,
-                args.fps,
-                system,
-                display,
-                &args.speech,
-                args.still.liveliness(),
-            )?;
-            (states, args.speech.load()?)
-        }
+        Some(tl) => crate::params::flags::timeline_performance(
+            tl,
+            args.fps,
+            system,
+            display,
+            &args.speech,
+            args.still.liveliness(),
+        )?,
         None => {
             let felt = args.emotions.esv()?;
             let mut still = expression::Performer::new(system)

@@ -48,6 +48,22 @@ pub fn timeline_states(
     speech: &SpeechArgs,
     live: expression::Liveliness,
 ) -> Result<Vec<crate::scene::frames::FrameState>> {
+    Ok(timeline_performance(path, fps, system, display, speech, live)?.0)
+}
+
+/// [`timeline_states`] and the speech they say (the flags' track, or a
+/// BML block's `<speech>`).
+pub fn timeline_performance(
+    path: &Path,
+    fps: u32,
+    system: &System,
+    display: Option<&DisplayRules>,
+    speech: &SpeechArgs,
+    live: expression::Liveliness,
+) -> Result<(
+    Vec<crate::scene::frames::FrameState>,
+    Option<expression::VisemeTrack>,
+)> {
     if is_bml(path) {
         return bml_states(path, fps, system, display, speech, live);
     }
@@ -55,7 +71,7 @@ pub fn timeline_states(
     crate::scene::frames::check_length(&timeline, fps)
         .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
     let visemes = speech.load()?;
-    Ok(crate::scene::frames::Script {
+    let states = crate::scene::frames::Script {
         system,
         timeline: &timeline,
         display,
@@ -63,7 +79,8 @@ pub fn timeline_states(
         live,
         seed: system.config().seed,
     }
-    .states(fps))
+    .states(fps);
+    Ok((states, visemes))
 }
 
 /// Whether a timeline path is a BML block (`.xml`).
@@ -85,7 +102,10 @@ fn bml_states(
     display: Option<&DisplayRules>,
     speech: &SpeechArgs,
     live: expression::Liveliness,
-) -> Result<Vec<crate::scene::frames::FrameState>> {
+) -> Result<(
+    Vec<crate::scene::frames::FrameState>,
+    Option<expression::VisemeTrack>,
+)> {
     if speech.is_set() {
         anyhow::bail!("--visemes and --say: a BML block speaks in its own <speech> elements");
     }
@@ -104,7 +124,7 @@ fn bml_states(
     let performer = expression::Performer::new(system)
         .with_display(display)
         .with_liveliness(live, system.config().seed);
-    Ok(r.frames(&performer, f64::from(fps)))
+    Ok((r.frames(&performer, f64::from(fps)), r.speech.clone()))
 }
 
 /// Speech over a timeline: a viseme track, or text read into one.

@@ -144,3 +144,50 @@ pub(crate) fn animate_realizes_a_block() {
         stderr(&o)
     );
 }
+
+/// `export --format vrma --timeline BLOCK.xml`: the block's own speech
+/// drives the vowel presets (the text's `ee` and `ih` show), and the file
+/// validates.
+#[test]
+pub(crate) fn a_block_exports_as_a_vrm_animation_with_its_speech() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("g.vrma");
+    run_ok(&[
+        "export",
+        "--format",
+        "vrma",
+        "--timeline",
+        &example("greeting.xml"),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    super::exports::validate_gltf(&[&out]);
+    let bytes = std::fs::read(&out).unwrap();
+    let (j, bin) = super::exports::glb_parts(&bytes);
+    let largest = |preset: &str| -> f32 {
+        let node = &j["extensions"]["VRMC_vrm_animation"]["expressions"]["preset"][preset]["node"];
+        let anim = &j["animations"][0];
+        let channel = anim["channels"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|c| &c["target"]["node"] == node)
+            .unwrap();
+        let acc = &j["accessors"][anim["samplers"][channel["sampler"].as_u64().unwrap() as usize]
+            ["output"]
+            .as_u64()
+            .unwrap() as usize];
+        let view = &j["bufferViews"][acc["bufferView"].as_u64().unwrap() as usize];
+        let at = view["byteOffset"].as_u64().unwrap_or(0) as usize;
+        (0..acc["count"].as_u64().unwrap() as usize)
+            .map(|k| f32::from_le_bytes(bin[at + 12 * k..at + 12 * k + 4].try_into().unwrap()))
+            .fold(0.0, f32::max)
+    };
+    assert!(
+        largest("ee") > 0.3 && largest("ih") > 0.3,
+        "ee {} ih {}",
+        largest("ee"),
+        largest("ih")
+    );
+    assert!(largest("happy") > 0.69 && largest("sad") == 0.0);
+}
