@@ -222,6 +222,8 @@ pub(super) fn parse(text: &str, file: &str) -> Result<Block, FileError> {
         warnings: Vec::new(),
         file: file.to_string(),
     };
+    // `<synchronize>` in constraints: (behaviour, sync, where, its place).
+    let mut syncs_from_constraints: Vec<(String, String, At, (usize, usize))> = Vec::new();
     for node in root.children().filter(Node::is_element) {
         if block.behaviours.len() >= MAX_BEHAVIOURS {
             return Err(r.error(
@@ -326,11 +328,7 @@ pub(super) fn parse(text: &str, file: &str) -> Result<Block, FileError> {
                 },
             },
             "constraint" => {
-                block.warnings.push(Warning {
-                    line,
-                    column,
-                    message: "<constraint> skipped: fuzzyface does not solve constraint elements yet; place the sync points with attributes".into(),
-                });
+                constraint(&r, node, &mut block.warnings, &mut syncs_from_constraints)?;
                 continue;
             }
             "ff:emotion" => Kind::Emotion {
@@ -391,7 +389,118 @@ pub(super) fn parse(text: &str, file: &str) -> Result<Block, FileError> {
             column,
         });
     }
+    for (id, sync, at, pos) in syncs_from_constraints {
+        let err = |m: String| FileError {
+            file: file.to_string(),
+            line: pos.0,
+            column: pos.1,
+            field: "ref".into(),
+            message: m,
+        };
+        let Some(b) = block.behaviours.iter_mut().find(|b| b.id == id) else {
+            return Err(err(format!(
+                "`{id}:{sync}`: `{id}` is no behaviour of this block"
+            )));
+        };
+        if b.syncs.iter().any(|s| s.0 == sync) {
+            return Err(err(format!("`{id}:{sync}` is placed by an attribute of `{id}` and by this constraint; keep one")));
+        }
+        let names = sync_names(&b.element);
+        if !names.contains(&sync.as_str()) {
+            return Err(err(format!(
+                "`{id}` (<{}>) has no sync point `{sync}`; it has {}",
+                b.element,
+                names.join(", ")
+            )));
+        }
+        b.syncs.push((sync, at, pos));
+    }
     Ok(block)
+}
+
+/// `<constraint>`: each `<synchronize>` puts its syncs on one point (its
+/// `ref`, else its first `<sync>`); `<before>` and `<after>` are warned
+/// about (not solved).
+fn constraint(
+    r: &Reader,
+    node: Node,
+    warnings: &mut Vec<Warning>,
+    out: &mut Vec<(String, String, At, (usize, usize))>,
+) -> Result<(), FileError> {
+    for c in node.children().filter(Node::is_element) {
+        let (line, column) = r.at(c.range().start);
+        match c.tag_name().name() {
+            "synchronize" => {
+                let mut refs = Vec::new();
+                if let Some((v, pos)) = r.attr(c, "ref") {
+                    refs.push((v, pos));
+                }
+                for s in c
+                    .children()
+                    .filter(|s| s.is_element() && s.tag_name().name() == "sync")
+                {
+                    let (v, pos) = r.attr(s, "ref").ok_or_else(|| {
+                        r.error(
+                            s.range().start,
+                            "ref",
+                            "<sync> in <synchronize> needs a `ref` such as beh1:stroke".into(),
+                        )
+                    })?;
+                    refs.push((v, pos));
+                }
+                let mut parsed = Vec::new();
+                for (v, pos) in refs {
+                    match parse_at(v).map_err(|m| r.error(pos, "ref", m))? {
+                        At::Ref {
+                            block: None,
+                            behaviour,
+                            sync,
+                            offset,
+                        } => parsed.push((behaviour, sync, offset, pos)),
+                        _ => {
+                            return Err(r.error(
+                                pos,
+                                "ref",
+                                format!(
+                                    "`{}` is not a sync point of this block such as beh1:stroke",
+                                    cut(v)
+                                ),
+                            ))
+                        }
+                    }
+                }
+                let Some(((anchor, point, shift, _), rest)) = parsed.split_first() else {
+                    return Err(r.error(
+                        c.range().start,
+                        "",
+                        "<synchronize> names no sync point".into(),
+                    ));
+                };
+                for (b, s, off, pos) in rest {
+                    // b:s + off = anchor:point + shift.
+                    out.push((
+                        b.clone(),
+                        s.clone(),
+                        At::Ref {
+                            block: None,
+                            behaviour: anchor.clone(),
+                            sync: point.clone(),
+                            offset: shift - off,
+                        },
+                        r.at(*pos),
+                    ));
+                }
+            }
+            other => warnings.push(Warning {
+                line,
+                column,
+                message: format!(
+                    "<{other}> in <constraint> skipped: fuzzyface solves <synchronize> only"
+                ),
+            }),
+        }
+    }
+    Ok(())
 }
 
 /// `<speech><text>Hello <sync id="s1"/>world</text></speech>`: the text,

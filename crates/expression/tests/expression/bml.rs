@@ -248,3 +248,67 @@ pub(crate) fn realizing_names_what_it_cannot_do() {
     );
     assert_eq!(r.timeline.script.gaze[0].yaw, 12.0);
 }
+
+/// `<constraint><synchronize>` puts its syncs on one point (with offsets);
+/// `<before>` and `<after>` are warnings; a point placed twice, or a
+/// synchronize naming no behaviour, is a located error.
+#[test]
+pub(crate) fn synchronize_constraints_align_sync_points() {
+    let b = block(
+        r#"<gaze id="g" target="left" start="1"/>
+<head id="h" lexeme="NOD"/>
+<faceLexeme id="f" lexeme="RAISE_BROWS"/>
+<constraint id="c1">
+  <synchronize ref="g:ready"><sync ref="h:stroke"/><sync ref="f:attackPeak+0.5"/></synchronize>
+  <before ref="g:end"><sync ref="h:end"/></before>
+</constraint>"#,
+    );
+    let s = b.schedule().unwrap();
+    let ready = s.behaviour("g").unwrap().at("ready").unwrap();
+    assert!(close(ready, 1.25));
+    assert!(close(
+        s.behaviour("h").unwrap().at("stroke").unwrap(),
+        ready
+    ));
+    assert!(close(
+        s.behaviour("f").unwrap().at("attackPeak").unwrap(),
+        ready - 0.5
+    ));
+    assert_eq!(b.warnings.len(), 1);
+    assert!(
+        b.warnings[0]
+            .message
+            .contains("<before> in <constraint> skipped"),
+        "{:?}",
+        b.warnings
+    );
+    for (body, says) in [
+        (
+            r#"<gaze id="g" target="left" start="1"/><constraint><synchronize ref="x:start"><sync ref="g:start"/></synchronize></constraint>"#,
+            "placed by an attribute",
+        ),
+        (
+            r#"<gaze id="g" target="left"/><constraint><synchronize ref="g:start"><sync ref="nobody:start"/></synchronize></constraint>"#,
+            "`nobody` is no behaviour",
+        ),
+        (
+            r#"<gaze id="g" target="left"/><head id="h" lexeme="NOD"/><constraint><synchronize ref="h:stroke"><sync ref="g:stroke"/></synchronize></constraint>"#,
+            "has no sync point `stroke`",
+        ),
+        (
+            r#"<constraint><synchronize/></constraint>"#,
+            "names no sync point",
+        ),
+        (
+            r#"<gaze id="g" target="left"/><constraint><synchronize ref="g:start"><sync ref="2.0"/></synchronize></constraint>"#,
+            "not a sync point of this block",
+        ),
+    ] {
+        let text = format!("<bml {NS} id=\"bml1\">\n{body}\n</bml>");
+        let e = Block::parse(&text, "b.xml")
+            .and_then(|b| b.schedule().map(|_| ()))
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("b.xml:2:") && e.contains(says), "{body}: {e}");
+    }
+}

@@ -1,5 +1,6 @@
 //! Fuzzing on stable Rust: every parser of user input (FLL, rule tables,
-//! `sets.txt`, timelines, display rules, viseme tracks, ESV JSON lines)
+//! `sets.txt`, timelines, display rules, viseme tracks, ESV JSON lines,
+//! BML blocks)
 //! gets arbitrary bytes and grammar-aware mutations of the shipped files
 //! and of the crash corpus (`tests/fuzz-corpus`, one file per input that
 //! once crashed something). A parser must return, Ok or an error with a
@@ -155,11 +156,33 @@ fn targets() -> Vec<Target> {
                     .map_err(|e| e.to_string())
             },
         },
+        Target {
+            name: "BML block",
+            seeds: std::iter::once(read("greeting.xml"))
+                .chain(corpus("bml-"))
+                .collect(),
+            parse: |t| {
+                // Read, scheduled and realized (what parses must play).
+                let b = expression::bml::Block::parse(t, "b.xml").map_err(|e| e.to_string())?;
+                let s = b.schedule().map_err(|e| e.to_string())?;
+                let r = b.realize(&s).map_err(|e| e.to_string())?;
+                if r.timeline.frame_count(2.0) <= 1000.0 {
+                    let system = expression::System::default();
+                    let p = expression::Performer::new(&system);
+                    let _ = r.frames(&p, 2.0);
+                }
+                Ok(())
+            },
+        },
     ]
 }
 
 /// Words the grammars are made of, for mutations that stay near-valid.
 const TOKENS: &[&str] = &[
+    "<",
+    "/>",
+    ":",
+    "+",
     "(",
     ")",
     "[",
@@ -354,7 +377,8 @@ fn parsers_survive_arbitrary_and_mutated_input() {
         .join()
         .expect("a parser panicked or overflowed its stack");
     println!(
-        "fuzz: {} cases for each of 7 parsers without a crash",
-        cases
+        "fuzz: {} cases for each of {} parsers without a crash",
+        cases,
+        targets().len()
     );
 }
