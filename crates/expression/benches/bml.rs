@@ -22,7 +22,9 @@ fn block() -> String {
             0 => format!("<gaze id=\"b{k}\" target=\"left\" start=\"{at}\"/>"),
             1 => format!("<head id=\"b{k}\" lexeme=\"NOD\" start=\"{at}\"/>"),
             2 => format!("<faceLexeme id=\"b{k}\" lexeme=\"RAISE_BROWS\" start=\"{at}\"/>"),
-            _ => format!("<ff:emotion id=\"b{k}\" name=\"happiness\" intensity=\"0.6\" start=\"{at}\"/>"),
+            _ => format!(
+                "<ff:emotion id=\"b{k}\" name=\"happiness\" intensity=\"0.6\" start=\"{at}\"/>"
+            ),
         };
         body.push_str(&element);
         body.push('\n');

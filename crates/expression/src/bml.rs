@@ -12,7 +12,9 @@
 //! `id:sync-0.3`, `block:id:sync`) and each behaviour's default durations
 //! ([`schedule`]). Emotions come in as the extension element
 //! `<ff:emotion name intensity start attackPeak relax end/>` of the
-//! namespace [`FF_NAMESPACE`]. Elements a face cannot do (gesture,
+//! namespace [`FF_NAMESPACE`], and Greta's FML-APML `<emotion type
+//! intensity start end>` (in the block, or in the `<fml>` part of an
+//! `<fml-apml>` document around it). Elements a face cannot do (gesture,
 //! posture, locomotion, pointing) are skipped with a warning, as the
 //! standard asks of a realizer.
 

@@ -146,7 +146,9 @@ pub(super) fn parse_at(s: &str) -> Result<At, String> {
 /// The sync points each element names (face ones say attackPeak).
 fn sync_names(element: &str) -> &'static [&'static str] {
     match element {
-        "faceLexeme" | "faceFacs" | "ff:emotion" => &["start", "attackPeak", "relax", "end"],
+        "faceLexeme" | "faceFacs" | "ff:emotion" | "emotion" => {
+            &["start", "attackPeak", "relax", "end"]
+        }
         "gaze" => &["start", "ready", "relax", "end"],
         "head" => &SYNC_POINTS,
         _ => &["start", "end"],
@@ -176,7 +178,24 @@ pub(super) fn parse(text: &str, file: &str) -> Result<Block, FileError> {
         )
     })?;
     let r = Reader { doc: &doc, file };
-    let root = doc.root_element();
+    let top = doc.root_element();
+    // Greta's FML-APML: a <bml> block and an <fml> part with <emotion>s.
+    let (root, fml) = if top.tag_name().name() == "fml-apml" {
+        let part = |name: &str| {
+            top.children()
+                .find(|c| c.is_element() && c.tag_name().name() == name)
+        };
+        let bml = part("bml").ok_or_else(|| {
+            r.error(
+                top.range().start,
+                "",
+                "an <fml-apml> document holds a <bml> block; there is none".into(),
+            )
+        })?;
+        (bml, part("fml"))
+    } else {
+        (top, None)
+    };
     if root.tag_name().name() != "bml" {
         return Err(r.error(
             root.range().start,
@@ -224,7 +243,8 @@ pub(super) fn parse(text: &str, file: &str) -> Result<Block, FileError> {
     };
     // `<synchronize>` in constraints: (behaviour, sync, where, its place).
     let mut syncs_from_constraints: Vec<(String, String, At, (usize, usize))> = Vec::new();
-    for node in root.children().filter(Node::is_element) {
+    let fml_nodes = fml.into_iter().flat_map(|f| f.children());
+    for node in root.children().chain(fml_nodes).filter(Node::is_element) {
         if block.behaviours.len() >= MAX_BEHAVIOURS {
             return Err(r.error(
                 node.range().start,
@@ -331,6 +351,13 @@ pub(super) fn parse(text: &str, file: &str) -> Result<Block, FileError> {
                 constraint(&r, node, &mut block.warnings, &mut syncs_from_constraints)?;
                 continue;
             }
+            // FML-APML's emotion (Greta): `type` names it.
+            "emotion" => Kind::Emotion {
+                name: r
+                    .text(node, "type", "the emotion (e.g. anger)")?
+                    .to_string(),
+                intensity: r.number(node, "intensity", 1.0, 0.0, 1.0)?,
+            },
             "ff:emotion" => Kind::Emotion {
                 name: r
                     .text(node, "name", "the emotion (e.g. anger)")?

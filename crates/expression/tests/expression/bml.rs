@@ -312,3 +312,38 @@ pub(crate) fn synchronize_constraints_align_sync_points() {
         assert!(e.starts_with("b.xml:2:") && e.contains(says), "{body}: {e}");
     }
 }
+
+/// Greta's FML-APML: an `<fml-apml>` document's `<bml>` block with the
+/// `<emotion>`s of its `<fml>` part, read as `ff:emotion` is.
+#[test]
+pub(crate) fn fml_apml_emotions_are_read_as_emotions() {
+    let text = r#"<fml-apml>
+<bml xmlns="http://www.bml-initiative.org/bml/bml-1.0" id="b1">
+  <speech id="s1" start="0.0"><text>I am <sync id="tm1"/>so sorry.</text></speech>
+</bml>
+<fml>
+  <emotion id="e1" type="sadness" intensity="0.8" start="s1:tm1" end="s1:end"/>
+</fml>
+</fml-apml>"#;
+    let b = Block::parse(text, "f.xml").unwrap();
+    let e = b.behaviour("e1").unwrap();
+    assert_eq!(
+        e.kind,
+        expression::bml::Kind::Emotion {
+            name: "sadness".into(),
+            intensity: 0.8
+        }
+    );
+    let s = b.schedule().unwrap();
+    let tm1 = s.behaviour("s1").unwrap().at("tm1").unwrap();
+    assert!(close(s.behaviour("e1").unwrap().at("start").unwrap(), tm1));
+    let r = b.realize(&s).unwrap();
+    assert_eq!(r.timeline.episodes[0].emotion, expression::Emotion::Sadness);
+    let e = Block::parse("<fml-apml><fml/></fml-apml>", "f.xml")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("f.xml:1:1") && e.contains("holds a <bml> block"),
+        "{e}"
+    );
+}

@@ -11,7 +11,8 @@ use crate::wire::Outputs;
 
 #[derive(Args)]
 pub struct AnimateArgs {
-    /// Timeline file (TOML); `fuzzyface examples` writes one.
+    /// Timeline file (TOML), or a BML block (`.xml`); `fuzzyface examples`
+    /// writes both.
     #[arg(value_name = "TIMELINE")]
     pub timeline: PathBuf,
     /// Frames per second.

@@ -23,8 +23,9 @@ pub struct ExportArgs {
     /// Set muscles directly: NAME[:left|:right]=VALUE,...
     #[arg(long, value_name = "LIST", value_parser = crate::params::muscle_list, conflicts_with_all = ["sadness", "happiness", "anger", "fear", "disgust", "surprise", "timeline"])]
     pub fmcv: Option<crate::params::MuscleSettings>,
-    /// Add the timeline as a glTF animation (glb only).
-    #[arg(long, value_name = "FILE", conflicts_with_all = ["sadness", "happiness", "anger", "fear", "disgust", "surprise"])]
+    /// Add the timeline (TOML, or a BML block: `.xml`, also as --bml) as
+    /// an animation (glb, vrma).
+    #[arg(long, visible_alias = "bml", value_name = "FILE", conflicts_with_all = ["sadness", "happiness", "anger", "fear", "disgust", "surprise"])]
     pub timeline: Option<PathBuf>,
     /// Animation frames per second (with --timeline).
     #[arg(long, default_value_t = 25, value_parser = crate::params::fps, allow_negative_numbers = true)]

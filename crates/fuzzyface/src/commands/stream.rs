@@ -20,8 +20,14 @@ pub struct StreamArgs {
     pub osc: String,
     #[arg(long, value_enum, default_value = "vmc")]
     pub protocol: Protocol,
-    /// Play this timeline in real time, then stop.
-    #[arg(long, value_name = "TIMELINE", conflicts_with = "jsonl")]
+    /// Play this timeline (TOML, or a BML block: `.xml`, also as --bml)
+    /// in real time, then stop.
+    #[arg(
+        long,
+        visible_alias = "bml",
+        value_name = "TIMELINE",
+        conflicts_with = "jsonl"
+    )]
     pub timeline: Option<PathBuf>,
     /// Read ESV JSON lines from stdin; each tick sends the newest. Stops at
     /// the end of the input.

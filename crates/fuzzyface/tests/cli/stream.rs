@@ -305,3 +305,40 @@ pub(crate) fn stream_lines_carry_the_conversations_state() {
     );
     assert!(!rx.frames().is_empty());
 }
+
+/// `stream --bml BLOCK.xml` plays a BML block as a timeline: the receiver
+/// hears one bundle a frame with the ARKit weights `animate BLOCK.xml`
+/// gives for the same frames.
+#[test]
+pub(crate) fn stream_plays_a_bml_block() {
+    let dir = tempfile::tempdir().unwrap();
+    let block = super::example("greeting.xml");
+    let want = exports::arkit_track(&block, "10", dir.path(), &[]);
+    let rx = Receiver::start();
+    let osc = format!("127.0.0.1:{}", rx.port);
+    let o = run_ok(&["stream", "--osc", &osc, "--bml", &block, "--rate", "10"]);
+    assert!(
+        stdout(&o).starts_with(&format!("sent {} frames", want.len())),
+        "{}",
+        stdout(&o)
+    );
+    let frames = rx.frames();
+    assert_eq!(frames.len(), want.len());
+    let smile = |k: usize| {
+        frames[k]
+            .1
+            .iter()
+            .find(|m| m.1[0].as_str() == Some("mouthSmileLeft"))
+            .unwrap()
+            .1[1]
+            .as_f64()
+            .unwrap()
+    };
+    let k = want.len() / 2;
+    let expected = want[k]["mouthSmileLeft"].as_f64().unwrap() as f32 as f64;
+    assert!(
+        expected > 0.2 && (smile(k) - expected).abs() < 1e-6,
+        "{} vs {expected}",
+        smile(k)
+    );
+}
