@@ -311,3 +311,65 @@ fn place(
             .collect(),
     })
 }
+
+/// `s` with `&`, `<`, `>` and `"` escaped for XML text and attributes.
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+impl Schedule {
+    /// BML 1.0's feedback for playing `block` as scheduled, with the time
+    /// each is due (seconds from the block's start), in time order: the
+    /// block's start, every behaviour's sync points (`syncPointProgress`),
+    /// a `warningFeedback` for each warning (at 0), the block's end.
+    pub fn feedback(&self, block: &Block) -> Vec<(f64, String)> {
+        let ns = super::BML_NAMESPACE;
+        let character = block
+            .character_id
+            .as_deref()
+            .map_or(String::new(), |c| format!(" characterId=\"{}\"", escape(c)));
+        let id = escape(&self.block);
+        let mut out = vec![(
+            0.0,
+            format!(
+                "<blockProgress xmlns=\"{ns}\" id=\"{id}:start\" globalTime=\"0\"{character}/>"
+            ),
+        )];
+        for w in &block.warnings {
+            out.push((
+                0.0,
+                format!(
+                    "<warningFeedback xmlns=\"{ns}\" id=\"{id}\" type=\"UNSUPPORTED\"{character}>line {}, column {}: {}</warningFeedback>",
+                    w.line,
+                    w.column,
+                    escape(&w.message)
+                ),
+            ));
+        }
+        for b in &self.behaviours {
+            for (p, t) in &b.points {
+                out.push((
+                    *t,
+                    format!(
+                        "<syncPointProgress xmlns=\"{ns}\" id=\"{id}:{}:{}\" time=\"{t}\" globalTime=\"{t}\"{character}/>",
+                        escape(&b.id),
+                        escape(p)
+                    ),
+                ));
+            }
+        }
+        out.push((
+            self.end,
+            format!(
+                "<blockProgress xmlns=\"{ns}\" id=\"{id}:end\" globalTime=\"{}\"{character}/>",
+                self.end
+            ),
+        ));
+        // Stable: the start first, then by time.
+        out.sort_by(|a, b| a.0.total_cmp(&b.0));
+        out
+    }
+}

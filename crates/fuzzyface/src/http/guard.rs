@@ -32,7 +32,8 @@ pub struct Guard {
     pub body_timeout: Duration,
     /// Largest JSON body, in bytes.
     pub json_limit: usize,
-    /// The paths that also take TOML (a timeline), and their larger limit.
+    /// The paths that also take text bodies (a TOML timeline, a BML
+    /// block's XML), and their larger limit.
     pub toml_path: Option<(&'static [&'static str], usize)>,
     /// Where a token is needed (when the server has one): the paths under
     /// each entry that ends in `/`, and each other entry itself.
@@ -282,10 +283,11 @@ pub async fn check_request(
             .unwrap_or("")
             .trim()
             .to_ascii_lowercase();
-        let ok = mime == "application/json" || (timeline && mime == "application/toml");
+        let text = ["application/toml", "application/xml", "text/xml"];
+        let ok = mime == "application/json" || (timeline && text.contains(&mime.as_str()));
         if !ok {
             let want = if timeline {
-                "application/toml` or `application/json"
+                "application/toml`, `application/xml` or `application/json"
             } else {
                 "application/json"
             };

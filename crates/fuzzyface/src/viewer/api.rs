@@ -438,33 +438,32 @@ fn sample_timeline(
     let sampled = Sampled {
         duration,
         fps,
-        frames: states
-            .iter()
-            .map(|s| {
-                let (w, k) = super::rig::pose_weights(&Pose::from_fmcv(&s.fmcv));
-                let m = &s.motion;
-                SampledFrame {
-                    time: s.time,
-                    esv: EsvJson(s.felt),
-                    mode: s.expression.mode.name(),
-                    emotions: s
-                        .expression
-                        .mode
-                        .emotions()
-                        .iter()
-                        .map(|e| e.id())
-                        .collect(),
-                    speech: s.speech,
-                    fmcv: crate::wire::FmcvJson(s.fmcv),
-                    weights: w.to_vec(),
-                    wrinkles: k.to_vec(),
-                    state: s.state.id(),
-                    motion: m.values().map(|x| x as f32),
-                }
-            })
-            .collect(),
+        frames: states.iter().map(sampled_frame).collect(),
     };
     serde_json::to_string(&sampled).map_err(|e| internal("timeline JSON", e))
+}
+
+/// One frame as `/api/timeline` (and `/api/bml`) send it.
+pub(super) fn sampled_frame(s: &expression::Performed) -> SampledFrame {
+    let (w, k) = super::rig::pose_weights(&Pose::from_fmcv(&s.fmcv));
+    SampledFrame {
+        time: s.time,
+        esv: EsvJson(s.felt),
+        mode: s.expression.mode.name(),
+        emotions: s
+            .expression
+            .mode
+            .emotions()
+            .iter()
+            .map(|e| e.id())
+            .collect(),
+        speech: s.speech,
+        fmcv: crate::wire::FmcvJson(s.fmcv),
+        weights: w.to_vec(),
+        wrinkles: k.to_vec(),
+        state: s.state.id(),
+        motion: s.motion.values().map(|x| x as f32),
+    }
 }
 
 pub(super) async fn example_timeline() -> Response {

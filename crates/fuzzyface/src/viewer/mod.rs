@@ -25,6 +25,7 @@ pub const JSON_LIMIT: usize = 64 * 1024;
 pub const TIMELINE_LIMIT: usize = 1024 * 1024;
 
 mod api;
+mod bml;
 mod export;
 pub mod rig;
 mod ws;
@@ -153,6 +154,7 @@ pub fn router(state: Arc<AppState>) -> Router {
         .route("/api/explain", get(api_explain).post(api_explain))
         .route("/api/render", post(api_render))
         .route("/api/export", post(api_export))
+        .route("/api/bml", post(bml::api_bml))
         .route("/api/mesh", get(api_mesh))
         .route("/api/rig", get(api_rig))
         .route("/api/muscles", get(api_muscles))
@@ -171,7 +173,10 @@ pub fn router(state: Arc<AppState>) -> Router {
                 access: state.access.clone(),
                 body_timeout: state.limits.body_timeout,
                 json_limit: JSON_LIMIT,
-                toml_path: Some((&["/api/timeline", "/api/export"], TIMELINE_LIMIT)),
+                toml_path: Some((
+                    &["/api/timeline", "/api/export", "/api/bml"],
+                    TIMELINE_LIMIT,
+                )),
                 guarded: &["/api/", "/ws"],
             }),
             check_request,

@@ -46,3 +46,22 @@ impl<'a> ScheduleJson<'a> {
         }
     }
 }
+
+/// `/api/bml`: the realized frames (as `/api/timeline`'s), the schedule
+/// and the BML feedback.
+#[derive(Serialize)]
+pub struct RealizedJson<'a> {
+    pub duration: f64,
+    pub fps: u32,
+    pub frames: Vec<super::SampledFrame>,
+    pub schedule: ScheduleJson<'a>,
+    pub feedback: Vec<FeedbackJson>,
+}
+
+/// One BML feedback message and when it is due (seconds from the block's
+/// start).
+#[derive(Serialize)]
+pub struct FeedbackJson {
+    pub time: f64,
+    pub xml: String,
+}

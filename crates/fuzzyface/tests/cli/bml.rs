@@ -191,3 +191,83 @@ pub(crate) fn a_block_exports_as_a_vrm_animation_with_its_speech() {
     );
     assert!(largest("happy") > 0.69 && largest("sad") == 0.0);
 }
+
+/// `POST /api/bml`: the frames a block plays as (what `animate` gives for
+/// the same block), its schedule as `bml schedule --json` prints it, and
+/// the BML feedback in time order, from the block's start to its end; a
+/// bad block is a 400 naming the place.
+#[test]
+pub(crate) fn the_api_realizes_a_block_with_its_feedback() {
+    let block = std::fs::read_to_string(example("greeting.xml")).unwrap();
+    let s = super::Server::start(&[]);
+    let req = ureq::post(&format!("{}/api/bml?fps=10&still=true", s.url))
+        .set("Content-Type", "application/xml");
+    let (status, _, body) = s.request(req, &block);
+    let j: serde_json::Value = serde_json::from_slice(&body)
+        .unwrap_or_else(|_| panic!("{status}: {}", String::from_utf8_lossy(&body)));
+    assert_eq!(status, 200, "{j}");
+    let cli = json(&["bml", "schedule", &example("greeting.xml"), "--json"]);
+    assert_eq!(j["schedule"]["behaviours"], cli["behaviours"]);
+    // The frames are animate's.
+    let dir = tempfile::tempdir().unwrap();
+    let track = dir.path().join("f.jsonl");
+    run_ok(&[
+        "animate",
+        &example("greeting.xml"),
+        "--fps",
+        "10",
+        "--size",
+        "16",
+        "--still",
+        "--fmcv-out",
+        track.to_str().unwrap(),
+        "-o",
+        dir.path().join("g.gif").to_str().unwrap(),
+    ]);
+    let lines = read_jsonl(&track);
+    let frames = j["frames"].as_array().unwrap();
+    assert_eq!(frames.len(), lines.len());
+    for (f, l) in frames.iter().zip(&lines) {
+        assert_eq!(f["fmcv"], l["fmcv"], "at {}", l["time"]);
+    }
+    let feedback = j["feedback"].as_array().unwrap();
+    let first = feedback[0]["xml"].as_str().unwrap();
+    let last = feedback.last().unwrap()["xml"].as_str().unwrap();
+    assert!(
+        first.starts_with("<blockProgress")
+            && first.contains("id=\"greeting:start\"")
+            && first.contains("characterId=\"tutor\""),
+        "{first}"
+    );
+    assert!(
+        last.contains("id=\"greeting:end\"")
+            && last.contains(&format!("globalTime=\"{}\"", cli["end"])),
+        "{last}"
+    );
+    assert!(feedback.iter().any(
+        |f| f["xml"].as_str().unwrap().starts_with("<warningFeedback")
+            && f["xml"].as_str().unwrap().contains("line 15, column 3")
+    ));
+    let tm1 = cli["behaviours"][0]["sync"]["tm1"].as_f64().unwrap();
+    assert!(feedback.iter().any(|f| f["time"].as_f64() == Some(tm1)
+        && f["xml"]
+            .as_str()
+            .unwrap()
+            .contains("id=\"greeting:nod:stroke\"")));
+    let times: Vec<f64> = feedback
+        .iter()
+        .map(|f| f["time"].as_f64().unwrap())
+        .collect();
+    assert!(times.windows(2).all(|w| w[0] <= w[1]));
+    let req = ureq::post(&format!("{}/api/bml", s.url)).set("Content-Type", "application/xml");
+    let (status, _, body) = s.request(
+        req,
+        "<bml id=\"b\">\n<gaze id=\"g\" target=\"left\" start=\"x:end\"/></bml>",
+    );
+    let body = String::from_utf8_lossy(&body);
+    assert_eq!(status, 400, "{body}");
+    assert!(
+        body.contains("block.xml:2:28: g.start: refers to `x`"),
+        "{body}"
+    );
+}
