@@ -194,6 +194,15 @@ try {
   if (tracked < 10) fail(`the example viseme track speaks in only ${tracked} frames`);
   await page.setInputFiles("#visemes-file", []);
   await page.waitForFunction(() => window.viewer.timeline.frames.every((f) => f.speech === 0), null, { timeout: 10000 });
+  // A BML block as the timeline: /api/bml realizes it, its speech and
+  // its feedback with the frames; then the example timeline again.
+  await page.setInputFiles("#timeline-file", new URL("../../examples/greeting.xml", import.meta.url).pathname);
+  await page.waitForFunction(() => window.viewer.timeline.feedback && window.viewer.timeline.frames.some((f) => f.speech > 0), null, { timeout: 20000 });
+  const block = await page.evaluate(() => ({ frames: window.viewer.timeline.frames.length, feedback: window.viewer.timeline.feedback.length }));
+  if (!(block.frames > 50 && block.feedback > 20)) fail(`the BML block played as ${block.frames} frames with ${block.feedback} feedback messages`);
+  console.log(`BML: the greeting block as ${block.frames} frames, ${block.feedback} feedback messages`);
+  await page.click("#timeline-example");
+  await page.waitForFunction(() => !window.viewer.timeline.feedback, null, { timeout: 10000 });
   const mouthMoved = differs(spoken, quiet);
   if (!(vowel.speech === 1 && spokenJaw > 0.3 && spokenJaw > quietJaw + 0.2 && mouthMoved > 200))
     fail(`speaking: at ${vowel.time} s the jaw is ${spokenJaw} (unspoken ${quietJaw}, ${silentFrames[vowel.k]}), ${mouthMoved} colour values changed (${spoken.length}, ${quiet.length} values, ${spoken.slice(0, 8)}, lost ${await page.evaluate(() => gl.isContextLost())})`);

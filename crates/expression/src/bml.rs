@@ -41,6 +41,17 @@ pub enum Composition {
     Replace,
 }
 
+impl Composition {
+    /// Its name in BML (`MERGE`, `APPEND`, `REPLACE`).
+    pub fn id(self) -> &'static str {
+        match self {
+            Composition::Merge => "MERGE",
+            Composition::Append => "APPEND",
+            Composition::Replace => "REPLACE",
+        }
+    }
+}
+
 /// A sync point's name.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Sync {

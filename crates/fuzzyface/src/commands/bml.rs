@@ -5,7 +5,7 @@ use std::process::ExitCode;
 
 use anyhow::Result;
 use clap::{Args, Subcommand};
-use expression::bml::{Block, Composition};
+use expression::bml::Block;
 
 #[derive(Subcommand)]
 pub enum BmlCommand {
@@ -34,14 +34,6 @@ pub fn bml(cmd: &BmlCommand) -> Result<ExitCode> {
     }
 }
 
-fn composition(c: Composition) -> &'static str {
-    match c {
-        Composition::Merge => "MERGE",
-        Composition::Append => "APPEND",
-        Composition::Replace => "REPLACE",
-    }
-}
-
 fn schedule(args: &ScheduleArgs) -> Result<ExitCode> {
     let text = crate::io::read::read_text_capped(&args.file, MAX_BYTES, "a BML block")?;
     let name = args.file.display().to_string();
@@ -56,15 +48,14 @@ fn schedule(args: &ScheduleArgs) -> Result<ExitCode> {
         crate::errln!("warning: {w}");
     }
     if args.json {
-        let body =
-            crate::wire::bml::ScheduleJson::of(&s, composition(block.composition), &warnings);
+        let body = crate::wire::bml::ScheduleJson::of(&s, block.composition.id(), &warnings);
         crate::outln!("{}", crate::wire::text(&body))?;
         return Ok(ExitCode::SUCCESS);
     }
     let mut out = format!(
         "block {} ({}): {} behaviour(s), ends at {:.3} s\n",
         s.block,
-        composition(block.composition),
+        block.composition.id(),
         s.behaviours.len(),
         s.end
     );

@@ -76,11 +76,7 @@ fn realize(
         .iter()
         .map(|w| format!("block.xml:{}:{}: {}", w.line, w.column, w.message))
         .collect();
-    let composition = match block.composition {
-        expression::bml::Composition::Merge => "MERGE",
-        expression::bml::Composition::Append => "APPEND",
-        expression::bml::Composition::Replace => "REPLACE",
-    };
+    let composition = block.composition.id();
     let body = crate::wire::bml::RealizedJson {
         duration: r.timeline.duration,
         fps,

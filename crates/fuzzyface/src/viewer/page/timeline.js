@@ -1,4 +1,5 @@
-// Timelines: /api/timeline samples the timeline (and its speech) once, with
+// Timelines (and BML blocks, through /api/bml): /api/timeline samples the
+// timeline (and its speech) once, with
 // each frame's morph weights; playback then poses the face in the page at
 // the display rate, blending the two frames around the moment, without
 // asking the server again.
@@ -9,13 +10,17 @@ import { setEmotion, showExpression } from "./controls.js";
 
 let timeline = null, playing = false, playStart = 0;
 async function loadTimeline(text) {
+  // A BML block (XML) speaks for itself: /api/bml realizes it, with the
+  // same frames and the block's schedule and feedback besides.
+  const bml = text.trimStart().startsWith("<");
   // Speech: the text to say, else the viewer's viseme track, if any.
   const say = $("say").value.trim();
-  const spoken = say ? { timeline: text, say, say_at: parseFloat($("say-at").value) || 0 }
+  const spoken = bml ? null : say ? { timeline: text, say, say_at: parseFloat($("say-at").value) || 0 }
     : visemesText ? { timeline: text, visemes: visemesText } : null;
   const body = spoken ? JSON.stringify(spoken) : text;
-  const ctype = spoken ? "application/json" : "application/toml";
-  const r = await api(`/api/timeline?fps=25&still=${!live.on}`, { method: "POST", body, headers: { "Content-Type": ctype } });
+  const ctype = bml ? "application/xml" : spoken ? "application/json" : "application/toml";
+  const path = bml ? "/api/bml" : "/api/timeline";
+  const r = await api(`${path}?fps=25&still=${!live.on}`, { method: "POST", body, headers: { "Content-Type": ctype } });
   const parsed = await r.json();
   if (!r.ok) { showError(parsed.error); return; }
   showError("");
