@@ -26,6 +26,7 @@ pub const TIMELINE_LIMIT: usize = 1024 * 1024;
 
 mod api;
 mod bml;
+mod bml_ws;
 mod export;
 pub mod rig;
 mod ws;
@@ -153,8 +154,14 @@ pub fn router(state: Arc<AppState>) -> Router {
         .route("/api/fmcv", post(api_fmcv))
         .route("/api/explain", get(api_explain).post(api_explain))
         .route("/api/render", post(api_render))
-        .route("/api/export", post(api_export))
-        .route("/api/bml", post(bml::api_bml))
+        .route(
+            "/api/export",
+            post(api_export).layer(DefaultBodyLimit::max(TIMELINE_LIMIT)),
+        )
+        .route(
+            "/api/bml",
+            post(bml::api_bml).layer(DefaultBodyLimit::max(TIMELINE_LIMIT)),
+        )
         .route("/api/mesh", get(api_mesh))
         .route("/api/rig", get(api_rig))
         .route("/api/muscles", get(api_muscles))
@@ -165,6 +172,7 @@ pub fn router(state: Arc<AppState>) -> Router {
             post(api_timeline).layer(DefaultBodyLimit::max(TIMELINE_LIMIT)),
         )
         .route("/ws", get(ws))
+        .route("/ws/bml", get(bml_ws::ws_bml))
         .fallback(not_found)
         .method_not_allowed_fallback(method_not_allowed)
         .layer(DefaultBodyLimit::max(JSON_LIMIT))
@@ -177,7 +185,7 @@ pub fn router(state: Arc<AppState>) -> Router {
                     &["/api/timeline", "/api/export", "/api/bml"],
                     TIMELINE_LIMIT,
                 )),
-                guarded: &["/api/", "/ws"],
+                guarded: &["/api/", "/ws", "/ws/bml"],
             }),
             check_request,
         ))

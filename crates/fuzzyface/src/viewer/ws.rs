@@ -58,17 +58,7 @@ pub(super) async fn ws(
             ))
         }
     };
-    let Ok(slot) = state.websockets.clone().try_acquire_owned() else {
-        return Err(ApiError::new(
-            axum::http::StatusCode::SERVICE_UNAVAILABLE,
-            format!(
-                "{} WebSockets are open, the most this server keeps; retry later",
-                state.limits.websockets
-            ),
-            None,
-        )
-        .retry_after(5));
-    };
+    let slot = slot(&state)?;
     Ok(upgrade
         .max_message_size(WS_MESSAGE_LIMIT)
         .max_frame_size(WS_MESSAGE_LIMIT)
@@ -80,6 +70,21 @@ pub(super) async fn ws(
             session(state, socket, frames).await;
             drop(slot);
         }))
+}
+
+/// One of the server's WebSocket places, or a 503 when all are taken.
+pub(super) fn slot(state: &AppState) -> Result<tokio::sync::OwnedSemaphorePermit, ApiError> {
+    state.websockets.clone().try_acquire_owned().map_err(|_| {
+        ApiError::new(
+            axum::http::StatusCode::SERVICE_UNAVAILABLE,
+            format!(
+                "{} WebSockets are open, the most this server keeps; retry later",
+                state.limits.websockets
+            ),
+            None,
+        )
+        .retry_after(5)
+    })
 }
 
 /// The next message, and then whatever else has already arrived: only the

@@ -271,3 +271,88 @@ pub(crate) fn the_api_realizes_a_block_with_its_feedback() {
         "{body}"
     );
 }
+
+/// `/ws/bml`: blocks over a WebSocket get their feedback as they play
+/// (start at once, sync points when due, end last); APPEND waits for what
+/// plays, REPLACE cuts it (its end at once, no more of its points), and a
+/// bad block gets a PARSING_FAILED warning and changes nothing.
+#[test]
+pub(crate) fn the_websocket_realizer_sends_feedback_as_blocks_play() {
+    use std::time::{Duration, Instant};
+    use tungstenite::Message;
+    let s = super::Server::start(&[]);
+    let url = s.url.replace("http://", "ws://") + "/ws/bml";
+    let (mut ws, _) = tungstenite::connect(url).expect("connect");
+    let read = |ws: &mut tungstenite::WebSocket<_>| -> (f64, String) {
+        let t0 = Instant::now();
+        loop {
+            if let Message::Text(t) = ws.read().expect("a message") {
+                return (t0.elapsed().as_secs_f64(), t.to_string());
+            }
+        }
+    };
+    let ns = r#"xmlns="http://www.bml-initiative.org/bml/bml-1.0""#;
+    let block = |id: &str, comp: &str, end: f64| {
+        format!(
+            r#"<bml {ns} id="{id}" composition="{comp}"><gaze id="g" target="left" start="0" end="{end}"/></bml>"#
+        )
+    };
+    // A bad block first: a warning, nothing else.
+    ws.send(Message::text("<bml id=\"x\"><gaze id=\"g\"/></bml>"))
+        .unwrap();
+    let (_, m) = read(&mut ws);
+    assert!(
+        m.starts_with("<warningFeedback")
+            && m.contains("PARSING_FAILED")
+            && m.contains("block.xml:1:13"),
+        "{m}"
+    );
+    // a plays 0.6 s; b is appended after it.
+    let start = Instant::now();
+    ws.send(Message::text(block("a", "MERGE", 0.6))).unwrap();
+    ws.send(Message::text(block("b", "APPEND", 0.6))).unwrap();
+    let mut got = Vec::new();
+    while got.len() < 12 {
+        let (_, m) = read(&mut ws);
+        got.push((start.elapsed().as_secs_f64(), m));
+    }
+    let at = |id: &str| {
+        got.iter()
+            .find(|(_, m)| m.contains(&format!("id=\"{id}\"")))
+            .unwrap_or_else(|| panic!("no feedback {id}: {got:?}"))
+            .0
+    };
+    assert!(at("a:start") < 0.3, "{got:?}");
+    assert!(at("a:end") >= 0.55, "{got:?}");
+    assert!(
+        at("b:start") >= at("a:end") - 0.02,
+        "b started before a ended: {got:?}"
+    );
+    // (ready is 0.6 x 0.25 / 2 s in; the end 0.6 s after the start.)
+    assert!(at("b:g:ready") > at("b:start") + 0.05, "{got:?}");
+    assert!(at("b:end") >= at("b:start") + 0.55, "{got:?}");
+    // c (long) is cut by d (REPLACE): c's end comes at once, none of its
+    // later points.
+    ws.send(Message::text(block("c", "MERGE", 30.0))).unwrap();
+    let (_, m) = read(&mut ws);
+    assert!(m.contains("id=\"c:start\""), "{m}");
+    std::thread::sleep(Duration::from_millis(400));
+    ws.send(Message::text(block("d", "REPLACE", 0.5))).unwrap();
+    let mut after = Vec::new();
+    while !after.iter().any(|m: &String| m.contains("id=\"d:end\"")) {
+        after.push(read(&mut ws).1);
+    }
+    let pos = |id: &str| {
+        after
+            .iter()
+            .position(|m| m.contains(&format!("id=\"{id}\"")))
+    };
+    assert!(pos("c:end").unwrap() < pos("d:start").unwrap(), "{after:?}");
+    for late in ["c:g:ready", "c:g:relax", "c:g:end"] {
+        assert!(pos(late).is_none(), "{late} after the REPLACE: {after:?}");
+    }
+    assert!(
+        after.iter().any(|m| m.contains("id=\"d:g:ready\"")),
+        "{after:?}"
+    );
+}
