@@ -274,6 +274,14 @@ fn content_types_and_tokens() {
     // JSON is the spoken form, `{"timeline": ..., "say": ...}`: this body
     // is not one.
     assert_eq!(send("/api/timeline", Some("application/json"), bearer), 400);
+    // The BML endpoints need it too: /api/bml, and /ws/bml's upgrade.
+    assert_eq!(send("/api/bml", Some("application/xml"), None), 401);
+    let ws = s.url.replace("http://", "ws://") + "/ws/bml";
+    match tungstenite::connect(&ws) {
+        Err(tungstenite::Error::Http(r)) => assert_eq!(r.status(), 401),
+        other => panic!("/ws/bml without the token: {:?}", other.map(|_| ())),
+    }
+    assert!(tungstenite::connect(format!("{ws}?token=s3cret-token")).is_ok());
     // The page itself needs no token; it passes on its own ?token=.
     let page = ureq::get(&format!("{}/", s.url)).call().unwrap();
     assert_eq!(page.status(), 200);
