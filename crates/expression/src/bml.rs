@@ -24,7 +24,7 @@ pub mod schedule;
 
 pub use read::{BML_NAMESPACE, FF_NAMESPACE};
 pub use realize::{Overlay, Realization, LEXEMES};
-pub use schedule::{Schedule, Scheduled};
+pub use schedule::{block_progress, warning_feedback, Schedule, Scheduled};
 
 use crate::source::FileError;
 

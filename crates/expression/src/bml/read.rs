@@ -267,18 +267,17 @@ pub(super) fn parse(text: &str, file: &str) -> Result<Block, FileError> {
             }
         };
         let kind = match element.as_str() {
-            "faceLexeme" => Kind::FaceLexeme {
-                lexeme: r
+            "faceLexeme" | "faceShift" => {
+                let lexeme = r
                     .text(node, "lexeme", "the face lexeme (e.g. RAISE_BROWS)")?
-                    .to_string(),
-                amount: r.number(node, "amount", 0.5, 0.0, 1.0)?,
-            },
-            "faceShift" => Kind::FaceShift {
-                lexeme: r
-                    .text(node, "lexeme", "the face lexeme (e.g. RAISE_BROWS)")?
-                    .to_string(),
-                amount: r.number(node, "amount", 0.5, 0.0, 1.0)?,
-            },
+                    .to_string();
+                let amount = r.number(node, "amount", 0.5, 0.0, 1.0)?;
+                if element == "faceLexeme" {
+                    Kind::FaceLexeme { lexeme, amount }
+                } else {
+                    Kind::FaceShift { lexeme, amount }
+                }
+            }
             "faceFacs" => {
                 let (v, pos) = r.attr(node, "au").ok_or_else(|| {
                     r.error(
@@ -351,16 +350,14 @@ pub(super) fn parse(text: &str, file: &str) -> Result<Block, FileError> {
                 constraint(&r, node, &mut block.warnings, &mut syncs_from_constraints)?;
                 continue;
             }
-            // FML-APML's emotion (Greta): `type` names it.
-            "emotion" => Kind::Emotion {
+            // FML-APML's emotion (Greta) names it by `type`.
+            "emotion" | "ff:emotion" => Kind::Emotion {
                 name: r
-                    .text(node, "type", "the emotion (e.g. anger)")?
-                    .to_string(),
-                intensity: r.number(node, "intensity", 1.0, 0.0, 1.0)?,
-            },
-            "ff:emotion" => Kind::Emotion {
-                name: r
-                    .text(node, "name", "the emotion (e.g. anger)")?
+                    .text(
+                        node,
+                        if element == "emotion" { "type" } else { "name" },
+                        "the emotion (e.g. anger)",
+                    )?
                     .to_string(),
                 intensity: r.number(node, "intensity", 1.0, 0.0, 1.0)?,
             },

@@ -320,33 +320,53 @@ fn escape(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
+/// ` characterId="..."` of a block's character, or nothing.
+fn character_attr(character: Option<&str>) -> String {
+    character.map_or(String::new(), |c| format!(" characterId=\"{}\"", escape(c)))
+}
+
+/// BML 1.0's `blockProgress` for `block`'s `end` (`start` with `end` false)
+/// at `global_time` seconds.
+pub fn block_progress(block: &str, end: bool, character: Option<&str>, global_time: f64) -> String {
+    format!(
+        "<blockProgress xmlns=\"{}\" id=\"{}:{}\" globalTime=\"{global_time}\"{}/>",
+        super::BML_NAMESPACE,
+        escape(block),
+        if end { "end" } else { "start" },
+        character_attr(character)
+    )
+}
+
+/// BML 1.0's `warningFeedback` about `block` (empty: not known) of `kind`.
+pub fn warning_feedback(block: &str, kind: &str, character: Option<&str>, message: &str) -> String {
+    format!(
+        "<warningFeedback xmlns=\"{}\" id=\"{}\" type=\"{}\"{}>{}</warningFeedback>",
+        super::BML_NAMESPACE,
+        escape(block),
+        escape(kind),
+        character_attr(character),
+        escape(message)
+    )
+}
+
 impl Schedule {
-    /// BML 1.0's feedback for playing `block` as scheduled, with the time
-    /// each is due (seconds from the block's start), in time order: the
-    /// block's start, every behaviour's sync points (`syncPointProgress`),
-    /// a `warningFeedback` for each warning (at 0), the block's end.
-    pub fn feedback(&self, block: &Block) -> Vec<(f64, String)> {
+    /// BML 1.0's feedback for playing `block` as scheduled from `start`
+    /// seconds of the realizer's clock (`globalTime` is `start` plus the
+    /// block's time), with the time each is due from the block's start, in
+    /// time order: the block's start, a `warningFeedback` for each warning
+    /// (at 0), every behaviour's sync points (`syncPointProgress`), the
+    /// block's end.
+    pub fn feedback(&self, block: &Block, start: f64) -> Vec<(f64, String)> {
+        let character = block.character_id.as_deref();
+        let attr = character_attr(character);
         let ns = super::BML_NAMESPACE;
-        let character = block
-            .character_id
-            .as_deref()
-            .map_or(String::new(), |c| format!(" characterId=\"{}\"", escape(c)));
         let id = escape(&self.block);
-        let mut out = vec![(
-            0.0,
-            format!(
-                "<blockProgress xmlns=\"{ns}\" id=\"{id}:start\" globalTime=\"0\"{character}/>"
-            ),
-        )];
+        let mut out = vec![(0.0, block_progress(&self.block, false, character, start))];
         for w in &block.warnings {
+            let message = format!("line {}, column {}: {}", w.line, w.column, w.message);
             out.push((
                 0.0,
-                format!(
-                    "<warningFeedback xmlns=\"{ns}\" id=\"{id}\" type=\"UNSUPPORTED\"{character}>line {}, column {}: {}</warningFeedback>",
-                    w.line,
-                    w.column,
-                    escape(&w.message)
-                ),
+                warning_feedback(&self.block, "UNSUPPORTED", character, &message),
             ));
         }
         for b in &self.behaviours {
@@ -354,19 +374,17 @@ impl Schedule {
                 out.push((
                     *t,
                     format!(
-                        "<syncPointProgress xmlns=\"{ns}\" id=\"{id}:{}:{}\" time=\"{t}\" globalTime=\"{t}\"{character}/>",
+                        "<syncPointProgress xmlns=\"{ns}\" id=\"{id}:{}:{}\" time=\"{t}\" globalTime=\"{}\"{attr}/>",
                         escape(&b.id),
-                        escape(p)
+                        escape(p),
+                        start + t
                     ),
                 ));
             }
         }
         out.push((
             self.end,
-            format!(
-                "<blockProgress xmlns=\"{ns}\" id=\"{id}:end\" globalTime=\"{}\"{character}/>",
-                self.end
-            ),
+            block_progress(&self.block, true, character, start + self.end),
         ));
         // Stable: the start first, then by time.
         out.sort_by(|a, b| a.0.total_cmp(&b.0));

@@ -6,9 +6,7 @@ use std::process::ExitCode;
 use anyhow::{bail, Context, Result};
 use clap::Args;
 
-use crate::params::flags::{
-    system, timeline_states, DisplayArgs, EmotionFlags, SpeechArgs, SystemArgs,
-};
+use crate::params::flags::{system, DisplayArgs, EmotionFlags, SpeechArgs, SystemArgs};
 use crate::params::FaceFormat;
 
 #[derive(Args)]
@@ -130,28 +128,11 @@ pub fn export(args: &ExportArgs) -> Result<ExitCode> {
     }
     let system = system(&args.system)?;
     let display = args.display.load()?;
-    let states_of = |tl: &std::path::Path| {
-        timeline_states(
-            tl,
-            args.fps,
-            &system,
-            display.as_ref(),
-            &args.speech,
-            args.still.liveliness(),
-        )
-    };
     if args.format == FaceFormat::Vrma {
         let Some(tl) = &args.timeline else {
             bail!("--format vrma writes an animation: add --timeline FILE");
         };
-        let (states, speech) = crate::params::flags::timeline_performance(
-            tl,
-            args.fps,
-            &system,
-            display.as_ref(),
-            &args.speech,
-            args.still.liveliness(),
-        )?;
+        let (states, speech) = performance(args, tl, &system, display.as_ref())?;
         let face = crate::scene::cache::face();
         let bytes = crate::export::vrma::vrma(&face, &states, speech.as_ref(), args.expressions);
         crate::io::write_bytes(&args.out, &bytes)?;
@@ -163,7 +144,7 @@ pub fn export(args: &ExportArgs) -> Result<ExitCode> {
     let pose = if let Some(settings) = &args.fmcv {
         args.look.apply(settings.pose())
     } else if let Some(tl) = &args.timeline {
-        let states = states_of(tl)?;
+        let (states, _) = performance(args, tl, &system, display.as_ref())?;
         let times: Vec<f32> = states.iter().map(|s| s.time as f32).collect();
         let poses: Vec<face::Pose> = states
             .iter()
@@ -201,6 +182,27 @@ pub fn export(args: &ExportArgs) -> Result<ExitCode> {
     crate::io::write_bytes(&args.out, &bytes)?;
     crate::outln!("{}", args.out.display())?;
     Ok(ExitCode::SUCCESS)
+}
+
+/// The frames of `--timeline` (TOML or a BML block) with the flags'
+/// fps, speech and liveliness, and the speech they say.
+fn performance(
+    args: &ExportArgs,
+    timeline: &std::path::Path,
+    system: &expression::System,
+    display: Option<&expression::DisplayRules>,
+) -> Result<(
+    Vec<crate::scene::frames::FrameState>,
+    Option<expression::VisemeTrack>,
+)> {
+    crate::params::flags::timeline_performance(
+        timeline,
+        args.fps,
+        system,
+        display,
+        &args.speech,
+        args.still.liveliness(),
+    )
 }
 
 /// The ARKit weights of a still pose for `--avatar`: the emotions' (or
@@ -258,14 +260,7 @@ fn retarget(
     let matched = avatar.matched(&names);
     let (times, frames): (Vec<f32>, Vec<[f64; 52]>) = match &args.timeline {
         Some(timeline) => {
-            let states = timeline_states(
-                timeline,
-                args.fps,
-                system,
-                display,
-                &args.speech,
-                args.still.liveliness(),
-            )?;
+            let (states, _) = performance(args, timeline, system, display)?;
             states
                 .iter()
                 .map(|s| (s.time as f32, s.arkit().map(|(_, w)| w)))
@@ -367,14 +362,7 @@ fn retarget_vrm(
         None => Default::default(),
     };
     let (states, speech) = match &args.timeline {
-        Some(tl) => crate::params::flags::timeline_performance(
-            tl,
-            args.fps,
-            system,
-            display,
-            &args.speech,
-            args.still.liveliness(),
-        )?,
+        Some(tl) => performance(args, tl, system, display)?,
         None => {
             let felt = args.emotions.esv()?;
             let mut still = expression::Performer::new(system)

@@ -90,41 +90,60 @@ fn pose_of(s: &Performed) -> Pose {
     Pose::from_fmcv(&s.fmcv).with_motion(&s.motion)
 }
 
+/// Each frame's vowel shares ([`VisemeTrack::vowels`]), zero without speech.
+fn vowels(states: &[Performed], speech: Option<&VisemeTrack>) -> Vec<[f64; 5]> {
+    states
+        .iter()
+        .map(|s| speech.map_or([0.0; 5], |v| v.vowels(s.time)))
+        .collect()
+}
+
 fn tracks(states: &[Performed], speech: Option<&VisemeTrack>, kind: Expressions) -> Vec<Track> {
     let mut out = Vec::new();
-    let mut push = |name: &str, preset: bool, f: &dyn Fn(&Performed) -> f32| {
+    // One track from a per-frame value (each frame's values computed once,
+    // before).
+    let mut push = |name: &str, preset: bool, weights: Vec<f32>| {
         out.push(Track {
             name: name.to_string(),
             preset,
-            weights: states.iter().map(f).collect(),
+            weights,
         });
     };
     match kind {
         Expressions::Presets => {
             for (name, e, preset) in EMOTIONS {
-                push(name, preset, &|s| s.displayed.get(e) as f32);
+                push(
+                    name,
+                    preset,
+                    states.iter().map(|s| s.displayed.get(e) as f32).collect(),
+                );
             }
+            let shares = vowels(states, speech);
             for (k, name) in VOWELS.iter().enumerate() {
-                push(name, true, &|s| {
-                    speech.map_or(0.0, |v| v.vowels(s.time)[k] as f32)
-                });
+                push(name, true, shares.iter().map(|v| v[k] as f32).collect());
             }
-            push("blink", true, &|s| s.motion.blink as f32);
+            push(
+                "blink",
+                true,
+                states.iter().map(|s| s.motion.blink as f32).collect(),
+            );
         }
         Expressions::Muscles => {
+            let poses: Vec<Pose> = states.iter().map(pose_of).collect();
+            let weights: Vec<Vec<f32>> = poses.iter().map(super::gltf::weights).collect();
+            let lids: Vec<[f32; 4]> = poses.iter().map(super::gltf::lid_weights).collect();
             for (k, name) in super::gltf::target_names().iter().enumerate() {
-                push(name, false, &|s| super::gltf::weights(&pose_of(s))[k]);
+                push(name, false, weights.iter().map(|w| w[k]).collect());
             }
-            push("blink", true, &|s| super::gltf::lid_weights(&pose_of(s))[0]);
+            push("blink", true, lids.iter().map(|l| l[0]).collect());
             for (k, name) in super::gltf::LID_FOLLOW.iter().enumerate() {
-                push(name, false, &|s| {
-                    super::gltf::lid_weights(&pose_of(s))[2 + k]
-                });
+                push(name, false, lids.iter().map(|l| l[2 + k]).collect());
             }
         }
         Expressions::Arkit => {
+            let arkit: Vec<[(&str, f64); 52]> = states.iter().map(Performed::arkit).collect();
             for (k, name) in expression::ARKIT.iter().enumerate() {
-                push(name, false, &|s| s.arkit()[k].1 as f32);
+                push(name, false, arkit.iter().map(|a| a[k].1 as f32).collect());
             }
         }
     }
@@ -358,28 +377,39 @@ pub fn avatar_drive(
     let has = |n: &str| found.contains(&n);
     let preset = |n: &str| names.presets.iter().any(|p| p == n);
     let mut presets = Vec::new();
-    let mut stand_in = |name: &'static str, preset: bool, f: &dyn Fn(&Performed) -> f32| {
+    let mut stand_in = |name: &'static str, preset: bool, weights: Vec<f32>| {
         tracks.push(Track {
             name: name.to_string(),
             preset,
-            weights: states.iter().map(f).collect(),
+            weights,
         });
         presets.push(name.to_string());
     };
     if !BLINKS.iter().all(|n| has(n)) {
         if preset("blinkLeft") && preset("blinkRight") {
-            stand_in("blinkLeft", true, &|s| s.motion.blink as f32);
-            stand_in("blinkRight", true, &|s| s.motion.blink as f32);
+            stand_in(
+                "blinkLeft",
+                true,
+                states.iter().map(|s| s.motion.blink as f32).collect(),
+            );
+            stand_in(
+                "blinkRight",
+                true,
+                states.iter().map(|s| s.motion.blink as f32).collect(),
+            );
         } else if preset("blink") {
-            stand_in("blink", true, &|s| s.motion.blink as f32);
+            stand_in(
+                "blink",
+                true,
+                states.iter().map(|s| s.motion.blink as f32).collect(),
+            );
         }
     }
     if !has("jawOpen") {
+        let shares = vowels(states, speech);
         for (k, name) in VOWELS.iter().enumerate() {
             if preset(name) {
-                stand_in(name, true, &|s| {
-                    speech.map_or(0.0, |v| v.vowels(s.time)[k] as f32)
-                });
+                stand_in(name, true, shares.iter().map(|v| v[k] as f32).collect());
             }
         }
     }
@@ -394,7 +424,11 @@ pub fn avatar_drive(
                 names.custom.iter().any(|c| c == name)
             };
             if there {
-                stand_in(name, is_preset, &|s| s.displayed.get(e) as f32);
+                stand_in(
+                    name,
+                    is_preset,
+                    states.iter().map(|s| s.displayed.get(e) as f32).collect(),
+                );
             }
         }
     }

@@ -124,7 +124,8 @@ fn bml_states(
     let performer = expression::Performer::new(system)
         .with_display(display)
         .with_liveliness(live, system.config().seed);
-    Ok((r.frames(&performer, f64::from(fps)), r.speech.clone()))
+    let frames = r.frames(&performer, f64::from(fps));
+    Ok((frames, r.speech))
 }
 
 /// Speech over a timeline: a viseme track, or text read into one.

@@ -83,7 +83,7 @@ fn realize(
         frames: frames.iter().map(sampled_frame).collect(),
         schedule: crate::wire::bml::ScheduleJson::of(&schedule, composition, &warnings),
         feedback: schedule
-            .feedback(&block)
+            .feedback(&block, 0.0)
             .into_iter()
             .map(|(time, xml)| crate::wire::bml::FeedbackJson { time, xml })
             .collect(),

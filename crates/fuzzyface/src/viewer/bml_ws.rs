@@ -55,13 +55,8 @@ struct Due {
 struct Playing {
     number: usize,
     id: String,
+    character: Option<String>,
     ends: Instant,
-}
-
-fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
 }
 
 async fn session(mut socket: WebSocket) {
@@ -118,11 +113,8 @@ fn accept(
     pending: &mut Vec<Due>,
     number: usize,
 ) -> Result<(), String> {
-    use expression::bml::{Block, Composition};
-    let ns = expression::bml::BML_NAMESPACE;
-    let failed = |id: &str, m: &str| {
-        format!("<warningFeedback xmlns=\"{ns}\" id=\"{}\" type=\"PARSING_FAILED\">{}</warningFeedback>", escape(id), escape(m))
-    };
+    use expression::bml::{block_progress, warning_feedback, Block, Composition};
+    let failed = |id: &str, m: &str| warning_feedback(id, "PARSING_FAILED", None, m);
     let block = Block::parse(text, "block.xml").map_err(|e| failed("", &e.to_string()))?;
     let schedule = block
         .schedule()
@@ -130,8 +122,14 @@ fn accept(
     block
         .realize(&schedule)
         .map_err(|e| failed(&block.id, &e.to_string()))?;
-    let feedback = schedule.feedback(&block);
-    if pending.len() + feedback.len() > MAX_PENDING {
+    let count = block.warnings.len()
+        + 2
+        + schedule
+            .behaviours
+            .iter()
+            .map(|b| b.points.len())
+            .sum::<usize>();
+    if pending.len() + count > MAX_PENDING {
         return Err(failed(&block.id, &format!("{} feedback messages are waiting on this socket, the most it keeps; send blocks as they end", pending.len())));
     }
     let start = match block.composition {
@@ -141,24 +139,19 @@ fn accept(
             // What is playing stops: its feedback is dropped, its end sent now.
             let stopped: Vec<usize> = playing.iter().map(|p| p.number).collect();
             pending.retain(|d| !stopped.contains(&d.block));
+            let t = (now - opened).as_secs_f64();
             for p in playing.drain(..) {
-                let t = (now - opened).as_secs_f64();
                 pending.push(Due {
                     at: now,
                     block: p.number,
-                    xml: format!(
-                        "<blockProgress xmlns=\"{ns}\" id=\"{}:end\" globalTime=\"{t}\"/>",
-                        escape(&p.id)
-                    ),
+                    xml: block_progress(&p.id, true, p.character.as_deref(), t),
                 });
             }
             now
         }
     };
-    let base = (start - opened).as_secs_f64();
-    for (t, xml) in feedback {
-        // globalTime: seconds since the socket opened.
-        let xml = retime(&xml, base + t);
+    // globalTime: seconds since the socket opened.
+    for (t, xml) in schedule.feedback(&block, (start - opened).as_secs_f64()) {
         pending.push(Due {
             at: start + Duration::from_secs_f64(t),
             block: number,
@@ -168,19 +161,8 @@ fn accept(
     playing.push(Playing {
         number,
         id: block.id.clone(),
+        character: block.character_id.clone(),
         ends: start + Duration::from_secs_f64(schedule.end),
     });
     Ok(())
-}
-
-/// A feedback message with its `globalTime` set to `t`.
-fn retime(xml: &str, t: f64) -> String {
-    match xml.find("globalTime=\"") {
-        None => xml.to_string(),
-        Some(k) => {
-            let from = k + "globalTime=\"".len();
-            let to = xml[from..].find('"').map_or(xml.len(), |e| from + e);
-            format!("{}{t}{}", &xml[..from], &xml[to..])
-        }
-    }
 }
