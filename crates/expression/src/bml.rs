@@ -22,7 +22,7 @@ mod read;
 pub mod realize;
 pub mod schedule;
 
-pub use read::{BML_NAMESPACE, FF_NAMESPACE};
+pub use read::{BML_NAMESPACE, FF_NAMESPACE, MAX_BLOCK_BYTES};
 pub use realize::{Overlay, Realization, LEXEMES};
 pub use schedule::{block_progress, warning_feedback, Schedule, Scheduled};
 

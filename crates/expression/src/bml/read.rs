@@ -13,7 +13,7 @@ pub const BML_NAMESPACE: &str = "http://www.bml-initiative.org/bml/bml-1.0";
 pub const FF_NAMESPACE: &str = "urn:fuzzyface:bml";
 
 /// Largest block read, in bytes.
-const MAX_BYTES: usize = 4 << 20;
+pub const MAX_BLOCK_BYTES: usize = 4 << 20;
 /// Most behaviours in one block.
 const MAX_BEHAVIOURS: usize = 10_000;
 
@@ -156,13 +156,13 @@ fn sync_names(element: &str) -> &'static [&'static str] {
 }
 
 pub(super) fn parse(text: &str, file: &str) -> Result<Block, FileError> {
-    if text.len() > MAX_BYTES {
+    if text.len() > MAX_BLOCK_BYTES {
         return Err(FileError::new(
             file,
             0,
             0,
             format!(
-                "is {} bytes, more than the {MAX_BYTES} a block may be",
+                "is {} bytes, more than the {MAX_BLOCK_BYTES} a block may be",
                 text.len()
             ),
         ));

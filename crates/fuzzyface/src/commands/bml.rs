@@ -25,9 +25,6 @@ pub struct ScheduleArgs {
     pub json: bool,
 }
 
-/// Largest block file read.
-const MAX_BYTES: u64 = 4 << 20;
-
 pub fn bml(cmd: &BmlCommand) -> Result<ExitCode> {
     match cmd {
         BmlCommand::Schedule(args) => schedule(args),
@@ -35,7 +32,11 @@ pub fn bml(cmd: &BmlCommand) -> Result<ExitCode> {
 }
 
 fn schedule(args: &ScheduleArgs) -> Result<ExitCode> {
-    let text = crate::io::read::read_text_capped(&args.file, MAX_BYTES, "a BML block")?;
+    let text = crate::io::read::read_text_capped(
+        &args.file,
+        expression::bml::MAX_BLOCK_BYTES as u64,
+        "a BML block",
+    )?;
     let name = args.file.display().to_string();
     let block = Block::parse(&text, &name).map_err(|e| anyhow::anyhow!("{e}"))?;
     let s = block.schedule().map_err(|e| anyhow::anyhow!("{e}"))?;

@@ -90,9 +90,6 @@ pub fn is_bml(path: &Path) -> bool {
         .is_some_and(|e| e.eq_ignore_ascii_case("xml"))
 }
 
-/// Largest BML block read.
-const MAX_BML_BYTES: u64 = 4 << 20;
-
 /// A BML block's frames (see [`expression::bml`]): read, scheduled and
 /// realized, its warnings on stderr.
 fn bml_states(
@@ -109,7 +106,11 @@ fn bml_states(
     if speech.is_set() {
         anyhow::bail!("--visemes and --say: a BML block speaks in its own <speech> elements");
     }
-    let text = crate::io::read::read_text_capped(path, MAX_BML_BYTES, "a BML block")?;
+    let text = crate::io::read::read_text_capped(
+        path,
+        expression::bml::MAX_BLOCK_BYTES as u64,
+        "a BML block",
+    )?;
     let name = path.display().to_string();
     let block = expression::bml::Block::parse(&text, &name).map_err(|e| anyhow::anyhow!("{e}"))?;
     let schedule = block.schedule().map_err(|e| anyhow::anyhow!("{e}"))?;
