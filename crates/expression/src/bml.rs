@@ -18,9 +18,12 @@
 //! posture, locomotion, pointing) are skipped with a warning, as the
 //! standard asks of a realizer.
 
+mod constraint;
+pub mod live;
 mod read;
 pub mod realize;
 pub mod schedule;
+mod xml;
 
 pub use read::{BML_NAMESPACE, FF_NAMESPACE, MAX_BLOCK_BYTES};
 pub use realize::{Overlay, Realization, LEXEMES};
@@ -85,6 +88,26 @@ pub enum At {
         sync: String,
         offset: f64,
     },
+}
+
+/// A sync point of this block named in a constraint, plus an offset.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SyncRef {
+    pub behaviour: String,
+    pub sync: String,
+    pub offset: f64,
+}
+
+/// A `<before>` or `<after>` of a `<constraint>`: `earlier` comes no later
+/// than `later`. Where the solved times break it, the scheduler moves
+/// `later`'s behaviour, when no attribute places it, onto `earlier`; else
+/// the block is an error at `line:column`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Order {
+    pub earlier: SyncRef,
+    pub later: SyncRef,
+    pub line: usize,
+    pub column: usize,
 }
 
 /// What a behaviour does.
@@ -163,6 +186,9 @@ pub struct Block {
     pub character_id: Option<String>,
     pub composition: Composition,
     pub behaviours: Vec<Behaviour>,
+    /// The `<before>` and `<after>` constraints, solved after the
+    /// behaviours' own points.
+    pub orders: Vec<Order>,
     pub warnings: Vec<Warning>,
     /// The file name errors are reported under.
     pub file: String,

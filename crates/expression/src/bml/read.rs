@@ -4,6 +4,7 @@
 
 use roxmltree::{Document, Node};
 
+use super::xml::{cut, parse_at, Reader};
 use super::{At, Behaviour, Block, Composition, Kind, Warning, SYNC_POINTS};
 use crate::source::FileError;
 
@@ -16,132 +17,6 @@ pub const FF_NAMESPACE: &str = "urn:fuzzyface:bml";
 pub const MAX_BLOCK_BYTES: usize = 4 << 20;
 /// Most behaviours in one block.
 const MAX_BEHAVIOURS: usize = 10_000;
-
-struct Reader<'a> {
-    doc: &'a Document<'a>,
-    file: &'a str,
-}
-
-impl Reader<'_> {
-    fn at(&self, pos: usize) -> (usize, usize) {
-        let p = self.doc.text_pos_at(pos);
-        (p.row as usize, p.col as usize)
-    }
-
-    fn error(&self, pos: usize, field: &str, message: String) -> FileError {
-        let (line, column) = self.at(pos);
-        FileError {
-            file: self.file.to_string(),
-            line,
-            column,
-            field: field.to_string(),
-            message,
-        }
-    }
-
-    /// An attribute's value and where it is.
-    fn attr<'n>(&self, node: Node<'n, 'n>, name: &str) -> Option<(&'n str, usize)> {
-        node.attributes()
-            .find(|a| a.name() == name && a.namespace().is_none())
-            .map(|a| (a.value(), a.range().start))
-    }
-
-    fn number(
-        &self,
-        node: Node,
-        name: &str,
-        default: f64,
-        lo: f64,
-        hi: f64,
-    ) -> Result<f64, FileError> {
-        let Some((v, pos)) = self.attr(node, name) else {
-            return Ok(default);
-        };
-        match v.trim().parse::<f64>() {
-            Ok(x) if x.is_finite() && (lo..=hi).contains(&x) => Ok(x),
-            _ => Err(self.error(
-                pos,
-                name,
-                format!("`{}` is not a number from {lo} to {hi}", cut(v)),
-            )),
-        }
-    }
-
-    fn text<'n>(&self, node: Node<'n, 'n>, name: &str, what: &str) -> Result<&'n str, FileError> {
-        match self.attr(node, name) {
-            Some((v, _)) if !v.trim().is_empty() => Ok(v.trim()),
-            Some((_, pos)) => Err(self.error(pos, name, format!("is empty; it names {what}"))),
-            None => Err(self.error(
-                node.range().start,
-                name,
-                format!(
-                    "<{}> needs {} `{name}` attribute: {what}",
-                    node.tag_name().name(),
-                    if name.starts_with(['a', 'e', 'i', 'o', 'u']) {
-                        "an"
-                    } else {
-                        "a"
-                    }
-                ),
-            )),
-        }
-    }
-}
-
-/// `s` as an error echoes it: whole up to 60 characters.
-fn cut(s: &str) -> String {
-    match s.char_indices().nth(60) {
-        None => s.to_string(),
-        Some((end, _)) => format!("{}... ({} bytes)", &s[..end], s.len()),
-    }
-}
-
-/// A sync reference: `1.5`, `id:sync`, `id:sync+1.5`, `id:sync-0.3`, or
-/// `block:id:sync` with the same offsets.
-pub(super) fn parse_at(s: &str) -> Result<At, String> {
-    let s = s.trim();
-    if let Ok(t) = s.parse::<f64>() {
-        return if t.is_finite() && t >= 0.0 {
-            Ok(At::Time(t))
-        } else {
-            Err(format!("`{s}` is not a time in seconds >= 0"))
-        };
-    }
-    let (path, offset) = match s.rfind(['+', '-']) {
-        Some(k) if k > 0 => {
-            let off = s[k..].trim();
-            match off.parse::<f64>() {
-                Ok(x) if x.is_finite() => (s[..k].trim(), x),
-                _ => {
-                    return Err(format!(
-                        "`{off}` in `{s}` is not an offset in seconds such as +1.5 or -0.3"
-                    ))
-                }
-            }
-        }
-        _ => (s, 0.0),
-    };
-    let parts: Vec<&str> = path.split(':').map(str::trim).collect();
-    let ok = |p: &&str| !p.is_empty();
-    match parts.as_slice() {
-        [b, s] if ok(b) && ok(s) => Ok(At::Ref {
-            block: None,
-            behaviour: b.to_string(),
-            sync: s.to_string(),
-            offset,
-        }),
-        [k, b, s] if ok(k) && ok(b) && ok(s) => Ok(At::Ref {
-            block: Some(k.to_string()),
-            behaviour: b.to_string(),
-            sync: s.to_string(),
-            offset,
-        }),
-        _ => Err(format!(
-            "`{}` is neither a time nor a sync reference (id:sync, id:sync+1.5, block:id:sync)",
-            cut(s)
-        )),
-    }
-}
 
 /// The sync points each element names (face ones say attackPeak).
 fn sync_names(element: &str) -> &'static [&'static str] {
@@ -238,6 +113,7 @@ pub(super) fn parse(text: &str, file: &str) -> Result<Block, FileError> {
         character_id: r.attr(root, "characterId").map(|(v, _)| v.to_string()),
         composition,
         behaviours: Vec::new(),
+        orders: Vec::new(),
         warnings: Vec::new(),
         file: file.to_string(),
     };
@@ -347,7 +223,13 @@ pub(super) fn parse(text: &str, file: &str) -> Result<Block, FileError> {
                 },
             },
             "constraint" => {
-                constraint(&r, node, &mut block.warnings, &mut syncs_from_constraints)?;
+                super::constraint::constraint(
+                    &r,
+                    node,
+                    &mut block.warnings,
+                    &mut block.orders,
+                    &mut syncs_from_constraints,
+                )?;
                 continue;
             }
             // FML-APML's emotion (Greta) names it by `type`.
@@ -439,92 +321,24 @@ pub(super) fn parse(text: &str, file: &str) -> Result<Block, FileError> {
         }
         b.syncs.push((sync, at, pos));
     }
-    Ok(block)
-}
-
-/// `<constraint>`: each `<synchronize>` puts its syncs on one point (its
-/// `ref`, else its first `<sync>`); `<before>` and `<after>` are warned
-/// about (not solved).
-fn constraint(
-    r: &Reader,
-    node: Node,
-    warnings: &mut Vec<Warning>,
-    out: &mut Vec<(String, String, At, (usize, usize))>,
-) -> Result<(), FileError> {
-    for c in node.children().filter(Node::is_element) {
-        let (line, column) = r.at(c.range().start);
-        match c.tag_name().name() {
-            "synchronize" => {
-                let mut refs = Vec::new();
-                if let Some((v, pos)) = r.attr(c, "ref") {
-                    refs.push((v, pos));
-                }
-                for s in c
-                    .children()
-                    .filter(|s| s.is_element() && s.tag_name().name() == "sync")
-                {
-                    let (v, pos) = r.attr(s, "ref").ok_or_else(|| {
-                        r.error(
-                            s.range().start,
-                            "ref",
-                            "<sync> in <synchronize> needs a `ref` such as beh1:stroke".into(),
-                        )
-                    })?;
-                    refs.push((v, pos));
-                }
-                let mut parsed = Vec::new();
-                for (v, pos) in refs {
-                    match parse_at(v).map_err(|m| r.error(pos, "ref", m))? {
-                        At::Ref {
-                            block: None,
-                            behaviour,
-                            sync,
-                            offset,
-                        } => parsed.push((behaviour, sync, offset, pos)),
-                        _ => {
-                            return Err(r.error(
-                                pos,
-                                "ref",
-                                format!(
-                                    "`{}` is not a sync point of this block such as beh1:stroke",
-                                    cut(v)
-                                ),
-                            ))
-                        }
-                    }
-                }
-                let Some(((anchor, point, shift, _), rest)) = parsed.split_first() else {
-                    return Err(r.error(
-                        c.range().start,
-                        "",
-                        "<synchronize> names no sync point".into(),
-                    ));
-                };
-                for (b, s, off, pos) in rest {
-                    // b:s + off = anchor:point + shift.
-                    out.push((
-                        b.clone(),
-                        s.clone(),
-                        At::Ref {
-                            block: None,
-                            behaviour: anchor.clone(),
-                            sync: point.clone(),
-                            offset: shift - off,
-                        },
-                        r.at(*pos),
-                    ));
-                }
+    // The sync points themselves are checked where the orders are solved.
+    for o in &block.orders {
+        for p in [&o.earlier, &o.later] {
+            if !block.behaviours.iter().any(|b| b.id == p.behaviour) {
+                return Err(FileError {
+                    file: file.to_string(),
+                    line: o.line,
+                    column: o.column,
+                    field: "ref".into(),
+                    message: format!(
+                        "`{}:{}`: `{}` is no behaviour of this block",
+                        p.behaviour, p.sync, p.behaviour
+                    ),
+                });
             }
-            other => warnings.push(Warning {
-                line,
-                column,
-                message: format!(
-                    "<{other}> in <constraint> skipped: fuzzyface solves <synchronize> only"
-                ),
-            }),
         }
     }
-    Ok(())
+    Ok(block)
 }
 
 /// `<speech><text>Hello <sync id="s1"/>world</text></speech>`: the text,

@@ -24,7 +24,7 @@
 use model::{Emotion, Fmcv, Muscle};
 
 use super::{Block, Kind, Schedule, Warning};
-use crate::behaviour::{GazeEvent, Gesture, GestureKind, HeadEvent};
+use crate::behaviour::{GazeEvent, Gesture, GestureKind, HeadEvent, HeadPosture};
 use crate::{Episode, Performed, Performer, Timeline, VisemeTrack};
 
 /// The face lexemes of BML 1.0 and the muscles each contracts (at the
@@ -74,6 +74,10 @@ const HELD: f64 = 1e9;
 
 /// How far `amount` 1 turns the head in a gesture, degrees.
 pub const HEAD_DEGREES: f64 = 12.0;
+
+/// The farthest a `headDirectionShift` turns the head, degrees: a target
+/// farther out is turned to this far and the eyes do the rest.
+pub const HEAD_TURN_DEGREES: f64 = 30.0;
 
 /// A muscle envelope over the rules' FMCV (or, with no muscles, the lids
 /// closed).
@@ -165,17 +169,39 @@ impl Block {
                         .find(|e| e.id().eq_ignore_ascii_case(name))
                         .ok_or_else(|| {
                             let all: Vec<&str> = Emotion::ALL.iter().map(|e| e.id()).collect();
-                            err(b, "name", format!("`{name}` is not an emotion fuzzyface knows ({})", all.join(", ")))
+                            err(
+                                b,
+                                "name",
+                                format!(
+                                    "`{name}` is not an emotion fuzzyface knows ({})",
+                                    all.join(", ")
+                                ),
+                            )
                         })?;
-                    episodes.push(Episode { emotion: e, ..envelope(sb, *intensity) });
+                    episodes.push(Episode {
+                        emotion: e,
+                        ..envelope(sb, *intensity)
+                    });
                 }
                 Kind::FaceLexeme { lexeme, amount } | Kind::FaceShift { lexeme, amount } => {
-                    let Some((name, muscles)) = LEXEMES.iter().find(|(n, _)| n.eq_ignore_ascii_case(lexeme)) else {
+                    let Some((name, muscles)) =
+                        LEXEMES.iter().find(|(n, _)| n.eq_ignore_ascii_case(lexeme))
+                    else {
                         let all: Vec<&str> = LEXEMES.iter().map(|l| l.0).collect();
-                        return Err(err(b, "lexeme", format!("`{lexeme}` is not one of BML's face lexemes ({})", all.join(", "))));
+                        return Err(err(
+                            b,
+                            "lexeme",
+                            format!(
+                                "`{lexeme}` is not one of BML's face lexemes ({})",
+                                all.join(", ")
+                            ),
+                        ));
                     };
                     if name.contains("LEFT") || name.contains("RIGHT") {
-                        warn(&mut warnings, format!("{name} moves both sides: fuzzyface's FMCV has no sides"));
+                        warn(
+                            &mut warnings,
+                            format!("{name} moves both sides: fuzzyface's FMCV has no sides"),
+                        );
                     }
                     let mut env = envelope(sb, *amount);
                     if matches!(b.kind, Kind::FaceShift { .. }) {
@@ -184,30 +210,63 @@ impl Block {
                         env.offset = HELD;
                         env.end = HELD;
                     }
-                    overlays.push(Overlay { muscles: muscles.to_vec(), blink: muscles.is_empty(), amount: *amount, envelope: env });
+                    overlays.push(Overlay {
+                        muscles: muscles.to_vec(),
+                        blink: muscles.is_empty(),
+                        amount: *amount,
+                        envelope: env,
+                    });
                 }
                 Kind::FaceFacs { au: 45, .. } => script.blinks.push(start),
                 Kind::FaceFacs { au, side, amount } => {
                     let blink = *au == 43;
                     let muscles = au_muscles(*au);
                     if !blink && muscles.is_empty() {
-                        warn(&mut warnings, format!("AU{au} skipped: no muscle of fuzzyface's face makes it"));
+                        warn(
+                            &mut warnings,
+                            format!("AU{au} skipped: no muscle of fuzzyface's face makes it"),
+                        );
                         continue;
                     }
                     if side != "BOTH" {
                         warn(&mut warnings, format!("AU{au} on the {} side moves both sides: fuzzyface's FMCV has no sides", side.to_ascii_lowercase()));
                     }
-                    overlays.push(Overlay { muscles, blink, amount: *amount, envelope: envelope(sb, *amount) });
+                    overlays.push(Overlay {
+                        muscles,
+                        blink,
+                        amount: *amount,
+                        envelope: envelope(sb, *amount),
+                    });
                 }
                 Kind::Gaze { target: t, .. } | Kind::GazeShift { target: t, .. } => {
                     let (yaw, pitch) = target(t).ok_or_else(|| {
                         let all: Vec<&str> = crate::GAZE_TARGETS.iter().map(|g| g.0).collect();
-                        err(b, "target", format!("`{t}` is no gaze target: one of {}, or YAW,PITCH in degrees", all.join(", ")))
+                        err(
+                            b,
+                            "target",
+                            format!(
+                                "`{t}` is no gaze target: one of {}, or YAW,PITCH in degrees",
+                                all.join(", ")
+                            ),
+                        )
                     })?;
-                    let until = if matches!(b.kind, Kind::GazeShift { .. }) { s.end.max(end) + 1.0 } else { end };
-                    script.gaze.push(GazeEvent { time: start, yaw, pitch, duration: (until - start).max(0.0) });
+                    let until = if matches!(b.kind, Kind::GazeShift { .. }) {
+                        s.end.max(end) + 1.0
+                    } else {
+                        end
+                    };
+                    script.gaze.push(GazeEvent {
+                        time: start,
+                        yaw,
+                        pitch,
+                        duration: (until - start).max(0.0),
+                    });
                 }
-                Kind::Head { lexeme, repetition, amount } => {
+                Kind::Head {
+                    lexeme,
+                    repetition,
+                    amount,
+                } => {
                     let Some(kind) = GestureKind::parse(lexeme) else {
                         warn(&mut warnings, format!("head lexeme {lexeme} skipped: fuzzyface plays NOD, SHAKE, TILT_LEFT and TILT_RIGHT"));
                         continue;
@@ -221,13 +280,42 @@ impl Block {
                         period: ((end - start) / f64::from(reps)).max(0.05),
                     }));
                 }
-                Kind::HeadDirectionShift { .. } => warn(&mut warnings, "headDirectionShift is read and scheduled; fuzzyface does not turn the head to a target yet".into()),
+                Kind::HeadDirectionShift { lexeme: t } => {
+                    // The head turns to the target and stays there (a
+                    // shift is a new rest): held past the block's end, as
+                    // gazeShift is.
+                    let (yaw, pitch) = target(t).ok_or_else(|| {
+                        let all: Vec<&str> = crate::GAZE_TARGETS.iter().map(|g| g.0).collect();
+                        err(
+                            b,
+                            "target",
+                            format!(
+                                "`{t}` is no head target: one of {}, or YAW,PITCH in degrees",
+                                all.join(", ")
+                            ),
+                        )
+                    })?;
+                    let until = s.end.max(end) + 1.0;
+                    script.head.push(HeadEvent::Posture {
+                        time: start,
+                        duration: (until - start).max(0.0),
+                        posture: HeadPosture {
+                            yaw: yaw.clamp(-HEAD_TURN_DEGREES, HEAD_TURN_DEGREES),
+                            pitch: pitch.clamp(-HEAD_TURN_DEGREES, HEAD_TURN_DEGREES),
+                            roll: 0.0,
+                        },
+                    });
+                }
                 Kind::Speech { text, .. } => {
                     if speech.is_some() {
-                        warn(&mut warnings, "a second speech skipped: fuzzyface speaks one per block".into());
+                        warn(
+                            &mut warnings,
+                            "a second speech skipped: fuzzyface speaks one per block".into(),
+                        );
                         continue;
                     }
-                    speech = Some(VisemeTrack::from_text(text, start).map_err(|m| err(b, "text", m))?);
+                    speech =
+                        Some(VisemeTrack::from_text(text, start).map_err(|m| err(b, "text", m))?);
                 }
                 Kind::Wait { .. } => {}
             }
@@ -257,21 +345,27 @@ impl Realization {
         };
         let mut frames = p.timeline(&self.timeline, fps);
         for f in &mut frames {
-            let mut v = *f.fmcv.values();
-            for o in &self.overlays {
-                let w = o.envelope.value(f.time);
-                if w <= 0.0 {
-                    continue;
-                }
-                for m in &o.muscles {
-                    v[m.index()] = v[m.index()].max(w.min(1.0));
-                }
-                if o.blink {
-                    f.motion.blink = f.motion.blink.max(w.min(1.0));
-                }
-            }
-            f.fmcv = Fmcv::new(v.map(|x| x.clamp(0.0, 1.0))).unwrap_or(f.fmcv);
+            self.overlay(f);
         }
         frames
+    }
+
+    /// `f` with the overlays on top at its time: each muscle at least its
+    /// envelope's value, the lids as closed as a blink overlay says.
+    pub fn overlay(&self, f: &mut Performed) {
+        let mut v = *f.fmcv.values();
+        for o in &self.overlays {
+            let w = o.envelope.value(f.time);
+            if w <= 0.0 {
+                continue;
+            }
+            for m in &o.muscles {
+                v[m.index()] = v[m.index()].max(w.min(1.0));
+            }
+            if o.blink {
+                f.motion.blink = f.motion.blink.max(w.min(1.0));
+            }
+        }
+        f.fmcv = Fmcv::new(v.map(|x| x.clamp(0.0, 1.0))).unwrap_or(f.fmcv);
     }
 }

@@ -22,8 +22,13 @@
 //! a reference to a missing behaviour or sync point, a cycle of
 //! references, points out of order (a negative duration), a point before
 //! the block's start, or a reference to another block.
+//!
+//! `<before>` and `<after>` in a `<constraint>` are orders, met after the
+//! rest: a behaviour that breaks one, and that no attribute of its own
+//! places, is moved so that its point falls on the other (the least
+//! move); an order between points that attributes fix is an error.
 
-use super::{At, Behaviour, Block, Kind};
+use super::{At, Behaviour, Block, Kind, Order, SyncRef};
 use crate::source::FileError;
 use crate::VisemeTrack;
 
@@ -111,7 +116,89 @@ fn chain(b: &Behaviour) -> (Vec<String>, Vec<f64>, bool) {
     }
 }
 
+/// The block's schedule with its `<before>` and `<after>` met: solved,
+/// then each broken order's `later` behaviour (when no attribute of its
+/// own places it) put onto its `earlier` point and solved again, until
+/// none is broken. An order that cannot be met is an error at its line.
 pub(super) fn solve(block: &Block) -> Result<Schedule, FileError> {
+    if block.orders.is_empty() {
+        return solve_once(block);
+    }
+    let err = |o: &Order, message: String| FileError {
+        file: block.file.clone(),
+        line: o.line,
+        column: o.column,
+        field: "ref".into(),
+        message,
+    };
+    let time = |s: &Schedule, r: &SyncRef, o: &Order| {
+        let b = s
+            .behaviour(&r.behaviour)
+            .expect("the reader checked the id");
+        b.at(&r.sync).map(|t| t + r.offset).ok_or_else(|| {
+            let known: Vec<&str> = b.points.iter().map(|p| p.0.as_str()).collect();
+            err(
+                o,
+                format!(
+                    "`{}` has no sync point `{}` (it has {})",
+                    r.behaviour,
+                    r.sync,
+                    known.join(", ")
+                ),
+            )
+        })
+    };
+    let mut b = block.clone();
+    // Behaviours an order has placed: their one sync, replaced as orders
+    // move them later.
+    let mut placed: Vec<usize> = Vec::new();
+    // Each round moves one behaviour later onto a point of the last
+    // round's schedule; more rounds than orders times behaviours is a
+    // chase with no end.
+    for _ in 0..=block.orders.len() * block.behaviours.len() {
+        let s = solve_once(&b)?;
+        let mut broken = None;
+        for o in &block.orders {
+            let (e, l) = (time(&s, &o.earlier, o)?, time(&s, &o.later, o)?);
+            if l < e - 1e-6 {
+                broken = Some((o, e, l));
+                break;
+            }
+        }
+        let Some((o, e, l)) = broken else {
+            return Ok(s);
+        };
+        let k = b
+            .behaviours
+            .iter()
+            .position(|x| x.id == o.later.behaviour)
+            .expect("checked");
+        let ours = placed.contains(&k);
+        if !b.behaviours[k].syncs.is_empty() && !ours {
+            return Err(err(o, format!(
+                "cannot be met: `{}:{}` is at {l:.3} s, before `{}:{}` at {e:.3} s, and its own attributes (or a <synchronize>) place `{}`",
+                o.later.behaviour, o.later.sync, o.earlier.behaviour, o.earlier.sync, o.later.behaviour
+            )));
+        }
+        let at = At::Ref {
+            block: None,
+            behaviour: o.earlier.behaviour.clone(),
+            sync: o.earlier.sync.clone(),
+            offset: o.earlier.offset - o.later.offset,
+        };
+        let moved = &mut b.behaviours[k];
+        moved.syncs.clear();
+        moved
+            .syncs
+            .push((o.later.sync.clone(), at, (o.line, o.column)));
+        if !ours {
+            placed.push(k);
+        }
+    }
+    Err(err(&block.orders[0], "the <before> and <after> constraints cannot all be met: moving one behaviour breaks another".into()))
+}
+
+fn solve_once(block: &Block) -> Result<Schedule, FileError> {
     let err = |pos: (usize, usize), field: &str, message: String| FileError {
         file: block.file.clone(),
         line: pos.0,

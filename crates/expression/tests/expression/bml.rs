@@ -19,6 +19,17 @@ fn close(a: f64, b: f64) -> bool {
     (a - b).abs() < 2e-6
 }
 
+/// `body` in a block fails to read or schedule, at its line (2) with an
+/// error that says `says`.
+fn schedule_fails(body: &str, says: &str) {
+    let text = format!("<bml {NS} id=\"bml1\">\n{body}\n</bml>");
+    let e = Block::parse(&text, "b.xml")
+        .and_then(|b| b.schedule().map(|_| ()))
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with("b.xml:2:") && e.contains(says), "{body}: {e}");
+}
+
 /// The time the spelling rules take to say `text`.
 fn said(text: &str) -> f64 {
     VisemeTrack::from_text(text, 0.0).unwrap().spoken_until()
@@ -250,7 +261,7 @@ pub(crate) fn realizing_names_what_it_cannot_do() {
 }
 
 /// `<constraint><synchronize>` puts its syncs on one point (with offsets);
-/// `<before>` and `<after>` are warnings; a point placed twice, or a
+/// a point placed twice, or a
 /// synchronize naming no behaviour, is a located error.
 #[test]
 pub(crate) fn synchronize_constraints_align_sync_points() {
@@ -274,14 +285,9 @@ pub(crate) fn synchronize_constraints_align_sync_points() {
         s.behaviour("f").unwrap().at("attackPeak").unwrap(),
         ready - 0.5
     ));
-    assert_eq!(b.warnings.len(), 1);
-    assert!(
-        b.warnings[0]
-            .message
-            .contains("<before> in <constraint> skipped"),
-        "{:?}",
-        b.warnings
-    );
+    // The <before> already holds (the nod ends at 1.55 s, the gaze at 3).
+    assert!(b.warnings.is_empty(), "{:?}", b.warnings);
+    assert!(close(s.behaviour("h").unwrap().at("end").unwrap(), 1.55));
     for (body, says) in [
         (
             r#"<gaze id="g" target="left" start="1"/><constraint><synchronize ref="x:start"><sync ref="g:start"/></synchronize></constraint>"#,
@@ -304,12 +310,7 @@ pub(crate) fn synchronize_constraints_align_sync_points() {
             "not a sync point of this block",
         ),
     ] {
-        let text = format!("<bml {NS} id=\"bml1\">\n{body}\n</bml>");
-        let e = Block::parse(&text, "b.xml")
-            .and_then(|b| b.schedule().map(|_| ()))
-            .unwrap_err()
-            .to_string();
-        assert!(e.starts_with("b.xml:2:") && e.contains(says), "{body}: {e}");
+        schedule_fails(body, says);
     }
 }
 
@@ -344,6 +345,106 @@ pub(crate) fn fml_apml_emotions_are_read_as_emotions() {
         .to_string();
     assert!(
         e.contains("f.xml:1:1") && e.contains("holds a <bml> block"),
+        "{e}"
+    );
+}
+
+/// `<before>` and `<after>`: a free behaviour that breaks one moves (the
+/// least move: onto the other point, with the offsets); one that holds
+/// moves nothing; one between points that attributes fix is a located
+/// error; an unknown child of `<constraint>` is a warning.
+#[test]
+pub(crate) fn before_and_after_order_free_behaviours() {
+    let b = block(
+        r#"<speech id="s" start="1"><text>Hello there.</text></speech>
+<gaze id="g" target="left"/>
+<head id="h" lexeme="NOD"/>
+<faceLexeme id="f" lexeme="RAISE_BROWS" start="0" end="0.9"/>
+<constraint id="c">
+  <after ref="s:end"><sync ref="g:start"/></after>
+  <before ref="s:start"><sync ref="f:end+0.1"/></before>
+  <after ref="g:ready+0.25"><sync ref="h:stroke"/></after>
+  <overlap ref="s:start"/>
+</constraint>"#,
+    );
+    let s = b.schedule().unwrap();
+    let end = s.behaviour("s").unwrap().at("end").unwrap();
+    let g = s.behaviour("g").unwrap();
+    assert!(close(g.at("start").unwrap(), end), "{g:?}");
+    assert!(close(g.at("end").unwrap(), end + 2.0), "{g:?}");
+    // The nod follows the gaze it was ordered after.
+    assert!(close(
+        s.behaviour("h").unwrap().at("stroke").unwrap(),
+        g.at("ready").unwrap() + 0.25
+    ));
+    // The brows' order holds (0.9 + 0.1 <= 1): they stay.
+    assert!(close(s.behaviour("f").unwrap().at("end").unwrap(), 0.9));
+    assert_eq!(b.warnings.len(), 1, "{:?}", b.warnings);
+    assert!(b.warnings[0]
+        .message
+        .contains("<overlap> in <constraint> skipped"));
+    for (body, says) in [
+        (
+            r#"<gaze id="g" target="left" start="2"/><head id="h" lexeme="NOD" start="0"/><constraint><after ref="g:start"><sync ref="h:end"/></after></constraint>"#,
+            "cannot be met: `h:end` is at 0.600 s, before `g:start` at 2.000 s",
+        ),
+        (
+            r#"<gaze id="g" target="left"/><constraint><before ref="g:end"><sync ref="ghost:start"/></before></constraint>"#,
+            "`ghost` is no behaviour of this block",
+        ),
+        (
+            r#"<gaze id="g" target="left"/><head id="h" lexeme="NOD"/><constraint><before ref="g:stroke"><sync ref="h:end"/></before></constraint>"#,
+            "`g` has no sync point `stroke`",
+        ),
+        (
+            r#"<gaze id="g" target="left"/><constraint><after><sync ref="g:start"/></after></constraint>"#,
+            "<after> needs a `ref`",
+        ),
+    ] {
+        schedule_fails(body, says);
+    }
+}
+
+/// `<headDirectionShift>` turns the head to its target from its start and
+/// holds it there; before its start the head is still. A target that is
+/// no target is a located error.
+#[test]
+pub(crate) fn head_direction_shift_turns_and_holds_the_head() {
+    use expression::{Liveliness, Performer, RuleBase, System};
+    let b = block(
+        r#"<headDirectionShift id="turn" target="left" start="1"/>
+<wait id="w" start="0" duration="4"/>"#,
+    );
+    let s = b.schedule().unwrap();
+    let r = b.realize(&s).unwrap();
+    assert!(r.warnings.is_empty(), "{:?}", r.warnings);
+    let system = System::new(&RuleBase::embedded(), expression::Config::default());
+    let performer = Performer::new(&system).with_liveliness(Liveliness::STILL, 1);
+    let frames = r.frames(&performer, 25.0);
+    for f in &frames {
+        if f.time < 1.0 {
+            assert!(
+                f.motion.head_yaw.abs() < 1e-9,
+                "{}: {}",
+                f.time,
+                f.motion.head_yaw
+            );
+        }
+        if f.time > 3.0 {
+            // "left" is 25 degrees of yaw; the head settles most of the way.
+            assert!(
+                f.motion.head_yaw > 20.0,
+                "{}: {}",
+                f.time,
+                f.motion.head_yaw
+            );
+        }
+    }
+    assert!(frames.last().unwrap().time > 3.9);
+    let b = block(r#"<headDirectionShift id="turn" target="the door"/>"#);
+    let e = b.realize(&b.schedule().unwrap()).unwrap_err().to_string();
+    assert!(
+        e.starts_with("b.xml:2:1:") && e.contains("no head target"),
         "{e}"
     );
 }

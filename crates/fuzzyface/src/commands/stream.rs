@@ -21,7 +21,9 @@ pub struct StreamArgs {
     #[arg(long, value_enum, default_value = "vmc")]
     pub protocol: Protocol,
     /// Play this timeline (TOML, or a BML block: `.xml`, also as --bml)
-    /// in real time, then stop.
+    /// in real time, then stop. `--bml -` plays BML blocks from stdin as
+    /// they come, each ended by its closing `</bml>`, and prints their
+    /// BML feedback on stdout.
     #[arg(
         long,
         visible_alias = "bml",
@@ -51,6 +53,10 @@ pub fn run(args: &StreamArgs) -> Result<ExitCode> {
     if args.timeline.is_none() && !args.jsonl {
         bail!("give --timeline FILE or --jsonl (ESV lines on stdin) as the source");
     }
+    let blocks = args.timeline.as_deref() == Some(std::path::Path::new("-"));
+    if blocks && args.speech.is_set() {
+        bail!("--say and --visemes speak over a --timeline file; BML blocks from stdin carry their own <speech>");
+    }
     if args.timeline.is_none() && args.speech.is_set() {
         bail!("--say and --visemes speak over a --timeline; ESV lines carry no speech");
     }
@@ -58,6 +64,7 @@ pub fn run(args: &StreamArgs) -> Result<ExitCode> {
     let system = system(&args.system)?;
     let display = args.display.load()?;
     let source = match &args.timeline {
+        Some(_) if blocks => Source::Blocks,
         Some(path) => Source::Frames(timeline_states(
             path,
             args.rate,

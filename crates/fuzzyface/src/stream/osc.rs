@@ -34,6 +34,8 @@ pub enum Source {
     Frames(Vec<FrameState>),
     /// ESV JSON lines on stdin.
     Lines,
+    /// BML blocks on stdin, played as they come ([`super::blocks`]).
+    Blocks,
 }
 
 /// A stream's settings.
@@ -242,6 +244,21 @@ pub fn run(s: &Stream, source: Source) -> Result<ExitCode> {
         last_refusal();
         crate::outln!("{}", sent(states.len(), s))?;
         return Ok(refusals(refused.get(), states.len(), to));
+    }
+    if let Source::Blocks = source {
+        let performer = expression::Performer::new(system)
+            .with_display(s.display)
+            .with_liveliness(s.live, system.config().seed);
+        let (frames, failed) = super::blocks::play(&performer, s.rate, &mut |w, m| send(w, m))?;
+        last_refusal();
+        // Stdout carries the blocks' feedback: the report goes to stderr.
+        crate::errln!("{}", sent(frames, s));
+        let code = refusals(refused.get(), frames, to);
+        if failed > 0 {
+            crate::errln!("error: {failed} block(s) or line(s) of stdin were refused (reported above) and skipped");
+            return Ok(ExitCode::FAILURE);
+        }
+        return Ok(code);
     }
     // ESV lines: a reader thread keeps the newest; the sender ticks.
     let latest: Arc<Mutex<Latest>> = Arc::new(Mutex::new((Esv::NEUTRAL, false, 0, None)));

@@ -4,69 +4,88 @@
 //! `syncPointProgress` at every sync point, `warningFeedback` for what it
 //! skips), with `globalTime` in seconds since the socket opened.
 //!
-//! Composition (BML 1.0): a MERGE block starts at once beside what is
-//! playing; an APPEND block starts when everything before it has ended; a
-//! REPLACE block stops what is playing (no more of its feedback comes; an
-//! interrupted block's end is sent at once) and starts at once. A bad
-//! block gets a `warningFeedback` of type `PARSING_FAILED` with the
-//! located error, and changes nothing that is playing.
+//! Composition and refusals are [`expression::bml::live`]'s: a MERGE block
+//! starts at once beside what is playing; an APPEND block starts when
+//! everything before it has ended; a REPLACE block stops what is playing
+//! (no more of its feedback comes; an interrupted block's end is sent at
+//! once) and starts at once. A bad block gets a `warningFeedback` of type
+//! `PARSING_FAILED` with the located error, and changes nothing that is
+//! playing.
 //!
-//! The socket plays the feedback; the faces drawn from a block come from
-//! `POST /api/bml` (the same schedule), not from this socket.
+//! `?fps=N` (1 to 240) also plays the live face on the socket: N text
+//! frames a second, each the JSON object `/api/bml` gives per frame
+//! (`time` since the socket opened, `esv`, `mode`, `fmcv`, `weights`,
+//! `wrinkles`, `state`, `motion`), the blocks' faces while they play and
+//! the idle living face between them (`still=true`: no idle motion).
+//! Feedback messages start with `<`, frames with `{`.
 
 use std::sync::Arc;
 use std::time::Duration;
 
 use axum::extract::ws::{Message, WebSocket, WebSocketUpgrade};
-use axum::extract::State;
+use axum::extract::{Query, State};
 use axum::response::Response;
+use expression::bml::live::Live;
+use serde::Deserialize;
 use tokio::time::Instant;
 
+use super::api::{liveliness, sampled_frame};
 use super::ws::WS_MESSAGE_LIMIT;
-use super::AppState;
+use super::{query, query_param, AppState};
 use crate::http::ApiError;
+use crate::params;
 
-/// Most feedback messages waiting on one socket (a client sending
-/// blocks faster than they play is told so, and its block is refused).
-const MAX_PENDING: usize = 100_000;
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct BmlWsQuery {
+    fps: Option<String>,
+    still: Option<String>,
+}
 
 pub(super) async fn ws_bml(
     State(state): State<Arc<AppState>>,
+    q: Result<Query<BmlWsQuery>, axum::extract::rejection::QueryRejection>,
     upgrade: WebSocketUpgrade,
 ) -> Result<Response, ApiError> {
+    let q = query(q)?;
+    let fps = query_param(q.fps.as_deref(), "fps", params::fps)?;
+    let live = liveliness(q.still.as_deref())?;
     let slot = super::ws::slot(&state)?;
     Ok(upgrade
         .max_message_size(WS_MESSAGE_LIMIT)
         .max_frame_size(WS_MESSAGE_LIMIT)
         .on_upgrade(move |socket| async move {
-            session(socket).await;
+            session(state, socket, fps, live).await;
             drop(slot);
         }))
 }
 
-/// One feedback message due at `at`, of block number `block`.
-struct Due {
-    at: Instant,
-    block: usize,
-    xml: String,
-}
-
-/// A block that has been started and not yet ended.
-struct Playing {
-    number: usize,
-    id: String,
-    character: Option<String>,
-    ends: Instant,
-}
-
-async fn session(mut socket: WebSocket) {
+async fn session(
+    state: Arc<AppState>,
+    mut socket: WebSocket,
+    fps: Option<u32>,
+    live: expression::Liveliness,
+) {
     let opened = Instant::now();
-    let mut pending: Vec<Due> = Vec::new();
-    let mut playing: Vec<Playing> = Vec::new();
-    let mut count = 0usize;
+    let clock = |at: Instant| (at - opened).as_secs_f64();
+    let performer = expression::Performer::new(&state.system)
+        .with_display(state.display.as_deref())
+        .with_liveliness(live, state.system.config().seed);
+    let mut realizer = Live::new();
+    // The idle face between blocks.
+    let mut idle = performer.behaviour(&Default::default());
+    let mut scratch = state.system.scratch();
+    let period = fps.map(|f| Duration::from_secs_f64(1.0 / f64::from(f)));
+    let mut next_frame = opened;
     loop {
-        let next = pending.iter().map(|d| d.at).min();
-        let wake = next.unwrap_or_else(|| Instant::now() + Duration::from_secs(3600));
+        let feedback = realizer
+            .next_due()
+            .map(|t| opened + Duration::from_secs_f64(t.max(0.0)));
+        let wake = match (feedback, period) {
+            (Some(f), Some(_)) => Some(f.min(next_frame)),
+            (f, None) => f,
+            (None, Some(_)) => Some(next_frame),
+        };
         tokio::select! {
             msg = socket.recv() => {
                 let text = match msg {
@@ -74,95 +93,38 @@ async fn session(mut socket: WebSocket) {
                     Some(Ok(Message::Close(_))) | None | Some(Err(_)) => return,
                     Some(Ok(_)) => continue,
                 };
-                let now = Instant::now();
-                playing.retain(|p| p.ends > now);
-                match accept(&text, now, opened, &mut playing, &mut pending, count) {
-                    Ok(()) => count += 1,
-                    Err(xml) => {
-                        if socket.send(Message::Text(xml.into())).await.is_err() {
-                            return;
-                        }
-                    }
-                }
-            }
-            _ = tokio::time::sleep_until(wake), if next.is_some() => {
-                let now = Instant::now();
-                // Everything due, in order.
-                pending.sort_by_key(|d| d.at);
-                let due: Vec<Due> = {
-                    let k = pending.partition_point(|d| d.at <= now);
-                    pending.drain(..k).collect()
-                };
-                for d in due {
-                    if socket.send(Message::Text(d.xml.into())).await.is_err() {
+                let now = clock(Instant::now());
+                if let Err(refused) = realizer.submit(&text, "block.xml", now, &performer) {
+                    if socket.send(Message::Text(refused.feedback.into())).await.is_err() {
                         return;
                     }
                 }
             }
-        }
-    }
-}
-
-/// Schedules a block's feedback by its composition; the error feedback of
-/// a bad block.
-fn accept(
-    text: &str,
-    now: Instant,
-    opened: Instant,
-    playing: &mut Vec<Playing>,
-    pending: &mut Vec<Due>,
-    number: usize,
-) -> Result<(), String> {
-    use expression::bml::{block_progress, warning_feedback, Block, Composition};
-    let failed = |id: &str, m: &str| warning_feedback(id, "PARSING_FAILED", None, m);
-    let block = Block::parse(text, "block.xml").map_err(|e| failed("", &e.to_string()))?;
-    let schedule = block
-        .schedule()
-        .map_err(|e| failed(&block.id, &e.to_string()))?;
-    block
-        .realize(&schedule)
-        .map_err(|e| failed(&block.id, &e.to_string()))?;
-    let count = block.warnings.len()
-        + 2
-        + schedule
-            .behaviours
-            .iter()
-            .map(|b| b.points.len())
-            .sum::<usize>();
-    if pending.len() + count > MAX_PENDING {
-        return Err(failed(&block.id, &format!("{} feedback messages are waiting on this socket, the most it keeps; send blocks as they end", pending.len())));
-    }
-    let start = match block.composition {
-        Composition::Merge => now,
-        Composition::Append => playing.iter().map(|p| p.ends).max().unwrap_or(now).max(now),
-        Composition::Replace => {
-            // What is playing stops: its feedback is dropped, its end sent now.
-            let stopped: Vec<usize> = playing.iter().map(|p| p.number).collect();
-            pending.retain(|d| !stopped.contains(&d.block));
-            let t = (now - opened).as_secs_f64();
-            for p in playing.drain(..) {
-                pending.push(Due {
-                    at: now,
-                    block: p.number,
-                    xml: block_progress(&p.id, true, p.character.as_deref(), t),
-                });
+            _ = tokio::time::sleep_until(wake.unwrap_or(opened)), if wake.is_some() => {
+                let now = Instant::now();
+                for xml in realizer.due(clock(now)) {
+                    if socket.send(Message::Text(xml.into())).await.is_err() {
+                        return;
+                    }
+                }
+                if let Some(p) = period.filter(|_| now >= next_frame) {
+                    let t = clock(next_frame);
+                    let f = realizer.frame(t, &performer, &mut scratch).unwrap_or_else(|| {
+                        performer.perform_live(&expression::Esv::NEUTRAL, t, &mut idle, &mut scratch)
+                    });
+                    let json = crate::wire::text(&sampled_frame(&f));
+                    let sent = tokio::time::timeout(state.limits.send_timeout, socket.send(Message::Text(json.into()))).await;
+                    if !matches!(sent, Ok(Ok(()))) {
+                        return;
+                    }
+                    // A slow reader skips frames rather than queueing them.
+                    next_frame += p;
+                    let late = Instant::now();
+                    while next_frame < late {
+                        next_frame += p;
+                    }
+                }
             }
-            now
         }
-    };
-    // globalTime: seconds since the socket opened.
-    for (t, xml) in schedule.feedback(&block, (start - opened).as_secs_f64()) {
-        pending.push(Due {
-            at: start + Duration::from_secs_f64(t),
-            block: number,
-            xml,
-        });
     }
-    playing.push(Playing {
-        number,
-        id: block.id.clone(),
-        character: block.character_id.clone(),
-        ends: start + Duration::from_secs_f64(schedule.end),
-    });
-    Ok(())
 }

@@ -356,3 +356,62 @@ pub(crate) fn the_websocket_realizer_sends_feedback_as_blocks_play() {
         "{after:?}"
     );
 }
+
+/// `/ws/bml?fps=N` plays the live face on the socket: JSON frames at N a
+/// second between the feedback, the idle face before a block, the block's
+/// face (here a nod and raised brows) while it plays; a bad `fps` is a 400.
+#[test]
+pub(crate) fn the_websocket_realizer_plays_the_live_face() {
+    use std::time::{Duration, Instant};
+    use tungstenite::Message;
+    let s = super::Server::start(&[]);
+    let base = s.url.replace("http://", "ws://") + "/ws/bml";
+    match tungstenite::connect(format!("{base}?fps=0")) {
+        Err(tungstenite::Error::Http(r)) => assert_eq!(r.status(), 400),
+        other => panic!("fps=0: {:?}", other.map(|_| ())),
+    }
+    let (mut ws, _) = tungstenite::connect(format!("{base}?fps=25&still=true")).expect("connect");
+    let ns = r#"xmlns="http://www.bml-initiative.org/bml/bml-1.0""#;
+    let (mut frames, mut feedback) = (Vec::new(), Vec::new());
+    let start = Instant::now();
+    let mut sent = false;
+    while start.elapsed() < Duration::from_millis(2600) {
+        if !sent && start.elapsed() > Duration::from_millis(400) {
+            ws.send(Message::text(format!(
+                r#"<bml {ns} id="n"><head id="h" lexeme="NOD" repetition="2" start="0" end="1.2"/><faceLexeme id="f" lexeme="RAISE_BROWS" amount="0.8" start="0" end="1.2"/></bml>"#
+            )))
+            .unwrap();
+            sent = true;
+        }
+        match ws.read().expect("a message") {
+            Message::Text(t) if t.starts_with('{') => {
+                let v: serde_json::Value = serde_json::from_str(&t).unwrap();
+                frames.push(v);
+            }
+            Message::Text(t) => feedback.push((frames.len(), t.to_string())),
+            _ => {}
+        }
+    }
+    // About 25 a second, in time order.
+    assert!((50..=75).contains(&frames.len()), "{} frames", frames.len());
+    let time = |v: &serde_json::Value| v["time"].as_f64().unwrap();
+    assert!(frames.windows(2).all(|w| time(&w[1]) > time(&w[0])));
+    let started = feedback
+        .iter()
+        .find(|(_, m)| m.contains("id=\"n:start\""))
+        .expect("the block's start")
+        .0;
+    let pitch = |v: &serde_json::Value| v["motion"][4].as_f64().unwrap().abs();
+    let brows = |v: &serde_json::Value| v["fmcv"]["frontalis_medialis"].as_f64().unwrap_or(0.0);
+    let before = &frames[..started.saturating_sub(1)];
+    assert!(before.len() > 5);
+    assert!(before.iter().all(|f| pitch(f) < 1e-6 && brows(f) < 1e-6));
+    let during = &frames[started..(started + 25).min(frames.len())];
+    let most = during.iter().map(pitch).fold(0.0, f64::max);
+    assert!(most > 2.0, "the nod reached {most} degrees");
+    assert!(during.iter().any(|f| brows(f) > 0.7), "{during:?}");
+    assert!(
+        feedback.iter().any(|(_, m)| m.contains("id=\"n:end\"")),
+        "{feedback:?}"
+    );
+}

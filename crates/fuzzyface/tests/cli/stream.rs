@@ -342,3 +342,86 @@ pub(crate) fn stream_plays_a_bml_block() {
         smile(k)
     );
 }
+
+/// `stream --bml -` plays blocks from stdin as they come: APPEND waits for
+/// what plays, each block's feedback comes on stdout in time order, a bad
+/// block is reported with its place in the input (and its PARSING_FAILED
+/// feedback) and the stream goes on; the receiver hears the nod and then
+/// the raised brows; the exit status says a block was refused.
+#[test]
+pub(crate) fn stream_plays_bml_blocks_from_stdin() {
+    let rx = Receiver::start();
+    let osc = format!("127.0.0.1:{}", rx.port);
+    let ns = r#"xmlns="http://www.bml-initiative.org/bml/bml-1.0""#;
+    let input = format!(
+        "<bml {ns} id=\"a\">\n  <head id=\"h\" lexeme=\"NOD\" repetition=\"2\" start=\"0\" end=\"1\"/>\n</bml>\n\
+         <bml {ns} id=\"bad\">\n  <gaze id=\"g\" target=\"the moon\"/>\n</bml>\n\
+         <bml {ns} id=\"b\" composition=\"APPEND\">\n  <faceLexeme id=\"f\" lexeme=\"RAISE_BROWS\" amount=\"0.9\" start=\"0\" end=\"0.8\"/>\n</bml>\n"
+    );
+    let o = run_stdin(
+        &[
+            "stream", "--osc", &osc, "--bml", "-", "--rate", "20", "--still",
+        ],
+        &input,
+    );
+    no_panic(&o);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(
+        err.contains("stdin block 2 (from stdin line 4): stdin block 2:2:3:")
+            && err.contains("no gaze target"),
+        "{err}"
+    );
+    assert!(
+        err.contains("sent ") && err.contains("1 block(s) or line(s)"),
+        "{err}"
+    );
+    let out = stdout(&o);
+    let lines: Vec<&str> = out.lines().collect();
+    let global = |id: &str| -> f64 {
+        let l = lines
+            .iter()
+            .find(|l| l.contains(&format!("id=\"{id}\"")))
+            .unwrap_or_else(|| panic!("no {id}: {out}"));
+        let v = l.split("globalTime=\"").nth(1).unwrap();
+        v[..v.find('"').unwrap()].parse().unwrap()
+    };
+    assert!(lines.iter().all(|l| l.starts_with('<')), "{out}");
+    assert!(out.contains("PARSING_FAILED"), "{out}");
+    // (a starts on the tick after its lines arrive.)
+    let a = global("a:start");
+    assert!(a < 0.5, "{out}");
+    assert!((global("a:end") - a - 1.0).abs() < 1e-6, "{out}");
+    assert!((global("b:start") - global("a:end")).abs() < 1e-6, "{out}");
+    assert!(
+        (global("b:end") - global("b:start") - 0.8).abs() < 1e-6,
+        "{out}"
+    );
+    let frames = rx.frames();
+    // 20 a second until b's end.
+    let want = ((global("b:end") * 20.0).round()) as usize + 1;
+    assert_eq!(frames.len(), want, "{out}");
+    let k = |t: f64| (t * 20.0).round() as usize;
+    let weight = |k: usize, name: &str| {
+        frames[k]
+            .1
+            .iter()
+            .find(|m| m.1[0].as_str() == Some(name))
+            .map_or(0.0, |m| m.1[1].as_f64().unwrap())
+    };
+    let head = |k: usize| {
+        frames[k]
+            .1
+            .iter()
+            .find(|m| m.0 == "/VMC/Ext/Bone/Pos" && m.1[0].as_str() == Some("Head"))
+            // The rotation's angle, degrees, from the quaternion's w.
+            .map(|m| 2.0 * m.1[7].as_f64().unwrap().abs().min(1.0).acos().to_degrees())
+            .unwrap()
+    };
+    let nodding = (k(a)..k(a + 1.0)).map(head).fold(0.0, f64::max);
+    assert!(nodding > 2.0, "the head turned {nodding} degrees");
+    assert!(head(k(a + 1.4)) < 0.01, "{}", head(k(a + 1.4)));
+    assert!(weight(k(a + 0.5), "browInnerUp") < 0.05);
+    let raised = weight(k(a + 1.4), "browInnerUp");
+    assert!(raised > 0.3, "{raised}");
+}
