@@ -448,3 +448,50 @@ pub(crate) fn head_direction_shift_turns_and_holds_the_head() {
         "{e}"
     );
 }
+
+/// The corpus (`tests/bml-corpus`): a block per element and per sync form
+/// of the standard, each with its schedule worked out by hand from the
+/// default gaps (`NAME.schedule`: `behaviour sync seconds` lines). Every
+/// point scheduled is listed there and every listed point is scheduled.
+#[test]
+pub(crate) fn the_corpus_schedules_as_worked_out() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/bml-corpus");
+    let mut names: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "xml"))
+        .collect();
+    names.sort();
+    assert!(names.len() >= 20, "{} blocks", names.len());
+    for path in names {
+        let text = std::fs::read_to_string(&path).unwrap();
+        let b = Block::parse(&text, &path.display().to_string()).unwrap();
+        let s = b.schedule().unwrap_or_else(|e| panic!("{e}"));
+        let want = std::fs::read_to_string(path.with_extension("schedule")).unwrap();
+        let mut got: Vec<(String, String, f64)> = s
+            .behaviours
+            .iter()
+            .flat_map(|b| b.points.iter().map(|(p, t)| (b.id.clone(), p.clone(), *t)))
+            .collect();
+        for line in want.lines() {
+            let f: Vec<&str> = line.split_whitespace().collect();
+            let (id, sync, t) = (f[0], f[1], f[2].parse::<f64>().unwrap());
+            let k = got
+                .iter()
+                .position(|g| g.0 == id && g.1 == sync)
+                .unwrap_or_else(|| panic!("{}: no {id}:{sync} in {got:?}", path.display()));
+            assert!(
+                close(got[k].2, t),
+                "{}: {id}:{sync} is {} s, worked out {t} s",
+                path.display(),
+                got[k].2
+            );
+            got.remove(k);
+        }
+        assert!(
+            got.is_empty(),
+            "{}: not worked out: {got:?}",
+            path.display()
+        );
+    }
+}
