@@ -201,6 +201,19 @@ try {
   const block = await page.evaluate(() => ({ frames: window.viewer.timeline.frames.length, feedback: window.viewer.timeline.feedback.length }));
   if (!(block.frames > 50 && block.feedback > 20)) fail(`the BML block played as ${block.frames} frames with ${block.feedback} feedback messages`);
   console.log(`BML: the greeting block as ${block.frames} frames, ${block.feedback} feedback messages`);
+  // The BML box: a bad block is a located error; a good one plays at once.
+  await page.click("#bml-box summary");
+  await page.fill("#bml-text", '<bml id="b"><gaze id="g" target="the moon"/></bml>');
+  await page.click("#bml-play");
+  await page.waitForFunction(() => document.querySelector("#error").textContent.includes("block.xml:1:13"), null, { timeout: 10000 });
+  await page.fill("#bml-text", '<bml xmlns="http://www.bml-initiative.org/bml/bml-1.0" id="box">\n  <faceLexeme id="f" lexeme="RAISE_BROWS" amount="0.9" start="0" end="3"/>\n</bml>');
+  await page.click("#bml-play");
+  await page.waitForFunction(() => window.viewer.timeline.schedule && window.viewer.timeline.schedule.block === "box", null, { timeout: 10000 });
+  await page.waitForFunction(() => document.querySelector("#play").textContent === "Pause", null, { timeout: 5000 });
+  const boxed = await page.evaluate(() => Math.max(...window.viewer.timeline.frames.map((f) => f.fmcv.frontalis_medialis || 0)));
+  if (!(boxed > 0.85)) fail(`the BML box's block raised the brows to ${boxed}`);
+  if (await page.evaluate(() => document.querySelector("#error").textContent) !== "") fail("the error stayed after a good block");
+  console.log(`BML box: a bad block named its place, a good one played (brows ${boxed.toFixed(2)})`);
   await page.click("#timeline-example");
   await page.waitForFunction(() => !window.viewer.timeline.feedback, null, { timeout: 10000 });
   const mouthMoved = differs(spoken, quiet);

@@ -22,13 +22,14 @@ async function loadTimeline(text) {
   const path = bml ? "/api/bml" : "/api/timeline";
   const r = await api(`${path}?fps=25&still=${!live.on}`, { method: "POST", body, headers: { "Content-Type": ctype } });
   const parsed = await r.json();
-  if (!r.ok) { showError(parsed.error); return; }
+  if (!r.ok) { showError(parsed.error); return false; }
   showError("");
   timelineText = text;
   timeline = parsed; viewer.timeline = parsed;
   for (const f of parsed.frames) { f.w = Float32Array.from(f.weights); f.s = Float32Array.from(f.wrinkles); f.m = Float32Array.from(f.motion); }
   $("scrubber").max = parsed.frames.length - 1; $("scrubber").value = 0;
   $("scrubber").disabled = false; $("play").disabled = false; showAt(0);
+  return true;
 }
 let timelineText = null, visemesText = null, shownFrame = -1;
 const blendW = new Float32Array(TARGETS + 1), blendS = new Float32Array(TARGETS), blendM = new Float32Array(MOTION);
@@ -71,6 +72,14 @@ $("play").addEventListener("click", () => {
 });
 $("scrubber").addEventListener("input", (e) => { stop(); showAt(+e.target.value / timeline.fps); });
 $("timeline-example").addEventListener("click", async () => loadTimeline(await (await api("/api/examples/timeline")).text()));
+// The BML box: the block typed or pasted there, realized and played.
+$("bml-play").addEventListener("click", async () => {
+  const text = $("bml-text").value;
+  if (!text.trim()) { showError("type or paste a BML block (<bml ...>...</bml>) into the box"); return; }
+  if (!text.trimStart().startsWith("<")) { showError("a BML block is XML: it starts with <bml"); return; }
+  stop();
+  if (await loadTimeline(text) && !playing) $("play").click();
+});
 $("timeline-file").addEventListener("change", async (e) => { if (e.target.files[0]) loadTimeline(await e.target.files[0].text()); });
 $("visemes-file").addEventListener("change", async (e) => {
   visemesText = e.target.files[0] ? await e.target.files[0].text() : null;
