@@ -33,6 +33,9 @@ pub struct Explained {
     pub parts: Vec<ExplainedPart>,
     /// What [`System::evaluate`] gives.
     pub fmcv: Fmcv,
+    /// With a style: the ESV the rules saw (after its input shaping) and
+    /// the rules' FMCV before its output shaping.
+    pub styled: Option<(Esv, Fmcv)>,
 }
 
 impl ExplainedPart {
@@ -45,7 +48,9 @@ impl ExplainedPart {
 
 impl System {
     /// Explains the FMCV of `esv` (see [`Explained`]).
-    pub fn explain(&self, esv: &Esv) -> Explained {
+    pub fn explain(&self, felt: &Esv) -> Explained {
+        let seen = self.styled(felt);
+        let esv = &seen;
         let parts = self.parts(esv);
         let x = self.mix(esv, &parts, &mut self.scratch());
         let threshold = self.config().threshold;
@@ -69,11 +74,16 @@ impl System {
                 }
             })
             .collect();
+        let (fmcv, styled) = match self.style() {
+            None => (x.fmcv, None),
+            Some(s) => (s.post(&x.fmcv), Some((seen, x.fmcv))),
+        };
         Explained {
             above,
             mode: x.mode,
             parts,
-            fmcv: x.fmcv,
+            fmcv,
+            styled,
         }
     }
 }

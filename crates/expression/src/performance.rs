@@ -47,6 +47,10 @@ pub struct Performed {
     /// Gaze, blink, head and breath at `time` ([`Motion::REST`] for a
     /// still).
     pub motion: Motion,
+    /// Each muscle's left and right value, where the system's style is
+    /// asymmetric ([`crate::Style::sides`] of `fmcv`); `None`: both sides
+    /// are `fmcv`'s.
+    pub sides: Option<[(f64, f64); 18]>,
 }
 
 impl Performed {
@@ -94,7 +98,13 @@ impl<'a> Performer<'a> {
         if let Some(v) = self.visemes {
             script.stresses = v.stresses();
         }
-        Behaviour::new(self.live, script.sorted(), self.seed)
+        // The style's manner of moving: its blink rate and amplitudes.
+        let mut live = self.live;
+        if let Some(s) = self.system.style() {
+            live.blink_rate *= s.blink_rate;
+            live.amplitude *= s.amplitude;
+        }
+        Behaviour::new(live, script.sorted(), self.seed)
     }
 
     /// The conversational state at `t`: speaking while the visemes sound,
@@ -151,6 +161,11 @@ impl<'a> Performer<'a> {
             speech_arkit,
             state: Conversation::Idle,
             motion: Motion::REST,
+            sides: self
+                .system
+                .style()
+                .filter(|s| s.is_asymmetric())
+                .map(|s| s.sides(&fmcv)),
         }
     }
 
@@ -165,10 +180,20 @@ impl<'a> Performer<'a> {
     pub fn timeline(&self, timeline: &Timeline, fps: f64) -> Vec<Performed> {
         let mut scratch = self.system.scratch();
         let mut behaviour = self.behaviour(&timeline.script);
+        // A style's timing: the emotions shown follow the timeline's
+        // through its rise and fall lag.
+        let mut shown: Option<(f64, Esv)> = None;
         timeline
             .frame_times(fps)
             .into_iter()
-            .map(|t| self.perform_live(&timeline.sample(t), t, &mut behaviour, &mut scratch))
+            .map(|t| {
+                let mut felt = timeline.sample(t);
+                if let (Some(s), Some((t0, prev))) = (self.system.style(), shown) {
+                    felt = s.lag(&prev, &felt, t - t0);
+                }
+                shown = Some((t, felt));
+                self.perform_live(&felt, t, &mut behaviour, &mut scratch)
+            })
             .collect()
     }
 }

@@ -113,3 +113,12 @@ fn line_col(text: &str, offset: usize) -> (usize, usize) {
     let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
     (line, column)
 }
+
+/// `s` as an error echoes it: whole up to 60 characters, else cut there
+/// with its length in bytes.
+pub(crate) fn cut(s: &str) -> String {
+    match s.char_indices().nth(60) {
+        None => s.to_string(),
+        Some((end, _)) => format!("{}... ({} bytes)", &s[..end], s.len()),
+    }
+}

@@ -5,6 +5,7 @@ use fuzzy::{
     Defuzzifier, Engine, Expr, InputVariable, Integration, Operators, OutputVariable, Rule, Scratch,
 };
 
+use crate::style::Style;
 use crate::tables::{RuleBase, Table, TableKind};
 use model::{Emotion, Esv, Fmcv, Muscle};
 
@@ -76,6 +77,8 @@ pub struct System {
     config: Config,
     /// In [`TableKind::all`] order: 6 singles then 15 blends.
     engines: Vec<Engine>,
+    /// The agent's style, unless it is the identity ([`System::with_style`]).
+    style: Option<Box<Style>>,
 }
 
 impl Default for System {
@@ -117,7 +120,11 @@ impl System {
             .into_iter()
             .map(|k| engine_for(rules, rules.table(k), config.defuzzifier))
             .collect();
-        System { config, engines }
+        System {
+            config,
+            engines,
+            style: None,
+        }
     }
 
     /// A system over engines read elsewhere (e.g. [`crate::load_fll_dir`]),
@@ -141,7 +148,11 @@ impl System {
             }
         }
         if problems.is_empty() {
-            Ok(System { config, engines })
+            Ok(System {
+                config,
+                engines,
+                style: None,
+            })
         } else {
             Err(EngineMismatch(problems))
         }
@@ -149,6 +160,40 @@ impl System {
 
     pub fn config(&self) -> Config {
         self.config
+    }
+
+    /// This system in `style`: its threshold and blend policy, where it
+    /// sets them, replace the config's; its shaping acts before and after
+    /// the rules ([`crate::style`]). The `paper` style (the identity)
+    /// leaves the system as it was.
+    pub fn with_style(mut self, style: Style) -> System {
+        if let Some(t) = style.threshold {
+            self.config.threshold = t;
+        }
+        if let Some(p) = style.policy {
+            self.config.selection = p.selection();
+        }
+        self.style = (!style.is_identity()).then(|| Box::new(style));
+        self
+    }
+
+    /// This system with no style (its config as the style left it).
+    pub fn without_style(&self) -> System {
+        System {
+            config: self.config,
+            engines: self.engines.clone(),
+            style: None,
+        }
+    }
+
+    /// The style, when it is not the identity.
+    pub fn style(&self) -> Option<&Style> {
+        self.style.as_deref()
+    }
+
+    /// The ESV the rules see for `esv`: the style's input shaping.
+    pub fn styled(&self, esv: &Esv) -> Esv {
+        self.style.as_ref().map_or(*esv, |s| s.pre(esv))
     }
 
     /// The fuzzy engine of one rule collection.
@@ -207,7 +252,17 @@ impl System {
     /// candidate with the largest weight (ties to the first in the paper's
     /// order), neutral only when nothing shows.
     pub fn evaluate_with(&self, esv: &Esv, scratch: &mut SystemScratch) -> Expression {
-        self.mix(esv, &self.parts(esv), scratch)
+        match &self.style {
+            None => self.mix(esv, &self.parts(esv), scratch),
+            Some(style) => {
+                let seen = style.pre(esv);
+                let x = self.mix(&seen, &self.parts(&seen), scratch);
+                Expression {
+                    fmcv: style.post(&x.fmcv),
+                    ..x
+                }
+            }
+        }
     }
 
     /// The weighted sum of `parts` at `esv`, clamped: the FMCV.
@@ -238,6 +293,7 @@ impl System {
             Selection::Smooth { ramp, gap } => {
                 selection::smooth_parts(esv, self.config.threshold, ramp, gap)
             }
+            Selection::Single => selection::single_parts(esv, self.config.threshold),
         }
     }
 

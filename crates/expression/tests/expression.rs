@@ -77,3 +77,6 @@ mod retarget;
 // BML blocks: the reader and the scheduler.
 #[path = "expression/bml.rs"]
 mod bml;
+
+#[path = "expression/style.rs"]
+mod style;

@@ -73,6 +73,10 @@ pub enum Command {
     /// Any fuzzylite engine (FLL): evaluate rows from stdin, or time it.
     #[command(subcommand)]
     Fll(FllCommand),
+    /// Agent styles: list the built-ins, show one as a file, or learn one
+    /// from examples (`style fit`).
+    #[command(subcommand)]
+    Style(crate::commands::style::StyleCommand),
     /// Behavior Markup Language (BML 1.0) blocks: their schedule.
     #[command(subcommand)]
     Bml(crate::commands::bml::BmlCommand),
@@ -164,6 +168,7 @@ pub fn run() -> ExitCode {
                 threshold: DEFAULT_THRESHOLD,
                 seed: DEFAULT_SEED,
                 strict_paper: false,
+                style: None,
             },
         }),
         Some(Command::Demo(args)) => demo(&args),
@@ -176,6 +181,7 @@ pub fn run() -> ExitCode {
         Some(Command::Stream(args)) => crate::commands::stream::run(&args),
         Some(Command::Explain(args)) => explain(&args),
         Some(Command::Rules(cmd)) => rules(cmd),
+        Some(Command::Style(cmd)) => crate::commands::style::style(cmd),
         Some(Command::Examples(args)) => examples(&args),
         Some(Command::Fll(cmd)) => fll(&cmd),
         Some(Command::Study(cmd)) => study(&cmd),

@@ -192,8 +192,12 @@ impl Live {
         if !frames.is_empty() {
             let mut v = *newest.fmcv.values();
             for f in &frames {
-                for (a, b) in v.iter_mut().zip(f.fmcv.values()) {
+                for (k, (a, b)) in v.iter_mut().zip(f.fmcv.values()).enumerate() {
                     *a = a.max(*b);
+                    if let Some(sides) = &mut newest.sides {
+                        let (l, r) = &mut sides[k];
+                        (*l, *r) = (l.max(*b), r.max(*b));
+                    }
                 }
                 newest.motion.blink = newest.motion.blink.max(f.motion.blink);
             }

@@ -361,6 +361,10 @@ impl Realization {
             }
             for m in &o.muscles {
                 v[m.index()] = v[m.index()].max(w.min(1.0));
+                if let Some(sides) = &mut f.sides {
+                    let (l, r) = &mut sides[m.index()];
+                    (*l, *r) = (l.max(w.min(1.0)), r.max(w.min(1.0)));
+                }
             }
             if o.blink {
                 f.motion.blink = f.motion.blink.max(w.min(1.0));

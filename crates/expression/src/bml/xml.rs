@@ -82,13 +82,7 @@ impl Reader<'_> {
     }
 }
 
-/// `s` as an error echoes it: whole up to 60 characters.
-pub(super) fn cut(s: &str) -> String {
-    match s.char_indices().nth(60) {
-        None => s.to_string(),
-        Some((end, _)) => format!("{}... ({} bytes)", &s[..end], s.len()),
-    }
-}
+pub(super) use crate::source::cut;
 
 /// A sync reference: `1.5`, `id:sync`, `id:sync+1.5`, `id:sync-0.3`, or
 /// `block:id:sync` with the same offsets.

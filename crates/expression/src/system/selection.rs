@@ -64,6 +64,10 @@ pub enum Selection {
     /// A continuous mixture of the collections the paper would choose
     /// near this ESV ([`System::evaluate_with`] explains the weights).
     Smooth { ramp: f64, gap: f64 },
+    /// The strongest emotion above the threshold alone (the first in the
+    /// paper's order among equals), never a blend: a style's `single`
+    /// policy.
+    Single,
 }
 
 impl Selection {
@@ -266,6 +270,20 @@ pub(crate) fn smooth_parts(esv: &Esv, t: f64, ramp: f64, gap: f64) -> Parts {
             }
         }
     }
+    parts
+}
+
+/// The strongest emotion above `threshold` alone, with weight 1 (the first
+/// in the paper's order among equals); none for the neutral face.
+pub(crate) fn single_parts(esv: &Esv, threshold: f64) -> Parts {
+    let v = esv.values();
+    let best = (1..6).fold(0, |b, i| if v[i] > v[b] { i } else { b });
+    if v[best] <= threshold {
+        return Parts::empty(Mode::Neutral);
+    }
+    let e = Emotion::ALL[best];
+    let mut parts = Parts::empty(Mode::Single(e));
+    parts.push(TableKind::Single(e), 1.0);
     parts
 }
 

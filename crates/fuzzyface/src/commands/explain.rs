@@ -60,6 +60,20 @@ pub fn explanation_text(j: &ExplanationJson) -> String {
             list(&present(&displayed.0))
         );
     }
+    if let Some(st) = &j.style {
+        let changes = |v: &[(&str, f64, f64)]| {
+            if v.is_empty() {
+                return "none".to_string();
+            }
+            v.iter()
+                .map(|(n, a, b)| format!("{n} {a:.3} -> {b:.3}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        let _ = writeln!(s, "style     {}", st.name);
+        let _ = writeln!(s, "  before the rules: {}", changes(&st.emotions));
+        let _ = writeln!(s, "  after the rules:  {}", changes(&st.muscles));
+    }
     let _ = writeln!(s, "mode      {} ({} selection)", j.mode, j.selection);
     let _ = writeln!(
         s,

@@ -148,7 +148,7 @@ pub fn export(args: &ExportArgs) -> Result<ExitCode> {
         let times: Vec<f32> = states.iter().map(|s| s.time as f32).collect();
         let poses: Vec<face::Pose> = states
             .iter()
-            .map(|s| face::Pose::from_fmcv(&s.fmcv).with_motion(&s.motion))
+            .map(|s| crate::scene::pose_of(s).with_motion(&s.motion))
             .collect();
         let arkit: Vec<[f32; 52]> = states
             .iter()
@@ -162,7 +162,7 @@ pub fn export(args: &ExportArgs) -> Result<ExitCode> {
         let p = expression::Performer::new(&system)
             .with_display(display.as_ref())
             .show(&felt);
-        args.look.apply(face::Pose::from_fmcv(&p.fmcv))
+        args.look.apply(crate::scene::pose_of(&p))
     };
     let bytes = match args.format {
         FaceFormat::Glb => crate::export::gltf::glb(

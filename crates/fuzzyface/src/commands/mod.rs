@@ -15,3 +15,4 @@ pub mod rules;
 pub mod serve;
 pub mod stream;
 pub mod study;
+pub mod style;

@@ -50,7 +50,7 @@ pub fn render(args: &RenderArgs) -> Result<ExitCode> {
             let p = expression::Performer::new(&system)
                 .with_display(display.as_ref())
                 .show(&felt);
-            face::Pose::from_fmcv(&p.fmcv)
+            crate::scene::pose_of(&p)
         }
     };
     let pose = args.look.apply(pose);

@@ -87,7 +87,7 @@ pub struct Drive {
 
 /// The pose a frame shows.
 fn pose_of(s: &Performed) -> Pose {
-    Pose::from_fmcv(&s.fmcv).with_motion(&s.motion)
+    crate::scene::pose_of(s).with_motion(&s.motion)
 }
 
 /// Each frame's vowel shares ([`VisemeTrack::vowels`]), zero without speech.

@@ -34,6 +34,12 @@ pub struct SystemArgs {
     /// between modes near the threshold and near ties.
     #[arg(long)]
     pub strict_paper: bool,
+    /// The agent's style: a style file (TOML) or a built-in (paper,
+    /// expressive, reserved, wry); see `fuzzyface style show NAME`. Its
+    /// threshold and selection, where it sets them, replace --threshold and
+    /// --strict-paper.
+    #[arg(long, value_name = "FILE|NAME")]
+    pub style: Option<String>,
 }
 
 /// Every frame of the timeline at `path` at `fps`, with display rules,
@@ -252,7 +258,12 @@ pub fn system(args: &SystemArgs) -> Result<System> {
             Selection::SMOOTH
         },
     };
-    system_from(args.rules.as_deref(), args.defuzz, config)
+    let system = system_from(args.rules.as_deref(), args.defuzz, config)?;
+    Ok(match &args.style {
+        None => system,
+        Some(s) => system
+            .with_style(expression::Style::load(s).map_err(|e| anyhow::anyhow!("--style: {e}"))?),
+    })
 }
 
 pub const EXACT: Defuzzifier = Defuzzifier::Centroid(Integration::Exact);

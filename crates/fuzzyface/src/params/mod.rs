@@ -21,6 +21,7 @@ use crate::scene::draw::View;
 pub mod flags;
 
 pub use crate::wire::{cut, ECHO};
+pub mod examples;
 mod json;
 pub mod live;
 mod net;

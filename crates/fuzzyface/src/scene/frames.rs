@@ -6,7 +6,7 @@ use std::sync::Arc;
 use anyhow::Result;
 use expression::{DisplayRules, Liveliness, System, Timeline, VisemeTrack};
 
-use face::{Face, Pose};
+use face::Face;
 use rayon::iter::{IntoParallelRefIterator, ParallelIterator};
 use render::{Image, Options};
 
@@ -163,11 +163,7 @@ impl<'a> Frames<'a> {
                 || FaceRenderer::new(face.clone()),
                 |r, &k| {
                     let s = &self.states[k];
-                    r.render(
-                        &Pose::from_fmcv(&s.fmcv).with_motion(&s.motion),
-                        view,
-                        options,
-                    )
+                    r.render(&super::pose_of(s).with_motion(&s.motion), view, options)
                 },
             )
             .collect()

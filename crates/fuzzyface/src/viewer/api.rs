@@ -178,7 +178,7 @@ pub(super) struct RenderQuery {
 
 pub(super) fn pose(state: &AppState, input: &Input) -> Pose {
     match input {
-        Input::Esv(felt) => Pose::from_fmcv(&evaluate(state, felt).1.fmcv),
+        Input::Esv(felt) => crate::scene::pose_for(&state.system, &evaluate(state, felt).1.fmcv),
         Input::Muscles(settings) => settings.pose(),
     }
 }
@@ -445,7 +445,7 @@ fn sample_timeline(
 
 /// One frame as `/api/timeline` (and `/api/bml`) send it.
 pub(super) fn sampled_frame(s: &expression::Performed) -> SampledFrame {
-    let (w, k) = super::rig::pose_weights(&Pose::from_fmcv(&s.fmcv));
+    let (w, k) = super::rig::pose_weights(&crate::scene::pose_of(s));
     SampledFrame {
         time: s.time,
         esv: EsvJson(s.felt),

@@ -6,7 +6,6 @@ use std::sync::Arc;
 use axum::extract::ws::{Message, WebSocket, WebSocketUpgrade};
 use axum::extract::{Query, State};
 use axum::response::Response;
-use face::Pose;
 use glam::Vec3;
 use serde::Deserialize;
 
@@ -307,7 +306,11 @@ fn posed_frame(state: &AppState, req: &Request, frames: Frames, b: &mut Buffers)
                 motion: m.as_ref().map(|(m, s)| (m, *s)),
                 ..expression_line(state, felt, &shown, &x, crate::wire::Outputs::Fmcv)
             };
-            (line.text(), Pose::from_fmcv(&x.fmcv), m)
+            (
+                line.text(),
+                crate::scene::pose_for(&state.system, &x.fmcv),
+                m,
+            )
         }
         Input::Muscles(settings) => {
             let (fmcv, sides) = (settings.fmcv(), settings.sides());

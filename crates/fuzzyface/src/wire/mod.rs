@@ -11,6 +11,10 @@
 mod motion;
 mod unique;
 
+pub use explain::{
+    CollectionJson, ContributionJson, ExplanationJson, FiredRuleJson, MuscleExplanationJson,
+    StyleChangesJson,
+};
 pub use unique::UniqueObject;
 
 /// Most characters of an input echoed in an error.
@@ -25,6 +29,7 @@ pub fn cut(s: &str) -> std::borrow::Cow<'_, str> {
     }
 }
 pub mod bml;
+mod explain;
 pub mod fll;
 pub mod gltf;
 pub mod jsonl;
@@ -52,7 +57,7 @@ impl<K: Serialize, V: Serialize> Serialize for Entries<K, V> {
 }
 
 use clap::ValueEnum;
-use expression::{Emotion, Esv, Explained, Expression, Fmcv, Muscle, Selection, System};
+use expression::{Emotion, Esv, Expression, Fmcv, Muscle};
 use serde::ser::{SerializeMap, Serializer};
 use serde::Serialize;
 
@@ -361,191 +366,6 @@ impl<'a> From<&'a crate::paper::Example> for PresetJson<'a> {
             label: x.label(),
             caption: x.caption(),
             esv: EsvJson(x.esv),
-        }
-    }
-}
-
-/// `fuzzyface explain --json` (and, later, `/api/explain`): the mode
-/// selection, the collections mixed and, per muscle, every contribution
-/// with its fired rules, activated terms, aggregated set and centroid.
-#[derive(Serialize)]
-pub struct ExplanationJson {
-    /// With display rules: the felt ESV (the rest explains the displayed).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub felt: Option<EsvJson>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub displayed: Option<EsvJson>,
-    pub mode: &'static str,
-    pub emotions: Vec<&'static str>,
-    pub selection: &'static str,
-    pub threshold: f64,
-    /// The emotions strictly above the threshold, with their intensities.
-    pub above: Vec<(&'static str, f64)>,
-    /// Each collection mixed and its weight.
-    pub collections: Vec<CollectionJson>,
-    pub fmcv: FmcvJson,
-    pub muscles: Vec<MuscleExplanationJson>,
-    /// Each emotion's membership in each of its intensity sets, `[emotion,
-    /// [[term, degree], ...]]` (from the first collection that reads the
-    /// emotion).
-    pub memberships: Vec<(&'static str, Vec<(String, f64)>)>,
-}
-
-#[derive(Serialize)]
-pub struct CollectionJson {
-    pub collection: String,
-    pub weight: f64,
-    pub inputs: Vec<(&'static str, f64)>,
-}
-
-#[derive(Serialize)]
-pub struct MuscleExplanationJson {
-    pub muscle: &'static str,
-    pub column: String,
-    pub value: f64,
-    pub contributions: Vec<ContributionJson>,
-}
-
-/// One collection's part in one muscle: `weight x centroid`.
-#[derive(Serialize)]
-pub struct ContributionJson {
-    pub collection: String,
-    pub weight: f64,
-    pub rules: Vec<FiredRuleJson>,
-    /// Each activated contraction term and its activation.
-    pub activated: Vec<(String, f64)>,
-    /// The aggregated set's breakpoints `[x, membership]`.
-    pub aggregated: Vec<(f64, f64)>,
-    pub centroid: f64,
-}
-
-#[derive(Serialize)]
-pub struct FiredRuleJson {
-    /// 1-based, in the collection's order (the table's row order).
-    pub rule: usize,
-    pub text: String,
-    /// `[emotion, term, degree]` per proposition.
-    pub when: Vec<(String, String, f64)>,
-    pub activation: f64,
-    /// The contraction term it concludes for this muscle.
-    pub then: String,
-}
-
-impl ExplanationJson {
-    /// The explanation of `x` for `muscles`; with `all`, the rules that did
-    /// not fire too.
-    pub fn new(
-        system: &System,
-        x: &Explained,
-        esv: &expression::Esv,
-        muscles: &[Muscle],
-        all: bool,
-    ) -> ExplanationJson {
-        let config = system.config();
-        let muscle_json = |m: Muscle| {
-            let k = m.index();
-            let contributions = x
-                .parts
-                .iter()
-                .map(|p| {
-                    let engine = system.engine(p.kind);
-                    let out = &p.engine.outputs[k];
-                    let terms = &engine.outputs()[k].terms;
-                    let rules = engine
-                        .rules()
-                        .iter()
-                        .zip(&p.engine.rules)
-                        .enumerate()
-                        .filter_map(|(r, (rule, fired))| {
-                            let t = rule.consequents.iter().find(|c| c.output == k)?.term;
-                            (all || fired.activation > 0.0).then(|| FiredRuleJson {
-                                rule: r + 1,
-                                text: engine.rule_text(rule),
-                                when: fired
-                                    .propositions
-                                    .iter()
-                                    .map(|q| {
-                                        let v = &engine.inputs()[q.input];
-                                        let not = if q.negated { "not " } else { "" };
-                                        (
-                                            v.name.clone(),
-                                            format!("{not}{}", v.terms[q.term].name),
-                                            q.degree,
-                                        )
-                                    })
-                                    .collect(),
-                                activation: fired.activation,
-                                then: terms[t].name.clone(),
-                            })
-                        })
-                        .collect();
-                    ContributionJson {
-                        collection: p.kind.stem(),
-                        weight: p.weight,
-                        rules,
-                        activated: terms
-                            .iter()
-                            .zip(&out.term_activations)
-                            .filter(|(_, &a)| a > 0.0)
-                            .map(|(t, &a)| (t.name.clone(), a))
-                            .collect(),
-                        aggregated: out.aggregated.clone().unwrap_or_default(),
-                        centroid: p.value(k),
-                    }
-                })
-                .collect();
-            MuscleExplanationJson {
-                muscle: m.id(),
-                column: m.column(),
-                value: x.fmcv.get(m),
-                contributions,
-            }
-        };
-        ExplanationJson {
-            felt: None,
-            displayed: None,
-            mode: x.mode.name(),
-            emotions: x.mode.emotions().iter().map(|e| e.id()).collect(),
-            selection: match config.selection {
-                Selection::StrictPaper => "strict-paper",
-                Selection::Smooth { .. } => "smooth",
-            },
-            threshold: config.threshold,
-            above: x.above.iter().map(|e| (e.id(), esv.get(*e))).collect(),
-            collections: x
-                .parts
-                .iter()
-                .map(|p| CollectionJson {
-                    collection: p.kind.stem(),
-                    weight: p.weight,
-                    inputs: p
-                        .kind
-                        .emotions()
-                        .iter()
-                        .zip(&p.inputs)
-                        .map(|(e, &v)| (e.id(), v))
-                        .collect(),
-                })
-                .collect(),
-            fmcv: FmcvJson(x.fmcv),
-            muscles: muscles.iter().map(|&m| muscle_json(m)).collect(),
-            memberships: expression::Emotion::ALL
-                .iter()
-                .filter_map(|&e| {
-                    let v = system
-                        .engines()
-                        .iter()
-                        .flat_map(|g| g.inputs())
-                        .find(|v| v.name == e.id())?;
-                    let x = esv.get(e);
-                    let degrees = v
-                        .terms
-                        .iter()
-                        .map(|t| (t.name.clone(), t.membership(x)))
-                        .collect();
-                    Some((e.id(), degrees))
-                })
-                .collect(),
         }
     }
 }

@@ -26,6 +26,7 @@ mod stream;
 mod study;
 mod study_browser;
 mod study_guards;
+mod styles;
 mod targets;
 mod viewer;
 mod vrm;

@@ -1,0 +1,197 @@
+//! Agent styles: the identity, the built-ins, the file's errors, and the
+//! fit that learns a style back from its own examples.
+
+use expression::style::fit::{fit, Example, FitOptions, Shown};
+use expression::{Emotion, Esv, Muscle, RuleBase, Style, System, BUILT_IN_STYLES};
+
+fn smooth() -> System {
+    System::new(&RuleBase::embedded(), expression::Config::default())
+}
+
+/// Seeded ESVs: one or two emotions at random intensities (half of them
+/// blends), for examples.
+fn esvs(n: usize, seed: u64) -> Vec<Esv> {
+    let mut s = seed;
+    let mut next = move || {
+        s = s
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (s >> 11) as f64 / (1u64 << 53) as f64
+    };
+    (0..n)
+        .map(|k| {
+            let a = (next() * 6.0) as usize % 6;
+            let mut e = Esv::NEUTRAL
+                .with(Emotion::ALL[a], 0.15 + 0.85 * next())
+                .unwrap();
+            if k % 2 == 1 {
+                let b = (a + 1 + (next() * 5.0) as usize % 5) % 6;
+                e = e.with(Emotion::ALL[b], 0.15 + 0.8 * next()).unwrap();
+            }
+            e
+        })
+        .collect()
+}
+
+/// What `system` shows for each ESV, as FMCV examples.
+fn examples(system: &System, esvs: &[Esv]) -> Vec<Example> {
+    esvs.iter()
+        .map(|e| Example {
+            esv: *e,
+            shown: Shown::Fmcv(system.evaluate(e).fmcv.iter().collect()),
+        })
+        .collect()
+}
+
+/// The paper style is the identity, exactly: the same FMCVs bit for bit.
+#[test]
+pub(crate) fn the_paper_style_changes_nothing() {
+    let plain = smooth();
+    let styled = smooth().with_style(Style::built_in("paper").unwrap());
+    assert!(styled.style().is_none());
+    for e in esvs(200, 3) {
+        assert_eq!(plain.evaluate(&e), styled.evaluate(&e));
+    }
+}
+
+/// The built-ins parse, say what they are, and change the face as their
+/// names say: expressive contracts more, reserved less and never past its
+/// ceiling, wry moves the left mouth corner more than the right.
+#[test]
+pub(crate) fn the_built_in_styles_do_what_they_say() {
+    let e = Esv::NEUTRAL.with(Emotion::Happiness, 0.5).unwrap();
+    let base = smooth().evaluate(&e).fmcv.get(Muscle::ZygomaticMajor);
+    let of = |name: &str| {
+        let s = Style::built_in(name).unwrap();
+        assert_eq!(s.name, name);
+        smooth().with_style(s)
+    };
+    assert!(
+        of("expressive")
+            .evaluate(&e)
+            .fmcv
+            .get(Muscle::ZygomaticMajor)
+            > base + 0.1
+    );
+    let reserved = of("reserved").evaluate(&Esv::NEUTRAL.with(Emotion::Happiness, 1.0).unwrap());
+    assert!(
+        reserved.fmcv.values().iter().all(|&v| v <= 0.6 + 1e-12),
+        "{reserved:?}"
+    );
+    let wry = of("wry");
+    let p = expression::Performer::new(&wry).show(&e);
+    let (l, r) = p.sides.expect("wry is asymmetric")[Muscle::ZygomaticMajor.index()];
+    assert!(l > r + 0.2, "left {l}, right {r}");
+    for name in BUILT_IN_STYLES {
+        let s = Style::built_in(name).unwrap();
+        // What `style show` writes reads back as the same style.
+        assert_eq!(
+            Style::parse(&s.to_toml(), "shown.toml").unwrap(),
+            s,
+            "{name}"
+        );
+    }
+}
+
+/// Style files: every mistake a located error naming the field and what
+/// would be valid.
+#[test]
+pub(crate) fn bad_style_files_are_located_errors() {
+    for (text, at, says) in [
+        (
+            "[emotion.joy]\ngain = 2",
+            "s.toml:1:1",
+            "unknown emotion; expected one of sadness",
+        ),
+        (
+            "[emotion.anger]\ngain = -1",
+            "s.toml:2:8: emotion.anger.gain",
+            "expected a gain from 0 to 10",
+        ),
+        (
+            "[muscle.zygomatic_major]\nceiling = 2",
+            "s.toml:2:11: muscle.zygomatic_major.ceiling",
+            "a ceiling from 0 to 1",
+        ),
+        (
+            "[muscle.jaw]\nasymmetry = 0.5",
+            "s.toml:2:13: muscle.jaw.asymmetry",
+            "only paired muscles",
+        ),
+        (
+            "[muscle.nose]\ngain = 1",
+            "s.toml:1:1",
+            "unknown muscle; expected one of zygomatic_major",
+        ),
+        (
+            "selection = \"mixed\"",
+            "s.toml:1:13: selection",
+            "expected one of smooth, top-two, single",
+        ),
+        (
+            "[timing]\nrise = 100",
+            "s.toml:2:8: timing.rise",
+            "seconds from 0 to 60",
+        ),
+        ("colour = 3", "s.toml:1:1", "unknown field `colour`"),
+        (
+            "[emotion.fear]\ngain = \"big\"",
+            "s.toml:2:8",
+            "invalid type",
+        ),
+    ] {
+        let e = Style::parse(text, "s.toml").unwrap_err().to_string();
+        assert!(e.starts_with(at) && e.contains(says), "{text}: {e}");
+    }
+    let e = Style::load("shy").unwrap_err().to_string();
+    assert!(
+        e.contains("no such style") && e.contains("paper, expressive, reserved, wry"),
+        "{e}"
+    );
+}
+
+/// A hidden style's own examples are fitted back: 200 examples, a fifth
+/// held out, to a hold-out MAE of at most 0.01 per muscle.
+#[test]
+pub(crate) fn a_style_is_fitted_back_from_its_examples() {
+    let mut hidden = Style::paper();
+    hidden.name = "hidden".into();
+    for (i, (g, gm)) in [
+        (1.3, 0.8),
+        (0.8, 1.4),
+        (1.5, 1.0),
+        (1.0, 0.7),
+        (0.7, 1.2),
+        (1.2, 1.1),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        (hidden.emotions[i].gain, hidden.emotions[i].gamma) = (g, gm);
+    }
+    for (k, m) in hidden.muscles.iter_mut().enumerate() {
+        m.gain = 0.7 + 0.05 * (k % 9) as f64;
+        m.ceiling = if k % 4 == 0 { 0.7 } else { 1.0 };
+    }
+    let shown = smooth().with_style(hidden.clone());
+    let ex = examples(&shown, &esvs(200, 11));
+    let f = fit(&smooth(), &Style::paper(), &ex, FitOptions::default());
+    let held = f.holdout.unwrap();
+    assert_eq!((f.train_count, f.holdout_count), (160, 40));
+    assert!(
+        held <= 0.01,
+        "hold-out MAE {held} (train {}, before {:?})",
+        f.train,
+        f.holdout_before
+    );
+    assert!(f.holdout_before.unwrap() > 0.05, "{:?}", f.holdout_before);
+}
+
+/// Examples from `paper` give back the identity, exactly.
+#[test]
+pub(crate) fn paper_examples_fit_to_the_identity() {
+    let ex = examples(&smooth(), &esvs(120, 5));
+    let f = fit(&smooth(), &Style::paper(), &ex, FitOptions::default());
+    assert_eq!(f.train, 0.0);
+    assert!(f.style.is_identity(), "{:?}", f.style);
+}
