@@ -3,7 +3,7 @@
 //! `fuzzyface examples` writes.
 
 /// Name and text of each example file.
-pub const EXAMPLES: [(&str, &str); 6] = [
+pub const EXAMPLES: [(&str, &str); 7] = [
     ("timeline.toml", TIMELINE),
     ("living.toml", include_str!("../data/living.toml")),
     (
@@ -13,6 +13,10 @@ pub const EXAMPLES: [(&str, &str); 6] = [
     ("visemes.txt", include_str!("../data/visemes.txt")),
     ("heater.fll", include_str!("../data/heater.fll")),
     ("greeting.xml", include_str!("../data/greeting.xml")),
+    (
+        "agent-examples.jsonl",
+        include_str!("../data/agent-examples.jsonl"),
+    ),
 ];
 
 /// The example timeline (10 s).

@@ -340,3 +340,52 @@ pub fn changes(from: &Style, fitted: &Style) -> Vec<(String, f64)> {
     }
     out
 }
+
+/// A face tracker's scale per ARKit shape on fuzzyface's own face: how
+/// much of shape `k` the tracker reads per unit of fuzzyface's ARKit
+/// output for it (`None`: not read, or too little to say).
+pub type Calibration = [Option<f64>; 52];
+
+/// The calibration from `readings`: ARKit examples of the tracker reading
+/// fuzzyface's renders under `system` (no style), each shape's
+/// least-squares scale `Σ r m / Σ m²` of the readings `r` on fuzzyface's
+/// own weights `m`. A shape fuzzyface hardly moves (`Σ m² < 0.01`) or the
+/// tracker hardly reads (scale under 0.05) has none.
+pub fn calibrate(system: &System, readings: &[Example]) -> Calibration {
+    let plain = system.without_style();
+    let (mut num, mut den) = ([0.0f64; 52], [0.0f64; 52]);
+    for e in readings {
+        let Shown::Arkit(values) = &e.shown else {
+            continue;
+        };
+        let ours = crate::arkit(&plain.evaluate(&e.esv).fmcv);
+        for &(k, r) in values {
+            num[k] += r * ours[k].1;
+            den[k] += ours[k].1 * ours[k].1;
+        }
+    }
+    std::array::from_fn(|k| {
+        let s = num[k] / den[k];
+        (den[k] >= 0.01 && s >= 0.05).then_some(s)
+    })
+}
+
+/// `examples` with their ARKit values divided by the tracker's scales
+/// (clamped to [0, 1]) and the uncalibrated shapes left out: what the
+/// tracker read, in fuzzyface's own terms. FMCV and AU examples are kept.
+pub fn calibrated(examples: &[Example], scale: &Calibration) -> Vec<Example> {
+    examples
+        .iter()
+        .map(|e| match &e.shown {
+            Shown::Arkit(v) => Example {
+                esv: e.esv,
+                shown: Shown::Arkit(
+                    v.iter()
+                        .filter_map(|&(k, r)| scale[k].map(|s| (k, (r / s).clamp(0.0, 1.0))))
+                        .collect(),
+                ),
+            },
+            _ => e.clone(),
+        })
+        .collect()
+}

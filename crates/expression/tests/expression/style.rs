@@ -195,3 +195,74 @@ pub(crate) fn paper_examples_fit_to_the_identity() {
     assert_eq!(f.train, 0.0);
     assert!(f.style.is_identity(), "{:?}", f.style);
 }
+
+/// A style's time and manner: shown emotions follow a step through the
+/// rise and fall lag; a mood shows at rest; a blink rate of 0 stops the
+/// spontaneous blinks.
+#[test]
+pub(crate) fn timing_mood_and_liveliness() {
+    use expression::{Liveliness, Performer, Timeline};
+    let t = Timeline::parse(
+        "[[key]]\ntime = 0.0\nhappiness = 0.0\n[[key]]\ntime = 0.98\nhappiness = 0.0\n[[key]]\ntime = 1.0\nhappiness = 1.0\n[[key]]\ntime = 4.0\nhappiness = 1.0\n[[key]]\ntime = 4.02\nhappiness = 0.0\n[[key]]\ntime = 8.0\nhappiness = 0.0\n",
+        "t.toml",
+    )
+    .unwrap();
+    let mut slow = Style::paper();
+    (slow.rise, slow.fall) = (0.5, 2.0);
+    let sys = smooth().with_style(slow);
+    let frames = Performer::new(&sys).timeline(&t, 50.0);
+    let at = |time: f64| {
+        frames
+            .iter()
+            .find(|f| (f.time - time).abs() < 1e-9)
+            .unwrap()
+            .felt
+            .get(Emotion::Happiness)
+    };
+    // One time constant after the rise: 1 - 1/e of the way.
+    let k = 1.0 - (-1.0f64).exp();
+    assert!((at(1.5) - k).abs() < 0.03, "{}", at(1.5));
+    assert!(at(3.9) > 0.98);
+    // The fall is four times slower.
+    assert!(
+        (at(6.0) - at(4.0) * (-1.0f64).exp()).abs() < 0.03,
+        "{} {}",
+        at(4.0),
+        at(6.0)
+    );
+    // Without the lag the step is at once.
+    let plain = Performer::new(&smooth()).timeline(&t, 50.0);
+    assert_eq!(
+        plain
+            .iter()
+            .find(|f| (f.time - 1.5).abs() < 1e-9)
+            .unwrap()
+            .felt
+            .get(Emotion::Happiness),
+        1.0
+    );
+
+    let mut glad = Style::paper();
+    glad.emotions[Emotion::Happiness.index()].mood = 0.3;
+    let rest = smooth().with_style(glad).evaluate(&Esv::NEUTRAL);
+    assert!(rest.fmcv.get(Muscle::ZygomaticMajor) > 0.05, "{rest:?}");
+
+    let mut still = Style::paper();
+    still.blink_rate = 0.0;
+    let long = Timeline::parse("[[key]]\ntime = 0.0\n[[key]]\ntime = 30.0\n", "t.toml").unwrap();
+    let blinks = |s: &System| {
+        Performer::new(s)
+            .with_liveliness(Liveliness::default(), 1)
+            .timeline(&long, 25.0)
+            .iter()
+            .filter(|f| f.motion.blink > 0.9)
+            .count()
+    };
+    // (Blinks that go with gaze shifts stay: the rate scales the
+    // spontaneous ones.)
+    let (base, slowed) = (blinks(&smooth()), blinks(&smooth().with_style(still)));
+    assert!(
+        base > 10 && 4 * slowed < base,
+        "{base} blink frames, {slowed} with blink_rate 0"
+    );
+}

@@ -8,7 +8,7 @@ use std::process::ExitCode;
 
 use anyhow::{bail, Context, Result};
 use clap::Subcommand;
-use expression::style::fit::{changes, fit, Example, FitOptions};
+use expression::style::fit::{calibrate, calibrated, changes, fit, Example, FitOptions};
 use expression::{Style, BUILT_IN_STYLES};
 
 use crate::params::flags::{system, SystemArgs};
@@ -26,6 +26,23 @@ pub enum StyleCommand {
         #[arg(value_name = "NAME|FILE")]
         style: String,
     },
+    /// Draw styles side by side: one row per style, one column per basic
+    /// emotion at --intensity.
+    Sheet {
+        /// The PNG to write.
+        #[arg(short = 'o', long = "out", value_name = "FILE.png")]
+        out: PathBuf,
+        /// The styles, names or files (default: the built-ins).
+        #[arg(long, value_name = "NAME|FILE", value_delimiter = ',')]
+        styles: Vec<String>,
+        #[arg(long, default_value_t = 0.7, value_parser = intensity, allow_negative_numbers = true)]
+        intensity: f64,
+        /// Each face's size in pixels.
+        #[arg(long, default_value_t = 224, value_parser = crate::params::size)]
+        size: u32,
+        #[command(flatten)]
+        system: SystemArgs,
+    },
     /// Learn a style from examples: JSON lines of an ESV with what was
     /// shown for it, as an FMCV ("fmcv"), action units ("au") or ARKit
     /// weights ("arkit"). Prints the errors before and after and the
@@ -40,6 +57,12 @@ pub enum StyleCommand {
         /// liveliness are kept).
         #[arg(long, value_name = "NAME|FILE", default_value = "paper")]
         from: String,
+        /// ARKit examples of a face tracker reading fuzzyface's own faces
+        /// (renders under no style, e.g. `render --happiness 0.7`): the
+        /// tracker's scale per shape, learned from them, turns the
+        /// examples' ARKit readings into fuzzyface's terms before the fit.
+        #[arg(long, value_name = "READINGS.jsonl")]
+        calibration: Option<PathBuf>,
         /// The share of examples held out of the fit to test it, 0 to 0.9
         /// (chosen by a shuffle seeded with --seed).
         #[arg(long, default_value_t = 0.2, value_parser = holdout)]
@@ -47,6 +70,10 @@ pub enum StyleCommand {
         #[command(flatten)]
         system: SystemArgs,
     },
+}
+
+fn intensity(s: &str) -> Result<f64, String> {
+    crate::params::unit_text(s, crate::params::Unit::Intensity).map_err(|e| e.to_string())
 }
 
 fn holdout(s: &str) -> Result<f64, String> {
@@ -70,13 +97,46 @@ pub fn style(cmd: StyleCommand) -> Result<ExitCode> {
             let s = Style::load(&style).map_err(|e| anyhow::anyhow!("{e}"))?;
             crate::io::stdout::print(&s.to_toml())?;
         }
+        StyleCommand::Sheet {
+            out,
+            styles,
+            intensity,
+            size,
+            system: sys,
+        } => {
+            crate::media::figures::ensure_png_path(&out)?;
+            if sys.style.is_some() {
+                bail!("--style does not apply to `style sheet`: list the styles with --styles");
+            }
+            let names: Vec<String> = if styles.is_empty() {
+                BUILT_IN_STYLES.iter().map(|s| s.to_string()).collect()
+            } else {
+                styles
+            };
+            let styles = names
+                .iter()
+                .map(|n| Style::load(n).map_err(|e| anyhow::anyhow!("--styles: {e}")))
+                .collect::<Result<Vec<_>>>()?;
+            crate::media::styles::styles_sheet(&system(&sys)?, &styles, intensity, size, &out)?;
+            crate::outln!("{}", out.display())?;
+        }
         StyleCommand::Fit {
             examples,
             out,
             from,
             holdout,
+            calibration,
             system: sys,
-        } => return fit_command(&examples, &out, &from, holdout, &sys),
+        } => {
+            return fit_command(
+                &examples,
+                &out,
+                &from,
+                holdout,
+                calibration.as_deref(),
+                &sys,
+            )
+        }
     }
     Ok(ExitCode::SUCCESS)
 }
@@ -117,6 +177,7 @@ fn fit_command(
     out: &Path,
     from: &str,
     holdout: f64,
+    calibration: Option<&Path>,
     sys: &SystemArgs,
 ) -> Result<ExitCode> {
     // --seed seeds the hold-out split (and, as everywhere, tie-breaking).
@@ -125,8 +186,18 @@ fn fit_command(
         bail!("--style does not apply to `style fit`: give the starting style as --from");
     }
     let from = Style::load(from).map_err(|e| anyhow::anyhow!("--from: {e}"))?;
-    let ex = read_examples(examples)?;
+    let mut ex = read_examples(examples)?;
     let system = system(sys)?;
+    if let Some(cal) = calibration {
+        let readings = read_examples(cal)?;
+        let scale = calibrate(&system, &readings);
+        let n = scale.iter().filter(|s| s.is_some()).count();
+        if n == 0 {
+            bail!("{}: no ARKit shape of fuzzyface's face is read there; give a tracker's ARKit readings of fuzzyface's renders", cal.display());
+        }
+        crate::outln!("calibration from {}: {n} ARKit shapes, the tracker's scale per shape on fuzzyface's face", cal.display())?;
+        ex = calibrated(&ex, &scale);
+    }
     let options = FitOptions {
         holdout,
         seed,
@@ -153,15 +224,26 @@ fn fit_command(
     }
     crate::outln!("{} round(s) of coordinate descent", f.rounds)?;
     let changed = changes(&from, &f.style);
+    // What each was: the same names from the fitted style's side.
+    let was = changes(&f.style, &from);
     if changed.is_empty() {
         crate::outln!(
             "no parameter changed: the examples fit `{}` as it is",
             from.name
         )?;
     } else {
-        crate::outln!("fitted parameters ({} changed):", changed.len())?;
-        for (name, v) in changed {
-            crate::outln!("  {name} = {v:.4}")?;
+        crate::outln!("fitted parameters (from -> to):")?;
+        let mut small = 0;
+        for ((name, v), (_, before)) in changed.iter().zip(&was) {
+            // Moves too small to show at 4 decimals are counted.
+            if (v - before).abs() < 5e-4 {
+                small += 1;
+            } else {
+                crate::outln!("  {name} {before:.4} -> {v:.4}")?;
+            }
+        }
+        if small > 0 {
+            crate::outln!("  and {small} more moved by less than 0.0005")?;
         }
     }
     let text = f.style.to_toml();

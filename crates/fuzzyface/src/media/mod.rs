@@ -6,6 +6,7 @@ pub mod apng;
 pub mod figures;
 pub mod gif;
 pub mod sheet;
+pub mod styles;
 
 use std::path::{Path, PathBuf};
 
