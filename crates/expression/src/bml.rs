@@ -26,7 +26,7 @@ pub mod schedule;
 mod xml;
 
 pub use read::{BML_NAMESPACE, FF_NAMESPACE, MAX_BLOCK_BYTES};
-pub use realize::{Overlay, Realization, LEXEMES};
+pub use realize::{Overlay, Realization, Side, LEXEMES};
 pub use schedule::{block_progress, warning_feedback, Schedule, Scheduled};
 
 use crate::source::FileError;

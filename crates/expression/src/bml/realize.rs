@@ -79,14 +79,36 @@ pub const HEAD_DEGREES: f64 = 12.0;
 /// farther out is turned to this far and the eyes do the rest.
 pub const HEAD_TURN_DEGREES: f64 = 30.0;
 
+/// One side of the face: the agent's own left or right.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Side {
+    Left,
+    Right,
+}
+
+impl Side {
+    /// BML's `side` and the LEFT/RIGHT of a lexeme's name (`None`: both).
+    fn of(name: &str) -> Option<Side> {
+        if name.contains("LEFT") {
+            Some(Side::Left)
+        } else if name.contains("RIGHT") {
+            Some(Side::Right)
+        } else {
+            None
+        }
+    }
+}
+
 /// A muscle envelope over the rules' FMCV (or, with no muscles, the lids
-/// closed).
+/// closed), on both sides or one.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Overlay {
     pub muscles: Vec<Muscle>,
     pub blink: bool,
     pub amount: f64,
     pub envelope: Episode,
+    /// One side only (a sided lexeme, or `side` LEFT or RIGHT).
+    pub side: Option<Side>,
 }
 
 /// A block ready to play.
@@ -197,12 +219,6 @@ impl Block {
                             ),
                         ));
                     };
-                    if name.contains("LEFT") || name.contains("RIGHT") {
-                        warn(
-                            &mut warnings,
-                            format!("{name} moves both sides: fuzzyface's FMCV has no sides"),
-                        );
-                    }
                     let mut env = envelope(sb, *amount);
                     if matches!(b.kind, Kind::FaceShift { .. }) {
                         env.apex = end;
@@ -215,6 +231,7 @@ impl Block {
                         blink: muscles.is_empty(),
                         amount: *amount,
                         envelope: env,
+                        side: Side::of(name),
                     });
                 }
                 Kind::FaceFacs { au: 45, .. } => script.blinks.push(start),
@@ -228,14 +245,12 @@ impl Block {
                         );
                         continue;
                     }
-                    if side != "BOTH" {
-                        warn(&mut warnings, format!("AU{au} on the {} side moves both sides: fuzzyface's FMCV has no sides", side.to_ascii_lowercase()));
-                    }
                     overlays.push(Overlay {
                         muscles,
                         blink,
                         amount: *amount,
                         envelope: envelope(sb, *amount),
+                        side: Side::of(side),
                     });
                 }
                 Kind::Gaze { target: t, .. } | Kind::GazeShift { target: t, .. } => {
@@ -359,11 +374,31 @@ impl Realization {
             if w <= 0.0 {
                 continue;
             }
+            let w = w.min(1.0);
+            if o.side.is_some() && f.sides.is_none() {
+                let c = f.fmcv.values();
+                f.sides = Some(std::array::from_fn(|k| (c[k], c[k])));
+            }
             for m in &o.muscles {
-                v[m.index()] = v[m.index()].max(w.min(1.0));
-                if let Some(sides) = &mut f.sides {
-                    let (l, r) = &mut sides[m.index()];
-                    (*l, *r) = (l.max(w.min(1.0)), r.max(w.min(1.0)));
+                let k = m.index();
+                match (&mut f.sides, o.side) {
+                    // One side: that side at least the envelope, the FMCV
+                    // the two sides' mean (the jaw has one side).
+                    (Some(sides), Some(side)) if m.is_paired() => {
+                        let (l, r) = &mut sides[k];
+                        match side {
+                            Side::Left => *l = l.max(w),
+                            Side::Right => *r = r.max(w),
+                        }
+                        v[k] = v[k].max((*l + *r) / 2.0);
+                    }
+                    (sides, _) => {
+                        v[k] = v[k].max(w);
+                        if let Some(sides) = sides {
+                            let (l, r) = &mut sides[k];
+                            (*l, *r) = (l.max(w), r.max(w));
+                        }
+                    }
                 }
             }
             if o.blink {

@@ -222,8 +222,9 @@ pub(crate) fn realized_tracks_follow_the_schedule() {
     assert!(r.warnings.is_empty(), "{:?}", r.warnings);
 }
 
-/// Unknown lexemes, emotions and gaze targets are located errors; sided
-/// lexemes, unmade AUs and unknown head lexemes are warnings.
+/// Unknown lexemes, emotions and gaze targets are located errors; unmade
+/// AUs and unknown head lexemes are warnings; a sided lexeme moves its
+/// side.
 #[test]
 pub(crate) fn realizing_names_what_it_cannot_do() {
     for (body, says) in [
@@ -252,12 +253,22 @@ pub(crate) fn realizing_names_what_it_cannot_do() {
     );
     let r = b.realize(&b.schedule().unwrap()).unwrap();
     let w: Vec<&str> = r.warnings.iter().map(|w| w.message.as_str()).collect();
-    assert_eq!(w.len(), 3, "{w:?}");
-    assert!(
-        w[0].contains("both sides") && w[1].contains("AU38") && w[2].contains("BOW"),
-        "{w:?}"
-    );
+    assert_eq!(w.len(), 2, "{w:?}");
+    assert!(w[0].contains("AU38") && w[1].contains("BOW"), "{w:?}");
     assert_eq!(r.timeline.script.gaze[0].yaw, 12.0);
+    // The sided lexeme raises the left brow only: the face's left side at
+    // the amount, the right at the rules' rest, the FMCV their mean.
+    let system = expression::System::default();
+    let performer = expression::Performer::new(&system);
+    let frames = r.frames(&performer, 10.0);
+    let peak = frames
+        .iter()
+        .find(|f| (0.4..1.2).contains(&f.time))
+        .expect("a frame at the lexeme's peak");
+    let k = expression::Muscle::FrontalisMedialis.index();
+    let (l, rt) = peak.sides.expect("a sided lexeme gives sides")[k];
+    assert!((l - 0.5).abs() < 1e-9 && rt == 0.0, "left {l}, right {rt}");
+    assert!((peak.fmcv.values()[k] - 0.25).abs() < 1e-9);
 }
 
 /// `<constraint><synchronize>` puts its syncs on one point (with offsets);
