@@ -8,14 +8,14 @@ use axum::extract::rejection::BytesRejection;
 use axum::extract::{Query, State};
 use axum::http::{header, StatusCode};
 use axum::response::{IntoResponse, Response};
-use expression::{Emotion, Esv, Expression, Muscle, Timeline, VisemeTrack};
+use expression::{Emotion, Esv, Expression, Muscle, System, Timeline, VisemeTrack};
 use face::{vertex_normals, Face, Pose};
 use glam::Vec3;
 use serde::Deserialize;
 
 use super::{
-    body, body_pose_input, parse_input, query, query_param, AppState, EXAMPLE_TIMELINE, JSON_LIMIT,
-    PAGE, TIMELINE_LIMIT,
+    body, body_pose_input, query, query_param, AppState, EXAMPLE_TIMELINE, JSON_LIMIT, PAGE,
+    TIMELINE_LIMIT,
 };
 use crate::http::{internal, ApiError};
 use crate::params::{self, Input};
@@ -26,7 +26,12 @@ use crate::wire::{EsvJson, Line, PresetJson, Sampled, SampledFrame};
 /// The displayed ESV and the expression for `felt` (see
 /// [`expression::Performer`]).
 pub(super) fn evaluate(state: &AppState, felt: &Esv) -> (Esv, Expression) {
-    let p = expression::Performer::new(&state.system)
+    evaluate_in(state, &state.system, felt)
+}
+
+/// [`evaluate`] on `system` (the server's, or a request's style).
+pub(super) fn evaluate_in(state: &AppState, system: &System, felt: &Esv) -> (Esv, Expression) {
+    let p = expression::Performer::new(system)
         .with_display(state.display.as_deref())
         .show(felt);
     (p.displayed, p.expression)
@@ -61,6 +66,7 @@ pub(super) struct ExplainQuery {
     fear: Option<String>,
     disgust: Option<String>,
     surprise: Option<String>,
+    style: Option<String>,
 }
 
 /// `GET /api/explain?anger=0.8&muscle=m13` or `POST /api/explain` with an
@@ -81,6 +87,7 @@ pub(super) async fn api_explain(
         &q.disgust,
         &q.surprise,
     ];
+    let style: Option<String>;
     let felt = if method == axum::http::Method::POST {
         if let Some(k) = from_query.iter().position(|v| v.is_some()) {
             return Err(ApiError::bad(
@@ -91,9 +98,18 @@ pub(super) async fn api_explain(
                 Some(Emotion::ALL[k].id()),
             ));
         }
+        if q.style.is_some() {
+            return Err(ApiError::bad(
+                "query `style`: send the style in the body of a POST",
+                Some("style"),
+            ));
+        }
         let b = body(b, JSON_LIMIT)?;
-        params::esv(&params::json(&b)?)?
+        let mut v = params::json(&b)?;
+        style = super::take_style(&mut v)?;
+        params::esv(&v)?
     } else {
+        style = q.style.clone();
         let mut esv = Esv::NEUTRAL;
         for (e, v) in Emotion::ALL.into_iter().zip(from_query) {
             if let Some(v) = query_param(v.as_deref(), e.id(), params::intensity)? {
@@ -125,14 +141,16 @@ pub(super) async fn api_explain(
     // Explaining evaluates every collection and serializes every set: on
     // the heavy pool, as renders are, so a flood of them leaves the async
     // workers to the cheap calls.
+    state.system_for(style.as_deref())?;
     let worker = state.clone();
     let text = state
         .heavy
         .run(move || {
-            let (shown, _) = evaluate(&worker, &felt);
-            let x = worker.system.explain(&shown);
+            let system = worker.system_for(style.as_deref()).expect("checked above");
+            let (shown, _) = evaluate_in(&worker, system, &felt);
+            let x = system.explain(&shown);
             let muscles = crate::wire::explained_muscles(&asked, &x.fmcv);
-            let j = crate::wire::ExplanationJson::new(&worker.system, &x, &shown, &muscles, all);
+            let j = crate::wire::ExplanationJson::new(system, &x, &shown, &muscles, all);
             serde_json::to_string(&j)
         })
         .await?
@@ -154,9 +172,11 @@ pub(super) async fn api_fmcv(
     let q = query(q)?;
     let output = query_param(q.output.as_deref(), "output", params::outputs)?.unwrap_or_default();
     let b = body(b, JSON_LIMIT)?;
-    match parse_input(&b)? {
+    let (input, style) = super::parse_styled_input(&b)?;
+    let system = state.system_for(style.as_deref())?;
+    match input {
         Input::Esv(felt) => {
-            let (shown, x) = evaluate(&state, &felt);
+            let (shown, x) = evaluate_in(&state, system, &felt);
             Ok(json_response(
                 expression_line(&state, &felt, &shown, &x, output).text(),
             ))
@@ -176,9 +196,11 @@ pub(super) struct RenderQuery {
     supersample: Option<String>,
 }
 
-pub(super) fn pose(state: &AppState, input: &Input) -> Pose {
+pub(super) fn pose(state: &AppState, system: &System, input: &Input) -> Pose {
     match input {
-        Input::Esv(felt) => crate::scene::pose_for(&state.system, &evaluate(state, felt).1.fmcv),
+        Input::Esv(felt) => {
+            crate::scene::pose_for(system, &evaluate_in(state, system, felt).1.fmcv)
+        }
         Input::Muscles(settings) => settings.pose(),
     }
 }
@@ -198,7 +220,8 @@ pub(super) async fn api_render(
     b: Result<Bytes, BytesRejection>,
 ) -> Result<Response, ApiError> {
     let q = query(q)?;
-    let (input, look) = body_pose_input(b)?;
+    let (input, look, style) = body_pose_input(b)?;
+    state.system_for(style.as_deref())?;
     let size = query_param(q.size.as_deref(), "size", params::size)?.unwrap_or(512);
     let supersample = query_param(q.supersample.as_deref(), "supersample", params::supersample)?
         .unwrap_or(params::RENDER_SUPERSAMPLE);
@@ -216,7 +239,8 @@ pub(super) async fn api_render(
     let png = state
         .heavy
         .run(move || {
-            let a = look.apply(pose(&worker, &input));
+            let system = worker.system_for(style.as_deref()).expect("checked above");
+            let a = look.apply(pose(&worker, system, &input));
             let mut r = FaceRenderer::new(face);
             r.render(&a, view, &options).encode_png()
         })

@@ -136,12 +136,14 @@ pub(super) async fn api_export(
                 .await??
         }
         FaceFormat::Glb | FaceFormat::Obj => {
-            let (input, look) = body_pose_input(b)?;
+            let (input, look, style) = body_pose_input(b)?;
+            state.system_for(style.as_deref())?;
             let kind = kind.unwrap_or_default();
             state
                 .heavy
                 .run(move || {
-                    let a = look.apply(pose(&worker, &input));
+                    let system = worker.system_for(style.as_deref()).expect("checked above");
+                    let a = look.apply(pose(&worker, system, &input));
                     if format == FaceFormat::Glb {
                         crate::export::gltf::glb(&face, &a, None, kind)
                     } else {

@@ -66,6 +66,8 @@ pub(crate) const EXAMPLE_TIMELINE: &str = crate::data::TIMELINE;
 
 pub struct AppState {
     pub system: Arc<System>,
+    /// The built-in styles over the same rules, for a body's `style`.
+    styles: Vec<(&'static str, System)>,
     pub face: Arc<Face>,
     pub display: Option<Arc<DisplayRules>>,
     pub limits: Limits,
@@ -93,8 +95,16 @@ impl AppState {
         let mesh_json = Bytes::from(mesh_json(&face));
         let muscles_json = Bytes::from(muscles_json());
         let rig = Bytes::from(rig::rig_bytes(&face));
+        let styles = expression::BUILT_IN_STYLES
+            .iter()
+            .map(|&n| {
+                let style = expression::Style::built_in(n).expect("a built-in");
+                (n, system.without_style().with_style(style))
+            })
+            .collect();
         AppState {
             system: Arc::new(system),
+            styles,
             face,
             display: display.map(Arc::new),
             heavy: Heavy::new(limits.workers, limits.queue),
@@ -105,6 +115,48 @@ impl AppState {
             muscles_json,
             rig,
         }
+    }
+}
+
+impl AppState {
+    /// The system a request's `style` asks for: the server's own without
+    /// one, else that built-in style over the server's rules.
+    pub fn system_for(&self, style: Option<&str>) -> Result<&System, ApiError> {
+        let Some(name) = style else {
+            return Ok(&self.system);
+        };
+        self.styles
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, s)| s)
+            .ok_or_else(|| {
+                ApiError::bad(
+                    format!(
+                        "field `style`: `{}` is no built-in style; expected one of {} (a server takes a style file as `serve --style FILE`)",
+                        params::cut(name),
+                        expression::BUILT_IN_STYLES.join(", ")
+                    ),
+                    Some("style"),
+                )
+            })
+    }
+}
+
+/// A body's `style` member, taken out: the name of a built-in style.
+fn take_style(v: &mut serde_json::Value) -> Result<Option<String>, ApiError> {
+    let Some(map) = v.as_object_mut() else {
+        return Ok(None);
+    };
+    match map.remove("style") {
+        None => Ok(None),
+        Some(serde_json::Value::String(s)) => Ok(Some(s)),
+        Some(other) => Err(ApiError::bad(
+            format!(
+                "field `style`: expected a style's name such as \"reserved\", found {}",
+                params::cut(&other.to_string())
+            ),
+            Some("style"),
+        )),
     }
 }
 
@@ -128,22 +180,30 @@ pub fn parse_input(text: &[u8]) -> Result<Input, ApiError> {
         .map_err(ApiError::from)
 }
 
+/// [`parse_input`] with the body's `style` member (a built-in's name).
+pub fn parse_styled_input(text: &[u8]) -> Result<(Input, Option<String>), ApiError> {
+    let mut v = params::json(text).map_err(ApiError::from)?;
+    let style = take_style(&mut v)?;
+    Ok((params::input(&v).map_err(ApiError::from)?, style))
+}
+
 /// An ESV or FMCV body with the still pose's `gaze`, `head` and `blink`
 /// members (see [`params::live::take_look`]); an empty body is the
 /// neutral face.
 fn body_pose_input(
     b: Result<Bytes, BytesRejection>,
-) -> Result<(Input, params::live::LookArgs), ApiError> {
+) -> Result<(Input, params::live::LookArgs, Option<String>), ApiError> {
     let b = body(b, JSON_LIMIT)?;
     if b.iter().all(u8::is_ascii_whitespace) {
-        return Ok((Input::Esv(Esv::NEUTRAL), Default::default()));
+        return Ok((Input::Esv(Esv::NEUTRAL), Default::default(), None));
     }
     let mut v = params::json(&b).map_err(ApiError::from)?;
+    let style = take_style(&mut v)?;
     let look = match &mut v {
         serde_json::Value::Object(map) => params::live::take_look(map).map_err(ApiError::from)?,
         _ => Default::default(),
     };
-    Ok((params::input(&v).map_err(ApiError::from)?, look))
+    Ok((params::input(&v).map_err(ApiError::from)?, look, style))
 }
 
 pub fn router(state: Arc<AppState>) -> Router {

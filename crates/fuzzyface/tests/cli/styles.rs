@@ -264,3 +264,49 @@ pub(crate) fn style_fit_learns_a_style_back() {
     );
     assert!(!bad.exists());
 }
+
+/// The API bodies take a built-in style by name (`style`): `/api/fmcv`
+/// answers what `fmcv --style` prints, `/api/explain` says what it
+/// changed, `/api/render` draws it; a name that is no built-in, or no
+/// string, is a 400 naming the field.
+#[test]
+pub(crate) fn the_api_takes_a_style_in_the_body() {
+    let s = super::Server::start(&[]);
+    let (status, _, body) = s.post("/api/fmcv", r#"{"happiness": 0.6, "style": "reserved"}"#);
+    assert_eq!(status, 200, "{}", String::from_utf8_lossy(&body));
+    let cli = run_ok(&[
+        "fmcv",
+        "--happiness",
+        "0.6",
+        "--style",
+        "reserved",
+        "--json",
+    ]);
+    let a: Value = serde_json::from_slice(&body).unwrap();
+    let b: Value = serde_json::from_str(&stdout(&cli)).unwrap();
+    assert_eq!(a["fmcv"], b["fmcv"]);
+    let (_, _, plain) = s.post("/api/fmcv", r#"{"happiness": 0.6}"#);
+    assert_ne!(
+        serde_json::from_slice::<Value>(&plain).unwrap()["fmcv"],
+        a["fmcv"]
+    );
+    let (status, _, body) = s.post("/api/explain", r#"{"happiness": 0.6, "style": "reserved"}"#);
+    assert_eq!(status, 200);
+    let e: Value = serde_json::from_slice(&body).unwrap();
+    assert_eq!(e["style"]["name"], "reserved");
+    let (_, _, wry) = s.post(
+        "/api/render?size=64",
+        r#"{"happiness": 0.7, "style": "wry"}"#,
+    );
+    let (_, _, paper) = s.post("/api/render?size=64", r#"{"happiness": 0.7}"#);
+    assert!(wry.starts_with(b"\x89PNG") && wry != paper);
+    for (body, says) in [
+        (r#"{"happiness": 0.6, "style": "shy"}"#, "field `style`: `shy` is no built-in style; expected one of paper, expressive, reserved, wry"),
+        (r#"{"happiness": 0.6, "style": 3}"#, "field `style`: expected a style's name"),
+        (r#"{"happiness": 0.6, "style": "/etc/passwd"}"#, "is no built-in style"),
+    ] {
+        let (status, _, answer) = s.post("/api/fmcv", body);
+        let text = String::from_utf8_lossy(&answer);
+        assert!(status == 400 && text.contains(says), "{body}: {status} {text}");
+    }
+}
