@@ -20,6 +20,7 @@
 pub mod behaviour;
 pub mod bml;
 mod display;
+pub mod emotions;
 mod explain;
 mod fll_dir;
 mod performance;
@@ -34,6 +35,7 @@ mod timeline;
 
 pub use behaviour::{Behaviour, Conversation, Liveliness};
 pub use display::{DisplayKind, DisplayRule, DisplayRuleError, DisplayRules, GATE_HALF_WIDTH};
+pub use emotions::{EmotionSet, Felt, Shown};
 pub use explain::{Explained, ExplainedPart};
 pub use fll_dir::{is_fll_dir, load_fll_dir, nan_defaults};
 pub use model::{

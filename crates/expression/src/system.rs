@@ -297,6 +297,16 @@ impl System {
         }
     }
 
+    /// The single-emotion collection of `e` at intensity `x`: its 18
+    /// muscle values (NaN read as 0), before any style.
+    pub fn single(&self, e: Emotion, x: f64) -> [f64; 18] {
+        self.run(
+            TableKind::Single(e),
+            &[x.clamp(0.0, 1.0)],
+            &mut self.scratch(),
+        )
+    }
+
     /// The muscle values of one collection at `esv`, NaN read as 0.
     fn run(&self, kind: TableKind, inputs: &[f64], scratch: &mut SystemScratch) -> [f64; 18] {
         let mut out = [0.0; 18];
@@ -329,12 +339,40 @@ impl System {
 /// The fuzzy engine of one table: inputs named by emotion, all 18 muscle
 /// outputs (default 0: a muscle no rule concludes stays at rest).
 pub fn engine_for(rules: &RuleBase, table: &Table, defuzzifier: Defuzzifier) -> Engine {
-    let sets = rules.sets();
-    let inputs: Vec<InputVariable> = table
-        .kind()
-        .emotions()
+    let names: Vec<&str> = table.kind().emotions().iter().map(|e| e.id()).collect();
+    let description = format!(
+        "fuzzyface rule table {}: {}",
+        table.kind().stem(),
+        match table.kind() {
+            TableKind::Single(e) => format!("{e} alone"),
+            TableKind::Blend(a, b) => format!("blend of {a} and {b}"),
+        }
+    );
+    engine_of(
+        rules.sets(),
+        &names,
+        table.columns(),
+        table.rows(),
+        &table.kind().stem().replace('-', "_"),
+        &description,
+        defuzzifier,
+    )
+}
+
+/// The fuzzy engine of rows over `columns` with inputs `names`, checked
+/// against `sets` when they were parsed.
+pub(crate) fn engine_of(
+    sets: &crate::tables::Sets,
+    names: &[&str],
+    columns: &[Muscle],
+    rows: &[crate::tables::Row],
+    name: &str,
+    description: &str,
+    defuzzifier: Defuzzifier,
+) -> Engine {
+    let inputs: Vec<InputVariable> = names
         .iter()
-        .map(|e| InputVariable::new(e.id(), 0.0, 1.0, sets.intensity().terms().to_vec()))
+        .map(|e| InputVariable::new(*e, 0.0, 1.0, sets.intensity().terms().to_vec()))
         .collect();
     let outputs: Vec<OutputVariable> = Muscle::ALL
         .iter()
@@ -350,16 +388,14 @@ pub fn engine_for(rules: &RuleBase, table: &Table, defuzzifier: Defuzzifier) -> 
             .with_lock_range(true)
         })
         .collect();
-    let rules_: Vec<Rule> = table
-        .rows()
+    let rules_: Vec<Rule> = rows
         .iter()
         .map(|row| {
             let mut antecedent = Expr::is(0, row.intensity()[0]);
             for (i, &t) in row.intensity().iter().enumerate().skip(1) {
                 antecedent = antecedent.and(Expr::is(i, t));
             }
-            let consequents = table
-                .columns()
+            let consequents = columns
                 .iter()
                 .zip(row.cells())
                 .map(|(m, &t)| (m.index(), t))
@@ -367,21 +403,7 @@ pub fn engine_for(rules: &RuleBase, table: &Table, defuzzifier: Defuzzifier) -> 
             Rule::new(antecedent, consequents)
         })
         .collect();
-    let description = format!(
-        "fuzzyface rule table {}: {}",
-        table.kind().stem(),
-        match table.kind() {
-            TableKind::Single(e) => format!("{e} alone"),
-            TableKind::Blend(a, b) => format!("blend of {a} and {b}"),
-        }
-    );
-    Engine::new(
-        table.kind().stem().replace('-', "_"),
-        inputs,
-        outputs,
-        Operators::default(),
-        rules_,
-    )
-    .expect("tables were validated against the sets")
-    .with_description(description)
+    Engine::new(name, inputs, outputs, Operators::default(), rules_)
+        .expect("tables were validated against the sets")
+        .with_description(description.to_string())
 }

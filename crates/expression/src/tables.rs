@@ -16,6 +16,7 @@ use fuzzy::Term;
 use model::{Emotion, Muscle};
 
 mod parse;
+pub(crate) use parse::parse_rows;
 use parse::{parse_sets, parse_table};
 
 /// One problem in a rule file: the same as every other file error

@@ -80,3 +80,6 @@ mod bml;
 
 #[path = "expression/style.rs"]
 mod style;
+
+#[path = "expression/emotions.rs"]
+mod emotions;

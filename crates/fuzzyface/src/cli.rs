@@ -73,6 +73,10 @@ pub enum Command {
     /// Any fuzzylite engine (FLL): evaluate rows from stdin, or time it.
     #[command(subcommand)]
     Fll(FllCommand),
+    /// The declared emotions: the six and the built-in set's (pain,
+    /// contempt, embarrassment, pride, amusement) or a file's.
+    #[command(subcommand)]
+    Emotions(crate::commands::emotions::EmotionsCommand),
     /// Agent styles: list the built-ins, show one as a file, or learn one
     /// from examples (`style fit`).
     #[command(subcommand)]
@@ -182,6 +186,7 @@ pub fn run() -> ExitCode {
         Some(Command::Explain(args)) => explain(&args),
         Some(Command::Rules(cmd)) => rules(cmd),
         Some(Command::Style(cmd)) => crate::commands::style::style(cmd),
+        Some(Command::Emotions(cmd)) => crate::commands::emotions::emotions(cmd),
         Some(Command::Examples(args)) => examples(&args),
         Some(Command::Fll(cmd)) => fll(&cmd),
         Some(Command::Study(cmd)) => study(&cmd),

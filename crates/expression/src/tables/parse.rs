@@ -205,6 +205,30 @@ pub(super) fn parse_table(
     sets: &Sets,
     errors: &mut Vec<RuleError>,
 ) -> Option<Table> {
+    let emotions: Vec<&str> = kind.emotions().iter().map(|e| e.id()).collect();
+    let what = format!(
+        "this file holds the rules for {}, with the emotions in the paper's order",
+        kind.stem()
+    );
+    let (columns, rows) = parse_rows(file, &emotions, &what, text, sets, errors)?;
+    Some(Table {
+        kind,
+        columns,
+        rows,
+    })
+}
+
+/// A table's muscle columns and rows, its header naming the input
+/// emotions `emotions` (`what` says why, in errors): the rule tables' own
+/// format, for the paper's collections and for declared emotions.
+pub(crate) fn parse_rows(
+    file: &str,
+    emotions: &[&str],
+    what: &str,
+    text: &str,
+    sets: &Sets,
+    errors: &mut Vec<RuleError>,
+) -> Option<(Vec<Muscle>, Vec<Row>)> {
     let start = errors.len();
     let dropped = std::cell::Cell::new(0);
     let mut err = |line, column, message: String| {
@@ -215,7 +239,6 @@ pub(super) fn parse_table(
             RuleError::new(file, line, column, message),
         )
     };
-    let emotions = kind.emotions();
     let k = emotions.len();
     let mut lines = text
         .lines()
@@ -228,11 +251,7 @@ pub(super) fn parse_table(
             0,
             format!(
                 "empty table; expected a header row `{} m1 m2 ...`",
-                kind.emotions()
-                    .iter()
-                    .map(|e| e.id())
-                    .collect::<Vec<_>>()
-                    .join(" ")
+                emotions.join(" ")
             ),
         );
         return None;
@@ -240,8 +259,12 @@ pub(super) fn parse_table(
     let mut columns = Vec::new();
     for (i, &(col, w)) in header.iter().enumerate() {
         if i < k {
-            if w != emotions[i].id() {
-                err(header_line, col, format!("expected `{}` here: this file holds the rules for {}, with the emotions in the paper's order", emotions[i], kind.stem()));
+            if w != emotions[i] {
+                err(
+                    header_line,
+                    col,
+                    format!("expected `{}` here: {what}", emotions[i]),
+                );
             }
             continue;
         }
@@ -364,9 +387,5 @@ pub(super) fn parse_table(
         .into_iter()
         .map(|c| c.expect("no error, so every column is known"))
         .collect();
-    Some(Table {
-        kind,
-        columns,
-        rows,
-    })
+    Some((columns, rows))
 }

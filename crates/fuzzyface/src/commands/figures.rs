@@ -1,4 +1,5 @@
-//! `fuzzyface figures` (the default command): the paper's Figures 5-7.
+//! `fuzzyface figures` (the default command): the paper's Figures 5-7,
+//! and the sheet of the emotions beyond the six.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -30,5 +31,15 @@ pub fn figures(args: &FiguresArgs) -> Result<ExitCode> {
     for p in paths {
         crate::outln!("{}", p.display())?;
     }
+    // The emotions beyond the six, on their own sheet.
+    let extended = args.out.join("emotions-extended.png");
+    crate::media::emotions::extended_sheet(
+        &system,
+        &expression::EmotionSet::built_in(),
+        args.size,
+        args.supersample,
+        &extended,
+    )?;
+    crate::outln!("{}", extended.display())?;
     Ok(ExitCode::SUCCESS)
 }

@@ -31,19 +31,25 @@ pub struct FmcvArgs {
 }
 
 pub fn table(esv: &Esv, x: &Expression, sel: Outputs) -> String {
-    let mut s = String::new();
-    let _ = writeln!(s, "mode      {}", x.mode.name());
     let emotions: Vec<String> = x
         .mode
         .emotions()
         .iter()
         .map(|e| format!("{e} {:.3}", esv.get(*e)))
         .collect();
+    table_of(x.mode.name(), &emotions, &x.fmcv, sel)
+}
+
+/// The table of a face: its mode, its emotions (with their intensities)
+/// and the FMCV, AUs and ARKit weights `sel` asks for.
+pub fn table_of(mode: &str, emotions: &[String], fmcv: &expression::Fmcv, sel: Outputs) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "mode      {mode}");
     let _ = writeln!(
         s,
         "emotions  {}",
         if emotions.is_empty() {
-            "(none above the threshold)".into()
+            "(none above the threshold)".to_string()
         } else {
             emotions.join(", ")
         }
@@ -51,7 +57,7 @@ pub fn table(esv: &Esv, x: &Expression, sel: Outputs) -> String {
     let bar = |v: f64| "#".repeat((v * 20.0).round() as usize);
     if sel.fmcv() {
         let _ = writeln!(s, "\n{:<4} {:<30} {:<8} value", "no.", "muscle", "FACS");
-        for (m, v) in x.fmcv.iter() {
+        for (m, v) in fmcv.iter() {
             let _ = writeln!(
                 s,
                 "{:<4} {:<30} {:<8} {v:.4}  {}",
@@ -64,7 +70,7 @@ pub fn table(esv: &Esv, x: &Expression, sel: Outputs) -> String {
     }
     if sel.au() {
         let _ = writeln!(s, "\n{:<6} value", "AU");
-        for (a, v) in expression::action_units(&x.fmcv) {
+        for (a, v) in expression::action_units(fmcv) {
             let _ = writeln!(s, "{a:<6} {v:.4}  {}", bar(v));
         }
     }
@@ -74,7 +80,7 @@ pub fn table(esv: &Esv, x: &Expression, sel: Outputs) -> String {
             "\n{:<20} value   (the other ARKit shapes are 0)",
             "ARKit"
         );
-        for (a, v) in expression::arkit(&x.fmcv) {
+        for (a, v) in expression::arkit(fmcv) {
             if v > 0.0 {
                 let _ = writeln!(s, "{a:<20} {v:.4}  {}", bar(v));
             }
@@ -91,6 +97,36 @@ pub fn fmcv(args: &FmcvArgs) -> Result<ExitCode> {
             bail!("--jsonl reads the ESVs from stdin; drop the emotion flags");
         }
         return crate::stream::pipe::run(&system, rules.as_ref(), args.output);
+    }
+    if let Some((set, mut felt)) = args.emotions.declared_felt()? {
+        if let Some(d) = &rules {
+            felt.esv = d.apply(&felt.esv);
+        }
+        let shown = set.show(&system, &felt);
+        if args.json {
+            let j = crate::wire::emotions::ShownJson {
+                shown: &shown,
+                sel: args.output,
+            };
+            crate::outln!("{}", crate::wire::text(&j))?;
+        } else {
+            let names = set.names();
+            let value = |n: &str| {
+                let k = names.iter().position(|m| *m == n).expect("a declared name");
+                if k < 6 {
+                    felt.esv.values()[k]
+                } else {
+                    felt.extra[k - 6]
+                }
+            };
+            let emotions: Vec<String> = shown
+                .emotions
+                .iter()
+                .map(|n| format!("{n} {:.3}", value(n)))
+                .collect();
+            crate::io::stdout::print(&table_of(shown.mode, &emotions, &shown.fmcv, args.output))?;
+        }
+        return Ok(ExitCode::SUCCESS);
     }
     let felt = args.emotions.esv()?;
     let p = expression::Performer::new(&system)

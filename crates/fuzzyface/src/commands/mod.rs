@@ -4,6 +4,7 @@
 pub mod animate;
 pub mod bml;
 pub mod demo;
+pub mod emotions;
 pub mod examples;
 pub mod explain;
 pub mod export;

@@ -45,14 +45,26 @@ pub fn render(args: &RenderArgs) -> Result<ExitCode> {
         Some(settings) => settings.pose(),
         None => {
             let system = system(&args.system)?;
-            let felt = args.emotions.esv()?;
             let display = args.display.load()?;
+            if let Some((set, mut felt)) = args.emotions.declared_felt()? {
+                if let Some(d) = &display {
+                    felt.esv = d.apply(&felt.esv);
+                }
+                let pose = crate::scene::pose_of_shown(&set.show(&system, &felt));
+                return draw(args, pose);
+            }
+            let felt = args.emotions.esv()?;
             let p = expression::Performer::new(&system)
                 .with_display(display.as_ref())
                 .show(&felt);
             crate::scene::pose_of(&p)
         }
     };
+    draw(args, pose)
+}
+
+/// Renders `pose` (with the look flags) to the PNG `args.out`.
+fn draw(args: &RenderArgs, pose: face::Pose) -> Result<ExitCode> {
     let pose = args.look.apply(pose);
     let mut r = crate::scene::draw::FaceRenderer::default();
     let opts = crate::scene::draw::options(args.size, args.supersample, args.transparent)

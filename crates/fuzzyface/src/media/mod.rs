@@ -3,6 +3,7 @@
 //! APNG or a PNG sequence ([`write`]).
 
 pub mod apng;
+pub mod emotions;
 pub mod figures;
 pub mod gif;
 pub mod sheet;

@@ -3,10 +3,11 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::Result;
+use anyhow::{bail, Result};
 use clap::Args;
 use expression::{
-    Config, DisplayRules, Esv, RuleBase, Selection, System, DEFAULT_SEED, DEFAULT_THRESHOLD,
+    Config, DisplayRules, Emotion, Esv, RuleBase, Selection, System, DEFAULT_SEED,
+    DEFAULT_THRESHOLD,
 };
 use fuzzy::{Defuzzifier, Integration};
 
@@ -197,12 +198,73 @@ pub struct EmotionFlags {
     /// Intensity of surprise, in [0, 1] (default 0).
     #[arg(long, value_name = "X", allow_negative_numbers = true, value_parser = intensity)]
     pub surprise: Option<f64>,
+    /// Any declared emotion, the six included, as NAME=X (repeatable):
+    /// `--emotion pain=0.7`. `fuzzyface emotions list` names them.
+    #[arg(long = "emotion", value_name = "NAME=X")]
+    pub emotion: Vec<String>,
+    /// An emotion set file (TOML) declaring more emotions; default: the
+    /// built-in ones (pain, contempt, embarrassment, pride, amusement).
+    #[arg(long = "emotions", value_name = "FILE")]
+    pub emotion_set: Option<PathBuf>,
 }
 
 impl EmotionFlags {
     pub fn any(&self) -> bool {
-        self.values().iter().any(|v| v.is_some())
+        self.values().iter().any(|v| v.is_some()) || !self.emotion.is_empty()
     }
+
+    /// The emotion set: `--emotions FILE`, else the built-in one.
+    pub fn set(&self) -> Result<expression::EmotionSet> {
+        match &self.emotion_set {
+            None => Ok(expression::EmotionSet::built_in()),
+            Some(p) => {
+                expression::EmotionSet::load(p).map_err(|e| anyhow::anyhow!("--emotions: {e}"))
+            }
+        }
+    }
+
+    /// What is felt when a declared emotion beyond the six is given (the
+    /// set, and the six's flags and every `--emotion NAME=X` in it);
+    /// `None` for the six alone.
+    pub fn declared_felt(&self) -> Result<Option<(expression::EmotionSet, expression::Felt)>> {
+        if self.emotion.is_empty() && self.emotion_set.is_none() {
+            return Ok(None);
+        }
+        let set = self.set()?;
+        let felt = self.felt(&set)?;
+        Ok(felt.extra.iter().any(|&x| x > 0.0).then_some((set, felt)))
+    }
+
+    /// Everything felt: the six's flags and every `--emotion NAME=X`, in
+    /// the set.
+    pub fn felt(&self, set: &expression::EmotionSet) -> Result<expression::Felt> {
+        let mut pairs: Vec<(String, f64)> = Emotion::ALL
+            .iter()
+            .zip(self.values())
+            .filter_map(|(e, v)| v.map(|v| (e.id().to_string(), v)))
+            .collect();
+        for item in &self.emotion {
+            let Some((name, x)) = item.split_once('=') else {
+                bail!(
+                    "--emotion {}: expected NAME=X such as pain=0.7",
+                    crate::params::cut(item)
+                );
+            };
+            let name = name.trim();
+            if pairs.iter().any(|(n, _)| n == name) {
+                bail!(
+                    "--emotion {}: {name} is given twice",
+                    crate::params::cut(item)
+                );
+            }
+            let x = crate::params::unit_text(x, crate::params::Unit::Intensity)
+                .map_err(|e| anyhow::anyhow!("--emotion {}: {e}", crate::params::cut(item)))?;
+            pairs.push((name.to_string(), x));
+        }
+        set.felt(&pairs)
+            .map_err(|e| anyhow::anyhow!("--emotion: {e}"))
+    }
+
     pub fn values(&self) -> [Option<f64>; 6] {
         [
             self.sadness,
@@ -213,10 +275,20 @@ impl EmotionFlags {
             self.surprise,
         ]
     }
-    /// The ESV of the flags (each checked by [`crate::params::intensity`]).
+    /// The ESV of the flags (each checked by [`crate::params::intensity`]);
+    /// `--emotion` may name the six here, and a declared emotion is an
+    /// error (this command shows the six only).
     pub fn esv(&self) -> Result<Esv> {
-        let values = self.values().map(|v| v.unwrap_or(0.0));
-        Esv::new(values).map_err(|e| anyhow::anyhow!("--{}: {e}", e.name))
+        if self.emotion.is_empty() && self.emotion_set.is_none() {
+            let values = self.values().map(|v| v.unwrap_or(0.0));
+            return Esv::new(values).map_err(|e| anyhow::anyhow!("--{}: {e}", e.name));
+        }
+        let felt = self.felt(&self.set()?)?;
+        if let Some(k) = felt.extra.iter().position(|&x| x > 0.0) {
+            let set = self.set()?;
+            bail!("--emotion {}: this command shows the six basic emotions; `render` and `fmcv` show declared ones", set.declared[k].name);
+        }
+        Ok(felt.esv)
     }
 }
 

@@ -38,3 +38,10 @@ fn sided(mut pose: face::Pose, sides: Option<&[(f64, f64); 18]>) -> face::Pose {
     }
     pose
 }
+
+/// The face's pose for declared emotions ([`expression::Shown`]): the
+/// muscles, their sides where one-sided, and the lids, head and gaze they
+/// move.
+pub fn pose_of_shown(s: &expression::Shown) -> face::Pose {
+    sided(face::Pose::from_fmcv(&s.fmcv), s.sides.as_ref()).with_motion(&s.motion)
+}

@@ -29,6 +29,7 @@ pub fn cut(s: &str) -> std::borrow::Cow<'_, str> {
     }
 }
 pub mod bml;
+pub mod emotions;
 mod explain;
 pub mod fll;
 pub mod gltf;

@@ -5,6 +5,7 @@ mod animation;
 mod arkit;
 mod avatar;
 mod bml;
+mod emotions;
 mod exports;
 mod expressions;
 mod fll;

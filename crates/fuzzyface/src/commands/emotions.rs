@@ -1,0 +1,70 @@
+//! `fuzzyface emotions`: the declared emotions (the six and an emotion
+//! set's; see `expression::emotions`).
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::Result;
+use clap::Subcommand;
+use expression::{Emotion, EmotionSet};
+
+use crate::wire::emotions::DeclaredJson;
+
+#[derive(Subcommand)]
+pub enum EmotionsCommand {
+    /// List every declared emotion: the six, then the set's, with the face
+    /// regions each holds in a blend.
+    List {
+        /// An emotion set file (TOML); default: the built-in one.
+        #[arg(long = "emotions", value_name = "FILE")]
+        emotion_set: Option<PathBuf>,
+        /// One JSON array instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+pub fn emotions(cmd: EmotionsCommand) -> Result<ExitCode> {
+    let EmotionsCommand::List { emotion_set, json } = cmd;
+    let set = match &emotion_set {
+        None => EmotionSet::built_in(),
+        Some(p) => EmotionSet::load(p).map_err(|e| anyhow::anyhow!("--emotions: {e}"))?,
+    };
+    let mut rows: Vec<DeclaredJson> = Emotion::ALL
+        .iter()
+        .enumerate()
+        .map(|(i, e)| DeclaredJson {
+            name: e.id(),
+            basic: true,
+            holds: expression::emotions::BASIC_HOLDS[i]
+                .iter()
+                .map(|r| r.id())
+                .collect(),
+            side: None,
+        })
+        .collect();
+    for d in &set.declared {
+        rows.push(DeclaredJson {
+            name: &d.name,
+            basic: false,
+            holds: d.holds.iter().map(|r| r.id()).collect(),
+            side: d.side.map(|s| match s {
+                expression::bml::Side::Left => "left",
+                expression::bml::Side::Right => "right",
+            }),
+        });
+    }
+    if json {
+        crate::outln!("{}", crate::wire::text(&rows))?;
+        return Ok(ExitCode::SUCCESS);
+    }
+    crate::outln!("{:<15} {:<9} holds in a blend", "emotion", "kind")?;
+    for r in rows {
+        let kind = if r.basic { "basic" } else { "declared" };
+        let side = r
+            .side
+            .map_or(String::new(), |s| format!(" ({s} side only)"));
+        crate::outln!("{:<15} {:<9} {}{side}", r.name, kind, r.holds.join(", "))?;
+    }
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,125 @@
+//! Emotions beyond the six on the command line: `--emotion NAME=X`,
+//! `--emotions FILE`, `emotions list`, and their errors.
+
+use super::{no_panic, run, run_ok, stderr, stdout, Value};
+
+fn json(args: &[&str]) -> Value {
+    serde_json::from_str(&stdout(&run_ok(args))).unwrap()
+}
+
+/// The declared emotions show by their own rules; a one-sided one moves
+/// its side; a blend takes each region from the emotion that holds it;
+/// `--emotion` naming one of the six is that emotion's flag exactly.
+#[test]
+pub(crate) fn declared_emotions_show_by_their_rules() {
+    let pain = json(&["fmcv", "--emotion", "pain=0.8", "--json"]);
+    assert_eq!(
+        (pain["mode"].as_str(), pain["emotions"][0].as_str()),
+        (Some("single"), Some("pain"))
+    );
+    let f = |v: &Value, m: &str| v["fmcv"][m].as_f64().unwrap();
+    assert!(
+        f(&pain, "depressor_supercilii") > 0.5 && f(&pain, "orbicularis_oculi_palpebralis") > 0.5
+    );
+    assert_eq!(f(&pain, "zygomatic_major"), 0.0);
+    let contempt = json(&["fmcv", "--emotion", "contempt=0.8", "--json"]);
+    let sides = &contempt["sides"]["zygomatic_major"];
+    assert!(
+        sides["left"].as_f64().unwrap() > 0.3 && sides["right"].as_f64().unwrap() == 0.0,
+        "{contempt}"
+    );
+    // Contempt holds the mouth, happiness the mouth and eyes: the mouth is
+    // the stronger's (contempt), the eyes happiness's.
+    let blend = json(&[
+        "fmcv",
+        "--emotion",
+        "contempt=0.8",
+        "--happiness",
+        "0.6",
+        "--json",
+    ]);
+    assert_eq!(
+        blend["emotions"],
+        serde_json::json!(["contempt", "happiness"])
+    );
+    assert!(f(&blend, "orbicularis_oculi_orbitalis") > 0.1);
+    assert_eq!(f(&blend, "risorius"), f(&contempt, "risorius"));
+    let a = run_ok(&["fmcv", "--emotion", "happiness=0.6", "--json"]);
+    let b = run_ok(&["fmcv", "--happiness", "0.6", "--json"]);
+    assert_eq!(a.stdout, b.stdout);
+    // The sheet of `figures`.
+    let dir = tempfile::tempdir().unwrap();
+    let o = run_ok(&[
+        "figures",
+        "--out",
+        dir.path().to_str().unwrap(),
+        "--size",
+        "64",
+        "--supersample",
+        "1",
+    ]);
+    assert!(stdout(&o).trim_end().ends_with("emotions-extended.png"));
+    assert!(dir.path().join("emotions-extended.png").is_file());
+}
+
+/// `emotions list`: the six, then the declared, with what each holds.
+#[test]
+pub(crate) fn emotions_list_names_them_all() {
+    let text = stdout(&run_ok(&["emotions", "list"]));
+    assert!(
+        text.contains("contempt        declared  mouth (left side only)"),
+        "{text}"
+    );
+    let v = json(&["emotions", "list", "--json"]);
+    let names: Vec<&str> = v
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| e["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        names,
+        [
+            "sadness",
+            "happiness",
+            "anger",
+            "fear",
+            "disgust",
+            "surprise",
+            "pain",
+            "contempt",
+            "embarrassment",
+            "pride",
+            "amusement"
+        ]
+    );
+}
+
+/// Bad names, values and files are errors that say what is valid; a
+/// command that shows the six only refuses a declared emotion.
+#[test]
+pub(crate) fn emotion_mistakes_are_clear_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("set.toml");
+    std::fs::write(
+        &bad,
+        "[[emotion]]\nname = \"awe\"\nholds = [\"nose\"]\ntable = \"\"\"\nawe m8\nvl vs\n\"\"\"\n",
+    )
+    .unwrap();
+    let table = dir.path().join("table.toml");
+    std::fs::write(&table, "[[emotion]]\nname = \"awe\"\nholds = [\"brows\"]\ntable = \"\"\"\nawe m8\nvl vs\nl  s\nm  m\nh  b\nvh huge\n\"\"\"\n").unwrap();
+    for (args, says) in [
+        (vec!["fmcv", "--emotion", "joy=0.5"], "unknown emotion `joy`; the declared emotions are sadness, happiness, anger, fear, disgust, surprise, pain, contempt"),
+        (vec!["fmcv", "--emotion", "pain=2"], "--emotion pain=2: 2 is out of range"),
+        (vec!["fmcv", "--emotion", "pain"], "--emotion pain: expected NAME=X"),
+        (vec!["fmcv", "--happiness", "0.5", "--emotion", "happiness=0.3"], "happiness is given twice"),
+        (vec!["explain", "--emotion", "pain=0.5"], "this command shows the six basic emotions"),
+        (vec!["fmcv", "--emotion", "awe=0.5", "--emotions", bad.to_str().unwrap()], "set.toml:3:9: emotion[0].holds: `nose` is no face region; expected brows, eyes or mouth"),
+        (vec!["fmcv", "--emotion", "awe=0.5", "--emotions", table.to_str().unwrap()], "table.toml:10:4: emotion[0].table: unknown contraction term `huge`"),
+    ] {
+        let o = run(&args);
+        no_panic(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains(says), "{args:?}: {}", stderr(&o));
+    }
+}
