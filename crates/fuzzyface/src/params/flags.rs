@@ -110,8 +110,8 @@ fn bml_states(
     Vec<crate::scene::frames::FrameState>,
     Option<expression::VisemeTrack>,
 )> {
-    if speech.is_set() {
-        anyhow::bail!("--visemes and --say: a BML block speaks in its own <speech> elements");
+    if speech.say.is_some() {
+        anyhow::bail!("--say: a BML block speaks in its own <speech> elements (a --visemes track may time its visemes)");
     }
     let text = crate::io::read::read_text_capped(
         path,
@@ -121,9 +121,27 @@ fn bml_states(
     let name = path.display().to_string();
     let block = expression::bml::Block::parse(&text, &name).map_err(|e| anyhow::anyhow!("{e}"))?;
     let schedule = block.schedule().map_err(|e| anyhow::anyhow!("{e}"))?;
-    let r = block
+    let mut r = block
         .realize(&schedule)
         .map_err(|e| anyhow::anyhow!("{e}"))?;
+    // A viseme track beside the block (from an aligner or a TTS) times the
+    // speech's mouth instead of the spelling rules: its times count from
+    // the speech's start.
+    if let Some(track) = speech.load()? {
+        let start = schedule
+            .behaviours
+            .iter()
+            .find(|b| b.element == "speech")
+            .and_then(|b| b.at("start"))
+            .ok_or_else(|| {
+                anyhow::anyhow!("--visemes: {name} has no <speech> for the track to time")
+            })?;
+        let track = expression::VisemeTrack {
+            entries: track.entries.iter().map(|&(t, v)| (t + start, v)).collect(),
+        };
+        r.timeline.duration = r.timeline.duration.max(track.extent().1);
+        r.speech = Some(track);
+    }
     for w in &r.warnings {
         crate::errln!("warning: {name}:{}:{}: {}", w.line, w.column, w.message);
     }

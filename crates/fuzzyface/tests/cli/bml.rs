@@ -415,3 +415,66 @@ pub(crate) fn the_websocket_realizer_plays_the_live_face() {
         "{feedback:?}"
     );
 }
+
+/// A viseme track beside a block times its speech's mouth: its times count
+/// from the speech's start, the jaw opens on its `aa` and not where the
+/// spelling rules would put the text's vowels; `--say` is refused.
+#[test]
+pub(crate) fn a_viseme_track_times_a_block_s_speech() {
+    let dir = tempfile::tempdir().unwrap();
+    let block = dir.path().join("b.xml");
+    std::fs::write(
+        &block,
+        r#"<bml xmlns="http://www.bml-initiative.org/bml/bml-1.0" id="b"><speech id="s" start="1"><text>Mmm mmm.</text></speech><wait id="w" start="0" duration="3"/></bml>"#,
+    )
+    .unwrap();
+    let track = dir.path().join("t.txt");
+    std::fs::write(&track, "0.0 sil\n0.6 aa\n1.2 sil\n").unwrap();
+    let frames = |extra: &[&str]| {
+        let out = dir.path().join("f.jsonl");
+        let gif = dir.path().join("g.gif");
+        let mut args = vec![
+            "animate",
+            block.to_str().unwrap(),
+            "--fps",
+            "10",
+            "--size",
+            "32",
+            "--still",
+            "--fmcv-out",
+            out.to_str().unwrap(),
+            "-o",
+            gif.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        run_ok(&args);
+        read_jsonl(&out)
+    };
+    let jaw = |lines: &[serde_json::Value], t: f64| {
+        let l = lines
+            .iter()
+            .find(|l| (l["time"].as_f64().unwrap() - t).abs() < 1e-6)
+            .unwrap();
+        l["fmcv"]["jaw"].as_f64().unwrap()
+    };
+    let spelled = frames(&[]);
+    let timed = frames(&["--visemes", track.to_str().unwrap()]);
+    // "Mmm mmm." keeps the lips closed; the track opens the jaw at 1.6..2.2 s.
+    assert!(jaw(&timed, 1.9) > 0.3, "{}", jaw(&timed, 1.9));
+    assert!(jaw(&spelled, 1.9) < 0.05, "{}", jaw(&spelled, 1.9));
+    assert!(jaw(&timed, 1.2) < 0.05);
+    let o = run(&[
+        "animate",
+        block.to_str().unwrap(),
+        "--say",
+        "hi",
+        "-o",
+        dir.path().join("x.gif").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("--say: a BML block speaks in its own <speech>"),
+        "{}",
+        stderr(&o)
+    );
+}
