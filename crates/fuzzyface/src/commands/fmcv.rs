@@ -96,7 +96,12 @@ pub fn fmcv(args: &FmcvArgs) -> Result<ExitCode> {
         if args.emotions.any() {
             bail!("--jsonl reads the ESVs from stdin; drop the emotion flags");
         }
-        return crate::stream::pipe::run(&system, rules.as_ref(), args.output);
+        return crate::stream::pipe::run(
+            &system,
+            rules.as_ref(),
+            args.output,
+            &args.emotions.set()?,
+        );
     }
     if let Some((set, mut felt)) = args.emotions.declared_felt()? {
         if let Some(d) = &rules {

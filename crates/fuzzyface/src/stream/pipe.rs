@@ -15,7 +15,12 @@ use expression::{DisplayRules, System};
 use super::lines::{read_line_capped, timed_line, MAX_LINE};
 use crate::wire::{Line, Outputs};
 
-pub fn run(system: &System, rules: Option<&DisplayRules>, output: Outputs) -> Result<ExitCode> {
+pub fn run(
+    system: &System,
+    rules: Option<&DisplayRules>,
+    output: Outputs,
+    set: &expression::EmotionSet,
+) -> Result<ExitCode> {
     let stdin = std::io::stdin();
     let mut input = std::io::BufReader::with_capacity(1 << 16, stdin.lock());
     let stdout = std::io::stdout();
@@ -103,11 +108,20 @@ pub fn run(system: &System, rules: Option<&DisplayRules>, output: Outputs) -> Re
                 l.motion = motion.as_ref().map(|(m, s)| (m, *s));
                 buf.push_str(&l.text());
             }
-            Err(e) => {
-                failed += 1;
-                let bad = crate::wire::BadLine { line: n, error: &e };
-                buf.push_str(&serde_json::to_string(&bad).expect("the line serializes"));
-            }
+            Err(e) => match declared_line(set, system, rules, &line, output) {
+                Some(Ok(text)) => buf.push_str(&text),
+                other => {
+                    failed += 1;
+                    // A line of declared names that fails says why in the
+                    // set's terms; any other keeps its own error.
+                    let e = match other {
+                        Some(Err(d)) => d,
+                        _ => e,
+                    };
+                    let bad = crate::wire::BadLine { line: n, error: &e };
+                    buf.push_str(&serde_json::to_string(&bad).expect("the line serializes"));
+                }
+            },
         }
         buf.push('\n');
         out.write_all(buf.as_bytes())
@@ -122,4 +136,42 @@ pub fn run(system: &System, rules: Option<&DisplayRules>, output: Outputs) -> Re
         return Ok(ExitCode::FAILURE);
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// A line naming emotions beyond the six (`{"pain": 0.7, "anger": 0.2}`),
+/// shown by the emotion set ([`expression::EmotionSet::show`]): `None` when
+/// the line names none (its own error stands), else its answer or why not.
+fn declared_line(
+    set: &expression::EmotionSet,
+    system: &System,
+    rules: Option<&DisplayRules>,
+    line: &[u8],
+    output: Outputs,
+) -> Option<Result<String, String>> {
+    let v: serde_json::Value = serde_json::from_slice(line).ok()?;
+    let map = v.as_object()?;
+    let declared = |k: &str| set.declared.iter().any(|d| d.name == k);
+    if !map.keys().any(|k| declared(k)) {
+        return None;
+    }
+    let mut pairs = Vec::new();
+    for (k, x) in map {
+        let Some(x) = x.as_f64() else {
+            return Some(Err(format!(
+                "field `{}`: expected a number in [0, 1]",
+                crate::params::cut(k)
+            )));
+        };
+        pairs.push((k.clone(), x));
+    }
+    Some(set.felt(&pairs).map(|mut felt| {
+        if let Some(d) = rules {
+            felt.esv = d.apply(&felt.esv);
+        }
+        let shown = set.show(system, &felt);
+        crate::wire::text(&crate::wire::emotions::ShownJson {
+            shown: &shown,
+            sel: output,
+        })
+    }))
 }

@@ -123,3 +123,38 @@ pub(crate) fn emotion_mistakes_are_clear_errors() {
         assert!(stderr(&o).contains(says), "{args:?}: {}", stderr(&o));
     }
 }
+
+/// `fmcv --jsonl` takes declared names too: such a line is answered as
+/// `fmcv --emotion` answers it, a line of the six as before, and a bad
+/// declared line is a located error that lists the declared emotions.
+#[test]
+pub(crate) fn jsonl_lines_take_declared_names() {
+    let o = super::run_stdin(
+        &["fmcv", "--jsonl"],
+        "{\"happiness\": 0.5}\n{\"pain\": 0.7, \"anger\": 0.3}\n{\"pain\": 0.5, \"joy\": 1}\n",
+    );
+    assert_eq!(o.status.code(), Some(1));
+    let out = stdout(&o);
+    let lines: Vec<&str> = out.lines().collect();
+    let six = stdout(&super::run_stdin(
+        &["fmcv", "--jsonl"],
+        "{\"happiness\": 0.5}\n",
+    ));
+    assert_eq!(lines[0], six.trim_end());
+    let cli = stdout(&run_ok(&[
+        "fmcv",
+        "--emotion",
+        "pain=0.7",
+        "--anger",
+        "0.3",
+        "--json",
+    ]));
+    assert_eq!(lines[1], cli.trim_end());
+    assert!(
+        lines[2].starts_with(
+            "{\"line\":3,\"error\":\"unknown emotion `joy`; the declared emotions are sadness"
+        ),
+        "{}",
+        lines[2]
+    );
+}
