@@ -157,6 +157,61 @@ fn targets() -> Vec<Target> {
             },
         },
         Target {
+            name: "style file",
+            seeds: ["expressive", "reserved", "wry"]
+                .iter()
+                .map(|n| expression::Style::built_in(n).unwrap().to_toml())
+                .chain(corpus("style-"))
+                .collect(),
+            parse: |t| {
+                // What parses must shape faces and write back as itself.
+                let s = expression::Style::parse(t, "s.toml").map_err(|e| e.to_string())?;
+                let system = expression::System::default().with_style(s.clone());
+                let e = expression::Esv::new([0.3, 0.9, 0.2, 0.0, 0.5, 0.1]).unwrap();
+                let _ = expression::Performer::new(&system).show(&e);
+                assert_eq!(
+                    expression::Style::parse(&s.to_toml(), "w.toml").as_ref(),
+                    Ok(&s)
+                );
+                Ok(())
+            },
+        },
+        Target {
+            name: "emotion set",
+            seeds: std::iter::once(
+                std::fs::read_to_string(
+                    super::workspace().join("crates/expression/src/emotions/extended.toml"),
+                )
+                .unwrap(),
+            )
+            .chain(corpus("emotions-"))
+            .collect(),
+            parse: |t| {
+                let set = expression::EmotionSet::parse(t, "e.toml").map_err(|e| e.to_string())?;
+                let system = expression::System::default();
+                for d in &set.declared {
+                    let felt = set
+                        .felt(&[(d.name.clone(), 0.9), ("anger".into(), 0.5)])
+                        .unwrap();
+                    let _ = set.show(&system, &felt);
+                }
+                Ok(())
+            },
+        },
+        Target {
+            name: "style example",
+            seeds: read("agent-examples.jsonl")
+                .lines()
+                .take(8)
+                .map(str::to_string)
+                .collect(),
+            parse: |t| {
+                fuzzyface::params::examples::example(t.as_bytes())
+                    .map(|_| ())
+                    .map_err(|e| e.to_string())
+            },
+        },
+        Target {
             name: "BML block",
             seeds: std::iter::once(read("greeting.xml"))
                 .chain(corpus("bml-"))
