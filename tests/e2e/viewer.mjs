@@ -201,6 +201,15 @@ try {
   const block = await page.evaluate(() => ({ frames: window.viewer.timeline.frames.length, feedback: window.viewer.timeline.feedback.length }));
   if (!(block.frames > 50 && block.feedback > 20)) fail(`the BML block played as ${block.frames} frames with ${block.feedback} feedback messages`);
   console.log(`BML: the greeting block as ${block.frames} frames, ${block.feedback} feedback messages`);
+  // The declared emotions beyond the six have their sliders: pain drawn.
+  await page.click("#declared-box summary");
+  await page.fill("#num-pain", "0.9");
+  await page.waitForFunction(() => window.viewer.header && (window.viewer.header.emotions || []).includes("pain"), null, { timeout: 10000 });
+  const painBrow = await page.evaluate(() => window.viewer.header.fmcv.depressor_supercilii);
+  if (!(painBrow > 0.5)) fail(`the pain slider lowered the brows to ${painBrow}`);
+  await page.fill("#num-pain", "0");
+  await page.waitForFunction(() => !(window.viewer.header.emotions || []).includes("pain"), null, { timeout: 10000 });
+  console.log(`declared emotions: the pain slider showed pain (depressor supercilii ${painBrow.toFixed(2)})`);
   // The BML box: a bad block is a located error; a good one plays at once.
   await page.click("#bml-box summary");
   await page.fill("#bml-text", '<bml id="b"><gaze id="g" target="the moon"/></bml>');

@@ -6,9 +6,7 @@ use std::process::ExitCode;
 
 use anyhow::Result;
 use clap::Subcommand;
-use expression::{Emotion, EmotionSet};
-
-use crate::wire::emotions::DeclaredJson;
+use expression::EmotionSet;
 
 #[derive(Subcommand)]
 pub enum EmotionsCommand {
@@ -30,30 +28,7 @@ pub fn emotions(cmd: EmotionsCommand) -> Result<ExitCode> {
         None => EmotionSet::built_in(),
         Some(p) => EmotionSet::load(p).map_err(|e| anyhow::anyhow!("--emotions: {e}"))?,
     };
-    let mut rows: Vec<DeclaredJson> = Emotion::ALL
-        .iter()
-        .enumerate()
-        .map(|(i, e)| DeclaredJson {
-            name: e.id(),
-            basic: true,
-            holds: expression::emotions::BASIC_HOLDS[i]
-                .iter()
-                .map(|r| r.id())
-                .collect(),
-            side: None,
-        })
-        .collect();
-    for d in &set.declared {
-        rows.push(DeclaredJson {
-            name: &d.name,
-            basic: false,
-            holds: d.holds.iter().map(|r| r.id()).collect(),
-            side: d.side.map(|s| match s {
-                expression::bml::Side::Left => "left",
-                expression::bml::Side::Right => "right",
-            }),
-        });
-    }
+    let rows = crate::wire::emotions::declared_list(&set);
     if json {
         crate::outln!("{}", crate::wire::text(&rows))?;
         return Ok(ExitCode::SUCCESS);

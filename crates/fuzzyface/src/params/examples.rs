@@ -107,3 +107,31 @@ pub fn example(text: &[u8]) -> Result<Example, FieldError> {
     };
     Ok(Example { esv: e, shown })
 }
+
+/// An ESV object that names an emotion beyond the six
+/// (`{"pain": 0.7, "anger": 0.3}`) as the set's [`expression::Felt`]:
+/// `None` when it names none (it is an ESV or muscle object, or wrong in
+/// its own way), else the felt state or why not.
+pub fn declared(
+    set: &expression::EmotionSet,
+    v: &Value,
+) -> Option<Result<expression::Felt, String>> {
+    let map = v.as_object()?;
+    if !map
+        .keys()
+        .any(|k| set.declared.iter().any(|d| d.name == *k))
+    {
+        return None;
+    }
+    let mut pairs = Vec::new();
+    for (k, x) in map {
+        let Some(x) = x.as_f64() else {
+            return Some(Err(format!(
+                "field `{}`: expected a number in [0, 1]",
+                cut(k)
+            )));
+        };
+        pairs.push((k.clone(), x));
+    }
+    Some(set.felt(&pairs))
+}

@@ -149,22 +149,7 @@ fn declared_line(
     output: Outputs,
 ) -> Option<Result<String, String>> {
     let v: serde_json::Value = serde_json::from_slice(line).ok()?;
-    let map = v.as_object()?;
-    let declared = |k: &str| set.declared.iter().any(|d| d.name == k);
-    if !map.keys().any(|k| declared(k)) {
-        return None;
-    }
-    let mut pairs = Vec::new();
-    for (k, x) in map {
-        let Some(x) = x.as_f64() else {
-            return Some(Err(format!(
-                "field `{}`: expected a number in [0, 1]",
-                crate::params::cut(k)
-            )));
-        };
-        pairs.push((k.clone(), x));
-    }
-    Some(set.felt(&pairs).map(|mut felt| {
+    Some(crate::params::examples::declared(set, &v)?.map(|mut felt| {
         if let Some(d) = rules {
             felt.esv = d.apply(&felt.esv);
         }

@@ -172,6 +172,13 @@ pub(super) async fn api_fmcv(
     let q = query(q)?;
     let output = query_param(q.output.as_deref(), "output", params::outputs)?.unwrap_or_default();
     let b = body(b, JSON_LIMIT)?;
+    if let Some(shown) = declared_shown(&state, &state.system, &b) {
+        let j = crate::wire::emotions::ShownJson {
+            shown: &shown?,
+            sel: output,
+        };
+        return Ok(json_response(crate::wire::text(&j)));
+    }
     let (input, style) = super::parse_styled_input(&b)?;
     let system = state.system_for(style.as_deref())?;
     match input {
@@ -220,7 +227,13 @@ pub(super) async fn api_render(
     b: Result<Bytes, BytesRejection>,
 ) -> Result<Response, ApiError> {
     let q = query(q)?;
-    let (input, look, style) = body_pose_input(b)?;
+    let b = body(b, JSON_LIMIT)?;
+    let declared = declared_shown(&state, &state.system, &b).transpose()?;
+    let (input, look, style) = if declared.is_some() {
+        (Input::Esv(Esv::NEUTRAL), Default::default(), None)
+    } else {
+        body_pose_input(&b)?
+    };
     state.system_for(style.as_deref())?;
     let size = query_param(q.size.as_deref(), "size", params::size)?.unwrap_or(512);
     let supersample = query_param(q.supersample.as_deref(), "supersample", params::supersample)?
@@ -240,7 +253,10 @@ pub(super) async fn api_render(
         .heavy
         .run(move || {
             let system = worker.system_for(style.as_deref()).expect("checked above");
-            let a = look.apply(pose(&worker, system, &input));
+            let a = match &declared {
+                Some(shown) => crate::scene::pose_of_shown(shown),
+                None => look.apply(pose(&worker, system, &input)),
+            };
             let mut r = FaceRenderer::new(face);
             r.render(&a, view, &options).encode_png()
         })
@@ -496,6 +512,34 @@ pub(super) async fn example_timeline() -> Response {
         EXAMPLE_TIMELINE,
     )
         .into_response()
+}
+
+/// `GET /api/emotions`: every emotion, the six then the declared, as
+/// `fuzzyface emotions list --json` prints them.
+pub(super) async fn emotions(State(state): State<Arc<AppState>>) -> Response {
+    json_response(crate::wire::text(&crate::wire::emotions::declared_list(
+        &state.emotions,
+    )))
+}
+
+/// A body that names a declared emotion beyond the six, shown by the
+/// server's emotion set; `None` for any other body.
+pub(super) fn declared_shown(
+    state: &AppState,
+    system: &System,
+    b: &[u8],
+) -> Option<Result<expression::Shown, ApiError>> {
+    let v = params::json(b).ok()?;
+    let felt = params::examples::declared(&state.emotions, &v)?;
+    Some(
+        felt.map(|mut felt| {
+            if let Some(d) = &state.display {
+                felt.esv = d.apply(&felt.esv);
+            }
+            state.emotions.show(system, &felt)
+        })
+        .map_err(|e| ApiError::bad(e, None)),
+    )
 }
 
 pub(super) async fn presets() -> Response {

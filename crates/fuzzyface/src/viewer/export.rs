@@ -136,7 +136,7 @@ pub(super) async fn api_export(
                 .await??
         }
         FaceFormat::Glb | FaceFormat::Obj => {
-            let (input, look, style) = body_pose_input(b)?;
+            let (input, look, style) = body_pose_input(&super::body(b, super::JSON_LIMIT)?)?;
             state.system_for(style.as_deref())?;
             let kind = kind.unwrap_or_default();
             state

@@ -7,7 +7,6 @@ use std::sync::Arc;
 
 use anyhow::Result;
 use axum::body::Bytes;
-use axum::extract::rejection::BytesRejection;
 use axum::extract::DefaultBodyLimit;
 use axum::http::StatusCode;
 use axum::routing::{get, post};
@@ -68,6 +67,8 @@ pub struct AppState {
     pub system: Arc<System>,
     /// The built-in styles over the same rules, for a body's `style`.
     styles: Vec<(&'static str, System)>,
+    /// The declared emotions beyond the six (the built-in set).
+    pub emotions: expression::EmotionSet,
     pub face: Arc<Face>,
     pub display: Option<Arc<DisplayRules>>,
     pub limits: Limits,
@@ -105,6 +106,7 @@ impl AppState {
         AppState {
             system: Arc::new(system),
             styles,
+            emotions: expression::EmotionSet::built_in(),
             face,
             display: display.map(Arc::new),
             heavy: Heavy::new(limits.workers, limits.queue),
@@ -190,14 +192,11 @@ pub fn parse_styled_input(text: &[u8]) -> Result<(Input, Option<String>), ApiErr
 /// An ESV or FMCV body with the still pose's `gaze`, `head` and `blink`
 /// members (see [`params::live::take_look`]); an empty body is the
 /// neutral face.
-fn body_pose_input(
-    b: Result<Bytes, BytesRejection>,
-) -> Result<(Input, params::live::LookArgs, Option<String>), ApiError> {
-    let b = body(b, JSON_LIMIT)?;
+fn body_pose_input(b: &[u8]) -> Result<(Input, params::live::LookArgs, Option<String>), ApiError> {
     if b.iter().all(u8::is_ascii_whitespace) {
         return Ok((Input::Esv(Esv::NEUTRAL), Default::default(), None));
     }
-    let mut v = params::json(&b).map_err(ApiError::from)?;
+    let mut v = params::json(b).map_err(ApiError::from)?;
     let style = take_style(&mut v)?;
     let look = match &mut v {
         serde_json::Value::Object(map) => params::live::take_look(map).map_err(ApiError::from)?,
@@ -226,6 +225,7 @@ pub fn router(state: Arc<AppState>) -> Router {
         .route("/api/rig", get(api_rig))
         .route("/api/muscles", get(api_muscles))
         .route("/api/presets", get(presets))
+        .route("/api/emotions", get(api::emotions))
         .route("/api/examples/timeline", get(example_timeline))
         .route(
             "/api/timeline",

@@ -156,11 +156,11 @@ async fn session(state: Arc<AppState>, mut socket: WebSocket, frames: Frames) {
         let reply = if text.len() > JSON_LIMIT {
             Message::Text(too_large(JSON_LIMIT).json().into())
         } else {
-            match live_input(text.as_bytes()) {
+            match live_input(&state.emotions, text.as_bytes()) {
                 Err(e) => Message::Text(e.json().into()),
                 // Cheap: no vertices, answered here.
                 Ok(req) if frames == Frames::Arkit => {
-                    Message::Text(arkit_line(&state, &req.input).into())
+                    Message::Text(arkit_line(&state, &req).into())
                 }
                 Ok(req) => {
                     let worker = state.clone();
@@ -185,8 +185,15 @@ async fn session(state: Arc<AppState>, mut socket: WebSocket, frames: Frames) {
 
 /// The text frame of [`Frames::Arkit`]: the line `/api/fmcv?output=arkit`
 /// answers.
-fn arkit_line(state: &AppState, input: &Input) -> String {
-    match input {
+fn arkit_line(state: &AppState, req: &Request) -> String {
+    if let Some(felt) = &req.declared {
+        let shown = state.emotions.show(&state.system, felt);
+        return crate::wire::text(&crate::wire::emotions::ShownJson {
+            shown: &shown,
+            sel: crate::wire::Outputs::Arkit,
+        });
+    }
+    match &req.input {
         Input::Esv(felt) => {
             let (shown, x) = evaluate(state, felt);
             expression_line(state, felt, &shown, &x, crate::wire::Outputs::Arkit).text()
@@ -228,9 +235,12 @@ struct Request {
     input: Input,
     live: Option<Live>,
     look: crate::params::live::LookArgs,
+    /// A message naming emotions beyond the six: what is felt, by the
+    /// server's emotion set (`input` is then neutral).
+    declared: Option<expression::Felt>,
 }
 
-fn live_input(text: &[u8]) -> Result<Request, ApiError> {
+fn live_input(set: &expression::EmotionSet, text: &[u8]) -> Result<Request, ApiError> {
     let mut v = crate::params::json(text).map_err(ApiError::from)?;
     let (mut live, mut look) = (None, Default::default());
     if let Some(m) = v.as_object_mut() {
@@ -239,8 +249,22 @@ fn live_input(text: &[u8]) -> Result<Request, ApiError> {
         }
         look = crate::params::live::take_look(m).map_err(ApiError::from)?;
     }
+    if let Some(felt) = crate::params::examples::declared(set, &v) {
+        let felt = felt.map_err(|e| ApiError::bad(e, None))?;
+        return Ok(Request {
+            input: Input::Esv(expression::Esv::NEUTRAL),
+            live,
+            look,
+            declared: Some(felt),
+        });
+    }
     let input = crate::params::input(&v).map_err(ApiError::from)?;
-    Ok(Request { input, live, look })
+    Ok(Request {
+        input,
+        live,
+        look,
+        declared: None,
+    })
 }
 
 fn live_member(v: &serde_json::Value) -> Result<Live, ApiError> {
@@ -297,8 +321,32 @@ fn posed_frame(state: &AppState, req: &Request, frames: Frames, b: &mut Buffers)
         };
         Some((behaviour.at(live.time, &ctx), live.state))
     };
-    let (header, a, m) = match input {
-        Input::Esv(felt) => {
+    let (header, a, m) = match (&req.declared, input) {
+        (Some(felt), _) => {
+            // The declared emotions' lids, head and gaze ride on the
+            // living face's.
+            let shown = state.emotions.show(&state.system, felt);
+            let mut m = motion(b, None);
+            if let Some((live, _)) = &mut m {
+                live.blink = live.blink.max(shown.motion.blink);
+                live.head_yaw += shown.motion.head_yaw;
+                live.head_pitch += shown.motion.head_pitch;
+                live.head_roll += shown.motion.head_roll;
+                live.gaze_yaw += shown.motion.gaze_yaw;
+                live.gaze_pitch += shown.motion.gaze_pitch;
+            }
+            let pose = crate::scene::pose_of_shown(&shown);
+            let header = crate::wire::text(&crate::wire::emotions::ShownJson {
+                shown: &shown,
+                sel: crate::wire::Outputs::Fmcv,
+            });
+            (
+                header,
+                pose,
+                m.or(Some((shown.motion, expression::Conversation::Idle))),
+            )
+        }
+        (None, Input::Esv(felt)) => {
             let (shown, x) = evaluate(state, felt);
             let m = motion(b, Some(&shown));
             let line = Line {
@@ -312,7 +360,7 @@ fn posed_frame(state: &AppState, req: &Request, frames: Frames, b: &mut Buffers)
                 m,
             )
         }
-        Input::Muscles(settings) => {
+        (None, Input::Muscles(settings)) => {
             let (fmcv, sides) = (settings.fmcv(), settings.sides());
             let m = motion(b, None);
             let line = Line {

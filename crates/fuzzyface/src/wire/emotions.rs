@@ -39,3 +39,32 @@ pub struct DeclaredJson<'a> {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub side: Option<&'static str>,
 }
+
+/// Every emotion of `set`: the six, then the declared.
+pub fn declared_list(set: &expression::EmotionSet) -> Vec<DeclaredJson<'_>> {
+    let mut rows: Vec<DeclaredJson> = expression::Emotion::ALL
+        .iter()
+        .enumerate()
+        .map(|(i, e)| DeclaredJson {
+            name: e.id(),
+            basic: true,
+            holds: expression::emotions::BASIC_HOLDS[i]
+                .iter()
+                .map(|r| r.id())
+                .collect(),
+            side: None,
+        })
+        .collect();
+    for d in &set.declared {
+        rows.push(DeclaredJson {
+            name: &d.name,
+            basic: false,
+            holds: d.holds.iter().map(|r| r.id()).collect(),
+            side: d.side.map(|s| match s {
+                expression::bml::Side::Left => "left",
+                expression::bml::Side::Right => "right",
+            }),
+        });
+    }
+    rows
+}

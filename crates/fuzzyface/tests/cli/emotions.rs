@@ -158,3 +158,34 @@ pub(crate) fn jsonl_lines_take_declared_names() {
         lines[2]
     );
 }
+
+/// The server knows the declared emotions: `/api/emotions` lists them as
+/// `emotions list --json` does, `/api/fmcv` answers a body naming one as
+/// `fmcv --emotion` does, `/api/render` draws it, and a bad one is a 400.
+#[test]
+pub(crate) fn the_api_takes_declared_emotions() {
+    let s = super::Server::start(&[]);
+    let (status, _, list) = s.request(ureq::get(&format!("{}/api/emotions", s.url)), "");
+    assert_eq!(status, 200);
+    let cli = stdout(&run_ok(&["emotions", "list", "--json"]));
+    assert_eq!(String::from_utf8_lossy(&list).trim_end(), cli.trim_end());
+    let (status, _, body) = s.post("/api/fmcv", r#"{"pain": 0.7, "anger": 0.3}"#);
+    assert_eq!(status, 200, "{}", String::from_utf8_lossy(&body));
+    let want = stdout(&run_ok(&[
+        "fmcv",
+        "--emotion",
+        "pain=0.7",
+        "--anger",
+        "0.3",
+        "--json",
+    ]));
+    assert_eq!(String::from_utf8_lossy(&body).trim_end(), want.trim_end());
+    let (status, _, png) = s.post("/api/render?size=64", r#"{"contempt": 0.9}"#);
+    let (_, _, rest) = s.post("/api/render?size=64", "{}");
+    assert!(status == 200 && png.starts_with(b"\x89PNG") && png != rest);
+    let (status, _, bad) = s.post("/api/fmcv", r#"{"pain": 0.7, "joy": 1}"#);
+    assert!(
+        status == 400 && String::from_utf8_lossy(&bad).contains("the declared emotions are"),
+        "{status}"
+    );
+}

@@ -1,6 +1,6 @@
 // The controls: sliders, the WebSocket (ESV in, mode + FMCV + the pose's
 // weights out), the muscle bars, the presets and the downloads.
-import { $, EMOTIONS, viewer, esv, S, hooks, showError, TARGETS, live, MOTION } from "./state.js";
+import { $, EMOTIONS, viewer, esv, declared, S, hooks, showError, TARGETS, live, MOTION } from "./state.js";
 import { api, postJson, token } from "./api.js";
 import { pose, draw, cam } from "./rig.js";
 
@@ -28,7 +28,22 @@ for (const e of EMOTIONS) {
 }
 export function setEsv(values) {
   for (const e of EMOTIONS) { esv[e] = values[e] || 0; setEmotion[e](esv[e]); }
+  for (const e of Object.keys(declared)) { declared[e] = values[e] || 0; setEmotion[e](declared[e]); }
   send();
+}
+// The emotions beyond the six the server declares, each its slider.
+export async function buildDeclared() {
+  const list = await (await api("/api/emotions")).json();
+  for (const e of list.filter((e) => !e.basic)) {
+    declared[e.name] = 0;
+    setEmotion[e.name] = slider($("declared-panel"), e.name, e.name, (v) => { declared[e.name] = v; send(); });
+  }
+}
+/** What the sliders feel: the six, and the declared ones not at 0. */
+export function felt() {
+  const out = { ...esv };
+  for (const [k, v] of Object.entries(declared)) if (v > 0) out[k] = v;
+  return out;
 }
 
 
@@ -65,7 +80,7 @@ export function send(refresh = true) {
   if (busy) { pending = true; return; }
   busy = true;
   tick = !refresh;
-  const msg = S.direct ? { fmcv: S.direct } : { ...esv };
+  const msg = S.direct ? { fmcv: S.direct } : felt();
   if (live.on) msg.live = { time: (performance.now() - live.t0) / 1000, state: live.state };
   // For tests: a still pose's gaze, head and blink, as /api/render takes them.
   if (viewer.look) Object.assign(msg, viewer.look);
@@ -156,7 +171,7 @@ export async function buildPresets() {
 }
 
 $("download-png").addEventListener("click", async () => {
-  const body = JSON.stringify(S.direct ? { fmcv: S.direct } : esv);
+  const body = JSON.stringify(S.direct ? { fmcv: S.direct } : felt());
   const r = await postJson(`/api/render?size=512&view=${cam.yaw > 15 ? "three-quarter" : "front"}`, body);
   if (!r.ok) { showError((await r.json()).error); return; }
   const a = document.createElement("a");

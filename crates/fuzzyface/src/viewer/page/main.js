@@ -3,7 +3,7 @@
 import { $, viewer, S, showError } from "./state.js";
 import { api } from "./api.js";
 import { gl, loadRig, draw } from "./rig.js";
-import { buildMuscles, buildPresets, connect } from "./controls.js";
+import { buildDeclared, buildMuscles, buildPresets, connect } from "./controls.js";
 import "./explain.js";
 import "./timeline.js";
 
@@ -13,7 +13,7 @@ import "./timeline.js";
     const [rigBytes, list] = await Promise.all([(await api("/api/rig")).arrayBuffer(), (await api("/api/muscles")).json()]);
     S.muscles = list;
     loadRig(rigBytes);
-    buildMuscles(); await buildPresets(); draw();
+    buildMuscles(); await buildPresets(); await buildDeclared(); draw();
     viewer.ready = true; connect();
   } catch (e) { showError(String(e)); $("status").textContent = "failed"; }
 })();

@@ -6,6 +6,8 @@ export const EMOTIONS = ["sadness", "happiness", "anger", "fear", "disgust", "su
 export const $ = (id) => document.getElementById(id);
 export const viewer = window.viewer = { ready: false, frames: 0, header: null, bytes: [], work: [] };
 export const esv = Object.fromEntries(EMOTIONS.map((e) => [e, 0]));
+// The declared emotions beyond the six (from /api/emotions) and their values.
+export const declared = {};
 /** Morph targets of the rig: the 17 muscles on both sides. */
 export const TARGETS = 34;
 /** The living face: on, the conversation's state, the clock's start. */
