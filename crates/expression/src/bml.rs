@@ -189,6 +189,9 @@ pub struct Block {
     /// The `<before>` and `<after>` constraints, solved after the
     /// behaviours' own points.
     pub orders: Vec<Order>,
+    /// Gaze and head targets the block declares (`<ff:target id yaw
+    /// pitch/>`): name, yaw and pitch in degrees.
+    pub targets: Vec<(String, f64, f64)>,
     pub warnings: Vec<Warning>,
     /// The file name errors are reported under.
     pub file: String,

@@ -17,6 +17,8 @@ pub const FF_NAMESPACE: &str = "urn:fuzzyface:bml";
 pub const MAX_BLOCK_BYTES: usize = 4 << 20;
 /// Most behaviours in one block.
 const MAX_BEHAVIOURS: usize = 10_000;
+/// Most `<ff:target>`s in one block.
+const MAX_TARGETS: usize = 1_000;
 
 /// The sync points each element names (face ones say attackPeak).
 fn sync_names(element: &str) -> &'static [&'static str] {
@@ -114,6 +116,7 @@ pub(super) fn parse(text: &str, file: &str) -> Result<Block, FileError> {
         composition,
         behaviours: Vec::new(),
         orders: Vec::new(),
+        targets: Vec::new(),
         warnings: Vec::new(),
         file: file.to_string(),
     };
@@ -222,6 +225,33 @@ pub(super) fn parse(text: &str, file: &str) -> Result<Block, FileError> {
                     Some(_) => Some(r.number(node, "duration", 0.0, 0.0, 3600.0)?),
                 },
             },
+            // A named gaze and head target of this block (an extension).
+            "ff:target" => {
+                if block.targets.len() >= MAX_TARGETS {
+                    return Err(r.error(
+                        node.range().start,
+                        "",
+                        format!("more than {MAX_TARGETS} targets in one block"),
+                    ));
+                }
+                let name = r
+                    .text(node, "id", "the target's name, e.g. door")?
+                    .to_string();
+                if crate::GAZE_TARGETS
+                    .iter()
+                    .any(|g| g.0.eq_ignore_ascii_case(&name))
+                    || block
+                        .targets
+                        .iter()
+                        .any(|t| t.0.eq_ignore_ascii_case(&name))
+                {
+                    return Err(r.error(node.range().start, "id", format!("the target `{}` is declared already (the built-in ones are interlocutor, ahead, left, right, up, down, ...)", cut(&name))));
+                }
+                let yaw = r.number(node, "yaw", 0.0, -90.0, 90.0)?;
+                let pitch = r.number(node, "pitch", 0.0, -60.0, 60.0)?;
+                block.targets.push((name, yaw, pitch));
+                continue;
+            }
             "constraint" => {
                 super::constraint::constraint(
                     &r,

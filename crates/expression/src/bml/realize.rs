@@ -148,10 +148,13 @@ fn au_muscles(au: u32) -> Vec<Muscle> {
 }
 
 /// A gaze target's yaw and pitch, degrees.
-fn target(name: &str) -> Option<(f64, f64)> {
+fn target(name: &str, declared: &[(String, f64, f64)]) -> Option<(f64, f64)> {
     if let Some((y, p)) = name.split_once(',') {
         let (y, p) = (y.trim().parse::<f64>().ok()?, p.trim().parse::<f64>().ok()?);
         return (y.is_finite() && p.is_finite()).then_some((y, p));
+    }
+    if let Some((_, y, p)) = declared.iter().find(|t| t.0.eq_ignore_ascii_case(name)) {
+        return Some((*y, *p));
     }
     crate::GAZE_TARGETS
         .iter()
@@ -254,13 +257,13 @@ impl Block {
                     });
                 }
                 Kind::Gaze { target: t, .. } | Kind::GazeShift { target: t, .. } => {
-                    let (yaw, pitch) = target(t).ok_or_else(|| {
+                    let (yaw, pitch) = target(t, &self.targets).ok_or_else(|| {
                         let all: Vec<&str> = crate::GAZE_TARGETS.iter().map(|g| g.0).collect();
                         err(
                             b,
                             "target",
                             format!(
-                                "`{t}` is no gaze target: one of {}, or YAW,PITCH in degrees",
+                                "`{t}` is no gaze target: one of {}, a target the block declares (<ff:target id yaw pitch/>), or YAW,PITCH in degrees",
                                 all.join(", ")
                             ),
                         )
@@ -299,13 +302,13 @@ impl Block {
                     // The head turns to the target and stays there (a
                     // shift is a new rest): held past the block's end, as
                     // gazeShift is.
-                    let (yaw, pitch) = target(t).ok_or_else(|| {
+                    let (yaw, pitch) = target(t, &self.targets).ok_or_else(|| {
                         let all: Vec<&str> = crate::GAZE_TARGETS.iter().map(|g| g.0).collect();
                         err(
                             b,
                             "target",
                             format!(
-                                "`{t}` is no head target: one of {}, or YAW,PITCH in degrees",
+                                "`{t}` is no head target: one of {}, a target the block declares (<ff:target id yaw pitch/>), or YAW,PITCH in degrees",
                                 all.join(", ")
                             ),
                         )

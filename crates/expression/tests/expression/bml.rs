@@ -506,3 +506,41 @@ pub(crate) fn the_corpus_schedules_as_worked_out() {
         );
     }
 }
+
+/// Gaze and head targets a block declares (`<ff:target id yaw pitch/>`):
+/// a gaze and a head shift go there; a name declared twice, or one of the
+/// built-ins, is a located error.
+#[test]
+pub(crate) fn declared_targets_name_points() {
+    let b = block(
+        r#"<ff:target id="door" yaw="40" pitch="-5"/>
+<gaze id="g" target="door" start="0"/>
+<headDirectionShift id="h" target="door" start="0.5"/>"#,
+    );
+    assert_eq!(b.targets, [("door".to_string(), 40.0, -5.0)]);
+    let r = b.realize(&b.schedule().unwrap()).unwrap();
+    assert_eq!(
+        (
+            r.timeline.script.gaze[0].yaw,
+            r.timeline.script.gaze[0].pitch
+        ),
+        (40.0, -5.0)
+    );
+    assert!(matches!(
+        r.timeline.script.head[0],
+        expression::behaviour::HeadEvent::Posture { posture, .. } if posture.yaw == 30.0 && posture.pitch == -5.0
+    ));
+    for (body, says) in [
+        (
+            r#"<ff:target id="door" yaw="1"/><ff:target id="Door" yaw="2"/>"#,
+            "declared already",
+        ),
+        (r#"<ff:target id="left" yaw="1"/>"#, "declared already"),
+        (
+            r#"<ff:target id="far" yaw="120"/>"#,
+            "not a number from -90 to 90",
+        ),
+    ] {
+        schedule_fails(body, says);
+    }
+}
