@@ -44,8 +44,8 @@ pub use model::{
 };
 pub use performance::{Performed, Performer};
 pub use retarget::{
-    action_unit, action_units, arkit, arkit_spoken, arkit_with_motion, ACTION_UNITS, ARKIT,
-    EYE_LOOK_PITCH, EYE_LOOK_YAW, JAW_DROP,
+    action_unit, action_units, arkit, arkit_sided, arkit_spoken, arkit_with_motion, ACTION_UNITS,
+    ARKIT, EYE_LOOK_PITCH, EYE_LOOK_YAW, JAW_DROP,
 };
 pub use source::{FileError, MAX_FILE_BYTES};
 pub use speech::{

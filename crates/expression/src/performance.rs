@@ -63,7 +63,11 @@ impl Performed {
             Some(mouth) if self.speech > 0.0 => {
                 crate::arkit_spoken(&self.expression.fmcv, &self.fmcv, mouth, self.speech)
             }
-            _ => crate::arkit(&self.fmcv),
+            _ => match &self.sides {
+                // One side differs (an asymmetric style, a sided lexeme).
+                Some(sides) => crate::arkit_sided(&self.fmcv, sides),
+                None => crate::arkit(&self.fmcv),
+            },
         };
         if self.motion == Motion::REST {
             weights

@@ -217,6 +217,29 @@ pub fn arkit(f: &Fmcv) -> [(&'static str, f64); 52] {
 pub const EYE_LOOK_YAW: f64 = 35.0;
 pub const EYE_LOOK_PITCH: f64 = 25.0;
 
+/// ARKit weights of a face whose sides differ (`sides`: each muscle's
+/// left and right): each `...Left` shape from the left side's muscles,
+/// each `...Right` one from the right's, the others from the sides' mean
+/// (`fmcv`). With equal sides this is [`arkit`] of `fmcv`.
+pub fn arkit_sided(fmcv: &Fmcv, sides: &[(f64, f64); 18]) -> [(&'static str, f64); 52] {
+    let side = |pick: fn(&(f64, f64)) -> f64| {
+        let v: [f64; 18] = std::array::from_fn(|k| pick(&sides[k]));
+        arkit(&Fmcv::clamped(v))
+    };
+    let (left, right, mid) = (side(|s| s.0), side(|s| s.1), arkit(fmcv));
+    std::array::from_fn(|i| {
+        let name = mid[i].0;
+        let w = if name.ends_with("Left") {
+            left[i].1
+        } else if name.ends_with("Right") {
+            right[i].1
+        } else {
+            mid[i].1
+        };
+        (name, w)
+    })
+}
+
 /// ARKit weights with the living face's motion on top: `eyeBlink*` the
 /// larger of the muscles' and the blink's; the eight `eyeLook*` from the
 /// gaze (yaw toward the subject's left is `eyeLookOutLeft` and

@@ -9,7 +9,7 @@ use clap::Args;
 use expression::{Emotion, Esv, Expression};
 
 use crate::params::flags::{system, DisplayArgs, EmotionFlags, SystemArgs};
-use crate::wire::{json_line, Outputs};
+use crate::wire::Outputs;
 
 #[derive(Args)]
 pub struct FmcvArgs {
@@ -141,7 +141,12 @@ pub fn fmcv(args: &FmcvArgs) -> Result<ExitCode> {
     let shown = rules.as_ref().map(|_| (&felt, &esv));
     if args.json {
         let mut s = String::new();
-        json_line(&mut s, &x, shown, args.output);
+        // An asymmetric style's two sides, and the ARKit shapes of each.
+        let sided = p.sides.map(|sd| expression::arkit_sided(&p.fmcv, &sd));
+        let mut l = crate::wire::Line::of(&x, shown, args.output);
+        l.sides = p.sides.as_ref();
+        l.retargeted.arkit = sided;
+        s.push_str(&l.text());
         crate::outln!("{s}")?;
     } else {
         if rules.is_some() {

@@ -76,6 +76,7 @@ pub fn run(args: &StreamArgs) -> Result<ExitCode> {
         None => Source::Lines,
     };
     let stream = Stream {
+        emotions: expression::EmotionSet::built_in(),
         to,
         protocol: args.protocol,
         rate: args.rate,

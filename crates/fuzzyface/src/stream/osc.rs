@@ -40,6 +40,8 @@ pub enum Source {
 
 /// A stream's settings.
 pub struct Stream<'a> {
+    /// The declared emotions beyond the six that ESV lines may name.
+    pub emotions: expression::EmotionSet,
     pub to: SocketAddr,
     pub protocol: Protocol,
     /// Frames per second.
@@ -187,7 +189,13 @@ fn refusals(refused: usize, frames: usize, to: SocketAddr) -> ExitCode {
 /// What the stdin reader leaves for the sender: the newest ESV, whether the
 /// input ended, how many lines were taken, and the conversation's state
 /// the lines last gave.
-type Latest = (Esv, bool, usize, Option<Conversation>);
+type Latest = (
+    Esv,
+    bool,
+    usize,
+    Option<Conversation>,
+    Option<expression::Felt>,
+);
 
 /// Sends the `source`'s frames to `s.to` until its end; the exit status is
 /// a failure when stdin lines were bad (each is reported on stderr).
@@ -261,9 +269,10 @@ pub fn run(s: &Stream, source: Source) -> Result<ExitCode> {
         return Ok(code);
     }
     // ESV lines: a reader thread keeps the newest; the sender ticks.
-    let latest: Arc<Mutex<Latest>> = Arc::new(Mutex::new((Esv::NEUTRAL, false, 0, None)));
+    let latest: Arc<Mutex<Latest>> = Arc::new(Mutex::new((Esv::NEUTRAL, false, 0, None, None)));
     let reader = {
         let latest = latest.clone();
+        let set = s.emotions.clone();
         std::thread::spawn(move || -> Result<usize> {
             let stdin = std::io::stdin();
             let mut input = stdin.lock();
@@ -275,12 +284,31 @@ pub fn run(s: &Stream, source: Source) -> Result<ExitCode> {
                 let Some(parsed) = stream_line(read, &line, n) else {
                     continue;
                 };
+                // A line that names a declared emotion beyond the six.
+                let parsed = match parsed {
+                    Err(e) => match declared_stream_line(&set, &line) {
+                        Some(Ok((felt, state))) => {
+                            let mut l = latest
+                                .lock()
+                                .expect("the reader holds no lock while panicking");
+                            (l.0, l.4) = (felt.esv, Some(felt));
+                            l.2 += 1;
+                            if state.is_some() {
+                                l.3 = state;
+                            }
+                            continue;
+                        }
+                        Some(Err(d)) => Err(d),
+                        None => Err(e),
+                    },
+                    ok => ok,
+                };
                 match parsed {
                     Ok((esv, state)) => {
                         let mut l = latest
                             .lock()
                             .expect("the reader holds no lock while panicking");
-                        l.0 = esv;
+                        (l.0, l.4) = (esv, None);
                         l.2 += 1;
                         if state.is_some() {
                             l.3 = state;
@@ -305,7 +333,8 @@ pub fn run(s: &Stream, source: Source) -> Result<ExitCode> {
     let mut scratch = system.scratch();
     let (start, mut k, mut frames) = (Instant::now(), 0u32, 0usize);
     loop {
-        let (esv, done, seen, state) = *latest.lock().expect("no panic holds the lock");
+        let (esv, done, seen, state, felt) =
+            latest.lock().expect("no panic holds the lock").clone();
         // Send only once an ESV has arrived (and the last one once more at
         // the end, so a short input is still heard).
         if seen > 0 {
@@ -315,7 +344,27 @@ pub fn run(s: &Stream, source: Source) -> Result<ExitCode> {
                 behaviour.change_state(t, state.unwrap_or_default());
             }
             let p = performer.perform_live(&esv, t, &mut behaviour, &mut scratch);
-            send(&p.arkit(), &p.motion)?;
+            match &felt {
+                None => send(&p.arkit(), &p.motion)?,
+                Some(felt) => {
+                    // The declared emotions' face, their lids, head and
+                    // gaze on the living face's.
+                    let shown = s.emotions.show(system, felt);
+                    let mut m = p.motion;
+                    m.blink = m.blink.max(shown.motion.blink);
+                    m.head_yaw += shown.motion.head_yaw;
+                    m.head_pitch += shown.motion.head_pitch;
+                    m.head_roll += shown.motion.head_roll;
+                    m.gaze_yaw += shown.motion.gaze_yaw;
+                    m.gaze_pitch += shown.motion.gaze_pitch;
+                    let face = match &shown.sides {
+                        Some(sides) => expression::arkit_sided(&shown.fmcv, sides),
+                        None => expression::arkit(&shown.fmcv),
+                    };
+                    let weights = expression::arkit_with_motion(face, &m);
+                    send(&weights, &m)?;
+                }
+            }
             frames += 1;
         }
         if done {
@@ -338,4 +387,27 @@ pub fn run(s: &Stream, source: Source) -> Result<ExitCode> {
         return Ok(ExitCode::FAILURE);
     }
     Ok(code)
+}
+
+/// A `stream --jsonl` line that names a declared emotion beyond the six
+/// (with an optional `state`): `None` when it names none.
+fn declared_stream_line(
+    set: &expression::EmotionSet,
+    line: &[u8],
+) -> Option<Result<(expression::Felt, Option<Conversation>), String>> {
+    let mut v: serde_json::Value = serde_json::from_slice(line).ok()?;
+    let state = v.as_object_mut().and_then(|m| m.remove("state"));
+    let felt = crate::params::examples::declared(set, &v)?;
+    let state = match state {
+        None => None,
+        Some(s) => match s.as_str().and_then(|s| Conversation::parse(s.trim())) {
+            Some(c) => Some(c),
+            None => {
+                return Some(Err(
+                    "field `state`: expected \"idle\", \"listening\" or \"speaking\"".into(),
+                ))
+            }
+        },
+    };
+    Some(felt.map(|f| (f, state)))
 }

@@ -19,7 +19,11 @@ impl Serialize for ShownJson<'_> {
         Retargeted {
             fmcv: &self.shown.fmcv,
             sel: self.sel,
-            arkit: None,
+            arkit: self
+                .shown
+                .sides
+                .as_ref()
+                .map(|s| expression::arkit_sided(&self.shown.fmcv, s)),
         }
         .entries(&mut map)?;
         if let Some(sides) = &self.shown.sides {

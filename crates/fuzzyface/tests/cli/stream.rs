@@ -425,3 +425,53 @@ pub(crate) fn stream_plays_bml_blocks_from_stdin() {
     let raised = weight(k(a + 1.4), "browInnerUp");
     assert!(raised > 0.3, "{raised}");
 }
+
+/// `stream --jsonl` lines may name declared emotions: the receiver hears
+/// contempt's one-sided smile as `fmcv --emotion contempt=0.9` gives it,
+/// and a bad declared line is reported with its number.
+#[test]
+pub(crate) fn stream_lines_take_declared_emotions() {
+    let rx = Receiver::start();
+    let osc = format!("127.0.0.1:{}", rx.port);
+    let o = run_stdin(
+        &[
+            "stream", "--osc", &osc, "--jsonl", "--rate", "50", "--still",
+        ],
+        "{\"contempt\": 7}\n{\"contempt\": 0.9, \"state\": \"listening\"}\n",
+    );
+    no_panic(&o);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("stdin line 1: contempt: 7 is out of range"),
+        "{}",
+        stderr(&o)
+    );
+    let frames = rx.frames();
+    let last = &frames.last().unwrap().1;
+    let weight = |name: &str| {
+        last.iter()
+            .find(|m| m.1[0].as_str() == Some(name))
+            .map(|m| m.1[1].as_f64().unwrap())
+            .unwrap()
+    };
+    let want = json(&[
+        "fmcv",
+        "--json",
+        "--emotion",
+        "contempt=0.9",
+        "--output",
+        "arkit",
+    ]);
+    let left = want["arkit"]["mouthSmileLeft"].as_f64().unwrap();
+    // Contempt is one-sided: the left smile, not the right.
+    assert!(
+        left > 0.1 && left > want["arkit"]["mouthSmileRight"].as_f64().unwrap() + 0.1,
+        "{want}"
+    );
+    assert!(
+        (weight("mouthSmileLeft") - left).abs() < 1e-6,
+        "{} vs {left}",
+        weight("mouthSmileLeft")
+    );
+    assert!(weight("mouthSmileRight") < left - 0.1);
+}
