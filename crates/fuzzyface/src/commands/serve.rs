@@ -29,6 +29,11 @@ pub struct ServeArgs {
     pub system: SystemArgs,
     #[command(flatten)]
     pub display: DisplayArgs,
+    /// An emotion set file (TOML) declaring the emotions beyond the six
+    /// that bodies, WebSocket messages and the viewer's sliders may name;
+    /// default: the built-in one.
+    #[arg(long = "emotions", value_name = "FILE")]
+    pub emotion_set: Option<std::path::PathBuf>,
 }
 
 pub fn serve(args: &ServeArgs) -> Result<ExitCode> {
@@ -55,12 +60,19 @@ pub fn serve(args: &ServeArgs) -> Result<ExitCode> {
         allow_origins: args.allow_origin.clone(),
         token: args.token.clone(),
     };
-    let state = crate::viewer::AppState::with(
+    let emotions = match &args.emotion_set {
+        None => expression::EmotionSet::built_in(),
+        Some(p) => {
+            expression::EmotionSet::load(p).map_err(|e| anyhow::anyhow!("--emotions: {e}"))?
+        }
+    };
+    let mut state = crate::viewer::AppState::with(
         system,
         display,
         crate::http::guard::Limits::default(),
         access,
     );
+    state.emotions = emotions;
     crate::viewer::serve(&args.host, args.port, state)?;
     Ok(ExitCode::SUCCESS)
 }

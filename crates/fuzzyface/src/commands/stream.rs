@@ -47,6 +47,10 @@ pub struct StreamArgs {
     pub still: crate::params::live::StillArg,
     #[command(flatten)]
     pub system: SystemArgs,
+    /// An emotion set file (TOML) declaring the emotions beyond the six
+    /// that --jsonl lines may name; default: the built-in one.
+    #[arg(long = "emotions", value_name = "FILE")]
+    pub emotion_set: Option<PathBuf>,
 }
 
 pub fn run(args: &StreamArgs) -> Result<ExitCode> {
@@ -75,8 +79,14 @@ pub fn run(args: &StreamArgs) -> Result<ExitCode> {
         )?),
         None => Source::Lines,
     };
+    let emotions = match &args.emotion_set {
+        None => expression::EmotionSet::built_in(),
+        Some(p) => {
+            expression::EmotionSet::load(p).map_err(|e| anyhow::anyhow!("--emotions: {e}"))?
+        }
+    };
     let stream = Stream {
-        emotions: expression::EmotionSet::built_in(),
+        emotions,
         to,
         protocol: args.protocol,
         rate: args.rate,

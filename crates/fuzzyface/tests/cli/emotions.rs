@@ -189,3 +189,34 @@ pub(crate) fn the_api_takes_declared_emotions() {
         "{status}"
     );
 }
+
+/// `serve --emotions FILE` declares the server's set: its emotion is
+/// listed and shown; a bad file stops the server with the file's place.
+#[test]
+pub(crate) fn serve_takes_an_emotion_set() {
+    let dir = tempfile::tempdir().unwrap();
+    let set = dir.path().join("awe.toml");
+    std::fs::write(
+        &set,
+        "[[emotion]]\nname = \"awe\"\nholds = [\"brows\"]\ntable = \"\"\"\nawe m8 m9\nvl vs vs\nl s s\nm m m\nh b b\nvh vb vb\n\"\"\"\n",
+    )
+    .unwrap();
+    let s = super::Server::start(&["--emotions", set.to_str().unwrap()]);
+    let (_, _, list) = s.request(ureq::get(&format!("{}/api/emotions", s.url)), "");
+    let v: Value = serde_json::from_slice(&list).unwrap();
+    assert_eq!(v.as_array().unwrap().last().unwrap()["name"], "awe");
+    let (status, _, body) = s.post("/api/fmcv", r#"{"awe": 0.8}"#);
+    let j: Value = serde_json::from_slice(&body).unwrap();
+    assert!(
+        status == 200 && j["fmcv"]["frontalis_medialis"].as_f64().unwrap() > 0.5,
+        "{j}"
+    );
+    std::fs::write(&set, "[[emotion]]\nname = \"Awe!\"\n").unwrap();
+    let o = run(&["serve", "--port", "0", "--emotions", set.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("--emotions: ") && stderr(&o).contains("awe.toml:"),
+        "{}",
+        stderr(&o)
+    );
+}
