@@ -85,6 +85,33 @@ pub struct Shown {
     pub motion: Motion,
 }
 
+impl Shown {
+    /// `living`, the living face's motion, with the declared emotions'
+    /// on it: the lids as closed as either closes them, the head's and the
+    /// gaze's turns added.
+    pub fn on(&self, living: Motion) -> Motion {
+        let m = &self.motion;
+        Motion {
+            blink: living.blink.max(m.blink),
+            head_yaw: living.head_yaw + m.head_yaw,
+            head_pitch: living.head_pitch + m.head_pitch,
+            head_roll: living.head_roll + m.head_roll,
+            gaze_yaw: living.gaze_yaw + m.gaze_yaw,
+            gaze_pitch: living.gaze_pitch + m.gaze_pitch,
+            ..living
+        }
+    }
+
+    /// The face's ARKit weights: each side's own where one-sided
+    /// ([`crate::arkit_sided`]).
+    pub fn arkit(&self) -> [(&'static str, f64); 52] {
+        match &self.sides {
+            Some(sides) => crate::arkit_sided(&self.fmcv, sides),
+            None => crate::arkit(&self.fmcv),
+        }
+    }
+}
+
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawSet {

@@ -6,7 +6,6 @@ use std::process::ExitCode;
 
 use anyhow::Result;
 use clap::Subcommand;
-use expression::EmotionSet;
 
 #[derive(Subcommand)]
 pub enum EmotionsCommand {
@@ -24,10 +23,7 @@ pub enum EmotionsCommand {
 
 pub fn emotions(cmd: EmotionsCommand) -> Result<ExitCode> {
     let EmotionsCommand::List { emotion_set, json } = cmd;
-    let set = match &emotion_set {
-        None => EmotionSet::built_in(),
-        Some(p) => EmotionSet::load(p).map_err(|e| anyhow::anyhow!("--emotions: {e}"))?,
-    };
+    let set = crate::params::flags::emotion_set(emotion_set.as_deref())?;
     let rows = crate::wire::emotions::declared_list(&set);
     if json {
         crate::outln!("{}", crate::wire::text(&rows))?;

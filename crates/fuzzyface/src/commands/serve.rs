@@ -60,12 +60,7 @@ pub fn serve(args: &ServeArgs) -> Result<ExitCode> {
         allow_origins: args.allow_origin.clone(),
         token: args.token.clone(),
     };
-    let emotions = match &args.emotion_set {
-        None => expression::EmotionSet::built_in(),
-        Some(p) => {
-            expression::EmotionSet::load(p).map_err(|e| anyhow::anyhow!("--emotions: {e}"))?
-        }
-    };
+    let emotions = crate::params::flags::emotion_set(args.emotion_set.as_deref())?;
     let mut state = crate::viewer::AppState::with(
         system,
         display,

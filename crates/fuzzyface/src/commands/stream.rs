@@ -79,12 +79,7 @@ pub fn run(args: &StreamArgs) -> Result<ExitCode> {
         )?),
         None => Source::Lines,
     };
-    let emotions = match &args.emotion_set {
-        None => expression::EmotionSet::built_in(),
-        Some(p) => {
-            expression::EmotionSet::load(p).map_err(|e| anyhow::anyhow!("--emotions: {e}"))?
-        }
-    };
+    let emotions = crate::params::flags::emotion_set(args.emotion_set.as_deref())?;
     let stream = Stream {
         emotions,
         to,

@@ -233,12 +233,7 @@ impl EmotionFlags {
 
     /// The emotion set: `--emotions FILE`, else the built-in one.
     pub fn set(&self) -> Result<expression::EmotionSet> {
-        match &self.emotion_set {
-            None => Ok(expression::EmotionSet::built_in()),
-            Some(p) => {
-                expression::EmotionSet::load(p).map_err(|e| anyhow::anyhow!("--emotions: {e}"))
-            }
-        }
+        emotion_set(self.emotion_set.as_deref())
     }
 
     /// What is felt when a declared emotion beyond the six is given (the
@@ -307,6 +302,14 @@ impl EmotionFlags {
             bail!("--emotion {}: this command shows the six basic emotions; `render` and `fmcv` show declared ones", set.declared[k].name);
         }
         Ok(felt.esv)
+    }
+}
+
+/// `--emotions FILE`'s emotion set, else the built-in one.
+pub fn emotion_set(path: Option<&Path>) -> Result<expression::EmotionSet> {
+    match path {
+        None => Ok(expression::EmotionSet::built_in()),
+        Some(p) => expression::EmotionSet::load(p).map_err(|e| anyhow::anyhow!("--emotions: {e}")),
     }
 }
 

@@ -350,18 +350,8 @@ pub fn run(s: &Stream, source: Source) -> Result<ExitCode> {
                     // The declared emotions' face, their lids, head and
                     // gaze on the living face's.
                     let shown = s.emotions.show(system, felt);
-                    let mut m = p.motion;
-                    m.blink = m.blink.max(shown.motion.blink);
-                    m.head_yaw += shown.motion.head_yaw;
-                    m.head_pitch += shown.motion.head_pitch;
-                    m.head_roll += shown.motion.head_roll;
-                    m.gaze_yaw += shown.motion.gaze_yaw;
-                    m.gaze_pitch += shown.motion.gaze_pitch;
-                    let face = match &shown.sides {
-                        Some(sides) => expression::arkit_sided(&shown.fmcv, sides),
-                        None => expression::arkit(&shown.fmcv),
-                    };
-                    let weights = expression::arkit_with_motion(face, &m);
+                    let m = shown.on(p.motion);
+                    let weights = expression::arkit_with_motion(shown.arkit(), &m);
                     send(&weights, &m)?;
                 }
             }

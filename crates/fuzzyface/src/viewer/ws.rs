@@ -328,12 +328,7 @@ fn posed_frame(state: &AppState, req: &Request, frames: Frames, b: &mut Buffers)
             let shown = state.emotions.show(&state.system, felt);
             let mut m = motion(b, None);
             if let Some((live, _)) = &mut m {
-                live.blink = live.blink.max(shown.motion.blink);
-                live.head_yaw += shown.motion.head_yaw;
-                live.head_pitch += shown.motion.head_pitch;
-                live.head_roll += shown.motion.head_roll;
-                live.gaze_yaw += shown.motion.gaze_yaw;
-                live.gaze_pitch += shown.motion.gaze_pitch;
+                *live = shown.on(*live);
             }
             let pose = crate::scene::pose_of_shown(&shown);
             let header = crate::wire::text(&crate::wire::emotions::ShownJson {

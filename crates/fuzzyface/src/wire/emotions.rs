@@ -19,11 +19,7 @@ impl Serialize for ShownJson<'_> {
         Retargeted {
             fmcv: &self.shown.fmcv,
             sel: self.sel,
-            arkit: self
-                .shown
-                .sides
-                .as_ref()
-                .map(|s| expression::arkit_sided(&self.shown.fmcv, s)),
+            arkit: self.shown.sides.is_some().then(|| self.shown.arkit()),
         }
         .entries(&mut map)?;
         if let Some(sides) = &self.shown.sides {
