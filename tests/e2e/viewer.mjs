@@ -223,6 +223,30 @@ try {
   if (!(boxed > 0.85)) fail(`the BML box's block raised the brows to ${boxed}`);
   if (await page.evaluate(() => document.querySelector("#error").textContent) !== "") fail("the error stayed after a good block");
   console.log(`BML box: a bad block named its place, a good one played (brows ${boxed.toFixed(2)})`);
+  // Following the shared face: a block another client (a second page)
+  // sends to /ws/bml?shared=true plays on this page, with its feedback.
+  await page.check("#bml-follow");
+  await page.waitForFunction(() => window.viewer.following && window.viewer.shared, null, { timeout: 10000 });
+  const agent = await context.newPage();
+  await agent.goto(url + "api/emotions");
+  await agent.evaluate((u) => new Promise((resolve, reject) => {
+    const s = new WebSocket(u.replace("http://", "ws://") + "ws/bml?shared=true");
+    s.onopen = () => { s.send('<bml xmlns="http://www.bml-initiative.org/bml/bml-1.0" id="agent"><faceLexeme id="f" lexeme="RAISE_BROWS" amount="0.9" start="0" end="4"/><head id="h" lexeme="TILT_LEFT" start="0" end="4"/></bml>'); resolve(); };
+    s.onerror = () => reject(new Error("the agent's socket failed"));
+    window.agentSocket = s;
+  }), url);
+  // (A page in the background draws no frames.)
+  await page.bringToFront();
+  await page.waitForFunction(() => (window.viewer.shared.fmcv.frontalis_medialis || 0) > 0.8, null, { timeout: 10000 });
+  await page.waitForFunction(() => (window.viewer.feedback || []).some((l) => l.startsWith("blockProgress agent:start")), null, { timeout: 10000 });
+  await page.waitForTimeout(700);
+  await page.screenshot({ path: shot.replace(/\.png$/, "-shared.png") });
+  const followed = await page.evaluate(() => window.viewer.shared.fmcv.frontalis_medialis);
+  if (!(followed > 0.8)) fail(`the shared face's brows fell to ${followed} while the block played`);
+  await page.waitForFunction(() => (window.viewer.feedback || []).some((l) => l.startsWith("blockProgress agent:end")), null, { timeout: 10000 });
+  await agent.close();
+  await page.uncheck("#bml-follow");
+  console.log(`shared face: another client's block played on the page (brows ${followed.toFixed(2)}), with its feedback`);
   await page.click("#timeline-example");
   await page.waitForFunction(() => !window.viewer.timeline.feedback, null, { timeout: 10000 });
   const mouthMoved = differs(spoken, quiet);

@@ -18,6 +18,13 @@
 //! `wrinkles`, `state`, `motion`), the blocks' faces while they play and
 //! the idle living face between them (`still=true`: no idle motion).
 //! Feedback messages start with `<`, frames with `{`.
+//!
+//! `?shared=true` plays the blocks on the server's one shared face instead
+//! of the socket's own ([`super::stage`]): every shared socket drives it
+//! and gets all its feedback, `globalTime` and the frames' `time` count
+//! from the server's start, and with `?fps=N` (1 to 25) the socket also
+//! watches it. The viewer page follows it this way, so a page shows what
+//! an agent on another socket sends. `still` does not apply to it.
 
 use std::sync::Arc;
 use std::time::Duration;
@@ -30,6 +37,7 @@ use serde::Deserialize;
 use tokio::time::Instant;
 
 use super::api::{liveliness, sampled_frame};
+use super::stage::{Stage, STAGE_FPS};
 use super::ws::WS_MESSAGE_LIMIT;
 use super::{query, query_param, AppState};
 use crate::http::ApiError;
@@ -40,6 +48,7 @@ use crate::params;
 pub(super) struct BmlWsQuery {
     fps: Option<String>,
     still: Option<String>,
+    shared: Option<String>,
 }
 
 pub(super) async fn ws_bml(
@@ -50,7 +59,43 @@ pub(super) async fn ws_bml(
     let q = query(q)?;
     let fps = query_param(q.fps.as_deref(), "fps", params::fps)?;
     let live = liveliness(q.still.as_deref())?;
+    let shared = match q.shared.as_deref() {
+        None | Some("false") => false,
+        Some("true") => true,
+        Some(other) => {
+            return Err(ApiError::bad(
+                format!(
+                    "query `shared`: expected true or false, found `{}`",
+                    params::cut(other)
+                ),
+                Some("shared"),
+            ))
+        }
+    };
+    if shared {
+        if q.still.is_some() {
+            return Err(ApiError::bad(
+                "query `still`: the shared face is the server's living face; `still` applies only to a socket's own face (leave out `shared`)",
+                Some("still"),
+            ));
+        }
+        if let Some(f) = fps.filter(|&f| f > STAGE_FPS) {
+            return Err(ApiError::bad(
+                format!("query `fps`: the shared face plays {STAGE_FPS} frames a second; expected 1 to {STAGE_FPS}, found {f}"),
+                Some("fps"),
+            ));
+        }
+    }
     let slot = super::ws::slot(&state)?;
+    if shared {
+        return Ok(upgrade
+            .max_message_size(WS_MESSAGE_LIMIT)
+            .max_frame_size(WS_MESSAGE_LIMIT)
+            .on_upgrade(move |socket| async move {
+                shared_session(state, socket, fps).await;
+                drop(slot);
+            }));
+    }
     Ok(upgrade
         .max_message_size(WS_MESSAGE_LIMIT)
         .max_frame_size(WS_MESSAGE_LIMIT)
@@ -88,16 +133,9 @@ async fn session(
         };
         tokio::select! {
             msg = socket.recv() => {
-                let text = match msg {
-                    Some(Ok(Message::Text(t))) => t.to_string(),
-                    Some(Ok(Message::Close(_))) | None | Some(Err(_)) => return,
-                    Some(Ok(_)) => continue,
-                };
-                let now = clock(Instant::now());
-                if let Err(refused) = realizer.submit(&text, "block.xml", now, &performer) {
-                    if socket.send(Message::Text(refused.feedback.into())).await.is_err() {
-                        return;
-                    }
+                let submit = |t: &str| realizer.submit(t, "block.xml", clock(Instant::now()), &performer).map(|_| ());
+                if !on_message(&mut socket, msg, submit).await {
+                    return;
                 }
             }
             _ = tokio::time::sleep_until(wake.unwrap_or(opened)), if wake.is_some() => {
@@ -126,5 +164,76 @@ async fn session(
                 }
             }
         }
+    }
+}
+
+/// A socket on the shared face: its blocks go to the stage; it gets all the
+/// stage's feedback, its own refusals, and with `fps` the frames (a slow
+/// reader skips frames; one that falls [`super::stage`]'s feedback backlog
+/// behind is closed).
+async fn shared_session(state: Arc<AppState>, mut socket: WebSocket, fps: Option<u32>) {
+    use tokio::sync::broadcast::error::RecvError;
+    let mut watch = Stage::watch(&state);
+    let every = fps.map(|f| 1.0 / f64::from(f));
+    let mut next = f64::NEG_INFINITY;
+    loop {
+        tokio::select! {
+            msg = socket.recv() => {
+                if !on_message(&mut socket, msg, |t| Stage::submit(&state, t)).await {
+                    return;
+                }
+            }
+            fb = watch.feedback.recv() => match fb {
+                Ok(xml) => {
+                    if socket.send(Message::Text(xml.as_ref().into())).await.is_err() {
+                        return;
+                    }
+                }
+                Err(RecvError::Lagged(n)) => {
+                    let reason = format!("{n} feedback messages behind; read faster");
+                    let _ = socket.send(Message::Close(Some(axum::extract::ws::CloseFrame {
+                        code: 1008,
+                        reason: reason.into(),
+                    }))).await;
+                    return;
+                }
+                Err(RecvError::Closed) => return,
+            },
+            fr = watch.frames.recv(), if every.is_some() => match fr {
+                Ok((t, json)) => {
+                    if t + 1e-6 < next {
+                        continue;
+                    }
+                    next = t + every.unwrap_or(0.0);
+                    let sent = tokio::time::timeout(state.limits.send_timeout, socket.send(Message::Text(json.as_ref().into()))).await;
+                    if !matches!(sent, Ok(Ok(()))) {
+                        return;
+                    }
+                }
+                Err(RecvError::Lagged(_)) => continue,
+                Err(RecvError::Closed) => return,
+            },
+        }
+    }
+}
+
+/// One received message: a text message is a block for `submit`, whose
+/// refusal goes back to the sender. `false` when the socket is done (a
+/// close, an error, a failed send).
+async fn on_message(
+    socket: &mut WebSocket,
+    msg: Option<Result<Message, axum::Error>>,
+    submit: impl FnOnce(&str) -> Result<(), expression::bml::live::Refused>,
+) -> bool {
+    match msg {
+        Some(Ok(Message::Text(t))) => match submit(&t) {
+            Ok(()) => true,
+            Err(refused) => socket
+                .send(Message::Text(refused.feedback.into()))
+                .await
+                .is_ok(),
+        },
+        Some(Ok(Message::Close(_))) | None | Some(Err(_)) => false,
+        Some(Ok(_)) => true,
     }
 }

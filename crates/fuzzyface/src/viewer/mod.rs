@@ -28,6 +28,7 @@ mod bml;
 mod bml_ws;
 mod export;
 pub mod rig;
+mod stage;
 mod ws;
 
 use api::{
@@ -75,6 +76,8 @@ pub struct AppState {
     pub access: Access,
     heavy: Heavy,
     websockets: Arc<tokio::sync::Semaphore>,
+    /// The shared live face of `/ws/bml?shared=true`.
+    stage: stage::Stage,
     /// Built once; cloning `Bytes` shares the buffer.
     mesh_json: Bytes,
     muscles_json: Bytes,
@@ -111,6 +114,7 @@ impl AppState {
             display: display.map(Arc::new),
             heavy: Heavy::new(limits.workers, limits.queue),
             websockets: Arc::new(tokio::sync::Semaphore::new(limits.websockets)),
+            stage: stage::Stage::default(),
             limits,
             access,
             mesh_json,

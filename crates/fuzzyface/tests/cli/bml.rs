@@ -478,3 +478,115 @@ pub(crate) fn a_viseme_track_times_a_block_s_speech() {
         stderr(&o)
     );
 }
+
+/// `/ws/bml?shared=true`: one socket's block plays on the server's shared
+/// face, which another socket watches (its frames raise the brows while
+/// the block plays, and it gets the block's feedback too); the sender alone
+/// gets its refusal; `still` and an fps above 25 are 400s there.
+#[test]
+pub(crate) fn the_shared_face_plays_one_client_s_blocks_to_another() {
+    use std::time::{Duration, Instant};
+    use tungstenite::Message;
+    let s = super::Server::start(&[]);
+    let base = s.url.replace("http://", "ws://") + "/ws/bml";
+    for bad in [
+        "?shared=true&still=true",
+        "?shared=true&fps=60",
+        "?shared=yes",
+    ] {
+        match tungstenite::connect(format!("{base}{bad}")) {
+            Err(tungstenite::Error::Http(r)) => assert_eq!(r.status(), 400, "{bad}"),
+            other => panic!("{bad}: {:?}", other.map(|_| ())),
+        }
+    }
+    let (mut watcher, _) =
+        tungstenite::connect(format!("{base}?shared=true&fps=10")).expect("connect");
+    let (mut agent, _) = tungstenite::connect(format!("{base}?shared=true")).expect("connect");
+    if let tungstenite::stream::MaybeTlsStream::Plain(t) = agent.get_ref() {
+        t.set_read_timeout(Some(Duration::from_millis(300)))
+            .unwrap();
+    }
+    agent
+        .send(Message::text("<bml id=\"x\"><gaze id=\"g\"/></bml>"))
+        .unwrap();
+    match agent.read().expect("the refusal") {
+        Message::Text(t) => assert!(
+            t.contains("PARSING_FAILED") && t.contains("block.xml:1:13"),
+            "{t}"
+        ),
+        other => panic!("{other:?}"),
+    }
+    let ns = r#"xmlns="http://www.bml-initiative.org/bml/bml-1.0""#;
+    let (mut frames, mut feedback, mut heard) = (Vec::new(), Vec::new(), Vec::new());
+    let start = Instant::now();
+    let mut sent = false;
+    while start.elapsed() < Duration::from_millis(2500) {
+        if !sent && start.elapsed() > Duration::from_millis(500) {
+            agent
+                .send(Message::text(format!(
+                    r#"<bml {ns} id="shared"><faceLexeme id="f" lexeme="RAISE_BROWS" amount="0.9" start="0" end="1"/></bml>"#
+                )))
+                .unwrap();
+            sent = true;
+        }
+        match watcher.read().expect("a message") {
+            Message::Text(t) if t.starts_with('{') => {
+                frames.push(serde_json::from_str::<serde_json::Value>(&t).unwrap())
+            }
+            Message::Text(t) => {
+                feedback.push((frames.len(), t.to_string()));
+                heard.push((start.elapsed().as_secs_f64(), t.to_string()));
+            }
+            _ => {}
+        }
+    }
+    // The block's end comes about 1 s after its start.
+    let heard_at = |id: &str| {
+        heard
+            .iter()
+            .find(|(_, m)| m.contains(&format!("id=\"{id}\"")))
+            .unwrap_or_else(|| panic!("no {id}: {heard:?}"))
+            .0
+    };
+    let took = heard_at("shared:end") - heard_at("shared:start");
+    assert!(
+        (0.9..1.3).contains(&took),
+        "the 1 s block ended after {took} s: {heard:?}"
+    );
+    // 10 a second of the stage's 25, in time order.
+    assert!((18..=30).contains(&frames.len()), "{} frames", frames.len());
+    let time = |v: &serde_json::Value| v["time"].as_f64().unwrap();
+    assert!(frames.windows(2).all(|w| time(&w[1]) >= time(&w[0]) + 0.09));
+    let brows = |v: &serde_json::Value| v["fmcv"]["frontalis_medialis"].as_f64().unwrap_or(0.0);
+    let started = feedback
+        .iter()
+        .find(|(_, m)| m.contains("id=\"shared:start\""))
+        .unwrap_or_else(|| panic!("the watcher got no start: {feedback:?}"))
+        .0;
+    assert!(frames[..started.saturating_sub(1)]
+        .iter()
+        .all(|f| brows(f) < 1e-6));
+    assert!(
+        frames[started..].iter().any(|f| brows(f) > 0.8),
+        "{frames:?}"
+    );
+    assert!(
+        feedback
+            .iter()
+            .any(|(_, m)| m.contains("id=\"shared:end\"")),
+        "{feedback:?}"
+    );
+    assert!(
+        feedback.iter().all(|(_, m)| !m.contains("PARSING_FAILED")),
+        "{feedback:?}"
+    );
+    // The agent got the block's feedback as well.
+    let mut got = String::new();
+    while let Ok(Message::Text(t)) = agent.read() {
+        got.push_str(&t);
+    }
+    assert!(
+        got.contains("id=\"shared:start\"") && got.contains("id=\"shared:end\""),
+        "{got}"
+    );
+}

@@ -4,7 +4,7 @@
 // the display rate, blending the two frames around the moment, without
 // asking the server again.
 import { $, EMOTIONS, viewer, esv, hooks, showError, TARGETS, MOTION, live } from "./state.js";
-import { api } from "./api.js";
+import { api, token } from "./api.js";
 import { pose, draw } from "./rig.js";
 import { setEmotion, showExpression } from "./controls.js";
 
@@ -72,14 +72,62 @@ $("play").addEventListener("click", () => {
 });
 $("scrubber").addEventListener("input", (e) => { stop(); showAt(+e.target.value / timeline.fps); });
 $("timeline-example").addEventListener("click", async () => loadTimeline(await (await api("/api/examples/timeline")).text()));
-// The BML box: the block typed or pasted there, realized and played.
+// The BML box: the block typed or pasted there, realized and played; on
+// the shared face when the page follows it.
 $("bml-play").addEventListener("click", async () => {
   const text = $("bml-text").value;
   if (!text.trim()) { showError("type or paste a BML block (<bml ...>...</bml>) into the box"); return; }
   if (!text.trimStart().startsWith("<")) { showError("a BML block is XML: it starts with <bml"); return; }
   stop();
+  if (shared && shared.readyState === WebSocket.OPEN) { showError(""); shared.send(text); return; }
   if (await loadTimeline(text) && !playing) $("play").click();
 });
+
+// Following the server's shared face (/ws/bml?shared=true): its frames
+// pose the face as they come, its feedback is listed in the box.
+let shared = null, explained = 0, newest = null;
+const feedbackLines = [];
+function showShared(f) {
+  stop(); viewer.timelineShown = true;
+  for (const e of EMOTIONS) { esv[e] = f.esv[e]; setEmotion[e](esv[e]); }
+  showExpression(f.mode, f.emotions, f.fmcv);
+  $("speech").textContent = f.speech > 0 ? `speaking (${f.speech.toFixed(2)})` : "";
+  $("time").textContent = f.time.toFixed(2) + " s";
+  viewer.header = { mode: f.mode, emotions: f.emotions, fmcv: f.fmcv, speech: f.speech };
+  viewer.shared = f;
+  if (performance.now() - explained > 500) { explained = performance.now(); hooks.refreshExplain(); }
+  pose(Float32Array.from(f.weights), Float32Array.from(f.wrinkles), false, Float32Array.from(f.motion)); draw(); viewer.frames++;
+}
+function showFeedback(xml) {
+  // The message's kind and id, e.g. "blockProgress b1:start".
+  const kind = (xml.match(/^<(\w+)/) || [])[1] || "feedback";
+  const id = (xml.match(/\bid="([^"]*)"/) || [])[1] || "";
+  const text = kind === "warningFeedback" ? (xml.match(/>([^<]*)</) || [])[1] || "" : "";
+  feedbackLines.push(`${kind} ${id} ${text}`.trim());
+  if (feedbackLines.length > 50) feedbackLines.shift();
+  $("bml-feedback").textContent = feedbackLines.join("\n");
+  $("bml-feedback").scrollTop = 1e9;
+  if (kind === "warningFeedback" && xml.includes("PARSING_FAILED")) showError(text);
+  viewer.feedback = feedbackLines.slice();
+}
+function follow(on) {
+  if (shared) { const s = shared; shared = null; s.close(); }
+  if (!on) { viewer.following = false; return; }
+  const q = "?shared=true&fps=25" + (token ? "&token=" + encodeURIComponent(token) : "");
+  const s = shared = new WebSocket(`ws://${location.host}/ws/bml` + q);
+  s.onopen = () => { viewer.following = true; };
+  // Frames faster than the page draws: only the newest is drawn.
+  s.onmessage = (ev) => {
+    if (typeof ev.data !== "string") return;
+    if (!ev.data.startsWith("{")) { showFeedback(ev.data); return; }
+    const first = newest === null;
+    newest = JSON.parse(ev.data);
+    if (first) requestAnimationFrame(() => { const f = newest; newest = null; if (shared === s) showShared(f); });
+  };
+  // Dropped by the server or the network: try again while still asked.
+  s.onclose = () => { if (shared === s) { viewer.following = false; setTimeout(() => { if (shared === s && $("bml-follow").checked) follow(true); }, 1000); } };
+}
+$("bml-follow").addEventListener("change", (e) => follow(e.target.checked));
 $("timeline-file").addEventListener("change", async (e) => { if (e.target.files[0]) loadTimeline(await e.target.files[0].text()); });
 $("visemes-file").addEventListener("change", async (e) => {
   visemesText = e.target.files[0] ? await e.target.files[0].text() : null;
