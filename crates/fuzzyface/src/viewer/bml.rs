@@ -2,6 +2,10 @@
 //! the server's face: the frames as `/api/timeline` sends them, the
 //! schedule as `bml schedule --json` prints it, and the BML feedback a
 //! realizer sends while playing it, each with the time it is due.
+//!
+//! `?shared=true` plays the block on the server's shared face instead
+//! ([`super::stage`], as `/ws/bml?shared=true` does) and answers 202 with
+//! when it starts there; its feedback goes to the shared sockets.
 
 use std::sync::Arc;
 
@@ -21,6 +25,7 @@ use crate::params;
 pub(super) struct BmlQuery {
     fps: Option<String>,
     still: Option<String>,
+    shared: Option<String>,
 }
 
 pub(super) async fn api_bml(
@@ -32,6 +37,22 @@ pub(super) async fn api_bml(
     let b = body(b, TIMELINE_LIMIT)?;
     let fps = query_param(q.fps.as_deref(), "fps", params::fps)?.unwrap_or(25);
     let live = liveliness(q.still.as_deref())?;
+    if super::bml_ws::shared(q.shared.as_deref())? {
+        if q.fps.is_some() || q.still.is_some() {
+            return Err(ApiError::bad(
+                "query `shared`: a block for the shared face takes no `fps` or `still`; its frames go to the shared sockets (/ws/bml?shared=true&fps=N)",
+                Some("shared"),
+            ));
+        }
+        let text = std::str::from_utf8(&b)
+            .map_err(|_| ApiError::bad("the block is not UTF-8 text", None))?;
+        let start = super::stage::Stage::submit(&state, text)
+            .map_err(|r| ApiError::bad(r.message, None))?;
+        let json = crate::wire::text(&crate::wire::bml::SharedStartJson { start });
+        let mut r = json_response(json);
+        *r.status_mut() = axum::http::StatusCode::ACCEPTED;
+        return Ok(r);
+    }
     let worker = state.clone();
     let json = state
         .heavy

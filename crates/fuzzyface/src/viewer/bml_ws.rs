@@ -51,6 +51,21 @@ pub(super) struct BmlWsQuery {
     shared: Option<String>,
 }
 
+/// `?shared=`: the shared face, or the socket's (the request's) own.
+pub(super) fn shared(v: Option<&str>) -> Result<bool, ApiError> {
+    match v {
+        None | Some("false") => Ok(false),
+        Some("true") => Ok(true),
+        Some(other) => Err(ApiError::bad(
+            format!(
+                "query `shared`: expected true or false, found `{}`",
+                params::cut(other)
+            ),
+            Some("shared"),
+        )),
+    }
+}
+
 pub(super) async fn ws_bml(
     State(state): State<Arc<AppState>>,
     q: Result<Query<BmlWsQuery>, axum::extract::rejection::QueryRejection>,
@@ -59,19 +74,7 @@ pub(super) async fn ws_bml(
     let q = query(q)?;
     let fps = query_param(q.fps.as_deref(), "fps", params::fps)?;
     let live = liveliness(q.still.as_deref())?;
-    let shared = match q.shared.as_deref() {
-        None | Some("false") => false,
-        Some("true") => true,
-        Some(other) => {
-            return Err(ApiError::bad(
-                format!(
-                    "query `shared`: expected true or false, found `{}`",
-                    params::cut(other)
-                ),
-                Some("shared"),
-            ))
-        }
-    };
+    let shared = shared(q.shared.as_deref())?;
     if shared {
         if q.still.is_some() {
             return Err(ApiError::bad(
@@ -179,7 +182,7 @@ async fn shared_session(state: Arc<AppState>, mut socket: WebSocket, fps: Option
     loop {
         tokio::select! {
             msg = socket.recv() => {
-                if !on_message(&mut socket, msg, |t| Stage::submit(&state, t)).await {
+                if !on_message(&mut socket, msg, |t| Stage::submit(&state, t).map(|_| ())).await {
                     return;
                 }
             }

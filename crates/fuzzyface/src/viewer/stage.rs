@@ -97,17 +97,21 @@ impl Stage {
         w
     }
 
-    /// Plays `text` on the shared face now, by its composition.
-    pub fn submit(state: &AppState, text: &str) -> Result<(), Refused> {
+    /// Plays `text` on the shared face now, by its composition; returns
+    /// when it starts. With no shared socket open, nobody hears the
+    /// feedback that fell due before now: it is dropped.
+    pub fn submit(state: &AppState, text: &str) -> Result<f64, Refused> {
         let stage = &state.stage;
         let now = stage.clock(Instant::now());
         let performer = performer(state);
-        stage
-            .lock()
-            .live
-            .submit(text, "block.xml", now, &performer)?;
+        let mut inner = stage.lock();
+        if !inner.running {
+            inner.live.due(now);
+        }
+        let start = inner.live.submit(text, "block.xml", now, &performer)?;
+        drop(inner);
         stage.wake.notify_one();
-        Ok(())
+        Ok(start)
     }
 }
 

@@ -58,6 +58,13 @@ pub struct RealizedJson<'a> {
     pub feedback: Vec<FeedbackJson>,
 }
 
+/// `POST /api/bml?shared=true`: when the block starts on the shared face
+/// (seconds since the server started).
+#[derive(Serialize)]
+pub struct SharedStartJson {
+    pub start: f64,
+}
+
 /// One BML feedback message and when it is due (seconds from the block's
 /// start).
 #[derive(Serialize)]

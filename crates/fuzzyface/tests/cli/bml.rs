@@ -589,4 +589,32 @@ pub(crate) fn the_shared_face_plays_one_client_s_blocks_to_another() {
         got.contains("id=\"shared:start\"") && got.contains("id=\"shared:end\""),
         "{got}"
     );
+    // POST /api/bml?shared=true plays a block there too: 202 with its
+    // start, and the watcher hears it; a bad one is a located 400.
+    let post = |body: &str| {
+        let req = ureq::post(&format!("{}/api/bml?shared=true", s.url))
+            .set("Content-Type", "application/xml");
+        let (status, _, body) = s.request(req, body);
+        (status, String::from_utf8(body).unwrap())
+    };
+    let (status, body) = post("<bml id=\"p\"><gaze id=\"g\" target=\"nowhere\"/></bml>");
+    assert_eq!(status, 400, "{body}");
+    assert!(body.contains("block.xml:1:13"), "{body}");
+    let (status, body) = post(&format!(
+        r#"<bml {ns} id="posted"><faceLexeme id="f" lexeme="RAISE_BROWS" start="0" end="0.3"/></bml>"#
+    ));
+    assert_eq!(status, 202, "{body}");
+    let v: serde_json::Value = serde_json::from_str(&body).unwrap();
+    assert!(v["start"].as_f64().unwrap() > 2.0, "{body}");
+    let t0 = Instant::now();
+    let mut posted = String::new();
+    while !posted.contains("id=\"posted:end\"") && t0.elapsed() < Duration::from_secs(5) {
+        if let Message::Text(t) = watcher.read().expect("a message") {
+            posted.push_str(&t);
+        }
+    }
+    assert!(
+        posted.contains("id=\"posted:start\"") && posted.contains("id=\"posted:end\""),
+        "{posted}"
+    );
 }
