@@ -5,6 +5,7 @@ mod animation;
 mod arkit;
 mod avatar;
 mod bml;
+mod bml_live;
 mod emotions;
 mod exports;
 mod expressions;
