@@ -207,9 +207,15 @@ try {
   await page.waitForFunction(() => window.viewer.header && (window.viewer.header.emotions || []).includes("pain"), null, { timeout: 10000 });
   const painBrow = await page.evaluate(() => window.viewer.header.fmcv.depressor_supercilii);
   if (!(painBrow > 0.5)) fail(`the pain slider lowered the brows to ${painBrow}`);
+  // The explain panel tells it by pain's own rules.
+  await page.click("#bar-depressor_supercilii");
+  await page.waitForFunction(() => [...document.querySelectorAll("#explain .contribution b")].some((b) => b.textContent === "pain"), null, { timeout: 10000 });
+  const painRules = await page.evaluate(() => document.querySelectorAll("#explain .rule").length);
+  if (!(painRules > 0)) fail("the explain panel shows no rule of pain's");
+  await page.click("#explain-close");
   await page.fill("#num-pain", "0");
   await page.waitForFunction(() => !(window.viewer.header.emotions || []).includes("pain"), null, { timeout: 10000 });
-  console.log(`declared emotions: the pain slider showed pain (depressor supercilii ${painBrow.toFixed(2)})`);
+  console.log(`declared emotions: the pain slider showed pain (depressor supercilii ${painBrow.toFixed(2)}), explained by ${painRules} of pain's rules`);
   // The BML box: a bad block is a located error; a good one plays at once.
   await page.click("#bml-box summary");
   await page.fill("#bml-text", '<bml id="b"><gaze id="g" target="the moon"/></bml>');

@@ -112,6 +112,50 @@ impl Shown {
     }
 }
 
+/// One emotion shown in [`ExplainedDeclared`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct DeclaredPart {
+    pub name: String,
+    pub intensity: f64,
+    /// The regions it holds in a blend.
+    pub holds: Vec<Region>,
+    /// The one side it moves, if one-sided: a paired muscle it gives is
+    /// the mean of its value on that side and the other emotion's (or
+    /// rest) on the other.
+    pub side: Option<Side>,
+    /// Its one-emotion engine's explanation at its intensity.
+    pub engine: fuzzy::Explanation,
+}
+
+/// Why a felt state with a declared emotion shows as it does
+/// ([`EmotionSet::explain`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExplainedDeclared {
+    /// The emotions shown, strongest first (one or two).
+    pub parts: Vec<DeclaredPart>,
+    /// Per muscle, the index in `parts` of the emotion that gives its value.
+    pub from: [usize; 18],
+    /// The face (a style's output shaping and one-sided means included).
+    pub shown: Shown,
+}
+
+/// The two strongest emotions above `t` (declared order among equals), as
+/// (index among [`EmotionSet::names`], intensity), strongest first.
+fn shown_pair(felt: &Felt, t: f64) -> Vec<(usize, f64)> {
+    let mut above: Vec<(usize, f64)> = felt
+        .esv
+        .values()
+        .iter()
+        .chain(&felt.extra)
+        .copied()
+        .enumerate()
+        .filter(|&(_, x)| x > t)
+        .collect();
+    above.sort_by(|a, b| b.1.total_cmp(&a.1));
+    above.truncate(2);
+    above
+}
+
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawSet {
@@ -186,29 +230,13 @@ impl EmotionSet {
             let x = system.evaluate(&felt.esv);
             return Shown {
                 mode: x.mode.name(),
-                emotions: x
-                    .mode
-                    .emotions()
-                    .iter()
-                    .map(|e| e.id().to_string())
-                    .collect(),
+                emotions: x.mode.emotion_names(),
                 fmcv: x.fmcv,
                 sides: None,
                 motion: Motion::REST,
             };
         }
-        // (index among all names, intensity), strongest first.
-        let mut above: Vec<(usize, f64)> = felt
-            .esv
-            .values()
-            .iter()
-            .chain(&felt.extra)
-            .copied()
-            .enumerate()
-            .filter(|&(_, x)| x > t)
-            .collect();
-        above.sort_by(|a, b| b.1.total_cmp(&a.1));
-        above.truncate(2);
+        let above = shown_pair(felt, t);
         let values = |(i, x): (usize, f64)| -> [f64; 18] {
             if i < 6 {
                 system.single(Emotion::ALL[i], x)
@@ -219,25 +247,17 @@ impl EmotionSet {
                 out.map(|v| if v.is_nan() { 0.0 } else { v })
             }
         };
-        let holds = |i: usize| -> &[Region] {
-            if i < 6 {
-                BASIC_HOLDS[i]
-            } else {
-                &self.declared[i - 6].holds
-            }
-        };
         let side = |i: usize| (i >= 6).then(|| self.declared[i - 6].side).flatten();
         let a = above[0];
         let va = values(a);
-        let (mut v, mut from) = (va, [a.0; 18]);
+        let mut v = va;
+        let from = self.holders(&above);
         let mut other = [0.0f64; 18];
         if let Some(&b) = above.get(1) {
             let vb = values(b);
-            for (k, m) in Muscle::ALL.iter().enumerate() {
-                let r = m.region();
-                let (ha, hb) = (holds(a.0).contains(&r), holds(b.0).contains(&r));
-                if hb && !ha {
-                    (v[k], from[k], other[k]) = (vb[k], b.0, va[k]);
+            for k in 0..18 {
+                if from[k] == b.0 {
+                    (v[k], other[k]) = (vb[k], va[k]);
                 } else {
                     other[k] = vb[k];
                 }
@@ -283,6 +303,84 @@ impl EmotionSet {
             sides,
             motion,
         }
+    }
+
+    /// The regions emotion `i` (among [`EmotionSet::names`]) holds.
+    fn holds(&self, i: usize) -> &[Region] {
+        if i < 6 {
+            BASIC_HOLDS[i]
+        } else {
+            &self.declared[i - 6].holds
+        }
+    }
+
+    /// Per muscle, which of the shown emotions (`above`, strongest first,
+    /// as (index among the names, intensity)) gives its value: the one
+    /// that holds its region, else the stronger.
+    fn holders(&self, above: &[(usize, f64)]) -> [usize; 18] {
+        let a = above[0].0;
+        let mut from = [a; 18];
+        if let Some(&(b, _)) = above.get(1) {
+            for (k, m) in Muscle::ALL.iter().enumerate() {
+                let r = m.region();
+                if self.holds(b).contains(&r) && !self.holds(a).contains(&r) {
+                    from[k] = b;
+                }
+            }
+        }
+        from
+    }
+
+    /// Why `felt` shows as it does, when a declared emotion is above the
+    /// threshold (`None` otherwise: the face is then the system's, and
+    /// [`System::explain`] tells why): the two emotions shown, each one's
+    /// engine explained at its intensity, and which gives each muscle.
+    pub fn explain(&self, system: &System, felt: &Felt) -> Option<ExplainedDeclared> {
+        let t = system.config().threshold;
+        if felt.extra.iter().all(|&x| x <= t) {
+            return None;
+        }
+        let above = shown_pair(felt, t);
+        let names = self.names();
+        let parts = above
+            .iter()
+            .map(|&(i, x)| {
+                let engine = self.engine_of(system, i);
+                DeclaredPart {
+                    name: names[i].to_string(),
+                    intensity: x,
+                    holds: self.holds(i).to_vec(),
+                    side: (i >= 6).then(|| self.declared[i - 6].side).flatten(),
+                    engine: engine
+                        .explain(&[x.clamp(0.0, 1.0)])
+                        .expect("one intensity fits a checked one-input engine"),
+                }
+            })
+            .collect();
+        let holders = self.holders(&above);
+        let from = holders.map(|h| above.iter().position(|&(i, _)| i == h).unwrap_or(0));
+        Some(ExplainedDeclared {
+            parts,
+            from,
+            shown: self.show(system, felt),
+        })
+    }
+
+    /// The one-emotion engine of emotion `i` among [`EmotionSet::names`]:
+    /// the system's single-emotion rules for the six, the set's own for a
+    /// declared one.
+    fn engine_of<'a>(&'a self, system: &'a System, i: usize) -> &'a Engine {
+        if i < 6 {
+            system.engine(crate::tables::TableKind::Single(Emotion::ALL[i]))
+        } else {
+            &self.declared[i - 6].engine
+        }
+    }
+
+    /// The engine of a shown emotion by name (see [`EmotionSet::explain`]).
+    pub fn engine_named<'a>(&'a self, system: &'a System, name: &str) -> Option<&'a Engine> {
+        let i = self.names().iter().position(|n| *n == name)?;
+        Some(self.engine_of(system, i))
     }
 
     /// Parses an emotion set file's text; `file` names it in errors.

@@ -29,6 +29,11 @@ impl Mode {
     }
 
     /// The emotions fed to the rules, in the paper's order.
+    /// The emotions shown, by their names.
+    pub fn emotion_names(self) -> Vec<String> {
+        self.emotions().iter().map(|e| e.id().to_string()).collect()
+    }
+
     pub fn emotions(self) -> Vec<Emotion> {
         match self {
             Mode::Neutral => vec![],

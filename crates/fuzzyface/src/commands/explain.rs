@@ -39,12 +39,12 @@ pub struct ExplainArgs {
 /// collections behind it and each one's fired rules and centroid.
 pub fn explanation_text(j: &ExplanationJson) -> String {
     let mut s = String::new();
-    let list = |v: &[(&str, f64)]| {
+    fn list<S: AsRef<str>>(v: &[(S, f64)]) -> String {
         v.iter()
-            .map(|(e, x)| format!("{e} {x:.3}"))
+            .map(|(e, x)| format!("{} {x:.3}", e.as_ref()))
             .collect::<Vec<_>>()
             .join(", ")
-    };
+    }
     if let (Some(felt), Some(displayed)) = (&j.felt, &j.displayed) {
         let present = |e: &expression::Esv| {
             expression::Emotion::ALL
@@ -143,9 +143,28 @@ pub fn explanation_text(j: &ExplanationJson) -> String {
 pub fn explain(args: &ExplainArgs) -> Result<ExitCode> {
     let system = system(&args.system)?;
     let rules = args.display.load()?;
-    let felt = args.emotions.esv()?;
+    let declared = args.emotions.declared_felt()?;
+    let felt = match &declared {
+        Some((_, f)) => f.esv,
+        None => args.emotions.esv()?,
+    };
     // With display rules, what is explained is the displayed ESV.
     let esv = rules.as_ref().map_or(felt, |r| r.apply(&felt));
+    if let Some((set, mut declared)) = declared {
+        declared.esv = esv;
+        if let Some(dx) = set.explain(&system, &declared) {
+            if args.plot.is_some() {
+                anyhow::bail!("--plot draws the six emotions' rule collections; with a declared emotion ({}) shown, leave it out", dx.shown.emotions.join(", "));
+            }
+            let muscles = explained_muscles(&args.muscle, &dx.shown.fmcv);
+            let mut j = ExplanationJson::declared(&system, &set, &dx, &muscles, args.all);
+            if rules.is_some() {
+                j.felt = Some(crate::wire::EsvJson(felt));
+                j.displayed = Some(crate::wire::EsvJson(esv));
+            }
+            return print(&j, args.json);
+        }
+    }
     let x = system.explain(&esv);
     let muscles = explained_muscles(&args.muscle, &x.fmcv);
     let mut j = ExplanationJson::new(&system, &x, &esv, &muscles, args.all);
@@ -159,13 +178,14 @@ pub fn explain(args: &ExplainArgs) -> Result<ExitCode> {
             .encode(&crate::plot::explain::panels(&system, &x, &muscles))?;
         crate::io::write_bytes(&plot.path, &bytes)?;
     }
-    if args.json {
-        crate::outln!(
-            "{}",
-            serde_json::to_string(&j).expect("the explanation serializes")
-        )?;
+    print(&j, args.json)
+}
+
+fn print(j: &ExplanationJson, json: bool) -> Result<ExitCode> {
+    if json {
+        crate::outln!("{}", crate::wire::text(j))?;
     } else {
-        crate::io::stdout::print(&explanation_text(&j))?;
+        crate::io::stdout::print(&explanation_text(j))?;
     }
     Ok(ExitCode::SUCCESS)
 }

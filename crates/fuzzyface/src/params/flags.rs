@@ -299,7 +299,7 @@ impl EmotionFlags {
         let felt = self.felt(&self.set()?)?;
         if let Some(k) = felt.extra.iter().position(|&x| x > 0.0) {
             let set = self.set()?;
-            bail!("--emotion {}: this command shows the six basic emotions; `render` and `fmcv` show declared ones", set.declared[k].name);
+            bail!("--emotion {}: this command shows the six basic emotions; `fmcv`, `render` and `explain` show declared ones", set.declared[k].name);
         }
         Ok(felt.esv)
     }

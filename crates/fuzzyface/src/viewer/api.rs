@@ -88,6 +88,8 @@ pub(super) async fn api_explain(
         &q.surprise,
     ];
     let style: Option<String>;
+    // A body naming a declared emotion beyond the six.
+    let mut declared: Option<expression::Felt> = None;
     let felt = if method == axum::http::Method::POST {
         if let Some(k) = from_query.iter().position(|v| v.is_some()) {
             return Err(ApiError::bad(
@@ -107,7 +109,14 @@ pub(super) async fn api_explain(
         let b = body(b, JSON_LIMIT)?;
         let mut v = params::json(&b)?;
         style = super::take_style(&mut v)?;
-        params::esv(&v)?
+        match params::examples::declared(&state.emotions, &v) {
+            Some(felt) => {
+                let felt = felt.map_err(|e| ApiError::bad(e, None))?;
+                declared = Some(felt.clone());
+                felt.esv
+            }
+            None => params::esv(&v)?,
+        }
     } else {
         style = q.style.clone();
         let mut esv = Esv::NEUTRAL;
@@ -147,6 +156,22 @@ pub(super) async fn api_explain(
         .heavy
         .run(move || {
             let system = worker.system_for(style.as_deref()).expect("checked above");
+            if let Some(mut d) = declared {
+                if let Some(r) = &worker.display {
+                    d.esv = r.apply(&d.esv);
+                }
+                if let Some(dx) = worker.emotions.explain(system, &d) {
+                    let muscles = crate::wire::explained_muscles(&asked, &dx.shown.fmcv);
+                    let j = crate::wire::ExplanationJson::declared(
+                        system,
+                        &worker.emotions,
+                        &dx,
+                        &muscles,
+                        all,
+                    );
+                    return serde_json::to_string(&j);
+                }
+            }
             let (shown, _) = evaluate_in(&worker, system, &felt);
             let x = system.explain(&shown);
             let muscles = crate::wire::explained_muscles(&asked, &x.fmcv);

@@ -17,11 +17,12 @@ pub struct ExplanationJson {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub displayed: Option<EsvJson>,
     pub mode: &'static str,
-    pub emotions: Vec<&'static str>,
+    pub emotions: Vec<String>,
     pub selection: &'static str,
     pub threshold: f64,
-    /// The emotions strictly above the threshold, with their intensities.
-    pub above: Vec<(&'static str, f64)>,
+    /// The emotions strictly above the threshold, with their intensities
+    /// (with a declared emotion beyond the six: the one or two shown).
+    pub above: Vec<(String, f64)>,
     /// Each collection mixed and its weight.
     pub collections: Vec<CollectionJson>,
     pub fmcv: FmcvJson,
@@ -29,7 +30,7 @@ pub struct ExplanationJson {
     /// Each emotion's membership in each of its intensity sets, `[emotion,
     /// [[term, degree], ...]]` (from the first collection that reads the
     /// emotion).
-    pub memberships: Vec<(&'static str, Vec<(String, f64)>)>,
+    pub memberships: Vec<(String, Vec<(String, f64)>)>,
     /// With a style: where it changed a value.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub style: Option<StyleChangesJson>,
@@ -49,7 +50,7 @@ pub struct StyleChangesJson {
 pub struct CollectionJson {
     pub collection: String,
     pub weight: f64,
-    pub inputs: Vec<(&'static str, f64)>,
+    pub inputs: Vec<(String, f64)>,
 }
 
 #[derive(Serialize)]
@@ -105,50 +106,14 @@ impl ExplanationJson {
                 .parts
                 .iter()
                 .map(|p| {
-                    let engine = system.engine(p.kind);
-                    let out = &p.engine.outputs[k];
-                    let terms = &engine.outputs()[k].terms;
-                    let rules = engine
-                        .rules()
-                        .iter()
-                        .zip(&p.engine.rules)
-                        .enumerate()
-                        .filter_map(|(r, (rule, fired))| {
-                            let t = rule.consequents.iter().find(|c| c.output == k)?.term;
-                            (all || fired.activation > 0.0).then(|| FiredRuleJson {
-                                rule: r + 1,
-                                text: engine.rule_text(rule),
-                                when: fired
-                                    .propositions
-                                    .iter()
-                                    .map(|q| {
-                                        let v = &engine.inputs()[q.input];
-                                        let not = if q.negated { "not " } else { "" };
-                                        (
-                                            v.name.clone(),
-                                            format!("{not}{}", v.terms[q.term].name),
-                                            q.degree,
-                                        )
-                                    })
-                                    .collect(),
-                                activation: fired.activation,
-                                then: terms[t].name.clone(),
-                            })
-                        })
-                        .collect();
-                    ContributionJson {
-                        collection: p.kind.stem(),
-                        weight: p.weight,
-                        rules,
-                        activated: terms
-                            .iter()
-                            .zip(&out.term_activations)
-                            .filter(|(_, &a)| a > 0.0)
-                            .map(|(t, &a)| (t.name.clone(), a))
-                            .collect(),
-                        aggregated: out.aggregated.clone().unwrap_or_default(),
-                        centroid: p.value(k),
-                    }
+                    contribution(
+                        system.engine(p.kind),
+                        &p.engine,
+                        k,
+                        p.kind.stem(),
+                        p.weight,
+                        all,
+                    )
                 })
                 .collect();
             MuscleExplanationJson {
@@ -162,14 +127,18 @@ impl ExplanationJson {
             felt: None,
             displayed: None,
             mode: x.mode.name(),
-            emotions: x.mode.emotions().iter().map(|e| e.id()).collect(),
+            emotions: x.mode.emotion_names(),
             selection: match config.selection {
                 Selection::StrictPaper => "strict-paper",
                 Selection::Smooth { .. } => "smooth",
                 Selection::Single => "single",
             },
             threshold: config.threshold,
-            above: x.above.iter().map(|e| (e.id(), esv.get(*e))).collect(),
+            above: x
+                .above
+                .iter()
+                .map(|e| (e.id().to_string(), esv.get(*e)))
+                .collect(),
             collections: x
                 .parts
                 .iter()
@@ -181,7 +150,7 @@ impl ExplanationJson {
                         .emotions()
                         .iter()
                         .zip(&p.inputs)
-                        .map(|(e, &v)| (e.id(), v))
+                        .map(|(e, &v)| (e.id().to_string(), v))
                         .collect(),
                 })
                 .collect(),
@@ -201,7 +170,7 @@ impl ExplanationJson {
                         .iter()
                         .map(|t| (t.name.clone(), t.membership(x)))
                         .collect();
-                    Some((e.id(), degrees))
+                    Some((e.id().to_string(), degrees))
                 })
                 .collect(),
             style: x.styled.map(|(seen, rules)| StyleChangesJson {
@@ -218,5 +187,62 @@ impl ExplanationJson {
                     .collect(),
             }),
         }
+    }
+}
+
+/// One engine's part in muscle output `k`: its fired rules (all of them
+/// with `all`), activated terms, aggregated set and centroid, as
+/// `collection` with `weight`.
+pub(super) fn contribution(
+    engine: &fuzzy::Engine,
+    ex: &fuzzy::Explanation,
+    k: usize,
+    collection: String,
+    weight: f64,
+    all: bool,
+) -> ContributionJson {
+    let out = &ex.outputs[k];
+    let terms = &engine.outputs()[k].terms;
+    let rules = engine
+        .rules()
+        .iter()
+        .zip(&ex.rules)
+        .enumerate()
+        .filter_map(|(r, (rule, fired))| {
+            let t = rule.consequents.iter().find(|c| c.output == k)?.term;
+            (all || fired.activation > 0.0).then(|| FiredRuleJson {
+                rule: r + 1,
+                text: engine.rule_text(rule),
+                when: fired
+                    .propositions
+                    .iter()
+                    .map(|q| {
+                        let v = &engine.inputs()[q.input];
+                        let not = if q.negated { "not " } else { "" };
+                        (
+                            v.name.clone(),
+                            format!("{not}{}", v.terms[q.term].name),
+                            q.degree,
+                        )
+                    })
+                    .collect(),
+                activation: fired.activation,
+                then: terms[t].name.clone(),
+            })
+        })
+        .collect();
+    let centroid = if out.value.is_nan() { 0.0 } else { out.value };
+    ContributionJson {
+        collection,
+        weight,
+        rules,
+        activated: terms
+            .iter()
+            .zip(&out.term_activations)
+            .filter(|(_, &a)| a > 0.0)
+            .map(|(t, &a)| (t.name.clone(), a))
+            .collect(),
+        aggregated: out.aggregated.clone().unwrap_or_default(),
+        centroid,
     }
 }

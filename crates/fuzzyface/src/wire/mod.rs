@@ -31,6 +31,7 @@ pub fn cut(s: &str) -> std::borrow::Cow<'_, str> {
 pub mod bml;
 pub mod emotions;
 mod explain;
+mod explain_declared;
 pub mod fll;
 pub mod gltf;
 pub mod jsonl;

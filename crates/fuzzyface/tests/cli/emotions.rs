@@ -106,6 +106,7 @@ pub(crate) fn emotion_mistakes_are_clear_errors() {
         "[[emotion]]\nname = \"awe\"\nholds = [\"nose\"]\ntable = \"\"\"\nawe m8\nvl vs\n\"\"\"\n",
     )
     .unwrap();
+    let (out, plot) = (dir.path().join("x.glb"), dir.path().join("p.svg"));
     let table = dir.path().join("table.toml");
     std::fs::write(&table, "[[emotion]]\nname = \"awe\"\nholds = [\"brows\"]\ntable = \"\"\"\nawe m8\nvl vs\nl  s\nm  m\nh  b\nvh huge\n\"\"\"\n").unwrap();
     for (args, says) in [
@@ -113,7 +114,8 @@ pub(crate) fn emotion_mistakes_are_clear_errors() {
         (vec!["fmcv", "--emotion", "pain=2"], "--emotion pain=2: 2 is out of range"),
         (vec!["fmcv", "--emotion", "pain"], "--emotion pain: expected NAME=X"),
         (vec!["fmcv", "--happiness", "0.5", "--emotion", "happiness=0.3"], "happiness is given twice"),
-        (vec!["explain", "--emotion", "pain=0.5"], "this command shows the six basic emotions"),
+        (vec!["export", "--format", "glb", "--out", out.to_str().unwrap(), "--emotion", "pain=0.5"], "this command shows the six basic emotions"),
+        (vec!["explain", "--emotion", "pain=0.5", "--plot", plot.to_str().unwrap()], "--plot draws the six emotions' rule collections"),
         (vec!["fmcv", "--emotion", "awe=0.5", "--emotions", bad.to_str().unwrap()], "set.toml:3:9: emotion[0].holds: `nose` is no face region; expected brows, eyes or mouth"),
         (vec!["fmcv", "--emotion", "awe=0.5", "--emotions", table.to_str().unwrap()], "table.toml:10:4: emotion[0].table: unknown contraction term `huge`"),
     ] {
@@ -122,6 +124,85 @@ pub(crate) fn emotion_mistakes_are_clear_errors() {
         assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
         assert!(stderr(&o).contains(says), "{args:?}: {}", stderr(&o));
     }
+    assert!(!out.exists() && !plot.exists());
+}
+
+/// `explain` with a declared emotion: every explained muscle's value is
+/// its contributions' weighted sum and what `fmcv` shows; pain's brows
+/// come from pain's rules; contempt's one-sided smile counts it and
+/// happiness half each.
+#[test]
+pub(crate) fn explain_tells_why_a_declared_emotion_shows() {
+    for flags in [
+        vec!["--emotion", "pain=0.8"],
+        vec!["--emotion", "contempt=0.7", "--happiness", "0.5"],
+        vec!["--emotion", "embarrassment=0.6", "--emotion", "anger=0.4"],
+    ] {
+        let x = json(&[&["explain", "--json"][..], &flags].concat());
+        let f = json(&[&["fmcv", "--json"][..], &flags].concat());
+        assert_eq!(x["mode"], f["mode"], "{flags:?}");
+        assert_eq!(x["emotions"], f["emotions"], "{flags:?}");
+        assert_eq!(x["selection"], "regions");
+        let muscles = x["muscles"].as_array().unwrap();
+        assert!(!muscles.is_empty(), "{flags:?}");
+        for m in muscles {
+            let id = m["muscle"].as_str().unwrap();
+            let sum = super::fmcv::contributions_sum(m);
+            let shown = f["fmcv"][id].as_f64().unwrap();
+            assert!(
+                (sum.clamp(0.0, 1.0) - shown).abs() < 1e-9,
+                "{flags:?} {id}: {sum} vs {shown}"
+            );
+            assert_eq!(m["value"].as_f64().unwrap(), shown, "{flags:?} {id}");
+        }
+    }
+    let pain = json(&[
+        "explain",
+        "--json",
+        "--emotion",
+        "pain=0.8",
+        "--muscle",
+        "m12",
+    ]);
+    let c = &pain["muscles"][0]["contributions"];
+    assert_eq!(
+        (c.as_array().unwrap().len(), c[0]["collection"].as_str()),
+        (1, Some("pain"))
+    );
+    assert!(c[0]["rules"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .any(|r| r["when"][0][0] == "pain"));
+    assert_eq!(pain["memberships"][0][0], "pain");
+    let smile = json(&[
+        "explain",
+        "--json",
+        "--emotion",
+        "contempt=0.7",
+        "--happiness",
+        "0.5",
+        "--muscle",
+        "m1",
+    ]);
+    let c = smile["muscles"][0]["contributions"].as_array().unwrap();
+    let shares: Vec<(&str, f64)> = c
+        .iter()
+        .map(|c| {
+            (
+                c["collection"].as_str().unwrap(),
+                c["weight"].as_f64().unwrap(),
+            )
+        })
+        .collect();
+    assert_eq!(shares, [("contempt", 0.5), ("happiness", 0.5)]);
+    // The text says the same.
+    let text = stdout(&run_ok(&["explain", "--emotion", "pain=0.8"]));
+    assert!(
+        text.contains("mode      single (regions selection)")
+            && text.contains("1.000 x pain centroid"),
+        "{text}"
+    );
 }
 
 /// `fmcv --jsonl` takes declared names too: such a line is answered as
@@ -169,23 +250,33 @@ pub(crate) fn the_api_takes_declared_emotions() {
     assert_eq!(status, 200);
     let cli = stdout(&run_ok(&["emotions", "list", "--json"]));
     assert_eq!(String::from_utf8_lossy(&list).trim_end(), cli.trim_end());
-    let (status, _, body) = s.post("/api/fmcv", r#"{"pain": 0.7, "anger": 0.3}"#);
-    assert_eq!(status, 200, "{}", String::from_utf8_lossy(&body));
-    let want = stdout(&run_ok(&[
-        "fmcv",
-        "--emotion",
-        "pain=0.7",
-        "--anger",
-        "0.3",
-        "--json",
-    ]));
-    assert_eq!(String::from_utf8_lossy(&body).trim_end(), want.trim_end());
+    // /api/fmcv and /api/explain answer what `fmcv --json` and `explain
+    // --json` print.
+    for command in ["fmcv", "explain"] {
+        let (status, _, body) =
+            s.post(&format!("/api/{command}"), r#"{"pain": 0.7, "anger": 0.3}"#);
+        assert_eq!(status, 200, "{}", String::from_utf8_lossy(&body));
+        let want = stdout(&run_ok(&[
+            command,
+            "--emotion",
+            "pain=0.7",
+            "--anger",
+            "0.3",
+            "--json",
+        ]));
+        assert_eq!(String::from_utf8_lossy(&body).trim_end(), want.trim_end());
+    }
     let (status, _, png) = s.post("/api/render?size=64", r#"{"contempt": 0.9}"#);
     let (_, _, rest) = s.post("/api/render?size=64", "{}");
     assert!(status == 200 && png.starts_with(b"\x89PNG") && png != rest);
     let (status, _, bad) = s.post("/api/fmcv", r#"{"pain": 0.7, "joy": 1}"#);
     assert!(
         status == 400 && String::from_utf8_lossy(&bad).contains("the declared emotions are"),
+        "{status}"
+    );
+    let (status, _, bad) = s.post("/api/explain", r#"{"pain": 2}"#);
+    assert!(
+        status == 400 && String::from_utf8_lossy(&bad).contains("pain: 2 is out of range"),
         "{status}"
     );
 }

@@ -212,12 +212,7 @@ pub(crate) fn explain_reproduces_fmcv_rule_by_rule() {
             .count();
         assert_eq!(muscles.len(), nonzero, "{flags:?}");
         for m in muscles {
-            let sum: f64 = m["contributions"]
-                .as_array()
-                .unwrap()
-                .iter()
-                .map(|c| c["weight"].as_f64().unwrap() * c["centroid"].as_f64().unwrap())
-                .sum();
+            let sum = contributions_sum(m);
             let want = f["fmcv"][m["muscle"].as_str().unwrap()].as_f64().unwrap();
             assert!(
                 (sum.clamp(0.0, 1.0) - want).abs() < 1e-12,
@@ -360,4 +355,14 @@ pub(crate) fn explain_and_rules_plot_write_svg_and_png() {
         let img = render::Image::load_png(&out.join(f)).unwrap();
         assert_eq!((img.width, img.height), (1280, 340), "{f}");
     }
+}
+
+/// An explained muscle's `weight x centroid` summed over its contributions.
+pub(crate) fn contributions_sum(m: &serde_json::Value) -> f64 {
+    m["contributions"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["weight"].as_f64().unwrap() * c["centroid"].as_f64().unwrap())
+        .sum()
 }

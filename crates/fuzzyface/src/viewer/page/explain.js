@@ -1,7 +1,7 @@
 // The explanations: the rules behind a bar, memberships under a slider.
-import { $, EMOTIONS, esv, S, hooks, showError } from "./state.js";
+import { $, EMOTIONS, S, hooks, showError } from "./state.js";
 import { postJson } from "./api.js";
-import { muscleLabel } from "./controls.js";
+import { muscleLabel, felt } from "./controls.js";
 
 let explained = null, hovered = null, explaining = false, explainAgain = false, scrollToExplain = false;
 const fmt = (x) => x.toFixed(2);
@@ -13,7 +13,7 @@ const refreshExplain = hooks.refreshExplain = async () => {
   if (explaining) { explainAgain = true; return; }
   explaining = true;
   try {
-    const r = await postJson("/api/explain?muscle=" + (explained || "jaw"), JSON.stringify(esv));
+    const r = await postJson("/api/explain?muscle=" + (explained || "jaw"), JSON.stringify(felt()));
     const x = await r.json();
     if (!r.ok) showError(x.error); else showExplanation(x);
   } finally {
