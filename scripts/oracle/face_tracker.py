@@ -14,7 +14,8 @@ what the tracker sees with what fuzzyface says the face does:
 Usage: face_tracker.py SET_DIR [--check]
 SET_DIR holds the PNG files and manifest.json written by the face_set
 example (scripts/face-report makes both). Writes SET_DIR/report.md,
-SET_DIR/results.json, SET_DIR/sheet.png (every muscle, emotion and blend
+SET_DIR/results.json, SET_DIR/intensities.png (each emotion at 0.3, 0.6 and
+1.0 with its prototype reading; see prototypes.py), SET_DIR/sheet.png (every muscle, emotion and blend
 with the landmarks the tracker found) and SET_DIR/known-failing.png (the
 upper face of neutral and of each known failure); prints the report. With
 --check, exits 1 when a criterion fails.
@@ -30,6 +31,7 @@ os.environ.setdefault("GLOG_minloglevel", "2")
 os.environ.setdefault("TF_CPP_MIN_LOG_LEVEL", "3")
 
 import mediapipe as mp  # noqa: E402
+import prototypes  # noqa: E402
 from mediapipe.tasks.python import BaseOptions, vision  # noqa: E402
 from PIL import Image, ImageDraw  # noqa: E402
 
@@ -386,11 +388,16 @@ def main(argv):
         if mae_all > MAE_MAX:
             failures.append(f"say = show: mean absolute error {mae_all:.3f} (at most {MAE_MAX})")
 
-    known = [f for f in failures if f.split(":")[0] in KNOWN_FAILING]
+    # The prototypes, the subtle intensities and say = show per emotion.
+    proto_lines, proto_failures, acts = prototypes.report(items, reads, base_value, movements, per_kind, pearson)
+    lines += proto_lines
+    failures += proto_failures
+    known_failing = KNOWN_FAILING | prototypes.KNOWN_FAILING
+    known = [f for f in failures if f.split(":")[0] in known_failing]
     failures = [f for f in failures if f not in known]
     failing_names = {f.split(":")[0] for f in known}
-    for name in sorted(KNOWN_FAILING - failing_names):
-        failures.append(f"{name}: passes now; remove it from KNOWN_FAILING in scripts/oracle/face_tracker.py")
+    for name in sorted(known_failing - failing_names):
+        failures.append(f"{name}: passes now; remove it from KNOWN_FAILING in scripts/oracle/face_tracker.py or prototypes.py")
     lines += ["", f"{len(failures)} criteria failed." if failures else "Every criterion holds but the known failures."]
     for f in failures:
         lines.append(f"- {f}")
@@ -404,6 +411,7 @@ def main(argv):
         json.dump({n: {"shapes": r["shapes"], "points": r["points"]} for n, r in reads.items()}, f)
     sheet(set_dir, items, reads, os.path.join(set_dir, "sheet.png"))
     known_sheet(set_dir, reads, os.path.join(set_dir, "known-failing.png"))
+    prototypes.intensity_sheet(set_dir, acts, os.path.join(set_dir, "intensities.png"))
     print(report, end="")
     if fit:
         write_fit(items, reads, fit)

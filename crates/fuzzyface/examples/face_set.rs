@@ -1,5 +1,5 @@
 //! Renders the tracker set of `scripts/face-report`: the neutral face, each
-//! muscle alone at 1.0 (both sides), the six emotions at 0.6 and 1.0 and
+//! muscle alone at 1.0 (both sides), the six emotions at 0.3, 0.6 and 1.0 and
 //! the 15 blends at 0.8/0.8 through the paper's strict mode selection
 //! (`--strict-paper`), the same blends through the smooth default
 //! (`smooth-*`), and seeded random FMCVs, as 512 x 512 front views
@@ -78,11 +78,12 @@ fn main() {
         });
     }
     for e in Emotion::ALL {
-        for level in [0.6, 1.0] {
+        // 0.3 is the subtle set (kept out of say = show's overall figure).
+        for (level, kind) in [(0.3, "subtle"), (0.6, "emotion"), (1.0, "emotion")] {
             let esv = Esv::single(e, level).expect("valid level");
             items.push(Item {
                 name: format!("{}-{level:.1}", e.id()),
-                kind: "emotion",
+                kind,
                 fmcv: system.evaluate(&esv).fmcv,
             });
         }
