@@ -77,6 +77,9 @@ pub enum Command {
     /// contempt, embarrassment, pride, amusement) or a file's.
     #[command(subcommand)]
     Emotions(crate::commands::emotions::EmotionsCommand),
+    /// Labelled synthetic faces (image, ESV, FMCV, AUs, ARKit, pose) as
+    /// WebDataset tar shards, for training and testing recognisers.
+    Dataset(crate::commands::dataset::DatasetArgs),
     /// Agent styles: list the built-ins, show one as a file, or learn one
     /// from examples (`style fit`).
     #[command(subcommand)]
@@ -187,6 +190,7 @@ pub fn run() -> ExitCode {
         Some(Command::Rules(cmd)) => rules(cmd),
         Some(Command::Style(cmd)) => crate::commands::style::style(cmd),
         Some(Command::Emotions(cmd)) => crate::commands::emotions::emotions(cmd),
+        Some(Command::Dataset(args)) => crate::commands::dataset::dataset(&args),
         Some(Command::Examples(args)) => examples(&args),
         Some(Command::Fll(cmd)) => fll(&cmd),
         Some(Command::Study(cmd)) => study(&cmd),

@@ -20,6 +20,7 @@
 pub mod cli;
 pub mod commands;
 pub mod data;
+pub mod dataset;
 pub mod export;
 pub mod fll;
 pub mod http;

@@ -15,7 +15,7 @@ use crate::error;
 use crate::systems::{emotions, system};
 
 /// `output=`: fmcv, au, arkit or all.
-fn outputs(output: &str) -> PyResult<Outputs> {
+pub(crate) fn outputs(output: &str) -> PyResult<Outputs> {
     match output {
         "fmcv" => Ok(Outputs::Fmcv),
         "au" => Ok(Outputs::Au),

@@ -19,6 +19,7 @@ use pyo3::{pymodule, wrap_pyfunction, Bound, PyErr, PyResult};
 mod engine;
 mod faces;
 mod systems;
+mod time;
 
 pyo3::create_exception!(
     _native,
@@ -42,6 +43,10 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(faces::emotion_names, m)?)?;
     m.add_function(wrap_pyfunction!(faces::output_names, m)?)?;
     m.add_class::<engine::Engine>()?;
+    m.add_class::<time::Timeline>()?;
+    m.add_class::<time::Animation>()?;
+    m.add_function(wrap_pyfunction!(time::animate, m)?)?;
+    m.add_function(wrap_pyfunction!(time::dataset, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

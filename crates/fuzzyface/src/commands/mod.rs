@@ -3,6 +3,7 @@
 
 pub mod animate;
 pub mod bml;
+pub mod dataset;
 pub mod demo;
 pub mod emotions;
 pub mod examples;

@@ -29,6 +29,7 @@ pub fn cut(s: &str) -> std::borrow::Cow<'_, str> {
     }
 }
 pub mod bml;
+pub mod dataset;
 pub mod emotions;
 mod explain;
 mod explain_declared;

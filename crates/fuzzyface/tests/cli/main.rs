@@ -6,6 +6,7 @@ mod arkit;
 mod avatar;
 mod bml;
 mod bml_live;
+mod dataset;
 mod emotions;
 mod exports;
 mod expressions;

@@ -16,9 +16,11 @@ Bad input raises :class:`FuzzyfaceError`, a :class:`ValueError`.
 """
 
 import json as _json
+import os as _os
+from typing import NamedTuple as _NamedTuple
 
 from . import fll
-from ._native import FuzzyfaceError, __version__
+from ._native import FuzzyfaceError, Timeline, __version__
 from . import _native
 
 __all__ = [
@@ -30,6 +32,10 @@ __all__ = [
     "fmcv_batch",
     "explain",
     "render",
+    "Timeline",
+    "Frame",
+    "animate",
+    "dataset",
     "fll",
     "__version__",
 ]
@@ -108,6 +114,43 @@ def render(esv=None, fmcv=None, *, size=512, view="front", supersample=3, transp
         None if esv is None else _esv(esv), fmcv, size, view, supersample, transparent,
         strict_paper, _path(rules), _path(style),
     )
+
+
+class Frame(_NamedTuple):
+    """One frame of :func:`animate`: its time in seconds, its image (a
+    ``(size, size, 3)`` array of ``uint8``) and its values, the line
+    ``fuzzyface animate --fmcv-out`` writes for it (``frame``, ``time``,
+    ``mode``, ``emotions``, the felt and displayed ESV, ``speech``, the
+    living face's ``state``, ``gaze``, ``blink``, ``head`` and ``breath``,
+    and ``fmcv``, ``au`` or ``arkit`` by ``output``)."""
+
+    time: float
+    image: "object"
+    values: dict
+
+
+def animate(timeline, *, fps=25, size=256, view="front", supersample=2, still=False, output="fmcv",
+            strict_paper=False, rules=None, style=None):
+    """The frames of a timeline (a :class:`Timeline`, or a path to a TOML
+    timeline or a BML block), as ``fuzzyface animate`` makes them, one
+    :class:`Frame` at a time: each image is drawn when it is taken.
+    ``still`` turns off the living face's own motion."""
+    if isinstance(timeline, (str, _os.PathLike)):
+        timeline = Timeline.from_file(str(timeline))
+    frames = _native.animate(timeline, fps, size, view, supersample, still, output,
+                             strict_paper, _path(rules), _path(style))
+    for time, image, line in frames:
+        yield Frame(time, image, _json.loads(line))
+
+
+def dataset(count, seed, out, *, shard=(0, 1), size=256):
+    """Writes shard ``shard = (I, K)`` of the data set of ``count`` labelled
+    faces of ``seed`` into the directory ``out``, as ``fuzzyface dataset
+    --count N --seed S --shard I/K --out DIR`` does (the same bytes): a
+    WebDataset tar of ``NNNNNNNN.png`` and ``NNNNNNNN.json`` per sample and
+    its manifest. Sample i depends on the seed and i alone. Returns the
+    tar's path. The GIL is released and every core renders."""
+    return str(_native.dataset(int(count), int(seed), str(out), tuple(shard), int(size)))
 
 
 def _path(p):

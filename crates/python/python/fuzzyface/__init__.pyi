@@ -1,5 +1,5 @@
 from os import PathLike
-from typing import Any, Dict, List, Mapping, Optional, Sequence, Union
+from typing import Any, Dict, Iterator, List, Mapping, NamedTuple, Optional, Sequence, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -63,3 +63,39 @@ def render(
     style: Optional[_Path] = None,
 ) -> npt.NDArray[np.uint8]:
     """The face as `fuzzyface render` draws it: (size, size, 3) uint8, or (size, size, 4) transparent."""
+
+class Timeline:
+    """A timeline (TOML) or a BML block (`.xml`), checked when read."""
+
+    @staticmethod
+    def from_file(path: _Path) -> "Timeline":
+        """Reads a timeline file or a BML block; an error names the file, line and column."""
+    @property
+    def duration(self) -> float: ...
+    @property
+    def path(self) -> str: ...
+
+class Frame(NamedTuple):
+    """One frame of `animate`: its time, its image and its `animate --fmcv-out` line."""
+
+    time: float
+    image: npt.NDArray[np.uint8]
+    values: Dict[str, Any]
+
+def animate(
+    timeline: Union[Timeline, _Path],
+    *,
+    fps: int = 25,
+    size: int = 256,
+    view: str = "front",
+    supersample: int = 2,
+    still: bool = False,
+    output: str = "fmcv",
+    strict_paper: bool = False,
+    rules: Optional[_Path] = None,
+    style: Optional[_Path] = None,
+) -> Iterator[Frame]:
+    """The frames of a timeline as `fuzzyface animate` makes them, each drawn when taken."""
+
+def dataset(count: int, seed: int, out: _Path, *, shard: tuple[int, int] = (0, 1), size: int = 256) -> str:
+    """Writes shard (I, K) of the data set of `count` faces of `seed` into `out`, as `fuzzyface dataset` does."""
