@@ -8,7 +8,7 @@ whichever machine makes it.
 
 On a cluster every worker needs the `fuzzyface` wheel installed and `--out`
 on storage every worker writes to (a shared file system); Ray schedules
-the shards, fuzzyface renders each on the cores Ray gives its task.
+the shards, and each task renders its shard on the one CPU Ray gives it.
 """
 
 import argparse
@@ -30,10 +30,13 @@ def main():
     p.add_argument("--address", default=None, help="a Ray cluster's address (default: start a local one)")
     p.add_argument("--workers", type=int, default=os.cpu_count(), help="CPUs of the local cluster")
     a = p.parse_args()
+    # Each task renders on the one CPU Ray gives it (fuzzyface's renderer
+    # would otherwise take every core of the machine for each task).
+    env = {"env_vars": {"RAYON_NUM_THREADS": "1"}}
     if a.address:
-        ray.init(address=a.address)
+        ray.init(address=a.address, runtime_env=env)
     else:
-        ray.init(num_cpus=a.workers, include_dashboard=False, log_to_driver=False)
+        ray.init(num_cpus=a.workers, include_dashboard=False, log_to_driver=False, runtime_env=env)
     out = os.path.abspath(a.out)
 
     def build(batch):
