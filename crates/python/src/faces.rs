@@ -2,11 +2,12 @@
 //! the CLI's own computation (`fmcv --json`, `explain --json`, `render`).
 
 use std::path::PathBuf;
+use std::sync::Arc;
 
 use expression::{EmotionSet, Esv, Felt, Fmcv, Performer, System};
 use fuzzyface::wire::Outputs;
 use numpy::{PyArray2, PyArray3, PyArrayMethods, PyReadonlyArray2};
-use pyo3::types::{PyAnyMethods, PyDict, PyDictMethods};
+use pyo3::types::{PyAny, PyAnyMethods, PyDict, PyDictMethods};
 use pyo3::{pyfunction, Bound, PyResult, Python};
 use rayon::iter::{IndexedParallelIterator, ParallelIterator};
 use rayon::slice::{ParallelSlice, ParallelSliceMut};
@@ -122,6 +123,78 @@ pub(crate) fn fmcv_json(
     let system = system(strict_paper, rules.as_deref(), style.as_deref())?;
     let f = face(&system, emotions(), &felt, &mut system.scratch());
     Ok(f.json(sel))
+}
+
+/// `fmcv --json --output OUTPUT` for `esv` as a dict: built here for a
+/// face of the six with both sides alike (the common case), else the JSON
+/// text through Python's `json.loads`; the same keys and values either way.
+#[pyfunction]
+#[pyo3(signature = (esv, output = "fmcv", strict_paper = false, rules = None, style = None))]
+pub(crate) fn fmcv<'py>(
+    py: Python<'py>,
+    esv: &Bound<'py, PyDict>,
+    output: &str,
+    strict_paper: bool,
+    rules: Option<PathBuf>,
+    style: Option<String>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let sel = outputs(output)?;
+    let felt = felt_of(esv)?;
+    let system = system(strict_paper, rules.as_deref(), style.as_deref())?;
+    // One scratch per thread and system, kept between calls.
+    thread_local! {
+        static SCRATCH: std::cell::RefCell<Option<(usize, expression::SystemScratch)>> = const { std::cell::RefCell::new(None) };
+    }
+    let id = Arc::as_ptr(&system) as usize;
+    let f = SCRATCH.with(|c| {
+        let mut c = c.borrow_mut();
+        if c.as_ref().is_none_or(|(k, _)| *k != id) {
+            *c = Some((id, system.scratch()));
+        }
+        let (_, scratch) = c.as_mut().expect("set above");
+        face(&system, emotions(), &felt, scratch)
+    });
+    if let Face::Six(p) = &f {
+        if p.sides.is_none() && p.speech == 0.0 {
+            let d = PyDict::new(py);
+            d.set_item("mode", p.expression.mode.name())?;
+            let names: Vec<&str> = p
+                .expression
+                .mode
+                .emotions()
+                .iter()
+                .map(|e| e.id())
+                .collect();
+            d.set_item("emotions", names)?;
+            let pairs = |items: &mut dyn Iterator<Item = (&'static str, f64)>| -> PyResult<Bound<'py, PyDict>> {
+                let m = PyDict::new(py);
+                for (k, v) in items {
+                    m.set_item(k, v)?;
+                }
+                Ok(m)
+            };
+            if sel.fmcv() {
+                d.set_item(
+                    "fmcv",
+                    pairs(&mut p.expression.fmcv.iter().map(|(m, v)| (m.id(), v)))?,
+                )?;
+            }
+            if sel.au() {
+                d.set_item(
+                    "au",
+                    pairs(&mut expression::action_units(&p.expression.fmcv).into_iter())?,
+                )?;
+            }
+            if sel.arkit() {
+                d.set_item(
+                    "arkit",
+                    pairs(&mut expression::arkit(&p.expression.fmcv).into_iter())?,
+                )?;
+            }
+            return Ok(d.into_any());
+        }
+    }
+    py.import("json")?.call_method1("loads", (f.json(sel),))
 }
 
 /// The emotions' names in an ESV row's order: the six, then the declared.
@@ -283,7 +356,7 @@ pub(crate) fn explain_json(
 /// to contraction), drawn as `render` draws it: an `(H, W, 3)` array of
 /// `uint8`, or `(H, W, 4)` with `transparent`.
 #[pyfunction]
-#[pyo3(signature = (esv = None, fmcv = None, size = 512, view = "front", supersample = 3, transparent = false, strict_paper = false, rules = None, style = None))]
+#[pyo3(signature = (esv = None, fmcv = None, size = 512, view = "front", supersample = 3, transparent = false, strict_paper = false, rules = None, style = None, gaze = None, head = None, blink = None))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn render<'py>(
     py: Python<'py>,
@@ -296,7 +369,25 @@ pub(crate) fn render<'py>(
     strict_paper: bool,
     rules: Option<PathBuf>,
     style: Option<String>,
+    gaze: Option<(f64, f64)>,
+    head: Option<(f64, f64, f64)>,
+    blink: Option<f64>,
 ) -> PyResult<Bound<'py, PyArray3<u8>>> {
+    // The still pose's fields, through `render`'s own flag parsers.
+    use fuzzyface::params::live;
+    let look = live::LookArgs {
+        gaze: gaze
+            .map(|(y, p)| live::gaze(&format!("{y},{p}")).map_err(|e| error(format!("gaze: {e}"))))
+            .transpose()?,
+        head: head
+            .map(|(y, p, r)| {
+                live::head(&format!("{y},{p},{r}")).map_err(|e| error(format!("head: {e}")))
+            })
+            .transpose()?,
+        blink: blink
+            .map(|b| live::blink(&b.to_string()).map_err(|e| error(format!("blink: {e}"))))
+            .transpose()?,
+    };
     let view = fuzzyface::params::view(view).map_err(|e| error(format!("view: {e}")))?;
     fuzzyface::params::size(&size.to_string()).map_err(|e| error(format!("size: {e}")))?;
     fuzzyface::params::supersample(&supersample.to_string())
@@ -332,6 +423,7 @@ pub(crate) fn render<'py>(
             }
         }
     };
+    let pose = look.apply(pose);
     let img = py.detach(|| {
         let mut r = fuzzyface::scene::draw::FaceRenderer::default();
         r.render(&pose, view, &opts)

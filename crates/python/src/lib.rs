@@ -36,6 +36,7 @@ pub(crate) fn error(message: impl Into<String>) -> PyErr {
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("FuzzyfaceError", m.py().get_type::<FuzzyfaceError>())?;
+    m.add_function(wrap_pyfunction!(faces::fmcv, m)?)?;
     m.add_function(wrap_pyfunction!(faces::fmcv_json, m)?)?;
     m.add_function(wrap_pyfunction!(faces::fmcv_batch, m)?)?;
     m.add_function(wrap_pyfunction!(faces::explain_json, m)?)?;

@@ -37,6 +37,13 @@ pub(crate) fn system(
     style: Option<&str>,
 ) -> PyResult<Arc<System>> {
     static CACHE: OnceLock<Mutex<HashMap<Key, Arc<System>>>> = OnceLock::new();
+    // The embedded rules, no style: kept apart, no file to look at.
+    static PLAIN: [OnceLock<Arc<System>>; 2] = [OnceLock::new(), OnceLock::new()];
+    if rules.is_none() && style.is_none() {
+        if let Some(s) = PLAIN[usize::from(strict_paper)].get() {
+            return Ok(s.clone());
+        }
+    }
     let key = Key {
         strict_paper,
         rules: rules.map(|r| (r.to_path_buf(), stamp(r))),
@@ -68,6 +75,9 @@ pub(crate) fn system(
         c.clear();
     }
     c.insert(key, built.clone());
+    if rules.is_none() && style.is_none() {
+        let _ = PLAIN[usize::from(strict_paper)].set(built.clone());
+    }
     Ok(built)
 }
 

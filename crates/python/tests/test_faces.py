@@ -83,6 +83,8 @@ def test_renders_equal_the_cli_s_pixels(cli, tmp_path):
         ({"esv": {"contempt": 0.8}, "view": "three-quarter"}, ["--emotion", "contempt=0.8", "--view", "three-quarter"]),
         ({"fmcv": {"m1:left": 1.0, "jaw": 0.5}, "supersample": 1}, ["--fmcv", "m1:left=1,jaw=0.5", "--supersample", "1"]),
         ({"esv": {"anger": 0.7}, "transparent": True}, ["--anger", "0.7", "--transparent"]),
+        ({"esv": {"happiness": 0.6}, "gaze": (-20, 5), "head": (15, -5, 8), "blink": 0.4},
+         ["--happiness", "0.6", "--gaze=-20,5", "--head", "15,-5,8", "--blink", "0.4"]),
     ]
     for kwargs, args in cases:
         png = tmp_path / "face.png"
@@ -137,6 +139,9 @@ def test_shapes_and_dtypes():
     (lambda: fuzzyface.render(view="top"), "view: unknown view `top`; expected front or three-quarter"),
     (lambda: fuzzyface.render(esv={"anger": 0.5}, fmcv={"m1": 1.0}), "give esv or fmcv, not both"),
     (lambda: fuzzyface.render(fmcv={"m1": 2.0}), "fmcv:"),
+    (lambda: fuzzyface.render(gaze=(90, 0)), "gaze:"),
+    (lambda: fuzzyface.render(head=(0, 0, 50)), "head:"),
+    (lambda: fuzzyface.render(blink=2), "blink: expected a closure in [0, 1]"),
 ])
 def test_bad_inputs_raise_clear_errors(call, says):
     with pytest.raises(fuzzyface.FuzzyfaceError) as e:

@@ -72,7 +72,7 @@ def fmcv(esv, *, output="fmcv", strict_paper=False, rules=None, style=None):
     ``esv`` maps any declared emotion's name to an intensity in [0, 1].
     ``strict_paper`` is the paper's hard mode switch; ``rules`` a rule
     directory; ``style`` a style file or a built-in's name."""
-    return _json.loads(_native.fmcv_json(_esv(esv), output, strict_paper, _path(rules), _path(style)))
+    return _native.fmcv(_esv(esv), output, strict_paper, _path(rules), _path(style))
 
 
 def fmcv_batch(esv, *, output="fmcv", strict_paper=False, rules=None, style=None):
@@ -103,16 +103,23 @@ def explain(esv, *, muscles=None, all=False, strict_paper=False, rules=None, sty
 
 
 def render(esv=None, fmcv=None, *, size=512, view="front", supersample=3, transparent=False,
-           strict_paper=False, rules=None, style=None):
+           strict_paper=False, rules=None, style=None, gaze=None, head=None, blink=None):
     """The face drawn as ``fuzzyface render`` draws it, as a NumPy array of
     ``uint8``: ``(size, size, 3)``, or ``(size, size, 4)`` with
     ``transparent``. Give ``esv`` (a dict, as for :func:`fmcv`) or ``fmcv``
     (a dict of muscle, ``NAME:left`` or ``NAME:right`` to contraction);
     neither draws the neutral face. ``view`` is ``front`` or
-    ``three-quarter``; ``supersample`` 1 to 4 samples per axis."""
+    ``three-quarter``; ``supersample`` 1 to 4 samples per axis. The living
+    face's still pose, as ``render --gaze --head --blink``: ``gaze=(yaw,
+    pitch)`` and ``head=(yaw, pitch, roll)`` in degrees (positive yaw
+    toward the subject's left, positive pitch up), ``blink`` 0 open to 1
+    closed."""
     return _native.render(
         None if esv is None else _esv(esv), fmcv, size, view, supersample, transparent,
         strict_paper, _path(rules), _path(style),
+        None if gaze is None else tuple(map(float, gaze)),
+        None if head is None else tuple(map(float, head)),
+        None if blink is None else float(blink),
     )
 
 

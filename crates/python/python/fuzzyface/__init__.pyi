@@ -61,6 +61,9 @@ def render(
     strict_paper: bool = False,
     rules: Optional[_Path] = None,
     style: Optional[_Path] = None,
+    gaze: Optional[tuple[float, float]] = None,
+    head: Optional[tuple[float, float, float]] = None,
+    blink: Optional[float] = None,
 ) -> npt.NDArray[np.uint8]:
     """The face as `fuzzyface render` draws it: (size, size, 3) uint8, or (size, size, 4) transparent."""
 
