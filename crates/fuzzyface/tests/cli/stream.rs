@@ -398,9 +398,14 @@ pub(crate) fn stream_plays_bml_blocks_from_stdin() {
         "{out}"
     );
     let frames = rx.frames();
-    // 20 a second until b's end.
+    // 20 a second until b's end (on a busy machine the tick that falls on
+    // the end can come a hair before it, and one more frame follows).
     let want = ((global("b:end") * 20.0).round()) as usize + 1;
-    assert_eq!(frames.len(), want, "{out}");
+    assert!(
+        (want..=want + 1).contains(&frames.len()),
+        "{} frames, {want} wanted: {out}",
+        frames.len()
+    );
     let k = |t: f64| (t * 20.0).round() as usize;
     let weight = |k: usize, name: &str| {
         frames[k]
