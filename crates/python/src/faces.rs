@@ -108,23 +108,6 @@ impl Face {
     }
 }
 
-/// The JSON text of `fmcv --json --output OUTPUT` for `esv`.
-#[pyfunction]
-#[pyo3(signature = (esv, output = "fmcv", strict_paper = false, rules = None, style = None))]
-pub(crate) fn fmcv_json(
-    esv: &Bound<'_, PyDict>,
-    output: &str,
-    strict_paper: bool,
-    rules: Option<PathBuf>,
-    style: Option<String>,
-) -> PyResult<String> {
-    let sel = outputs(output)?;
-    let felt = felt_of(esv)?;
-    let system = system(strict_paper, rules.as_deref(), style.as_deref())?;
-    let f = face(&system, emotions(), &felt, &mut system.scratch());
-    Ok(f.json(sel))
-}
-
 /// `fmcv --json --output OUTPUT` for `esv` as a dict: built here for a
 /// face of the six with both sides alike (the common case), else the JSON
 /// text through Python's `json.loads`; the same keys and values either way.

@@ -16,6 +16,7 @@
 use pyo3::types::{PyModule, PyModuleMethods};
 use pyo3::{pymodule, wrap_pyfunction, Bound, PyErr, PyResult};
 
+mod dataset;
 mod engine;
 mod faces;
 mod systems;
@@ -37,7 +38,6 @@ pub(crate) fn error(message: impl Into<String>) -> PyErr {
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("FuzzyfaceError", m.py().get_type::<FuzzyfaceError>())?;
     m.add_function(wrap_pyfunction!(faces::fmcv, m)?)?;
-    m.add_function(wrap_pyfunction!(faces::fmcv_json, m)?)?;
     m.add_function(wrap_pyfunction!(faces::fmcv_batch, m)?)?;
     m.add_function(wrap_pyfunction!(faces::explain_json, m)?)?;
     m.add_function(wrap_pyfunction!(faces::render, m)?)?;
@@ -47,7 +47,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<time::Timeline>()?;
     m.add_class::<time::Animation>()?;
     m.add_function(wrap_pyfunction!(time::animate, m)?)?;
-    m.add_function(wrap_pyfunction!(time::dataset, m)?)?;
+    m.add_function(wrap_pyfunction!(dataset::dataset, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }
