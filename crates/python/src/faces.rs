@@ -371,12 +371,7 @@ pub(crate) fn render<'py>(
             .map(|b| live::blink(&b.to_string()).map_err(|e| error(format!("blink: {e}"))))
             .transpose()?,
     };
-    let view = fuzzyface::params::view(view).map_err(|e| error(format!("view: {e}")))?;
-    fuzzyface::params::size(&size.to_string()).map_err(|e| error(format!("size: {e}")))?;
-    fuzzyface::params::supersample(&supersample.to_string())
-        .map_err(|e| error(format!("supersample: {e}")))?;
-    let opts = fuzzyface::scene::draw::options(size, supersample, transparent)
-        .map_err(|e| error(format!("size/supersample: {e}")))?;
+    let (view, opts) = drawing(view, size, supersample, transparent)?;
     let pose = match (esv, fmcv) {
         (Some(_), Some(_)) => return Err(error("give esv or fmcv, not both")),
         (None, Some(m)) => {
@@ -411,15 +406,44 @@ pub(crate) fn render<'py>(
         let mut r = fuzzyface::scene::draw::FaceRenderer::default();
         r.render(&pose, view, &opts)
     });
+    image_array(py, img, transparent)
+}
+
+/// The camera and the render options `render` and `animate` check their
+/// flags into, with the CLI's messages.
+pub(crate) fn drawing(
+    view: &str,
+    size: u32,
+    supersample: u32,
+    transparent: bool,
+) -> PyResult<(fuzzyface::scene::draw::View, ::render::Options)> {
+    let view = fuzzyface::params::view(view).map_err(|e| error(format!("view: {e}")))?;
+    fuzzyface::params::size(&size.to_string()).map_err(|e| error(format!("size: {e}")))?;
+    fuzzyface::params::supersample(&supersample.to_string())
+        .map_err(|e| error(format!("supersample: {e}")))?;
+    let opts = fuzzyface::scene::draw::options(size, supersample, transparent)
+        .map_err(|e| error(format!("size/supersample: {e}")))?;
+    Ok((view, opts))
+}
+
+/// An image as an `(H, W, 4)` array of `uint8`, or `(H, W, 3)` without
+/// its alpha.
+pub(crate) fn image_array<'py>(
+    py: Python<'py>,
+    img: ::render::Image,
+    alpha: bool,
+) -> PyResult<Bound<'py, PyArray3<u8>>> {
     let (w, h) = (img.width as usize, img.height as usize);
-    let channels = if transparent { 4 } else { 3 };
-    let data: Vec<u8> = if transparent {
-        img.rgba
+    let (data, channels) = if alpha {
+        (img.rgba, 4)
     } else {
-        img.rgba
-            .chunks(4)
-            .flat_map(|p| [p[0], p[1], p[2]])
-            .collect()
+        (
+            img.rgba
+                .chunks(4)
+                .flat_map(|p| [p[0], p[1], p[2]])
+                .collect(),
+            3,
+        )
     };
     numpy::PyArray1::from_vec(py, data).reshape([h, w, channels])
 }

@@ -3,7 +3,7 @@
 
 use std::path::PathBuf;
 
-use numpy::{PyArray3, PyArrayMethods};
+use numpy::PyArray3;
 use pyo3::{pyclass, pyfunction, pymethods, Bound, Py, PyRef, PyRefMut, PyResult, Python};
 
 use crate::error;
@@ -90,13 +90,8 @@ pub(crate) fn animate(
     style: Option<String>,
 ) -> PyResult<Animation> {
     fuzzyface::params::fps(&fps.to_string()).map_err(|e| error(format!("fps: {e}")))?;
-    fuzzyface::params::size(&size.to_string()).map_err(|e| error(format!("size: {e}")))?;
-    fuzzyface::params::supersample(&supersample.to_string())
-        .map_err(|e| error(format!("supersample: {e}")))?;
-    let view = fuzzyface::params::view(view).map_err(|e| error(format!("view: {e}")))?;
+    let (view, options) = crate::faces::drawing(view, size, supersample, false)?;
     let sel = crate::faces::outputs(output)?;
-    let options = fuzzyface::scene::draw::options(size, supersample, false)
-        .map_err(|e| error(format!("size/supersample: {e}")))?;
     let system = system(strict_paper, rules.as_deref(), style.as_deref())?;
     let live = if still {
         expression::Liveliness::STILL
@@ -156,13 +151,7 @@ impl Animation {
             .renderer
             .get_or_insert_with(fuzzyface::scene::draw::FaceRenderer::default);
         let img = py.detach(|| renderer.render(&pose, view, &options));
-        let (w, h) = (img.width as usize, img.height as usize);
-        let rgb: Vec<u8> = img
-            .rgba
-            .chunks(4)
-            .flat_map(|p| [p[0], p[1], p[2]])
-            .collect();
-        let array = numpy::PyArray1::from_vec(py, rgb).reshape([h, w, 3])?;
+        let array = crate::faces::image_array(py, img, false)?;
         Ok(Some((time, array.unbind(), line)))
     }
 }
