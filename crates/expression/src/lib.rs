@@ -42,7 +42,7 @@ pub use model::{
     brow_lowerer_gain, Emotion, Esv, Fmcv, Motion, Muscle, OutOfRange, Region, UnknownEmotion,
     UnknownMuscle, BROW_ANTAGONISM, BROW_SHARING, FACIAL_MUSCLES,
 };
-pub use performance::{Performed, Performer};
+pub use performance::{Performed, PerformedDeclared, Performer};
 pub use retarget::{
     action_unit, action_units, arkit, arkit_sided, arkit_spoken, arkit_with_motion, ACTION_UNITS,
     ARKIT, EYE_LOOK_PITCH, EYE_LOOK_YAW, JAW_DROP,
@@ -60,4 +60,6 @@ pub use system::{
 pub use tables::{
     Row, RuleBase, RuleError, RuleErrors, Sets, Table, TableKind, Universe, EMBEDDED, NONE_TERM,
 };
-pub use timeline::{Episode, Interp, Keyframe, Timeline, TimelineError, GAZE_TARGETS};
+pub use timeline::{
+    DeclaredEpisode, Episode, Interp, Keyframe, Timeline, TimelineError, GAZE_TARGETS,
+};

@@ -9,7 +9,9 @@
 use model::{Esv, Fmcv, Motion};
 
 use crate::behaviour::{Behaviour, Context, Conversation, Liveliness, Script};
-use crate::{DisplayRules, Expression, System, SystemScratch, Timeline, VisemeTrack};
+use crate::{
+    DisplayRules, EmotionSet, Expression, Felt, Shown, System, SystemScratch, Timeline, VisemeTrack,
+};
 
 /// The parts of a performance: the rule system, and optionally display
 /// rules and a viseme track.
@@ -22,6 +24,19 @@ pub struct Performer<'a> {
     /// ([`Liveliness::STILL`] by default: only scripted events move).
     pub live: Liveliness,
     pub seed: u64,
+    /// The declared emotions beyond the six a timeline may name (see
+    /// [`crate::EmotionSet`]); `None`: the six only.
+    pub emotions: Option<&'a EmotionSet>,
+}
+
+/// What the declared emotions of a moment add to a [`Performed`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct PerformedDeclared {
+    /// Each declared emotion the timeline names, and its intensity.
+    pub felt: Vec<(String, f64)>,
+    /// The face [`EmotionSet::show`] gives for them with the displayed
+    /// six: its mode and emotions are the moment's.
+    pub shown: Shown,
 }
 
 /// One moment of a performance.
@@ -51,6 +66,8 @@ pub struct Performed {
     /// asymmetric ([`crate::Style::sides`] of `fmcv`); `None`: both sides
     /// are `fmcv`'s.
     pub sides: Option<[(f64, f64); 18]>,
+    /// The declared emotions beyond the six, when the timeline names any.
+    pub declared: Option<PerformedDeclared>,
 }
 
 impl Performed {
@@ -86,7 +103,14 @@ impl<'a> Performer<'a> {
             visemes: None,
             live: Liveliness::STILL,
             seed: crate::DEFAULT_SEED,
+            emotions: None,
         }
+    }
+
+    /// With the declared emotions of `emotions` in timelines that name
+    /// them.
+    pub fn with_emotions(self, emotions: Option<&'a EmotionSet>) -> Performer<'a> {
+        Performer { emotions, ..self }
     }
 
     /// With the living face's behaviour (`live`, seeded by `seed`) over
@@ -128,10 +152,44 @@ impl<'a> Performer<'a> {
         behaviour: &mut Behaviour,
         scratch: &mut SystemScratch,
     ) -> Performed {
-        let mut p = self.perform(felt, time, scratch);
+        self.perform_live_declared(felt, &[], time, behaviour, scratch)
+    }
+
+    /// [`Performer::perform_live`] at `time` of `timeline`, whose six are
+    /// `felt` there (sampled, and perhaps lagged by a style), with the
+    /// declared emotions it names.
+    pub fn perform_timeline_at(
+        &self,
+        timeline: &Timeline,
+        felt: &Esv,
+        time: f64,
+        behaviour: &mut Behaviour,
+        scratch: &mut SystemScratch,
+    ) -> Performed {
+        let declared = if timeline.declared.is_empty() {
+            Vec::new()
+        } else {
+            timeline.sample_declared(time)
+        };
+        self.perform_live_declared(felt, &declared, time, behaviour, scratch)
+    }
+
+    /// [`Performer::perform_live`] with declared emotions beside the six.
+    pub fn perform_live_declared(
+        &self,
+        felt: &Esv,
+        declared: &[(String, f64)],
+        time: f64,
+        behaviour: &mut Behaviour,
+        scratch: &mut SystemScratch,
+    ) -> Performed {
+        let mut p = self.perform_declared(felt, declared, time, scratch);
         let ctx = Context::shown(self.system, self.state_at(behaviour, time), &p.displayed);
         p.state = ctx.state;
         p.motion = behaviour.at(time, &ctx);
+        if let Some(d) = &p.declared {
+            p.motion = d.shown.on(p.motion);
+        }
         p
     }
 
@@ -145,8 +203,48 @@ impl<'a> Performer<'a> {
 
     /// What is shown for `felt` at `time`.
     pub fn perform(&self, felt: &Esv, time: f64, scratch: &mut SystemScratch) -> Performed {
+        self.perform_declared(felt, &[], time, scratch)
+    }
+
+    /// [`Performer::perform`] with declared emotions beside the six (by
+    /// name; names the performer's set does not declare count 0). The
+    /// display rules change the six only.
+    pub fn perform_declared(
+        &self,
+        felt: &Esv,
+        declared: &[(String, f64)],
+        time: f64,
+        scratch: &mut SystemScratch,
+    ) -> Performed {
         let displayed = self.display.map_or(*felt, |d| d.apply(felt));
-        let expression = self.system.evaluate_with(&displayed, scratch);
+        let mut expression = self.system.evaluate_with(&displayed, scratch);
+        let declared = match self.emotions {
+            Some(set) if !declared.is_empty() => {
+                let extra = set
+                    .declared
+                    .iter()
+                    .map(|d| {
+                        declared
+                            .iter()
+                            .find(|(n, _)| *n == d.name)
+                            .map_or(0.0, |p| p.1)
+                    })
+                    .collect();
+                let shown = set.show(
+                    self.system,
+                    &Felt {
+                        esv: displayed,
+                        extra,
+                    },
+                );
+                expression.fmcv = shown.fmcv;
+                Some(PerformedDeclared {
+                    felt: declared.to_vec(),
+                    shown,
+                })
+            }
+            _ => None,
+        };
         let (speech, fmcv, speech_arkit) = match self.visemes {
             Some(v) => {
                 let w = v.weight(time);
@@ -164,12 +262,16 @@ impl<'a> Performer<'a> {
             fmcv,
             speech_arkit,
             state: Conversation::Idle,
-            motion: Motion::REST,
-            sides: self
-                .system
-                .style()
-                .filter(|s| s.is_asymmetric())
-                .map(|s| s.sides(&fmcv)),
+            sides: declared.as_ref().and_then(|d| d.shown.sides).or_else(|| {
+                self.system
+                    .style()
+                    .filter(|s| s.is_asymmetric())
+                    .map(|s| s.sides(&fmcv))
+            }),
+            motion: declared
+                .as_ref()
+                .map_or(Motion::REST, |d| d.shown.on(Motion::REST)),
+            declared,
         }
     }
 
@@ -196,7 +298,7 @@ impl<'a> Performer<'a> {
                     felt = s.lag(&prev, &felt, t - t0);
                 }
                 shown = Some((t, felt));
-                self.perform_live(&felt, t, &mut behaviour, &mut scratch)
+                self.perform_timeline_at(timeline, &felt, t, &mut behaviour, &mut scratch)
             })
             .collect()
     }

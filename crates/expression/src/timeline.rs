@@ -33,6 +33,12 @@
 //! 0 at `onset` to `peak` at `apex`, stays until `offset` and falls back to
 //! 0 at `end`; where an episode and the keyframes both give a value, the
 //! larger counts.
+//!
+//! Keys and episodes may also name a declared emotion beyond the six
+//! (`pain = 0.6`, `emotion = "contempt"`: see [`crate::EmotionSet`]) when
+//! the timeline is read with that set's names ([`Timeline::parse_with`]);
+//! its curve follows the same rules, and [`Timeline::sample_declared`]
+//! gives it.
 
 use std::ops::Range;
 use std::path::Path;
@@ -75,6 +81,8 @@ pub struct Keyframe {
     pub time: f64,
     pub values: [Option<f64>; 6],
     pub interp: Interp,
+    /// Declared emotions it sets: (index in [`Timeline::declared`], value).
+    pub extra: Vec<(usize, f64)>,
 }
 
 /// An emotion episode: attack from `onset` to `apex`, sustain to
@@ -107,6 +115,14 @@ impl Episode {
     }
 }
 
+/// An episode of a declared emotion: `episode`'s times and peak (its
+/// `emotion` field is unused) for [`Timeline::declared`]`[emotion]`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DeclaredEpisode {
+    pub emotion: usize,
+    pub episode: Episode,
+}
+
 /// A parsed timeline.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Timeline {
@@ -117,6 +133,10 @@ pub struct Timeline {
     /// The living face's events (`[[gaze]]`, `[[head]]`, `[[blink]]`,
     /// `[[state]]`; see `timeline/live.rs`).
     pub script: Script,
+    /// The declared emotions beyond the six that keys or episodes name, in
+    /// the order they first appear.
+    pub declared: Vec<String>,
+    pub declared_episodes: Vec<DeclaredEpisode>,
 }
 
 /// A problem in a timeline file, with its place.
@@ -141,7 +161,6 @@ struct RawTimeline {
 }
 
 #[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
 struct RawKey {
     time: Spanned<f64>,
     #[serde(default)]
@@ -152,6 +171,9 @@ struct RawKey {
     fear: Option<Spanned<f64>>,
     disgust: Option<Spanned<f64>>,
     surprise: Option<Spanned<f64>>,
+    /// Any other field: a declared emotion, else an error.
+    #[serde(flatten)]
+    other: std::collections::BTreeMap<String, toml::Value>,
 }
 
 #[derive(Deserialize)]
@@ -209,9 +231,46 @@ impl Timeline {
         Timeline::parse(&text, &file)
     }
 
-    /// Parses timeline text; `file` names it in errors.
+    /// Parses timeline text; `file` names it in errors. Keys and episodes
+    /// name the six only ([`Timeline::parse_with`] takes more).
     pub fn parse(text: &str, file: &str) -> Result<Timeline, TimelineError> {
+        Timeline::parse_with(text, file, &[])
+    }
+
+    /// Reads a timeline file whose keys and episodes may also name the
+    /// emotions `declared` (beyond the six; see [`crate::EmotionSet::names`]).
+    pub fn load_with(path: &Path, declared: &[&str]) -> Result<Timeline, TimelineError> {
+        let (file, text) = FileError::read(path)?;
+        Timeline::parse_with(&text, &file, declared)
+    }
+
+    /// [`Timeline::parse`], where keys and episodes may also name the
+    /// emotions `declared` (the six among them are ignored).
+    pub fn parse_with(
+        text: &str,
+        file: &str,
+        declared: &[&str],
+    ) -> Result<Timeline, TimelineError> {
         let cx = Ctx { file, text };
+        let known = |name: &str| -> Option<&str> {
+            declared
+                .iter()
+                .copied()
+                .find(|d| *d == name && name.parse::<Emotion>().is_err())
+        };
+        let expected = || {
+            let mut names: Vec<&str> = Emotion::ALL.iter().map(|e| e.id()).collect();
+            names.extend(declared.iter().filter(|d| d.parse::<Emotion>().is_err()));
+            names.join(", ")
+        };
+        let mut used: Vec<String> = Vec::new();
+        let mut index_of = |name: &str| match used.iter().position(|u| u == name) {
+            Some(i) => i,
+            None => {
+                used.push(name.to_string());
+                used.len() - 1
+            }
+        };
         let raw: RawTimeline = toml::from_str(text).map_err(|e| {
             let span = e.span().unwrap_or(0..0);
             cx.err(span, String::new(), e.message().trim().to_string())
@@ -245,25 +304,63 @@ impl Timeline {
                     values[i] = Some(cx.intensity(v, format!("key[{k}].{}", Emotion::ALL[i]))?);
                 }
             }
+            let mut extra = Vec::new();
+            for (name, value) in &key.other {
+                let span = raw.key[k].span();
+                let at = field_at(text, span.clone(), name);
+                if known(name).is_none() {
+                    return Err(cx.err(
+                        at..at,
+                        format!("key[{k}].{}", crate::source::cut(name)),
+                        format!(
+                            "unknown field `{}`; a key takes time, interp and emotions: {}",
+                            crate::source::cut(name),
+                            expected()
+                        ),
+                    ));
+                }
+                let x = value
+                    .as_float()
+                    .or_else(|| value.as_integer().map(|i| i as f64));
+                let x = match x {
+                    Some(x) if x.is_finite() && (0.0..=1.0).contains(&x) => x,
+                    _ => {
+                        return Err(cx.err(
+                            at..at,
+                            format!("key[{k}].{name}"),
+                            format!("{value} is no intensity; an intensity is a number in [0, 1]"),
+                        ))
+                    }
+                };
+                extra.push((index_of(name), x));
+            }
             keys.push(Keyframe {
                 time,
                 values,
                 interp: key.interp,
+                extra,
             });
         }
         let mut episodes = Vec::new();
+        let mut declared_episodes = Vec::new();
         for (k, ep) in raw.episode.iter().enumerate() {
             let ep = ep.get_ref();
             let name = ep.emotion.get_ref();
-            let emotion: Emotion = name.parse().map_err(|_| {
-                cx.err(
-                    ep.emotion.span(),
-                    format!("episode[{k}].emotion"),
-                    format!(
-                        "unknown emotion `{name}`; expected one of sadness, happiness, anger, fear, disgust, surprise"
-                    ),
-                )
-            })?;
+            let (emotion, extra) = match name.parse::<Emotion>() {
+                Ok(e) => (e, None),
+                Err(_) if known(name).is_some() => (Emotion::Sadness, Some(index_of(name))),
+                Err(_) => {
+                    return Err(cx.err(
+                        ep.emotion.span(),
+                        format!("episode[{k}].emotion"),
+                        format!(
+                            "unknown emotion `{}`; expected one of {}",
+                            crate::source::cut(name),
+                            expected()
+                        ),
+                    ))
+                }
+            };
             let onset = cx.time(&ep.onset, format!("episode[{k}].onset"))?;
             let apex = cx.time(&ep.apex, format!("episode[{k}].apex"))?;
             let offset = cx.time(&ep.offset, format!("episode[{k}].offset"))?;
@@ -295,14 +392,18 @@ impl Timeline {
                 order(e, "end", end, "offset", offset)?;
             }
             let peak = cx.intensity(&ep.peak, format!("episode[{k}].peak"))?;
-            episodes.push(Episode {
+            let episode = Episode {
                 emotion,
                 onset,
                 apex,
                 offset,
                 end,
                 peak,
-            });
+            };
+            match extra {
+                None => episodes.push(episode),
+                Some(emotion) => declared_episodes.push(DeclaredEpisode { emotion, episode }),
+            }
         }
         let script = live::script(&cx, &raw.gaze, &raw.head, &raw.blink, &raw.state)?;
         let natural = keys
@@ -310,6 +411,7 @@ impl Timeline {
             .map(|k| k.time)
             .into_iter()
             .chain(episodes.iter().map(|e| e.end))
+            .chain(declared_episodes.iter().map(|e| e.episode.end))
             .chain([live::end(&script)])
             .fold(0.0, f64::max);
         let duration = match &raw.duration {
@@ -339,6 +441,8 @@ impl Timeline {
             episodes,
             duration,
             script,
+            declared: used,
+            declared_episodes,
         })
     }
 
@@ -361,6 +465,42 @@ impl Timeline {
             prev = Some(k);
         }
         prev.and_then(|p| p.values[i]).unwrap_or(0.0)
+    }
+
+    /// The value of declared emotion `d` (in [`Timeline::declared`]) at
+    /// `t`, by the same rules as the six's.
+    fn declared_value(&self, d: usize, t: f64) -> f64 {
+        let value = |k: &Keyframe| k.extra.iter().find(|e| e.0 == d).map(|e| e.1);
+        let mut prev: Option<(&Keyframe, f64)> = None;
+        let mut x = None;
+        for k in &self.keys {
+            let Some(v) = value(k) else { continue };
+            if k.time >= t {
+                x = Some(match prev {
+                    None => v,
+                    Some(_) if k.time == t => v,
+                    Some((p, a)) => {
+                        let u = (t - p.time) / (k.time - p.time);
+                        a + (v - a) * p.interp.shape(u)
+                    }
+                });
+                break;
+            }
+            prev = Some((k, v));
+        }
+        let mut x = x.or(prev.map(|p| p.1)).unwrap_or(0.0);
+        for ep in self.declared_episodes.iter().filter(|e| e.emotion == d) {
+            x = x.max(ep.episode.value(t));
+        }
+        x.clamp(0.0, 1.0)
+    }
+
+    /// Each declared emotion's intensity at `t` seconds, in
+    /// [`Timeline::declared`] order.
+    pub fn sample_declared(&self, t: f64) -> Vec<(String, f64)> {
+        (0..self.declared.len())
+            .map(|d| (self.declared[d].clone(), self.declared_value(d, t)))
+            .collect()
     }
 
     /// The ESV at time `t` seconds.
@@ -399,4 +539,31 @@ impl Timeline {
     pub fn frame_times(&self, fps: f64) -> Vec<f64> {
         self.frame_times_up_to(fps, usize::MAX)
     }
+}
+
+/// Where field `name` of the table at `span` begins in `text` (the
+/// table's start when it cannot be told): the line in the span that
+/// starts with the name and an `=`.
+fn field_at(text: &str, span: Range<usize>, name: &str) -> usize {
+    // The span may end at the table's header: read on to the next one.
+    let start = span.start.min(text.len());
+    let Some(body) = text.get(start..) else {
+        return start;
+    };
+    let mut offset = start;
+    for (n, line) in body.split_inclusive('\n').enumerate() {
+        let trimmed = line.trim_start();
+        let lead = line.len() - trimmed.len();
+        if n > 0 && offset >= span.end && trimmed.starts_with('[') {
+            break;
+        }
+        let key = trimmed.trim_start_matches('"');
+        if let Some(rest) = key.strip_prefix(name) {
+            if rest.trim_start_matches('"').trim_start().starts_with('=') {
+                return offset + lead;
+            }
+        }
+        offset += line.len();
+    }
+    start
 }

@@ -29,10 +29,13 @@ impl Timeline {
             let block =
                 expression::bml::Block::parse(&text, &name).map_err(|e| error(e.to_string()))?;
             let schedule = block.schedule().map_err(|e| error(e.to_string()))?;
-            block.realize(&schedule).map_err(|e| error(e.to_string()))?;
+            let set = expression::EmotionSet::built_in();
+            block
+                .realize_with(&schedule, &set.names())
+                .map_err(|e| error(e.to_string()))?;
             schedule.end
         } else {
-            expression::Timeline::load(&path)
+            expression::Timeline::load_with(&path, &expression::EmotionSet::built_in().names())
                 .map_err(|e| error(e.to_string()))?
                 .duration
         };

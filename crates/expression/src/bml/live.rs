@@ -83,8 +83,9 @@ impl Live {
         let schedule = block
             .schedule()
             .map_err(|e| refuse(&block.id, e.to_string()))?;
+        let names = performer.emotions.map(|s| s.names()).unwrap_or_default();
         let realization = block
-            .realize(&schedule)
+            .realize_with(&schedule, &names)
             .map_err(|e| refuse(&block.id, e.to_string()))?;
         self.playing.retain(|p| p.end > now);
         let count = block.warnings.len()
@@ -184,7 +185,13 @@ impl Live {
                 visemes: r.speech.as_ref(),
                 ..*performer
             };
-            let mut f = p.perform_live(&r.timeline.sample(t), t, &mut b.behaviour, scratch);
+            let mut f = p.perform_timeline_at(
+                &r.timeline,
+                &r.timeline.sample(t),
+                t,
+                &mut b.behaviour,
+                scratch,
+            );
             r.overlay(&mut f);
             frames.push(f);
         }

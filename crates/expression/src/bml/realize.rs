@@ -163,10 +163,25 @@ fn target(name: &str, declared: &[(String, f64, f64)]) -> Option<(f64, f64)> {
 }
 
 impl Block {
-    /// The block scheduled as `s` ([`Block::schedule`]), ready to play.
+    /// The block scheduled as `s` ([`Block::schedule`]), ready to play;
+    /// its emotions are the six.
     pub fn realize(&self, s: &Schedule) -> Result<Realization, crate::FileError> {
+        self.realize_with(s, &[])
+    }
+
+    /// [`Block::realize`], where an emotion may also name one of
+    /// `declared` (an emotion set's names beyond the six: see
+    /// [`crate::EmotionSet::names`]); those go to the timeline's declared
+    /// episodes.
+    pub fn realize_with(
+        &self,
+        s: &Schedule,
+        declared: &[&str],
+    ) -> Result<Realization, crate::FileError> {
         let mut warnings = self.warnings.clone();
         let mut episodes = Vec::new();
+        let mut used: Vec<String> = Vec::new();
+        let mut declared_episodes = Vec::new();
         let mut overlays = Vec::new();
         let mut script = crate::behaviour::Script::default();
         let mut speech: Option<VisemeTrack> = None;
@@ -189,24 +204,44 @@ impl Block {
             };
             match &b.kind {
                 Kind::Emotion { name, intensity } => {
-                    let e = Emotion::ALL
+                    let basic = Emotion::ALL
                         .into_iter()
-                        .find(|e| e.id().eq_ignore_ascii_case(name))
-                        .ok_or_else(|| {
-                            let all: Vec<&str> = Emotion::ALL.iter().map(|e| e.id()).collect();
-                            err(
+                        .find(|e| e.id().eq_ignore_ascii_case(name));
+                    let other = declared
+                        .iter()
+                        .find(|d| d.eq_ignore_ascii_case(name) && d.parse::<Emotion>().is_err());
+                    match (basic, other) {
+                        (Some(e), _) => episodes.push(Episode {
+                            emotion: e,
+                            ..envelope(sb, *intensity)
+                        }),
+                        (None, Some(d)) => {
+                            let emotion = match used.iter().position(|u| u == d) {
+                                Some(i) => i,
+                                None => {
+                                    used.push(d.to_string());
+                                    used.len() - 1
+                                }
+                            };
+                            declared_episodes.push(crate::DeclaredEpisode {
+                                emotion,
+                                episode: envelope(sb, *intensity),
+                            });
+                        }
+                        (None, None) => {
+                            let mut all: Vec<&str> = Emotion::ALL.iter().map(|e| e.id()).collect();
+                            all.extend(declared.iter().filter(|d| d.parse::<Emotion>().is_err()));
+                            return Err(err(
                                 b,
                                 "name",
                                 format!(
-                                    "`{name}` is not an emotion fuzzyface knows ({})",
+                                    "`{}` is not an emotion fuzzyface knows ({})",
+                                    crate::source::cut(name),
                                     all.join(", ")
                                 ),
-                            )
-                        })?;
-                    episodes.push(Episode {
-                        emotion: e,
-                        ..envelope(sb, *intensity)
-                    });
+                            ));
+                        }
+                    }
                 }
                 Kind::FaceLexeme { lexeme, amount } | Kind::FaceShift { lexeme, amount } => {
                     let Some((name, muscles)) =
@@ -343,6 +378,8 @@ impl Block {
             episodes,
             duration: s.end,
             script,
+            declared: used,
+            declared_episodes,
         };
         Ok(Realization {
             timeline,

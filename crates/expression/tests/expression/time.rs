@@ -86,7 +86,7 @@ pub(crate) fn bad_timelines_name_file_line_and_field() {
     for (text, want) in [
         (
             "[[key]]\ntime = 0.0\njoy = 0.5\n",
-            "t.toml:3:1: unknown field `joy`",
+            "t.toml:3:1: key[0].joy: unknown field `joy`; a key takes time, interp and emotions: sadness, happiness, anger, fear, disgust, surprise",
         ),
         (
             "[[key]]\ntime = 1.0\n[[key]]\ntime = 0.5\n",
@@ -321,4 +321,37 @@ pub(crate) fn bad_viseme_tracks_name_file_line_and_column() {
         let e = VisemeTrack::parse(text, "v.txt").unwrap_err().to_string();
         assert!(e.contains(want), "{text:?}: {e}");
     }
+}
+
+/// Keys and episodes may name declared emotions when read with their
+/// names: each curve follows the six's rules (hold before the first key,
+/// interpolate, the larger of keys and episodes); without the names they
+/// are unknown fields.
+#[test]
+pub(crate) fn timelines_take_declared_emotions() {
+    let text = "[[key]]\ntime = 1.0\npain = 0.2\n[[key]]\ntime = 3.0\npain = 0.6\nhappiness = 0.5\n\
+                [[episode]]\nemotion = \"contempt\"\nonset = 1.0\napex = 2.0\noffset = 3.0\nend = 4.0\npeak = 0.8\n\
+                [[episode]]\nemotion = \"pain\"\nonset = 3.5\napex = 4.0\noffset = 5.0\nend = 6.0\npeak = 0.9\n";
+    let names = ["pain", "contempt", "anger"];
+    let t = Timeline::parse_with(text, "t.toml", &names).unwrap();
+    assert_eq!(t.declared, ["pain", "contempt"]);
+    assert_eq!(t.duration, 6.0);
+    let at = |x: f64| t.sample_declared(x);
+    assert_eq!(
+        at(0.0),
+        [("pain".to_string(), 0.2), ("contempt".to_string(), 0.0)]
+    );
+    assert!((at(2.0)[0].1 - 0.4).abs() < 1e-12);
+    assert_eq!(at(2.5)[1].1, 0.8);
+    assert_eq!(at(4.5)[0].1, 0.9);
+    assert_eq!(at(10.0)[0].1, 0.6);
+    assert_eq!(t.sample(3.0).get(Happiness), 0.5);
+    let e = Timeline::parse(text, "t.toml").unwrap_err().to_string();
+    assert!(
+        e.starts_with("t.toml:3:1: key[0].pain: unknown field `pain`"),
+        "{e}"
+    );
+    // A declared name is no field for the six, nor is `anger` a declared one.
+    let t = Timeline::parse_with("[[key]]\ntime = 0.0\nanger = 0.5\n", "t.toml", &names).unwrap();
+    assert!(t.declared.is_empty() && t.sample(0.0).get(Anger) == 0.5);
 }

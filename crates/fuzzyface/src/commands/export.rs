@@ -158,11 +158,16 @@ pub fn export(args: &ExportArgs) -> Result<ExitCode> {
         clip_data = Some((times, poses, arkit));
         first
     } else {
-        let felt = args.emotions.esv()?;
-        let p = expression::Performer::new(&system)
-            .with_display(display.as_ref())
-            .show(&felt);
-        args.look.apply(crate::scene::pose_of(&p))
+        let p = args
+            .emotions
+            .show(expression::Performer::new(&system).with_display(display.as_ref()))?;
+        let pose = crate::scene::pose_of(&p);
+        // A declared emotion may move the lids, head and gaze.
+        let pose = match p.declared {
+            Some(_) => pose.with_motion(&p.motion),
+            None => pose,
+        };
+        args.look.apply(pose)
     };
     let bytes = match args.format {
         FaceFormat::Glb => crate::export::gltf::glb(
@@ -202,6 +207,7 @@ fn performance(
         display,
         &args.speech,
         args.still.liveliness(),
+        &args.emotions.set()?,
     )
 }
 
@@ -219,10 +225,8 @@ fn still_arkit(
     let weights = if let Some(settings) = &args.fmcv {
         expression::arkit(&crate::export::arkit_basis::fmcv_of(&settings.pose()))
     } else {
-        let felt = args.emotions.esv()?;
-        expression::Performer::new(system)
-            .with_display(display)
-            .show(&felt)
+        args.emotions
+            .show(expression::Performer::new(system).with_display(display))?
             .arkit()
     };
     let gaze = args.look.gaze.unwrap_or_default();
@@ -364,10 +368,9 @@ fn retarget_vrm(
     let (states, speech) = match &args.timeline {
         Some(tl) => performance(args, tl, system, display)?,
         None => {
-            let felt = args.emotions.esv()?;
-            let mut still = expression::Performer::new(system)
-                .with_display(display)
-                .show(&felt);
+            let mut still = args
+                .emotions
+                .show(expression::Performer::new(system).with_display(display))?;
             let gaze = args.look.gaze.unwrap_or_default();
             let head = args.look.head.unwrap_or_default();
             still.motion = expression::Motion {

@@ -63,6 +63,7 @@ fn rising_surprise() -> expression::Timeline {
             time,
             values,
             interp: Interp::Linear,
+            extra: Vec::new(),
         }
     };
     Timeline {
@@ -70,6 +71,8 @@ fn rising_surprise() -> expression::Timeline {
         episodes: vec![],
         duration: 2.5,
         script: Default::default(),
+        declared: Vec::new(),
+        declared_episodes: Vec::new(),
     }
 }
 
@@ -235,6 +238,7 @@ pub fn write_figures(
         // The paper's figures: no blinks, gaze or head motion.
         live: expression::Liveliness::STILL,
         seed: expression::DEFAULT_SEED,
+        emotions: None,
     };
     let states = script.states(fps);
     let bar = crate::scene::frames::progress(states.len(), "fig6.gif");

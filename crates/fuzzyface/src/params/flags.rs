@@ -55,11 +55,12 @@ pub fn timeline_states(
     speech: &SpeechArgs,
     live: expression::Liveliness,
 ) -> Result<Vec<crate::scene::frames::FrameState>> {
-    Ok(timeline_performance(path, fps, system, display, speech, live)?.0)
+    let set = expression::EmotionSet::built_in();
+    Ok(timeline_performance(path, fps, system, display, speech, live, &set)?.0)
 }
 
 /// [`timeline_states`] and the speech they say (the flags' track, or a
-/// BML block's `<speech>`).
+/// BML block's `<speech>`); the timeline may name the emotions of `set`.
 pub fn timeline_performance(
     path: &Path,
     fps: u32,
@@ -67,14 +68,16 @@ pub fn timeline_performance(
     display: Option<&DisplayRules>,
     speech: &SpeechArgs,
     live: expression::Liveliness,
+    set: &expression::EmotionSet,
 ) -> Result<(
     Vec<crate::scene::frames::FrameState>,
     Option<expression::VisemeTrack>,
 )> {
     if is_bml(path) {
-        return bml_states(path, fps, system, display, speech, live);
+        return bml_states(path, fps, system, display, speech, live, set);
     }
-    let timeline = expression::Timeline::load(path).map_err(|e| anyhow::anyhow!("{e}"))?;
+    let timeline =
+        expression::Timeline::load_with(path, &set.names()).map_err(|e| anyhow::anyhow!("{e}"))?;
     crate::scene::frames::check_length(&timeline, fps)
         .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
     let visemes = speech.load()?;
@@ -85,6 +88,7 @@ pub fn timeline_performance(
         visemes: visemes.as_ref(),
         live,
         seed: system.config().seed,
+        emotions: Some(set),
     }
     .states(fps);
     Ok((states, visemes))
@@ -106,6 +110,7 @@ fn bml_states(
     display: Option<&DisplayRules>,
     speech: &SpeechArgs,
     live: expression::Liveliness,
+    set: &expression::EmotionSet,
 ) -> Result<(
     Vec<crate::scene::frames::FrameState>,
     Option<expression::VisemeTrack>,
@@ -122,7 +127,7 @@ fn bml_states(
     let block = expression::bml::Block::parse(&text, &name).map_err(|e| anyhow::anyhow!("{e}"))?;
     let schedule = block.schedule().map_err(|e| anyhow::anyhow!("{e}"))?;
     let mut r = block
-        .realize(&schedule)
+        .realize_with(&schedule, &set.names())
         .map_err(|e| anyhow::anyhow!("{e}"))?;
     // A viseme track beside the block (from an aligner or a TTS) times the
     // speech's mouth instead of the spelling rules: its times count from
@@ -149,7 +154,8 @@ fn bml_states(
         .map_err(|e| anyhow::anyhow!("{name}: {e}"))?;
     let performer = expression::Performer::new(system)
         .with_display(display)
-        .with_liveliness(live, system.config().seed);
+        .with_liveliness(live, system.config().seed)
+        .with_emotions(Some(set));
     let frames = r.frames(&performer, f64::from(fps));
     Ok((frames, r.speech))
 }
@@ -276,6 +282,28 @@ impl EmotionFlags {
         }
         set.felt(&pairs)
             .map_err(|e| anyhow::anyhow!("--emotion: {e}"))
+    }
+
+    /// What the flags' emotions show through `performer` (a still at 0 s),
+    /// declared emotions beyond the six included.
+    pub fn show(&self, performer: expression::Performer) -> Result<expression::Performed> {
+        if self.emotion.is_empty() && self.emotion_set.is_none() {
+            return Ok(performer.show(&self.esv()?));
+        }
+        let set = self.set()?;
+        let felt = self.felt(&set)?;
+        let declared: Vec<(String, f64)> = set
+            .declared
+            .iter()
+            .zip(&felt.extra)
+            .filter(|(_, &x)| x > 0.0)
+            .map(|(d, &x)| (d.name.clone(), x))
+            .collect();
+        if declared.is_empty() {
+            return Ok(performer.show(&felt.esv));
+        }
+        let p = performer.with_emotions(Some(&set));
+        Ok(p.perform_declared(&felt.esv, &declared, 0.0, &mut p.system.scratch()))
     }
 
     pub fn values(&self) -> [Option<f64>; 6] {

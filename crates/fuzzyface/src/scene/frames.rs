@@ -26,6 +26,8 @@ pub struct Script<'a> {
     /// only the timeline's scripted events move).
     pub live: Liveliness,
     pub seed: u64,
+    /// The declared emotions beyond the six the timeline may name.
+    pub emotions: Option<&'a expression::EmotionSet>,
 }
 
 /// Most frames one animation may have (an hour at 25 fps).
@@ -51,6 +53,7 @@ impl Script<'_> {
             .with_display(self.display)
             .with_visemes(self.visemes)
             .with_liveliness(self.live, self.seed)
+            .with_emotions(self.emotions)
             .timeline(self.timeline, fps as f64)
     }
 }
@@ -70,6 +73,7 @@ pub fn state_line(k: usize, s: &FrameState, sel: crate::wire::Outputs) -> String
         },
         sides: None,
         vertices: None,
+        declared: s.declared.as_ref(),
     }
     .text()
 }

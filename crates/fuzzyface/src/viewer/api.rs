@@ -437,7 +437,7 @@ pub(super) fn timeline_states(
     live: expression::Liveliness,
 ) -> Result<(Vec<expression::Performed>, Option<VisemeTrack>, f64), ApiError> {
     let (text, visemes) = timeline_request(b, json)?;
-    let t = Timeline::parse(&text, "timeline.toml").map_err(|e| {
+    let t = Timeline::parse_with(&text, "timeline.toml", &state.emotions.names()).map_err(|e| {
         ApiError::new(
             StatusCode::BAD_REQUEST,
             e.to_string(),
@@ -445,7 +445,8 @@ pub(super) fn timeline_states(
         )
     })?;
     crate::scene::frames::check_length(&t, fps).map_err(|e| ApiError::bad(e, Some("duration")))?;
-    let parts = (t.keys.len() + t.episodes.len()).max(1) + visemes.as_ref().map_or(0, |v| v.len());
+    let parts = (t.keys.len() + t.episodes.len() + t.declared_episodes.len()).max(1)
+        + visemes.as_ref().map_or(0, |v| v.len());
     let work = t.frame_count(fps as f64) * parts as f64;
     if work > MAX_TIMELINE_WORK {
         return Err(ApiError::bad(
@@ -463,6 +464,7 @@ pub(super) fn timeline_states(
         visemes: visemes.as_ref(),
         live,
         seed: state.system.config().seed,
+        emotions: Some(&state.emotions),
     }
     .states(fps);
     Ok((states, visemes, t.duration))

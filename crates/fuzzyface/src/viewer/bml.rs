@@ -77,7 +77,9 @@ fn realize(
     };
     let block = expression::bml::Block::parse(text, "block.xml").map_err(located)?;
     let schedule = block.schedule().map_err(located)?;
-    let r = block.realize(&schedule).map_err(located)?;
+    let r = block
+        .realize_with(&schedule, &state.emotions.names())
+        .map_err(located)?;
     crate::scene::frames::check_length(&r.timeline, fps)
         .map_err(|e| ApiError::bad(e, Some("fps")))?;
     let parts = block.behaviours.len().max(1) as f64;
@@ -90,7 +92,8 @@ fn realize(
     }
     let performer = expression::Performer::new(&state.system)
         .with_display(state.display.as_deref())
-        .with_liveliness(live, state.system.config().seed);
+        .with_liveliness(live, state.system.config().seed)
+        .with_emotions(Some(&state.emotions));
     let frames = r.frames(&performer, f64::from(fps));
     let warnings: Vec<String> = block
         .warnings

@@ -118,7 +118,8 @@ async fn session(
     let clock = |at: Instant| (at - opened).as_secs_f64();
     let performer = expression::Performer::new(&state.system)
         .with_display(state.display.as_deref())
-        .with_liveliness(live, state.system.config().seed);
+        .with_liveliness(live, state.system.config().seed)
+        .with_emotions(Some(&state.emotions));
     let mut realizer = Live::new();
     // The idle face between blocks.
     let mut idle = performer.behaviour(&Default::default());

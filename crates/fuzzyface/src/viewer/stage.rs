@@ -122,6 +122,7 @@ fn performer(state: &AppState) -> expression::Performer<'_> {
             expression::Liveliness::default(),
             state.system.config().seed,
         )
+        .with_emotions(Some(&state.emotions))
 }
 
 /// The ticker: feedback as it falls due, a frame every 1/[`STAGE_FPS`] s,

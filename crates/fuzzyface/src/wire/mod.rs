@@ -104,6 +104,22 @@ impl Serialize for EsvJson {
     }
 }
 
+/// The six's intensities, then each declared emotion's (a timeline's).
+struct FeltJson<'a>(Esv, Option<&'a expression::PerformedDeclared>);
+
+impl Serialize for FeltJson<'_> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut map = s.serialize_map(None)?;
+        for e in Emotion::ALL {
+            map.serialize_entry(e.id(), &self.0.get(e))?;
+        }
+        for (name, x) in self.1.map_or(&[][..], |d| &d.felt) {
+            map.serialize_entry(name, x)?;
+        }
+        map.end()
+    }
+}
+
 /// `{"zygomatic_major":...,"jaw":...}`: all 18 values by muscle id.
 #[derive(Debug, Clone, Copy)]
 pub struct FmcvJson(pub Fmcv);
@@ -206,6 +222,10 @@ pub struct Line<'a> {
     pub sides: Option<&'a [(f64, f64); 18]>,
     /// `vertices`, last, for a WebSocket frame header.
     pub vertices: Option<usize>,
+    /// Declared emotions beyond the six (a timeline's): their intensities
+    /// join `felt` and `displayed`, and the face they show gives `mode`
+    /// and `emotions`.
+    pub declared: Option<&'a expression::PerformedDeclared>,
 }
 
 impl Serialize for Line<'_> {
@@ -216,6 +236,10 @@ impl Serialize for Line<'_> {
             map.serialize_entry("time", &time)?;
         }
         let emotions_and_mode = |map: &mut S::SerializeMap| -> Result<(), S::Error> {
+            if let Some(d) = self.declared {
+                map.serialize_entry("mode", d.shown.mode)?;
+                return map.serialize_entry("emotions", &d.shown.emotions);
+            }
             match self.expression {
                 Some(x) => {
                     map.serialize_entry("mode", x.mode.name())?;
@@ -232,15 +256,15 @@ impl Serialize for Line<'_> {
         // evaluation its mode first.
         if self.frame.is_some() {
             if let Some((felt, displayed)) = self.shown {
-                map.serialize_entry("felt", &EsvJson(*felt))?;
-                map.serialize_entry("displayed", &EsvJson(*displayed))?;
+                map.serialize_entry("felt", &FeltJson(*felt, self.declared))?;
+                map.serialize_entry("displayed", &FeltJson(*displayed, self.declared))?;
             }
             emotions_and_mode(&mut map)?;
         } else {
             emotions_and_mode(&mut map)?;
             if let Some((felt, displayed)) = self.shown {
-                map.serialize_entry("felt", &EsvJson(*felt))?;
-                map.serialize_entry("displayed", &EsvJson(*displayed))?;
+                map.serialize_entry("felt", &FeltJson(*felt, self.declared))?;
+                map.serialize_entry("displayed", &FeltJson(*displayed, self.declared))?;
             }
         }
         if let Some(speech) = self.speech {
@@ -277,6 +301,7 @@ impl<'a> Line<'a> {
             },
             sides: None,
             vertices: None,
+            declared: None,
         }
     }
 
@@ -296,6 +321,7 @@ impl<'a> Line<'a> {
             },
             sides,
             vertices: None,
+            declared: None,
         }
     }
 

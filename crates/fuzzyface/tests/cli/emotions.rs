@@ -95,8 +95,7 @@ pub(crate) fn emotions_list_names_them_all() {
     );
 }
 
-/// Bad names, values and files are errors that say what is valid; a
-/// command that shows the six only refuses a declared emotion.
+/// Bad names, values and files are errors that say what is valid.
 #[test]
 pub(crate) fn emotion_mistakes_are_clear_errors() {
     let dir = tempfile::tempdir().unwrap();
@@ -114,7 +113,7 @@ pub(crate) fn emotion_mistakes_are_clear_errors() {
         (vec!["fmcv", "--emotion", "pain=2"], "--emotion pain=2: 2 is out of range"),
         (vec!["fmcv", "--emotion", "pain"], "--emotion pain: expected NAME=X"),
         (vec!["fmcv", "--happiness", "0.5", "--emotion", "happiness=0.3"], "happiness is given twice"),
-        (vec!["export", "--format", "glb", "--out", out.to_str().unwrap(), "--emotion", "pain=0.5"], "this command shows the six basic emotions"),
+        (vec!["export", "--format", "glb", "--out", out.to_str().unwrap(), "--emotion", "joy=0.5"], "unknown emotion `joy`"),
         (vec!["explain", "--emotion", "pain=0.5", "--plot", plot.to_str().unwrap()], "--plot draws the six emotions' rule collections"),
         (vec!["fmcv", "--emotion", "awe=0.5", "--emotions", bad.to_str().unwrap()], "set.toml:3:9: emotion[0].holds: `nose` is no face region; expected brows, eyes or mouth"),
         (vec!["fmcv", "--emotion", "awe=0.5", "--emotions", table.to_str().unwrap()], "table.toml:10:4: emotion[0].table: unknown contraction term `huge`"),

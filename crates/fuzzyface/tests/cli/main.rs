@@ -8,6 +8,7 @@ mod bml;
 mod bml_live;
 mod dataset;
 mod emotions;
+mod emotions_time;
 mod exports;
 mod expressions;
 mod fll;
