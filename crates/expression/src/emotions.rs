@@ -9,12 +9,15 @@
 //! adds pain, contempt, embarrassment, pride and amusement.
 //!
 //! **Evaluation.** While no declared emotion is above the threshold, the
-//! face is the paper's system's, exactly. Otherwise the two strongest
-//! emotions above the threshold (declared order among equals) are shown:
-//! one alone by its single-emotion rules; two by the rule that generalises
-//! the paper's blends (anger and disgust: anger's brows and eyes,
-//! disgust's mouth): **per region, the emotion that holds it**; where both
-//! or neither hold a region, the stronger's. The six hold
+//! face is the paper's system's, exactly. Otherwise it mixes parts of one
+//! or two emotions (`emotions/mix.rs`): the system's own mode selection
+//! over all of them (the smooth cross-fade by default, in which a declared
+//! emotion fades in over the threshold; the two strongest under the hard
+//! switch). One emotion shows by its single-emotion rules; two of the six
+//! by their blend table; two with a declared one by the rule that
+//! generalises the paper's blends (anger and disgust: anger's brows and
+//! eyes, disgust's mouth): **per region, the emotion that holds it**;
+//! where both or neither hold a region, the stronger's. The six hold
 //! ([`BASIC_HOLDS`]): sadness the brows; happiness the mouth and eyes;
 //! anger the brows and eyes; fear the brows and eyes; disgust the mouth;
 //! surprise the brows and mouth. A one-sided emotion's muscles move its
@@ -27,8 +30,15 @@ use serde::Deserialize;
 use toml::Spanned;
 
 use crate::bml::Side;
+
+mod explain;
+mod mix;
+
 use crate::source::FileError;
 use crate::{Motion, Muscle, Region, RuleBase, System};
+pub use explain::{
+    DeclaredCollection, DeclaredContribution, DeclaredPart, DeclaredSource, ExplainedDeclared,
+};
 use fuzzy::Engine;
 use model::{Emotion, Esv, Fmcv};
 
@@ -112,50 +122,6 @@ impl Shown {
     }
 }
 
-/// One emotion shown in [`ExplainedDeclared`].
-#[derive(Debug, Clone, PartialEq)]
-pub struct DeclaredPart {
-    pub name: String,
-    pub intensity: f64,
-    /// The regions it holds in a blend.
-    pub holds: Vec<Region>,
-    /// The one side it moves, if one-sided: a paired muscle it gives is
-    /// the mean of its value on that side and the other emotion's (or
-    /// rest) on the other.
-    pub side: Option<Side>,
-    /// Its one-emotion engine's explanation at its intensity.
-    pub engine: fuzzy::Explanation,
-}
-
-/// Why a felt state with a declared emotion shows as it does
-/// ([`EmotionSet::explain`]).
-#[derive(Debug, Clone, PartialEq)]
-pub struct ExplainedDeclared {
-    /// The emotions shown, strongest first (one or two).
-    pub parts: Vec<DeclaredPart>,
-    /// Per muscle, the index in `parts` of the emotion that gives its value.
-    pub from: [usize; 18],
-    /// The face (a style's output shaping and one-sided means included).
-    pub shown: Shown,
-}
-
-/// The two strongest emotions above `t` (declared order among equals), as
-/// (index among [`EmotionSet::names`], intensity), strongest first.
-fn shown_pair(felt: &Felt, t: f64) -> Vec<(usize, f64)> {
-    let mut above: Vec<(usize, f64)> = felt
-        .esv
-        .values()
-        .iter()
-        .chain(&felt.extra)
-        .copied()
-        .enumerate()
-        .filter(|&(_, x)| x > t)
-        .collect();
-    above.sort_by(|a, b| b.1.total_cmp(&a.1));
-    above.truncate(2);
-    above
-}
-
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawSet {
@@ -236,73 +202,97 @@ impl EmotionSet {
                 motion: Motion::REST,
             };
         }
-        let above = shown_pair(felt, t);
-        let values = |(i, x): (usize, f64)| -> [f64; 18] {
-            if i < 6 {
-                system.single(Emotion::ALL[i], x)
-            } else {
-                let mut out = [0.0; 18];
-                let e = &self.declared[i - 6].engine;
-                let _ = e.evaluate(&[x], &mut out, &mut e.scratch());
-                out.map(|v| if v.is_nan() { 0.0 } else { v })
-            }
-        };
-        let side = |i: usize| (i >= 6).then(|| self.declared[i - 6].side).flatten();
-        let a = above[0];
-        let va = values(a);
-        let mut v = va;
-        let from = self.holders(&above);
-        let mut other = [0.0f64; 18];
-        if let Some(&b) = above.get(1) {
-            let vb = values(b);
+        self.mixed(system, felt).1
+    }
+
+    /// The parts `felt` mixes, each part's face, and the face.
+    fn mixed(&self, system: &System, felt: &Felt) -> (Vec<(mix::Part, mix::PartFace)>, Shown) {
+        let config = system.config();
+        let values: Vec<f64> = felt
+            .esv
+            .values()
+            .iter()
+            .chain(&felt.extra)
+            .copied()
+            .collect();
+        let parts: Vec<(mix::Part, mix::PartFace)> =
+            mix::parts(&values, config.threshold, config.selection)
+                .into_iter()
+                .map(|p| {
+                    let face = self.part_face(system, &p.emotions);
+                    (p, face)
+                })
+                .collect();
+        let mut v = [0.0f64; 18];
+        let mut s = [(0.0f64, 0.0f64); 18];
+        for (p, f) in &parts {
             for k in 0..18 {
-                if from[k] == b.0 {
-                    (v[k], other[k]) = (vb[k], va[k]);
-                } else {
-                    other[k] = vb[k];
-                }
+                v[k] += p.weight * f.values[k];
+                let (l, r) = f.sides.map_or((f.values[k], f.values[k]), |s| s[k]);
+                s[k].0 += p.weight * l;
+                s[k].1 += p.weight * r;
             }
         }
-        let mut sides = None;
-        if above.iter().any(|&(i, _)| side(i).is_some()) {
-            let mut s = [(0.0, 0.0); 18];
-            for (k, m) in Muscle::ALL.iter().enumerate() {
-                s[k] = match side(from[k]) {
-                    Some(Side::Left) if m.is_paired() => (v[k], other[k]),
-                    Some(Side::Right) if m.is_paired() => (other[k], v[k]),
-                    _ => (v[k], v[k]),
-                };
-                v[k] = (s[k].0 + s[k].1) / 2.0;
-            }
-            sides = Some(s);
-        }
+        let sides = parts.iter().any(|(_, f)| f.sides.is_some()).then_some(s);
         let mut fmcv = Fmcv::clamped(v);
         if let Some(style) = system.style() {
             fmcv = style.post(&fmcv);
         }
+        // The lids, head and gaze follow each declared emotion by its
+        // intensity, fading in over the smooth selection's ramp.
+        let own = |x: f64| match config.selection {
+            crate::Selection::Smooth { ramp, .. } => {
+                ((x - config.threshold) / ramp).clamp(0.0, 1.0)
+            }
+            _ => f64::from(u8::from(x > config.threshold)),
+        };
         let mut motion = Motion::REST;
-        for &(i, x) in &above {
-            if i < 6 {
+        let shown_at_all = |i: usize| {
+            parts
+                .iter()
+                .any(|(p, _)| p.emotions.iter().any(|e| e.0 == i))
+        };
+        for (k, d) in self.declared.iter().enumerate() {
+            let x = felt.extra[k];
+            if !shown_at_all(6 + k) {
                 continue;
             }
-            let d = &self.declared[i - 6];
-            motion.blink = (motion.blink + d.blink * x).min(1.0);
-            motion.head_yaw += d.head.0 * x;
-            motion.head_pitch += d.head.1 * x;
-            motion.head_roll += d.head.2 * x;
+            let w = x * own(x);
+            motion.blink = (motion.blink + d.blink * w).min(1.0);
+            motion.head_yaw += d.head.0 * w;
+            motion.head_pitch += d.head.1 * w;
+            motion.head_roll += d.head.2 * w;
             if let Some((yaw, pitch)) = d.gaze {
-                motion.gaze_yaw += yaw * x;
-                motion.gaze_pitch += pitch * x;
+                motion.gaze_yaw += yaw * w;
+                motion.gaze_pitch += pitch * w;
             }
         }
         let names = self.names();
-        Shown {
-            mode: if above.len() == 1 { "single" } else { "blend" },
-            emotions: above.iter().map(|&(i, _)| names[i].to_string()).collect(),
+        let heaviest =
+            parts
+                .iter()
+                .map(|(p, _)| p)
+                .fold(None::<&mix::Part>, |best, p| match best {
+                    Some(b) if b.weight >= p.weight => Some(b),
+                    _ => Some(p),
+                });
+        let shown = Shown {
+            mode: match heaviest.map(|p| p.emotions.len()) {
+                None => "neutral",
+                Some(1) => "single",
+                Some(_) => "blend",
+            },
+            emotions: heaviest.map_or(Vec::new(), |p| {
+                p.emotions
+                    .iter()
+                    .map(|&(i, _)| names[i].to_string())
+                    .collect()
+            }),
             fmcv,
             sides,
             motion,
-        }
+        };
+        (parts, shown)
     }
 
     /// The regions emotion `i` (among [`EmotionSet::names`]) holds.
@@ -331,41 +321,6 @@ impl EmotionSet {
         from
     }
 
-    /// Why `felt` shows as it does, when a declared emotion is above the
-    /// threshold (`None` otherwise: the face is then the system's, and
-    /// [`System::explain`] tells why): the two emotions shown, each one's
-    /// engine explained at its intensity, and which gives each muscle.
-    pub fn explain(&self, system: &System, felt: &Felt) -> Option<ExplainedDeclared> {
-        let t = system.config().threshold;
-        if felt.extra.iter().all(|&x| x <= t) {
-            return None;
-        }
-        let above = shown_pair(felt, t);
-        let names = self.names();
-        let parts = above
-            .iter()
-            .map(|&(i, x)| {
-                let engine = self.engine_of(system, i);
-                DeclaredPart {
-                    name: names[i].to_string(),
-                    intensity: x,
-                    holds: self.holds(i).to_vec(),
-                    side: (i >= 6).then(|| self.declared[i - 6].side).flatten(),
-                    engine: engine
-                        .explain(&[x.clamp(0.0, 1.0)])
-                        .expect("one intensity fits a checked one-input engine"),
-                }
-            })
-            .collect();
-        let holders = self.holders(&above);
-        let from = holders.map(|h| above.iter().position(|&(i, _)| i == h).unwrap_or(0));
-        Some(ExplainedDeclared {
-            parts,
-            from,
-            shown: self.show(system, felt),
-        })
-    }
-
     /// The one-emotion engine of emotion `i` among [`EmotionSet::names`]:
     /// the system's single-emotion rules for the six, the set's own for a
     /// declared one.
@@ -377,8 +332,16 @@ impl EmotionSet {
         }
     }
 
-    /// The engine of a shown emotion by name (see [`EmotionSet::explain`]).
+    /// The engine of a shown emotion by name, or of one of the six's blend
+    /// tables by its stem (`blend-anger-disgust`; see
+    /// [`EmotionSet::explain`]).
     pub fn engine_named<'a>(&'a self, system: &'a System, name: &str) -> Option<&'a Engine> {
+        if let Some(kind) = crate::tables::TableKind::all()
+            .into_iter()
+            .find(|k| k.stem() == name)
+        {
+            return Some(system.engine(kind));
+        }
         let i = self.names().iter().position(|n| *n == name)?;
         Some(self.engine_of(system, i))
     }

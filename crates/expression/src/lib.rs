@@ -35,7 +35,10 @@ mod timeline;
 
 pub use behaviour::{Behaviour, Conversation, Liveliness};
 pub use display::{DisplayKind, DisplayRule, DisplayRuleError, DisplayRules, GATE_HALF_WIDTH};
-pub use emotions::{DeclaredPart, EmotionSet, ExplainedDeclared, Felt, Shown};
+pub use emotions::{
+    DeclaredCollection, DeclaredContribution, DeclaredPart, DeclaredSource, EmotionSet,
+    ExplainedDeclared, Felt, Shown,
+};
 pub use explain::{Explained, ExplainedPart};
 pub use fll_dir::{is_fll_dir, load_fll_dir, nan_defaults};
 pub use model::{

@@ -1,18 +1,20 @@
 //! `explain` with a declared emotion beyond the six above the threshold:
-//! the one or two emotions shown, each one's own rules, and per muscle the
-//! emotion whose region it is ([`expression::EmotionSet::explain`]).
+//! the parts mixed, each emotion's own rules (or a blend table of two of
+//! the six), and per muscle what gives it
+//! ([`expression::EmotionSet::explain`]).
 
-use expression::{EmotionSet, ExplainedDeclared, Muscle, System};
+use expression::{DeclaredSource, EmotionSet, ExplainedDeclared, Muscle, System};
 
 use super::explain::{contribution, CollectionJson, ExplanationJson, MuscleExplanationJson};
 use super::FmcvJson;
 
 impl ExplanationJson {
     /// The explanation of `x` for `muscles`; with `all`, the rules that did
-    /// not fire too. Each shown emotion is a collection of weight 1 (its
-    /// one-emotion rules); a muscle's contribution is the emotion that
-    /// gives it, at weight 1, or, where a one-sided emotion gives a paired
-    /// muscle, it and the other emotion at 0.5 each (the sides' mean).
+    /// not fire too. Each part of the mixture is a collection with its
+    /// weight; a muscle's contributions are, per part, the emotion that
+    /// gives it (or the blend table) at the part's weight, or, where a
+    /// one-sided emotion gives a paired muscle, it and the other emotion
+    /// at half of it each (the sides' mean).
     pub fn declared(
         system: &System,
         set: &EmotionSet,
@@ -22,23 +24,20 @@ impl ExplanationJson {
     ) -> ExplanationJson {
         let engine = |name: &str| {
             set.engine_named(system, name)
-                .expect("a shown emotion is declared")
+                .expect("a shown emotion or blend is declared")
         };
         let muscle_json = |m: Muscle| {
             let k = m.index();
-            let holder = x.from[k];
-            let sided = m.is_paired() && x.parts[holder].side.is_some();
-            let mut shares = vec![(holder, if sided { 0.5 } else { 1.0 })];
-            if sided {
-                if let Some(other) = (0..x.parts.len()).find(|&i| i != holder) {
-                    shares.push((other, 0.5));
-                }
-            }
-            let contributions = shares
-                .into_iter()
-                .map(|(i, weight)| {
-                    let p = &x.parts[i];
-                    contribution(engine(&p.name), &p.engine, k, p.name.clone(), weight, all)
+            let contributions = x.contributions[k]
+                .iter()
+                .map(|c| {
+                    let (name, ex) = match c.source {
+                        DeclaredSource::Emotion(i) => (&x.parts[i].name, &x.parts[i].engine),
+                        DeclaredSource::Blend(b) => (&x.blends[b].0, &x.blends[b].1),
+                    };
+                    // Named by the rules that give it: the emotion (within
+                    // a part by regions) or the blend table.
+                    contribution(engine(name), ex, k, name.clone(), c.weight, all)
                 })
                 .collect();
             MuscleExplanationJson {
@@ -64,7 +63,7 @@ impl ExplanationJson {
             displayed: None,
             mode: x.shown.mode,
             emotions: x.shown.emotions.clone(),
-            selection: "regions",
+            selection: x.selection,
             threshold: system.config().threshold,
             above: x
                 .parts
@@ -72,12 +71,12 @@ impl ExplanationJson {
                 .map(|p| (p.name.clone(), p.intensity))
                 .collect(),
             collections: x
-                .parts
+                .collections
                 .iter()
-                .map(|p| CollectionJson {
-                    collection: p.name.clone(),
-                    weight: 1.0,
-                    inputs: vec![(p.name.clone(), p.intensity)],
+                .map(|c| CollectionJson {
+                    collection: c.name.clone(),
+                    weight: c.weight,
+                    inputs: c.inputs.clone(),
                 })
                 .collect(),
             fmcv: FmcvJson(x.shown.fmcv),

@@ -126,6 +126,17 @@ pub(crate) fn emotion_mistakes_are_clear_errors() {
     assert!(!out.exists() && !plot.exists());
 }
 
+/// Pain with anger and disgust close behind: the mixture has a part of
+/// the six's blend table beside parts by regions.
+const THREE: [&str; 6] = [
+    "--emotion",
+    "pain=0.5",
+    "--anger",
+    "0.45",
+    "--disgust",
+    "0.4",
+];
+
 /// `explain` with a declared emotion: every explained muscle's value is
 /// its contributions' weighted sum and what `fmcv` shows; pain's brows
 /// come from pain's rules; contempt's one-sided smile counts it and
@@ -136,12 +147,16 @@ pub(crate) fn explain_tells_why_a_declared_emotion_shows() {
         vec!["--emotion", "pain=0.8"],
         vec!["--emotion", "contempt=0.7", "--happiness", "0.5"],
         vec!["--emotion", "embarrassment=0.6", "--emotion", "anger=0.4"],
+        // Cross-fades: pain half in over the ramp, and a blend table of
+        // two of the six among the parts.
+        vec!["--emotion", "pain=0.2", "--happiness", "0.6"],
+        THREE.to_vec(),
     ] {
         let x = json(&[&["explain", "--json"][..], &flags].concat());
         let f = json(&[&["fmcv", "--json"][..], &flags].concat());
         assert_eq!(x["mode"], f["mode"], "{flags:?}");
         assert_eq!(x["emotions"], f["emotions"], "{flags:?}");
-        assert_eq!(x["selection"], "regions");
+        assert_eq!(x["selection"], "smooth");
         let muscles = x["muscles"].as_array().unwrap();
         assert!(!muscles.is_empty(), "{flags:?}");
         for m in muscles {
@@ -198,10 +213,76 @@ pub(crate) fn explain_tells_why_a_declared_emotion_shows() {
     // The text says the same.
     let text = stdout(&run_ok(&["explain", "--emotion", "pain=0.8"]));
     assert!(
-        text.contains("mode      single (regions selection)")
+        text.contains("mode      single (smooth selection)")
             && text.contains("1.000 x pain centroid"),
         "{text}"
     );
+    let text = stdout(&run_ok(&[
+        "explain",
+        "--strict-paper",
+        "--emotion",
+        "pain=0.8",
+    ]));
+    assert!(
+        text.contains("mode      single (regions selection)"),
+        "{text}"
+    );
+    let x = json(&[&["explain", "--json"][..], &THREE].concat());
+    let names: Vec<&str> = x["collections"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["collection"].as_str().unwrap())
+        .collect();
+    assert!(
+        names.contains(&"blend-anger-disgust") && names.contains(&"pain+anger"),
+        "{names:?}"
+    );
+}
+
+/// Under the smooth selection a declared emotion fades in as it crosses
+/// the threshold: no muscle jumps between just below and just above it,
+/// and halfway up the ramp the face is between the two ends.
+#[test]
+pub(crate) fn declared_emotions_fade_in_over_the_threshold() {
+    let at = |pain: &str| -> Vec<f64> {
+        let v = json(&[
+            "fmcv",
+            "--json",
+            "--happiness",
+            "0.6",
+            "--emotion",
+            &format!("pain={pain}"),
+        ]);
+        v["fmcv"]
+            .as_object()
+            .unwrap()
+            .values()
+            .map(|x| x.as_f64().unwrap())
+            .collect()
+    };
+    let (below, above) = (at("0.1"), at("0.1000001"));
+    for (a, b) in below.iter().zip(&above) {
+        assert!((a - b).abs() < 1e-4, "{below:?} {above:?}");
+    }
+    let (mid, full) = (at("0.2"), at("0.3"));
+    let between = (0..18)
+        .filter(|&k| (below[k] - full[k]).abs() > 0.01)
+        .all(|k| mid[k] >= below[k].min(full[k]) && mid[k] <= below[k].max(full[k]));
+    assert!(between, "{below:?} {mid:?} {full:?}");
+    // The hard switch steps instead: contempt takes the mouth from anger
+    // as soon as it is above the threshold, where the cross-fade does not.
+    let mouth = |strict: bool, contempt: &str| -> f64 {
+        let mut args = vec!["fmcv", "--json", "--anger", "0.6"];
+        if strict {
+            args.push("--strict-paper");
+        }
+        let c = format!("contempt={contempt}");
+        args.extend(["--emotion", &c]);
+        json(&args)["fmcv"]["orbicularis_oris"].as_f64().unwrap()
+    };
+    assert!((mouth(true, "0.1") - mouth(true, "0.1000001")).abs() > 0.1);
+    assert!((mouth(false, "0.1") - mouth(false, "0.1000001")).abs() < 1e-4);
 }
 
 /// `fmcv --jsonl` takes declared names too: such a line is answered as
