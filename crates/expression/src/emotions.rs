@@ -208,13 +208,10 @@ impl EmotionSet {
     /// The parts `felt` mixes, each part's face, and the face.
     fn mixed(&self, system: &System, felt: &Felt) -> (Vec<(mix::Part, mix::PartFace)>, Shown) {
         let config = system.config();
-        let values: Vec<f64> = felt
-            .esv
-            .values()
-            .iter()
-            .chain(&felt.extra)
-            .copied()
-            .collect();
+        // The six as a style's input shaping gives them to the rules (and to
+        // mode selection), as the system's own path does.
+        let seen = system.styled(&felt.esv);
+        let values: Vec<f64> = seen.values().iter().chain(&felt.extra).copied().collect();
         let parts: Vec<(mix::Part, mix::PartFace)> =
             mix::parts(&values, config.threshold, config.selection)
                 .into_iter()

@@ -55,7 +55,7 @@ pub use speech::{
     combination, combine, Combination, Viseme, VisemeError, VisemeTrack, LAST_VISEME_SECONDS,
     SPEECH_ARKIT, SPEECH_FADE_SECONDS,
 };
-pub use style::{Policy, Style, BUILT_IN_STYLES};
+pub use style::{EmotionStyle, MuscleStyle, Policy, Style, BUILT_IN_STYLES};
 pub use system::{
     engine_for, inputs_of, select_mode, Config, EngineMismatch, Expression, Mode, Parts, Selection,
     System, SystemScratch, DEFAULT_GAP, DEFAULT_RAMP, DEFAULT_SEED, DEFAULT_THRESHOLD,

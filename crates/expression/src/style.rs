@@ -44,6 +44,27 @@ pub struct EmotionStyle {
     pub gamma: f64,
     /// A baseline added before the gain.
     pub mood: f64,
+    /// The peaks of its five intensity sets (very low .. very high), in
+    /// place of the rule base's: strictly increasing in [0, 1]. The sets
+    /// are a partition (their degrees sum to 1): triangles between
+    /// neighbouring peaks, very low 1 below the first, very high 1 above
+    /// the last. `None`: the rule base's sets.
+    pub breakpoints: Option<[f64; 5]>,
+}
+
+impl EmotionStyle {
+    /// The five intensity sets of `breakpoints`, named as `names` (a
+    /// rule base's five).
+    pub fn sets(breakpoints: &[f64; 5], names: &[&str; 5]) -> Vec<fuzzy::Term> {
+        let p = breakpoints;
+        vec![
+            fuzzy::Term::trapezoid(names[0], -2.0, -1.0, p[0], p[1]),
+            fuzzy::Term::triangle(names[1], p[0], p[1], p[2]),
+            fuzzy::Term::triangle(names[2], p[1], p[2], p[3]),
+            fuzzy::Term::triangle(names[3], p[2], p[3], p[4]),
+            fuzzy::Term::trapezoid(names[4], p[3], p[4], 2.0, 3.0),
+        ]
+    }
 }
 
 /// A muscle's output shaping.
@@ -110,6 +131,7 @@ const NEUTRAL_EMOTION: EmotionStyle = EmotionStyle {
     gain: 1.0,
     gamma: 1.0,
     mood: 0.0,
+    breakpoints: None,
 };
 const NEUTRAL_MUSCLE: MuscleStyle = MuscleStyle {
     gain: 1.0,

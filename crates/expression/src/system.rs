@@ -173,6 +173,28 @@ impl System {
         if let Some(p) = style.policy {
             self.config.selection = p.selection();
         }
+        // Breakpoints replace the intensity sets of the emotion's inputs
+        // (of five sets, as the rule base's are) in every collection.
+        for (k, kind) in TableKind::all().into_iter().enumerate() {
+            for (input, e) in kind.emotions().into_iter().enumerate() {
+                let Some(b) = style.emotions[e.index()].breakpoints else {
+                    continue;
+                };
+                let engine = &self.engines[k];
+                let names: Vec<&str> = engine.inputs()[input]
+                    .terms
+                    .iter()
+                    .map(|t| t.name.as_str())
+                    .collect();
+                let Ok(names) = <[&str; 5]>::try_from(names) else {
+                    continue;
+                };
+                if let Ok(e) = engine.with_input_terms(input, crate::EmotionStyle::sets(&b, &names))
+                {
+                    self.engines[k] = e;
+                }
+            }
+        }
         self.style = (!style.is_identity()).then(|| Box::new(style));
         self
     }

@@ -186,6 +186,29 @@ impl Engine {
         Ok(e)
     }
 
+    /// A copy with input `input`'s terms replaced by `terms` (the rules
+    /// name terms by index, so there must be as many), validated and
+    /// compiled again.
+    pub fn with_input_terms(
+        &self,
+        input: usize,
+        terms: Vec<crate::Term>,
+    ) -> Result<Engine, EngineError> {
+        let fits = self.inputs.get(input).map(|v| v.terms.len());
+        if fits != Some(terms.len()) {
+            let n = terms.len();
+            return Err(EngineError(match fits {
+                None => format!("input {input} does not exist"),
+                Some(k) => format!("input {input} has {k} terms; {n} given"),
+            }));
+        }
+        let mut e = self.clone();
+        e.inputs[input].terms = terms;
+        e.validate()?;
+        e.compile();
+        Ok(e)
+    }
+
     pub fn activation_tolerance(&self) -> f64 {
         self.tolerance
     }

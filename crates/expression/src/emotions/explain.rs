@@ -116,7 +116,12 @@ impl EmotionSet {
                     let ins: Vec<f64> = kind
                         .emotions()
                         .iter()
-                        .map(|e| felt.esv.get(*e).clamp(0.0, 1.0))
+                        .map(|e| {
+                            p.emotions
+                                .iter()
+                                .find(|q| q.0 == e.index())
+                                .map_or(0.0, |q| q.1.clamp(0.0, 1.0))
+                        })
                         .collect();
                     let ex = system
                         .engine(kind)

@@ -10,6 +10,7 @@
 //! gain = 1.3
 //! gamma = 0.8
 //! mood = 0.0
+//! breakpoints = [0.0, 0.2, 0.45, 0.7, 1.0]   # optional: its five intensity sets' peaks
 //!
 //! [muscle.zygomatic_major]    # min(ceiling, gain c); asymmetry: left over right
 //! gain = 1.2
@@ -55,6 +56,7 @@ struct RawEmotion {
     gain: Option<Spanned<f64>>,
     gamma: Option<Spanned<f64>>,
     mood: Option<Spanned<f64>>,
+    breakpoints: Option<Spanned<Vec<f64>>>,
 }
 
 #[derive(Deserialize)]
@@ -156,6 +158,22 @@ pub(crate) fn parse(text: &str, file: &str) -> Result<Style, FileError> {
         st.gain = number(&r.gain, &field("gain"), GAIN, 1.0)?;
         st.gamma = number(&r.gamma, &field("gamma"), GAMMA, 1.0)?;
         st.mood = number(&r.mood, &field("mood"), MOOD, 0.0)?;
+        if let Some(b) = &r.breakpoints {
+            let v = b.get_ref();
+            let ok = v.len() == 5
+                && v.iter().all(|x| x.is_finite() && (0.0..=1.0).contains(x))
+                && v.windows(2).all(|w| w[0] < w[1]);
+            if !ok {
+                return Err(err(
+                    b.span(),
+                    &field("breakpoints"),
+                    format!(
+                        "{v:?} are no breakpoints; expected the five intensity sets' peaks, strictly increasing in [0, 1], such as [0.0, 0.25, 0.5, 0.75, 1.0]"
+                    ),
+                ));
+            }
+            st.breakpoints = Some([v[0], v[1], v[2], v[3], v[4]]);
+        }
     }
     for (name, m) in &raw.muscle {
         let field = |k: &str| format!("muscle.{}.{k}", crate::source::cut(name));
@@ -239,12 +257,23 @@ pub(crate) fn write(s: &Style) -> String {
         let st = s.emotions[e.index()];
         let _ = writeln!(
             o,
-            "[emotion.{}]\ngain = {:?}\ngamma = {:?}\nmood = {:?}\n",
+            "[emotion.{}]\ngain = {:?}\ngamma = {:?}\nmood = {:?}",
             e.id(),
             st.gain,
             st.gamma,
             st.mood
         );
+        match st.breakpoints {
+            Some(b) => {
+                let _ = writeln!(o, "breakpoints = {b:?}\n");
+            }
+            None => {
+                let _ = writeln!(
+                    o,
+                    "# breakpoints = [0.0, 0.25, 0.5, 0.75, 1.0]    (the intensity sets' peaks; unset: the rules')\n"
+                );
+            }
+        }
     }
     let _ = writeln!(
         o,

@@ -135,6 +135,16 @@ pub(crate) fn bad_style_files_are_located_errors() {
         ),
         ("colour = 3", "s.toml:1:1", "unknown field `colour`"),
         (
+            "[emotion.anger]\nbreakpoints = [0.0, 0.5, 0.4, 0.8, 1.0]",
+            "s.toml:2:15: emotion.anger.breakpoints",
+            "strictly increasing in [0, 1]",
+        ),
+        (
+            "[emotion.anger]\nbreakpoints = [0.0, 0.5, 1.0]",
+            "s.toml:2:15: emotion.anger.breakpoints",
+            "the five intensity sets' peaks",
+        ),
+        (
             "[emotion.fear]\ngain = \"big\"",
             "s.toml:2:8",
             "invalid type",
@@ -265,4 +275,38 @@ pub(crate) fn timing_mood_and_liveliness() {
         base > 10 && 4 * slowed < base,
         "{base} blink frames, {slowed} with blink_rate 0"
     );
+}
+
+/// A style's breakpoints move the intensity sets: with "medium" peaking
+/// at 0.4, anger at 0.4 fires what 0.5 fires in the paper (medium at
+/// degree 1 alone), so the face is the same; the rule base's own peaks as
+/// breakpoints change nothing; and `style show` writes them back.
+#[test]
+pub(crate) fn breakpoints_move_the_intensity_sets() {
+    let styled = |text: &str| smooth().with_style(Style::parse(text, "s.toml").unwrap());
+    let early = styled("[emotion.anger]\nbreakpoints = [0.0, 0.2, 0.4, 0.7, 1.0]");
+    let at = |system: &System, x: f64| {
+        system
+            .evaluate(&Esv::NEUTRAL.with(Emotion::Anger, x).unwrap())
+            .fmcv
+    };
+    assert_eq!(at(&early, 0.4), at(&smooth(), 0.5));
+    assert_ne!(at(&early, 0.5), at(&smooth(), 0.5));
+    // Happiness has the rule base's sets: unchanged.
+    let h = Esv::NEUTRAL.with(Emotion::Happiness, 0.6).unwrap();
+    assert_eq!(early.evaluate(&h).fmcv, smooth().evaluate(&h).fmcv);
+    let same = styled("[emotion.anger]\nbreakpoints = [0.0, 0.25, 0.5, 0.75, 1.0]");
+    for e in esvs(300, 7) {
+        let (a, b) = (same.evaluate(&e).fmcv, smooth().evaluate(&e).fmcv);
+        for (x, y) in a.values().iter().zip(b.values()) {
+            assert!((x - y).abs() < 1e-12, "{e:?}: {a:?} {b:?}");
+        }
+    }
+    let style = Style::parse(
+        "[emotion.anger]\nbreakpoints = [0.0, 0.2, 0.4, 0.7, 1.0]",
+        "s.toml",
+    )
+    .unwrap();
+    let back = Style::parse(&style.to_toml(), "again.toml").unwrap();
+    assert_eq!(back.emotions, style.emotions);
 }

@@ -169,3 +169,29 @@ pub(crate) fn fll_import_skips_a_bom_and_refuses_an_engine_without_outputs() {
         );
     }
 }
+
+/// An input's terms can be swapped for as many others: the engine then
+/// evaluates as one read with them; a wrong count or input is an error.
+#[test]
+pub(crate) fn input_terms_can_be_replaced() {
+    let e = from_fll(SAMPLE_FLL).unwrap();
+    let swapped = SAMPLE_FLL
+        .replace("term: lo Ramp 1 0", "term: lo Ramp 0.8 0.2")
+        .replace("term: hi Ramp 0 1", "term: hi Triangle 0 1 2");
+    let terms = from_fll(&swapped).unwrap().inputs()[0].terms.clone();
+    let replaced = e.with_input_terms(0, terms.clone()).unwrap();
+    for x in [0.1, 0.3, 0.5, 0.9] {
+        assert_eq!(
+            replaced.evaluate_vec(&[x]).unwrap(),
+            from_fll(&swapped).unwrap().evaluate_vec(&[x]).unwrap()
+        );
+    }
+    assert_ne!(
+        replaced.evaluate_vec(&[0.3]).unwrap(),
+        e.evaluate_vec(&[0.3]).unwrap()
+    );
+    let err = e.with_input_terms(0, terms[..1].to_vec()).unwrap_err();
+    assert_eq!(err.to_string(), "input 0 has 2 terms; 1 given");
+    let err = e.with_input_terms(3, terms).unwrap_err();
+    assert_eq!(err.to_string(), "input 3 does not exist");
+}

@@ -310,3 +310,40 @@ pub(crate) fn the_api_takes_a_style_in_the_body() {
         assert!(status == 400 && text.contains(says), "{body}: {status} {text}");
     }
 }
+
+/// A style file's breakpoints move an emotion's intensity sets on the
+/// command line: anger at 0.4 under "medium at 0.4" is anger at 0.5 in
+/// the paper; `style show` writes them back; bad ones are located errors.
+#[test]
+pub(crate) fn style_breakpoints_on_the_command_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("early.toml");
+    std::fs::write(
+        &file,
+        "name = \"early\"\n[emotion.anger]\nbreakpoints = [0.0, 0.2, 0.4, 0.7, 1.0]\n",
+    )
+    .unwrap();
+    let f = file.to_str().unwrap();
+    let json = |args: &[&str]| -> Value { serde_json::from_str(&stdout(&run_ok(args))).unwrap() };
+    let styled = json(&["fmcv", "--json", "--anger", "0.4", "--style", f]);
+    let paper = json(&["fmcv", "--json", "--anger", "0.5"]);
+    assert_eq!(styled["fmcv"], paper["fmcv"]);
+    let shown = stdout(&run_ok(&["style", "show", f]));
+    assert!(
+        shown.contains("[emotion.anger]\ngain = 1.0\ngamma = 1.0\nmood = 0.0\nbreakpoints = [0.0, 0.2, 0.4, 0.7, 1.0]"),
+        "{shown}"
+    );
+    std::fs::write(
+        &file,
+        "[emotion.anger]\nbreakpoints = [0.0, 0.2, 0.2, 0.7, 1.0]\n",
+    )
+    .unwrap();
+    let o = run(&["fmcv", "--anger", "0.4", "--style", f]);
+    no_panic(&o);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("early.toml:2:15: emotion.anger.breakpoints: [0.0, 0.2, 0.2, 0.7, 1.0] are no breakpoints"),
+        "{}",
+        stderr(&o)
+    );
+}
