@@ -67,7 +67,18 @@ impl Face {
     /// The face [`Face::to_bytes`] wrote; `None` for anything else (another
     /// format, a damaged or cut file), never a panic.
     pub fn from_bytes(bytes: &[u8]) -> Option<Face> {
-        let mut r = Reader(bytes.strip_prefix(MAGIC)?);
+        Face::read_from(bytes, bytes.len() as u64)
+    }
+
+    /// [`Face::from_bytes`] of the `len` bytes `reader` gives (a file of
+    /// that length), read in pieces: no buffer the size of the file.
+    pub fn read_from(mut reader: impl std::io::Read, len: u64) -> Option<Face> {
+        let mut magic = [0u8; 8];
+        reader.read_exact(&mut magic).ok()?;
+        if &magic != MAGIC {
+            return None;
+        }
+        let mut r = Reader::new(reader, len.checked_sub(MAGIC.len() as u64)?);
         let positions = r.vec3s()?;
         let colors = r.vec3s()?;
         let n = r.len(1)?;
@@ -118,7 +129,7 @@ impl Face {
             .map(|_| Some((r.u32s()?, r.f32s()?)))
             .collect::<Option<Vec<_>>>()?;
         let normals = PoseNormals::read(&mut r)?;
-        if !r.0.is_empty() {
+        if !r.is_done() {
             return None;
         }
         let live = super::Live::new(&mesh, &layout);

@@ -65,18 +65,74 @@ impl Writer {
     }
 }
 
-/// Reads what [`Writer`] wrote; `None` at the first thing out of place.
-pub(super) struct Reader<'a>(pub &'a [u8]);
+/// Bytes a [`Reader`] holds at once: arrays pass through in pieces of
+/// about this size, so reading a face from a file touches no buffer the
+/// size of the file.
+const CHUNK: usize = 1 << 16;
 
-impl Reader<'_> {
-    fn take(&mut self, n: usize) -> Option<&[u8]> {
-        if self.0.len() < n {
-            return None;
+/// Reads what [`Writer`] wrote, from any reader of `left` bytes in all;
+/// `None` at the first thing out of place.
+pub(super) struct Reader<R> {
+    inner: R,
+    buf: Vec<u8>,
+    /// The unread bytes are `buf[at..]`.
+    at: usize,
+    /// Bytes not yet read from `inner`.
+    left: u64,
+}
+
+impl<R: std::io::Read> Reader<R> {
+    pub fn new(inner: R, len: u64) -> Reader<R> {
+        Reader {
+            inner,
+            buf: Vec::with_capacity(CHUNK.min(usize::try_from(len).unwrap_or(CHUNK))),
+            at: 0,
+            left: len,
         }
-        let (head, rest) = self.0.split_at(n);
-        self.0 = rest;
+    }
+
+    /// Bytes still to come, buffered or not.
+    fn remaining(&self) -> u64 {
+        self.left + (self.buf.len() - self.at) as u64
+    }
+
+    /// Whether every byte has been read.
+    pub fn is_done(&self) -> bool {
+        self.remaining() == 0
+    }
+
+    /// The next `n` bytes (`n` at most [`CHUNK`]).
+    fn take(&mut self, n: usize) -> Option<&[u8]> {
+        if (self.buf.len() - self.at) < n {
+            self.buf.drain(..self.at);
+            self.at = 0;
+            let want = (CHUNK.max(n) - self.buf.len()).min(usize::try_from(self.left).ok()?);
+            if self.buf.len() + want < n {
+                return None;
+            }
+            let start = self.buf.len();
+            self.buf.resize(start + want, 0);
+            self.inner.read_exact(&mut self.buf[start..]).ok()?;
+            self.left -= want as u64;
+        }
+        let head = &self.buf[self.at..self.at + n];
+        self.at += n;
         Some(head)
     }
+
+    /// `n` items of `size` bytes each, decoded by `item` in order.
+    fn items<T>(&mut self, n: usize, size: usize, item: impl Fn(&[u8]) -> T) -> Option<Vec<T>> {
+        let mut out = Vec::with_capacity(n);
+        let per = (CHUNK / size).max(1);
+        let mut done = 0;
+        while done < n {
+            let k = per.min(n - done);
+            out.extend(self.take(k * size)?.chunks_exact(size).map(&item));
+            done += k;
+        }
+        Some(out)
+    }
+
     pub fn u8(&mut self) -> Option<u8> {
         Some(self.take(1)?[0])
     }
@@ -96,41 +152,26 @@ impl Reader<'_> {
     /// each (a damaged length cannot ask for gigabytes).
     pub fn len(&mut self, item: usize) -> Option<usize> {
         let n = usize::try_from(self.u64()?).ok()?;
-        (n.checked_mul(item)? <= self.0.len()).then_some(n)
-    }
-    /// `n` little-endian words, in one pass over the bytes.
-    fn words(&mut self, n: usize) -> Option<impl Iterator<Item = u32> + '_> {
-        let bytes = self.take(n.checked_mul(4)?)?;
-        Some(
-            bytes
-                .chunks_exact(4)
-                .map(|c| u32::from_le_bytes([c[0], c[1], c[2], c[3]])),
-        )
+        (n.checked_mul(item)? as u64 <= self.remaining()).then_some(n)
     }
     pub fn u32s(&mut self) -> Option<Vec<u32>> {
         let n = self.len(4)?;
-        Some(self.words(n)?.collect())
+        self.items(n, 4, word)
     }
     pub fn f32s(&mut self) -> Option<Vec<f32>> {
         let n = self.len(4)?;
-        Some(self.words(n)?.map(f32::from_bits).collect())
+        self.items(n, 4, |c| f32::from_bits(word(c)))
     }
     pub fn vec3s(&mut self) -> Option<Vec<Vec3>> {
         let n = self.len(12)?;
-        let f = |c: &[u8]| f32::from_bits(u32::from_le_bytes([c[0], c[1], c[2], c[3]]));
-        let bytes = self.take(n * 12)?;
-        Some(
-            bytes
-                .chunks_exact(12)
-                .map(|c| Vec3::new(f(&c[..4]), f(&c[4..8]), f(&c[8..])))
-                .collect(),
-        )
+        let f = |c: &[u8]| f32::from_bits(word(c));
+        self.items(n, 12, |c| Vec3::new(f(&c[..4]), f(&c[4..8]), f(&c[8..])))
     }
     pub fn bools(&mut self) -> Option<Vec<bool>> {
         let n = self.len(1)?;
-        self.take(n)?
-            .iter()
-            .map(|&b| match b {
+        self.items(n, 1, |c| c[0])?
+            .into_iter()
+            .map(|b| match b {
                 0 => Some(false),
                 1 => Some(true),
                 _ => None,
@@ -139,17 +180,15 @@ impl Reader<'_> {
     }
     pub fn pairs(&mut self) -> Option<Vec<(u32, u32)>> {
         let n = self.len(8)?;
-        (0..n).map(|_| Some((self.u32()?, self.u32()?))).collect()
+        self.items(n, 8, |c| (word(&c[..4]), word(&c[4..])))
     }
     pub fn triangles(&mut self) -> Option<Vec<[u32; 3]>> {
         let n = self.len(12)?;
-        let w = |c: &[u8]| u32::from_le_bytes([c[0], c[1], c[2], c[3]]);
-        let bytes = self.take(n * 12)?;
-        Some(
-            bytes
-                .chunks_exact(12)
-                .map(|c| [w(&c[..4]), w(&c[4..8]), w(&c[8..])])
-                .collect(),
-        )
+        self.items(n, 12, |c| [word(&c[..4]), word(&c[4..8]), word(&c[8..])])
     }
+}
+
+/// A little-endian word from 4 bytes.
+fn word(c: &[u8]) -> u32 {
+    u32::from_le_bytes([c[0], c[1], c[2], c[3]])
 }

@@ -69,7 +69,7 @@ impl PoseNormals {
             })
     }
 
-    pub(super) fn read(r: &mut super::bytes::Reader) -> Option<PoseNormals> {
+    pub(super) fn read<R: std::io::Read>(r: &mut super::bytes::Reader<R>) -> Option<PoseNormals> {
         let mut region = || {
             Some(Region {
                 vertices: r.u32s()?,

@@ -41,3 +41,26 @@ fn a_face_read_back_is_the_face_built() {
     assert!(Face::from_bytes(&bad).is_none());
     assert_eq!(face::BUILD_ID.len(), 16);
 }
+
+/// Read from a stream that gives a few bytes at a time (as a pipe or a
+/// slow disk may), the face is the same; a stream shorter or longer than
+/// the length it was said to have is refused.
+#[test]
+fn a_face_read_in_pieces_is_the_same() {
+    struct Trickle<'a>(&'a [u8]);
+    impl std::io::Read for Trickle<'_> {
+        fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+            let n = buf.len().min(self.0.len()).min(997);
+            buf[..n].copy_from_slice(&self.0[..n]);
+            self.0 = &self.0[n..];
+            Ok(n)
+        }
+    }
+    let bytes = Face::new().to_bytes();
+    let n = bytes.len() as u64;
+    let read = Face::read_from(Trickle(&bytes), n).expect("the pieces decode");
+    assert_eq!(read.to_bytes(), bytes);
+    assert!(Face::read_from(Trickle(&bytes), n + 1).is_none());
+    assert!(Face::read_from(Trickle(&bytes), n - 1).is_none());
+    assert!(Face::read_from(Trickle(&bytes[..bytes.len() - 5]), n).is_none());
+}

@@ -70,6 +70,10 @@ fn draw(args: &RenderArgs, pose: face::Pose) -> Result<ExitCode> {
     let opts = crate::scene::draw::options(args.size, args.supersample, args.transparent)
         .map_err(|e| anyhow::anyhow!("--size/--supersample: {e}"))?;
     let img = r.render(&pose, args.view, &opts);
+    // The process ends here: freeing the rig's and the rasterizer's large
+    // arrays one by one would cost a tenth of the command's time (each is
+    // its own mapping), and the system frees them all at exit at once.
+    std::mem::forget(r);
     crate::media::save_png(&img, &args.out)?;
     crate::outln!("{}", args.out.display())?;
     Ok(ExitCode::SUCCESS)

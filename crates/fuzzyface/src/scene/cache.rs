@@ -37,10 +37,14 @@ pub fn face() -> Face {
     };
     let name = format!("face-{}.bin", face::BUILD_ID);
     let path = dir.join(&name);
-    if let Some(face) = crate::io::read::read_capped(&path, MAX_BYTES, "a cached face")
-        .ok()
-        .and_then(|b| Face::from_bytes(&b))
-    {
+    // Read in pieces straight into the face's arrays: no buffer the size
+    // of the file (whose pages would cost as much as the decoding).
+    let read = std::fs::File::open(&path).ok().and_then(|f| {
+        let meta = f.metadata().ok()?;
+        (meta.is_file() && meta.len() <= MAX_BYTES).then_some(())?;
+        Face::read_from(f, meta.len())
+    });
+    if let Some(face) = read {
         return face;
     }
     let face = Face::new();
