@@ -10,7 +10,7 @@ use std::process::ExitCode;
 use anyhow::{bail, Result};
 use clap::Args;
 
-use crate::params::flags::{system, timeline_states, DisplayArgs, SpeechArgs, SystemArgs};
+use crate::params::flags::{system, timeline_performance, DisplayArgs, SpeechArgs, SystemArgs};
 use crate::stream::osc::{Protocol, Source, Stream};
 
 #[derive(Args)]
@@ -67,19 +67,24 @@ pub fn run(args: &StreamArgs) -> Result<ExitCode> {
     let to = crate::params::osc_target(&args.osc)?;
     let system = system(&args.system)?;
     let display = args.display.load()?;
+    // The set's emotions may be named by lines, timelines and blocks.
+    let emotions = crate::params::flags::emotion_set(args.emotion_set.as_deref())?;
     let source = match &args.timeline {
         Some(_) if blocks => Source::Blocks,
-        Some(path) => Source::Frames(timeline_states(
-            path,
-            args.rate,
-            &system,
-            display.as_ref(),
-            &args.speech,
-            args.still.liveliness(),
-        )?),
+        Some(path) => Source::Frames(
+            timeline_performance(
+                path,
+                args.rate,
+                &system,
+                display.as_ref(),
+                &args.speech,
+                args.still.liveliness(),
+                &emotions,
+            )?
+            .0,
+        ),
         None => Source::Lines,
     };
-    let emotions = crate::params::flags::emotion_set(args.emotion_set.as_deref())?;
     let stream = Stream {
         emotions,
         to,

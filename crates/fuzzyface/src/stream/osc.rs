@@ -254,11 +254,10 @@ pub fn run(s: &Stream, source: Source) -> Result<ExitCode> {
         return Ok(refusals(refused.get(), states.len(), to));
     }
     if let Source::Blocks = source {
-        let set = expression::EmotionSet::built_in();
         let performer = expression::Performer::new(system)
             .with_display(s.display)
             .with_liveliness(s.live, system.config().seed)
-            .with_emotions(Some(&set));
+            .with_emotions(Some(&s.emotions));
         let (frames, failed) = super::blocks::play(&performer, s.rate, &mut |w, m| send(w, m))?;
         last_refusal();
         // Stdout carries the blocks' feedback: the report goes to stderr.

@@ -361,17 +361,24 @@ pub(crate) fn the_api_takes_declared_emotions() {
     );
 }
 
-/// `serve --emotions FILE` declares the server's set: its emotion is
-/// listed and shown; a bad file stops the server with the file's place.
-#[test]
-pub(crate) fn serve_takes_an_emotion_set() {
-    let dir = tempfile::tempdir().unwrap();
-    let set = dir.path().join("awe.toml");
+/// An emotion set file in `dir` declaring `awe` (the brows), as
+/// `awe.toml`.
+pub(crate) fn awe_set(dir: &std::path::Path) -> std::path::PathBuf {
+    let set = dir.join("awe.toml");
     std::fs::write(
         &set,
         "[[emotion]]\nname = \"awe\"\nholds = [\"brows\"]\ntable = \"\"\"\nawe m8 m9\nvl vs vs\nl s s\nm m m\nh b b\nvh vb vb\n\"\"\"\n",
     )
     .unwrap();
+    set
+}
+
+/// `serve --emotions FILE` declares the server's set: its emotion is
+/// listed and shown; a bad file stops the server with the file's place.
+#[test]
+pub(crate) fn serve_takes_an_emotion_set() {
+    let dir = tempfile::tempdir().unwrap();
+    let set = awe_set(dir.path());
     let s = super::Server::start(&["--emotions", set.to_str().unwrap()]);
     let (_, _, list) = s.request(ureq::get(&format!("{}/api/emotions", s.url)), "");
     let v: Value = serde_json::from_slice(&list).unwrap();

@@ -193,3 +193,64 @@ pub(crate) fn exports_take_declared_emotions() {
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("t.toml:4:1: key[0].paine: unknown field `paine`; a key takes time, interp and emotions: sadness"), "{}", stderr(&o));
 }
+
+/// `export` and `stream` read a timeline with the emotions of their
+/// `--emotions FILE`; without it the set's emotion is unknown there.
+#[test]
+pub(crate) fn timelines_take_the_emotions_of_a_set_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let set = super::emotions::awe_set(dir.path());
+    let tl = dir.path().join("t.toml");
+    std::fs::write(
+        &tl,
+        "[[key]]\ntime = 0.0\nawe = 0.0\n[[key]]\ntime = 0.2\nawe = 0.9\n",
+    )
+    .unwrap();
+    let (set, tl_s) = (set.to_str().unwrap(), tl.to_str().unwrap());
+    let glb = dir.path().join("awe.glb");
+    let glb_s = glb.to_str().unwrap();
+    run_ok(&[
+        "export",
+        "--format",
+        "glb",
+        "--out",
+        glb_s,
+        "--timeline",
+        tl_s,
+        "--emotions",
+        set,
+    ]);
+    let o = export_timeline(&glb, &tl);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("key[0].awe: unknown field `awe`"),
+        "{}",
+        stderr(&o)
+    );
+    let stream = |extra: &[&str]| {
+        let mut args = vec![
+            "stream",
+            "--osc",
+            "127.0.0.1:9",
+            "--rate",
+            "50",
+            "--timeline",
+            tl_s,
+        ];
+        args.extend(extra);
+        let o = run(&args);
+        no_panic(&o);
+        o
+    };
+    let o = stream(&[]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("unknown field `awe`"), "{}", stderr(&o));
+    let o = stream(&["--emotions", set]);
+    assert!(!stderr(&o).contains("unknown field"), "{}", stderr(&o));
+    assert!(
+        stdout(&o).contains("frames") || stderr(&o).contains("frames"),
+        "{}{}",
+        stdout(&o),
+        stderr(&o)
+    );
+}
