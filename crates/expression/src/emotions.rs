@@ -238,9 +238,7 @@ impl EmotionSet {
         // The lids, head and gaze follow each declared emotion by its
         // intensity, fading in over the smooth selection's ramp.
         let own = |x: f64| match config.selection {
-            crate::Selection::Smooth { ramp, .. } => {
-                ((x - config.threshold) / ramp).clamp(0.0, 1.0)
-            }
+            crate::Selection::Smooth { ramp, .. } => mix::own(x, config.threshold, ramp),
             _ => f64::from(u8::from(x > config.threshold)),
         };
         let mut motion = Motion::REST;

@@ -217,8 +217,10 @@ impl<'a> Performer<'a> {
         scratch: &mut SystemScratch,
     ) -> Performed {
         let displayed = self.display.map_or(*felt, |d| d.apply(felt));
-        let mut expression = self.system.evaluate_with(&displayed, scratch);
-        let declared = match self.emotions {
+        // With declared emotions the set shows the face (the system's own
+        // while none is above the threshold), and selection alone gives
+        // the six's mode: the rules run once.
+        let (expression, declared) = match self.emotions {
             Some(set) if !declared.is_empty() => {
                 let extra = set
                     .declared
@@ -237,13 +239,17 @@ impl<'a> Performer<'a> {
                         extra,
                     },
                 );
-                expression.fmcv = shown.fmcv;
-                Some(PerformedDeclared {
+                let expression = Expression {
+                    mode: self.system.parts(&self.system.styled(&displayed)).mode,
+                    fmcv: shown.fmcv,
+                };
+                let declared = PerformedDeclared {
                     felt: declared.to_vec(),
                     shown,
-                })
+                };
+                (expression, Some(declared))
             }
-            _ => None,
+            _ => (self.system.evaluate_with(&displayed, scratch), None),
         };
         let (speech, fmcv, speech_arkit) = match self.visemes {
             Some(v) => {

@@ -9,7 +9,7 @@ use crate::style::Style;
 use crate::tables::{RuleBase, Table, TableKind};
 use model::{Emotion, Esv, Fmcv, Muscle};
 
-mod selection;
+pub(crate) mod selection;
 
 pub use selection::{select_mode, Mode, Parts, Selection, DEFAULT_GAP, DEFAULT_RAMP};
 

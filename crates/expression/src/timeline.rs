@@ -446,49 +446,37 @@ impl Timeline {
         })
     }
 
-    /// The keyframe value of emotion `i` at `t`.
-    fn key_value(&self, i: usize, t: f64) -> f64 {
-        let mut prev: Option<&Keyframe> = None;
-        for k in &self.keys {
-            let Some(v) = k.values[i] else { continue };
-            if k.time >= t {
-                return match prev {
-                    None => v,
-                    Some(_) if k.time == t => v,
-                    Some(p) => {
-                        let a = p.values[i].expect("prev names the emotion");
-                        let u = (t - p.time) / (k.time - p.time);
-                        a + (v - a) * p.interp.shape(u)
-                    }
-                };
-            }
-            prev = Some(k);
-        }
-        prev.and_then(|p| p.values[i]).unwrap_or(0.0)
-    }
-
-    /// The value of declared emotion `d` (in [`Timeline::declared`]) at
-    /// `t`, by the same rules as the six's.
-    fn declared_value(&self, d: usize, t: f64) -> f64 {
-        let value = |k: &Keyframe| k.extra.iter().find(|e| e.0 == d).map(|e| e.1);
+    /// The keyframe curve at `t` of the emotion whose value in a key
+    /// `value` reads: over the keys that name it, the first value before
+    /// them, the last after, interpolated between; 0 if none names it.
+    fn curve(&self, t: f64, value: impl Fn(&Keyframe) -> Option<f64>) -> f64 {
         let mut prev: Option<(&Keyframe, f64)> = None;
-        let mut x = None;
         for k in &self.keys {
             let Some(v) = value(k) else { continue };
             if k.time >= t {
-                x = Some(match prev {
+                return match prev {
                     None => v,
                     Some(_) if k.time == t => v,
                     Some((p, a)) => {
                         let u = (t - p.time) / (k.time - p.time);
                         a + (v - a) * p.interp.shape(u)
                     }
-                });
-                break;
+                };
             }
             prev = Some((k, v));
         }
-        let mut x = x.or(prev.map(|p| p.1)).unwrap_or(0.0);
+        prev.map_or(0.0, |p| p.1)
+    }
+
+    /// The keyframe value of emotion `i` at `t`.
+    fn key_value(&self, i: usize, t: f64) -> f64 {
+        self.curve(t, |k| k.values[i])
+    }
+
+    /// The value of declared emotion `d` (in [`Timeline::declared`]) at
+    /// `t`, by the same rules as the six's.
+    fn declared_value(&self, d: usize, t: f64) -> f64 {
+        let mut x = self.curve(t, |k| k.extra.iter().find(|e| e.0 == d).map(|e| e.1));
         for ep in self.declared_episodes.iter().filter(|e| e.emotion == d) {
             x = x.max(ep.episode.value(t));
         }

@@ -107,22 +107,12 @@ impl EmotionSet {
                 .map(|&(i, x)| (names[i].to_string(), x))
                 .collect();
             let name = match face.blend {
-                Some(kind) => {
+                Some((kind, ins)) => {
                     // Its emotions are listed among the parts too (their
                     // memberships), though the table gives the values.
                     for &(i, x) in &p.emotions {
                         part_of(i, x);
                     }
-                    let ins: Vec<f64> = kind
-                        .emotions()
-                        .iter()
-                        .map(|e| {
-                            p.emotions
-                                .iter()
-                                .find(|q| q.0 == e.index())
-                                .map_or(0.0, |q| q.1.clamp(0.0, 1.0))
-                        })
-                        .collect();
                     let ex = system
                         .engine(kind)
                         .explain(&ins)

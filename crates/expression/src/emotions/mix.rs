@@ -17,6 +17,7 @@
 //! threshold, or the one.
 
 use super::EmotionSet;
+use crate::system::selection::{ahead, unit};
 use crate::tables::TableKind;
 use crate::{Muscle, Selection, System};
 use model::Emotion;
@@ -37,12 +38,15 @@ pub(super) struct PartFace {
     /// Per muscle, which of the part's emotions gives it (index in
     /// `Part::emotions`).
     pub from: [usize; 18],
-    /// The six's blend table, for a pair of the six.
-    pub blend: Option<TableKind>,
+    /// The six's blend table and its inputs (in its order), for a pair of
+    /// the six.
+    pub blend: Option<(TableKind, [f64; 2])>,
 }
 
-fn unit(x: f64) -> f64 {
-    x.clamp(0.0, 1.0)
+/// How far an emotion at `x` is in: 0 at the threshold `t`, 1 from
+/// `t + ramp` up (the smooth selection's "own").
+pub(super) fn own(x: f64, t: f64, ramp: f64) -> f64 {
+    unit((x - t) / ramp)
 }
 
 /// The parts `values` (the six, then the declared, as
@@ -72,7 +76,7 @@ pub(super) fn parts(values: &[f64], t: f64, selection: Selection) -> Vec<Part> {
 }
 
 fn smooth(v: &[f64], t: f64, ramp: f64, gap: f64) -> Vec<Part> {
-    let owns: Vec<f64> = v.iter().map(|&x| unit((x - t) / ramp)).collect();
+    let owns: Vec<f64> = v.iter().map(|&x| own(x, t, ramp)).collect();
     let mut sorted = owns.clone();
     sorted.sort_by(|a, b| b.total_cmp(a));
     let a1 = sorted.first().copied().unwrap_or(0.0);
@@ -84,7 +88,7 @@ fn smooth(v: &[f64], t: f64, ramp: f64, gap: f64) -> Vec<Part> {
     // How far `a` leads emotion `k`: a declared emotion only as far as it
     // is above the threshold.
     let beat = |a: f64, k: usize| {
-        let lead = unit(0.5 + 0.5 * (a - v[k]) / gap);
+        let lead = ahead(a, v[k], gap);
         if k < 6 {
             lead
         } else {
@@ -176,18 +180,15 @@ impl EmotionSet {
                 ((b, xb), (a, xa))
             };
             let kind = TableKind::Blend(Emotion::ALL[lo.0], Emotion::ALL[hi.0]);
+            let inputs = [lo.1.clamp(0.0, 1.0), hi.1.clamp(0.0, 1.0)];
             let mut out = [0.0; 18];
             let e = system.engine(kind);
-            let _ = e.evaluate(
-                &[lo.1.clamp(0.0, 1.0), hi.1.clamp(0.0, 1.0)],
-                &mut out,
-                &mut e.scratch(),
-            );
+            let _ = e.evaluate(&inputs, &mut out, &mut e.scratch());
             return PartFace {
                 values: out.map(|v| if v.is_nan() { 0.0 } else { v }),
                 sides: None,
                 from: [0; 18],
-                blend: Some(kind),
+                blend: Some((kind, inputs)),
             };
         }
         let va = self.alone(system, a, xa);

@@ -83,13 +83,13 @@ impl Selection {
 }
 
 /// `clamp(x, 0, 1)`.
-fn unit(x: f64) -> f64 {
+pub(crate) fn unit(x: f64) -> f64 {
     x.clamp(0.0, 1.0)
 }
 
 /// Soft "`a` ranks above `b`": 1 when `a` leads by `gap` or more, 0 when it
 /// trails by as much, linear between (0.5 for a tie).
-fn ahead(a: f64, b: f64, gap: f64) -> f64 {
+pub(crate) fn ahead(a: f64, b: f64, gap: f64) -> f64 {
     unit(0.5 + 0.5 * (a - b) / gap)
 }
 

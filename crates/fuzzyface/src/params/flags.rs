@@ -287,11 +287,9 @@ impl EmotionFlags {
     /// What the flags' emotions show through `performer` (a still at 0 s),
     /// declared emotions beyond the six included.
     pub fn show(&self, performer: expression::Performer) -> Result<expression::Performed> {
-        if self.emotion.is_empty() && self.emotion_set.is_none() {
+        let Some((set, felt)) = self.declared_felt()? else {
             return Ok(performer.show(&self.esv()?));
-        }
-        let set = self.set()?;
-        let felt = self.felt(&set)?;
+        };
         let declared: Vec<(String, f64)> = set
             .declared
             .iter()
@@ -299,9 +297,6 @@ impl EmotionFlags {
             .filter(|(_, &x)| x > 0.0)
             .map(|(d, &x)| (d.name.clone(), x))
             .collect();
-        if declared.is_empty() {
-            return Ok(performer.show(&felt.esv));
-        }
         let p = performer.with_emotions(Some(&set));
         Ok(p.perform_declared(&felt.esv, &declared, 0.0, &mut p.system.scratch()))
     }
