@@ -120,14 +120,20 @@ impl<R: std::io::Read> Reader<R> {
         Some(head)
     }
 
-    /// `n` items of `size` bytes each, decoded by `item` in order.
-    fn items<T>(&mut self, n: usize, size: usize, item: impl Fn(&[u8]) -> T) -> Option<Vec<T>> {
+    /// `n` items of `N` bytes each, decoded by `item` in order (fixed-size
+    /// chunks: the decoding loop has no bounds checks and vectorises).
+    fn items<const N: usize, T>(
+        &mut self,
+        n: usize,
+        item: impl Fn(&[u8; N]) -> T,
+    ) -> Option<Vec<T>> {
         let mut out = Vec::with_capacity(n);
-        let per = (CHUNK / size).max(1);
+        let per = (CHUNK / N).max(1);
         let mut done = 0;
         while done < n {
             let k = per.min(n - done);
-            out.extend(self.take(k * size)?.chunks_exact(size).map(&item));
+            let (chunks, _) = self.take(k * N)?.as_chunks::<N>();
+            out.extend(chunks.iter().map(&item));
             done += k;
         }
         Some(out)
@@ -156,20 +162,22 @@ impl<R: std::io::Read> Reader<R> {
     }
     pub fn u32s(&mut self) -> Option<Vec<u32>> {
         let n = self.len(4)?;
-        self.items(n, 4, word)
+        self.items::<4, _>(n, |c| u32::from_le_bytes(*c))
     }
     pub fn f32s(&mut self) -> Option<Vec<f32>> {
         let n = self.len(4)?;
-        self.items(n, 4, |c| f32::from_bits(word(c)))
+        self.items::<4, _>(n, |c| f32::from_le_bytes(*c))
     }
     pub fn vec3s(&mut self) -> Option<Vec<Vec3>> {
         let n = self.len(12)?;
-        let f = |c: &[u8]| f32::from_bits(word(c));
-        self.items(n, 12, |c| Vec3::new(f(&c[..4]), f(&c[4..8]), f(&c[8..])))
+        self.items::<12, _>(n, |c| {
+            let [x, y, z] = words(c).map(f32::from_bits);
+            Vec3::new(x, y, z)
+        })
     }
     pub fn bools(&mut self) -> Option<Vec<bool>> {
         let n = self.len(1)?;
-        self.items(n, 1, |c| c[0])?
+        self.items::<1, _>(n, |c| c[0])?
             .into_iter()
             .map(|b| match b {
                 0 => Some(false),
@@ -180,15 +188,21 @@ impl<R: std::io::Read> Reader<R> {
     }
     pub fn pairs(&mut self) -> Option<Vec<(u32, u32)>> {
         let n = self.len(8)?;
-        self.items(n, 8, |c| (word(&c[..4]), word(&c[4..])))
+        self.items::<8, _>(n, |c| {
+            let [a, b] = words(c);
+            (a, b)
+        })
     }
     pub fn triangles(&mut self) -> Option<Vec<[u32; 3]>> {
         let n = self.len(12)?;
-        self.items(n, 12, |c| [word(&c[..4]), word(&c[4..8]), word(&c[8..])])
+        self.items::<12, _>(n, words)
     }
 }
 
-/// A little-endian word from 4 bytes.
-fn word(c: &[u8]) -> u32 {
-    u32::from_le_bytes([c[0], c[1], c[2], c[3]])
+/// The little-endian words of `N` bytes (`N` = 4 `K`).
+fn words<const N: usize, const K: usize>(c: &[u8; N]) -> [u32; K] {
+    const { assert!(N == 4 * K) };
+    std::array::from_fn(|i| {
+        u32::from_le_bytes([c[4 * i], c[4 * i + 1], c[4 * i + 2], c[4 * i + 3]])
+    })
 }
