@@ -72,7 +72,7 @@ pub const RECIPES: &[(&str, &str)] = &[
     ),
     (
         "mouth",
-        "the mouth and its surround 4.5 mm sideways (mouthLeft, mouthRight)",
+        "the mouth and its surround 9 mm sideways, the lips nearly as one (mouthLeft, mouthRight)",
     ),
     ("mouthSmile", "m1 zygomatic major at 1, that side (AU12)"),
     ("mouthFrown", "m3 triangularis at 1, that side (AU15)"),
@@ -343,10 +343,20 @@ impl<'a> Sculptor<'a> {
         d
     }
 
+    /// The mouth and its surround `dx` cm sideways: all of it at the
+    /// middle, 0.82 at the corners, fading out by 1.5 mouth widths
+    /// sideways and 1.2 up and down. (With [`Sculptor::around_mouth`]'s
+    /// steeper falloff, half at the corners, the leading half of the lip
+    /// bunched and folded in a mix at 9 mm.)
     fn mouth_shift(&self, dx: f32) -> Vec<Vec3> {
         let mut d = self.zero();
         for (v, out) in d.iter_mut().enumerate() {
-            *out = Vec3::new(dx * self.around_mouth(v), 0.0, 0.0);
+            if !self.front_skin(v) {
+                continue;
+            }
+            let p = self.rest[v] - self.centre;
+            let e = ((p.x / (1.5 * self.half)).powi(2) + (p.y / (1.2 * self.half)).powi(2)).sqrt();
+            *out = Vec3::new(dx * smoothstep(1.0, 0.55, e), 0.0, 0.0);
         }
         d
     }
@@ -491,7 +501,7 @@ impl<'a> Sculptor<'a> {
             "mouthClose" => self.mouth_close(),
             "mouthFunnel" => self.lips_forward(0.6, 0.3, 0.2),
             "mouthPucker" => self.lips_forward(0.7, 0.45, 0.0),
-            "mouth" => self.mouth_shift(0.45 * sign),
+            "mouth" => self.mouth_shift(0.9 * sign),
             "mouthSmile" => self.muscles(side, &[(ZygomaticMajor, 1.0)]),
             "mouthFrown" => self.muscles(side, &[(Triangularis, 1.0)]),
             "mouthDimple" => self.dimple(side.expect("mouthDimple is sided")),
