@@ -303,12 +303,19 @@ impl<'a> Sculptor<'a> {
     /// 1 over the lips and around them, fading out by 1.5 mouth widths
     /// sideways and 1.2 up and down.
     fn around_mouth(&self, v: usize) -> f32 {
+        self.mouth_falloff(v, 0.35)
+    }
+
+    /// The forward-facing skin round the mouth: 1 inside the ellipse of
+    /// relative size `inner`, fading out to 0 at 1.5 mouth widths sideways
+    /// and 1.2 up and down (the corners are at relative size 2/3).
+    fn mouth_falloff(&self, v: usize, inner: f32) -> f32 {
         if !self.front_skin(v) {
             return 0.0;
         }
         let p = self.rest[v] - self.centre;
         let e = ((p.x / (1.5 * self.half)).powi(2) + (p.y / (1.2 * self.half)).powi(2)).sqrt();
-        smoothstep(1.0, 0.35, e)
+        smoothstep(1.0, inner, e)
     }
 
     /// 1 on the lips near the slit, fading out toward the corners (kept
@@ -344,19 +351,14 @@ impl<'a> Sculptor<'a> {
     }
 
     /// The mouth and its surround `dx` cm sideways: all of it at the
-    /// middle, 0.82 at the corners, fading out by 1.5 mouth widths
+    /// middle, 0.83 at the corners, fading out by 1.5 mouth widths
     /// sideways and 1.2 up and down. (With [`Sculptor::around_mouth`]'s
     /// steeper falloff, half at the corners, the leading half of the lip
     /// bunched and folded in a mix at 9 mm.)
     fn mouth_shift(&self, dx: f32) -> Vec<Vec3> {
         let mut d = self.zero();
         for (v, out) in d.iter_mut().enumerate() {
-            if !self.front_skin(v) {
-                continue;
-            }
-            let p = self.rest[v] - self.centre;
-            let e = ((p.x / (1.5 * self.half)).powi(2) + (p.y / (1.2 * self.half)).powi(2)).sqrt();
-            *out = Vec3::new(dx * smoothstep(1.0, 0.55, e), 0.0, 0.0);
+            *out = Vec3::new(dx * self.mouth_falloff(v, 0.55), 0.0, 0.0);
         }
         d
     }
