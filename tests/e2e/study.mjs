@@ -63,7 +63,9 @@ const profile = mkdtempSync(join(tmpdir(), "fuzzyface-study-"));
 let browser;
 try {
   browser = await chromium.launch({ executablePath: CHROMIUM, headless: true, args: FLAGS });
-  for (let p = 0; p < 20; p++) {
+  // Four participants at a time, each in a context of its own (the
+  // server sees them as one address, as a lab behind one NAT would be).
+  const participant = async (p) => {
     const phone = p % 2 === 0;
     const context = await browser.newContext(phone
       ? { viewport: { width: 390, height: 844 }, deviceScaleFactor: 2, isMobile: true, hasTouch: true }
@@ -119,6 +121,9 @@ try {
     await page.waitForSelector("#done:not([hidden])");
     if (errors.length) fail(`participant ${p}: page errors: ${errors.join("; ")}`);
     await context.close();
+  };
+  for (let first = 0; first < 20; first += 4) {
+    await Promise.all([0, 1, 2, 3].map((k) => participant(first + k)));
   }
   // The results page (this machine: no token needed) shows the matrix.
   const context = await browser.newContext({ viewport: { width: 1100, height: 900 } });

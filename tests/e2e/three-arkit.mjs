@@ -2,13 +2,18 @@
 // with its own stock material and lights, in headless Chromium.
 //
 //   node tests/e2e/three-arkit.mjs ARKIT.glb SHEET.png [FRAMES_DIR [WEIGHTS.json]]
+//   node tests/e2e/three-arkit.mjs ARKIT.glb SHEET.png --changed
 //
 // ARKIT.glb is `fuzzyface export --format glb --targets arkit` of the
 // neutral face. SHEET.png is a contact sheet of the 52 shapes (and rest,
 // and jawOpen with mouthClose and with tongueOut), each labelled; FRAMES_DIR, if given, gets each shape alone as NAME.png
 // (and rest.png), 384 px, for the tracker. WEIGHTS.json, if given,
 // `{NAME: {shape: weight}}`, adds a frame NAME.png per entry with those
-// weights (the photo round trip of scripts/oracle/arkit_photos.py). Prints
+// weights (the photo round trip of scripts/oracle/arkit_photos.py). With
+// --changed instead of FRAMES_DIR, no frames are written: the page counts,
+// for each shape, the pixels that differ from rest by more than 24 in a
+// channel, and prints `changed: {NAME: count, ...}` (the pixels read back
+// from the same 384 px drawing the frames would be). Prints
 // the targets' names and exits non-zero when the file has not 52 targets
 // or the page fails.
 
@@ -16,7 +21,9 @@ import { writeFileSync, mkdirSync, readFileSync } from "node:fs";
 import { join } from "node:path";
 import { withThreePage, IMPORTS } from "./three-page.mjs";
 
-const [glbPath, sheetPath, framesDir, weightsPath] = process.argv.slice(2);
+const [glbPath, sheetPath, third, weightsPath] = process.argv.slice(2);
+const counting = third === "--changed";
+const framesDir = counting ? undefined : third;
 const weights = weightsPath ? JSON.parse(readFileSync(weightsPath, "utf8")) : {};
 if (!glbPath || !sheetPath) {
   console.error("usage: node tests/e2e/three-arkit.mjs ARKIT.glb SHEET.png [FRAMES_DIR]");
@@ -27,7 +34,7 @@ const CELL = 192, FRAME = 384, COLS = 8;
 const PAGE = `<!doctype html><html><head><meta charset="utf-8">${IMPORTS}</head><body style="margin:0"><script type="module">
 import * as THREE from "three";
 import { GLTFLoader } from "three/addons/loaders/GLTFLoader.js";
-const CELL = ${CELL}, FRAME = ${FRAME}, COLS = ${COLS}, FRAMES = ${framesDir ? "true" : "false"};
+const CELL = ${CELL}, FRAME = ${FRAME}, COLS = ${COLS}, FRAMES = ${framesDir ? "true" : "false"}, COUNTING = ${counting};
 const WEIGHTS = ${JSON.stringify(weights)};
 const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
 renderer.setSize(FRAME, FRAME); renderer.setPixelRatio(1);
@@ -55,7 +62,10 @@ const rows = Math.ceil(cells.length / COLS);
 const sheet = document.createElement("canvas"); sheet.width = COLS * CELL; sheet.height = rows * (CELL + 18);
 const g = sheet.getContext("2d"); g.fillStyle = "#fff"; g.fillRect(0, 0, sheet.width, sheet.height);
 g.font = "13px sans-serif"; g.textAlign = "center"; g.fillStyle = "#222";
-const frames = {};
+const frames = {}, changed = {};
+const gl = renderer.getContext();
+const pixels = () => { const b = new Uint8Array(FRAME * FRAME * 4); gl.readPixels(0, 0, FRAME, FRAME, gl.RGBA, gl.UNSIGNED_BYTE, b); return b; };
+let rest = null;
 cells.forEach((name, k) => {
   mesh.morphTargetInfluences.fill(0);
   if (name !== "rest") for (const part of name.split("+")) mesh.morphTargetInfluences[mesh.morphTargetDictionary[part]] = 1;
@@ -64,6 +74,17 @@ cells.forEach((name, k) => {
   g.drawImage(renderer.domElement, x, y, CELL, CELL);
   g.fillText(name, x + CELL / 2, y + CELL + 13);
   if (FRAMES) frames[name] = renderer.domElement.toDataURL("image/png");
+  if (COUNTING) {
+    const now = pixels();
+    if (name === "rest") rest = now;
+    else {
+      let n = 0;
+      for (let i = 0; i < now.length; i += 4) {
+        if (Math.abs(now[i] - rest[i]) > 24 || Math.abs(now[i + 1] - rest[i + 1]) > 24 || Math.abs(now[i + 2] - rest[i + 2]) > 24) n++;
+      }
+      changed[name] = n;
+    }
+  }
 });
 // The weight sets asked for, each a frame of its own.
 const unknown = [];
@@ -76,7 +97,7 @@ for (const [name, set] of Object.entries(WEIGHTS)) {
   renderer.render(scene, camera);
   frames[name] = renderer.domElement.toDataURL("image/png");
 }
-window.result = { names, sheet: sheet.toDataURL("image/png"), frames, unknown };
+window.result = { names, sheet: sheet.toDataURL("image/png"), frames, changed, unknown };
 </script></body></html>`;
 
 await withThreePage("arkit", PAGE, { "/face.glb": [glbPath, "model/gltf-binary"] }, async (r) => {
@@ -90,5 +111,6 @@ await withThreePage("arkit", PAGE, { "/face.glb": [glbPath, "model/gltf-binary"]
     for (const [name, url] of Object.entries(r.frames)) writeFileSync(join(framesDir, `${name}.png`), png(url));
   }
   console.log(`three.js drew ${r.names.length} ARKit targets: ${r.names.join(", ")}`);
+  if (counting) console.log(`changed: ${JSON.stringify(r.changed)}`);
   console.log(`sheet: ${sheetPath}${framesDir ? `; frames: ${framesDir}` : ""}`);
 });

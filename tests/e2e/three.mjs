@@ -54,13 +54,9 @@ const camera = new THREE.PerspectiveCamera(c.fov_y, 1, c.distance * 0.5 * toM, c
 const t = new THREE.Vector3(...c.target).multiplyScalar(toM);
 camera.position.set(t.x + c.distance * toM * Math.sin(y) * Math.cos(p), t.y + c.distance * toM * Math.sin(p), t.z + c.distance * toM * Math.cos(y) * Math.cos(p));
 camera.lookAt(t);
-const gltf = await new GLTFLoader().loadAsync("/face.glb");
-const scene = new THREE.Scene();
-scene.add(gltf.scene);
-scene.background = new THREE.Color().setRGB(236 / 255, 238 / 255, 241 / 255, THREE.LinearSRGBColorSpace);
-const head = scene.getObjectByName("fuzzyface_head");
-head.material = material;
-const draw = () => {
+const loader = new GLTFLoader();
+const background = new THREE.Color().setRGB(236 / 255, 238 / 255, 241 / 255, THREE.LinearSRGBColorSpace);
+const draw = (scene) => {
   renderer.render(scene, camera);
   const gl = renderer.getContext(), px = new Uint8Array(SIZE * SIZE * 4);
   gl.readPixels(0, 0, SIZE, SIZE, gl.RGBA, gl.UNSIGNED_BYTE, px);
@@ -68,28 +64,45 @@ const draw = () => {
   for (let r = 0; r < SIZE; r++) rows.set(px.subarray((SIZE - 1 - r) * stride, (SIZE - r) * stride), r * stride);
   return rows;
 };
-const img = await createImageBitmap(await (await fetch("/render.png")).blob(), { colorSpaceConversion: "none", premultiplyAlpha: "none" });
-const cv = new OffscreenCanvas(SIZE, SIZE), x = cv.getContext("2d"); x.drawImage(img, 0, 0);
-const ours = x.getImageData(0, 0, SIZE, SIZE).data;
-const compare = (theirs) => {
-  let sum = 0, off = 0;
-  for (let i = 0; i < ours.length; i += 4) {
-    let d = 0; for (let k = 0; k < 3; k++) { const e = Math.abs(ours[i + k] - theirs[i + k]); sum += e; d = Math.max(d, e); }
-    if (d > 24) off++;
-  }
-  return { mean: sum / (SIZE * SIZE * 3), off: off / (SIZE * SIZE) };
+let last = null;
+// Case i: its glb loaded into a scene of its own (the last one's freed),
+// drawn, and compared with fuzzyface's render of it; the scene is left
+// drawn with its normal targets, for the screenshot.
+window.run = async (i) => {
+  if (last) last.traverse((o) => { if (o.geometry) o.geometry.dispose(); });
+  const gltf = await loader.loadAsync("/case/" + i + "/face.glb");
+  const scene = new THREE.Scene();
+  scene.add(gltf.scene);
+  scene.background = background;
+  last = scene;
+  const head = scene.getObjectByName("fuzzyface_head");
+  head.material = material;
+  const img = await createImageBitmap(await (await fetch("/case/" + i + "/render.png")).blob(), { colorSpaceConversion: "none", premultiplyAlpha: "none" });
+  const cv = new OffscreenCanvas(SIZE, SIZE), x = cv.getContext("2d"); x.drawImage(img, 0, 0);
+  const ours = x.getImageData(0, 0, SIZE, SIZE).data;
+  const compare = (theirs) => {
+    let sum = 0, off = 0;
+    for (let i = 0; i < ours.length; i += 4) {
+      let d = 0; for (let k = 0; k < 3; k++) { const e = Math.abs(ours[i + k] - theirs[i + k]); sum += e; d = Math.max(d, e); }
+      if (d > 24) off++;
+    }
+    return { mean: sum / (SIZE * SIZE * 3), off: off / (SIZE * SIZE) };
+  };
+  const geometry = head.geometry;
+  const targets = geometry.morphAttributes.position.length, normals = (geometry.morphAttributes.normal || []).length;
+  const lit = compare(draw(scene));
+  // The same file without its normal targets: moved skin lit as at rest.
+  const flatGeometry = geometry.clone();
+  delete flatGeometry.morphAttributes.normal;
+  head.geometry = flatGeometry;
+  const flat = compare(draw(scene));
+  flatGeometry.dispose();
+  // Back with the normals, for the screenshot.
+  head.geometry = geometry;
+  renderer.render(scene, camera);
+  return { targets, normals, influences: head.morphTargetInfluences.filter((w) => w > 0).length, lit, flat };
 };
-const geometry = head.geometry;
-const targets = geometry.morphAttributes.position.length, normals = (geometry.morphAttributes.normal || []).length;
-const lit = compare(draw());
-window.lit = lit;
-// The same file without its normal targets: moved skin lit as at rest.
-delete geometry.morphAttributes.normal;
-head.geometry = geometry.clone();
-const flat = compare(draw());
-window.result = { targets, normals, influences: head.morphTargetInfluences.filter((w) => w > 0).length, lit, flat };
-// Back with the normals, for the screenshot.
-head.geometry = gltf.scene.getObjectByName("fuzzyface_head").geometry;
+window.ready = true;
 </script></body></html>`;
 
 const profile = mkdtempSync(join(tmpdir(), "fuzzyface-three-"));
@@ -99,28 +112,37 @@ try {
   context = await chromium.launchPersistentContext(profile, {
     executablePath: CHROMIUM, headless: true, args: FLAGS, viewport: { width: SIZE, height: SIZE },
   });
-  for (const c of cases) {
-    const page = await context.newPage();
-    const errors = [];
-    page.on("pageerror", (e) => errors.push(String(e)));
-    page.on("console", (m) => { if (m.type() === "error") errors.push(m.text()); });
-    await page.route("http://fuzzyface.test/**", async (route) => {
-      const path = new URL(route.request().url()).pathname;
-      const type = (ct) => ({ "content-type": ct });
-      if (path === "/") return route.fulfill({ body: PAGE, headers: type("text/html") });
-      if (path === "/face.glb") return route.fulfill({ body: readFileSync(c.glb), headers: type("model/gltf-binary") });
-      if (path === "/e2e/material.js") return route.fulfill({ body: readFileSync(join(root, "tests/e2e/material.js")), headers: type("text/javascript") });
-      if (path === "/render.png") return route.fulfill({ body: readFileSync(c.png), headers: type("image/png") });
-      if (path.startsWith("/three/") && !path.includes("..")) {
-        return route.fulfill({ body: readFileSync(join(root, "node_modules", path)), headers: type("text/javascript") });
-      }
-      return route.fulfill({ status: 404, body: "" });
-    });
-    await page.goto("http://fuzzyface.test/");
-    await page.waitForFunction(() => window.result || null, null, { timeout: 60000 }).catch(() => {});
-    const r = await page.evaluate(() => window.result);
+  // One page for every case: three.js and the material's shaders are
+  // loaded and compiled once.
+  const page = await context.newPage();
+  let errors = [];
+  page.on("pageerror", (e) => errors.push(String(e)));
+  page.on("console", (m) => { if (m.type() === "error") errors.push(m.text()); });
+  await page.route("http://fuzzyface.test/**", async (route) => {
+    const path = new URL(route.request().url()).pathname;
+    const type = (ct) => ({ "content-type": ct });
+    if (path === "/") return route.fulfill({ body: PAGE, headers: type("text/html") });
+    const file = path.match(/^\/case\/(\d+)\/(face\.glb|render\.png)$/);
+    if (file && cases[Number(file[1])]) {
+      const c = cases[Number(file[1])];
+      return file[2] === "face.glb"
+        ? route.fulfill({ body: readFileSync(c.glb), headers: type("model/gltf-binary") })
+        : route.fulfill({ body: readFileSync(c.png), headers: type("image/png") });
+    }
+    if (path === "/e2e/material.js") return route.fulfill({ body: readFileSync(join(root, "tests/e2e/material.js")), headers: type("text/javascript") });
+    if (path.startsWith("/three/") && !path.includes("..")) {
+      return route.fulfill({ body: readFileSync(join(root, "node_modules", path)), headers: type("text/javascript") });
+    }
+    return route.fulfill({ status: 404, body: "" });
+  });
+  await page.goto("http://fuzzyface.test/");
+  await page.waitForFunction(() => window.ready || null, null, { timeout: 60000 }).catch(() => {});
+  if (!(await page.evaluate(() => window.ready))) fail(`three.js did not load: ${errors.join(" | ")}`);
+  const revision = await page.evaluate(() => import("three").then((t) => t.REVISION));
+  for (const [i, c] of cases.entries()) {
+    errors = [];
+    const r = await page.evaluate((i) => window.run(i), i).catch((e) => { errors.push(String(e)); return null; });
     if (!r) fail(`${c.name}: three.js did not draw the face: ${errors.join(" | ")}`);
-    const revision = await page.evaluate(() => import("three").then((t) => t.REVISION));
     console.log(`${c.name}: three.js ${revision}, ${r.targets} morph targets, ${r.normals} with normals, ${r.influences} set; mean ${r.lit.mean.toFixed(3)} levels, ${(r.lit.off * 100).toFixed(3)}% of pixels over 24; without the normal targets ${r.flat.mean.toFixed(3)}, ${(r.flat.off * 100).toFixed(3)}%`);
     if (c.shot) await page.screenshot({ path: c.shot });
     // 38 targets (34 muscles, 2 blinks, 2 lid follows), or a case's own count.
@@ -134,7 +156,6 @@ try {
     // under the 2x this asked before; the mean 0.295 against 0.602.)
     if (c.flat_worse && !(r.flat.off > 1.5 * r.lit.off && r.flat.mean > 1.5 * r.lit.mean)) fail(`${c.name}: without normal targets the frame should be clearly worse`);
     if (errors.length) fail(`${c.name}: page errors: ${errors.join(" | ")}`);
-    await page.close();
   }
   console.log(`three.js e2e: ok (${cases.length} poses)`);
 } finally {

@@ -93,19 +93,26 @@ fn heavy_work_is_bounded_and_queued() {
 #[test]
 fn half_open_connections_are_closed_and_do_not_hold_shutdown() {
     let s = Server::start(&[]);
-    let (_, took) = raw(&s, b"", Duration::from_secs(30));
+    // Both at once: each waits out the same 10 s header timeout.
+    let (idle, half) = std::thread::scope(|scope| {
+        let idle = scope.spawn(|| raw(&s, b"", Duration::from_secs(30)).1);
+        let half = scope.spawn(|| {
+            raw(
+                &s,
+                b"POST /api/fmcv HTTP/1.1\r\nHost: localhost\r\n",
+                Duration::from_secs(30),
+            )
+            .1
+        });
+        (idle.join().unwrap(), half.join().unwrap())
+    });
     assert!(
-        took < Duration::from_secs(20),
-        "an idle connection stayed open {took:?}"
-    );
-    let (_, took) = raw(
-        &s,
-        b"POST /api/fmcv HTTP/1.1\r\nHost: localhost\r\n",
-        Duration::from_secs(30),
+        idle < Duration::from_secs(20),
+        "an idle connection stayed open {idle:?}"
     );
     assert!(
-        took < Duration::from_secs(20),
-        "half a request stayed open {took:?}"
+        half < Duration::from_secs(20),
+        "half a request stayed open {half:?}"
     );
     let mut hold = TcpStream::connect(addr(&s)).unwrap();
     hold.write_all(b"GET /api/muscles HTTP/1.1\r\nHost: localhost\r\n")

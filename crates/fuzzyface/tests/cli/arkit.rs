@@ -286,11 +286,10 @@ pub(crate) fn three_js_draws_every_arkit_target() {
     let glb = arkit_glb(dir.path(), "arkit", &[]);
     let sheet = root.join("target/e2e/arkit-sheet.png");
     std::fs::create_dir_all(sheet.parent().unwrap()).unwrap();
-    let frames = dir.path().join("frames");
     let o = super::Command::new("node")
         .current_dir(&root)
         .arg("tests/e2e/three-arkit.mjs")
-        .args([&glb, &sheet, &frames])
+        .args([glb.as_os_str(), sheet.as_os_str(), "--changed".as_ref()])
         .output()
         .expect("run node");
     assert!(
@@ -299,22 +298,22 @@ pub(crate) fn three_js_draws_every_arkit_target() {
         super::stdout(&o),
         super::stderr(&o)
     );
+    let out = super::stdout(&o);
     let listed = format!(
         "three.js drew 52 ARKit targets: {}",
         expression::ARKIT.join(", ")
     );
-    assert!(super::stdout(&o).contains(&listed), "{}", super::stdout(&o));
-    let rest = super::load(&frames.join("rest.png"));
-    let mut weakest = (usize::MAX, "");
+    assert!(out.contains(&listed), "{out}");
+    // The page's count, per shape, of the pixels that differ from rest by
+    // more than 24 in a channel.
+    let line = out
+        .lines()
+        .find_map(|l| l.strip_prefix("changed: "))
+        .unwrap_or_else(|| panic!("no counts in {out}"));
+    let counts: serde_json::Map<String, serde_json::Value> = serde_json::from_str(line).unwrap();
+    let mut weakest = (u64::MAX, "");
     for name in expression::ARKIT {
-        let img = super::load(&frames.join(format!("{name}.png")));
-        let mut changed = 0;
-        for y in 0..rest.height {
-            for x in 0..rest.width {
-                let (a, b) = (rest.pixel(x, y), img.pixel(x, y));
-                changed += (0..3).any(|k| a[k].abs_diff(b[k]) > 24) as usize;
-            }
-        }
+        let changed = counts[name].as_u64().unwrap();
         assert!(changed >= 30, "{name} changes {changed} pixels in three.js");
         weakest = weakest.min((changed, name));
     }
