@@ -514,7 +514,7 @@ pub fn document(
                     .map(|k| FIRST_JOINT + k)
                     .collect();
                 let mut offset = pivots[j] - parent.map_or(Vec3::ZERO, |p| pivots[p]);
-                if j == 1 {
+                if j == super::gltf_rig::HEAD {
                     // The still pose's move of the head.
                     offset += super::gltf_rig::head_shift(pose) * METRES_PER_CM;
                 }

@@ -44,8 +44,11 @@ pub(super) fn tracks(
     }
     // The head's move forward, when the clip has one (the head joint's
     // translation: its rest offset plus the move).
-    const HEAD: usize = 1;
-    if poses.iter().any(|p| p.clamped().head.forward != 0.0) {
+    use super::gltf_rig::HEAD;
+    if poses
+        .iter()
+        .any(|p| super::gltf_rig::head_shift(p) != Vec3::ZERO)
+    {
         let offset = pivots[HEAD] - pivots[0];
         out.push(Track {
             values: poses

@@ -15,6 +15,8 @@ use glam::{Quat, Vec3};
 
 /// The joints, in skin order.
 pub const JOINTS: [&str; 5] = ["body", "head", "jaw", "eye_left", "eye_right"];
+/// The index of the `head` joint in [`JOINTS`].
+pub const HEAD: usize = 1;
 /// Each joint's parent in [`JOINTS`] (the body is the root).
 pub const PARENT: [Option<usize>; 5] = [None, Some(0), Some(1), Some(1), Some(1)];
 
