@@ -1,6 +1,8 @@
 //! The two fuzzy rule systems of the paper over one rule base, fed by
 //! Expression Mode Selection ([`selection`]).
 
+use std::sync::{Arc, OnceLock};
+
 use fuzzy::{
     Defuzzifier, Engine, Expr, InputVariable, Integration, Operators, OutputVariable, Rule, Scratch,
 };
@@ -75,8 +77,12 @@ pub struct Expression {
 #[derive(Debug, Clone)]
 pub struct System {
     config: Config,
-    /// In [`TableKind::all`] order: 6 singles then 15 blends.
-    engines: Vec<Engine>,
+    /// In [`TableKind::all`] order: 6 singles then 15 blends. Each is
+    /// built from `rules` when first used, so that a program that
+    /// evaluates one ESV builds only the collections it mixes.
+    engines: Vec<OnceLock<Engine>>,
+    /// Where unbuilt engines come from (`None`: all are built).
+    rules: Option<Arc<RuleBase>>,
     /// The agent's style, unless it is the identity ([`System::with_style`]).
     style: Option<Box<Style>>,
 }
@@ -116,13 +122,10 @@ pub struct SystemScratch(Scratch);
 
 impl System {
     pub fn new(rules: &RuleBase, config: Config) -> System {
-        let engines = TableKind::all()
-            .into_iter()
-            .map(|k| engine_for(rules, rules.table(k), config.defuzzifier))
-            .collect();
         System {
             config,
-            engines,
+            engines: TableKind::all().iter().map(|_| OnceLock::new()).collect(),
+            rules: Some(Arc::new(rules.clone())),
             style: None,
         }
     }
@@ -150,7 +153,8 @@ impl System {
         if problems.is_empty() {
             Ok(System {
                 config,
-                engines,
+                engines: engines.into_iter().map(OnceLock::from).collect(),
+                rules: None,
                 style: None,
             })
         } else {
@@ -180,7 +184,7 @@ impl System {
                 let Some(b) = style.emotions[e.index()].breakpoints else {
                     continue;
                 };
-                let engine = &self.engines[k];
+                let engine = self.engine_at(k);
                 let names: Vec<&str> = engine.inputs()[input]
                     .terms
                     .iter()
@@ -191,7 +195,7 @@ impl System {
                 };
                 if let Ok(e) = engine.with_input_terms(input, crate::EmotionStyle::sets(&b, &names))
                 {
-                    self.engines[k] = e;
+                    self.engines[k] = OnceLock::from(e);
                 }
             }
         }
@@ -204,6 +208,7 @@ impl System {
         System {
             config: self.config,
             engines: self.engines.clone(),
+            rules: self.rules.clone(),
             style: None,
         }
     }
@@ -224,20 +229,31 @@ impl System {
             TableKind::Single(e) => e.index(),
             TableKind::Blend(a, b) => 6 + Emotion::pair_index(a, b),
         };
-        &self.engines[i]
+        self.engine_at(i)
     }
 
-    pub fn engines(&self) -> &[Engine] {
-        &self.engines
+    /// The engine at index `i` of [`TableKind::all`], built if need be.
+    fn engine_at(&self, i: usize) -> &Engine {
+        self.engines[i].get_or_init(|| {
+            let rules = self
+                .rules
+                .as_deref()
+                .expect("a system without rules was given every engine");
+            let kind = TableKind::all()[i];
+            engine_for(rules, rules.table(kind), self.config.defuzzifier)
+        })
+    }
+
+    /// Every collection's engine, in [`TableKind::all`] order.
+    pub fn engines(&self) -> impl ExactSizeIterator<Item = &Engine> + '_ {
+        (0..self.engines.len()).map(|i| self.engine_at(i))
     }
 
     /// Buffers for every collection's engine (one scratch serves all).
+    /// They grow to fit each engine the first time it runs with them, so
+    /// no engine is built for them and later evaluations do not allocate.
     pub fn scratch(&self) -> SystemScratch {
-        let mut s = self.engines[0].scratch();
-        for e in &self.engines[1..] {
-            e.reserve(&mut s);
-        }
-        SystemScratch(s)
+        SystemScratch(Scratch::default())
     }
 
     pub fn select_mode(&self, esv: &Esv) -> Mode {

@@ -28,6 +28,7 @@
 //! assert!(posed[corner].y > face.mesh().positions[corner].y);
 //! ```
 
+mod buffer;
 mod landmarks;
 mod mesh;
 mod muscles;
@@ -36,6 +37,7 @@ mod rig;
 pub mod shape;
 mod wrinkles;
 
+pub use buffer::{Buffer, Plain, SharedBytes, StableBytes};
 pub use landmarks::Landmark;
 pub use mesh::{Mesh, Side, Tag};
 pub use pose::{

@@ -10,12 +10,17 @@
 
 use glam::Vec3;
 
+use crate::buffer::Buffer;
+
 use crate::shape::{
     almond, elevation_of, eye_rho, front_surface, skull, smoothstep, EYE_HALF_WIDTH, EYE_X, EYE_Y,
     LOWER_OPENING, MOUTH_HALF_WIDTH, MOUTH_Y, UPPER_OPENING,
 };
 
+mod draft;
 mod parts;
+
+use draft::{Builder, Draft};
 use parts::{ears_and_neck, eyes, mouth_parts};
 
 /// Which half of the face, from the subject's point of view: the subject's
@@ -100,10 +105,10 @@ impl Tag {
 /// counter-clockwise triangles (seen from outside).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Mesh {
-    pub positions: Vec<Vec3>,
-    pub colors: Vec<Vec3>,
+    pub positions: Buffer<Vec3>,
+    pub colors: Buffer<Vec3>,
     pub tags: Vec<Tag>,
-    pub triangles: Vec<[u32; 3]>,
+    pub triangles: Buffer<[u32; 3]>,
     /// The first `one_sided` triangles are the skin and then the two
     /// eyeballs, closed surfaces wound counter-clockwise seen from
     /// outside; a renderer may cull them when they face away. The other
@@ -113,7 +118,7 @@ pub struct Mesh {
     /// rasterizers: the skin grid at every second row and column (the
     /// eye and mouth rows and the slit ends kept), the other parts as in
     /// `triangles`. Its first `light_one_sided` triangles are one-sided.
-    pub light_triangles: Vec<[u32; 3]>,
+    pub light_triangles: Buffer<[u32; 3]>,
     pub light_one_sided: usize,
 }
 
@@ -183,52 +188,10 @@ fn warped(n: usize, centre: f32, width: f32, gain: f32, closed: bool) -> Vec<f32
         .collect()
 }
 
-struct Builder {
-    mesh: Mesh,
-    lower_lip_side: Vec<bool>,
-    lower_lid_side: Vec<bool>,
-    column: Vec<u32>,
-}
-
-impl Builder {
-    fn push(&mut self, p: Vec3, c: Vec3, tag: Tag) -> u32 {
-        let i = self.mesh.positions.len() as u32;
-        self.mesh.positions.push(p);
-        self.mesh.colors.push(c);
-        self.mesh.tags.push(tag);
-        self.lower_lip_side.push(false);
-        self.lower_lid_side.push(false);
-        self.column.push(u32::MAX);
-        i
-    }
-
-    fn tri(&mut self, a: u32, b: u32, c: u32) {
-        if a != b && b != c && a != c {
-            self.mesh.triangles.push([a, b, c]);
-        }
-    }
-
-    /// A grid patch `rows x cols` of given vertex indices; `wrap` joins the
-    /// last column to the first.
-    fn grid(&mut self, idx: &[Vec<u32>], wrap: bool) {
-        let rows = idx.len();
-        let cols = idx[0].len();
-        let span = if wrap { cols } else { cols - 1 };
-        for j in 0..rows - 1 {
-            for i in 0..span {
-                let i1 = (i + 1) % cols;
-                let (a, b, c, d) = (idx[j][i], idx[j][i1], idx[j + 1][i], idx[j + 1][i1]);
-                self.tri(a, b, d);
-                self.tri(a, d, c);
-            }
-        }
-    }
-}
-
 /// Builds the rest mesh. Deterministic: same output on every call.
 pub(crate) fn build() -> (Mesh, Layout) {
     let mut b = Builder {
-        mesh: Mesh {
+        mesh: Draft {
             positions: Vec::new(),
             colors: Vec::new(),
             tags: Vec::new(),
@@ -450,7 +413,7 @@ pub(crate) fn build() -> (Mesh, Layout) {
         mouth_corners,
         skin_count,
     };
-    (b.mesh, layout)
+    (b.mesh.finish(), layout)
 }
 
 /// The skin grid's triangles at every second row and column, keeping the

@@ -5,6 +5,8 @@ mod live;
 mod normals;
 
 use glam::Vec3;
+
+use crate::buffer::Buffer;
 use model::{Fmcv, Muscle};
 
 use fields::{
@@ -41,8 +43,8 @@ pub const MAX_JAW_DEGREES: f32 = 14.0;
 /// displacement at contraction 1.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Field {
-    pub vertices: Vec<u32>,
-    pub displacements: Vec<Vec3>,
+    pub vertices: Buffer<u32>,
+    pub displacements: Buffer<Vec3>,
 }
 
 /// The muscle-driven face: the rest mesh, one field per muscle and side,
@@ -61,8 +63,30 @@ pub struct Face {
     /// Index `muscle * 2 + side`: wrinkle darkening at contraction 1.
     wrinkles: Vec<(Vec<u32>, Vec<f32>)>,
     normals: PoseNormals,
-    /// Eyes, lids, head and breath (derived from the mesh and layout).
-    live: Live,
+    /// Eyes, lids, head and breath (derived from the mesh and layout),
+    /// worked out when a pose first needs them: a still of the muscles
+    /// alone never does.
+    live: LazyLive,
+}
+
+/// [`Live`], built on first use. Derived from the mesh and layout, so
+/// two faces compare by those alone.
+#[derive(Debug, Clone, Default)]
+struct LazyLive(std::sync::OnceLock<Live>);
+
+impl PartialEq for LazyLive {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
+impl Face {
+    /// The living channels' rig (eyes, lids, head, breath).
+    fn live(&self) -> &Live {
+        self.live
+            .0
+            .get_or_init(|| Live::new(&self.mesh, &self.layout))
+    }
 }
 
 impl Default for Face {
@@ -103,8 +127,8 @@ impl Face {
                 let mut f = Field::default();
                 for (v, x) in d.into_iter().enumerate() {
                     if x != Vec3::ZERO {
-                        f.vertices.push(v as u32);
-                        f.displacements.push(x);
+                        f.vertices.make_mut().push(v as u32);
+                        f.displacements.make_mut().push(x);
                     }
                 }
                 f
@@ -127,7 +151,7 @@ impl Face {
             }
         }
         let normals = PoseNormals::new(&mesh, &fields, &jaw_vertices);
-        let live = Live::new(&mesh, &layout);
+        let live = LazyLive::default();
         Face {
             live,
             wrinkles,
@@ -162,8 +186,8 @@ impl Face {
     /// for the jaw, which rotates).
     pub fn field(&self, muscle: Muscle, side: Side) -> &Field {
         static EMPTY: Field = Field {
-            vertices: Vec::new(),
-            displacements: Vec::new(),
+            vertices: Buffer::new(),
+            displacements: Buffer::new(),
         };
         if muscle.is_jaw() {
             return &EMPTY;
@@ -239,7 +263,7 @@ impl Face {
             }
         }
         if a.is_live() {
-            self.live.apply(&a, out);
+            self.live().apply(&a, out);
         }
     }
 
@@ -247,12 +271,12 @@ impl Face {
     /// [`crate::Head`]): 1 above the neck, rising from 0 to 1 up the neck,
     /// 0 on the bust.
     pub fn head_shares(&self) -> Vec<f32> {
-        self.live.shares()
+        self.live().shares()
     }
 
     /// The eyeball vertices of `side` and the centre they turn about.
     pub fn eye(&self, side: Side) -> (&[u32], Vec3) {
-        self.live.eye(side.index())
+        self.live().eye(side.index())
     }
 
     /// What a full blink moves on `side` from rest, as a field (cm): the
@@ -273,8 +297,8 @@ impl Face {
         let mut f = Field::default();
         for (v, (p, r)) in posed.iter().zip(&self.mesh.positions).enumerate() {
             if *p != *r && keep(v) {
-                f.vertices.push(v as u32);
-                f.displacements.push(*p - *r);
+                f.vertices.make_mut().push(v as u32);
+                f.displacements.make_mut().push(*p - *r);
             }
         }
         f
@@ -320,8 +344,8 @@ impl Face {
     /// (cm), every muscle at rest: for rigs that move the lids apart from
     /// the rig's own coupling to the gaze.
     pub fn lids_turned(&self, side: Side, upper: f32, lower: f32) -> Field {
-        let mut out = self.mesh.positions.clone();
-        self.live.turn_lids(
+        let mut out = self.mesh.positions.to_vec();
+        self.live().turn_lids(
             side.index(),
             upper.to_radians(),
             lower.to_radians(),
@@ -405,7 +429,7 @@ impl Face {
     /// carries its first vertex (fully above the neck, by its share on the
     /// neck), so a triangle counts only where the skin itself inverted.
     pub fn folds(&self, a: &Pose, posed: &[Vec3]) -> Vec<u32> {
-        let rotations = self.live.rotations(a.clamped().head);
+        let rotations = self.live().rotations(a.clamped().head);
         self.folded_from(posed, |v| rotations[v])
     }
 

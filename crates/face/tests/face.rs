@@ -21,7 +21,7 @@ struct Moved {
 impl Moved {
     fn of(a: &Pose) -> Moved {
         Moved {
-            rest: face().mesh().positions.clone(),
+            rest: face().mesh().positions.to_vec(),
             posed: face().deform(a),
         }
     }

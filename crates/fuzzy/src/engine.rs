@@ -30,11 +30,13 @@
 mod explain;
 mod fast;
 mod general;
+mod scratch;
 mod validate;
+
+pub use scratch::Scratch;
 
 pub use explain::{Explanation, OutputExplanation, Proposition, RuleActivation};
 
-use crate::defuzz::DefuzzScratch;
 use crate::rule::{Activation, Expr, ExprDisplay, Hedge, Rule, RuleBlock, SNorm, TNorm, Var};
 use crate::term::Shape;
 use crate::variable::{InputVariable, OutputVariable};
@@ -107,21 +109,6 @@ pub struct Operators {
     pub conjunction: TNorm,
     pub disjunction: SNorm,
     pub implication: TNorm,
-}
-
-/// Per-thread buffers and state for [`Engine::evaluate`]; make one with
-/// [`Engine::scratch`] and reuse it.
-///
-/// It also holds what fuzzylite keeps between evaluations: each output's
-/// last value, which `lock-previous` outputs fall back on and `Function`
-/// terms read. A fresh scratch starts with every output at NaN.
-#[derive(Debug, Clone)]
-pub struct Scratch {
-    alpha: Vec<f64>,
-    /// Membership of each input in each of its terms, computed once.
-    mu: Vec<f64>,
-    defuzz: DefuzzScratch,
-    general: general::State,
 }
 
 impl Engine {
@@ -447,33 +434,6 @@ impl Engine {
             })
     }
 
-    /// Buffers sized for this engine.
-    pub fn scratch(&self) -> Scratch {
-        Scratch {
-            alpha: vec![0.0; self.compiled.total_terms],
-            mu: vec![0.0; self.compiled.input_terms],
-            defuzz: self.compiled.defuzz_scratch(self),
-            general: self
-                .general
-                .as_ref()
-                .map(|p| p.state(self))
-                .unwrap_or_default(),
-        }
-    }
-
-    /// Makes `scratch` (from another engine) large enough for this one too,
-    /// so that one scratch serves several engines without reallocating.
-    pub fn reserve(&self, scratch: &mut Scratch) {
-        let c = &self.compiled;
-        if scratch.alpha.len() < c.total_terms {
-            scratch.alpha.resize(c.total_terms, 0.0);
-        }
-        if scratch.mu.len() < c.input_terms {
-            scratch.mu.resize(c.input_terms, 0.0);
-        }
-        c.reserve_defuzz(self, &mut scratch.defuzz);
-    }
-
     /// Evaluates the rules for `inputs` (one value per input variable, in
     /// order) and writes one value per output variable to `outputs`.
     ///
@@ -489,7 +449,17 @@ impl Engine {
         }
         self.check_numbers(inputs)?;
         if !self.scratch_fits(scratch) {
-            *scratch = self.scratch();
+            if self
+                .general
+                .as_ref()
+                .is_none_or(|p| p.fits(&scratch.general))
+            {
+                // Grown, not replaced, so that one scratch serves engines
+                // of different sizes without reallocating each time.
+                self.reserve(scratch);
+            } else {
+                *scratch = self.scratch();
+            }
         }
         self.run(inputs, outputs, scratch);
         Ok(())
@@ -513,12 +483,6 @@ impl Engine {
             None => self.evaluate_fast(inputs, outputs, scratch),
             Some(plan) => plan.evaluate(self, inputs, outputs, scratch),
         }
-    }
-
-    fn scratch_fits(&self, s: &Scratch) -> bool {
-        s.alpha.len() >= self.compiled.total_terms
-            && s.mu.len() >= self.compiled.input_terms
-            && self.general.as_ref().is_none_or(|p| p.fits(&s.general))
     }
 
     fn arity(&self, inputs: usize, outputs: usize) -> crate::EvalError {

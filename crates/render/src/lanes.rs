@@ -2,7 +2,7 @@
 //! (glam's `Vec4`): every lane does the same operations in the same order
 //! as the scalar code would, so results do not depend on the lane width.
 
-use glam::{Vec3, Vec4};
+use glam::Vec4;
 
 pub(crate) const NONE: u32 = u32::MAX;
 
@@ -58,7 +58,7 @@ pub(crate) fn corner(screen: &[Vec4], tris: &[[u32; 3]], ids: [usize; 4], j: usi
 /// and blue.
 #[inline(always)]
 pub(crate) fn corner_color(
-    colors: &[Vec3],
+    colors: &[[f32; 3]],
     tris: &[[u32; 3]],
     ids: [usize; 4],
     j: usize,

@@ -18,7 +18,7 @@ pub struct Renderer {
     depth: Vec<f32>,
     tri: Vec<u32>,
     screen: Vec<Vec4>,
-    lit: Vec<Vec3>,
+    lit: Vec<[f32; 3]>,
     /// Per drawn triangle, in the order of `drawn`: its lit colour as a
     /// plane over the pixels.
     planes: Vec<[Vec4; 3]>,
@@ -118,12 +118,19 @@ impl Renderer {
         self.depth.resize(n + w + SMALL, f32::INFINITY);
         self.tri.clear();
         self.tri.resize(n + w + SMALL, NONE);
+        // Room for the most each buffer can hold, reserved once: growing
+        // them push by push would copy each into fresh pages again.
         self.drawn.clear();
+        self.drawn.reserve(scene.triangles.len());
         self.boxes.clear();
+        if self.keep_boxes {
+            self.boxes.reserve(scene.triangles.len());
+        }
         let m = camera.matrix(w as f32 / h as f32);
         // Screen position, depth and 1 / w of every vertex, four at a time
         // (one per lane, in the same operations as `m * p` for one).
         self.screen.clear();
+        self.screen.reserve(scene.positions.len());
         let (wf, hf) = (Vec4::splat(w as f32), Vec4::splat(h as f32));
         let (one, half) = (Vec4::ONE, Vec4::splat(0.5));
         let row = |k: usize| Vec4::new(m.x_axis[k], m.y_axis[k], m.z_axis[k], m.w_axis[k]);

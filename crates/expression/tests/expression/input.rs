@@ -69,10 +69,40 @@ pub(crate) fn malformed_rule_files_are_reported_not_panicked() {
     assert_eq!(err.0.len(), 3, "{text}");
 }
 
+/// The app prints no integration note for the embedded tables without
+/// asking their engines (it would build all 21 to ask): this is why.
+#[test]
+pub(crate) fn the_embedded_tables_integrate_exactly() {
+    let s = System::default();
+    assert_eq!(s.engines().len(), 21);
+    for e in s.engines() {
+        assert_eq!(e.integration_notes(), Vec::<String>::new(), "{}", e.name());
+    }
+}
+
+/// Engines are built when first used, and a lazily built system gives
+/// the same expressions as one whose engines were all built up front.
+#[test]
+pub(crate) fn lazily_built_engines_give_the_same_expressions() {
+    let lazy = System::default();
+    let built = System::from_engines(lazy.engines().cloned().collect(), Config::default()).unwrap();
+    let fresh = System::default();
+    for (i, e) in Emotion::ALL.iter().enumerate() {
+        for x in [0.05, 0.3, 0.6, 1.0] {
+            let mut v = [0.0; 6];
+            v[i] = x;
+            v[(i + 1) % 6] = x * 0.9;
+            let esv = Esv::new(v).unwrap();
+            assert_eq!(fresh.evaluate(&esv), built.evaluate(&esv), "{e} {x}");
+            assert_eq!(fresh.single(*e, x), built.single(*e, x), "{e} {x}");
+        }
+    }
+}
+
 #[test]
 pub(crate) fn engines_that_do_not_fit_the_collections_are_refused() {
     let s = system();
-    let mut engines = s.engines().to_vec();
+    let mut engines: Vec<_> = s.engines().cloned().collect();
     // Swap two singles: each now has the other emotion as its input.
     engines.swap(0, 1);
     let err = System::from_engines(engines.clone(), Config::default()).unwrap_err();
@@ -89,7 +119,7 @@ pub(crate) fn engines_that_do_not_fit_the_collections_are_refused() {
         "{err}"
     );
     // The system's own engines fit.
-    assert!(System::from_engines(s.engines().to_vec(), Config::default()).is_ok());
+    assert!(System::from_engines(s.engines().cloned().collect(), Config::default()).is_ok());
 }
 
 #[test]

@@ -1,17 +1,22 @@
 //! The built face as bytes and back ([`Face::to_bytes`],
-//! [`Face::from_bytes`]): building the rig takes a tenth of a second or
-//! more, reading it back a few milliseconds, so a program that draws one
-//! face can keep the build (the app caches it on disk, keyed by
-//! [`super::BUILD_ID`]). The decoded face equals the built one to the bit.
+//! [`Face::from_shared`]): building the rig takes a tenth of a second or
+//! more, reading it back a millisecond or two, so a program that draws
+//! one face can keep the build (the app caches it on disk, keyed by
+//! [`super::BUILD_ID`], and maps the file). The read face equals the
+//! built one to the bit, and borrows its large arrays from the bytes
+//! ([`crate::Buffer`]).
+
+use std::sync::Arc;
 
 use super::bytes::{Reader, Writer};
 use super::normals::PoseNormals;
 use super::{Face, Field};
+use crate::buffer::SharedBytes;
 use crate::landmarks::Landmark;
 use crate::mesh::{Layout, Mesh, Tag};
 
 /// The first bytes of an encoded face, with the format's version.
-const MAGIC: &[u8; 8] = b"ffface\x01\n";
+const MAGIC: &[u8; 8] = b"ffface\x02\n";
 
 impl Face {
     /// The face as bytes, for [`Face::from_bytes`].
@@ -27,6 +32,7 @@ impl Face {
                 .iter()
                 .map(|t| Tag::ALL.iter().position(|x| x == t).unwrap_or(0) as u8),
         );
+        w.pad();
         w.triangles(&m.triangles);
         w.len(m.one_sided);
         w.triangles(&m.light_triangles);
@@ -65,25 +71,26 @@ impl Face {
     }
 
     /// The face [`Face::to_bytes`] wrote; `None` for anything else (another
-    /// format, a damaged or cut file), never a panic.
+    /// format, a damaged or cut file), never a panic. Its arrays are
+    /// borrowed from a copy of `bytes`.
     pub fn from_bytes(bytes: &[u8]) -> Option<Face> {
-        Face::read_from(bytes, bytes.len() as u64)
+        Face::from_shared(Arc::new(bytes.to_vec()))
     }
 
-    /// [`Face::from_bytes`] of the `len` bytes `reader` gives (a file of
-    /// that length), read in pieces: no buffer the size of the file.
-    pub fn read_from(mut reader: impl std::io::Read, len: u64) -> Option<Face> {
-        let mut magic = [0u8; 8];
-        reader.read_exact(&mut magic).ok()?;
-        if &magic != MAGIC {
+    /// [`Face::from_bytes`] of shared bytes (a mapped file, say), whose
+    /// large arrays the face borrows in place instead of copying them;
+    /// the bytes live as long as the face or a clone of it.
+    pub fn from_shared(bytes: SharedBytes) -> Option<Face> {
+        if bytes.bytes().get(..MAGIC.len())? != MAGIC {
             return None;
         }
-        let mut r = Reader::new(reader, len.checked_sub(MAGIC.len() as u64)?);
+        let mut r = Reader::new(&bytes, MAGIC.len());
         let positions = r.vec3s()?;
         let colors = r.vec3s()?;
-        let n = r.len(1)?;
-        let tags = (0..n)
-            .map(|_| Tag::ALL.get(usize::from(r.u8()?)).copied())
+        let tags = r
+            .byte_array()?
+            .iter()
+            .map(|&t| Tag::ALL.get(usize::from(t)).copied())
             .collect::<Option<Vec<Tag>>>()?;
         let triangles = r.triangles()?;
         let one_sided = r.len(0)?;
@@ -101,7 +108,7 @@ impl Face {
         let layout = Layout {
             lower_lip_side: r.bools()?,
             lower_lid_side: r.bools()?,
-            column: r.u32s()?,
+            column: r.u32s()?.to_vec(),
             eye_rims: [r.pairs()?, r.pairs()?],
             mouth_rim: r.pairs()?,
             mouth_corners: [r.u32()?, r.u32()?],
@@ -116,8 +123,8 @@ impl Face {
                 })
             })
             .collect::<Option<Vec<Field>>>()?;
-        let jaw_vertices = r.u32s()?;
-        let jaw_weights = r.f32s()?;
+        let jaw_vertices = r.u32s()?.to_vec();
+        let jaw_weights = r.f32s()?.to_vec();
         let jaw_pivot = r.vec3()?;
         let all = Landmark::all();
         let count = r.len(8)?;
@@ -126,13 +133,13 @@ impl Face {
             .collect::<Option<Vec<_>>>()?;
         let count = r.len(16)?;
         let wrinkles = (0..count)
-            .map(|_| Some((r.u32s()?, r.f32s()?)))
+            .map(|_| Some((r.u32s()?.to_vec(), r.f32s()?.to_vec())))
             .collect::<Option<Vec<_>>>()?;
         let normals = PoseNormals::read(&mut r)?;
         if !r.is_done() {
             return None;
         }
-        let live = super::Live::new(&mesh, &layout);
+        let live = super::LazyLive::default();
         let face = Face {
             live,
             mesh,
@@ -153,14 +160,14 @@ impl Face {
     fn indices_fit(&self) -> bool {
         let n = self.mesh.positions.len();
         let v = |i: u32| (i as usize) < n;
+        // Whole arrays at once (they are megabytes, read on every load).
+        let all = |xs: &[u32]| super::normals::below(xs, n);
         let m = &self.mesh;
         let l = &self.layout;
         m.colors.len() == n
             && m.tags.len() == n
-            && m.triangles
-                .iter()
-                .chain(&m.light_triangles)
-                .all(|t| t.iter().all(|&i| v(i)))
+            && all(m.triangles.as_flattened())
+            && all(m.light_triangles.as_flattened())
             && m.one_sided <= m.triangles.len()
             && m.light_one_sided <= m.light_triangles.len()
             && l.lower_lip_side.len() == n
@@ -173,9 +180,10 @@ impl Face {
                 .all(|r| r.iter().all(|&(a, b)| v(a) && v(b)))
             && l.mouth_corners.iter().all(|&i| v(i))
             && self.fields.len() == super::MUSCLES * 2
-            && self.fields.iter().all(|f| {
-                f.vertices.len() == f.displacements.len() && f.vertices.iter().all(|&i| v(i))
-            })
+            && self
+                .fields
+                .iter()
+                .all(|f| f.vertices.len() == f.displacements.len() && all(&f.vertices))
             && self.jaw_vertices.len() == self.jaw_weights.len()
             && self.jaw_vertices.iter().all(|&i| v(i))
             && self.landmarks.iter().all(|&(_, i)| v(i))

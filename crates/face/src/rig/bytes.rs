@@ -1,9 +1,13 @@
 //! A plain little-endian encoding of the rig's arrays, for
 //! [`super::Face::to_bytes`]: each array its length (u64) and then its
 //! items, floats as their bits, so that a decoded face is the same face
-//! to the bit.
+//! to the bit. Byte arrays are padded with zeros to a multiple of 4
+//! bytes, so every array of words starts 4-aligned and
+//! [`crate::Buffer`] can borrow it in place.
 
 use glam::Vec3;
+
+use crate::buffer::{Buffer, Plain, SharedBytes};
 
 #[derive(Default)]
 pub(super) struct Writer(pub Vec<u8>);
@@ -47,6 +51,14 @@ impl Writer {
     pub fn bools(&mut self, xs: &[bool]) {
         self.len(xs.len());
         self.0.extend(xs.iter().map(|&b| u8::from(b)));
+        self.pad();
+    }
+    /// Zeros up to the next multiple of 4 bytes, so that every array of
+    /// words starts aligned for borrowing in place.
+    pub fn pad(&mut self) {
+        while !self.0.len().is_multiple_of(4) {
+            self.0.push(0);
+        }
     }
     pub fn pairs(&mut self, xs: &[(u32, u32)]) {
         self.len(xs.len());
@@ -65,35 +77,29 @@ impl Writer {
     }
 }
 
-/// Bytes a [`Reader`] holds at once: arrays pass through in pieces of
-/// about this size, so reading a face from a file touches no buffer the
-/// size of the file.
-const CHUNK: usize = 1 << 16;
-
-/// Reads what [`Writer`] wrote, from any reader of `left` bytes in all;
-/// `None` at the first thing out of place.
-pub(super) struct Reader<R> {
-    inner: R,
-    buf: Vec<u8>,
-    /// The unread bytes are `buf[at..]`.
+/// Reads what [`Writer`] wrote, from shared bytes whose word arrays it
+/// borrows ([`Buffer::from_shared`]); `None` at the first thing out of
+/// place.
+pub(super) struct Reader<'a> {
+    shared: &'a SharedBytes,
+    bytes: &'a [u8],
+    /// The unread bytes are `bytes[at..]`.
     at: usize,
-    /// Bytes not yet read from `inner`.
-    left: u64,
 }
 
-impl<R: std::io::Read> Reader<R> {
-    pub fn new(inner: R, len: u64) -> Reader<R> {
+impl<'a> Reader<'a> {
+    /// A reader from byte `at` of `shared`.
+    pub fn new(shared: &'a SharedBytes, at: usize) -> Reader<'a> {
         Reader {
-            inner,
-            buf: Vec::with_capacity(CHUNK.min(usize::try_from(len).unwrap_or(CHUNK))),
-            at: 0,
-            left: len,
+            shared,
+            bytes: shared.bytes(),
+            at,
         }
     }
 
-    /// Bytes still to come, buffered or not.
-    fn remaining(&self) -> u64 {
-        self.left + (self.buf.len() - self.at) as u64
+    /// Bytes still to come.
+    fn remaining(&self) -> usize {
+        self.bytes.len().saturating_sub(self.at)
     }
 
     /// Whether every byte has been read.
@@ -101,47 +107,21 @@ impl<R: std::io::Read> Reader<R> {
         self.remaining() == 0
     }
 
-    /// The next `n` bytes (`n` at most [`CHUNK`]).
-    fn take(&mut self, n: usize) -> Option<&[u8]> {
-        if (self.buf.len() - self.at) < n {
-            self.buf.drain(..self.at);
-            self.at = 0;
-            let want = (CHUNK.max(n) - self.buf.len()).min(usize::try_from(self.left).ok()?);
-            if self.buf.len() + want < n {
-                return None;
-            }
-            let start = self.buf.len();
-            self.buf.resize(start + want, 0);
-            self.inner.read_exact(&mut self.buf[start..]).ok()?;
-            self.left -= want as u64;
-        }
-        let head = &self.buf[self.at..self.at + n];
+    /// The next `n` bytes.
+    fn take(&mut self, n: usize) -> Option<&'a [u8]> {
+        let head = self.bytes.get(self.at..self.at.checked_add(n)?)?;
         self.at += n;
         Some(head)
     }
 
-    /// `n` items of `N` bytes each, decoded by `item` in order (fixed-size
-    /// chunks: the decoding loop has no bounds checks and vectorises).
-    fn items<const N: usize, T>(
-        &mut self,
-        n: usize,
-        item: impl Fn(&[u8; N]) -> T,
-    ) -> Option<Vec<T>> {
-        let mut out = Vec::with_capacity(n);
-        let per = (CHUNK / N).max(1);
-        let mut done = 0;
-        while done < n {
-            let k = per.min(n - done);
-            let (chunks, _) = self.take(k * N)?.as_chunks::<N>();
-            out.extend(chunks.iter().map(&item));
-            done += k;
+    /// Skips [`Writer::pad`]'s zeros.
+    pub fn pad(&mut self) -> Option<()> {
+        while !self.at.is_multiple_of(4) {
+            (self.take(1)?[0] == 0).then_some(())?;
         }
-        Some(out)
+        Some(())
     }
 
-    pub fn u8(&mut self) -> Option<u8> {
-        Some(self.take(1)?[0])
-    }
     pub fn u64(&mut self) -> Option<u64> {
         Some(u64::from_le_bytes(self.take(8)?.try_into().ok()?))
     }
@@ -158,28 +138,44 @@ impl<R: std::io::Read> Reader<R> {
     /// each (a damaged length cannot ask for gigabytes).
     pub fn len(&mut self, item: usize) -> Option<usize> {
         let n = usize::try_from(self.u64()?).ok()?;
-        (n.checked_mul(item)? as u64 <= self.remaining()).then_some(n)
+        (n.checked_mul(item)? <= self.remaining()).then_some(n)
     }
-    pub fn u32s(&mut self) -> Option<Vec<u32>> {
-        let n = self.len(4)?;
-        self.items::<4, _>(n, |c| u32::from_le_bytes(*c))
+
+    /// A length and then that many items of `T`, borrowed or decoded.
+    fn array<T: Plain>(&mut self, decode: impl Fn(&[u8]) -> T) -> Option<Buffer<T>> {
+        let size = std::mem::size_of::<T>();
+        let n = self.len(size)?;
+        let out = Buffer::from_shared(self.shared, self.at, n, decode)?;
+        self.at += n * size;
+        Some(out)
     }
-    pub fn f32s(&mut self) -> Option<Vec<f32>> {
-        let n = self.len(4)?;
-        self.items::<4, _>(n, |c| f32::from_le_bytes(*c))
+
+    pub fn u32s(&mut self) -> Option<Buffer<u32>> {
+        self.array(|c| words::<4, 1>(c)[0])
     }
-    pub fn vec3s(&mut self) -> Option<Vec<Vec3>> {
-        let n = self.len(12)?;
-        self.items::<12, _>(n, |c| {
-            let [x, y, z] = words(c).map(f32::from_bits);
+    pub fn f32s(&mut self) -> Option<Buffer<f32>> {
+        self.array(|c| f32::from_bits(words::<4, 1>(c)[0]))
+    }
+    pub fn vec3s(&mut self) -> Option<Buffer<Vec3>> {
+        self.array(|c| {
+            let [x, y, z] = words::<12, 3>(c).map(f32::from_bits);
             Vec3::new(x, y, z)
         })
     }
-    pub fn bools(&mut self) -> Option<Vec<bool>> {
+    pub fn triangles(&mut self) -> Option<Buffer<[u32; 3]>> {
+        self.array(words::<12, 3>)
+    }
+    /// A length and then that many bytes, then [`Reader::pad`].
+    pub fn byte_array(&mut self) -> Option<&'a [u8]> {
         let n = self.len(1)?;
-        self.items::<1, _>(n, |c| c[0])?
-            .into_iter()
-            .map(|b| match b {
+        let bytes = self.take(n)?;
+        self.pad()?;
+        Some(bytes)
+    }
+    pub fn bools(&mut self) -> Option<Vec<bool>> {
+        self.byte_array()?
+            .iter()
+            .map(|&b| match b {
                 0 => Some(false),
                 1 => Some(true),
                 _ => None,
@@ -188,19 +184,21 @@ impl<R: std::io::Read> Reader<R> {
     }
     pub fn pairs(&mut self) -> Option<Vec<(u32, u32)>> {
         let n = self.len(8)?;
-        self.items::<8, _>(n, |c| {
-            let [a, b] = words(c);
-            (a, b)
-        })
-    }
-    pub fn triangles(&mut self) -> Option<Vec<[u32; 3]>> {
-        let n = self.len(12)?;
-        self.items::<12, _>(n, words)
+        let bytes = self.take(n * 8)?;
+        Some(
+            bytes
+                .chunks_exact(8)
+                .map(|c| {
+                    let [a, b] = words::<8, 2>(c);
+                    (a, b)
+                })
+                .collect(),
+        )
     }
 }
 
-/// The little-endian words of `N` bytes (`N` = 4 `K`).
-fn words<const N: usize, const K: usize>(c: &[u8; N]) -> [u32; K] {
+/// The little-endian words of `N` bytes (`N` = 4 `K`; `c` has `N`).
+fn words<const N: usize, const K: usize>(c: &[u8]) -> [u32; K] {
     const { assert!(N == 4 * K) };
     std::array::from_fn(|i| {
         u32::from_le_bytes([c[4 * i], c[4 * i + 1], c[4 * i + 2], c[4 * i + 3]])

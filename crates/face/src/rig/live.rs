@@ -96,13 +96,21 @@ pub(super) struct Live {
 impl Live {
     pub(super) fn new(mesh: &Mesh, layout: &Layout) -> Live {
         let n = mesh.positions.len();
-        let mut by_column: std::collections::HashMap<u32, Vec<u32>> = Default::default();
-        for v in 0..layout.skin_count {
-            if mesh.positions[v].z >= 0.0 {
-                by_column
-                    .entry(layout.column[v])
-                    .or_default()
-                    .push(v as u32);
+        // The front skin's vertices by grid column, in index order.
+        // (A column is below the skin's vertex count in any face that
+        // `Face::new` built; one that is not, from a damaged file, is left
+        // out rather than allocated for.)
+        let skin = &layout.column[..layout.skin_count];
+        let in_range = |c: u32| (c as usize) < skin.len();
+        let columns = skin
+            .iter()
+            .filter(|&&c| in_range(c))
+            .max()
+            .map_or(0, |&c| c as usize + 1);
+        let mut by_column: Vec<Vec<u32>> = vec![Vec::new(); columns];
+        for (v, &c) in skin.iter().enumerate() {
+            if mesh.positions[v].z >= 0.0 && in_range(c) {
+                by_column[c as usize].push(v as u32);
             }
         }
         let centres = [eye_centre(1.0), eye_centre(-1.0)];
@@ -125,7 +133,7 @@ impl Live {
                     let from_corner = (pu.x - ends.0).abs().min((pu.x - ends.1).abs());
                     let taper = smoothstep(0.0, TAPER, from_corner);
                     let (mut upper_skin, mut lower_skin) = (Vec::new(), Vec::new());
-                    let column = by_column.get(&layout.column[u as usize]);
+                    let column = by_column.get(layout.column[u as usize] as usize);
                     for &v in column.map_or(&[][..], Vec::as_slice) {
                         let p = mesh.positions[v as usize];
                         if (p.x - c.x).abs() > 2.5 || v == u || v == l {

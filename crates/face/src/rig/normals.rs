@@ -4,6 +4,7 @@
 use glam::{Vec3, Vec3A};
 
 use super::{Face, Field};
+use crate::buffer::Buffer;
 use crate::mesh::Mesh;
 use crate::pose::Pose;
 
@@ -23,7 +24,9 @@ impl Face {
         out.clear();
         out.extend_from_slice(&n.rest);
         NORMAL_SUMS.with_borrow_mut(|sums| {
-            sums.resize(posed.len(), Vec3A::ZERO);
+            // Every sum read is zeroed below first; a fresh buffer is not
+            // written at all (its pages stay untouched where no region is).
+            grow_zeroed(sums, posed.len());
             let region = if a.effective().jaw > 0.0 {
                 &n.with_jaw
             } else {
@@ -48,7 +51,7 @@ impl Face {
 pub(super) struct PoseNormals {
     with_jaw: Region,
     without_jaw: Region,
-    rest: Vec<Vec3>,
+    rest: Buffer<Vec3>,
 }
 
 impl PoseNormals {
@@ -63,13 +66,12 @@ impl PoseNormals {
     /// Whether the indices fit a mesh of `vertices` and `triangles`.
     pub(super) fn fits(&self, vertices: usize, triangles: usize) -> bool {
         self.rest.len() == vertices
-            && [&self.with_jaw, &self.without_jaw].iter().all(|r| {
-                r.vertices.iter().all(|&v| (v as usize) < vertices)
-                    && r.triangles.iter().all(|&t| (t as usize) < triangles)
-            })
+            && [&self.with_jaw, &self.without_jaw]
+                .iter()
+                .all(|r| below(&r.vertices, vertices) && below(&r.triangles, triangles))
     }
 
-    pub(super) fn read<R: std::io::Read>(r: &mut super::bytes::Reader<R>) -> Option<PoseNormals> {
+    pub(super) fn read(r: &mut super::bytes::Reader<'_>) -> Option<PoseNormals> {
         let mut region = || {
             Some(Region {
                 vertices: r.u32s()?,
@@ -86,13 +88,19 @@ impl PoseNormals {
     }
 }
 
+/// Whether every index in `xs` is below `n`: a branch-free maximum,
+/// which vectorises.
+pub(super) fn below(xs: &[u32], n: usize) -> bool {
+    xs.is_empty() || (xs.iter().fold(0, |m, &i| m.max(i)) as usize) < n
+}
+
 /// The vertices on a triangle that can move, and the triangles around
 /// them in index order (so each sum adds in the same order as
 /// [`vertex_normals`]).
 #[derive(Debug, Clone, PartialEq)]
 struct Region {
-    vertices: Vec<u32>,
-    triangles: Vec<u32>,
+    vertices: Buffer<u32>,
+    triangles: Buffer<u32>,
 }
 
 impl Region {
@@ -139,7 +147,7 @@ impl PoseNormals {
         PoseNormals {
             with_jaw: Region::new(mesh, &movable),
             without_jaw,
-            rest,
+            rest: rest.into(),
         }
     }
 }
@@ -147,6 +155,32 @@ impl PoseNormals {
 thread_local! {
     /// Normal sums, reused between calls on one thread.
     static NORMAL_SUMS: std::cell::RefCell<Vec<Vec3A>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// `sums.resize(n, Vec3A::ZERO)`; an empty buffer without room is
+/// allocated zeroed instead, which the system does without touching the
+/// pages (a page costs a fault when first written, not before).
+fn grow_zeroed(sums: &mut Vec<Vec3A>, n: usize) {
+    if sums.capacity() >= n || n == 0 || !sums.is_empty() {
+        sums.resize(n, Vec3A::ZERO);
+        return;
+    }
+    let Ok(layout) = std::alloc::Layout::array::<Vec3A>(n) else {
+        sums.resize(n, Vec3A::ZERO);
+        return;
+    };
+    // SAFETY: the layout has a non-zero size (n > 0); all-zero bytes are
+    // `Vec3A::ZERO` (four zero floats); and a block from the global
+    // allocator with `Layout::array::<Vec3A>(n)` is what
+    // `Vec::from_raw_parts` takes for capacity `n` (it is freed with the
+    // same layout).
+    *sums = unsafe {
+        let p = std::alloc::alloc_zeroed(layout).cast::<Vec3A>();
+        if p.is_null() {
+            std::alloc::handle_alloc_error(layout);
+        }
+        Vec::from_raw_parts(p, n, n)
+    };
 }
 
 /// Adds triangle `t`'s area-weighted normal to its three vertices' sums.
@@ -168,7 +202,7 @@ fn add_face_normal(positions: &[Vec3], t: [u32; 3], sums: &mut [Vec3A]) {
 pub fn vertex_normals(positions: &[Vec3], triangles: &[[u32; 3]], out: &mut Vec<Vec3>) {
     NORMAL_SUMS.with_borrow_mut(|sums| {
         sums.clear();
-        sums.resize(positions.len(), Vec3A::ZERO);
+        grow_zeroed(sums, positions.len());
         for &t in triangles {
             add_face_normal(positions, t, sums);
         }

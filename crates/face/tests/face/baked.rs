@@ -1,7 +1,7 @@
 //! The face as bytes: decoded, it is the built face to the bit; damaged,
 //! it is refused, never a panic.
 
-use face::Face;
+use face::{Face, Muscle, Side, StableBytes};
 
 #[test]
 fn a_face_read_back_is_the_face_built() {
@@ -24,7 +24,8 @@ fn a_face_read_back_is_the_face_built() {
         assert!(Face::from_bytes(&bytes[..cut]).is_none(), "cut at {cut}");
     }
     let mut other = bytes.clone();
-    other[6] = 2;
+    other[6] = 1; // the format before byte arrays were padded
+
     assert!(Face::from_bytes(&other).is_none());
     let mut longer = bytes.clone();
     longer.push(0);
@@ -35,32 +36,54 @@ fn a_face_read_back_is_the_face_built() {
     // An index out of range (the first triangle's first vertex).
     let vertices = u64::from_le_bytes(bytes[8..16].try_into().unwrap()) as usize;
     let tags_at = 8 + 8 + vertices * 12 + 8 + vertices * 12;
-    let tri_at = tags_at + 8 + vertices + 8;
+    let tri_at = tags_at + 8 + vertices.next_multiple_of(4) + 8;
     let mut bad = bytes.clone();
     bad[tri_at..tri_at + 4].copy_from_slice(&u32::MAX.to_le_bytes());
+    assert!(Face::from_bytes(&bad).is_none());
+    // The tags' padding is zeros; anything else is refused.
+    assert!(!vertices.is_multiple_of(4), "this face's tags need padding");
+    let mut bad = bytes.clone();
+    bad[tags_at + 8 + vertices] = 1;
     assert!(Face::from_bytes(&bad).is_none());
     assert_eq!(face::BUILD_ID.len(), 16);
 }
 
-/// Read from a stream that gives a few bytes at a time (as a pipe or a
-/// slow disk may), the face is the same; a stream shorter or longer than
-/// the length it was said to have is refused.
+/// Read from shared bytes, the face borrows its large arrays in place
+/// (no copy) and is the same face; from bytes one off the alignment its
+/// words need, it decodes them instead, and is still the same face.
 #[test]
-fn a_face_read_in_pieces_is_the_same() {
-    struct Trickle<'a>(&'a [u8]);
-    impl std::io::Read for Trickle<'_> {
-        fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
-            let n = buf.len().min(self.0.len()).min(997);
-            buf[..n].copy_from_slice(&self.0[..n]);
-            self.0 = &self.0[n..];
-            Ok(n)
+fn a_face_read_from_shared_bytes_borrows_its_arrays() {
+    let built = Face::new();
+    let bytes = built.to_bytes();
+    let shared = Face::from_shared(std::sync::Arc::new(bytes.clone())).expect("decodes");
+    assert!(shared.mesh().positions.is_borrowed());
+    assert!(shared.mesh().triangles.is_borrowed());
+    assert!(shared
+        .field(Muscle::ZygomaticMajor, Side::Left)
+        .displacements
+        .is_borrowed());
+    assert!(!built.mesh().positions.is_borrowed());
+    assert!(shared == built);
+    assert_eq!(shared.to_bytes(), bytes);
+    // The same bytes one byte into a buffer: no word is aligned.
+    struct Skewed(Vec<u8>);
+    // SAFETY: the vector is never changed after construction.
+    unsafe impl face::StableBytes for Skewed {
+        fn bytes(&self) -> &[u8] {
+            &self.0[1..]
         }
     }
-    let bytes = Face::new().to_bytes();
-    let n = bytes.len() as u64;
-    let read = Face::read_from(Trickle(&bytes), n).expect("the pieces decode");
-    assert_eq!(read.to_bytes(), bytes);
-    assert!(Face::read_from(Trickle(&bytes), n + 1).is_none());
-    assert!(Face::read_from(Trickle(&bytes), n - 1).is_none());
-    assert!(Face::read_from(Trickle(&bytes[..bytes.len() - 5]), n).is_none());
+    let mut skewed = vec![0u8];
+    skewed.extend_from_slice(&bytes);
+    let skewed = Skewed(skewed);
+    let aligned_at_one = (skewed.bytes().as_ptr() as usize).is_multiple_of(4);
+    let copied = Face::from_shared(std::sync::Arc::new(skewed)).expect("decodes");
+    assert_eq!(copied.mesh().positions.is_borrowed(), aligned_at_one);
+    assert!(copied == built);
+    // A clone shares the bytes; changing a borrowed array copies it first.
+    let mut field = shared.field(Muscle::ZygomaticMajor, Side::Left).clone();
+    assert!(field.displacements.is_borrowed());
+    field.displacements.make_mut()[0] += glam::Vec3::X;
+    assert!(!field.displacements.is_borrowed());
+    assert_ne!(field, *shared.field(Muscle::ZygomaticMajor, Side::Left));
 }

@@ -392,6 +392,11 @@ pub fn system_from(
     config: Config,
 ) -> Result<System> {
     let system = system_from_dir(dir, defuzz, config)?;
+    if dir.is_none() && defuzz.is_none() {
+        // The embedded tables integrate exactly (a test checks it): no
+        // note, and no engine built before one is needed.
+        return Ok(system);
+    }
     // Never silently: say where the exact centroid has to sample.
     let notes: Vec<(String, String)> = expression::TableKind::all()
         .into_iter()

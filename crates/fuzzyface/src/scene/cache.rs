@@ -1,7 +1,16 @@
 //! The built face, kept on disk between runs: building the rig costs a
-//! tenth of a second or more of CPU, reading it back a few milliseconds,
-//! so a command that draws one face (`render`, `figures`, `export`, a
-//! study's stimuli) mostly reads.
+//! tenth of a second or more of CPU, reading it back a millisecond or
+//! two, so a command that draws one face (`render`, `figures`, `export`,
+//! a study's stimuli) mostly reads.
+//!
+//! The file is mapped, not read: the face borrows its large arrays from
+//! the mapping ([`face::Face::from_shared`]), so its 8 MB cost neither a
+//! copy nor a page fault per 4 KiB of fresh memory (mapped pages of a
+//! file the system has cached arrive many at a time). The file is never
+//! changed in place: a face is written to a temporary file that is then
+//! renamed over the name, and other builds' files are unlinked, so the
+//! bytes of a mapping stay as they were. (Truncating the file by hand
+//! while a command has it mapped would end that command with SIGBUS.)
 //!
 //! The file is `face-ID.bin` (ID: [`face::BUILD_ID`], a hash of the code
 //! that builds the face) in `$FUZZYFACE_CACHE`, else
@@ -12,7 +21,7 @@
 
 use std::path::PathBuf;
 
-use face::Face;
+use face::{Face, StableBytes};
 
 /// Largest cache file read (the face is about 10 MB).
 const MAX_BYTES: u64 = 256 << 20;
@@ -30,6 +39,17 @@ fn dir() -> Option<PathBuf> {
     }
 }
 
+/// A mapped cache file.
+struct Mapped(memmap2::Mmap);
+
+// SAFETY: a mapping's address and length are fixed, and the file behind
+// it is only ever replaced by a rename, never rewritten (module docs).
+unsafe impl StableBytes for Mapped {
+    fn bytes(&self) -> &[u8] {
+        &self.0
+    }
+}
+
 /// The face: read from the cache, or built (and then kept).
 pub fn face() -> Face {
     let Some(dir) = dir() else {
@@ -37,12 +57,13 @@ pub fn face() -> Face {
     };
     let name = format!("face-{}.bin", face::BUILD_ID);
     let path = dir.join(&name);
-    // Read in pieces straight into the face's arrays: no buffer the size
-    // of the file (whose pages would cost as much as the decoding).
     let read = std::fs::File::open(&path).ok().and_then(|f| {
         let meta = f.metadata().ok()?;
         (meta.is_file() && meta.len() <= MAX_BYTES).then_some(())?;
-        Face::read_from(f, meta.len())
+        // SAFETY: the file is never changed in place (see the module
+        // docs), so the mapped bytes stay as they are while mapped.
+        let map = unsafe { memmap2::Mmap::map(&f) }.ok()?;
+        Face::from_shared(std::sync::Arc::new(Mapped(map)))
     });
     if let Some(face) = read {
         return face;

@@ -161,7 +161,6 @@ impl ExplanationJson {
                 .filter_map(|&e| {
                     let v = system
                         .engines()
-                        .iter()
                         .flat_map(|g| g.inputs())
                         .find(|v| v.name == e.id())?;
                     let x = esv.get(e);

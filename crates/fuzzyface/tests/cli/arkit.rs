@@ -46,7 +46,7 @@ fn rig_stretch(face: &Face) -> f32 {
 type Shapes = Vec<(&'static str, Vec<u32>, Vec<Vec3>)>;
 
 fn mix(face: &Face, shapes: &Shapes, weights: &[f32]) -> Vec<Vec3> {
-    let mut p = face.mesh().positions.clone();
+    let mut p = face.mesh().positions.to_vec();
     for ((_, vs, ds), w) in shapes.iter().zip(weights) {
         for (&v, d) in vs.iter().zip(ds) {
             p[v as usize] += *d * *w;
@@ -366,7 +366,7 @@ pub(crate) fn arkit_targets_carry_their_normals_everywhere() {
     let rest = &face.mesh().positions;
     let mut normals = Vec::new();
     for (k, (name, vs, ds)) in shapes.iter().enumerate() {
-        let mut posed = rest.clone();
+        let mut posed = rest.to_vec();
         for (&v, d) in vs.iter().zip(ds) {
             posed[v as usize] += *d;
         }

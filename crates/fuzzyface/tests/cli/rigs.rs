@@ -181,7 +181,7 @@ pub(crate) fn glb_with_arkit_targets() {
             // The pose the glb shows is the sculpted shapes at those
             // weights, exactly, and folds nothing.
             let shapes = fuzzyface::export::arkit_basis::shapes(&face);
-            let mut ours = face.mesh().positions.clone();
+            let mut ours = face.mesh().positions.to_vec();
             for ((name, vs, ds), w) in shapes.iter().zip(weights) {
                 let w = w.as_f64().unwrap() as f32;
                 assert!((w - arkit_json["arkit"][name].as_f64().unwrap() as f32).abs() < 1e-6);

@@ -167,7 +167,7 @@ pub(crate) fn glb_is_in_metres_with_normal_targets_and_names() {
             _ => None,
         };
         let (a, posed) = if let Some((a, f)) = lids {
-            let mut posed = face.mesh().positions.clone();
+            let mut posed = face.mesh().positions.to_vec();
             for (&v, d) in f.vertices.iter().zip(&f.displacements) {
                 posed[v as usize] += *d;
             }

@@ -90,10 +90,14 @@ impl Renderer {
             .map(|l| (l.direction, l.color, (l.direction + v).normalize_or_zero()));
         // Only the vertices of triangles that won a sample are lit.
         let nv = scene.positions.len();
-        self.lit.resize(nv, Vec3::ZERO);
-        self.lit_frame.resize(nv, 0);
+        // (Fresh buffers are allocated zeroed, so that only the pages of
+        // the vertices lit are ever touched: a small image of a large mesh
+        // lights few.)
+        zeroed_resize(&mut self.lit, nv);
+        zeroed_resize(&mut self.lit_frame, nv);
         self.frame = self.frame.wrapping_add(1).max(1);
         self.to_light.clear();
+        self.to_light.reserve(nv);
         for &t in &self.drawn {
             for i in scene.triangles[t as usize] {
                 if self.lit_frame[i as usize] != self.frame {
@@ -142,7 +146,7 @@ impl Renderer {
                 let c = scene.colors[i];
                 let albedo = Vec3::new(to_linear(c.x), to_linear(c.y), to_linear(c.z));
                 let d = Vec3::new(diffuse[0][k], diffuse[1][k], diffuse[2][k]);
-                self.lit[i] = albedo * d + Vec3::splat(spec[k]);
+                self.lit[i] = (albedo * d + Vec3::splat(spec[k])).to_array();
             }
         }
         // Each drawn triangle's lit colour as an affine function of the
@@ -152,7 +156,7 @@ impl Renderer {
         // its cost per pixel.
         self.planes.clear();
         self.planes.resize(self.drawn.len(), [Vec4::ZERO; 3]);
-        self.plane_of.resize(scene.triangles.len(), 0);
+        zeroed_resize(&mut self.plane_of, scene.triangles.len());
         for (k, &t) in self.drawn.iter().enumerate() {
             self.plane_of[t as usize] = k as u32;
         }
@@ -273,5 +277,37 @@ impl Renderer {
                 px[3] = (alpha * 255.0 + 0.5) as u8;
             }
         }
+    }
+}
+
+/// `v.resize(n, zero)`, but a buffer that holds nothing yet is allocated
+/// zeroed instead of written: the system hands out zeroed pages, and only
+/// those later written are ever touched.
+fn zeroed_resize<T: Clone + Default>(v: &mut Vec<T>, n: usize)
+where
+    Vec<T>: ZeroedVec,
+{
+    if v.capacity() == 0 {
+        *v = <Vec<T> as ZeroedVec>::zeroed(n);
+    } else {
+        v.resize(n, T::default());
+    }
+}
+
+/// Vectors that `vec![zero; n]` allocates zeroed (std does so for
+/// integers, floats and arrays of them).
+trait ZeroedVec {
+    fn zeroed(n: usize) -> Self;
+}
+
+impl ZeroedVec for Vec<u32> {
+    fn zeroed(n: usize) -> Self {
+        vec![0; n]
+    }
+}
+
+impl ZeroedVec for Vec<[f32; 3]> {
+    fn zeroed(n: usize) -> Self {
+        vec![[0.0; 3]; n]
     }
 }
