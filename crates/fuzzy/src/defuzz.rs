@@ -210,14 +210,7 @@ pub(crate) fn defuzzify(d: Defuzzifier, f: &Fuzzy, s: &mut DefuzzScratch) -> f64
                 && !sample_on_knot(f, n) =>
         {
             let dx = (f.max - f.min) / n as f64;
-            let mut sums = MidpointSums {
-                min: f.min,
-                dx,
-                n,
-                next: 0,
-                area: 0.0,
-                moment: 0.0,
-            };
+            let mut sums = MidpointSums::new(f.min, dx, n);
             exact_envelope(f, s, &mut sums);
             sums.moment / sums.area
         }

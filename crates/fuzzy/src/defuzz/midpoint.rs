@@ -34,11 +34,31 @@ pub(super) struct MidpointSums {
     pub next: u32,
     pub area: f64,
     pub moment: f64,
+    /// The end of the last piece and its first sample at or after it
+    /// (pieces usually join, so the next piece starts there).
+    last: (f64, u32),
 }
 
 impl MidpointSums {
-    /// The first sample at or after `x`.
+    /// Sums over the `n` midpoints of `[min, min + n dx]`, nothing counted.
+    pub fn new(min: f64, dx: f64, n: u32) -> MidpointSums {
+        MidpointSums {
+            min,
+            dx,
+            n,
+            next: 0,
+            area: 0.0,
+            moment: 0.0,
+            last: (f64::NAN, 0),
+        }
+    }
+
+    /// The first sample at or after `x`. (The guess only starts the
+    /// search: the loops settle it against the very midpoints sampled.)
     fn first_at(&self, x: f64) -> u32 {
+        if x == self.last.0 {
+            return self.last.1;
+        }
         let guess = ((x - self.min) / self.dx - 0.5)
             .ceil()
             .clamp(0.0, self.n as f64) as u32;
@@ -58,8 +78,15 @@ impl Pieces for MidpointSums {
         if x1 <= x0 {
             return;
         }
+        if y0 == 0.0 && y1 == 0.0 {
+            // Nothing under the piece: the terms below would all be zeros,
+            // and adding a zero changes neither sum (they start at +0 and
+            // so are never -0, in round-to-nearest).
+            return;
+        }
         let i0 = self.first_at(x0).max(self.next);
         let i1 = self.first_at(x1);
+        self.last = (x1, i1);
         if i1 <= i0 {
             return;
         }
