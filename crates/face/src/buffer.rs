@@ -65,7 +65,7 @@ unsafe impl Plain for Vec3 {}
 const _: () = assert!(std::mem::size_of::<Vec3>() == 12 && std::mem::align_of::<Vec3>() == 4);
 
 /// An array of the face: owned, or borrowed from [`SharedBytes`]. It
-/// reads as a slice (`Deref<Target = [T]>`); [`Buffer::to_vec`] gives an
+/// reads as a slice (`Deref<Target = [T]>`); `to_vec` (the slice's) gives an
 /// owned copy.
 pub struct Buffer<T: Plain>(Repr<T>);
 

@@ -17,6 +17,10 @@
 //!   as AU1+4 raises the inner brow; together they share one brow), see
 //!   [`Pose::effective`].
 //! - Contractions are clamped to `[0, 1]`; NaN counts as 0.
+//! - The large arrays (the mesh's positions, colours and triangles, the
+//!   fields) are [`Buffer`]s, read as slices: owned by a face that
+//!   [`Face::new`] built, borrowed in place by one that
+//!   [`Face::from_shared`] read from shared bytes (a mapped file).
 //!
 //! ```
 //! use face::{Face, Fmcv, Landmark, Muscle, Side};
