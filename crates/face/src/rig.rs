@@ -360,8 +360,8 @@ impl Face {
     }
 
     /// Vertex colours of the pose: the rest colours darkened along the
-    /// wrinkles and folds of the contracted muscles (see
-    /// [`crate::wrinkles`]).
+    /// wrinkles and folds of the contracted muscles, by at most
+    /// [`crate::MAX_DARKENING`].
     pub fn shade_into(&self, a: &Pose, out: &mut Vec<Vec3>) {
         out.clear();
         out.extend_from_slice(&self.mesh.colors);
