@@ -11,13 +11,13 @@
 //! The figures (the literature they come from is cited in
 //! `docs/src/living.md`):
 //!
-//! - **Blinks** ([`blink`]): spontaneous blinks at a mean rate that
+//! - **Blinks** (`blink`): spontaneous blinks at a mean rate that
 //!   depends on the state (about 17 a minute idle, 16 listening, 26
 //!   speaking), higher with fear, lower with concentration; intervals
 //!   are skewed (a gamma of shape 2 after a 0.25 s refractory gap). A
 //!   blink closes in 0.1 s, stays shut 0.03 s and opens in 0.2 s. Large
 //!   gaze shifts come with a blink, more often the larger they are.
-//! - **Gaze** ([`gaze`]): fixations and saccades. A saccade of `A`
+//! - **Gaze** (`gaze`): fixations and saccades. A saccade of `A`
 //!   degrees takes `21 + 2.2 A` ms (the main sequence) along a
 //!   minimum-jerk path; small re-fixations are the most common. The agent
 //!   looks at its interlocutor in spells that are longer while listening

@@ -67,7 +67,7 @@ pub enum Selection {
     /// ranking changes.
     StrictPaper,
     /// A continuous mixture of the collections the paper would choose
-    /// near this ESV ([`System::evaluate_with`] explains the weights).
+    /// near this ESV ([`crate::System::evaluate_with`] explains the weights).
     Smooth { ramp: f64, gap: f64 },
     /// The strongest emotion above the threshold alone (the first in the
     /// paper's order among equals), never a blend: a style's `single`
@@ -94,7 +94,7 @@ pub(crate) fn ahead(a: f64, b: f64, gap: f64) -> f64 {
 }
 
 /// The rule collections one evaluation mixes, with their weights, and the
-/// mode reported (see [`System::parts`]). At most the 21 collections; no
+/// mode reported (see [`crate::System::parts`]). At most the 21 collections; no
 /// allocation.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Parts {

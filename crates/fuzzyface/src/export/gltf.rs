@@ -27,7 +27,7 @@
 //! the neck likewise by at most [`super::gltf_rig::NECK_TOLERANCE_CM`].
 //! A timeline's animation has the weights and the rotations of the head,
 //! the jaw and the eyes, and the head's translation when it moves
-//! forward or back ([`super::gltf_clip`]).
+//! forward or back (`gltf_clip`).
 
 use crate::wire::gltf::{
     wide, Accessor, Animation, Asset, Attributes, Buffer, BufferView, Channel, ChannelTarget,

@@ -2,7 +2,7 @@
 //! -1`) ends the command quietly with status 0 and the work already done
 //! kept, as grep and ripgrep do; any other write error (a full disk) is an
 //! error with a message. Commands print through [`outln!`](crate::outln)
-//! and [`print`] instead of `println!`, which panics on a closed pipe;
+//! and [`print()`] instead of `println!`, which panics on a closed pipe;
 //! messages go to standard error through [`errln!`](crate::errln), which
 //! never panics.
 

@@ -1,6 +1,6 @@
 //! Faces as images: the paper's figures ([`figures`]), contact sheets
 //! ([`sheet`]), PNG files, and a timeline's frames as an animated GIF, an
-//! APNG or a PNG sequence ([`write`]).
+//! APNG or a PNG sequence ([`write()`]).
 
 pub mod apng;
 pub mod emotions;

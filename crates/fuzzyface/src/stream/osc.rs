@@ -65,7 +65,7 @@ fn unity(q: glam::Quat) -> [f32; 4] {
     [q.x, -q.y, -q.z, q.w]
 }
 
-/// The local rotations of [`BONES`] for `m`, as Unity quaternions
+/// The local rotations of `BONES` for `m`, as Unity quaternions
 /// `[x, y, z, w]`.
 pub fn bone_rotations(m: &expression::Motion) -> [[f32; 4]; 4] {
     let head = face::head_rotation(m.head_yaw as f32, m.head_pitch as f32, m.head_roll as f32);

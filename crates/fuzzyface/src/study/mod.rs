@@ -1,5 +1,5 @@
 //! The paper's recognition study as a tool (`fuzzyface study`): a study
-//! file ([`file`]) becomes a questionnaire served to browsers (by the
+//! file ([`file`](mod@file)) becomes a questionnaire served to browsers (by the
 //! server module's `study` routes), whose answers are kept in SQLite
 //! ([`store`]) and summarised as the paper's Table 4 ([`report`], drawn
 //! by [`plot`]).

@@ -1,6 +1,6 @@
 //! `fuzzyface serve`: the live viewer page and the HTTP + WebSocket API.
 //! This module holds the state, the router and the request helpers;
-//! [`api`] the endpoints, [`ws`] the WebSocket, [`rig`] the glb the page
+//! `api` the endpoints, `ws` the WebSocket, [`rig`] the glb the page
 //! draws. The limits, guards and accept loop are [`crate::http`]'s.
 
 use std::sync::Arc;

@@ -6,7 +6,8 @@
 //! serde once, and each row is appended without an allocation. The tests
 //! compare it with the same rows serialized by serde.
 
-/// Writes rows of fixed names as [`row`] does.
+/// Writes rows of fixed names as serde would serialize them (the tests'
+/// `row`).
 pub struct RowWriter {
     /// Per column, `"name":` (with `{` or `,` before it).
     keys: Vec<String>,
