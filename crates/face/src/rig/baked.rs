@@ -26,13 +26,11 @@ impl Face {
         let m = &self.mesh;
         w.vec3s(&m.positions);
         w.vec3s(&m.colors);
-        w.len(m.tags.len());
-        w.0.extend(
+        w.byte_array(
             m.tags
                 .iter()
                 .map(|t| Tag::ALL.iter().position(|x| x == t).unwrap_or(0) as u8),
         );
-        w.pad();
         w.triangles(&m.triangles);
         w.len(m.one_sided);
         w.triangles(&m.light_triangles);
@@ -185,7 +183,7 @@ impl Face {
                 .iter()
                 .all(|f| f.vertices.len() == f.displacements.len() && all(&f.vertices))
             && self.jaw_vertices.len() == self.jaw_weights.len()
-            && self.jaw_vertices.iter().all(|&i| v(i))
+            && all(&self.jaw_vertices)
             && self.landmarks.iter().all(|&(_, i)| v(i))
             && self
                 .wrinkles

@@ -48,10 +48,15 @@ impl Writer {
             self.vec3(x);
         }
     }
-    pub fn bools(&mut self, xs: &[bool]) {
+    /// A length and then that many bytes, then [`Writer::pad`] (what
+    /// [`Reader::byte_array`] reads).
+    pub fn byte_array(&mut self, xs: impl ExactSizeIterator<Item = u8>) {
         self.len(xs.len());
-        self.0.extend(xs.iter().map(|&b| u8::from(b)));
+        self.0.extend(xs);
         self.pad();
+    }
+    pub fn bools(&mut self, xs: &[bool]) {
+        self.byte_array(xs.iter().map(|&b| u8::from(b)));
     }
     /// Zeros up to the next multiple of 4 bytes, so that every array of
     /// words starts aligned for borrowing in place.

@@ -280,34 +280,14 @@ impl Renderer {
     }
 }
 
-/// `v.resize(n, zero)`, but a buffer that holds nothing yet is allocated
-/// zeroed instead of written: the system hands out zeroed pages, and only
-/// those later written are ever touched.
-fn zeroed_resize<T: Clone + Default>(v: &mut Vec<T>, n: usize)
-where
-    Vec<T>: ZeroedVec,
-{
+/// `v.resize(n, zero)`, but a buffer that holds nothing yet is made by
+/// `vec![zero; n]`, which std allocates zeroed for integers, floats and
+/// arrays of them: the system hands out zeroed pages, and only those
+/// later written are ever touched.
+fn zeroed_resize<T: Clone + Default>(v: &mut Vec<T>, n: usize) {
     if v.capacity() == 0 {
-        *v = <Vec<T> as ZeroedVec>::zeroed(n);
+        *v = vec![T::default(); n];
     } else {
         v.resize(n, T::default());
-    }
-}
-
-/// Vectors that `vec![zero; n]` allocates zeroed (std does so for
-/// integers, floats and arrays of them).
-trait ZeroedVec {
-    fn zeroed(n: usize) -> Self;
-}
-
-impl ZeroedVec for Vec<u32> {
-    fn zeroed(n: usize) -> Self {
-        vec![0; n]
-    }
-}
-
-impl ZeroedVec for Vec<[f32; 3]> {
-    fn zeroed(n: usize) -> Self {
-        vec![[0.0; 3]; n]
     }
 }
