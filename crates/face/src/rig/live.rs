@@ -43,8 +43,10 @@ const BREATH_LIFT: f32 = 0.35;
 const BREATH_SWELL: f32 = 0.25;
 
 /// How far (cm, along the skin from the margin) each lid's skin follows
-/// its margin, fading to nothing.
-const UPPER_REACH: f32 = 1.1;
+/// its margin, fading to nothing. (The upper skin reached 1.1 cm once: a
+/// closed lid then dimpled above the margin, where the middle columns
+/// turn furthest.)
+const UPPER_REACH: f32 = 0.6;
 const LOWER_REACH: f32 = 0.8;
 
 /// Lid-eye coupling: degrees of lid rotation per degree of eye pitch, for
@@ -55,8 +57,11 @@ const LOWER_DOWN: f32 = 0.4;
 const LOWER_UP: f32 = 0.3;
 
 /// Where a blink's margins meet: this fraction of the open angle above
-/// the lower margin (the upper lid does most of the closing).
-const MEET: f32 = 0.2;
+/// the lower margin. At 0 the upper lid does all the closing, as in a
+/// real blink, and the lower stays put (raised, it reads as a squint).
+/// Below 0 a mix of ARKit's blink and look-down shapes folds the lower
+/// lid.
+const MEET: f32 = 0.0;
 
 /// Distance (cm) from each canthus over which the lid skin's share of the
 /// margin's motion widens from the margin alone to its full reach.
