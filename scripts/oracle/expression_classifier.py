@@ -42,10 +42,6 @@ BASIC = ["neutral"] + [f"{e}-1.0" for e in SIX]
 WANTED = 6
 # Faces that do not get their own label today (see docs/src/rigs.md).
 KNOWN_FAILING = {
-    # The mannequin look (a wide unblinking stare, no lashes, a cap of
-    # hair): anger, sadness and neutral score nearly alike. With the lids
-    # a fifth closed (render --blink 0.2) it reads neutral.
-    "neutral",
     # The wide eyes and open mouth read as fear.
     "surprise-1.0",
 }
@@ -85,6 +81,8 @@ def main():
     right = [f for f in BASIC if results[f] == own(f)]
     lines += ["", f"Basic faces with their own label: {len(right)} of {len(BASIC)} (at least {WANTED} wanted)."]
     failures = []
+    if len(right) < WANTED:
+        failures.append(f"{len(right)} of {len(BASIC)} basic faces have their own label (at least {WANTED} wanted)")
     for face in BASIC:
         got = results[face] == own(face)
         if not got and face not in KNOWN_FAILING:

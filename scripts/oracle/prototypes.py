@@ -56,11 +56,9 @@ KNOWN_FAILING = {
     # which the tracker reads as a squint; at 0.3 and 0.6 that outweighs
     # AU1+4+15.
     "sadness-0.3 subtle", "sadness-0.6 prototype",
-    # Anger's AU5 (m15 at 0.5) reads under 0.3 as eyeWide beneath the
-    # lowered brows, though m16 now narrows the eye mostly from below, and
-    # its lip press reads as mouthRoll more than mouthPress: AU4 + AU17
-    # read as sadness.
-    "anger-0.6 prototype", "anger-1.0 prototype", "anger-0.6 say=show",
+    # At 1.0 anger's lip press reads as mouthRoll more than mouthPress,
+    # and its AU4 + AU17 (with AU7 and AU15) read as sadness.
+    "anger-1.0 prototype",
     # Fear's brows rise and spread like surprise's: the tracker sees no AU4.
     "fear-0.6 prototype", "fear-1.0 prototype",
 }

@@ -383,7 +383,7 @@ pub(crate) fn build() -> (Mesh, Layout) {
         }
         let h = b.mesh.positions[v].y - margin[col];
         if b.mesh.tags[v] == Tag::UpperLid && h > 0.0 {
-            let t = 1.0 - smoothstep(0.05, 0.16, h);
+            let t = 1.0 - smoothstep(0.09, 0.25, h);
             b.mesh.colors[v] = mix(b.mesh.colors[v], LASH, t);
         }
     }

@@ -378,10 +378,10 @@ pub(crate) fn brow_sheet(muscle: Muscle, side: f32, p: Vec3) -> Vec3 {
         Muscle::CorrugatorSupercilii => {
             // The medial pull grows from the midline and spares the lids.
             let rho = eye_rho(side, p.x, p.y);
-            let medial = smoothstep(0.0, 1.4, x) * smoothstep(0.9, 1.5, rho);
+            let medial = smoothstep(0.0, 2.0, x) * smoothstep(0.9, 1.5, rho);
             (
                 bump(x, p.y, (2.1, 1.6), (2.6, 1.9), 2.4),
-                Vec3::new(-0.8 * medial, -0.55, 0.08),
+                Vec3::new(-1.1 * medial, -0.55, 0.08),
             )
         }
         Muscle::DepressorGlabellae => (
