@@ -78,7 +78,7 @@ pub const RECIPES: &[(&str, &str)] = &[
     ("mouthFrown", "m3 triangularis at 1, that side (AU15)"),
     (
         "mouthDimple",
-        "that lip corner drawn 3.5 mm back and 2 mm out (AU14)",
+        "that lip corner drawn 3.5 mm back and 3 mm out (AU14)",
     ),
     ("mouthStretch", "m4 risorius at 1, that side (AU20)"),
     (
@@ -363,15 +363,17 @@ impl<'a> Sculptor<'a> {
         d
     }
 
-    fn dimple(&self, side: Side) -> Vec<Vec3> {
+    /// That lip corner and the skin round it moved by `by` (its `x` toward
+    /// that side's ear), fading out by 2 cm.
+    fn corner_shift(&self, side: Side, by: Vec3) -> Vec<Vec3> {
         let corner = self.rest[self.face.landmark(Landmark::LipCorner(side)) as usize];
+        let by = Vec3::new(by.x * side.sign(), by.y, by.z);
         let mut d = self.zero();
         for (v, out) in d.iter_mut().enumerate() {
             if !self.front_skin(v) {
                 continue;
             }
-            let h = smoothstep(2.0, 0.0, (self.rest[v] - corner).length());
-            *out = Vec3::new(0.2 * side.sign(), 0.05, -0.35) * h;
+            *out = by * smoothstep(2.0, 0.0, (self.rest[v] - corner).length());
         }
         d
     }
@@ -506,7 +508,10 @@ impl<'a> Sculptor<'a> {
             "mouth" => self.mouth_shift(0.9 * sign),
             "mouthSmile" => self.muscles(side, &[(ZygomaticMajor, 1.0)]),
             "mouthFrown" => self.muscles(side, &[(Triangularis, 1.0)]),
-            "mouthDimple" => self.dimple(side.expect("mouthDimple is sided")),
+            "mouthDimple" => self.corner_shift(
+                side.expect("mouthDimple is sided"),
+                Vec3::new(0.3, 0.05, -0.35),
+            ),
             "mouthStretch" => self.muscles(side, &[(Risorius, 1.0)]),
             "mouthRollLower" => self.roll(false),
             "mouthRollUpper" => self.roll(true),
