@@ -501,6 +501,27 @@ impl Engine {
         Ok(out)
     }
 
+    /// Whether each row's outputs depend on that row's inputs alone: no
+    /// output is `lock-previous` and no `Function` term reads an output
+    /// (an output's value is what the scratch holds, which may be the row
+    /// before's; inputs, which `Linear` terms and functions may read, are
+    /// the row's own). The rows of such an engine may be evaluated in any
+    /// order or split across threads, each part through its own
+    /// [`Scratch`], with the same results as [`Engine::evaluate_many`].
+    pub fn rows_are_independent(&self) -> bool {
+        let ni = self.inputs.len();
+        let reads_an_output = |terms: &[crate::Term]| {
+            terms
+                .iter()
+                .any(|t| matches!(&t.shape, Shape::Function(f) if f.reads_from(ni)))
+        };
+        self.inputs.iter().all(|v| !reads_an_output(&v.terms))
+            && self
+                .outputs
+                .iter()
+                .all(|v| !v.lock_previous && !reads_an_output(&v.terms))
+    }
+
     /// Evaluates many input rows: `inputs` holds one row of
     /// `inputs().len()` values after another, `outputs` receives one row
     /// of `outputs().len()` values per input row. Rows run in order

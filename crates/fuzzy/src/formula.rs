@@ -388,6 +388,21 @@ impl Formula {
         walk(&self.root)
     }
 
+    /// Whether the formula reads a variable bound at position `first` or
+    /// later of [`Formula::resolve`]'s list, or a name not bound yet.
+    pub fn reads_from(&self, first: usize) -> bool {
+        fn walk(n: &Node, first: usize) -> bool {
+            match n {
+                Node::Name(_) => true,
+                Node::Var(i) => *i >= first,
+                Node::Unary(_, a) => walk(a, first),
+                Node::Binary(_, a, b) => walk(a, first) || walk(b, first),
+                Node::Const(_) | Node::X => false,
+            }
+        }
+        walk(&self.root, first)
+    }
+
     /// The variable names the formula reads (not `x`).
     pub fn names(&self) -> Vec<String> {
         fn walk(n: &Node, out: &mut Vec<String>) {

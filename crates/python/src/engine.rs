@@ -87,7 +87,9 @@ impl Engine {
     /// Evaluates an `(N, inputs)` array of `float64` rows, in order (an
     /// output that locks its previous value sees the row before), to an
     /// `(N, outputs)` array; NaN where no rule fires and the output's
-    /// default is NaN, as fuzzylite gives. The GIL is released.
+    /// default is NaN, as fuzzylite gives. The GIL is released, and the
+    /// rows of an engine where no row depends on the one before are split
+    /// across threads (the same values).
     fn evaluate<'py>(
         &self,
         py: Python<'py>,
@@ -106,7 +108,7 @@ impl Engine {
         let mut out = vec![0.0f64; n * no];
         if n > 0 {
             let engine = &self.engine;
-            py.detach(|| engine.evaluate_many(&rows, &mut out, &mut engine.scratch()))
+            py.detach(|| evaluate_rows(engine, &rows, &mut out))
                 .map_err(|(r, e)| error(format!("inputs[{r}]: {e}")))?;
         }
         numpy::PyArray1::from_vec(py, out).reshape([n, no])
@@ -128,4 +130,36 @@ fn located(file: &str, e: &fuzzy::ParseError) -> PyErr {
     } else {
         error(format!("{file}:{}:{}: {}", e.line, e.column, e.message))
     }
+}
+
+/// Rows per part when an engine's rows are split across threads.
+const PART: usize = 512;
+
+/// `engine` on every row of `rows` into `out`: in order through one
+/// scratch when a row may depend on the row before (`lock-previous`, or a
+/// term reading a variable), else in parts of [`PART`] rows across
+/// rayon's threads, each through its own scratch (the same values). The
+/// first bad row in row order is the error either way.
+fn evaluate_rows(
+    engine: &fuzzy::Engine,
+    rows: &[f64],
+    out: &mut [f64],
+) -> Result<(), (usize, fuzzy::EvalError)> {
+    use rayon::iter::{IndexedParallelIterator, ParallelIterator};
+    use rayon::slice::{ParallelSlice, ParallelSliceMut};
+    let (ni, no) = (engine.inputs().len(), engine.outputs().len());
+    if !engine.rows_are_independent() || rows.len() <= PART * ni {
+        return engine.evaluate_many(rows, out, &mut engine.scratch());
+    }
+    let results: Vec<Result<(), (usize, fuzzy::EvalError)>> = out
+        .par_chunks_mut(PART * no)
+        .zip(rows.par_chunks(PART * ni))
+        .enumerate()
+        .map(|(part, (out, rows))| {
+            engine
+                .evaluate_many(rows, out, &mut engine.scratch())
+                .map_err(|(r, e)| (part * PART + r, e))
+        })
+        .collect();
+    results.into_iter().collect()
 }

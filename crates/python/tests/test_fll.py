@@ -93,3 +93,34 @@ def test_from_string_options_and_errors(tmp_path):
         fll.Engine.from_string(text, tolerance=2.0)
     with pytest.raises(FuzzyfaceError, match="defuzzifier"):
         fll.Engine.from_string(text, defuzzifier="Median")
+
+
+def test_rows_split_across_threads_equal_rows_one_at_a_time():
+    # These engines have no lock-previous output and no term reading a
+    # variable, so evaluate() splits their rows across threads: the values
+    # must be those of one row at a time, and a bad row is named by its
+    # place in the whole array, the first one in row order.
+    rng = np.random.default_rng(7)
+    for name in ["mamdani/simple_dimmer.fll", "mamdani/obstacle_avoidance.fll"]:
+        e = fll.Engine.from_file(EXAMPLES / name)
+        x = rng.uniform(0, 1, (3000, len(e.input_names)))
+        whole = e.evaluate(x)
+        one = np.vstack([e.evaluate(x[i:i + 1]) for i in range(len(x))])
+        assert np.array_equal(whole, one, equal_nan=True), name
+        bad = x.copy()
+        bad[2345, 0] = np.nan
+        bad[2900, 0] = np.nan
+        with pytest.raises(FuzzyfaceError, match=r"inputs\[2345\]: "):
+            e.evaluate(bad)
+
+
+def test_rows_that_depend_on_the_row_before_run_in_order():
+    # approximation.fll's outputs are lock-previous: a row whose output is
+    # NaN keeps the row before's value, as pyfuzzylite keeps it.
+    path = EXAMPLES / "takagi_sugeno" / "approximation.fll"
+    e = fll.Engine.from_file(path)
+    x = np.linspace(-1, 11, 2000).reshape(-1, 1)
+    got = e.evaluate(x)
+    want = pyfuzzylite_outputs(path, x)
+    worst = max(difference(a, b) for a, b in zip(got.ravel(), want.ravel()))
+    assert worst <= TOLERANCE

@@ -92,3 +92,58 @@ fn every_path_gives_the_same_numbers() {
     assert!(fast > 10, "{fast} of the engines take the fast path");
     eprintln!("{engines} engines ({fast} fast) x 32 path sets: {compared} outputs equal");
 }
+
+/// [`Engine::rows_are_independent`] holds what it says: each example
+/// engine it calls independent gives, on its `.fld` rows, the same bits
+/// whether the rows run in order through one scratch, or each through a
+/// fresh scratch in reverse order (as threads splitting the rows would).
+/// The engines with `lock-previous` outputs are not called independent.
+#[test]
+fn independent_rows_give_the_same_bits_in_any_order() {
+    let mut files = Vec::new();
+    fll_files(&examples_dir(), &mut files);
+    let (mut independent, mut dependent) = (0, Vec::new());
+    for path in &files {
+        let fld = path.with_extension("fld");
+        if !fld.exists() {
+            continue;
+        }
+        let engine = from_fll(&std::fs::read_to_string(path).unwrap()).unwrap();
+        let name = path.file_name().unwrap().to_string_lossy().into_owned();
+        if !engine.rows_are_independent() {
+            assert!(
+                engine.outputs().iter().any(|v| v.lock_previous)
+                    || std::fs::read_to_string(path)
+                        .unwrap()
+                        .contains(" Function "),
+                "{name}: called dependent without lock-previous or a function"
+            );
+            dependent.push(name);
+            continue;
+        }
+        independent += 1;
+        let (_, rows) = read_fld(&fld);
+        let ni = engine.inputs().len();
+        let rows: Vec<Vec<f64>> = rows.iter().take(200).map(|r| r[..ni].to_vec()).collect();
+        let in_order = outputs(&engine, &rows);
+        let no = engine.outputs().len();
+        for (r, row) in rows.iter().enumerate().rev() {
+            let mut out = vec![0.0; no];
+            engine
+                .evaluate(row, &mut out, &mut engine.scratch())
+                .unwrap();
+            let want = &in_order[r * no..(r + 1) * no];
+            assert!(
+                out.iter()
+                    .zip(want)
+                    .all(|(a, b)| a.to_bits() == b.to_bits()),
+                "{name} row {r}: {out:?} alone, {want:?} in order"
+            );
+        }
+    }
+    assert!(independent > 40, "{independent} independent engines");
+    assert!(
+        dependent.iter().any(|n| n == "approximation.fll"),
+        "lock-previous engines must run in order: {dependent:?}"
+    );
+}

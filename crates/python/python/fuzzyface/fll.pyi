@@ -21,4 +21,8 @@ class Engine:
     @property
     def output_names(self) -> List[str]: ...
     def evaluate(self, inputs: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
-        """(N, inputs) rows to (N, outputs), in order; NaN where fuzzylite gives NaN."""
+        """(N, inputs) rows to (N, outputs), in order; NaN where fuzzylite gives NaN.
+
+        The GIL is released. Where no output is lock-previous and no Function
+        term reads an output, the rows are split across threads (the same
+        values as one row at a time)."""
