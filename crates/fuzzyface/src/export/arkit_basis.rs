@@ -41,7 +41,7 @@ pub const RECIPES: &[(&str, &str)] = &[
     ),
     (
         "eyeLookUp",
-        "that eye turned 25 degrees up, its upper lid 14 degrees up, its lower 2",
+        "that eye turned 25 degrees up, its upper lid 15.5 degrees up, its lower 1",
     ),
     (
         "eyeSquint",
@@ -167,7 +167,7 @@ pub const LOOK_DOWN_LIDS: f32 = 15.0;
 /// How far the upper and the lower lid turn up with `eyeLookUp`, in
 /// degrees: the upper follows the eye, the lower hardly (raised, it would
 /// read as a squint).
-pub const LOOK_UP_LIDS: (f32, f32) = (14.0, 2.0);
+pub const LOOK_UP_LIDS: (f32, f32) = (15.5, 1.0);
 
 /// Half the width of the band across the midline where a sided shape
 /// fades from its own side to nothing, in cm.
