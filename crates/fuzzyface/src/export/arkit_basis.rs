@@ -105,7 +105,7 @@ pub const RECIPES: &[(&str, &str)] = &[
     ),
     (
         "browDown",
-        "m12 depressor supercilii and m13 corrugator at 1, m14 at 0.5, that side (AU4)",
+        "m12 depressor supercilii and m13 corrugator at 1, m14 at 0.5, that side, the upper lid kept where it is (AU4)",
     ),
     ("browInnerUp", "m8 frontalis medialis at 1 (AU1)"),
     (
@@ -520,14 +520,23 @@ impl<'a> Sculptor<'a> {
             "mouthPress" => self.muscles(side, &[(OrbicularisOris, 1.0)]),
             "mouthLowerDown" => self.muscles(side, &[(DepressorLabii, 1.0)]),
             "mouthUpperUp" => self.muscles(side, &[(LevatorLabiiSuperioris, 1.0)]),
-            "browDown" => self.muscles(
-                side,
-                &[
-                    (DepressorSupercilii, 1.0),
-                    (CorrugatorSupercilii, 1.0),
-                    (DepressorGlabellae, 0.5),
-                ],
-            ),
+            "browDown" => {
+                let mut d = self.muscles(
+                    side,
+                    &[
+                        (DepressorSupercilii, 1.0),
+                        (CorrugatorSupercilii, 1.0),
+                        (DepressorGlabellae, 0.5),
+                    ],
+                );
+                // The brow only: the upper lid keeps its margin.
+                for (d, r) in d.iter_mut().zip(self.rest) {
+                    let rho = face::shape::eye_rho(1.0, r.x, r.y)
+                        .min(face::shape::eye_rho(-1.0, r.x, r.y));
+                    *d *= smoothstep(0.75, 1.3, rho);
+                }
+                d
+            }
             "browInnerUp" => self.muscles(None, &[(FrontalisMedialis, 1.0)]),
             "browOuterUp" => self.muscles(side, &[(FrontalisLateralis, 1.0)]),
             "cheekPuff" => self.cheek_puff(),
