@@ -361,8 +361,8 @@ fn bump(x: f32, y: f32, (cx, cy): (f32, f32), (rx, ry): (f32, f32), below: f32) 
 ///   and the brow heads down.
 ///
 /// The amplitudes are FACS's: the brow head comes down about 5 mm under
-/// each. The medial pull grows from zero at the midline with a slope far
-/// below one, so the bunched glabella cannot fold. The halves blend across
+/// each. The medial pull grows from zero at the midline with a slope
+/// below one (at most 0.83), so the bunched glabella cannot fold. The halves blend across
 /// the midline and sum to the whole.
 pub(crate) fn brow_sheet(muscle: Muscle, side: f32, p: Vec3) -> Vec3 {
     let x = p.x * side;

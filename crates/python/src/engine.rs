@@ -136,8 +136,8 @@ fn located(file: &str, e: &fuzzy::ParseError) -> PyErr {
 const PART: usize = 512;
 
 /// `engine` on every row of `rows` into `out`: in order through one
-/// scratch when a row may depend on the row before (`lock-previous`, or a
-/// term reading a variable), else in parts of [`PART`] rows across
+/// scratch when a row may depend on the row before (a `lock-previous`
+/// output, or a `Function` term reading an output), else in parts of [`PART`] rows across
 /// rayon's threads, each through its own scratch (the same values). The
 /// first bad row in row order is the error either way.
 fn evaluate_rows(

@@ -96,8 +96,8 @@ def test_from_string_options_and_errors(tmp_path):
 
 
 def test_rows_split_across_threads_equal_rows_one_at_a_time():
-    # These engines have no lock-previous output and no term reading a
-    # variable, so evaluate() splits their rows across threads: the values
+    # These engines have no lock-previous output and no Function term
+    # reading an output, so evaluate() splits their rows across threads: the values
     # must be those of one row at a time, and a bad row is named by its
     # place in the whole array, the first one in row order.
     rng = np.random.default_rng(7)
