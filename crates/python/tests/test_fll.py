@@ -115,12 +115,18 @@ def test_rows_split_across_threads_equal_rows_one_at_a_time():
 
 
 def test_rows_that_depend_on_the_row_before_run_in_order():
-    # approximation.fll's outputs are lock-previous: a row whose output is
-    # NaN keeps the row before's value, as pyfuzzylite keeps it.
+    # approximation.fll's outputs are lock-previous: a row where no rule
+    # fires keeps the row before's value, as pyfuzzylite keeps it. Such
+    # rows sit where parts of 512 rows would start, so rows split across
+    # threads (each part from a fresh scratch) would give NaN there.
     path = EXAMPLES / "takagi_sugeno" / "approximation.fll"
     e = fll.Engine.from_file(path)
-    x = np.linspace(-1, 11, 2000).reshape(-1, 1)
+    x = np.linspace(0.5, 9.5, 2000).reshape(-1, 1)
+    starts = [512, 1024, 1536]
+    x[starts] = 11.0
     got = e.evaluate(x)
     want = pyfuzzylite_outputs(path, x)
+    assert np.isnan(e.evaluate(x[starts[:1]])).any(), "alone, an out-of-range row gives NaN"
+    assert not np.isnan(want[starts]).any(), "in order, it keeps the row before's value"
     worst = max(difference(a, b) for a, b in zip(got.ravel(), want.ravel()))
     assert worst <= TOLERANCE
